@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(osclab VERSION 0.1.0 LANGUAGES CXX)
+
+# C++17, not 20: Debian's Simbody 3.7 headers do not compile as C++20 (its index types declare
+# operator==(int) etc. plus operator int(), and C++20's rewritten candidates make every
+# index == index comparison inside Simbody.h ambiguous: ContactGeometry.h, ContactSurface.h).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Debian's Simbody 3.7 is built without NDEBUG; its headers compiled with -DNDEBUG give a
+# different class layout and crash in realizeTopology. Release is therefore optimized but keeps
+# NDEBUG undefined (src/model/Simbody.h refuses to compile otherwise).
+set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no -DNDEBUG, see above)" FORCE)
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags" FORCE)
+
+find_package(Simbody 3.7 REQUIRED CONFIG)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+
+add_library(osclab_warnings INTERFACE)
+target_compile_options(osclab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+    -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+
+enable_testing()
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+option(OSCLAB_BUILD_TESTS "Build the test suite" ON)
+if(OSCLAB_BUILD_TESTS)
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+endif()
+
+option(OSCLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+if(OSCLAB_BUILD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(bench)
+endif()

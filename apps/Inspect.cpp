@@ -1,0 +1,235 @@
+// osclab inspect: every model quantity at one state (q, q̇, q̈), as text or one JSON object.
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/ModelFile.h"
+#include "model/OperationalSpace.h"
+#include "model/Plant.h"
+#include "model/Singularity.h"
+
+namespace {
+
+using namespace osclab;
+
+// Bad command-line input: reported in one line, exit code 2.
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct Options {
+    std::string model = defaultModelPath();
+    std::vector<double> q, dq, ddq;
+    bool q_given = false;
+    bool deg = false;
+    bool json = false;
+    double sbound = kDefaultSbound;
+};
+
+bool parseDouble(const std::string& text, double& out) {
+    if (text.empty()) return false;
+    char* end = nullptr;
+    out = std::strtod(text.c_str(), &end);
+    return end == text.c_str() + text.size();
+}
+
+// Consumes the numbers following a flag (until the next "--" flag that is not a negative number).
+std::vector<double> takeNumbers(int argc, char** argv, int& i, const std::string& flag) {
+    std::vector<double> values;
+    while (i + 1 < argc) {
+        const std::string next = argv[i + 1];
+        if (next.rfind("--", 0) == 0) break;
+        double v = 0.0;
+        if (!parseDouble(next, v)) throw UsageError(flag + ": '" + next + "' is not a number");
+        if (!std::isfinite(v)) throw UsageError(flag + ": '" + next + "' is not finite");
+        values.push_back(v);
+        ++i;
+    }
+    return values;
+}
+
+Options parseOptions(int argc, char** argv) {
+    Options o;
+    for (int i = 0; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--q") {
+            o.q = takeNumbers(argc, argv, i, a);
+            o.q_given = true;
+        } else if (a == "--dq") {
+            o.dq = takeNumbers(argc, argv, i, a);
+        } else if (a == "--ddq") {
+            o.ddq = takeNumbers(argc, argv, i, a);
+        } else if (a == "--model") {
+            if (i + 1 >= argc) throw UsageError("--model: missing file name");
+            o.model = argv[++i];
+        } else if (a == "--sbound") {
+            const std::vector<double> v = takeNumbers(argc, argv, i, a);
+            if (v.size() != 1 || v[0] < 0) throw UsageError("--sbound: expected one number >= 0");
+            o.sbound = v[0];
+        } else if (a == "--deg") {
+            o.deg = true;
+        } else if (a == "--json") {
+            o.json = true;
+        } else {
+            throw UsageError("unknown argument '" + a + "'");
+        }
+    }
+    if (!o.q_given) throw UsageError("--q is required");
+    return o;
+}
+
+Eigen::VectorXd toJointVector(const std::vector<double>& v, int n, const char* flag, double scale,
+                              bool required) {
+    if (v.empty() && !required) return Eigen::VectorXd::Zero(n);
+    if (static_cast<int>(v.size()) != n) {
+        throw UsageError(std::string(flag) + ": expected " + std::to_string(n) +
+                         " numbers (one per joint), got " + std::to_string(v.size()));
+    }
+    Eigen::VectorXd out(n);
+    for (int i = 0; i < n; ++i) out[i] = v[i] * scale;
+    return out;
+}
+
+// ---- output ---------------------------------------------------------------------------------
+
+std::string num(double v) {
+    if (!std::isfinite(v)) return "null";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+template <typename Derived>
+std::string jsonVector(const Eigen::MatrixBase<Derived>& v) {
+    std::string s = "[";
+    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v(i));
+    return s + "]";
+}
+
+template <typename Derived>
+std::string jsonMatrix(const Eigen::MatrixBase<Derived>& m) {
+    std::string s = "[";
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        s += (r ? ", " : "") + jsonVector(m.row(r).transpose());
+    }
+    return s + "]";
+}
+
+template <typename Derived>
+void printMatrix(std::ostream& out, const std::string& title, const Eigen::MatrixBase<Derived>& m) {
+    out << title << "\n";
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        out << "  ";
+        for (Eigen::Index c = 0; c < m.cols(); ++c) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%12.6g", m(r, c));
+            out << buf;
+        }
+        out << "\n";
+    }
+}
+
+template <typename Derived>
+void printVector(std::ostream& out, const std::string& title, const Eigen::MatrixBase<Derived>& v) {
+    printMatrix(out, title, v.transpose());
+}
+
+int inspect(const Options& o) {
+    RobotModel model = loadModelFile(o.model);
+    for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
+    const int n = model.dof();
+    const double angle = o.deg ? M_PI / 180.0 : 1.0;
+    const Eigen::VectorXd q = toJointVector(o.q, n, "--q", angle, true);
+    const Eigen::VectorXd dq = toJointVector(o.dq, n, "--dq", angle, false);
+    const Eigen::VectorXd ddq = toJointVector(o.ddq, n, "--ddq", angle, false);
+
+    const Plant plant(std::move(model));
+    SimTK::State state = plant.makeState();
+    plant.setJointState(state, q, dq);
+    plant.system().realize(state, SimTK::Stage::Velocity);
+
+    OpSpaceData d(n);
+    computeOperationalSpace(plant, state, d);
+    const SingularityReport sing = computeSingularities(plant, state, d, o.sbound);
+    const Eigen::VectorXd tau = d.M * ddq + d.b + d.G;
+    const Eigen::VectorXd friction = plant.frictionTorque(dq);
+    Eigen::Quaterniond quat(d.R_WT);
+    if (quat.w() < 0) quat.coeffs() *= -1.0;
+    const Eigen::Vector4d quat_wxyz(quat.w(), quat.x(), quat.y(), quat.z());
+    const double shown = 1.0 / angle;  // q, dq, ddq echoed in the unit they were typed in
+
+    if (o.json) {
+        std::string names = "[";
+        for (const std::string& s : sing.names())
+            names += (names.size() > 1 ? ", \"" : "\"") + s + "\"";
+        names += "]";
+        std::cout << "{\"q\": " << jsonVector(q * shown) << ", \"dq\": " << jsonVector(dq * shown)
+                  << ", \"ddq\": " << jsonVector(ddq * shown)
+                  << ", \"position\": " << jsonVector(d.p_WT)
+                  << ", \"rotation\": " << jsonMatrix(d.R_WT)
+                  << ", \"quaternion\": " << jsonVector(quat_wxyz) << ", \"J\": " << jsonMatrix(d.J)
+                  << ", \"Jdot_qdot\": " << jsonVector(d.Jdot_qdot)
+                  << ", \"M\": " << jsonMatrix(d.M) << ", \"G\": " << jsonVector(d.G)
+                  << ", \"b\": " << jsonVector(d.b) << ", \"tau\": " << jsonVector(tau)
+                  << ", \"friction\": " << jsonVector(friction)
+                  << ", \"Lambda\": " << jsonMatrix(d.Lambda) << ", \"mu\": " << jsonVector(d.mu)
+                  << ", \"p\": " << jsonVector(d.p) << ", \"sigma_min\": " << num(sing.sigma_min)
+                  << ", \"condition\": " << num(sing.condition) << ", \"singularities\": " << names
+                  << ", \"singular\": " << (sing.singular() ? "true" : "false") << "}\n";
+        return 0;
+    }
+
+    std::ostream& out = std::cout;
+    const std::string au = o.deg ? "deg" : "rad";
+    out << "model: " << plant.model().name << " (" << plant.model().source_file << ")\n";
+    printVector(out, "q (" + au + ")", q * shown);
+    printVector(out, "dq (" + au + "/s)", dq * shown);
+    printVector(out, "ddq (" + au + "/s^2)", ddq * shown);
+    printVector(out, "tip position p_WT (m, base frame)", d.p_WT);
+    printMatrix(out, "tip rotation R_WT", d.R_WT);
+    printVector(out, "tip quaternion (w, x, y, z)", quat_wxyz);
+    printMatrix(out, "J (6 x n; rows vx vy vz [m/s per rad/s], wx wy wz [rad/s per rad/s])", d.J);
+    printVector(out, "Jdot*qdot (m/s^2, rad/s^2)", d.Jdot_qdot);
+    printMatrix(out, "M (kg m^2, includes reflected motor inertia)", d.M);
+    printVector(out, "G (N m, balances gravity)", d.G);
+    printVector(out, "b (N m, Coriolis and centrifugal)", d.b);
+    printVector(out, "tau = M ddq + b + G (N m)", tau);
+    printVector(out, "friction at dq (N m, link side)", friction);
+    printMatrix(out, "Lambda (operational-space inertia)", d.Lambda);
+    printVector(out, "mu (N, N m)", d.mu);
+    printVector(out, "p (N, N m)", d.p);
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "sigma_min(J) = %.6g   condition(J) = %.6g\n"
+                  "singularity measures (threshold %.3g): wrist %.4g  elbow %.4g  head %.4g\n",
+                  sing.sigma_min, sing.condition, sing.sbound, sing.wrist, sing.elbow, sing.head);
+    out << buf;
+    out << "singular: " << (sing.singular() ? "yes" : "no");
+    for (const std::string& s : sing.names()) out << " " << s;
+    out << "\n";
+    return 0;
+}
+
+}  // namespace
+
+int runInspect(int argc, char** argv) {
+    try {
+        return inspect(parseOptions(argc, argv));
+    } catch (const UsageError& e) {
+        std::cerr << "osclab inspect: " << e.what() << "\n";
+        return 2;
+    } catch (const ModelError& e) {
+        std::cerr << "osclab inspect: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "osclab inspect: internal error: " << e.what() << "\n";
+        return 1;
+    }
+}

@@ -1,0 +1,35 @@
+// osclab: operational-space control of robot arms on Simbody. Subcommand dispatch only.
+#include <cstring>
+#include <iostream>
+#include <string>
+
+int runInspect(int argc, char** argv);  // Inspect.cpp
+
+namespace {
+
+void usage(std::ostream& out) {
+    out << "usage: osclab COMMAND [ARGS]\n"
+           "commands:\n"
+           "  inspect --q Q1..Qn [--dq ...] [--ddq ...] [--model FILE] [--deg] [--json] [--sbound "
+           "S]\n"
+           "          kinematics, dynamics and operational-space model at one state\n"
+           "  help    this text\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        usage(std::cerr);
+        return 2;
+    }
+    const std::string cmd = argv[1];
+    if (cmd == "inspect") return runInspect(argc - 2, argv + 2);
+    if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+        usage(std::cout);
+        return 0;
+    }
+    std::cerr << "osclab: unknown command '" << cmd << "'\n";
+    usage(std::cerr);
+    return 2;
+}

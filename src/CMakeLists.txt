@@ -1,0 +1,17 @@
+# osclab_model: robot description, model files, Simbody plant, operational-space model.
+add_library(osclab_model
+    model/Kinematics.cpp
+    model/ModelFile.cpp
+    model/OperationalSpace.cpp
+    model/Plant.cpp
+    model/RealizedInertia.cpp
+    model/Singularity.cpp
+)
+target_include_directories(osclab_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(osclab_model PRIVATE
+    OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(osclab_model
+    PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES}
+    PRIVATE yaml-cpp osclab_warnings)
+# Found and linked now; the CVODE integrator (a later issue) uses it.
+target_link_libraries(osclab_model PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared)

@@ -1,0 +1,409 @@
+#include "model/ModelFile.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+#include "model/Kinematics.h"
+#include "model/RealizedInertia.h"
+
+#ifndef OSCLAB_SOURCE_DATA_DIR
+#error "OSCLAB_SOURCE_DATA_DIR must be defined by the build"
+#endif
+
+namespace osclab {
+
+namespace {
+
+// Reads one model file, keeping the origin and the key path for every message.
+class Reader {
+  public:
+    explicit Reader(std::string origin) : origin_(std::move(origin)) {}
+
+    [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
+                           const std::string& what) const {
+        std::ostringstream msg;
+        msg << origin_;
+        if (node.IsDefined() && node.Mark().line >= 0) msg << ":" << node.Mark().line + 1;
+        msg << ": " << (path.empty() ? std::string("(top level)") : path) << ": " << what;
+        throw ModelError(msg.str());
+    }
+
+    void requireMap(const YAML::Node& node, const std::string& path) const {
+        if (!node.IsMap()) fail(node, path, "expected a mapping of keys");
+    }
+
+    // Every key of `node` must be one of `allowed`: typos are errors, not silently ignored.
+    void checkKeys(const YAML::Node& node, const std::string& path,
+                   std::initializer_list<const char*> allowed) const {
+        requireMap(node, path);
+        for (const auto& kv : node) {
+            const std::string key = kv.first.as<std::string>();
+            bool ok = false;
+            for (const char* a : allowed) ok = ok || key == a;
+            if (!ok) {
+                std::string list;
+                for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+                fail(kv.first, join(path, key), "unknown key (expected one of: " + list + ")");
+            }
+        }
+    }
+
+    static std::string join(const std::string& path, const std::string& key) {
+        return path.empty() ? key : path + "." + key;
+    }
+
+    // A finite number. With `angle`, also "pi", "-pi/2", "3*pi/4" or "90 deg"; radians result.
+    double number(const YAML::Node& node, const std::string& path, bool angle = false) const {
+        if (!node.IsScalar()) fail(node, path, "expected a number");
+        const std::string text = node.Scalar();
+        double value = 0.0;
+        if (!parseNumber(text, angle, value)) {
+            fail(node, path,
+                 "expected a number" + std::string(angle ? " (radians, 'pi/2' or '90 deg')" : "") +
+                     ", got '" + text + "'");
+        }
+        if (!std::isfinite(value)) fail(node, path, "must be finite, got '" + text + "'");
+        return value;
+    }
+
+    double required(const YAML::Node& map, const std::string& path, const char* key,
+                    bool angle = false) const {
+        const YAML::Node v = map[key];
+        if (!v.IsDefined() || v.IsNull()) fail(map, join(path, key), "missing key");
+        return number(v, join(path, key), angle);
+    }
+
+    double optional(const YAML::Node& map, const std::string& path, const char* key,
+                    double fallback, bool angle = false) const {
+        const YAML::Node v = map[key];
+        if (!v.IsDefined() || v.IsNull()) return fallback;
+        return number(v, join(path, key), angle);
+    }
+
+    double nonNegative(const YAML::Node& map, const std::string& path, const char* key,
+                       double fallback, bool is_required = false) const {
+        const double v =
+            is_required ? required(map, path, key) : optional(map, path, key, fallback);
+        if (v < 0) {
+            std::ostringstream what;
+            what << "must be >= 0, got " << v;
+            fail(map[key], join(path, key), what.str());
+        }
+        return v;
+    }
+
+    Eigen::Vector3d vec3(const YAML::Node& node, const std::string& path) const {
+        if (!node.IsSequence() || node.size() != 3) {
+            std::ostringstream what;
+            what << "expected a list of 3 numbers";
+            if (node.IsSequence()) what << ", got " << node.size();
+            fail(node, path, what.str());
+        }
+        Eigen::Vector3d v;
+        for (int i = 0; i < 3; ++i) v[i] = number(node[i], path + "[" + std::to_string(i) + "]");
+        return v;
+    }
+
+    const std::string& origin() const { return origin_; }
+
+  private:
+    static bool parseNumber(std::string text, bool angle, double& out) {
+        auto trim = [](std::string s) {
+            const auto b = s.find_first_not_of(" \t");
+            const auto e = s.find_last_not_of(" \t");
+            return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+        };
+        text = trim(text);
+        if (text.empty()) return false;
+        auto plain = [](const std::string& s, double& v) {
+            if (s.empty()) return false;
+            char* end = nullptr;
+            v = std::strtod(s.c_str(), &end);
+            return end == s.c_str() + s.size();
+        };
+        if (plain(text, out)) return true;
+        if (!angle) return false;
+        // "<number> deg"
+        if (text.size() > 3 && text.compare(text.size() - 3, 3, "deg") == 0) {
+            double deg = 0.0;
+            if (!plain(trim(text.substr(0, text.size() - 3)), deg)) return false;
+            out = deg * M_PI / 180.0;
+            return true;
+        }
+        // "[-][N*]pi[/D]"
+        double sign = 1.0;
+        std::string s = text;
+        if (s[0] == '-') {
+            sign = -1.0;
+            s = trim(s.substr(1));
+        }
+        double factor = 1.0, divisor = 1.0;
+        const auto star = s.find('*');
+        if (star != std::string::npos) {
+            if (!plain(trim(s.substr(0, star)), factor)) return false;
+            s = trim(s.substr(star + 1));
+        }
+        const auto slash = s.find('/');
+        if (slash != std::string::npos) {
+            if (!plain(trim(s.substr(slash + 1)), divisor) || divisor == 0.0) return false;
+            s = trim(s.substr(0, slash));
+        }
+        if (s != "pi") return false;
+        out = sign * factor * M_PI / divisor;
+        return true;
+    }
+
+    std::string origin_;
+};
+
+MassProperties readMassProperties(const Reader& r, const YAML::Node& node, const std::string& path,
+                                  bool allow_extra_keys_for_tool) {
+    if (allow_extra_keys_for_tool) {
+        r.checkKeys(node, path, {"offset", "mass", "com", "inertia", "operational_point"});
+    } else {
+        r.checkKeys(node, path, {"mass", "com", "inertia"});
+    }
+    MassProperties mp;
+    mp.mass = r.nonNegative(node, path, "mass", 0.0, true);
+    const YAML::Node com = node["com"];
+    if (!com.IsDefined()) r.fail(node, Reader::join(path, "com"), "missing key");
+    mp.com = r.vec3(com, Reader::join(path, "com"));
+    const YAML::Node in = node["inertia"];
+    const std::string ipath = Reader::join(path, "inertia");
+    if (!in.IsDefined()) r.fail(node, ipath, "missing key");
+    r.checkKeys(in, ipath, {"xx", "yy", "zz", "xy", "xz", "yz"});
+    const double xx = r.required(in, ipath, "xx"), yy = r.required(in, ipath, "yy"),
+                 zz = r.required(in, ipath, "zz");
+    const double xy = r.optional(in, ipath, "xy", 0.0), xz = r.optional(in, ipath, "xz", 0.0),
+                 yz = r.optional(in, ipath, "yz", 0.0);
+    mp.inertia_com << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+    return mp;
+}
+
+DhRow readDh(const Reader& r, const YAML::Node& node, const std::string& path) {
+    r.checkKeys(node, path, {"alpha", "a", "d", "theta_offset"});
+    DhRow row;
+    row.alpha = r.required(node, path, "alpha", true);
+    row.a = r.required(node, path, "a");
+    row.d = r.required(node, path, "d");
+    row.theta_offset = r.optional(node, path, "theta_offset", 0.0, true);
+    return row;
+}
+
+Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
+    const std::string path = "joints[" + std::to_string(index) + "]";
+    r.checkKeys(node, path, {"name", "dh", "link", "motor", "friction", "limits"});
+    Joint j;
+    j.name = node["name"] ? node["name"].as<std::string>() : "j" + std::to_string(index + 1);
+    if (!node["dh"]) r.fail(node, path + ".dh", "missing key");
+    j.dh = readDh(r, node["dh"], path + ".dh");
+    if (!node["link"]) r.fail(node, path + ".link", "missing key");
+    j.link = readMassProperties(r, node["link"], path + ".link", false);
+
+    double gear_ratio = 0.0;
+    bool has_gear = false;
+    if (const YAML::Node m = node["motor"]) {
+        const std::string mp = path + ".motor";
+        r.checkKeys(m, mp, {"reflected_inertia", "rotor_inertia", "gear_ratio"});
+        const bool reflected = m["reflected_inertia"].IsDefined();
+        const bool rotor = m["rotor_inertia"].IsDefined();
+        if (m["gear_ratio"].IsDefined()) {
+            gear_ratio = r.required(m, mp, "gear_ratio");
+            if (gear_ratio == 0.0) r.fail(m["gear_ratio"], mp + ".gear_ratio", "must be nonzero");
+            has_gear = true;
+        }
+        if (reflected && rotor) {
+            r.fail(m, mp,
+                   "give either reflected_inertia or rotor_inertia with gear_ratio, not both");
+        }
+        if (reflected) {
+            j.motor_inertia = r.nonNegative(m, mp, "reflected_inertia", 0.0, true);
+        } else if (rotor) {
+            if (!has_gear) r.fail(m, mp + ".gear_ratio", "missing key (needed by rotor_inertia)");
+            j.motor_inertia =
+                r.nonNegative(m, mp, "rotor_inertia", 0.0, true) * gear_ratio * gear_ratio;
+        }
+    }
+
+    if (const YAML::Node f = node["friction"]) {
+        const std::string fp = path + ".friction";
+        r.checkKeys(f, fp, {"side", "viscous", "coulomb", "coulomb_pos", "coulomb_neg", "static"});
+        const std::string side = f["side"] ? f["side"].as<std::string>() : "link";
+        if (side != "link" && side != "motor") {
+            r.fail(f["side"], fp + ".side", "expected 'link' or 'motor', got '" + side + "'");
+        }
+        if (f["coulomb"] && (f["coulomb_pos"] || f["coulomb_neg"])) {
+            r.fail(f, fp, "give either coulomb or coulomb_pos/coulomb_neg, not both");
+        }
+        Friction fr;
+        fr.viscous = r.nonNegative(f, fp, "viscous", 0.0);
+        if (f["coulomb"]) {
+            fr.coulomb_pos = fr.coulomb_neg = r.nonNegative(f, fp, "coulomb", 0.0);
+        } else {
+            fr.coulomb_pos = r.nonNegative(f, fp, "coulomb_pos", 0.0);
+            const double neg = r.optional(f, fp, "coulomb_neg", 0.0);
+            if (neg > 0) {
+                r.fail(f["coulomb_neg"], fp + ".coulomb_neg",
+                       "is the level for negative velocity and must be <= 0, got " +
+                           std::to_string(neg));
+            }
+            fr.coulomb_neg = -neg;
+        }
+        fr.static_level = r.nonNegative(f, fp, "static", 0.0);
+        if (side == "motor") {
+            if (!has_gear) {
+                r.fail(f["side"], fp + ".side", "motor-side friction needs motor.gear_ratio");
+            }
+            // Link side: viscous·G², Coulomb·|G|.
+            const double g = std::abs(gear_ratio);
+            fr.viscous *= g * g;
+            fr.coulomb_pos *= g;
+            fr.coulomb_neg *= g;
+            fr.static_level *= g;
+        }
+        j.friction = fr;
+    }
+
+    if (const YAML::Node l = node["limits"]) {
+        const std::string lp = path + ".limits";
+        r.checkKeys(l, lp, {"q_min", "q_max", "torque"});
+        j.q_min = r.optional(l, lp, "q_min", j.q_min, true);
+        j.q_max = r.optional(l, lp, "q_max", j.q_max, true);
+        if (l["q_min"] && l["q_max"] && !(j.q_min < j.q_max)) {
+            r.fail(l, lp, "q_min must be below q_max");
+        }
+        if (l["torque"]) {
+            j.torque_limit = r.required(l, lp, "torque");
+            if (!(j.torque_limit > 0)) r.fail(l["torque"], lp + ".torque", "must be > 0");
+        }
+    }
+    return j;
+}
+
+RobotModel parseNode(const Reader& r, const YAML::Node& root) {
+    r.checkKeys(root, "",
+                {"name", "source", "convention", "gravity", "joints", "end_effector",
+                 "friction_model", "joint_stops"});
+    RobotModel model;
+    model.source_file = r.origin();
+    model.name = root["name"] ? root["name"].as<std::string>() : r.origin();
+
+    const YAML::Node conv = root["convention"];
+    if (!conv) r.fail(root, "convention", "missing key (modified or standard)");
+    const std::string c = conv.IsScalar() ? conv.Scalar() : "";
+    if (c == "modified") {
+        model.convention = DhConvention::Modified;
+    } else if (c == "standard") {
+        model.convention = DhConvention::Standard;
+    } else {
+        r.fail(conv, "convention",
+               "unknown convention '" + c + "' (expected modified or standard)");
+    }
+
+    if (root["gravity"]) model.gravity = r.vec3(root["gravity"], "gravity");
+
+    const YAML::Node joints = root["joints"];
+    if (!joints) r.fail(root, "joints", "missing key");
+    if (!joints.IsSequence() || joints.size() == 0) {
+        r.fail(joints, "joints", "expected a non-empty list of joints");
+    }
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+        model.joints.push_back(readJoint(r, joints[i], static_cast<int>(i)));
+    }
+
+    if (const YAML::Node ee = root["end_effector"]) {
+        model.tool.has_body = true;
+        model.tool.body = readMassProperties(r, ee, "end_effector", true);
+        if (ee["offset"]) {
+            const DhRow row = readDh(r, ee["offset"], "end_effector.offset");
+            model.tool.T_last_tool = dhTransform(model.convention, row, 0.0).matrix();
+        }
+        if (ee["operational_point"]) {
+            model.tool.p_tool_op =
+                r.vec3(ee["operational_point"], "end_effector.operational_point");
+        }
+    }
+
+    if (const YAML::Node fm = root["friction_model"]) {
+        r.checkKeys(fm, "friction_model", {"coulomb_velocity", "stribeck_velocity"});
+        auto positive = [&](const char* key, double fallback) {
+            const double v = r.optional(fm, "friction_model", key, fallback);
+            if (!(v > 0)) r.fail(fm[key], std::string("friction_model.") + key, "must be > 0");
+            return v;
+        };
+        model.friction_smoothing.coulomb_velocity =
+            positive("coulomb_velocity", model.friction_smoothing.coulomb_velocity);
+        model.friction_smoothing.stribeck_velocity =
+            positive("stribeck_velocity", model.friction_smoothing.stribeck_velocity);
+    }
+    if (const YAML::Node js = root["joint_stops"]) {
+        r.checkKeys(js, "joint_stops", {"stiffness", "dissipation"});
+        model.joint_stops.stiffness =
+            r.nonNegative(js, "joint_stops", "stiffness", model.joint_stops.stiffness);
+        model.joint_stops.dissipation =
+            r.nonNegative(js, "joint_stops", "dissipation", model.joint_stops.dissipation);
+    }
+
+    // Mass properties that no body can have: accepted with a warning when they can be realized
+    // exactly (RealizedInertia.h), an error otherwise.
+    try {
+        for (std::string& note : realizeInertias(model).notes) {
+            model.warnings.push_back(r.origin() + ": " + note);
+        }
+    } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        // "joint N (...)": point at that joint's inertia.
+        const int idx = std::atoi(what.c_str() + 6) - 1;
+        if (idx >= 0 && idx < static_cast<int>(joints.size())) {
+            r.fail(joints[idx]["link"]["inertia"],
+                   "joints[" + std::to_string(idx) + "].link.inertia", what);
+        }
+        r.fail(joints, "joints", what);
+    }
+    return model;
+}
+
+}  // namespace
+
+RobotModel parseModelText(const std::string& yaml_text, const std::string& origin) {
+    const Reader r(origin);
+    YAML::Node root;
+    try {
+        root = YAML::Load(yaml_text);
+    } catch (const YAML::Exception& e) {
+        std::ostringstream msg;
+        msg << origin << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg;
+        throw ModelError(msg.str());
+    }
+    if (!root.IsMap()) throw ModelError(origin + ": expected a YAML mapping at the top level");
+    try {
+        return parseNode(r, root);
+    } catch (const YAML::Exception& e) {
+        // Type conversions (a list where a name belongs, ...) that the checks above did not catch.
+        std::ostringstream msg;
+        msg << origin << ":" << e.mark.line + 1 << ": " << e.msg;
+        throw ModelError(msg.str());
+    }
+}
+
+RobotModel loadModelFile(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw ModelError(path + ": cannot open model file");
+    std::stringstream text;
+    text << in.rdbuf();
+    return parseModelText(text.str(), path);
+}
+
+std::string dataDirectory() {
+    if (const char* env = std::getenv("OSCLAB_DATA"); env != nullptr && *env != '\0') return env;
+    return OSCLAB_SOURCE_DATA_DIR;
+}
+
+std::string defaultModelPath() { return dataDirectory() + "/models/puma560.yaml"; }
+
+}  // namespace osclab

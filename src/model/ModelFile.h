@@ -1,0 +1,31 @@
+#pragma once
+// Reading a RobotModel from a YAML model file (format: docs/model-format.md).
+
+#include <stdexcept>
+#include <string>
+
+#include "model/RobotModel.h"
+
+namespace osclab {
+
+/// A model file that cannot be used. what() is one line: "FILE:LINE: KEY: what is wrong".
+class ModelError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Loads and checks a model file. The result is complete or not returned at all: any problem
+/// throws ModelError naming the file, the line, the key or row, and what is wrong. Accepted
+/// oddities (a non-realizable inertia that is handled exactly) land in RobotModel::warnings.
+RobotModel loadModelFile(const std::string& path);
+
+/// As loadModelFile, from text; `origin` names the text in messages.
+RobotModel parseModelText(const std::string& yaml_text, const std::string& origin);
+
+/// The folder holding models/ and experiments/: $OSCLAB_DATA if set, else the source tree's data/.
+std::string dataDirectory();
+
+/// data/models/puma560.yaml, the course kit model.
+std::string defaultModelPath();
+
+}  // namespace osclab

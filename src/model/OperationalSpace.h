@@ -1,0 +1,76 @@
+#pragma once
+// Kinematics, joint-space dynamics and Khatib's operational-space quantities of the plant's
+// operational frame T, computed from a realized SimTK::State with Simbody's operators.
+//
+// Conventions (shared/reference/puma560.md):
+//   M(q) q̈ + b(q, q̇) + G(q) + τ_f(q̇) = Γ,   M = M_rigid + M_add (Plant.h)
+//   [v_WT; ω_WT] = J q̇          J is 6×n, linear rows first, base frame W
+//   Λ = (J M⁻¹ Jᵀ)⁻¹,  J̄ = M⁻¹ Jᵀ Λ,  μ = J̄ᵀ b − Λ J̇q̇,  p = J̄ᵀ G
+// Each compute* function fills its part of OpSpaceData and says which stage it needs.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "model/Plant.h"
+
+namespace osclab {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+/// Results and scratch space for one plant (sizes fixed at construction; the compute functions
+/// do not allocate once warmed up).
+struct OpSpaceData {
+    explicit OpSpaceData(int dof);
+
+    // Kinematics (Stage::Position)
+    Eigen::Vector3d p_WT;  ///< operational point in the base frame, m
+    Eigen::Matrix3d R_WT;  ///< operational frame orientation in the base frame
+    Matrix6Xd J;           ///< 6×n, [v; ω] = J q̇
+    // Velocity kinematics (Stage::Velocity)
+    Vector6d Jdot_qdot;  ///< J̇ q̇: [a; α] of T at q̈ = 0
+    // Joint-space dynamics (Stage::Velocity)
+    Eigen::MatrixXd M;  ///< n×n, including M_add
+    Eigen::VectorXd b;  ///< Coriolis and centrifugal torques, n
+    Eigen::VectorXd G;  ///< torques balancing gravity, n
+    // Operational space (from the above)
+    Matrix6d Lambda_inv;   ///< J M⁻¹ Jᵀ
+    Matrix6d Lambda;       ///< Λ (pseudo-inverse of Λ⁻¹ when that is singular)
+    Eigen::MatrixXd Jbar;  ///< n×6 dynamically consistent generalized inverse M⁻¹ Jᵀ Λ
+    Vector6d mu;           ///< μ
+    Vector6d p;            ///< p
+
+    // Scratch
+    Eigen::LLT<Eigen::MatrixXd> M_llt;
+    Eigen::LLT<Matrix6d> Lambda_inv_llt;
+    Eigen::MatrixXd Minv_Jt;  ///< n×6
+    SimTK::Matrix JF_sim;
+    SimTK::Matrix M_sim;
+    SimTK::Vector vec_sim;
+    SimTK::Vector_<SimTK::SpatialVec> gravity_forces;
+};
+
+/// p_WT, R_WT and J. Needs Stage::Position.
+void computeKinematics(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
+
+/// J̇q̇. Needs Stage::Velocity.
+void computeJdotQdot(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
+
+/// M (with M_add), b and G. Needs Stage::Velocity.
+void computeJointSpaceDynamics(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
+
+/// Λ⁻¹, Λ, J̄, μ, p from J, J̇q̇, M, b, G already in data (no Simbody calls).
+void computeOperationalSpaceTerms(OpSpaceData& data);
+
+/// Everything above. Needs Stage::Velocity.
+void computeOperationalSpace(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
+
+/// Inverse dynamics without friction: τ = M q̈ + b + G. Needs Stage::Velocity.
+Eigen::VectorXd computeInverseDynamics(const Plant& plant, const SimTK::State& state,
+                                       const Eigen::VectorXd& ddq);
+
+/// Throws std::logic_error naming `who` when the state is not realized to `stage`.
+void requireStage(const SimTK::State& state, SimTK::Stage stage, const char* who);
+
+}  // namespace osclab

@@ -1,0 +1,333 @@
+#include "model/Plant.h"
+
+#include <Eigen/Cholesky>
+#include <stdexcept>
+#include <string>
+
+#include "model/Friction.h"
+#include "model/Kinematics.h"
+
+namespace osclab {
+
+using namespace SimTK;
+
+namespace {
+
+Transform toTransform(const Eigen::Isometry3d& T) {
+    Mat33 R;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) R(r, c) = T.linear()(r, c);
+    const Eigen::Vector3d p = T.translation();
+    return Transform(Rotation(R, true), Vec3(p.x(), p.y(), p.z()));
+}
+
+Vec3 toVec3(const Eigen::Vector3d& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+SimTK::MassProperties toSimbody(const osclab::MassProperties& mp) {
+    const Eigen::Matrix3d& I = mp.inertia_com;
+    const Inertia I_com(Vec3(I(0, 0), I(1, 1), I(2, 2)), Vec3(I(0, 1), I(0, 2), I(1, 2)));
+    const Vec3 com = toVec3(mp.com);
+    return SimTK::MassProperties(mp.mass, com, I_com.shiftFromMassCenter(com, mp.mass));
+}
+
+void checkSize(const char* what, Eigen::Index got, int expected) {
+    if (got != expected) {
+        throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(expected) +
+                                    " values, got " + std::to_string(got));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Exact constant joint-space inertia without constraints or extra states.
+//
+// Realized after every other force subsystem, it sees the system's total applied forces
+// (mobility and body, gravity included). With r = f_applied − b (the negated inverse-dynamics
+// residual at q̈ = 0) the true acceleration is q̈ = (M_rigid + M_add)⁻¹ r; adding the generalized
+// force f = −M_add q̈ makes Simbody's own forward dynamics M_rigid q̈' = r + f produce exactly
+// that q̈. Cost per evaluation: one O(n) inverse dynamics, M_rigid (calcM) and an n×n Cholesky.
+class JointInertiaGuts : public ForceSubsystem::Guts {
+  public:
+    explicit JointInertiaGuts(Eigen::MatrixXd M_add)
+        : ForceSubsystem::Guts("osclab joint-space inertia", "1.0"), M_add_(std::move(M_add)) {}
+
+    Subsystem::Guts* cloneImpl() const override { return new JointInertiaGuts(*this); }
+
+    int realizeSubsystemTopologyImpl(State& state) const override {
+        const int n = static_cast<int>(M_add_.rows());
+        Scratch scratch;
+        scratch.residual.resize(n);
+        scratch.M.resize(n, n);
+        scratch.M_total.resize(n, n);
+        scratch.llt = Eigen::LLT<Eigen::MatrixXd>(n);
+        scratch.qdd.resize(n);
+        scratch_index_ = allocateCacheEntry(state, Stage::Dynamics, new Value<Scratch>(scratch));
+        return 0;
+    }
+
+    int realizeSubsystemDynamicsImpl(const State& state) const override {
+        const MultibodySystem& mbs = getMultibodySystem();
+        const SimbodyMatterSubsystem& matter = mbs.getMatterSubsystem();
+        Vector& mobility = mbs.updMobilityForces(state, Stage::Dynamics);
+        const Vector_<SpatialVec>& body = mbs.getRigidBodyForces(state, Stage::Dynamics);
+        Scratch& w = Value<Scratch>::updDowncast(updCacheEntry(state, scratch_index_));
+
+        matter.calcResidualForceIgnoringConstraints(state, mobility, body, Vector(), w.residual);
+        matter.calcM(state, w.M);
+        const int n = static_cast<int>(M_add_.rows());
+        for (int c = 0; c < n; ++c)
+            for (int r = 0; r < n; ++r) w.M_total(r, c) = w.M(r, c) + M_add_(r, c);
+        w.llt.compute(w.M_total);
+        for (int i = 0; i < n; ++i) w.qdd[i] = -w.residual[i];
+        w.llt.solveInPlace(w.qdd);
+        for (int i = 0; i < n; ++i) mobility[i] -= M_add_.row(i).dot(w.qdd);
+        return 0;
+    }
+
+    Real calcPotentialEnergy(const State&) const override { return 0; }
+
+  private:
+    struct Scratch {
+        Vector residual;
+        Matrix M;
+        Eigen::MatrixXd M_total;
+        Eigen::LLT<Eigen::MatrixXd> llt;
+        Eigen::VectorXd qdd;
+    };
+    Eigen::MatrixXd M_add_;
+    mutable CacheEntryIndex scratch_index_;
+};
+
+class JointInertiaSubsystem : public ForceSubsystem {
+  public:
+    JointInertiaSubsystem(MultibodySystem& system, Eigen::MatrixXd M_add) {
+        adoptSubsystemGuts(new JointInertiaGuts(std::move(M_add)));
+        system.addForceSubsystem(*this);
+    }
+};
+
+// Joint friction, link side: applies −τ_f(q̇) at every joint (Friction.h).
+class FrictionForce : public Force::Custom::Implementation {
+  public:
+    FrictionForce(const RobotModel& model, std::vector<MobilizedBody> bodies)
+        : model_(model), bodies_(std::move(bodies)) {}
+
+    void calcForce(const State& state, Vector_<SpatialVec>&, Vector_<Vec3>&,
+                   Vector& mobility) const override {
+        for (std::size_t i = 0; i < bodies_.size(); ++i) {
+            const double dq = bodies_[i].getOneU(state, MobilizerUIndex(0));
+            const double tau =
+                frictionTorque(model_.joints[i].friction, model_.friction_smoothing, dq);
+            bodies_[i].applyOneMobilityForce(state, MobilizerUIndex(0), -tau, mobility);
+        }
+    }
+    Real calcPotentialEnergy(const State&) const override { return 0; }
+
+  private:
+    const RobotModel& model_;
+    std::vector<MobilizedBody> bodies_;
+};
+
+}  // namespace
+
+// The actuator: applies the commanded joint torques held in the State, clamped to the model's
+// torque limits when they are on. Both live in discrete variables (Dynamics stage).
+class Plant::Actuator : public Force::Custom::Implementation {
+  public:
+    Actuator(const GeneralForceSubsystem& forces, const RobotModel& model,
+             std::vector<MobilizedBody> bodies)
+        : forces_(forces), model_(model), bodies_(std::move(bodies)) {}
+
+    void realizeTopology(State& state) const override {
+        torque_index_ = forces_.allocateDiscreteVariable(
+            state, Stage::Dynamics, new Value<Vector>(Vector(model_.dof(), 0.0)));
+        limit_index_ =
+            forces_.allocateDiscreteVariable(state, Stage::Dynamics, new Value<bool>(false));
+    }
+
+    void calcForce(const State& state, Vector_<SpatialVec>&, Vector_<Vec3>&,
+                   Vector& mobility) const override {
+        const Vector& tau = commanded(state);
+        const bool limit = limitsOn(state);
+        for (std::size_t i = 0; i < bodies_.size(); ++i) {
+            bodies_[i].applyOneMobilityForce(state, MobilizerUIndex(0),
+                                             limit ? clamp(i, tau[int(i)]) : tau[int(i)], mobility);
+        }
+    }
+    Real calcPotentialEnergy(const State&) const override { return 0; }
+
+    double clamp(std::size_t i, double tau) const {
+        const double lim = model_.joints[i].torque_limit;
+        return tau > lim ? lim : (tau < -lim ? -lim : tau);
+    }
+    const Vector& commanded(const State& s) const {
+        return Value<Vector>::downcast(forces_.getDiscreteVariable(s, torque_index_));
+    }
+    Vector& updCommanded(State& s) const {
+        return Value<Vector>::updDowncast(forces_.updDiscreteVariable(s, torque_index_));
+    }
+    bool limitsOn(const State& s) const {
+        return Value<bool>::downcast(forces_.getDiscreteVariable(s, limit_index_));
+    }
+    void setLimitsOn(State& s, bool on) const {
+        Value<bool>::updDowncast(forces_.updDiscreteVariable(s, limit_index_)) = on;
+    }
+
+  private:
+    const GeneralForceSubsystem& forces_;
+    const RobotModel& model_;
+    std::vector<MobilizedBody> bodies_;
+    mutable DiscreteVariableIndex torque_index_;
+    mutable DiscreteVariableIndex limit_index_;
+};
+
+Plant::Plant(RobotModel model)
+    : model_(std::move(model)),
+      realized_(realizeInertias(model_)),
+      matter_(system_),
+      forces_(system_) {
+    const int n = model_.dof();
+    if (n == 0) throw std::invalid_argument("Plant: the model has no joints");
+
+    // Links: a Pin per joint whose F frame (in the parent link) and M frame (in the child) place
+    // the joint so that the child's body frame is the DH link frame.
+    MobilizedBody parent = matter_.updGround();
+    for (int i = 0; i < n; ++i) {
+        const DhRow& row = model_.joints[i].dh;
+        Transform X_PF, X_BM;
+        if (model_.convention == DhConvention::Modified) {
+            // RotX(α) TransX(a) [RotZ(θ)] TransZ(d): TransZ commutes with RotZ, so it goes in F.
+            X_PF = toTransform(dhTransform(DhConvention::Modified, row, 0.0));
+        } else {
+            // [RotZ(θ)] TransZ(d) TransX(a) RotX(α): the offset rotation in F, the rest in M.
+            X_PF = Transform(Rotation(row.theta_offset, ZAxis), Vec3(0));
+            DhRow rest = row;
+            rest.theta_offset = 0.0;
+            X_BM = ~toTransform(dhTransform(DhConvention::Standard, rest, 0.0));
+        }
+        Body::Rigid body(toSimbody(realized_.link[i]));
+        MobilizedBody::Pin pin(parent, X_PF, body, X_BM);
+        joint_bodies_.push_back(pin);
+        parent = pin;
+    }
+
+    // Tool and operational frame.
+    const Transform X_last_tool = toTransform(Eigen::Isometry3d(model_.tool.T_last_tool));
+    if (model_.tool.has_body) {
+        Body::Rigid tool(toSimbody(model_.tool.body));
+        operational_body_ = MobilizedBody::Weld(parent, X_last_tool, tool, Transform());
+        X_BT_ = Transform(Rotation(), toVec3(model_.tool.p_tool_op));
+    } else {
+        operational_body_ = parent;
+        X_BT_ = Transform(X_last_tool.R(), X_last_tool * toVec3(model_.tool.p_tool_op));
+    }
+
+    Force::Gravity(forces_, matter_, toVec3(model_.gravity));
+
+    Force::Custom friction(forces_, new FrictionForce(model_, joint_bodies_));  // forces_ owns it
+    friction.setDisabledByDefault(true);
+    friction_index_ = friction.getForceIndex();
+
+    for (int i = 0; i < n; ++i) {
+        const Joint& j = model_.joints[i];
+        if (!std::isfinite(j.q_min) && !std::isfinite(j.q_max)) continue;
+        const double lo = std::isfinite(j.q_min) ? j.q_min : -1e30;
+        const double hi = std::isfinite(j.q_max) ? j.q_max : 1e30;
+        Force::MobilityLinearStop stop(forces_, joint_bodies_[i], MobilizerQIndex(0),
+                                       model_.joint_stops.stiffness, model_.joint_stops.dissipation,
+                                       lo, hi);
+        stop.setDisabledByDefault(true);
+        stop_indices_.push_back(stop.getForceIndex());
+    }
+
+    auto* actuator = new Actuator(forces_, model_, joint_bodies_);  // forces_ takes ownership
+    Force::Custom actuator_handle(forces_, actuator);
+    actuator_index_ = actuator_handle.getForceIndex();
+    actuator_ = actuator;
+
+    // Must be the last force subsystem: it reads the totals of all the others.
+    if (realized_.M_add.cwiseAbs().maxCoeff() > 0.0)
+        JointInertiaSubsystem(system_, realized_.M_add);
+}
+
+Plant::~Plant() = default;
+
+const MobilizedBody& Plant::jointBody(int i) const { return joint_bodies_.at(i); }
+const MobilizedBody& Plant::operationalBody() const { return operational_body_; }
+
+State Plant::makeState() const {
+    State state = system_.realizeTopology();
+    system_.realizeModel(state);
+    system_.realize(state, Stage::Instance);
+    return state;
+}
+
+void Plant::setJointState(State& state, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
+    checkSize("Plant::setJointState q", q.size(), dof());
+    checkSize("Plant::setJointState dq", dq.size(), dof());
+    for (int i = 0; i < dof(); ++i) {
+        joint_bodies_[i].setOneQ(state, MobilizerQIndex(0), q[i]);
+        joint_bodies_[i].setOneU(state, MobilizerUIndex(0), dq[i]);
+    }
+}
+
+Eigen::VectorXd Plant::q(const State& state) const {
+    Eigen::VectorXd out(dof());
+    for (int i = 0; i < dof(); ++i) out[i] = joint_bodies_[i].getOneQ(state, MobilizerQIndex(0));
+    return out;
+}
+
+Eigen::VectorXd Plant::dq(const State& state) const {
+    Eigen::VectorXd out(dof());
+    for (int i = 0; i < dof(); ++i) out[i] = joint_bodies_[i].getOneU(state, MobilizerUIndex(0));
+    return out;
+}
+
+void Plant::setCommandedTorque(State& state, const Eigen::VectorXd& tau) const {
+    checkSize("Plant::setCommandedTorque", tau.size(), dof());
+    Vector& v = actuator_->updCommanded(state);
+    for (int i = 0; i < dof(); ++i) v[i] = tau[i];
+}
+
+Eigen::VectorXd Plant::commandedTorque(const State& state) const {
+    const Vector& v = actuator_->commanded(state);
+    Eigen::VectorXd out(dof());
+    for (int i = 0; i < dof(); ++i) out[i] = v[i];
+    return out;
+}
+
+Eigen::VectorXd Plant::appliedTorque(const State& state) const {
+    Eigen::VectorXd out = commandedTorque(state);
+    if (actuator_->limitsOn(state)) {
+        for (int i = 0; i < dof(); ++i) out[i] = actuator_->clamp(i, out[i]);
+    }
+    return out;
+}
+
+void Plant::setFrictionEnabled(State& state, bool on) const {
+    forces_.setForceIsDisabled(state, friction_index_, !on);
+}
+bool Plant::frictionEnabled(const State& state) const {
+    return !forces_.isForceDisabled(state, friction_index_);
+}
+void Plant::setJointLimitsEnabled(State& state, bool on) const {
+    for (ForceIndex ix : stop_indices_) forces_.setForceIsDisabled(state, ix, !on);
+}
+bool Plant::jointLimitsEnabled(const State& state) const {
+    return !stop_indices_.empty() && !forces_.isForceDisabled(state, stop_indices_.front());
+}
+void Plant::setTorqueLimitsEnabled(State& state, bool on) const {
+    actuator_->setLimitsOn(state, on);
+}
+bool Plant::torqueLimitsEnabled(const State& state) const { return actuator_->limitsOn(state); }
+
+Eigen::VectorXd Plant::frictionTorque(const Eigen::VectorXd& dq) const {
+    checkSize("Plant::frictionTorque", dq.size(), dof());
+    Eigen::VectorXd out(dof());
+    for (int i = 0; i < dof(); ++i) {
+        out[i] =
+            osclab::frictionTorque(model_.joints[i].friction, model_.friction_smoothing, dq[i]);
+    }
+    return out;
+}
+
+}  // namespace osclab

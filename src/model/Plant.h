@@ -1,0 +1,98 @@
+#pragma once
+// The PUMA (or any RobotModel arm) as a Simbody MultibodySystem. Structure only: everything that
+// changes — q, q̇, commanded torques, which plant effects are on — lives in the SimTK::State.
+//
+// What the system holds (docs/plant.md):
+//  - one Pin mobilizer per joint and a body per link with realizable mass properties
+//    (RealizedInertia.h), a welded end-effector body when the model has one, Force::Gravity;
+//  - force elements, all switchable in the State: joint friction (off by default), joint-limit
+//    stops (off), and an actuator applying the commanded joint torques Γ, clamped to the torque
+//    limits when those are on (off);
+//  - a force subsystem after all others that makes the joint-space inertia exactly
+//    M(q) = M_rigid(q) + M_add, where M_add = diag(motor inertias) + the inertia moved out of
+//    non-realizable links. It adds no state and no constraint.
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "model/RealizedInertia.h"
+#include "model/RobotModel.h"
+#include "model/Simbody.h"
+
+namespace osclab {
+
+class Plant {
+  public:
+    /// Builds the system from a checked model (see ModelFile.h). Throws std::invalid_argument when
+    /// the model cannot be built (a non-realizable inertia that cannot be handled exactly).
+    explicit Plant(RobotModel model);
+    ~Plant();
+    Plant(const Plant&) = delete;
+    Plant& operator=(const Plant&) = delete;
+
+    const RobotModel& model() const { return model_; }
+    int dof() const { return model_.dof(); }
+
+    const SimTK::MultibodySystem& system() const { return system_; }
+    SimTK::MultibodySystem& updSystem() { return system_; }
+    const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+    SimTK::GeneralForceSubsystem& updForces() { return forces_; }
+    const SimTK::GeneralForceSubsystem& forces() const { return forces_; }
+
+    /// The mobilized body moved by joint i (0-based).
+    const SimTK::MobilizedBody& jointBody(int i) const;
+    /// The body carrying the operational frame, and that frame in the body (X_BT).
+    const SimTK::MobilizedBody& operationalBody() const;
+    const SimTK::Transform& operationalFrame() const { return X_BT_; }
+
+    /// The constant joint-space inertia added to Simbody's rigid-body M (n×n): M = M_rigid + M_add.
+    const Eigen::MatrixXd& M_add() const { return realized_.M_add; }
+    /// The bodies as built and what was moved into M_add.
+    const RealizedInertias& realizedInertias() const { return realized_; }
+
+    /// A new State at q = 0, at rest, plant effects off, zero commanded torque, realized to
+    /// Instance. Realizes the system's topology on first use.
+    SimTK::State makeState() const;
+
+    /// q and q̇ (size dof) into the state (invalidates Position stage). Throws
+    /// std::invalid_argument on a size mismatch.
+    void setJointState(SimTK::State& state, const Eigen::VectorXd& q,
+                       const Eigen::VectorXd& dq) const;
+    Eigen::VectorXd q(const SimTK::State& state) const;
+    Eigen::VectorXd dq(const SimTK::State& state) const;
+
+    /// The actuator's commanded joint torques Γ (N·m, size dof).
+    void setCommandedTorque(SimTK::State& state, const Eigen::VectorXd& tau) const;
+    Eigen::VectorXd commandedTorque(const SimTK::State& state) const;
+    /// The torques the actuator applies (commanded, clamped when torque limits are on).
+    Eigen::VectorXd appliedTorque(const SimTK::State& state) const;
+
+    /// Plant effects; each off in a new State.
+    void setFrictionEnabled(SimTK::State& state, bool on) const;
+    bool frictionEnabled(const SimTK::State& state) const;
+    void setJointLimitsEnabled(SimTK::State& state, bool on) const;
+    bool jointLimitsEnabled(const SimTK::State& state) const;
+    void setTorqueLimitsEnabled(SimTK::State& state, bool on) const;
+    bool torqueLimitsEnabled(const SimTK::State& state) const;
+
+    /// Link-side friction torques at q̇ by the model's law (whether or not friction is on).
+    Eigen::VectorXd frictionTorque(const Eigen::VectorXd& dq) const;
+
+  private:
+    class Actuator;
+
+    RobotModel model_;
+    RealizedInertias realized_;
+    SimTK::MultibodySystem system_;
+    SimTK::SimbodyMatterSubsystem matter_;
+    SimTK::GeneralForceSubsystem forces_;
+    std::vector<SimTK::MobilizedBody> joint_bodies_;
+    SimTK::MobilizedBody operational_body_;
+    SimTK::Transform X_BT_;
+    SimTK::ForceIndex friction_index_;
+    std::vector<SimTK::ForceIndex> stop_indices_;
+    SimTK::ForceIndex actuator_index_;
+    const Actuator* actuator_ = nullptr;  // owned by forces_
+};
+
+}  // namespace osclab

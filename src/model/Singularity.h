@@ -1,0 +1,57 @@
+#pragma once
+// How close the arm is to a singular configuration: σ_min(J), the condition number of J, and the
+// PUMA's three named singularities (the course kit's WRIST_LOCK, ELBOW_LOCK and HEAD_LOCK).
+
+#include <string>
+#include <vector>
+
+#include "model/OperationalSpace.h"
+
+namespace osclab {
+
+/// Joint axes as lines in the base frame (pure geometry, no Simbody).
+struct AxisLines {
+    std::vector<Eigen::Vector3d> origin;     ///< a point on each axis
+    std::vector<Eigen::Vector3d> direction;  ///< unit direction of each axis
+};
+
+/// The singularity measures of one configuration. Each measure is dimensionless and 0 exactly
+/// at its singularity; a flag is set when its measure is below the threshold `sbound`.
+///  - wrist: |a4 × a6|, the sine of the angle between axes 4 and 6 (|sin q5| on the PUMA);
+///  - elbow: the sine of the angle at axis 3 between axis 2 and the wrist centre, in the plane
+///    normal to axis 3 (0 when the arm is stretched or folded);
+///  - head: the distance of the wrist centre from the plane through axis 1 parallel to axis 2,
+///    divided by the arm's reach (link 2 + forearm); 0 when the wrist centre is over the base
+///    axis (or, with a shoulder offset, in that plane).
+/// The named measures exist for 6-joint arms with a spherical wrist; for other arms only σ and
+/// the condition number are reported.
+struct SingularityReport {
+    double sigma_min = 0.0;  ///< smallest singular value of J (mixed units: m and rad)
+    double sigma_max = 0.0;
+    double condition = 0.0;  ///< σ_max / σ_min (∞ when σ_min = 0)
+    bool has_named = false;  ///< the wrist / elbow / head measures below are meaningful
+    double wrist = 1.0, elbow = 1.0, head = 1.0;
+    bool wrist_lock = false, elbow_lock = false, head_lock = false;
+    double sbound = 0.0;
+
+    /// The lab's g_singularities: nonzero when any flag is set.
+    bool singular() const { return wrist_lock || elbow_lock || head_lock; }
+    /// Names of the set flags: "wrist", "elbow", "head".
+    std::vector<std::string> names() const;
+};
+
+/// Default threshold for the named measures (≈ 2.9° for the wrist).
+constexpr double kDefaultSbound = 0.05;
+
+/// The measures from axis lines and the Jacobian. Pure. Throws std::invalid_argument when
+/// sbound is negative or not finite.
+SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& J, double sbound);
+
+/// Joint axis lines of the plant at a state realized to Stage::Position.
+AxisLines computeAxisLines(const Plant& plant, const SimTK::State& state);
+
+/// classifySingularities(computeAxisLines(plant, state), data.J, sbound); data.J must be current.
+SingularityReport computeSingularities(const Plant& plant, const SimTK::State& state,
+                                       const OpSpaceData& data, double sbound = kDefaultSbound);
+
+}  // namespace osclab

@@ -1,0 +1,19 @@
+include(GoogleTest)
+
+# One test program; files mirror src/ (tests/model/test_X.cpp tests src/model/X.cpp).
+add_executable(osclab_tests
+    model/test_Kinematics.cpp
+    model/test_ModelFile.cpp
+    model/test_OperationalSpace.cpp
+    model/test_Plant.cpp
+    model/test_RealizedInertia.cpp
+    model/test_Singularity.cpp
+    apps/test_inspect.cpp
+)
+target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osclab_tests PRIVATE osclab_model osclab_warnings GTest::gtest_main)
+target_compile_definitions(osclab_tests PRIVATE
+    OSCLAB_BINARY="$<TARGET_FILE:osclab>"
+    $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>)
+add_dependencies(osclab_tests osclab)
+gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,161 @@
+// `osclab inspect` as a user runs it: the JSON has exactly the documented keys and the right
+// numbers; bad input gets one message on stderr, nothing on stdout, and exit code 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <string>
+
+#ifndef OSCLAB_BINARY
+#error "OSCLAB_BINARY must name the osclab executable"
+#endif
+
+namespace {
+
+struct Result {
+    int code;
+    std::string out, err;
+};
+
+Result run(const std::string& args) {
+    // One file per process: ctest runs tests in parallel.
+    const std::string err_file =
+        ::testing::TempDir() + "osclab_inspect_err_" + std::to_string(getpid()) + ".txt";
+    const std::string cmd = std::string(OSCLAB_BINARY) + " " + args + " 2>" + err_file;
+    Result r{};
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
+    const int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream e(err_file);
+    r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+    return r;
+}
+
+// Top-level keys of a JSON object (strings at depth 1 followed by ':').
+std::set<std::string> topLevelKeys(const std::string& json) {
+    std::set<std::string> keys;
+    int depth = 0;
+    for (std::size_t i = 0; i < json.size(); ++i) {
+        const char c = json[i];
+        if (c == '{' || c == '[') ++depth;
+        if (c == '}' || c == ']') --depth;
+        if (c == '"') {
+            const std::size_t end = json.find('"', i + 1);
+            const std::string s = json.substr(i + 1, end - i - 1);
+            std::size_t k = end + 1;
+            while (k < json.size() && json[k] == ' ') ++k;
+            if (depth == 1 && k < json.size() && json[k] == ':') keys.insert(s);
+            i = end;
+        }
+    }
+    return keys;
+}
+
+// The numbers of the array value of `key`, flattened.
+std::vector<double> numbers(const std::string& json, const std::string& key) {
+    std::size_t at = json.find("\"" + key + "\": ");
+    at += key.size() + 4;
+    std::vector<double> out;
+    int depth = 0;
+    for (std::size_t i = at; i < json.size(); ++i) {
+        if (json[i] == '[') ++depth;
+        if (json[i] == ']' && --depth == 0) break;
+        if (std::isdigit(json[i]) || json[i] == '-') {
+            std::size_t used = 0;
+            out.push_back(std::stod(json.substr(i), &used));
+            i += used - 1;
+        }
+    }
+    return out;
+}
+
+TEST(Inspect, JsonHasExactlyTheDocumentedKeys) {
+    const Result r = run("inspect --q 0.1 -0.2 0.3 0.4 0.5 0.6 --dq 1 2 3 4 5 6 --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::set<std::string> expected = {
+        "q",         "dq", "ddq",       "position",  "rotation",      "quaternion", "J",
+        "Jdot_qdot", "M",  "G",         "b",         "tau",           "friction",   "Lambda",
+        "mu",        "p",  "sigma_min", "condition", "singularities", "singular"};
+    EXPECT_EQ(topLevelKeys(r.out), expected);
+    EXPECT_EQ(numbers(r.out, "J").size(), 36u);
+    EXPECT_EQ(numbers(r.out, "M").size(), 36u);
+}
+
+TEST(Inspect, PublishedPoseInDegrees) {
+    const Result r = run("inspect --deg --q 0 0 0 0 90 0 --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::vector<double> p = numbers(r.out, "position");
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_NEAR(p[0], 0.5715, 1e-12);
+    EXPECT_NEAR(p[1], 0.1501, 1e-12);
+    EXPECT_NEAR(p[2], 0.4331, 1e-12);
+    const std::vector<double> quat = numbers(r.out, "quaternion");
+    EXPECT_NEAR(quat[0], std::sqrt(0.5), 1e-12);
+    EXPECT_NEAR(quat[2], std::sqrt(0.5), 1e-12);
+    EXPECT_NEAR(numbers(r.out, "q")[4], 90.0, 1e-12);  // echoed in the unit typed
+    EXPECT_NE(r.out.find("\"singular\": false"), std::string::npos);
+}
+
+TEST(Inspect, WristSingularityIsNamed) {
+    const Result r = run("inspect --q 0 -0.5 0.5 0 0 0 --json");
+    ASSERT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("\"singularities\": [\"wrist\"]"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("\"singular\": true"), std::string::npos);
+}
+
+TEST(Inspect, TextOutputRuns) {
+    const Result r = run("inspect --q 0 0 0 0 0 0");
+    ASSERT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("Lambda"), std::string::npos);
+    EXPECT_NE(r.err.find("warning:"), std::string::npos);  // the kit's non-realizable links
+}
+
+struct BadArgs {
+    const char* args;
+    const char* message;
+};
+
+class InspectBadInput : public ::testing::TestWithParam<BadArgs> {};
+
+TEST_P(InspectBadInput, ExitsTwoWithOneMessage) {
+    const Result r = run(GetParam().args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, InspectBadInput,
+    ::testing::Values(BadArgs{"inspect --q 1 2 3",
+                              "--q: expected 6 numbers (one per joint), got 3"},
+                      BadArgs{"inspect --q 1 2 3 4 5 x", "--q: 'x' is not a number"},
+                      BadArgs{"inspect --q 1 2 3 4 5 nan", "--q: 'nan' is not finite"},
+                      BadArgs{"inspect --q 0 0 0 0 0 0 --dq 1", "--dq: expected 6 numbers"},
+                      BadArgs{"inspect --dq 0 0 0 0 0 0", "--q is required"},
+                      BadArgs{"inspect --q 0 0 0 0 0 0 --frobnicate", "unknown argument"},
+                      BadArgs{"inspect --q 0 0 0 0 0 0 --model /nonexistent.yaml",
+                              "/nonexistent.yaml: cannot open model file"},
+                      BadArgs{"frobnicate", "unknown command 'frobnicate'"}),
+    [](const ::testing::TestParamInfo<BadArgs>& param_info) {
+        return "case" + std::to_string(param_info.index);
+    });
+
+TEST(Inspect, BrokenModelFileExitsTwo) {
+    const std::string path =
+        ::testing::TempDir() + "broken_model_" + std::to_string(getpid()) + ".yaml";
+    std::ofstream(path) << "name: x\nconvention: craig\njoints: []\n";
+    const Result r = run("inspect --q 0 --model " + path);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(path + ":2: convention: unknown convention 'craig'"), std::string::npos)
+        << r.err;
+}
+
+}  // namespace

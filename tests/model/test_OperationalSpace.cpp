@@ -1,0 +1,249 @@
+// The operational-space model against independent computations: finite differences of the tip
+// pose and of J q̇, an independent Newton–Euler from the raw table, Simbody's potential energy,
+// explicit matrix inverses, and Simbody's forward dynamics of the plant.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "model/Kinematics.h"
+#include "support/Fixtures.h"
+#include "support/ReferenceDynamics.h"
+
+namespace osclab::testing {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+class OpSpaceTest : public ::testing::TestWithParam<std::string> {
+  protected:
+    OpSpaceTest() : plant_(loadModelFile(GetParam())), d_(6) {}
+    void compute(const VectorXd& q, const VectorXd& dq) {
+        state_ = realizedState(plant_, q, dq);
+        computeOperationalSpace(plant_, state_, d_);
+    }
+    Plant plant_;
+    SimTK::State state_;
+    OpSpaceData d_;
+};
+
+// Rotation vector of R (log map), for orientation differences.
+Vector3d rotationVector(const Eigen::Matrix3d& R) {
+    const Eigen::AngleAxisd aa(R);
+    return aa.angle() * aa.axis();
+}
+
+TEST_P(OpSpaceTest, JacobianMatchesFiniteDifferencesOfTipPose) {
+    std::mt19937 rng(1);
+    const double h = 1e-6;
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
+        compute(q, VectorXd::Zero(6));
+        const Matrix6Xd J = d_.J;
+        const Vector3d p0 = d_.p_WT;
+        const Eigen::Matrix3d R0 = d_.R_WT;
+        for (int j = 0; j < 6; ++j) {
+            VectorXd qp = q, qm = q;
+            qp[j] += h;
+            qm[j] -= h;
+            const ChainPoses pp = computeChainPoses(plant_.model(), qp);
+            const ChainPoses pm = computeChainPoses(plant_.model(), qm);
+            const Vector3d v = (pp.p_op - pm.p_op) / (2 * h);
+            // ω from R(q ± h) = exp([ω ± h]) R0.
+            const Vector3d w = (rotationVector(pp.tool.linear() * R0.transpose()) -
+                                rotationVector(pm.tool.linear() * R0.transpose())) /
+                               (2 * h);
+            EXPECT_LT((J.col(j).head<3>() - v).norm(), 1e-8) << "joint " << j;
+            EXPECT_LT((J.col(j).tail<3>() - w).norm(), 1e-8) << "joint " << j;
+        }
+        (void)p0;
+    }
+}
+
+TEST_P(OpSpaceTest, JdotQdotMatchesFiniteDifferenceOfJqdot) {
+    std::mt19937 rng(2);
+    const double h = 1e-6;
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
+        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        compute(q, dq);
+        const Vector6d Jdot_qdot = d_.Jdot_qdot;
+        // d/dt (J(q) q̇) at fixed q̇ along q(t) = q + t q̇.
+        compute(q + h * dq, dq);
+        const Vector6d plus = d_.J * dq;
+        compute(q - h * dq, dq);
+        const Vector6d minus = d_.J * dq;
+        EXPECT_LT(relErr(Jdot_qdot, Vector6d((plus - minus) / (2 * h))), 1e-7);
+    }
+}
+
+TEST_P(OpSpaceTest, MassMatrixMatchesIndependentNewtonEulerAndIsSpd) {
+    std::mt19937 rng(3);
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
+        compute(q, VectorXd::Zero(6));
+        // Columns of the reference inverse dynamics in q̈ (linear, so exact differences).
+        const MatrixXd M_ref = referenceMassMatrix(plant_.model(), q);
+        EXPECT_LT((d_.M - M_ref).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((d_.M - d_.M.transpose()).cwiseAbs().maxCoeff(), 1e-14);
+        EXPECT_EQ(Eigen::LLT<MatrixXd>(d_.M).info(), Eigen::Success);
+        // M − M_rigid(table) is exactly diag(motor inertias): the table's links, printed values.
+        const MatrixXd M_rigid = referenceMassMatrix(plant_.model(), q, false);
+        const MatrixXd diff = d_.M - M_rigid;
+        for (int i = 0; i < 6; ++i) {
+            for (int j = 0; j < 6; ++j) {
+                const double expect = i == j ? plant_.model().joints[i].motor_inertia : 0.0;
+                EXPECT_NEAR(diff(i, j), expect, 1e-12) << i << "," << j;
+            }
+        }
+    }
+}
+
+TEST_P(OpSpaceTest, InverseDynamicsMatchesIndependentNewtonEuler) {
+    std::mt19937 rng(4);
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
+        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        const VectorXd ddq = randomVector(rng, 6, -5, 5);
+        compute(q, dq);
+        const VectorXd tau_ref = referenceInverseDynamics(plant_.model(), q, dq, ddq);
+        EXPECT_LT(relErr(computeInverseDynamics(plant_, state_, ddq), tau_ref), 1e-12);
+        // b and G separately.
+        const VectorXd b_ref =
+            referenceInverseDynamics(plant_.model(), q, dq, VectorXd::Zero(6), {false, true});
+        const VectorXd G_ref =
+            referenceInverseDynamics(plant_.model(), q, VectorXd::Zero(6), VectorXd::Zero(6));
+        EXPECT_LT(relErr(d_.b, b_ref), 1e-12);
+        EXPECT_LT(relErr(d_.G, G_ref), 1e-12);
+    }
+}
+
+TEST_P(OpSpaceTest, GravityIsGradientOfPotentialEnergy) {
+    std::mt19937 rng(5);
+    const double h = 1e-6;
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
+        compute(q, VectorXd::Zero(6));
+        VectorXd grad(6);
+        for (int j = 0; j < 6; ++j) {
+            VectorXd qp = q, qm = q;
+            qp[j] += h;
+            qm[j] -= h;
+            SimTK::State sp = realizedState(plant_, qp, VectorXd::Zero(6), SimTK::Stage::Dynamics);
+            SimTK::State sm = realizedState(plant_, qm, VectorXd::Zero(6), SimTK::Stage::Dynamics);
+            grad[j] = (plant_.system().calcPotentialEnergy(sp) -
+                       plant_.system().calcPotentialEnergy(sm)) /
+                      (2 * h);
+        }
+        EXPECT_LT((d_.G - grad).cwiseAbs().maxCoeff(), 1e-7);
+    }
+}
+
+TEST_P(OpSpaceTest, CoriolisSatisfiesPowerIdentity) {
+    // q̇ᵀ b = ½ q̇ᵀ Ṁ q̇, with Ṁ from a central difference of M along q̇.
+    std::mt19937 rng(6);
+    const double h = 1e-6;
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
+        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        compute(q + h * dq, dq);
+        const MatrixXd M_plus = d_.M;
+        compute(q - h * dq, dq);
+        const MatrixXd M_minus = d_.M;
+        compute(q, dq);
+        const MatrixXd Mdot = (M_plus - M_minus) / (2 * h);
+        const double lhs = dq.dot(d_.b);
+        const double rhs = 0.5 * dq.dot(Mdot * dq);
+        EXPECT_NEAR(lhs, rhs, 1e-6 * std::max(1.0, std::abs(rhs)));
+    }
+}
+
+TEST_P(OpSpaceTest, LambdaMuPMatchExplicitFormulas) {
+    std::mt19937 rng(7);
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomRegularQ(rng);
+        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        compute(q, dq);
+        // Explicit: from the independent M, b, G and explicit inverses.
+        const MatrixXd M = referenceMassMatrix(plant_.model(), q);
+        const VectorXd b =
+            referenceInverseDynamics(plant_.model(), q, dq, VectorXd::Zero(6), {false, true});
+        const VectorXd G =
+            referenceInverseDynamics(plant_.model(), q, VectorXd::Zero(6), VectorXd::Zero(6));
+        const MatrixXd Minv = M.inverse();
+        const MatrixXd Lambda = (d_.J * Minv * d_.J.transpose()).inverse();
+        const MatrixXd Jbar = Minv * d_.J.transpose() * Lambda;
+        const VectorXd mu = Jbar.transpose() * b - Lambda * d_.Jdot_qdot;
+        const VectorXd p = Jbar.transpose() * G;
+        EXPECT_LT(relErr(d_.Lambda, Lambda), 1e-9);
+        EXPECT_LT(relErr(d_.mu, mu), 1e-9);
+        EXPECT_LT(relErr(d_.p, p), 1e-9);
+    }
+}
+
+TEST_P(OpSpaceTest, PlantForwardDynamicsHasTheModelsMassMatrix) {
+    // q̈ from Simbody (with the joint-space-inertia subsystem) equals M⁻¹(Γ − b − G).
+    std::mt19937 rng(8);
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
+        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        const VectorXd tau = randomVector(rng, 6, -20, 20);
+        compute(q, dq);
+        const VectorXd ddq = forwardDynamics(plant_, state_, tau);
+        const MatrixXd M = referenceMassMatrix(plant_.model(), q);
+        const VectorXd rhs =
+            tau - referenceInverseDynamics(plant_.model(), q, dq, VectorXd::Zero(6));
+        EXPECT_LT(relErr(ddq, VectorXd(M.ldlt().solve(rhs))), 1e-11);
+    }
+}
+
+TEST_P(OpSpaceTest, DynamicDecouplingGivesCommandedTipAcceleration) {
+    std::mt19937 rng(9);
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = randomRegularQ(rng);
+        const VectorXd dq = randomVector(rng, 6, -1.5, 1.5);
+        const Vector6d a_star = randomVector(rng, 6, -3, 3);
+        compute(q, dq);
+        const VectorXd tau = d_.J.transpose() * (d_.Lambda * a_star + d_.mu + d_.p);
+        const VectorXd ddq = forwardDynamics(plant_, state_, tau);
+        // Tip acceleration from Simbody's own kinematics of the accelerated state.
+        SimTK::State s = state_;
+        plant_.setCommandedTorque(s, tau);
+        plant_.system().realize(s, SimTK::Stage::Acceleration);
+        const SimTK::MobilizedBody& body = plant_.operationalBody();
+        const SimTK::Vec3 a =
+            body.findStationAccelerationInGround(s, plant_.operationalFrame().p());
+        const SimTK::Vec3 alpha = body.getBodyAngularAcceleration(s);
+        Vector6d a_tip;
+        a_tip << a[0], a[1], a[2], alpha[0], alpha[1], alpha[2];
+        EXPECT_LT((a_tip - a_star).cwiseAbs().maxCoeff(), 1e-9);
+        EXPECT_LT((d_.J * ddq + d_.Jdot_qdot - a_star).cwiseAbs().maxCoeff(), 1e-9);
+    }
+}
+
+TEST_P(OpSpaceTest, RequiresRealizedState) {
+    SimTK::State s = plant_.makeState();
+    EXPECT_THROW(computeOperationalSpace(plant_, s, d_), std::logic_error);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, OpSpaceTest, ::testing::Values(kitModelPath(), corkeModelPath()),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                             return param_info.param.find("corke") != std::string::npos ? "Corke"
+                                                                                        : "Kit";
+                         });
+
+TEST(OpSpaceKit, PublishedPoseQuantities) {
+    const Plant plant(loadModelFile(kitModelPath()));
+    OpSpaceData d(6);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    q[4] = deg(90);
+    computeOperationalSpace(plant, realizedState(plant, q, VectorXd::Zero(6)), d);
+    EXPECT_LT((d.p_WT - Vector3d(0.5715, 0.1501, 0.4331)).norm(), 1e-12);
+    EXPECT_NEAR(Eigen::Quaterniond(d.R_WT).angularDistance(
+                    Eigen::Quaterniond(std::sqrt(0.5), 0, std::sqrt(0.5), 0)),
+                0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace osclab::testing

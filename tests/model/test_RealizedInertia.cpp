@@ -1,0 +1,70 @@
+// The realizability construction: what it builds is realizable, and it preserves the dynamics.
+#include <gtest/gtest.h>
+
+#include "model/RealizedInertia.h"
+#include "support/Fixtures.h"
+#include "support/ReferenceDynamics.h"
+
+namespace osclab::testing {
+namespace {
+
+TEST(RealizedInertia, Classification) {
+    EXPECT_TRUE(isRealizableInertia(Eigen::Vector3d(1, 1, 1).asDiagonal()));
+    EXPECT_TRUE(isRealizableInertia(Eigen::Vector3d(1, 1, 2).asDiagonal()));  // lamina
+    EXPECT_TRUE(isRealizableInertia(Eigen::Matrix3d::Zero()));                // point mass
+    EXPECT_FALSE(isRealizableInertia(Eigen::Vector3d(0, 0, 0.35).asDiagonal()));
+    EXPECT_FALSE(isRealizableInertia(Eigen::Vector3d(0.192, 0.0154, 0.212).asDiagonal()));
+    EXPECT_FALSE(isRealizableInertia(Eigen::Vector3d(-1, 1, 1).asDiagonal()));
+}
+
+TEST(RealizedInertia, KitLinksAreSplitMinimallyAboutTheirJointAxes) {
+    const RobotModel m = loadModelFile(kitModelPath());
+    const RealizedInertias r = realizeInertias(m);
+    for (const MassProperties& mp : r.link) EXPECT_TRUE(isRealizableInertia(mp.inertia_com));
+    // Link 1: all of Izz moves (only Izz can matter for a link turning about a fixed axis).
+    EXPECT_NEAR(r.link[0].inertia_com.norm(), 0.0, 1e-9);
+    // Link 3: just enough that Ixx + Iyy = Izz.
+    EXPECT_NEAR(r.link[2].inertia_com(2, 2), 0.192 + 0.0154, 1e-9);
+    // M_add: motors on the diagonal, 0.35 on (1,1), k = 0.0046 on the (2,3) block since
+    // ω3·z3 = q̇2 + q̇3.
+    const double k = 0.212 - 0.2074;
+    EXPECT_NEAR(r.M_add(0, 0), 1.140 + 0.35, 1e-9);
+    EXPECT_NEAR(r.M_add(1, 1), 4.710 + k, 1e-9);
+    EXPECT_NEAR(r.M_add(1, 2), k, 1e-9);
+    EXPECT_NEAR(r.M_add(2, 2), 0.830 + k, 1e-9);
+    EXPECT_NEAR(r.M_add(3, 3), 0.200, 1e-15);
+    EXPECT_EQ(r.notes.size(), 2u);
+}
+
+TEST(RealizedInertia, RealizedBodiesPlusMaddReproduceTheTable) {
+    // The Newton–Euler of the realized bodies (no motors) plus M_add q̈ equals the Newton–Euler
+    // of the table as printed, at random states: b and G unchanged, M exactly.
+    for (const std::string& path : {kitModelPath(), corkeModelPath()}) {
+        const RobotModel table = loadModelFile(path);
+        const RealizedInertias r = realizeInertias(table);
+        RobotModel realized = table;
+        for (int i = 0; i < 6; ++i) realized.joints[i].link = r.link[i];
+        std::mt19937 rng(11);
+        for (int k = 0; k < 20; ++k) {
+            const Eigen::VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
+            const Eigen::VectorXd dq = randomVector(rng, 6, -2, 2);
+            const Eigen::VectorXd ddq = randomVector(rng, 6, -5, 5);
+            const Eigen::VectorXd lhs =
+                referenceInverseDynamics(realized, q, dq, ddq, {true, false}) + r.M_add * ddq;
+            const Eigen::VectorXd rhs = referenceInverseDynamics(table, q, dq, ddq);
+            EXPECT_LT(relErr(lhs, rhs), 1e-12) << path;
+        }
+    }
+}
+
+TEST(RealizedInertia, RejectsAxisNotAtConstantAngle) {
+    // Twist axis 3 by 45° from axis 2: its angle to axis 1 then changes with q2, so inertia
+    // moved off link 3 would not be a constant joint-space inertia.
+    RobotModel m = loadModelFile(kitModelPath());
+    m.joints[2].dh.alpha = M_PI / 4;  // axis 3 no longer parallel to axis 2
+    m.joints[2].link.inertia_com = Eigen::Vector3d(0.192, 0.0154, 0.212).asDiagonal();
+    EXPECT_THROW(realizeInertias(m), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace osclab::testing

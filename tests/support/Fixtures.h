@@ -1,0 +1,63 @@
+#pragma once
+// Shared test helpers: the shipped models, seeded random states, realized Simbody states.
+
+#include <random>
+#include <string>
+
+#include "model/ModelFile.h"
+#include "model/OperationalSpace.h"
+#include "model/Plant.h"
+
+namespace osclab::testing {
+
+inline std::string kitModelPath() { return dataDirectory() + "/models/puma560.yaml"; }
+inline std::string corkeModelPath() { return dataDirectory() + "/models/puma560_corke.yaml"; }
+
+inline double deg(double d) { return d * M_PI / 180.0; }
+
+/// Uniform random vector in [lo, hi]^n from a seeded generator.
+inline Eigen::VectorXd randomVector(std::mt19937& rng, int n, double lo, double hi) {
+    std::uniform_real_distribution<double> u(lo, hi);
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = u(rng);
+    return v;
+}
+
+/// A configuration away from the PUMA's singularities (|sin q5| and the elbow measure large).
+inline Eigen::VectorXd randomRegularQ(std::mt19937& rng) {
+    Eigen::VectorXd q = randomVector(rng, 6, -1.2, 1.2);
+    q[2] = std::uniform_real_distribution<double>(-0.6, 0.9)(rng);
+    q[4] = std::uniform_real_distribution<double>(0.4, 1.3)(rng) *
+           (std::bernoulli_distribution(0.5)(rng) ? 1 : -1);
+    return q;
+}
+
+/// The state at (q, q̇) realized to `stage`.
+inline SimTK::State realizedState(const Plant& plant, const Eigen::VectorXd& q,
+                                  const Eigen::VectorXd& dq,
+                                  SimTK::Stage stage = SimTK::Stage::Velocity) {
+    SimTK::State s = plant.makeState();
+    plant.setJointState(s, q, dq);
+    plant.system().realize(s, stage);
+    return s;
+}
+
+/// Joint accelerations from Simbody's forward dynamics with commanded torque Γ.
+inline Eigen::VectorXd forwardDynamics(const Plant& plant, SimTK::State s,
+                                       const Eigen::VectorXd& tau) {
+    plant.setCommandedTorque(s, tau);
+    plant.system().realize(s, SimTK::Stage::Acceleration);
+    Eigen::VectorXd ddq(plant.dof());
+    for (int i = 0; i < plant.dof(); ++i) {
+        ddq[i] = plant.jointBody(i).getOneUDot(s, SimTK::MobilizerUIndex(0));
+    }
+    return ddq;
+}
+
+/// Relative difference ‖a − b‖ / max(‖b‖, floor).
+template <typename A, typename B>
+double relErr(const A& a, const B& b, double floor = 1.0) {
+    return (a - b).norm() / std::max(b.norm(), floor);
+}
+
+}  // namespace osclab::testing
