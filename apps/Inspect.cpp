@@ -155,7 +155,7 @@ int inspect(const Options& o) {
     plant.setJointState(state, q, dq);
     plant.system().realize(state, SimTK::Stage::Velocity);
 
-    OpSpaceData d(n);
+    OpSpaceData d(plant);
     computeOperationalSpace(plant, state, d);
     const SingularityReport sing = computeSingularities(plant, state, d, o.sbound);
     const Eigen::VectorXd tau = d.M * ddq + d.b + d.G;

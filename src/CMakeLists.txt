@@ -5,6 +5,7 @@ add_library(osclab_model
     model/OperationalSpace.cpp
     model/Plant.cpp
     model/RealizedInertia.cpp
+    model/SerialChainDynamics.cpp
     model/Singularity.cpp
 )
 target_include_directories(osclab_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

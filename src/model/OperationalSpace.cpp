@@ -1,6 +1,7 @@
 #include "model/OperationalSpace.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <stdexcept>
 #include <string>
 
@@ -8,24 +9,84 @@ namespace osclab {
 
 using namespace SimTK;
 
-OpSpaceData::OpSpaceData(int dof)
+namespace {
+
+Eigen::Vector3d toEigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
+Eigen::Matrix3d toEigen(const Rotation& R) {
+    Eigen::Matrix3d out;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) out(r, c) = R[r][c];
+    return out;
+}
+
+// Joint axes and body mass properties in the base frame, from the realized body poses (each body's
+// pose read once: the first dof dynamic bodies are the joint bodies).
+void loadChainGeometry(const Plant& plant, const State& state, OpSpaceData& d) {
+    const auto& bodies = plant.dynamicBodies();
+    for (std::size_t k = 0; k < bodies.size(); ++k) {
+        const Transform& X_GB = bodies[k].mobod.getBodyTransform(state);
+        const Eigen::Matrix3d R = toEigen(X_GB.R());
+        const Eigen::Vector3d p = toEigen(X_GB.p());
+        const MassProperties& mp = bodies[k].mass_properties;
+        ChainBody& b = d.chain.body[k];
+        b.joint = bodies[k].joint;
+        b.mass = mp.mass;
+        b.com_W = R * mp.com + p;
+        b.inertia_com_W.noalias() = R * mp.inertia_com * R.transpose();
+        if (static_cast<int>(k) < plant.dof()) {
+            const Transform& X_BM = plant.jointFrameInBody(static_cast<int>(k));
+            d.chain.axis[k] = R * toEigen(X_BM.R().z());
+            d.chain.origin[k] = R * toEigen(X_BM.p()) + p;
+        }
+    }
+}
+
+// Tip pose and geometric Jacobian: column i = [z_i × (p_WT − o_i); z_i].
+void kinematicsFromGeometry(const Plant& plant, const State& state, OpSpaceData& d) {
+    const Transform X_WT =
+        plant.operationalBody().getBodyTransform(state) * plant.operationalFrame();
+    d.p_WT = toEigen(X_WT.p());
+    d.R_WT = toEigen(X_WT.R());
+    for (int i = 0; i < plant.dof(); ++i) {
+        d.J.col(i).head<3>() = d.chain.axis[i].cross(d.p_WT - d.chain.origin[i]);
+        d.J.col(i).tail<3>() = d.chain.axis[i];
+    }
+}
+
+// q̇ in joint order: each Pin has one mobility, in joint order, and the Weld none (Plant.cpp).
+void readJointVelocities(const Plant& plant, const State& state, OpSpaceData& d) {
+    const Vector& u = state.getU();
+    for (int i = 0; i < plant.dof(); ++i) d.dq[i] = u[i];
+}
+
+void massMatrixFromGeometry(const Plant& plant, OpSpaceData& d) {
+    d.chain.computeMassMatrix(d.M);
+    d.M += plant.M_add();
+}
+
+}  // namespace
+
+OpSpaceData::OpSpaceData(const Plant& plant)
     : p_WT(Eigen::Vector3d::Zero()),
       R_WT(Eigen::Matrix3d::Identity()),
-      J(Matrix6Xd::Zero(6, dof)),
+      J(Matrix6Xd::Zero(6, plant.dof())),
       Jdot_qdot(Vector6d::Zero()),
-      M(Eigen::MatrixXd::Zero(dof, dof)),
-      b(Eigen::VectorXd::Zero(dof)),
-      G(Eigen::VectorXd::Zero(dof)),
+      dq(Eigen::VectorXd::Zero(plant.dof())),
+      M(Eigen::MatrixXd::Zero(plant.dof(), plant.dof())),
+      b(Eigen::VectorXd::Zero(plant.dof())),
+      G(Eigen::VectorXd::Zero(plant.dof())),
       Lambda_inv(Matrix6d::Zero()),
       Lambda(Matrix6d::Zero()),
-      Jbar(Eigen::MatrixXd::Zero(dof, 6)),
+      Jbar(Eigen::MatrixXd::Zero(plant.dof(), 6)),
       mu(Vector6d::Zero()),
       p(Vector6d::Zero()),
-      M_llt(dof),
-      Minv_Jt(Eigen::MatrixXd::Zero(dof, 6)),
-      JF_sim(6, dof),
-      M_sim(dof, dof),
-      vec_sim(dof) {}
+      chain(plant.dof(), static_cast<int>(plant.dynamicBodies().size())),
+      M_llt(plant.dof()),
+      Minv_Jt(Eigen::MatrixXd::Zero(plant.dof(), 6)),
+      JF_sim(6, plant.dof()),
+      M_sim(plant.dof(), plant.dof()),
+      vec_sim(plant.dof()) {}
 
 void requireStage(const State& state, Stage stage, const char* who) {
     if (state.getSystemStage() < stage) {
@@ -34,94 +95,212 @@ void requireStage(const State& state, Stage stage, const char* who) {
     }
 }
 
-void computeKinematics(const Plant& plant, const State& state, OpSpaceData& data) {
+// ---- fast path ---------------------------------------------------------------------------------
+
+void computeKinematics(const Plant& plant, const State& state, OpSpaceData& d) {
     requireStage(state, Stage::Position, "computeKinematics");
-    const MobilizedBody& body = plant.operationalBody();
-    const Transform X_WT = body.getBodyTransform(state) * plant.operationalFrame();
-    for (int r = 0; r < 3; ++r) {
-        data.p_WT[r] = X_WT.p()[r];
-        for (int c = 0; c < 3; ++c) data.R_WT(r, c) = X_WT.R()[r][c];
-    }
-    // Simbody's frame Jacobian: rows [ω; v] of frame T with origin at the station.
-    plant.matter().calcFrameJacobian(state, body.getMobilizedBodyIndex(),
-                                     plant.operationalFrame().p(), data.JF_sim);
-    const int n = plant.dof();
-    for (int c = 0; c < n; ++c) {
-        for (int r = 0; r < 3; ++r) {
-            data.J(r, c) = data.JF_sim(3 + r, c);
-            data.J(3 + r, c) = data.JF_sim(r, c);
+    loadChainGeometry(plant, state, d);
+    kinematicsFromGeometry(plant, state, d);
+}
+
+void computeJdotQdot(const Plant& plant, const State& state, OpSpaceData& d) {
+    requireStage(state, Stage::Velocity, "computeJdotQdot");
+    loadChainGeometry(plant, state, d);
+    kinematicsFromGeometry(plant, state, d);
+    readJointVelocities(plant, state, d);
+    d.chain.computeVelocityProducts(d.dq);
+    d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);
+}
+
+void computeMassMatrix(const Plant& plant, const State& state, OpSpaceData& d) {
+    requireStage(state, Stage::Position, "computeMassMatrix");
+    loadChainGeometry(plant, state, d);
+    d.chain.updateInertias();
+    massMatrixFromGeometry(plant, d);
+}
+
+void computeJointSpaceDynamics(const Plant& plant, const State& state, OpSpaceData& d) {
+    requireStage(state, Stage::Velocity, "computeJointSpaceDynamics");
+    loadChainGeometry(plant, state, d);
+    d.chain.updateInertias();
+    massMatrixFromGeometry(plant, d);
+    readJointVelocities(plant, state, d);
+    d.chain.computeVelocityProducts(d.dq);
+    d.chain.computeBias(d.b);
+    d.chain.computeGravity(plant.model().gravity, d.G);
+}
+
+namespace {
+
+// Fixed-size 6×6 steps for the PUMA, around one Cholesky factor M = L Lᵀ:
+//   X = L⁻¹ Jᵀ,  Λ⁻¹ = Xᵀ X,  J̄ = L⁻ᵀ X Λ,  μ = Λ (Xᵀ L⁻¹ b − J̇q̇),  p = Λ Xᵀ L⁻¹ G.
+// Substitutions are written out: Eigen routes small matrix right-hand sides through its blocked
+// level-3 solver, which costs more than the arithmetic here.
+void forwardSubstitute(const Matrix6d& L, Matrix6d& B) {  // B ← L⁻¹ B
+    for (int c = 0; c < 6; ++c) {
+        for (int r = 0; r < 6; ++r) {
+            double x = B(r, c);
+            for (int k = 0; k < r; ++k) x -= L(r, k) * B(k, c);
+            B(r, c) = x / L(r, r);
         }
     }
 }
-
-void computeJdotQdot(const Plant& plant, const State& state, OpSpaceData& data) {
-    requireStage(state, Stage::Velocity, "computeJdotQdot");
-    const MobilizedBody& body = plant.operationalBody();
-    const SpatialVec bias = plant.matter().calcBiasForFrameJacobian(
-        state, body.getMobilizedBodyIndex(), plant.operationalFrame().p());
-    for (int r = 0; r < 3; ++r) {
-        data.Jdot_qdot[r] = bias[1][r];
-        data.Jdot_qdot[3 + r] = bias[0][r];
+void backSubstituteTransposed(const Matrix6d& L, Matrix6d& B) {  // B ← L⁻ᵀ B
+    for (int c = 0; c < 6; ++c) {
+        for (int r = 5; r >= 0; --r) {
+            double x = B(r, c);
+            for (int k = r + 1; k < 6; ++k) x -= L(k, r) * B(k, c);
+            B(r, c) = x / L(r, r);
+        }
+    }
+}
+void forwardSubstitute(const Matrix6d& L, Vector6d& b) {
+    for (int r = 0; r < 6; ++r) {
+        double x = b[r];
+        for (int k = 0; k < r; ++k) x -= L(r, k) * b[k];
+        b[r] = x / L(r, r);
     }
 }
 
-void computeJointSpaceDynamics(const Plant& plant, const State& state, OpSpaceData& data) {
-    requireStage(state, Stage::Velocity, "computeJointSpaceDynamics");
-    const SimbodyMatterSubsystem& matter = plant.matter();
-    const int n = plant.dof();
-
-    matter.calcM(state, data.M_sim);
-    for (int c = 0; c < n; ++c)
-        for (int r = 0; r < n; ++r) data.M(r, c) = data.M_sim(r, c) + plant.M_add()(r, c);
-
-    // b: inverse dynamics at q̈ = 0 with no applied force.
-    matter.calcResidualForceIgnoringConstraints(state, Vector(), Vector_<SpatialVec>(), Vector(),
-                                                data.vec_sim);
-    for (int i = 0; i < n; ++i) data.b[i] = data.vec_sim[i];
-
-    // G = −Jᵀ F_g: the gravity force m·g at each centre of mass as spatial forces at the body
-    // origins, mapped to generalized forces by the system Jacobian transpose.
-    const int nb = matter.getNumBodies();
-    data.gravity_forces.resize(nb);
-    const Vec3 g(plant.model().gravity.x(), plant.model().gravity.y(), plant.model().gravity.z());
-    for (MobilizedBodyIndex ix(0); ix < nb; ++ix) {
-        const MobilizedBody& mb = matter.getMobilizedBody(ix);
-        const Real m = mb.getBodyMass(state);
-        const Vec3 com_W = mb.getBodyRotation(state) * mb.getBodyMassCenterStation(state);
-        data.gravity_forces[ix] = SpatialVec(com_W % (m * g), m * g);
-    }
-    matter.multiplyBySystemJacobianTranspose(state, data.gravity_forces, data.vec_sim);
-    for (int i = 0; i < n; ++i) data.G[i] = -data.vec_sim[i];
-}
-
-void computeOperationalSpaceTerms(OpSpaceData& d) {
-    d.M_llt.compute(d.M);
-    d.Minv_Jt = d.M_llt.solve(d.J.transpose());
-    d.Lambda_inv.noalias() = d.J * d.Minv_Jt;
+// Λ from Λ⁻¹; the pseudo-inverse over its non-vanishing directions when J is singular (Λ⁻¹ only
+// semidefinite).
+void lambdaFromInverse(OpSpaceData& d) {
     d.Lambda_inv_llt.compute(d.Lambda_inv);
     if (d.Lambda_inv_llt.info() == Eigen::Success) {
-        d.Lambda = d.Lambda_inv_llt.solve(Matrix6d::Identity());
-    } else {
-        // Singular J: Λ⁻¹ is only semidefinite. Pseudo-inverse over its non-vanishing directions.
-        const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(d.Lambda_inv);
-        const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-        Vector6d inv = Vector6d::Zero();
-        for (int i = 0; i < 6; ++i) {
-            if (eig.eigenvalues()[i] > floor) inv[i] = 1.0 / eig.eigenvalues()[i];
-        }
-        d.Lambda = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+        // Λ = L₂⁻ᵀ L₂⁻¹ with Λ⁻¹ = L₂ L₂ᵀ.
+        const Matrix6d L2 = d.Lambda_inv_llt.matrixL();
+        Matrix6d Linv = Matrix6d::Identity();
+        forwardSubstitute(L2, Linv);
+        d.Lambda.noalias() = Linv.transpose() * Linv;
+        return;
     }
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(d.Lambda_inv);
+    const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+    Vector6d inv = Vector6d::Zero();
+    for (int i = 0; i < 6; ++i) {
+        if (eig.eigenvalues()[i] > floor) inv[i] = 1.0 / eig.eigenvalues()[i];
+    }
+    d.Lambda = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+void operationalSpaceTerms6(OpSpaceData& d) {
+    const Eigen::LLT<Matrix6d> llt(Matrix6d(d.M));
+    const Matrix6d L = llt.matrixL();
+    Matrix6d X = d.J.transpose();
+    forwardSubstitute(L, X);
+    d.Lambda_inv.noalias() = X.transpose() * X;
+    lambdaFromInverse(d);
+    Vector6d Lb = d.b, LG = d.G;
+    forwardSubstitute(L, Lb);
+    forwardSubstitute(L, LG);
+    d.mu.noalias() = d.Lambda * (X.transpose() * Lb - d.Jdot_qdot);
+    d.p.noalias() = d.Lambda * (X.transpose() * LG);
+    Matrix6d Jbar = X * d.Lambda;
+    backSubstituteTransposed(L, Jbar);
+    d.Jbar = Jbar;
+    backSubstituteTransposed(L, X);  // M⁻¹ Jᵀ
+    d.Minv_Jt = X;
+}
+
+}  // namespace
+
+void computeOperationalSpaceTerms(OpSpaceData& d) {
+    if (d.M.rows() == 6) {
+        operationalSpaceTerms6(d);
+        return;
+    }
+    d.M_llt.compute(d.M);
+    d.Minv_Jt = d.J.transpose();
+    d.M_llt.solveInPlace(d.Minv_Jt);
+    d.Lambda_inv.noalias() = d.J * d.Minv_Jt;
+    lambdaFromInverse(d);
     d.Jbar.noalias() = d.Minv_Jt * d.Lambda;
     d.mu.noalias() = d.Jbar.transpose() * d.b;
     d.mu.noalias() -= d.Lambda * d.Jdot_qdot;
     d.p.noalias() = d.Jbar.transpose() * d.G;
 }
 
-void computeOperationalSpace(const Plant& plant, const State& state, OpSpaceData& data) {
-    computeKinematics(plant, state, data);
-    computeJdotQdot(plant, state, data);
-    computeJointSpaceDynamics(plant, state, data);
-    computeOperationalSpaceTerms(data);
+void computeOperationalSpace(const Plant& plant, const State& state, OpSpaceData& d) {
+    requireStage(state, Stage::Velocity, "computeOperationalSpace");
+    loadChainGeometry(plant, state, d);
+    kinematicsFromGeometry(plant, state, d);
+    readJointVelocities(plant, state, d);
+    d.chain.computeVelocityProducts(d.dq);
+    d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);
+    d.chain.updateInertias();
+    massMatrixFromGeometry(plant, d);
+    d.chain.computeBias(d.b);
+    d.chain.computeGravity(plant.model().gravity, d.G);
+    computeOperationalSpaceTerms(d);
+}
+
+// ---- Simbody operators
+// ---------------------------------------------------------------------------
+
+void computeKinematicsWithOperators(const Plant& plant, const State& state, OpSpaceData& d) {
+    requireStage(state, Stage::Position, "computeKinematicsWithOperators");
+    const MobilizedBody& body = plant.operationalBody();
+    const Transform X_WT = body.getBodyTransform(state) * plant.operationalFrame();
+    d.p_WT = toEigen(X_WT.p());
+    d.R_WT = toEigen(X_WT.R());
+    // Simbody's frame Jacobian: rows [ω; v] of frame T with origin at the station.
+    plant.matter().calcFrameJacobian(state, body.getMobilizedBodyIndex(),
+                                     plant.operationalFrame().p(), d.JF_sim);
+    for (int c = 0; c < plant.dof(); ++c) {
+        for (int r = 0; r < 3; ++r) {
+            d.J(r, c) = d.JF_sim(3 + r, c);
+            d.J(3 + r, c) = d.JF_sim(r, c);
+        }
+    }
+}
+
+void computeJdotQdotWithOperators(const Plant& plant, const State& state, OpSpaceData& d) {
+    requireStage(state, Stage::Velocity, "computeJdotQdotWithOperators");
+    const MobilizedBody& body = plant.operationalBody();
+    // Simbody's cached Coriolis acceleration of the body, shifted to T: [α; a] → [a; α].
+    const SpatialVec bias = plant.matter().calcBiasForFrameJacobian(
+        state, body.getMobilizedBodyIndex(), plant.operationalFrame().p());
+    for (int r = 0; r < 3; ++r) {
+        d.Jdot_qdot[r] = bias[1][r];
+        d.Jdot_qdot[3 + r] = bias[0][r];
+    }
+}
+
+void computeJointSpaceDynamicsWithOperators(const Plant& plant, const State& state,
+                                            OpSpaceData& d) {
+    requireStage(state, Stage::Velocity, "computeJointSpaceDynamicsWithOperators");
+    const SimbodyMatterSubsystem& matter = plant.matter();
+    const int n = plant.dof();
+
+    matter.calcM(state, d.M_sim);
+    for (int c = 0; c < n; ++c)
+        for (int r = 0; r < n; ++r) d.M(r, c) = d.M_sim(r, c) + plant.M_add()(r, c);
+
+    // b: inverse dynamics at q̈ = 0 with no applied force.
+    matter.calcResidualForceIgnoringConstraints(state, Vector(), Vector_<SpatialVec>(), Vector(),
+                                                d.vec_sim);
+    for (int i = 0; i < n; ++i) d.b[i] = d.vec_sim[i];
+
+    // G = −Jᵀ F_g: m·g at each centre of mass as spatial forces at the body origins, mapped to
+    // generalized forces by the system Jacobian transpose.
+    const int nb = matter.getNumBodies();
+    d.gravity_forces.resize(nb);
+    const Vec3 g(plant.model().gravity.x(), plant.model().gravity.y(), plant.model().gravity.z());
+    for (MobilizedBodyIndex ix(0); ix < nb; ++ix) {
+        const MobilizedBody& mb = matter.getMobilizedBody(ix);
+        const Real m = mb.getBodyMass(state);
+        const Vec3 com_W = mb.getBodyRotation(state) * mb.getBodyMassCenterStation(state);
+        d.gravity_forces[ix] = SpatialVec(com_W % (m * g), m * g);
+    }
+    matter.multiplyBySystemJacobianTranspose(state, d.gravity_forces, d.vec_sim);
+    for (int i = 0; i < n; ++i) d.G[i] = -d.vec_sim[i];
+}
+
+void computeOperationalSpaceWithOperators(const Plant& plant, const State& state, OpSpaceData& d) {
+    computeKinematicsWithOperators(plant, state, d);
+    computeJdotQdotWithOperators(plant, state, d);
+    computeJointSpaceDynamicsWithOperators(plant, state, d);
+    computeOperationalSpaceTerms(d);
 }
 
 Eigen::VectorXd computeInverseDynamics(const Plant& plant, const State& state,
@@ -131,7 +310,7 @@ Eigen::VectorXd computeInverseDynamics(const Plant& plant, const State& state,
                                     std::to_string(ddq.size()) + " entries, expected " +
                                     std::to_string(plant.dof()));
     }
-    OpSpaceData data(plant.dof());
+    OpSpaceData data(plant);
     computeJointSpaceDynamics(plant, state, data);
     return data.M * ddq + data.b + data.G;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Kinematics, joint-space dynamics and Khatib's operational-space quantities of the plant's
-// operational frame T, computed from a realized SimTK::State with Simbody's operators.
+// operational frame T, computed from a realized SimTK::State: a fast path over the realized body
+// poses, and the same with Simbody's operators as the reference.
 //
 // Conventions (shared/reference/puma560.md):
 //   M(q) q̈ + b(q, q̇) + G(q) + τ_f(q̇) = Γ,   M = M_rigid + M_add (Plant.h)
@@ -12,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "model/Plant.h"
+#include "model/SerialChainDynamics.h"
 
 namespace osclab {
 
@@ -19,10 +21,10 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
-/// Results and scratch space for one plant (sizes fixed at construction; the compute functions
-/// do not allocate once warmed up).
+/// Results and scratch space for one plant, like Pinocchio's Data for its Model (sizes fixed at
+/// construction; the compute functions do not allocate).
 struct OpSpaceData {
-    explicit OpSpaceData(int dof);
+    explicit OpSpaceData(const Plant& plant);
 
     // Kinematics (Stage::Position)
     Eigen::Vector3d p_WT;  ///< operational point in the base frame, m
@@ -31,9 +33,10 @@ struct OpSpaceData {
     // Velocity kinematics (Stage::Velocity)
     Vector6d Jdot_qdot;  ///< J̇ q̇: [a; α] of T at q̈ = 0
     // Joint-space dynamics (Stage::Velocity)
-    Eigen::MatrixXd M;  ///< n×n, including M_add
-    Eigen::VectorXd b;  ///< Coriolis and centrifugal torques, n
-    Eigen::VectorXd G;  ///< torques balancing gravity, n
+    Eigen::VectorXd dq;  ///< q̇ the dynamics were computed at, n
+    Eigen::MatrixXd M;   ///< n×n, including M_add
+    Eigen::VectorXd b;   ///< Coriolis and centrifugal torques, n
+    Eigen::VectorXd G;   ///< torques balancing gravity, n
     // Operational space (from the above)
     Matrix6d Lambda_inv;   ///< J M⁻¹ Jᵀ
     Matrix6d Lambda;       ///< Λ (pseudo-inverse of Λ⁻¹ when that is singular)
@@ -42,6 +45,7 @@ struct OpSpaceData {
     Vector6d p;            ///< p
 
     // Scratch
+    SerialChainDynamics chain;
     Eigen::LLT<Eigen::MatrixXd> M_llt;
     Eigen::LLT<Matrix6d> Lambda_inv_llt;
     Eigen::MatrixXd Minv_Jt;  ///< n×6
@@ -51,11 +55,20 @@ struct OpSpaceData {
     SimTK::Vector_<SimTK::SpatialVec> gravity_forces;
 };
 
+// ---- The fast path (used by controllers)
+// --------------------------------------------------------- Reads the body poses Simbody has
+// realized and does the rest with SerialChainDynamics and Eigen: J from the joint axes, M by
+// composite rigid bodies, b by Newton–Euler, G from composite mass moments; J̇q̇ from the same
+// Newton–Euler velocity pass.
+
 /// p_WT, R_WT and J. Needs Stage::Position.
 void computeKinematics(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
 
 /// J̇q̇. Needs Stage::Velocity.
 void computeJdotQdot(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
+
+/// M = M_rigid + M_add. Needs Stage::Position.
+void computeMassMatrix(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
 
 /// M (with M_add), b and G. Needs Stage::Velocity.
 void computeJointSpaceDynamics(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
@@ -63,8 +76,20 @@ void computeJointSpaceDynamics(const Plant& plant, const SimTK::State& state, Op
 /// Λ⁻¹, Λ, J̄, μ, p from J, J̇q̇, M, b, G already in data (no Simbody calls).
 void computeOperationalSpaceTerms(OpSpaceData& data);
 
-/// Everything above. Needs Stage::Velocity.
+/// All of the above. Needs Stage::Velocity.
 void computeOperationalSpace(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
+
+// ---- The same quantities with Simbody's operators (reference; slower)
+// ----------------------------- calcFrameJacobian, calcBiasForFrameJacobian, calcM,
+// calcResidualForceIgnoringConstraints and multiplyBySystemJacobianTranspose. Fill the same fields.
+
+void computeKinematicsWithOperators(const Plant& plant, const SimTK::State& state,
+                                    OpSpaceData& data);
+void computeJdotQdotWithOperators(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
+void computeJointSpaceDynamicsWithOperators(const Plant& plant, const SimTK::State& state,
+                                            OpSpaceData& data);
+void computeOperationalSpaceWithOperators(const Plant& plant, const SimTK::State& state,
+                                          OpSpaceData& data);
 
 /// Inverse dynamics without friction: τ = M q̈ + b + G. Needs Stage::Velocity.
 Eigen::VectorXd computeInverseDynamics(const Plant& plant, const SimTK::State& state,

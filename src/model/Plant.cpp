@@ -207,6 +207,8 @@ Plant::Plant(RobotModel model)
         Body::Rigid body(toSimbody(realized_.link[i]));
         MobilizedBody::Pin pin(parent, X_PF, body, X_BM);
         joint_bodies_.push_back(pin);
+        X_BM_.push_back(X_BM);
+        dynamic_bodies_.push_back({pin, i, realized_.link[i]});
         parent = pin;
     }
 
@@ -215,7 +217,8 @@ Plant::Plant(RobotModel model)
     if (model_.tool.has_body) {
         Body::Rigid tool(toSimbody(model_.tool.body));
         operational_body_ = MobilizedBody::Weld(parent, X_last_tool, tool, Transform());
-        X_BT_ = Transform(Rotation(), toVec3(model_.tool.p_tool_op));
+        dynamic_bodies_.push_back({operational_body_, n - 1, model_.tool.body});
+        X_BT_ = Transform(toVec3(model_.tool.p_tool_op));  // tool axes, tip offset
     } else {
         operational_body_ = parent;
         X_BT_ = Transform(X_last_tool.R(), X_last_tool * toVec3(model_.tool.p_tool_op));

@@ -45,6 +45,17 @@ class Plant {
     const SimTK::MobilizedBody& operationalBody() const;
     const SimTK::Transform& operationalFrame() const { return X_BT_; }
 
+    /// Every moving body with the joint that moves it and its realized mass properties (body
+    /// frame), ordered by joint: the links, then the welded tool.
+    struct DynamicBody {
+        SimTK::MobilizedBody mobod;
+        int joint;
+        osclab::MassProperties mass_properties;
+    };
+    const std::vector<DynamicBody>& dynamicBodies() const { return dynamic_bodies_; }
+    /// Joint i's M frame in its body (the Pin axis is its z axis), as in the Simbody mobilizer.
+    const SimTK::Transform& jointFrameInBody(int i) const { return X_BM_.at(i); }
+
     /// The constant joint-space inertia added to Simbody's rigid-body M (n×n): M = M_rigid + M_add.
     const Eigen::MatrixXd& M_add() const { return realized_.M_add; }
     /// The bodies as built and what was moved into M_add.
@@ -87,6 +98,8 @@ class Plant {
     SimTK::SimbodyMatterSubsystem matter_;
     SimTK::GeneralForceSubsystem forces_;
     std::vector<SimTK::MobilizedBody> joint_bodies_;
+    std::vector<SimTK::Transform> X_BM_;
+    std::vector<DynamicBody> dynamic_bodies_;
     SimTK::MobilizedBody operational_body_;
     SimTK::Transform X_BT_;
     SimTK::ForceIndex friction_index_;

@@ -39,7 +39,7 @@ TEST(Kinematics, PlantMatchesDhKinematicsAtRandomConfigurations) {
     for (const std::string& path : {kitModelPath(), corkeModelPath()}) {
         const Plant plant(loadModelFile(path));
         std::mt19937 rng(7);
-        OpSpaceData d(6);
+        OpSpaceData d(plant);
         for (int k = 0; k < 50; ++k) {
             const Eigen::VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
             const SimTK::State s =

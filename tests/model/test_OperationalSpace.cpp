@@ -18,7 +18,7 @@ using Eigen::VectorXd;
 
 class OpSpaceTest : public ::testing::TestWithParam<std::string> {
   protected:
-    OpSpaceTest() : plant_(loadModelFile(GetParam())), d_(6) {}
+    OpSpaceTest() : plant_(loadModelFile(GetParam())), d_(plant_) {}
     void compute(const VectorXd& q, const VectorXd& dq) {
         state_ = realizedState(plant_, q, dq);
         computeOperationalSpace(plant_, state_, d_);
@@ -222,6 +222,28 @@ TEST_P(OpSpaceTest, DynamicDecouplingGivesCommandedTipAcceleration) {
     }
 }
 
+TEST_P(OpSpaceTest, FastPathEqualsSimbodyOperators) {
+    // The fast path (realized body poses + SerialChainDynamics) against Simbody's operators
+    // (calcFrameJacobian, calcBiasForFrameJacobian, calcM, calcResidualForceIgnoringConstraints,
+    // Jᵀ F for gravity).
+    std::mt19937 rng(10);
+    OpSpaceData ops(plant_);
+    for (int k = 0; k < 50; ++k) {
+        const VectorXd q = randomRegularQ(rng);
+        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        compute(q, dq);
+        computeOperationalSpaceWithOperators(plant_, state_, ops);
+        EXPECT_LT((d_.J - ops.J).cwiseAbs().maxCoeff(), 1e-13);
+        EXPECT_LT((d_.Jdot_qdot - ops.Jdot_qdot).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((d_.M - ops.M).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((d_.b - ops.b).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((d_.G - ops.G).cwiseAbs().maxCoeff(), 1e-11);
+        EXPECT_LT(relErr(d_.Lambda, ops.Lambda), 1e-10);
+        EXPECT_LT(relErr(d_.mu, ops.mu), 1e-10);
+        EXPECT_LT(relErr(d_.p, ops.p), 1e-10);
+    }
+}
+
 TEST_P(OpSpaceTest, RequiresRealizedState) {
     SimTK::State s = plant_.makeState();
     EXPECT_THROW(computeOperationalSpace(plant_, s, d_), std::logic_error);
@@ -235,7 +257,7 @@ INSTANTIATE_TEST_SUITE_P(Models, OpSpaceTest, ::testing::Values(kitModelPath(), 
 
 TEST(OpSpaceKit, PublishedPoseQuantities) {
     const Plant plant(loadModelFile(kitModelPath()));
-    OpSpaceData d(6);
+    OpSpaceData d(plant);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
     q[4] = deg(90);
     computeOperationalSpace(plant, realizedState(plant, q, VectorXd::Zero(6)), d);

@@ -12,7 +12,7 @@ using Eigen::VectorXd;
 
 class SingularityTest : public ::testing::Test {
   protected:
-    SingularityTest() : plant_(loadModelFile(kitModelPath())), d_(6) {}
+    SingularityTest() : plant_(loadModelFile(kitModelPath())), d_(plant_) {}
     SingularityReport at(const VectorXd& q, double sbound = kDefaultSbound) {
         const SimTK::State s = realizedState(plant_, q, VectorXd::Zero(6), SimTK::Stage::Position);
         computeKinematics(plant_, s, d_);
