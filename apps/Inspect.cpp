@@ -122,14 +122,18 @@ std::string jsonMatrix(const Eigen::MatrixBase<Derived>& m) {
     return s + "]";
 }
 
+// Text output for people: rounding noise below 1e-12 of the matrix's scale prints as 0 (the JSON
+// keeps every digit).
 template <typename Derived>
 void printMatrix(std::ostream& out, const std::string& title, const Eigen::MatrixBase<Derived>& m) {
     out << title << "\n";
+    const double scale = std::max(1.0, m.cwiseAbs().maxCoeff());
     for (Eigen::Index r = 0; r < m.rows(); ++r) {
-        out << "  ";
+        out << " ";
         for (Eigen::Index c = 0; c < m.cols(); ++c) {
+            const double v = std::abs(m(r, c)) < 1e-12 * scale ? 0.0 : m(r, c);
             char buf[32];
-            std::snprintf(buf, sizeof buf, "%12.6g", m(r, c));
+            std::snprintf(buf, sizeof buf, " %12.6g", v);
             out << buf;
         }
         out << "\n";
