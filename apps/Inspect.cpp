@@ -167,15 +167,20 @@ int inspect(const Options& o) {
     Eigen::Quaterniond quat(d.R_WT);
     if (quat.w() < 0) quat.coeffs() *= -1.0;
     const Eigen::Vector4d quat_wxyz(quat.w(), quat.x(), quat.y(), quat.z());
-    const double shown = 1.0 / angle;  // q, dq, ddq echoed in the unit they were typed in
+    // q, dq, ddq echoed as typed (no degree round trip); zero where not given.
+    const auto typed = [n](const std::vector<double>& v) {
+        return v.empty() ? Eigen::VectorXd::Zero(n)
+                         : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
+    };
+    const Eigen::VectorXd q_typed = typed(o.q), dq_typed = typed(o.dq), ddq_typed = typed(o.ddq);
 
     if (o.json) {
         std::string names = "[";
         for (const std::string& s : sing.names())
             names += (names.size() > 1 ? ", \"" : "\"") + s + "\"";
         names += "]";
-        std::cout << "{\"q\": " << jsonVector(q * shown) << ", \"dq\": " << jsonVector(dq * shown)
-                  << ", \"ddq\": " << jsonVector(ddq * shown)
+        std::cout << "{\"q\": " << jsonVector(q_typed) << ", \"dq\": " << jsonVector(dq_typed)
+                  << ", \"ddq\": " << jsonVector(ddq_typed)
                   << ", \"position\": " << jsonVector(d.p_WT)
                   << ", \"rotation\": " << jsonMatrix(d.R_WT)
                   << ", \"quaternion\": " << jsonVector(quat_wxyz) << ", \"J\": " << jsonMatrix(d.J)
@@ -193,9 +198,9 @@ int inspect(const Options& o) {
     std::ostream& out = std::cout;
     const std::string au = o.deg ? "deg" : "rad";
     out << "model: " << plant.model().name << " (" << plant.model().source_file << ")\n";
-    printVector(out, "q (" + au + ")", q * shown);
-    printVector(out, "dq (" + au + "/s)", dq * shown);
-    printVector(out, "ddq (" + au + "/s^2)", ddq * shown);
+    printVector(out, "q (" + au + ")", q_typed);
+    printVector(out, "dq (" + au + "/s)", dq_typed);
+    printVector(out, "ddq (" + au + "/s^2)", ddq_typed);
     printVector(out, "tip position p_WT (m, base frame)", d.p_WT);
     printMatrix(out, "tip rotation R_WT", d.R_WT);
     printVector(out, "tip quaternion (w, x, y, z)", quat_wxyz);
