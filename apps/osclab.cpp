@@ -4,6 +4,7 @@
 #include <string>
 
 int runInspect(int argc, char** argv);  // Inspect.cpp
+int runPlan(int argc, char** argv);     // Plan.cpp
 
 namespace {
 
@@ -13,6 +14,8 @@ void usage(std::ostream& out) {
            "  inspect --q Q1..Qn [--dq ...] [--ddq ...] [--model FILE] [--deg] [--json] [--sbound "
            "S]\n"
            "          kinematics, dynamics and operational-space model at one state\n"
+           "  plan    --from X... --to X... [--orientation NAME] [--vmax V] [--amax A] [--wmax W]\n"
+           "          [--rate HZ]: the cubic-spline trajectory as CSV (angles typed in degrees)\n"
            "  help    this text\n";
 }
 
@@ -25,6 +28,7 @@ int main(int argc, char** argv) {
     }
     const std::string cmd = argv[1];
     if (cmd == "inspect") return runInspect(argc - 2, argv + 2);
+    if (cmd == "plan") return runPlan(argc - 2, argv + 2);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
         usage(std::cout);
         return 0;

@@ -16,3 +16,18 @@ target_link_libraries(osclab_model
     PRIVATE yaml-cpp osclab_warnings)
 # Found and linked now; the CVODE integrator (a later issue) uses it.
 target_link_libraries(osclab_model PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared)
+
+# osclab_trajectory: orientation representations, E and E⁺, splines. Pure Eigen, no Simbody.
+add_library(osclab_trajectory
+    trajectory/CubicSpline.cpp
+    trajectory/Orientation.cpp
+    trajectory/PoseInput.cpp
+)
+target_include_directories(osclab_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osclab_trajectory PUBLIC Eigen3::Eigen PRIVATE osclab_warnings)
+
+# osclab_control: control laws (pure here; their Simbody force elements come with the controllers).
+add_library(osclab_control
+    control/OperationalLaws.cpp
+)
+target_link_libraries(osclab_control PUBLIC osclab_trajectory PRIVATE osclab_warnings)

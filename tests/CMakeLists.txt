@@ -8,10 +8,16 @@ add_executable(osclab_tests
     model/test_Plant.cpp
     model/test_RealizedInertia.cpp
     model/test_Singularity.cpp
+    trajectory/test_Orientation.cpp
+    trajectory/test_CubicSpline.cpp
+    trajectory/test_PoseInput.cpp
+    control/test_OperationalLaws.cpp
     apps/test_inspect.cpp
+    apps/test_plan.cpp
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(osclab_tests PRIVATE osclab_model osclab_warnings GTest::gtest_main)
+target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab_control
+    osclab_warnings GTest::gtest_main)
 target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"
     $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>)

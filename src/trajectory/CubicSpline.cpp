@@ -1,0 +1,236 @@
+#include "trajectory/CubicSpline.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace osclab {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+namespace {
+
+void checkPositive(const char* name, double v) {
+    if (!(v > 0) || !std::isfinite(v)) {
+        std::ostringstream msg;
+        msg << name << " must be a positive number, got " << v;
+        throw std::invalid_argument(msg.str());
+    }
+}
+
+}  // namespace
+
+std::string bindingLimitName(BindingLimit b) {
+    switch (b) {
+        case BindingLimit::LinearVelocity:
+            return "vmax";
+        case BindingLimit::LinearAcceleration:
+            return "amax";
+        case BindingLimit::AngularVelocity:
+            return "wmax";
+        case BindingLimit::None:
+            break;
+    }
+    return "none";
+}
+
+TimeScaling cubicTimeScaling(double tau) {
+    if (tau <= 0.0) return {0.0, 0.0, 0.0};
+    if (tau >= 1.0) return {1.0, 0.0, 0.0};
+    return {tau * tau * (3.0 - 2.0 * tau), 6.0 * tau * (1.0 - tau), 6.0 - 12.0 * tau};
+}
+
+OperationalSpline::OperationalSpline(Representation rep, const OperationalVector& x0,
+                                     const OperationalVector& xf, const MotionLimits& limits,
+                                     double t0)
+    : rep_(rep), x0_(x0), xf_(xf), t0_(t0) {
+    if (rep == Representation::AxisAngle) {
+        throw std::invalid_argument("axis-angle poses must be converted before planning");
+    }
+    const int k = parameterCount(rep);
+    if (x0.size() != 3 + k || xf.size() != 3 + k) {
+        std::ostringstream msg;
+        msg << "OperationalSpline: " << representationName(rep) << " poses have " << 3 + k
+            << " entries, got " << x0.size() << " and " << xf.size();
+        throw std::invalid_argument(msg.str());
+    }
+    checkPositive("vmax", limits.vmax);
+    checkPositive("amax", limits.amax);
+    checkPositive("wmax", limits.wmax);
+
+    R0_ = toRotation(rep, x0_.tail(k));
+    if (rep == Representation::Quaternion) x0_.tail(4) = toParameters(rep, R0_, nullptr);
+    const OrientationParams th0 = x0_.tail(k);
+    xf_.tail(k) = alias(rep, xf_.tail(k), th0);
+    if (rep == Representation::Quaternion) {
+        // Normalized, and the short way round: q_f·q_i ≥ 0.
+        const OrientationParams qf = toParameters(rep, toRotation(rep, xf_.tail(4)), &th0);
+        xf_.tail(4) = qf;
+    }
+    R1_ = toRotation(rep, xf_.tail(k));
+    const Vector3d r01 = logRotation(R0_.transpose() * R1_);  // u·φ in the start frame
+    angle_ = r01.norm();
+    if (angle_ > 1e-15) axis_W_ = R0_ * (r01 / angle_);
+
+    // Duration: the largest of the three bounds.
+    const double dp = (xf_.head<3>() - x0_.head<3>()).norm();
+    const double T_v = 1.5 * dp / limits.vmax;
+    const double T_a = std::sqrt(6.0 * dp / limits.amax);
+    // Peak of 6τ(1−τ)|w(s(τ))| over τ: dense samples, then golden-section refinement.
+    auto rate = [&](double tau) {
+        const TimeScaling ts = cubicTimeScaling(tau);
+        return ts.ds * angularRate(ts.s).norm();
+    };
+    double best_tau = 0.5, best = rate(0.5);
+    constexpr int kSamples = 200;
+    for (int i = 1; i < kSamples; ++i) {
+        const double tau = static_cast<double>(i) / kSamples;
+        const double r = rate(tau);
+        if (r > best) best = r, best_tau = tau;
+    }
+    double lo = std::max(0.0, best_tau - 1.0 / kSamples);
+    double hi = std::min(1.0, best_tau + 1.0 / kSamples);
+    for (int it = 0; it < 60; ++it) {
+        const double m1 = hi - 0.618033988749895 * (hi - lo);
+        const double m2 = lo + 0.618033988749895 * (hi - lo);
+        (rate(m1) < rate(m2)) ? lo = m1 : hi = m2;
+    }
+    best = std::max(best, rate(0.5 * (lo + hi)));
+    const double T_w = best / limits.wmax;
+
+    T_ = std::max({T_v, T_a, T_w});
+    if (T_ <= 0.0) {
+        binding_ = BindingLimit::None;
+        T_ = 0.0;
+    } else if (T_ == T_v) {
+        binding_ = BindingLimit::LinearVelocity;
+    } else if (T_ == T_a) {
+        binding_ = BindingLimit::LinearAcceleration;
+    } else {
+        binding_ = BindingLimit::AngularVelocity;
+    }
+}
+
+OrientationParams OperationalSpline::paramsAt(double s) const {
+    const int k = parameterCount(rep_);
+    return x0_.tail(k) + s * (xf_.tail(k) - x0_.tail(k));
+}
+
+Matrix3d OperationalSpline::orientationAt(double s) const {
+    switch (rep_) {
+        case Representation::Quaternion:
+            // q_n = q_i ⊗ (cos(φ_n/2), u sin(φ_n/2)): R_n = R_i Rot(u, s φ).
+            return expRotation(s * angle_ * axis_W_) * R0_;
+        case Representation::DirectionCosines:
+            return orthonormalize(R0_ + s * (R1_ - R0_));
+        default:
+            return toRotation(rep_, paramsAt(s));
+    }
+}
+
+Vector3d OperationalSpline::angularRate(double s) const {
+    switch (rep_) {
+        case Representation::Quaternion:
+            return angle_ * axis_W_;
+        case Representation::DirectionCosines: {
+            // ω/ṡ = vee(dR/ds Rᵀ), by a central difference of the orthonormalized path.
+            const double h = 1e-6;
+            const double a = std::max(0.0, s - h), b = std::min(1.0, s + h);
+            return logRotation(orientationAt(b) * orientationAt(a).transpose()) / (b - a);
+        }
+        default: {
+            const int k = parameterCount(rep_);
+            const OrientationParams d = xf_.tail(k) - x0_.tail(k);
+            return orientationEplus(rep_, paramsAt(s)) * d;
+        }
+    }
+}
+
+OperationalSample OperationalSpline::evaluate(double t) const {
+    const int k = parameterCount(rep_);
+    const double tau = T_ > 0 ? (t - t0_) / T_ : 1.0;
+    const TimeScaling ts = cubicTimeScaling(tau);
+    const double sd = T_ > 0 ? ts.ds / T_ : 0.0;           // ṡ
+    const double sdd = T_ > 0 ? ts.dds / (T_ * T_) : 0.0;  // s̈
+    const Vector3d dp = xf_.head<3>() - x0_.head<3>();
+
+    OperationalSample out;
+    out.p = x0_.head<3>() + ts.s * dp;
+    out.R = orientationAt(ts.s);
+    const Vector3d v = sd * dp;
+    const Vector3d w_s = angularRate(ts.s);
+    const Vector3d w = sd * w_s;
+    out.accel = sdd * dp;
+    // ω̇ = (dw/ds) ṡ² + w s̈; dw/ds is zero for slerp (fixed axis, constant rate).
+    Vector3d dw_ds = Vector3d::Zero();
+    if (rep_ != Representation::Quaternion && sd != 0.0) {
+        const double h = 1e-5;
+        const double a = std::max(0.0, ts.s - h), b = std::min(1.0, ts.s + h);
+        dw_ds = (angularRate(b) - angularRate(a)) / (b - a);
+    }
+    out.alpha = dw_ds * sd * sd + w_s * sdd;
+
+    out.x.resize(3 + k);
+    out.x.head<3>() = out.p;
+    out.xdot.resize(3 + k);
+    out.xdot.head<3>() = v;
+    switch (rep_) {
+        case Representation::Quaternion: {
+            const OrientationParams q0 = x0_.tail(4);
+            const OrientationParams q = toParameters(rep_, out.R, &q0);
+            out.x.tail(4) = q;
+            out.xdot.tail(4) = orientationE(rep_, q) * w;  // λ̇ = E ω
+            break;
+        }
+        case Representation::DirectionCosines: {
+            const OrientationParams r = toParameters(rep_, out.R, nullptr);
+            out.x.tail(9) = r;
+            out.xdot.tail(9) = orientationE(rep_, r) * w;  // vec(Ṙ) = vec([ω]× R)
+            break;
+        }
+        default:
+            out.x.tail(k) = paramsAt(ts.s);
+            out.xdot.tail(k) = sd * (xf_.tail(k) - x0_.tail(k));
+            break;
+    }
+    out.twist.head<3>() = v;
+    out.twist.tail<3>() = w;
+    return out;
+}
+
+JointSpline::JointSpline(const Eigen::VectorXd& q0, const Eigen::VectorXd& qf,
+                         const Eigen::VectorXd& dqmax, const Eigen::VectorXd& ddqmax, double t0)
+    : q0_(q0), qf_(qf), t0_(t0) {
+    const Eigen::Index n = q0.size();
+    if (qf.size() != n || dqmax.size() != n || ddqmax.size() != n) {
+        throw std::invalid_argument(
+            "JointSpline: q0, qf, dqmax and ddqmax must have the same size");
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+        checkPositive("dqmax", dqmax[i]);
+        checkPositive("ddqmax", ddqmax[i]);
+        const double d = std::abs(qf[i] - q0[i]);
+        const double Tv = 1.5 * d / dqmax[i];
+        const double Ta = std::sqrt(6.0 * d / ddqmax[i]);
+        if (std::max(Tv, Ta) > T_) {
+            T_ = std::max(Tv, Ta);
+            binding_joint_ = static_cast<int>(i);
+            binding_speed_ = Tv >= Ta;
+        }
+    }
+}
+
+JointSpline::Sample JointSpline::evaluate(double t) const {
+    const double tau = T_ > 0 ? (t - t0_) / T_ : 1.0;
+    const TimeScaling ts = cubicTimeScaling(tau);
+    const Eigen::VectorXd d = qf_ - q0_;
+    Sample out;
+    out.q = q0_ + ts.s * d;
+    out.dq = T_ > 0 ? Eigen::VectorXd(d * (ts.ds / T_)) : Eigen::VectorXd::Zero(d.size());
+    out.ddq = T_ > 0 ? Eigen::VectorXd(d * (ts.dds / (T_ * T_))) : Eigen::VectorXd::Zero(d.size());
+    return out;
+}
+
+}  // namespace osclab

@@ -1,0 +1,116 @@
+#pragma once
+// Cubic splines with zero end velocities, in operational space and in joint space. Immutable
+// values evaluated at any time t: before the start they hold the start, after the end the goal;
+// no step counters, so a variable-step integrator may evaluate them at trial times.
+//
+// Time scaling: τ = (t − t0)/T ∈ [0, 1], s(τ) = 3τ² − 2τ³, ṡ = 6τ(1 − τ)/T, s̈ = (6 − 12τ)/T².
+// Peak ṡ = 1.5/T at τ = ½, peak |s̈| = 6/T² at the ends. Formulas: docs/orientation.md.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "trajectory/Orientation.h"
+
+namespace osclab {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+/// Cartesian limits: linear speed (m/s), linear acceleration (m/s²), angular speed (rad/s).
+struct MotionLimits {
+    double vmax = 0.3;
+    double amax = 1.0;
+    double wmax = M_PI / 3;
+};
+
+/// Which limit set the duration.
+enum class BindingLimit { None, LinearVelocity, LinearAcceleration, AngularVelocity };
+std::string bindingLimitName(BindingLimit b);  ///< "none", "vmax", "amax", "wmax"
+
+/// The desired motion at one time.
+struct OperationalSample {
+    OperationalVector x;     ///< x_d = [p; θ] in the spline's representation
+    OperationalVector xdot;  ///< ẋ_d = [v; θ̇] = E [v; ω]
+    Vector6d twist;          ///< [v_d; ω_d] = E⁺ ẋ_d (base frame)
+    Eigen::Vector3d accel;   ///< desired linear acceleration a_d
+    Eigen::Vector3d alpha;   ///< desired angular acceleration ω̇_d
+    Eigen::Vector3d p;       ///< desired position
+    Eigen::Matrix3d R;       ///< desired orientation
+};
+
+/// How the orientation is interpolated, from the representation:
+///  - Quaternion: slerp along the great circle from q_i to q_f (q_f·q_i ≥ 0), the assignment's
+///    four steps; the angle follows s(τ) about a fixed axis;
+///  - Euler angles, roll-pitch-yaw, rotation vector: linear in the parameters, the goal aliased to
+///    the equivalent closest to the start (359° → 1° is a 2° move);
+///  - direction cosines: linear in the 9 entries, re-orthonormalized by SVD.
+/// Axis-angle is an input form: convert it (to a quaternion) before planning.
+class OperationalSpline {
+  public:
+    /// From x0 to xf (size 3 + k) starting at t0. Duration: the smallest T with
+    ///   T ≥ 1.5|Δp|/vmax,  T ≥ √(6|Δp|/amax),  T ≥ max_τ 6τ(1−τ)|w(s(τ))| / wmax,
+    /// where w(s) = dω/dṡ is the angular rate per unit of s along the orientation path (for slerp
+    /// its norm is the geodesic angle; for linear interpolation |E⁺(θ(s))Δθ|, which is the lab's
+    /// 3|E⁺Δθ|/(2wmax) when E⁺ is constant). Throws std::invalid_argument on bad sizes,
+    /// non-positive limits, or AxisAngle.
+    OperationalSpline(Representation rep, const OperationalVector& x0, const OperationalVector& xf,
+                      const MotionLimits& limits, double t0 = 0.0);
+
+    Representation representation() const { return rep_; }
+    double startTime() const { return t0_; }
+    double duration() const { return T_; }
+    double endTime() const { return t0_ + T_; }
+    BindingLimit binding() const { return binding_; }
+    /// The angle between start and goal orientation (geodesic), rad.
+    double rotationAngle() const { return angle_; }
+    const OperationalVector& start() const { return x0_; }
+    const OperationalVector& goal() const { return xf_; }
+
+    OperationalSample evaluate(double t) const;
+
+  private:
+    Eigen::Matrix3d orientationAt(double s) const;
+    Eigen::Vector3d angularRate(double s) const;  // ω per unit ṡ
+    OrientationParams paramsAt(double s) const;
+
+    Representation rep_;
+    OperationalVector x0_, xf_;  // xf_ aliased to x0_
+    double t0_ = 0.0, T_ = 0.0, angle_ = 0.0;
+    BindingLimit binding_ = BindingLimit::None;
+    // slerp
+    Eigen::Matrix3d R0_, R1_;
+    Eigen::Vector3d axis_W_ = Eigen::Vector3d::UnitZ();  // R_i u
+};
+
+/// Joint-space cubic spline, all joints synchronized: T = max_i max(1.5|Δq_i|/dqmax_i,
+/// √(6|Δq_i|/ddqmax_i)).
+class JointSpline {
+  public:
+    struct Sample {
+        Eigen::VectorXd q, dq, ddq;
+    };
+    /// Throws std::invalid_argument on size mismatch or non-positive limits.
+    JointSpline(const Eigen::VectorXd& q0, const Eigen::VectorXd& qf, const Eigen::VectorXd& dqmax,
+                const Eigen::VectorXd& ddqmax, double t0 = 0.0);
+    double startTime() const { return t0_; }
+    double duration() const { return T_; }
+    double endTime() const { return t0_ + T_; }
+    /// The joint whose limit set the duration (−1 for a zero move) and whether it was its speed.
+    int bindingJoint() const { return binding_joint_; }
+    bool bindingIsSpeed() const { return binding_speed_; }
+    const Eigen::VectorXd& goal() const { return qf_; }
+    Sample evaluate(double t) const;
+
+  private:
+    Eigen::VectorXd q0_, qf_;
+    double t0_ = 0.0, T_ = 0.0;
+    int binding_joint_ = -1;
+    bool binding_speed_ = false;
+};
+
+/// The cubic time scaling at τ (clamped): s, ds/dτ, d²s/dτ² (derivatives zero outside [0, 1]).
+struct TimeScaling {
+    double s, ds, dds;
+};
+TimeScaling cubicTimeScaling(double tau);
+
+}  // namespace osclab

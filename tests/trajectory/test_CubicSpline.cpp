@@ -1,0 +1,233 @@
+// Splines: endpoints and zero end velocities; sampled peaks within their limits with the binding
+// one reached (within 1 %); slerp's unit norm, fixed axis, cubic angle and short way; derivatives
+// against finite differences; evaluation outside the interval.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "trajectory/CubicSpline.h"
+
+namespace osclab {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+OperationalVector pose7(double x, double y, double z, double w, double qx, double qy, double qz) {
+    OperationalVector v(7);
+    v << x, y, z, w, qx, qy, qz;
+    return v;
+}
+
+struct Peaks {
+    double v = 0, a = 0, w = 0;
+};
+
+Peaks samplePeaks(const OperationalSpline& s, int n = 4000) {
+    Peaks p;
+    for (int i = 0; i <= n; ++i) {
+        const OperationalSample x = s.evaluate(s.startTime() + s.duration() * i / n);
+        p.v = std::max(p.v, x.twist.head<3>().norm());
+        p.a = std::max(p.a, x.accel.norm());
+        p.w = std::max(p.w, x.twist.tail<3>().norm());
+    }
+    return p;
+}
+
+// The lab's experiment 1 and 2 motions and random ones, in several representations.
+struct Case {
+    Representation rep;
+    OperationalVector from, to;
+};
+
+std::vector<Case> cases() {
+    const double d = M_PI / 180;
+    std::vector<Case> out;
+    out.push_back({Representation::Quaternion, pose7(.4, .2, .7, .8, 0, .6, 0),
+                   pose7(.9, -.2, -.1, .5, .5, .5, .5)});
+    out.push_back({Representation::Quaternion, pose7(.58, .1501, .43, .7071068, 0, .7071068, 0),
+                   pose7(.41, -.02, .43, .5, .5, -.5, .5)});
+    OperationalVector a(6), b(6);
+    a << .58, .1501, .43, 0, 90 * d, 0;
+    b << .41, -.02, .43, -90 * d, 90 * d, -180 * d;
+    out.push_back({Representation::EulerZYZ, a, b});
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (const Representation rep :
+         {Representation::Quaternion, Representation::EulerZYZ, Representation::EulerZXZ,
+          Representation::RollPitchYaw, Representation::RotationVector,
+          Representation::DirectionCosines}) {
+        for (int i = 0; i < 6; ++i) {
+            const Vector3d p0(u(rng), u(rng), u(rng)),
+                p1 = p0 + 0.3 * Vector3d(u(rng), u(rng), u(rng));
+            Matrix3d R0 = Eigen::AngleAxisd(2 * u(rng), Vector3d(u(rng), u(rng), 1).normalized())
+                              .toRotationMatrix();
+            Matrix3d R1 =
+                Eigen::AngleAxisd(1.2 * u(rng), Vector3d(1, u(rng), u(rng)).normalized()) * R0;
+            const OrientationParams t0 = toParameters(rep, R0);
+            const OrientationParams t1 = toParameters(rep, R1, &t0);
+            if (singularityMeasure(rep, t0) < 0.2 || singularityMeasure(rep, t1) < 0.2) continue;
+            OperationalVector x0(3 + t0.size()), x1(3 + t1.size());
+            x0 << p0, t0;
+            x1 << p1, t1;
+            out.push_back({rep, x0, x1});
+        }
+    }
+    return out;
+}
+
+TEST(OperationalSpline, EndpointsAndZeroEndVelocities) {
+    for (const Case& c : cases()) {
+        const OperationalSpline s(c.rep, c.from, c.to, MotionLimits{}, 1.5);
+        const int k = parameterCount(c.rep);
+        const OperationalSample a = s.evaluate(1.5), b = s.evaluate(s.endTime());
+        EXPECT_LT((a.p - c.from.head<3>()).norm(), 1e-12);
+        EXPECT_LT((b.p - c.to.head<3>()).norm(), 1e-12);
+        EXPECT_LT(Eigen::AngleAxisd(a.R.transpose() * toRotation(c.rep, c.from.tail(k))).angle(),
+                  1e-9);
+        EXPECT_LT(Eigen::AngleAxisd(b.R.transpose() * toRotation(c.rep, c.to.tail(k))).angle(),
+                  1e-9);
+        EXPECT_LT(a.twist.norm(), 1e-12);
+        EXPECT_LT(b.twist.norm(), 1e-12);
+        // Outside the interval: the start before, the goal after, at rest.
+        EXPECT_LT((s.evaluate(-10).p - a.p).norm(), 1e-15);
+        EXPECT_LT((s.evaluate(1e3).p - b.p).norm(), 1e-15);
+        EXPECT_LT(s.evaluate(1e3).twist.norm() + s.evaluate(-10).accel.norm(), 1e-15);
+    }
+}
+
+TEST(OperationalSpline, PeaksWithinLimitsAndBindingLimitReached) {
+    for (const MotionLimits lim : {MotionLimits{}, MotionLimits{0.05, 1.0, 1.0},
+                                   MotionLimits{1.0, 0.05, 2.0}, MotionLimits{1.0, 1.0, 0.2}}) {
+        for (const Case& c : cases()) {
+            const OperationalSpline s(c.rep, c.from, c.to, lim);
+            const Peaks p = samplePeaks(s);
+            EXPECT_LE(p.v, lim.vmax * 1.0001) << representationName(c.rep);
+            EXPECT_LE(p.a, lim.amax * 1.0001) << representationName(c.rep);
+            EXPECT_LE(p.w, lim.wmax * 1.0001) << representationName(c.rep);
+            double reached = 0;
+            switch (s.binding()) {
+                case BindingLimit::LinearVelocity:
+                    reached = p.v / lim.vmax;
+                    break;
+                case BindingLimit::LinearAcceleration:
+                    reached = p.a / lim.amax;
+                    break;
+                case BindingLimit::AngularVelocity:
+                    reached = p.w / lim.wmax;
+                    break;
+                case BindingLimit::None:
+                    reached = 1;
+                    break;
+            }
+            EXPECT_GT(reached, 0.99)
+                << representationName(c.rep) << " " << bindingLimitName(s.binding());
+        }
+    }
+}
+
+TEST(OperationalSpline, VelocitiesAreDerivativesOfThePath) {
+    // v = dp/dt, ω from dR/dt Rᵀ, a = dv/dt, ω̇ = dω/dt, ẋ = dx/dt: central differences in t.
+    const double h = 1e-6;
+    for (const Case& c : cases()) {
+        const OperationalSpline s(c.rep, c.from, c.to, MotionLimits{});
+        for (const double frac : {0.13, 0.37, 0.5, 0.81}) {
+            const double t = s.duration() * frac;
+            const OperationalSample m = s.evaluate(t - h), x = s.evaluate(t), p = s.evaluate(t + h);
+            EXPECT_LT((x.twist.head<3>() - (p.p - m.p) / (2 * h)).norm(), 1e-7);
+            const Vector3d w = logRotation(p.R * m.R.transpose()) / (2 * h);
+            EXPECT_LT((x.twist.tail<3>() - w).norm(), 1e-6) << representationName(c.rep);
+            EXPECT_LT((x.accel - (p.twist.head<3>() - m.twist.head<3>()) / (2 * h)).norm(), 1e-6);
+            // Direction cosines: ω and ω̇ are themselves numerical derivatives of the SVD path.
+            const double alpha_tol = c.rep == Representation::DirectionCosines ? 2e-3 : 1e-4;
+            EXPECT_LT((x.alpha - (p.twist.tail<3>() - m.twist.tail<3>()) / (2 * h)).norm(),
+                      alpha_tol)
+                << representationName(c.rep);
+            if (c.rep != Representation::DirectionCosines) {  // ẋ of the parameters themselves
+                EXPECT_LT((x.xdot - (p.x - m.x) / (2 * h)).norm(), 1e-6)
+                    << representationName(c.rep);
+            }
+        }
+    }
+}
+
+TEST(OperationalSpline, SlerpFollowsTheGreatCircle) {
+    const Case c = cases()[0];
+    const OperationalSpline s(c.rep, c.from, c.to, MotionLimits{});
+    const Matrix3d R0 = toRotation(c.rep, c.from.tail(4));
+    const Vector3d r_total = logRotation(toRotation(c.rep, c.to.tail(4)) * R0.transpose());
+    const double phi = r_total.norm();
+    EXPECT_NEAR(s.rotationAngle(), phi, 1e-12);
+    for (int i = 0; i <= 50; ++i) {
+        const double tau = i / 50.0;
+        const OperationalSample x = s.evaluate(tau * s.duration());
+        EXPECT_NEAR(x.x.tail(4).norm(), 1.0, 1e-12);  // unit quaternion everywhere
+        const Vector3d r = logRotation(x.R * R0.transpose());
+        const double expected = phi * (3 * tau * tau - 2 * tau * tau * tau);  // cubic scaling
+        EXPECT_NEAR(r.norm(), expected, 1e-9);
+        if (r.norm() > 1e-6) {
+            EXPECT_LT((r.normalized() - r_total.normalized()).norm(), 1e-9);  // fixed axis
+        }
+    }
+}
+
+TEST(OperationalSpline, SlerpTakesTheShortWay) {
+    // The goal given as −q: same rotation; the spline must not go the long way round.
+    const OperationalVector from = pose7(0, 0, 0, 1, 0, 0, 0);
+    const double a = 0.3;
+    const OperationalVector to = pose7(0, 0, 0, -std::cos(a / 2), 0, 0, -std::sin(a / 2));
+    const OperationalSpline s(Representation::Quaternion, from, to, MotionLimits{});
+    EXPECT_NEAR(s.rotationAngle(), a, 1e-12);
+    EXPECT_GE(s.goal().tail(4).dot(s.start().tail(4)), 0.0);
+}
+
+TEST(OperationalSpline, EulerAliasingMakesTheShortMove) {
+    const double d = M_PI / 180;
+    OperationalVector a(6), b(6);
+    a << 0, 0, 0, 359 * d, 30 * d, 0;
+    b << 0, 0, 0, 1 * d, 30 * d, 0;
+    const OperationalSpline s(Representation::EulerZYZ, a, b, MotionLimits{});
+    EXPECT_NEAR(s.rotationAngle(), 2 * d, 1e-9);
+    EXPECT_NEAR(s.goal()[3], 361 * d, 1e-12);
+}
+
+TEST(OperationalSpline, ZeroMoveAndBadInput) {
+    const OperationalVector x = pose7(.1, .2, .3, 1, 0, 0, 0);
+    const OperationalSpline s(Representation::Quaternion, x, x, MotionLimits{});
+    EXPECT_EQ(s.duration(), 0.0);
+    EXPECT_EQ(s.binding(), BindingLimit::None);
+    EXPECT_LT(s.evaluate(0.5).twist.norm(), 1e-15);
+    EXPECT_THROW(OperationalSpline(Representation::Quaternion, x, x, MotionLimits{0, 1, 1}),
+                 std::invalid_argument);
+    EXPECT_THROW(OperationalSpline(Representation::EulerZYZ, x, x, MotionLimits{}),
+                 std::invalid_argument);
+}
+
+TEST(JointSpline, LimitsEndpointsAndBinding) {
+    Eigen::VectorXd q0(3), qf(3), dqmax(3), ddqmax(3);
+    q0 << 0, 1, -1;
+    qf << 1, 1, 0.5;
+    dqmax << 1, 1, 0.5;
+    ddqmax << 10, 10, 10;
+    const JointSpline s(q0, qf, dqmax, ddqmax, 2.0);
+    EXPECT_EQ(s.bindingJoint(), 2);  // 1.5·1.5/0.5 = 4.5 s
+    EXPECT_TRUE(s.bindingIsSpeed());
+    EXPECT_NEAR(s.duration(), 4.5, 1e-12);
+    EXPECT_LT((s.evaluate(2.0).q - q0).norm(), 1e-15);
+    EXPECT_LT((s.evaluate(s.endTime()).q - qf).norm(), 1e-12);
+    double peak = 0;
+    for (int i = 0; i <= 1000; ++i) {
+        const JointSpline::Sample x = s.evaluate(2.0 + s.duration() * i / 1000);
+        for (int j = 0; j < 3; ++j) {
+            EXPECT_LE(std::abs(x.dq[j]), dqmax[j] * 1.0001);
+            EXPECT_LE(std::abs(x.ddq[j]), ddqmax[j] * 1.0001);
+        }
+        peak = std::max(peak, std::abs(x.dq[2]));
+    }
+    EXPECT_GT(peak, 0.99 * dqmax[2]);
+    EXPECT_THROW(JointSpline(q0, qf, -dqmax, ddqmax), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace osclab
