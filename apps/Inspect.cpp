@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "CommandLine.h"
 #include "model/ModelFile.h"
 #include "model/OperationalSpace.h"
 #include "model/Plant.h"
@@ -18,11 +19,8 @@
 namespace {
 
 using namespace osclab;
-
-// Bad command-line input: reported in one line, exit code 2.
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+using cli::takeNumbers;
+using cli::UsageError;
 
 struct Options {
     std::string model = defaultModelPath();
@@ -32,28 +30,6 @@ struct Options {
     bool json = false;
     double sbound = kDefaultSbound;
 };
-
-bool parseDouble(const std::string& text, double& out) {
-    if (text.empty()) return false;
-    char* end = nullptr;
-    out = std::strtod(text.c_str(), &end);
-    return end == text.c_str() + text.size();
-}
-
-// Consumes the numbers following a flag (until the next "--" flag that is not a negative number).
-std::vector<double> takeNumbers(int argc, char** argv, int& i, const std::string& flag) {
-    std::vector<double> values;
-    while (i + 1 < argc) {
-        const std::string next = argv[i + 1];
-        if (next.rfind("--", 0) == 0) break;
-        double v = 0.0;
-        if (!parseDouble(next, v)) throw UsageError(flag + ": '" + next + "' is not a number");
-        if (!std::isfinite(v)) throw UsageError(flag + ": '" + next + "' is not finite");
-        values.push_back(v);
-        ++i;
-    }
-    return values;
-}
 
 Options parseOptions(int argc, char** argv) {
     Options o;

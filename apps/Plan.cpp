@@ -7,16 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "CommandLine.h"
 #include "trajectory/CubicSpline.h"
 #include "trajectory/PoseInput.h"
 
 namespace {
 
 using namespace osclab;
-
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+using cli::takeNumbers;
+using cli::UsageError;
 
 struct Options {
     std::vector<double> from, to;
@@ -25,27 +24,6 @@ struct Options {
     MotionLimits limits;
     double rate = 100.0;
 };
-
-bool parseDouble(const std::string& text, double& out) {
-    if (text.empty()) return false;
-    char* end = nullptr;
-    out = std::strtod(text.c_str(), &end);
-    return end == text.c_str() + text.size();
-}
-
-std::vector<double> takeNumbers(int argc, char** argv, int& i, const std::string& flag) {
-    std::vector<double> values;
-    while (i + 1 < argc) {
-        const std::string next = argv[i + 1];
-        if (next.rfind("--", 0) == 0) break;
-        double v = 0.0;
-        if (!parseDouble(next, v)) throw UsageError(flag + ": '" + next + "' is not a number");
-        if (!std::isfinite(v)) throw UsageError(flag + ": '" + next + "' is not finite");
-        values.push_back(v);
-        ++i;
-    }
-    return values;
-}
 
 double takeOne(int argc, char** argv, int& i, const std::string& flag) {
     const std::vector<double> v = takeNumbers(argc, argv, i, flag);

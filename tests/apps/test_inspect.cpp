@@ -1,43 +1,20 @@
 // `osclab inspect` as a user runs it: the JSON has exactly the documented keys and the right
 // numbers; bad input gets one message on stderr, nothing on stdout, and exit code 2.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <set>
 #include <string>
 
-#ifndef OSCLAB_BINARY
-#error "OSCLAB_BINARY must name the osclab executable"
-#endif
+#include "support/RunCommand.h"
 
 namespace {
 
-struct Result {
-    int code;
-    std::string out, err;
-};
+using Result = osclab::testing::CommandResult;
 
-Result run(const std::string& args) {
-    // One file per process: ctest runs tests in parallel.
-    const std::string err_file =
-        ::testing::TempDir() + "osclab_inspect_err_" + std::to_string(getpid()) + ".txt";
-    const std::string cmd = std::string(OSCLAB_BINARY) + " " + args + " 2>" + err_file;
-    Result r{};
-    FILE* p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
-    const int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream e(err_file);
-    r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
-    return r;
-}
+Result run(const std::string& args) { return osclab::testing::runOsclab("" + args); }
 
 // Top-level keys of a JSON object (strings at depth 1 followed by ':').
 std::set<std::string> topLevelKeys(const std::string& json) {

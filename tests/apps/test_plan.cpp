@@ -1,42 +1,20 @@
 // `osclab plan` as a user runs it: CSV with the documented header whose rows meet the limits and
 // end at the goal; bad input gets one line on stderr and exit code 2.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#ifndef OSCLAB_BINARY
-#error "OSCLAB_BINARY must name the osclab executable"
-#endif
+#include "support/RunCommand.h"
 
 namespace {
 
-struct Result {
-    int code;
-    std::string out, err;
-};
+using Result = osclab::testing::CommandResult;
 
-Result run(const std::string& args) {
-    const std::string err_file =
-        ::testing::TempDir() + "osclab_plan_err_" + std::to_string(getpid()) + ".txt";
-    const std::string cmd = std::string(OSCLAB_BINARY) + " plan " + args + " 2>" + err_file;
-    Result r{};
-    FILE* p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
-    const int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream e(err_file);
-    r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
-    return r;
-}
+Result run(const std::string& args) { return osclab::testing::runOsclab("plan " + args); }
 
 std::vector<std::vector<double>> rows(const std::string& csv, std::string& header) {
     std::istringstream in(csv);

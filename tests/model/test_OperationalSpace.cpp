@@ -110,10 +110,8 @@ TEST_P(OpSpaceTest, InverseDynamicsMatchesIndependentNewtonEuler) {
         const VectorXd tau_ref = referenceInverseDynamics(plant_.model(), q, dq, ddq);
         EXPECT_LT(relErr(computeInverseDynamics(plant_, state_, ddq), tau_ref), 1e-12);
         // b and G separately.
-        const VectorXd b_ref =
-            referenceInverseDynamics(plant_.model(), q, dq, VectorXd::Zero(6), {false, true});
-        const VectorXd G_ref =
-            referenceInverseDynamics(plant_.model(), q, VectorXd::Zero(6), VectorXd::Zero(6));
+        const VectorXd b_ref = referenceBias(plant_.model(), q, dq);
+        const VectorXd G_ref = referenceGravity(plant_.model(), q);
         EXPECT_LT(relErr(d_.b, b_ref), 1e-12);
         EXPECT_LT(relErr(d_.G, G_ref), 1e-12);
     }
@@ -167,10 +165,8 @@ TEST_P(OpSpaceTest, LambdaMuPMatchExplicitFormulas) {
         compute(q, dq);
         // Explicit: from the independent M, b, G and explicit inverses.
         const MatrixXd M = referenceMassMatrix(plant_.model(), q);
-        const VectorXd b =
-            referenceInverseDynamics(plant_.model(), q, dq, VectorXd::Zero(6), {false, true});
-        const VectorXd G =
-            referenceInverseDynamics(plant_.model(), q, VectorXd::Zero(6), VectorXd::Zero(6));
+        const VectorXd b = referenceBias(plant_.model(), q, dq);
+        const VectorXd G = referenceGravity(plant_.model(), q);
         const MatrixXd Minv = M.inverse();
         const MatrixXd Lambda = (d_.J * Minv * d_.J.transpose()).inverse();
         const MatrixXd Jbar = Minv * d_.J.transpose() * Lambda;

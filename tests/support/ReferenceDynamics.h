@@ -78,6 +78,19 @@ inline Eigen::VectorXd referenceInverseDynamics(const RobotModel& model, const E
     return tau;
 }
 
+/// b(q, q̇): the reference at q̈ = 0 without gravity.
+inline Eigen::VectorXd referenceBias(const RobotModel& model, const Eigen::VectorXd& q,
+                                     const Eigen::VectorXd& dq) {
+    return referenceInverseDynamics(model, q, dq, Eigen::VectorXd::Zero(model.dof()),
+                                    {false, true});
+}
+
+/// G(q): the reference at rest.
+inline Eigen::VectorXd referenceGravity(const RobotModel& model, const Eigen::VectorXd& q) {
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.dof());
+    return referenceInverseDynamics(model, q, zero, zero);
+}
+
 /// M by columns of the reference inverse dynamics at q̇ = 0, no gravity.
 inline Eigen::MatrixXd referenceMassMatrix(const RobotModel& model, const Eigen::VectorXd& q,
                                            bool motor_inertia = true) {

@@ -1,0 +1,40 @@
+#pragma once
+// Command-line parsing shared by the osclab subcommands: numbers after a flag, strictly parsed.
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace osclab::cli {
+
+/// Bad command-line input: reported in one line, exit code 2.
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+/// The whole of `text` as a number (strtod syntax).
+inline bool parseDouble(const std::string& text, double& out) {
+    if (text.empty()) return false;
+    char* end = nullptr;
+    out = std::strtod(text.c_str(), &end);
+    return end == text.c_str() + text.size();
+}
+
+/// The numbers following argv[i] up to the next "--flag" (negative numbers are values); advances
+/// i past them. Throws UsageError naming `flag` for a non-number or a non-finite value.
+inline std::vector<double> takeNumbers(int argc, char** argv, int& i, const std::string& flag) {
+    std::vector<double> values;
+    while (i + 1 < argc) {
+        const std::string next = argv[i + 1];
+        if (next.rfind("--", 0) == 0) break;
+        double v = 0.0;
+        if (!parseDouble(next, v)) throw UsageError(flag + ": '" + next + "' is not a number");
+        if (!std::isfinite(v)) throw UsageError(flag + ": '" + next + "' is not finite");
+        values.push_back(v);
+        ++i;
+    }
+    return values;
+}
+
+}  // namespace osclab::cli

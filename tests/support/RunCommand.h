@@ -1,0 +1,42 @@
+#pragma once
+// Running the osclab executable as a user would: stdout, stderr and the exit code.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#ifndef OSCLAB_BINARY
+#error "OSCLAB_BINARY must name the osclab executable"
+#endif
+
+namespace osclab::testing {
+
+struct CommandResult {
+    int code;
+    std::string out, err;
+};
+
+/// Runs `osclab ARGS` (stdin closed) and collects its output. One stderr file per process: ctest
+/// runs tests in parallel.
+inline CommandResult runOsclab(const std::string& args) {
+    const std::string err_file =
+        ::testing::TempDir() + "osclab_err_" + std::to_string(getpid()) + ".txt";
+    const std::string cmd =
+        std::string(OSCLAB_BINARY) + " " + args + " 2>" + err_file + " </dev/null";
+    CommandResult r{};
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
+    const int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream e(err_file);
+    r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+    return r;
+}
+
+}  // namespace osclab::testing
