@@ -26,8 +26,15 @@ add_library(osclab_trajectory
 target_include_directories(osclab_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_trajectory PUBLIC Eigen3::Eigen PRIVATE osclab_warnings)
 
-# osclab_control: control laws (pure here; their Simbody force elements come with the controllers).
+# osclab_control: the control laws (OperationalLaws is pure) and the lab's controllers.
 add_library(osclab_control
+    control/Controllers.cpp
     control/OperationalLaws.cpp
 )
-target_link_libraries(osclab_control PUBLIC osclab_trajectory PRIVATE osclab_warnings)
+target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVATE osclab_warnings)
+
+# osclab_simulation: the driver that owns plant, state, integrator and servo.
+add_library(osclab_simulation
+    simulation/Simulation.cpp
+)
+target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model PRIVATE osclab_warnings)

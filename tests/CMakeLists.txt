@@ -12,11 +12,13 @@ add_executable(osclab_tests
     trajectory/test_CubicSpline.cpp
     trajectory/test_PoseInput.cpp
     control/test_OperationalLaws.cpp
+    simulation/test_Simulation.cpp
     apps/test_inspect.cpp
     apps/test_plan.cpp
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab_control
+    osclab_simulation
     osclab_warnings GTest::gtest_main)
 target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"

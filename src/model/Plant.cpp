@@ -146,13 +146,24 @@ class Plant::Actuator : public Force::Custom::Implementation {
 
     void calcForce(const State& state, Vector_<SpatialVec>&, Vector_<Vec3>&,
                    Vector& mobility) const override {
-        const Vector& tau = commanded(state);
         const bool limit = limitsOn(state);
+        if (source_ != nullptr) {
+            source_->torque(state, continuous_);
+            for (std::size_t i = 0; i < bodies_.size(); ++i) {
+                const double t = continuous_[static_cast<Eigen::Index>(i)];
+                bodies_[i].applyOneMobilityForce(state, MobilizerUIndex(0), limit ? clamp(i, t) : t,
+                                                 mobility);
+            }
+            return;
+        }
+        const Vector& tau = commanded(state);
         for (std::size_t i = 0; i < bodies_.size(); ++i) {
             bodies_[i].applyOneMobilityForce(state, MobilizerUIndex(0),
                                              limit ? clamp(i, tau[int(i)]) : tau[int(i)], mobility);
         }
     }
+    void setSource(const TorqueSource* source) { source_ = source; }
+    void resizeScratch(int n) { continuous_.resize(n); }
     Real calcPotentialEnergy(const State&) const override { return 0; }
 
     double clamp(std::size_t i, double tau) const {
@@ -178,6 +189,8 @@ class Plant::Actuator : public Force::Custom::Implementation {
     std::vector<MobilizedBody> bodies_;
     mutable DiscreteVariableIndex torque_index_;
     mutable DiscreteVariableIndex limit_index_;
+    const TorqueSource* source_ = nullptr;
+    mutable Eigen::VectorXd continuous_;  // scratch for the continuous source
 };
 
 Plant::Plant(RobotModel model)
@@ -243,6 +256,7 @@ Plant::Plant(RobotModel model)
     }
 
     auto* actuator = new Actuator(forces_, model_, joint_bodies_);  // forces_ takes ownership
+    actuator->resizeScratch(n);
     Force::Custom actuator_handle(forces_, actuator);
     actuator_index_ = actuator_handle.getForceIndex();
     actuator_ = actuator;
@@ -305,6 +319,20 @@ Eigen::VectorXd Plant::appliedTorque(const State& state) const {
     }
     return out;
 }
+
+Eigen::VectorXd Plant::clampToLimits(const Eigen::VectorXd& tau, int* clamped) const {
+    checkSize("Plant::clampToLimits", tau.size(), dof());
+    Eigen::VectorXd out(dof());
+    int count = 0;
+    for (int i = 0; i < dof(); ++i) {
+        out[i] = actuator_->clamp(i, tau[i]);
+        count += out[i] != tau[i];
+    }
+    if (clamped != nullptr) *clamped = count;
+    return out;
+}
+
+void Plant::setContinuousSource(const TorqueSource* source) { actuator_->setSource(source); }
 
 void Plant::setFrictionEnabled(State& state, bool on) const {
     forces_.setForceIsDisabled(state, friction_index_, !on);

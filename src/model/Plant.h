@@ -21,6 +21,14 @@
 
 namespace osclab {
 
+/// Joint torques computed from a state realized to Velocity: a controller evaluated continuously,
+/// at every force evaluation of the integrator (see Plant::setContinuousSource).
+class TorqueSource {
+  public:
+    virtual ~TorqueSource() = default;
+    virtual void torque(const SimTK::State& state, Eigen::VectorXd& tau) const = 0;
+};
+
 class Plant {
   public:
     /// Builds the system from a checked model (see ModelFile.h). Throws std::invalid_argument when
@@ -77,6 +85,12 @@ class Plant {
     Eigen::VectorXd commandedTorque(const SimTK::State& state) const;
     /// The torques the actuator applies (commanded, clamped when torque limits are on).
     Eigen::VectorXd appliedTorque(const SimTK::State& state) const;
+    /// Γ clamped to the torque limits; the number of joints clamped in `clamped` when given.
+    Eigen::VectorXd clampToLimits(const Eigen::VectorXd& tau, int* clamped = nullptr) const;
+    /// With a source, the actuator applies clamp(source(state)) at every force evaluation instead
+    /// of the commanded (sampled and held) torque; nullptr restores the held torque. A structural
+    /// change: make it between steps, then reinitialize the integrator.
+    void setContinuousSource(const TorqueSource* source);
 
     /// Plant effects; each off in a new State.
     void setFrictionEnabled(SimTK::State& state, bool on) const;
@@ -105,7 +119,7 @@ class Plant {
     SimTK::ForceIndex friction_index_;
     std::vector<SimTK::ForceIndex> stop_indices_;
     SimTK::ForceIndex actuator_index_;
-    const Actuator* actuator_ = nullptr;  // owned by forces_
+    Actuator* actuator_ = nullptr;  // owned by forces_
 };
 
 }  // namespace osclab

@@ -1,0 +1,326 @@
+#include "control/Controllers.h"
+
+#include <stdexcept>
+
+namespace osclab {
+
+using Eigen::VectorXd;
+
+std::string modeName(ControlMode mode) {
+    switch (mode) {
+        case ControlMode::Float:
+            return "float";
+        case ControlMode::NJHold:
+            return "njhold";
+        case ControlMode::JHold:
+            return "jhold";
+        case ControlMode::NJGoto:
+            return "njgoto";
+        case ControlMode::JGoto:
+            return "jgoto";
+        case ControlMode::NJTrack:
+            return "njtrack";
+        case ControlMode::JTrack:
+            return "jtrack";
+        case ControlMode::NHold:
+            return "nhold";
+        case ControlMode::Hold:
+            return "hold";
+        case ControlMode::NGoto:
+            return "ngoto";
+        case ControlMode::Goto:
+            return "goto";
+        case ControlMode::NTrack:
+            return "ntrack";
+        case ControlMode::Track:
+            return "track";
+    }
+    return "?";
+}
+
+bool isDynamic(ControlMode m) {
+    return m == ControlMode::JHold || m == ControlMode::JGoto || m == ControlMode::JTrack ||
+           m == ControlMode::Hold || m == ControlMode::Goto || m == ControlMode::Track;
+}
+
+bool isOperational(ControlMode m) {
+    return m == ControlMode::NHold || m == ControlMode::Hold || m == ControlMode::NGoto ||
+           m == ControlMode::Goto || m == ControlMode::NTrack || m == ControlMode::Track;
+}
+
+VectorXd LabFallbackPolicy::torque(const ControlInput& in, const Vector6d& F,
+                                   bool& fallback) const {
+    const OpSpaceData& d = in.model;
+    fallback = in.singularity.singular();
+    if (fallback) return d.J.transpose() * F + d.G;
+    return d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+}
+
+OperationalVector currentPose(Representation rep, const OpSpaceData& model,
+                              const OrientationParams* reference) {
+    const OrientationParams theta = toParameters(rep, model.R_WT, reference);
+    OperationalVector x(3 + theta.size());
+    x.head<3>() = model.p_WT;
+    x.tail(theta.size()) = theta;
+    return x;
+}
+
+namespace {
+
+void checkPoseSize(const char* who, const OperationalVector& x, Representation rep) {
+    if (x.size() != 3 + parameterCount(rep)) {
+        throw std::invalid_argument(std::string(who) + ": a " + representationName(rep) +
+                                    " pose has " + std::to_string(3 + parameterCount(rep)) +
+                                    " entries, got " + std::to_string(x.size()));
+    }
+}
+
+class FloatController : public Controller {
+  public:
+    explicit FloatController(int n) : n_(n) {}
+    ControlMode mode() const override { return ControlMode::Float; }
+    VectorXd torque(const ControlInput&) const override { return VectorXd::Zero(n_); }
+    DesiredState desired(double) const override { return {}; }
+
+  private:
+    int n_;
+};
+
+// Joint space: the law shared by hold, goto and track; they differ in q_d, q̇_d, q̈_d.
+class JointController : public Controller {
+  public:
+    JointController(ControlMode mode, Gains gains) : mode_(mode), gains_(gains) {}
+    ControlMode mode() const override { return mode_; }
+
+    VectorXd torque(const ControlInput& in) const override {
+        const DesiredState ds = desired(in.t);
+        const VectorXd& dq = in.model.dq;
+        VectorXd g_prime = -gains_.kp * (in.q - ds.q) - gains_.kv * (dq - ds.dq);
+        if (!isDynamic(mode_)) return g_prime + in.model.G;
+        g_prime += desiredAcceleration(in.t);
+        return in.model.M * g_prime + in.model.b + in.model.G;
+    }
+
+  protected:
+    virtual VectorXd desiredAcceleration(double t) const = 0;
+    ControlMode mode_;
+    Gains gains_;
+};
+
+class JointHold : public JointController {
+  public:
+    JointHold(const VectorXd& q, bool dynamic, Gains g)
+        : JointController(dynamic ? ControlMode::JHold : ControlMode::NJHold, g), q_(q) {}
+    DesiredState desired(double) const override {
+        DesiredState d;
+        d.q = q_;
+        d.dq = VectorXd::Zero(q_.size());
+        return d;
+    }
+
+  private:
+    VectorXd desiredAcceleration(double) const override { return VectorXd::Zero(q_.size()); }
+    VectorXd q_;
+};
+
+// Joint goto: the desired velocity depends on q, so the law is written out here.
+class JointGoto : public Controller {
+  public:
+    JointGoto(const VectorXd& q, bool dynamic, Gains g, double dqmax)
+        : mode_(dynamic ? ControlMode::JGoto : ControlMode::NJGoto),
+          q_(q),
+          gains_(g),
+          dqmax_(dqmax) {}
+    ControlMode mode() const override { return mode_; }
+    VectorXd torque(const ControlInput& in) const override {
+        // q̇_d = −(kp/kv)(q − q_d), scaled uniformly so that max |q̇_d,i| ≤ dqmax (a straight line
+        // in joint space).
+        VectorXd dq_d = -(gains_.kp / gains_.kv) * (in.q - q_);
+        const double peak = dq_d.cwiseAbs().maxCoeff();
+        if (peak > dqmax_) dq_d *= dqmax_ / peak;
+        const VectorXd g_prime = -gains_.kv * (in.model.dq - dq_d);
+        if (!isDynamic(mode_)) return g_prime + in.model.G;
+        return in.model.M * g_prime + in.model.b + in.model.G;
+    }
+    DesiredState desired(double) const override {
+        DesiredState d;
+        d.q = q_;
+        d.dq = VectorXd::Zero(q_.size());
+        return d;
+    }
+
+  private:
+    ControlMode mode_;
+    VectorXd q_;
+    Gains gains_;
+    double dqmax_;
+};
+
+class JointTrack : public JointController {
+  public:
+    JointTrack(const JointSpline& s, bool dynamic, Gains g)
+        : JointController(dynamic ? ControlMode::JTrack : ControlMode::NJTrack, g), spline_(s) {}
+    DesiredState desired(double t) const override {
+        const JointSpline::Sample s = spline_.evaluate(t);
+        DesiredState d;
+        d.q = s.q;
+        d.dq = s.dq;
+        return d;
+    }
+
+  private:
+    VectorXd desiredAcceleration(double t) const override { return spline_.evaluate(t).ddq; }
+    JointSpline spline_;
+};
+
+// Operational space: F from the mode's law, then Γ = Jᵀ F + G or OpDynamics(F).
+class OperationalController : public Controller {
+  public:
+    OperationalController(ControlMode mode, const ControlParameters& p,
+                          std::shared_ptr<const OpDynamicsPolicy> policy)
+        : mode_(mode), params_(p), policy_(std::move(policy)) {
+        if (isDynamic(mode) && !policy_) throw std::invalid_argument("dynamic mode needs a policy");
+    }
+    ControlMode mode() const override { return mode_; }
+
+    VectorXd torque(const ControlInput& in) const override {
+        const Vector6d F = force(in);
+        fallback_ = false;
+        if (!isDynamic(mode_)) return in.model.J.transpose() * F + in.model.G;
+        return policy_->torque(in, F, fallback_);
+    }
+
+  protected:
+    virtual Vector6d force(const ControlInput& in) const = 0;
+    // The tip pose in the representation, aliased to the goal, and its twist [v; ω] = J q̇.
+    OperationalVector pose(const ControlInput& in, const OperationalVector& goal) const {
+        const int k = parameterCount(params_.representation);
+        const OrientationParams ref = goal.tail(k);
+        return currentPose(params_.representation, in.model, &ref);
+    }
+    static Vector6d twist(const ControlInput& in) { return in.model.J * in.model.dq; }
+
+    ControlMode mode_;
+    ControlParameters params_;
+    std::shared_ptr<const OpDynamicsPolicy> policy_;  // shared with the driver, which may swap it
+};
+
+class OperationalHold : public OperationalController {
+  public:
+    OperationalHold(const OperationalVector& x, bool dynamic, const ControlParameters& p,
+                    std::shared_ptr<const OpDynamicsPolicy> policy)
+        : OperationalController(dynamic ? ControlMode::Hold : ControlMode::NHold, p,
+                                std::move(policy)),
+          x_(x) {}
+    DesiredState desired(double) const override {
+        DesiredState d;
+        d.operational = true;
+        d.x = x_;
+        return d;
+    }
+
+  private:
+    Vector6d force(const ControlInput& in) const override {
+        return pdForce(params_.representation, pose(in, x_), twist(in), x_, Vector6d::Zero(),
+                       Vector6d::Zero(), params_.operational_gains);
+    }
+    OperationalVector x_;
+};
+
+class OperationalGoto : public OperationalController {
+  public:
+    OperationalGoto(const OperationalVector& x, bool dynamic, const ControlParameters& p,
+                    std::shared_ptr<const OpDynamicsPolicy> policy)
+        : OperationalController(dynamic ? ControlMode::Goto : ControlMode::NGoto, p,
+                                std::move(policy)),
+          x_(x) {}
+    DesiredState desired(double) const override {
+        DesiredState d;
+        d.operational = true;
+        d.x = x_;
+        return d;
+    }
+
+  private:
+    Vector6d force(const ControlInput& in) const override {
+        return velocitySaturation(params_.representation, pose(in, x_), twist(in), x_,
+                                  params_.operational_gains, params_.limits.vmax,
+                                  params_.limits.wmax)
+            .force;
+    }
+    OperationalVector x_;
+};
+
+class OperationalTrack : public OperationalController {
+  public:
+    OperationalTrack(const OperationalSpline& s, bool dynamic, const ControlParameters& p,
+                     std::shared_ptr<const OpDynamicsPolicy> policy)
+        : OperationalController(dynamic ? ControlMode::Track : ControlMode::NTrack, p,
+                                std::move(policy)),
+          spline_(s) {
+        if (s.representation() != p.representation) {
+            throw std::invalid_argument(
+                "track: the spline's representation (" + representationName(s.representation()) +
+                ") is not the controller's (" + representationName(p.representation) + ")");
+        }
+    }
+    DesiredState desired(double t) const override {
+        const OperationalSample s = spline_.evaluate(t);
+        DesiredState d;
+        d.operational = true;
+        d.x = s.x;
+        d.twist = s.twist;
+        return d;
+    }
+
+  private:
+    Vector6d force(const ControlInput& in) const override {
+        const OperationalSample s = spline_.evaluate(in.t);
+        Vector6d ff = Vector6d::Zero();
+        if (isDynamic(mode_)) ff << s.accel, s.alpha;
+        return pdForce(params_.representation, pose(in, s.x), twist(in), s.x, s.twist, ff,
+                       params_.operational_gains);
+    }
+    OperationalSpline spline_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> makeFloat(int dof) { return std::make_unique<FloatController>(dof); }
+
+std::unique_ptr<Controller> makeJointHold(const VectorXd& q, bool dynamic,
+                                          const ControlParameters& p) {
+    return std::make_unique<JointHold>(q, dynamic, p.joint_gains);
+}
+
+std::unique_ptr<Controller> makeJointGoto(const VectorXd& q, bool dynamic,
+                                          const ControlParameters& p) {
+    return std::make_unique<JointGoto>(q, dynamic, p.joint_gains, p.dqmax);
+}
+
+std::unique_ptr<Controller> makeJointTrack(const JointSpline& s, bool dynamic,
+                                           const ControlParameters& p) {
+    return std::make_unique<JointTrack>(s, dynamic, p.joint_gains);
+}
+
+std::unique_ptr<Controller> makeOperationalHold(const OperationalVector& x, bool dynamic,
+                                                const ControlParameters& p,
+                                                std::shared_ptr<const OpDynamicsPolicy> policy) {
+    checkPoseSize("hold", x, p.representation);
+    return std::make_unique<OperationalHold>(x, dynamic, p, std::move(policy));
+}
+
+std::unique_ptr<Controller> makeOperationalGoto(const OperationalVector& x, bool dynamic,
+                                                const ControlParameters& p,
+                                                std::shared_ptr<const OpDynamicsPolicy> policy) {
+    checkPoseSize("goto", x, p.representation);
+    return std::make_unique<OperationalGoto>(x, dynamic, p, std::move(policy));
+}
+
+std::unique_ptr<Controller> makeOperationalTrack(const OperationalSpline& s, bool dynamic,
+                                                 const ControlParameters& p,
+                                                 std::shared_ptr<const OpDynamicsPolicy> policy) {
+    return std::make_unique<OperationalTrack>(s, dynamic, p, std::move(policy));
+}
+
+}  // namespace osclab

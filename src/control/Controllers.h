@@ -1,0 +1,133 @@
+#pragma once
+// The lab's control modes as immutable controller values: each computes the joint torques Γ from
+// one instant's model quantities (ControlInput), which the servo builds from (t, state) alone.
+//
+//   joint space, non-dynamic   Γ = Γ′ + G,           Γ′ = −kp(q − q_d) − kv(q̇ − q̇_d)
+//   joint space, dynamic       Γ = M Γ′ + b + G,     Γ′ = q̈_d − kp(q − q_d) − kv(q̇ − q̇_d)
+//   operational, non-dynamic   Γ = Jᵀ F + G
+//   operational, dynamic       Γ = OpDynamics(F) = Jᵀ(Λ F + μ + p), or the fallback near a
+//                              singularity (OpDynamicsPolicy)
+// with F from the PD and velocity-saturation laws (OperationalLaws.h).
+
+#include <memory>
+#include <string>
+
+#include "control/OperationalLaws.h"
+#include "model/OperationalSpace.h"
+#include "model/Singularity.h"
+#include "trajectory/CubicSpline.h"
+
+namespace osclab {
+
+enum class ControlMode {
+    Float,
+    NJHold,
+    JHold,
+    NJGoto,
+    JGoto,
+    NJTrack,
+    JTrack,
+    NHold,
+    Hold,
+    NGoto,
+    Goto,
+    NTrack,
+    Track,
+};
+std::string modeName(ControlMode mode);  ///< the shell's command name: "float", "njhold", ...
+bool isDynamic(ControlMode mode);
+bool isOperational(ControlMode mode);
+
+/// Gains, limits and the representation in force (the shell's parameters).
+struct ControlParameters {
+    Gains joint_gains;               ///< kp, kv of the joint-space modes
+    Gains operational_gains;         ///< kp, kv of the operational-space modes
+    MotionLimits limits;             ///< vmax, amax, wmax
+    double dqmax = 1.0;              ///< rad/s, every joint (joint goto / spline)
+    double ddqmax = 2.0;             ///< rad/s², every joint (joint spline)
+    double sbound = kDefaultSbound;  ///< singularity threshold
+    Representation representation = Representation::Quaternion;
+};
+
+/// One instant, as the servo sees it: time, joint state, the model at that state (fast path, all
+/// of it) and the singularity report.
+struct ControlInput {
+    double t;
+    const OpSpaceData& model;  ///< holds q̇ as model.dq
+    const Eigen::VectorXd& q;
+    const SingularityReport& singularity;
+};
+
+/// What OpDynamics does with F. Replaceable: a later study compares policies.
+class OpDynamicsPolicy {
+  public:
+    virtual ~OpDynamicsPolicy() = default;
+    virtual std::string name() const = 0;
+    /// Γ for the operational force F; `fallback` reports whether the non-dynamic law was used.
+    virtual Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F,
+                                   bool& fallback) const = 0;
+};
+
+/// The lab's policy: Γ = Jᵀ(Λ F + μ + p), reverting to Γ = Jᵀ F + G when the singularity flag
+/// (g_singularities) is set.
+class LabFallbackPolicy : public OpDynamicsPolicy {
+  public:
+    std::string name() const override { return "lab-fallback"; }
+    Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F,
+                           bool& fallback) const override;
+};
+
+/// The desired motion a controller is following, for gathering and settling.
+struct DesiredState {
+    bool operational = false;
+    OperationalVector x;  ///< x_d (operational modes)
+    Vector6d twist = Vector6d::Zero();
+    Eigen::VectorXd q, dq;  ///< q_d, q̇_d (joint modes)
+};
+
+class Controller {
+  public:
+    virtual ~Controller() = default;
+    virtual ControlMode mode() const = 0;
+    /// Γ (size n) at this instant.
+    virtual Eigen::VectorXd torque(const ControlInput& in) const = 0;
+    /// The goal and desired motion at time t.
+    virtual DesiredState desired(double t) const = 0;
+    /// Whether the last torque() call used the singularity fallback (dynamic operational modes).
+    bool usedFallback() const { return fallback_; }
+
+  protected:
+    mutable bool fallback_ = false;  // a report, not state of the law
+};
+
+/// The tip pose x = [p; θ] in `rep`, θ aliased to `reference` (size k) when given.
+OperationalVector currentPose(Representation rep, const OpSpaceData& model,
+                              const OrientationParams* reference = nullptr);
+
+// ---- factories (each throws std::invalid_argument on sizes that do not fit) -------------------
+
+std::unique_ptr<Controller> makeFloat(int dof);
+/// njhold / jhold at q_goal.
+std::unique_ptr<Controller> makeJointHold(const Eigen::VectorXd& q_goal, bool dynamic,
+                                          const ControlParameters& params);
+/// njgoto / jgoto: q̇_d = −(kp/kv)(q − q_d) scaled so that no joint exceeds dqmax.
+std::unique_ptr<Controller> makeJointGoto(const Eigen::VectorXd& q_goal, bool dynamic,
+                                          const ControlParameters& params);
+/// njtrack / jtrack along a joint spline.
+std::unique_ptr<Controller> makeJointTrack(const JointSpline& spline, bool dynamic,
+                                           const ControlParameters& params);
+/// nhold / hold at the pose x_goal (in params.representation).
+std::unique_ptr<Controller> makeOperationalHold(const OperationalVector& x_goal, bool dynamic,
+                                                const ControlParameters& params,
+                                                std::shared_ptr<const OpDynamicsPolicy> policy);
+/// ngoto / goto: velocity saturation towards x_goal.
+std::unique_ptr<Controller> makeOperationalGoto(const OperationalVector& x_goal, bool dynamic,
+                                                const ControlParameters& params,
+                                                std::shared_ptr<const OpDynamicsPolicy> policy);
+/// ntrack / track along an operational spline (F with the spline's feed-forward acceleration in
+/// the dynamic mode; without it in the non-dynamic one, where F is applied as a force).
+std::unique_ptr<Controller> makeOperationalTrack(const OperationalSpline& spline, bool dynamic,
+                                                 const ControlParameters& params,
+                                                 std::shared_ptr<const OpDynamicsPolicy> policy);
+
+}  // namespace osclab

@@ -1,0 +1,275 @@
+#include "simulation/Simulation.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace osclab {
+
+using namespace SimTK;
+
+const std::vector<std::string>& integratorNames() {
+    static const std::vector<std::string> names = {
+        "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams"};
+    return names;
+}
+
+namespace {
+
+std::unique_ptr<Integrator> makeIntegrator(const System& system, const std::string& name,
+                                           double accuracy) {
+    if (!(accuracy > 0) || !std::isfinite(accuracy)) {
+        throw std::invalid_argument("integrator accuracy must be positive, got " +
+                                    std::to_string(accuracy));
+    }
+    std::unique_ptr<Integrator> integ;
+    if (name == "rkm")
+        integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
+    else if (name == "rk3")
+        integ = std::make_unique<RungeKutta3Integrator>(system);
+    else if (name == "rk2")
+        integ = std::make_unique<RungeKutta2Integrator>(system);
+    else if (name == "euler")
+        integ = std::make_unique<ExplicitEulerIntegrator>(system);
+    else if (name == "semi-euler2")
+        integ = std::make_unique<SemiExplicitEuler2Integrator>(system);
+    else if (name == "verlet")
+        integ = std::make_unique<VerletIntegrator>(system);
+    else if (name == "cpodes-bdf")
+        integ = std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
+    else if (name == "cpodes-adams")
+        integ = std::make_unique<CPodesIntegrator>(system, CPodes::Adams, CPodes::Functional);
+    else {
+        std::string list;
+        for (const std::string& n : integratorNames()) list += (list.empty() ? "" : ", ") + n;
+        throw std::invalid_argument("unknown integrator '" + name + "' (expected one of: " + list +
+                                    ")");
+    }
+    integ->setAccuracy(accuracy);
+    return integ;
+}
+
+}  // namespace
+
+// Evaluates the active controller at a state: the model quantities (fast path), the singularity
+// report, then the law. Serves both the servo ticks and the continuous mode.
+class Simulation::Servo : public TorqueSource {
+  public:
+    Servo(const Plant& plant, const ControlParameters& params)
+        : plant_(plant),
+          data_(plant),
+          controller_(makeFloat(plant.dof())),
+          sbound_(params.sbound) {}
+
+    void torque(const State& state, Eigen::VectorXd& tau) const override {
+        computeOperationalSpace(plant_, state, data_);
+        const SingularityReport sing = computeSingularities(plant_, state, data_, sbound_);
+        const Eigen::VectorXd q = plant_.q(state);
+        const ControlInput in{state.getTime(), data_, q, sing};
+        tau = controller_->torque(in);
+    }
+
+    // One servo tick: the held torque from (t, state).
+    void sample(State& state) {
+        plant_.system().realize(state, Stage::Velocity);
+        Eigen::VectorXd tau;
+        torque(state, tau);
+        if (plant_.torqueLimitsEnabled(state)) {
+            int clamped = 0;
+            plant_.clampToLimits(tau, &clamped);
+            if (clamped > 0) ++limit_ticks_;
+        }
+        plant_.setCommandedTorque(state, tau);
+    }
+
+    void setController(std::unique_ptr<Controller> c, double sbound) {
+        controller_ = std::move(c);
+        sbound_ = sbound;
+    }
+    const Controller& controller() const { return *controller_; }
+    long limitTicks() const { return limit_ticks_; }
+    bool sampled = true;
+
+  private:
+    const Plant& plant_;
+    mutable OpSpaceData data_;
+    std::unique_ptr<Controller> controller_;
+    double sbound_;
+    long limit_ticks_ = 0;
+};
+
+class Simulation::ServoHandler : public PeriodicEventHandler {
+  public:
+    ServoHandler(Servo& servo, double interval) : PeriodicEventHandler(interval), servo_(servo) {}
+    void handleEvent(State& state, Real, bool& shouldTerminate) const override {
+        shouldTerminate = false;
+        if (servo_.sampled) servo_.sample(state);
+    }
+
+  private:
+    Servo& servo_;
+};
+
+Simulation::Simulation(RobotModel model, SimulationOptions options)
+    : options_(std::move(options)),
+      policy_(std::make_shared<LabFallbackPolicy>()),
+      plant_(std::make_unique<Plant>(std::move(model))) {
+    if (!(options_.servo_rate > 0) || !std::isfinite(options_.servo_rate)) {
+        throw std::invalid_argument("servo rate must be positive");
+    }
+    servo_ = std::make_unique<Servo>(*plant_, params_);
+    servo_->sampled = options_.sampled;
+    handler_ = new ServoHandler(*servo_, 1.0 / options_.servo_rate);
+    plant_->updSystem().addEventHandler(handler_);  // the system takes ownership
+    state_ = plant_->makeState();
+    if (!options_.sampled) plant_->setContinuousSource(servo_.get());
+    integrator_ = makeIntegrator(plant_->system(), options_.integrator, options_.accuracy);
+    restartIntegrator();
+}
+
+Simulation::~Simulation() = default;
+
+const State& Simulation::state() const { return stepper_ ? integrator_->getState() : state_; }
+double Simulation::time() const { return state().getTime(); }
+
+void Simulation::restartIntegrator() {
+    // From state_ (the caller took the integrator's state and changed it): recompute the held
+    // torque and start the integrator over.
+    servo_->sample(state_);
+    stepper_ = std::make_unique<TimeStepper>(plant_->system(), *integrator_);
+    stepper_->setReportAllSignificantStates(false);
+    stepper_->initialize(state_);
+}
+
+void Simulation::setPolicy(std::shared_ptr<const OpDynamicsPolicy> policy) {
+    if (!policy) throw std::invalid_argument("setPolicy: null policy");
+    policy_ = std::move(policy);
+}
+
+void Simulation::setController(std::unique_ptr<Controller> controller) {
+    if (!controller) throw std::invalid_argument("setController: null controller");
+    state_ = integrator_->getState();
+    servo_->setController(std::move(controller), params_.sbound);
+    restartIntegrator();
+}
+
+const Controller& Simulation::controller() const { return servo_->controller(); }
+
+void Simulation::setConfiguration(const Eigen::VectorXd& q) {
+    if (q.size() != plant_->dof() || !q.allFinite()) {
+        throw std::invalid_argument("setConfiguration: expected " + std::to_string(plant_->dof()) +
+                                    " finite joint angles");
+    }
+    state_ = integrator_->getState();
+    plant_->setJointState(state_, q, Eigen::VectorXd::Zero(plant_->dof()));
+    restartIntegrator();
+}
+
+void Simulation::setIntegrator(const std::string& name, double accuracy) {
+    auto integ = makeIntegrator(plant_->system(), name, accuracy);  // throws before changing
+    state_ = integrator_->getState();
+    stepper_.reset();
+    integrator_ = std::move(integ);
+    options_.integrator = name;
+    options_.accuracy = accuracy;
+    restartIntegrator();
+}
+
+void Simulation::setServoRate(double hz) {
+    if (!(hz > 0) || !std::isfinite(hz)) throw std::invalid_argument("servo rate must be positive");
+    state_ = integrator_->getState();
+    handler_->setEventInterval(1.0 / hz);
+    options_.servo_rate = hz;
+    restartIntegrator();
+}
+
+void Simulation::setSampled(bool sampled) {
+    state_ = integrator_->getState();
+    servo_->sampled = sampled;
+    plant_->setContinuousSource(sampled ? nullptr : servo_.get());
+    options_.sampled = sampled;
+    restartIntegrator();
+}
+
+void Simulation::setFriction(bool on) {
+    state_ = integrator_->getState();
+    plant_->setFrictionEnabled(state_, on);
+    restartIntegrator();
+}
+
+void Simulation::setTorqueLimits(bool on) {
+    state_ = integrator_->getState();
+    plant_->setTorqueLimitsEnabled(state_, on);
+    restartIntegrator();
+}
+
+void Simulation::setJointLimits(bool on) {
+    state_ = integrator_->getState();
+    plant_->setJointLimitsEnabled(state_, on);
+    restartIntegrator();
+}
+
+void Simulation::advance(double duration) {
+    if (!(duration >= 0) || !std::isfinite(duration)) {
+        throw std::invalid_argument("advance: duration must be a finite number >= 0");
+    }
+    const double t_end = time() + duration;
+    try {
+        stepper_->stepTo(t_end);
+    } catch (const std::exception& e) {
+        std::ostringstream msg;
+        msg << "integrator " << options_.integrator << " failed at t = " << time()
+            << " s: " << e.what();
+        throw SimulationError(msg.str());
+    }
+}
+
+void Simulation::applyTipImpulse(const Vector6d& impulse) {
+    state_ = integrator_->getState();
+    plant_->system().realize(state_, Stage::Velocity);
+    OpSpaceData d(*plant_);
+    computeOperationalSpace(*plant_, state_, d);
+    const Eigen::VectorXd dq = plant_->dq(state_) + d.M.llt().solve(d.J.transpose() * impulse);
+    plant_->setJointState(state_, plant_->q(state_), dq);
+    restartIntegrator();
+}
+
+const OpSpaceData& Simulation::model() const {
+    if (!scratch_) scratch_ = std::make_unique<OpSpaceData>(*plant_);
+    const State& s = state();
+    plant_->system().realize(s, Stage::Velocity);
+    computeOperationalSpace(*plant_, s, *scratch_);
+    return *scratch_;
+}
+
+SingularityReport Simulation::singularity() const {
+    const OpSpaceData& d = model();
+    return computeSingularities(*plant_, state(), d, params_.sbound);
+}
+
+Eigen::VectorXd Simulation::appliedTorque() const {
+    const State& s = state();
+    if (!options_.sampled) {
+        Eigen::VectorXd tau;
+        plant_->system().realize(s, Stage::Velocity);
+        servo_->torque(s, tau);
+        return plant_->torqueLimitsEnabled(s) ? plant_->clampToLimits(tau) : tau;
+    }
+    return plant_->appliedTorque(s);
+}
+
+long Simulation::torqueLimitTicks() const { return servo_->limitTicks(); }
+
+double Simulation::kineticEnergy() const {
+    const State& s = state();
+    plant_->system().realize(s, Stage::Velocity);
+    const Eigen::VectorXd dq = plant_->dq(s);
+    return plant_->system().calcKineticEnergy(s) + 0.5 * dq.dot(plant_->M_add() * dq);
+}
+
+double Simulation::potentialEnergy() const {
+    const State& s = state();
+    plant_->system().realize(s, Stage::Dynamics);
+    return plant_->system().calcPotentialEnergy(s);
+}
+
+}  // namespace osclab

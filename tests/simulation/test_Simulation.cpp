@@ -1,0 +1,295 @@
+// The simulation driver and the lab's controllers on the Simbody plant: modes reach their goals,
+// goto's speed limits and straight line, track against ntrack on the lab's experiment-1 motion,
+// push rejection, the singularity fallback, the zero-order hold, integrators by name.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "simulation/Simulation.h"
+#include "support/Fixtures.h"
+
+namespace osclab::testing {
+namespace {
+
+using Eigen::VectorXd;
+
+OperationalVector pose7(double x, double y, double z, double w, double a, double b, double c) {
+    OperationalVector v(7);
+    v << x, y, z, w, a, b, c;
+    return v;
+}
+
+const OperationalVector kPoseA = pose7(.4, .2, .7, .8, 0, .6, 0);
+const OperationalVector kPoseB = pose7(.9, -.2, -.1, .5, .5, .5, .5);
+
+VectorXd regularStart() {
+    VectorXd q(6);
+    q << 0.2, -0.6, 0.4, 0.3, 0.9, -0.2;
+    return q;
+}
+
+double positionError(const Simulation& sim, const OperationalVector& goal) {
+    return (sim.model().p_WT - goal.head<3>()).norm();
+}
+
+double orientationError(const Simulation& sim, const OperationalVector& goal) {
+    return rotationError(sim.model().R_WT, toRotation(Representation::Quaternion, goal.tail(4)))
+        .norm();
+}
+
+// The joint configuration at pose A, reached once by a dynamic goto and shared by the tests.
+const VectorXd& configurationAtA() {
+    static const VectorXd qA = [] {
+        Simulation sim(loadModelFile(kitModelPath()));
+        sim.setConfiguration(regularStart());
+        sim.setController(makeOperationalGoto(kPoseA, true, sim.parameters(), sim.policy()));
+        sim.advance(6.0);
+        EXPECT_LT(positionError(sim, kPoseA), 1e-9);
+        return VectorXd(sim.plant().q(sim.state()));
+    }();
+    return qA;
+}
+
+TEST(Simulation, FloatConservesEnergyWithFrictionOff) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    sim.setConfiguration(regularStart());  // at rest, not at equilibrium: it falls
+    const double E0 = sim.kineticEnergy() + sim.potentialEnergy();
+    double drift = 0.0;
+    for (int i = 0; i < 20; ++i) {
+        sim.advance(0.05);
+        drift = std::max(drift, std::abs(sim.kineticEnergy() + sim.potentialEnergy() - E0));
+    }
+    EXPECT_GT(sim.kineticEnergy(), 1.0);  // it really moved
+    EXPECT_LT(drift, 1e-4) << "E0 = " << E0;
+}
+
+// Settling times: the dynamic modes are critically damped in every direction (kp = 400,
+// kv = 40 on a unit mass); the non-dynamic ones apply F as a force on the arm's inertia Λ
+// (10 to 100 kg here), so some directions are lightly damped (ζ ≈ 0.1) and settle slowly.
+struct ModeCase {
+    ControlMode mode;
+    double settle;  // s
+};
+
+class ModesReachGoals : public ::testing::TestWithParam<ModeCase> {};
+
+TEST_P(ModesReachGoals, FromSeededStarts) {
+    const ControlMode mode = GetParam().mode;
+    const bool dynamic = isDynamic(mode);
+    std::mt19937 rng(31);
+    for (int trial = 0; trial < 2; ++trial) {
+        Simulation sim(loadModelFile(kitModelPath()));
+        const VectorXd q0 = regularStart() + randomVector(rng, 6, -0.2, 0.2);
+        sim.setConfiguration(q0);
+        const ControlParameters& p = sim.parameters();
+        // Goal: 8 cm and about 10 degrees away (operational), or the joint equivalent.
+        const OperationalVector x0 = currentPose(p.representation, sim.model());
+        OperationalVector x_goal = x0;
+        x_goal.head<3>() += 0.08 * randomVector(rng, 3, -1, 1).normalized();
+        const Eigen::Matrix3d R_goal =
+            expRotation(0.17 * randomVector(rng, 3, -1, 1).normalized()) * sim.model().R_WT;
+        const OrientationParams th0 = x0.tail(4);
+        x_goal.tail(4) = toParameters(p.representation, R_goal, &th0);
+        const VectorXd q_goal = q0 + randomVector(rng, 6, -0.3, 0.3);
+        switch (mode) {
+            case ControlMode::NJHold:
+            case ControlMode::JHold:
+                sim.setController(makeJointHold(q_goal, dynamic, p));
+                break;
+            case ControlMode::NJGoto:
+            case ControlMode::JGoto:
+                sim.setController(makeJointGoto(q_goal, dynamic, p));
+                break;
+            case ControlMode::NJTrack:
+            case ControlMode::JTrack: {
+                const JointSpline s(q0, q_goal, VectorXd::Constant(6, p.dqmax),
+                                    VectorXd::Constant(6, p.ddqmax), sim.time());
+                sim.setController(makeJointTrack(s, dynamic, p));
+                break;
+            }
+            case ControlMode::NHold:
+            case ControlMode::Hold:
+                sim.setController(makeOperationalHold(x_goal, dynamic, p, sim.policy()));
+                break;
+            case ControlMode::NGoto:
+            case ControlMode::Goto:
+                sim.setController(makeOperationalGoto(x_goal, dynamic, p, sim.policy()));
+                break;
+            case ControlMode::NTrack:
+            case ControlMode::Track: {
+                const OperationalSpline s(p.representation, x0, x_goal, p.limits, sim.time());
+                sim.setController(makeOperationalTrack(s, dynamic, p, sim.policy()));
+                break;
+            }
+            case ControlMode::Float:
+                break;
+        }
+        sim.advance(GetParam().settle);
+        if (isOperational(mode)) {
+            EXPECT_LT(positionError(sim, x_goal), 1e-3) << modeName(mode) << " trial " << trial;
+            EXPECT_LT(orientationError(sim, x_goal), 0.01) << modeName(mode) << " trial " << trial;
+        } else {
+            EXPECT_LT((sim.plant().q(sim.state()) - q_goal).cwiseAbs().maxCoeff(), 1e-3)
+                << modeName(mode) << " trial " << trial;
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Lab, ModesReachGoals,
+    ::testing::Values(ModeCase{ControlMode::JHold, 3}, ModeCase{ControlMode::JGoto, 4},
+                      ModeCase{ControlMode::JTrack, 4}, ModeCase{ControlMode::Hold, 3},
+                      ModeCase{ControlMode::Goto, 4}, ModeCase{ControlMode::Track, 4},
+                      ModeCase{ControlMode::NJHold, 8}, ModeCase{ControlMode::NJGoto, 8},
+                      ModeCase{ControlMode::NJTrack, 8}, ModeCase{ControlMode::NHold, 25},
+                      ModeCase{ControlMode::NGoto, 15}, ModeCase{ControlMode::NTrack, 15}),
+    [](const ::testing::TestParamInfo<ModeCase>& param_info) {
+        return modeName(param_info.param.mode);
+    });
+
+TEST(Simulation, GotoIsStraightAtBoundedSpeedOnExperimentOne) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    sim.setConfiguration(configurationAtA());
+    const ControlParameters& p = sim.parameters();
+    sim.setController(makeOperationalGoto(kPoseB, true, p, sim.policy()));
+    const Eigen::Vector3d a = kPoseA.head<3>(), ab = (kPoseB.head<3>() - a).normalized();
+    double max_v = 0, max_w = 0, max_dev = 0;
+    for (int i = 0; i < 7000; ++i) {
+        sim.advance(0.001);
+        const OpSpaceData& d = sim.model();
+        const Vector6d twist = d.J * d.dq;
+        max_v = std::max(max_v, twist.head<3>().norm());
+        max_w = std::max(max_w, twist.tail<3>().norm());
+        const Eigen::Vector3d r = d.p_WT - a;
+        max_dev = std::max(max_dev, (r - r.dot(ab) * ab).norm());
+    }
+    EXPECT_LE(max_v, p.limits.vmax * 1.02);
+    EXPECT_LE(max_w, p.limits.wmax * 1.02);
+    EXPECT_GT(max_v, p.limits.vmax * 0.98);  // it moved at the limit
+    EXPECT_LT(max_dev, 1e-4);                // bound met: 0.1 mm from the line A-B
+    EXPECT_LT(positionError(sim, kPoseB), 1e-6);
+    EXPECT_LT(orientationError(sim, kPoseB), 1e-6);
+}
+
+double trackRms(bool dynamic) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    sim.setConfiguration(configurationAtA());
+    const ControlParameters& p = sim.parameters();
+    const OperationalSpline s(p.representation, currentPose(p.representation, sim.model()), kPoseB,
+                              p.limits, sim.time());
+    sim.setController(makeOperationalTrack(s, dynamic, p, sim.policy()));
+    double se = 0;
+    int n = 0;
+    while (sim.time() < s.endTime()) {
+        sim.advance(0.001);
+        se += (sim.model().p_WT - s.evaluate(sim.time()).p).squaredNorm();
+        ++n;
+    }
+    return std::sqrt(se / n);
+}
+
+TEST(Simulation, TrackFollowsTenTimesBetterThanNTrackOnExperimentOne) {
+    const double rms_track = trackRms(true), rms_ntrack = trackRms(false);
+    RecordProperty("rms_track_m", std::to_string(rms_track));
+    RecordProperty("rms_ntrack_m", std::to_string(rms_ntrack));
+    EXPECT_LT(rms_track * 10, rms_ntrack) << rms_track << " vs " << rms_ntrack;
+    EXPECT_LT(rms_track, 1e-4);
+}
+
+TEST(Simulation, HoldRejectsAPush) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    sim.setConfiguration(regularStart());
+    const OperationalVector x0 = currentPose(sim.parameters().representation, sim.model());
+    sim.setController(makeOperationalHold(x0, true, sim.parameters(), sim.policy()));
+    sim.advance(0.2);
+    Vector6d impulse;
+    impulse << 4.0, -2.0, 3.0, 0, 0, 0.1;  // N·s, N·m·s
+    sim.applyTipImpulse(impulse);
+    double max_dev = 0;
+    for (int i = 0; i < 200; ++i) {
+        sim.advance(0.01);
+        max_dev = std::max(max_dev, positionError(sim, x0));
+    }
+    EXPECT_GT(max_dev, 0.01);  // the push moved it by more than a centimetre
+    EXPECT_LT(positionError(sim, x0), 1e-3);
+    EXPECT_LT(orientationError(sim, x0), 0.01);
+}
+
+TEST(Simulation, WristSingularityTripsTheFallbackAndStaysFinite) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    VectorXd q = regularStart();
+    q[4] = 0.02;  // |sin q5| < sbound = 0.05
+    sim.setConfiguration(q);
+    const OperationalVector x0 = currentPose(sim.parameters().representation, sim.model());
+    OperationalVector goal = x0;
+    goal.head<3>() += Eigen::Vector3d(0.02, 0, 0);
+    sim.setController(makeOperationalGoto(goal, true, sim.parameters(), sim.policy()));
+    EXPECT_TRUE(sim.singularity().wrist_lock);
+    EXPECT_TRUE(sim.controller().usedFallback());
+    EXPECT_TRUE(sim.appliedTorque().allFinite());
+    sim.advance(0.5);
+    EXPECT_TRUE(sim.appliedTorque().allFinite());
+    EXPECT_TRUE(sim.plant().q(sim.state()).allFinite());
+    // Away from it the dynamic law is used.
+    q[4] = 0.8;
+    sim.setConfiguration(q);
+    sim.setController(makeOperationalHold(currentPose(sim.parameters().representation, sim.model()),
+                                          true, sim.parameters(), sim.policy()));
+    EXPECT_FALSE(sim.controller().usedFallback());
+}
+
+TEST(Simulation, ServoHoldsTheTorqueOverThePeriod) {
+    for (const bool sampled : {true, false}) {
+        SimulationOptions opt;
+        opt.sampled = sampled;
+        Simulation sim(loadModelFile(kitModelPath()), opt);
+        sim.setConfiguration(regularStart());
+        sim.setController(makeJointHold(VectorXd::Zero(6), true, sim.parameters()));
+        sim.advance(0.0103);
+        const VectorXd a = sim.appliedTorque();
+        sim.advance(0.0004);  // same servo period (10 ms to 11 ms)
+        const VectorXd b = sim.appliedTorque();
+        sim.advance(0.0006);  // next period
+        const VectorXd c = sim.appliedTorque();
+        if (sampled) {
+            EXPECT_EQ((a - b).norm(), 0.0);
+            EXPECT_GT((b - c).norm(), 1e-6);
+        } else {
+            EXPECT_GT((a - b).norm(), 1e-6);  // continuous: evaluated at every state
+        }
+    }
+}
+
+TEST(Simulation, IntegratorsByName) {
+    for (const std::string& name : integratorNames()) {
+        SimulationOptions opt;
+        opt.integrator = name;
+        opt.accuracy = 1e-5;
+        Simulation sim(loadModelFile(kitModelPath()), opt);
+        sim.setConfiguration(regularStart());
+        sim.setController(makeJointHold(regularStart(), true, sim.parameters()));
+        sim.advance(0.05);
+        EXPECT_LT((sim.plant().q(sim.state()) - regularStart()).norm(), 1e-3) << name;
+    }
+    EXPECT_THROW(Simulation(loadModelFile(kitModelPath()), SimulationOptions{"rk45"}),
+                 std::invalid_argument);
+}
+
+TEST(Simulation, SameRunTwiceIsIdentical) {
+    auto run = [] {
+        Simulation sim(loadModelFile(kitModelPath()));
+        sim.setConfiguration(regularStart());
+        const OperationalVector x0 = currentPose(sim.parameters().representation, sim.model());
+        OperationalVector goal = x0;
+        goal.head<3>() += Eigen::Vector3d(0.05, 0.02, -0.03);
+        sim.setController(makeOperationalGoto(goal, true, sim.parameters(), sim.policy()));
+        sim.advance(0.3);
+        sim.setController(makeOperationalHold(goal, false, sim.parameters(), sim.policy()));
+        sim.advance(0.2);
+        return VectorXd(sim.plant().q(sim.state()));
+    };
+    EXPECT_EQ(run(), run());
+}
+
+}  // namespace
+}  // namespace osclab::testing
