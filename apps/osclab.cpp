@@ -5,6 +5,8 @@
 
 int runInspect(int argc, char** argv);  // Inspect.cpp
 int runPlan(int argc, char** argv);     // Plan.cpp
+int runShell(int argc, char** argv);    // ShellCommand.cpp
+int runScriptCommand(int argc, char** argv);
 
 namespace {
 
@@ -16,6 +18,9 @@ void usage(std::ostream& out) {
            "          kinematics, dynamics and operational-space model at one state\n"
            "  plan    --from X... --to X... [--orientation NAME] [--vmax V] [--amax A] [--wmax W]\n"
            "          [--rate HZ]: the cubic-spline trajectory as CSV (angles typed in degrees)\n"
+           "  shell   [--model FILE] [--out DIR]: the lab's command shell (type help)\n"
+           "  run     SCRIPT [--out DIR] [--model FILE] [--keep-going]: run a script of shell "
+           "commands\n"
            "  help    this text\n";
 }
 
@@ -29,6 +34,8 @@ int main(int argc, char** argv) {
     const std::string cmd = argv[1];
     if (cmd == "inspect") return runInspect(argc - 2, argv + 2);
     if (cmd == "plan") return runPlan(argc - 2, argv + 2);
+    if (cmd == "shell") return runShell(argc - 2, argv + 2);
+    if (cmd == "run") return runScriptCommand(argc - 2, argv + 2);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
         usage(std::cout);
         return 0;

@@ -4,6 +4,7 @@ add_library(osclab_model
     model/ModelFile.cpp
     model/OperationalSpace.cpp
     model/Plant.cpp
+    model/PumaInverseKinematics.cpp
     model/RealizedInertia.cpp
     model/SerialChainDynamics.cpp
     model/Singularity.cpp
@@ -38,3 +39,9 @@ add_library(osclab_simulation
     simulation/Simulation.cpp
 )
 target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model PRIVATE osclab_warnings)
+
+# osclab_shell: the lab's command shell and gather files.
+add_library(osclab_shell
+    shell/Shell.cpp
+)
+target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warnings)

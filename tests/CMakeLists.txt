@@ -6,6 +6,7 @@ add_executable(osclab_tests
     model/test_ModelFile.cpp
     model/test_OperationalSpace.cpp
     model/test_Plant.cpp
+    model/test_PumaInverseKinematics.cpp
     model/test_RealizedInertia.cpp
     model/test_Singularity.cpp
     trajectory/test_Orientation.cpp
@@ -13,12 +14,13 @@ add_executable(osclab_tests
     trajectory/test_PoseInput.cpp
     control/test_OperationalLaws.cpp
     simulation/test_Simulation.cpp
+    shell/test_Shell.cpp
     apps/test_inspect.cpp
     apps/test_plan.cpp
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab_control
-    osclab_simulation
+    osclab_simulation osclab_shell
     osclab_warnings GTest::gtest_main)
 target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"

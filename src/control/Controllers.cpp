@@ -165,6 +165,7 @@ class JointTrack : public JointController {
         DesiredState d;
         d.q = s.q;
         d.dq = s.dq;
+        d.end_time = spline_.endTime();
         return d;
     }
 
@@ -270,6 +271,7 @@ class OperationalTrack : public OperationalController {
         d.operational = true;
         d.x = s.x;
         d.twist = s.twist;
+        d.end_time = spline_.endTime();
         return d;
     }
 

@@ -82,7 +82,8 @@ struct DesiredState {
     bool operational = false;
     OperationalVector x;  ///< x_d (operational modes)
     Vector6d twist = Vector6d::Zero();
-    Eigen::VectorXd q, dq;  ///< q_d, q̇_d (joint modes)
+    Eigen::VectorXd q, dq;     ///< q_d, q̇_d (joint modes)
+    double end_time = -1e300;  ///< when the desired motion stops (a spline's end)
 };
 
 class Controller {

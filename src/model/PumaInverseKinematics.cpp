@@ -1,0 +1,170 @@
+#include "model/PumaInverseKinematics.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <sstream>
+
+#include "model/Kinematics.h"
+
+namespace osclab {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+namespace {
+
+double wrapPi(double a) {
+    const double r = std::remainder(a, 2 * M_PI);
+    return r <= -M_PI ? r + 2 * M_PI : r;
+}
+
+bool near(double a, double b) { return std::abs(a - b) < 1e-12; }
+
+}  // namespace
+
+std::string IkBranch::name() const {
+    return std::string(shoulder_front ? "front" : "back") + "/" + (elbow_up ? "up" : "down") + "/" +
+           (wrist_positive ? "positive" : "negative");
+}
+
+PumaInverseKinematics::PumaInverseKinematics(const RobotModel& model) : model_(model) {
+    const auto& j = model.joints;
+    const double h = M_PI / 2;
+    const bool ok = model.convention == DhConvention::Modified && j.size() == 6 &&
+                    near(j[0].dh.alpha, 0) && near(j[1].dh.alpha, -h) && near(j[2].dh.alpha, 0) &&
+                    near(j[3].dh.alpha, h) && near(j[4].dh.alpha, -h) && near(j[5].dh.alpha, h) &&
+                    near(j[0].dh.a, 0) && near(j[1].dh.a, 0) && near(j[4].dh.a, 0) &&
+                    near(j[5].dh.a, 0) && near(j[0].dh.d, 0) && near(j[4].dh.d, 0) &&
+                    near(j[5].dh.d, 0);
+    if (!ok) {
+        throw std::invalid_argument(
+            "closed-form inverse kinematics needs the course kit's PUMA geometry (modified DH, "
+            "alpha = 0, -90, 0, 90, -90, 90 deg, spherical wrist); model " +
+            model.name + " does not have it");
+    }
+    for (const Joint& jt : j) {
+        if (!near(jt.dh.theta_offset, 0)) {
+            throw std::invalid_argument("closed-form inverse kinematics: theta offsets must be 0");
+        }
+    }
+    offset_ = j[1].dh.d + j[2].dh.d;
+    a2_ = j[2].dh.a;
+    const double a3 = j[3].dh.a, d4 = j[3].dh.d;
+    L_ = std::hypot(a3, d4);
+    beta_ = std::atan2(-a3, d4);
+    const Eigen::Isometry3d T6(model.tool.T_last_tool);
+    p6_op_ = T6 * model.tool.p_tool_op;
+    R6_op_ = T6.linear();
+}
+
+std::vector<VectorXd> PumaInverseKinematics::solveAll(const Vector3d& p, const Matrix3d& R) const {
+    std::vector<VectorXd> out;
+    const Matrix3d R06 = R * R6_op_.transpose();
+    const Vector3d w = p - R06 * p6_op_;  // wrist centre
+    const double r = std::hypot(w.x(), w.y());
+    if (r < std::abs(offset_)) return out;  // inside the shoulder-offset cylinder
+    const double phi = std::atan2(w.y(), w.x());
+    const double s1 = std::asin(offset_ / r);
+    for (const double q1 : {phi - s1, phi - (M_PI - s1)}) {
+        // The wrist centre in the arm plane: x along x₁, z up.
+        const double wx = std::cos(q1) * w.x() + std::sin(q1) * w.y();
+        const double wz = w.z();
+        // Planar 2-link with angles from the z axis: w = a₂(sin γ₂, cos γ₂) + L(sin γ₃, cos γ₃),
+        // γ₂ = q₂ + π/2, γ₃ = q₂ + q₃ − β, δ = γ₃ − γ₂ = q₃ − β − π/2, cos δ = sin(q₃ − β).
+        const double D = (wx * wx + wz * wz - a2_ * a2_ - L_ * L_) / (2 * a2_ * L_);
+        if (std::abs(D) > 1.0 + 1e-12) continue;
+        const double c = std::asin(std::max(-1.0, std::min(1.0, D)));  // q₃ − β
+        for (const double q3_minus_beta : {c, M_PI - c}) {
+            const double q3 = q3_minus_beta + beta_;
+            const double delta = q3 - beta_ - M_PI / 2;
+            const double A = a2_ + L_ * std::cos(delta), B = L_ * std::sin(delta);
+            const double gamma2 = std::atan2(wx, wz) - std::atan2(B, A);
+            const double q2 = gamma2 - M_PI / 2;
+            // Wrist: R₃₆ = R₀₃ᵀ R₀₆ = RotX(90°) Rz(q₄) Ry(q₅) Rz(q₆).
+            VectorXd q(6);
+            q << q1, q2, q3, 0, 0, 0;
+            const Matrix3d R03 = computeChainPoses(model_, q).link[2].linear();
+            const Matrix3d M =
+                Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX()).inverse() * R03.transpose() * R06;
+            const double s5 = std::hypot(M(0, 2), M(1, 2));
+            for (const double sign : {1.0, -1.0}) {
+                const double q5 = std::atan2(sign * s5, M(2, 2));
+                double q4, q6;
+                if (s5 > 1e-12) {
+                    q4 = std::atan2(sign * M(1, 2), sign * M(0, 2));
+                    q6 = std::atan2(sign * M(2, 1), -sign * M(2, 0));
+                } else {
+                    // q5 = 0 or π: only q4 ± q6 is determined; take q4 = 0.
+                    q4 = 0.0;
+                    q6 = std::atan2(M(1, 0), M(0, 0)) * (M(2, 2) > 0 ? 1 : -1);
+                }
+                VectorXd sol(6);
+                sol << wrapPi(q1), wrapPi(q2), wrapPi(q3), wrapPi(q4), wrapPi(q5), wrapPi(q6);
+                out.push_back(sol);
+            }
+        }
+    }
+    return out;
+}
+
+IkBranch PumaInverseKinematics::branchOf(const VectorXd& q) const {
+    const ChainPoses poses = computeChainPoses(model_, q);
+    const Vector3d w = poses.link[3].translation();  // frame 4 origin: the wrist centre
+    IkBranch b;
+    b.shoulder_front = std::cos(q[0]) * w.x() + std::sin(q[0]) * w.y() >= 0;
+    b.elbow_up = std::cos(q[2] - beta_) >= 0;
+    b.wrist_positive = std::sin(q[4]) >= 0;
+    return b;
+}
+
+VectorXd PumaInverseKinematics::solveNear(const Vector3d& p, const Matrix3d& R,
+                                          const VectorXd& q_current) const {
+    if (q_current.size() != 6) throw std::invalid_argument("solveNear: q has 6 entries");
+    const std::vector<VectorXd> all = solveAll(p, R);
+    if (all.empty()) {
+        const Vector3d w = p - R * R6_op_.transpose() * p6_op_;
+        std::ostringstream msg;
+        msg << "goal out of reach: the wrist centre would be at (" << w.x() << ", " << w.y() << ", "
+            << w.z() << ") m, " << w.norm() << " m from the shoulder; reach is "
+            << std::sqrt(offset_ * offset_ + (a2_ + L_) * (a2_ + L_)) << " m";
+        throw IkError(msg.str());
+    }
+    const IkBranch want = branchOf(q_current);
+    std::string limit_problem;
+    for (const VectorXd& sol : all) {
+        if (!(branchOf(sol) == want)) continue;
+        VectorXd q = sol;
+        bool ok = true;
+        for (int i = 0; i < 6; ++i) {
+            // The equivalent angle closest to the current one that lies within the limits.
+            double best = q[i];
+            double best_d = 1e300;
+            for (int k = -2; k <= 2; ++k) {
+                const double c = sol[i] + 2 * M_PI * k;
+                const Joint& j = model_.joints[i];
+                if (c < j.q_min || c > j.q_max) continue;
+                if (std::abs(c - q_current[i]) < best_d)
+                    best_d = std::abs(c - q_current[i]), best = c;
+            }
+            if (best_d == 1e300) {
+                std::ostringstream msg;
+                msg << "goal outside the joint limits on the current branch (" << want.name()
+                    << "): joint " << i + 1 << " would be " << sol[i] * 180 / M_PI
+                    << " deg, limits " << model_.joints[i].q_min * 180 / M_PI << " to "
+                    << model_.joints[i].q_max * 180 / M_PI << " deg";
+                limit_problem = msg.str();
+                ok = false;
+                break;
+            }
+            q[i] = best;
+        }
+        if (ok) return q;
+    }
+    if (limit_problem.empty()) {
+        limit_problem = "goal has no solution on the current branch (" + want.name() + ")";
+    }
+    throw IkError(limit_problem);
+}
+
+}  // namespace osclab

@@ -1,0 +1,212 @@
+// The command shell: a table of good and bad lines (each bad one with its message, changing
+// nothing), xtrack through IK, gather files complete up to an error, runs reproducible.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "shell/Shell.h"
+#include "support/Fixtures.h"
+
+namespace osclab::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string tempDir(const std::string& name) {
+    const fs::path d =
+        fs::path(::testing::TempDir()) / ("osclab_shell_" + name + "_" + std::to_string(getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d.string();
+}
+
+std::string readAll(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Everything a bad line must leave alone.
+std::string snapshot(const Shell& shell) {
+    std::ostringstream out;
+    const Simulation& sim = shell.simulation();
+    out << modeName(sim.controller().mode()) << " " << sim.time() << " "
+        << sim.plant().q(sim.state()).transpose() << " " << sim.options().integrator;
+    return out.str();
+}
+
+TEST(Shell, GoodLines) {
+    std::ostringstream out;
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("good"));
+    for (const char* line : {"",
+                             "   # a comment",
+                             "help",
+                             "help goto",
+                             "setq 10 -30 20 0 60 0",
+                             "jpos",
+                             "kp 300",
+                             "kv 35 op",
+                             "vmax 0.2",
+                             "wmax 45",
+                             "amax 0.5",
+                             "dqmax 60",
+                             "ddqmax 120",
+                             "sbound 0.02",
+                             "hold",
+                             "wait 0.01",
+                             "orientation euler-zyz",
+                             "xpos",
+                             "robottype quaternion",
+                             "nhold",
+                             "jhold",
+                             "njhold",
+                             "float",
+                             "curtime",
+                             "status",
+                             "torq",
+                             "jvel",
+                             "friction on",
+                             "friction off",
+                             "torqlim on",
+                             "jlimit on",
+                             "integrator rk3 1e-5",
+                             "servo 500",
+                             "reset"}) {
+        try {
+            shell.execute(line);
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << line << ": " << e.what();
+        }
+    }
+    EXPECT_NE(out.str().find("goto X Y Z"), std::string::npos);
+    EXPECT_FALSE(shell.execute("quit"));
+}
+
+struct BadLine {
+    const char* line;
+    const char* message;
+};
+
+class ShellBadLine : public ::testing::TestWithParam<BadLine> {};
+
+TEST_P(ShellBadLine, OneMessageAndNothingChanges) {
+    std::ostringstream out;
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("bad"));
+    shell.execute("setq 10 -30 20 0 60 0");
+    shell.execute("hold");
+    const std::string before = snapshot(shell);
+    try {
+        shell.execute(GetParam().line);
+        FAIL() << "no error for " << GetParam().line;
+    } catch (const ShellError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(GetParam().message), std::string::npos) << msg;
+        EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+    EXPECT_EQ(snapshot(shell), before);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, ShellBadLine,
+    ::testing::Values(BadLine{"frobnicate", "unknown command 'frobnicate'"},
+                      BadLine{"goto .4 .2 .7 1 0 0",
+                              "goto: a quaternion pose is x y z and 4 orientation values"},
+                      BadLine{"goto .4 .2 .7 1 0 0 x", "goto: 'x' is not a number"},
+                      BadLine{"goto .4 .2 nan 1 0 0 0", "goto: 'nan' is not finite"},
+                      BadLine{"goto .4 .2 .7 2 0 0 0", "quaternion has length 2"},
+                      BadLine{"xtrack 3 0 0 1 0 0 0", "xtrack: goal out of reach"},
+                      BadLine{"jgoto 1 2 3", "jgoto: expected 6 joint angles (deg), got 3"},
+                      BadLine{"kp -3", "kp: must be positive"},
+                      BadLine{"kp 100 elbow", "family must be joint or op"},
+                      BadLine{"vmax 0", "vmax: vmax must be positive"},
+                      BadLine{"sbound -1", "sbound: must be >= 0"},
+                      BadLine{"wait -1", "wait: T must be >= 0"},
+                      BadLine{"friction maybe", "friction: expected on or off"},
+                      BadLine{"integrator rk45", "unknown integrator 'rk45'"},
+                      BadLine{"orientation eulr", "unknown orientation representation 'eulr'"},
+                      BadLine{"hold now", "hold: usage: hold"},
+                      BadLine{"load /nonexistent.osc", "cannot read script"},
+                      BadLine{"help frob", "help: unknown command 'frob'"}),
+    [](const ::testing::TestParamInfo<BadLine>& param_info) {
+        return "case" + std::to_string(param_info.index);
+    });
+
+TEST(Shell, XtrackReachesThePoseThroughIk) {
+    std::ostringstream out;
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("xtrack"));
+    shell.execute("setq 10.8 -32.2 23.5 -10.5 82.3 -1.6");
+    shell.execute("xtrack .9 -.2 -.1 .5 .5 .5 .5");
+    shell.execute("settle 1e-4 20");
+    const OpSpaceData& d = shell.simulation().model();
+    EXPECT_LT((d.p_WT - Eigen::Vector3d(.9, -.2, -.1)).norm(), 1e-3);
+    const Eigen::Matrix3d R = Eigen::Quaterniond(.5, .5, .5, .5).toRotationMatrix();
+    EXPECT_LT(rotationError(d.R_WT, R).norm(), 0.01);
+}
+
+std::string writeScript(const std::string& dir, const std::string& text) {
+    const std::string path = dir + "/script.osc";
+    std::ofstream(path) << text;
+    return path;
+}
+
+TEST(Shell, ScriptErrorLeavesACompleteGatherFile) {
+    const std::string dir = tempDir("gather");
+    std::ostringstream out, err;
+    Shell shell(loadModelFile(kitModelPath()), out, dir);
+    const std::string script = writeScript(dir,
+                                           "setq 10 -30 20 0 60 0\n"
+                                           "hold\n"
+                                           "startgather g.csv\n"
+                                           "wait 0.05\n"
+                                           "goto 1 2\n"
+                                           "wait 1\n");
+    EXPECT_EQ(shell.runScript(script, err, false), 1);
+    EXPECT_NE(err.str().find("script.osc:5: goto:"), std::string::npos) << err.str();
+    std::ifstream in(dir + "/g.csv");
+    std::string line;
+    std::getline(in, line);
+    const auto columns = std::count(line.begin(), line.end(), ',') + 1;
+    EXPECT_EQ(columns, static_cast<long>(Gather::columns().size()));
+    int rows = 0;
+    std::string last;
+    while (std::getline(in, line)) {
+        EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns);
+        last = line;
+        ++rows;
+    }
+    EXPECT_EQ(rows, 51);  // t = 0 .. 0.05 at the servo rate, nothing after the error
+    EXPECT_EQ(last.substr(0, 5), "0.05,");
+    EXPECT_TRUE(fs::exists(dir + "/g.csv.json"));
+    // An existing file is not overwritten unless asked.
+    EXPECT_THROW(shell.execute("startgather g.csv"), ShellError);
+    EXPECT_NO_THROW(shell.execute("startgather g.csv 100 overwrite"));
+}
+
+TEST(Shell, SameScriptTwiceGivesIdenticalFiles) {
+    std::string files[2];
+    for (int k = 0; k < 2; ++k) {
+        const std::string dir = tempDir("repeat" + std::to_string(k));
+        std::ostringstream out, err;
+        Shell shell(loadModelFile(kitModelPath()), out, dir);
+        const std::string script = writeScript(dir,
+                                               "setq 10 -30 20 0 60 0\n"
+                                               "startgather run.csv 200\n"
+                                               "ngoto .45 .2 .55 .8 0 .6 0\n"
+                                               "wait 0.3\n"
+                                               "track .5 .15 .5 .8 0 .6 0\n"
+                                               "wait 0.3\n");
+        ASSERT_EQ(shell.runScript(script, err, false), 0) << err.str();
+        shell.execute("stopgather");
+        files[k] = readAll(dir + "/run.csv");
+    }
+    EXPECT_GT(files[0].size(), 1000u);
+    EXPECT_EQ(files[0], files[1]);
+}
+
+}  // namespace
+}  // namespace osclab::testing
