@@ -89,7 +89,9 @@ const std::map<std::string, CommandHelp>& commandTable() {
         {"integrator",
          {"integrator NAME [ACCURACY]",
           "rkm, rk3, rk2, euler, semi-euler2, verlet, cpodes-bdf, cpodes-adams"}},
-        {"servo", {"servo HZ", "servo rate of the sampled controller"}},
+        {"servo",
+         {"servo HZ|continuous",
+          "sample the controller at HZ (zero-order hold), or evaluate it continuously"}},
         {"friction", {"friction on|off", "joint friction in the plant"}},
         {"torqlim", {"torqlim on|off", "actuator torque limits"}},
         {"jlimit", {"jlimit on|off", "joint-limit stops in the plant"}},
@@ -525,8 +527,14 @@ void Shell::command(const std::string& cmd, const std::vector<std::string>& args
         integrator_ = args[0];
         accuracy_ = acc;
     } else if (cmd == "servo") {
-        servo_ = positive("servo rate");
-        s.setServoRate(servo_);
+        expectArgs(1, 1);
+        if (args[0] == "continuous") {
+            s.setSampled(false);
+        } else {
+            servo_ = positive("servo rate");
+            s.setServoRate(servo_);
+            s.setSampled(true);
+        }
     } else if (cmd == "friction") {
         s.setFriction(onOff(cmd, args));
     } else if (cmd == "torqlim") {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <utility>
 
 #include "simulation/Simulation.h"
 #include "support/Fixtures.h"
@@ -166,9 +167,44 @@ TEST(Simulation, GotoIsStraightAtBoundedSpeedOnExperimentOne) {
     EXPECT_LE(max_v, p.limits.vmax * 1.02);
     EXPECT_LE(max_w, p.limits.wmax * 1.02);
     EXPECT_GT(max_v, p.limits.vmax * 0.98);  // it moved at the limit
-    EXPECT_LT(max_dev, 1e-4);                // bound met: 0.1 mm from the line A-B
+    RecordProperty("goto_exp1_max_line_deviation_m", std::to_string(max_dev));
+    EXPECT_LT(max_dev, 1e-4);  // bound met: 0.1 mm from the line A-B
     EXPECT_LT(positionError(sim, kPoseB), 1e-6);
     EXPECT_LT(orientationError(sim, kPoseB), 1e-6);
+}
+
+// Peak linear and angular speed of a (n)goto from the configuration q0 to `goal`.
+std::pair<double, double> gotoPeaks(const VectorXd& q0, const OperationalVector& goal, bool dynamic,
+                                    double duration) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    sim.setConfiguration(q0);
+    sim.setController(makeOperationalGoto(goal, dynamic, sim.parameters(), sim.policy()));
+    double max_v = 0, max_w = 0;
+    for (int i = 0; i < static_cast<int>(duration * 1000); ++i) {
+        sim.advance(0.001);
+        const Vector6d twist = sim.model().J * sim.model().dq;
+        max_v = std::max(max_v, twist.head<3>().norm());
+        max_w = std::max(max_w, twist.tail<3>().norm());
+    }
+    return {max_v, max_w};
+}
+
+TEST(Simulation, NGotoSpeedBounds) {
+    // Non-dynamic control (Γ = Jᵀ F + G) compensates neither Λ nor μ, so the saturated velocity
+    // command is not the velocity obtained. Bounds met: within 2 % on a 0.3 m move; on the
+    // lab's 1.1 m experiment-1 motion the peak is 8.5 % over vmax (0.325 m/s), asserted < 10 %.
+    const ControlParameters p;
+    Simulation probe(loadModelFile(kitModelPath()));
+    probe.setConfiguration(regularStart());
+    OperationalVector goal = currentPose(p.representation, probe.model());
+    goal.head<3>() += 0.3 * Eigen::Vector3d(0.6, -0.48, -0.64);
+    const auto [v_short, w_short] = gotoPeaks(regularStart(), goal, false, 4.0);
+    EXPECT_LE(v_short, p.limits.vmax * 1.02);
+    EXPECT_LE(w_short, p.limits.wmax * 1.02);
+    const auto [v_exp1, w_exp1] = gotoPeaks(configurationAtA(), kPoseB, false, 6.0);
+    RecordProperty("ngoto_exp1_peak_v", std::to_string(v_exp1));
+    EXPECT_LE(v_exp1, p.limits.vmax * 1.10);
+    EXPECT_LE(w_exp1, p.limits.wmax * 1.02);
 }
 
 double trackRms(bool dynamic) {
