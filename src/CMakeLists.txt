@@ -45,3 +45,10 @@ add_library(osclab_shell
     shell/Shell.cpp
 )
 target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warnings)
+
+# osclab_study: the studies (Lab 4) over the shell's scripts and gather files.
+add_library(osclab_study
+    study/GatherFile.cpp
+    study/Lab4Study.cpp
+)
+target_link_libraries(osclab_study PUBLIC osclab_shell PRIVATE osclab_warnings)

@@ -27,3 +27,8 @@ target_compile_definitions(osclab_tests PRIVATE
     $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>)
 add_dependencies(osclab_tests osclab)
 gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60)
+
+# The Lab 4 study runs once for all its checks: one process, registered as one ctest test.
+add_executable(osclab_study_tests study/test_Lab4Study.cpp)
+target_link_libraries(osclab_study_tests PRIVATE osclab_study osclab_warnings GTest::gtest_main)
+add_test(NAME Lab4Study.ReducedStudy COMMAND osclab_study_tests)

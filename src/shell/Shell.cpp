@@ -72,6 +72,8 @@ const std::map<std::string, CommandHelp>& commandTable() {
           "axis-angle"}},
         {"robottype", {"robottype NAME", "alias of orientation"}},
         {"setq", {"setq Q1..Q6", "place the arm at rest at a configuration (deg)"}},
+        {"setx",
+         {"setx X Y Z ORIENTATION..", "place the arm at rest at a pose (IK, current branch)"}},
         {"wait", {"wait T", "advance simulated time by T seconds"}},
         {"settle",
          {"settle [TOL] [TIMEOUT]",
@@ -422,6 +424,17 @@ void Shell::command(const std::string& cmd, const std::vector<std::string>& args
         params_.representation = planningRepresentation(typed_rep_);
     } else if (cmd == "setq") {
         const VectorXd q = jointGoal();
+        s.setConfiguration(q);
+        s.setController(makeFloat(6));
+    } else if (cmd == "setx") {
+        const TypedPose p = typedPose();
+        if (!ik_) throw ShellError("setx: this model has no closed-form inverse kinematics");
+        VectorXd q;
+        try {
+            q = ik_->solveNear(p.p, p.R, s.plant().q(s.state()));
+        } catch (const IkError& e) {
+            throw ShellError(std::string("setx: ") + e.what());
+        }
         s.setConfiguration(q);
         s.setController(makeFloat(6));
     } else if (cmd == "wait") {

@@ -154,6 +154,17 @@ std::string writeScript(const std::string& dir, const std::string& text) {
     return path;
 }
 
+TEST(Shell, SetxPlacesTheArmAtThePose) {
+    std::ostringstream out;
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("setx"));
+    shell.execute("setq 10 -30 20 0 60 0");
+    shell.execute("setx .4 .2 .7 .8 0 .6 0");
+    const OpSpaceData& d = shell.simulation().model();
+    EXPECT_LT((d.p_WT - Eigen::Vector3d(.4, .2, .7)).norm(), 1e-9);
+    EXPECT_LT(d.dq.norm(), 1e-15);
+    EXPECT_THROW(shell.execute("setx 3 0 0 1 0 0 0"), ShellError);
+}
+
 TEST(Shell, ScriptErrorLeavesACompleteGatherFile) {
     const std::string dir = tempDir("gather");
     std::ostringstream out, err;

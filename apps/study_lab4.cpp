@@ -1,0 +1,36 @@
+// study_lab4: the Lab 4 study (both experiments, plots, tables, report). Thin over src/study.
+#include <iostream>
+#include <string>
+
+#include "model/ModelFile.h"
+#include "study/Lab4Study.h"
+
+int main(int argc, char** argv) {
+    osclab::StudyOptions o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--out" && i + 1 < argc) {
+            o.out_dir = argv[++i];
+        } else if (a == "--quick") {
+            o.quick = true;
+        } else {
+            std::cerr << "study_lab4: unknown argument '" << a
+                      << "' (usage: study_lab4 [--out DIR] [--quick])\n";
+            return 2;
+        }
+    }
+    try {
+        const osclab::StudyResult r = osclab::runLab4Study(o, std::cerr);
+        bool all_ok = true;
+        for (const auto& m : r.exp1) all_ok = all_ok && m.ok;
+        for (const auto& m : r.exp2) all_ok = all_ok && m.ok;
+        std::cout << "report: " << r.report_html << " and " << r.report_md << "\n";
+        return all_ok ? 0 : 1;
+    } catch (const osclab::ModelError& e) {
+        std::cerr << "study_lab4: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "study_lab4: " << e.what() << "\n";
+        return 1;
+    }
+}

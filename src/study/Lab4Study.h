@@ -1,0 +1,69 @@
+#pragma once
+// The Lab 4 study: both experiments of the assignment run end to end through the shell's scripts
+// (data/experiments/), analysed from their gather files, plotted with gnuplot, and reported.
+
+#include <iosfwd>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "study/GatherFile.h"
+#include "trajectory/CubicSpline.h"
+
+namespace osclab {
+
+constexpr double kNotReached = std::numeric_limits<double>::quiet_NaN();
+
+/// Experiment 1, one controller: from A to B.
+struct Exp1Metrics {
+    std::string controller;
+    bool ok = false;
+    std::string error;                          ///< why the run failed, when it did
+    double time_to_reach = kNotReached;         ///< s until within 1 mm and 0.01 rad of B for good
+    double peak_v = 0, peak_a = 0, peak_w = 0;  ///< m/s, m/s², rad/s
+    double over_v = 0, over_a = 0, over_w = 0;  ///< fraction of the time above vmax, amax, wmax
+    double max_line_distance = 0;               ///< m from the straight line A-B
+    double rms_error = 0, peak_error = 0;       ///< m, against its own desired trajectory
+    double final_position_error = 0, final_orientation_error = 0;  ///< m, rad
+    double peak_torque = 0;                                        ///< N m, over joints and time
+    double energy = 0;                                             ///< J, ∫ |Γ·q̇| dt
+};
+
+/// Experiment 2, one notation.
+struct Exp2Metrics {
+    std::string notation;
+    bool ok = false;
+    std::string error;
+    double duration = 0;         ///< s, while the desired motion moves
+    double peak_w = 0;           ///< rad/s
+    double angle_travelled = 0;  ///< rad, ∫|ω| dt of the tip
+    double angle_desired = 0;    ///< rad, ∫|ω_d| dt of the desired trajectory
+    double geodesic = 0;         ///< rad between the start and goal orientations
+};
+
+/// Metrics from gather files (pure: the same numbers from the same files).
+Exp1Metrics analyzeExperiment1(const GatherFile& g, const MotionLimits& limits,
+                               const Eigen::Vector3d& p_B, const Eigen::Vector4d& q_B);
+Exp2Metrics analyzeExperiment2(const GatherFile& g);
+/// The largest angle between the two runs' tip orientations at equal times, rad.
+double maxAngularDistance(const GatherFile& a, const GatherFile& b);
+
+struct StudyOptions {
+    std::string out_dir = "out/lab4";
+    bool quick = false;  ///< integrator accuracy 1e-5 instead of 1e-6
+};
+
+struct StudyResult {
+    std::vector<Exp1Metrics> exp1;
+    std::vector<Exp2Metrics> exp2;
+    double exp2_max_distance = 0;
+    std::vector<std::string> plots;  ///< PNG and SVG files written
+    std::string report_md, report_html;
+};
+
+/// Runs the study, writing everything under options.out_dir; one progress line per run on
+/// `progress`. A failed run is reported in the tables and the report, and the others still run.
+/// Throws std::runtime_error when the output cannot be written or gnuplot fails.
+StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress);
+
+}  // namespace osclab

@@ -1,0 +1,185 @@
+// The Lab 4 study, reduced (--quick): invariants on its own tables, the tables recomputed from
+// the gather files by separate code, and the plots valid and not empty.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "model/ModelFile.h"
+#include "study/Lab4Study.h"
+
+namespace osclab {
+namespace {
+
+namespace fs = std::filesystem;
+
+const StudyResult& study() {
+    static const StudyResult r = [] {
+        StudyOptions o;
+        o.out_dir =
+            (fs::path(::testing::TempDir()) / ("lab4_" + std::to_string(getpid()))).string();
+        o.quick = true;
+        std::ostringstream progress;
+        StudyResult res = runLab4Study(o, progress);
+        EXPECT_NE(progress.str().find("[7/7] exp2_euler: done"), std::string::npos)
+            << progress.str();
+        return res;
+    }();
+    return r;
+}
+
+fs::path outDir() { return fs::path(study().report_md).parent_path(); }
+
+const Exp1Metrics& exp1(const std::string& c) {
+    for (const Exp1Metrics& m : study().exp1)
+        if (m.controller == c) return m;
+    throw std::runtime_error("no run " + c);
+}
+
+TEST(Lab4Study, EveryRunCompletesAndReachesB) {
+    ASSERT_EQ(study().exp1.size(), 5u);
+    ASSERT_EQ(study().exp2.size(), 2u);
+    for (const Exp1Metrics& m : study().exp1) {
+        EXPECT_TRUE(m.ok) << m.controller << ": " << m.error;
+        EXPECT_LT(m.final_position_error, 1e-3) << m.controller;
+        EXPECT_LT(m.final_orientation_error, 0.01) << m.controller;
+        EXPECT_FALSE(std::isnan(m.time_to_reach)) << m.controller;
+    }
+    for (const Exp2Metrics& m : study().exp2) EXPECT_TRUE(m.ok) << m.notation << ": " << m.error;
+}
+
+TEST(Lab4Study, DynamicControllersKeepTheLimits) {
+    const MotionLimits lim;
+    for (const char* c : {"goto", "track"}) {
+        EXPECT_NEAR(exp1(c).peak_v, lim.vmax, 0.02 * lim.vmax) << c;
+    }
+    EXPECT_LE(exp1("track").peak_a, lim.amax * 1.001);
+    EXPECT_LT(exp1("track").rms_error * 10, exp1("ntrack").rms_error);
+}
+
+TEST(Lab4Study, QuaternionRunTravelsTheGeodesicAndEulerMore) {
+    const Exp2Metrics& q = study().exp2[0];
+    const Exp2Metrics& e = study().exp2[1];
+    ASSERT_EQ(q.notation, "quaternion");
+    ASSERT_EQ(e.notation, "euler");
+    EXPECT_NEAR(q.angle_desired, q.geodesic, 0.001 * q.geodesic);
+    EXPECT_NEAR(q.angle_travelled, q.geodesic, 0.03 * q.geodesic);
+    EXPECT_GT(e.angle_travelled, e.geodesic * 1.01);
+    EXPECT_GT(study().exp2_max_distance, 0.1);  // the two paths really differ
+}
+
+// Separate, plain code: peak speed and final position from the gather CSV's columns.
+TEST(Lab4Study, TableNumbersRecomputedFromTheCsvMatch) {
+    for (const char* c : {"ngoto", "goto", "ntrack", "track", "xtrack"}) {
+        std::ifstream in(outDir() / "runs" / (std::string("exp1_") + c + ".csv"));
+        std::string line;
+        std::getline(in, line);
+        std::vector<std::string> header;
+        std::stringstream hs(line);
+        for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
+        auto col = [&](const std::string& n) {
+            return static_cast<std::size_t>(std::find(header.begin(), header.end(), n) -
+                                            header.begin());
+        };
+        double peak = 0, x = 0, y = 0, z = 0;
+        while (std::getline(in, line)) {
+            std::vector<double> v;
+            std::stringstream ls(line);
+            for (std::string cell; std::getline(ls, cell, ',');)
+                v.push_back(std::atof(cell.c_str()));
+            peak =
+                std::max(peak, std::sqrt(v[col("vx")] * v[col("vx")] + v[col("vy")] * v[col("vy")] +
+                                         v[col("vz")] * v[col("vz")]));
+            x = v[col("x")], y = v[col("y")], z = v[col("z")];
+        }
+        EXPECT_NEAR(exp1(c).peak_v, peak, 1e-12) << c;
+        EXPECT_NEAR(exp1(c).final_position_error, std::hypot(std::hypot(x - .9, y + .2), z + .1),
+                    1e-12)
+            << c;
+    }
+    // And the written table holds those numbers (4 significant digits).
+    std::ifstream t(outDir() / "exp1_table.csv");
+    std::string line;
+    std::getline(t, line);
+    std::getline(t, line);  // ngoto
+    std::stringstream ls(line);
+    std::vector<std::string> cells;
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    ASSERT_GT(cells.size(), 3u);
+    EXPECT_EQ(cells[0], "ngoto");
+    EXPECT_NEAR(std::atof(cells[2].c_str()), exp1("ngoto").peak_v, 1e-3 * exp1("ngoto").peak_v);
+}
+
+TEST(Lab4Study, PlotsAreValidAndReportsComplete) {
+    EXPECT_EQ(study().plots.size(), 16u);  // 8 figures × PNG and SVG
+    for (const std::string& p : study().plots) {
+        ASSERT_TRUE(fs::exists(p)) << p;
+        EXPECT_GT(fs::file_size(p), 5000u) << p;
+        std::ifstream f(p, std::ios::binary);
+        std::string head(8, '\0');
+        f.read(head.data(), 8);
+        if (p.size() > 4 && p.substr(p.size() - 4) == ".png") {
+            EXPECT_EQ(head, "\x89PNG\r\n\x1a\n") << p;
+        } else {
+            std::stringstream s;
+            s << std::ifstream(p).rdbuf();
+            EXPECT_NE(s.str().find("<svg"), std::string::npos) << p;
+            EXPECT_NE(s.str().find("</svg>"), std::string::npos) << p;
+            EXPECT_NE(s.str().find("<path"), std::string::npos) << p;
+        }
+    }
+    std::stringstream html_stream;
+    html_stream << std::ifstream(study().report_html).rdbuf();
+    const std::string html = html_stream.str();
+    EXPECT_EQ(html.find("<img"), std::string::npos);  // self-contained: inline SVG only
+    std::size_t svgs = 0;
+    for (std::size_t at = html.find("<svg"); at != std::string::npos;
+         at = html.find("<svg", at + 1))
+        ++svgs;
+    EXPECT_EQ(svgs, 8u);
+    EXPECT_NE(html.find("<table>"), std::string::npos);
+    std::stringstream md;
+    md << std::ifstream(study().report_md).rdbuf();
+    EXPECT_NE(md.str().find("## Experiment 2"), std::string::npos);
+    EXPECT_NE(md.str().find("y0 = 0.1501"), std::string::npos);
+}
+
+TEST(Lab4Study, AFailedRunIsReportedAndTheOthersComplete) {
+    // A copy of data/ whose experiment-1 scripts fail at their first line.
+    const fs::path data =
+        fs::path(::testing::TempDir()) / ("lab4_data_" + std::to_string(getpid()));
+    fs::remove_all(data);
+    fs::create_directories(data / "experiments");
+    fs::copy(fs::path(dataDirectory()) / "models", data / "models", fs::copy_options::recursive);
+    for (const auto& e : fs::directory_iterator(fs::path(dataDirectory()) / "experiments")) {
+        const std::string name = e.path().filename().string();
+        std::ofstream out(data / "experiments" / name);
+        if (name.rfind("exp1_", 0) == 0) out << "goto 1 2 3\n";
+        out << std::ifstream(e.path()).rdbuf();
+    }
+    setenv("OSCLAB_DATA", data.c_str(), 1);
+    StudyOptions o;
+    o.out_dir = (data / "out").string();
+    o.quick = true;
+    std::ostringstream progress;
+    const StudyResult r = runLab4Study(o, progress);
+    unsetenv("OSCLAB_DATA");
+    for (const Exp1Metrics& m : r.exp1) {
+        EXPECT_FALSE(m.ok);
+        EXPECT_NE(m.error.find(".osc:1: goto:"), std::string::npos) << m.error;
+    }
+    for (const Exp2Metrics& m : r.exp2) EXPECT_TRUE(m.ok) << m.error;
+    EXPECT_NE(progress.str().find("[1/7] exp1_ngoto: FAILED"), std::string::npos) << progress.str();
+    std::stringstream table, md;
+    table << std::ifstream(data / "out" / "exp1_table.md").rdbuf();
+    md << std::ifstream(r.report_md).rdbuf();
+    EXPECT_NE(table.str().find("FAILED"), std::string::npos);
+    EXPECT_NE(md.str().find("Not every run of experiment 1 completed"), std::string::npos);
+    EXPECT_NE(md.str().find("The quaternion run interpolates by slerp"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace osclab
