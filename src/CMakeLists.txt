@@ -15,8 +15,7 @@ target_compile_definitions(osclab_model PRIVATE
 target_link_libraries(osclab_model
     PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES}
     PRIVATE yaml-cpp osclab_warnings)
-# Found and linked now; the CVODE integrator (a later issue) uses it.
-target_link_libraries(osclab_model PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared)
+
 
 # osclab_trajectory: orientation representations, E and E⁺, splines. Pure Eigen, no Simbody.
 add_library(osclab_trajectory
@@ -35,10 +34,25 @@ add_library(osclab_control
 target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVATE osclab_warnings)
 
 # osclab_simulation: the driver that owns plant, state, integrator and servo.
+# osclab_cvode: CVODE behind one shared library that keeps SUNDIALS 6.4 to itself. Debian's
+# libSimTKmath exports its own, older copy of SUNDIALS' N_Vector API (N_VNew_Serial, ...); with
+# SUNDIALS' shared libraries the dynamic linker binds CVODE's calls to Simbody's copies and CVODE
+# receives vectors of the wrong layout. Linking the static archives here with their symbols
+# hidden (--exclude-libs) and bound locally (-Bsymbolic) keeps both copies apart.
+add_library(osclab_cvode SHARED simulation/CvodeStepper.cpp)
+target_include_directories(osclab_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osclab_cvode
+    PUBLIC ${Simbody_LIBRARIES}
+    PRIVATE SUNDIALS::cvode_static SUNDIALS::sunlinsoldense_static SUNDIALS::sunmatrixdense_static
+            SUNDIALS::sunnonlinsolfixedpoint_static SUNDIALS::nvecserial_static
+            SUNDIALS::generic_static osclab_warnings)
+target_link_options(osclab_cvode PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:-Bsymbolic")
+
 add_library(osclab_simulation
     simulation/Simulation.cpp
 )
-target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model PRIVATE osclab_warnings)
+target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model osclab_cvode
+    PRIVATE osclab_warnings)
 
 # osclab_shell: the lab's command shell and gather files.
 add_library(osclab_shell

@@ -13,6 +13,7 @@ add_executable(osclab_tests
     trajectory/test_CubicSpline.cpp
     trajectory/test_PoseInput.cpp
     control/test_OperationalLaws.cpp
+    simulation/test_CvodeStepper.cpp
     simulation/test_Simulation.cpp
     shell/test_Shell.cpp
     apps/test_inspect.cpp

@@ -90,7 +90,8 @@ const std::map<std::string, CommandHelp>& commandTable() {
         {"stopgather", {"stopgather", "close the gather file"}},
         {"integrator",
          {"integrator NAME [ACCURACY]",
-          "rkm, rk3, rk2, euler, semi-euler2, verlet, cpodes-bdf, cpodes-adams"}},
+          "rkm, rk3, rk2, euler, semi-euler2, verlet, cpodes-bdf, cpodes-adams, cvode-bdf, "
+          "cvode-adams"}},
         {"servo",
          {"servo HZ|continuous",
           "sample the controller at HZ (zero-order hold), or evaluate it continuously"}},

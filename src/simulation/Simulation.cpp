@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "simulation/CvodeStepper.h"
+
 namespace osclab {
 
 using namespace SimTK;
@@ -38,6 +40,8 @@ std::unique_ptr<Integrator> makeIntegrator(const System& system, const std::stri
         integ = std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
     else if (name == "cpodes-adams")
         integ = std::make_unique<CPodesIntegrator>(system, CPodes::Adams, CPodes::Functional);
+    else if (name == "cvode-bdf" || name == "cvode-adams")
+        return nullptr;  // CvodeStepper, made by the caller
     else {
         std::string list;
         for (const std::string& n : integratorNames()) list += (list.empty() ? "" : ", ") + n;
@@ -120,21 +124,34 @@ Simulation::Simulation(RobotModel model, SimulationOptions options)
     servo_->sampled = options_.sampled;
     handler_ = new ServoHandler(*servo_, 1.0 / options_.servo_rate);
     plant_->updSystem().addEventHandler(handler_);  // the system takes ownership
+    applyServoInterval();
     state_ = plant_->makeState();
     if (!options_.sampled) plant_->setContinuousSource(servo_.get());
     integrator_ = makeIntegrator(plant_->system(), options_.integrator, options_.accuracy);
+    if (!integrator_) {
+        cvode_ =
+            std::make_unique<CvodeStepper>(plant_->system(), options_.integrator == "cvode-bdf",
+                                           options_.accuracy, options_.accuracy);
+    }
     restartIntegrator();
 }
 
 Simulation::~Simulation() = default;
 
-const State& Simulation::state() const { return stepper_ ? integrator_->getState() : state_; }
+const State& Simulation::state() const {
+    if (cvode_) return cvode_->state();
+    return stepper_ ? integrator_->getState() : state_;
+}
 double Simulation::time() const { return state().getTime(); }
 
 void Simulation::restartIntegrator() {
     // From state_ (the caller took the integrator's state and changed it): recompute the held
     // torque and start the integrator over.
     servo_->sample(state_);
+    if (cvode_) {
+        cvode_->initialize(state_);
+        return;
+    }
     stepper_ = std::make_unique<TimeStepper>(plant_->system(), *integrator_);
     stepper_->setReportAllSignificantStates(false);
     stepper_->initialize(state_);
@@ -147,7 +164,7 @@ void Simulation::setPolicy(std::shared_ptr<const OpDynamicsPolicy> policy) {
 
 void Simulation::setController(std::unique_ptr<Controller> controller) {
     if (!controller) throw std::invalid_argument("setController: null controller");
-    state_ = integrator_->getState();
+    state_ = state();
     servo_->setController(std::move(controller), params_.sbound);
     restartIntegrator();
 }
@@ -159,51 +176,63 @@ void Simulation::setConfiguration(const Eigen::VectorXd& q) {
         throw std::invalid_argument("setConfiguration: expected " + std::to_string(plant_->dof()) +
                                     " finite joint angles");
     }
-    state_ = integrator_->getState();
+    state_ = state();
     plant_->setJointState(state_, q, Eigen::VectorXd::Zero(plant_->dof()));
     restartIntegrator();
 }
 
 void Simulation::setIntegrator(const std::string& name, double accuracy) {
     auto integ = makeIntegrator(plant_->system(), name, accuracy);  // throws before changing
-    state_ = integrator_->getState();
+    std::unique_ptr<CvodeStepper> cvode;
+    if (!integ)
+        cvode = std::make_unique<CvodeStepper>(plant_->system(), name == "cvode-bdf", accuracy,
+                                               accuracy);
+    state_ = state();
     stepper_.reset();
     integrator_ = std::move(integ);
+    cvode_ = std::move(cvode);
     options_.integrator = name;
     options_.accuracy = accuracy;
     restartIntegrator();
 }
 
+// The servo ticks stop the integrator only when sampling: in continuous mode they would bound
+// every step to the servo period and make the accuracy setting meaningless.
+void Simulation::applyServoInterval() {
+    handler_->setEventInterval(options_.sampled ? 1.0 / options_.servo_rate : 1e30);
+}
+
 void Simulation::setServoRate(double hz) {
     if (!(hz > 0) || !std::isfinite(hz)) throw std::invalid_argument("servo rate must be positive");
-    state_ = integrator_->getState();
-    handler_->setEventInterval(1.0 / hz);
+    state_ = state();
     options_.servo_rate = hz;
+    applyServoInterval();
     restartIntegrator();
 }
 
 void Simulation::setSampled(bool sampled) {
-    state_ = integrator_->getState();
+    state_ = state();
     servo_->sampled = sampled;
     plant_->setContinuousSource(sampled ? nullptr : servo_.get());
     options_.sampled = sampled;
+    applyServoInterval();
     restartIntegrator();
 }
 
 void Simulation::setFriction(bool on) {
-    state_ = integrator_->getState();
+    state_ = state();
     plant_->setFrictionEnabled(state_, on);
     restartIntegrator();
 }
 
 void Simulation::setTorqueLimits(bool on) {
-    state_ = integrator_->getState();
+    state_ = state();
     plant_->setTorqueLimitsEnabled(state_, on);
     restartIntegrator();
 }
 
 void Simulation::setJointLimits(bool on) {
-    state_ = integrator_->getState();
+    state_ = state();
     plant_->setJointLimitsEnabled(state_, on);
     restartIntegrator();
 }
@@ -214,7 +243,22 @@ void Simulation::advance(double duration) {
     }
     const double t_end = time() + duration;
     try {
-        stepper_->stepTo(t_end);
+        if (cvode_) {
+            // Stop at every servo tick (multiples of the period, as the periodic handler does),
+            // sample the controller there and restart CVODE from the new discrete state.
+            const double period = 1.0 / options_.servo_rate;
+            while (time() < t_end - 1e-12) {
+                const double tick = (std::floor(time() / period + 1e-9) + 1.0) * period;
+                cvode_->integrateTo(std::min(t_end, tick));
+                if (options_.sampled && std::abs(time() - tick) < 1e-12) {
+                    state_ = cvode_->state();
+                    servo_->sample(state_);
+                    cvode_->initialize(state_);
+                }
+            }
+        } else {
+            stepper_->stepTo(t_end);
+        }
     } catch (const std::exception& e) {
         std::ostringstream msg;
         msg << "integrator " << options_.integrator << " failed at t = " << time()
@@ -224,7 +268,7 @@ void Simulation::advance(double duration) {
 }
 
 void Simulation::applyTipImpulse(const Vector6d& impulse) {
-    state_ = integrator_->getState();
+    state_ = state();
     plant_->system().realize(state_, Stage::Velocity);
     OpSpaceData d(*plant_);
     computeOperationalSpace(*plant_, state_, d);
@@ -258,6 +302,20 @@ Eigen::VectorXd Simulation::appliedTorque() const {
 }
 
 long Simulation::torqueLimitTicks() const { return servo_->limitTicks(); }
+
+IntegratorStatistics Simulation::integratorStatistics() const {
+    IntegratorStatistics st;
+    if (cvode_) {
+        st.steps = cvode_->statistics().steps;
+        st.evaluations = cvode_->statistics().rhs_evaluations;
+        st.error_test_failures = cvode_->statistics().error_test_failures;
+    } else {
+        st.steps = integrator_->getNumStepsTaken();
+        st.evaluations = integrator_->getNumRealizations();
+        st.error_test_failures = integrator_->getNumErrorTestFailures();
+    }
+    return st;
+}
 
 double Simulation::kineticEnergy() const {
     const State& s = state();

@@ -33,8 +33,16 @@ struct SimulationOptions {
     bool sampled = true;         ///< zero-order hold at the servo rate; false: continuous
 };
 
-/// "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams".
+/// "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams",
+/// "cvode-bdf", "cvode-adams" (SUNDIALS CVODE, CvodeStepper.h; rtol = atol = accuracy).
 const std::vector<std::string>& integratorNames();
+
+/// Work done by the integrator since the simulation started (or the integrator was chosen).
+struct IntegratorStatistics {
+    long steps = 0;
+    long evaluations = 0;  ///< derivative evaluations (realizations to Acceleration)
+    long error_test_failures = 0;
+};
 
 class Simulation {
   public:
@@ -84,6 +92,7 @@ class Simulation {
     /// The torques the actuator applies now, and how many servo ticks had a clamped joint.
     Eigen::VectorXd appliedTorque() const;
     long torqueLimitTicks() const;
+    IntegratorStatistics integratorStatistics() const;
     /// Mechanical energy: kinetic (with the rotors' ½ q̇ᵀ M_add q̇) and potential.
     double kineticEnergy() const;
     double potentialEnergy() const;
@@ -92,6 +101,7 @@ class Simulation {
     class Servo;
     class ServoHandler;
     void restartIntegrator();
+    void applyServoInterval();
 
     SimulationOptions options_;
     ControlParameters params_;
@@ -102,6 +112,7 @@ class Simulation {
     SimTK::State state_;
     std::unique_ptr<SimTK::Integrator> integrator_;
     std::unique_ptr<SimTK::TimeStepper> stepper_;
+    std::unique_ptr<class CvodeStepper> cvode_;  // instead of integrator_ for cvode-*
     mutable std::unique_ptr<OpSpaceData> scratch_;
 };
 

@@ -477,9 +477,8 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
            << fmt(e.angle_travelled * 180 / M_PI) << " deg in all, "
            << fmt(e.angle_travelled / q.angle_travelled, "%.2f")
            << " times the geodesic. At equal times the two orientations differ by up to "
-           << fmt(result.exp2_max_distance * 180 / M_PI)
-           << " deg. Durations: " << fmt(q.duration) << " s and "
-           << fmt(e.duration) << " s; peak angular speeds " << fmt(q.peak_w) << " and "
+           << fmt(result.exp2_max_distance * 180 / M_PI) << " deg. Durations: " << fmt(q.duration)
+           << " s and " << fmt(e.duration) << " s; peak angular speeds " << fmt(q.peak_w) << " and "
            << fmt(e.peak_w)
            << " rad/s. y0 = 0.1501 m, the kit model's y at q = (0, 0, 0, 0, 90°, 0), "
               "as the assignment advises (its 0.135 belongs to another arm model).";

@@ -198,6 +198,32 @@ TEST(Shell, ScriptErrorLeavesACompleteGatherFile) {
     EXPECT_NO_THROW(shell.execute("startgather g.csv 100 overwrite"));
 }
 
+TEST(Shell, IntegratorFailureLeavesAReadableGatherFile) {
+    const std::string dir = tempDir("cvodefail");
+    std::ostringstream out, err;
+    Shell shell(loadModelFile(kitModelPath()), out, dir);
+    const std::string script = writeScript(dir,
+                                           "setq 10 -30 20 0 60 0\n"
+                                           "startgather f.csv\n"
+                                           "wait 0.02\n"
+                                           "integrator cvode-adams 1e-17\n"
+                                           "wait 1\n");
+    EXPECT_EQ(shell.runScript(script, err, false), 1);
+    EXPECT_NE(err.str().find("script.osc:5: integrator cvode-adams failed at t = "),
+              std::string::npos)
+        << err.str();
+    std::ifstream in(dir + "/f.csv");
+    std::string line;
+    std::getline(in, line);
+    const auto columns = std::count(line.begin(), line.end(), ',');
+    int rows = 0;
+    while (std::getline(in, line)) {
+        EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns);
+        ++rows;
+    }
+    EXPECT_GE(rows, 21);  // everything up to t = 0.02 s
+}
+
 TEST(Shell, SameScriptTwiceGivesIdenticalFiles) {
     std::string files[2];
     for (int k = 0; k < 2; ++k) {

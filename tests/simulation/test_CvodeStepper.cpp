@@ -1,0 +1,110 @@
+// CVODE on the Simbody plant: agreement with Runge-Kutta-Merson, convergence, energy
+// conservation, statistics, and a failure reported clearly.
+#include <gtest/gtest.h>
+
+#include "simulation/Simulation.h"
+#include "support/Fixtures.h"
+
+namespace osclab::testing {
+namespace {
+
+using Eigen::VectorXd;
+
+VectorXd start() {
+    VectorXd q(6);
+    q << 0.2, -0.6, 0.4, 0.3, 0.9, -0.2;
+    return q;
+}
+
+// A short controlled run (dynamic goto; sampled at 1 kHz, or continuous): the final (q, q̇).
+VectorXd controlledRun(const std::string& integrator, double accuracy, bool sampled = true) {
+    SimulationOptions opt;
+    opt.integrator = integrator;
+    opt.accuracy = accuracy;
+    opt.sampled = sampled;
+    Simulation sim(loadModelFile(kitModelPath()), opt);
+    sim.setConfiguration(start());
+    OperationalVector goal = currentPose(sim.parameters().representation, sim.model());
+    goal.head<3>() += Eigen::Vector3d(0.05, -0.03, 0.04);
+    sim.setController(makeOperationalGoto(goal, true, sim.parameters(), sim.policy()));
+    sim.advance(0.3);
+    VectorXd x(12);
+    x << sim.plant().q(sim.state()), sim.plant().dq(sim.state());
+    return x;
+}
+
+TEST(CvodeStepper, AgreesWithRungeKuttaMerson) {
+    const VectorXd ref = controlledRun("rkm", 1e-11);
+    for (const std::string name : {"cvode-bdf", "cvode-adams"}) {
+        EXPECT_LT((controlledRun(name, 1e-10) - ref).cwiseAbs().maxCoeff(), 1e-6) << name;
+    }
+}
+
+// The falling arm (float, continuous: the integrator chooses every step) after 1 s.
+VectorXd fallingRun(const std::string& integrator, double accuracy) {
+    SimulationOptions opt;
+    opt.integrator = integrator;
+    opt.accuracy = accuracy;
+    opt.sampled = false;
+    Simulation sim(loadModelFile(kitModelPath()), opt);
+    sim.setConfiguration(start());
+    sim.advance(1.0);
+    VectorXd x(12);
+    x << sim.plant().q(sim.state()), sim.plant().dq(sim.state());
+    return x;
+}
+
+TEST(CvodeStepper, BothConvergeAsTheAccuracyTightens) {
+    const VectorXd ref = fallingRun("rkm", 1e-12);
+    for (const std::string name : {"rkm", "cvode-bdf", "cvode-adams"}) {
+        const double e2 = (fallingRun(name, 1e-2) - ref).norm();
+        const double e5 = (fallingRun(name, 1e-5) - ref).norm();
+        const double e8 = (fallingRun(name, 1e-8) - ref).norm();
+        RecordProperty(name + "_errors",
+                       std::to_string(e2) + " " + std::to_string(e5) + " " + std::to_string(e8));
+        EXPECT_LT(e5, e2) << name;
+        EXPECT_LT(e8, e5) << name;
+        EXPECT_LT(e8, 1e-5) << name;
+    }
+}
+
+TEST(CvodeStepper, FloatConservesEnergyOverFiveSeconds) {
+    for (const std::string name : {"rkm", "cvode-bdf"}) {
+        SimulationOptions opt;
+        opt.integrator = name;
+        opt.accuracy = 1e-8;
+        opt.sampled = false;  // float: no torque to sample, no restarts
+        Simulation sim(loadModelFile(kitModelPath()), opt);
+        sim.setConfiguration(start());
+        const double E0 = sim.kineticEnergy() + sim.potentialEnergy();
+        double drift = 0;
+        for (int i = 0; i < 50; ++i) {
+            sim.advance(0.1);
+            drift = std::max(drift, std::abs(sim.kineticEnergy() + sim.potentialEnergy() - E0));
+        }
+        RecordProperty(name + "_float_drift_relative", std::to_string(drift / std::abs(E0)));
+        EXPECT_LT(drift, 1e-6 * std::abs(E0)) << name << " E0 = " << E0;
+        EXPECT_GT(sim.integratorStatistics().steps, 10) << name;
+        EXPECT_GT(sim.integratorStatistics().evaluations, sim.integratorStatistics().steps) << name;
+    }
+}
+
+TEST(CvodeStepper, FailureIsReportedWithTheTime) {
+    SimulationOptions opt;
+    opt.integrator = "cvode-adams";
+    opt.accuracy = 1e-17;  // below what double precision can deliver
+    Simulation sim(loadModelFile(kitModelPath()), opt);
+    sim.setConfiguration(start());
+    try {
+        sim.advance(0.5);
+        FAIL() << "no failure";
+    } catch (const SimulationError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("integrator cvode-adams failed at t = "), std::string::npos) << msg;
+        EXPECT_NE(msg.find("CV_"), std::string::npos) << msg;  // CVODE's flag name
+    }
+    EXPECT_TRUE(sim.plant().q(sim.state()).allFinite());
+}
+
+}  // namespace
+}  // namespace osclab::testing
