@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -301,6 +302,12 @@ void computeOperationalSpaceWithOperators(const Plant& plant, const State& state
     computeJdotQdotWithOperators(plant, state, d);
     computeJointSpaceDynamicsWithOperators(plant, state, d);
     computeOperationalSpaceTerms(d);
+}
+
+double lambdaCondition(const OpSpaceData& d) {
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(d.Lambda, Eigen::EigenvaluesOnly);
+    const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(5);
+    return lo > 1e-12 * hi ? hi / lo : std::numeric_limits<double>::infinity();
 }
 
 Eigen::VectorXd computeInverseDynamics(const Plant& plant, const State& state,

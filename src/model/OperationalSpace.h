@@ -91,6 +91,10 @@ void computeJointSpaceDynamicsWithOperators(const Plant& plant, const SimTK::Sta
 void computeOperationalSpaceWithOperators(const Plant& plant, const SimTK::State& state,
                                           OpSpaceData& data);
 
+/// The condition number of Λ (ratio of its extreme eigenvalues; ∞ when Λ is singular, as it is
+/// at a singular J where Λ is the pseudo-inverse). From data.Lambda.
+double lambdaCondition(const OpSpaceData& data);
+
 /// Inverse dynamics without friction: τ = M q̈ + b + G. Needs Stage::Velocity.
 Eigen::VectorXd computeInverseDynamics(const Plant& plant, const SimTK::State& state,
                                        const Eigen::VectorXd& ddq);

@@ -163,6 +163,12 @@ class Plant::Actuator : public Force::Custom::Implementation {
         }
     }
     void setSource(const TorqueSource* source) { source_ = source; }
+    // The torque applied at a state realized through Dynamics (the continuous source's value was
+    // computed in calcForce for that same realization).
+    double applied(const State& state, int i) const {
+        const double t = source_ != nullptr ? continuous_[i] : commanded(state)[i];
+        return limitsOn(state) ? clamp(static_cast<std::size_t>(i), t) : t;
+    }
     void resizeScratch(int n) { continuous_.resize(n); }
     Real calcPotentialEnergy(const State&) const override { return 0; }
 
@@ -191,6 +197,49 @@ class Plant::Actuator : public Force::Custom::Implementation {
     mutable DiscreteVariableIndex limit_index_;
     const TorqueSource* source_ = nullptr;
     mutable Eigen::VectorXd continuous_;  // scratch for the continuous source
+};
+
+// Energy flowing in and out of the arm, integrated as two auxiliary states z (so every integrator,
+// CVODE included, integrates them with the motion): z₀ = W = ∫ Γ·q̇ dt (actuators),
+// z₁ = W_f = ∫ −τ_f(q̇)·q̇ dt (friction, ≤ 0, zero while friction is off).
+class EnergyFlowGuts : public Subsystem::Guts {
+  public:
+    EnergyFlowGuts(const Plant& plant, const Plant::Actuator& actuator)
+        : Subsystem::Guts("osclab energy flow", "1.0"), plant_(plant), actuator_(actuator) {}
+    Subsystem::Guts* cloneImpl() const override { return new EnergyFlowGuts(*this); }
+    int realizeSubsystemTopologyImpl(State& state) const override {
+        allocateZ(state, Vector(2, 0.0));
+        return 0;
+    }
+    int realizeSubsystemAccelerationImpl(const State& state) const override {
+        Vector& zdot = updZDot(state);
+        double power = 0.0, friction = 0.0;
+        const bool friction_on = plant_.frictionEnabled(state);
+        for (int i = 0; i < plant_.dof(); ++i) {
+            const double dq = plant_.jointBody(i).getOneU(state, MobilizerUIndex(0));
+            power += actuator_.applied(state, i) * dq;
+            if (friction_on) {
+                friction -= osclab::frictionTorque(plant_.model().joints[i].friction,
+                                                   plant_.model().friction_smoothing, dq) *
+                            dq;
+            }
+        }
+        zdot[0] = power;
+        zdot[1] = friction;
+        return 0;
+    }
+
+  private:
+    const Plant& plant_;
+    const Plant::Actuator& actuator_;
+};
+
+class EnergyFlowSubsystem : public Subsystem {
+  public:
+    EnergyFlowSubsystem(System& system, Subsystem::Guts* g) {
+        adoptSubsystemGuts(g);
+        system.adoptSubsystem(*this);
+    }
 };
 
 Plant::Plant(RobotModel model)
@@ -260,6 +309,9 @@ Plant::Plant(RobotModel model)
     Force::Custom actuator_handle(forces_, actuator);
     actuator_index_ = actuator_handle.getForceIndex();
     actuator_ = actuator;
+
+    energy_flow_ = EnergyFlowSubsystem(system_, new EnergyFlowGuts(*this, *actuator))
+                       .getMySubsystemIndex();  // the system owns the subsystem
 
     // Must be the last force subsystem: it reads the totals of all the others.
     if (realized_.M_add.cwiseAbs().maxCoeff() > 0.0)
@@ -350,6 +402,20 @@ void Plant::setTorqueLimitsEnabled(State& state, bool on) const {
     actuator_->setLimitsOn(state, on);
 }
 bool Plant::torqueLimitsEnabled(const State& state) const { return actuator_->limitsOn(state); }
+
+double Plant::actuatorWork(const State& state) const {
+    return system_.getSubsystem(energy_flow_).getZ(state)[0];
+}
+
+double Plant::frictionWork(const State& state) const {
+    return system_.getSubsystem(energy_flow_).getZ(state)[1];
+}
+
+double Plant::mechanicalEnergy(const State& state) const {
+    system_.realize(state, Stage::Dynamics);
+    const Eigen::VectorXd v = dq(state);
+    return system_.calcEnergy(state) + 0.5 * v.dot(realized_.M_add * v);
+}
 
 Eigen::VectorXd Plant::frictionTorque(const Eigen::VectorXd& dq) const {
     checkSize("Plant::frictionTorque", dq.size(), dof());

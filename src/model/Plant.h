@@ -100,12 +100,20 @@ class Plant {
     void setTorqueLimitsEnabled(SimTK::State& state, bool on) const;
     bool torqueLimitsEnabled(const SimTK::State& state) const;
 
+    /// Energy flow, integrated with the motion as auxiliary states: the work done by the
+    /// actuators W = ∫Γ·q̇ dt and by friction W_f = ∫−τ_f·q̇ dt (≤ 0), J, since the state began.
+    double actuatorWork(const SimTK::State& state) const;
+    double frictionWork(const SimTK::State& state) const;
+    /// Kinetic (with the rotors' ½ q̇ᵀ M_add q̇) plus potential energy, J.
+    /// E(t) − E(0) − W − W_f vanishes up to integration error (and the stops' dissipation).
+    double mechanicalEnergy(const SimTK::State& state) const;
+
     /// Link-side friction torques at q̇ by the model's law (whether or not friction is on).
     Eigen::VectorXd frictionTorque(const Eigen::VectorXd& dq) const;
 
-  private:
-    class Actuator;
+    class Actuator;  // the actuator force element (Plant.cpp)
 
+  private:
     RobotModel model_;
     RealizedInertias realized_;
     SimTK::MultibodySystem system_;
@@ -120,6 +128,7 @@ class Plant {
     std::vector<SimTK::ForceIndex> stop_indices_;
     SimTK::ForceIndex actuator_index_;
     Actuator* actuator_ = nullptr;  // owned by forces_
+    SimTK::SubsystemIndex energy_flow_;
 };
 
 }  // namespace osclab

@@ -129,9 +129,11 @@ const std::vector<std::string>& Gather::columns() {
         for (const char* p : {"q", "dq", "tau"})
             for (int i = 1; i <= 6; ++i) v.push_back(p + std::to_string(i));
         for (const char* s :
-             {"x",   "y",   "z",   "qw",  "qx",  "qy",  "qz",  "vx",   "vy",       "vz",  "wx",
-              "wy",  "wz",  "ax",  "ay",  "az",  "xd",  "yd",  "zd",   "qdw",      "qdx", "qdy",
-              "qdz", "vdx", "vdy", "vdz", "wdx", "wdy", "wdz", "mode", "singular", "ke",  "pe"})
+             {"x",   "y",         "z",           "qw",       "qx",   "qy",    "qz",       "vx",
+              "vy",  "vz",        "wx",          "wy",       "wz",   "ax",    "ay",       "az",
+              "xd",  "yd",        "zd",          "qdw",      "qdx",  "qdy",   "qdz",      "vdx",
+              "vdy", "vdz",       "wdx",         "wdy",      "wdz",  "mode",  "singular", "ke",
+              "pe",  "sigma_min", "cond_lambda", "fallback", "work", "fwork", "ebal"})
             v.emplace_back(s);
         return v;
     }();
@@ -284,8 +286,20 @@ void Shell::gatherRow() {
     for (int i = 0; i < 6; ++i) row.push_back(num(twist_d[i]));
     row.push_back(modeName(s.controller().mode()));
     row.push_back(s.singularity().singular() ? "1" : "0");
-    row.push_back(num(s.kineticEnergy()));
-    row.push_back(num(s.potentialEnergy()));
+    const double ke = s.kineticEnergy(), pe = s.potentialEnergy();
+    const double w = s.actuatorWork(), wf = s.frictionWork();
+    row.push_back(num(ke));
+    row.push_back(num(pe));
+    const SingularityReport sr = s.singularity();
+    row.push_back(num(sr.sigma_min));
+    const double cond = lambdaCondition(d);
+    row.push_back(std::isfinite(cond) ? num(cond) : "inf");
+    row.push_back(s.controller().usedFallback() ? "1" : "0");
+    row.push_back(num(w));
+    row.push_back(num(wf));
+    // Energy balance since the gather started: zero up to integration error.
+    row.push_back(
+        num((ke + pe - gather_energy_[0]) - (w - gather_energy_[1]) - (wf - gather_energy_[2])));
     gather_->write(row);
 }
 
@@ -525,6 +539,8 @@ void Shell::command(const std::string& cmd, const std::vector<std::string>& args
             fs::path(args[0]).is_absolute() ? args[0] : (fs::path(out_dir_) / args[0]).string();
         gather_.reset();
         gather_ = std::make_unique<Gather>(path, rate, overwrite, sidecar());
+        gather_energy_ = {s.kineticEnergy() + s.potentialEnergy(), s.actuatorWork(),
+                          s.frictionWork()};
         gatherRow();
         next_gather_ = s.time() + 1.0 / rate;
     } else if (cmd == "stopgather") {

@@ -3,6 +3,7 @@
 // line, degrees for angles typed by a person, SI units in files. A bad line throws ShellError
 // with one line naming the command and what is wrong, and changes nothing.
 
+#include <array>
 #include <atomic>
 #include <fstream>
 #include <iosfwd>
@@ -77,6 +78,7 @@ class Shell {
     Representation typed_rep_ = Representation::Quaternion;
     std::unique_ptr<Gather> gather_;
     double next_gather_ = 0.0;
+    std::array<double, 3> gather_energy_{};  // E, W, W_f when the gather started
     std::string integrator_ = "rkm";
     double accuracy_ = 1e-6;
     double servo_ = 1000.0;

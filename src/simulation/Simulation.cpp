@@ -324,6 +324,9 @@ double Simulation::kineticEnergy() const {
     return plant_->system().calcKineticEnergy(s) + 0.5 * dq.dot(plant_->M_add() * dq);
 }
 
+double Simulation::actuatorWork() const { return plant_->actuatorWork(state()); }
+double Simulation::frictionWork() const { return plant_->frictionWork(state()); }
+
 double Simulation::potentialEnergy() const {
     const State& s = state();
     plant_->system().realize(s, Stage::Dynamics);

@@ -96,6 +96,9 @@ class Simulation {
     /// Mechanical energy: kinetic (with the rotors' ½ q̇ᵀ M_add q̇) and potential.
     double kineticEnergy() const;
     double potentialEnergy() const;
+    /// Work done by the actuators and by friction since the start (auxiliary states, Plant.h).
+    double actuatorWork() const;
+    double frictionWork() const;
 
   private:
     class Servo;

@@ -296,6 +296,43 @@ TEST(Simulation, ServoHoldsTheTorqueOverThePeriod) {
     }
 }
 
+// E(t) − E(0) − W − W_f, the energy balance residual, J.
+double balance(const Simulation& sim, double E0) {
+    return sim.kineticEnergy() + sim.potentialEnergy() - E0 - sim.actuatorWork() -
+           sim.frictionWork();
+}
+
+TEST(Simulation, EnergyBalanceHoldsUnderTrackAndCatchesAnUnaccountedPush) {
+    for (const bool friction : {false, true}) {
+        SimulationOptions opt;
+        opt.accuracy = 1e-10;
+        Simulation sim(loadModelFile(kitModelPath()), opt);
+        sim.setConfiguration(configurationAtA());
+        sim.setFriction(friction);
+        const double E0 = sim.kineticEnergy() + sim.potentialEnergy();
+        const ControlParameters& p = sim.parameters();
+        const OperationalSpline s(p.representation, currentPose(p.representation, sim.model()),
+                                  kPoseB, p.limits, sim.time());
+        sim.setController(makeOperationalTrack(s, true, p, sim.policy()));
+        double worst = 0;
+        for (int i = 0; i < 60; ++i) {
+            sim.advance(0.1);
+            worst = std::max(worst, std::abs(balance(sim, E0)));
+        }
+        EXPECT_GT(std::abs(sim.actuatorWork()), 1.0);  // the actuators really worked
+        if (friction) {
+            EXPECT_LT(sim.frictionWork(), -1.0);
+        }
+        EXPECT_LT(worst, 1e-5) << "friction " << friction;
+        // A push the balance does not know about shows up in the residual.
+        Vector6d impulse;
+        impulse << 2.0, -1.0, 1.5, 0, 0, 0;
+        sim.applyTipImpulse(impulse);
+        sim.advance(0.1);
+        EXPECT_GT(std::abs(balance(sim, E0)), 1e-2) << "friction " << friction;
+    }
+}
+
 TEST(Simulation, IntegratorsByName) {
     for (const std::string& name : integratorNames()) {
         SimulationOptions opt;
