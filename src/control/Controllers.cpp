@@ -206,41 +206,43 @@ class OperationalController : public Controller {
     std::shared_ptr<const OpDynamicsPolicy> policy_;  // shared with the driver, which may swap it
 };
 
-class OperationalHold : public OperationalController {
+// Hold and goto: a fixed goal pose; they differ in the law for F.
+class OperationalFixedGoal : public OperationalController {
   public:
-    OperationalHold(const OperationalVector& x, bool dynamic, const ControlParameters& p,
-                    std::shared_ptr<const OpDynamicsPolicy> policy)
-        : OperationalController(dynamic ? ControlMode::Hold : ControlMode::NHold, p,
-                                std::move(policy)),
-          x_(x) {}
+    OperationalFixedGoal(ControlMode mode, const OperationalVector& x, const ControlParameters& p,
+                         std::shared_ptr<const OpDynamicsPolicy> policy)
+        : OperationalController(mode, p, std::move(policy)), x_(x) {}
     DesiredState desired(double) const override {
         DesiredState d;
         d.operational = true;
         d.x = x_;
         return d;
     }
+
+  protected:
+    OperationalVector x_;
+};
+
+class OperationalHold : public OperationalFixedGoal {
+  public:
+    OperationalHold(const OperationalVector& x, bool dynamic, const ControlParameters& p,
+                    std::shared_ptr<const OpDynamicsPolicy> policy)
+        : OperationalFixedGoal(dynamic ? ControlMode::Hold : ControlMode::NHold, x, p,
+                               std::move(policy)) {}
 
   private:
     Vector6d force(const ControlInput& in) const override {
         return pdForce(params_.representation, pose(in, x_), twist(in), x_, Vector6d::Zero(),
                        Vector6d::Zero(), params_.operational_gains);
     }
-    OperationalVector x_;
 };
 
-class OperationalGoto : public OperationalController {
+class OperationalGoto : public OperationalFixedGoal {
   public:
     OperationalGoto(const OperationalVector& x, bool dynamic, const ControlParameters& p,
                     std::shared_ptr<const OpDynamicsPolicy> policy)
-        : OperationalController(dynamic ? ControlMode::Goto : ControlMode::NGoto, p,
-                                std::move(policy)),
-          x_(x) {}
-    DesiredState desired(double) const override {
-        DesiredState d;
-        d.operational = true;
-        d.x = x_;
-        return d;
-    }
+        : OperationalFixedGoal(dynamic ? ControlMode::Goto : ControlMode::NGoto, x, p,
+                               std::move(policy)) {}
 
   private:
     Vector6d force(const ControlInput& in) const override {
@@ -249,7 +251,6 @@ class OperationalGoto : public OperationalController {
                                   params_.limits.wmax)
             .force;
     }
-    OperationalVector x_;
 };
 
 class OperationalTrack : public OperationalController {
