@@ -6,7 +6,7 @@ packages=(
     build-essential cmake g++
     libsimbody-dev libeigen3-dev libsundials-dev libyaml-cpp-dev
     libgtest-dev googletest libbenchmark-dev
-    gnuplot-nox
+    gnuplot-nox fonts-dejavu-core
 )
 
 missing=()
