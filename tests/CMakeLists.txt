@@ -12,6 +12,7 @@ add_executable(osclab_tests
     trajectory/test_Orientation.cpp
     trajectory/test_CubicSpline.cpp
     trajectory/test_PoseInput.cpp
+    control/test_Controllers.cpp
     control/test_OperationalLaws.cpp
     simulation/test_CvodeStepper.cpp
     simulation/test_Simulation.cpp

@@ -1,5 +1,6 @@
 #include "control/Controllers.h"
 
+#include <Eigen/LU>
 #include <stdexcept>
 
 namespace osclab {
@@ -54,6 +55,26 @@ VectorXd LabFallbackPolicy::torque(const ControlInput& in, const Vector6d& F,
     fallback = in.singularity.singular();
     if (fallback) return d.J.transpose() * F + d.G;
     return d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+}
+
+VectorXd NoFallbackPolicy::torque(const ControlInput& in, const Vector6d& F, bool& fallback) const {
+    const OpSpaceData& d = in.model;
+    fallback = false;
+    return d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+}
+
+VectorXd DampedLambdaPolicy::torque(const ControlInput& in, const Vector6d& F,
+                                    bool& fallback) const {
+    const OpSpaceData& d = in.model;
+    const double s = in.singularity.sigma_min;
+    fallback = s < sigma0_;
+    if (!fallback) return d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+    const double ratio = s / sigma0_;
+    const double eps2 = epsilon2_max_ * (1.0 - ratio * ratio);
+    const Matrix6d Lambda_d = (d.Lambda_inv + eps2 * Matrix6d::Identity()).inverse();
+    // J M⁻¹ = (M⁻¹ Jᵀ)ᵀ, kept in OpSpaceData.
+    const Vector6d inner = F + d.Minv_Jt.transpose() * (d.b + d.G) - d.Jdot_qdot;
+    return d.J.transpose() * (Lambda_d * inner);
 }
 
 OperationalVector currentPose(Representation rep, const OpSpaceData& model,

@@ -77,6 +77,32 @@ class LabFallbackPolicy : public OpDynamicsPolicy {
                            bool& fallback) const override;
 };
 
+/// No fallback: Γ = Jᵀ(Λ F + μ + p) everywhere, with Λ the pseudo-inverse of J M⁻¹ Jᵀ at a
+/// singular J (OpSpaceData). The baseline that shows what a singularity does to the torques.
+class NoFallbackPolicy : public OpDynamicsPolicy {
+  public:
+    std::string name() const override { return "no-fallback"; }
+    Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F,
+                           bool& fallback) const override;
+};
+
+/// Damped operational-space inertia: Λ_d = (J M⁻¹ Jᵀ + ε² 1)⁻¹ with
+///   ε² = ε²_max (1 − (σ_min/σ₀)²)  for σ_min(J) < σ₀, else 0,
+/// and Γ = Jᵀ Λ_d (F + J M⁻¹ (b + G) − J̇ q̇) (the dynamic law with Λ_d in place of Λ). Smooth in
+/// the configuration: no switch, exactly the dynamic law away from singularities, and bounded
+/// torques at them. `fallback` reports whether the damping is active.
+class DampedLambdaPolicy : public OpDynamicsPolicy {
+  public:
+    explicit DampedLambdaPolicy(double sigma0 = 0.05, double epsilon2_max = 0.01)
+        : sigma0_(sigma0), epsilon2_max_(epsilon2_max) {}
+    std::string name() const override { return "damped-lambda"; }
+    Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F,
+                           bool& fallback) const override;
+
+  private:
+    double sigma0_, epsilon2_max_;
+};
+
 /// The desired motion a controller is following, for gathering and settling.
 struct DesiredState {
     bool operational = false;

@@ -1,0 +1,93 @@
+// OpDynamics policies near the wrist singularity: the damped policy equals the dynamic law away
+// from it and where its damping vanishes, stays continuous where the lab's switch jumps, and keeps
+// the torques bounded where the undamped law does not.
+#include <gtest/gtest.h>
+
+#include "control/Controllers.h"
+#include "support/Fixtures.h"
+
+namespace osclab::testing {
+namespace {
+
+using Eigen::VectorXd;
+
+struct Evaluator {
+    Evaluator() : plant(loadModelFile(kitModelPath())), data(plant) {}
+    // Γ of a policy at configuration q (at rest) for a fixed operational force F.
+    VectorXd torque(const OpDynamicsPolicy& policy, const VectorXd& q, const Vector6d& F,
+                    bool* fallback = nullptr) {
+        const SimTK::State s = realizedState(plant, q, VectorXd::Zero(6));
+        computeOperationalSpace(plant, s, data);
+        const SingularityReport sing = computeSingularities(plant, s, data, kDefaultSbound);
+        const ControlInput in{0.0, data, q, sing};
+        bool fb = false;
+        VectorXd tau = policy.torque(in, F, fb);
+        if (fallback) *fallback = fb;
+        return tau;
+    }
+    Plant plant;
+    OpSpaceData data;
+};
+
+VectorXd wristQ(double q5) {
+    VectorXd q(6);
+    q << 0.2, -0.6, 0.4, 0.3, q5, -0.2;
+    return q;
+}
+
+const Vector6d kForce = (Vector6d() << 1.0, -2.0, 0.5, 0.3, -0.2, 0.4).finished();
+
+TEST(OpDynamicsPolicies, DampedEqualsTheDynamicLawWhereItsDampingVanishes) {
+    Evaluator ev;
+    const NoFallbackPolicy dynamic;
+    // Away from singularities: untouched.
+    const DampedLambdaPolicy damped;
+    bool active = true;
+    const VectorXd a = ev.torque(damped, wristQ(0.8), kForce, &active);
+    EXPECT_FALSE(active);
+    EXPECT_LT(relErr(a, ev.torque(dynamic, wristQ(0.8), kForce)), 1e-14);
+    // Forced into its damped branch with ε² = 0: its own formula, Jᵀ Λ (F + J M⁻¹(b + G) − J̇q̇),
+    // must equal Jᵀ(Λ F + μ + p).
+    const DampedLambdaPolicy undamped(1e9, 0.0);
+    const VectorXd b = ev.torque(undamped, wristQ(0.8), kForce, &active);
+    EXPECT_TRUE(active);
+    EXPECT_LT(relErr(b, ev.torque(dynamic, wristQ(0.8), kForce)), 1e-9);
+}
+
+TEST(OpDynamicsPolicies, DampedIsContinuousAndBoundedThroughTheWristSingularity) {
+    Evaluator ev;
+    const LabFallbackPolicy lab;
+    const NoFallbackPolicy none;
+    const DampedLambdaPolicy damped;
+    double jump_lab = 0, jump_damped = 0, peak_none = 0, peak_damped = 0;
+    VectorXd prev_lab, prev_damped;
+    for (int i = 0; i <= 600; ++i) {
+        const double q5 = 0.2 * (1.0 - i / 600.0) + 1e-4;  // 0.2 down to 1e-4 rad
+        const VectorXd tl = ev.torque(lab, wristQ(q5), kForce);
+        const VectorXd td = ev.torque(damped, wristQ(q5), kForce);
+        const VectorXd tn = ev.torque(none, wristQ(q5), kForce);
+        ASSERT_TRUE(tl.allFinite() && td.allFinite() && tn.allFinite()) << q5;
+        if (i > 0) {
+            jump_lab = std::max(jump_lab, (tl - prev_lab).norm());
+            jump_damped = std::max(jump_damped, (td - prev_damped).norm());
+        }
+        prev_lab = tl;
+        prev_damped = td;
+        peak_none = std::max(peak_none, tn.norm());
+        peak_damped = std::max(peak_damped, td.norm());
+    }
+    RecordProperty("jump_lab", std::to_string(jump_lab));
+    RecordProperty("jump_damped", std::to_string(jump_damped));
+    RecordProperty("peak_none", std::to_string(peak_none));
+    RecordProperty("peak_damped", std::to_string(peak_damped));
+    EXPECT_LT(jump_damped * 10, jump_lab);   // the lab's switch jumps at |sin q5| = sbound
+    EXPECT_LT(peak_damped * 10, peak_none);  // the undamped law grows without bound
+    // At q5 = 0 exactly every policy stays finite.
+    for (const OpDynamicsPolicy* p :
+         std::initializer_list<const OpDynamicsPolicy*>{&lab, &none, &damped}) {
+        EXPECT_TRUE(ev.torque(*p, wristQ(0.0), kForce).allFinite()) << p->name();
+    }
+}
+
+}  // namespace
+}  // namespace osclab::testing
