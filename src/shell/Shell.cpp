@@ -241,7 +241,8 @@ void Shell::advance(double duration) {
 void Shell::gatherRow() {
     const Simulation& s = *sim_;
     const SimTK::State& st = s.state();
-    const OpSpaceData& d = s.model();
+    const OpSpaceData& d = s.model();  // computed once for the whole row
+    const SingularityReport sr = computeSingularities(s.plant(), st, d, params_.sbound);
     s.plant().system().realize(st, SimTK::Stage::Acceleration);
     VectorXd ddq(6);
     for (int i = 0; i < 6; ++i) ddq[i] = st.getUDot()[i];
@@ -285,12 +286,11 @@ void Shell::gatherRow() {
     for (const double c : {qd.w(), qd.x(), qd.y(), qd.z()}) row.push_back(num(c));
     for (int i = 0; i < 6; ++i) row.push_back(num(twist_d[i]));
     row.push_back(modeName(s.controller().mode()));
-    row.push_back(s.singularity().singular() ? "1" : "0");
+    row.push_back(sr.singular() ? "1" : "0");
     const double ke = s.kineticEnergy(), pe = s.potentialEnergy();
     const double w = s.actuatorWork(), wf = s.frictionWork();
     row.push_back(num(ke));
     row.push_back(num(pe));
-    const SingularityReport sr = s.singularity();
     row.push_back(num(sr.sigma_min));
     const double cond = lambdaCondition(d);
     row.push_back(std::isfinite(cond) ? num(cond) : "inf");

@@ -66,7 +66,12 @@ class Simulation::Servo : public TorqueSource {
 
     void torque(const State& state, Eigen::VectorXd& tau) const override {
         computeOperationalSpace(plant_, state, data_);
-        const SingularityReport sing = computeSingularities(plant_, state, data_, sbound_);
+        // Only OpDynamics (dynamic operational modes) reads the singularity report; the SVD of J
+        // is not spent on the others at every tick.
+        const ControlMode mode = controller_->mode();
+        const SingularityReport sing = isOperational(mode) && isDynamic(mode)
+                                           ? computeSingularities(plant_, state, data_, sbound_)
+                                           : SingularityReport{};
         const Eigen::VectorXd q = plant_.q(state);
         const ControlInput in{state.getTime(), data_, q, sing};
         tau = controller_->torque(in);

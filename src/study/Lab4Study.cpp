@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <ostream>
 #include <sstream>
 
@@ -294,8 +295,9 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     // ---- analysis ---------------------------------------------------------------------------
     std::vector<std::string> exp1_ok, exp2_ok;
     for (std::size_t k = 0; k < names.size(); ++k) {
-        const bool is1 = k < 5;
-        const std::string label = is1 ? kExp1Controllers[k] : kExp2Notations[k - 5];
+        const std::size_t n1 = std::size(kExp1Controllers);
+        const bool is1 = k < n1;
+        const std::string label = is1 ? kExp1Controllers[k] : kExp2Notations[k - n1];
         const fs::path csv = runs / (names[k] + ".csv");
         try {
             if (!errors[k].empty()) throw std::runtime_error(errors[k]);

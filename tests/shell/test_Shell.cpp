@@ -165,6 +165,27 @@ TEST(Shell, SetxPlacesTheArmAtThePose) {
     EXPECT_THROW(shell.execute("setx 3 0 0 1 0 0 0"), ShellError);
 }
 
+// Reads a gather file, expecting the documented header and every row complete (as many cells
+// as the header). Returns the rows and the last one.
+struct GatherRows {
+    int rows = 0;
+    std::string last;
+};
+GatherRows readCompleteGather(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    const auto columns = std::count(line.begin(), line.end(), ',') + 1;
+    EXPECT_EQ(columns, static_cast<long>(Gather::columns().size())) << path;
+    GatherRows g;
+    while (std::getline(in, line)) {
+        EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns) << path << ": " << line;
+        g.last = line;
+        ++g.rows;
+    }
+    return g;
+}
+
 TEST(Shell, ScriptErrorLeavesACompleteGatherFile) {
     const std::string dir = tempDir("gather");
     std::ostringstream out, err;
@@ -178,20 +199,9 @@ TEST(Shell, ScriptErrorLeavesACompleteGatherFile) {
                                            "wait 1\n");
     EXPECT_EQ(shell.runScript(script, err, false), 1);
     EXPECT_NE(err.str().find("script.osc:5: goto:"), std::string::npos) << err.str();
-    std::ifstream in(dir + "/g.csv");
-    std::string line;
-    std::getline(in, line);
-    const auto columns = std::count(line.begin(), line.end(), ',') + 1;
-    EXPECT_EQ(columns, static_cast<long>(Gather::columns().size()));
-    int rows = 0;
-    std::string last;
-    while (std::getline(in, line)) {
-        EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns);
-        last = line;
-        ++rows;
-    }
-    EXPECT_EQ(rows, 51);  // t = 0 .. 0.05 at the servo rate, nothing after the error
-    EXPECT_EQ(last.substr(0, 5), "0.05,");
+    const GatherRows g = readCompleteGather(dir + "/g.csv");
+    EXPECT_EQ(g.rows, 51);  // t = 0 .. 0.05 at the servo rate, nothing after the error
+    EXPECT_EQ(g.last.substr(0, 5), "0.05,");
     EXPECT_TRUE(fs::exists(dir + "/g.csv.json"));
     // An existing file is not overwritten unless asked.
     EXPECT_THROW(shell.execute("startgather g.csv"), ShellError);
@@ -212,16 +222,8 @@ TEST(Shell, IntegratorFailureLeavesAReadableGatherFile) {
     EXPECT_NE(err.str().find("script.osc:5: integrator cvode-adams failed at t = "),
               std::string::npos)
         << err.str();
-    std::ifstream in(dir + "/f.csv");
-    std::string line;
-    std::getline(in, line);
-    const auto columns = std::count(line.begin(), line.end(), ',');
-    int rows = 0;
-    while (std::getline(in, line)) {
-        EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns);
-        ++rows;
-    }
-    EXPECT_GE(rows, 21);  // everything up to t = 0.02 s
+    const GatherRows g = readCompleteGather(dir + "/f.csv");
+    EXPECT_GE(g.rows, 21);  // everything up to t = 0.02 s
 }
 
 TEST(Shell, SameScriptTwiceGivesIdenticalFiles) {

@@ -2,6 +2,8 @@
 // conservation, statistics, and a failure reported clearly.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "simulation/Simulation.h"
 #include "support/Fixtures.h"
 
@@ -16,21 +18,31 @@ VectorXd start() {
     return q;
 }
 
-// A short controlled run (dynamic goto; sampled at 1 kHz, or continuous): the final (q, q̇).
-VectorXd controlledRun(const std::string& integrator, double accuracy, bool sampled = true) {
+// A simulation of the kit arm at rest at start() with the given integrator.
+std::unique_ptr<Simulation> makeSim(const std::string& integrator, double accuracy, bool sampled) {
     SimulationOptions opt;
     opt.integrator = integrator;
     opt.accuracy = accuracy;
     opt.sampled = sampled;
-    Simulation sim(loadModelFile(kitModelPath()), opt);
-    sim.setConfiguration(start());
-    OperationalVector goal = currentPose(sim.parameters().representation, sim.model());
-    goal.head<3>() += Eigen::Vector3d(0.05, -0.03, 0.04);
-    sim.setController(makeOperationalGoto(goal, true, sim.parameters(), sim.policy()));
-    sim.advance(0.3);
+    auto sim = std::make_unique<Simulation>(loadModelFile(kitModelPath()), opt);
+    sim->setConfiguration(start());
+    return sim;
+}
+
+VectorXd finalState(const Simulation& sim) {
     VectorXd x(12);
     x << sim.plant().q(sim.state()), sim.plant().dq(sim.state());
     return x;
+}
+
+// A short controlled run (dynamic goto; sampled at 1 kHz, or continuous): the final (q, q̇).
+VectorXd controlledRun(const std::string& integrator, double accuracy, bool sampled = true) {
+    const auto sim = makeSim(integrator, accuracy, sampled);
+    OperationalVector goal = currentPose(sim->parameters().representation, sim->model());
+    goal.head<3>() += Eigen::Vector3d(0.05, -0.03, 0.04);
+    sim->setController(makeOperationalGoto(goal, true, sim->parameters(), sim->policy()));
+    sim->advance(0.3);
+    return finalState(*sim);
 }
 
 TEST(CvodeStepper, AgreesWithRungeKuttaMerson) {
@@ -42,16 +54,9 @@ TEST(CvodeStepper, AgreesWithRungeKuttaMerson) {
 
 // The falling arm (float, continuous: the integrator chooses every step) after 1 s.
 VectorXd fallingRun(const std::string& integrator, double accuracy) {
-    SimulationOptions opt;
-    opt.integrator = integrator;
-    opt.accuracy = accuracy;
-    opt.sampled = false;
-    Simulation sim(loadModelFile(kitModelPath()), opt);
-    sim.setConfiguration(start());
-    sim.advance(1.0);
-    VectorXd x(12);
-    x << sim.plant().q(sim.state()), sim.plant().dq(sim.state());
-    return x;
+    const auto sim = makeSim(integrator, accuracy, false);
+    sim->advance(1.0);
+    return finalState(*sim);
 }
 
 TEST(CvodeStepper, BothConvergeAsTheAccuracyTightens) {
@@ -70,12 +75,9 @@ TEST(CvodeStepper, BothConvergeAsTheAccuracyTightens) {
 
 TEST(CvodeStepper, FloatConservesEnergyOverFiveSeconds) {
     for (const std::string name : {"rkm", "cvode-bdf"}) {
-        SimulationOptions opt;
-        opt.integrator = name;
-        opt.accuracy = 1e-8;
-        opt.sampled = false;  // float: no torque to sample, no restarts
-        Simulation sim(loadModelFile(kitModelPath()), opt);
-        sim.setConfiguration(start());
+        // float: no torque to sample, so continuous (no servo restarts)
+        const auto owned = makeSim(name, 1e-8, false);
+        Simulation& sim = *owned;
         const double E0 = sim.kineticEnergy() + sim.potentialEnergy();
         double drift = 0;
         for (int i = 0; i < 50; ++i) {
