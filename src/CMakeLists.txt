@@ -63,6 +63,7 @@ target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warni
 # osclab_study: the studies (Lab 4) over the shell's scripts and gather files.
 add_library(osclab_study
     study/GatherFile.cpp
+    study/Report.cpp
     study/Lab4Study.cpp
 )
 target_link_libraries(osclab_study PUBLIC osclab_shell PRIVATE osclab_warnings)

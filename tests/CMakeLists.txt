@@ -22,7 +22,7 @@ add_executable(osclab_tests
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab_control
-    osclab_simulation osclab_shell
+    osclab_simulation osclab_shell osclab_study
     osclab_warnings GTest::gtest_main)
 target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"

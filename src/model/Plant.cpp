@@ -1,6 +1,8 @@
 #include "model/Plant.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -415,6 +417,24 @@ double Plant::mechanicalEnergy(const State& state) const {
     system_.realize(state, Stage::Dynamics);
     const Eigen::VectorXd v = dq(state);
     return system_.calcEnergy(state) + 0.5 * v.dot(realized_.M_add * v);
+}
+
+ConstraintErrors constraintErrors(const SimTK::MultibodySystem& system, const State& state) {
+    system.realize(state, Stage::Velocity);
+    ConstraintErrors e;
+    const SimTK::SimbodyMatterSubsystem& matter = system.getMatterSubsystem();
+    for (SimTK::ConstraintIndex c(0); c < matter.getNumConstraints(); ++c) {
+        e.constraints += matter.getConstraint(c).isDisabled(state) ? 0 : 1;
+    }
+    const SimTK::Vector& qerr = state.getQErr();
+    const SimTK::Vector& uerr = state.getUErr();
+    for (int i = 0; i < qerr.size(); ++i) e.position = std::max(e.position, std::abs(qerr[i]));
+    for (int i = 0; i < uerr.size(); ++i) e.velocity = std::max(e.velocity, std::abs(uerr[i]));
+    return e;
+}
+
+ConstraintErrors Plant::constraintErrors(const State& state) const {
+    return osclab::constraintErrors(system_, state);
 }
 
 Eigen::VectorXd Plant::frictionTorque(const Eigen::VectorXd& dq) const {

@@ -29,6 +29,17 @@ class TorqueSource {
     virtual void torque(const SimTK::State& state, Eigen::VectorXd& tau) const = 0;
 };
 
+/// How far a state is from satisfying the system's constraints (Simbody's QErr and UErr, which
+/// include quaternion normalization). Zero-sized for a system without constraints.
+struct ConstraintErrors {
+    int constraints = 0;  ///< enabled constraints in the matter subsystem
+    double position = 0;  ///< max |qerr| (m or rad, as each constraint equation measures)
+    double velocity = 0;  ///< max |uerr| (m/s or rad/s)
+};
+
+/// The constraint errors of `state` in `system`, realized to Velocity here.
+ConstraintErrors constraintErrors(const SimTK::MultibodySystem& system, const SimTK::State& state);
+
 class Plant {
   public:
     /// Builds the system from a checked model (see ModelFile.h). Throws std::invalid_argument when
@@ -107,6 +118,11 @@ class Plant {
     /// Kinetic (with the rotors' ½ q̇ᵀ M_add q̇) plus potential energy, J.
     /// E(t) − E(0) − W − W_f vanishes up to integration error (and the stops' dissipation).
     double mechanicalEnergy(const SimTK::State& state) const;
+
+    /// Constraint errors of the state (Simbody's QErr and UErr). The PUMA plant has none (motor
+    /// inertia is the constant M_add, not constrained rotor bodies), so both are 0; they are logged
+    /// with every run so that a plant that gains constraints shows how well they hold.
+    ConstraintErrors constraintErrors(const SimTK::State& state) const;
 
     /// Link-side friction torques at q̇ by the model's law (whether or not friction is on).
     Eigen::VectorXd frictionTorque(const Eigen::VectorXd& dq) const;

@@ -66,6 +66,9 @@ const std::map<std::string, CommandHelp>& commandTable() {
         {"dqmax", {"dqmax DEG/S", "joint speed limit"}},
         {"ddqmax", {"ddqmax DEG/S^2", "joint acceleration limit"}},
         {"sbound", {"sbound VALUE", "singularity threshold (dimensionless, default 0.05)"}},
+        {"policy",
+         {"policy lab|none|damped [SIGMA0 EPS2MAX]",
+          "what OpDynamics does near singularities (controllers made from now on)"}},
         {"orientation",
          {"orientation NAME",
           "representation of typed poses: quaternion, euler-zyz, euler-zxz, rpy, rotvec, dcm, "
@@ -129,11 +132,12 @@ const std::vector<std::string>& Gather::columns() {
         for (const char* p : {"q", "dq", "tau"})
             for (int i = 1; i <= 6; ++i) v.push_back(p + std::to_string(i));
         for (const char* s :
-             {"x",   "y",         "z",           "qw",       "qx",   "qy",    "qz",       "vx",
-              "vy",  "vz",        "wx",          "wy",       "wz",   "ax",    "ay",       "az",
-              "xd",  "yd",        "zd",          "qdw",      "qdx",  "qdy",   "qdz",      "vdx",
-              "vdy", "vdz",       "wdx",         "wdy",      "wdz",  "mode",  "singular", "ke",
-              "pe",  "sigma_min", "cond_lambda", "fallback", "work", "fwork", "ebal"})
+             {"x",        "y",    "z",        "qw",   "qx",   "qy",        "qz",
+              "vx",       "vy",   "vz",       "wx",   "wy",   "wz",        "ax",
+              "ay",       "az",   "xd",       "yd",   "zd",   "qdw",       "qdx",
+              "qdy",      "qdz",  "vdx",      "vdy",  "vdz",  "wdx",       "wdy",
+              "wdz",      "mode", "singular", "ke",   "pe",   "sigma_min", "cond_lambda",
+              "fallback", "work", "fwork",    "ebal", "qerr", "uerr"})
             v.emplace_back(s);
         return v;
     }();
@@ -300,6 +304,9 @@ void Shell::gatherRow() {
     // Energy balance since the gather started: zero up to integration error.
     row.push_back(
         num((ke + pe - gather_energy_[0]) - (w - gather_energy_[1]) - (wf - gather_energy_[2])));
+    const ConstraintErrors ce = s.plant().constraintErrors(s.state());
+    row.push_back(num(ce.position));
+    row.push_back(num(ce.velocity));
     gather_->write(row);
 }
 
@@ -319,7 +326,8 @@ std::string Shell::sidecar() const {
       << s.options().integrator << "\", \"accuracy\": " << num(s.options().accuracy)
       << ", \"servo_rate\": " << num(s.options().servo_rate)
       << ", \"sampled\": " << (s.options().sampled ? "true" : "false") << ", \"policy\": \""
-      << s.policy()->name() << "\"}";
+      << s.policy()->name()
+      << "\", \"constraints\": " << s.plant().constraintErrors(s.state()).constraints << "}";
     return j.str();
 }
 
@@ -429,6 +437,32 @@ void Shell::command(const std::string& cmd, const std::vector<std::string>& args
         const double v = numbers(args, 0, cmd)[0];
         if (v < 0) throw ShellError("sbound: must be >= 0, got " + args[0]);
         params_.sbound = v;
+    } else if (cmd == "policy") {
+        expectArgs(1, 3);
+        const std::string& name = args[0];
+        if (name == "lab" || name == "none") {
+            expectArgs(1, 1);
+            if (name == "lab") {
+                sim_->setPolicy(std::make_shared<LabFallbackPolicy>());
+            } else {
+                sim_->setPolicy(std::make_shared<NoFallbackPolicy>());
+            }
+        } else if (name == "damped") {
+            if (args.size() == 2)
+                throw ShellError(std::string("policy: usage: ") + commandTable().at(cmd).usage);
+            double sigma0 = 0.05, eps2 = 0.01;
+            if (args.size() == 3) {
+                const std::vector<double> v = numbers(args, 1, cmd);
+                if (v[0] <= 0 || v[1] <= 0) {
+                    throw ShellError("policy: SIGMA0 and EPS2MAX must be > 0");
+                }
+                sigma0 = v[0];
+                eps2 = v[1];
+            }
+            sim_->setPolicy(std::make_shared<DampedLambdaPolicy>(sigma0, eps2));
+        } else {
+            throw ShellError("policy: unknown policy '" + name + "' (lab, none or damped)");
+        }
     } else if (cmd == "orientation" || cmd == "robottype") {
         expectArgs(1, 1);
         try {
@@ -511,7 +545,7 @@ void Shell::command(const std::string& cmd, const std::vector<std::string>& args
              << " m/s, amax " << num(params_.limits.amax) << " m/s^2, wmax "
              << num(params_.limits.wmax / kDeg) << " deg/s, dqmax " << num(params_.dqmax / kDeg)
              << " deg/s, ddqmax " << num(params_.ddqmax / kDeg) << " deg/s^2, sbound "
-             << num(params_.sbound) << "\n"
+             << num(params_.sbound) << ", policy " << s.policy()->name() << "\n"
              << "integrator " << s.options().integrator << " " << num(s.options().accuracy)
              << ", servo " << num(s.options().servo_rate) << " Hz"
              << (s.options().sampled ? " (sampled)" : " (continuous)") << ", friction "

@@ -27,6 +27,11 @@ int rhsCallback(realtype t, N_Vector y, N_Vector ydot, void* user) {
                                                             N_VGetArrayPointer(ydot));
 }
 
+// CVODE's error messages go into the stepper's exception instead of stderr.
+void errorCallback(int, const char*, const char* function, char* message, void* user) {
+    static_cast<CvodeStepper*>(user)->recordError(function, message);
+}
+
 }  // namespace
 
 int CvodeStepper::evaluate(double t, const double* y, double* ydot) const {
@@ -84,6 +89,7 @@ void CvodeStepper::initialize(const SimTK::State& state) {
         if (cvode_ == nullptr) throw std::runtime_error("CVodeCreate failed");
         check(CVodeInit(cvode_, rhsCallback, state.getTime(), static_cast<N_Vector>(y_)), "init");
         check(CVodeSetUserData(cvode_, this), "user data");
+        check(CVodeSetErrHandlerFn(cvode_, errorCallback, this), "error handler");
         check(CVodeSStolerances(cvode_, rtol_, atol_), "tolerances");
         check(CVodeSetMaxNumSteps(cvode_, 100000), "max steps");
         if (bdf_) {
@@ -138,8 +144,8 @@ void CvodeStepper::integrateTo(double t_end) {
     stats_.convergence_failures = base_.convergence_failures + v;
     if (flag < 0) {
         std::ostringstream msg;
-        msg << "CVODE " << (bdf_ ? "BDF" : "Adams") << " failed at t = " << t
-            << " s: " << CVodeGetReturnFlagName(flag);
+        msg << CVodeGetReturnFlagName(flag);
+        if (!last_error_.empty()) msg << " (" << last_error_ << ")";
         throw std::runtime_error(msg.str());
     }
     const realtype* y = N_VGetArrayPointer(static_cast<N_Vector>(y_));

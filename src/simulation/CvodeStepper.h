@@ -44,6 +44,11 @@ class CvodeStepper {
     /// recoverable failure (non-finite ẏ), −1 when Simbody throws.
     int evaluate(double t, const double* y, double* ydot) const;
 
+    /// CVODE's own message for the last error (its error handler; nothing goes to stderr).
+    void recordError(const char* function, const char* message) {
+        last_error_ = std::string(function) + ": " + message;
+    }
+
   private:
     void accumulateStatistics();
 
@@ -59,6 +64,7 @@ class CvodeStepper {
     void* linear_solver_ = nullptr;
     void* nonlinear_solver_ = nullptr;  // fixed point (Adams)
     Statistics stats_, base_;
+    std::string last_error_;
 };
 
 }  // namespace osclab

@@ -249,9 +249,11 @@ void Simulation::advance(double duration) {
     const double t_end = time() + duration;
     try {
         if (cvode_) {
-            // Stop at every servo tick (multiples of the period, as the periodic handler does),
-            // sample the controller there and restart CVODE from the new discrete state.
+            // Sampled: stop at every servo tick (multiples of the period, as the periodic
+            // handler does), sample the controller there and restart CVODE from the new discrete
+            // state. Continuous: CVODE chooses every step up to t_end.
             const double period = 1.0 / options_.servo_rate;
+            if (!options_.sampled) cvode_->integrateTo(t_end);
             while (time() < t_end - 1e-12) {
                 const double tick = (std::floor(time() / period + 1e-9) + 1.0) * period;
                 cvode_->integrateTo(std::min(t_end, tick));

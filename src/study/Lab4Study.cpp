@@ -12,12 +12,19 @@
 
 #include "model/ModelFile.h"
 #include "shell/Shell.h"
+#include "study/Report.h"
 
 namespace osclab {
 
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 using Eigen::Vector4d;
+using report::fmt;
+using report::pct;
+using report::Plotter;
+using report::Report;
+using report::Table;
+using report::writeFile;
 
 namespace {
 
@@ -42,15 +49,6 @@ Vector4d quat(const GatherFile& g, bool desired, std::size_t i) {
 double angleBetween(const Vector4d& a, const Vector4d& b) {
     return 2.0 * std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
 }
-
-std::string fmt(double v, const char* f = "%.4g") {
-    if (std::isnan(v)) return "not reached";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
-
-std::string pct(double v) { return fmt(100.0 * v, "%.1f%%"); }
 
 }  // namespace
 
@@ -138,36 +136,6 @@ double maxAngularDistance(const GatherFile& a, const GatherFile& b) {
 
 namespace {
 
-// ---- plots ---------------------------------------------------------------------------------
-
-struct Plotter {
-    fs::path dir;
-    std::vector<std::string>* written;
-
-    // Writes NAME.gp and runs gnuplot for PNG and SVG with the same commands.
-    void plot(const std::string& name, const std::string& body) const {
-        for (const char* kind : {"png", "svg"}) {
-            const fs::path out = dir / (name + "." + kind);
-            const fs::path gp = dir / (name + "." + kind + ".gp");
-            std::ofstream f(gp);
-            f << (std::string(kind) == "png"
-                      ? "set terminal pngcairo size 900,600 enhanced font 'DejaVu Sans,11'\n"
-                      : "set terminal svg size 900,600 enhanced font 'DejaVu Sans,11' background "
-                        "'#ffffff'\n")
-              << "set output '" << out.string() << "'\n"
-              << "set datafile separator ','\nset grid\nset key outside right top\n"
-              << body << "\nunset output\n";
-            f.close();
-            const std::string cmd = "gnuplot '" + gp.string() + "' 2>&1";
-            if (std::system(cmd.c_str()) != 0 || !fs::exists(out) || fs::file_size(out) == 0) {
-                throw std::runtime_error("gnuplot failed on " + gp.string());
-            }
-            fs::remove(gp);
-            written->push_back(out.string());
-        }
-    }
-};
-
 // Derived series for the plots, one CSV per run: t, |v|, |a|, |ω|, x, z, angle from start,
 // approach axis (z of the tool frame) and ω components.
 void writeDerived(const GatherFile& g, const fs::path& path) {
@@ -196,60 +164,6 @@ std::string series(const fs::path& data, const std::vector<std::string>& names,
              "' every ::1 using " + using_ + " with " + style + " title '" + n + "'";
     }
     return s;
-}
-
-// ---- tables and report -----------------------------------------------------------------------
-
-struct Table {
-    std::vector<std::string> header;
-    std::vector<std::vector<std::string>> rows;
-    std::string csv() const {
-        std::string s;
-        for (std::size_t i = 0; i < header.size(); ++i) s += (i ? "," : "") + header[i];
-        s += "\n";
-        for (const auto& r : rows) {
-            for (std::size_t i = 0; i < r.size(); ++i) s += (i ? "," : "") + r[i];
-            s += "\n";
-        }
-        return s;
-    }
-    std::string markdown() const {
-        std::string s = "|";
-        for (const auto& h : header) s += " " + h + " |";
-        s += "\n|";
-        for (std::size_t i = 0; i < header.size(); ++i) s += "---|";
-        s += "\n";
-        for (const auto& r : rows) {
-            s += "|";
-            for (const auto& c : r) s += " " + c + " |";
-            s += "\n";
-        }
-        return s;
-    }
-    std::string html() const {
-        std::string s = "<table><tr>";
-        for (const auto& h : header) s += "<th>" + h + "</th>";
-        s += "</tr>";
-        for (const auto& r : rows) {
-            s += "<tr>";
-            for (const auto& c : r) s += "<td>" + c + "</td>";
-            s += "</tr>";
-        }
-        return s + "</table>";
-    }
-};
-
-void writeFile(const fs::path& path, const std::string& text) {
-    std::ofstream f(path);
-    if (!f) throw std::runtime_error("cannot write " + path.string());
-    f << text;
-}
-
-std::string readFile(const fs::path& path) {
-    std::ifstream f(path);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
 }
 
 }  // namespace
@@ -335,7 +249,7 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     }
 
     // ---- plots ------------------------------------------------------------------------------
-    const Plotter p{plots, &result.plots};
+    Plotter p(plots);
     if (!exp1_ok.empty()) {
         p.plot("exp1_path_xz",
                "set title 'Experiment 1: tip path in the (x, z) plane'\nset xlabel 'x (m)'\n"
@@ -488,52 +402,25 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
         f2 << "Not every run of experiment 2 completed; see the table for the failures.";
     }
 
-    std::ostringstream md;
-    md << "# Lab 4: operational-space control of the PUMA 560\n\n"
-       << "Kit model (`data/models/puma560.yaml`), Simbody plant with motor inertia, controllers "
-          "sampled at 1 kHz, Runge-Kutta-Merson at "
-       << (options.quick ? "1e-5" : "1e-6")
-       << ". Runs: `data/experiments/*.osc`, gather files in `runs/`.\n\n"
-       << "## Experiment 1: A = (.4, .2, .7, .8, 0, .6, 0) to B = (.9, -.2, -.1, .5, .5, .5, "
-          ".5)\n\n"
-       << f1.str() << "\n\n";
-    for (const char* n : {"exp1_path_xz", "exp1_speed", "exp1_accel", "exp1_omega"}) {
-        if (fs::exists(plots / (std::string(n) + ".png")))
-            md << "![" << n << "](plots/" << n << ".png)\n\n";
-    }
-    md << t1.markdown() << "\n## Experiment 2: the same motion in two notations\n\n"
-       << f2.str() << "\n\n";
-    for (const char* n : {"exp2_omega", "exp2_angle", "exp2_approach", "exp2_path"}) {
-        if (fs::exists(plots / (std::string(n) + ".png")))
-            md << "![" << n << "](plots/" << n << ".png)\n\n";
-    }
-    md << t2.markdown();
+    Report report("Lab 4: operational-space control of the PUMA 560");
+    report.paragraph(std::string("Kit model (`data/models/puma560.yaml`), Simbody plant with motor "
+                                 "inertia, controllers sampled at 1 kHz, Runge-Kutta-Merson at ") +
+                     (options.quick ? "1e-5" : "1e-6") +
+                     ". Runs: `data/experiments/*.osc`, gather files in `runs/`.");
+    report.heading(
+        "Experiment 1: A = (.4, .2, .7, .8, 0, .6, 0) to B = (.9, -.2, -.1, .5, .5, "
+        ".5, .5)");
+    report.paragraph(f1.str());
+    report.figures(plots, "plots", {"exp1_path_xz", "exp1_speed", "exp1_accel", "exp1_omega"});
+    report.table(t1);
+    report.heading("Experiment 2: the same motion in two notations");
+    report.paragraph(f2.str());
+    report.figures(plots, "plots", {"exp2_omega", "exp2_angle", "exp2_approach", "exp2_path"});
+    report.table(t2);
+    report.write(out);
+    result.plots = p.written();
     result.report_md = (out / "report.md").string();
-    writeFile(result.report_md, md.str());
-
-    std::ostringstream html;
-    html << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>Lab 4 study</title><style>"
-            "body{font-family:sans-serif;max-width:1000px;margin:auto}table{border-collapse:"
-            "collapse;font-size:12px}td,th{border:1px solid #999;padding:3px}svg{max-width:100%;"
-            "height:auto}</style></head><body><h1>Lab 4: operational-space control of the PUMA "
-            "560</h1>"
-         << "<h2>Experiment 1</h2><p>" << f1.str() << "</p>";
-    auto figures = [&](std::initializer_list<const char*> list) {
-        for (const char* n : list) {
-            const fs::path svg = plots / (std::string(n) + ".svg");
-            if (fs::exists(svg)) {
-                std::string s = readFile(svg);
-                const auto at = s.find("<svg");
-                html << "<figure>" << (at == std::string::npos ? s : s.substr(at)) << "</figure>";
-            }
-        }
-    };
-    figures({"exp1_path_xz", "exp1_speed", "exp1_accel", "exp1_omega"});
-    html << t1.html() << "<h2>Experiment 2</h2><p>" << f2.str() << "</p>";
-    figures({"exp2_omega", "exp2_angle", "exp2_approach", "exp2_path"});
-    html << t2.html() << "</body></html>\n";
     result.report_html = (out / "report.html").string();
-    writeFile(result.report_html, html.str());
     return result;
 }
 

@@ -125,3 +125,47 @@ TEST(Plant, RejectsWrongSizes) {
 
 }  // namespace
 }  // namespace osclab::testing
+
+namespace osclab::testing {
+namespace {
+
+// The constraint diagnostic on a system that has a constraint: a two-link planar pendulum whose
+// tip is tied to a point by a rod. An inconsistent state shows errors; Simbody's projection
+// brings them below the tolerance; the PUMA plant has no constraints and reports zeros.
+TEST(Plant, ConstraintErrorsMeasureHowWellConstraintsHold) {
+    using namespace SimTK;
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    const Body::Rigid link(
+        SimTK::MassProperties(1.0, Vec3(0), UnitInertia::cylinderAlongY(0.05, 0.5)));
+    MobilizedBody::Pin a(matter.Ground(), Transform(), link, Transform(Vec3(0, 0.5, 0)));
+    MobilizedBody::Pin b(a, Transform(Vec3(0, -0.5, 0)), link, Transform(Vec3(0, 0.5, 0)));
+    // the tip of b at (0.5, -0.5) when both pins are at the closed configuration below
+    Constraint::Rod rod(matter.Ground(), Vec3(1.0, -0.5, 0), b, Vec3(0, -0.5, 0), 0.5);
+    system.realizeTopology();
+    State s = system.getDefaultState();
+    a.setOneQ(s, 0, -0.3);
+    b.setOneQ(s, 0, 1.2);
+    a.setOneU(s, 0, 2.0);
+    const ConstraintErrors before = constraintErrors(system, s);
+    EXPECT_EQ(before.constraints, 1);
+    EXPECT_GT(before.position, 1e-2);
+    EXPECT_GT(before.velocity, 1e-2);
+    system.project(s, 1e-10);
+    const ConstraintErrors after = constraintErrors(system, s);
+    EXPECT_LT(after.position, 1e-9);
+    EXPECT_LT(after.velocity, 1e-9);
+    rod.disable(s);
+    EXPECT_EQ(constraintErrors(system, s).constraints, 0);
+
+    const Plant plant(loadModelFile(kitModelPath()));
+    std::mt19937 rng(3);
+    const ConstraintErrors puma =
+        plant.constraintErrors(realizedState(plant, randomRegularQ(rng), Eigen::VectorXd::Ones(6)));
+    EXPECT_EQ(puma.constraints, 0);
+    EXPECT_EQ(puma.position, 0.0);
+    EXPECT_EQ(puma.velocity, 0.0);
+}
+
+}  // namespace
+}  // namespace osclab::testing

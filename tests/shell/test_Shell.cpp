@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "shell/Shell.h"
+#include "study/GatherFile.h"
 #include "support/Fixtures.h"
 
 namespace osclab::testing {
@@ -36,7 +38,8 @@ std::string snapshot(const Shell& shell) {
     std::ostringstream out;
     const Simulation& sim = shell.simulation();
     out << modeName(sim.controller().mode()) << " " << sim.time() << " "
-        << sim.plant().q(sim.state()).transpose() << " " << sim.options().integrator;
+        << sim.plant().q(sim.state()).transpose() << " " << sim.options().integrator << " "
+        << sim.policy()->name();
     return out.str();
 }
 
@@ -57,6 +60,10 @@ TEST(Shell, GoodLines) {
                              "dqmax 60",
                              "ddqmax 120",
                              "sbound 0.02",
+                             "policy none",
+                             "policy damped",
+                             "policy damped 0.1 0.02",
+                             "policy lab",
                              "hold",
                              "wait 0.01",
                              "orientation euler-zyz",
@@ -125,6 +132,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadLine{"kp 100 elbow", "family must be joint or op"},
                       BadLine{"vmax 0", "vmax: vmax must be positive"},
                       BadLine{"sbound -1", "sbound: must be >= 0"},
+                      BadLine{"policy clamp", "policy: unknown policy 'clamp'"},
+                      BadLine{"policy damped 0.1", "policy: usage: policy lab|none|damped"},
+                      BadLine{"policy damped 0 0.01", "SIGMA0 and EPS2MAX must be > 0"},
+                      BadLine{"policy lab 3", "policy: usage: policy lab|none|damped"},
                       BadLine{"wait -1", "wait: T must be >= 0"},
                       BadLine{"friction maybe", "friction: expected on or off"},
                       BadLine{"integrator rk45", "unknown integrator 'rk45'"},
@@ -135,6 +146,38 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadLine>& param_info) {
         return "case" + std::to_string(param_info.index);
     });
+
+// At the wrist singularity (q5 = 0) hold with each policy: the lab's switches to the fallback,
+// the damped one damps, no-fallback never does; the sidecar names the policy, and the gather's
+// constraint columns are zero (the plant has no constraints).
+TEST(Shell, PolicyCommandChoosesWhatOpDynamicsDoes) {
+    for (const auto& [name, expected, fallback] :
+         {std::tuple{"lab", "lab-fallback", true}, std::tuple{"none", "no-fallback", false},
+          std::tuple{"damped", "damped-lambda", true}}) {
+        const std::string dir = tempDir(std::string("policy_") + name);
+        std::ostringstream out;
+        Shell shell(loadModelFile(kitModelPath()), out, dir);
+        shell.execute("setq 10 -30 20 0 0 0");
+        shell.execute(std::string("policy ") + name);
+        shell.execute("hold");
+        shell.execute("startgather p.csv");
+        shell.execute("wait 0.01");
+        shell.execute("stopgather");
+        EXPECT_EQ(shell.simulation().policy()->name(), expected);
+        EXPECT_EQ(shell.simulation().controller().usedFallback(), fallback) << name;
+        const std::string side = readAll(dir + "/p.csv.json");
+        EXPECT_NE(side.find(std::string("\"policy\": \"") + expected + "\""), std::string::npos)
+            << side;
+        EXPECT_NE(side.find("\"constraints\": 0"), std::string::npos) << side;
+        const GatherFile g(dir + "/p.csv");
+        ASSERT_GT(g.rows(), 5u);
+        for (std::size_t i = 0; i < g.rows(); ++i) {
+            EXPECT_EQ(g.column("qerr")[i], 0.0);
+            EXPECT_EQ(g.column("uerr")[i], 0.0);
+            EXPECT_EQ(g.column("fallback")[i], fallback ? 1.0 : 0.0) << name << " row " << i;
+        }
+    }
+}
 
 TEST(Shell, XtrackReachesThePoseThroughIk) {
     std::ostringstream out;

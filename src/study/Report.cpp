@@ -1,0 +1,143 @@
+#include "study/Report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace osclab::report {
+
+namespace fs = std::filesystem;
+
+std::string fmt(double v, const char* format) {
+    if (std::isnan(v)) return "not reached";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, v);
+    return buf;
+}
+
+std::string pct(double v) { return fmt(100.0 * v, "%.1f%%"); }
+
+void Plotter::plot(const std::string& name, const std::string& body) {
+    for (const char* kind : {"png", "svg"}) {
+        const fs::path out = dir_ / (name + "." + kind);
+        const fs::path gp = dir_ / (name + "." + kind + ".gp");
+        {
+            std::ofstream f(gp);
+            if (!f) throw std::runtime_error("cannot write " + gp.string());
+            f << (std::string(kind) == "png"
+                      ? "set terminal pngcairo size 900,600 enhanced font 'DejaVu Sans,11'\n"
+                      : "set terminal svg size 900,600 enhanced font 'DejaVu Sans,11' background "
+                        "'#ffffff'\n")
+              << "set output '" << out.string() << "'\n"
+              << "set datafile separator ','\nset grid\nset key outside right top\n"
+              << body << "\nunset output\n";
+        }
+        const std::string cmd = "gnuplot '" + gp.string() + "' 2>&1";
+        if (std::system(cmd.c_str()) != 0 || !fs::exists(out) || fs::file_size(out) == 0) {
+            throw std::runtime_error("gnuplot failed on " + gp.string());
+        }
+        fs::remove(gp);
+        written_.push_back(out.string());
+    }
+}
+
+std::string Table::csv() const {
+    std::string s;
+    for (std::size_t i = 0; i < header.size(); ++i) s += (i ? "," : "") + header[i];
+    s += "\n";
+    for (const auto& r : rows) {
+        for (std::size_t i = 0; i < r.size(); ++i) s += (i ? "," : "") + r[i];
+        s += "\n";
+    }
+    return s;
+}
+
+std::string Table::markdown() const {
+    std::string s = "|";
+    for (const auto& h : header) s += " " + h + " |";
+    s += "\n|";
+    for (std::size_t i = 0; i < header.size(); ++i) s += "---|";
+    s += "\n";
+    for (const auto& r : rows) {
+        s += "|";
+        for (const auto& c : r) s += " " + c + " |";
+        s += "\n";
+    }
+    return s;
+}
+
+std::string Table::html() const {
+    std::string s = "<table><tr>";
+    for (const auto& h : header) s += "<th>" + h + "</th>";
+    s += "</tr>";
+    for (const auto& r : rows) {
+        s += "<tr>";
+        for (const auto& c : r) s += "<td>" + c + "</td>";
+        s += "</tr>";
+    }
+    return s + "</table>";
+}
+
+void writeFile(const fs::path& path, const std::string& text) {
+    std::ofstream f(path);
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+    f << text;
+    f.close();
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string readFile(const fs::path& path) {
+    std::ifstream f(path);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+Report::Report(std::string title) {
+    md_ = "# " + title + "\n\n";
+    html_ =
+        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>" + title +
+        "</title><style>body{font-family:sans-serif;max-width:1000px;margin:auto}table{border-"
+        "collapse:collapse;font-size:12px}td,th{border:1px solid #999;padding:3px}svg{max-width:"
+        "100%;height:auto}</style></head><body><h1>" +
+        title + "</h1>";
+}
+
+void Report::heading(const std::string& text) {
+    md_ += "## " + text + "\n\n";
+    html_ += "<h2>" + text + "</h2>";
+}
+
+void Report::paragraph(const std::string& text) {
+    md_ += text + "\n\n";
+    html_ += "<p>" + text + "</p>";
+}
+
+void Report::figures(const fs::path& plots_dir, const std::string& relative_dir,
+                     std::initializer_list<std::string> names) {
+    for (const std::string& n : names) {
+        if (fs::exists(plots_dir / (n + ".png")))
+            md_ += "![" + n + "](" + relative_dir + "/" + n + ".png)\n\n";
+        const fs::path svg = plots_dir / (n + ".svg");
+        if (fs::exists(svg)) {
+            const std::string s = readFile(svg);
+            const auto at = s.find("<svg");
+            html_ += "<figure>" + (at == std::string::npos ? s : s.substr(at)) + "</figure>";
+        }
+    }
+}
+
+void Report::table(const Table& t) {
+    md_ += t.markdown() + "\n";
+    html_ += t.html();
+}
+
+void Report::write(const fs::path& dir) const {
+    writeFile(dir / "report.md", md_);
+    writeFile(dir / "report.html", html_ + "</body></html>\n");
+}
+
+}  // namespace osclab::report

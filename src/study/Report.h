@@ -1,0 +1,62 @@
+#pragma once
+// What every study writes: gnuplot figures (PNG and SVG from one script), tables (CSV, Markdown,
+// HTML), and a report as Markdown plus one self-contained HTML page with the SVGs inline.
+
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace osclab::report {
+
+/// A number for a table or a sentence ("not reached" for NaN).
+std::string fmt(double v, const char* format = "%.4g");
+/// 100·v with one decimal and a percent sign.
+std::string pct(double v);
+
+/// Runs gnuplot on NAME.gp bodies, writing DIR/NAME.png and DIR/NAME.svg. The body holds the
+/// axes, labels (with units) and plot commands; the terminal, output and grid come from here.
+class Plotter {
+  public:
+    explicit Plotter(std::filesystem::path dir) : dir_(std::move(dir)) {}
+    /// Throws std::runtime_error when gnuplot fails or writes nothing.
+    void plot(const std::string& name, const std::string& body);
+    const std::vector<std::string>& written() const { return written_; }
+    const std::filesystem::path& dir() const { return dir_; }
+
+  private:
+    std::filesystem::path dir_;
+    std::vector<std::string> written_;
+};
+
+struct Table {
+    std::vector<std::string> header;
+    std::vector<std::vector<std::string>> rows;
+    std::string csv() const;
+    std::string markdown() const;
+    std::string html() const;
+};
+
+/// Throws std::runtime_error when the file cannot be written.
+void writeFile(const std::filesystem::path& path, const std::string& text);
+std::string readFile(const std::filesystem::path& path);
+
+/// A report built section by section, as Markdown and as one self-contained HTML page.
+class Report {
+  public:
+    explicit Report(std::string title);
+    void heading(const std::string& text);
+    void paragraph(const std::string& text);
+    /// Markdown links the PNG (relative to the report), HTML inlines the SVG; skipped when the
+    /// figure was not drawn.
+    void figures(const std::filesystem::path& plots_dir, const std::string& relative_dir,
+                 std::initializer_list<std::string> names);
+    void table(const Table& t);
+    /// Writes DIR/report.md and DIR/report.html.
+    void write(const std::filesystem::path& dir) const;
+
+  private:
+    std::string md_, html_;
+};
+
+}  // namespace osclab::report
