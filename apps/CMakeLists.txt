@@ -3,3 +3,9 @@ target_link_libraries(osclab PRIVATE osclab_model osclab_trajectory osclab_shell
 
 add_executable(study_lab4 study_lab4.cpp)
 target_link_libraries(study_lab4 PRIVATE osclab_study osclab_warnings)
+
+add_executable(study_integrators study_integrators.cpp)
+target_link_libraries(study_integrators PRIVATE osclab_study osclab_warnings)
+
+add_executable(study_singularity study_singularity.cpp)
+target_link_libraries(study_singularity PRIVATE osclab_study osclab_warnings)

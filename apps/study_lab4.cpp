@@ -1,8 +1,11 @@
 // study_lab4: the Lab 4 study (both experiments, plots, tables, report). Thin over src/study.
+#include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
 #include "model/ModelFile.h"
+#include "simulation/Simulation.h"
 #include "study/Lab4Study.h"
 
 int main(int argc, char** argv) {
@@ -13,9 +16,26 @@ int main(int argc, char** argv) {
             o.out_dir = argv[++i];
         } else if (a == "--quick") {
             o.quick = true;
+        } else if (a == "--integrator" && i + 1 < argc) {
+            o.integrator = argv[++i];
+            const auto& names = osclab::integratorNames();
+            if (std::find(names.begin(), names.end(), o.integrator) == names.end()) {
+                std::cerr << "study_lab4: --integrator: unknown integrator '" << o.integrator
+                          << "'\n";
+                return 2;
+            }
+        } else if (a == "--accuracy" && i + 1 < argc) {
+            char* end = nullptr;
+            o.accuracy = std::strtod(argv[++i], &end);
+            if (*end != '\0' || !(o.accuracy > 0)) {
+                std::cerr << "study_lab4: --accuracy: '" << argv[i]
+                          << "' is not a positive number\n";
+                return 2;
+            }
         } else {
             std::cerr << "study_lab4: unknown argument '" << a
-                      << "' (usage: study_lab4 [--out DIR] [--quick])\n";
+                      << "' (usage: study_lab4 [--out DIR] [--quick] [--integrator NAME] "
+                         "[--accuracy A])\n";
             return 2;
         }
     }

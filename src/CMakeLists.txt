@@ -65,5 +65,7 @@ add_library(osclab_study
     study/GatherFile.cpp
     study/Report.cpp
     study/Lab4Study.cpp
+    study/IntegratorStudy.cpp
+    study/SingularityStudy.cpp
 )
 target_link_libraries(osclab_study PUBLIC osclab_shell PRIVATE osclab_warnings)

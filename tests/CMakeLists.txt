@@ -30,7 +30,12 @@ target_compile_definitions(osclab_tests PRIVATE
 add_dependencies(osclab_tests osclab)
 gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60)
 
-# The Lab 4 study runs once for all its checks: one process, registered as one ctest test.
-add_executable(osclab_study_tests study/test_Lab4Study.cpp)
-target_link_libraries(osclab_study_tests PRIVATE osclab_study osclab_warnings GTest::gtest_main)
-add_test(NAME Lab4Study.ReducedStudy COMMAND osclab_study_tests)
+# Each study runs once for all its checks: one process per study, each registered as one ctest
+# test.
+foreach(study Lab4Study IntegratorStudy SingularityStudy)
+    add_executable(osclab_${study}_tests study/test_${study}.cpp)
+    target_include_directories(osclab_${study}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(osclab_${study}_tests PRIVATE osclab_study osclab_warnings
+        GTest::gtest_main)
+    add_test(NAME ${study}.ReducedStudy COMMAND osclab_${study}_tests)
+endforeach()

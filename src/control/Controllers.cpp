@@ -72,9 +72,10 @@ VectorXd DampedLambdaPolicy::torque(const ControlInput& in, const Vector6d& F,
     const double ratio = s / sigma0_;
     const double eps2 = epsilon2_max_ * (1.0 - ratio * ratio);
     const Matrix6d Lambda_d = (d.Lambda_inv + eps2 * Matrix6d::Identity()).inverse();
-    // J M⁻¹ = (M⁻¹ Jᵀ)ᵀ, kept in OpSpaceData.
-    const Vector6d inner = F + d.Minv_Jt.transpose() * (d.b + d.G) - d.Jdot_qdot;
-    return d.J.transpose() * (Lambda_d * inner);
+    // b and G compensated in joint space: for a square J, Jᵀ μ = b − JᵀΛJ̇q̇ and Jᵀ p = G, so
+    // this is the dynamic law exactly at ε = 0, and under damping the arm still holds a pose
+    // without a steady-state error (Λ_d scales only the task force).
+    return d.J.transpose() * (Lambda_d * (F - d.Jdot_qdot)) + d.b + d.G;
 }
 
 OperationalVector currentPose(Representation rep, const OpSpaceData& model,

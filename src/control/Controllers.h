@@ -88,9 +88,11 @@ class NoFallbackPolicy : public OpDynamicsPolicy {
 
 /// Damped operational-space inertia: Λ_d = (J M⁻¹ Jᵀ + ε² 1)⁻¹ with
 ///   ε² = ε²_max (1 − (σ_min/σ₀)²)  for σ_min(J) < σ₀, else 0,
-/// and Γ = Jᵀ Λ_d (F + J M⁻¹ (b + G) − J̇ q̇) (the dynamic law with Λ_d in place of Λ). Smooth in
-/// the configuration: no switch, exactly the dynamic law away from singularities, and bounded
-/// torques at them. `fallback` reports whether the damping is active.
+/// and Γ = Jᵀ Λ_d (F − J̇ q̇) + b + G: the task force through the damped inertia, b and G
+/// compensated in joint space. For a square J this is exactly Jᵀ(Λ F + μ + p) at ε = 0, so it is
+/// the dynamic law away from singularities; it changes smoothly with the configuration (no
+/// switch), bounds the torques at singularities, and holds a pose there without a steady-state
+/// error. `fallback` reports whether the damping is active.
 class DampedLambdaPolicy : public OpDynamicsPolicy {
   public:
     explicit DampedLambdaPolicy(double sigma0 = 0.05, double epsilon2_max = 0.01)

@@ -57,6 +57,8 @@ class Shell {
     int runScript(const std::string& path, std::ostream& err, bool keep_going);
 
     const Simulation& simulation() const { return *sim_; }
+    /// For a study that sets a run up with commands and then drives the simulation itself.
+    Simulation& simulation() { return *sim_; }
     /// Set by a SIGINT handler: long commands (wait, settle) stop at the next chunk.
     static std::atomic<bool>& interrupted();
 

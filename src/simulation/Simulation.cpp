@@ -11,7 +11,8 @@ using namespace SimTK;
 
 const std::vector<std::string>& integratorNames() {
     static const std::vector<std::string> names = {
-        "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams"};
+        "rkm",    "rk3",        "rk2",          "euler",     "semi-euler2",
+        "verlet", "cpodes-bdf", "cpodes-adams", "cvode-bdf", "cvode-adams"};
     return names;
 }
 

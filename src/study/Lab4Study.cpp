@@ -176,6 +176,11 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     const fs::path scripts = fs::path(dataDirectory()) / "experiments";
     const RobotModel model = loadModelFile(defaultModelPath());
     const MotionLimits limits;  // the shell's defaults, which the scripts keep
+    const std::string integrator = options.integrator.empty() ? "rkm" : options.integrator;
+    const std::string accuracy = fmt(options.accuracy > 0 ? options.accuracy
+                                     : options.quick      ? 1e-5
+                                                          : 1e-6,
+                                     "%.3g");
     StudyResult result;
 
     // ---- runs -------------------------------------------------------------------------------
@@ -189,7 +194,7 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
         std::string error;
         try {
             Shell shell(model, shell_out, runs.string());
-            if (options.quick) shell.execute("integrator rkm 1e-5");
+            shell.execute("integrator " + integrator + " " + accuracy);
             if (shell.runScript((scripts / (names[k] + ".osc")).string(), err, false) != 0) {
                 error = err.str();
                 if (!error.empty() && error.back() == '\n') error.pop_back();
@@ -403,10 +408,11 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     }
 
     Report report("Lab 4: operational-space control of the PUMA 560");
-    report.paragraph(std::string("Kit model (`data/models/puma560.yaml`), Simbody plant with motor "
-                                 "inertia, controllers sampled at 1 kHz, Runge-Kutta-Merson at ") +
-                     (options.quick ? "1e-5" : "1e-6") +
-                     ". Runs: `data/experiments/*.osc`, gather files in `runs/`.");
+    report.paragraph(
+        "Kit model (`data/models/puma560.yaml`), Simbody plant with motor inertia, "
+        "controllers sampled at 1 kHz, integrator " +
+        integrator + " at " + accuracy +
+        ". Runs: `data/experiments/*.osc`, gather files in `runs/`.");
     report.heading(
         "Experiment 1: A = (.4, .2, .7, .8, 0, .6, 0) to B = (.9, -.2, -.1, .5, .5, "
         ".5, .5)");

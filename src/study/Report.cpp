@@ -20,7 +20,8 @@ std::string fmt(double v, const char* format) {
 
 std::string pct(double v) { return fmt(100.0 * v, "%.1f%%"); }
 
-void Plotter::plot(const std::string& name, const std::string& body) {
+void Plotter::plot(const std::string& name, const std::string& body, int width, int height) {
+    const std::string size = " size " + std::to_string(width) + "," + std::to_string(height);
     for (const char* kind : {"png", "svg"}) {
         const fs::path out = dir_ / (name + "." + kind);
         const fs::path gp = dir_ / (name + "." + kind + ".gp");
@@ -28,18 +29,24 @@ void Plotter::plot(const std::string& name, const std::string& body) {
             std::ofstream f(gp);
             if (!f) throw std::runtime_error("cannot write " + gp.string());
             f << (std::string(kind) == "png"
-                      ? "set terminal pngcairo size 900,600 enhanced font 'DejaVu Sans,11'\n"
-                      : "set terminal svg size 900,600 enhanced font 'DejaVu Sans,11' background "
-                        "'#ffffff'\n")
+                      ? "set terminal pngcairo" + size + " enhanced font 'DejaVu Sans,11'\n"
+                      : "set terminal svg" + size +
+                            " enhanced font 'DejaVu Sans,11' background '#ffffff'\n")
               << "set output '" << out.string() << "'\n"
               << "set datafile separator ','\nset grid\nset key outside right top\n"
               << body << "\nunset output\n";
         }
-        const std::string cmd = "gnuplot '" + gp.string() + "' 2>&1";
+        // gnuplot's own output (warnings such as an empty range) goes to a log, shown only
+        // when it fails.
+        const fs::path log = dir_ / (name + "." + kind + ".log");
+        const std::string cmd = "gnuplot '" + gp.string() + "' > '" + log.string() + "' 2>&1";
         if (std::system(cmd.c_str()) != 0 || !fs::exists(out) || fs::file_size(out) == 0) {
-            throw std::runtime_error("gnuplot failed on " + gp.string());
+            std::string said = readFile(log);
+            if (said.size() > 400) said = "..." + said.substr(said.size() - 400);
+            throw std::runtime_error("gnuplot failed on " + gp.string() + ": " + said);
         }
         fs::remove(gp);
+        fs::remove(log);
         written_.push_back(out.string());
     }
 }

@@ -20,7 +20,7 @@ class Plotter {
   public:
     explicit Plotter(std::filesystem::path dir) : dir_(std::move(dir)) {}
     /// Throws std::runtime_error when gnuplot fails or writes nothing.
-    void plot(const std::string& name, const std::string& body);
+    void plot(const std::string& name, const std::string& body, int width = 900, int height = 600);
     const std::vector<std::string>& written() const { return written_; }
     const std::filesystem::path& dir() const { return dir_; }
 

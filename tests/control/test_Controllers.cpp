@@ -3,7 +3,10 @@
 // the torques bounded where the undamped law does not.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "control/Controllers.h"
+#include "simulation/Simulation.h"
 #include "support/Fixtures.h"
 
 namespace osclab::testing {
@@ -46,8 +49,8 @@ TEST(OpDynamicsPolicies, DampedEqualsTheDynamicLawWhereItsDampingVanishes) {
     const VectorXd a = ev.torque(damped, wristQ(0.8), kForce, &active);
     EXPECT_FALSE(active);
     EXPECT_LT(relErr(a, ev.torque(dynamic, wristQ(0.8), kForce)), 1e-14);
-    // Forced into its damped branch with ε² = 0: its own formula, Jᵀ Λ (F + J M⁻¹(b + G) − J̇q̇),
-    // must equal Jᵀ(Λ F + μ + p).
+    // Forced into its damped branch with ε² = 0: its own formula, Jᵀ Λ (F − J̇q̇) + b + G, must
+    // equal Jᵀ(Λ F + μ + p).
     const DampedLambdaPolicy undamped(1e9, 0.0);
     const VectorXd b = ev.torque(undamped, wristQ(0.8), kForce, &active);
     EXPECT_TRUE(active);
@@ -87,6 +90,29 @@ TEST(OpDynamicsPolicies, DampedIsContinuousAndBoundedThroughTheWristSingularity)
          std::initializer_list<const OpDynamicsPolicy*>{&lab, &none, &damped}) {
         EXPECT_TRUE(ev.torque(*p, wristQ(0.0), kForce).allFinite()) << p->name();
     }
+}
+
+// Holding a pose where the damping is active (the arm nearly stretched, σ_min(J) < σ₀): the
+// damped policy compensates b and G in joint space, so the arm returns to the pose after a push
+// with no steady-state error. (Damping the whole law, gravity included, left 3.6 mm.)
+TEST(OpDynamicsPolicies, DampedHoldsAPoseInsideItsDampedRegion) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    VectorXd q(6);
+    q << 0, deg(-60), deg(91), 0, deg(30), 0;
+    sim.setConfiguration(q);
+    sim.setPolicy(std::make_shared<DampedLambdaPolicy>());
+    const OperationalVector goal = currentPose(sim.parameters().representation, sim.model());
+    sim.setController(makeOperationalHold(goal, true, sim.parameters(), sim.policy()));
+    Vector6d push;
+    push << 0.5, -0.3, 0.4, 0, 0, 0;
+    sim.applyTipImpulse(push);
+    sim.advance(0.05);
+    EXPECT_TRUE(sim.controller().usedFallback());  // the damping is active
+    EXPECT_LT(sim.singularity().sigma_min, 0.05);
+    sim.advance(4.0);
+    const double error = (sim.model().p_WT - goal.head<3>()).norm();
+    RecordProperty("hold_error_m", std::to_string(error));
+    EXPECT_LT(error, 1e-5);
 }
 
 }  // namespace

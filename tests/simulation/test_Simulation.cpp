@@ -334,6 +334,7 @@ TEST(Simulation, EnergyBalanceHoldsUnderTrackAndCatchesAnUnaccountedPush) {
 }
 
 TEST(Simulation, IntegratorsByName) {
+    EXPECT_EQ(integratorNames().size(), 10u);  // Simbody's eight and CVODE's two
     for (const std::string& name : integratorNames()) {
         SimulationOptions opt;
         opt.integrator = name;

@@ -155,6 +155,7 @@ TEST(Lab4Study, AFailedRunIsReportedAndTheOthersComplete) {
     fs::create_directories(data / "experiments");
     fs::copy(fs::path(dataDirectory()) / "models", data / "models", fs::copy_options::recursive);
     for (const auto& e : fs::directory_iterator(fs::path(dataDirectory()) / "experiments")) {
+        if (!e.is_regular_file()) continue;  // the other studies' folders
         const std::string name = e.path().filename().string();
         std::ofstream out(data / "experiments" / name);
         if (name.rfind("exp1_", 0) == 0) out << "goto 1 2 3\n";

@@ -1,0 +1,498 @@
+#include "study/IntegratorStudy.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "model/ModelFile.h"
+#include "shell/Shell.h"
+#include "study/Report.h"
+
+namespace osclab {
+
+namespace fs = std::filesystem;
+using Eigen::VectorXd;
+using report::fmt;
+
+namespace {
+
+struct Scenario {
+    std::string name;
+    std::string title;
+    std::vector<std::string> setup;  // shell commands after `integrator NAME ACCURACY`
+    double hold_after = 0;           // s simulated after the desired motion ends
+    double duration = 0;             // s simulated when there is no desired motion
+    double sample = 0;               // s between energy samples (the integrator stops there)
+    const char* energy_label;
+    std::string check_integrator;  // confirms the reference (rkm at kReferenceAccuracy)
+    double check_accuracy = 0;
+};
+
+constexpr double kReferenceAccuracy = 1e-13;
+
+// Standard error captured while a run lasts: Simbody's CPodes integrators print their own
+// messages there, which belong in the run's record rather than in the user's terminal.
+class StderrCapture {
+  public:
+    StderrCapture() {
+        std::fflush(stderr);
+        file_ = std::tmpfile();
+        saved_ = dup(2);
+        if (file_ && saved_ >= 0) dup2(fileno(file_), 2);
+    }
+    ~StderrCapture() { restore(); }
+    // What was written, restoring stderr.
+    std::string take() {
+        restore();
+        std::string text;
+        if (file_) {
+            std::rewind(file_);
+            char buf[4096];
+            for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, file_)) > 0;)
+                text.append(buf, n);
+            std::fclose(file_);
+            file_ = nullptr;
+        }
+        return text;
+    }
+
+  private:
+    void restore() {
+        if (saved_ >= 0) {
+            std::fflush(stderr);
+            dup2(saved_, 2);
+            close(saved_);
+            saved_ = -1;
+        }
+    }
+    std::FILE* file_ = nullptr;
+    int saved_ = -1;
+};
+
+// Setup lines of a lab script: everything before its first startgather.
+std::vector<std::string> scriptSetup(const fs::path& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot read " + path.string());
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) {
+        const std::string code = line.substr(0, line.find('#'));
+        if (code.find("startgather") != std::string::npos) break;
+        if (code.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(code);
+    }
+    return lines;
+}
+
+std::vector<Scenario> scenarios() {
+    std::vector<Scenario> s(2);
+    s[0].name = "float";
+    s[0].title = "(a) float: falling from a non-equilibrium pose, friction off, 5 s";
+    s[0].setup = {"setq 10 -35 25 20 50 -15", "servo continuous", "float"};
+    s[0].duration = 5.0;
+    s[0].sample = 0.05;
+    s[0].energy_label = "peak energy drift |E - E0| (J)";
+    s[0].check_integrator = "cvode-adams";  // a multistep method against a Runge-Kutta one
+    s[0].check_accuracy = kReferenceAccuracy;
+    s[1].name = "track";
+    s[1].title = "(b) track: Lab 4 experiment 1 (A to B), 1 kHz zero-order-hold servo";
+    s[1].setup = scriptSetup(fs::path(dataDirectory()) / "experiments" / "exp1_track.osc");
+    // Ends when the spline does: afterwards the hold's feedback damps every integration error
+    // away, and the final state would say nothing about the integrator.
+    s[1].hold_after = 0.0;
+    s[1].sample = 0.01;
+    s[1].energy_label = "peak energy-balance residual |E - E0 - W - Wf| (J)";
+    s[1].check_integrator = "cvode-bdf";
+    s[1].check_accuracy = 1e-12;
+    return s;
+}
+
+VectorXd finalState(const Simulation& sim) {
+    VectorXd x(2 * sim.plant().dof());
+    x << sim.plant().q(sim.state()), sim.plant().dq(sim.state());
+    return x;
+}
+
+std::string accuracyText(double a) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0e", a);
+    return buf;
+}
+
+// The states at every energy sample, the last one final.
+using Trajectory = std::vector<VectorXd>;
+
+// One run; its samples into `samples` when given. Against `reference` (same sample times), the
+// final and the peak state error.
+IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::string& integrator,
+                     double accuracy, double cap, const Trajectory* reference,
+                     Trajectory* samples) {
+    IntegratorRun r;
+    r.scenario = sc.name;
+    r.integrator = integrator;
+    r.accuracy = accuracy;
+    std::ostringstream sink;
+    Shell shell(model, sink);
+    shell.execute("integrator " + integrator + " " + accuracyText(accuracy));
+    for (const std::string& line : sc.setup) shell.execute(line);
+    Simulation& sim = shell.simulation();
+    const double t0 = sim.time();
+    const double end_motion = sim.controller().desired(t0).end_time;
+    const double t_end = sc.duration > 0 ? t0 + sc.duration : end_motion + sc.hold_after;
+    const double E0 = sim.kineticEnergy() + sim.potentialEnergy();
+    const double W0 = sim.actuatorWork(), Wf0 = sim.frictionWork();
+    const IntegratorStatistics before = sim.integratorStatistics();
+    const auto start = std::chrono::steady_clock::now();
+    auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    Trajectory got;
+    StderrCapture capture;
+    try {
+        while (sim.time() < t_end - 1e-12) {
+            if (elapsed() > cap) {
+                throw SimulationError("over the wall-time cap of " + fmt(cap) + " s");
+            }
+            sim.advance(std::min(sc.sample, t_end - sim.time()));
+            const double residual = (sim.kineticEnergy() + sim.potentialEnergy() - E0) -
+                                    (sim.actuatorWork() - W0) - (sim.frictionWork() - Wf0);
+            r.energy_residual = std::max(r.energy_residual, std::abs(residual));
+            got.push_back(finalState(sim));
+        }
+        r.ok = true;
+    } catch (const SimulationError& e) {
+        r.error = e.what();
+    }
+    r.wall = elapsed();
+    const std::string printed = capture.take();
+    for (std::size_t at = printed.find("ERROR"); at != std::string::npos;
+         at = printed.find("ERROR", at + 1))
+        ++r.printed_errors;
+    r.reached = sim.time() - t0;
+    const IntegratorStatistics after = sim.integratorStatistics();
+    r.steps = after.steps - before.steps;
+    r.evaluations = after.evaluations - before.evaluations;
+    r.error_test_failures = after.error_test_failures - before.error_test_failures;
+    if (r.ok) {
+        if (got.empty() || !got.back().allFinite()) {
+            r.ok = false;
+            r.error = "non-finite state";
+        } else if (reference) {
+            if (reference->size() != got.size()) throw std::logic_error("sample count mismatch");
+            for (std::size_t i = 0; i < got.size(); ++i)
+                r.peak_error =
+                    std::max(r.peak_error, (got[i] - (*reference)[i]).cwiseAbs().maxCoeff());
+            r.final_error = (got.back() - reference->back()).cwiseAbs().maxCoeff();
+        }
+    }
+    if (samples) *samples = std::move(got);
+    return r;
+}
+
+std::string sci(double v) { return fmt(v, "%.2e"); }
+
+}  // namespace
+
+std::vector<double> studiedAccuracies(bool quick) {
+    if (quick) return {1e-3, 1e-6, 1e-9};
+    std::vector<double> a;
+    for (int e = 2; e <= 10; ++e) a.push_back(std::pow(10.0, -e));
+    return a;
+}
+
+IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
+                                         std::ostream& progress) {
+    std::vector<std::string> names = options.integrators;
+    if (names.empty()) names = integratorNames();
+    for (const std::string& n : names) {
+        if (std::find(integratorNames().begin(), integratorNames().end(), n) ==
+            integratorNames().end()) {
+            std::string list;
+            for (const std::string& k : integratorNames()) list += (list.empty() ? "" : ", ") + k;
+            throw std::invalid_argument("unknown integrator '" + n + "' (expected one of: " +
+                                        list + ")");
+        }
+    }
+    const double cap = options.quick ? std::min(options.cap_seconds, 2.0) : options.cap_seconds;
+    const fs::path out = options.out_dir, plots = out / "plots";
+    fs::create_directories(plots);
+    const RobotModel model = loadModelFile(defaultModelPath());
+    const std::vector<Scenario> scs = scenarios();
+    const std::vector<double> accuracies = studiedAccuracies(options.quick);
+    IntegratorStudyResult result;
+
+    // ---- references: the tightest setting, confirmed by a second integrator ---------------
+    std::map<std::string, Trajectory> reference;
+    for (const Scenario& sc : scs) {
+        IntegratorReference ref;
+        ref.scenario = sc.name;
+        ref.integrator = "rkm";
+        ref.accuracy = kReferenceAccuracy;
+        ref.check_integrator = sc.check_integrator;
+        ref.check_accuracy = sc.check_accuracy;
+        Trajectory a;
+        const IntegratorRun ra = runOne(model, sc, ref.integrator, ref.accuracy, 1e9, nullptr, &a);
+        const IntegratorRun rb =
+            runOne(model, sc, ref.check_integrator, ref.check_accuracy, 1e9, &a, nullptr);
+        if (!ra.ok || !rb.ok) {
+            throw std::runtime_error("reference for " + sc.name + " failed: " + ra.error + " " +
+                                     rb.error);
+        }
+        ref.disagreement = rb.peak_error;
+        ref.confirmed = ref.disagreement <= kReferenceTolerance;
+        reference[sc.name] = a;
+        result.references.push_back(ref);
+        progress << "reference " << sc.name << ": rkm at " << accuracyText(ref.accuracy) << " and "
+                 << ref.check_integrator << " at " << accuracyText(ref.check_accuracy)
+                 << " agree to " << sci(ref.disagreement) << " along the run"
+                 << " (" << fmt(ra.wall + rb.wall, "%.1f") << " s)\n"
+                 << std::flush;
+    }
+
+    // ---- every integrator at every accuracy ---------------------------------------------------
+    const std::size_t total = scs.size() * names.size() * accuracies.size();
+    std::size_t k = 0;
+    for (const Scenario& sc : scs) {
+        for (const std::string& n : names) {
+            for (const double acc : accuracies) {
+                IntegratorRun r = runOne(model, sc, n, acc, cap, &reference[sc.name], nullptr);
+                progress << "[" << ++k << "/" << total << "] " << sc.name << " " << n << " "
+                         << accuracyText(acc) << ": "
+                         << (r.ok ? "error " + sci(r.final_error) : "STOPPED: " + r.error) << " ("
+                         << fmt(r.wall, "%.2f") << " s)\n"
+                         << std::flush;
+                result.runs.push_back(std::move(r));
+            }
+        }
+    }
+
+    // ---- the cheapest run per error level ----------------------------------------------------
+    for (const IntegratorReference& ref : result.references) {
+        for (const double level : {1e-2, 1e-4, 1e-6, 1e-8}) {
+            if (level < 10 * ref.disagreement) continue;  // not resolved by the reference
+            const IntegratorRun* best = nullptr;
+            for (const IntegratorRun& r : result.runs) {
+                if (r.scenario == ref.scenario && r.ok && r.final_error <= level &&
+                    (!best || r.wall < best->wall))
+                    best = &r;
+            }
+            if (best) {
+                result.best.push_back({ref.scenario, level, best->integrator, best->accuracy,
+                                       best->wall, best->evaluations});
+            }
+        }
+    }
+
+    auto resolutionOf = [&](const std::string& scenario) {
+        for (const auto& ref : result.references)
+            if (ref.scenario == scenario) return ref.disagreement;
+        return 0.0;
+    };
+    // An error below the reference's resolution is known only to be below it.
+    auto errorText = [&](const IntegratorRun& r, double e) {
+        const double res = resolutionOf(r.scenario);
+        return e <= res ? "<= " + sci(res) + " (reference)" : sci(e);
+    };
+
+    // ---- data for the plots ------------------------------------------------------------------
+    report::Plotter p(plots);
+    for (const Scenario& sc : scs) {
+        std::string vs_evals, vs_wall, energy, vs_accuracy;
+        for (const std::string& n : names) {
+            const fs::path data = plots / (sc.name + "_" + n + ".csv");
+            std::ofstream f(data);
+            f << "accuracy,final_error,evaluations,wall,energy_residual\n";
+            int points = 0;
+            for (const IntegratorRun& r : result.runs) {
+                if (r.scenario != sc.name || r.integrator != n || !r.ok) continue;
+                // errors below the reference's resolution are drawn at it
+                const double resolution = std::max(1e-16, resolutionOf(sc.name));
+                f << r.accuracy << "," << std::max(r.final_error, resolution) << ","
+                  << r.evaluations << "," << std::max(r.wall, 1e-6) << ","
+                  << std::max(r.energy_residual, 1e-16) << "\n";
+                ++points;
+            }
+            if (points == 0) continue;
+            const std::string src = "'" + data.string() + "' every ::1 using ";
+            const std::string style = " with linespoints lw 2 pt 7 title '" + n + "'";
+            vs_evals += (vs_evals.empty() ? "" : ", ") + src + "3:2" + style;
+            vs_wall += (vs_wall.empty() ? "" : ", ") + src + "4:2" + style;
+            energy += (energy.empty() ? "" : ", ") + src + "1:5" + style;
+            vs_accuracy += (vs_accuracy.empty() ? "" : ", ") + src + "1:2" + style;
+        }
+        if (vs_evals.empty()) continue;
+        const std::string logs =
+            "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n";
+        p.plot(sc.name + "_error_vs_evaluations",
+               "set title '" + sc.title + ": work-precision'\n" + logs +
+                   "set xlabel 'derivative evaluations'\nset ylabel 'final-state error "
+                   "(rad, rad/s)'\nplot " +
+                   vs_evals);
+        p.plot(
+            sc.name + "_error_vs_wall",
+            "set title '" + sc.title + ": work-precision'\n" + logs +
+                "set xlabel 'wall time (s)'\nset ylabel 'final-state error (rad, rad/s)'\nplot " +
+                vs_wall);
+        p.plot(sc.name + "_error_vs_accuracy",
+               "set title '" + sc.title + ": convergence'\n" + logs +
+                   "set xlabel 'accuracy setting'\nset ylabel 'final-state error (rad, "
+                   "rad/s)'\nplot " +
+                   vs_accuracy + ", x with lines dt 2 lc rgb 'black' title 'error = accuracy'");
+        p.plot(sc.name + "_energy", "set title '" + sc.title + ": energy'\n" + logs +
+                                        "set xlabel 'accuracy setting'\nset ylabel '" +
+                                        sc.energy_label + "'\nplot " + energy);
+    }
+    result.plots = p.written();
+
+    // ---- tables --------------------------------------------------------------------------------
+    report::Table runs{
+        {"scenario", "integrator", "accuracy", "final-state error", "peak state error",
+         "peak energy residual (J)", "steps", "evaluations", "error-test failures", "wall time (s)",
+         "real-time factor", "messages printed", "status"},
+        {}};
+    for (const IntegratorRun& r : result.runs) {
+        runs.rows.push_back(
+            {r.scenario, r.integrator, accuracyText(r.accuracy),
+             r.ok ? errorText(r, r.final_error) : "", r.ok ? errorText(r, r.peak_error) : "",
+             r.ok ? sci(r.energy_residual) : "", std::to_string(r.steps),
+             std::to_string(r.evaluations), std::to_string(r.error_test_failures),
+             fmt(r.wall, "%.3g"), r.wall > 0 ? fmt(r.reached / r.wall, "%.3g") : "",
+             std::to_string(r.printed_errors),
+             r.ok ? "ok" : "stopped at t = " + fmt(r.reached, "%.3g") + " s: " + r.error});
+    }
+    report::Table refs{{"scenario", "reference", "confirmed by", "disagreement along the run",
+                        "confirmed (<= 1e-8)"},
+                       {}};
+    for (const IntegratorReference& r : result.references) {
+        refs.rows.push_back({r.scenario, r.integrator + " at " + accuracyText(r.accuracy),
+                             r.check_integrator + " at " + accuracyText(r.check_accuracy),
+                             sci(r.disagreement), r.confirmed ? "yes" : "no"});
+    }
+    report::Table best{{"scenario", "final-state error <=", "cheapest integrator", "at accuracy",
+                        "wall time (s)", "evaluations"},
+                       {}};
+    for (const auto& b : result.best) {
+        best.rows.push_back({b.scenario, accuracyText(b.level), b.integrator,
+                             accuracyText(b.accuracy), fmt(b.wall, "%.3g"),
+                             std::to_string(b.evaluations)});
+    }
+    report::writeFile(out / "runs.csv", runs.csv());
+    report::writeFile(out / "runs.md", runs.markdown());
+    report::writeFile(out / "references.csv", refs.csv());
+    report::writeFile(out / "best.csv", best.csv());
+    report::writeFile(out / "best.md", best.markdown());
+
+    // ---- report ---------------------------------------------------------------------------------
+    report::Report rep("Integrators on the PUMA 560: accuracy, energy and cost");
+    rep.paragraph(
+        "Kit model (`data/models/puma560.yaml`) with motor inertia, every integrator at "
+        "accuracies " +
+        accuracyText(accuracies.front()) + " to " + accuracyText(accuracies.back()) +
+        " (rtol = atol = accuracy for CVODE). The error is the largest difference in any joint "
+        "angle (rad) or rate (rad/s) at the end, against a reference (Runge-Kutta-Merson at " +
+        accuracyText(kReferenceAccuracy) +
+        ") that a second integrator of another family confirms; errors below the reference's "
+        "disagreement are drawn at it. A run "
+        "that takes more than " +
+        fmt(cap) + " s of wall time is stopped. Energy is sampled every " +
+        fmt(scs[0].sample * 1000) + " ms (float) and " + fmt(scs[1].sample * 1000) +
+        " ms (track); W and W_f are integrated as states.");
+    rep.table(refs);
+    for (const Scenario& sc : scs) {
+        rep.heading(sc.title);
+        std::ostringstream f;
+        int n_best = 0;
+        for (const auto& b : result.best) {
+            if (b.scenario != sc.name) continue;
+            f << (n_best++ ? " " : "") << "For a final-state error of at most "
+              << accuracyText(b.level) << ", the cheapest is " << b.integrator << " at "
+              << accuracyText(b.accuracy) << " (" << fmt(b.wall, "%.3g") << " s, " << b.evaluations
+              << " evaluations).";
+        }
+        if (n_best == 0) f << "No run reached an error level the reference resolves.";
+        int stopped = 0;
+        std::string which;
+        for (const IntegratorRun& r : result.runs) {
+            if (r.scenario == sc.name && !r.ok) {
+                ++stopped;
+                if (which.find(r.integrator) == std::string::npos)
+                    which += (which.empty() ? "" : ", ") + r.integrator;
+            }
+        }
+        if (stopped) f << " " << stopped << " runs stopped early (" << which << "); see the table.";
+        double worst_energy = 0, best_energy = 1e300;
+        std::string worst_name, best_name;
+        for (const IntegratorRun& r : result.runs) {
+            if (r.scenario != sc.name || !r.ok || r.accuracy != accuracies.back()) continue;
+            if (r.energy_residual > worst_energy) {
+                worst_energy = r.energy_residual;
+                worst_name = r.integrator;
+            }
+            if (r.energy_residual < best_energy) {
+                best_energy = r.energy_residual;
+                best_name = r.integrator;
+            }
+        }
+        if (!best_name.empty()) {
+            f << " At " << accuracyText(accuracies.back()) << " the " << sc.energy_label
+              << " ranges from " << sci(best_energy) << " (" << best_name << ") to "
+              << sci(worst_energy) << " (" << worst_name << ").";
+        }
+        if (sc.name == "track") {
+            // The servo stops every integrator at each tick: where does the accuracy start to
+            // change the steps?
+            std::string bound;
+            for (const std::string& n : names) {
+                const IntegratorRun* loosest = nullptr;
+                double first = 0;
+                for (const IntegratorRun& r : result.runs) {
+                    if (r.scenario != sc.name || r.integrator != n || !r.ok) continue;
+                    if (!loosest) {
+                        loosest = &r;
+                    } else if (first == 0 && static_cast<double>(r.steps) >
+                                                 1.05 * static_cast<double>(loosest->steps)) {
+                        first = r.accuracy;
+                    }
+                }
+                if (!loosest) continue;
+                bound += (bound.empty() ? "" : "; ") + n + " " + std::to_string(loosest->steps) +
+                         " steps, " +
+                         (first == 0 ? "at every accuracy" : "more from " + accuracyText(first));
+            }
+            const double ticks = std::round(
+                (result.runs.empty() ? 0.0 : [&] {
+                    for (const IntegratorRun& r : result.runs)
+                        if (r.scenario == sc.name && r.ok) return r.reached;
+                    return 0.0;
+                }()) * 1000.0);
+            f << " The servo stops every integrator at each of its " << fmt(ticks, "%.0f")
+              << " ticks, and the loose settings take about one step per tick whatever the "
+                 "accuracy (loosest setting: "
+              << bound
+              << "). Until the accuracy forces more steps, the error is that of one step of the "
+                 "method's order per tick, and the multistep methods (CVODE, CPodes) restart at "
+                 "first order at every tick.";
+        }
+        rep.paragraph(f.str());
+        rep.figures(plots, "plots",
+                    {sc.name + "_error_vs_evaluations", sc.name + "_error_vs_wall",
+                     sc.name + "_error_vs_accuracy", sc.name + "_energy"});
+    }
+    rep.heading("Cheapest integrator per error level");
+    rep.table(best);
+    rep.heading("All runs");
+    rep.table(runs);
+    rep.write(out);
+    result.report_md = (out / "report.md").string();
+    result.report_html = (out / "report.html").string();
+    return result;
+}
+
+}  // namespace osclab

@@ -1,0 +1,148 @@
+// The integrator study, reduced (--quick, three integrators, a short wall-time cap): its
+// reference confirmed, convergence where it must be, its bookkeeping recomputed by a separate
+// path (the Simulation API instead of the shell), the cheapest-run table consistent with the
+// runs, a capped run reported, and its figures and report complete.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "model/ModelFile.h"
+#include "simulation/Simulation.h"
+#include "study/IntegratorStudy.h"
+#include "support/StudyChecks.h"
+
+namespace osclab {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::expectValidPlots;
+using testing::inlineSvgCount;
+using testing::readText;
+
+const std::vector<std::string> kIntegrators = {"rkm", "cvode-adams", "euler"};
+
+const IntegratorStudyResult& study() {
+    static const IntegratorStudyResult r = [] {
+        IntegratorStudyOptions o;
+        o.out_dir =
+            (fs::path(::testing::TempDir()) / ("integrators_" + std::to_string(getpid()))).string();
+        o.quick = true;
+        o.integrators = kIntegrators;
+        o.cap_seconds = 3.0;
+        std::ostringstream progress;
+        IntegratorStudyResult res = runIntegratorStudy(o, progress);
+        EXPECT_NE(progress.str().find("[18/18] track euler 1e-09"), std::string::npos)
+            << progress.str();
+        return res;
+    }();
+    return r;
+}
+
+const IntegratorRun& run(const std::string& scenario, const std::string& integrator,
+                         double accuracy) {
+    for (const IntegratorRun& r : study().runs)
+        if (r.scenario == scenario && r.integrator == integrator &&
+            std::abs(r.accuracy / accuracy - 1) < 1e-9)
+            return r;
+    throw std::runtime_error("no run " + scenario + " " + integrator);
+}
+
+TEST(IntegratorStudy, ReferencesAreConfirmedByASecondIntegrator) {
+    ASSERT_EQ(study().references.size(), 2u);
+    for (const IntegratorReference& ref : study().references) {
+        ::testing::Test::RecordProperty(ref.scenario + "_reference_disagreement",
+                                        std::to_string(ref.disagreement));
+        EXPECT_TRUE(ref.confirmed) << ref.scenario << " " << ref.disagreement;
+        EXPECT_NE(ref.integrator, ref.check_integrator);
+        EXPECT_GT(ref.disagreement, 0.0) << "two different integrators cannot agree exactly";
+    }
+    EXPECT_EQ(study().runs.size(), 2 * kIntegrators.size() * 3);
+}
+
+TEST(IntegratorStudy, ErrorsFallAsTheAccuracyTightens) {
+    for (const std::string n : {"rkm", "cvode-adams"}) {
+        const double e3 = run("float", n, 1e-3).final_error, e9 = run("float", n, 1e-9).final_error;
+        EXPECT_LT(e9, e3 / 100) << n;
+        EXPECT_LT(e9, 1e-4) << n;
+        EXPECT_LT(run("float", n, 1e-9).energy_residual, run("float", n, 1e-3).energy_residual)
+            << n;
+        EXPECT_GE(run("float", n, 1e-9).evaluations, run("float", n, 1e-3).evaluations) << n;
+    }
+    // Under the 1 kHz servo the multistep method restarts at every tick: still convergent.
+    EXPECT_LT(run("track", "cvode-adams", 1e-9).final_error,
+              run("track", "cvode-adams", 1e-3).final_error);
+}
+
+// The float scenario again, through the Simulation API rather than the shell, with the same
+// sampling: the study's final error and energy drift are the numbers this computes.
+TEST(IntegratorStudy, FloatNumbersRecomputedThroughTheSimulationApi) {
+    auto final = [](const std::string& integrator, double accuracy, double* drift) {
+        SimulationOptions o;
+        o.integrator = integrator;
+        o.accuracy = accuracy;
+        o.sampled = false;
+        Simulation sim(loadModelFile(defaultModelPath()), o);
+        Eigen::VectorXd q(6);
+        q << 10, -35, 25, 20, 50, -15;
+        sim.setConfiguration(q * M_PI / 180);
+        const double E0 = sim.kineticEnergy() + sim.potentialEnergy();
+        *drift = 0;
+        for (int i = 0; i < 100; ++i) {
+            sim.advance(0.05);
+            *drift = std::max(*drift, std::abs(sim.kineticEnergy() + sim.potentialEnergy() - E0));
+        }
+        Eigen::VectorXd x(12);
+        x << sim.plant().q(sim.state()), sim.plant().dq(sim.state());
+        return x;
+    };
+    double drift_ref = 0, drift = 0;
+    const Eigen::VectorXd ref = final("rkm", 1e-13, &drift_ref);
+    const Eigen::VectorXd x = final("rkm", 1e-6, &drift);
+    const IntegratorRun& r = run("float", "rkm", 1e-6);
+    const double error = (x - ref).cwiseAbs().maxCoeff();
+    EXPECT_NEAR(r.final_error, error, 1e-6 * error);
+    EXPECT_NEAR(r.energy_residual, drift, 1e-6 * drift);
+}
+
+TEST(IntegratorStudy, CheapestRunPerLevelIsConsistentWithTheRuns) {
+    ASSERT_FALSE(study().best.empty());
+    for (const auto& b : study().best) {
+        const IntegratorRun& chosen = run(b.scenario, b.integrator, b.accuracy);
+        EXPECT_TRUE(chosen.ok);
+        EXPECT_LE(chosen.final_error, b.level);
+        for (const IntegratorRun& r : study().runs) {
+            if (r.scenario == b.scenario && r.ok && r.final_error <= b.level) {
+                EXPECT_GE(r.wall, b.wall) << r.integrator << " " << r.accuracy;
+            }
+        }
+    }
+    const std::string md = readText(fs::path(study().report_md));
+    EXPECT_NE(md.find("the cheapest is"), std::string::npos);
+}
+
+TEST(IntegratorStudy, ARunOverTheCapIsReportedAndTheOthersComplete) {
+    const IntegratorRun& capped = run("float", "euler", 1e-9);  // millions of steps
+    EXPECT_FALSE(capped.ok);
+    EXPECT_NE(capped.error.find("wall-time cap"), std::string::npos) << capped.error;
+    EXPECT_GT(capped.reached, 0.0);
+    EXPECT_LT(capped.reached, 5.0);
+    EXPECT_TRUE(run("track", "euler", 1e-3).ok);
+    const std::string csv = readText(fs::path(study().report_md).parent_path() / "runs.csv");
+    EXPECT_NE(csv.find("stopped at t = "), std::string::npos);
+}
+
+TEST(IntegratorStudy, PlotsAreValidAndTheReportIsComplete) {
+    EXPECT_EQ(study().plots.size(), 16u);  // 2 scenarios × 4 figures × PNG and SVG
+    expectValidPlots(study().plots);
+    EXPECT_EQ(inlineSvgCount(readText(study().report_html)), 8u);
+    const std::string md = readText(study().report_md);
+    EXPECT_NE(md.find("## (a) float"), std::string::npos);
+    EXPECT_NE(md.find("## (b) track"), std::string::npos);
+    EXPECT_NE(md.find("confirmed"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace osclab
