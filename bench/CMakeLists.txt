@@ -1,3 +1,25 @@
-# Google Benchmark programs; run from a Release build (see docs/performance.md).
+# Google Benchmark programs; run from a Release build (bench/run, docs/performance.md).
 add_executable(bench_model bench_model.cpp)
 target_link_libraries(bench_model PRIVATE osclab_model osclab_warnings benchmark::benchmark)
+
+# The peers, Orocos KDL and MuJoCo: optional, used here only (and in the cross-check test).
+# (Debian's mujoco CMake config names a missing qhull include directory, so the library and
+# header are found directly.)
+find_package(orocos_kdl QUIET)
+find_library(MUJOCO_LIBRARY mujoco)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+if(orocos_kdl_FOUND AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
+    add_library(osclab_peers STATIC peers/OpSpaceSet.cpp peers/KdlArm.cpp peers/MujocoArm.cpp)
+    target_include_directories(osclab_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+        ${orocos_kdl_INCLUDE_DIRS} ${MUJOCO_INCLUDE_DIR})
+    target_link_libraries(osclab_peers PUBLIC osclab_model ${orocos_kdl_LIBRARIES} ${MUJOCO_LIBRARY}
+        PRIVATE osclab_warnings)
+    add_executable(check_peers check_peers.cpp)
+    target_link_libraries(check_peers PRIVATE osclab_peers osclab_warnings)
+    add_executable(bench_peers bench_peers.cpp)
+    target_link_libraries(bench_peers PRIVATE osclab_peers osclab_control osclab_warnings
+        benchmark::benchmark)
+    set(OSCLAB_HAVE_PEERS ON PARENT_SCOPE)
+else()
+    message(STATUS "Orocos KDL or MuJoCo not found: the peer benchmarks are not built")
+endif()

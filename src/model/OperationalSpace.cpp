@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/Kinematics.h"
+
 namespace osclab {
 
 using namespace SimTK;
@@ -226,6 +228,83 @@ void computeOperationalSpace(const Plant& plant, const State& state, OpSpaceData
     loadChainGeometry(plant, state, d);
     kinematicsFromGeometry(plant, state, d);
     readJointVelocities(plant, state, d);
+    d.chain.computeVelocityProducts(d.dq);
+    d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);
+    d.chain.updateInertias();
+    massMatrixFromGeometry(plant, d);
+    d.chain.computeBias(d.b);
+    d.chain.computeGravity(plant.model().gravity, d.G);
+    computeOperationalSpaceTerms(d);
+}
+
+namespace {
+
+// The chain geometry, tip pose and J at q from the DH table (the joint bodies' frames are the
+// link frames), without Simbody.
+void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d,
+                            const char* who) {
+    const RobotModel& model = plant.model();
+    const int n = plant.dof();
+    if (q.size() != n) {
+        throw std::invalid_argument(std::string(who) + ": expected q of size " + std::to_string(n) +
+                                    ", got " + std::to_string(q.size()));
+    }
+    const auto& bodies = plant.dynamicBodies();
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        X = X * dhTransform(model.convention, model.joints[k].dh, q[i]);
+        const Eigen::Matrix3d& R = X.linear();
+        const Eigen::Vector3d& p = X.translation();
+        const MassProperties& mp = bodies[k].mass_properties;
+        ChainBody& b = d.chain.body[k];
+        b.joint = i;
+        b.mass = mp.mass;
+        b.com_W = R * mp.com + p;
+        b.inertia_com_W.noalias() = R * mp.inertia_com * R.transpose();
+        const Transform& X_BM = plant.jointFrameInBody(i);
+        d.chain.axis[k] = R * toEigen(X_BM.R().z());
+        d.chain.origin[k] = R * toEigen(X_BM.p()) + p;
+    }
+    const Eigen::Isometry3d X_WTool = X * Eigen::Isometry3d(model.tool.T_last_tool);
+    if (bodies.size() > static_cast<std::size_t>(n)) {  // the tool body, welded to the last link
+        const MassProperties& mp = bodies[static_cast<std::size_t>(n)].mass_properties;
+        ChainBody& b = d.chain.body[static_cast<std::size_t>(n)];
+        b.joint = n - 1;
+        b.mass = mp.mass;
+        b.com_W = X_WTool * mp.com;
+        b.inertia_com_W.noalias() =
+            X_WTool.linear() * mp.inertia_com * X_WTool.linear().transpose();
+    }
+    d.p_WT = X_WTool * model.tool.p_tool_op;
+    d.R_WT = X_WTool.linear();
+    for (int i = 0; i < n; ++i) {
+        d.J.col(i).head<3>() = d.chain.axis[i].cross(d.p_WT - d.chain.origin[i]);
+        d.J.col(i).tail<3>() = d.chain.axis[i];
+    }
+}
+
+}  // namespace
+
+void computeKinematics(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d) {
+    geometryFromJointState(plant, q, d, "computeKinematics");
+}
+
+void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d) {
+    geometryFromJointState(plant, q, d, "computeMassMatrix");
+    d.chain.updateInertias();
+    massMatrixFromGeometry(plant, d);
+}
+
+void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& dq, OpSpaceData& d) {
+    if (dq.size() != plant.dof()) {
+        throw std::invalid_argument("computeOperationalSpace: expected dq of size " +
+                                    std::to_string(plant.dof()) + ", got " +
+                                    std::to_string(dq.size()));
+    }
+    geometryFromJointState(plant, q, d, "computeOperationalSpace");
+    d.dq = dq;
     d.chain.computeVelocityProducts(d.dq);
     d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);
     d.chain.updateInertias();

@@ -78,6 +78,16 @@ void computeOperationalSpaceTerms(OpSpaceData& data);
 
 /// All of the above. Needs Stage::Velocity.
 void computeOperationalSpace(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
+/// The same set from (q, q̇) alone, without realizing a Simbody state: the link frames come from
+/// the DH table (Kinematics.h), the rest as above. Pure Eigen, for callers that hold a state
+/// outside Simbody (a sweep, another simulator's state). Agrees with the realized path to 1e-12
+/// (tested). Throws std::invalid_argument on a size mismatch.
+void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& dq, OpSpaceData& data);
+/// p_WT, R_WT and J from q alone (as above).
+void computeKinematics(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
+/// M from q alone (as above).
+void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
 
 // ---- The same quantities with Simbody's operators (reference; slower)
 // ----------------------------- calcFrameJacobian, calcBiasForFrameJacobian, calcM,

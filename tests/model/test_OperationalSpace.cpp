@@ -240,6 +240,38 @@ TEST_P(OpSpaceTest, FastPathEqualsSimbodyOperators) {
     }
 }
 
+TEST_P(OpSpaceTest, FromJointStateEqualsTheRealizedPath) {
+    // Link frames from the DH table instead of Simbody's realized body poses.
+    std::mt19937 rng(11);
+    OpSpaceData pure(plant_);
+    for (int k = 0; k < 50; ++k) {
+        const VectorXd q = randomRegularQ(rng);
+        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        compute(q, dq);
+        computeOperationalSpace(plant_, q, dq, pure);
+        EXPECT_LT((d_.p_WT - pure.p_WT).cwiseAbs().maxCoeff(), 1e-13);
+        EXPECT_LT((d_.R_WT - pure.R_WT).cwiseAbs().maxCoeff(), 1e-13);
+        EXPECT_LT((d_.J - pure.J).cwiseAbs().maxCoeff(), 1e-13);
+        EXPECT_LT((d_.Jdot_qdot - pure.Jdot_qdot).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((d_.M - pure.M).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((d_.b - pure.b).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((d_.G - pure.G).cwiseAbs().maxCoeff(), 1e-11);
+        EXPECT_LT(relErr(d_.Lambda, pure.Lambda), 1e-12);
+        EXPECT_LT(relErr(d_.mu, pure.mu), 1e-12);
+        EXPECT_LT(relErr(d_.p, pure.p), 1e-12);
+    }
+    EXPECT_THROW(computeOperationalSpace(plant_, VectorXd::Zero(5), VectorXd::Zero(6), pure),
+                 std::invalid_argument);
+    // The partial calls agree too.
+    OpSpaceData part(plant_);
+    const VectorXd q = randomRegularQ(rng);
+    compute(q, VectorXd::Zero(6));
+    computeKinematics(plant_, q, part);
+    EXPECT_LT((d_.J - part.J).cwiseAbs().maxCoeff(), 1e-13);
+    computeMassMatrix(plant_, q, part);
+    EXPECT_LT((d_.M - part.M).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST_P(OpSpaceTest, RequiresRealizedState) {
     SimTK::State s = plant_.makeState();
     EXPECT_THROW(computeOperationalSpace(plant_, s, d_), std::logic_error);

@@ -1,0 +1,294 @@
+// osclab against Orocos KDL and MuJoCo on the same PUMA (and on generated chains of 12, 24 and 48
+// joints): {pose, J}, M, the full operational-space set, and one OpDynamics law
+// Γ = Jᵀ(ΛF + μ + p). Before timing anything it checks, on seeded random states, that the three
+// compute the same set to a relative 1e-8, and refuses to run otherwise.
+//
+// osclab's full set is timed three ways: "FullSet" sets a Simbody state and realizes it (what a
+// Simbody user pays from (q, q̇)); "FromJointState" takes (q, q̇) and its own DH kinematics, no
+// Simbody (the like of the peers' calls, which include their own kinematics); "InTheLoop" starts
+// from a state Simbody has realized, as the controller sees it at a servo tick. MuJoCo
+// "InTheLoop" likewise starts after the position stage (kinematics, M factored), as after
+// mj_forward. {pose, J}, M and the OpDynamics law for osclab use the FromJointState path, as the
+// peers' calls start from (q, q̇) too.
+#include <benchmark/benchmark.h>
+
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+
+#include "control/OperationalLaws.h"
+#include "model/ModelFile.h"
+#include "peers/GeneratedChain.h"
+#include "peers/KdlArm.h"
+#include "peers/MujocoArm.h"
+#include "peers/OsclabArm.h"
+
+namespace {
+
+using namespace osclab;
+using namespace osclab::peers;
+
+struct Arms {
+    explicit Arms(const RobotModel& model)
+        : n(model.dof()), os(model), kdl(model), mj(model), set(n) {
+        std::mt19937 rng(42);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        for (int k = 0; k < kStates; ++k) {
+            Eigen::VectorXd q(n), dq(n);
+            for (int i = 0; i < n; ++i) q[i] = 1.5 * u(rng), dq[i] = u(rng);
+            if (n == 6) q[4] = 0.6 + 0.5 * u(rng);  // clear of the PUMA's wrist singularity
+            qs.push_back(q);
+            dqs.push_back(dq);
+        }
+    }
+    static constexpr int kStates = 64;
+    int n;
+    OsclabArm os;
+    KdlArm kdl;
+    MujocoArm mj;
+    OpSpaceSet set;
+    std::vector<Eigen::VectorXd> qs, dqs;
+};
+
+std::map<int, std::unique_ptr<Arms>>& arms() {
+    static std::map<int, std::unique_ptr<Arms>> a;
+    return a;
+}
+
+Arms& arm(int n) { return *arms().at(n); }
+
+// The PD force of a hold at a pose 2 cm and 0.05 rad away (the same F for every library).
+Vector6d holdForce(const OpSpaceSet& s, const Eigen::VectorXd& dq) {
+    Vector6d e;
+    e << 0.02, -0.01, 0.015, 0.05, -0.03, 0.02;
+    const Vector6d v = s.J * dq;
+    const Gains g;
+    return -g.kp * e - g.kv * v;
+}
+
+Eigen::VectorXd opDynamics(const OpSpaceSet& s, const Vector6d& F) {
+    return s.J.transpose() * (s.Lambda * F + s.mu + s.p);
+}
+
+// ---- osclab ------------------------------------------------------------------------------------
+
+void osclab_PoseJacobian(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        computeKinematics(a.os.plant(), a.qs[k], a.os.data());
+        benchmark::DoNotOptimize(a.os.data().J.data());
+    }
+}
+
+void osclab_MassMatrix(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        computeMassMatrix(a.os.plant(), a.qs[k], a.os.data());
+        benchmark::DoNotOptimize(a.os.data().M.data());
+    }
+}
+
+void osclab_FullSet(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.os.setState(a.qs[k], a.dqs[k]);
+        computeOperationalSpace(a.os.plant(), a.os.state(), a.os.data());
+        benchmark::DoNotOptimize(a.os.data().Lambda.data());
+    }
+}
+
+// osclab without Simbody: link frames from the DH table (OperationalSpace.h).
+void osclab_FullSet_FromJointState(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        computeOperationalSpace(a.os.plant(), a.qs[k], a.dqs[k], a.os.data());
+        benchmark::DoNotOptimize(a.os.data().Lambda.data());
+    }
+}
+
+void osclab_FullSet_InTheLoop(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    a.os.setState(a.qs[0], a.dqs[0]);
+    for (auto _ : st) {
+        computeOperationalSpace(a.os.plant(), a.os.state(), a.os.data());
+        benchmark::DoNotOptimize(a.os.data().Lambda.data());
+    }
+}
+
+void osclab_OpDynamicsLaw(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    Eigen::VectorXd tau(a.n);
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        OpSpaceData& d = a.os.data();
+        computeOperationalSpace(a.os.plant(), a.qs[k], a.dqs[k], d);
+        Vector6d e;
+        e << 0.02, -0.01, 0.015, 0.05, -0.03, 0.02;
+        const Gains g;
+        const Vector6d F = -g.kp * e - g.kv * (d.J * d.dq);
+        tau.noalias() = d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+        benchmark::DoNotOptimize(tau.data());
+    }
+}
+
+// ---- KDL ---------------------------------------------------------------------------------------
+
+void kdl_PoseJacobian(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.kdl.poseAndJacobian(a.qs[k], a.set);
+        benchmark::DoNotOptimize(a.set.J.data());
+    }
+}
+
+void kdl_MassMatrix(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.kdl.massMatrix(a.qs[k], a.set);
+        benchmark::DoNotOptimize(a.set.M.data());
+    }
+}
+
+void kdl_FullSet(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.kdl.compute(a.qs[k], a.dqs[k], a.set);
+        benchmark::DoNotOptimize(a.set.Lambda.data());
+    }
+}
+
+void kdl_OpDynamicsLaw(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    Eigen::VectorXd tau(a.n);
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.kdl.compute(a.qs[k], a.dqs[k], a.set);
+        tau.noalias() = opDynamics(a.set, holdForce(a.set, a.dqs[k]));
+        benchmark::DoNotOptimize(tau.data());
+    }
+}
+
+// ---- MuJoCo ------------------------------------------------------------------------------------
+
+void mujoco_PoseJacobian(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.mj.poseAndJacobian(a.qs[k], a.set);
+        benchmark::DoNotOptimize(a.set.J.data());
+    }
+}
+
+void mujoco_MassMatrix(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.mj.massMatrix(a.qs[k], a.set);
+        benchmark::DoNotOptimize(a.set.M.data());
+    }
+}
+
+void mujoco_FullSet(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.mj.compute(a.qs[k], a.dqs[k], a.set);
+        benchmark::DoNotOptimize(a.set.Lambda.data());
+    }
+}
+
+void mujoco_FullSet_InTheLoop(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    a.mj.compute(a.qs[0], a.dqs[0], a.set);  // leaves kinematics and M factored in mjData
+    for (auto _ : st) {
+        a.mj.computeAfterPositionStage(a.set);
+        benchmark::DoNotOptimize(a.set.Lambda.data());
+    }
+}
+
+void mujoco_OpDynamicsLaw(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    int k = 0;
+    Eigen::VectorXd tau(a.n);
+    for (auto _ : st) {
+        k = (k + 1) % Arms::kStates;
+        a.mj.compute(a.qs[k], a.dqs[k], a.set);
+        tau.noalias() = opDynamics(a.set, holdForce(a.set, a.dqs[k]));
+        benchmark::DoNotOptimize(tau.data());
+    }
+}
+
+// The three agree on every seeded state, or nothing is timed.
+bool agree(Arms& a, std::ostream& out) {
+    OpSpaceSet x(a.n), y(a.n), z(a.n);
+    double worst_kdl = 0, worst_mj = 0;
+    std::string w_kdl, w_mj, w;
+    for (int k = 0; k < Arms::kStates; ++k) {
+        a.os.compute(a.qs[k], a.dqs[k], x);
+        a.kdl.compute(a.qs[k], a.dqs[k], y);
+        a.mj.compute(a.qs[k], a.dqs[k], z);
+        double d = relativeDifference(x, y, &w);
+        if (d > worst_kdl) worst_kdl = d, w_kdl = w;
+        d = relativeDifference(x, z, &w);
+        if (d > worst_mj) worst_mj = d, w_mj = w;
+    }
+    out << "agreement, " << a.n << " joints, " << Arms::kStates << " seeded states: KDL "
+        << worst_kdl << " (" << w_kdl << "), MuJoCo " << worst_mj << " (" << w_mj << ")\n";
+    return worst_kdl <= 1e-8 && worst_mj <= 1e-8;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    std::vector<int> sizes = {6, 12, 24, 48};
+    arms()[6] = std::make_unique<Arms>(loadModelFile(defaultModelPath()));
+    for (int n : {12, 24, 48}) arms()[n] = std::make_unique<Arms>(generatedChain(n));
+    for (int n : sizes) {
+        if (!agree(arm(n), std::cerr)) {
+            std::cerr << "bench_peers: the libraries disagree by more than 1e-8; not timing.\n";
+            return 1;
+        }
+    }
+#define OSCLAB_REGISTER(fn) \
+    for (int n : sizes) benchmark::RegisterBenchmark(#fn, fn)->Unit(benchmark::kMicrosecond)->Arg(n)
+    OSCLAB_REGISTER(osclab_PoseJacobian);
+    OSCLAB_REGISTER(kdl_PoseJacobian);
+    OSCLAB_REGISTER(mujoco_PoseJacobian);
+    OSCLAB_REGISTER(osclab_MassMatrix);
+    OSCLAB_REGISTER(kdl_MassMatrix);
+    OSCLAB_REGISTER(mujoco_MassMatrix);
+    OSCLAB_REGISTER(osclab_FullSet);
+    OSCLAB_REGISTER(osclab_FullSet_FromJointState);
+    OSCLAB_REGISTER(osclab_FullSet_InTheLoop);
+    OSCLAB_REGISTER(kdl_FullSet);
+    OSCLAB_REGISTER(mujoco_FullSet);
+    OSCLAB_REGISTER(mujoco_FullSet_InTheLoop);
+    OSCLAB_REGISTER(osclab_OpDynamicsLaw);
+    OSCLAB_REGISTER(kdl_OpDynamicsLaw);
+    OSCLAB_REGISTER(mujoco_OpDynamicsLaw);
+#undef OSCLAB_REGISTER
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
