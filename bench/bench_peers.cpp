@@ -3,12 +3,12 @@
 // Γ = Jᵀ(ΛF + μ + p). Before timing anything it checks, on seeded random states, that the three
 // compute the same set to a relative 1e-8, and refuses to run otherwise.
 //
-// osclab's full set is timed three ways: "FullSet" sets a Simbody state and realizes it (what a
-// Simbody user pays from (q, q̇)); "FromJointState" takes (q, q̇) and its own DH kinematics, no
-// Simbody (the like of the peers' calls, which include their own kinematics); "InTheLoop" starts
+// osclab's full set is timed three ways: "FullSet" takes (q, q̇) and its own DH kinematics, no
+// Simbody (the like of the peers' calls, which include their own kinematics); "SimbodyRealize"
+// sets a Simbody state and realizes it first (what a Simbody user pays); "InTheLoop" starts
 // from a state Simbody has realized, as the controller sees it at a servo tick. MuJoCo
 // "InTheLoop" likewise starts after the position stage (kinematics, M factored), as after
-// mj_forward. {pose, J}, M and the OpDynamics law for osclab use the FromJointState path, as the
+// mj_forward. {pose, J}, M and the OpDynamics law for osclab use the (q, q̇) path, as the
 // peers' calls start from (q, q̇) too.
 #include <benchmark/benchmark.h>
 
@@ -93,7 +93,7 @@ void osclab_MassMatrix(benchmark::State& st) {
     }
 }
 
-void osclab_FullSet(benchmark::State& st) {
+void osclab_FullSet_SimbodyRealize(benchmark::State& st) {
     Arms& a = arm(static_cast<int>(st.range(0)));
     int k = 0;
     for (auto _ : st) {
@@ -105,7 +105,7 @@ void osclab_FullSet(benchmark::State& st) {
 }
 
 // osclab without Simbody: link frames from the DH table (OperationalSpace.h).
-void osclab_FullSet_FromJointState(benchmark::State& st) {
+void osclab_FullSet(benchmark::State& st) {
     Arms& a = arm(static_cast<int>(st.range(0)));
     int k = 0;
     for (auto _ : st) {
@@ -257,6 +257,43 @@ bool agree(Arms& a, std::ostream& out) {
     return worst_kdl <= 1e-8 && worst_mj <= 1e-8;
 }
 
+// Collects each benchmark's median (or its single run) for the summary table.
+class SummaryReporter : public benchmark::ConsoleReporter {
+  public:
+    void ReportRuns(const std::vector<Run>& runs) override {
+        ConsoleReporter::ReportRuns(runs);
+        for (const Run& r : runs) {
+            if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
+            const std::string name = r.benchmark_name();
+            const auto slash = name.find('/');
+            const std::string fn = name.substr(0, slash);
+            const int n = std::stoi(name.substr(slash + 1));
+            const auto under = fn.find('_');
+            times[{fn.substr(under + 1), n}][fn.substr(0, under)] = r.GetAdjustedRealTime();
+        }
+    }
+    // (quantity, joints) -> library -> µs
+    std::map<std::pair<std::string, int>, std::map<std::string, double>> times;
+};
+
+void printSummary(const SummaryReporter& r, std::ostream& out) {
+    char line[200];
+    out << "\n" << "quantity                      joints   osclab µs      KDL µs (ratio)   MuJoCo µs (ratio)\n";
+    for (const auto& [key, libs] : r.times) {
+        if (!libs.count("osclab")) continue;
+        const double o = libs.at("osclab");
+        auto cell = [&](const char* lib) {
+            if (!libs.count(lib)) return std::string("        -         ");
+            char c[64];
+            std::snprintf(c, sizeof c, "%9.3f (%5.2f)  ", libs.at(lib), libs.at(lib) / o);
+            return std::string(c);
+        };
+        std::snprintf(line, sizeof line, "%-29s %6d   %9.3f   ", key.first.c_str(), key.second, o);
+        out << line << cell("kdl") << cell("mujoco") << "\n";
+    }
+    out << "(ratio = peer / osclab: above 1 means osclab is faster)\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -279,7 +316,7 @@ int main(int argc, char** argv) {
     OSCLAB_REGISTER(kdl_MassMatrix);
     OSCLAB_REGISTER(mujoco_MassMatrix);
     OSCLAB_REGISTER(osclab_FullSet);
-    OSCLAB_REGISTER(osclab_FullSet_FromJointState);
+    OSCLAB_REGISTER(osclab_FullSet_SimbodyRealize);
     OSCLAB_REGISTER(osclab_FullSet_InTheLoop);
     OSCLAB_REGISTER(kdl_FullSet);
     OSCLAB_REGISTER(mujoco_FullSet);
@@ -288,7 +325,9 @@ int main(int argc, char** argv) {
     OSCLAB_REGISTER(kdl_OpDynamicsLaw);
     OSCLAB_REGISTER(mujoco_OpDynamicsLaw);
 #undef OSCLAB_REGISTER
-    benchmark::RunSpecifiedBenchmarks();
+    SummaryReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    printSummary(reporter, std::cout);
     benchmark::Shutdown();
     return 0;
 }
