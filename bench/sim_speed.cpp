@@ -146,7 +146,7 @@ Row runMujoco(const RobotModel& model, int integrator, const char* name, double 
             }
             const SingularityReport sr = classifySingularities(axes, od.J, params.sbound);
             const ControlInput in{t0 + d->time, od, q, sr};
-            tau = controller->torque(in);
+            controller->torque(in, tau);
             for (int i = 0; i < 6; ++i) d->qfrc_applied[i] = tau[i];
             mj_step(m, d);
         }

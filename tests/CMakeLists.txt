@@ -30,6 +30,13 @@ target_compile_definitions(osclab_tests PRIVATE
 add_dependencies(osclab_tests osclab)
 gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60)
 
+# Allocation counting replaces the global operator new: its own program.
+add_executable(osclab_allocation_tests simulation/test_Allocations.cpp)
+target_include_directories(osclab_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osclab_allocation_tests PRIVATE osclab_simulation osclab_warnings
+    GTest::gtest_main)
+gtest_discover_tests(osclab_allocation_tests DISCOVERY_TIMEOUT 60)
+
 # Each study runs once for all its checks: one process per study, each registered as one ctest
 # test.
 foreach(study Lab4Study IntegratorStudy SingularityStudy)

@@ -49,33 +49,55 @@ bool isOperational(ControlMode m) {
            m == ControlMode::Goto || m == ControlMode::NTrack || m == ControlMode::Track;
 }
 
-VectorXd LabFallbackPolicy::torque(const ControlInput& in, const Vector6d& F,
-                                   bool& fallback) const {
-    const OpSpaceData& d = in.model;
+namespace {
+
+// Γ = Jᵀ(Λ F + μ + p), and Γ = Jᵀ F + G, into tau.
+void dynamicLaw(const OpSpaceData& d, const Vector6d& F, VectorXd& tau) {
+    const Vector6d f = d.Lambda * F + d.mu + d.p;
+    tau.noalias() = d.J.transpose() * f;
+}
+void nonDynamicLaw(const OpSpaceData& d, const Vector6d& F, VectorXd& tau) {
+    tau.noalias() = d.J.transpose() * F;
+    tau += d.G;
+}
+
+}  // namespace
+
+void LabFallbackPolicy::torque(const ControlInput& in, const Vector6d& F, bool& fallback,
+                               VectorXd& tau) const {
     fallback = in.singularity.singular();
-    if (fallback) return d.J.transpose() * F + d.G;
-    return d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+    if (fallback) {
+        nonDynamicLaw(in.model, F, tau);
+    } else {
+        dynamicLaw(in.model, F, tau);
+    }
 }
 
-VectorXd NoFallbackPolicy::torque(const ControlInput& in, const Vector6d& F, bool& fallback) const {
-    const OpSpaceData& d = in.model;
+void NoFallbackPolicy::torque(const ControlInput& in, const Vector6d& F, bool& fallback,
+                              VectorXd& tau) const {
     fallback = false;
-    return d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+    dynamicLaw(in.model, F, tau);
 }
 
-VectorXd DampedLambdaPolicy::torque(const ControlInput& in, const Vector6d& F,
-                                    bool& fallback) const {
+void DampedLambdaPolicy::torque(const ControlInput& in, const Vector6d& F, bool& fallback,
+                                VectorXd& tau) const {
     const OpSpaceData& d = in.model;
     const double s = in.singularity.sigma_min;
     fallback = s < sigma0_;
-    if (!fallback) return d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+    if (!fallback) {
+        dynamicLaw(d, F, tau);
+        return;
+    }
     const double ratio = s / sigma0_;
     const double eps2 = epsilon2_max_ * (1.0 - ratio * ratio);
     const Matrix6d Lambda_d = (d.Lambda_inv + eps2 * Matrix6d::Identity()).inverse();
     // b and G compensated in joint space: for a square J, Jᵀ μ = b − JᵀΛJ̇q̇ and Jᵀ p = G, so
     // this is the dynamic law exactly at ε = 0, and under damping the arm still holds a pose
     // without a steady-state error (Λ_d scales only the task force).
-    return d.J.transpose() * (Lambda_d * (F - d.Jdot_qdot)) + d.b + d.G;
+    const Vector6d f = Lambda_d * (F - d.Jdot_qdot);
+    tau.noalias() = d.J.transpose() * f;
+    tau += d.b;
+    tau += d.G;
 }
 
 OperationalVector currentPose(Representation rep, const OpSpaceData& model,
@@ -101,7 +123,7 @@ class FloatController : public Controller {
   public:
     explicit FloatController(int n) : n_(n) {}
     ControlMode mode() const override { return ControlMode::Float; }
-    VectorXd torque(const ControlInput&) const override { return VectorXd::Zero(n_); }
+    void torque(const ControlInput&, VectorXd& tau) const override { tau.setZero(n_); }
     DesiredState desired(double) const override { return {}; }
 
   private:
@@ -114,13 +136,16 @@ class JointController : public Controller {
     JointController(ControlMode mode, Gains gains) : mode_(mode), gains_(gains) {}
     ControlMode mode() const override { return mode_; }
 
-    VectorXd torque(const ControlInput& in) const override {
+    void torque(const ControlInput& in, VectorXd& tau) const override {
         const DesiredState ds = desired(in.t);
         const VectorXd& dq = in.model.dq;
         VectorXd g_prime = -gains_.kp * (in.q - ds.q) - gains_.kv * (dq - ds.dq);
-        if (!isDynamic(mode_)) return g_prime + in.model.G;
+        if (!isDynamic(mode_)) {
+            tau = g_prime + in.model.G;
+            return;
+        }
         g_prime += desiredAcceleration(in.t);
-        return in.model.M * g_prime + in.model.b + in.model.G;
+        tau = in.model.M * g_prime + in.model.b + in.model.G;
     }
 
   protected:
@@ -154,15 +179,18 @@ class JointGoto : public Controller {
           gains_(g),
           dqmax_(dqmax) {}
     ControlMode mode() const override { return mode_; }
-    VectorXd torque(const ControlInput& in) const override {
+    void torque(const ControlInput& in, VectorXd& tau) const override {
         // q̇_d = −(kp/kv)(q − q_d), scaled uniformly so that max |q̇_d,i| ≤ dqmax (a straight line
         // in joint space).
         VectorXd dq_d = -(gains_.kp / gains_.kv) * (in.q - q_);
         const double peak = dq_d.cwiseAbs().maxCoeff();
         if (peak > dqmax_) dq_d *= dqmax_ / peak;
         const VectorXd g_prime = -gains_.kv * (in.model.dq - dq_d);
-        if (!isDynamic(mode_)) return g_prime + in.model.G;
-        return in.model.M * g_prime + in.model.b + in.model.G;
+        if (!isDynamic(mode_)) {
+            tau = g_prime + in.model.G;
+            return;
+        }
+        tau = in.model.M * g_prime + in.model.b + in.model.G;
     }
     DesiredState desired(double) const override {
         DesiredState d;
@@ -206,11 +234,14 @@ class OperationalController : public Controller {
     }
     ControlMode mode() const override { return mode_; }
 
-    VectorXd torque(const ControlInput& in) const override {
+    void torque(const ControlInput& in, VectorXd& tau) const override {
         const Vector6d F = force(in);
         fallback_ = false;
-        if (!isDynamic(mode_)) return in.model.J.transpose() * F + in.model.G;
-        return policy_->torque(in, F, fallback_);
+        if (!isDynamic(mode_)) {
+            nonDynamicLaw(in.model, F, tau);
+            return;
+        }
+        policy_->torque(in, F, fallback_, tau);
     }
 
   protected:

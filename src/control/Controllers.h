@@ -63,9 +63,16 @@ class OpDynamicsPolicy {
   public:
     virtual ~OpDynamicsPolicy() = default;
     virtual std::string name() const = 0;
-    /// Γ for the operational force F; `fallback` reports whether the non-dynamic law was used.
-    virtual Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F,
-                                   bool& fallback) const = 0;
+    /// Γ for the operational force F into `tau` (no allocation when tau has the right size);
+    /// `fallback` reports whether the non-dynamic law (or the damping) was used.
+    virtual void torque(const ControlInput& in, const Vector6d& F, bool& fallback,
+                        Eigen::VectorXd& tau) const = 0;
+    /// The same, returning Γ (allocates).
+    Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F, bool& fallback) const {
+        Eigen::VectorXd tau;
+        torque(in, F, fallback, tau);
+        return tau;
+    }
 };
 
 /// The lab's policy: Γ = Jᵀ(Λ F + μ + p), reverting to Γ = Jᵀ F + G when the singularity flag
@@ -73,8 +80,9 @@ class OpDynamicsPolicy {
 class LabFallbackPolicy : public OpDynamicsPolicy {
   public:
     std::string name() const override { return "lab-fallback"; }
-    Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F,
-                           bool& fallback) const override;
+    using OpDynamicsPolicy::torque;
+    void torque(const ControlInput& in, const Vector6d& F, bool& fallback,
+                Eigen::VectorXd& tau) const override;
 };
 
 /// No fallback: Γ = Jᵀ(Λ F + μ + p) everywhere, with Λ the pseudo-inverse of J M⁻¹ Jᵀ at a
@@ -82,8 +90,9 @@ class LabFallbackPolicy : public OpDynamicsPolicy {
 class NoFallbackPolicy : public OpDynamicsPolicy {
   public:
     std::string name() const override { return "no-fallback"; }
-    Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F,
-                           bool& fallback) const override;
+    using OpDynamicsPolicy::torque;
+    void torque(const ControlInput& in, const Vector6d& F, bool& fallback,
+                Eigen::VectorXd& tau) const override;
 };
 
 /// Damped operational-space inertia: Λ_d = (J M⁻¹ Jᵀ + ε² 1)⁻¹ with
@@ -98,8 +107,9 @@ class DampedLambdaPolicy : public OpDynamicsPolicy {
     explicit DampedLambdaPolicy(double sigma0 = 0.05, double epsilon2_max = 0.01)
         : sigma0_(sigma0), epsilon2_max_(epsilon2_max) {}
     std::string name() const override { return "damped-lambda"; }
-    Eigen::VectorXd torque(const ControlInput& in, const Vector6d& F,
-                           bool& fallback) const override;
+    using OpDynamicsPolicy::torque;
+    void torque(const ControlInput& in, const Vector6d& F, bool& fallback,
+                Eigen::VectorXd& tau) const override;
 
   private:
     double sigma0_, epsilon2_max_;
@@ -118,8 +128,15 @@ class Controller {
   public:
     virtual ~Controller() = default;
     virtual ControlMode mode() const = 0;
-    /// Γ (size n) at this instant.
-    virtual Eigen::VectorXd torque(const ControlInput& in) const = 0;
+    /// Γ (size n) at this instant, into `tau` (the operational modes allocate nothing when tau
+    /// has the right size).
+    virtual void torque(const ControlInput& in, Eigen::VectorXd& tau) const = 0;
+    /// The same, returning Γ (allocates).
+    Eigen::VectorXd torque(const ControlInput& in) const {
+        Eigen::VectorXd tau;
+        torque(in, tau);
+        return tau;
+    }
     /// The goal and desired motion at time t.
     virtual DesiredState desired(double t) const = 0;
     /// Whether the last torque() call used the singularity fallback (dynamic operational modes).

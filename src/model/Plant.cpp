@@ -8,6 +8,7 @@
 
 #include "model/Friction.h"
 #include "model/Kinematics.h"
+#include "model/SerialChainDynamics.h"
 
 namespace osclab {
 
@@ -49,37 +50,82 @@ void checkSize(const char* what, Eigen::Index got, int expected) {
 // that q̈. Cost per evaluation: one O(n) inverse dynamics, M_rigid (calcM) and an n×n Cholesky.
 class JointInertiaGuts : public ForceSubsystem::Guts {
   public:
-    explicit JointInertiaGuts(Eigen::MatrixXd M_add)
-        : ForceSubsystem::Guts("osclab joint-space inertia", "1.0"), M_add_(std::move(M_add)) {}
+    JointInertiaGuts(const Plant& plant, Eigen::MatrixXd M_add)
+        : ForceSubsystem::Guts("osclab joint-space inertia", "1.0"),
+          plant_(plant),
+          M_add_(std::move(M_add)) {}
 
     Subsystem::Guts* cloneImpl() const override { return new JointInertiaGuts(*this); }
 
     int realizeSubsystemTopologyImpl(State& state) const override {
         const int n = static_cast<int>(M_add_.rows());
-        Scratch scratch;
-        scratch.residual.resize(n);
-        scratch.M.resize(n, n);
-        scratch.M_total.resize(n, n);
-        scratch.llt = Eigen::LLT<Eigen::MatrixXd>(n);
-        scratch.qdd.resize(n);
+        Scratch scratch(n, static_cast<int>(plant_.dynamicBodies().size()));
         scratch_index_ = allocateCacheEntry(state, Stage::Dynamics, new Value<Scratch>(scratch));
         return 0;
     }
 
+    // The residual r = M_rigid·0 + b − τ_applied of the rigid tree, with τ_applied the total
+    // mobility forces and the rigid-body forces (gravity) mapped to the joints, all computed here
+    // from the realized body poses (SerialChainDynamics, no Simbody operator and no allocation).
+    // The true accelerations are q̈ = −(M_rigid + M_add)⁻¹ r; subtracting M_add q̈ from the mobility
+    // forces makes Simbody's rigid-tree solve produce exactly them.
     int realizeSubsystemDynamicsImpl(const State& state) const override {
         const MultibodySystem& mbs = getMultibodySystem();
-        const SimbodyMatterSubsystem& matter = mbs.getMatterSubsystem();
         Vector& mobility = mbs.updMobilityForces(state, Stage::Dynamics);
-        const Vector_<SpatialVec>& body = mbs.getRigidBodyForces(state, Stage::Dynamics);
+        const Vector_<SpatialVec>& body_forces = mbs.getRigidBodyForces(state, Stage::Dynamics);
         Scratch& w = Value<Scratch>::updDowncast(updCacheEntry(state, scratch_index_));
-
-        matter.calcResidualForceIgnoringConstraints(state, mobility, body, Vector(), w.residual);
-        matter.calcM(state, w.M);
         const int n = static_cast<int>(M_add_.rows());
-        for (int c = 0; c < n; ++c)
-            for (int r = 0; r < n; ++r) w.M_total(r, c) = w.M(r, c) + M_add_(r, c);
+        const auto& bodies = plant_.dynamicBodies();
+        const Vector& u = state.getU();
+        for (int i = 0; i < n; ++i) w.dq[i] = u[i];
+        w.tau_body.setZero();
+        for (std::size_t k = 0; k < bodies.size(); ++k) {
+            const Transform& X_GB = bodies[k].mobod.getBodyTransform(state);
+            const Rotation& R = X_GB.R();
+            const Vec3& p = X_GB.p();
+            Eigen::Matrix3d Re;
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 3; ++c) Re(r, c) = R[r][c];
+            const Eigen::Vector3d pe(p[0], p[1], p[2]);
+            const osclab::MassProperties& mp = bodies[k].mass_properties;
+            ChainBody& cb = w.chain.body[k];
+            cb.joint = bodies[k].joint;
+            cb.mass = mp.mass;
+            cb.com_W = Re * mp.com + pe;
+            cb.inertia_com_W.noalias() = Re * mp.inertia_com * Re.transpose();
+            if (static_cast<int>(k) < n) {
+                const Transform& X_BM = plant_.jointFrameInBody(static_cast<int>(k));
+                const Vec3 z = X_BM.R().z();
+                const Vec3 o = X_GB * X_BM.p();
+                w.chain.axis[k] = Re * Eigen::Vector3d(z[0], z[1], z[2]);
+                w.chain.origin[k] = Eigen::Vector3d(o[0], o[1], o[2]);
+            }
+            // the body's spatial force: moment about its origin and force, ground frame
+            const SpatialVec& F = body_forces[bodies[k].mobod.getMobilizedBodyIndex()];
+            w.force_moment[k] = Eigen::Vector3d(F[0][0], F[0][1], F[0][2]) +
+                                pe.cross(Eigen::Vector3d(F[1][0], F[1][1], F[1][2]));
+            w.force[k] = Eigen::Vector3d(F[1][0], F[1][1], F[1][2]);
+        }
+        // τ_i = S_iᵀ Σ_{bodies moved by joint i} F (moments about the ground origin)
+        Eigen::Vector3d moment = Eigen::Vector3d::Zero(), force = Eigen::Vector3d::Zero();
+        std::size_t k = bodies.size();
+        for (int i = n - 1; i >= 0; --i) {
+            while (k > 0 && bodies[k - 1].joint >= i) {
+                --k;
+                moment += w.force_moment[k];
+                force += w.force[k];
+            }
+            const Eigen::Vector3d& z = w.chain.axis[static_cast<std::size_t>(i)];
+            const Eigen::Vector3d& o = w.chain.origin[static_cast<std::size_t>(i)];
+            w.tau_body[i] = z.dot(moment) + o.cross(z).dot(force);
+        }
+        w.chain.updateInertias();
+        w.chain.computeMassMatrix(w.M_total);
+        w.M_total += M_add_;
+        w.chain.computeVelocityProducts(w.dq);
+        w.chain.computeBias(w.b);
+        for (int i = 0; i < n; ++i) w.qdd[i] = -(w.b[i] - mobility[i] - w.tau_body[i]);
         w.llt.compute(w.M_total);
-        for (int i = 0; i < n; ++i) w.qdd[i] = -w.residual[i];
         w.llt.solveInPlace(w.qdd);
         for (int i = 0; i < n; ++i) mobility[i] -= M_add_.row(i).dot(w.qdd);
         return 0;
@@ -89,20 +135,31 @@ class JointInertiaGuts : public ForceSubsystem::Guts {
 
   private:
     struct Scratch {
-        Vector residual;
-        Matrix M;
+        Scratch(int n, int bodies)
+            : chain(n, bodies),
+              dq(n),
+              b(n),
+              tau_body(n),
+              qdd(n),
+              M_total(n, n),
+              llt(n),
+              force_moment(static_cast<std::size_t>(bodies)),
+              force(static_cast<std::size_t>(bodies)) {}
+        SerialChainDynamics chain;
+        Eigen::VectorXd dq, b, tau_body, qdd;
         Eigen::MatrixXd M_total;
         Eigen::LLT<Eigen::MatrixXd> llt;
-        Eigen::VectorXd qdd;
+        std::vector<Eigen::Vector3d> force_moment, force;
     };
+    const Plant& plant_;
     Eigen::MatrixXd M_add_;
     mutable CacheEntryIndex scratch_index_;
 };
 
 class JointInertiaSubsystem : public ForceSubsystem {
   public:
-    JointInertiaSubsystem(MultibodySystem& system, Eigen::MatrixXd M_add) {
-        adoptSubsystemGuts(new JointInertiaGuts(std::move(M_add)));
+    JointInertiaSubsystem(MultibodySystem& system, const Plant& plant, Eigen::MatrixXd M_add) {
+        adoptSubsystemGuts(new JointInertiaGuts(plant, std::move(M_add)));
         system.addForceSubsystem(*this);
     }
 };
@@ -317,7 +374,7 @@ Plant::Plant(RobotModel model)
 
     // Must be the last force subsystem: it reads the totals of all the others.
     if (realized_.M_add.cwiseAbs().maxCoeff() > 0.0)
-        JointInertiaSubsystem(system_, realized_.M_add);
+        JointInertiaSubsystem(system_, *this, realized_.M_add);
 }
 
 Plant::~Plant() = default;
@@ -343,8 +400,13 @@ void Plant::setJointState(State& state, const Eigen::VectorXd& q, const Eigen::V
 
 Eigen::VectorXd Plant::q(const State& state) const {
     Eigen::VectorXd out(dof());
-    for (int i = 0; i < dof(); ++i) out[i] = joint_bodies_[i].getOneQ(state, MobilizerQIndex(0));
+    q(state, out);
     return out;
+}
+
+void Plant::q(const State& state, Eigen::VectorXd& out) const {
+    if (out.size() != dof()) out.resize(dof());
+    for (int i = 0; i < dof(); ++i) out[i] = joint_bodies_[i].getOneQ(state, MobilizerQIndex(0));
 }
 
 Eigen::VectorXd Plant::dq(const State& state) const {

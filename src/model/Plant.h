@@ -89,6 +89,8 @@ class Plant {
     void setJointState(SimTK::State& state, const Eigen::VectorXd& q,
                        const Eigen::VectorXd& dq) const;
     Eigen::VectorXd q(const SimTK::State& state) const;
+    /// q into `out` (resized only when its size differs: no allocation per call).
+    void q(const SimTK::State& state, Eigen::VectorXd& out) const;
     Eigen::VectorXd dq(const SimTK::State& state) const;
 
     /// The actuator's commanded joint torques Γ (N·m, size dof).

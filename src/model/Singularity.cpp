@@ -34,23 +34,32 @@ std::vector<std::string> SingularityReport::names() const {
     return out;
 }
 
-SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& J, double sbound) {
+namespace {
+
+// The measures from axis points o and directions a (n of them) and J.
+SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vector3d>& a,
+                           const Matrix6Xd& J, double sbound) {
     if (!std::isfinite(sbound) || sbound < 0) {
         throw std::invalid_argument("classifySingularities: sbound must be finite and >= 0, got " +
                                     std::to_string(sbound));
     }
     SingularityReport r;
     r.sbound = sbound;
-    const Eigen::JacobiSVD<Matrix6Xd> svd(J);
-    const auto& s = svd.singularValues();
-    r.sigma_max = s.size() > 0 ? s(0) : 0.0;
-    r.sigma_min = J.cols() >= 6 ? s(5) : 0.0;  // fewer than 6 joints: rank-deficient by design
+    if (J.cols() == 6) {  // fixed size: no allocation at every servo tick
+        const Eigen::Matrix<double, 6, 6> J6 = J;
+        const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(J6);
+        r.sigma_max = svd.singularValues()(0);
+        r.sigma_min = svd.singularValues()(5);
+    } else {
+        const Eigen::JacobiSVD<Matrix6Xd> svd(J);
+        const auto& s = svd.singularValues();
+        r.sigma_max = s.size() > 0 ? s(0) : 0.0;
+        r.sigma_min = J.cols() >= 6 ? s(5) : 0.0;  // fewer than 6 joints: rank-deficient
+    }
     r.condition =
         r.sigma_min > 0 ? r.sigma_max / r.sigma_min : std::numeric_limits<double>::infinity();
 
-    if (axes.direction.size() != 6) return r;
-    const auto& o = axes.origin;
-    const auto& a = axes.direction;
+    if (a.size() != 6) return r;
     r.has_named = true;
 
     const Vector3d wrist_centre = closestPointOnFirst(o[4], a[4], o[3], a[3]);
@@ -74,6 +83,12 @@ SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& 
     return r;
 }
 
+}  // namespace
+
+SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& J, double sbound) {
+    return classify(axes.origin, axes.direction, J, sbound);
+}
+
 AxisLines computeAxisLines(const Plant& plant, const SimTK::State& state) {
     requireStage(state, SimTK::Stage::Position, "computeAxisLines");
     AxisLines lines;
@@ -90,7 +105,11 @@ AxisLines computeAxisLines(const Plant& plant, const SimTK::State& state) {
 
 SingularityReport computeSingularities(const Plant& plant, const SimTK::State& state,
                                        const OpSpaceData& data, double sbound) {
-    return classifySingularities(computeAxisLines(plant, state), data.J, sbound);
+    requireStage(state, SimTK::Stage::Position, "computeSingularities");
+    (void)plant;
+    // The joint axis lines are those the fast path loaded into data.chain (the Pins' M frames),
+    // so nothing is read from Simbody or allocated here.
+    return classify(data.chain.origin, data.chain.axis, data.J, sbound);
 }
 
 }  // namespace osclab

@@ -50,7 +50,8 @@ SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& 
 /// Joint axis lines of the plant at a state realized to Stage::Position.
 AxisLines computeAxisLines(const Plant& plant, const SimTK::State& state);
 
-/// classifySingularities(computeAxisLines(plant, state), data.J, sbound); data.J must be current.
+/// classifySingularities(computeAxisLines(plant, state), data.J, sbound), with the axis lines
+/// taken from data (the fast path's chain geometry): data must be current for the state.
 SingularityReport computeSingularities(const Plant& plant, const SimTK::State& state,
                                        const OpSpaceData& data, double sbound = kDefaultSbound);
 

@@ -35,7 +35,9 @@ void errorCallback(int, const char*, const char* function, char* message, void* 
 }  // namespace
 
 int CvodeStepper::evaluate(double t, const double* y, double* ydot) const {
-    SimTK::State& s = work_;
+    // The stepper's own state serves the evaluations: integrateTo() sets it from CVODE's y at the
+    // end, so nothing is copied per evaluation or per restart.
+    SimTK::State& s = state_;
     const int n = s.getNY();
     s.setTime(t);
     SimTK::Vector& Y = s.updY();
@@ -76,9 +78,17 @@ CvodeStepper::~CvodeStepper() {
     }
 }
 
+void CvodeStepper::restart() {
+    accumulateStatistics();
+    const int n = state_.getNY();
+    realtype* y = N_VGetArrayPointer(static_cast<N_Vector>(y_));
+    for (int i = 0; i < n; ++i) y[i] = state_.getY()[i];
+    check(CVodeReInit(cvode_, state_.getTime(), static_cast<N_Vector>(y_)), "reinit");
+    system_.realize(state_, SimTK::Stage::Velocity);
+}
+
 void CvodeStepper::initialize(const SimTK::State& state) {
     state_ = state;
-    work_ = state;
     const int n = state.getNY();
     SUNContext ctx = static_cast<SUNContext>(context_);
     if (cvode_ == nullptr) {

@@ -32,6 +32,10 @@ class CvodeStepper {
 
     /// (Re)starts at `state` (time, continuous and discrete variables).
     void initialize(const SimTK::State& state);
+    /// The state reached, to change in place (a servo sample: discrete variables), then restart()
+    /// from it without copying a State.
+    SimTK::State& updState() { return state_; }
+    void restart();
     /// Integrates to exactly t_end (no discrete change in between). Throws std::runtime_error
     /// with CVODE's flag name and the time reached on failure; state() is then the last good one.
     void integrateTo(double t_end);
@@ -55,9 +59,8 @@ class CvodeStepper {
     const SimTK::System& system_;
     bool bdf_;
     double rtol_, atol_;
-    SimTK::State state_;         // at the time reached
-    mutable SimTK::State work_;  // for derivative evaluations
-    void* context_ = nullptr;    // SUNContext
+    mutable SimTK::State state_;  // at the time reached; also the evaluations' work state
+    void* context_ = nullptr;     // SUNContext
     void* cvode_ = nullptr;
     void* y_ = nullptr;       // N_Vector
     void* matrix_ = nullptr;  // SUNMatrix (BDF)

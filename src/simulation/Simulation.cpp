@@ -16,6 +16,10 @@ const std::vector<std::string>& integratorNames() {
     return names;
 }
 
+double cvodeTolerance(double accuracy, int ny) {
+    return accuracy / std::sqrt(static_cast<double>(std::max(ny, 1)));
+}
+
 namespace {
 
 std::unique_ptr<Integrator> makeIntegrator(const System& system, const std::string& name,
@@ -62,6 +66,8 @@ class Simulation::Servo : public TorqueSource {
     Servo(const Plant& plant, const ControlParameters& params)
         : plant_(plant),
           data_(plant),
+          q_(plant.dof()),
+          tau_(plant.dof()),
           controller_(makeFloat(plant.dof())),
           sbound_(params.sbound) {}
 
@@ -73,22 +79,21 @@ class Simulation::Servo : public TorqueSource {
         const SingularityReport sing = isOperational(mode) && isDynamic(mode)
                                            ? computeSingularities(plant_, state, data_, sbound_)
                                            : SingularityReport{};
-        const Eigen::VectorXd q = plant_.q(state);
-        const ControlInput in{state.getTime(), data_, q, sing};
-        tau = controller_->torque(in);
+        plant_.q(state, q_);
+        const ControlInput in{state.getTime(), data_, q_, sing};
+        controller_->torque(in, tau);
     }
 
     // One servo tick: the held torque from (t, state).
     void sample(State& state) {
         plant_.system().realize(state, Stage::Velocity);
-        Eigen::VectorXd tau;
-        torque(state, tau);
+        torque(state, tau_);
         if (plant_.torqueLimitsEnabled(state)) {
             int clamped = 0;
-            plant_.clampToLimits(tau, &clamped);
+            plant_.clampToLimits(tau_, &clamped);
             if (clamped > 0) ++limit_ticks_;
         }
-        plant_.setCommandedTorque(state, tau);
+        plant_.setCommandedTorque(state, tau_);
     }
 
     void setController(std::unique_ptr<Controller> c, double sbound) {
@@ -102,6 +107,8 @@ class Simulation::Servo : public TorqueSource {
   private:
     const Plant& plant_;
     mutable OpSpaceData data_;
+    mutable Eigen::VectorXd q_;  // scratch: no allocation per tick
+    Eigen::VectorXd tau_;
     std::unique_ptr<Controller> controller_;
     double sbound_;
     long limit_ticks_ = 0;
@@ -135,9 +142,9 @@ Simulation::Simulation(RobotModel model, SimulationOptions options)
     if (!options_.sampled) plant_->setContinuousSource(servo_.get());
     integrator_ = makeIntegrator(plant_->system(), options_.integrator, options_.accuracy);
     if (!integrator_) {
-        cvode_ =
-            std::make_unique<CvodeStepper>(plant_->system(), options_.integrator == "cvode-bdf",
-                                           options_.accuracy, options_.accuracy);
+        const double tol = cvodeTolerance(options_.accuracy, state_.getNY());
+        cvode_ = std::make_unique<CvodeStepper>(plant_->system(),
+                                                options_.integrator == "cvode-bdf", tol, tol);
     }
     restartIntegrator();
 }
@@ -190,9 +197,10 @@ void Simulation::setConfiguration(const Eigen::VectorXd& q) {
 void Simulation::setIntegrator(const std::string& name, double accuracy) {
     auto integ = makeIntegrator(plant_->system(), name, accuracy);  // throws before changing
     std::unique_ptr<CvodeStepper> cvode;
-    if (!integ)
-        cvode = std::make_unique<CvodeStepper>(plant_->system(), name == "cvode-bdf", accuracy,
-                                               accuracy);
+    if (!integ) {
+        const double tol = cvodeTolerance(accuracy, state().getNY());
+        cvode = std::make_unique<CvodeStepper>(plant_->system(), name == "cvode-bdf", tol, tol);
+    }
     state_ = state();
     stepper_.reset();
     integrator_ = std::move(integ);
@@ -259,9 +267,8 @@ void Simulation::advance(double duration) {
                 const double tick = (std::floor(time() / period + 1e-9) + 1.0) * period;
                 cvode_->integrateTo(std::min(t_end, tick));
                 if (options_.sampled && std::abs(time() - tick) < 1e-12) {
-                    state_ = cvode_->state();
-                    servo_->sample(state_);
-                    cvode_->initialize(state_);
+                    servo_->sample(cvode_->updState());
+                    cvode_->restart();
                 }
             }
         } else {

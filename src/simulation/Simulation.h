@@ -34,8 +34,14 @@ struct SimulationOptions {
 };
 
 /// "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams",
-/// "cvode-bdf", "cvode-adams" (SUNDIALS CVODE, CvodeStepper.h; rtol = atol = accuracy).
+/// "cvode-bdf", "cvode-adams" (SUNDIALS CVODE, CvodeStepper.h; tolerances cvodeTolerance()).
 const std::vector<std::string>& integratorNames();
+
+/// CVODE's rtol = atol for an accuracy setting: accuracy/√ny. Simbody's integrators hold the
+/// largest weighted local error below `accuracy` (a max norm); CVODE tests a weighted RMS norm,
+/// which for ny states allows up to √ny times more in one component. Scaling by 1/√ny gives the
+/// setting the same meaning for both.
+double cvodeTolerance(double accuracy, int ny);
 
 /// Work done by the integrator since the simulation started (or the integrator was chosen).
 struct IntegratorStatistics {

@@ -1,0 +1,145 @@
+// No memory is allocated per servo tick after start-up: neither by the control law nor by the
+// simulation loop. Counted by replacing the global operator new in this test program.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include "simulation/Simulation.h"
+#include "support/Fixtures.h"
+
+// Every heap allocation goes through glibc's malloc family (operator new, Eigen's aligned
+// allocations, Simbody's containers): this program interposes them and counts.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+
+void* malloc(std::size_t n) {
+    ++g_allocations;
+    return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size) {
+    ++g_allocations;
+    return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) {
+    ++g_allocations;
+    return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) {
+    ++g_allocations;
+    return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) {
+    ++g_allocations;
+    return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
+    ++g_allocations;
+    *out = __libc_memalign(alignment, n);
+    return *out ? 0 : 12;  // ENOMEM
+}
+}
+
+namespace osclab::testing {
+namespace {
+
+// A track through the lab's experiment-1 region, sampled at 1 kHz.
+std::unique_ptr<Simulation> trackingSimulation(const std::string& integrator, bool sampled) {
+    SimulationOptions o;
+    o.integrator = integrator;
+    o.sampled = sampled;
+    auto sim = std::make_unique<Simulation>(loadModelFile(kitModelPath()), o);
+    Eigen::VectorXd q(6);
+    q << deg(10.8), deg(-32.2), deg(23.5), deg(-10.5), deg(82.3), deg(-1.6);
+    sim->setConfiguration(q);
+    const OperationalVector x0 = currentPose(sim->parameters().representation, sim->model());
+    OperationalVector goal = x0;
+    goal.head<3>() += Eigen::Vector3d(0.1, -0.1, -0.1);
+    const OperationalSpline spline(sim->parameters().representation, x0, goal,
+                                   sim->parameters().limits, sim->time());
+    sim->setController(makeOperationalTrack(spline, true, sim->parameters(), sim->policy()));
+    return sim;
+}
+
+TEST(Allocations, ControlLawAllocatesNothingPerTick) {
+    const Plant plant(loadModelFile(kitModelPath()));
+    OpSpaceData d(plant);
+    Eigen::VectorXd q(6), tau(6);
+    q << 0.2, -0.6, 0.4, 0.3, 0.9, -0.2;
+    const SimTK::State s = realizedState(plant, q, Eigen::VectorXd::Constant(6, 0.3));
+    ControlParameters params;
+    const OperationalVector x0 = currentPose(params.representation, [&]() -> const OpSpaceData& {
+        computeOperationalSpace(plant, s, d);
+        return d;
+    }());
+    OperationalVector goal = x0;
+    goal.head<3>() += Eigen::Vector3d(0.1, 0.0, -0.05);
+    const OperationalSpline spline(params.representation, x0, goal, params.limits, 0.0);
+    const auto controller =
+        makeOperationalTrack(spline, true, params, std::make_shared<LabFallbackPolicy>());
+    const SingularityReport sr = computeSingularities(plant, s, d, params.sbound);
+    const ControlInput in{0.5, d, q, sr};
+    controller->torque(in, tau);  // warm-up
+    long before = g_allocations.load();
+    for (int k = 0; k < 100; ++k) computeOperationalSpace(plant, s, d);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "computeOperationalSpace, 100 calls";
+    before = g_allocations.load();
+    for (int k = 0; k < 100; ++k) controller->torque(in, tau);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "Controller::torque, 100 calls";
+    before = g_allocations.load();
+    for (int k = 0; k < 100; ++k) computeSingularities(plant, s, d, params.sbound);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "computeSingularities, 100 calls";
+}
+
+// Simbody's own calls allocate: every realization to Acceleration (inside its tree forward
+// dynamics), and every step of its Runge-Kutta integrators. What one realization costs:
+long allocationsPerRealization(const Plant& plant, SimTK::Stage stage) {
+    Eigen::VectorXd q(6);
+    q << 0.2, -0.6, 0.4, 0.3, 0.9, -0.2;
+    SimTK::State s = realizedState(plant, q, Eigen::VectorXd::Constant(6, 0.3), stage);
+    const long before = g_allocations.load();
+    for (int k = 0; k < 10; ++k) {
+        s.updU()[0] += 1e-3;  // invalidates Velocity and above
+        plant.system().realize(s, stage);
+    }
+    return (g_allocations.load() - before) / 10;
+}
+
+// The CVODE loop is osclab's own (servo sample, restart, right-hand side): every allocation in it
+// must be one of Simbody's realizations, none of osclab's.
+TEST(Allocations, SimulationLoopAllocatesOnlyInsideSimbody) {
+    const auto sim = trackingSimulation("cvode-adams", true);
+    const long per_acceleration =
+        allocationsPerRealization(sim->plant(), SimTK::Stage::Acceleration);
+    const long per_velocity = allocationsPerRealization(sim->plant(), SimTK::Stage::Velocity);
+    RecordProperty("allocations_per_realize_acceleration", std::to_string(per_acceleration));
+    RecordProperty("allocations_per_realize_velocity", std::to_string(per_velocity));
+    EXPECT_EQ(per_velocity, 0);
+    sim->advance(0.05);  // start-up
+    const long evals_before = sim->integratorStatistics().evaluations;
+    const long before = g_allocations.load();
+    sim->advance(0.1);  // 100 servo ticks
+    const long n = g_allocations.load() - before;
+    const long evaluations = sim->integratorStatistics().evaluations - evals_before;
+    RecordProperty("cvode_allocations_in_100_ticks", std::to_string(n));
+    EXPECT_EQ(n, per_acceleration * evaluations)
+        << n << " allocations, " << evaluations << " evaluations at " << per_acceleration;
+
+    // Simbody's Runge-Kutta-Merson and its TimeStepper allocate at every step besides.
+    const auto rkm = trackingSimulation("rkm", true);
+    rkm->advance(0.05);
+    const long rkm_before = g_allocations.load();
+    rkm->advance(0.1);
+    RecordProperty("rkm_allocations_in_100_ticks",
+                   std::to_string(g_allocations.load() - rkm_before));
+}
+
+}  // namespace
+}  // namespace osclab::testing
