@@ -83,32 +83,45 @@ Row runOsclab(const RobotModel& model, const std::string& integrator, double acc
     return r;
 }
 
+// The experiment's start and controller, exactly as the script makes them: the configuration the
+// shell's setx found at A, and the track spline from there to B with the lab's policy.
+struct LabTrack {
+    Eigen::VectorXd q0;
+    double t0 = 0;
+    ControlParameters params;
+    std::unique_ptr<Controller> controller;
+};
+
+LabTrack labTrack(const RobotModel& model) {
+    std::ostringstream sink;
+    Shell shell(model, sink);
+    for (const std::string& line : setupLines()) shell.execute(line);
+    const Simulation& sim = shell.simulation();
+    LabTrack t;
+    t.q0 = sim.plant().q(sim.state());
+    t.t0 = sim.time();
+    t.params = sim.parameters();
+    OperationalVector goal(7);
+    goal << 0.9, -0.2, -0.1, 0.5, 0.5, 0.5, 0.5;
+    const OrientationParams ref = goal.tail(4);
+    const OperationalSpline spline(t.params.representation,
+                                   currentPose(t.params.representation, sim.model(), &ref), goal,
+                                   t.params.limits, t.t0);
+    t.controller =
+        makeOperationalTrack(spline, true, t.params, std::make_shared<LabFallbackPolicy>());
+    return t;
+}
+
 // MuJoCo: the same start (the IK solution the shell's setx found), the same spline and
 // controller, evaluated on MuJoCo's quantities each 1 ms step and applied as qfrc_applied.
 Row runMujoco(const RobotModel& model, int integrator, const char* name, double duration,
               const Eigen::VectorXd& reference, int repeats) {
     Row r{"MuJoCo", name, "1 kHz ZOH", 0.0, 0, 0, ""};
-    // The start configuration and the controller, exactly as the script makes them.
-    std::ostringstream sink;
-    Shell shell(model, sink);
-    for (const std::string& line : setupLines()) shell.execute(line);
-    const Simulation& sim = shell.simulation();
-    const Eigen::VectorXd q0 = sim.plant().q(sim.state());
-    const double t0 = sim.time();
-    const ControlParameters params = sim.parameters();
-    const OperationalVector goal = [&] {
-        OperationalVector g(7);
-        g << 0.9, -0.2, -0.1, 0.5, 0.5, 0.5, 0.5;
-        return g;
-    }();
-    const OpSpaceData& d0 = sim.model();
-    const OrientationParams ref = goal.tail(4);
-    const OperationalSpline spline(params.representation,
-                                   currentPose(params.representation, d0, &ref), goal,
-                                   params.limits, t0);
-    const auto controller =
-        makeOperationalTrack(spline, true, params, std::make_shared<LabFallbackPolicy>());
-
+    const LabTrack lab = labTrack(model);
+    const Eigen::VectorXd& q0 = lab.q0;
+    const double t0 = lab.t0;
+    const ControlParameters& params = lab.params;
+    const Controller& controller = *lab.controller;
     peers::MujocoArm arm(model);
     mjModel* m = arm.model();
     mjData* d = arm.data();
@@ -146,7 +159,7 @@ Row runMujoco(const RobotModel& model, int integrator, const char* name, double 
             }
             const SingularityReport sr = classifySingularities(axes, od.J, params.sbound);
             const ControlInput in{t0 + d->time, od, q, sr};
-            controller->torque(in, tau);
+            controller.torque(in, tau);
             for (int i = 0; i < 6; ++i) d->qfrc_applied[i] = tau[i];
             mj_step(m, d);
         }
@@ -199,17 +212,17 @@ int main(int argc, char** argv) {
 
     std::printf("\nexperiment-1 track, %.3f s simulated, 1 kHz servo; error vs rkm 1e-13\n",
                 duration);
-    std::printf("%-8s %-14s %-11s %-9s %12s %14s\n", "library", "integrator", "servo", "accuracy",
+    std::printf("%-8s %-16s %-11s %-9s %12s %14s\n", "library", "integrator", "servo", "accuracy",
                 "real-time x", "final error");
     for (const Row& r : rows) {
         char acc[16] = "fixed";
         if (r.accuracy > 0) std::snprintf(acc, sizeof acc, "%.0e", r.accuracy);
-        if (!r.note.empty()) {
-            std::printf("%-8s %-14s %-11s %-9s %s\n", r.library.c_str(), r.integrator.c_str(),
+        if (r.rtf == 0 && !r.note.empty()) {
+            std::printf("%-8s %-16s %-11s %-9s %s\n", r.library.c_str(), r.integrator.c_str(),
                         r.mode.c_str(), acc, r.note.c_str());
         } else {
-            std::printf("%-8s %-14s %-11s %-9s %12.1f %14.2e\n", r.library.c_str(),
-                        r.integrator.c_str(), r.mode.c_str(), acc, r.rtf, r.error);
+            std::printf("%-8s %-16s %-11s %-9s %12.1f %14.2e  %s\n", r.library.c_str(),
+                        r.integrator.c_str(), r.mode.c_str(), acc, r.rtf, r.error, r.note.c_str());
         }
     }
     return 0;

@@ -7,6 +7,7 @@ packages=(
     libsimbody-dev libeigen3-dev libsundials-dev libyaml-cpp-dev
     libgtest-dev googletest libbenchmark-dev
     gnuplot-nox fonts-dejavu-core
+    liborocos-kdl-dev libmujoco-dev   # the benchmark peers and their cross-check tests
 )
 
 missing=()

@@ -50,6 +50,7 @@ target_link_options(osclab_cvode PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:-Bs
 
 add_library(osclab_simulation
     simulation/Simulation.cpp
+    simulation/Rk4Stepper.cpp
 )
 target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model osclab_cvode
     PRIVATE osclab_warnings)

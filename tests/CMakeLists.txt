@@ -15,6 +15,7 @@ add_executable(osclab_tests
     control/test_Controllers.cpp
     control/test_OperationalLaws.cpp
     simulation/test_CvodeStepper.cpp
+    simulation/test_Rk4Stepper.cpp
     simulation/test_Simulation.cpp
     shell/test_Shell.cpp
     apps/test_inspect.cpp
@@ -46,3 +47,11 @@ foreach(study Lab4Study IntegratorStudy SingularityStudy)
         GTest::gtest_main)
     add_test(NAME ${study}.ReducedStudy COMMAND osclab_${study}_tests)
 endforeach()
+
+# Cross-checks against Orocos KDL and MuJoCo, when the bench found them (bench/CMakeLists.txt).
+if(TARGET osclab_peers)
+    add_executable(osclab_peer_tests peers/test_Peers.cpp)
+    target_include_directories(osclab_peer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(osclab_peer_tests PRIVATE osclab_peers osclab_warnings GTest::gtest_main)
+    gtest_discover_tests(osclab_peer_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -296,6 +296,22 @@ void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData
     massMatrixFromGeometry(plant, d);
 }
 
+void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& dq, OpSpaceData& d) {
+    if (dq.size() != plant.dof()) {
+        throw std::invalid_argument("computeJointSpaceDynamics: expected dq of size " +
+                                    std::to_string(plant.dof()) + ", got " +
+                                    std::to_string(dq.size()));
+    }
+    geometryFromJointState(plant, q, d, "computeJointSpaceDynamics");
+    d.dq = dq;
+    d.chain.updateInertias();
+    massMatrixFromGeometry(plant, d);
+    d.chain.computeVelocityProducts(d.dq);
+    d.chain.computeBias(d.b);
+    d.chain.computeGravity(plant.model().gravity, d.G);
+}
+
 void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& dq, OpSpaceData& d) {
     if (dq.size() != plant.dof()) {

@@ -88,6 +88,9 @@ void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
 void computeKinematics(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
 /// M from q alone (as above).
 void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
+/// p_WT, R_WT, J, M, b and G from (q, q̇) alone (as above): what forward dynamics needs.
+void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& dq, OpSpaceData& data);
 
 // ---- The same quantities with Simbody's operators (reference; slower)
 // ----------------------------- calcFrameJacobian, calcBiasForFrameJacobian, calcM,

@@ -429,11 +429,16 @@ Eigen::VectorXd Plant::commandedTorque(const State& state) const {
 }
 
 Eigen::VectorXd Plant::appliedTorque(const State& state) const {
-    Eigen::VectorXd out = commandedTorque(state);
-    if (actuator_->limitsOn(state)) {
-        for (int i = 0; i < dof(); ++i) out[i] = actuator_->clamp(i, out[i]);
-    }
+    Eigen::VectorXd out(dof());
+    appliedTorque(state, out);
     return out;
+}
+
+void Plant::appliedTorque(const State& state, Eigen::VectorXd& out) const {
+    const Vector& v = actuator_->commanded(state);
+    if (out.size() != dof()) out.resize(dof());
+    const bool limits = actuator_->limitsOn(state);
+    for (int i = 0; i < dof(); ++i) out[i] = limits ? actuator_->clamp(i, v[i]) : v[i];
 }
 
 Eigen::VectorXd Plant::clampToLimits(const Eigen::VectorXd& tau, int* clamped) const {
@@ -473,6 +478,12 @@ double Plant::actuatorWork(const State& state) const {
 
 double Plant::frictionWork(const State& state) const {
     return system_.getSubsystem(energy_flow_).getZ(state)[1];
+}
+
+void Plant::setEnergyFlow(State& state, double actuator_work, double friction_work) const {
+    Vector& z = system_.getSubsystem(energy_flow_).updZ(state);
+    z[0] = actuator_work;
+    z[1] = friction_work;
 }
 
 double Plant::mechanicalEnergy(const State& state) const {

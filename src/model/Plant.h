@@ -98,6 +98,8 @@ class Plant {
     Eigen::VectorXd commandedTorque(const SimTK::State& state) const;
     /// The torques the actuator applies (commanded, clamped when torque limits are on).
     Eigen::VectorXd appliedTorque(const SimTK::State& state) const;
+    /// The same into `out` (no allocation when it has the right size).
+    void appliedTorque(const SimTK::State& state, Eigen::VectorXd& out) const;
     /// Γ clamped to the torque limits; the number of joints clamped in `clamped` when given.
     Eigen::VectorXd clampToLimits(const Eigen::VectorXd& tau, int* clamped = nullptr) const;
     /// With a source, the actuator applies clamp(source(state)) at every force evaluation instead
@@ -117,6 +119,8 @@ class Plant {
     /// actuators W = ∫Γ·q̇ dt and by friction W_f = ∫−τ_f·q̇ dt (≤ 0), J, since the state began.
     double actuatorWork(const SimTK::State& state) const;
     double frictionWork(const SimTK::State& state) const;
+    /// Sets both (an integrator outside Simbody's, Rk4Stepper, carries them as its own states).
+    void setEnergyFlow(SimTK::State& state, double actuator_work, double friction_work) const;
     /// Kinetic (with the rotors' ½ q̇ᵀ M_add q̇) plus potential energy, J.
     /// E(t) − E(0) − W − W_f vanishes up to integration error (and the stops' dissipation).
     double mechanicalEnergy(const SimTK::State& state) const;

@@ -107,6 +107,10 @@ SingularityReport computeSingularities(const Plant& plant, const SimTK::State& s
                                        const OpSpaceData& data, double sbound) {
     requireStage(state, SimTK::Stage::Position, "computeSingularities");
     (void)plant;
+    return computeSingularities(data, sbound);
+}
+
+SingularityReport computeSingularities(const OpSpaceData& data, double sbound) {
     // The joint axis lines are those the fast path loaded into data.chain (the Pins' M frames),
     // so nothing is read from Simbody or allocated here.
     return classify(data.chain.origin, data.chain.axis, data.J, sbound);

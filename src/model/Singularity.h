@@ -54,5 +54,8 @@ AxisLines computeAxisLines(const Plant& plant, const SimTK::State& state);
 /// taken from data (the fast path's chain geometry): data must be current for the state.
 SingularityReport computeSingularities(const Plant& plant, const SimTK::State& state,
                                        const OpSpaceData& data, double sbound = kDefaultSbound);
+/// The same from the model quantities alone (data.J and the axis lines in data.chain), for data
+/// computed from (q, q̇) without a realized state.
+SingularityReport computeSingularities(const OpSpaceData& data, double sbound);
 
 }  // namespace osclab

@@ -590,21 +590,30 @@ void Shell::command(const std::string& cmd, const std::vector<std::string>& args
         }
         integrator_ = args[0];
         accuracy_ = acc;
-    } else if (cmd == "servo") {
-        expectArgs(1, 1);
-        if (args[0] == "continuous") {
-            s.setSampled(false);
-        } else {
-            servo_ = positive("servo rate");
-            s.setServoRate(servo_);
-            s.setSampled(true);
+    } else if (cmd == "servo" || cmd == "friction" || cmd == "torqlim" || cmd == "jlimit") {
+        // The simulation refuses what its integrator cannot do (rk4: continuous control,
+        // friction, stops): one line naming the command, and nothing changed.
+        try {
+            if (cmd == "servo") {
+                expectArgs(1, 1);
+                if (args[0] == "continuous") {
+                    s.setSampled(false);
+                } else {
+                    const double rate = positive("servo rate");
+                    s.setServoRate(rate);
+                    s.setSampled(true);
+                    servo_ = rate;
+                }
+            } else if (cmd == "friction") {
+                s.setFriction(onOff(cmd, args));
+            } else if (cmd == "torqlim") {
+                s.setTorqueLimits(onOff(cmd, args));
+            } else {
+                s.setJointLimits(onOff(cmd, args));
+            }
+        } catch (const std::invalid_argument& e) {
+            throw ShellError(cmd + ": " + e.what());
         }
-    } else if (cmd == "friction") {
-        s.setFriction(onOff(cmd, args));
-    } else if (cmd == "torqlim") {
-        s.setTorqueLimits(onOff(cmd, args));
-    } else if (cmd == "jlimit") {
-        s.setJointLimits(onOff(cmd, args));
     } else if (cmd == "load") {
         expectArgs(1, 1);
         fs::path p = args[0];

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "simulation/CvodeStepper.h"
+#include "simulation/Rk4Stepper.h"
 
 namespace osclab {
 
@@ -11,9 +12,26 @@ using namespace SimTK;
 
 const std::vector<std::string>& integratorNames() {
     static const std::vector<std::string> names = {
-        "rkm",    "rk3",        "rk2",          "euler",     "semi-euler2",
-        "verlet", "cpodes-bdf", "cpodes-adams", "cvode-bdf", "cvode-adams"};
+        "rkm",        "rk3",          "rk2",       "euler",       "semi-euler2", "verlet",
+        "cpodes-bdf", "cpodes-adams", "cvode-bdf", "cvode-adams", "rk4"};
     return names;
+}
+
+void requireRk4Conditions(bool sampled, bool joint_limits, bool friction) {
+    if (!sampled) {
+        throw std::invalid_argument(
+            "integrator rk4 steps once per servo period: it needs a sampled servo (servo HZ), "
+            "not continuous control");
+    }
+    if (joint_limits) {
+        throw std::invalid_argument(
+            "integrator rk4 does not model the joint-limit stops: turn jlimit off or use rkm");
+    }
+    if (friction) {
+        throw std::invalid_argument(
+            "integrator rk4 does not model friction (its smoothed Coulomb term is too stiff for "
+            "one step per servo period): turn friction off or use rkm");
+    }
 }
 
 double cvodeTolerance(double accuracy, int ny) {
@@ -45,8 +63,8 @@ std::unique_ptr<Integrator> makeIntegrator(const System& system, const std::stri
         integ = std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
     else if (name == "cpodes-adams")
         integ = std::make_unique<CPodesIntegrator>(system, CPodes::Adams, CPodes::Functional);
-    else if (name == "cvode-bdf" || name == "cvode-adams")
-        return nullptr;  // CvodeStepper, made by the caller
+    else if (name == "cvode-bdf" || name == "cvode-adams" || name == "rk4")
+        return nullptr;  // CvodeStepper or Rk4Stepper, made by the caller
     else {
         std::string list;
         for (const std::string& n : integratorNames()) list += (list.empty() ? "" : ", ") + n;
@@ -67,27 +85,35 @@ class Simulation::Servo : public TorqueSource {
         : plant_(plant),
           data_(plant),
           q_(plant.dof()),
+          dq_(plant.dof()),
           tau_(plant.dof()),
           controller_(makeFloat(plant.dof())),
           sbound_(params.sbound) {}
 
     void torque(const State& state, Eigen::VectorXd& tau) const override {
-        computeOperationalSpace(plant_, state, data_);
+        plant_.q(state, q_);
+        if (from_joint_state) {
+            const SimTK::Vector& u = state.getU();
+            for (int i = 0; i < plant_.dof(); ++i) dq_[i] = u[i];
+            computeOperationalSpace(plant_, q_, dq_, data_);
+        } else {
+            computeOperationalSpace(plant_, state, data_);
+        }
         // Only OpDynamics (dynamic operational modes) reads the singularity report; the SVD of J
         // is not spent on the others at every tick.
         const ControlMode mode = controller_->mode();
         const SingularityReport sing = isOperational(mode) && isDynamic(mode)
-                                           ? computeSingularities(plant_, state, data_, sbound_)
+                                           ? computeSingularities(data_, sbound_)
                                            : SingularityReport{};
-        plant_.q(state, q_);
         const ControlInput in{state.getTime(), data_, q_, sing};
         controller_->torque(in, tau);
     }
 
     // One servo tick: the held torque from (t, state).
     void sample(State& state) {
-        plant_.system().realize(state, Stage::Velocity);
+        if (!from_joint_state) plant_.system().realize(state, Stage::Velocity);
         torque(state, tau_);
+        sampled_time_ = state.getTime();
         if (plant_.torqueLimitsEnabled(state)) {
             int clamped = 0;
             plant_.clampToLimits(tau_, &clamped);
@@ -102,12 +128,20 @@ class Simulation::Servo : public TorqueSource {
     }
     const Controller& controller() const { return *controller_; }
     long limitTicks() const { return limit_ticks_; }
+    /// The model the last sample computed, when `state` is still the sampled one (rk4 reuses
+    /// its M, b and G for its first stage); nullptr otherwise.
+    const OpSpaceData* modelAt(const State& state) const {
+        return from_joint_state && state.getTime() == sampled_time_ ? &data_ : nullptr;
+    }
     bool sampled = true;
+    /// The model from (q, q̇) without realizing the State (rk4, which steps the State itself).
+    bool from_joint_state = false;
 
   private:
     const Plant& plant_;
     mutable OpSpaceData data_;
-    mutable Eigen::VectorXd q_;  // scratch: no allocation per tick
+    mutable Eigen::VectorXd q_, dq_;  // scratch: no allocation per tick
+    double sampled_time_ = -1e300;
     Eigen::VectorXd tau_;
     std::unique_ptr<Controller> controller_;
     double sbound_;
@@ -141,7 +175,11 @@ Simulation::Simulation(RobotModel model, SimulationOptions options)
     state_ = plant_->makeState();
     if (!options_.sampled) plant_->setContinuousSource(servo_.get());
     integrator_ = makeIntegrator(plant_->system(), options_.integrator, options_.accuracy);
-    if (!integrator_) {
+    if (options_.integrator == "rk4") {
+        requireRk4Conditions(options_.sampled, false, false);
+        rk4_ = std::make_unique<Rk4Stepper>(*plant_);
+        servo_->from_joint_state = true;
+    } else if (!integrator_) {
         const double tol = cvodeTolerance(options_.accuracy, state_.getNY());
         cvode_ = std::make_unique<CvodeStepper>(plant_->system(),
                                                 options_.integrator == "cvode-bdf", tol, tol);
@@ -153,6 +191,7 @@ Simulation::~Simulation() = default;
 
 const State& Simulation::state() const {
     if (cvode_) return cvode_->state();
+    if (rk4_) return state_;
     return stepper_ ? integrator_->getState() : state_;
 }
 double Simulation::time() const { return state().getTime(); }
@@ -165,6 +204,7 @@ void Simulation::restartIntegrator() {
         cvode_->initialize(state_);
         return;
     }
+    if (rk4_) return;  // it steps state_ itself
     stepper_ = std::make_unique<TimeStepper>(plant_->system(), *integrator_);
     stepper_->setReportAllSignificantStates(false);
     stepper_->initialize(state_);
@@ -197,7 +237,12 @@ void Simulation::setConfiguration(const Eigen::VectorXd& q) {
 void Simulation::setIntegrator(const std::string& name, double accuracy) {
     auto integ = makeIntegrator(plant_->system(), name, accuracy);  // throws before changing
     std::unique_ptr<CvodeStepper> cvode;
-    if (!integ) {
+    std::unique_ptr<Rk4Stepper> rk4;
+    if (name == "rk4") {
+        requireRk4Conditions(options_.sampled, plant_->jointLimitsEnabled(state()),
+                             plant_->frictionEnabled(state()));
+        rk4 = std::make_unique<Rk4Stepper>(*plant_);
+    } else if (!integ) {
         const double tol = cvodeTolerance(accuracy, state().getNY());
         cvode = std::make_unique<CvodeStepper>(plant_->system(), name == "cvode-bdf", tol, tol);
     }
@@ -205,6 +250,8 @@ void Simulation::setIntegrator(const std::string& name, double accuracy) {
     stepper_.reset();
     integrator_ = std::move(integ);
     cvode_ = std::move(cvode);
+    rk4_ = std::move(rk4);
+    servo_->from_joint_state = static_cast<bool>(rk4_);
     options_.integrator = name;
     options_.accuracy = accuracy;
     restartIntegrator();
@@ -225,6 +272,10 @@ void Simulation::setServoRate(double hz) {
 }
 
 void Simulation::setSampled(bool sampled) {
+    if (rk4_) {
+        requireRk4Conditions(sampled, plant_->jointLimitsEnabled(state()),
+                             plant_->frictionEnabled(state()));
+    }
     state_ = state();
     servo_->sampled = sampled;
     plant_->setContinuousSource(sampled ? nullptr : servo_.get());
@@ -234,6 +285,7 @@ void Simulation::setSampled(bool sampled) {
 }
 
 void Simulation::setFriction(bool on) {
+    if (rk4_) requireRk4Conditions(options_.sampled, plant_->jointLimitsEnabled(state()), on);
     state_ = state();
     plant_->setFrictionEnabled(state_, on);
     restartIntegrator();
@@ -246,6 +298,7 @@ void Simulation::setTorqueLimits(bool on) {
 }
 
 void Simulation::setJointLimits(bool on) {
+    if (rk4_) requireRk4Conditions(options_.sampled, on, plant_->frictionEnabled(state()));
     state_ = state();
     plant_->setJointLimitsEnabled(state_, on);
     restartIntegrator();
@@ -257,7 +310,18 @@ void Simulation::advance(double duration) {
     }
     const double t_end = time() + duration;
     try {
-        if (cvode_) {
+        if (rk4_) {
+            // One step per servo period, aligned to the ticks; a shorter one to reach t_end.
+            const double period = 1.0 / options_.servo_rate;
+            while (time() < t_end - 1e-12) {
+                const double tick = (std::floor(time() / period + 1e-9) + 1.0) * period;
+                rk4_->step(state_, std::min(t_end, tick) - time(), servo_->modelAt(state_));
+                if (std::abs(time() - tick) < 1e-12) {
+                    state_.setTime(tick);  // no drift from summing periods
+                    servo_->sample(state_);
+                }
+            }
+        } else if (cvode_) {
             // Sampled: stop at every servo tick (multiples of the period, as the periodic
             // handler does), sample the controller there and restart CVODE from the new discrete
             // state. Continuous: CVODE chooses every step up to t_end.
@@ -320,7 +384,10 @@ long Simulation::torqueLimitTicks() const { return servo_->limitTicks(); }
 
 IntegratorStatistics Simulation::integratorStatistics() const {
     IntegratorStatistics st;
-    if (cvode_) {
+    if (rk4_) {
+        st.steps = rk4_->steps();
+        st.evaluations = rk4_->evaluations();
+    } else if (cvode_) {
         st.steps = cvode_->statistics().steps;
         st.evaluations = cvode_->statistics().rhs_evaluations;
         st.error_test_failures = cvode_->statistics().error_test_failures;

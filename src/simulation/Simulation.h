@@ -34,7 +34,9 @@ struct SimulationOptions {
 };
 
 /// "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams",
-/// "cvode-bdf", "cvode-adams" (SUNDIALS CVODE, CvodeStepper.h; tolerances cvodeTolerance()).
+/// "cvode-bdf", "cvode-adams" (SUNDIALS CVODE, CvodeStepper.h; tolerances cvodeTolerance()),
+/// "rk4" (one fixed RK4 step per servo period on osclab's dynamics of the plant, Rk4Stepper.h:
+/// sampled servo only, no joint-limit stops or friction; the accuracy setting is not used).
 const std::vector<std::string>& integratorNames();
 
 /// CVODE's rtol = atol for an accuracy setting: accuracy/√ny. Simbody's integrators hold the
@@ -42,6 +44,10 @@ const std::vector<std::string>& integratorNames();
 /// which for ny states allows up to √ny times more in one component. Scaling by 1/√ny gives the
 /// setting the same meaning for both.
 double cvodeTolerance(double accuracy, int ny);
+
+/// Throws std::invalid_argument unless `rk4` can run: a sampled servo, no joint-limit stops and
+/// no friction.
+void requireRk4Conditions(bool sampled, bool joint_limits, bool friction);
 
 /// Work done by the integrator since the simulation started (or the integrator was chosen).
 struct IntegratorStatistics {
@@ -122,6 +128,7 @@ class Simulation {
     std::unique_ptr<SimTK::Integrator> integrator_;
     std::unique_ptr<SimTK::TimeStepper> stepper_;
     std::unique_ptr<class CvodeStepper> cvode_;  // instead of integrator_ for cvode-*
+    std::unique_ptr<class Rk4Stepper> rk4_;      // instead of integrator_ for rk4
     mutable std::unique_ptr<OpSpaceData> scratch_;
 };
 

@@ -140,8 +140,13 @@ IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::str
     r.accuracy = accuracy;
     std::ostringstream sink;
     Shell shell(model, sink);
-    shell.execute("integrator " + integrator + " " + accuracyText(accuracy));
-    for (const std::string& line : sc.setup) shell.execute(line);
+    try {
+        shell.execute("integrator " + integrator + " " + accuracyText(accuracy));
+        for (const std::string& line : sc.setup) shell.execute(line);
+    } catch (const ShellError& e) {  // the integrator refuses the scenario (rk4: continuous)
+        r.error = std::string("not run: ") + e.what();
+        return r;
+    }
     Simulation& sim = shell.simulation();
     const double t0 = sim.time();
     const double end_motion = sim.controller().desired(t0).end_time;
@@ -216,8 +221,8 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
             integratorNames().end()) {
             std::string list;
             for (const std::string& k : integratorNames()) list += (list.empty() ? "" : ", ") + k;
-            throw std::invalid_argument("unknown integrator '" + n + "' (expected one of: " +
-                                        list + ")");
+            throw std::invalid_argument("unknown integrator '" + n + "' (expected one of: " + list +
+                                        ")");
         }
     }
     const double cap = options.quick ? std::min(options.cap_seconds, 2.0) : options.cap_seconds;
@@ -358,14 +363,17 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
          "real-time factor", "messages printed", "status"},
         {}};
     for (const IntegratorRun& r : result.runs) {
-        runs.rows.push_back(
-            {r.scenario, r.integrator, accuracyText(r.accuracy),
-             r.ok ? errorText(r, r.final_error) : "", r.ok ? errorText(r, r.peak_error) : "",
-             r.ok ? sci(r.energy_residual) : "", std::to_string(r.steps),
-             std::to_string(r.evaluations), std::to_string(r.error_test_failures),
-             fmt(r.wall, "%.3g"), r.wall > 0 ? fmt(r.reached / r.wall, "%.3g") : "",
-             std::to_string(r.printed_errors),
-             r.ok ? "ok" : "stopped at t = " + fmt(r.reached, "%.3g") + " s: " + r.error});
+        runs.rows.push_back({r.scenario, r.integrator, accuracyText(r.accuracy),
+                             r.ok ? errorText(r, r.final_error) : "",
+                             r.ok ? errorText(r, r.peak_error) : "",
+                             r.ok ? sci(r.energy_residual) : "", std::to_string(r.steps),
+                             std::to_string(r.evaluations), std::to_string(r.error_test_failures),
+                             fmt(r.wall, "%.3g"), r.wall > 0 ? fmt(r.reached / r.wall, "%.3g") : "",
+                             std::to_string(r.printed_errors),
+                             r.ok ? "ok"
+                             : r.error.rfind("not run", 0) == 0
+                                 ? r.error
+                                 : "stopped at t = " + fmt(r.reached, "%.3g") + " s: " + r.error});
     }
     report::Table refs{{"scenario", "reference", "confirmed by", "disagreement along the run",
                         "confirmed (<= 1e-8)"},
@@ -380,8 +388,8 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
                        {}};
     for (const auto& b : result.best) {
         best.rows.push_back({b.scenario, accuracyText(b.level), b.integrator,
-                             accuracyText(b.accuracy), fmt(b.wall, "%.3g"),
-                             std::to_string(b.evaluations)});
+                             b.integrator == "rk4" ? "(fixed step)" : accuracyText(b.accuracy),
+                             fmt(b.wall, "%.3g"), std::to_string(b.evaluations)});
     }
     report::writeFile(out / "runs.csv", runs.csv());
     report::writeFile(out / "runs.md", runs.markdown());
@@ -395,7 +403,9 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
         "Kit model (`data/models/puma560.yaml`) with motor inertia, every integrator at "
         "accuracies " +
         accuracyText(accuracies.front()) + " to " + accuracyText(accuracies.back()) +
-        " (rtol = atol = accuracy for CVODE). The error is the largest difference in any joint "
+        " (CVODE: rtol = atol = accuracy/sqrt(ny), the same meaning as Simbody's max-norm "
+        "accuracy; rk4 steps once per servo period whatever the setting). The error is the largest "
+        "difference in any joint "
         "angle (rad) or rate (rad/s) at the end, against a reference (Runge-Kutta-Merson at " +
         accuracyText(kReferenceAccuracy) +
         ") that a second integrator of another family confirms; errors below the reference's "
@@ -413,14 +423,14 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
             if (b.scenario != sc.name) continue;
             f << (n_best++ ? " " : "") << "For a final-state error of at most "
               << accuracyText(b.level) << ", the cheapest is " << b.integrator << " at "
-              << accuracyText(b.accuracy) << " (" << fmt(b.wall, "%.3g") << " s, " << b.evaluations
-              << " evaluations).";
+              << (b.integrator == "rk4" ? "its fixed 1 ms step" : accuracyText(b.accuracy)) << " ("
+              << fmt(b.wall, "%.3g") << " s, " << b.evaluations << " evaluations).";
         }
         if (n_best == 0) f << "No run reached an error level the reference resolves.";
         int stopped = 0;
         std::string which;
         for (const IntegratorRun& r : result.runs) {
-            if (r.scenario == sc.name && !r.ok) {
+            if (r.scenario == sc.name && !r.ok && r.error.rfind("not run", 0) != 0) {
                 ++stopped;
                 if (which.find(r.integrator) == std::string::npos)
                     which += (which.empty() ? "" : ", ") + r.integrator;

@@ -270,6 +270,11 @@ TEST_P(OpSpaceTest, FromJointStateEqualsTheRealizedPath) {
     EXPECT_LT((d_.J - part.J).cwiseAbs().maxCoeff(), 1e-13);
     computeMassMatrix(plant_, q, part);
     EXPECT_LT((d_.M - part.M).cwiseAbs().maxCoeff(), 1e-12);
+    const VectorXd dq = randomVector(rng, 6, -2, 2);
+    compute(q, dq);
+    computeJointSpaceDynamics(plant_, q, dq, part);
+    EXPECT_LT((d_.b - part.b).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((d_.G - part.G).cwiseAbs().maxCoeff(), 1e-11);
 }
 
 TEST_P(OpSpaceTest, RequiresRealizedState) {

@@ -132,6 +132,13 @@ TEST(Allocations, SimulationLoopAllocatesOnlyInsideSimbody) {
     EXPECT_EQ(n, per_acceleration * evaluations)
         << n << " allocations, " << evaluations << " evaluations at " << per_acceleration;
 
+    // rk4 steps the State itself: nothing at all is allocated per tick.
+    const auto rk4 = trackingSimulation("rk4", true);
+    rk4->advance(0.05);
+    const long rk4_before = g_allocations.load();
+    rk4->advance(0.1);
+    EXPECT_EQ(g_allocations.load() - rk4_before, 0) << "rk4, 100 ticks";
+
     // Simbody's Runge-Kutta-Merson and its TimeStepper allocate at every step besides.
     const auto rkm = trackingSimulation("rkm", true);
     rkm->advance(0.05);

@@ -334,7 +334,7 @@ TEST(Simulation, EnergyBalanceHoldsUnderTrackAndCatchesAnUnaccountedPush) {
 }
 
 TEST(Simulation, IntegratorsByName) {
-    EXPECT_EQ(integratorNames().size(), 10u);  // Simbody's eight and CVODE's two
+    EXPECT_EQ(integratorNames().size(), 11u);  // Simbody's eight, CVODE's two and rk4
     for (const std::string& name : integratorNames()) {
         SimulationOptions opt;
         opt.integrator = name;

@@ -1,0 +1,79 @@
+#include "simulation/Rk4Stepper.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace osclab {
+
+Rk4Stepper::Rk4Stepper(const Plant& plant)
+    : plant_(plant),
+      data_(plant),
+      llt_(plant.dof()),
+      q_(plant.dof()),
+      dq_(plant.dof()),
+      tau_(plant.dof()),
+      rhs_(plant.dof()),
+      qs_(plant.dof()),
+      vs_(plant.dof()) {
+    for (int k = 0; k < 4; ++k) {
+        kq_[k].resize(plant.dof());
+        kv_[k].resize(plant.dof());
+    }
+}
+
+void Rk4Stepper::acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                              Eigen::VectorXd& a) {
+    computeJointSpaceDynamics(plant_, q, dq, data_);
+    solve(data_, a);
+}
+
+void Rk4Stepper::solve(const OpSpaceData& m, Eigen::VectorXd& a) {
+    rhs_ = tau_ - m.b - m.G;
+    llt_.compute(m.M);
+    if (llt_.info() != Eigen::Success) {
+        throw std::runtime_error("rk4: the joint-space inertia is not positive definite");
+    }
+    a = llt_.solve(rhs_);
+}
+
+void Rk4Stepper::step(SimTK::State& state, double h, const OpSpaceData* at_start) {
+    plant_.q(state, q_);
+    const SimTK::Vector& u = state.getU();
+    for (int i = 0; i < plant_.dof(); ++i) dq_[i] = u[i];
+    plant_.appliedTorque(state, tau_);  // the held torque, clamped when the limits are on
+    if (plant_.frictionEnabled(state) || plant_.jointLimitsEnabled(state)) {
+        throw std::logic_error("rk4: friction and joint-limit stops are not modelled");
+    }
+    const double W = plant_.actuatorWork(state);
+
+    kq_[0] = dq_;
+    if (at_start) {
+        solve(*at_start, kv_[0]);
+    } else {
+        acceleration(q_, dq_, kv_[0]);
+    }
+    for (int k = 1; k < 4; ++k) {
+        const double c = k == 3 ? h : 0.5 * h;
+        qs_ = q_ + c * kq_[k - 1];
+        vs_ = dq_ + c * kv_[k - 1];
+        kq_[k] = vs_;
+        acceleration(qs_, vs_, kv_[k]);
+    }
+    // Ẇ = Γ·q̇ at each stage, with the stage's velocity kq_[k].
+    double dW = 0;
+    const double weight[4] = {1, 2, 2, 1};
+    for (int k = 0; k < 4; ++k) dW += weight[k] * tau_.dot(kq_[k]);
+    q_ += h / 6 * (kq_[0] + 2 * kq_[1] + 2 * kq_[2] + kq_[3]);
+    dq_ += h / 6 * (kv_[0] + 2 * kv_[1] + 2 * kv_[2] + kv_[3]);
+    if (!q_.allFinite() || !dq_.allFinite()) {
+        throw std::runtime_error(
+            "rk4: the state became non-finite (the step is too long for "
+            "this motion: raise the servo rate or use rkm)");
+    }
+    plant_.setJointState(state, q_, dq_);
+    plant_.setEnergyFlow(state, W + h / 6 * dW, plant_.frictionWork(state));
+    state.setTime(state.getTime() + h);
+    ++steps_;
+}
+
+}  // namespace osclab
