@@ -278,7 +278,9 @@ class SummaryReporter : public benchmark::ConsoleReporter {
 
 void printSummary(const SummaryReporter& r, std::ostream& out) {
     char line[200];
-    out << "\n" << "quantity                      joints   osclab µs      KDL µs (ratio)   MuJoCo µs (ratio)\n";
+    out << "\n"
+        << "quantity                      joints   osclab µs      KDL µs (ratio)   MuJoCo µs "
+           "(ratio)\n";
     for (const auto& [key, libs] : r.times) {
         if (!libs.count("osclab")) continue;
         const double o = libs.at("osclab");
