@@ -130,43 +130,59 @@ class FloatController : public Controller {
     int n_;
 };
 
-// Joint space: the law shared by hold, goto and track; they differ in q_d, q̇_d, q̈_d.
+// Joint space: the law shared by hold, goto and track; they differ in q_d, q̇_d, q̈_d. Every
+// intermediate lives in scratch sized at construction: no allocation per tick.
 class JointController : public Controller {
   public:
-    JointController(ControlMode mode, Gains gains) : mode_(mode), gains_(gains) {}
+    JointController(ControlMode mode, Gains gains, int n)
+        : mode_(mode), gains_(gains), q_d_(n), dq_d_(n), ddq_d_(n), g_(n) {}
     ControlMode mode() const override { return mode_; }
 
     void torque(const ControlInput& in, VectorXd& tau) const override {
-        const DesiredState ds = desired(in.t);
-        const VectorXd& dq = in.model.dq;
-        VectorXd g_prime = -gains_.kp * (in.q - ds.q) - gains_.kv * (dq - ds.dq);
+        desiredJoint(in.t, q_d_, dq_d_, ddq_d_);
+        g_ = -gains_.kp * (in.q - q_d_) - gains_.kv * (in.model.dq - dq_d_);
         if (!isDynamic(mode_)) {
-            tau = g_prime + in.model.G;
+            tau = g_ + in.model.G;
             return;
         }
-        g_prime += desiredAcceleration(in.t);
-        tau = in.model.M * g_prime + in.model.b + in.model.G;
+        g_ += ddq_d_;
+        tau.noalias() = in.model.M * g_;
+        tau += in.model.b + in.model.G;
+    }
+    DesiredState desired(double t) const override {
+        DesiredState d;
+        d.q.resize(q_d_.size());
+        d.dq.resize(q_d_.size());
+        VectorXd ddq(q_d_.size());
+        desiredJoint(t, d.q, d.dq, ddq);
+        d.end_time = endTime();
+        return d;
     }
 
   protected:
-    virtual VectorXd desiredAcceleration(double t) const = 0;
+    /// q_d, q̇_d, q̈_d at t into the (sized) vectors.
+    virtual void desiredJoint(double t, VectorXd& q, VectorXd& dq, VectorXd& ddq) const = 0;
+    virtual double endTime() const { return -1e300; }
     ControlMode mode_;
     Gains gains_;
+
+  private:
+    mutable VectorXd q_d_, dq_d_, ddq_d_, g_;
 };
 
 class JointHold : public JointController {
   public:
     JointHold(const VectorXd& q, bool dynamic, Gains g)
-        : JointController(dynamic ? ControlMode::JHold : ControlMode::NJHold, g), q_(q) {}
-    DesiredState desired(double) const override {
-        DesiredState d;
-        d.q = q_;
-        d.dq = VectorXd::Zero(q_.size());
-        return d;
-    }
+        : JointController(dynamic ? ControlMode::JHold : ControlMode::NJHold, g,
+                          static_cast<int>(q.size())),
+          q_(q) {}
 
   private:
-    VectorXd desiredAcceleration(double) const override { return VectorXd::Zero(q_.size()); }
+    void desiredJoint(double, VectorXd& q, VectorXd& dq, VectorXd& ddq) const override {
+        q = q_;
+        dq.setZero();
+        ddq.setZero();
+    }
     VectorXd q_;
 };
 
@@ -177,20 +193,23 @@ class JointGoto : public Controller {
         : mode_(dynamic ? ControlMode::JGoto : ControlMode::NJGoto),
           q_(q),
           gains_(g),
-          dqmax_(dqmax) {}
+          dqmax_(dqmax),
+          dq_d_(q.size()),
+          g_(q.size()) {}
     ControlMode mode() const override { return mode_; }
     void torque(const ControlInput& in, VectorXd& tau) const override {
         // q̇_d = −(kp/kv)(q − q_d), scaled uniformly so that max |q̇_d,i| ≤ dqmax (a straight line
         // in joint space).
-        VectorXd dq_d = -(gains_.kp / gains_.kv) * (in.q - q_);
-        const double peak = dq_d.cwiseAbs().maxCoeff();
-        if (peak > dqmax_) dq_d *= dqmax_ / peak;
-        const VectorXd g_prime = -gains_.kv * (in.model.dq - dq_d);
+        dq_d_ = -(gains_.kp / gains_.kv) * (in.q - q_);
+        const double peak = dq_d_.cwiseAbs().maxCoeff();
+        if (peak > dqmax_) dq_d_ *= dqmax_ / peak;
+        g_ = -gains_.kv * (in.model.dq - dq_d_);
         if (!isDynamic(mode_)) {
-            tau = g_prime + in.model.G;
+            tau = g_ + in.model.G;
             return;
         }
-        tau = in.model.M * g_prime + in.model.b + in.model.G;
+        tau.noalias() = in.model.M * g_;
+        tau += in.model.b + in.model.G;
     }
     DesiredState desired(double) const override {
         DesiredState d;
@@ -204,24 +223,28 @@ class JointGoto : public Controller {
     VectorXd q_;
     Gains gains_;
     double dqmax_;
+    mutable VectorXd dq_d_, g_;
 };
 
 class JointTrack : public JointController {
   public:
     JointTrack(const JointSpline& s, bool dynamic, Gains g)
-        : JointController(dynamic ? ControlMode::JTrack : ControlMode::NJTrack, g), spline_(s) {}
-    DesiredState desired(double t) const override {
-        const JointSpline::Sample s = spline_.evaluate(t);
-        DesiredState d;
-        d.q = s.q;
-        d.dq = s.dq;
-        d.end_time = spline_.endTime();
-        return d;
+        : JointController(dynamic ? ControlMode::JTrack : ControlMode::NJTrack, g,
+                          static_cast<int>(s.goal().size())),
+          spline_(s) {
+        spline_.evaluate(s.startTime(), sample_);  // sizes the scratch
     }
 
   private:
-    VectorXd desiredAcceleration(double t) const override { return spline_.evaluate(t).ddq; }
+    void desiredJoint(double t, VectorXd& q, VectorXd& dq, VectorXd& ddq) const override {
+        spline_.evaluate(t, sample_);
+        q = sample_.q;
+        dq = sample_.dq;
+        ddq = sample_.ddq;
+    }
+    double endTime() const override { return spline_.endTime(); }
     JointSpline spline_;
+    mutable JointSpline::Sample sample_;
 };
 
 // Operational space: F from the mode's law, then Γ = Jᵀ F + G or OpDynamics(F).

@@ -223,14 +223,26 @@ JointSpline::JointSpline(const Eigen::VectorXd& q0, const Eigen::VectorXd& qf,
 }
 
 JointSpline::Sample JointSpline::evaluate(double t) const {
+    Sample out;
+    evaluate(t, out);
+    return out;
+}
+
+void JointSpline::evaluate(double t, Sample& out) const {
     const double tau = T_ > 0 ? (t - t0_) / T_ : 1.0;
     const TimeScaling ts = cubicTimeScaling(tau);
-    const Eigen::VectorXd d = qf_ - q0_;
-    Sample out;
-    out.q = q0_ + ts.s * d;
-    out.dq = T_ > 0 ? Eigen::VectorXd(d * (ts.ds / T_)) : Eigen::VectorXd::Zero(d.size());
-    out.ddq = T_ > 0 ? Eigen::VectorXd(d * (ts.dds / (T_ * T_))) : Eigen::VectorXd::Zero(d.size());
-    return out;
+    const Eigen::Index n = q0_.size();
+    if (out.q.size() != n) out.q.resize(n);
+    if (out.dq.size() != n) out.dq.resize(n);
+    if (out.ddq.size() != n) out.ddq.resize(n);
+    out.q = q0_ + ts.s * (qf_ - q0_);
+    if (T_ > 0) {
+        out.dq = (ts.ds / T_) * (qf_ - q0_);
+        out.ddq = (ts.dds / (T_ * T_)) * (qf_ - q0_);
+    } else {
+        out.dq.setZero();
+        out.ddq.setZero();
+    }
 }
 
 }  // namespace osclab

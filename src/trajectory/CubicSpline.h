@@ -99,6 +99,8 @@ class JointSpline {
     bool bindingIsSpeed() const { return binding_speed_; }
     const Eigen::VectorXd& goal() const { return qf_; }
     Sample evaluate(double t) const;
+    /// The same into `out` (no allocation when its vectors have the joint count).
+    void evaluate(double t, Sample& out) const;
 
   private:
     Eigen::VectorXd q0_, qf_;

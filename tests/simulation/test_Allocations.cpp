@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <memory>
+#include <vector>
 
 #include "simulation/Simulation.h"
 #include "support/Fixtures.h"
@@ -75,27 +77,46 @@ TEST(Allocations, ControlLawAllocatesNothingPerTick) {
     q << 0.2, -0.6, 0.4, 0.3, 0.9, -0.2;
     const SimTK::State s = realizedState(plant, q, Eigen::VectorXd::Constant(6, 0.3));
     ControlParameters params;
-    const OperationalVector x0 = currentPose(params.representation, [&]() -> const OpSpaceData& {
-        computeOperationalSpace(plant, s, d);
-        return d;
-    }());
+    computeOperationalSpace(plant, s, d);
+    const OperationalVector x0 = currentPose(params.representation, d);
     OperationalVector goal = x0;
     goal.head<3>() += Eigen::Vector3d(0.1, 0.0, -0.05);
     const OperationalSpline spline(params.representation, x0, goal, params.limits, 0.0);
-    const auto controller =
-        makeOperationalTrack(spline, true, params, std::make_shared<LabFallbackPolicy>());
+    const Eigen::VectorXd q_goal = q + Eigen::VectorXd::Constant(6, 0.2);
+    const JointSpline joint_spline(q, q_goal, Eigen::VectorXd::Constant(6, params.dqmax),
+                                   Eigen::VectorXd::Constant(6, params.ddqmax), 0.0);
+    const auto policy = std::make_shared<LabFallbackPolicy>();
+    std::vector<std::unique_ptr<Controller>> controllers;
+    controllers.push_back(makeFloat(6));
+    for (const bool dynamic : {false, true}) {
+        controllers.push_back(makeJointHold(q_goal, dynamic, params));
+        controllers.push_back(makeJointGoto(q_goal, dynamic, params));
+        controllers.push_back(makeJointTrack(joint_spline, dynamic, params));
+        controllers.push_back(makeOperationalHold(goal, dynamic, params, policy));
+        controllers.push_back(makeOperationalGoto(goal, dynamic, params, policy));
+        controllers.push_back(makeOperationalTrack(spline, dynamic, params, policy));
+    }
+    for (const auto& policy_k : std::initializer_list<std::shared_ptr<const OpDynamicsPolicy>>{
+             std::make_shared<NoFallbackPolicy>(), std::make_shared<DampedLambdaPolicy>(1.0)}) {
+        controllers.push_back(makeOperationalTrack(spline, true, params, policy_k));
+    }
     const SingularityReport sr = computeSingularities(plant, s, d, params.sbound);
     const ControlInput in{0.5, d, q, sr};
-    controller->torque(in, tau);  // warm-up
+
     long before = g_allocations.load();
     for (int k = 0; k < 100; ++k) computeOperationalSpace(plant, s, d);
     EXPECT_EQ(g_allocations.load() - before, 0) << "computeOperationalSpace, 100 calls";
     before = g_allocations.load();
-    for (int k = 0; k < 100; ++k) controller->torque(in, tau);
-    EXPECT_EQ(g_allocations.load() - before, 0) << "Controller::torque, 100 calls";
-    before = g_allocations.load();
     for (int k = 0; k < 100; ++k) computeSingularities(plant, s, d, params.sbound);
     EXPECT_EQ(g_allocations.load() - before, 0) << "computeSingularities, 100 calls";
+    for (const auto& c : controllers) {
+        c->torque(in, tau);  // warm-up
+        before = g_allocations.load();
+        for (int k = 0; k < 100; ++k) c->torque(in, tau);
+        EXPECT_EQ(g_allocations.load() - before, 0)
+            << modeName(c->mode()) << " Controller::torque, 100 calls";
+        EXPECT_TRUE(tau.allFinite()) << modeName(c->mode());
+    }
 }
 
 // Simbody's own calls allocate: every realization to Acceleration (inside its tree forward
