@@ -94,7 +94,7 @@ const std::map<std::string, CommandHelp>& commandTable() {
         {"integrator",
          {"integrator NAME [ACCURACY]",
           "rkm, rk3, rk2, euler, semi-euler2, verlet, cpodes-bdf, cpodes-adams, cvode-bdf, "
-          "cvode-adams"}},
+          "cvode-adams, rk4 (one step per servo tick; no friction or stops)"}},
         {"servo",
          {"servo HZ|continuous",
           "sample the controller at HZ (zero-order hold), or evaluate it continuously"}},
