@@ -1,56 +1,31 @@
 // study_lab4: the Lab 4 study (both experiments, plots, tables, report). Thin over src/study.
-#include <algorithm>
-#include <cstdlib>
 #include <iostream>
 #include <string>
 
-#include "model/ModelFile.h"
-#include "simulation/Simulation.h"
+#include "StudyCommandLine.h"
 #include "study/Lab4Study.h"
 
 int main(int argc, char** argv) {
-    osclab::StudyOptions o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--out" && i + 1 < argc) {
-            o.out_dir = argv[++i];
-        } else if (a == "--quick") {
-            o.quick = true;
-        } else if (a == "--integrator" && i + 1 < argc) {
-            o.integrator = argv[++i];
-            const auto& names = osclab::integratorNames();
-            if (std::find(names.begin(), names.end(), o.integrator) == names.end()) {
-                std::cerr << "study_lab4: --integrator: unknown integrator '" << o.integrator
-                          << "'\n";
-                return 2;
+    return osclab::cli::runStudyProgram("study_lab4", [&] {
+        osclab::cli::StudyFlags f;
+        for (int i = 1; i < argc; ++i) {
+            if (!osclab::cli::takeStudyFlag(argc, argv, i, f)) {
+                throw osclab::cli::UsageError(
+                    std::string("unknown argument '") + argv[i] +
+                    "' (usage: study_lab4 [--out DIR] [--quick] [--integrator NAME] "
+                    "[--accuracy A])");
             }
-        } else if (a == "--accuracy" && i + 1 < argc) {
-            char* end = nullptr;
-            o.accuracy = std::strtod(argv[++i], &end);
-            if (*end != '\0' || !(o.accuracy > 0)) {
-                std::cerr << "study_lab4: --accuracy: '" << argv[i]
-                          << "' is not a positive number\n";
-                return 2;
-            }
-        } else {
-            std::cerr << "study_lab4: unknown argument '" << a
-                      << "' (usage: study_lab4 [--out DIR] [--quick] [--integrator NAME] "
-                         "[--accuracy A])\n";
-            return 2;
         }
-    }
-    try {
+        osclab::StudyOptions o;
+        if (!f.out_dir.empty()) o.out_dir = f.out_dir;
+        o.quick = f.quick;
+        o.integrator = f.integrator;
+        o.accuracy = f.accuracy;
         const osclab::StudyResult r = osclab::runLab4Study(o, std::cerr);
         bool all_ok = true;
         for (const auto& m : r.exp1) all_ok = all_ok && m.ok;
         for (const auto& m : r.exp2) all_ok = all_ok && m.ok;
         std::cout << "report: " << r.report_html << " and " << r.report_md << "\n";
         return all_ok ? 0 : 1;
-    } catch (const osclab::ModelError& e) {
-        std::cerr << "study_lab4: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "study_lab4: " << e.what() << "\n";
-        return 1;
-    }
+    });
 }

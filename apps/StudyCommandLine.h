@@ -1,0 +1,71 @@
+#pragma once
+// What the study programs share on the command line: the common flags and the exit codes
+// (0 everything ran, 1 a run or the output failed, 2 bad input).
+#include <algorithm>
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <string>
+
+#include "CommandLine.h"
+#include "model/ModelFile.h"
+#include "simulation/Simulation.h"
+
+namespace osclab::cli {
+
+struct StudyFlags {
+    std::string out_dir;     ///< --out DIR (empty: the study's default)
+    bool quick = false;      ///< --quick
+    std::string integrator;  ///< --integrator NAME (empty: the study's default)
+    double accuracy = 0;     ///< --accuracy A (0: the study's default)
+};
+
+/// Takes argv[i] when it is one of the common flags (and its value), advancing i. Throws
+/// UsageError for a missing or bad value.
+inline bool takeStudyFlag(int argc, char** argv, int& i, StudyFlags& f) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw UsageError(a + ": a value is missing");
+        return argv[++i];
+    };
+    if (a == "--out") {
+        f.out_dir = value();
+    } else if (a == "--quick") {
+        f.quick = true;
+    } else if (a == "--integrator") {
+        f.integrator = value();
+        const auto& names = integratorNames();
+        if (std::find(names.begin(), names.end(), f.integrator) == names.end()) {
+            std::string list;
+            for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+            throw UsageError("--integrator: unknown integrator '" + f.integrator +
+                             "' (expected one of: " + list + ")");
+        }
+    } else if (a == "--accuracy") {
+        const std::string v = value();
+        if (!parseDouble(v, f.accuracy) || !(f.accuracy > 0) || !std::isfinite(f.accuracy)) {
+            throw UsageError("--accuracy: '" + v + "' is not a positive number");
+        }
+    } else {
+        return false;
+    }
+    return true;
+}
+
+/// Runs a study program's body, turning exceptions into one line on stderr and an exit code.
+inline int runStudyProgram(const char* name, const std::function<int()>& body) {
+    try {
+        return body();
+    } catch (const UsageError& e) {
+        std::cerr << name << ": " << e.what() << "\n";
+        return 2;
+    } catch (const ModelError& e) {
+        std::cerr << name << ": " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << name << ": " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace osclab::cli
