@@ -142,17 +142,8 @@ Row runMujoco(const RobotModel& model, int integrator, const char* name, double 
         const auto start = Clock::now();
         for (int s = 0; s < steps; ++s) {
             arm.computeAtCurrentState(set);
-            od.p_WT = set.p_WT;
-            od.R_WT = set.R_WT;
-            od.J = set.J;
-            od.Jdot_qdot = set.Jdot_qdot;
+            peers::copy(set, od);
             for (int i = 0; i < 6; ++i) od.dq[i] = d->qvel[i], q[i] = d->qpos[i];
-            od.M = set.M;
-            od.b = set.b;
-            od.G = set.G;
-            od.Lambda = set.Lambda;
-            od.mu = set.mu;
-            od.p = set.p;
             for (int j = 0; j < 6; ++j) {
                 axes.origin[j] = Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * j);
                 axes.direction[j] = Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * j);

@@ -8,6 +8,33 @@
 
 namespace osclab::peers {
 
+/// The set's quantities from osclab's OpSpaceData, and back (a peer's numbers fed to osclab's
+/// controllers).
+inline void copy(const OpSpaceData& from, OpSpaceSet& to) {
+    to.p_WT = from.p_WT;
+    to.R_WT = from.R_WT;
+    to.J = from.J;
+    to.Jdot_qdot = from.Jdot_qdot;
+    to.M = from.M;
+    to.b = from.b;
+    to.G = from.G;
+    to.Lambda = from.Lambda;
+    to.mu = from.mu;
+    to.p = from.p;
+}
+inline void copy(const OpSpaceSet& from, OpSpaceData& to) {
+    to.p_WT = from.p_WT;
+    to.R_WT = from.R_WT;
+    to.J = from.J;
+    to.Jdot_qdot = from.Jdot_qdot;
+    to.M = from.M;
+    to.b = from.b;
+    to.G = from.G;
+    to.Lambda = from.Lambda;
+    to.mu = from.mu;
+    to.p = from.p;
+}
+
 class OsclabArm {
   public:
     explicit OsclabArm(const RobotModel& model)
@@ -25,16 +52,7 @@ class OsclabArm {
     void compute(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, OpSpaceSet& out) {
         setState(q, dq);
         computeOperationalSpace(plant_, state_, data_);
-        out.p_WT = data_.p_WT;
-        out.R_WT = data_.R_WT;
-        out.J = data_.J;
-        out.Jdot_qdot = data_.Jdot_qdot;
-        out.M = data_.M;
-        out.b = data_.b;
-        out.G = data_.G;
-        out.Lambda = data_.Lambda;
-        out.mu = data_.mu;
-        out.p = data_.p;
+        copy(data_, out);
     }
 
   private:

@@ -32,11 +32,7 @@ void loadChainGeometry(const Plant& plant, const State& state, OpSpaceData& d) {
         const Eigen::Matrix3d R = toEigen(X_GB.R());
         const Eigen::Vector3d p = toEigen(X_GB.p());
         const MassProperties& mp = bodies[k].mass_properties;
-        ChainBody& b = d.chain.body[k];
-        b.joint = bodies[k].joint;
-        b.mass = mp.mass;
-        b.com_W = R * mp.com + p;
-        b.inertia_com_W.noalias() = R * mp.inertia_com * R.transpose();
+        d.chain.body[k] = placeBody(bodies[k].joint, mp.mass, mp.com, mp.inertia_com, R, p);
         if (static_cast<int>(k) < plant.dof()) {
             const Transform& X_BM = plant.jointFrameInBody(static_cast<int>(k));
             d.chain.axis[k] = R * toEigen(X_BM.R().z());
@@ -257,11 +253,7 @@ void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpac
         const Eigen::Matrix3d& R = X.linear();
         const Eigen::Vector3d& p = X.translation();
         const MassProperties& mp = bodies[k].mass_properties;
-        ChainBody& b = d.chain.body[k];
-        b.joint = i;
-        b.mass = mp.mass;
-        b.com_W = R * mp.com + p;
-        b.inertia_com_W.noalias() = R * mp.inertia_com * R.transpose();
+        d.chain.body[k] = placeBody(i, mp.mass, mp.com, mp.inertia_com, R, p);
         const Transform& X_BM = plant.jointFrameInBody(i);
         d.chain.axis[k] = R * toEigen(X_BM.R().z());
         d.chain.origin[k] = R * toEigen(X_BM.p()) + p;
@@ -269,12 +261,8 @@ void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpac
     const Eigen::Isometry3d X_WTool = X * Eigen::Isometry3d(model.tool.T_last_tool);
     if (bodies.size() > static_cast<std::size_t>(n)) {  // the tool body, welded to the last link
         const MassProperties& mp = bodies[static_cast<std::size_t>(n)].mass_properties;
-        ChainBody& b = d.chain.body[static_cast<std::size_t>(n)];
-        b.joint = n - 1;
-        b.mass = mp.mass;
-        b.com_W = X_WTool * mp.com;
-        b.inertia_com_W.noalias() =
-            X_WTool.linear() * mp.inertia_com * X_WTool.linear().transpose();
+        d.chain.body[static_cast<std::size_t>(n)] = placeBody(
+            n - 1, mp.mass, mp.com, mp.inertia_com, X_WTool.linear(), X_WTool.translation());
     }
     d.p_WT = X_WTool * model.tool.p_tool_op;
     d.R_WT = X_WTool.linear();

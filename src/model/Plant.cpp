@@ -88,11 +88,7 @@ class JointInertiaGuts : public ForceSubsystem::Guts {
                 for (int c = 0; c < 3; ++c) Re(r, c) = R[r][c];
             const Eigen::Vector3d pe(p[0], p[1], p[2]);
             const osclab::MassProperties& mp = bodies[k].mass_properties;
-            ChainBody& cb = w.chain.body[k];
-            cb.joint = bodies[k].joint;
-            cb.mass = mp.mass;
-            cb.com_W = Re * mp.com + pe;
-            cb.inertia_com_W.noalias() = Re * mp.inertia_com * Re.transpose();
+            w.chain.body[k] = placeBody(bodies[k].joint, mp.mass, mp.com, mp.inertia_com, Re, pe);
             if (static_cast<int>(k) < n) {
                 const Transform& X_BM = plant_.jointFrameInBody(static_cast<int>(k));
                 const Vec3 z = X_BM.R().z();

@@ -26,6 +26,19 @@ struct ChainBody {
     Eigen::Matrix3d inertia_com_W = Eigen::Matrix3d::Zero();
 };
 
+/// A body of the given mass, centre of mass and inertia about it (in its own frame), placed at
+/// rotation R and origin p in the base frame, moved by `joint`.
+inline ChainBody placeBody(int joint, double mass, const Eigen::Vector3d& com,
+                           const Eigen::Matrix3d& inertia_com, const Eigen::Matrix3d& R,
+                           const Eigen::Vector3d& p) {
+    ChainBody b;
+    b.joint = joint;
+    b.mass = mass;
+    b.com_W = R * com + p;
+    b.inertia_com_W.noalias() = R * inertia_com * R.transpose();
+    return b;
+}
+
 /// Scratch and results for one chain size (no allocation after construction).
 class SerialChainDynamics {
   public:

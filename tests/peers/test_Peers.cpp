@@ -38,16 +38,7 @@ void expectAgreement(const RobotModel& model, const char* label) {
         worst_mj = std::max(worst_mj, peers::relativeDifference(a, c, &what));
         // and osclab's path from (q, q̇) without Simbody
         computeOperationalSpace(os.plant(), q, dq, os.data());
-        d.p_WT = os.data().p_WT;
-        d.R_WT = os.data().R_WT;
-        d.J = os.data().J;
-        d.Jdot_qdot = os.data().Jdot_qdot;
-        d.M = os.data().M;
-        d.b = os.data().b;
-        d.G = os.data().G;
-        d.Lambda = os.data().Lambda;
-        d.mu = os.data().mu;
-        d.p = os.data().p;
+        peers::copy(os.data(), d);
         worst_pure = std::max(worst_pure, peers::relativeDifference(d, c, &what));
     }
     ::testing::Test::RecordProperty(std::string(label) + "_kdl", std::to_string(worst_kdl));
