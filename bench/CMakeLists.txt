@@ -20,7 +20,7 @@ if(orocos_kdl_FOUND AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
     target_link_libraries(bench_peers PRIVATE osclab_peers osclab_control osclab_warnings
         benchmark::benchmark)
     add_executable(sim_speed sim_speed.cpp)
-    target_link_libraries(sim_speed PRIVATE osclab_peers osclab_shell osclab_warnings)
+    target_link_libraries(sim_speed PRIVATE osclab_peers osclab_study osclab_warnings)
     set(OSCLAB_HAVE_PEERS ON PARENT_SCOPE)
 else()
     message(STATUS "Orocos KDL or MuJoCo not found: the peer benchmarks are not built")

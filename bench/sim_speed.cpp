@@ -21,6 +21,7 @@
 #include "peers/MujocoArm.h"
 #include "peers/OsclabArm.h"
 #include "shell/Shell.h"
+#include "study/IntegratorStudy.h"
 
 namespace {
 
@@ -28,14 +29,7 @@ using namespace osclab;
 using Clock = std::chrono::steady_clock;
 
 std::vector<std::string> setupLines() {
-    std::ifstream in(dataDirectory() + "/experiments/exp1_track.osc");
-    std::vector<std::string> lines;
-    for (std::string line; std::getline(in, line);) {
-        const std::string code = line.substr(0, line.find('#'));
-        if (code.find("startgather") != std::string::npos) break;
-        if (code.find_first_not_of(" \t") != std::string::npos) lines.push_back(code);
-    }
-    return lines;
+    return scriptSetup(dataDirectory() + "/experiments/exp1_track.osc");
 }
 
 struct Row {

@@ -284,14 +284,17 @@ void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData
     massMatrixFromGeometry(plant, d);
 }
 
-void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,
-                               const Eigen::VectorXd& dq, OpSpaceData& d) {
+namespace {
+
+// Geometry, J, M, b and G (and the velocity products) from (q, q̇).
+void jointSpaceFromJointState(const Plant& plant, const Eigen::VectorXd& q,
+                              const Eigen::VectorXd& dq, OpSpaceData& d, const char* who) {
     if (dq.size() != plant.dof()) {
-        throw std::invalid_argument("computeJointSpaceDynamics: expected dq of size " +
+        throw std::invalid_argument(std::string(who) + ": expected dq of size " +
                                     std::to_string(plant.dof()) + ", got " +
                                     std::to_string(dq.size()));
     }
-    geometryFromJointState(plant, q, d, "computeJointSpaceDynamics");
+    geometryFromJointState(plant, q, d, who);
     d.dq = dq;
     d.chain.updateInertias();
     massMatrixFromGeometry(plant, d);
@@ -300,21 +303,17 @@ void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,
     d.chain.computeGravity(plant.model().gravity, d.G);
 }
 
+}  // namespace
+
+void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& dq, OpSpaceData& d) {
+    jointSpaceFromJointState(plant, q, dq, d, "computeJointSpaceDynamics");
+}
+
 void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& dq, OpSpaceData& d) {
-    if (dq.size() != plant.dof()) {
-        throw std::invalid_argument("computeOperationalSpace: expected dq of size " +
-                                    std::to_string(plant.dof()) + ", got " +
-                                    std::to_string(dq.size()));
-    }
-    geometryFromJointState(plant, q, d, "computeOperationalSpace");
-    d.dq = dq;
-    d.chain.computeVelocityProducts(d.dq);
-    d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);
-    d.chain.updateInertias();
-    massMatrixFromGeometry(plant, d);
-    d.chain.computeBias(d.b);
-    d.chain.computeGravity(plant.model().gravity, d.G);
+    jointSpaceFromJointState(plant, q, dq, d, "computeOperationalSpace");
+    d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);  // reads the velocity products only
     computeOperationalSpaceTerms(d);
 }
 

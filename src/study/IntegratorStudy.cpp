@@ -78,19 +78,6 @@ class StderrCapture {
     int saved_ = -1;
 };
 
-// Setup lines of a lab script: everything before its first startgather.
-std::vector<std::string> scriptSetup(const fs::path& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot read " + path.string());
-    std::vector<std::string> lines;
-    for (std::string line; std::getline(in, line);) {
-        const std::string code = line.substr(0, line.find('#'));
-        if (code.find("startgather") != std::string::npos) break;
-        if (code.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(code);
-    }
-    return lines;
-}
-
 std::vector<Scenario> scenarios() {
     std::vector<Scenario> s(2);
     s[0].name = "float";
@@ -103,7 +90,8 @@ std::vector<Scenario> scenarios() {
     s[0].check_accuracy = kReferenceAccuracy;
     s[1].name = "track";
     s[1].title = "(b) track: Lab 4 experiment 1 (A to B), 1 kHz zero-order-hold servo";
-    s[1].setup = scriptSetup(fs::path(dataDirectory()) / "experiments" / "exp1_track.osc");
+    s[1].setup =
+        scriptSetup((fs::path(dataDirectory()) / "experiments" / "exp1_track.osc").string());
     // Ends when the spline does: afterwards the hold's feedback damps every integration error
     // away, and the final state would say nothing about the integrator.
     s[1].hold_after = 0.0;
@@ -204,6 +192,18 @@ IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::str
 std::string sci(double v) { return fmt(v, "%.2e"); }
 
 }  // namespace
+
+std::vector<std::string> scriptSetup(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot read " + path);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) {
+        const std::string code = line.substr(0, line.find('#'));
+        if (code.find("startgather") != std::string::npos) break;
+        if (code.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(code);
+    }
+    return lines;
+}
 
 std::vector<double> studiedAccuracies(bool quick) {
     if (quick) return {1e-3, 1e-6, 1e-9};
