@@ -137,7 +137,7 @@ int inspect(const Options& o) {
 
     OpSpaceData d(plant);
     computeOperationalSpace(plant, state, d);
-    const SingularityReport sing = computeSingularities(plant, state, d, o.sbound);
+    const SingularityReport sing = computeSingularities(d, o.sbound);
     const Eigen::VectorXd tau = d.M * ddq + d.b + d.G;
     const Eigen::VectorXd friction = plant.frictionTorque(dq);
     Eigen::Quaterniond quat(d.R_WT);

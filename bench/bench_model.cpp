@@ -201,11 +201,12 @@ BENCHMARK(BM_Part_OperationalSpaceTermsEigen);
 // joint-space-inertia subsystem: Simbody's rigid tree alone.
 RobotModel rigidTreeModel() {
     RobotModel m = loadModelFile(defaultModelPath());
-    const RealizedInertias r = realizeInertias(m);
+    const RealizedInertias r = m.realized;
     for (int i = 0; i < m.dof(); ++i) {
         m.joints[i].motor_inertia = 0.0;
         m.joints[i].link = r.link[i];
     }
+    m.realized = {};  // the mass properties changed: the plant realizes them anew
     return m;
 }
 

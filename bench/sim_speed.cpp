@@ -20,16 +20,22 @@
 #include "model/Singularity.h"
 #include "peers/MujocoArm.h"
 #include "peers/OsclabArm.h"
-#include "shell/Shell.h"
-#include "study/IntegratorStudy.h"
+#include "shell/RunScript.h"
 
 namespace {
 
 using namespace osclab;
 using Clock = std::chrono::steady_clock;
 
-std::vector<std::string> setupLines() {
-    return scriptSetup(dataDirectory() + "/experiments/exp1_track.osc");
+// The experiment-1 track script's setup (before its startgather) on a new shell, after
+// `settings`; throws std::runtime_error when a line fails.
+RunOutcome trackSetup(const RobotModel& model, std::vector<std::string> settings = {}) {
+    RunOptions opt;
+    opt.settings = std::move(settings);
+    opt.setup_only = true;
+    RunOutcome r = runScript(model, dataDirectory() + "/experiments/exp1_track.osc", opt);
+    if (!r.ok()) throw std::runtime_error(r.describe());
+    return r;
 }
 
 struct Row {
@@ -52,12 +58,10 @@ Row runOsclab(const RobotModel& model, const std::string& integrator, double acc
     Row r{"osclab", integrator, sampled ? "1 kHz ZOH" : "continuous", accuracy, 0, 0, ""};
     double best = 1e300;
     for (int k = 0; k < repeats; ++k) {
-        std::ostringstream sink;
-        Shell shell(model, sink);
         char acc[32];
         std::snprintf(acc, sizeof acc, "%.0e", accuracy);
-        shell.execute("integrator " + integrator + " " + acc);
-        for (const std::string& line : setupLines()) shell.execute(line);
+        RunOutcome setup = trackSetup(model, {"integrator " + integrator + " " + acc});
+        Shell& shell = *setup.shell;
         if (!sampled) shell.execute("servo continuous");
         Simulation& sim = shell.simulation();
         const auto start = Clock::now();
@@ -87,10 +91,8 @@ struct LabTrack {
 };
 
 LabTrack labTrack(const RobotModel& model) {
-    std::ostringstream sink;
-    Shell shell(model, sink);
-    for (const std::string& line : setupLines()) shell.execute(line);
-    const Simulation& sim = shell.simulation();
+    const RunOutcome setup = trackSetup(model);
+    const Simulation& sim = setup.shell->simulation();
     LabTrack t;
     t.q0 = sim.plant().q(sim.state());
     t.t0 = sim.time();
@@ -127,7 +129,8 @@ Row runMujoco(const RobotModel& model, int integrator, const char* name, double 
     AxisLines axes;
     axes.origin.resize(6);
     axes.direction.resize(6);
-    Eigen::VectorXd q(6), tau(6);
+    Eigen::VectorXd q(6);
+    Command cmd{Eigen::VectorXd::Zero(6), false};
     const int steps = static_cast<int>(std::lround(duration / 0.001));
     double best = 1e300;
     for (int k = 0; k < repeats; ++k) {
@@ -144,8 +147,8 @@ Row runMujoco(const RobotModel& model, int integrator, const char* name, double 
             }
             const SingularityReport sr = classifySingularities(axes, od.J, params.sbound);
             const ControlInput in{t0 + d->time, od, q, sr};
-            controller.torque(in, tau);
-            for (int i = 0; i < 6; ++i) d->qfrc_applied[i] = tau[i];
+            controller.command(in, cmd);
+            for (int i = 0; i < 6; ++i) d->qfrc_applied[i] = cmd.tau[i];
             mj_step(m, d);
         }
         best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
@@ -168,10 +171,8 @@ int main(int argc, char** argv) {
     // To the last whole servo tick of the spline (5.123 s): every run ends at the same instant.
     double duration = 0;
     {
-        std::ostringstream sink;
-        Shell shell(model, sink);
-        for (const std::string& line : setupLines()) shell.execute(line);
-        const Simulation& s = shell.simulation();
+        const RunOutcome setup = trackSetup(model);
+        const Simulation& s = setup.shell->simulation();
         duration = std::floor((s.controller().desired(s.time()).end_time - s.time()) * 1000) / 1000;
     }
     std::cerr << "references (rkm at 1e-13, sampled and continuous) over " << duration << " s\n";

@@ -42,7 +42,7 @@ target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVA
 add_library(osclab_cvode SHARED simulation/CvodeStepper.cpp)
 target_include_directories(osclab_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_cvode
-    PUBLIC ${Simbody_LIBRARIES}
+    PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES}
     PRIVATE SUNDIALS::cvode_static SUNDIALS::sunlinsoldense_static SUNDIALS::sunmatrixdense_static
             SUNDIALS::sunnonlinsolfixedpoint_static SUNDIALS::nvecserial_static
             SUNDIALS::generic_static osclab_warnings)
@@ -50,6 +50,8 @@ target_link_options(osclab_cvode PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:-Bs
 
 add_library(osclab_simulation
     simulation/Simulation.cpp
+    simulation/SimbodyStepper.cpp
+    simulation/Stepper.cpp
     simulation/Rk4Stepper.cpp
 )
 target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model osclab_cvode
@@ -57,14 +59,16 @@ target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model oscla
 
 # osclab_shell: the lab's command shell and gather files.
 add_library(osclab_shell
+    shell/Gather.cpp
+    shell/RunScript.cpp
     shell/Shell.cpp
 )
 target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warnings)
 
 # osclab_study: the studies (Lab 4) over the shell's scripts and gather files.
 add_library(osclab_study
-    study/GatherFile.cpp
     study/Report.cpp
+    study/Study.cpp
     study/Lab4Study.cpp
     study/IntegratorStudy.cpp
     study/SingularityStudy.cpp

@@ -123,7 +123,10 @@ class FloatController : public Controller {
   public:
     explicit FloatController(int n) : n_(n) {}
     ControlMode mode() const override { return ControlMode::Float; }
-    void torque(const ControlInput&, VectorXd& tau) const override { tau.setZero(n_); }
+    void command(const ControlInput&, Command& out) const override {
+        out.tau.setZero(n_);
+        out.fallback = false;
+    }
     DesiredState desired(double) const override { return {}; }
 
   private:
@@ -138,16 +141,17 @@ class JointController : public Controller {
         : mode_(mode), gains_(gains), q_d_(n), dq_d_(n), ddq_d_(n), g_(n) {}
     ControlMode mode() const override { return mode_; }
 
-    void torque(const ControlInput& in, VectorXd& tau) const override {
+    void command(const ControlInput& in, Command& out) const override {
         desiredJoint(in.t, q_d_, dq_d_, ddq_d_);
         g_ = -gains_.kp * (in.q - q_d_) - gains_.kv * (in.model.dq - dq_d_);
+        out.fallback = false;
         if (!isDynamic(mode_)) {
-            tau = g_ + in.model.G;
+            out.tau = g_ + in.model.G;
             return;
         }
         g_ += ddq_d_;
-        tau.noalias() = in.model.M * g_;
-        tau += in.model.b + in.model.G;
+        out.tau.noalias() = in.model.M * g_;
+        out.tau += in.model.b + in.model.G;
     }
     DesiredState desired(double t) const override {
         DesiredState d;
@@ -197,19 +201,20 @@ class JointGoto : public Controller {
           dq_d_(q.size()),
           g_(q.size()) {}
     ControlMode mode() const override { return mode_; }
-    void torque(const ControlInput& in, VectorXd& tau) const override {
+    void command(const ControlInput& in, Command& out) const override {
         // q̇_d = −(kp/kv)(q − q_d), scaled uniformly so that max |q̇_d,i| ≤ dqmax (a straight line
         // in joint space).
         dq_d_ = -(gains_.kp / gains_.kv) * (in.q - q_);
         const double peak = dq_d_.cwiseAbs().maxCoeff();
         if (peak > dqmax_) dq_d_ *= dqmax_ / peak;
         g_ = -gains_.kv * (in.model.dq - dq_d_);
+        out.fallback = false;
         if (!isDynamic(mode_)) {
-            tau = g_ + in.model.G;
+            out.tau = g_ + in.model.G;
             return;
         }
-        tau.noalias() = in.model.M * g_;
-        tau += in.model.b + in.model.G;
+        out.tau.noalias() = in.model.M * g_;
+        out.tau += in.model.b + in.model.G;
     }
     DesiredState desired(double) const override {
         DesiredState d;
@@ -257,14 +262,14 @@ class OperationalController : public Controller {
     }
     ControlMode mode() const override { return mode_; }
 
-    void torque(const ControlInput& in, VectorXd& tau) const override {
+    void command(const ControlInput& in, Command& out) const override {
         const Vector6d F = force(in);
-        fallback_ = false;
+        out.fallback = false;
         if (!isDynamic(mode_)) {
-            nonDynamicLaw(in.model, F, tau);
+            nonDynamicLaw(in.model, F, out.tau);
             return;
         }
-        policy_->torque(in, F, fallback_, tau);
+        policy_->torque(in, F, out.fallback, out.tau);
     }
 
   protected:

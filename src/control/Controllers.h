@@ -124,26 +124,24 @@ struct DesiredState {
     double end_time = -1e300;  ///< when the desired motion stops (a spline's end)
 };
 
+/// A control mode: a law from one instant's input to the command, like a system with an input
+/// and an output port. Its output is a value (the command); it keeps no state between calls.
 class Controller {
   public:
     virtual ~Controller() = default;
     virtual ControlMode mode() const = 0;
-    /// Γ (size n) at this instant, into `tau` (the operational modes allocate nothing when tau
-    /// has the right size).
-    virtual void torque(const ControlInput& in, Eigen::VectorXd& tau) const = 0;
-    /// The same, returning Γ (allocates).
-    Eigen::VectorXd torque(const ControlInput& in) const {
-        Eigen::VectorXd tau;
-        torque(in, tau);
-        return tau;
+    /// The command at this instant into `out`: Γ (size n) and whether the singularity fallback
+    /// or damping made it (dynamic operational modes; false otherwise). Allocates nothing when
+    /// out.tau has size n.
+    virtual void command(const ControlInput& in, Command& out) const = 0;
+    /// The same, returned (allocates).
+    Command command(const ControlInput& in) const {
+        Command out;
+        command(in, out);
+        return out;
     }
     /// The goal and desired motion at time t.
     virtual DesiredState desired(double t) const = 0;
-    /// Whether the last torque() call used the singularity fallback (dynamic operational modes).
-    bool usedFallback() const { return fallback_; }
-
-  protected:
-    mutable bool fallback_ = false;  // a report, not state of the law
 };
 
 /// The tip pose x = [p; θ] in `rep`, θ aliased to `reference` (size k) when given.

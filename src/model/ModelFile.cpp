@@ -350,21 +350,21 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
     }
 
     // Mass properties that no body can have: accepted with a warning when they can be realized
-    // exactly (RealizedInertia.h), an error otherwise.
-    try {
-        for (std::string& note : realizeInertias(model).notes) {
-            model.warnings.push_back(r.origin() + ": " + note);
-        }
-    } catch (const std::invalid_argument& e) {
-        const std::string what = e.what();
-        // "joint N (...)": point at that joint's inertia.
-        const int idx = std::atoi(what.c_str() + 6) - 1;
-        if (idx >= 0 && idx < static_cast<int>(joints.size())) {
-            r.fail(joints[idx]["link"]["inertia"],
-                   "joints[" + std::to_string(idx) + "].link.inertia", what);
-        }
-        r.fail(joints, "joints", what);
+    // exactly (RealizedInertia.h), an error at that joint's inertia otherwise. The plant builds
+    // from this realization (RobotModel::realized).
+    InertiaRealization inertias = realizeInertias(model);
+    if (!inertias.ok()) {
+        const InertiaProblem& p = *inertias.problem;
+        const auto idx = static_cast<std::size_t>(p.joint);
+        r.fail(joints[idx]["link"]["inertia"],
+               "joints[" + std::to_string(p.joint) + "].link.inertia",
+               "joint " + std::to_string(p.joint + 1) + " (" + model.joints[idx].name +
+                   "): " + p.reason);
     }
+    for (const std::string& note : inertias.realized.notes) {
+        model.warnings.push_back(r.origin() + ": " + note);
+    }
+    model.realized = std::move(inertias.realized);
     return model;
 }
 

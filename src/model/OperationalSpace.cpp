@@ -23,24 +23,6 @@ Eigen::Matrix3d toEigen(const Rotation& R) {
     return out;
 }
 
-// Joint axes and body mass properties in the base frame, from the realized body poses (each body's
-// pose read once: the first dof dynamic bodies are the joint bodies).
-void loadChainGeometry(const Plant& plant, const State& state, OpSpaceData& d) {
-    const auto& bodies = plant.dynamicBodies();
-    for (std::size_t k = 0; k < bodies.size(); ++k) {
-        const Transform& X_GB = bodies[k].mobod.getBodyTransform(state);
-        const Eigen::Matrix3d R = toEigen(X_GB.R());
-        const Eigen::Vector3d p = toEigen(X_GB.p());
-        const MassProperties& mp = bodies[k].mass_properties;
-        d.chain.body[k] = placeBody(bodies[k].joint, mp.mass, mp.com, mp.inertia_com, R, p);
-        if (static_cast<int>(k) < plant.dof()) {
-            const Transform& X_BM = plant.jointFrameInBody(static_cast<int>(k));
-            d.chain.axis[k] = R * toEigen(X_BM.R().z());
-            d.chain.origin[k] = R * toEigen(X_BM.p()) + p;
-        }
-    }
-}
-
 // Tip pose and geometric Jacobian: column i = [z_i × (p_WT − o_i); z_i].
 void kinematicsFromGeometry(const Plant& plant, const State& state, OpSpaceData& d) {
     const Transform X_WT =
@@ -82,7 +64,7 @@ OpSpaceData::OpSpaceData(const Plant& plant)
       p(Vector6d::Zero()),
       chain(plant.dof(), static_cast<int>(plant.dynamicBodies().size())),
       M_llt(plant.dof()),
-      Minv_Jt(Eigen::MatrixXd::Zero(plant.dof(), 6)),
+      nx6(Eigen::MatrixXd::Zero(plant.dof(), 6)),
       JF_sim(6, plant.dof()),
       M_sim(plant.dof(), plant.dof()),
       vec_sim(plant.dof()) {}
@@ -98,13 +80,13 @@ void requireStage(const State& state, Stage stage, const char* who) {
 
 void computeKinematics(const Plant& plant, const State& state, OpSpaceData& d) {
     requireStage(state, Stage::Position, "computeKinematics");
-    loadChainGeometry(plant, state, d);
+    plant.readChainGeometry(state, d.chain);
     kinematicsFromGeometry(plant, state, d);
 }
 
 void computeJdotQdot(const Plant& plant, const State& state, OpSpaceData& d) {
     requireStage(state, Stage::Velocity, "computeJdotQdot");
-    loadChainGeometry(plant, state, d);
+    plant.readChainGeometry(state, d.chain);
     kinematicsFromGeometry(plant, state, d);
     readJointVelocities(plant, state, d);
     d.chain.computeVelocityProducts(d.dq);
@@ -113,14 +95,14 @@ void computeJdotQdot(const Plant& plant, const State& state, OpSpaceData& d) {
 
 void computeMassMatrix(const Plant& plant, const State& state, OpSpaceData& d) {
     requireStage(state, Stage::Position, "computeMassMatrix");
-    loadChainGeometry(plant, state, d);
+    plant.readChainGeometry(state, d.chain);
     d.chain.updateInertias();
     massMatrixFromGeometry(plant, d);
 }
 
 void computeJointSpaceDynamics(const Plant& plant, const State& state, OpSpaceData& d) {
     requireStage(state, Stage::Velocity, "computeJointSpaceDynamics");
-    loadChainGeometry(plant, state, d);
+    plant.readChainGeometry(state, d.chain);
     d.chain.updateInertias();
     massMatrixFromGeometry(plant, d);
     readJointVelocities(plant, state, d);
@@ -197,8 +179,6 @@ void operationalSpaceTerms6(OpSpaceData& d) {
     Matrix6d Jbar = X * d.Lambda;
     backSubstituteTransposed(L, Jbar);
     d.Jbar = Jbar;
-    backSubstituteTransposed(L, X);  // M⁻¹ Jᵀ
-    d.Minv_Jt = X;
 }
 
 }  // namespace
@@ -209,11 +189,11 @@ void computeOperationalSpaceTerms(OpSpaceData& d) {
         return;
     }
     d.M_llt.compute(d.M);
-    d.Minv_Jt = d.J.transpose();
-    d.M_llt.solveInPlace(d.Minv_Jt);
-    d.Lambda_inv.noalias() = d.J * d.Minv_Jt;
+    d.nx6 = d.J.transpose();
+    d.M_llt.solveInPlace(d.nx6);  // M⁻¹ Jᵀ
+    d.Lambda_inv.noalias() = d.J * d.nx6;
     lambdaFromInverse(d);
-    d.Jbar.noalias() = d.Minv_Jt * d.Lambda;
+    d.Jbar.noalias() = d.nx6 * d.Lambda;
     d.mu.noalias() = d.Jbar.transpose() * d.b;
     d.mu.noalias() -= d.Lambda * d.Jdot_qdot;
     d.p.noalias() = d.Jbar.transpose() * d.G;
@@ -221,7 +201,7 @@ void computeOperationalSpaceTerms(OpSpaceData& d) {
 
 void computeOperationalSpace(const Plant& plant, const State& state, OpSpaceData& d) {
     requireStage(state, Stage::Velocity, "computeOperationalSpace");
-    loadChainGeometry(plant, state, d);
+    plant.readChainGeometry(state, d.chain);
     kinematicsFromGeometry(plant, state, d);
     readJointVelocities(plant, state, d);
     d.chain.computeVelocityProducts(d.dq);
@@ -245,24 +225,15 @@ void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpac
         throw std::invalid_argument(std::string(who) + ": expected q of size " + std::to_string(n) +
                                     ", got " + std::to_string(q.size()));
     }
-    const auto& bodies = plant.dynamicBodies();
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     for (int i = 0; i < n; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        X = X * dhTransform(model.convention, model.joints[k].dh, q[i]);
-        const Eigen::Matrix3d& R = X.linear();
-        const Eigen::Vector3d& p = X.translation();
-        const MassProperties& mp = bodies[k].mass_properties;
-        d.chain.body[k] = placeBody(i, mp.mass, mp.com, mp.inertia_com, R, p);
-        const Transform& X_BM = plant.jointFrameInBody(i);
-        d.chain.axis[k] = R * toEigen(X_BM.R().z());
-        d.chain.origin[k] = R * toEigen(X_BM.p()) + p;
+        X = X * dhTransform(model.convention, model.joints[static_cast<std::size_t>(i)].dh, q[i]);
+        plant.placeChainBody(static_cast<std::size_t>(i), X.linear(), X.translation(), d.chain);
     }
     const Eigen::Isometry3d X_WTool = X * Eigen::Isometry3d(model.tool.T_last_tool);
-    if (bodies.size() > static_cast<std::size_t>(n)) {  // the tool body, welded to the last link
-        const MassProperties& mp = bodies[static_cast<std::size_t>(n)].mass_properties;
-        d.chain.body[static_cast<std::size_t>(n)] = placeBody(
-            n - 1, mp.mass, mp.com, mp.inertia_com, X_WTool.linear(), X_WTool.translation());
+    if (plant.dynamicBodies().size() > static_cast<std::size_t>(n)) {  // the welded tool body
+        plant.placeChainBody(static_cast<std::size_t>(n), X_WTool.linear(), X_WTool.translation(),
+                             d.chain);
     }
     d.p_WT = X_WTool * model.tool.p_tool_op;
     d.R_WT = X_WTool.linear();

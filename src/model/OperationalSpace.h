@@ -48,7 +48,7 @@ struct OpSpaceData {
     SerialChainDynamics chain;
     Eigen::LLT<Eigen::MatrixXd> M_llt;
     Eigen::LLT<Matrix6d> Lambda_inv_llt;
-    Eigen::MatrixXd Minv_Jt;  ///< n×6
+    Eigen::MatrixXd nx6;  ///< n×6 work matrix (M⁻¹Jᵀ on the general-n path)
     SimTK::Matrix JF_sim;
     SimTK::Matrix M_sim;
     SimTK::Vector vec_sim;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -78,29 +79,15 @@ class JointInertiaGuts : public ForceSubsystem::Guts {
         const auto& bodies = plant_.dynamicBodies();
         const Vector& u = state.getU();
         for (int i = 0; i < n; ++i) w.dq[i] = u[i];
-        w.tau_body.setZero();
+        plant_.readChainGeometry(state, w.chain);
         for (std::size_t k = 0; k < bodies.size(); ++k) {
-            const Transform& X_GB = bodies[k].mobod.getBodyTransform(state);
-            const Rotation& R = X_GB.R();
-            const Vec3& p = X_GB.p();
-            Eigen::Matrix3d Re;
-            for (int r = 0; r < 3; ++r)
-                for (int c = 0; c < 3; ++c) Re(r, c) = R[r][c];
-            const Eigen::Vector3d pe(p[0], p[1], p[2]);
-            const osclab::MassProperties& mp = bodies[k].mass_properties;
-            w.chain.body[k] = placeBody(bodies[k].joint, mp.mass, mp.com, mp.inertia_com, Re, pe);
-            if (static_cast<int>(k) < n) {
-                const Transform& X_BM = plant_.jointFrameInBody(static_cast<int>(k));
-                const Vec3 z = X_BM.R().z();
-                const Vec3 o = X_GB * X_BM.p();
-                w.chain.axis[k] = Re * Eigen::Vector3d(z[0], z[1], z[2]);
-                w.chain.origin[k] = Eigen::Vector3d(o[0], o[1], o[2]);
-            }
-            // the body's spatial force: moment about its origin and force, ground frame
+            // the body's spatial force: moment about the ground origin and force, ground frame
+            const Vec3& p = bodies[k].mobod.getBodyTransform(state).p();
             const SpatialVec& F = body_forces[bodies[k].mobod.getMobilizedBodyIndex()];
+            const Eigen::Vector3d f(F[1][0], F[1][1], F[1][2]);
             w.force_moment[k] = Eigen::Vector3d(F[0][0], F[0][1], F[0][2]) +
-                                pe.cross(Eigen::Vector3d(F[1][0], F[1][1], F[1][2]));
-            w.force[k] = Eigen::Vector3d(F[1][0], F[1][1], F[1][2]);
+                                Eigen::Vector3d(p[0], p[1], p[2]).cross(f);
+            w.force[k] = f;
         }
         // τ_i = S_iᵀ Σ_{bodies moved by joint i} F (moments about the ground origin)
         Eigen::Vector3d moment = Eigen::Vector3d::Zero(), force = Eigen::Vector3d::Zero();
@@ -184,8 +171,10 @@ class FrictionForce : public Force::Custom::Implementation {
 
 }  // namespace
 
-// The actuator: applies the commanded joint torques held in the State, clamped to the model's
-// torque limits when they are on. Both live in discrete variables (Dynamics stage).
+// The actuator: applies the held command (joint torques and fallback flag, discrete variables) or,
+// with a continuous source, the source's command at the state being realized, kept in a cache
+// entry of that state; clamped to the model's torque limits when they are on (a discrete
+// variable too). Everything that changes lives in the State.
 class Plant::Actuator : public Force::Custom::Implementation {
   public:
     Actuator(const GeneralForceSubsystem& forces, const RobotModel& model,
@@ -193,49 +182,57 @@ class Plant::Actuator : public Force::Custom::Implementation {
         : forces_(forces), model_(model), bodies_(std::move(bodies)) {}
 
     void realizeTopology(State& state) const override {
-        torque_index_ = forces_.allocateDiscreteVariable(
-            state, Stage::Dynamics, new Value<Vector>(Vector(model_.dof(), 0.0)));
+        const int n = model_.dof();
+        torque_index_ = forces_.allocateDiscreteVariable(state, Stage::Dynamics,
+                                                         new Value<Vector>(Vector(n, 0.0)));
+        fallback_index_ =
+            forces_.allocateDiscreteVariable(state, Stage::Report, new Value<bool>(false));
         limit_index_ =
             forces_.allocateDiscreteVariable(state, Stage::Dynamics, new Value<bool>(false));
+        Command zero{Eigen::VectorXd::Zero(n), false};
+        continuous_index_ =
+            forces_.allocateCacheEntry(state, Stage::Dynamics, new Value<Command>(zero));
     }
 
     void calcForce(const State& state, Vector_<SpatialVec>&, Vector_<Vec3>&,
                    Vector& mobility) const override {
         const bool limit = limitsOn(state);
+        const Command* c = nullptr;
         if (source_ != nullptr) {
-            source_->torque(state, continuous_);
-            for (std::size_t i = 0; i < bodies_.size(); ++i) {
-                const double t = continuous_[static_cast<Eigen::Index>(i)];
-                bodies_[i].applyOneMobilityForce(state, MobilizerUIndex(0), limit ? clamp(i, t) : t,
-                                                 mobility);
-            }
-            return;
+            Command& cache = updContinuous(state);
+            source_->command(state, cache);
+            c = &cache;
         }
-        const Vector& tau = commanded(state);
+        const Vector& held = commanded(state);
         for (std::size_t i = 0; i < bodies_.size(); ++i) {
-            bodies_[i].applyOneMobilityForce(state, MobilizerUIndex(0),
-                                             limit ? clamp(i, tau[int(i)]) : tau[int(i)], mobility);
+            const double t = c ? c->tau[static_cast<Eigen::Index>(i)] : held[static_cast<int>(i)];
+            bodies_[i].applyOneMobilityForce(state, MobilizerUIndex(0), limit ? clamp(i, t) : t,
+                                             mobility);
         }
     }
-    void setSource(const TorqueSource* source) { source_ = source; }
-    // The torque applied at a state realized through Dynamics (the continuous source's value was
-    // computed in calcForce for that same realization).
+    void setSource(const CommandSource* source) { source_ = source; }
+    bool continuous() const { return source_ != nullptr; }
+    // Joint i's applied torque: held, or the source's command computed in calcForce for this
+    // state's realization (Dynamics).
     double applied(const State& state, int i) const {
-        const double t = source_ != nullptr ? continuous_[i] : commanded(state)[i];
+        const double t = source_ != nullptr ? continuousCommand(state).tau[i] : commanded(state)[i];
         return limitsOn(state) ? clamp(static_cast<std::size_t>(i), t) : t;
     }
-    void resizeScratch(int n) { continuous_.resize(n); }
+    bool fallback(const State& state) const {
+        return source_ != nullptr
+                   ? continuousCommand(state).fallback
+                   : Value<bool>::downcast(forces_.getDiscreteVariable(state, fallback_index_));
+    }
     Real calcPotentialEnergy(const State&) const override { return 0; }
 
     double clamp(std::size_t i, double tau) const {
         const double lim = model_.joints[i].torque_limit;
         return tau > lim ? lim : (tau < -lim ? -lim : tau);
     }
-    const Vector& commanded(const State& s) const {
-        return Value<Vector>::downcast(forces_.getDiscreteVariable(s, torque_index_));
-    }
-    Vector& updCommanded(State& s) const {
-        return Value<Vector>::updDowncast(forces_.updDiscreteVariable(s, torque_index_));
+    void hold(State& s, const Eigen::VectorXd& tau, bool fallback) const {
+        Vector& v = Value<Vector>::updDowncast(forces_.updDiscreteVariable(s, torque_index_));
+        for (int i = 0; i < model_.dof(); ++i) v[i] = tau[i];
+        Value<bool>::updDowncast(forces_.updDiscreteVariable(s, fallback_index_)) = fallback;
     }
     bool limitsOn(const State& s) const {
         return Value<bool>::downcast(forces_.getDiscreteVariable(s, limit_index_));
@@ -245,13 +242,28 @@ class Plant::Actuator : public Force::Custom::Implementation {
     }
 
   private:
+    const Vector& commanded(const State& s) const {
+        return Value<Vector>::downcast(forces_.getDiscreteVariable(s, torque_index_));
+    }
+    const Command& continuousCommand(const State& s) const {
+        if (s.getSystemStage() < Stage::Dynamics) {
+            throw std::logic_error(
+                "Plant::appliedTorque: with a continuous source the state must be realized to "
+                "Dynamics, it is at " +
+                s.getSystemStage().getName());
+        }
+        return Value<Command>::downcast(forces_.getCacheEntry(s, continuous_index_));
+    }
+    Command& updContinuous(const State& s) const {
+        return Value<Command>::updDowncast(forces_.updCacheEntry(s, continuous_index_));
+    }
+
     const GeneralForceSubsystem& forces_;
     const RobotModel& model_;
     std::vector<MobilizedBody> bodies_;
-    mutable DiscreteVariableIndex torque_index_;
-    mutable DiscreteVariableIndex limit_index_;
-    const TorqueSource* source_ = nullptr;
-    mutable Eigen::VectorXd continuous_;  // scratch for the continuous source
+    mutable DiscreteVariableIndex torque_index_, fallback_index_, limit_index_;
+    mutable CacheEntryIndex continuous_index_;
+    const CommandSource* source_ = nullptr;
 };
 
 // Energy flowing in and out of the arm, integrated as two auxiliary states z (so every integrator,
@@ -299,7 +311,7 @@ class EnergyFlowSubsystem : public Subsystem {
 
 Plant::Plant(RobotModel model)
     : model_(std::move(model)),
-      realized_(realizeInertias(model_)),
+      realized_(realizedInertiasOf(model_)),
       matter_(system_),
       forces_(system_) {
     const int n = model_.dof();
@@ -360,7 +372,6 @@ Plant::Plant(RobotModel model)
     }
 
     auto* actuator = new Actuator(forces_, model_, joint_bodies_);  // forces_ takes ownership
-    actuator->resizeScratch(n);
     Force::Custom actuator_handle(forces_, actuator);
     actuator_index_ = actuator_handle.getForceIndex();
     actuator_ = actuator;
@@ -376,6 +387,32 @@ Plant::Plant(RobotModel model)
 Plant::~Plant() = default;
 
 const MobilizedBody& Plant::jointBody(int i) const { return joint_bodies_.at(i); }
+
+void Plant::placeChainBody(std::size_t k, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB,
+                           SerialChainDynamics& chain) const {
+    assert(k < dynamic_bodies_.size() && chain.body.size() == dynamic_bodies_.size());
+    const DynamicBody& b = dynamic_bodies_[k];
+    const osclab::MassProperties& mp = b.mass_properties;
+    chain.body[k] = placeBody(b.joint, mp.mass, mp.com, mp.inertia_com, R_WB, p_WB);
+    if (k < static_cast<std::size_t>(dof())) {
+        const Transform& X_BM = X_BM_[k];
+        const Vec3 z = X_BM.R().z();
+        const Vec3& o = X_BM.p();
+        chain.axis[k] = R_WB * Eigen::Vector3d(z[0], z[1], z[2]);
+        chain.origin[k] = R_WB * Eigen::Vector3d(o[0], o[1], o[2]) + p_WB;
+    }
+}
+
+void Plant::readChainGeometry(const State& state, SerialChainDynamics& chain) const {
+    for (std::size_t k = 0; k < dynamic_bodies_.size(); ++k) {
+        const Transform& X_GB = dynamic_bodies_[k].mobod.getBodyTransform(state);
+        Eigen::Matrix3d R;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) R(r, c) = X_GB.R()[r][c];
+        const Vec3& p = X_GB.p();
+        placeChainBody(k, R, Eigen::Vector3d(p[0], p[1], p[2]), chain);
+    }
+}
 const MobilizedBody& Plant::operationalBody() const { return operational_body_; }
 
 State Plant::makeState() const {
@@ -411,17 +448,9 @@ Eigen::VectorXd Plant::dq(const State& state) const {
     return out;
 }
 
-void Plant::setCommandedTorque(State& state, const Eigen::VectorXd& tau) const {
+void Plant::setCommandedTorque(State& state, const Eigen::VectorXd& tau, bool fallback) const {
     checkSize("Plant::setCommandedTorque", tau.size(), dof());
-    Vector& v = actuator_->updCommanded(state);
-    for (int i = 0; i < dof(); ++i) v[i] = tau[i];
-}
-
-Eigen::VectorXd Plant::commandedTorque(const State& state) const {
-    const Vector& v = actuator_->commanded(state);
-    Eigen::VectorXd out(dof());
-    for (int i = 0; i < dof(); ++i) out[i] = v[i];
-    return out;
+    actuator_->hold(state, tau, fallback);
 }
 
 Eigen::VectorXd Plant::appliedTorque(const State& state) const {
@@ -431,11 +460,11 @@ Eigen::VectorXd Plant::appliedTorque(const State& state) const {
 }
 
 void Plant::appliedTorque(const State& state, Eigen::VectorXd& out) const {
-    const Vector& v = actuator_->commanded(state);
     if (out.size() != dof()) out.resize(dof());
-    const bool limits = actuator_->limitsOn(state);
-    for (int i = 0; i < dof(); ++i) out[i] = limits ? actuator_->clamp(i, v[i]) : v[i];
+    for (int i = 0; i < dof(); ++i) out[i] = actuator_->applied(state, i);
 }
+
+bool Plant::commandUsedFallback(const State& state) const { return actuator_->fallback(state); }
 
 Eigen::VectorXd Plant::clampToLimits(const Eigen::VectorXd& tau, int* clamped) const {
     checkSize("Plant::clampToLimits", tau.size(), dof());
@@ -449,7 +478,7 @@ Eigen::VectorXd Plant::clampToLimits(const Eigen::VectorXd& tau, int* clamped) c
     return out;
 }
 
-void Plant::setContinuousSource(const TorqueSource* source) { actuator_->setSource(source); }
+void Plant::setContinuousSource(const CommandSource* source) { actuator_->setSource(source); }
 
 void Plant::setFrictionEnabled(State& state, bool on) const {
     forces_.setForceIsDisabled(state, friction_index_, !on);
@@ -482,10 +511,15 @@ void Plant::setEnergyFlow(State& state, double actuator_work, double friction_wo
     z[1] = friction_work;
 }
 
-double Plant::mechanicalEnergy(const State& state) const {
-    system_.realize(state, Stage::Dynamics);
+double Plant::kineticEnergy(const State& state) const {
+    system_.realize(state, Stage::Velocity);
     const Eigen::VectorXd v = dq(state);
-    return system_.calcEnergy(state) + 0.5 * v.dot(realized_.M_add * v);
+    return system_.calcKineticEnergy(state) + 0.5 * v.dot(realized_.M_add * v);
+}
+
+double Plant::potentialEnergy(const State& state) const {
+    system_.realize(state, Stage::Dynamics);
+    return system_.calcPotentialEnergy(state);
 }
 
 ConstraintErrors constraintErrors(const SimTK::MultibodySystem& system, const State& state) {

@@ -17,16 +17,26 @@
 
 #include "model/RealizedInertia.h"
 #include "model/RobotModel.h"
+#include "model/SerialChainDynamics.h"
 #include "model/Simbody.h"
 
 namespace osclab {
 
-/// Joint torques computed from a state realized to Velocity: a controller evaluated continuously,
-/// at every force evaluation of the integrator (see Plant::setContinuousSource).
-class TorqueSource {
+/// What a controller commands at one instant, the actuator's input: the joint torques Γ (N·m,
+/// size n) and whether the controller's singularity fallback (or damping) made them. The plant
+/// applies Γ and records the flag with it, for the gather file.
+struct Command {
+    Eigen::VectorXd tau;
+    bool fallback = false;
+};
+
+/// A command computed from a state realized to Velocity: a controller evaluated continuously, at
+/// every force evaluation of the integrator (see Plant::setContinuousSource).
+class CommandSource {
   public:
-    virtual ~TorqueSource() = default;
-    virtual void torque(const SimTK::State& state, Eigen::VectorXd& tau) const = 0;
+    virtual ~CommandSource() = default;
+    /// The command at `state` into `out` (out.tau sized n: no allocation).
+    virtual void command(const SimTK::State& state, Command& out) const = 0;
 };
 
 /// How far a state is from satisfying the system's constraints (Simbody's QErr and UErr, which
@@ -42,8 +52,9 @@ ConstraintErrors constraintErrors(const SimTK::MultibodySystem& system, const Si
 
 class Plant {
   public:
-    /// Builds the system from a checked model (see ModelFile.h). Throws std::invalid_argument when
-    /// the model cannot be built (a non-realizable inertia that cannot be handled exactly).
+    /// Builds the system from a checked model (see ModelFile.h), with its realized inertias
+    /// (RobotModel::realized, or realized here for a model built in code). Throws
+    /// std::invalid_argument when the model has no joints or its inertias cannot be realized.
     explicit Plant(RobotModel model);
     ~Plant();
     Plant(const Plant&) = delete;
@@ -55,7 +66,6 @@ class Plant {
     const SimTK::MultibodySystem& system() const { return system_; }
     SimTK::MultibodySystem& updSystem() { return system_; }
     const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
-    SimTK::GeneralForceSubsystem& updForces() { return forces_; }
     const SimTK::GeneralForceSubsystem& forces() const { return forces_; }
 
     /// The mobilized body moved by joint i (0-based).
@@ -75,10 +85,18 @@ class Plant {
     /// Joint i's M frame in its body (the Pin axis is its z axis), as in the Simbody mobilizer.
     const SimTK::Transform& jointFrameInBody(int i) const { return X_BM_.at(i); }
 
+    /// The chain's geometry in the base frame at a state realized to Position, into `chain`
+    /// (sized dof, dynamicBodies().size()): each body's pose read once, then placeChainBody.
+    /// The one reader of body poses for the fast path and the joint-inertia subsystem.
+    void readChainGeometry(const SimTK::State& state, SerialChainDynamics& chain) const;
+    /// Dynamic body k placed at rotation R_WB and origin p_WB (base frame): its mass properties
+    /// into chain.body[k] and, for a joint body (k < dof), the joint's axis and origin. Serves
+    /// readChainGeometry and the (q, q̇) path, which takes the poses from the DH table.
+    void placeChainBody(std::size_t k, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB,
+                        SerialChainDynamics& chain) const;
+
     /// The constant joint-space inertia added to Simbody's rigid-body M (n×n): M = M_rigid + M_add.
     const Eigen::MatrixXd& M_add() const { return realized_.M_add; }
-    /// The bodies as built and what was moved into M_add.
-    const RealizedInertias& realizedInertias() const { return realized_; }
 
     /// A new State at q = 0, at rest, plant effects off, zero commanded torque, realized to
     /// Instance. Realizes the system's topology on first use.
@@ -93,19 +111,26 @@ class Plant {
     void q(const SimTK::State& state, Eigen::VectorXd& out) const;
     Eigen::VectorXd dq(const SimTK::State& state) const;
 
-    /// The actuator's commanded joint torques Γ (N·m, size dof).
-    void setCommandedTorque(SimTK::State& state, const Eigen::VectorXd& tau) const;
-    Eigen::VectorXd commandedTorque(const SimTK::State& state) const;
-    /// The torques the actuator applies (commanded, clamped when torque limits are on).
+    /// The held command (a servo sample, zero-order hold): joint torques Γ (N·m, size dof) and
+    /// the fallback flag, in discrete variables of the state.
+    void setCommandedTorque(SimTK::State& state, const Eigen::VectorXd& tau,
+                            bool fallback = false) const;
+    /// The torques the actuator applies (the held command, or with a continuous source its
+    /// command at this state; clamped when torque limits are on). With a continuous source the
+    /// state must be realized to Dynamics (std::logic_error otherwise), without one to Instance.
     Eigen::VectorXd appliedTorque(const SimTK::State& state) const;
     /// The same into `out` (no allocation when it has the right size).
     void appliedTorque(const SimTK::State& state, Eigen::VectorXd& out) const;
+    /// Whether the applied command came from the controller's singularity fallback (same stage
+    /// requirements as appliedTorque).
+    bool commandUsedFallback(const SimTK::State& state) const;
     /// Γ clamped to the torque limits; the number of joints clamped in `clamped` when given.
     Eigen::VectorXd clampToLimits(const Eigen::VectorXd& tau, int* clamped = nullptr) const;
     /// With a source, the actuator applies clamp(source(state)) at every force evaluation instead
-    /// of the commanded (sampled and held) torque; nullptr restores the held torque. A structural
-    /// change: make it between steps, then reinitialize the integrator.
-    void setContinuousSource(const TorqueSource* source);
+    /// of the commanded (sampled and held) torque, keeping that command in a cache entry of the
+    /// state; nullptr restores the held torque. A structural change: make it between steps, then
+    /// reinitialize the integrator.
+    void setContinuousSource(const CommandSource* source);
 
     /// Plant effects; each off in a new State.
     void setFrictionEnabled(SimTK::State& state, bool on) const;
@@ -121,9 +146,12 @@ class Plant {
     double frictionWork(const SimTK::State& state) const;
     /// Sets both (an integrator outside Simbody's, Rk4Stepper, carries them as its own states).
     void setEnergyFlow(SimTK::State& state, double actuator_work, double friction_work) const;
-    /// Kinetic (with the rotors' ½ q̇ᵀ M_add q̇) plus potential energy, J.
-    /// E(t) − E(0) − W − W_f vanishes up to integration error (and the stops' dissipation).
-    double mechanicalEnergy(const SimTK::State& state) const;
+    /// Kinetic energy with the rotors' ½ q̇ᵀ M_add q̇, J (state realized to Velocity here).
+    double kineticEnergy(const SimTK::State& state) const;
+    /// Gravitational potential energy, J (state realized to Dynamics here).
+    /// E(t) − E(0) − W − W_f, with E = kinetic + potential, vanishes up to integration error
+    /// (and the stops' dissipation).
+    double potentialEnergy(const SimTK::State& state) const;
 
     /// Constraint errors of the state (Simbody's QErr and UErr). The PUMA plant has none (motor
     /// inertia is the constant M_add, not constrained rotor bodies), so both are 0; they are logged

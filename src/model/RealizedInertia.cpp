@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -35,14 +36,12 @@ bool isRealizableInertia(const Matrix3d& inertia) {
     return minSecondMoment(inertia) >= -tolerance(inertia);
 }
 
-RealizedInertias realizeInertias(const RobotModel& model) {
-    const int n = model.dof();
-    RealizedInertias out;
-    out.link.reserve(n);
-    out.M_add = Eigen::MatrixXd::Zero(n, n);
-    for (int i = 0; i < n; ++i) out.M_add(i, i) = model.joints[i].motor_inertia;
+namespace {
 
-    // Angles between joint axes at a few configurations: c_ij = axis_j·axis_i must not depend on q.
+// Joint-axis directions at q = 0 and four seeded random configurations: the angle between two
+// axes is constant when it is the same in all of them.
+std::vector<ChainPoses> axisSamples(const RobotModel& model) {
+    const int n = model.dof();
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> angle(-M_PI, M_PI);
     std::vector<ChainPoses> samples;
@@ -52,86 +51,108 @@ RealizedInertias realizeInertias(const RobotModel& model) {
         for (int i = 0; i < n; ++i) q[i] = angle(rng);
         samples.push_back(computeChainPoses(model, q));
     }
+    return samples;
+}
+
+// The smallest k ≥ 0 with I − k·a·aᵀ realizable (exactly, not just within tol), or a negative
+// value when no k in [0, aᵀIa] makes it so. S(k) = S + k(aaᵀ − ½·1) is affine in k, so
+// λ_min(S(k)) is concave: find its maximum on [0, aᵀIa] (golden section), then the smallest k
+// reaching ≥ 0 (bisection).
+double inertiaAboutAxisToRemove(const Matrix3d& I, const Vector3d& a, double tol) {
+    const double k_max = a.dot(I * a);
+    auto lambda_min = [&](double k) { return minSecondMoment(I - k * a * a.transpose()); };
+    double lo = 0.0, hi = k_max;
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    for (int it = 0; it < 200; ++it) {
+        const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+        (lambda_min(m1) < lambda_min(m2)) ? lo = m1 : hi = m2;
+    }
+    double k_best = 0.5 * (lo + hi);
+    if (lambda_min(k_max) >= lambda_min(k_best)) k_best = k_max;
+    const double best = lambda_min(k_best);
+    if (best < -tol) return -1.0;
+    const double target = std::min(best, 0.0);
+    lo = 0.0;
+    hi = k_best;
+    for (int it = 0; it < 200; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (lambda_min(mid) >= target) ? hi = mid : lo = mid;
+    }
+    return hi;
+}
+
+// c_j = axis_j·axis_i for j ≤ i, constant over the samples; the first joint j at a varying angle
+// to joint i when there is one.
+std::optional<int> axisCoefficients(const std::vector<ChainPoses>& samples, int i,
+                                    Eigen::VectorXd& c) {
+    c.setZero();
+    for (int j = 0; j <= i; ++j) {
+        c[j] = samples[0].axis[j].dot(samples[0].axis[i]);
+        for (const ChainPoses& p : samples) {
+            if (std::abs(p.axis[j].dot(p.axis[i]) - c[j]) > 1e-9) return j;
+        }
+        if (std::abs(c[j]) < 1e-12) c[j] = 0.0;
+    }
+    return std::nullopt;
+}
+
+InertiaRealization failure(int joint, std::string reason) {
+    InertiaRealization r;
+    r.problem = InertiaProblem{joint, std::move(reason)};
+    return r;
+}
+
+}  // namespace
+
+InertiaRealization realizeInertias(const RobotModel& model) {
+    const int n = model.dof();
+    InertiaRealization result;
+    RealizedInertias& out = result.realized;
+    out.link.reserve(n);
+    out.M_add = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i) out.M_add(i, i) = model.joints[i].motor_inertia;
+    const std::vector<ChainPoses> samples = axisSamples(model);
+    Eigen::VectorXd c(n);
 
     for (int i = 0; i < n; ++i) {
         const Joint& joint = model.joints[i];
         const Matrix3d& I = joint.link.inertia_com;
-        const double scale = inertiaScale(I);
         const double tol = tolerance(I);
         const double min_moment =
             Eigen::SelfAdjointEigenSolver<Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues()(0);
         if (min_moment < -tol) {
             std::ostringstream msg;
-            msg << "joint " << i + 1 << " (" << joint.name
-                << "): link inertia has a negative principal moment " << min_moment;
-            throw std::invalid_argument(msg.str());
+            msg << "link inertia has a negative principal moment " << min_moment;
+            return failure(i, msg.str());
         }
         const bool realizable = minSecondMoment(I) >= -tol;
         if (realizable && (joint.link.mass > 0 || I.isZero(0.0))) {
             out.link.push_back(joint.link);
             continue;
         }
-
-        // S(k) = S + k(aaᵀ − ½·1) is affine in k, so λ_min(S(k)) is concave: find its maximum on
-        // [0, aᵀIa] (golden section), then the smallest k reaching ≥ 0 (bisection).
         const Vector3d a = jointAxisInLink(model.convention, joint.dh);
-        const double k_max = a.dot(I * a);
-        auto lambda_min = [&](double k) { return minSecondMoment(I - k * a * a.transpose()); };
-        double lo = 0.0, hi = k_max;
-        const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-        for (int it = 0; it < 200; ++it) {
-            const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
-            (lambda_min(m1) < lambda_min(m2)) ? lo = m1 : hi = m2;
+        double k = inertiaAboutAxisToRemove(I, a, tol);
+        if (k < 0) {
+            return failure(i,
+                           "link inertia breaks the triangle inequality and removing inertia "
+                           "about the joint axis cannot make it realizable");
         }
-        double k_best = 0.5 * (lo + hi);
-        if (lambda_min(k_max) >= lambda_min(k_best)) k_best = k_max;
-        const double best = lambda_min(k_best);
-        if (best < -tol) {
-            std::ostringstream msg;
-            msg << "joint " << i + 1 << " (" << joint.name
-                << "): link inertia breaks the triangle inequality and removing inertia about the "
-                   "joint axis cannot make it realizable";
-            throw std::invalid_argument(msg.str());
-        }
-        // Smallest k reaching S(k) ⪰ 0 (or the best rounding allows), so I_real is realizable
-        // exactly and not just within the tolerance.
-        const double target = std::min(best, 0.0);
-        lo = 0.0;
-        hi = k_best;
-        for (int it = 0; it < 200; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (lambda_min(mid) >= target) ? hi = mid : lo = mid;
-        }
-        double k = hi;
         Matrix3d I_real = I - k * a * a.transpose();
         if (joint.link.mass == 0.0) {
             // Simbody accepts a massless body only with zero inertia: all of it must be about
             // the joint axis (up to rounding), and all of it moves into M_add.
-            k = k_max;
+            k = a.dot(I * a);
             I_real = I - k * a * a.transpose();
-            if (I_real.cwiseAbs().maxCoeff() > 1e-14 * std::max(scale, 1.0)) {
-                std::ostringstream msg;
-                msg << "joint " << i + 1 << " (" << joint.name
-                    << "): a massless link can only have inertia about its own joint axis";
-                throw std::invalid_argument(msg.str());
+            if (I_real.cwiseAbs().maxCoeff() > 1e-14 * std::max(inertiaScale(I), 1.0)) {
+                return failure(i, "a massless link can only have inertia about its own joint axis");
             }
             I_real.setZero();
         }
-
-        Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
-        for (int j = 0; j <= i; ++j) {
-            c[j] = samples[0].axis[j].dot(samples[0].axis[i]);
-            for (const ChainPoses& p : samples) {
-                if (std::abs(p.axis[j].dot(p.axis[i]) - c[j]) > 1e-9) {
-                    std::ostringstream msg;
-                    msg << "joint " << i + 1 << " (" << joint.name
-                        << "): link inertia breaks the triangle inequality, and its joint axis is "
-                           "not at a constant angle to joint "
-                        << j + 1 << ", so it cannot be realized exactly";
-                    throw std::invalid_argument(msg.str());
-                }
-            }
-            if (std::abs(c[j]) < 1e-12) c[j] = 0.0;
+        if (const std::optional<int> j = axisCoefficients(samples, i, c)) {
+            return failure(i,
+                           "link inertia breaks the triangle inequality, and its joint axis is "
+                           "not at a constant angle to joint " +
+                               std::to_string(*j + 1) + ", so it cannot be realized exactly");
         }
         out.M_add += k * c * c.transpose();
 
@@ -148,7 +169,19 @@ RealizedInertias realizeInertias(const RobotModel& model) {
                 "instead (M, b and G unchanged)";
         out.notes.push_back(note.str());
     }
-    return out;
+    return result;
+}
+
+RealizedInertias realizedInertiasOf(const RobotModel& model) {
+    if (static_cast<int>(model.realized.link.size()) == model.dof()) return model.realized;
+    InertiaRealization r = realizeInertias(model);
+    if (!r.ok()) {
+        const InertiaProblem& p = *r.problem;
+        throw std::invalid_argument("joint " + std::to_string(p.joint + 1) + " (" +
+                                    model.joints[static_cast<std::size_t>(p.joint)].name +
+                                    "): " + p.reason);
+    }
+    return std::move(r.realized);
 }
 
 }  // namespace osclab

@@ -13,6 +13,7 @@
 // The reflected motor inertias, diag(I_motor), join the same matrix. See docs/plant.md.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,18 @@
 
 namespace osclab {
 
-struct RealizedInertias {
-    std::vector<MassProperties> link;  ///< realizable mass properties, one per joint (link frame)
-    Eigen::MatrixXd M_add;             ///< n×n constant joint-space inertia, symmetric PSD
-    std::vector<std::string> notes;    ///< one line per link whose inertia was split
+/// Why a model's inertias cannot be realized: the joint (0-based) whose link is at fault, and
+/// what is wrong with it.
+struct InertiaProblem {
+    int joint = -1;
+    std::string reason;
+};
+
+/// The outcome of realizeInertias: the realized inertias, or the problem.
+struct InertiaRealization {
+    RealizedInertias realized;  ///< valid when ok()
+    std::optional<InertiaProblem> problem;
+    bool ok() const { return !problem.has_value(); }
 };
 
 /// λ_min of the second-moment matrix S = ½·tr(I)·1 − I. A symmetric I is the inertia of some body
@@ -35,9 +44,13 @@ double minSecondMoment(const Eigen::Matrix3d& inertia);
 bool isRealizableInertia(const Eigen::Matrix3d& inertia);
 
 /// Splits every non-realizable link inertia as described above and collects M_add =
-/// diag(motor_inertia) + Σ k c cᵀ. Throws std::invalid_argument naming the joint when a tensor has
-/// a negative principal moment, or cannot be made realizable by removing inertia about its joint
-/// axis, or its joint axis is not at a constant angle to every earlier axis.
-RealizedInertias realizeInertias(const RobotModel& model);
+/// diag(motor_inertia) + Σ k c cᵀ. The problem names the first joint whose tensor has a negative
+/// principal moment, or cannot be made realizable by removing inertia about its joint axis, or
+/// whose joint axis is not at a constant angle to every earlier axis.
+InertiaRealization realizeInertias(const RobotModel& model);
+
+/// model.realized when the loader filled it, else realizeInertias(model). Throws
+/// std::invalid_argument with the problem ("joint N (name): reason") when there is one.
+RealizedInertias realizedInertiasOf(const RobotModel& model);
 
 }  // namespace osclab

@@ -75,6 +75,14 @@ struct JointStops {
     double dissipation = 1.0;  // Hunt–Crossley style, s/rad
 };
 
+/// The model's mass properties as bodies Simbody accepts plus one constant joint-space inertia,
+/// with the joint-space dynamics M(q), b(q, q̇), G(q) unchanged (how: RealizedInertia.h).
+struct RealizedInertias {
+    std::vector<MassProperties> link;  ///< realizable mass properties, one per joint (link frame)
+    Eigen::MatrixXd M_add;             ///< n×n constant joint-space inertia, symmetric PSD
+    std::vector<std::string> notes;    ///< one line per link whose inertia was split
+};
+
 /// A serial revolute arm. Every quantity is SI and link-side; angles in radians.
 struct RobotModel {
     std::string name;
@@ -86,6 +94,10 @@ struct RobotModel {
     FrictionSmoothing friction_smoothing;
     JointStops joint_stops;
     std::vector<std::string> warnings;  // things the loader accepted but a user should know
+    /// The realization of the mass properties above, computed once by the model loader and
+    /// handed to the plant. Empty for a model built in code (the plant realizes it then); code
+    /// that edits a loaded model's mass properties or motor inertias must reset it (`= {}`).
+    RealizedInertias realized;
 
     int dof() const { return static_cast<int>(joints.size()); }
 };

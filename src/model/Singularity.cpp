@@ -89,27 +89,6 @@ SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& 
     return classify(axes.origin, axes.direction, J, sbound);
 }
 
-AxisLines computeAxisLines(const Plant& plant, const SimTK::State& state) {
-    requireStage(state, SimTK::Stage::Position, "computeAxisLines");
-    AxisLines lines;
-    for (int i = 0; i < plant.dof(); ++i) {
-        const SimTK::MobilizedBody& mb = plant.jointBody(i);
-        // The Pin rotates about the common z axis of its F and M frames.
-        const SimTK::Transform X_GM = mb.getBodyTransform(state) * mb.getOutboardFrame(state);
-        const SimTK::Vec3 z = X_GM.R().z();
-        lines.origin.emplace_back(X_GM.p()[0], X_GM.p()[1], X_GM.p()[2]);
-        lines.direction.emplace_back(z[0], z[1], z[2]);
-    }
-    return lines;
-}
-
-SingularityReport computeSingularities(const Plant& plant, const SimTK::State& state,
-                                       const OpSpaceData& data, double sbound) {
-    requireStage(state, SimTK::Stage::Position, "computeSingularities");
-    (void)plant;
-    return computeSingularities(data, sbound);
-}
-
 SingularityReport computeSingularities(const OpSpaceData& data, double sbound) {
     // The joint axis lines are those the fast path loaded into data.chain (the Pins' M frames),
     // so nothing is read from Simbody or allocated here.

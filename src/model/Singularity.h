@@ -47,15 +47,9 @@ constexpr double kDefaultSbound = 0.05;
 /// sbound is negative or not finite.
 SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& J, double sbound);
 
-/// Joint axis lines of the plant at a state realized to Stage::Position.
-AxisLines computeAxisLines(const Plant& plant, const SimTK::State& state);
-
-/// classifySingularities(computeAxisLines(plant, state), data.J, sbound), with the axis lines
-/// taken from data (the fast path's chain geometry): data must be current for the state.
-SingularityReport computeSingularities(const Plant& plant, const SimTK::State& state,
-                                       const OpSpaceData& data, double sbound = kDefaultSbound);
-/// The same from the model quantities alone (data.J and the axis lines in data.chain), for data
-/// computed from (q, q̇) without a realized state.
-SingularityReport computeSingularities(const OpSpaceData& data, double sbound);
+/// The measures at the configuration `data` was computed for (its J and the joint axis lines in
+/// data.chain, from either path of OperationalSpace.h): nothing is read from Simbody or
+/// allocated. Throws std::invalid_argument when sbound is negative or not finite.
+SingularityReport computeSingularities(const OpSpaceData& data, double sbound = kDefaultSbound);
 
 }  // namespace osclab

@@ -5,7 +5,6 @@
 
 #include <array>
 #include <atomic>
-#include <fstream>
 #include <iosfwd>
 #include <memory>
 #include <optional>
@@ -14,30 +13,15 @@
 #include <vector>
 
 #include "model/PumaInverseKinematics.h"
+#include "shell/Gather.h"
 #include "simulation/Simulation.h"
+#include "trajectory/PoseInput.h"
 
 namespace osclab {
 
 class ShellError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
-};
-
-/// Records the run to CSV (header in Gather::columns()) with a JSON sidecar FILE.json.
-class Gather {
-  public:
-    /// Opens `path` (refusing an existing file unless `overwrite`), writes the header and the
-    /// sidecar. Throws ShellError.
-    Gather(const std::string& path, double rate, bool overwrite, const std::string& sidecar_json);
-    static const std::vector<std::string>& columns();
-    void write(const std::vector<std::string>& cells);  ///< one row, flushed
-    double rate() const { return rate_; }
-    const std::string& path() const { return path_; }
-
-  private:
-    std::string path_;
-    double rate_;
-    std::ofstream out_;
 };
 
 class Shell {
@@ -56,20 +40,90 @@ class Shell {
     /// the number of failed lines; -1 if the file cannot be read.
     int runScript(const std::string& path, std::ostream& err, bool keep_going);
 
+    /// What runScriptLines did: failed lines (-1: unreadable) and the first failure.
+    struct ScriptStatus {
+        int failed = 0;
+        std::string first_where;    ///< "FILE:LINE"
+        std::string first_message;  ///< the error's message
+    };
+    /// As runScript, reporting the first failure apart; with `setup_only` it stops before the
+    /// script's first startgather.
+    ScriptStatus runScriptLines(const std::string& path, std::ostream& err, bool keep_going,
+                                bool setup_only);
+
     const Simulation& simulation() const { return *sim_; }
     /// For a study that sets a run up with commands and then drives the simulation itself.
     Simulation& simulation() { return *sim_; }
     /// Set by a SIGINT handler: long commands (wait, settle) stop at the next chunk.
     static std::atomic<bool>& interrupted();
 
+    /// One command of the table: its name, usage, one line of help and its handler.
+    struct Command;
+    static const std::vector<Command>& commands();
+
   private:
+    /// A parsed line: the command's table entry and its arguments.
+    struct Args {
+        const Command& command;
+        std::string command_name;
+        std::vector<std::string> words;
+        const std::string& name() const { return command_name; }
+        std::size_t size() const { return words.size(); }
+        const std::string& operator[](std::size_t i) const { return words[i]; }
+    };
+
+    // ---- argument helpers (each throws ShellError naming the command) ----
+    void expectArgs(const Args& a, std::size_t lo, std::size_t hi) const;
+    std::vector<double> numbers(const Args& a, std::size_t from) const;
+    double number(const Args& a, std::size_t i) const;
+    double positiveValue(const Args& a, const std::string& what) const;
+    bool onOff(const Args& a) const;
+    Eigen::VectorXd jointGoal(const Args& a) const;  // n angles (deg) → rad
+    TypedPose typedPose(const Args& a);              // a pose in the typed representation
+    Eigen::VectorXd inverseKinematics(const Args& a, const TypedPose& pose) const;
+
+    // ---- the commands, one handler each (a non-dynamic n* variant shares its handler) ----
+    void cmdFloat(const Args& a);
+    void cmdJointHold(const Args& a);
+    void cmdJointGoto(const Args& a);
+    void cmdJointTrack(const Args& a);  // njtrack, jtrack, nxtrack, xtrack
+    void cmdHold(const Args& a);
+    void cmdGoto(const Args& a);
+    void cmdTrack(const Args& a);
+    void cmdGain(const Args& a);  // kp, kv
+    void cmdVmax(const Args& a);
+    void cmdAmax(const Args& a);
+    void cmdWmax(const Args& a);
+    void cmdDqmax(const Args& a);
+    void cmdDdqmax(const Args& a);
+    void cmdSbound(const Args& a);
+    void cmdPolicy(const Args& a);
+    void cmdOrientation(const Args& a);
+    void cmdSetq(const Args& a);
+    void cmdSetx(const Args& a);
+    void cmdWait(const Args& a);
+    void cmdSettle(const Args& a);
+    void cmdJpos(const Args& a);
+    void cmdJvel(const Args& a);
+    void cmdTorq(const Args& a);
+    void cmdXpos(const Args& a);
+    void cmdCurtime(const Args& a);
+    void cmdStatus(const Args& a);
+    void cmdStartGather(const Args& a);
+    void cmdStopGather(const Args& a);
+    void cmdIntegrator(const Args& a);
+    void cmdServo(const Args& a);
+    void cmdPlantEffect(const Args& a);  // friction, torqlim, jlimit
+    void cmdLoad(const Args& a);
+    void cmdReset(const Args& a);
+    void cmdHelp(const Args& a);
+
     void resetSimulation();
     void advance(double duration);
     void gatherRow();
     std::string sidecar() const;
-    std::vector<double> numbers(const std::vector<std::string>& args, std::size_t from,
-                                const std::string& cmd) const;
-    void command(const std::string& cmd, const std::vector<std::string>& args);
+    /// The distance of the tip from the controller's goal (m), for settle.
+    double goalDistance() const;
 
     RobotModel model_;
     std::ostream& out_;
@@ -78,7 +132,7 @@ class Shell {
     std::unique_ptr<PumaInverseKinematics> ik_;  // null when the model is not a kit PUMA
     ControlParameters params_;
     Representation typed_rep_ = Representation::Quaternion;
-    std::unique_ptr<Gather> gather_;
+    std::unique_ptr<GatherWriter> gather_;
     double next_gather_ = 0.0;
     std::array<double, 3> gather_energy_{};  // E, W, W_f when the gather started
     std::string integrator_ = "rkm";

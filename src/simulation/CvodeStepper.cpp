@@ -101,7 +101,7 @@ void CvodeStepper::initialize(const SimTK::State& state) {
         check(CVodeSetUserData(cvode_, this), "user data");
         check(CVodeSetErrHandlerFn(cvode_, errorCallback, this), "error handler");
         check(CVodeSStolerances(cvode_, rtol_, atol_), "tolerances");
-        check(CVodeSetMaxNumSteps(cvode_, 100000), "max steps");
+        check(CVodeSetMaxNumSteps(cvode_, max_steps_), "max steps");
         if (bdf_) {
             matrix_ = SUNDenseMatrix(n, n, ctx);
             linear_solver_ =
@@ -138,11 +138,7 @@ void CvodeStepper::accumulateStatistics() {
     stats_ = base_;
 }
 
-void CvodeStepper::integrateTo(double t_end) {
-    if (t_end <= state_.getTime()) return;
-    check(CVodeSetStopTime(cvode_, t_end), "stop time");
-    realtype t = state_.getTime();
-    const int flag = CVode(cvode_, t_end, static_cast<N_Vector>(y_), &t, CV_NORMAL);
+void CvodeStepper::readCounters() {
     long v = 0;
     CVodeGetNumSteps(cvode_, &v);
     stats_.steps = base_.steps + v;
@@ -152,17 +148,39 @@ void CvodeStepper::integrateTo(double t_end) {
     stats_.error_test_failures = base_.error_test_failures + v;
     CVodeGetNumNonlinSolvConvFails(cvode_, &v);
     stats_.convergence_failures = base_.convergence_failures + v;
+}
+
+void CvodeStepper::takeOutput(double t) {
+    const realtype* y = N_VGetArrayPointer(static_cast<N_Vector>(y_));
+    state_.setTime(t);
+    SimTK::Vector& Y = state_.updY();
+    for (int i = 0; i < state_.getNY(); ++i) Y[i] = y[i];
+    system_.realize(state_, SimTK::Stage::Velocity);
+}
+
+void CvodeStepper::advanceTo(double t_end, double) {
+    if (t_end <= state_.getTime()) return;
+    check(CVodeSetStopTime(cvode_, t_end), "stop time");
+    realtype t = state_.getTime();
+    const int flag = CVode(cvode_, t_end, static_cast<N_Vector>(y_), &t, CV_NORMAL);
+    readCounters();
+    // Success or failure, CVODE's output is its last accepted step (at t_end on success): the
+    // evaluations wrote their trial points into state_, so it is reset from that output.
+    takeOutput(t);
     if (flag < 0) {
         std::ostringstream msg;
         msg << CVodeGetReturnFlagName(flag);
         if (!last_error_.empty()) msg << " (" << last_error_ << ")";
         throw std::runtime_error(msg.str());
     }
-    const realtype* y = N_VGetArrayPointer(static_cast<N_Vector>(y_));
-    state_.setTime(t);
-    SimTK::Vector& Y = state_.updY();
-    for (int i = 0; i < state_.getNY(); ++i) Y[i] = y[i];
-    system_.realize(state_, SimTK::Stage::Velocity);
+}
+
+IntegratorStatistics CvodeStepper::statistics() const {
+    IntegratorStatistics st;
+    st.steps = stats_.steps;
+    st.evaluations = stats_.rhs_evaluations;
+    st.error_test_failures = stats_.error_test_failures;
+    return st;
 }
 
 }  // namespace osclab

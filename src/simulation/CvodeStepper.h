@@ -14,10 +14,11 @@
 #include <string>
 
 #include "model/Simbody.h"
+#include "simulation/Stepper.h"
 
 namespace osclab {
 
-class CvodeStepper {
+class CvodeStepper : public Stepper {
   public:
     struct Statistics {
         long steps = 0, rhs_evaluations = 0, error_test_failures = 0, convergence_failures = 0;
@@ -26,23 +27,31 @@ class CvodeStepper {
     /// rtol, atol > 0. Throws std::invalid_argument otherwise and std::runtime_error when CVODE
     /// cannot be set up.
     CvodeStepper(const SimTK::System& system, bool bdf, double rtol, double atol);
-    ~CvodeStepper();
+    ~CvodeStepper() override;
     CvodeStepper(const CvodeStepper&) = delete;
     CvodeStepper& operator=(const CvodeStepper&) = delete;
 
+    std::string unsupported(const StepperConditions&) const override { return {}; }
+    /// CVODE refuses an output time within roundoff of its current time.
+    double timeResolution() const override { return 1e-12; }
     /// (Re)starts at `state` (time, continuous and discrete variables).
-    void initialize(const SimTK::State& state);
+    void initialize(const SimTK::State& state) override;
     /// The state reached, to change in place (a servo sample: discrete variables), then restart()
     /// from it without copying a State.
-    SimTK::State& updState() { return state_; }
-    void restart();
-    /// Integrates to exactly t_end (no discrete change in between). Throws std::runtime_error
-    /// with CVODE's flag name and the time reached on failure; state() is then the last good one.
-    void integrateTo(double t_end);
+    SimTK::State& updState() override { return state_; }
+    void restart() override;
+    /// Integrates to exactly t (CVODE's output and stop time; the horizon is not used). Throws
+    /// std::runtime_error with CVODE's flag name and message on failure; state() is then the
+    /// last step CVODE accepted.
+    void advanceTo(double t, double horizon) override;
     /// The state at the time reached, realized to Velocity.
-    const SimTK::State& state() const { return state_; }
-    const Statistics& statistics() const { return stats_; }
+    const SimTK::State& state() const override { return state_; }
+    IntegratorStatistics statistics() const override;
+    const Statistics& cvodeStatistics() const { return stats_; }
     bool bdf() const { return bdf_; }
+    /// The most internal steps one advanceTo may take (default 100000) before it fails with
+    /// CV_TOO_MUCH_WORK. Takes effect at the next initialize().
+    void setMaxSteps(long steps) { max_steps_ = steps; }
 
     /// ẏ at (t, y) from the system (the CVODE right-hand side): 0 on success, 1 for a
     /// recoverable failure (non-finite ẏ), −1 when Simbody throws.
@@ -55,6 +64,9 @@ class CvodeStepper {
 
   private:
     void accumulateStatistics();
+    void readCounters();
+    // state_ ← (t, y) from CVODE's output vector, realized to Velocity.
+    void takeOutput(double t);
 
     const SimTK::System& system_;
     bool bdf_;
@@ -67,6 +79,7 @@ class CvodeStepper {
     void* linear_solver_ = nullptr;
     void* nonlinear_solver_ = nullptr;  // fixed point (Adams)
     Statistics stats_, base_;
+    long max_steps_ = 100000;
     std::string last_error_;
 };
 

@@ -5,8 +5,9 @@
 
 namespace osclab {
 
-Rk4Stepper::Rk4Stepper(const Plant& plant)
+Rk4Stepper::Rk4Stepper(const Plant& plant, const SampledModel* sampled)
     : plant_(plant),
+      sampled_(sampled),
       data_(plant),
       llt_(plant.dof()),
       q_(plant.dof()),
@@ -19,6 +20,37 @@ Rk4Stepper::Rk4Stepper(const Plant& plant)
         kq_[k].resize(plant.dof());
         kv_[k].resize(plant.dof());
     }
+}
+
+std::string Rk4Stepper::unsupported(const StepperConditions& c) const {
+    if (!c.sampled) {
+        return "integrator rk4 steps once per servo period: it needs a sampled servo (servo HZ), "
+               "not continuous control";
+    }
+    if (c.joint_limits) {
+        return "integrator rk4 does not model the joint-limit stops: turn jlimit off or use rkm";
+    }
+    if (c.friction) {
+        return "integrator rk4 does not model friction (its smoothed Coulomb term is too stiff for "
+               "one step per servo period): turn friction off or use rkm";
+    }
+    return {};
+}
+
+void Rk4Stepper::advanceTo(double t, double) {
+    const double t0 = state_.getTime();
+    if (!(t > t0)) {
+        throw std::invalid_argument("Rk4Stepper::advanceTo: expected t > " + std::to_string(t0) +
+                                    ", got " + std::to_string(t));
+    }
+    step(state_, t - t0, sampled_ ? sampled_->modelAt(state_) : nullptr);
+}
+
+IntegratorStatistics Rk4Stepper::statistics() const {
+    IntegratorStatistics st;
+    st.steps = steps();
+    st.evaluations = evaluations();
+    return st;
 }
 
 void Rk4Stepper::acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& dq,

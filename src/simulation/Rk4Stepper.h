@@ -17,12 +17,28 @@
 #include <Eigen/Cholesky>
 
 #include "model/OperationalSpace.h"
+#include "simulation/Stepper.h"
 
 namespace osclab {
 
-class Rk4Stepper {
+class Rk4Stepper : public Stepper {
   public:
-    explicit Rk4Stepper(const Plant& plant);
+    /// `sampled` (may be null) gives the servo's model at the start of a step (its first stage).
+    explicit Rk4Stepper(const Plant& plant, const SampledModel* sampled = nullptr);
+
+    /// A sampled servo, no joint-limit stops and no friction.
+    std::string unsupported(const StepperConditions& c) const override;
+    bool realizesState() const override { return false; }
+    /// Its step is the servo period; a step of roundoff length is not taken.
+    double timeResolution() const override { return 1e-12; }
+    void initialize(const SimTK::State& state) override { state_ = state; }
+    bool alignsToTicks() const override { return true; }
+    /// One step of h = t − time() to t (the horizon is not used).
+    void advanceTo(double t, double horizon) override;
+    const SimTK::State& state() const override { return state_; }
+    SimTK::State& updState() override { return state_; }
+    void restart() override {}
+    IntegratorStatistics statistics() const override;
 
     /// Advances `state` by h (s) with its held torque; counts 1 step and 4 evaluations. When
     /// `at_start` holds M, b and G at the state's (q, q̇) (the servo's model of this tick) the
@@ -39,6 +55,8 @@ class Rk4Stepper {
     void solve(const OpSpaceData& m, Eigen::VectorXd& a);
 
     const Plant& plant_;
+    const SampledModel* sampled_;
+    SimTK::State state_;
     OpSpaceData data_;
     Eigen::LLT<Eigen::MatrixXd> llt_;
     Eigen::VectorXd q_, dq_, tau_, rhs_, qs_, vs_;

@@ -3,94 +3,25 @@
 #include <cmath>
 #include <sstream>
 
-#include "simulation/CvodeStepper.h"
-#include "simulation/Rk4Stepper.h"
-
 namespace osclab {
 
 using namespace SimTK;
 
-const std::vector<std::string>& integratorNames() {
-    static const std::vector<std::string> names = {
-        "rkm",        "rk3",          "rk2",       "euler",       "semi-euler2", "verlet",
-        "cpodes-bdf", "cpodes-adams", "cvode-bdf", "cvode-adams", "rk4"};
-    return names;
-}
-
-void requireRk4Conditions(bool sampled, bool joint_limits, bool friction) {
-    if (!sampled) {
-        throw std::invalid_argument(
-            "integrator rk4 steps once per servo period: it needs a sampled servo (servo HZ), "
-            "not continuous control");
-    }
-    if (joint_limits) {
-        throw std::invalid_argument(
-            "integrator rk4 does not model the joint-limit stops: turn jlimit off or use rkm");
-    }
-    if (friction) {
-        throw std::invalid_argument(
-            "integrator rk4 does not model friction (its smoothed Coulomb term is too stiff for "
-            "one step per servo period): turn friction off or use rkm");
-    }
-}
-
-double cvodeTolerance(double accuracy, int ny) {
-    return accuracy / std::sqrt(static_cast<double>(std::max(ny, 1)));
-}
-
-namespace {
-
-std::unique_ptr<Integrator> makeIntegrator(const System& system, const std::string& name,
-                                           double accuracy) {
-    if (!(accuracy > 0) || !std::isfinite(accuracy)) {
-        throw std::invalid_argument("integrator accuracy must be positive, got " +
-                                    std::to_string(accuracy));
-    }
-    std::unique_ptr<Integrator> integ;
-    if (name == "rkm")
-        integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
-    else if (name == "rk3")
-        integ = std::make_unique<RungeKutta3Integrator>(system);
-    else if (name == "rk2")
-        integ = std::make_unique<RungeKutta2Integrator>(system);
-    else if (name == "euler")
-        integ = std::make_unique<ExplicitEulerIntegrator>(system);
-    else if (name == "semi-euler2")
-        integ = std::make_unique<SemiExplicitEuler2Integrator>(system);
-    else if (name == "verlet")
-        integ = std::make_unique<VerletIntegrator>(system);
-    else if (name == "cpodes-bdf")
-        integ = std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
-    else if (name == "cpodes-adams")
-        integ = std::make_unique<CPodesIntegrator>(system, CPodes::Adams, CPodes::Functional);
-    else if (name == "cvode-bdf" || name == "cvode-adams" || name == "rk4")
-        return nullptr;  // CvodeStepper or Rk4Stepper, made by the caller
-    else {
-        std::string list;
-        for (const std::string& n : integratorNames()) list += (list.empty() ? "" : ", ") + n;
-        throw std::invalid_argument("unknown integrator '" + name + "' (expected one of: " + list +
-                                    ")");
-    }
-    integ->setAccuracy(accuracy);
-    return integ;
-}
-
-}  // namespace
-
 // Evaluates the active controller at a state: the model quantities (fast path), the singularity
-// report, then the law. Serves both the servo ticks and the continuous mode.
-class Simulation::Servo : public TorqueSource {
+// report, then the law. Serves the servo ticks, the continuous mode (as the actuator's command
+// source) and rk4's first stage (the model of the last sample).
+class Simulation::Servo : public CommandSource, public SampledModel {
   public:
     Servo(const Plant& plant, const ControlParameters& params)
         : plant_(plant),
           data_(plant),
           q_(plant.dof()),
           dq_(plant.dof()),
-          tau_(plant.dof()),
+          held_{Eigen::VectorXd::Zero(plant.dof()), false},
           controller_(makeFloat(plant.dof())),
           sbound_(params.sbound) {}
 
-    void torque(const State& state, Eigen::VectorXd& tau) const override {
+    void command(const State& state, Command& out) const override {
         plant_.q(state, q_);
         if (from_joint_state) {
             const SimTK::Vector& u = state.getU();
@@ -106,20 +37,28 @@ class Simulation::Servo : public TorqueSource {
                                            ? computeSingularities(data_, sbound_)
                                            : SingularityReport{};
         const ControlInput in{state.getTime(), data_, q_, sing};
-        controller_->torque(in, tau);
+        controller_->command(in, out);
     }
 
-    // One servo tick: the held torque from (t, state).
-    void sample(State& state) {
+    // A sample: the held command from (t, state). At a servo tick (`tick`) a command beyond a
+    // joint's torque limit is counted while the limits are on.
+    void sample(State& state, bool tick) {
         if (!from_joint_state) plant_.system().realize(state, Stage::Velocity);
-        torque(state, tau_);
+        command(state, held_);
         sampled_time_ = state.getTime();
-        if (plant_.torqueLimitsEnabled(state)) {
-            int clamped = 0;
-            plant_.clampToLimits(tau_, &clamped);
-            if (clamped > 0) ++limit_ticks_;
+        if (tick && plant_.torqueLimitsEnabled(state)) {
+            for (int i = 0; i < plant_.dof(); ++i) {
+                if (std::abs(held_.tau[i]) > plant_.model().joints[i].torque_limit) {
+                    ++limit_ticks_;
+                    break;
+                }
+            }
         }
-        plant_.setCommandedTorque(state, tau_);
+        plant_.setCommandedTorque(state, held_.tau, held_.fallback);
+    }
+
+    const OpSpaceData* modelAt(const State& state) const override {
+        return from_joint_state && state.getTime() == sampled_time_ ? &data_ : nullptr;
     }
 
     void setController(std::unique_ptr<Controller> c, double sbound) {
@@ -128,36 +67,18 @@ class Simulation::Servo : public TorqueSource {
     }
     const Controller& controller() const { return *controller_; }
     long limitTicks() const { return limit_ticks_; }
-    /// The model the last sample computed, when `state` is still the sampled one (rk4 reuses
-    /// its M, b and G for its first stage); nullptr otherwise.
-    const OpSpaceData* modelAt(const State& state) const {
-        return from_joint_state && state.getTime() == sampled_time_ ? &data_ : nullptr;
-    }
-    bool sampled = true;
-    /// The model from (q, q̇) without realizing the State (rk4, which steps the State itself).
+    /// The model from (q, q̇) without realizing the State (a stepper that does not realize it).
     bool from_joint_state = false;
 
   private:
     const Plant& plant_;
     mutable OpSpaceData data_;
     mutable Eigen::VectorXd q_, dq_;  // scratch: no allocation per tick
+    Command held_;                    // scratch for the sampled command
     double sampled_time_ = -1e300;
-    Eigen::VectorXd tau_;
     std::unique_ptr<Controller> controller_;
     double sbound_;
     long limit_ticks_ = 0;
-};
-
-class Simulation::ServoHandler : public PeriodicEventHandler {
-  public:
-    ServoHandler(Servo& servo, double interval) : PeriodicEventHandler(interval), servo_(servo) {}
-    void handleEvent(State& state, Real, bool& shouldTerminate) const override {
-        shouldTerminate = false;
-        if (servo_.sampled) servo_.sample(state);
-    }
-
-  private:
-    Servo& servo_;
 };
 
 Simulation::Simulation(RobotModel model, SimulationOptions options)
@@ -165,61 +86,71 @@ Simulation::Simulation(RobotModel model, SimulationOptions options)
       policy_(std::make_shared<LabFallbackPolicy>()),
       plant_(std::make_unique<Plant>(std::move(model))) {
     if (!(options_.servo_rate > 0) || !std::isfinite(options_.servo_rate)) {
-        throw std::invalid_argument("servo rate must be positive");
+        throw std::invalid_argument("servo rate must be a positive number of Hz, got " +
+                                    std::to_string(options_.servo_rate));
     }
     servo_ = std::make_unique<Servo>(*plant_, params_);
-    servo_->sampled = options_.sampled;
-    handler_ = new ServoHandler(*servo_, 1.0 / options_.servo_rate);
-    plant_->updSystem().addEventHandler(handler_);  // the system takes ownership
-    applyServoInterval();
-    state_ = plant_->makeState();
+    State state = plant_->makeState();
+    stepper_ =
+        makeStepper(*plant_, options_.integrator, options_.accuracy, state.getNY(), servo_.get());
+    requireSupport(*stepper_, conditions(state));
+    servo_->from_joint_state = !stepper_->realizesState();
     if (!options_.sampled) plant_->setContinuousSource(servo_.get());
-    integrator_ = makeIntegrator(plant_->system(), options_.integrator, options_.accuracy);
-    if (options_.integrator == "rk4") {
-        requireRk4Conditions(options_.sampled, false, false);
-        rk4_ = std::make_unique<Rk4Stepper>(*plant_);
-        servo_->from_joint_state = true;
-    } else if (!integrator_) {
-        const double tol = cvodeTolerance(options_.accuracy, state_.getNY());
-        cvode_ = std::make_unique<CvodeStepper>(plant_->system(),
-                                                options_.integrator == "cvode-bdf", tol, tol);
-    }
-    restartIntegrator();
+    restartFrom(std::move(state));
 }
 
 Simulation::~Simulation() = default;
 
-const State& Simulation::state() const {
-    if (cvode_) return cvode_->state();
-    if (rk4_) return state_;
-    return stepper_ ? integrator_->getState() : state_;
+StepperConditions Simulation::conditions(const State& s) const {
+    StepperConditions c;
+    c.sampled = options_.sampled;
+    c.friction = plant_->frictionEnabled(s);
+    c.joint_limits = plant_->jointLimitsEnabled(s);
+    return c;
 }
-double Simulation::time() const { return state().getTime(); }
 
-void Simulation::restartIntegrator() {
-    // From state_ (the caller took the integrator's state and changed it): recompute the held
-    // torque and start the integrator over.
-    servo_->sample(state_);
-    if (cvode_) {
-        cvode_->initialize(state_);
-        return;
-    }
-    if (rk4_) return;  // it steps state_ itself
-    stepper_ = std::make_unique<TimeStepper>(plant_->system(), *integrator_);
-    stepper_->setReportAllSignificantStates(false);
-    stepper_->initialize(state_);
+void Simulation::requireSupport(const Stepper& stepper, const StepperConditions& c) {
+    const std::string why = stepper.unsupported(c);
+    if (!why.empty()) throw std::invalid_argument(why);
 }
+
+void Simulation::restartFrom(State state) {
+    servo_->sample(state, false);
+    stepper_->initialize(state);
+    last_tick_ = -std::numeric_limits<double>::infinity();
+}
+
+// A stepper that cannot take arbitrarily short steps (CVODE refuses a step within roundoff of
+// its time) declares a time resolution r > 0: a time within r of a tick is that tick. With r = 0
+// the tick must be hit exactly; the arithmetic is then Simbody's PeriodicEventHandler's (tick k
+// at k·period, k counted up from floor(t/period)), so that the loop stops where it did.
+double Simulation::nextTick(double t) const {
+    const double P = period(), r = stepper_->timeResolution();
+    if (r > 0) return (std::floor(t / P + r / P) + 1.0) * P;
+    auto k = static_cast<long long>(std::floor(t / P));
+    while (static_cast<double>(k) * P <= t) ++k;
+    return static_cast<double>(k) * P;
+}
+
+bool Simulation::isTick(double t) const {
+    const double P = period(), r = stepper_->timeResolution();
+    if (r > 0) return std::abs(t - tickIndex(t) * P) < r;
+    auto k = static_cast<long long>(std::floor(t / P));
+    while (static_cast<double>(k) * P < t) ++k;
+    return static_cast<double>(k) * P == t;
+}
+
+double Simulation::tickIndex(double t) const { return std::round(t / period()); }
 
 void Simulation::setPolicy(std::shared_ptr<const OpDynamicsPolicy> policy) {
-    if (!policy) throw std::invalid_argument("setPolicy: null policy");
+    if (!policy) throw std::invalid_argument("setPolicy: expected a policy, got null");
     policy_ = std::move(policy);
 }
 
 void Simulation::setController(std::unique_ptr<Controller> controller) {
-    if (!controller) throw std::invalid_argument("setController: null controller");
-    state_ = state();
+    if (!controller) throw std::invalid_argument("setController: expected a controller, got null");
     servo_->setController(std::move(controller), params_.sbound);
-    restartIntegrator();
+    restartFrom(state());
 }
 
 const Controller& Simulation::controller() const { return servo_->controller(); }
@@ -227,116 +158,90 @@ const Controller& Simulation::controller() const { return servo_->controller(); 
 void Simulation::setConfiguration(const Eigen::VectorXd& q) {
     if (q.size() != plant_->dof() || !q.allFinite()) {
         throw std::invalid_argument("setConfiguration: expected " + std::to_string(plant_->dof()) +
-                                    " finite joint angles");
+                                    " finite joint angles, got " + std::to_string(q.size()) +
+                                    (q.allFinite() ? "" : " with a non-finite one"));
     }
-    state_ = state();
-    plant_->setJointState(state_, q, Eigen::VectorXd::Zero(plant_->dof()));
-    restartIntegrator();
+    State s = state();
+    plant_->setJointState(s, q, Eigen::VectorXd::Zero(plant_->dof()));
+    restartFrom(std::move(s));
 }
 
 void Simulation::setIntegrator(const std::string& name, double accuracy) {
-    auto integ = makeIntegrator(plant_->system(), name, accuracy);  // throws before changing
-    std::unique_ptr<CvodeStepper> cvode;
-    std::unique_ptr<Rk4Stepper> rk4;
-    if (name == "rk4") {
-        requireRk4Conditions(options_.sampled, plant_->jointLimitsEnabled(state()),
-                             plant_->frictionEnabled(state()));
-        rk4 = std::make_unique<Rk4Stepper>(*plant_);
-    } else if (!integ) {
-        const double tol = cvodeTolerance(accuracy, state().getNY());
-        cvode = std::make_unique<CvodeStepper>(plant_->system(), name == "cvode-bdf", tol, tol);
-    }
-    state_ = state();
-    stepper_.reset();
-    integrator_ = std::move(integ);
-    cvode_ = std::move(cvode);
-    rk4_ = std::move(rk4);
-    servo_->from_joint_state = static_cast<bool>(rk4_);
+    // Made and checked before anything changes.
+    std::unique_ptr<Stepper> next =
+        makeStepper(*plant_, name, accuracy, state().getNY(), servo_.get());
+    requireSupport(*next, conditions(state()));
+    State s = state();
+    stepper_ = std::move(next);
+    servo_->from_joint_state = !stepper_->realizesState();
     options_.integrator = name;
     options_.accuracy = accuracy;
-    restartIntegrator();
-}
-
-// The servo ticks stop the integrator only when sampling: in continuous mode they would bound
-// every step to the servo period and make the accuracy setting meaningless.
-void Simulation::applyServoInterval() {
-    handler_->setEventInterval(options_.sampled ? 1.0 / options_.servo_rate : 1e30);
+    restartFrom(std::move(s));
 }
 
 void Simulation::setServoRate(double hz) {
-    if (!(hz > 0) || !std::isfinite(hz)) throw std::invalid_argument("servo rate must be positive");
-    state_ = state();
+    if (!(hz > 0) || !std::isfinite(hz)) {
+        throw std::invalid_argument("servo rate must be a positive number of Hz, got " +
+                                    std::to_string(hz));
+    }
     options_.servo_rate = hz;
-    applyServoInterval();
-    restartIntegrator();
+    restartFrom(state());
 }
 
 void Simulation::setSampled(bool sampled) {
-    if (rk4_) {
-        requireRk4Conditions(sampled, plant_->jointLimitsEnabled(state()),
-                             plant_->frictionEnabled(state()));
-    }
-    state_ = state();
-    servo_->sampled = sampled;
-    plant_->setContinuousSource(sampled ? nullptr : servo_.get());
+    StepperConditions c = conditions(state());
+    c.sampled = sampled;
+    requireSupport(*stepper_, c);
     options_.sampled = sampled;
-    applyServoInterval();
-    restartIntegrator();
+    plant_->setContinuousSource(sampled ? nullptr : servo_.get());
+    restartFrom(state());
 }
 
 void Simulation::setFriction(bool on) {
-    if (rk4_) requireRk4Conditions(options_.sampled, plant_->jointLimitsEnabled(state()), on);
-    state_ = state();
-    plant_->setFrictionEnabled(state_, on);
-    restartIntegrator();
+    StepperConditions c = conditions(state());
+    c.friction = on;
+    requireSupport(*stepper_, c);
+    State s = state();
+    plant_->setFrictionEnabled(s, on);
+    restartFrom(std::move(s));
 }
 
 void Simulation::setTorqueLimits(bool on) {
-    state_ = state();
-    plant_->setTorqueLimitsEnabled(state_, on);
-    restartIntegrator();
+    State s = state();
+    plant_->setTorqueLimitsEnabled(s, on);
+    restartFrom(std::move(s));
 }
 
 void Simulation::setJointLimits(bool on) {
-    if (rk4_) requireRk4Conditions(options_.sampled, on, plant_->frictionEnabled(state()));
-    state_ = state();
-    plant_->setJointLimitsEnabled(state_, on);
-    restartIntegrator();
+    StepperConditions c = conditions(state());
+    c.joint_limits = on;
+    requireSupport(*stepper_, c);
+    State s = state();
+    plant_->setJointLimitsEnabled(s, on);
+    restartFrom(std::move(s));
 }
 
+// The tick loop, for every stepper: sampled, each servo tick stops the stepper, the servo samples
+// there and the stepper restarts; continuous, the stepper advances straight to the end.
 void Simulation::advance(double duration) {
     if (!(duration >= 0) || !std::isfinite(duration)) {
-        throw std::invalid_argument("advance: duration must be a finite number >= 0");
+        throw std::invalid_argument("advance: expected a finite duration >= 0 s, got " +
+                                    std::to_string(duration));
     }
     const double t_end = time() + duration;
+    const double r = stepper_->timeResolution();
     try {
-        if (rk4_) {
-            // One step per servo period, aligned to the ticks; a shorter one to reach t_end.
-            const double period = 1.0 / options_.servo_rate;
-            while (time() < t_end - 1e-12) {
-                const double tick = (std::floor(time() / period + 1e-9) + 1.0) * period;
-                rk4_->step(state_, std::min(t_end, tick) - time(), servo_->modelAt(state_));
-                if (std::abs(time() - tick) < 1e-12) {
-                    state_.setTime(tick);  // no drift from summing periods
-                    servo_->sample(state_);
-                }
+        while (time() < t_end - r) {
+            if (options_.sampled && isTick(time()) && tickIndex(time()) != last_tick_) {
+                last_tick_ = tickIndex(time());
+                servo_->sample(stepper_->updState(), true);
+                stepper_->restart();
             }
-        } else if (cvode_) {
-            // Sampled: stop at every servo tick (multiples of the period, as the periodic
-            // handler does), sample the controller there and restart CVODE from the new discrete
-            // state. Continuous: CVODE chooses every step up to t_end.
-            const double period = 1.0 / options_.servo_rate;
-            if (!options_.sampled) cvode_->integrateTo(t_end);
-            while (time() < t_end - 1e-12) {
-                const double tick = (std::floor(time() / period + 1e-9) + 1.0) * period;
-                cvode_->integrateTo(std::min(t_end, tick));
-                if (options_.sampled && std::abs(time() - tick) < 1e-12) {
-                    servo_->sample(cvode_->updState());
-                    cvode_->restart();
-                }
+            stepper_->advanceTo(options_.sampled ? std::min(t_end, nextTick(time())) : t_end,
+                                t_end);
+            if (options_.sampled && stepper_->alignsToTicks() && isTick(time())) {
+                stepper_->updState().setTime(tickIndex(time()) * period());
             }
-        } else {
-            stepper_->stepTo(t_end);
         }
     } catch (const std::exception& e) {
         std::ostringstream msg;
@@ -347,13 +252,13 @@ void Simulation::advance(double duration) {
 }
 
 void Simulation::applyTipImpulse(const Vector6d& impulse) {
-    state_ = state();
-    plant_->system().realize(state_, Stage::Velocity);
+    State s = state();
+    plant_->system().realize(s, Stage::Velocity);
     OpSpaceData d(*plant_);
-    computeOperationalSpace(*plant_, state_, d);
-    const Eigen::VectorXd dq = plant_->dq(state_) + d.M.llt().solve(d.J.transpose() * impulse);
-    plant_->setJointState(state_, plant_->q(state_), dq);
-    restartIntegrator();
+    computeOperationalSpace(*plant_, s, d);
+    const Eigen::VectorXd dq = plant_->dq(s) + d.M.llt().solve(d.J.transpose() * impulse);
+    plant_->setJointState(s, plant_->q(s), dq);
+    restartFrom(std::move(s));
 }
 
 const OpSpaceData& Simulation::model() const {
@@ -365,54 +270,25 @@ const OpSpaceData& Simulation::model() const {
 }
 
 SingularityReport Simulation::singularity() const {
-    const OpSpaceData& d = model();
-    return computeSingularities(*plant_, state(), d, params_.sbound);
+    return computeSingularities(model(), params_.sbound);
 }
 
 Eigen::VectorXd Simulation::appliedTorque() const {
-    const State& s = state();
-    if (!options_.sampled) {
-        Eigen::VectorXd tau;
-        plant_->system().realize(s, Stage::Velocity);
-        servo_->torque(s, tau);
-        return plant_->torqueLimitsEnabled(s) ? plant_->clampToLimits(tau) : tau;
-    }
-    return plant_->appliedTorque(s);
+    // A continuous command lives in the state's Dynamics-stage cache (Plant::appliedTorque).
+    if (!options_.sampled) plant_->system().realize(state(), Stage::Dynamics);
+    return plant_->appliedTorque(state());
+}
+
+bool Simulation::usedFallback() const {
+    if (!options_.sampled) plant_->system().realize(state(), Stage::Dynamics);
+    return plant_->commandUsedFallback(state());
 }
 
 long Simulation::torqueLimitTicks() const { return servo_->limitTicks(); }
 
-IntegratorStatistics Simulation::integratorStatistics() const {
-    IntegratorStatistics st;
-    if (rk4_) {
-        st.steps = rk4_->steps();
-        st.evaluations = rk4_->evaluations();
-    } else if (cvode_) {
-        st.steps = cvode_->statistics().steps;
-        st.evaluations = cvode_->statistics().rhs_evaluations;
-        st.error_test_failures = cvode_->statistics().error_test_failures;
-    } else {
-        st.steps = integrator_->getNumStepsTaken();
-        st.evaluations = integrator_->getNumRealizations();
-        st.error_test_failures = integrator_->getNumErrorTestFailures();
-    }
-    return st;
-}
-
-double Simulation::kineticEnergy() const {
-    const State& s = state();
-    plant_->system().realize(s, Stage::Velocity);
-    const Eigen::VectorXd dq = plant_->dq(s);
-    return plant_->system().calcKineticEnergy(s) + 0.5 * dq.dot(plant_->M_add() * dq);
-}
-
+double Simulation::kineticEnergy() const { return plant_->kineticEnergy(state()); }
+double Simulation::potentialEnergy() const { return plant_->potentialEnergy(state()); }
 double Simulation::actuatorWork() const { return plant_->actuatorWork(state()); }
 double Simulation::frictionWork() const { return plant_->frictionWork(state()); }
-
-double Simulation::potentialEnergy() const {
-    const State& s = state();
-    plant_->system().realize(s, Stage::Dynamics);
-    return plant_->system().calcPotentialEnergy(s);
-}
 
 }  // namespace osclab

@@ -1,15 +1,17 @@
 #pragma once
-// The simulation driver: owns the plant, the state, the integrator and the active controller, and
-// advances time.
+// The simulation driver: owns the plant, the integrator (a Stepper), the servo and the active
+// controller, and advances time.
 //
-// The servo: by default the controller is sampled at the servo rate (1000 Hz) by a Simbody
-// periodic event handler. Its torque is computed from (t, state) at each tick and held over the
-// period (zero-order hold, in the actuator's discrete variable). Simbody's TimeStepper stops the
-// integrator exactly at each tick and reinitializes it after the update. In continuous mode the
-// actuator evaluates the controller at every force evaluation instead. Switching controller, goal
-// or parameter happens between steps: the held torque is recomputed at once and the integrator
-// reinitialized.
+// The servo: by default the controller is sampled at the servo rate (1000 Hz): at every tick
+// t_k = k/rate the tick loop in advance() stops the stepper, computes the command from (t_k,
+// state), holds it in the state's discrete variables (zero-order hold) and restarts the stepper.
+// A state at a tick is the one reached there, before its sample: the sample is taken when time
+// advances past the tick. In continuous mode the actuator evaluates the controller at every force
+// evaluation instead (Plant::setContinuousSource) and the stepper advances straight to the end.
+// Switching controller, goal or parameter happens between steps: the held command is recomputed
+// at once and the stepper restarted.
 
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -17,14 +19,9 @@
 
 #include "control/Controllers.h"
 #include "model/Plant.h"
+#include "simulation/Stepper.h"
 
 namespace osclab {
-
-/// The integrator failed (too much work, error-test failures); what() says which and when.
-class SimulationError : public std::runtime_error {
-  public:
-    using std::runtime_error::runtime_error;
-};
 
 struct SimulationOptions {
     std::string integrator = "rkm";  ///< see integratorNames()
@@ -33,41 +30,20 @@ struct SimulationOptions {
     bool sampled = true;         ///< zero-order hold at the servo rate; false: continuous
 };
 
-/// "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams",
-/// "cvode-bdf", "cvode-adams" (SUNDIALS CVODE, CvodeStepper.h; tolerances cvodeTolerance()),
-/// "rk4" (one fixed RK4 step per servo period on osclab's dynamics of the plant, Rk4Stepper.h:
-/// sampled servo only, no joint-limit stops or friction; the accuracy setting is not used).
-const std::vector<std::string>& integratorNames();
-
-/// CVODE's rtol = atol for an accuracy setting: accuracy/√ny. Simbody's integrators hold the
-/// largest weighted local error below `accuracy` (a max norm); CVODE tests a weighted RMS norm,
-/// which for ny states allows up to √ny times more in one component. Scaling by 1/√ny gives the
-/// setting the same meaning for both.
-double cvodeTolerance(double accuracy, int ny);
-
-/// Throws std::invalid_argument unless `rk4` can run: a sampled servo, no joint-limit stops and
-/// no friction.
-void requireRk4Conditions(bool sampled, bool joint_limits, bool friction);
-
-/// Work done by the integrator since the simulation started (or the integrator was chosen).
-struct IntegratorStatistics {
-    long steps = 0;
-    long evaluations = 0;  ///< derivative evaluations (realizations to Acceleration)
-    long error_test_failures = 0;
-};
-
 class Simulation {
   public:
     /// Builds the plant from `model`, the arm at q = 0, at rest, under `float`. Throws
     /// std::invalid_argument for an unknown integrator or a non-positive rate or accuracy.
+    /// Throws std::invalid_argument for an unknown integrator, a non-positive rate or accuracy, or
+    /// an integrator that cannot run under the options (rk4 needs a sampled servo).
     explicit Simulation(RobotModel model, SimulationOptions options = {});
     ~Simulation();
     Simulation(const Simulation&) = delete;
     Simulation& operator=(const Simulation&) = delete;
 
     const Plant& plant() const { return *plant_; }
-    const SimTK::State& state() const;
-    double time() const;
+    const SimTK::State& state() const { return stepper_->state(); }
+    double time() const { return state().getTime(); }
     const SimulationOptions& options() const { return options_; }
 
     const ControlParameters& parameters() const { return params_; }
@@ -83,6 +59,8 @@ class Simulation {
     /// Places the arm at rest at q (time unchanged). Throws std::invalid_argument on a size
     /// mismatch or a non-finite value.
     void setConfiguration(const Eigen::VectorXd& q);
+    /// Each of these throws std::invalid_argument, changing nothing, when the integrator cannot
+    /// run under the new setting (rk4: continuous control, friction, stops).
     void setIntegrator(const std::string& name, double accuracy);
     void setServoRate(double hz);
     void setSampled(bool sampled);
@@ -90,8 +68,9 @@ class Simulation {
     void setTorqueLimits(bool on);
     void setJointLimits(bool on);
 
-    /// Advances simulated time by `duration` ≥ 0. Throws SimulationError when the integrator
-    /// fails; the state is then the last one reached.
+    /// Advances simulated time by `duration` ≥ 0. A time within 1e-9 of a period of a servo tick
+    /// counts as that tick. Throws SimulationError when the integrator fails; the state is then
+    /// the last one the integrator accepted.
     void advance(double duration);
 
     /// A tip impulse P = [linear (N·s); angular (N·m·s)] through the plant's inertia:
@@ -101,10 +80,13 @@ class Simulation {
     /// The model quantities at the current state (fast path, realized to Velocity).
     const OpSpaceData& model() const;
     SingularityReport singularity() const;
-    /// The torques the actuator applies now, and how many servo ticks had a clamped joint.
+    /// The torques the actuator applies now, and whether the singularity fallback (or damping)
+    /// made them (Plant::appliedTorque, in either servo mode).
     Eigen::VectorXd appliedTorque() const;
+    bool usedFallback() const;
+    /// How many servo ticks had a command beyond a joint's torque limit while the limits were on.
     long torqueLimitTicks() const;
-    IntegratorStatistics integratorStatistics() const;
+    IntegratorStatistics integratorStatistics() const { return stepper_->statistics(); }
     /// Mechanical energy: kinetic (with the rotors' ½ q̇ᵀ M_add q̇) and potential.
     double kineticEnergy() const;
     double potentialEnergy() const;
@@ -114,21 +96,26 @@ class Simulation {
 
   private:
     class Servo;
-    class ServoHandler;
-    void restartIntegrator();
-    void applyServoInterval();
+    // Samples the servo at `state` and starts the stepper over from it.
+    void restartFrom(SimTK::State state);
+    // Throws std::invalid_argument when `stepper` cannot run under `c`.
+    static void requireSupport(const Stepper& stepper, const StepperConditions& c);
+    StepperConditions conditions(const SimTK::State& state) const;
+    // The servo's ticks: the first after t, and whether t is one (within 1e-9 of a period).
+    double period() const { return 1.0 / options_.servo_rate; }
+    double nextTick(double t) const;
+    bool isTick(double t) const;
+    double tickIndex(double t) const;  // k of the tick nearest t
 
     SimulationOptions options_;
     ControlParameters params_;
     std::shared_ptr<const OpDynamicsPolicy> policy_;  // shared with the controllers made from it
     std::unique_ptr<Plant> plant_;
     std::unique_ptr<Servo> servo_;
-    ServoHandler* handler_ = nullptr;  // owned by the plant's system
-    SimTK::State state_;
-    std::unique_ptr<SimTK::Integrator> integrator_;
-    std::unique_ptr<SimTK::TimeStepper> stepper_;
-    std::unique_ptr<class CvodeStepper> cvode_;  // instead of integrator_ for cvode-*
-    std::unique_ptr<class Rk4Stepper> rk4_;      // instead of integrator_ for rk4
+    std::unique_ptr<Stepper> stepper_;
+    // The index of the tick last sampled by the loop (-∞ after a restart: the tick there, if
+    // any, is sampled again).
+    double last_tick_ = -std::numeric_limits<double>::infinity();
     mutable std::unique_ptr<OpSpaceData> scratch_;
 };
 

@@ -14,8 +14,9 @@
 #include <stdexcept>
 
 #include "model/ModelFile.h"
-#include "shell/Shell.h"
+#include "shell/RunScript.h"
 #include "study/Report.h"
+#include "study/Study.h"
 
 namespace osclab {
 
@@ -28,10 +29,10 @@ namespace {
 struct Scenario {
     std::string name;
     std::string title;
-    std::vector<std::string> setup;  // shell commands after `integrator NAME ACCURACY`
-    double hold_after = 0;           // s simulated after the desired motion ends
-    double duration = 0;             // s simulated when there is no desired motion
-    double sample = 0;               // s between energy samples (the integrator stops there)
+    std::string script;     // its setup (the lines before any startgather) makes the run
+    double hold_after = 0;  // s simulated after the desired motion ends
+    double duration = 0;    // s simulated when there is no desired motion
+    double sample = 0;      // s between energy samples (the integrator stops there)
     const char* energy_label;
     std::string check_integrator;  // confirms the reference (rkm at kReferenceAccuracy)
     double check_accuracy = 0;
@@ -79,10 +80,11 @@ class StderrCapture {
 };
 
 std::vector<Scenario> scenarios() {
+    const fs::path experiments = fs::path(dataDirectory()) / "experiments";
     std::vector<Scenario> s(2);
     s[0].name = "float";
     s[0].title = "(a) float: falling from a non-equilibrium pose, friction off, 5 s";
-    s[0].setup = {"setq 10 -35 25 20 50 -15", "servo continuous", "float"};
+    s[0].script = (experiments / "integrators" / "float.osc").string();
     s[0].duration = 5.0;
     s[0].sample = 0.05;
     s[0].energy_label = "peak energy drift |E - E0| (J)";
@@ -90,8 +92,7 @@ std::vector<Scenario> scenarios() {
     s[0].check_accuracy = kReferenceAccuracy;
     s[1].name = "track";
     s[1].title = "(b) track: Lab 4 experiment 1 (A to B), 1 kHz zero-order-hold servo";
-    s[1].setup =
-        scriptSetup((fs::path(dataDirectory()) / "experiments" / "exp1_track.osc").string());
+    s[1].script = (experiments / "exp1_track.osc").string();
     // Ends when the spline does: afterwards the hold's feedback damps every integration error
     // away, and the final state would say nothing about the integrator.
     s[1].hold_after = 0.0;
@@ -114,28 +115,16 @@ std::string accuracyText(double a) {
     return buf;
 }
 
+std::string sci(double v) { return fmt(v, "%.2e"); }
+
 // The states at every energy sample, the last one final.
 using Trajectory = std::vector<VectorXd>;
 
-// One run; its samples into `samples` when given. Against `reference` (same sample times), the
-// final and the peak state error.
-IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::string& integrator,
-                     double accuracy, double cap, const Trajectory* reference,
-                     Trajectory* samples) {
-    IntegratorRun r;
-    r.scenario = sc.name;
-    r.integrator = integrator;
-    r.accuracy = accuracy;
-    std::ostringstream sink;
-    Shell shell(model, sink);
-    try {
-        shell.execute("integrator " + integrator + " " + accuracyText(accuracy));
-        for (const std::string& line : sc.setup) shell.execute(line);
-    } catch (const ShellError& e) {  // the integrator refuses the scenario (rk4: continuous)
-        r.error = std::string("not run: ") + e.what();
-        return r;
-    }
-    Simulation& sim = shell.simulation();
+// ---- run --------------------------------------------------------------------------------------
+
+// Advances the set-up simulation to the scenario's end in energy samples, under the wall-time
+// cap: the samples into `got`, the peak energy residual, wall time and work into `r`.
+void integrate(Simulation& sim, const Scenario& sc, double cap, IntegratorRun& r, Trajectory& got) {
     const double t0 = sim.time();
     const double end_motion = sim.controller().desired(t0).end_time;
     const double t_end = sc.duration > 0 ? t0 + sc.duration : end_motion + sc.hold_after;
@@ -146,7 +135,6 @@ IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::str
     auto elapsed = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
-    Trajectory got;
     StderrCapture capture;
     try {
         while (sim.time() < t_end - 1e-12) {
@@ -173,6 +161,27 @@ IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::str
     r.steps = after.steps - before.steps;
     r.evaluations = after.evaluations - before.evaluations;
     r.error_test_failures = after.error_test_failures - before.error_test_failures;
+}
+
+// One run; its samples into `samples` when given. Against `reference` (same sample times), the
+// final and the peak state error.
+IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::string& integrator,
+                     double accuracy, double cap, const Trajectory* reference,
+                     Trajectory* samples) {
+    IntegratorRun r;
+    r.scenario = sc.name;
+    r.integrator = integrator;
+    r.accuracy = accuracy;
+    RunOptions opt;
+    opt.settings = {"integrator " + integrator + " " + accuracyText(accuracy)};
+    opt.setup_only = true;
+    const RunOutcome setup = runScript(model, sc.script, opt);
+    if (!setup.ok()) {  // the integrator refuses the scenario (rk4: continuous)
+        r.error = "not run: " + setup.error;
+        return r;
+    }
+    Trajectory got;
+    integrate(setup.shell->simulation(), sc, cap, r, got);
     if (r.ok) {
         if (got.empty() || !got.back().allFinite()) {
             r.ok = false;
@@ -189,31 +198,16 @@ IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::str
     return r;
 }
 
-std::string sci(double v) { return fmt(v, "%.2e"); }
+struct IntegratorSetup {
+    study::Dirs dirs;
+    RobotModel model;
+    std::vector<Scenario> scenarios;
+    std::vector<std::string> names;  // the integrators studied
+    std::vector<double> accuracies;
+    double cap = 0;
+};
 
-}  // namespace
-
-std::vector<std::string> scriptSetup(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot read " + path);
-    std::vector<std::string> lines;
-    for (std::string line; std::getline(in, line);) {
-        const std::string code = line.substr(0, line.find('#'));
-        if (code.find("startgather") != std::string::npos) break;
-        if (code.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(code);
-    }
-    return lines;
-}
-
-std::vector<double> studiedAccuracies(bool quick) {
-    if (quick) return {1e-3, 1e-6, 1e-9};
-    std::vector<double> a;
-    for (int e = 2; e <= 10; ++e) a.push_back(std::pow(10.0, -e));
-    return a;
-}
-
-IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
-                                         std::ostream& progress) {
+IntegratorSetup setUp(const IntegratorStudyOptions& options) {
     std::vector<std::string> names = options.integrators;
     if (names.empty()) names = integratorNames();
     for (const std::string& n : names) {
@@ -225,17 +219,20 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
                                         ")");
         }
     }
-    const double cap = options.quick ? std::min(options.cap_seconds, 2.0) : options.cap_seconds;
-    const fs::path out = options.out_dir, plots = out / "plots";
-    fs::create_directories(plots);
-    const RobotModel model = loadModelFile(defaultModelPath());
-    const std::vector<Scenario> scs = scenarios();
-    const std::vector<double> accuracies = studiedAccuracies(options.quick);
-    IntegratorStudyResult result;
+    return {study::Dirs(options.out_dir, false),
+            loadModelFile(defaultModelPath()),
+            scenarios(),
+            names,
+            studiedAccuracies(options.quick),
+            options.quick ? std::min(options.cap_seconds, 2.0) : options.cap_seconds};
+}
 
-    // ---- references: the tightest setting, confirmed by a second integrator ---------------
+// The references: the tightest setting, confirmed by a second integrator along the whole run.
+std::map<std::string, Trajectory> runReferences(const IntegratorSetup& s,
+                                                IntegratorStudyResult& result,
+                                                std::ostream& progress) {
     std::map<std::string, Trajectory> reference;
-    for (const Scenario& sc : scs) {
+    for (const Scenario& sc : s.scenarios) {
         IntegratorReference ref;
         ref.scenario = sc.name;
         ref.integrator = "rkm";
@@ -243,9 +240,10 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
         ref.check_integrator = sc.check_integrator;
         ref.check_accuracy = sc.check_accuracy;
         Trajectory a;
-        const IntegratorRun ra = runOne(model, sc, ref.integrator, ref.accuracy, 1e9, nullptr, &a);
+        const IntegratorRun ra =
+            runOne(s.model, sc, ref.integrator, ref.accuracy, 1e9, nullptr, &a);
         const IntegratorRun rb =
-            runOne(model, sc, ref.check_integrator, ref.check_accuracy, 1e9, &a, nullptr);
+            runOne(s.model, sc, ref.check_integrator, ref.check_accuracy, 1e9, &a, nullptr);
         if (!ra.ok || !rb.ok) {
             throw std::runtime_error("reference for " + sc.name + " failed: " + ra.error + " " +
                                      rb.error);
@@ -260,25 +258,30 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
                  << " (" << fmt(ra.wall + rb.wall, "%.1f") << " s)\n"
                  << std::flush;
     }
+    return reference;
+}
 
-    // ---- every integrator at every accuracy ---------------------------------------------------
-    const std::size_t total = scs.size() * names.size() * accuracies.size();
-    std::size_t k = 0;
-    for (const Scenario& sc : scs) {
-        for (const std::string& n : names) {
-            for (const double acc : accuracies) {
-                IntegratorRun r = runOne(model, sc, n, acc, cap, &reference[sc.name], nullptr);
-                progress << "[" << ++k << "/" << total << "] " << sc.name << " " << n << " "
-                         << accuracyText(acc) << ": "
-                         << (r.ok ? "error " + sci(r.final_error) : "STOPPED: " + r.error) << " ("
-                         << fmt(r.wall, "%.2f") << " s)\n"
-                         << std::flush;
+// Every integrator at every accuracy on every scenario.
+void runAll(const IntegratorSetup& s, std::map<std::string, Trajectory>& reference,
+            IntegratorStudyResult& result, std::ostream& progress) {
+    const std::size_t total = s.scenarios.size() * s.names.size() * s.accuracies.size();
+    for (const Scenario& sc : s.scenarios) {
+        for (const std::string& n : s.names) {
+            for (const double acc : s.accuracies) {
+                IntegratorRun r = runOne(s.model, sc, n, acc, s.cap, &reference[sc.name], nullptr);
+                study::progress(progress, result.runs.size() + 1, total,
+                                sc.name + " " + n + " " + accuracyText(acc),
+                                r.ok ? "error " + sci(r.final_error) : "STOPPED: " + r.error,
+                                r.wall);
                 result.runs.push_back(std::move(r));
             }
         }
     }
+}
 
-    // ---- the cheapest run per error level ----------------------------------------------------
+// ---- analyse: the cheapest run per error level ------------------------------------------------
+
+void findCheapest(IntegratorStudyResult& result) {
     for (const IntegratorReference& ref : result.references) {
         for (const double level : {1e-2, 1e-4, 1e-6, 1e-8}) {
             if (level < 10 * ref.disagreement) continue;  // not resolved by the reference
@@ -294,37 +297,41 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
             }
         }
     }
+}
 
-    auto resolutionOf = [&](const std::string& scenario) {
-        for (const auto& ref : result.references)
-            if (ref.scenario == scenario) return ref.disagreement;
-        return 0.0;
-    };
-    // An error below the reference's resolution is known only to be below it.
-    auto errorText = [&](const IntegratorRun& r, double e) {
-        const double res = resolutionOf(r.scenario);
-        return e <= res ? "<= " + sci(res) + " (reference)" : sci(e);
-    };
+double resolutionOf(const IntegratorStudyResult& result, const std::string& scenario) {
+    for (const auto& ref : result.references)
+        if (ref.scenario == scenario) return ref.disagreement;
+    return 0.0;
+}
 
-    // ---- data for the plots ------------------------------------------------------------------
+// ---- plot -------------------------------------------------------------------------------------
+
+// The points of one scenario and integrator for the plots; false when it has none.
+bool writePlotData(const IntegratorStudyResult& result, const Scenario& sc, const std::string& n,
+                   const fs::path& data) {
+    std::ofstream f(data);
+    f << "accuracy,final_error,evaluations,wall,energy_residual\n";
+    int points = 0;
+    for (const IntegratorRun& r : result.runs) {
+        if (r.scenario != sc.name || r.integrator != n || !r.ok) continue;
+        // errors below the reference's resolution are drawn at it
+        const double resolution = std::max(1e-16, resolutionOf(result, sc.name));
+        f << r.accuracy << "," << std::max(r.final_error, resolution) << "," << r.evaluations << ","
+          << std::max(r.wall, 1e-6) << "," << std::max(r.energy_residual, 1e-16) << "\n";
+        ++points;
+    }
+    return points > 0;
+}
+
+void plotScenarios(const IntegratorSetup& s, IntegratorStudyResult& result) {
+    const fs::path& plots = s.dirs.plots;
     report::Plotter p(plots);
-    for (const Scenario& sc : scs) {
+    for (const Scenario& sc : s.scenarios) {
         std::string vs_evals, vs_wall, energy, vs_accuracy;
-        for (const std::string& n : names) {
+        for (const std::string& n : s.names) {
             const fs::path data = plots / (sc.name + "_" + n + ".csv");
-            std::ofstream f(data);
-            f << "accuracy,final_error,evaluations,wall,energy_residual\n";
-            int points = 0;
-            for (const IntegratorRun& r : result.runs) {
-                if (r.scenario != sc.name || r.integrator != n || !r.ok) continue;
-                // errors below the reference's resolution are drawn at it
-                const double resolution = std::max(1e-16, resolutionOf(sc.name));
-                f << r.accuracy << "," << std::max(r.final_error, resolution) << ","
-                  << r.evaluations << "," << std::max(r.wall, 1e-6) << ","
-                  << std::max(r.energy_residual, 1e-16) << "\n";
-                ++points;
-            }
-            if (points == 0) continue;
+            if (!writePlotData(result, sc, n, data)) continue;
             const std::string src = "'" + data.string() + "' every ::1 using ";
             const std::string style = " with linespoints lw 2 pt 7 title '" + n + "'";
             vs_evals += (vs_evals.empty() ? "" : ", ") + src + "3:2" + style;
@@ -335,28 +342,36 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
         if (vs_evals.empty()) continue;
         const std::string logs =
             "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n";
+        const std::string error_axis = "set ylabel 'final-state error (rad, rad/s)'\n";
         p.plot(sc.name + "_error_vs_evaluations",
                "set title '" + sc.title + ": work-precision'\n" + logs +
-                   "set xlabel 'derivative evaluations'\nset ylabel 'final-state error "
-                   "(rad, rad/s)'\nplot " +
-                   vs_evals);
-        p.plot(
-            sc.name + "_error_vs_wall",
-            "set title '" + sc.title + ": work-precision'\n" + logs +
-                "set xlabel 'wall time (s)'\nset ylabel 'final-state error (rad, rad/s)'\nplot " +
-                vs_wall);
+                   "set xlabel 'derivative evaluations'\n" + error_axis + "plot " + vs_evals);
+        p.plot(sc.name + "_error_vs_wall", "set title '" + sc.title + ": work-precision'\n" + logs +
+                                               "set xlabel 'wall time (s)'\n" + error_axis +
+                                               "plot " + vs_wall);
         p.plot(sc.name + "_error_vs_accuracy",
                "set title '" + sc.title + ": convergence'\n" + logs +
-                   "set xlabel 'accuracy setting'\nset ylabel 'final-state error (rad, "
-                   "rad/s)'\nplot " +
-                   vs_accuracy + ", x with lines dt 2 lc rgb 'black' title 'error = accuracy'");
+                   "set xlabel 'accuracy setting'\n" + error_axis + "plot " + vs_accuracy +
+                   ", x with lines dt 2 lc rgb 'black' title 'error = accuracy'");
         p.plot(sc.name + "_energy", "set title '" + sc.title + ": energy'\n" + logs +
                                         "set xlabel 'accuracy setting'\nset ylabel '" +
                                         sc.energy_label + "'\nplot " + energy);
     }
     result.plots = p.written();
+}
 
-    // ---- tables --------------------------------------------------------------------------------
+// ---- tabulate ---------------------------------------------------------------------------------
+
+struct IntegratorTables {
+    report::Table runs, refs, best;
+};
+
+IntegratorTables tabulate(const IntegratorStudyResult& result) {
+    // An error below the reference's resolution is known only to be below it.
+    auto errorText = [&](const IntegratorRun& r, double e) {
+        const double res = resolutionOf(result, r.scenario);
+        return e <= res ? "<= " + sci(res) + " (reference)" : sci(e);
+    };
     report::Table runs{
         {"scenario", "integrator", "accuracy", "final-state error", "peak state error",
          "peak energy residual (J)", "steps", "evaluations", "error-test failures", "wall time (s)",
@@ -391,18 +406,104 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
                              b.integrator == "rk4" ? "(fixed step)" : accuracyText(b.accuracy),
                              fmt(b.wall, "%.3g"), std::to_string(b.evaluations)});
     }
-    report::writeFile(out / "runs.csv", runs.csv());
-    report::writeFile(out / "runs.md", runs.markdown());
-    report::writeFile(out / "references.csv", refs.csv());
-    report::writeFile(out / "best.csv", best.csv());
-    report::writeFile(out / "best.md", best.markdown());
+    return {runs, refs, best};
+}
 
-    // ---- report ---------------------------------------------------------------------------------
+// ---- narrate (every number from the runs) -----------------------------------------------------
+
+// How the servo bounds the steps in the track scenario: the loosest setting's steps per
+// integrator and where the accuracy starts to add steps.
+std::string servoFindings(const IntegratorStudyResult& result, const Scenario& sc,
+                          const std::vector<std::string>& names) {
+    std::ostringstream f;
+    // The servo stops every integrator at each tick: where does the accuracy start to
+    // change the steps?
+    std::string bound;
+    for (const std::string& n : names) {
+        const IntegratorRun* loosest = nullptr;
+        double first = 0;
+        for (const IntegratorRun& r : result.runs) {
+            if (r.scenario != sc.name || r.integrator != n || !r.ok) continue;
+            if (!loosest) {
+                loosest = &r;
+            } else if (first == 0 &&
+                       static_cast<double>(r.steps) > 1.05 * static_cast<double>(loosest->steps)) {
+                first = r.accuracy;
+            }
+        }
+        if (!loosest) continue;
+        bound += (bound.empty() ? "" : "; ") + n + " " + std::to_string(loosest->steps) +
+                 " steps, " +
+                 (first == 0 ? "at every accuracy" : "more from " + accuracyText(first));
+    }
+    const double ticks = std::round(
+        (result.runs.empty() ? 0.0 : [&] {
+            for (const IntegratorRun& r : result.runs)
+                if (r.scenario == sc.name && r.ok) return r.reached;
+            return 0.0;
+        }()) * 1000.0);
+    f << " The servo stops every integrator at each of its " << fmt(ticks, "%.0f")
+      << " ticks, and the loose settings take about one step per tick whatever the "
+         "accuracy (loosest setting: "
+      << bound
+      << "). Until the accuracy forces more steps, the error is that of one step of the "
+         "method's order per tick, and the multistep methods (CVODE, CPodes) restart at "
+         "first order at every tick.";
+    return f.str();
+}
+
+// The paragraph of one scenario: cheapest runs, stopped runs, energy, and for track the servo.
+std::string scenarioFindings(const IntegratorStudyResult& result, const Scenario& sc,
+                             const std::vector<std::string>& names,
+                             const std::vector<double>& accuracies) {
+    std::ostringstream f;
+    int n_best = 0;
+    for (const auto& b : result.best) {
+        if (b.scenario != sc.name) continue;
+        f << (n_best++ ? " " : "") << "For a final-state error of at most " << accuracyText(b.level)
+          << ", the cheapest is " << b.integrator << " at "
+          << (b.integrator == "rk4" ? "its fixed 1 ms step" : accuracyText(b.accuracy)) << " ("
+          << fmt(b.wall, "%.3g") << " s, " << b.evaluations << " evaluations).";
+    }
+    if (n_best == 0) f << "No run reached an error level the reference resolves.";
+    int stopped = 0;
+    std::string which;
+    for (const IntegratorRun& r : result.runs) {
+        if (r.scenario == sc.name && !r.ok && r.error.rfind("not run", 0) != 0) {
+            ++stopped;
+            if (which.find(r.integrator) == std::string::npos)
+                which += (which.empty() ? "" : ", ") + r.integrator;
+        }
+    }
+    if (stopped) f << " " << stopped << " runs stopped early (" << which << "); see the table.";
+    double worst_energy = 0, best_energy = 1e300;
+    std::string worst_name, best_name;
+    for (const IntegratorRun& r : result.runs) {
+        if (r.scenario != sc.name || !r.ok || r.accuracy != accuracies.back()) continue;
+        if (r.energy_residual > worst_energy) {
+            worst_energy = r.energy_residual;
+            worst_name = r.integrator;
+        }
+        if (r.energy_residual < best_energy) {
+            best_energy = r.energy_residual;
+            best_name = r.integrator;
+        }
+    }
+    if (!best_name.empty()) {
+        f << " At " << accuracyText(accuracies.back()) << " the " << sc.energy_label
+          << " ranges from " << sci(best_energy) << " (" << best_name << ") to "
+          << sci(worst_energy) << " (" << worst_name << ").";
+    }
+    if (sc.name == "track") f << servoFindings(result, sc, names);
+    return f.str();
+}
+
+void narrate(const IntegratorSetup& s, const IntegratorTables& t, IntegratorStudyResult& result) {
     report::Report rep("Integrators on the PUMA 560: accuracy, energy and cost");
     rep.paragraph(
         "Kit model (`data/models/puma560.yaml`) with motor inertia, every integrator at "
         "accuracies " +
-        accuracyText(accuracies.front()) + " to " + accuracyText(accuracies.back()) +
+        accuracyText(s.accuracies.front()) + " to " + accuracyText(s.accuracies.back()) +
         " (CVODE: rtol = atol = accuracy/sqrt(ny), the same meaning as Simbody's max-norm "
         "accuracy; rk4 steps once per servo period whatever the setting). The error is the largest "
         "difference in any joint "
@@ -411,97 +512,51 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
         ") that a second integrator of another family confirms; errors below the reference's "
         "disagreement are drawn at it. A run "
         "that takes more than " +
-        fmt(cap) + " s of wall time is stopped. Energy is sampled every " +
-        fmt(scs[0].sample * 1000) + " ms (float) and " + fmt(scs[1].sample * 1000) +
+        fmt(s.cap) + " s of wall time is stopped. Energy is sampled every " +
+        fmt(s.scenarios[0].sample * 1000) + " ms (float) and " + fmt(s.scenarios[1].sample * 1000) +
         " ms (track); W and W_f are integrated as states.");
-    rep.table(refs);
-    for (const Scenario& sc : scs) {
+    rep.table(t.refs);
+    for (const Scenario& sc : s.scenarios) {
         rep.heading(sc.title);
-        std::ostringstream f;
-        int n_best = 0;
-        for (const auto& b : result.best) {
-            if (b.scenario != sc.name) continue;
-            f << (n_best++ ? " " : "") << "For a final-state error of at most "
-              << accuracyText(b.level) << ", the cheapest is " << b.integrator << " at "
-              << (b.integrator == "rk4" ? "its fixed 1 ms step" : accuracyText(b.accuracy)) << " ("
-              << fmt(b.wall, "%.3g") << " s, " << b.evaluations << " evaluations).";
-        }
-        if (n_best == 0) f << "No run reached an error level the reference resolves.";
-        int stopped = 0;
-        std::string which;
-        for (const IntegratorRun& r : result.runs) {
-            if (r.scenario == sc.name && !r.ok && r.error.rfind("not run", 0) != 0) {
-                ++stopped;
-                if (which.find(r.integrator) == std::string::npos)
-                    which += (which.empty() ? "" : ", ") + r.integrator;
-            }
-        }
-        if (stopped) f << " " << stopped << " runs stopped early (" << which << "); see the table.";
-        double worst_energy = 0, best_energy = 1e300;
-        std::string worst_name, best_name;
-        for (const IntegratorRun& r : result.runs) {
-            if (r.scenario != sc.name || !r.ok || r.accuracy != accuracies.back()) continue;
-            if (r.energy_residual > worst_energy) {
-                worst_energy = r.energy_residual;
-                worst_name = r.integrator;
-            }
-            if (r.energy_residual < best_energy) {
-                best_energy = r.energy_residual;
-                best_name = r.integrator;
-            }
-        }
-        if (!best_name.empty()) {
-            f << " At " << accuracyText(accuracies.back()) << " the " << sc.energy_label
-              << " ranges from " << sci(best_energy) << " (" << best_name << ") to "
-              << sci(worst_energy) << " (" << worst_name << ").";
-        }
-        if (sc.name == "track") {
-            // The servo stops every integrator at each tick: where does the accuracy start to
-            // change the steps?
-            std::string bound;
-            for (const std::string& n : names) {
-                const IntegratorRun* loosest = nullptr;
-                double first = 0;
-                for (const IntegratorRun& r : result.runs) {
-                    if (r.scenario != sc.name || r.integrator != n || !r.ok) continue;
-                    if (!loosest) {
-                        loosest = &r;
-                    } else if (first == 0 && static_cast<double>(r.steps) >
-                                                 1.05 * static_cast<double>(loosest->steps)) {
-                        first = r.accuracy;
-                    }
-                }
-                if (!loosest) continue;
-                bound += (bound.empty() ? "" : "; ") + n + " " + std::to_string(loosest->steps) +
-                         " steps, " +
-                         (first == 0 ? "at every accuracy" : "more from " + accuracyText(first));
-            }
-            const double ticks = std::round(
-                (result.runs.empty() ? 0.0 : [&] {
-                    for (const IntegratorRun& r : result.runs)
-                        if (r.scenario == sc.name && r.ok) return r.reached;
-                    return 0.0;
-                }()) * 1000.0);
-            f << " The servo stops every integrator at each of its " << fmt(ticks, "%.0f")
-              << " ticks, and the loose settings take about one step per tick whatever the "
-                 "accuracy (loosest setting: "
-              << bound
-              << "). Until the accuracy forces more steps, the error is that of one step of the "
-                 "method's order per tick, and the multistep methods (CVODE, CPodes) restart at "
-                 "first order at every tick.";
-        }
-        rep.paragraph(f.str());
-        rep.figures(plots, "plots",
+        rep.paragraph(scenarioFindings(result, sc, s.names, s.accuracies));
+        rep.figures(s.dirs.plots, "plots",
                     {sc.name + "_error_vs_evaluations", sc.name + "_error_vs_wall",
                      sc.name + "_error_vs_accuracy", sc.name + "_energy"});
     }
     rep.heading("Cheapest integrator per error level");
-    rep.table(best);
+    rep.table(t.best);
     rep.heading("All runs");
-    rep.table(runs);
-    rep.write(out);
-    result.report_md = (out / "report.md").string();
-    result.report_html = (out / "report.html").string();
+    rep.table(t.runs);
+    rep.write(s.dirs.out);
+    result.report_md = (s.dirs.out / "report.md").string();
+    result.report_html = (s.dirs.out / "report.html").string();
+}
+
+}  // namespace
+
+std::vector<double> studiedAccuracies(bool quick) {
+    if (quick) return {1e-3, 1e-6, 1e-9};
+    std::vector<double> a;
+    for (int e = 2; e <= 10; ++e) a.push_back(std::pow(10.0, -e));
+    return a;
+}
+
+IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
+                                         std::ostream& progress) {
+    const IntegratorSetup s = setUp(options);
+    IntegratorStudyResult result;
+    std::map<std::string, Trajectory> reference = runReferences(s, result, progress);
+    runAll(s, reference, result, progress);
+    findCheapest(result);
+    plotScenarios(s, result);
+    const IntegratorTables t = tabulate(result);
+    const fs::path& out = s.dirs.out;
+    report::writeFile(out / "runs.csv", t.runs.csv());
+    report::writeFile(out / "runs.md", t.runs.markdown());
+    report::writeFile(out / "references.csv", t.refs.csv());
+    report::writeFile(out / "best.csv", t.best.csv());
+    report::writeFile(out / "best.md", t.best.markdown());
+    narrate(s, t, result);
     return result;
 }
 

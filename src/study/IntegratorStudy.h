@@ -64,10 +64,6 @@ struct IntegratorStudyResult {
 
 constexpr double kReferenceTolerance = 1e-8;
 
-/// The setup of a lab script: its command lines before the first startgather (comments and blank
-/// lines dropped). Throws std::runtime_error when the file cannot be read.
-std::vector<std::string> scriptSetup(const std::string& path);
-
 /// The accuracies studied: 1e-2 ... 1e-10 (quick: 1e-3, 1e-6, 1e-9).
 std::vector<double> studiedAccuracies(bool quick);
 

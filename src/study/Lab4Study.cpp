@@ -11,8 +11,9 @@
 #include <sstream>
 
 #include "model/ModelFile.h"
-#include "shell/Shell.h"
+#include "shell/RunScript.h"
 #include "study/Report.h"
+#include "study/Study.h"
 
 namespace osclab {
 
@@ -25,68 +26,46 @@ using report::Plotter;
 using report::Report;
 using report::Table;
 using report::writeFile;
+using study::angleBetween;
 
 namespace {
 
 const char* kExp1Controllers[] = {"ngoto", "goto", "ntrack", "track", "xtrack"};
 const char* kExp2Notations[] = {"quaternion", "euler"};
-const Vector3d kPointA(.4, .2, .7);
 const Vector3d kPointB(.9, -.2, -.1);
 const Vector4d kQuatB(.5, .5, .5, .5);
-
-Vector3d row3(const GatherFile& g, const char* a, const char* b, const char* c, std::size_t i) {
-    return {g.column(a)[i], g.column(b)[i], g.column(c)[i]};
-}
-
-Vector4d quat(const GatherFile& g, bool desired, std::size_t i) {
-    return desired ? Vector4d(g.column("qdw")[i], g.column("qdx")[i], g.column("qdy")[i],
-                              g.column("qdz")[i])
-                   : Vector4d(g.column("qw")[i], g.column("qx")[i], g.column("qy")[i],
-                              g.column("qz")[i]);
-}
-
-// The angle between two unit quaternions' rotations, rad.
-double angleBetween(const Vector4d& a, const Vector4d& b) {
-    return 2.0 * std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
-}
 
 }  // namespace
 
 Exp1Metrics analyzeExperiment1(const GatherFile& g, const MotionLimits& limits, const Vector3d& p_B,
                                const Vector4d& q_B) {
     Exp1Metrics m;
-    const std::size_t n = g.rows();
+    const std::size_t n = g.size();
     if (n < 2) throw std::runtime_error(g.path() + ": too few rows");
-    const auto& t = g.column("t");
-    const double dt = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
-    const Vector3d a = row3(g, "x", "y", "z", 0);
+    const double dt = (g[n - 1].t - g[0].t) / static_cast<double>(n - 1);
+    const Vector3d a = g[0].p;
     const Vector3d ab = (p_B - a).normalized();
     double se = 0;
     std::size_t reached = n;  // first row from which it stays within tolerance
     for (std::size_t i = 0; i < n; ++i) {
-        const Vector3d p = row3(g, "x", "y", "z", i);
-        const double v = row3(g, "vx", "vy", "vz", i).norm();
-        const double acc = row3(g, "ax", "ay", "az", i).norm();
-        const double w = row3(g, "wx", "wy", "wz", i).norm();
+        const GatherRow& r = g[i];
+        const double v = study::velocity(r).norm(), acc = r.accel.norm(),
+                     w = study::omega(r).norm();
         m.peak_v = std::max(m.peak_v, v);
         m.peak_a = std::max(m.peak_a, acc);
         m.peak_w = std::max(m.peak_w, w);
         m.over_v += v > limits.vmax * 1.001;
         m.over_a += acc > limits.amax * 1.001;
         m.over_w += w > limits.wmax * 1.001;
-        const Vector3d r = p - a;
-        m.max_line_distance = std::max(m.max_line_distance, (r - r.dot(ab) * ab).norm());
-        const double e = (p - row3(g, "xd", "yd", "zd", i)).norm();
+        const Vector3d d = r.p - a;
+        m.max_line_distance = std::max(m.max_line_distance, (d - d.dot(ab) * ab).norm());
+        const double e = (r.p - r.p_d).norm();
         se += e * e;
         m.peak_error = std::max(m.peak_error, e);
-        double power = 0;
-        for (int j = 1; j <= 6; ++j) {
-            const double tau = g.column("tau" + std::to_string(j))[i];
-            power += tau * g.column("dq" + std::to_string(j))[i];
-            m.peak_torque = std::max(m.peak_torque, std::abs(tau));
-        }
-        m.energy += std::abs(power) * dt;
-        const bool within = (p - p_B).norm() < 1e-3 && angleBetween(quat(g, false, i), q_B) < 0.01;
+        for (Eigen::Index j = 0; j < r.tau.size(); ++j)
+            m.peak_torque = std::max(m.peak_torque, std::abs(r.tau[j]));
+        m.energy += std::abs(study::power(r)) * dt;
+        const bool within = (r.p - p_B).norm() < 1e-3 && angleBetween(r.quat, q_B) < 0.01;
         if (!within) {
             reached = n;
         } else if (reached == n) {
@@ -97,64 +76,136 @@ Exp1Metrics analyzeExperiment1(const GatherFile& g, const MotionLimits& limits, 
     m.over_a /= static_cast<double>(n);
     m.over_w /= static_cast<double>(n);
     m.rms_error = std::sqrt(se / static_cast<double>(n));
-    m.final_position_error = (row3(g, "x", "y", "z", n - 1) - p_B).norm();
-    m.final_orientation_error = angleBetween(quat(g, false, n - 1), q_B);
-    m.time_to_reach = reached < n ? t[reached] - t[0] : kNotReached;
+    m.final_position_error = (g[n - 1].p - p_B).norm();
+    m.final_orientation_error = angleBetween(g[n - 1].quat, q_B);
+    m.time_to_reach = reached < n ? g[reached].t - g[0].t : kNotReached;
     m.ok = true;
     return m;
 }
 
 Exp2Metrics analyzeExperiment2(const GatherFile& g) {
     Exp2Metrics m;
-    const std::size_t n = g.rows();
+    const std::size_t n = g.size();
     if (n < 2) throw std::runtime_error(g.path() + ": too few rows");
-    const auto& t = g.column("t");
-    const double dt = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
-    double last_moving = t[0];
+    const double dt = (g[n - 1].t - g[0].t) / static_cast<double>(n - 1);
+    double last_moving = g[0].t;
     for (std::size_t i = 0; i < n; ++i) {
-        const double w = row3(g, "wx", "wy", "wz", i).norm();
-        const double wd = row3(g, "wdx", "wdy", "wdz", i).norm();
-        const double vd = row3(g, "vdx", "vdy", "vdz", i).norm();
+        const double w = study::omega(g[i]).norm();
+        const double wd = study::desiredOmega(g[i]).norm();
+        const double vd = study::desiredVelocity(g[i]).norm();
         m.peak_w = std::max(m.peak_w, w);
         m.angle_travelled += w * dt;
         m.angle_desired += wd * dt;
-        if (wd + vd > 1e-9) last_moving = t[i];
+        if (wd + vd > 1e-9) last_moving = g[i].t;
     }
-    m.duration = last_moving - t[0];
-    m.geodesic = angleBetween(quat(g, true, 0), quat(g, true, n - 1));
+    m.duration = last_moving - g[0].t;
+    m.geodesic = angleBetween(g[0].quat_d, g[n - 1].quat_d);
     m.ok = true;
     return m;
 }
 
 double maxAngularDistance(const GatherFile& a, const GatherFile& b) {
-    const std::size_t n = std::min(a.rows(), b.rows());
+    const std::size_t n = std::min(a.size(), b.size());
     double d = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        d = std::max(d, angleBetween(quat(a, false, i), quat(b, false, i)));
+    for (std::size_t i = 0; i < n; ++i) d = std::max(d, angleBetween(a[i].quat, b[i].quat));
     return d;
 }
 
 namespace {
 
-// Derived series for the plots, one CSV per run: t, |v|, |a|, |ω|, x, z, angle from start,
+// ---- run --------------------------------------------------------------------------------------
+
+struct Lab4Setup {
+    study::Dirs dirs;
+    RobotModel model;
+    MotionLimits limits;  // the shell's defaults, which the scripts keep
+    std::string integrator, accuracy;
+    std::vector<std::string> names, labels;  // exp1_ngoto ..., and ngoto ... quaternion euler
+};
+
+Lab4Setup setUp(const StudyOptions& o) {
+    Lab4Setup s{study::Dirs(o.out_dir),
+                loadModelFile(defaultModelPath()),
+                MotionLimits{},
+                o.integrator.empty() ? "rkm" : o.integrator,
+                fmt(o.accuracy > 0 ? o.accuracy
+                    : o.quick      ? 1e-5
+                                   : 1e-6,
+                    "%.3g"),
+                {},
+                {}};
+    for (const char* c : kExp1Controllers) s.names.push_back(std::string("exp1_") + c);
+    for (const char* c : kExp1Controllers) s.labels.emplace_back(c);
+    for (const char* c : kExp2Notations) s.names.push_back(std::string("exp2_") + c);
+    for (const char* c : kExp2Notations) s.labels.emplace_back(c);
+    return s;
+}
+
+// Each experiment script in turn; the error of each run ("" when it ran).
+std::vector<std::string> runExperiments(const Lab4Setup& s, std::ostream& progress) {
+    const fs::path scripts = fs::path(dataDirectory()) / "experiments";
+    RunOptions opt;
+    opt.out_dir = s.dirs.runs.string();
+    opt.settings = {"integrator " + s.integrator + " " + s.accuracy};
+    std::vector<std::string> errors;
+    for (std::size_t k = 0; k < s.names.size(); ++k) {
+        const RunOutcome r = runScript(s.model, (scripts / (s.names[k] + ".osc")).string(), opt);
+        errors.push_back(r.describe());
+        study::progress(progress, k + 1, s.names.size(), s.names[k],
+                        r.ok() ? "done" : "FAILED: " + r.describe(), r.wall);
+    }
+    return errors;
+}
+
+// ---- analyse ----------------------------------------------------------------------------------
+
+// Derived series for the plots, one CSV per run: t, |v|, |a|, |ω|, x, y, z, angle from start,
 // approach axis (z of the tool frame) and ω components.
 void writeDerived(const GatherFile& g, const fs::path& path) {
     std::ofstream f(path);
     f << "t,speed,accel,omega,x,y,z,angle,ax_x,ax_y,ax_z,wx,wy,wz\n";
-    const auto& t = g.column("t");
-    const Vector4d q0 = quat(g, false, 0);
-    for (std::size_t i = 0; i < g.rows(); ++i) {
-        const Vector4d q = quat(g, false, i);
+    const Vector4d q0 = g[0].quat;
+    for (const GatherRow& r : g.rows()) {
+        const Vector4d& q = r.quat;
         const Eigen::Matrix3d R =
             Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-        f << t[i] - t[0] << "," << row3(g, "vx", "vy", "vz", i).norm() << ","
-          << row3(g, "ax", "ay", "az", i).norm() << "," << row3(g, "wx", "wy", "wz", i).norm()
-          << "," << g.column("x")[i] << "," << g.column("y")[i] << "," << g.column("z")[i] << ","
+        f << r.t - g[0].t << "," << study::velocity(r).norm() << "," << r.accel.norm() << ","
+          << study::omega(r).norm() << "," << r.p.x() << "," << r.p.y() << "," << r.p.z() << ","
           << angleBetween(q0, q) * 180 / M_PI << "," << R(0, 2) << "," << R(1, 2) << "," << R(2, 2)
-          << "," << g.column("wx")[i] << "," << g.column("wy")[i] << "," << g.column("wz")[i]
-          << "\n";
+          << "," << r.twist[3] << "," << r.twist[4] << "," << r.twist[5] << "\n";
     }
 }
+
+// Metrics of every run from its gather file (a failed run keeps its error).
+void analyse(const Lab4Setup& s, const std::vector<std::string>& errors, StudyResult& result) {
+    const std::size_t n1 = std::size(kExp1Controllers);
+    for (std::size_t k = 0; k < s.names.size(); ++k) {
+        const bool is1 = k < n1;
+        const std::string& label = s.labels[k];
+        Exp1Metrics m1;
+        Exp2Metrics m2;
+        try {
+            if (!errors[k].empty()) throw std::runtime_error(errors[k]);
+            const GatherFile g((s.dirs.runs / (s.names[k] + ".csv")).string());
+            writeDerived(g, s.dirs.plots / (label + ".derived.csv"));
+            if (is1) m1 = analyzeExperiment1(g, s.limits, kPointB, kQuatB);
+            if (!is1) m2 = analyzeExperiment2(g);
+        } catch (const std::exception& e) {
+            (is1 ? m1.error : m2.error) = e.what();
+        }
+        m1.controller = label;
+        m2.notation = label;
+        if (is1) result.exp1.push_back(m1);
+        if (!is1) result.exp2.push_back(m2);
+    }
+    if (result.exp2.size() == 2 && result.exp2[0].ok && result.exp2[1].ok) {
+        result.exp2_max_distance =
+            maxAngularDistance(GatherFile((s.dirs.runs / "exp2_quaternion.csv").string()),
+                               GatherFile((s.dirs.runs / "exp2_euler.csv").string()));
+    }
+}
+
+// ---- plot -------------------------------------------------------------------------------------
 
 std::string series(const fs::path& data, const std::vector<std::string>& names,
                    const std::string& using_, const char* style = "lines lw 2") {
@@ -166,267 +217,225 @@ std::string series(const fs::path& data, const std::vector<std::string>& names,
     return s;
 }
 
-}  // namespace
+const std::string& label(const Exp1Metrics& m) { return m.controller; }
+const std::string& label(const Exp2Metrics& m) { return m.notation; }
 
-StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
-    const fs::path out = options.out_dir;
-    const fs::path runs = out / "runs", plots = out / "plots";
-    fs::create_directories(runs);
-    fs::create_directories(plots);
-    const fs::path scripts = fs::path(dataDirectory()) / "experiments";
-    const RobotModel model = loadModelFile(defaultModelPath());
-    const MotionLimits limits;  // the shell's defaults, which the scripts keep
-    const std::string integrator = options.integrator.empty() ? "rkm" : options.integrator;
-    const std::string accuracy = fmt(options.accuracy > 0 ? options.accuracy
-                                     : options.quick      ? 1e-5
-                                                          : 1e-6,
-                                     "%.3g");
-    StudyResult result;
+// The labels of the runs that completed.
+template <typename Metrics>
+std::vector<std::string> succeeded(const std::vector<Metrics>& runs) {
+    std::vector<std::string> ok;
+    for (const Metrics& m : runs)
+        if (m.ok) ok.push_back(label(m));
+    return ok;
+}
 
-    // ---- runs -------------------------------------------------------------------------------
-    std::vector<std::string> names;
-    for (const char* c : kExp1Controllers) names.push_back(std::string("exp1_") + c);
-    for (const char* c : kExp2Notations) names.push_back(std::string("exp2_") + c);
-    std::vector<std::string> errors(names.size());
-    for (std::size_t k = 0; k < names.size(); ++k) {
-        const auto start = std::chrono::steady_clock::now();
-        std::ostringstream shell_out, err;
-        std::string error;
-        try {
-            Shell shell(model, shell_out, runs.string());
-            shell.execute("integrator " + integrator + " " + accuracy);
-            if (shell.runScript((scripts / (names[k] + ".osc")).string(), err, false) != 0) {
-                error = err.str();
-                if (!error.empty() && error.back() == '\n') error.pop_back();
-            }
-        } catch (const std::exception& e) {
-            error = e.what();
-        }
-        errors[k] = error;
-        const double secs =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        progress << "[" << k + 1 << "/" << names.size() << "] " << names[k] << ": "
-                 << (error.empty() ? "done" : "FAILED: " + error) << " (" << fmt(secs, "%.1f")
-                 << " s)\n"
-                 << std::flush;
-    }
+void plotExperiment1(Plotter& p, const fs::path& plots, const std::vector<std::string>& ok,
+                     const MotionLimits& limits) {
+    if (ok.empty()) return;
+    p.plot("exp1_path_xz",
+           "set title 'Experiment 1: tip path in the (x, z) plane'\nset xlabel 'x (m)'\n"
+           "set ylabel 'z (m)'\nset size ratio -1\nplot " +
+               series(plots, ok, "5:7") +
+               ", '-' with lines dt 2 lw 2 lc rgb 'black' title 'straight line "
+               "A-B'\n0.4,0.7\n0.9,-0.1\ne");
+    p.plot("exp1_speed",
+           "set title 'Experiment 1: linear speed'\nset xlabel 't (s)'\nset xrange [0:10]\n"
+           "set ylabel '|v| (m/s)'\nplot " +
+               series(plots, ok, "1:2") + ", " + fmt(limits.vmax) +
+               " with lines dt 2 lw 2 lc rgb 'red' title 'vmax'");
+    p.plot("exp1_accel",
+           "set title 'Experiment 1: linear acceleration'\nset xlabel 't (s)'\nset xrange [0:10]\n"
+           "set ylabel '|a| (m/s^2)'\nset yrange [0:" +
+               fmt(3 * limits.amax) + "]\nplot " + series(plots, ok, "1:3") + ", " +
+               fmt(limits.amax) + " with lines dt 2 lw 2 lc rgb 'red' title 'amax'");
+    p.plot("exp1_omega",
+           "set title 'Experiment 1: angular speed'\nset xlabel 't (s)'\nset xrange [0:10]\n"
+           "set ylabel '|{/Symbol w}| (rad/s)'\nplot " +
+               series(plots, ok, "1:4") + ", " + fmt(limits.wmax) +
+               " with lines dt 2 lw 2 lc rgb 'red' title 'wmax'");
+}
 
-    // ---- analysis ---------------------------------------------------------------------------
-    std::vector<std::string> exp1_ok, exp2_ok;
-    for (std::size_t k = 0; k < names.size(); ++k) {
-        const std::size_t n1 = std::size(kExp1Controllers);
-        const bool is1 = k < n1;
-        const std::string label = is1 ? kExp1Controllers[k] : kExp2Notations[k - n1];
-        const fs::path csv = runs / (names[k] + ".csv");
-        try {
-            if (!errors[k].empty()) throw std::runtime_error(errors[k]);
-            const GatherFile g(csv.string());
-            writeDerived(g, plots / (label + ".derived.csv"));
-            if (is1) {
-                Exp1Metrics m = analyzeExperiment1(g, limits, kPointB, kQuatB);
-                m.controller = label;
-                result.exp1.push_back(m);
-                exp1_ok.push_back(label);
-            } else {
-                Exp2Metrics m = analyzeExperiment2(g);
-                m.notation = label;
-                result.exp2.push_back(m);
-                exp2_ok.push_back(label);
-            }
-        } catch (const std::exception& e) {
-            if (is1) {
-                Exp1Metrics m;
-                m.controller = label;
-                m.error = e.what();
-                result.exp1.push_back(m);
-            } else {
-                Exp2Metrics m;
-                m.notation = label;
-                m.error = e.what();
-                result.exp2.push_back(m);
-            }
+void plotExperiment2(Plotter& p, const fs::path& plots, const std::vector<std::string>& ok) {
+    if (ok.empty()) return;
+    std::string comps;
+    for (const std::string& n : ok) {
+        const std::string f = (plots / (n + ".derived.csv")).string();
+        const char* dash = n == "quaternion" ? "1" : "2";
+        for (int c = 0; c < 3; ++c) {
+            comps += (comps.empty() ? "" : ", ") + std::string("'") + f +
+                     "' every ::1 using 1:" + std::to_string(12 + c) + " with lines lw 2 dt " +
+                     dash + " lc " + std::to_string(c + 1) + " title '" + n + " {/Symbol w}_" +
+                     "xyz"[c] + "'";
         }
     }
-    if (exp2_ok.size() == 2) {
-        result.exp2_max_distance =
-            maxAngularDistance(GatherFile((runs / "exp2_quaternion.csv").string()),
-                               GatherFile((runs / "exp2_euler.csv").string()));
-    }
+    p.plot("exp2_omega",
+           "set title 'Experiment 2: angular velocity components'\n"
+           "set xlabel 't (s)'\nset ylabel '{/Symbol w} (rad/s)'\nplot " +
+               comps);
+    p.plot("exp2_angle",
+           "set title 'Experiment 2: rotation angle from the start pose'\n"
+           "set xlabel 't (s)'\nset ylabel 'angle (deg)'\nplot " +
+               series(plots, ok, "1:8"));
+    p.plot("exp2_approach",
+           "set title 'Experiment 2: tool approach axis (z) on the unit sphere'\n"
+           "set view 60,30\nset view equal xyz\nset xyplane at -1\nset xlabel 'x'\nset ylabel "
+           "'y'\nset zlabel 'z'\n"
+           "set parametric\nset urange [0:2*pi]\nset vrange [-pi/2:pi/2]\nset isosamples 13,13\n"
+           "splot cos(u)*cos(v),sin(u)*cos(v),sin(v) with lines lc rgb '#dddddd' notitle, " +
+               series(plots, ok, "9:10:11"));
+    p.plot("exp2_path",
+           "set title 'Experiment 2: tip position path (x, y)'\nset xlabel 'x (m)'\n"
+           "set ylabel 'y (m)'\nset size ratio -1\nplot " +
+               series(plots, ok, "5:6"));
+}
 
-    // ---- plots ------------------------------------------------------------------------------
-    Plotter p(plots);
-    if (!exp1_ok.empty()) {
-        p.plot("exp1_path_xz",
-               "set title 'Experiment 1: tip path in the (x, z) plane'\nset xlabel 'x (m)'\n"
-               "set ylabel 'z (m)'\nset size ratio -1\nplot " +
-                   series(plots, exp1_ok, "5:7") +
-                   ", '-' with lines dt 2 lw 2 lc rgb 'black' title 'straight line "
-                   "A-B'\n0.4,0.7\n0.9,-0.1\ne");
-        p.plot("exp1_speed",
-               "set title 'Experiment 1: linear speed'\nset xlabel 't (s)'\nset xrange [0:10]\n"
-               "set ylabel '|v| (m/s)'\nplot " +
-                   series(plots, exp1_ok, "1:2") + ", " + fmt(limits.vmax) +
-                   " with lines dt 2 lw 2 lc rgb 'red' title 'vmax'");
-        p.plot(
-            "exp1_accel",
-            "set title 'Experiment 1: linear acceleration'\nset xlabel 't (s)'\nset xrange [0:10]\n"
-            "set ylabel '|a| (m/s^2)'\nset yrange [0:" +
-                fmt(3 * limits.amax) + "]\nplot " + series(plots, exp1_ok, "1:3") + ", " +
-                fmt(limits.amax) + " with lines dt 2 lw 2 lc rgb 'red' title 'amax'");
-        p.plot("exp1_omega",
-               "set title 'Experiment 1: angular speed'\nset xlabel 't (s)'\nset xrange [0:10]\n"
-               "set ylabel '|{/Symbol w}| (rad/s)'\nplot " +
-                   series(plots, exp1_ok, "1:4") + ", " + fmt(limits.wmax) +
-                   " with lines dt 2 lw 2 lc rgb 'red' title 'wmax'");
-    }
-    if (!exp2_ok.empty()) {
-        std::string comps;
-        for (const std::string& n : exp2_ok) {
-            const std::string f = (plots / (n + ".derived.csv")).string();
-            const char* dash = n == "quaternion" ? "1" : "2";
-            for (int c = 0; c < 3; ++c) {
-                comps += (comps.empty() ? "" : ", ") + std::string("'") + f +
-                         "' every ::1 using 1:" + std::to_string(12 + c) + " with lines lw 2 dt " +
-                         dash + " lc " + std::to_string(c + 1) + " title '" + n + " {/Symbol w}_" +
-                         "xyz"[c] + "'";
-            }
-        }
-        p.plot("exp2_omega",
-               "set title 'Experiment 2: angular velocity components'\n"
-               "set xlabel 't (s)'\nset ylabel '{/Symbol w} (rad/s)'\nplot " +
-                   comps);
-        p.plot("exp2_angle",
-               "set title 'Experiment 2: rotation angle from the start pose'\n"
-               "set xlabel 't (s)'\nset ylabel 'angle (deg)'\nplot " +
-                   series(plots, exp2_ok, "1:8"));
-        p.plot(
-            "exp2_approach",
-            "set title 'Experiment 2: tool approach axis (z) on the unit sphere'\n"
-            "set view 60,30\nset view equal xyz\nset xyplane at -1\nset xlabel 'x'\nset ylabel "
-            "'y'\nset zlabel 'z'\n"
-            "set parametric\nset urange [0:2*pi]\nset vrange [-pi/2:pi/2]\nset isosamples 13,13\n"
-            "splot cos(u)*cos(v),sin(u)*cos(v),sin(v) with lines lc rgb '#dddddd' notitle, " +
-                series(plots, exp2_ok, "9:10:11"));
-        p.plot("exp2_path",
-               "set title 'Experiment 2: tip position path (x, y)'\nset xlabel 'x (m)'\n"
-               "set ylabel 'y (m)'\nset size ratio -1\nplot " +
-                   series(plots, exp2_ok, "5:6"));
-    }
+// ---- tabulate ---------------------------------------------------------------------------------
 
-    // ---- tables -----------------------------------------------------------------------------
-    Table t1{{"controller", "time to reach B (s)", "peak speed (m/s)", "peak accel. (m/s^2)",
-              "peak ang. speed (rad/s)", "time over vmax", "time over amax", "time over wmax",
-              "max distance from line (m)", "RMS error (m)", "peak error (m)", "final error (m)",
-              "final error (rad)", "peak torque (N m)", "energy (J)"},
-             {}};
+Table table1(const StudyResult& result) {
+    Table t{{"controller", "time to reach B (s)", "peak speed (m/s)", "peak accel. (m/s^2)",
+             "peak ang. speed (rad/s)", "time over vmax", "time over amax", "time over wmax",
+             "max distance from line (m)", "RMS error (m)", "peak error (m)", "final error (m)",
+             "final error (rad)", "peak torque (N m)", "energy (J)"},
+            {}};
     for (const Exp1Metrics& m : result.exp1) {
         if (!m.ok) {
-            t1.rows.push_back({m.controller, "FAILED: " + m.error});
-            t1.rows.back().resize(t1.header.size(), "");
+            t.rows.push_back({m.controller, "FAILED: " + m.error});
+            t.rows.back().resize(t.header.size(), "");
             continue;
         }
-        t1.rows.push_back({m.controller, fmt(m.time_to_reach), fmt(m.peak_v), fmt(m.peak_a),
-                           fmt(m.peak_w), pct(m.over_v), pct(m.over_a), pct(m.over_w),
-                           fmt(m.max_line_distance), fmt(m.rms_error), fmt(m.peak_error),
-                           fmt(m.final_position_error), fmt(m.final_orientation_error),
-                           fmt(m.peak_torque), fmt(m.energy)});
+        t.rows.push_back({m.controller, fmt(m.time_to_reach), fmt(m.peak_v), fmt(m.peak_a),
+                          fmt(m.peak_w), pct(m.over_v), pct(m.over_a), pct(m.over_w),
+                          fmt(m.max_line_distance), fmt(m.rms_error), fmt(m.peak_error),
+                          fmt(m.final_position_error), fmt(m.final_orientation_error),
+                          fmt(m.peak_torque), fmt(m.energy)});
     }
-    Table t2{{"notation", "duration (s)", "peak ang. speed (rad/s)", "angle travelled (deg)",
-              "desired angle travelled (deg)", "geodesic angle (deg)",
-              "max distance between runs (deg)"},
-             {}};
+    return t;
+}
+
+Table table2(const StudyResult& result) {
+    Table t{{"notation", "duration (s)", "peak ang. speed (rad/s)", "angle travelled (deg)",
+             "desired angle travelled (deg)", "geodesic angle (deg)",
+             "max distance between runs (deg)"},
+            {}};
     for (const Exp2Metrics& m : result.exp2) {
         if (!m.ok) {
-            t2.rows.push_back({m.notation, "FAILED: " + m.error});
-            t2.rows.back().resize(t2.header.size(), "");
+            t.rows.push_back({m.notation, "FAILED: " + m.error});
+            t.rows.back().resize(t.header.size(), "");
             continue;
         }
-        t2.rows.push_back({m.notation, fmt(m.duration), fmt(m.peak_w),
-                           fmt(m.angle_travelled * 180 / M_PI), fmt(m.angle_desired * 180 / M_PI),
-                           fmt(m.geodesic * 180 / M_PI),
-                           fmt(result.exp2_max_distance * 180 / M_PI)});
+        t.rows.push_back({m.notation, fmt(m.duration), fmt(m.peak_w),
+                          fmt(m.angle_travelled * 180 / M_PI), fmt(m.angle_desired * 180 / M_PI),
+                          fmt(m.geodesic * 180 / M_PI),
+                          fmt(result.exp2_max_distance * 180 / M_PI)});
     }
-    writeFile(out / "exp1_table.csv", t1.csv());
-    writeFile(out / "exp1_table.md", t1.markdown());
-    writeFile(out / "exp2_table.csv", t2.csv());
-    writeFile(out / "exp2_table.md", t2.markdown());
+    return t;
+}
 
-    // ---- findings (every number from the runs) -----------------------------------------------
-    auto find1 = [&](const std::string& c) -> const Exp1Metrics* {
-        for (const Exp1Metrics& m : result.exp1)
-            if (m.controller == c && m.ok) return &m;
-        return nullptr;
-    };
-    std::ostringstream f1;
-    const Exp1Metrics *ng = find1("ngoto"), *go = find1("goto"), *nt = find1("ntrack"),
-                      *tr = find1("track"), *xt = find1("xtrack");
-    if (go && tr && ng && nt && xt) {
-        f1 << "The dynamic controllers keep to the limits: goto peaks at " << fmt(go->peak_v)
-           << " m/s and track at " << fmt(tr->peak_v) << " m/s for vmax = " << fmt(limits.vmax)
-           << " m/s, and goto stays within " << fmt(go->max_line_distance * 1000, "%.3g")
-           << " mm of the straight line A-B. The non-dynamic ones ignore the arm's inertia: "
-              "ngoto's "
-              "speed reaches "
-           << fmt(ng->peak_v) << " m/s (" << pct(ng->peak_v / limits.vmax - 1)
-           << " over vmax) and it strays up to " << fmt(ng->max_line_distance * 1000, "%.3g")
-           << " mm from the line; ntrack follows its spline with an RMS error of "
-           << fmt(nt->rms_error * 1000, "%.3g") << " mm against "
-           << fmt(tr->rms_error * 1000, "%.3g") << " mm for track ("
-           << fmt(nt->rms_error / tr->rms_error, "%.0f")
-           << " times larger). xtrack moves in joint space: its tip leaves the line by up to "
-           << fmt(xt->max_line_distance * 1000, "%.3g") << " mm, at a peak speed of "
-           << fmt(xt->peak_v) << " m/s. Times to reach B (1 mm, 0.01 rad): ngoto "
-           << fmt(ng->time_to_reach) << " s, goto " << fmt(go->time_to_reach) << " s, ntrack "
-           << fmt(nt->time_to_reach) << " s, track " << fmt(tr->time_to_reach) << " s, xtrack "
-           << fmt(xt->time_to_reach) << " s. Energy delivered by the actuators: ngoto "
-           << fmt(ng->energy) << " J, goto " << fmt(go->energy) << " J, ntrack " << fmt(nt->energy)
-           << " J, track " << fmt(tr->energy) << " J, xtrack " << fmt(xt->energy) << " J.";
-    } else {
-        f1 << "Not every run of experiment 1 completed; see the table for the failures.";
-    }
-    std::ostringstream f2;
-    if (result.exp2.size() == 2 && result.exp2[0].ok && result.exp2[1].ok) {
-        const Exp2Metrics &q = result.exp2[0], &e = result.exp2[1];
-        f2 << "Both runs go from the same start pose to the same goal, "
-           << fmt(q.geodesic * 180 / M_PI)
-           << " deg apart. The quaternion run interpolates by slerp: its desired trajectory turns "
-              "about one fixed axis and travels "
-           << fmt(q.angle_desired * 180 / M_PI) << " deg, the geodesic angle, and the tip follows "
-           << "it (" << fmt(q.angle_travelled * 180 / M_PI) << " deg). The Euler-angle run "
-           << "interpolates the three Z-Y-Z angles linearly: the rotation axis wanders, the three "
-              "components of the angular velocity are not proportional, and the tip turns through "
-           << fmt(e.angle_travelled * 180 / M_PI) << " deg in all, "
-           << fmt(e.angle_travelled / q.angle_travelled, "%.2f")
-           << " times the geodesic. At equal times the two orientations differ by up to "
-           << fmt(result.exp2_max_distance * 180 / M_PI) << " deg. Durations: " << fmt(q.duration)
-           << " s and " << fmt(e.duration) << " s; peak angular speeds " << fmt(q.peak_w) << " and "
-           << fmt(e.peak_w)
-           << " rad/s. y0 = 0.1501 m, the kit model's y at q = (0, 0, 0, 0, 90°, 0), "
-              "as the assignment advises (its 0.135 belongs to another arm model).";
-    } else {
-        f2 << "Not every run of experiment 2 completed; see the table for the failures.";
-    }
+// ---- narrate (every number from the runs) -----------------------------------------------------
 
+const Exp1Metrics* findExp1(const StudyResult& result, const std::string& c) {
+    for (const Exp1Metrics& m : result.exp1)
+        if (m.controller == c && m.ok) return &m;
+    return nullptr;
+}
+
+std::string findings1(const StudyResult& result, const MotionLimits& limits) {
+    const Exp1Metrics *ng = findExp1(result, "ngoto"), *go = findExp1(result, "goto"),
+                      *nt = findExp1(result, "ntrack"), *tr = findExp1(result, "track"),
+                      *xt = findExp1(result, "xtrack");
+    if (!(go && tr && ng && nt && xt)) {
+        return "Not every run of experiment 1 completed; see the table for the failures.";
+    }
+    std::ostringstream f;
+    f << "The dynamic controllers keep to the limits: goto peaks at " << fmt(go->peak_v)
+      << " m/s and track at " << fmt(tr->peak_v) << " m/s for vmax = " << fmt(limits.vmax)
+      << " m/s, and goto stays within " << fmt(go->max_line_distance * 1000, "%.3g")
+      << " mm of the straight line A-B. The non-dynamic ones ignore the arm's inertia: "
+         "ngoto's "
+         "speed reaches "
+      << fmt(ng->peak_v) << " m/s (" << pct(ng->peak_v / limits.vmax - 1)
+      << " over vmax) and it strays up to " << fmt(ng->max_line_distance * 1000, "%.3g")
+      << " mm from the line; ntrack follows its spline with an RMS error of "
+      << fmt(nt->rms_error * 1000, "%.3g") << " mm against " << fmt(tr->rms_error * 1000, "%.3g")
+      << " mm for track (" << fmt(nt->rms_error / tr->rms_error, "%.0f")
+      << " times larger). xtrack moves in joint space: its tip leaves the line by up to "
+      << fmt(xt->max_line_distance * 1000, "%.3g") << " mm, at a peak speed of " << fmt(xt->peak_v)
+      << " m/s. Times to reach B (1 mm, 0.01 rad): ngoto " << fmt(ng->time_to_reach) << " s, goto "
+      << fmt(go->time_to_reach) << " s, ntrack " << fmt(nt->time_to_reach) << " s, track "
+      << fmt(tr->time_to_reach) << " s, xtrack " << fmt(xt->time_to_reach)
+      << " s. Energy delivered by the actuators: ngoto " << fmt(ng->energy) << " J, goto "
+      << fmt(go->energy) << " J, ntrack " << fmt(nt->energy) << " J, track " << fmt(tr->energy)
+      << " J, xtrack " << fmt(xt->energy) << " J.";
+    return f.str();
+}
+
+std::string findings2(const StudyResult& result) {
+    if (!(result.exp2.size() == 2 && result.exp2[0].ok && result.exp2[1].ok)) {
+        return "Not every run of experiment 2 completed; see the table for the failures.";
+    }
+    const Exp2Metrics &q = result.exp2[0], &e = result.exp2[1];
+    std::ostringstream f;
+    f << "Both runs go from the same start pose to the same goal, " << fmt(q.geodesic * 180 / M_PI)
+      << " deg apart. The quaternion run interpolates by slerp: its desired trajectory turns "
+         "about one fixed axis and travels "
+      << fmt(q.angle_desired * 180 / M_PI) << " deg, the geodesic angle, and the tip follows "
+      << "it (" << fmt(q.angle_travelled * 180 / M_PI) << " deg). The Euler-angle run "
+      << "interpolates the three Z-Y-Z angles linearly: the rotation axis wanders, the three "
+         "components of the angular velocity are not proportional, and the tip turns through "
+      << fmt(e.angle_travelled * 180 / M_PI) << " deg in all, "
+      << fmt(e.angle_travelled / q.angle_travelled, "%.2f")
+      << " times the geodesic. At equal times the two orientations differ by up to "
+      << fmt(result.exp2_max_distance * 180 / M_PI) << " deg. Durations: " << fmt(q.duration)
+      << " s and " << fmt(e.duration) << " s; peak angular speeds " << fmt(q.peak_w) << " and "
+      << fmt(e.peak_w)
+      << " rad/s. y0 = 0.1501 m, the kit model's y at q = (0, 0, 0, 0, 90°, 0), "
+         "as the assignment advises (its 0.135 belongs to another arm model).";
+    return f.str();
+}
+
+void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, StudyResult& result) {
     Report report("Lab 4: operational-space control of the PUMA 560");
     report.paragraph(
         "Kit model (`data/models/puma560.yaml`), Simbody plant with motor inertia, "
         "controllers sampled at 1 kHz, integrator " +
-        integrator + " at " + accuracy +
+        s.integrator + " at " + s.accuracy +
         ". Runs: `data/experiments/*.osc`, gather files in `runs/`.");
     report.heading(
         "Experiment 1: A = (.4, .2, .7, .8, 0, .6, 0) to B = (.9, -.2, -.1, .5, .5, "
         ".5, .5)");
-    report.paragraph(f1.str());
-    report.figures(plots, "plots", {"exp1_path_xz", "exp1_speed", "exp1_accel", "exp1_omega"});
+    report.paragraph(findings1(result, s.limits));
+    report.figures(s.dirs.plots, "plots",
+                   {"exp1_path_xz", "exp1_speed", "exp1_accel", "exp1_omega"});
     report.table(t1);
     report.heading("Experiment 2: the same motion in two notations");
-    report.paragraph(f2.str());
-    report.figures(plots, "plots", {"exp2_omega", "exp2_angle", "exp2_approach", "exp2_path"});
+    report.paragraph(findings2(result));
+    report.figures(s.dirs.plots, "plots",
+                   {"exp2_omega", "exp2_angle", "exp2_approach", "exp2_path"});
     report.table(t2);
-    report.write(out);
+    report.write(s.dirs.out);
+    result.report_md = (s.dirs.out / "report.md").string();
+    result.report_html = (s.dirs.out / "report.html").string();
+}
+
+}  // namespace
+
+StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
+    const Lab4Setup s = setUp(options);
+    StudyResult result;
+    const std::vector<std::string> errors = runExperiments(s, progress);
+    analyse(s, errors, result);
+
+    Plotter p(s.dirs.plots);
+    plotExperiment1(p, s.dirs.plots, succeeded(result.exp1), s.limits);
+    plotExperiment2(p, s.dirs.plots, succeeded(result.exp2));
     result.plots = p.written();
-    result.report_md = (out / "report.md").string();
-    result.report_html = (out / "report.html").string();
+
+    const Table t1 = table1(result), t2 = table2(result);
+    writeFile(s.dirs.out / "exp1_table.csv", t1.csv());
+    writeFile(s.dirs.out / "exp1_table.md", t1.markdown());
+    writeFile(s.dirs.out / "exp2_table.csv", t2.csv());
+    writeFile(s.dirs.out / "exp2_table.md", t2.markdown());
+    narrate(s, t1, t2, result);
     return result;
 }
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "study/GatherFile.h"
+#include "shell/Gather.h"
 #include "trajectory/CubicSpline.h"
 
 namespace osclab {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "study/GatherFile.h"
+#include "shell/Gather.h"
 
 namespace osclab {
 

@@ -21,7 +21,7 @@ struct Evaluator {
                     bool* fallback = nullptr) {
         const SimTK::State s = realizedState(plant, q, VectorXd::Zero(6));
         computeOperationalSpace(plant, s, data);
-        const SingularityReport sing = computeSingularities(plant, s, data, kDefaultSbound);
+        const SingularityReport sing = computeSingularities(data, kDefaultSbound);
         const ControlInput in{0.0, data, q, sing};
         bool fb = false;
         VectorXd tau = policy.torque(in, F, fb);
@@ -107,7 +107,7 @@ TEST(OpDynamicsPolicies, DampedHoldsAPoseInsideItsDampedRegion) {
     push << 0.5, -0.3, 0.4, 0, 0, 0;
     sim.applyTipImpulse(push);
     sim.advance(0.05);
-    EXPECT_TRUE(sim.controller().usedFallback());  // the damping is active
+    EXPECT_TRUE(sim.usedFallback());  // the damping is active
     EXPECT_LT(sim.singularity().sigma_min, 0.05);
     sim.advance(4.0);
     const double error = (sim.model().p_WT - goal.head<3>()).norm();

@@ -1,6 +1,7 @@
 // The realizability construction: what it builds is realizable, and it preserves the dynamics.
 #include <gtest/gtest.h>
 
+#include "model/Plant.h"
 #include "model/RealizedInertia.h"
 #include "support/Fixtures.h"
 #include "support/ReferenceDynamics.h"
@@ -19,7 +20,9 @@ TEST(RealizedInertia, Classification) {
 
 TEST(RealizedInertia, KitLinksAreSplitMinimallyAboutTheirJointAxes) {
     const RobotModel m = loadModelFile(kitModelPath());
-    const RealizedInertias r = realizeInertias(m);
+    const InertiaRealization result = realizeInertias(m);
+    ASSERT_TRUE(result.ok());
+    const RealizedInertias& r = result.realized;
     for (const MassProperties& mp : r.link) EXPECT_TRUE(isRealizableInertia(mp.inertia_com));
     // Link 1: all of Izz moves (only Izz can matter for a link turning about a fixed axis).
     EXPECT_NEAR(r.link[0].inertia_com.norm(), 0.0, 1e-9);
@@ -41,7 +44,7 @@ TEST(RealizedInertia, RealizedBodiesPlusMaddReproduceTheTable) {
     // of the table as printed, at random states: b and G unchanged, M exactly.
     for (const std::string& path : {kitModelPath(), corkeModelPath()}) {
         const RobotModel table = loadModelFile(path);
-        const RealizedInertias r = realizeInertias(table);
+        const RealizedInertias r = realizeInertias(table).realized;
         RobotModel realized = table;
         for (int i = 0; i < 6; ++i) realized.joints[i].link = r.link[i];
         std::mt19937 rng(11);
@@ -63,7 +66,34 @@ TEST(RealizedInertia, RejectsAxisNotAtConstantAngle) {
     RobotModel m = loadModelFile(kitModelPath());
     m.joints[2].dh.alpha = M_PI / 4;  // axis 3 no longer parallel to axis 2
     m.joints[2].link.inertia_com = Eigen::Vector3d(0.192, 0.0154, 0.212).asDiagonal();
-    EXPECT_THROW(realizeInertias(m), std::invalid_argument);
+    const InertiaRealization r = realizeInertias(m);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.problem->joint, 2);  // 0-based: joint 3
+    EXPECT_NE(r.problem->reason.find("not at a constant angle to joint 1"), std::string::npos)
+        << r.problem->reason;
+    // The plant refuses such a model (realized in code, with the joint in the message).
+    m.realized = {};
+    try {
+        Plant plant(m);
+        ADD_FAILURE() << "the plant accepted a non-realizable model";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("joint 3"), std::string::npos) << e.what();
+    }
+}
+
+// The loader realizes the inertias once and the plant builds from that result: the bodies the
+// plant has are the loader's, and M_add is the loader's.
+TEST(RealizedInertia, TheLoaderHandsItsRealizationToThePlant) {
+    RobotModel m = loadModelFile(kitModelPath());
+    ASSERT_EQ(m.realized.link.size(), 6u);
+    EXPECT_EQ(m.realized.notes.size(), 2u);
+    // Mark the handed-over result: a plant that realized anew would not see the mark.
+    m.realized.M_add(3, 3) += 0.25;
+    const Plant plant(m);
+    EXPECT_DOUBLE_EQ(plant.M_add()(3, 3), m.realized.M_add(3, 3));
+    m.realized = {};
+    const Plant fresh(m);
+    EXPECT_NEAR(fresh.M_add()(3, 3), 0.200, 1e-15);
 }
 
 }  // namespace

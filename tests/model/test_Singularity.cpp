@@ -16,7 +16,7 @@ class SingularityTest : public ::testing::Test {
     SingularityReport at(const VectorXd& q, double sbound = kDefaultSbound) {
         const SimTK::State s = realizedState(plant_, q, VectorXd::Zero(6), SimTK::Stage::Position);
         computeKinematics(plant_, s, d_);
-        return computeSingularities(plant_, s, d_, sbound);
+        return computeSingularities(d_, sbound);
     }
     // The q_j (others fixed) minimizing `measure`, by a fine scan and golden-section refinement.
     double minimize(VectorXd q, int j, double lo, double hi,

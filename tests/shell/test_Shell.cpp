@@ -9,8 +9,8 @@
 #include <sstream>
 #include <tuple>
 
+#include "shell/Gather.h"
 #include "shell/Shell.h"
-#include "study/GatherFile.h"
 #include "support/Fixtures.h"
 
 namespace osclab::testing {
@@ -164,17 +164,17 @@ TEST(Shell, PolicyCommandChoosesWhatOpDynamicsDoes) {
         shell.execute("wait 0.01");
         shell.execute("stopgather");
         EXPECT_EQ(shell.simulation().policy()->name(), expected);
-        EXPECT_EQ(shell.simulation().controller().usedFallback(), fallback) << name;
+        EXPECT_EQ(shell.simulation().usedFallback(), fallback) << name;
         const std::string side = readAll(dir + "/p.csv.json");
         EXPECT_NE(side.find(std::string("\"policy\": \"") + expected + "\""), std::string::npos)
             << side;
         EXPECT_NE(side.find("\"constraints\": 0"), std::string::npos) << side;
         const GatherFile g(dir + "/p.csv");
-        ASSERT_GT(g.rows(), 5u);
-        for (std::size_t i = 0; i < g.rows(); ++i) {
-            EXPECT_EQ(g.column("qerr")[i], 0.0);
-            EXPECT_EQ(g.column("uerr")[i], 0.0);
-            EXPECT_EQ(g.column("fallback")[i], fallback ? 1.0 : 0.0) << name << " row " << i;
+        ASSERT_GT(g.size(), 5u);
+        for (std::size_t i = 0; i < g.size(); ++i) {
+            EXPECT_EQ(g[i].qerr, 0.0);
+            EXPECT_EQ(g[i].uerr, 0.0);
+            EXPECT_EQ(g[i].fallback, fallback) << name << " row " << i;
         }
     }
 }
@@ -219,7 +219,7 @@ GatherRows readCompleteGather(const std::string& path) {
     std::string line;
     std::getline(in, line);
     const auto columns = std::count(line.begin(), line.end(), ',') + 1;
-    EXPECT_EQ(columns, static_cast<long>(Gather::columns().size())) << path;
+    EXPECT_EQ(columns, static_cast<long>(gatherColumns(6).size())) << path;
     GatherRows g;
     while (std::getline(in, line)) {
         EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns) << path << ": " << line;

@@ -100,22 +100,23 @@ TEST(Allocations, ControlLawAllocatesNothingPerTick) {
              std::make_shared<NoFallbackPolicy>(), std::make_shared<DampedLambdaPolicy>(1.0)}) {
         controllers.push_back(makeOperationalTrack(spline, true, params, policy_k));
     }
-    const SingularityReport sr = computeSingularities(plant, s, d, params.sbound);
+    const SingularityReport sr = computeSingularities(d, params.sbound);
     const ControlInput in{0.5, d, q, sr};
 
     long before = g_allocations.load();
     for (int k = 0; k < 100; ++k) computeOperationalSpace(plant, s, d);
     EXPECT_EQ(g_allocations.load() - before, 0) << "computeOperationalSpace, 100 calls";
     before = g_allocations.load();
-    for (int k = 0; k < 100; ++k) computeSingularities(plant, s, d, params.sbound);
+    for (int k = 0; k < 100; ++k) computeSingularities(d, params.sbound);
     EXPECT_EQ(g_allocations.load() - before, 0) << "computeSingularities, 100 calls";
+    Command out{tau, false};
     for (const auto& c : controllers) {
-        c->torque(in, tau);  // warm-up
+        c->command(in, out);  // warm-up
         before = g_allocations.load();
-        for (int k = 0; k < 100; ++k) c->torque(in, tau);
+        for (int k = 0; k < 100; ++k) c->command(in, out);
         EXPECT_EQ(g_allocations.load() - before, 0)
-            << modeName(c->mode()) << " Controller::torque, 100 calls";
-        EXPECT_TRUE(tau.allFinite()) << modeName(c->mode());
+            << modeName(c->mode()) << " Controller::command, 100 calls";
+        EXPECT_TRUE(out.tau.allFinite()) << modeName(c->mode());
     }
 }
 

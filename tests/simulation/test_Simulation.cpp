@@ -261,7 +261,7 @@ TEST(Simulation, WristSingularityTripsTheFallbackAndStaysFinite) {
     goal.head<3>() += Eigen::Vector3d(0.02, 0, 0);
     sim.setController(makeOperationalGoto(goal, true, sim.parameters(), sim.policy()));
     EXPECT_TRUE(sim.singularity().wrist_lock);
-    EXPECT_TRUE(sim.controller().usedFallback());
+    EXPECT_TRUE(sim.usedFallback());
     EXPECT_TRUE(sim.appliedTorque().allFinite());
     sim.advance(0.5);
     EXPECT_TRUE(sim.appliedTorque().allFinite());
@@ -271,7 +271,7 @@ TEST(Simulation, WristSingularityTripsTheFallbackAndStaysFinite) {
     sim.setConfiguration(q);
     sim.setController(makeOperationalHold(currentPose(sim.parameters().representation, sim.model()),
                                           true, sim.parameters(), sim.policy()));
-    EXPECT_FALSE(sim.controller().usedFallback());
+    EXPECT_FALSE(sim.usedFallback());
 }
 
 TEST(Simulation, ServoHoldsTheTorqueOverThePeriod) {

@@ -52,9 +52,8 @@ TEST(SingularityStudy, EveryRunCompletesNearItsSingularity) {
     }
     // wrist_cross goes through q5 = 0: q5 changes sign in the gather file.
     const GatherFile g((outDir() / "runs" / "lab" / "wrist_cross_track.csv").string());
-    const auto& q5 = g.column("q5");
-    EXPECT_GT(q5.front(), 0.4);
-    EXPECT_LT(q5.back(), -0.4);
+    EXPECT_GT(g.rows().front().q[4], 0.4);  // q5
+    EXPECT_LT(g.rows().back().q[4], -0.4);
 }
 
 TEST(SingularityStudy, EachPolicyDoesWhatItSays) {
@@ -87,12 +86,11 @@ TEST(SingularityStudy, TheDampedPolicyBoundsAndSmoothsTheTorque) {
 TEST(SingularityStudy, MetricsRecomputedFromTheGatherFile) {
     const GatherFile g((outDir() / "runs" / "damped" / "wrist_near_track.csv").string());
     double peak_near = 0, fallback = 0;
-    const auto& t = g.column("t");
-    for (std::size_t i = 0; i < g.rows(); ++i) {
+    for (std::size_t i = 0; i < g.size(); ++i) {
         double s = 0;
-        for (int j = 1; j <= 6; ++j) s += std::pow(g.column("tau" + std::to_string(j))[i], 2);
-        if (g.column("sigma_min")[i] < 0.05) peak_near = std::max(peak_near, std::sqrt(s));
-        if (i + 1 < g.rows() && g.column("fallback")[i] > 0.5) fallback += t[i + 1] - t[i];
+        for (int j = 0; j < 6; ++j) s += std::pow(g[i].tau[j], 2);
+        if (g[i].sigma_min < 0.05) peak_near = std::max(peak_near, std::sqrt(s));
+        if (i + 1 < g.size() && g[i].fallback) fallback += g[i + 1].t - g[i].t;
     }
     const SingularityMetrics& m = get("wrist_near", "track", "damped");
     EXPECT_NEAR(m.peak_torque_near, peak_near, 1e-9 * peak_near);

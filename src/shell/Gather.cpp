@@ -1,0 +1,187 @@
+#include "shell/Gather.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+namespace osclab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The columns after the joint blocks, in GatherRow's order.
+const char* const kTail[] = {
+    "x",    "y",     "z",    "qw",       "qx",  "qy",  "qz",        "vx",          "vy",
+    "vz",   "wx",    "wy",   "wz",       "ax",  "ay",  "az",        "xd",          "yd",
+    "zd",   "qdw",   "qdx",  "qdy",      "qdz", "vdx", "vdy",       "vdz",         "wdx",
+    "wdy",  "wdz",   "mode", "singular", "ke",  "pe",  "sigma_min", "cond_lambda", "fallback",
+    "work", "fwork", "ebal", "qerr",     "uerr"};
+
+void appendNumber(std::string& line, double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v == 0.0 ? 0.0 : v);  // no "-0"
+    line += buf;
+    line += ',';
+}
+
+template <typename Vec>
+void appendAll(std::string& line, const Vec& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) appendNumber(line, v[i]);
+}
+
+std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    return cells;
+}
+
+// Reads one row's cells in order, with the file and line for messages.
+class CellReader {
+  public:
+    CellReader(const std::vector<std::string>& cells, const std::string& where)
+        : cells_(cells), where_(where) {}
+    const std::string& text() { return cells_.at(next_++); }
+    double number() {
+        const std::string& c = text();
+        char* end = nullptr;
+        const double x = std::strtod(c.c_str(), &end);
+        if (c.empty() || end != c.c_str() + c.size()) {
+            throw std::runtime_error(where_ + ": '" + c + "' in column " + std::to_string(next_) +
+                                     " is not a number");
+        }
+        return x;
+    }
+    template <typename Vec>
+    void numbers(Vec& v) {
+        for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = number();
+    }
+
+  private:
+    const std::vector<std::string>& cells_;
+    std::string where_;
+    std::size_t next_ = 0;
+};
+
+GatherRow parseRow(const std::vector<std::string>& cells, int n, const std::string& where) {
+    CellReader r(cells, where);
+    GatherRow g;
+    g.t = r.number();
+    g.q.resize(n);
+    g.dq.resize(n);
+    g.tau.resize(n);
+    r.numbers(g.q);
+    r.numbers(g.dq);
+    r.numbers(g.tau);
+    r.numbers(g.p);
+    r.numbers(g.quat);
+    r.numbers(g.twist);
+    r.numbers(g.accel);
+    r.numbers(g.p_d);
+    r.numbers(g.quat_d);
+    r.numbers(g.twist_d);
+    g.mode = r.text();
+    g.singular = r.number() != 0;
+    g.ke = r.number();
+    g.pe = r.number();
+    g.sigma_min = r.number();
+    g.cond_lambda = r.number();
+    g.fallback = r.number() != 0;
+    g.work = r.number();
+    g.fwork = r.number();
+    g.ebal = r.number();
+    g.qerr = r.number();
+    g.uerr = r.number();
+    return g;
+}
+
+}  // namespace
+
+std::vector<std::string> gatherColumns(int joints) {
+    std::vector<std::string> v{"t"};
+    for (const char* p : {"q", "dq", "tau"})
+        for (int i = 1; i <= joints; ++i) v.push_back(p + std::to_string(i));
+    for (const char* s : kTail) v.emplace_back(s);
+    return v;
+}
+
+GatherWriter::GatherWriter(const std::string& path, int joints, double rate, bool overwrite,
+                           const std::string& sidecar_json)
+    : path_(path), joints_(joints), rate_(rate) {
+    if (!overwrite && fs::exists(path)) {
+        throw std::runtime_error(path + " exists (add 'overwrite' to replace it)");
+    }
+    const fs::path parent = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) fs::create_directories(parent, ec);
+    out_.open(path, std::ios::trunc);
+    if (!out_) throw std::runtime_error("cannot write " + path);
+    std::ofstream side(path + ".json", std::ios::trunc);
+    if (!side) throw std::runtime_error("cannot write " + path + ".json");
+    side << sidecar_json << "\n";
+    std::string header;
+    for (const std::string& c : gatherColumns(joints)) header += (header.empty() ? "" : ",") + c;
+    out_ << header << "\n" << std::flush;
+}
+
+void GatherWriter::write(const GatherRow& g) {
+    if (g.q.size() != joints_ || g.dq.size() != joints_ || g.tau.size() != joints_) {
+        throw std::invalid_argument("GatherWriter::write: expected joint vectors of size " +
+                                    std::to_string(joints_) + ", got " +
+                                    std::to_string(g.q.size()));
+    }
+    std::string& line = line_;
+    line.clear();
+    appendNumber(line, g.t);
+    appendAll(line, g.q);
+    appendAll(line, g.dq);
+    appendAll(line, g.tau);
+    appendAll(line, g.p);
+    appendAll(line, g.quat);
+    appendAll(line, g.twist);
+    appendAll(line, g.accel);
+    appendAll(line, g.p_d);
+    appendAll(line, g.quat_d);
+    appendAll(line, g.twist_d);
+    line += g.mode + ",";
+    line += g.singular ? "1," : "0,";
+    appendNumber(line, g.ke);
+    appendNumber(line, g.pe);
+    appendNumber(line, g.sigma_min);
+    if (std::isfinite(g.cond_lambda)) {
+        appendNumber(line, g.cond_lambda);
+    } else {
+        line += "inf,";
+    }
+    line += g.fallback ? "1," : "0,";
+    for (const double v : {g.work, g.fwork, g.ebal, g.qerr, g.uerr}) appendNumber(line, v);
+    line.back() = '\n';
+    out_ << line << std::flush;
+}
+
+GatherFile::GatherFile(const std::string& path) : path_(path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot read gather file");
+    std::string line;
+    if (!std::getline(in, line)) throw std::runtime_error(path + ": empty gather file");
+    const std::vector<std::string> header = split(line);
+    for (std::size_t c = 1; c < header.size() && header[c] != "dq1"; ++c) ++joints_;
+    if (header != gatherColumns(joints_)) {
+        throw std::runtime_error(path + ":1: not a gather file header (docs/shell.md)");
+    }
+    for (int line_no = 2; std::getline(in, line); ++line_no) {
+        const std::string where = path + ":" + std::to_string(line_no);
+        const std::vector<std::string> cells = split(line);
+        if (cells.size() != header.size()) {
+            throw std::runtime_error(where + ": " + std::to_string(cells.size()) +
+                                     " cells, the header has " + std::to_string(header.size()));
+        }
+        rows_.push_back(parseRow(cells, joints_, where));
+    }
+}
+
+}  // namespace osclab

@@ -1,0 +1,79 @@
+#pragma once
+// Gather files: the shell's record of a run (startgather / stopgather), one CSV row per sample
+// with a JSON sidecar FILE.json, and the reader the studies analyse them with. One typed row
+// serves both, so the layout (docs/shell.md) is written down once: gatherColumns().
+
+#include <Eigen/Core>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace osclab {
+
+/// One sample of a run. Base frame W, SI units, angles in rad; n = the model's joints.
+struct GatherRow {
+    double t = 0;                                    ///< s
+    Eigen::VectorXd q, dq, tau;                      ///< n each: rad, rad/s, applied N·m
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();     ///< tip position p_WT (x y z)
+    Eigen::Vector4d quat = Eigen::Vector4d::Zero();  ///< tip orientation (w x y z), w ≥ 0
+    Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();  ///< [v; ω]
+    Eigen::Vector3d accel = Eigen::Vector3d::Zero();   ///< tip linear acceleration
+    Eigen::Vector3d p_d = Eigen::Vector3d::Zero();     ///< desired position
+    Eigen::Vector4d quat_d = Eigen::Vector4d::Zero();  ///< desired orientation (w x y z)
+    Eigen::Matrix<double, 6, 1> twist_d = Eigen::Matrix<double, 6, 1>::Zero();  ///< desired [v; ω]
+    std::string mode;            ///< the shell command of the controller
+    bool singular = false;       ///< the lab's singularity flag
+    double ke = 0, pe = 0;       ///< kinetic and potential energy, J
+    double sigma_min = 0;        ///< σ_min(J)
+    double cond_lambda = 0;      ///< cond(Λ) (∞ at a singular J)
+    bool fallback = false;       ///< the command came from the singularity fallback or damping
+    double work = 0, fwork = 0;  ///< actuator and friction work since the start, J
+    double ebal = 0;  ///< E − E₀ − (W − W₀) − (W_f − W_f0) since the gather began, J
+    double qerr = 0, uerr = 0;  ///< largest constraint errors
+};
+
+/// The CSV header for an n-joint arm: t, q1..qn, dq1..dqn, tau1..taun, then the tip, desired
+/// and diagnostic columns in GatherRow's order.
+std::vector<std::string> gatherColumns(int joints);
+
+/// Writes a gather file: the header and the sidecar at once, then one flushed row per write(),
+/// so a file cut short by an error or a signal is complete up to its last row.
+class GatherWriter {
+  public:
+    /// Opens `path` (refusing an existing file unless `overwrite`; creating its folder), writes
+    /// the header and FILE.json with `sidecar_json`. Throws std::runtime_error naming the file.
+    GatherWriter(const std::string& path, int joints, double rate, bool overwrite,
+                 const std::string& sidecar_json);
+    /// One row (its vectors of size `joints`), flushed.
+    void write(const GatherRow& row);
+    double rate() const { return rate_; }
+    const std::string& path() const { return path_; }
+
+  private:
+    std::string path_;
+    int joints_;
+    double rate_;
+    std::ofstream out_;
+    std::string line_;  // reused: no allocation per row once grown
+};
+
+/// A gather file read back (pure: the same rows from the same file).
+class GatherFile {
+  public:
+    /// Throws std::runtime_error naming the file and line when it cannot be read, its header is
+    /// not a gather header, or a row has the wrong number of cells or a malformed number.
+    explicit GatherFile(const std::string& path);
+    const std::string& path() const { return path_; }
+    int joints() const { return joints_; }
+    std::size_t size() const { return rows_.size(); }
+    const GatherRow& operator[](std::size_t i) const { return rows_[i]; }
+    const std::vector<GatherRow>& rows() const { return rows_; }
+
+  private:
+    std::string path_;
+    int joints_ = 0;
+    std::vector<GatherRow> rows_;
+};
+
+}  // namespace osclab

@@ -1,0 +1,37 @@
+#pragma once
+// The skeleton every study follows (docs/architecture.md): run its scripts (shell/RunScript.h),
+// analyse the gather files into metrics (pure functions of the files), plot, tabulate and
+// narrate, each its own step; the steps share what is here.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+#include "shell/Gather.h"
+
+namespace osclab::study {
+
+/// The folders a study writes: DIR, DIR/plots and (with `runs`) DIR/runs, created here. Throws
+/// std::filesystem::filesystem_error when they cannot be made.
+struct Dirs {
+    explicit Dirs(const std::filesystem::path& out, bool runs = true);
+    std::filesystem::path out, runs, plots;
+};
+
+/// One progress line, "[k/total] what: status (S s)", flushed.
+void progress(std::ostream& os, std::size_t k, std::size_t total, const std::string& what,
+              const std::string& status, double seconds);
+
+/// A gather row's parts as 3-vectors: tip linear and angular velocity, desired ones.
+inline Eigen::Vector3d velocity(const GatherRow& r) { return r.twist.head<3>(); }
+inline Eigen::Vector3d omega(const GatherRow& r) { return r.twist.tail<3>(); }
+inline Eigen::Vector3d desiredVelocity(const GatherRow& r) { return r.twist_d.head<3>(); }
+inline Eigen::Vector3d desiredOmega(const GatherRow& r) { return r.twist_d.tail<3>(); }
+/// Actuator power Γ·q̇ at a row, W (summed joint by joint).
+double power(const GatherRow& r);
+
+/// The angle between two unit quaternions' rotations (w x y z), rad.
+double angleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b);
+
+}  // namespace osclab::study
