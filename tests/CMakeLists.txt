@@ -20,6 +20,7 @@ add_executable(osclab_tests
     shell/test_Shell.cpp
     apps/test_inspect.cpp
     apps/test_plan.cpp
+    apps/test_shell_command.cpp
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab_control
@@ -29,14 +30,15 @@ target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"
     $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>)
 add_dependencies(osclab_tests osclab)
-gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60)
+# Case names come from the tables (NO_PRETTY_VALUES keeps them, without gtest's byte dumps).
+gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # Allocation counting replaces the global operator new: its own program.
 add_executable(osclab_allocation_tests simulation/test_Allocations.cpp)
 target_include_directories(osclab_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_allocation_tests PRIVATE osclab_simulation osclab_warnings
     GTest::gtest_main)
-gtest_discover_tests(osclab_allocation_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(osclab_allocation_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # Each study runs once for all its checks: one process per study, each registered as one ctest
 # test.
@@ -53,5 +55,5 @@ if(TARGET osclab_peers)
     add_executable(osclab_peer_tests peers/test_Peers.cpp)
     target_include_directories(osclab_peer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(osclab_peer_tests PRIVATE osclab_peers osclab_warnings GTest::gtest_main)
-    gtest_discover_tests(osclab_peer_tests DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(osclab_peer_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endif()

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "support/CaseName.h"
 #include "support/RunCommand.h"
 
 namespace {
@@ -122,7 +123,7 @@ INSTANTIATE_TEST_SUITE_P(
                               "/nonexistent.yaml: cannot open model file"},
                       BadArgs{"frobnicate", "unknown command 'frobnicate'"}),
     [](const ::testing::TestParamInfo<BadArgs>& param_info) {
-        return "case" + std::to_string(param_info.index);
+        return osclab::testing::caseName(param_info.param.args);
     });
 
 TEST(Inspect, BrokenModelFileExitsTwo) {

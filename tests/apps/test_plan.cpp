@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "support/CaseName.h"
 #include "support/RunCommand.h"
 
 namespace {
@@ -93,7 +94,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"--from 0 0 0 1 0 0 0", "--to is required"},
         BadArgs{"--from 0 0 0 1 0 0 nan --to 0 0 0 1 0 0 0", "'nan' is not finite"}),
     [](const ::testing::TestParamInfo<BadArgs>& param_info) {
-        return "case" + std::to_string(param_info.index);
+        return osclab::testing::caseName(param_info.param.args);
     });
 
 }  // namespace

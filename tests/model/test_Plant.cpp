@@ -11,14 +11,10 @@ namespace {
 
 using Eigen::VectorXd;
 
-TEST(Plant, ReleaseBuildIsOptimizedWithoutNdebugAndRuns) {
-#if defined(OSCLAB_RELEASE_BUILD)
-#if !defined(__OPTIMIZE__)
+// (A build with NDEBUG cannot get here: src/model/Simbody.h refuses to compile.)
+TEST(Plant, ReleaseBuildIsOptimizedAndRuns) {
+#if defined(OSCLAB_RELEASE_BUILD) && !defined(__OPTIMIZE__)
     FAIL() << "Release build is not optimized";
-#endif
-#endif
-#if defined(NDEBUG)
-    FAIL() << "NDEBUG is defined: Debian's Simbody crashes in realizeTopology";
 #endif
     const Plant plant(loadModelFile(kitModelPath()));
     SimTK::State s = plant.makeState();  // realizeTopology

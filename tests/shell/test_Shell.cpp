@@ -33,65 +33,93 @@ std::string readAll(const std::string& path) {
     return s.str();
 }
 
-// Everything a bad line must leave alone.
-std::string snapshot(const Shell& shell) {
-    std::ostringstream out;
-    const Simulation& sim = shell.simulation();
-    out << modeName(sim.controller().mode()) << " " << sim.time() << " "
-        << sim.plant().q(sim.state()).transpose() << " " << sim.options().integrator << " "
-        << sim.policy()->name();
+// What `status` prints, through the shell's own stream.
+std::string statusOf(Shell& shell, std::ostringstream& out) {
+    out.str("");
+    shell.execute("status");
     return out.str();
 }
 
-TEST(Shell, GoodLines) {
+// Everything a bad line must leave alone: the state, and every parameter and setting `status`
+// reports (mode, time, orientation, gains, limits, sbound, policy, integrator, servo, plant
+// effects, singularity, gather).
+std::string snapshot(Shell& shell, std::ostringstream& out) {
+    const Simulation& sim = shell.simulation();
+    std::ostringstream s;
+    s << sim.plant().q(sim.state()).transpose() << " " << sim.plant().dq(sim.state()).transpose()
+      << "\n"
+      << statusOf(shell, out);
+    return s.str();
+}
+
+// Every good line, and what it must have done: a substring of what the line printed, or of the
+// status after it.
+struct GoodLine {
+    const char* line;
+    const char* printed;  ///< in the line's own output ("" for none)
+    const char* status;   ///< in `status` afterwards ("" for none)
+};
+
+TEST(Shell, GoodLinesDoWhatTheySay) {
     std::ostringstream out;
     Shell shell(loadModelFile(kitModelPath()), out, tempDir("good"));
-    for (const char* line : {"",
-                             "   # a comment",
-                             "help",
-                             "help goto",
-                             "setq 10 -30 20 0 60 0",
-                             "jpos",
-                             "kp 300",
-                             "kv 35 op",
-                             "vmax 0.2",
-                             "wmax 45",
-                             "amax 0.5",
-                             "dqmax 60",
-                             "ddqmax 120",
-                             "sbound 0.02",
-                             "policy none",
-                             "policy damped",
-                             "policy damped 0.1 0.02",
-                             "policy lab",
-                             "hold",
-                             "wait 0.01",
-                             "orientation euler-zyz",
-                             "xpos",
-                             "robottype quaternion",
-                             "nhold",
-                             "jhold",
-                             "njhold",
-                             "float",
-                             "curtime",
-                             "status",
-                             "torq",
-                             "jvel",
-                             "friction on",
-                             "friction off",
-                             "torqlim on",
-                             "jlimit on",
-                             "integrator rk3 1e-5",
-                             "servo 500",
-                             "reset"}) {
+    const GoodLine lines[] = {
+        {"", "", "mode float, t = 0 s"},
+        {"   # a comment", "", "mode float"},
+        {"help", "goto X Y Z ORIENTATION..", ""},
+        {"help goto", "straight line at v <= vmax", ""},
+        {"setq 10 -30 20 0 60 0", "", "mode float, t = 0 s"},
+        {"jpos", "10 -30 20 0 60 0", ""},
+        {"kp 300", "", "kp 300 / 300 (joint / op)"},
+        {"kv 35 op", "", "kv 40 / 35"},
+        {"vmax 0.2", "", "vmax 0.2 m/s"},
+        {"wmax 45", "", "wmax 45 deg/s"},
+        {"amax 0.5", "", "amax 0.5 m/s^2"},
+        {"dqmax 60", "", "dqmax 60 deg/s"},
+        {"ddqmax 120", "", "ddqmax 120 deg/s^2"},
+        {"sbound 0.02", "", "sbound 0.02"},
+        {"policy none", "", "policy no-fallback"},
+        {"policy damped", "", "policy damped-lambda"},
+        {"policy damped 0.1 0.02", "", "policy damped-lambda"},
+        {"policy lab", "", "policy lab-fallback"},
+        {"hold", "", "mode hold"},
+        {"wait 0.01", "", "t = 0.01 s"},
+        {"curtime", "0.01", ""},
+        {"orientation euler-zyz", "", "orientation euler-zyz"},
+        {"xpos", "0.369", ""},
+        {"robottype quaternion", "", "orientation quaternion"},
+        {"nhold", "", "mode nhold"},
+        {"jhold", "", "mode jhold"},
+        {"njhold", "", "mode njhold"},
+        {"float", "", "mode float"},
+        {"status", "integrator rkm 1e-06", ""},
+        {"torq", "0 0 0 0 0 0", ""},
+        {"friction on", "", "friction on"},
+        {"friction off", "", "friction off"},
+        {"torqlim on", "", "torqlim on"},
+        {"jlimit on", "", "jlimit on"},
+        {"integrator rk3 1e-5", "", "integrator rk3 1e-05"},
+        {"servo 500", "", "servo 500 Hz (sampled)"},
+        {"servo continuous", "", "(continuous)"},
+        {"reset", "", "integrator rkm 1e-06, servo 1000 Hz (sampled), friction off, torqlim off"},
+    };
+    for (const GoodLine& g : lines) {
+        out.str("");
         try {
-            shell.execute(line);
+            shell.execute(g.line);
         } catch (const std::exception& e) {
-            ADD_FAILURE() << line << ": " << e.what();
+            ADD_FAILURE() << g.line << ": " << e.what();
+            continue;
+        }
+        EXPECT_NE(out.str().find(g.printed), std::string::npos)
+            << g.line << " printed " << out.str();
+        if (*g.status != '\0') {
+            const std::string st = statusOf(shell, out);
+            EXPECT_NE(st.find(g.status), std::string::npos) << g.line << ": status " << st;
         }
     }
-    EXPECT_NE(out.str().find("goto X Y Z"), std::string::npos);
     EXPECT_FALSE(shell.execute("quit"));
+    EXPECT_FALSE(shell.execute("exit"));
 }
 
 struct BadLine {
@@ -104,9 +132,13 @@ class ShellBadLine : public ::testing::TestWithParam<BadLine> {};
 TEST_P(ShellBadLine, OneMessageAndNothingChanges) {
     std::ostringstream out;
     Shell shell(loadModelFile(kitModelPath()), out, tempDir("bad"));
-    shell.execute("setq 10 -30 20 0 60 0");
-    shell.execute("hold");
-    const std::string before = snapshot(shell);
+    // A session with every setting away from its default, so that a change shows.
+    for (const char* line :
+         {"setq 10 -30 20 0 60 0", "kp 300", "kv 35 op", "vmax 0.2", "amax 0.5", "wmax 45",
+          "dqmax 60", "ddqmax 120", "sbound 0.02", "policy damped", "integrator rk3 1e-5",
+          "servo 500", "torqlim on", "hold", "wait 0.004"})
+        shell.execute(line);
+    const std::string before = snapshot(shell, out);
     try {
         shell.execute(GetParam().line);
         FAIL() << "no error for " << GetParam().line;
@@ -115,7 +147,7 @@ TEST_P(ShellBadLine, OneMessageAndNothingChanges) {
         EXPECT_NE(msg.find(GetParam().message), std::string::npos) << msg;
         EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
     }
-    EXPECT_EQ(snapshot(shell), before);
+    EXPECT_EQ(snapshot(shell, out), before);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -144,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadLine{"load /nonexistent.osc", "cannot read script"},
                       BadLine{"help frob", "help: unknown command 'frob'"}),
     [](const ::testing::TestParamInfo<BadLine>& param_info) {
-        return "case" + std::to_string(param_info.index);
+        return caseName(param_info.param.line);
     });
 
 // At the wrist singularity (q5 = 0) hold with each policy: the lab's switches to the fallback,

@@ -2,8 +2,11 @@
 // conservation, statistics, and a failure reported clearly.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
+#include <sstream>
 
+#include "simulation/CvodeStepper.h"
 #include "simulation/Simulation.h"
 #include "support/Fixtures.h"
 
@@ -106,6 +109,72 @@ TEST(CvodeStepper, FailureIsReportedWithTheTime) {
         EXPECT_NE(msg.find("CV_"), std::string::npos) << msg;  // CVODE's flag name
     }
     EXPECT_TRUE(sim.plant().q(sim.state()).allFinite());
+}
+
+// A law that fails from t_bad on (it throws), so no step can cross t_bad.
+class FailsAfter : public Controller {
+  public:
+    explicit FailsAfter(double t_bad) : t_bad_(t_bad) {}
+    ControlMode mode() const override { return ControlMode::Float; }
+    void command(const ControlInput& in, Command& out) const override {
+        if (in.t >= t_bad_) throw std::runtime_error("no law past t_bad");
+        out.tau.setZero(6);
+        out.fallback = false;
+    }
+    DesiredState desired(double) const override { return {}; }
+
+  private:
+    double t_bad_;
+};
+
+// After a failure the state is the last step CVODE accepted, not the trial point of its last
+// right-hand-side evaluation: here the first trial past t = 0.05 s fails, CVODE gives up, and
+// the state must be before 0.05 s and finite. (Before this was mended the state kept the last
+// trial (t, y), past 0.05 s.)
+TEST(CvodeStepper, AfterAFailureTheStateIsTheLastAcceptedStep) {
+    // (cvode-adams creeps up to 0.05 s in ever shorter steps until its step limit instead: the
+    // same property, at 100000 steps.)
+    for (const std::string name : {"cvode-bdf"}) {
+        const auto sim = makeSim(name, 1e-6, false);  // continuous: the law at every trial
+        sim->setController(std::make_unique<FailsAfter>(0.05));
+        EXPECT_THROW(sim->advance(0.1), SimulationError) << name;
+        EXPECT_LT(sim->time(), 0.05) << name;
+        EXPECT_GT(sim->time(), 0.02) << name;
+        EXPECT_TRUE(finalState(*sim).allFinite()) << name;
+        EXPECT_TRUE(sim->appliedTorque().allFinite()) << name;
+    }
+}
+
+// A step limit: the state is where CVODE stopped, realized, and the counters agree.
+TEST(CvodeStepper, AStepLimitStopsAtAnAcceptedStep) {
+    const Plant plant(loadModelFile(kitModelPath()));
+    SimTK::State s0 = plant.makeState();
+    plant.setJointState(s0, start(), VectorXd::Zero(6));
+    CvodeStepper failing(plant.system(), true, 1e-9, 1e-9);
+    failing.setMaxSteps(25);  // the arm falls for 1 s: far more than 25 steps
+    failing.initialize(s0);
+    EXPECT_THROW(failing.advanceTo(1.0, 1.0), std::runtime_error);
+    EXPECT_GT(failing.state().getTime(), 0.0);
+    EXPECT_LT(failing.state().getTime(), 1.0);
+    EXPECT_EQ(failing.cvodeStatistics().steps, 25);
+    EXPECT_EQ(failing.state().getSystemStage(), SimTK::Stage::Velocity);
+}
+
+// Through the driver: the time in the message is the state's time.
+TEST(CvodeStepper, TheFailureMessageNamesTheStatesTime) {
+    SimulationOptions opt;
+    opt.integrator = "cvode-adams";
+    opt.accuracy = 1e-17;
+    Simulation sim(loadModelFile(kitModelPath()), opt);
+    sim.setConfiguration(start());
+    try {
+        sim.advance(0.5);
+        FAIL() << "no failure";
+    } catch (const SimulationError& e) {
+        std::ostringstream t;
+        t << "failed at t = " << sim.time() << " s";
+        EXPECT_NE(std::string(e.what()).find(t.str()), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace

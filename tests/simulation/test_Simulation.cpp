@@ -333,20 +333,85 @@ TEST(Simulation, EnergyBalanceHoldsUnderTrackAndCatchesAnUnaccountedPush) {
     }
 }
 
+// Every integrator by name runs a joint goto for 0.2 s through the one tick loop: time reaches
+// the end exactly, the arm moves, it agrees with a tight reference, and the steps are counted.
 TEST(Simulation, IntegratorsByName) {
     EXPECT_EQ(integratorNames().size(), 11u);  // Simbody's eight, CVODE's two and rk4
-    for (const std::string& name : integratorNames()) {
+    auto run = [](const std::string& name, double accuracy) {
         SimulationOptions opt;
         opt.integrator = name;
-        opt.accuracy = 1e-5;
-        Simulation sim(loadModelFile(kitModelPath()), opt);
-        sim.setConfiguration(regularStart());
-        sim.setController(makeJointHold(regularStart(), true, sim.parameters()));
-        sim.advance(0.05);
-        EXPECT_LT((sim.plant().q(sim.state()) - regularStart()).norm(), 1e-3) << name;
+        opt.accuracy = accuracy;
+        auto sim = std::make_unique<Simulation>(loadModelFile(kitModelPath()), opt);
+        sim->setConfiguration(regularStart());
+        VectorXd goal = regularStart();
+        goal.head<3>() += VectorXd::Constant(3, 0.2);
+        sim->setController(makeJointGoto(goal, true, sim->parameters()));
+        sim->advance(0.2);
+        return sim;
+    };
+    const auto ref = run("rkm", 1e-11);
+    const VectorXd q_ref = ref->plant().q(ref->state());
+    ASSERT_GT((q_ref - regularStart()).norm(), 0.05);  // the goto moves the arm
+    for (const std::string& name : integratorNames()) {
+        const auto sim = run(name, 1e-5);
+        EXPECT_NEAR(sim->time(), 0.2, 1e-12) << name;
+        EXPECT_LT((sim->plant().q(sim->state()) - q_ref).norm(), 1e-3) << name;
+        EXPECT_GE(sim->integratorStatistics().steps, 200) << name;  // at least one per tick
+        EXPECT_GT(sim->integratorStatistics().evaluations, 0) << name;
     }
     EXPECT_THROW(Simulation(loadModelFile(kitModelPath()), SimulationOptions{"rk45"}),
                  std::invalid_argument);
+}
+
+// In continuous mode the torque applied is the controller's command at the state itself (kept in
+// the state's cache), in sampled mode the command held since the last tick; both with the flag.
+TEST(Simulation, AppliedTorqueIsWhatTheActuatorAppliesInBothServoModes) {
+    for (const bool sampled : {false, true}) {
+        SimulationOptions opt;
+        opt.sampled = sampled;
+        Simulation sim(loadModelFile(kitModelPath()), opt);
+        VectorXd q = regularStart();
+        q[4] = 0.03;  // near the wrist singularity: the lab's fallback is on
+        sim.setConfiguration(q);
+        OperationalVector goal = currentPose(sim.parameters().representation, sim.model());
+        goal.head<3>() += Eigen::Vector3d(0.01, 0.0, 0.0);
+        sim.setController(makeOperationalGoto(goal, true, sim.parameters(), sim.policy()));
+        sim.advance(0.0105);  // mid-period
+        // The controller's command at this very state, computed here.
+        const OpSpaceData& d = sim.model();
+        const SingularityReport sr = computeSingularities(d, sim.parameters().sbound);
+        const Command now =
+            sim.controller().command(ControlInput{sim.time(), d, sim.plant().q(sim.state()), sr});
+        const double diff = (sim.appliedTorque() - now.tau).norm();
+        if (sampled) {
+            EXPECT_GT(diff, 1e-6);  // held since t = 10 ms
+        } else {
+            EXPECT_LT(diff, 1e-9 * now.tau.norm()) << "continuous";
+            EXPECT_EQ(sim.usedFallback(), now.fallback);
+        }
+        EXPECT_TRUE(sim.usedFallback()) << sampled;
+    }
+}
+
+// The clamped-tick counter counts servo ticks, not restarts: a restart (setController, setq) at
+// a tick time does not count that tick again.
+TEST(Simulation, ClampedTicksAreCountedOncePerTick) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    sim.setTorqueLimits(true);
+    sim.setConfiguration(regularStart());
+    VectorXd far = regularStart();
+    far[1] += 1.5;  // a large joint error: every tick clamps
+    SimulationOptions gains;
+    ControlParameters p = sim.parameters();
+    p.joint_gains.kp = 5000;
+    sim.setParameters(p);
+    sim.setController(makeJointHold(far, true, sim.parameters()));
+    sim.advance(0.01);
+    const long after_ten = sim.torqueLimitTicks();
+    EXPECT_EQ(after_ten, 10);  // ticks 0, 1, ..., 9 ms
+    for (int k = 0; k < 5; ++k) sim.setController(makeJointHold(far, true, sim.parameters()));
+    sim.advance(0.01);
+    EXPECT_EQ(sim.torqueLimitTicks(), after_ten + 10);
 }
 
 TEST(Simulation, SameRunTwiceIsIdentical) {

@@ -7,6 +7,7 @@
 #include "model/ModelFile.h"
 #include "model/OperationalSpace.h"
 #include "model/Plant.h"
+#include "support/CaseName.h"
 
 namespace osclab::testing {
 

@@ -21,13 +21,18 @@ struct CommandResult {
     std::string out, err;
 };
 
-/// Runs `osclab ARGS` (stdin closed) and collects its output. One stderr file per process: ctest
-/// runs tests in parallel.
-inline CommandResult runOsclab(const std::string& args) {
-    const std::string err_file =
-        ::testing::TempDir() + "osclab_err_" + std::to_string(getpid()) + ".txt";
+/// Runs `osclab ARGS` with `input` on its stdin (empty: stdin closed) and collects its output. One
+/// stderr and stdin file per process: ctest runs tests in parallel.
+inline CommandResult runOsclab(const std::string& args, const std::string& input = "") {
+    const std::string base = ::testing::TempDir() + "osclab_" + std::to_string(getpid());
+    const std::string err_file = base + "_err.txt", in_file = base + "_in.txt";
+    std::string stdin_from = "/dev/null";
+    if (!input.empty()) {
+        std::ofstream(in_file) << input;
+        stdin_from = in_file;
+    }
     const std::string cmd =
-        std::string(OSCLAB_BINARY) + " " + args + " 2>" + err_file + " </dev/null";
+        std::string(OSCLAB_BINARY) + " " + args + " 2>" + err_file + " <" + stdin_from;
     CommandResult r{};
     FILE* p = popen(cmd.c_str(), "r");
     std::array<char, 4096> buf{};

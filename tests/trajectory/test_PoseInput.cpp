@@ -1,6 +1,9 @@
 // Typed poses: degrees converted once, quaternions and matrices checked, every bad input named.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
+#include "support/CaseName.h"
 #include "trajectory/PoseInput.h"
 
 namespace osclab {
@@ -69,7 +72,13 @@ INSTANTIATE_TEST_SUITE_P(
             "not a rotation matrix"},
         Bad{Representation::AxisAngle, {0, 0, 0, 0, 0, 0, 30}, "axis is zero"}),
     [](const ::testing::TestParamInfo<Bad>& param_info) {
-        return "case" + std::to_string(param_info.index);
+        std::string values;
+        for (const double v : param_info.param.values) {
+            std::ostringstream o;
+            o << v;
+            values += " " + o.str();
+        }
+        return testing::caseName(representationName(param_info.param.rep) + values);
     });
 
 }  // namespace

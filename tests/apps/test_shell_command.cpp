@@ -1,0 +1,118 @@
+// `osclab run` and `osclab shell` as programs: what a user sees on stdout and stderr, the exit
+// codes (0 ok, 2 bad input), and the files a run writes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "shell/Gather.h"
+#include "support/RunCommand.h"
+
+namespace osclab::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string tempDir(const std::string& name) {
+    const fs::path d =
+        fs::path(::testing::TempDir()) / ("osclab_cmd_" + name + "_" + std::to_string(getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d.string();
+}
+
+std::string write(const std::string& path, const std::string& text) {
+    std::ofstream(path) << text;
+    return path;
+}
+
+int lineCount(const std::string& s) {
+    int n = 0;
+    for (const char c : s) n += c == '\n';
+    return n;
+}
+
+const char* kScript =
+    "# a short run\n"
+    "setq 10 -30 20 0 60 0\n"
+    "jpos\n"
+    "jhold\n"
+    "startgather g.csv 100\n"
+    "wait 0.05\n"
+    "stopgather\n";
+
+TEST(RunCommand, RunsAScriptAndWritesItsGatherFile) {
+    const std::string dir = tempDir("run");
+    const std::string script = write(dir + "/s.osc", kScript);
+    const CommandResult r = runOsclab("run " + script + " --out " + dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(r.out, "10 -30 20 0 60 0\n");
+    const GatherFile g(dir + "/g.csv");
+    ASSERT_EQ(g.size(), 6u);  // t = 0, 0.01, ..., 0.05
+    EXPECT_NEAR(g.rows().back().t, 0.05, 1e-12);
+    EXPECT_EQ(g.rows().back().mode, "jhold");
+    EXPECT_TRUE(fs::exists(dir + "/g.csv.json"));
+}
+
+TEST(RunCommand, ABadLineStopsTheScriptWithOneLineAndExitTwo) {
+    const std::string dir = tempDir("bad");
+    const std::string script = write(dir + "/bad.osc",
+                                     "setq 10 -30 20 0 60 0\n"
+                                     "startgather g.csv 100\n"
+                                     "wait 0.02\n"
+                                     "frobnicate 3\n"
+                                     "wait 1\n");
+    const CommandResult r = runOsclab("run " + script + " --out " + dir);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err, script + ":4: unknown command 'frobnicate' (type help for the list)\n");
+    // The lines before it took effect and the file is complete up to there; the script stopped.
+    const GatherFile g(dir + "/g.csv");
+    EXPECT_EQ(g.size(), 3u);
+    EXPECT_NEAR(g.rows().back().t, 0.02, 1e-12);
+}
+
+TEST(RunCommand, KeepGoingRunsEveryLineAndStillExitsTwo) {
+    const std::string dir = tempDir("keep");
+    const std::string script = write(dir + "/k.osc", "frob\njpos\nkp -1\ncurtime\n");
+    const CommandResult r = runOsclab("run " + script + " --keep-going --out " + dir);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(lineCount(r.err), 2) << r.err;
+    EXPECT_NE(r.err.find(":3: kp: must be positive, got -1"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "0 0 0 0 0 0\n0\n");
+}
+
+TEST(RunCommand, BadArgumentsExitTwoWithOneLine) {
+    for (const std::string args : {"run", "run /nonexistent/script.osc", "run s.osc --frob",
+                                   "run s.osc --model /nonexistent.yaml"}) {
+        const CommandResult r = runOsclab(args);
+        EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << args << ": " << r.err;
+        EXPECT_EQ(r.out, "") << args;
+    }
+}
+
+TEST(ShellCommand, ReadsCommandsFromStandardInput) {
+    const std::string dir = tempDir("shell");
+    const CommandResult r =
+        runOsclab("shell --out " + dir, "setq 0 -45 30 0 45 0\njpos\nwait 0.01\ncurtime\n");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, "0 -45 30 0 45 0\n0.01\n");
+    EXPECT_EQ(r.err, "");
+}
+
+TEST(ShellCommand, ABadLineOnStandardInputNamesItsLineAndExitsTwo) {
+    const CommandResult r = runOsclab("shell", "jpos\nvmax 0\njpos\n");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.err, "stdin:2: vmax: vmax must be positive, got 0\n");
+    EXPECT_EQ(r.out, "0 0 0 0 0 0\n");  // stopped at the bad line
+    const CommandResult k = runOsclab("shell --keep-going", "jpos\nvmax 0\njpos\n");
+    EXPECT_EQ(k.code, 2);
+    EXPECT_EQ(k.out, "0 0 0 0 0 0\n0 0 0 0 0 0\n");
+}
+
+}  // namespace
+}  // namespace osclab::testing
