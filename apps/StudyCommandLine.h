@@ -34,12 +34,10 @@ inline bool takeStudyFlag(int argc, char** argv, int& i, StudyFlags& f) {
         f.quick = true;
     } else if (a == "--integrator") {
         f.integrator = value();
-        const auto& names = integratorNames();
-        if (std::find(names.begin(), names.end(), f.integrator) == names.end()) {
-            std::string list;
-            for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-            throw UsageError("--integrator: unknown integrator '" + f.integrator +
-                             "' (expected one of: " + list + ")");
+        try {
+            requireIntegratorName(f.integrator);
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(std::string("--integrator: ") + e.what());
         }
     } else if (a == "--accuracy") {
         const std::string v = value();

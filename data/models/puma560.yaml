@@ -1,13 +1,13 @@
 # PUMA 560, Stanford CS225A course kit model (the default model).
-# Source: the CS225A PUMA kit's parameter file puma560.prm (2007-08 kit), as tabulated in
-# shared/reference/puma560.md, section 1. Every number below is that table's; SI units, radians.
+# Source: the CS225A PUMA kit's parameter file puma560.prm (2007-08 kit); actuator torque limits
+# as in the Stanford SAI2 PUMA model. Every number below is the kit's; SI units, radians.
 # Format: docs/model-format.md.
 #
 # Links 1 and 3 break the triangle inequality as published (link 1: Ixx = Iyy = 0 < Izz = 0.35;
 # link 3: 0.192 + 0.0154 < 0.212). They load with a warning and are built exactly: see
 # docs/plant.md, "Non-realizable inertias".
 name: PUMA 560 (CS225A course kit)
-source: CS225A puma560.prm (2007-08 kit); shared/reference/puma560.md table 1
+source: CS225A puma560.prm (2007-08 kit)
 convention: modified          # Craig: row i = alpha(i-1), a(i-1), d(i), theta offset(i)
 gravity: [0, 0, -9.81]
 

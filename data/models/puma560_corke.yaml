@@ -1,14 +1,14 @@
 # PUMA 560, consensus parameters.
 # Source: P. Corke and B. Armstrong-Helouvry, "A search for consensus among model parameters
-# reported for the PUMA 560 robot", ICRA 1994, as published in Corke's Robotics Toolbox (Puma560),
-# tabulated in shared/reference/puma560.md, section 2. SI units; angles as written there.
+# reported for the PUMA 560 robot", ICRA 1994, as published in Corke's Robotics Toolbox (Puma560).
+# SI units; angles as written there.
 # Motor data are on the motor side (rotor inertia Jm, gear ratio G, viscous B, Coulomb Tc+/Tc-):
 # the loader reflects them to the link side (Jm G^2, B G^2, |G| Tc). Format: docs/model-format.md.
 #
 # Link 1 (mass 0, Iyy = 0.35 about its joint axis, Ixx = Izz = 0) breaks the triangle inequality;
 # it loads with a warning and is built exactly (docs/plant.md).
 name: PUMA 560 (Corke & Armstrong-Helouvry consensus)
-source: Corke & Armstrong-Helouvry, ICRA 1994 / Robotics Toolbox Puma560; shared/reference/puma560.md table 2
+source: Corke & Armstrong-Helouvry, ICRA 1994 / Robotics Toolbox Puma560
 convention: standard          # row i = d(i), a(i), alpha(i); joint i rotates about z(i-1)
 gravity: [0, 0, -9.81]
 

@@ -258,7 +258,10 @@ class OperationalController : public Controller {
     OperationalController(ControlMode mode, const ControlParameters& p,
                           std::shared_ptr<const OpDynamicsPolicy> policy)
         : mode_(mode), params_(p), policy_(std::move(policy)) {
-        if (isDynamic(mode) && !policy_) throw std::invalid_argument("dynamic mode needs a policy");
+        if (isDynamic(mode) && !policy_) {
+            throw std::invalid_argument("the dynamic mode " + modeName(mode) +
+                                        " expects an OpDynamics policy, got null");
+        }
     }
     ControlMode mode() const override { return mode_; }
 

@@ -26,7 +26,9 @@ SaturatedGoto velocitySaturation(Representation rep, const OperationalVector& x,
                                  const Vector6d& twist, const OperationalVector& x_d,
                                  const Gains& gains, double vmax, double wmax) {
     if (!(gains.kv > 0) || !(vmax > 0) || !(wmax > 0)) {
-        throw std::invalid_argument("velocitySaturation: kv, vmax and wmax must be positive");
+        throw std::invalid_argument("velocitySaturation: expected kv, vmax and wmax > 0, got " +
+                                    std::to_string(gains.kv) + ", " + std::to_string(vmax) + ", " +
+                                    std::to_string(wmax));
     }
     SaturatedGoto out;
     out.twist_d = -(gains.kp / gains.kv) * poseError(rep, x, x_d);

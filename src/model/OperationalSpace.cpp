@@ -84,13 +84,22 @@ void computeKinematics(const Plant& plant, const State& state, OpSpaceData& d) {
     kinematicsFromGeometry(plant, state, d);
 }
 
-void computeJdotQdot(const Plant& plant, const State& state, OpSpaceData& d) {
-    requireStage(state, Stage::Velocity, "computeJdotQdot");
+namespace {
+
+// Geometry, tip pose, J, q̇, the velocity products and J̇q̇ of a state realized to Velocity.
+void velocityKinematics(const Plant& plant, const State& state, OpSpaceData& d, const char* who) {
+    requireStage(state, Stage::Velocity, who);
     plant.readChainGeometry(state, d.chain);
     kinematicsFromGeometry(plant, state, d);
     readJointVelocities(plant, state, d);
     d.chain.computeVelocityProducts(d.dq);
     d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);
+}
+
+}  // namespace
+
+void computeJdotQdot(const Plant& plant, const State& state, OpSpaceData& d) {
+    velocityKinematics(plant, state, d, "computeJdotQdot");
 }
 
 void computeMassMatrix(const Plant& plant, const State& state, OpSpaceData& d) {
@@ -200,12 +209,7 @@ void computeOperationalSpaceTerms(OpSpaceData& d) {
 }
 
 void computeOperationalSpace(const Plant& plant, const State& state, OpSpaceData& d) {
-    requireStage(state, Stage::Velocity, "computeOperationalSpace");
-    plant.readChainGeometry(state, d.chain);
-    kinematicsFromGeometry(plant, state, d);
-    readJointVelocities(plant, state, d);
-    d.chain.computeVelocityProducts(d.dq);
-    d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);
+    velocityKinematics(plant, state, d, "computeOperationalSpace");
     d.chain.updateInertias();
     massMatrixFromGeometry(plant, d);
     d.chain.computeBias(d.b);

@@ -48,7 +48,8 @@ void checkSize(const char* what, Eigen::Index got, int expected) {
 // (mobility and body, gravity included). With r = f_applied − b (the negated inverse-dynamics
 // residual at q̈ = 0) the true acceleration is q̈ = (M_rigid + M_add)⁻¹ r; adding the generalized
 // force f = −M_add q̈ makes Simbody's own forward dynamics M_rigid q̈' = r + f produce exactly
-// that q̈. Cost per evaluation: one O(n) inverse dynamics, M_rigid (calcM) and an n×n Cholesky.
+// that q̈. Cost per evaluation: the residual and M_rigid from the realized body poses
+// (SerialChainDynamics, O(n) and O(n²)) and an n×n Cholesky; nothing allocated.
 class JointInertiaGuts : public ForceSubsystem::Guts {
   public:
     JointInertiaGuts(const Plant& plant, Eigen::MatrixXd M_add)

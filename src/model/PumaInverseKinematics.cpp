@@ -43,9 +43,11 @@ PumaInverseKinematics::PumaInverseKinematics(const RobotModel& model) : model_(m
             "alpha = 0, -90, 0, 90, -90, 90 deg, spherical wrist); model " +
             model.name + " does not have it");
     }
-    for (const Joint& jt : j) {
-        if (!near(jt.dh.theta_offset, 0)) {
-            throw std::invalid_argument("closed-form inverse kinematics: theta offsets must be 0");
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        if (!near(j[i].dh.theta_offset, 0)) {
+            throw std::invalid_argument(
+                "closed-form inverse kinematics: expected theta offsets of 0, joint " +
+                std::to_string(i + 1) + " has " + std::to_string(j[i].dh.theta_offset) + " rad");
         }
     }
     offset_ = j[1].dh.d + j[2].dh.d;
@@ -120,7 +122,10 @@ IkBranch PumaInverseKinematics::branchOf(const VectorXd& q) const {
 
 VectorXd PumaInverseKinematics::solveNear(const Vector3d& p, const Matrix3d& R,
                                           const VectorXd& q_current) const {
-    if (q_current.size() != 6) throw std::invalid_argument("solveNear: q has 6 entries");
+    if (q_current.size() != 6) {
+        throw std::invalid_argument("solveNear: expected q of size 6, got " +
+                                    std::to_string(q_current.size()));
+    }
     const std::vector<VectorXd> all = solveAll(p, R);
     if (all.empty()) {
         const Vector3d w = p - R * R6_op_.transpose() * p6_op_;

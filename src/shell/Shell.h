@@ -1,5 +1,5 @@
 #pragma once
-// The lab's command shell (shared/reference/lab-shell.md) over a Simulation: one command per
+// The lab's command shell (the CS225A course kit's commands) over a Simulation: one command per
 // line, degrees for angles typed by a person, SI units in files. A bad line throws ShellError
 // with one line naming the command and what is wrong, and changes nothing.
 

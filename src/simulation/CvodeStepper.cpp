@@ -58,7 +58,8 @@ int CvodeStepper::evaluate(double t, const double* y, double* ydot) const {
 CvodeStepper::CvodeStepper(const SimTK::System& system, bool bdf, double rtol, double atol)
     : system_(system), bdf_(bdf), rtol_(rtol), atol_(atol) {
     if (!(rtol > 0) || !(atol > 0) || !std::isfinite(rtol) || !std::isfinite(atol)) {
-        throw std::invalid_argument("CVODE tolerances must be positive");
+        throw std::invalid_argument("CVODE: expected finite tolerances > 0, got rtol " +
+                                    std::to_string(rtol) + ", atol " + std::to_string(atol));
     }
     SUNContext ctx = nullptr;
     if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");

@@ -1,5 +1,6 @@
 #include "simulation/Rk4Stepper.h"
 
+#include <cassert>
 #include <stdexcept>
 #include <string>
 
@@ -73,9 +74,9 @@ void Rk4Stepper::step(SimTK::State& state, double h, const OpSpaceData* at_start
     const SimTK::Vector& u = state.getU();
     for (int i = 0; i < plant_.dof(); ++i) dq_[i] = u[i];
     plant_.appliedTorque(state, tau_);  // the held torque, clamped when the limits are on
-    if (plant_.frictionEnabled(state) || plant_.jointLimitsEnabled(state)) {
-        throw std::logic_error("rk4: friction and joint-limit stops are not modelled");
-    }
+    // Simulation refuses them with this stepper (unsupported()): friction and the stops are not
+    // modelled here.
+    assert(!plant_.frictionEnabled(state) && !plant_.jointLimitsEnabled(state));
     const double W = plant_.actuatorWork(state);
 
     kq_[0] = dq_;

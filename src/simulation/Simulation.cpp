@@ -1,6 +1,7 @@
 #include "simulation/Simulation.h"
 
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 namespace osclab {
@@ -197,28 +198,29 @@ void Simulation::setSampled(bool sampled) {
     restartFrom(state());
 }
 
-void Simulation::setFriction(bool on) {
-    StepperConditions c = conditions(state());
-    c.friction = on;
-    requireSupport(*stepper_, c);
+void Simulation::changePlantEffect(const StepperConditions& next,
+                                   const std::function<void(State&)>& change) {
+    requireSupport(*stepper_, next);
     State s = state();
-    plant_->setFrictionEnabled(s, on);
+    change(s);
     restartFrom(std::move(s));
 }
 
+void Simulation::setFriction(bool on) {
+    StepperConditions c = conditions(state());
+    c.friction = on;
+    changePlantEffect(c, [&](State& s) { plant_->setFrictionEnabled(s, on); });
+}
+
 void Simulation::setTorqueLimits(bool on) {
-    State s = state();
-    plant_->setTorqueLimitsEnabled(s, on);
-    restartFrom(std::move(s));
+    changePlantEffect(conditions(state()),
+                      [&](State& s) { plant_->setTorqueLimitsEnabled(s, on); });
 }
 
 void Simulation::setJointLimits(bool on) {
     StepperConditions c = conditions(state());
     c.joint_limits = on;
-    requireSupport(*stepper_, c);
-    State s = state();
-    plant_->setJointLimitsEnabled(s, on);
-    restartFrom(std::move(s));
+    changePlantEffect(c, [&](State& s) { plant_->setJointLimitsEnabled(s, on); });
 }
 
 // The tick loop, for every stepper: sampled, each servo tick stops the stepper, the servo samples

@@ -11,6 +11,7 @@
 // Switching controller, goal or parameter happens between steps: the held command is recomputed
 // at once and the stepper restarted.
 
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -98,6 +99,9 @@ class Simulation {
     class Servo;
     // Samples the servo at `state` and starts the stepper over from it.
     void restartFrom(SimTK::State state);
+    // A plant effect switched in the state (`change`), if the stepper supports `next`.
+    void changePlantEffect(const StepperConditions& next,
+                           const std::function<void(SimTK::State&)>& change);
     // Throws std::invalid_argument when `stepper` cannot run under `c`.
     static void requireSupport(const Stepper& stepper, const StepperConditions& c);
     StepperConditions conditions(const SimTK::State& state) const;

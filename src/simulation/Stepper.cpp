@@ -41,15 +41,18 @@ std::unique_ptr<Integrator> makeSimbodyIntegrator(const System& system, const st
 
 }  // namespace
 
+void requireIntegratorName(const std::string& name) {
+    const auto& names = integratorNames();
+    if (std::find(names.begin(), names.end(), name) != names.end()) return;
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown integrator '" + name + "' (expected one of: " + list +
+                                ")");
+}
+
 std::unique_ptr<Stepper> makeStepper(const Plant& plant, const std::string& name, double accuracy,
                                      int ny, const SampledModel* sampled) {
-    if (std::find(integratorNames().begin(), integratorNames().end(), name) ==
-        integratorNames().end()) {
-        std::string list;
-        for (const std::string& n : integratorNames()) list += (list.empty() ? "" : ", ") + n;
-        throw std::invalid_argument("unknown integrator '" + name + "' (expected one of: " + list +
-                                    ")");
-    }
+    requireIntegratorName(name);
     if (!(accuracy > 0) || !std::isfinite(accuracy)) {
         throw std::invalid_argument("integrator accuracy must be positive, got " +
                                     std::to_string(accuracy));

@@ -83,6 +83,9 @@ class Stepper {
 /// joint-limit stops or friction; the accuracy setting is not used).
 const std::vector<std::string>& integratorNames();
 
+/// Throws std::invalid_argument naming the allowed integrators unless `name` is one of them.
+void requireIntegratorName(const std::string& name);
+
 /// CVODE's rtol = atol for an accuracy setting: accuracy/√ny. Simbody's integrators hold the
 /// largest weighted local error below `accuracy` (a max norm); CVODE tests a weighted RMS norm,
 /// which for ny states allows up to √ny times more in one component. Scaling by 1/√ny gives the

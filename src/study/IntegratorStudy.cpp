@@ -210,15 +210,7 @@ struct IntegratorSetup {
 IntegratorSetup setUp(const IntegratorStudyOptions& options) {
     std::vector<std::string> names = options.integrators;
     if (names.empty()) names = integratorNames();
-    for (const std::string& n : names) {
-        if (std::find(integratorNames().begin(), integratorNames().end(), n) ==
-            integratorNames().end()) {
-            std::string list;
-            for (const std::string& k : integratorNames()) list += (list.empty() ? "" : ", ") + k;
-            throw std::invalid_argument("unknown integrator '" + n + "' (expected one of: " + list +
-                                        ")");
-        }
-    }
+    for (const std::string& n : names) requireIntegratorName(n);
     return {study::Dirs(options.out_dir, false),
             loadModelFile(defaultModelPath()),
             scenarios(),

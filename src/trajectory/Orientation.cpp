@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cassert>
 #include <cctype>
 #include <cmath>
 #include <sstream>
@@ -55,7 +56,8 @@ Sequence sequenceOf(Representation rep) {
         case Representation::RollPitchYaw:
             return {2, 1, 0, true};  // Rz(yaw) Ry(pitch) Rx(roll)
         default:
-            throw std::logic_error("not an Euler sequence");
+            assert(!"eulerAxes: not an Euler sequence");  // callers pass Euler representations
+            return {2, 1, 2, false};
     }
 }
 
@@ -222,7 +224,8 @@ Matrix3d toRotation(Representation rep, const OrientationParams& theta) {
             return AngleAxisd(theta[3], u.normalized()).toRotationMatrix();
         }
     }
-    throw std::logic_error("toRotation: unknown representation");
+    assert(!"toRotation: unknown representation");  // every enumerator is handled above
+    return Matrix3d::Identity();
 }
 
 OrientationParams toParameters(Representation rep, const Matrix3d& R,
@@ -266,7 +269,8 @@ OrientationParams toParameters(Representation rep, const Matrix3d& R,
             return out;
         }
     }
-    throw std::logic_error("toParameters: unknown representation");
+    assert(!"toParameters: unknown representation");  // every enumerator is handled above
+    return OrientationParams();
 }
 
 OrientationParams alias(Representation rep, const OrientationParams& theta,
@@ -319,7 +323,8 @@ OrientationParams alias(Representation rep, const OrientationParams& theta,
         case Representation::AxisAngle:
             return theta;
     }
-    throw std::logic_error("alias: unknown representation");
+    assert(!"alias: unknown representation");  // every enumerator is handled above
+    return theta;
 }
 
 OrientationEplus orientationEplus(Representation rep, const OrientationParams& theta) {

@@ -10,19 +10,12 @@
 
 #include "shell/Gather.h"
 #include "support/RunCommand.h"
+#include "support/TempDir.h"
 
 namespace osclab::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string tempDir(const std::string& name) {
-    const fs::path d =
-        fs::path(::testing::TempDir()) / ("osclab_cmd_" + name + "_" + std::to_string(getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d.string();
-}
 
 std::string write(const std::string& path, const std::string& text) {
     std::ofstream(path) << text;
@@ -45,7 +38,7 @@ const char* kScript =
     "stopgather\n";
 
 TEST(RunCommand, RunsAScriptAndWritesItsGatherFile) {
-    const std::string dir = tempDir("run");
+    const std::string dir = tempDir("cmd_run");
     const std::string script = write(dir + "/s.osc", kScript);
     const CommandResult r = runOsclab("run " + script + " --out " + dir);
     EXPECT_EQ(r.code, 0) << r.err;
@@ -59,7 +52,7 @@ TEST(RunCommand, RunsAScriptAndWritesItsGatherFile) {
 }
 
 TEST(RunCommand, ABadLineStopsTheScriptWithOneLineAndExitTwo) {
-    const std::string dir = tempDir("bad");
+    const std::string dir = tempDir("cmd_bad");
     const std::string script = write(dir + "/bad.osc",
                                      "setq 10 -30 20 0 60 0\n"
                                      "startgather g.csv 100\n"
@@ -76,7 +69,7 @@ TEST(RunCommand, ABadLineStopsTheScriptWithOneLineAndExitTwo) {
 }
 
 TEST(RunCommand, KeepGoingRunsEveryLineAndStillExitsTwo) {
-    const std::string dir = tempDir("keep");
+    const std::string dir = tempDir("cmd_keep");
     const std::string script = write(dir + "/k.osc", "frob\njpos\nkp -1\ncurtime\n");
     const CommandResult r = runOsclab("run " + script + " --keep-going --out " + dir);
     EXPECT_EQ(r.code, 2);
@@ -96,7 +89,7 @@ TEST(RunCommand, BadArgumentsExitTwoWithOneLine) {
 }
 
 TEST(ShellCommand, ReadsCommandsFromStandardInput) {
-    const std::string dir = tempDir("shell");
+    const std::string dir = tempDir("cmd_shell");
     const CommandResult r =
         runOsclab("shell --out " + dir, "setq 0 -45 30 0 45 0\njpos\nwait 0.01\ncurtime\n");
     EXPECT_EQ(r.code, 0) << r.err;

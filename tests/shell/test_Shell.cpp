@@ -12,19 +12,12 @@
 #include "shell/Gather.h"
 #include "shell/Shell.h"
 #include "support/Fixtures.h"
+#include "support/TempDir.h"
 
 namespace osclab::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string tempDir(const std::string& name) {
-    const fs::path d =
-        fs::path(::testing::TempDir()) / ("osclab_shell_" + name + "_" + std::to_string(getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d.string();
-}
 
 std::string readAll(const std::string& path) {
     std::ifstream in(path);
@@ -62,7 +55,7 @@ struct GoodLine {
 
 TEST(Shell, GoodLinesDoWhatTheySay) {
     std::ostringstream out;
-    Shell shell(loadModelFile(kitModelPath()), out, tempDir("good"));
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_good"));
     const GoodLine lines[] = {
         {"", "", "mode float, t = 0 s"},
         {"   # a comment", "", "mode float"},
@@ -131,7 +124,7 @@ class ShellBadLine : public ::testing::TestWithParam<BadLine> {};
 
 TEST_P(ShellBadLine, OneMessageAndNothingChanges) {
     std::ostringstream out;
-    Shell shell(loadModelFile(kitModelPath()), out, tempDir("bad"));
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_bad"));
     // A session with every setting away from its default, so that a change shows.
     for (const char* line :
          {"setq 10 -30 20 0 60 0", "kp 300", "kv 35 op", "vmax 0.2", "amax 0.5", "wmax 45",
@@ -213,7 +206,7 @@ TEST(Shell, PolicyCommandChoosesWhatOpDynamicsDoes) {
 
 TEST(Shell, XtrackReachesThePoseThroughIk) {
     std::ostringstream out;
-    Shell shell(loadModelFile(kitModelPath()), out, tempDir("xtrack"));
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_xtrack"));
     shell.execute("setq 10.8 -32.2 23.5 -10.5 82.3 -1.6");
     shell.execute("xtrack .9 -.2 -.1 .5 .5 .5 .5");
     shell.execute("settle 1e-4 20");
@@ -231,7 +224,7 @@ std::string writeScript(const std::string& dir, const std::string& text) {
 
 TEST(Shell, SetxPlacesTheArmAtThePose) {
     std::ostringstream out;
-    Shell shell(loadModelFile(kitModelPath()), out, tempDir("setx"));
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_setx"));
     shell.execute("setq 10 -30 20 0 60 0");
     shell.execute("setx .4 .2 .7 .8 0 .6 0");
     const OpSpaceData& d = shell.simulation().model();
@@ -262,7 +255,7 @@ GatherRows readCompleteGather(const std::string& path) {
 }
 
 TEST(Shell, ScriptErrorLeavesACompleteGatherFile) {
-    const std::string dir = tempDir("gather");
+    const std::string dir = tempDir("shell_gather");
     std::ostringstream out, err;
     Shell shell(loadModelFile(kitModelPath()), out, dir);
     const std::string script = writeScript(dir,
@@ -284,7 +277,7 @@ TEST(Shell, ScriptErrorLeavesACompleteGatherFile) {
 }
 
 TEST(Shell, IntegratorFailureLeavesAReadableGatherFile) {
-    const std::string dir = tempDir("cvodefail");
+    const std::string dir = tempDir("shell_cvodefail");
     std::ostringstream out, err;
     Shell shell(loadModelFile(kitModelPath()), out, dir);
     const std::string script = writeScript(dir,
@@ -304,7 +297,7 @@ TEST(Shell, IntegratorFailureLeavesAReadableGatherFile) {
 TEST(Shell, SameScriptTwiceGivesIdenticalFiles) {
     std::string files[2];
     for (int k = 0; k < 2; ++k) {
-        const std::string dir = tempDir("repeat" + std::to_string(k));
+        const std::string dir = tempDir("shell_repeat" + std::to_string(k));
         std::ostringstream out, err;
         Shell shell(loadModelFile(kitModelPath()), out, dir);
         const std::string script = writeScript(dir,

@@ -105,7 +105,9 @@ TEST(CvodeStepper, FailureIsReportedWithTheTime) {
         FAIL() << "no failure";
     } catch (const SimulationError& e) {
         const std::string msg = e.what();
-        EXPECT_NE(msg.find("integrator cvode-adams failed at t = "), std::string::npos) << msg;
+        std::ostringstream at;  // the time in the message is the state's time
+        at << "integrator cvode-adams failed at t = " << sim.time() << " s";
+        EXPECT_NE(msg.find(at.str()), std::string::npos) << msg;
         EXPECT_NE(msg.find("CV_"), std::string::npos) << msg;  // CVODE's flag name
     }
     EXPECT_TRUE(sim.plant().q(sim.state()).allFinite());
@@ -158,23 +160,6 @@ TEST(CvodeStepper, AStepLimitStopsAtAnAcceptedStep) {
     EXPECT_LT(failing.state().getTime(), 1.0);
     EXPECT_EQ(failing.cvodeStatistics().steps, 25);
     EXPECT_EQ(failing.state().getSystemStage(), SimTK::Stage::Velocity);
-}
-
-// Through the driver: the time in the message is the state's time.
-TEST(CvodeStepper, TheFailureMessageNamesTheStatesTime) {
-    SimulationOptions opt;
-    opt.integrator = "cvode-adams";
-    opt.accuracy = 1e-17;
-    Simulation sim(loadModelFile(kitModelPath()), opt);
-    sim.setConfiguration(start());
-    try {
-        sim.advance(0.5);
-        FAIL() << "no failure";
-    } catch (const SimulationError& e) {
-        std::ostringstream t;
-        t << "failed at t = " << sim.time() << " s";
-        EXPECT_NE(std::string(e.what()).find(t.str()), std::string::npos) << e.what();
-    }
 }
 
 }  // namespace
