@@ -13,6 +13,12 @@ struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// --help or -h: the program prints `usage` on stdout and exits 0.
+struct HelpRequested {
+    std::string usage;
+};
+inline bool isHelp(const std::string& arg) { return arg == "--help" || arg == "-h"; }
+
 /// The whole of `text` as a number (strtod syntax).
 inline bool parseDouble(const std::string& text, double& out) {
     if (text.empty()) return false;

@@ -15,6 +15,7 @@
 #include "model/OperationalSpace.h"
 #include "model/Plant.h"
 #include "model/Singularity.h"
+#include "trajectory/Orientation.h"
 
 namespace {
 
@@ -29,12 +30,23 @@ struct Options {
     bool deg = false;
     bool json = false;
     double sbound = kDefaultSbound;
+    bool orientation_given = false;
+    Representation orientation = Representation::Quaternion;
 };
+
+const char* kUsage =
+    "usage: osclab inspect --q Q1..Qn [--dq ..] [--ddq ..] [--model FILE] [--deg] [--json]\n"
+    "                      [--sbound S] [--orientation NAME]\n"
+    "  Kinematics, joint-space dynamics and the operational-space model at one state: tip pose,\n"
+    "  J, Jdot*qdot, M, G, b, tau = M ddq + b + G, friction, Lambda, mu, p, singularity measures.\n"
+    "  --deg: q, dq, ddq in degrees (default rad); --orientation: theta, E and E+ of the tip's\n"
+    "  orientation in that representation (quaternion, euler-zyz, euler-zxz, rpy, rotvec, dcm).\n";
 
 Options parseOptions(int argc, char** argv) {
     Options o;
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
+        if (cli::isHelp(a)) throw cli::HelpRequested{kUsage};
         if (a == "--q") {
             o.q = takeNumbers(argc, argv, i, a);
             o.q_given = true;
@@ -49,6 +61,19 @@ Options parseOptions(int argc, char** argv) {
             const std::vector<double> v = takeNumbers(argc, argv, i, a);
             if (v.size() != 1 || v[0] < 0) throw UsageError("--sbound: expected one number >= 0");
             o.sbound = v[0];
+        } else if (a == "--orientation") {
+            if (i + 1 >= argc) throw UsageError("--orientation: missing name");
+            try {
+                o.orientation = parseRepresentation(argv[++i]);
+            } catch (const std::invalid_argument& e) {
+                throw UsageError(std::string("--orientation: ") + e.what());
+            }
+            if (o.orientation == Representation::AxisAngle) {
+                throw UsageError(
+                    "--orientation: axis-angle is an input form only (it has no E); use rotvec "
+                    "or quaternion");
+            }
+            o.orientation_given = true;
         } else if (a == "--deg") {
             o.deg = true;
         } else if (a == "--json") {
@@ -150,6 +175,18 @@ int inspect(const Options& o) {
     };
     const Eigen::VectorXd q_typed = typed(o.q), dq_typed = typed(o.dq), ddq_typed = typed(o.ddq);
 
+    // With --orientation: θ of R_WT in that representation, E_o (θ̇ = E_o ω, k×3; none at a
+    // singularity of the representation) and E⁺_o (ω = E⁺_o θ̇, 3×k): the lab's g_E, g_Einverse.
+    const OrientationParams theta = toParameters(o.orientation, d.R_WT);
+    const OrientationEplus Eplus = orientationEplus(o.orientation, theta);
+    OrientationE E;
+    std::string E_singular;
+    try {
+        E = orientationE(o.orientation, theta);
+    } catch (const RepresentationSingular& e) {
+        E_singular = e.what();
+    }
+
     if (o.json) {
         std::string names = "[";
         for (const std::string& s : sing.names())
@@ -167,7 +204,14 @@ int inspect(const Options& o) {
                   << ", \"Lambda\": " << jsonMatrix(d.Lambda) << ", \"mu\": " << jsonVector(d.mu)
                   << ", \"p\": " << jsonVector(d.p) << ", \"sigma_min\": " << num(sing.sigma_min)
                   << ", \"condition\": " << num(sing.condition) << ", \"singularities\": " << names
-                  << ", \"singular\": " << (sing.singular() ? "true" : "false") << "}\n";
+                  << ", \"singular\": " << (sing.singular() ? "true" : "false");
+        if (o.orientation_given) {
+            std::cout << ", \"orientation\": \"" << representationName(o.orientation)
+                      << "\", \"theta\": " << jsonVector(theta)
+                      << ", \"E\": " << (E_singular.empty() ? jsonMatrix(E) : "null")
+                      << ", \"Eplus\": " << jsonMatrix(Eplus);
+        }
+        std::cout << "}\n";
         return 0;
     }
 
@@ -190,6 +234,17 @@ int inspect(const Options& o) {
     printMatrix(out, "Lambda (operational-space inertia)", d.Lambda);
     printVector(out, "mu (N, N m)", d.mu);
     printVector(out, "p (N, N m)", d.p);
+    if (o.orientation_given) {
+        const std::string name = representationName(o.orientation);
+        printVector(out, "orientation " + name + ": theta (rad; unitless for quaternion and dcm)",
+                    theta);
+        if (E_singular.empty()) {
+            printMatrix(out, "E_o (" + name + "): dtheta/dt = E_o w", E);
+        } else {
+            out << "E_o (" << name << "): none here: " << E_singular << "\n";
+        }
+        printMatrix(out, "E+_o (" + name + "): w = E+_o dtheta/dt", Eplus);
+    }
     char buf[160];
     std::snprintf(buf, sizeof buf,
                   "sigma_min(J) = %.6g   condition(J) = %.6g\n"
@@ -207,6 +262,9 @@ int inspect(const Options& o) {
 int runInspect(int argc, char** argv) {
     try {
         return inspect(parseOptions(argc, argv));
+    } catch (const cli::HelpRequested& h) {
+        std::cout << h.usage;
+        return 0;
     } catch (const UsageError& e) {
         std::cerr << "osclab inspect: " << e.what() << "\n";
         return 2;

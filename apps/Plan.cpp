@@ -32,10 +32,19 @@ double takeOne(int argc, char** argv, int& i, const std::string& flag) {
     return v[0];
 }
 
+const char* kUsage =
+    "usage: osclab plan --from X.. --to X.. [--orientation NAME] [--vmax V] [--amax A] [--wmax W]\n"
+    "                   [--rate HZ] [--spline exact|lab]\n"
+    "  The cubic-spline trajectory between two poses (x y z, then the orientation in NAME, angles\n"
+    "  in degrees) as CSV on stdout, sampled at HZ (default 100); a summary line on stderr.\n"
+    "  --spline: the duration rule for wmax, the path's peak |w| (exact, default) or the\n"
+    "  assignment's 1.5|E+ dtheta|/wmax (lab).\n";
+
 Options parseOptions(int argc, char** argv) {
     Options o;
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
+        if (cli::isHelp(a)) throw cli::HelpRequested{kUsage};
         if (a == "--from") {
             o.from = takeNumbers(argc, argv, i, a);
             o.from_given = true;
@@ -57,6 +66,13 @@ Options parseOptions(int argc, char** argv) {
             o.limits.wmax = takeOne(argc, argv, i, a);
         } else if (a == "--rate") {
             o.rate = takeOne(argc, argv, i, a);
+        } else if (a == "--spline") {
+            if (i + 1 >= argc) throw UsageError("--spline: missing rule (exact or lab)");
+            try {
+                o.limits.rule = parseDurationRule(argv[++i]);
+            } catch (const std::invalid_argument& e) {
+                throw UsageError(std::string("--spline: ") + e.what());
+            }
         } else {
             throw UsageError("unknown argument '" + a + "'");
         }
@@ -107,11 +123,14 @@ int plan(const Options& o) {
         std::printf("\n");
     }
     std::fprintf(stderr,
-                 "plan: %s, duration %.4f s set by %s; rotation %.3f deg; sampled peaks |v| %.4f "
-                 "m/s, |a| %.4f m/s^2, |w| %.4f rad/s (limits %.4g, %.4g, %.4g)\n",
+                 "plan: %s, duration %.4f s set by %s (%s rule); turns through %.3f deg (geodesic "
+                 "%.3f deg); sampled peaks |v| %.4f m/s, |a| %.4f m/s^2, |w| %.4f rad/s (limits "
+                 "%.4g, %.4g, %.4g)\n",
                  representationName(spline.representation()).c_str(), spline.duration(),
-                 bindingLimitName(spline.binding()).c_str(), spline.rotationAngle() * 180 / M_PI,
-                 peak_v, peak_a, peak_w, o.limits.vmax, o.limits.amax, o.limits.wmax);
+                 bindingLimitName(spline.binding()).c_str(),
+                 durationRuleName(o.limits.rule).c_str(), spline.pathAngle() * 180 / M_PI,
+                 spline.rotationAngle() * 180 / M_PI, peak_v, peak_a, peak_w, o.limits.vmax,
+                 o.limits.amax, o.limits.wmax);
     return 0;
 }
 
@@ -120,6 +139,9 @@ int plan(const Options& o) {
 int runPlan(int argc, char** argv) {
     try {
         return plan(parseOptions(argc, argv));
+    } catch (const cli::HelpRequested& h) {
+        std::cout << h.usage;
+        return 0;
     } catch (const UsageError& e) {
         std::cerr << "osclab plan: " << e.what() << "\n";
         return 2;

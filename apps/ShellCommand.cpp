@@ -5,6 +5,7 @@
 #include <iostream>
 #include <string>
 
+#include "CommandLine.h"
 #include "model/ModelFile.h"
 #include "shell/Shell.h"
 
@@ -21,10 +22,26 @@ struct ShellOptions {
     bool keep_going = false;
 };
 
-// Parses [--model FILE] [--out DIR] [--keep-going] and, for run, the script.
-bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char* who) {
+const char* kShellUsage =
+    "usage: osclab shell [--model FILE] [--out DIR] [--keep-going]\n"
+    "  The lab's command shell: one command per line from the terminal or stdin (type help).\n"
+    "  Gather files land in DIR (default .). On stdin, a bad line stops with exit code 2 unless\n"
+    "  --keep-going.\n";
+const char* kRunUsage =
+    "usage: osclab run SCRIPT [--out DIR] [--model FILE] [--keep-going]\n"
+    "  Runs a script of shell commands; a bad line is reported as SCRIPT:LINE and stops the\n"
+    "  script (exit code 2) unless --keep-going.\n";
+
+// Parses [--model FILE] [--out DIR] [--keep-going] and, for run, the script. Returns false on
+// bad input (reported), and sets `help` for --help (usage printed).
+bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char* who, bool& help) {
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
+        if (osclab::cli::isHelp(a)) {
+            std::cout << (want_script ? kRunUsage : kShellUsage);
+            help = true;
+            return true;
+        }
         if ((a == "--model" || a == "--out") && i + 1 < argc) {
             (a == "--model" ? o.model : o.out) = argv[++i];
         } else if (a == "--keep-going") {
@@ -48,7 +65,9 @@ bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char*
 
 int runShell(int argc, char** argv) {
     ShellOptions o;
-    if (!parse(argc, argv, false, o, "shell")) return 2;
+    bool help = false;
+    if (!parse(argc, argv, false, o, "shell", help)) return 2;
+    if (help) return 0;
     try {
         Shell shell(loadModelFile(o.model), std::cout, o.out);
         std::signal(SIGINT, onSigint);
@@ -82,7 +101,9 @@ int runShell(int argc, char** argv) {
 
 int runScriptCommand(int argc, char** argv) {
     ShellOptions o;
-    if (!parse(argc, argv, true, o, "run")) return 2;
+    bool help = false;
+    if (!parse(argc, argv, true, o, "run", help)) return 2;
+    if (help) return 0;
     try {
         Shell shell(loadModelFile(o.model), std::cout, o.out);
         std::signal(SIGINT, onSigint);

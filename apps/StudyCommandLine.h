@@ -54,6 +54,9 @@ inline bool takeStudyFlag(int argc, char** argv, int& i, StudyFlags& f) {
 inline int runStudyProgram(const char* name, const std::function<int()>& body) {
     try {
         return body();
+    } catch (const HelpRequested& h) {
+        std::cout << h.usage;
+        return 0;
     } catch (const UsageError& e) {
         std::cerr << name << ": " << e.what() << "\n";
         return 2;

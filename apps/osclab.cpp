@@ -15,13 +15,16 @@ void usage(std::ostream& out) {
            "commands:\n"
            "  inspect --q Q1..Qn [--dq ...] [--ddq ...] [--model FILE] [--deg] [--json] [--sbound "
            "S]\n"
+           "          [--orientation NAME]\n"
            "          kinematics, dynamics and operational-space model at one state\n"
            "  plan    --from X... --to X... [--orientation NAME] [--vmax V] [--amax A] [--wmax W]\n"
-           "          [--rate HZ]: the cubic-spline trajectory as CSV (angles typed in degrees)\n"
+           "          [--rate HZ] [--spline exact|lab]: the cubic-spline trajectory as CSV "
+           "(angles\n"
+           "          typed in degrees)\n"
            "  shell   [--model FILE] [--out DIR]: the lab's command shell (type help)\n"
            "  run     SCRIPT [--out DIR] [--model FILE] [--keep-going]: run a script of shell "
            "commands\n"
-           "  help    this text\n";
+           "  help    this text (each command also answers --help)\n";
 }
 
 }  // namespace

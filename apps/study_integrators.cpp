@@ -7,11 +7,20 @@
 #include "StudyCommandLine.h"
 #include "study/IntegratorStudy.h"
 
+namespace {
+const char* kUsage =
+    "usage: study_integrators [--out DIR] [--quick] [--integrators A,B,..] [--cap SECONDS]\n"
+    "  Every integrator at accuracies 1e-2 .. 1e-10 on two scenarios against a confirmed\n"
+    "  reference; work-precision figures, tables and a report under DIR (default\n"
+    "  out/integrators). --cap stops a run after SECONDS of wall time (default 10; quick 2).\n";
+}  // namespace
+
 int main(int argc, char** argv) {
     return osclab::cli::runStudyProgram("study_integrators", [&] {
         osclab::cli::StudyFlags f;
         osclab::IntegratorStudyOptions o;
         for (int i = 1; i < argc; ++i) {
+            if (osclab::cli::isHelp(argv[i])) throw osclab::cli::HelpRequested{kUsage};
             if (osclab::cli::takeStudyFlag(argc, argv, i, f)) continue;
             const std::string a = argv[i];
             if (a == "--integrators" && i + 1 < argc) {

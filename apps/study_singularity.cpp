@@ -6,10 +6,18 @@
 #include "StudyCommandLine.h"
 #include "study/SingularityStudy.h"
 
+namespace {
+const char* kUsage =
+    "usage: study_singularity [--out DIR] [--quick] [--integrator NAME] [--accuracy A]\n"
+    "  Three motions near the PUMA's singularities under goto and track with three OpDynamics\n"
+    "  policies; figures, tables and a report under DIR (default out/singularity).\n";
+}  // namespace
+
 int main(int argc, char** argv) {
     return osclab::cli::runStudyProgram("study_singularity", [&] {
         osclab::cli::StudyFlags f;
         for (int i = 1; i < argc; ++i) {
+            if (osclab::cli::isHelp(argv[i])) throw osclab::cli::HelpRequested{kUsage};
             if (!osclab::cli::takeStudyFlag(argc, argv, i, f)) {
                 throw osclab::cli::UsageError(
                     std::string("unknown argument '") + argv[i] +

@@ -28,8 +28,9 @@ target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab
     osclab_warnings GTest::gtest_main)
 target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"
+    OSCLAB_APPS_DIR="$<TARGET_FILE_DIR:osclab>"
     $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>)
-add_dependencies(osclab_tests osclab)
+add_dependencies(osclab_tests osclab study_lab4 study_integrators study_singularity)
 # Case names come from the tables (NO_PRETTY_VALUES keeps them, without gtest's byte dumps).
 gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 

@@ -89,6 +89,10 @@ const std::vector<Shell::Command>& Shell::commands() {
         {"ddqmax", "ddqmax DEG/S^2", "joint acceleration limit", &Shell::cmdDdqmax},
         {"sbound", "sbound VALUE", "singularity threshold (dimensionless, default 0.05)",
          &Shell::cmdSbound},
+        {"spline", "spline exact|lab",
+         "track's duration rule for wmax: the path's peak |w| (exact, default) or the "
+         "assignment's 1.5|E+ dtheta|/wmax (lab)",
+         &Shell::cmdSpline},
         {"policy", "policy lab|none|damped [SIGMA0 EPS2MAX]",
          "what OpDynamics does near singularities (controllers made from now on)",
          &Shell::cmdPolicy},
@@ -310,6 +314,11 @@ void Shell::cmdTrack(const Args& a) {
     s.setController(makeOperationalTrack(spline, dynamicVariant(a.name()), params_, s.policy()));
     out_ << a.name() << ": duration " << num(spline.duration()) << " s, set by "
          << bindingLimitName(spline.binding()) << "\n";
+    if (spline.peakAngularSpeed() > params_.limits.wmax * (1 + 1e-9)) {
+        out_ << "warning: " << a.name() << ": the " << durationRuleName(params_.limits.rule)
+             << " rule plans |w| up to " << num(spline.peakAngularSpeed() / kDeg)
+             << " deg/s, over wmax = " << num(params_.limits.wmax / kDeg) << " deg/s\n";
+    }
 }
 
 // ---- parameters ---------------------------------------------------------------------------------
@@ -338,6 +347,15 @@ void Shell::cmdSbound(const Args& a) {
     const double v = number(a, 0);
     if (v < 0) throw ShellError("sbound: must be >= 0, got " + a[0]);
     params_.sbound = v;
+}
+
+void Shell::cmdSpline(const Args& a) {
+    expectArgs(a, 1, 1);
+    try {
+        params_.limits.rule = parseDurationRule(a[0]);
+    } catch (const std::invalid_argument& e) {
+        throw ShellError("spline: " + std::string(e.what()));
+    }
 }
 
 void Shell::cmdPolicy(const Args& a) {
@@ -479,7 +497,8 @@ void Shell::cmdStatus(const Args&) {
          << ", vmax " << num(p.limits.vmax) << " m/s, amax " << num(p.limits.amax)
          << " m/s^2, wmax " << num(p.limits.wmax / kDeg) << " deg/s, dqmax " << num(p.dqmax / kDeg)
          << " deg/s, ddqmax " << num(p.ddqmax / kDeg) << " deg/s^2, sbound " << num(p.sbound)
-         << ", policy " << s.policy()->name() << "\n"
+         << ", policy " << s.policy()->name() << ", spline " << durationRuleName(p.limits.rule)
+         << "\n"
          << "integrator " << s.options().integrator << " " << num(s.options().accuracy)
          << ", servo " << num(s.options().servo_rate) << " Hz"
          << (s.options().sampled ? " (sampled)" : " (continuous)") << ", friction "
@@ -597,9 +616,9 @@ std::string Shell::sidecar() const {
       << ", \"op_kv\": " << num(p.operational_gains.kv) << ", \"vmax\": " << num(p.limits.vmax)
       << ", \"amax\": " << num(p.limits.amax) << ", \"wmax\": " << num(p.limits.wmax)
       << ", \"dqmax\": " << num(p.dqmax) << ", \"ddqmax\": " << num(p.ddqmax)
-      << ", \"sbound\": " << num(p.sbound) << ", \"representation\": \""
-      << representationName(typed_rep_) << "\", \"integrator\": \"" << s.options().integrator
-      << "\", \"accuracy\": " << num(s.options().accuracy)
+      << ", \"sbound\": " << num(p.sbound) << ", \"spline\": \"" << durationRuleName(p.limits.rule)
+      << "\", \"representation\": \"" << representationName(typed_rep_) << "\", \"integrator\": \""
+      << s.options().integrator << "\", \"accuracy\": " << num(s.options().accuracy)
       << ", \"servo_rate\": " << num(s.options().servo_rate)
       << ", \"sampled\": " << (s.options().sampled ? "true" : "false") << ", \"policy\": \""
       << s.policy()->name()

@@ -97,6 +97,7 @@ class Shell {
     void cmdDqmax(const Args& a);
     void cmdDdqmax(const Args& a);
     void cmdSbound(const Args& a);
+    void cmdSpline(const Args& a);
     void cmdPolicy(const Args& a);
     void cmdOrientation(const Args& a);
     void cmdSetq(const Args& a);

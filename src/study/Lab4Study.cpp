@@ -121,6 +121,7 @@ struct Lab4Setup {
     MotionLimits limits;  // the shell's defaults, which the scripts keep
     std::string integrator, accuracy;
     std::vector<std::string> names, labels;  // exp1_ngoto ..., and ngoto ... quaternion euler
+    fs::path scripts;                        // where the experiment scripts are
 };
 
 Lab4Setup setUp(const StudyOptions& o) {
@@ -133,7 +134,9 @@ Lab4Setup setUp(const StudyOptions& o) {
                                    : 1e-6,
                     "%.3g"),
                 {},
-                {}};
+                {},
+                o.scripts_dir.empty() ? fs::path(dataDirectory()) / "experiments"
+                                      : fs::path(o.scripts_dir)};
     for (const char* c : kExp1Controllers) s.names.push_back(std::string("exp1_") + c);
     for (const char* c : kExp1Controllers) s.labels.emplace_back(c);
     for (const char* c : kExp2Notations) s.names.push_back(std::string("exp2_") + c);
@@ -143,13 +146,12 @@ Lab4Setup setUp(const StudyOptions& o) {
 
 // Each experiment script in turn; the error of each run ("" when it ran).
 std::vector<std::string> runExperiments(const Lab4Setup& s, std::ostream& progress) {
-    const fs::path scripts = fs::path(dataDirectory()) / "experiments";
     RunOptions opt;
     opt.out_dir = s.dirs.runs.string();
     opt.settings = {"integrator " + s.integrator + " " + s.accuracy};
     std::vector<std::string> errors;
     for (std::size_t k = 0; k < s.names.size(); ++k) {
-        const RunOutcome r = runScript(s.model, (scripts / (s.names[k] + ".osc")).string(), opt);
+        const RunOutcome r = runScript(s.model, (s.scripts / (s.names[k] + ".osc")).string(), opt);
         errors.push_back(r.describe());
         study::progress(progress, k + 1, s.names.size(), s.names[k],
                         r.ok() ? "done" : "FAILED: " + r.describe(), r.wall);

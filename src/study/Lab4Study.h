@@ -50,9 +50,10 @@ double maxAngularDistance(const GatherFile& a, const GatherFile& b);
 
 struct StudyOptions {
     std::string out_dir = "out/lab4";
-    bool quick = false;      ///< integrator accuracy 1e-5 instead of 1e-6
-    std::string integrator;  ///< empty: rkm (see integratorNames())
-    double accuracy = 0;     ///< 0: by quick
+    bool quick = false;       ///< integrator accuracy 1e-5 instead of 1e-6
+    std::string integrator;   ///< empty: rkm (see integratorNames())
+    double accuracy = 0;      ///< 0: by quick
+    std::string scripts_dir;  ///< the experiment scripts (empty: data/experiments)
 };
 
 struct StudyResult {

@@ -22,6 +22,14 @@ void checkPositive(const char* name, double v) {
 
 }  // namespace
 
+std::string durationRuleName(DurationRule r) { return r == DurationRule::Lab ? "lab" : "exact"; }
+
+DurationRule parseDurationRule(const std::string& name) {
+    if (name == "exact") return DurationRule::Exact;
+    if (name == "lab") return DurationRule::Lab;
+    throw std::invalid_argument("unknown duration rule '" + name + "' (expected exact or lab)");
+}
+
 std::string bindingLimitName(BindingLimit b) {
     switch (b) {
         case BindingLimit::LinearVelocity:
@@ -98,7 +106,19 @@ OperationalSpline::OperationalSpline(Representation rep, const OperationalVector
         (rate(m1) < rate(m2)) ? lo = m1 : hi = m2;
     }
     best = std::max(best, rate(0.5 * (lo + hi)));
-    const double T_w = best / limits.wmax;
+    peak_rate_ = best;
+    // The lab's rule: the orientation change as a chord through E⁺ at the start.
+    const double T_w =
+        limits.rule == DurationRule::Exact
+            ? best / limits.wmax
+            : 1.5 * (orientationEplus(rep, th0) * (xf_.tail(k) - th0)).norm() / limits.wmax;
+    // ∫₀¹ |w(s)| ds by Simpson's rule.
+    constexpr int kIntervals = 2000;
+    double integral = angularRate(0.0).norm() + angularRate(1.0).norm();
+    for (int i = 1; i < kIntervals; ++i) {
+        integral += (i % 2 ? 4.0 : 2.0) * angularRate(static_cast<double>(i) / kIntervals).norm();
+    }
+    path_angle_ = integral / (3.0 * kIntervals);
 
     T_ = std::max({T_v, T_a, T_w});
     if (T_ <= 0.0) {

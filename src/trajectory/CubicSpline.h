@@ -15,11 +15,24 @@ namespace osclab {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-/// Cartesian limits: linear speed (m/s), linear acceleration (m/s²), angular speed (rad/s).
+/// How the angular limit turns into a duration (OperationalSpline):
+///  - Exact (the default): T ≥ max over the path of 6τ(1−τ)|w(s(τ))| / wmax, so the planned
+///    |ω| never exceeds wmax;
+///  - Lab: the assignment's T ≥ 1.5·|E⁺(θ₀)(θ_f − θ₀)| / wmax. It takes the orientation change as
+///    a chord at the start; where the path turns more than that (a half-turn by slerp, Euler
+///    angles whose E⁺ changes along the way) the planned |ω| exceeds wmax.
+enum class DurationRule { Exact, Lab };
+std::string durationRuleName(DurationRule r);  ///< "exact", "lab"
+/// "exact" or "lab"; throws std::invalid_argument naming both otherwise.
+DurationRule parseDurationRule(const std::string& name);
+
+/// Cartesian limits: linear speed (m/s), linear acceleration (m/s²), angular speed (rad/s), and
+/// the rule for the angular part of a spline's duration.
 struct MotionLimits {
     double vmax = 0.3;
     double amax = 1.0;
     double wmax = M_PI / 3;
+    DurationRule rule = DurationRule::Exact;
 };
 
 /// Which limit set the duration.
@@ -62,6 +75,11 @@ class OperationalSpline {
     BindingLimit binding() const { return binding_; }
     /// The angle between start and goal orientation (geodesic), rad.
     double rotationAngle() const { return angle_; }
+    /// The angle the orientation turns through along the path, ∫|ω| dt = ∫₀¹|w(s)| ds, rad: the
+    /// geodesic for slerp, more for a path whose axis wanders (Euler angles).
+    double pathAngle() const { return path_angle_; }
+    /// The peak |ω| of the planned path, rad/s (at most wmax under DurationRule::Exact).
+    double peakAngularSpeed() const { return T_ > 0 ? peak_rate_ / T_ : 0.0; }
     const OperationalVector& start() const { return x0_; }
     const OperationalVector& goal() const { return xf_; }
 
@@ -74,7 +92,8 @@ class OperationalSpline {
 
     Representation rep_;
     OperationalVector x0_, xf_;  // xf_ aliased to x0_
-    double t0_ = 0.0, T_ = 0.0, angle_ = 0.0;
+    double t0_ = 0.0, T_ = 0.0, angle_ = 0.0, path_angle_ = 0.0;
+    double peak_rate_ = 0.0;  // max over τ of 6τ(1−τ)|w(s(τ))|: the peak |ω| times T
     BindingLimit binding_ = BindingLimit::None;
     // slerp
     Eigen::Matrix3d R0_, R1_;

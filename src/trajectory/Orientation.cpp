@@ -30,14 +30,15 @@ Matrix3d skew(const Vector3d& v) {
     return S;
 }
 
-double wrapNear(double angle, double reference) {
-    return angle + kTwoPi * std::round((reference - angle) / kTwoPi);
-}
-
 double wrapPi(double angle) {
     const double a = std::remainder(angle, kTwoPi);  // in [−π, π]
     return a <= -M_PI ? a + kTwoPi : a;
 }
+
+// The equivalent angle + 2πk closest to `reference`: the difference from the reference is
+// brought into (−π, π], so an exact half-turn ties to +π whatever the reference's own 2πk (the
+// rule does not depend on how the reference is written: docs/orientation.md, "Ties").
+double wrapNear(double angle, double reference) { return reference + wrapPi(angle - reference); }
 
 // ---- Euler sequences: R = Rot(a1, t1) Rot(a2, t2) Rot(a3, t3), intrinsic ------------------------
 

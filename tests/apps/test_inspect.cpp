@@ -2,6 +2,7 @@
 // numbers; bad input gets one message on stderr, nothing on stdout, and exit code 2.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "support/CaseName.h"
 #include "support/RunCommand.h"
+#include "trajectory/Orientation.h"
 
 namespace {
 
@@ -65,6 +67,38 @@ TEST(Inspect, JsonHasExactlyTheDocumentedKeys) {
     EXPECT_EQ(topLevelKeys(r.out), expected);
     EXPECT_EQ(numbers(r.out, "J").size(), 36u);
     EXPECT_EQ(numbers(r.out, "M").size(), 36u);
+}
+
+// --orientation adds θ, E_o and E⁺_o (the lab's g_E and g_Einverse) at the tip's orientation:
+// θ is the rotation in that representation, and E⁺_o E_o = 1 (3×3) wherever E_o exists; at a
+// singularity of the representation E is null and E⁺_o is still given.
+TEST(Inspect, OrientationGivesThetaEAndEplus) {
+    for (const std::string rep : {"quaternion", "euler-zyz", "euler-zxz", "rpy", "rotvec", "dcm"}) {
+        const Result r = run("inspect --q 0.1 -0.2 0.3 0.4 0.5 0.6 --json --orientation " + rep);
+        ASSERT_EQ(r.code, 0) << rep << ": " << r.err;
+        const osclab::Representation R = osclab::parseRepresentation(rep);
+        const int k = osclab::parameterCount(R);
+        const std::vector<double> theta = numbers(r.out, "theta"), E = numbers(r.out, "E"),
+                                  Ep = numbers(r.out, "Eplus"), rot = numbers(r.out, "rotation");
+        ASSERT_EQ(static_cast<int>(theta.size()), k) << rep;
+        ASSERT_EQ(static_cast<int>(E.size()), 3 * k) << rep;
+        ASSERT_EQ(static_cast<int>(Ep.size()), 3 * k) << rep;
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rm(rot.data());
+        osclab::OrientationParams th(k);
+        for (int i = 0; i < k; ++i) th[i] = theta[static_cast<std::size_t>(i)];
+        EXPECT_LT((osclab::toRotation(R, th) - Rm).norm(), 1e-9) << rep;
+        const Eigen::MatrixXd Em = Eigen::Map<const Eigen::MatrixXd>(E.data(), 3, k).transpose();
+        const Eigen::MatrixXd Epm = Eigen::Map<const Eigen::MatrixXd>(Ep.data(), k, 3).transpose();
+        EXPECT_LT((Epm * Em - Eigen::Matrix3d::Identity()).norm(), 1e-9) << rep;
+    }
+    // Z-Y-Z at its singularity (θ2 = 0: q5 = 0 with q2 = q3 = 0 points z6 along z0).
+    const Result s = run("inspect --q 0 0 0 0 0 0 --orientation euler-zyz --json");
+    ASSERT_EQ(s.code, 0) << s.err;
+    EXPECT_NE(s.out.find("\"E\": null"), std::string::npos) << s.out;
+    EXPECT_EQ(numbers(s.out, "Eplus").size(), 9u);
+    const Result t = run("inspect --q 0 0 0 0 0 0 --orientation euler-zyz");
+    EXPECT_NE(t.out.find("E_o (euler-zyz): none here"), std::string::npos) << t.out;
+    EXPECT_EQ(run("inspect --q 0 0 0 0 0 0 --orientation axis-angle").code, 2);
 }
 
 TEST(Inspect, PublishedPoseInDegrees) {

@@ -2,12 +2,15 @@
 // end at the goal; bad input gets one line on stderr and exit code 2.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "model/ModelFile.h"
+#include "shell/Shell.h"
 #include "support/CaseName.h"
 #include "support/RunCommand.h"
 
@@ -30,6 +33,45 @@ std::vector<std::vector<double>> rows(const std::string& csv, std::string& heade
         out.push_back(row);
     }
     return out;
+}
+
+// `osclab plan` and the shell's `track` plan the same path for the same typed poses, also when
+// an angle is exactly a half-turn from the start's (the aliasing tie, docs/orientation.md): the
+// desired orientations agree at every sampled time. Before the tie rule, experiment 2's Z-Y-Z
+// path turned one way in plan and the other in track (about 178 degrees apart mid-way).
+TEST(Plan, PlanAndTrackAgreeOnTies) {
+    struct Tie {
+        const char* rep;
+        const char* from;
+        const char* to;
+    };
+    for (const Tie& c : {Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".41 -.02 .43 -90 90 -180"},
+                         Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".5 .05 .43 90 90 180"},
+                         Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".5 .05 .43 180 90 0"}}) {
+        const Result r = run(std::string("--orientation ") + c.rep + " --from " + c.from +
+                             " --to " + c.to + " --rate 50");
+        ASSERT_EQ(r.code, 0) << r.err;
+        std::string header;
+        const auto planned = rows(r.out, header);
+        ASSERT_GT(planned.size(), 10u);
+
+        std::ostringstream sink;
+        osclab::Shell shell(osclab::loadModelFile(osclab::defaultModelPath()), sink);
+        shell.execute(std::string("orientation ") + c.rep);
+        shell.execute("setq 0 0 0 0 90 0");
+        shell.execute(std::string("setx ") + c.from);
+        shell.execute(std::string("track ") + c.to);
+        const osclab::Simulation& sim = shell.simulation();
+        const osclab::Representation rep = sim.parameters().representation;
+        double worst = 0;
+        for (const auto& row : planned) {
+            const osclab::DesiredState d = sim.controller().desired(sim.time() + row[0]);
+            const Eigen::Quaterniond q_track(osclab::toRotation(rep, d.x.tail(3)));
+            const Eigen::Quaterniond q_plan(row[4], row[5], row[6], row[7]);
+            worst = std::max(worst, q_track.angularDistance(q_plan));
+        }
+        EXPECT_LT(worst, 1e-6) << c.rep << " " << c.from << " -> " << c.to;
+    }
 }
 
 TEST(Plan, ExperimentOneQuaternion) {

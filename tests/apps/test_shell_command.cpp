@@ -107,5 +107,21 @@ TEST(ShellCommand, ABadLineOnStandardInputNamesItsLineAndExitsTwo) {
     EXPECT_EQ(k.out, "0 0 0 0 0 0\n0 0 0 0 0 0\n");
 }
 
+// Every program answers --help with its usage on stdout and exit code 0.
+TEST(Programs, EveryProgramAnswersHelp) {
+    for (const std::string sub : {"", "inspect", "plan", "shell", "run"}) {
+        const CommandResult r = runOsclab(sub + (sub.empty() ? "" : " ") + "--help");
+        EXPECT_EQ(r.code, 0) << sub << ": " << r.err;
+        EXPECT_EQ(r.out.rfind("usage: osclab", 0), 0u) << sub << ": " << r.out;
+        EXPECT_EQ(r.err, "") << sub;
+    }
+    for (const std::string program : {"study_lab4", "study_integrators", "study_singularity"}) {
+        const CommandResult r = runProgram(std::string(OSCLAB_APPS_DIR) + "/" + program, "--help");
+        EXPECT_EQ(r.code, 0) << program << ": " << r.err;
+        EXPECT_EQ(r.out.rfind("usage: " + program, 0), 0u) << program << ": " << r.out;
+        EXPECT_EQ(r.err, "") << program;
+    }
+}
+
 }  // namespace
 }  // namespace osclab::testing

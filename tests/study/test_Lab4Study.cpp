@@ -182,5 +182,37 @@ TEST(Lab4Study, AFailedRunIsReportedAndTheOthersComplete) {
     EXPECT_NE(md.str().find("The quaternion run interpolates by slerp"), std::string::npos);
 }
 
+// --scripts runs edited copies of the experiment scripts: here goto's copy lowers vmax to 0.15 m/s
+// and every run waits 4 s; the study's goto peaks at the edited limit, not the default 0.3.
+TEST(Lab4Study, RunsStudentsEditedScripts) {
+    const fs::path dir =
+        fs::path(::testing::TempDir()) / ("lab4_scripts_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir / "scripts");
+    for (const auto& entry : fs::directory_iterator(fs::path(dataDirectory()) / "experiments")) {
+        if (entry.path().extension() != ".osc") continue;
+        std::ifstream in(entry.path());
+        std::ofstream out(dir / "scripts" / entry.path().filename());
+        if (entry.path().filename() == "exp1_goto.osc") out << "vmax 0.15\n";
+        for (std::string line; std::getline(in, line);)
+            out << (line.rfind("wait 20", 0) == 0 ? "wait 4" : line) << "\n";
+    }
+    StudyOptions o;
+    o.out_dir = (dir / "out").string();
+    o.quick = true;
+    o.scripts_dir = (dir / "scripts").string();
+    std::ostringstream progress;
+    const StudyResult r = runLab4Study(o, progress);
+    for (const Exp1Metrics& m : r.exp1) {
+        ASSERT_TRUE(m.ok) << m.controller << ": " << m.error;
+        if (m.controller == "goto") {
+            EXPECT_NEAR(m.peak_v, 0.15, 0.005);
+        }
+        if (m.controller == "track") {
+            EXPECT_NEAR(m.peak_v, 0.3, 0.01);  // unedited
+        }
+    }
+}
+
 }  // namespace
 }  // namespace osclab

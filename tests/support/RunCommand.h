@@ -23,7 +23,16 @@ struct CommandResult {
 
 /// Runs `osclab ARGS` with `input` on its stdin (empty: stdin closed) and collects its output. One
 /// stderr and stdin file per process: ctest runs tests in parallel.
+inline CommandResult runProgram(const std::string& program, const std::string& args,
+                                const std::string& input = "");
+
 inline CommandResult runOsclab(const std::string& args, const std::string& input = "") {
+    return runProgram(OSCLAB_BINARY, args, input);
+}
+
+/// The same for any program (a path).
+inline CommandResult runProgram(const std::string& program, const std::string& args,
+                                const std::string& input) {
     const std::string base = ::testing::TempDir() + "osclab_" + std::to_string(getpid());
     const std::string err_file = base + "_err.txt", in_file = base + "_in.txt";
     std::string stdin_from = "/dev/null";
@@ -31,8 +40,7 @@ inline CommandResult runOsclab(const std::string& args, const std::string& input
         std::ofstream(in_file) << input;
         stdin_from = in_file;
     }
-    const std::string cmd =
-        std::string(OSCLAB_BINARY) + " " + args + " 2>" + err_file + " <" + stdin_from;
+    const std::string cmd = program + " " + args + " 2>" + err_file + " <" + stdin_from;
     CommandResult r{};
     FILE* p = popen(cmd.c_str(), "r");
     std::array<char, 4096> buf{};

@@ -204,6 +204,52 @@ TEST(OperationalSpline, ZeroMoveAndBadInput) {
                  std::invalid_argument);
 }
 
+// The two duration rules on a half-turn by slerp (experiment 2's quaternions): the exact rule
+// keeps the planned |ω| at wmax; the assignment's chord rule, 1.5|E⁺(q₀)(q_f − q₀)|/wmax, takes
+// the chord 2 rad for the π-rad arc, so its duration is 2/π as long and its |ω| peaks π/2 times
+// over wmax. Both planned peaks are checked against the sampled path.
+TEST(OperationalSpline, DurationRulesOnAHalfTurn) {
+    OperationalVector x0(7), xf(7);
+    x0 << .58, .1501, .43, std::sqrt(0.5), 0, std::sqrt(0.5), 0;
+    xf << .41, -.02, .43, 0, -std::sqrt(0.5), 0, std::sqrt(0.5);  // q_f · q_0 = 0
+    MotionLimits exact, lab;
+    lab.rule = DurationRule::Lab;
+    const OperationalSpline se(Representation::Quaternion, x0, xf, exact);
+    const OperationalSpline sl(Representation::Quaternion, x0, xf, lab);
+    EXPECT_NEAR(se.rotationAngle(), M_PI, 1e-9);
+    EXPECT_NEAR(se.pathAngle(), M_PI, 1e-6);  // slerp travels the geodesic
+    EXPECT_NEAR(se.duration(), 1.5 * M_PI / exact.wmax, 1e-6);
+    EXPECT_NEAR(sl.duration(), 1.5 * 2.0 / lab.wmax, 1e-9);
+    EXPECT_NEAR(se.peakAngularSpeed(), exact.wmax, 1e-6);
+    EXPECT_NEAR(sl.peakAngularSpeed(), M_PI / 2 * lab.wmax, 1e-6);
+    for (const OperationalSpline* s : {&se, &sl}) {
+        double peak = 0;
+        for (int i = 0; i <= 1000; ++i)
+            peak = std::max(peak, s->evaluate(s->duration() * i / 1000.0).twist.tail<3>().norm());
+        EXPECT_NEAR(peak, s->peakAngularSpeed(), 1e-5);
+    }
+    EXPECT_EQ(parseDurationRule("lab"), DurationRule::Lab);
+    EXPECT_THROW(parseDurationRule("chord"), std::invalid_argument);
+}
+
+// Experiment 2 in Z-Y-Z: the interpolated angles turn through more than the geodesic; the path
+// angle is ∫|ω| dt of the sampled path.
+TEST(OperationalSpline, PathAngleOfTheEulerPathIsItsIntegratedAngularSpeed) {
+    OperationalVector x0(6), xf(6);
+    x0 << .58, .1501, .43, 0, M_PI / 2, 0;
+    xf << .41, -.02, .43, -M_PI / 2, M_PI / 2, -M_PI;
+    const OperationalSpline s(Representation::EulerZYZ, x0, xf, MotionLimits{});
+    double integral = 0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+        const double t = s.duration() * (i + 0.5) / n;
+        integral += s.evaluate(t).twist.tail<3>().norm() * s.duration() / n;
+    }
+    EXPECT_NEAR(s.pathAngle(), integral, 1e-6);
+    EXPECT_GT(s.pathAngle(), s.rotationAngle() + 0.3);  // 201° against the 180° geodesic
+    EXPECT_NEAR(s.rotationAngle(), M_PI, 1e-9);
+}
+
 TEST(JointSpline, LimitsEndpointsAndBinding) {
     Eigen::VectorXd q0(3), qf(3), dqmax(3), ddqmax(3);
     q0 << 0, 1, -1;
