@@ -113,6 +113,53 @@ double maxAngularDistance(const GatherFile& a, const GatherFile& b) {
 
 namespace {
 
+Eigen::Quaterniond toQuaternion(const Vector4d& q) {
+    return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+}
+
+}  // namespace
+
+HalfTurn analyzeHalfTurn(const GatherFile& quaternion, const GatherFile& euler,
+                         const MotionLimits& limits, const std::string& derived) {
+    HalfTurn h;
+    const std::size_t n = std::min(quaternion.size(), euler.size());
+    if (n < 2) throw std::runtime_error(quaternion.path() + ": too few rows");
+    const Eigen::Quaterniond q0 = toQuaternion(quaternion[0].quat_d);
+    const Eigen::Quaterniond qf = toQuaternion(quaternion.rows().back().quat_d);
+    h.q_dot = q0.coeffs().dot(qf.coeffs());
+    h.tie = std::abs(h.q_dot) < 1e-9;
+    std::ofstream f;
+    if (!derived.empty()) {
+        f.open(derived);
+        f << "t,to_taken,to_other\n";
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        // The taken slerp at this time, and its mirror: the same angle about the opposite axis.
+        const Eigen::Quaterniond taken = toQuaternion(quaternion[i].quat_d);
+        const Eigen::AngleAxisd rel(q0.conjugate() * taken);
+        const Eigen::Quaterniond other =
+            q0 * Eigen::Quaterniond(Eigen::AngleAxisd(-rel.angle(), rel.axis()));
+        const Eigen::Quaterniond tip = toQuaternion(euler[i].quat);
+        const double a = tip.angularDistance(taken), b = tip.angularDistance(other);
+        h.to_taken = std::max(h.to_taken, a);
+        h.to_other = std::max(h.to_other, b);
+        if (f)
+            f << euler[i].t - euler[0].t << "," << a * 180 / M_PI << "," << b * 180 / M_PI << "\n";
+    }
+    // The assignment's rule on the same poses.
+    OperationalVector x0(7), xf(7);
+    x0 << quaternion[0].p_d, quaternion[0].quat_d;
+    xf << quaternion.rows().back().p_d, quaternion.rows().back().quat_d;
+    MotionLimits lab = limits;
+    lab.rule = DurationRule::Lab;
+    const OperationalSpline s(Representation::Quaternion, x0, xf, lab);
+    h.lab_duration = s.duration();
+    h.lab_peak_w = s.peakAngularSpeed();
+    return h;
+}
+
+namespace {
+
 // ---- run --------------------------------------------------------------------------------------
 
 struct Lab4Setup {
@@ -201,9 +248,11 @@ void analyse(const Lab4Setup& s, const std::vector<std::string>& errors, StudyRe
         if (!is1) result.exp2.push_back(m2);
     }
     if (result.exp2.size() == 2 && result.exp2[0].ok && result.exp2[1].ok) {
-        result.exp2_max_distance =
-            maxAngularDistance(GatherFile((s.dirs.runs / "exp2_quaternion.csv").string()),
-                               GatherFile((s.dirs.runs / "exp2_euler.csv").string()));
+        const GatherFile q((s.dirs.runs / "exp2_quaternion.csv").string());
+        const GatherFile e((s.dirs.runs / "exp2_euler.csv").string());
+        result.exp2_max_distance = maxAngularDistance(q, e);
+        result.half_turn =
+            analyzeHalfTurn(q, e, s.limits, (s.dirs.plots / "half_turn.derived.csv").string());
     }
 }
 
@@ -231,30 +280,39 @@ std::vector<std::string> succeeded(const std::vector<Metrics>& runs) {
     return ok;
 }
 
+// The time axis of experiment 1's figures: until every controller has reached B, and a second.
+double timeAxis(const std::vector<Exp1Metrics>& runs) {
+    double t = 0;
+    for (const Exp1Metrics& m : runs)
+        if (m.ok && !std::isnan(m.time_to_reach)) t = std::max(t, m.time_to_reach);
+    return t > 0 ? std::ceil(t) + 1 : 20;
+}
+
 void plotExperiment1(Plotter& p, const fs::path& plots, const std::vector<std::string>& ok,
-                     const MotionLimits& limits) {
+                     const MotionLimits& limits, double t_max) {
     if (ok.empty()) return;
+    const std::string time = "set xlabel 't (s)'\nset xrange [0:" + fmt(t_max) + "]\n";
     p.plot("exp1_path_xz",
            "set title 'Experiment 1: tip path in the (x, z) plane'\nset xlabel 'x (m)'\n"
            "set ylabel 'z (m)'\nset size ratio -1\nplot " +
                series(plots, ok, "5:7") +
                ", '-' with lines dt 2 lw 2 lc rgb 'black' title 'straight line "
                "A-B'\n0.4,0.7\n0.9,-0.1\ne");
-    p.plot("exp1_speed",
-           "set title 'Experiment 1: linear speed'\nset xlabel 't (s)'\nset xrange [0:10]\n"
-           "set ylabel '|v| (m/s)'\nplot " +
-               series(plots, ok, "1:2") + ", " + fmt(limits.vmax) +
-               " with lines dt 2 lw 2 lc rgb 'red' title 'vmax'");
+    p.plot("exp1_speed", "set title 'Experiment 1: linear speed'\n" + time +
+                             "set ylabel '|v| (m/s)'\nplot " + series(plots, ok, "1:2") + ", " +
+                             fmt(limits.vmax) + " with lines dt 2 lw 2 lc rgb 'red' title 'vmax'");
+    // Two panels: the whole range (the spikes where a controller switches on), and up to 3 amax.
+    const std::string accel = series(plots, ok, "1:3") + ", " + fmt(limits.amax) +
+                              " with lines dt 2 lw 2 lc rgb 'red' title 'amax'\n";
     p.plot("exp1_accel",
-           "set title 'Experiment 1: linear acceleration'\nset xlabel 't (s)'\nset xrange [0:10]\n"
-           "set ylabel '|a| (m/s^2)'\nset yrange [0:" +
-               fmt(3 * limits.amax) + "]\nplot " + series(plots, ok, "1:3") + ", " +
-               fmt(limits.amax) + " with lines dt 2 lw 2 lc rgb 'red' title 'amax'");
-    p.plot("exp1_omega",
-           "set title 'Experiment 1: angular speed'\nset xlabel 't (s)'\nset xrange [0:10]\n"
-           "set ylabel '|{/Symbol w}| (rad/s)'\nplot " +
-               series(plots, ok, "1:4") + ", " + fmt(limits.wmax) +
-               " with lines dt 2 lw 2 lc rgb 'red' title 'wmax'");
+           "set multiplot layout 2,1 title 'Experiment 1: linear acceleration'\n" + time +
+               "set ylabel '|a| (m/s^2)'\nset title 'all of it'\nset key off\nplot " + accel +
+               "set title 'detail up to 3 amax'\nset yrange [0:" + fmt(3 * limits.amax) +
+               "]\nset key outside below center horizontal\nplot " + accel + "unset multiplot",
+           900, 900);
+    p.plot("exp1_omega", "set title 'Experiment 1: angular speed'\n" + time +
+                             "set ylabel '|ω| (rad/s)'\nplot " + series(plots, ok, "1:4") + ", " +
+                             fmt(limits.wmax) + " with lines dt 2 lw 2 lc rgb 'red' title 'wmax'");
 }
 
 void plotExperiment2(Plotter& p, const fs::path& plots, const std::vector<std::string>& ok) {
@@ -266,13 +324,13 @@ void plotExperiment2(Plotter& p, const fs::path& plots, const std::vector<std::s
         for (int c = 0; c < 3; ++c) {
             comps += (comps.empty() ? "" : ", ") + std::string("'") + f +
                      "' every ::1 using 1:" + std::to_string(12 + c) + " with lines lw 2 dt " +
-                     dash + " lc " + std::to_string(c + 1) + " title '" + n + " {/Symbol w}_" +
-                     "xyz"[c] + "'";
+                     dash + " lc " + std::to_string(c + 1) + " title '" + n + " ω_" + "xyz"[c] +
+                     "'";
         }
     }
     p.plot("exp2_omega",
            "set title 'Experiment 2: angular velocity components'\n"
-           "set xlabel 't (s)'\nset ylabel '{/Symbol w} (rad/s)'\nplot " +
+           "set xlabel 't (s)'\nset ylabel 'ω (rad/s)'\nplot " +
                comps);
     p.plot("exp2_angle",
            "set title 'Experiment 2: rotation angle from the start pose'\n"
@@ -285,6 +343,16 @@ void plotExperiment2(Plotter& p, const fs::path& plots, const std::vector<std::s
            "set parametric\nset urange [0:2*pi]\nset vrange [-pi/2:pi/2]\nset isosamples 13,13\n"
            "splot cos(u)*cos(v),sin(u)*cos(v),sin(v) with lines lc rgb '#dddddd' notitle, " +
                series(plots, ok, "9:10:11"));
+    if (std::find(ok.begin(), ok.end(), "euler") != ok.end() &&
+        std::find(ok.begin(), ok.end(), "quaternion") != ok.end()) {
+        const std::string f = (plots / "half_turn.derived.csv").string();
+        p.plot("exp2_geodesics",
+               "set title 'Experiment 2: the Euler run against the two 180-degree geodesics'\n"
+               "set xlabel 't (s)'\nset ylabel 'angle from the geodesic (deg)'\nplot '" +
+                   f + "' every ::1 using 1:2 with lines lw 2 title 'to the slerp taken', '" + f +
+                   "' every ::1 using 1:3 with lines lw 2 dt 2 title 'to the other geodesic "
+                   "(opposite axis)'");
+    }
     p.plot("exp2_path",
            "set title 'Experiment 2: tip position path (x, y)'\nset xlabel 'x (m)'\n"
            "set ylabel 'y (m)'\nset size ratio -1\nplot " +
@@ -376,9 +444,22 @@ std::string findings2(const StudyResult& result) {
         return "Not every run of experiment 2 completed; see the table for the failures.";
     }
     const Exp2Metrics &q = result.exp2[0], &e = result.exp2[1];
+    const HalfTurn& h = result.half_turn;
     std::ostringstream f;
     f << "Both runs go from the same start pose to the same goal, " << fmt(q.geodesic * 180 / M_PI)
-      << " deg apart. The quaternion run interpolates by slerp: its desired trajectory turns "
+      << " deg apart. ";
+    if (h.tie) {
+        f << "The goal is exactly a half-turn from the start (q_f·q_0 = " << fmt(h.q_dot, "%.2g")
+          << "): two geodesics of 180 deg, about opposite axes, are equally short, and which one "
+             "a slerp takes is a tie. osclab's rule keeps the goal quaternion's sign as typed "
+             "(docs/orientation.md, Ties); the other sign gives the other geodesic. The Euler "
+             "run is up to "
+          << fmt(h.to_taken * 180 / M_PI) << " deg from the slerp taken and up to "
+          << fmt(h.to_other * 180 / M_PI)
+          << " deg from the other geodesic at equal times (figure exp2_geodesics), so any "
+             "statement of how far the Euler path is from \"the\" geodesic depends on the tie. ";
+    }
+    f << "The quaternion run interpolates by slerp: its desired trajectory turns "
          "about one fixed axis and travels "
       << fmt(q.angle_desired * 180 / M_PI) << " deg, the geodesic angle, and the tip follows "
       << "it (" << fmt(q.angle_travelled * 180 / M_PI) << " deg). The Euler-angle run "
@@ -390,8 +471,13 @@ std::string findings2(const StudyResult& result) {
       << fmt(result.exp2_max_distance * 180 / M_PI) << " deg. Durations: " << fmt(q.duration)
       << " s and " << fmt(e.duration) << " s; peak angular speeds " << fmt(q.peak_w) << " and "
       << fmt(e.peak_w)
-      << " rad/s. y0 = 0.1501 m, the kit model's y at q = (0, 0, 0, 0, 90°, 0), "
-         "as the assignment advises (its 0.135 belongs to another arm model).";
+      << " rad/s. The assignment's duration rule, t_f ≥ 1.5·|E⁺(θ_0)(θ_f − θ_0)|/ω_max, takes "
+         "the quaternion change as a chord: for this half-turn it gives "
+      << fmt(h.lab_duration) << " s instead of " << fmt(q.duration) << " s, and its slerp would "
+      << "peak at " << fmt(h.lab_peak_w) << " rad/s, " << pct(h.lab_peak_w / q.peak_w - 1)
+      << " over ω_max (osclab's default rule bounds the path's peak |ω|; `spline lab` in the "
+         "shell chooses the assignment's). y0 = 0.1501 m is the kit model's y at q = (0, 0, 0, "
+         "0, 90°, 0) (`osclab inspect --deg --q 0 0 0 0 90 0`).";
     return f.str();
 }
 
@@ -412,7 +498,7 @@ void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, StudyResult& 
     report.heading("Experiment 2: the same motion in two notations");
     report.paragraph(findings2(result));
     report.figures(s.dirs.plots, "plots",
-                   {"exp2_omega", "exp2_angle", "exp2_approach", "exp2_path"});
+                   {"exp2_omega", "exp2_angle", "exp2_geodesics", "exp2_approach", "exp2_path"});
     report.table(t2);
     report.write(s.dirs.out);
     result.report_md = (s.dirs.out / "report.md").string();
@@ -428,7 +514,7 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     analyse(s, errors, result);
 
     Plotter p(s.dirs.plots);
-    plotExperiment1(p, s.dirs.plots, succeeded(result.exp1), s.limits);
+    plotExperiment1(p, s.dirs.plots, succeeded(result.exp1), s.limits, timeAxis(result.exp1));
     plotExperiment2(p, s.dirs.plots, succeeded(result.exp2));
     result.plots = p.written();
 

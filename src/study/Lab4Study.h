@@ -48,6 +48,24 @@ Exp2Metrics analyzeExperiment2(const GatherFile& g);
 /// The largest angle between the two runs' tip orientations at equal times, rad.
 double maxAngularDistance(const GatherFile& a, const GatherFile& b);
 
+/// Experiment 2's half-turn: the two geodesics from the start to the goal orientation when they
+/// are a half-turn apart (q_f·q_0 = 0: two 180° rotations about opposite axes, equally short),
+/// against the Euler run.
+struct HalfTurn {
+    bool tie = false;         ///< |q_f·q_0| < 1e-9: the slerp's direction is a tie
+    double q_dot = 0;         ///< q_f·q_0 of the quaternion run's desired path
+    double to_taken = 0;      ///< rad: largest angle, at equal times, Euler tip to the slerp taken
+    double to_other = 0;      ///< rad: the same to the geodesic about the opposite axis
+    double lab_duration = 0;  ///< s: the assignment's duration rule for the quaternion run
+    double lab_peak_w = 0;    ///< rad/s: the |ω| that duration plans
+};
+
+/// From the quaternion run (its desired slerp path, whose mirror about the opposite axis is the
+/// other geodesic) and the Euler run (its tip), with the limits for the lab rule's figures. Also
+/// writes t, the angle to the taken and to the other geodesic (deg) to `derived` when given.
+HalfTurn analyzeHalfTurn(const GatherFile& quaternion, const GatherFile& euler,
+                         const MotionLimits& limits, const std::string& derived = "");
+
 struct StudyOptions {
     std::string out_dir = "out/lab4";
     bool quick = false;       ///< integrator accuracy 1e-5 instead of 1e-6
@@ -60,6 +78,7 @@ struct StudyResult {
     std::vector<Exp1Metrics> exp1;
     std::vector<Exp2Metrics> exp2;
     double exp2_max_distance = 0;
+    HalfTurn half_turn;
     std::vector<std::string> plots;  ///< PNG and SVG files written
     std::string report_md, report_html;
 };

@@ -33,7 +33,8 @@ void Plotter::plot(const std::string& name, const std::string& body, int width, 
                       : "set terminal svg" + size +
                             " enhanced font 'DejaVu Sans,11' background '#ffffff'\n")
               << "set output '" << out.string() << "'\n"
-              << "set datafile separator ','\nset grid\nset key outside right top\n"
+              << "set encoding utf8\n"
+              << "set datafile separator ','\nset grid\nset key outside below center horizontal\n"
               << body << "\nunset output\n";
         }
         // gnuplot's own output (warnings such as an empty range) goes to a log, shown only
@@ -113,14 +114,44 @@ Report::Report(std::string title) {
         title + "</h1>";
 }
 
+std::string inlineHtml(const std::string& md) {
+    std::string out;
+    bool code = false, bold = false, em = false;
+    for (std::size_t i = 0; i < md.size(); ++i) {
+        const char c = md[i];
+        if (c == '`') {
+            out += code ? "</code>" : "<code>";
+            code = !code;
+        } else if (code) {
+            out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+        } else if (c == '*' && i + 1 < md.size() && md[i + 1] == '*') {
+            out += bold ? "</b>" : "<b>";
+            bold = !bold;
+            ++i;
+        } else if (c == '*') {
+            out += em ? "</i>" : "<i>";
+            em = !em;
+        } else if (c == '<') {
+            out += "&lt;";
+        } else if (c == '>') {
+            out += "&gt;";
+        } else if (c == '&') {
+            out += "&amp;";
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
 void Report::heading(const std::string& text) {
     md_ += "## " + text + "\n\n";
-    html_ += "<h2>" + text + "</h2>";
+    html_ += "<h2>" + inlineHtml(text) + "</h2>";
 }
 
 void Report::paragraph(const std::string& text) {
     md_ += text + "\n\n";
-    html_ += "<p>" + text + "</p>";
+    html_ += "<p>" + inlineHtml(text) + "</p>";
 }
 
 void Report::figures(const fs::path& plots_dir, const std::string& relative_dir,

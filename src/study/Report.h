@@ -37,6 +37,10 @@ struct Table {
     std::string html() const;
 };
 
+/// The HTML of one line of the reports' Markdown: `code`, **bold** and *italics*; <, > and &
+/// escaped.
+std::string inlineHtml(const std::string& markdown);
+
 /// Throws std::runtime_error when the file cannot be written.
 void writeFile(const std::filesystem::path& path, const std::string& text);
 std::string readFile(const std::filesystem::path& path);

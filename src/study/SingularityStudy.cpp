@@ -214,19 +214,19 @@ void plotRuns(const fs::path& plots, SingularityStudyResult& result) {
                             double offset = 0) {
                 return panel(plots, name, ok, title, ylabel, col, logy, offset);
             };
-            const std::string body =
-                "set multiplot layout 4,2 title '" + std::string(motionTitle(motion)) + ", " +
-                controller + "'\nset key inside right top font ',8'\nset xlabel 't (s)'\n" +
-                pane("smallest singular value of J", "{/Symbol s}_{min}(J)", 2, true) +
-                pane("condition number of {/Symbol L}", "cond({/Symbol L})", 3, true) +
-                pane("torque norm", "||{/Symbol G}|| (N m)", 4, false) +
-                pane("fastest joint", "max |dq_i/dt| (rad/s)", 5, false) +
-                pane("actuator power", "{/Symbol G}.dq/dt (W)", 6, false) +
-                pane("actuator work", "W (J)", 7, false) +
-                pane("tracking error", "||p - p_d|| (m)", 8, true) +
-                pane("fallback or damping active (offset per policy)", "active (0/1)", 9, false,
-                     1.2) +
-                "unset multiplot";
+            const std::string body = "set multiplot layout 4,2 title '" +
+                                     std::string(motionTitle(motion)) + ", " + controller +
+                                     "'\nset key inside right top font ',8'\nset xlabel 't (s)'\n" +
+                                     pane("smallest singular value of J", "σ_{min}(J)", 2, true) +
+                                     pane("condition number of Λ", "cond(Λ)", 3, true) +
+                                     pane("torque norm", "||Γ|| (N m)", 4, false) +
+                                     pane("fastest joint", "max |dq_i/dt| (rad/s)", 5, false) +
+                                     pane("actuator power", "Γ.dq/dt (W)", 6, false) +
+                                     pane("actuator work", "W (J)", 7, false) +
+                                     pane("tracking error", "||p - p_d|| (m)", 8, true) +
+                                     pane("fallback or damping active (offset per policy)",
+                                          "active (0/1)", 9, false, 1.2) +
+                                     "unset multiplot";
             p.plot(name, body, 1100, 1400);
         }
     }

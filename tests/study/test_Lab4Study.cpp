@@ -10,6 +10,7 @@
 
 #include "model/ModelFile.h"
 #include "study/Lab4Study.h"
+#include "study/Report.h"
 
 namespace osclab {
 namespace {
@@ -114,7 +115,7 @@ TEST(Lab4Study, TableNumbersRecomputedFromTheCsvMatch) {
 }
 
 TEST(Lab4Study, PlotsAreValidAndReportsComplete) {
-    EXPECT_EQ(study().plots.size(), 16u);  // 8 figures × PNG and SVG
+    EXPECT_EQ(study().plots.size(), 18u);  // 9 figures × PNG and SVG
     for (const std::string& p : study().plots) {
         ASSERT_TRUE(fs::exists(p)) << p;
         EXPECT_GT(fs::file_size(p), 5000u) << p;
@@ -139,8 +140,13 @@ TEST(Lab4Study, PlotsAreValidAndReportsComplete) {
     for (std::size_t at = html.find("<svg"); at != std::string::npos;
          at = html.find("<svg", at + 1))
         ++svgs;
-    EXPECT_EQ(svgs, 8u);
+    EXPECT_EQ(svgs, 9u);
     EXPECT_NE(html.find("<table>"), std::string::npos);
+    // Markdown marks become HTML, and labels are Unicode (browsers do not map Symbol-font "w").
+    EXPECT_EQ(html.find('`'), std::string::npos);
+    EXPECT_NE(html.find("<code>"), std::string::npos);
+    EXPECT_EQ(html.find("font-family=\"Symbol\""), std::string::npos);
+    EXPECT_NE(html.find("ω"), std::string::npos);
     std::stringstream md;
     md << std::ifstream(study().report_md).rdbuf();
     EXPECT_NE(md.str().find("## Experiment 2"), std::string::npos);
@@ -180,6 +186,22 @@ TEST(Lab4Study, AFailedRunIsReportedAndTheOthersComplete) {
     EXPECT_NE(table.str().find("FAILED"), std::string::npos);
     EXPECT_NE(md.str().find("Not every run of experiment 1 completed"), std::string::npos);
     EXPECT_NE(md.str().find("The quaternion run interpolates by slerp"), std::string::npos);
+}
+
+// Experiment 2's half-turn: a tie between two 180° geodesics, reported as such. The Euler path
+// comes close to one of them and not to the other; which one the slerp took is the tie rule's
+// choice. The assignment's duration rule on the same poses: the chord, 2/π of the time.
+TEST(Lab4Study, TheHalfTurnIsReportedAsATieWithBothGeodesics) {
+    const HalfTurn& h = study().half_turn;
+    EXPECT_TRUE(h.tie) << h.q_dot;
+    EXPECT_NEAR(std::max(h.to_taken, h.to_other), M_PI, 0.05);  // opposite ways round mid-path
+    EXPECT_LT(std::min(h.to_taken, h.to_other), 1.0);           // close to the other: ~48°
+    EXPECT_NEAR(h.lab_duration, 1.5 * 2.0 / MotionLimits{}.wmax, 1e-6);
+    EXPECT_NEAR(h.lab_peak_w, M_PI / 2 * MotionLimits{}.wmax, 1e-4);
+    const std::string report = report::readFile(outDir() / "report.md");
+    EXPECT_NE(report.find("is a tie"), std::string::npos);
+    EXPECT_NE(report.find("exp2_geodesics"), std::string::npos);
+    EXPECT_EQ(report.find("belongs to another arm model"), std::string::npos);
 }
 
 // --scripts runs edited copies of the experiment scripts: here goto's copy lowers vmax to 0.15 m/s
