@@ -45,8 +45,9 @@ Exp1Metrics analyzeExperiment1(const GatherFile& g, const MotionLimits& limits, 
     const double dt = (g[n - 1].t - g[0].t) / static_cast<double>(n - 1);
     const Vector3d a = g[0].p;
     const Vector3d ab = (p_B - a).normalized();
-    double se = 0;
+    double se = 0, sb = 0;
     std::size_t reached = n;  // first row from which it stays within tolerance
+    m.peak_joint_torque.assign(static_cast<std::size_t>(g[0].tau.size()), 0.0);
     for (std::size_t i = 0; i < n; ++i) {
         const GatherRow& r = g[i];
         const double v = study::velocity(r).norm(), acc = r.accel.norm(),
@@ -59,12 +60,19 @@ Exp1Metrics analyzeExperiment1(const GatherFile& g, const MotionLimits& limits, 
         m.over_w += w > limits.wmax * 1.001;
         const Vector3d d = r.p - a;
         m.max_line_distance = std::max(m.max_line_distance, (d - d.dot(ab) * ab).norm());
-        const double e = (r.p - r.p_d).norm();
+        const double e = (r.p - r.p_d).norm(), eb = (r.p - p_B).norm();
         se += e * e;
+        sb += eb * eb;
         m.peak_error = std::max(m.peak_error, e);
-        for (Eigen::Index j = 0; j < r.tau.size(); ++j)
-            m.peak_torque = std::max(m.peak_torque, std::abs(r.tau[j]));
-        m.energy += std::abs(study::power(r)) * dt;
+        m.tracks = m.tracks || study::desiredVelocity(r).norm() > 0;
+        for (Eigen::Index j = 0; j < r.tau.size(); ++j) {
+            double& peak = m.peak_joint_torque[static_cast<std::size_t>(j)];
+            peak = std::max(peak, std::abs(r.tau[j]));
+            m.peak_torque = std::max(m.peak_torque, peak);
+        }
+        const double power = study::power(r);
+        (power > 0 ? m.positive_work : m.negative_work) += power * dt;
+        m.energy_residual = std::max(m.energy_residual, std::abs(r.ebal));
         const bool within = (r.p - p_B).norm() < 1e-3 && angleBetween(r.quat, q_B) < 0.01;
         if (!within) {
             reached = n;
@@ -76,6 +84,9 @@ Exp1Metrics analyzeExperiment1(const GatherFile& g, const MotionLimits& limits, 
     m.over_a /= static_cast<double>(n);
     m.over_w /= static_cast<double>(n);
     m.rms_error = std::sqrt(se / static_cast<double>(n));
+    m.rms_distance_to_B = std::sqrt(sb / static_cast<double>(n));
+    m.net_work = g[n - 1].work - g[0].work;
+    m.friction_work = g[n - 1].fwork - g[0].fwork;
     m.final_position_error = (g[n - 1].p - p_B).norm();
     m.final_orientation_error = angleBetween(g[n - 1].quat, q_B);
     m.time_to_reach = reached < n ? g[reached].t - g[0].t : kNotReached;
@@ -169,25 +180,28 @@ struct Lab4Setup {
     std::string integrator, accuracy;
     std::vector<std::string> names, labels;  // exp1_ngoto ..., and ngoto ... quaternion euler
     fs::path scripts;                        // where the experiment scripts are
+    std::vector<double> torque_limits;       // N m, per joint
 };
 
 Lab4Setup setUp(const StudyOptions& o) {
-    Lab4Setup s{study::Dirs(o.out_dir),
-                loadModelFile(defaultModelPath()),
-                MotionLimits{},
-                o.integrator.empty() ? "rkm" : o.integrator,
-                fmt(o.accuracy > 0 ? o.accuracy
-                    : o.quick      ? 1e-5
-                                   : 1e-6,
-                    "%.3g"),
-                {},
-                {},
-                o.scripts_dir.empty() ? fs::path(dataDirectory()) / "experiments"
-                                      : fs::path(o.scripts_dir)};
+    Lab4Setup s{
+        study::Dirs(o.out_dir),
+        loadModelFile(defaultModelPath()),
+        MotionLimits{},
+        o.integrator.empty() ? "rkm" : o.integrator,
+        fmt(o.accuracy > 0 ? o.accuracy
+            : o.quick      ? 1e-5
+                           : 1e-6,
+            "%.3g"),
+        {},
+        {},
+        o.scripts_dir.empty() ? fs::path(dataDirectory()) / "experiments" : fs::path(o.scripts_dir),
+        {}};
     for (const char* c : kExp1Controllers) s.names.push_back(std::string("exp1_") + c);
     for (const char* c : kExp1Controllers) s.labels.emplace_back(c);
     for (const char* c : kExp2Notations) s.names.push_back(std::string("exp2_") + c);
     for (const char* c : kExp2Notations) s.labels.emplace_back(c);
+    for (const Joint& j : s.model.joints) s.torque_limits.push_back(j.torque_limit);
     return s;
 }
 
@@ -361,11 +375,30 @@ void plotExperiment2(Plotter& p, const fs::path& plots, const std::vector<std::s
 
 // ---- tabulate ---------------------------------------------------------------------------------
 
+// A value the gather file (9 significant digits) cannot resolve from 0 is shown as such.
+std::string small(double v) { return v == 0 ? "< 1e-9" : fmt(v); }
+
 Table table1(const StudyResult& result) {
-    Table t{{"controller", "time to reach B (s)", "peak speed (m/s)", "peak accel. (m/s^2)",
-             "peak ang. speed (rad/s)", "time over vmax", "time over amax", "time over wmax",
-             "max distance from line (m)", "RMS error (m)", "peak error (m)", "final error (m)",
-             "final error (rad)", "peak torque (N m)", "energy (J)"},
+    Table t{{"controller",
+             "time to reach B (s)",
+             "peak speed (m/s)",
+             "peak accel. (m/s^2)",
+             "peak ang. speed (rad/s)",
+             "time over vmax",
+             "time over amax",
+             "time over wmax",
+             "max distance from line (m)",
+             "RMS tracking error (m)",
+             "peak tracking error (m)",
+             "RMS distance to B (m)",
+             "final error (m)",
+             "final error (rad)",
+             "peak torque (N m)",
+             "net actuator work (J)",
+             "positive work (J)",
+             "negative work (J)",
+             "friction work (J)",
+             "peak energy-balance residual (J)"},
             {}};
     for (const Exp1Metrics& m : result.exp1) {
         if (!m.ok) {
@@ -373,11 +406,50 @@ Table table1(const StudyResult& result) {
             t.rows.back().resize(t.header.size(), "");
             continue;
         }
-        t.rows.push_back({m.controller, fmt(m.time_to_reach), fmt(m.peak_v), fmt(m.peak_a),
-                          fmt(m.peak_w), pct(m.over_v), pct(m.over_a), pct(m.over_w),
-                          fmt(m.max_line_distance), fmt(m.rms_error), fmt(m.peak_error),
-                          fmt(m.final_position_error), fmt(m.final_orientation_error),
-                          fmt(m.peak_torque), fmt(m.energy)});
+        // goto and ngoto have no desired motion to track: their p_d is the goal B.
+        t.rows.push_back({m.controller,
+                          fmt(m.time_to_reach),
+                          fmt(m.peak_v),
+                          fmt(m.peak_a),
+                          fmt(m.peak_w),
+                          pct(m.over_v),
+                          pct(m.over_a),
+                          pct(m.over_w),
+                          fmt(m.max_line_distance),
+                          m.tracks ? fmt(m.rms_error) : "(no path)",
+                          m.tracks ? fmt(m.peak_error) : "(no path)",
+                          fmt(m.rms_distance_to_B),
+                          small(m.final_position_error),
+                          small(m.final_orientation_error),
+                          fmt(m.peak_torque),
+                          fmt(m.net_work),
+                          fmt(m.positive_work),
+                          fmt(m.negative_work),
+                          fmt(m.friction_work),
+                          fmt(m.energy_residual, "%.2g")});
+    }
+    return t;
+}
+
+// Peak |Γ_i| against each joint's actuator limit, per controller (limits not enforced here).
+Table torqueTable(const StudyResult& result, const std::vector<double>& limits) {
+    Table t{{"controller"}, {}};
+    for (std::size_t j = 0; j < limits.size(); ++j) {
+        t.header.push_back("joint " + std::to_string(j + 1) + " peak / limit (N m)");
+    }
+    t.header.push_back("largest peak / limit");
+    for (const Exp1Metrics& m : result.exp1) {
+        if (!m.ok) continue;
+        std::vector<std::string> row{m.controller};
+        double worst = 0;
+        for (std::size_t j = 0; j < limits.size() && j < m.peak_joint_torque.size(); ++j) {
+            const double ratio = m.peak_joint_torque[j] / limits[j];
+            worst = std::max(worst, ratio);
+            row.push_back(fmt(m.peak_joint_torque[j], "%.3g") + " / " + fmt(limits[j], "%.3g") +
+                          (ratio > 1 ? " OVER" : ""));
+        }
+        row.push_back(pct(worst));
+        t.rows.push_back(row);
     }
     return t;
 }
@@ -433,9 +505,16 @@ std::string findings1(const StudyResult& result, const MotionLimits& limits) {
       << " m/s. Times to reach B (1 mm, 0.01 rad): ngoto " << fmt(ng->time_to_reach) << " s, goto "
       << fmt(go->time_to_reach) << " s, ntrack " << fmt(nt->time_to_reach) << " s, track "
       << fmt(tr->time_to_reach) << " s, xtrack " << fmt(xt->time_to_reach)
-      << " s. Energy delivered by the actuators: ngoto " << fmt(ng->energy) << " J, goto "
-      << fmt(go->energy) << " J, ntrack " << fmt(nt->energy) << " J, track " << fmt(tr->energy)
-      << " J, xtrack " << fmt(xt->energy) << " J.";
+      << " s. The arm descends from A to B, so the actuators absorb energy: their net work is "
+      << fmt(ng->net_work) << " J (ngoto), " << fmt(go->net_work) << " J (goto), "
+      << fmt(nt->net_work) << " J (ntrack), " << fmt(tr->net_work) << " J (track) and "
+      << fmt(xt->net_work) << " J (xtrack), of which " << fmt(go->positive_work)
+      << " J positive and " << fmt(go->negative_work) << " J negative for goto; friction is off "
+      << "(friction work " << fmt(go->friction_work) << " J), and the energy balance closes to "
+      << fmt(std::max({ng->energy_residual, go->energy_residual, nt->energy_residual,
+                       tr->energy_residual, xt->energy_residual}),
+             "%.2g")
+      << " J in every run.";
     return f.str();
 }
 
@@ -481,7 +560,35 @@ std::string findings2(const StudyResult& result) {
     return f.str();
 }
 
-void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, StudyResult& result) {
+// Which controllers' torques exceed the actuators' limits, and by how much.
+std::string torqueFindings(const StudyResult& result, const std::vector<double>& limits) {
+    std::ostringstream f;
+    f << "Against the kit's actuator torque limits (";
+    for (std::size_t j = 0; j < limits.size(); ++j) f << (j ? ", " : "") << fmt(limits[j]);
+    f << " N m; not enforced in these runs, `torqlim on` clamps them):";
+    int over = 0;
+    for (const Exp1Metrics& m : result.exp1) {
+        if (!m.ok) continue;
+        double worst = 0;
+        std::size_t joint = 0;
+        for (std::size_t j = 0; j < limits.size() && j < m.peak_joint_torque.size(); ++j) {
+            if (m.peak_joint_torque[j] / limits[j] > worst) {
+                worst = m.peak_joint_torque[j] / limits[j];
+                joint = j;
+            }
+        }
+        over += worst > 1;
+        f << " " << m.controller << " peaks at " << pct(worst) << " of joint " << joint + 1
+          << "'s limit (" << fmt(m.peak_joint_torque[joint], "%.3g") << " N m)"
+          << ";";
+    }
+    f << " " << over << " of " << result.exp1.size()
+      << " controllers command more than an actuator can deliver.";
+    return f.str();
+}
+
+void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, const Table& torques,
+             StudyResult& result) {
     Report report("Lab 4: operational-space control of the PUMA 560");
     report.paragraph(
         "Kit model (`data/models/puma560.yaml`), Simbody plant with motor inertia, "
@@ -495,6 +602,8 @@ void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, StudyResult& 
     report.figures(s.dirs.plots, "plots",
                    {"exp1_path_xz", "exp1_speed", "exp1_accel", "exp1_omega"});
     report.table(t1);
+    report.paragraph(torqueFindings(result, s.torque_limits));
+    report.table(torques);
     report.heading("Experiment 2: the same motion in two notations");
     report.paragraph(findings2(result));
     report.figures(s.dirs.plots, "plots",
@@ -518,12 +627,15 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     plotExperiment2(p, s.dirs.plots, succeeded(result.exp2));
     result.plots = p.written();
 
-    const Table t1 = table1(result), t2 = table2(result);
+    const Table t1 = table1(result), t2 = table2(result),
+                torques = torqueTable(result, s.torque_limits);
     writeFile(s.dirs.out / "exp1_table.csv", t1.csv());
     writeFile(s.dirs.out / "exp1_table.md", t1.markdown());
+    writeFile(s.dirs.out / "exp1_torques.csv", torques.csv());
+    writeFile(s.dirs.out / "exp1_torques.md", torques.markdown());
     writeFile(s.dirs.out / "exp2_table.csv", t2.csv());
     writeFile(s.dirs.out / "exp2_table.md", t2.markdown());
-    narrate(s, t1, t2, result);
+    narrate(s, t1, t2, torques, result);
     return result;
 }
 

@@ -23,10 +23,20 @@ struct Exp1Metrics {
     double peak_v = 0, peak_a = 0, peak_w = 0;  ///< m/s, m/s², rad/s
     double over_v = 0, over_a = 0, over_w = 0;  ///< fraction of the time above vmax, amax, wmax
     double max_line_distance = 0;               ///< m from the straight line A-B
-    double rms_error = 0, peak_error = 0;       ///< m, against its own desired trajectory
+    /// m, |p − p_d| against the controller's own desired motion: the spline for track,
+    /// ntrack and xtrack (a tracking error), the fixed goal B for goto and ngoto.
+    double rms_error = 0, peak_error = 0;
+    bool tracks = false;  ///< the desired motion moves (a spline): rms_error is a tracking error
+    double rms_distance_to_B = 0;                                  ///< m, |p − p_B| over the run
     double final_position_error = 0, final_orientation_error = 0;  ///< m, rad
     double peak_torque = 0;                                        ///< N m, over joints and time
-    double energy = 0;                                             ///< J, ∫ |Γ·q̇| dt
+    std::vector<double> peak_joint_torque;                         ///< N m, max |Γ_i| per joint
+    /// Energy (J) from the gather file: the net actuator work W(end) − W(0) (integrated as a
+    /// state), its positive and negative parts ∫max(Γ·q̇, 0) dt and ∫min(Γ·q̇, 0) dt (from the
+    /// rows), the friction work W_f(end) − W_f(0) (≤ 0), and the largest |energy-balance
+    /// residual| E − E₀ − ΔW − ΔW_f.
+    double net_work = 0, positive_work = 0, negative_work = 0, friction_work = 0;
+    double energy_residual = 0;
 };
 
 /// Experiment 2, one notation.

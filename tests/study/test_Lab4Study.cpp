@@ -204,6 +204,37 @@ TEST(Lab4Study, TheHalfTurnIsReportedAsATieWithBothGeodesics) {
     EXPECT_EQ(report.find("belongs to another arm model"), std::string::npos);
 }
 
+// Energy with its signs: the arm descends from A to B, so the net actuator work is negative (the
+// change of potential energy, the same for every controller since all end at rest at B); the
+// positive and negative parts add up to it; friction is off; the balance closes.
+TEST(Lab4Study, EnergyIsReportedWithItsSigns) {
+    for (const Exp1Metrics& m : study().exp1) {
+        EXPECT_LT(m.net_work, -50) << m.controller;
+        EXPECT_NEAR(m.net_work, exp1("track").net_work, 0.1) << m.controller;
+        EXPECT_GE(m.positive_work, 0) << m.controller;
+        EXPECT_LE(m.negative_work, 0) << m.controller;
+        // the rows' rectangle rule against the integrated state: within 2 % of the flow
+        EXPECT_NEAR(m.positive_work + m.negative_work, m.net_work,
+                    0.02 * (m.positive_work - m.negative_work))
+            << m.controller;
+        EXPECT_EQ(m.friction_work, 0.0) << m.controller;
+        EXPECT_LT(m.energy_residual, 1e-6) << m.controller;
+    }
+}
+
+// Peak torque against each joint's limit: ngoto's wrist exceeds the kit's 21.3 N m at joint 6.
+TEST(Lab4Study, TorquesAreReportedAgainstTheLimits) {
+    const Exp1Metrics& ng = exp1("ngoto");
+    ASSERT_EQ(ng.peak_joint_torque.size(), 6u);
+    EXPECT_GT(ng.peak_joint_torque[5], 21.3);
+    double peak = 0;
+    for (const double t : ng.peak_joint_torque) peak = std::max(peak, t);
+    EXPECT_DOUBLE_EQ(peak, ng.peak_torque);
+    const std::string table = report::readFile(outDir() / "exp1_torques.csv");
+    EXPECT_NE(table.find("ngoto,"), std::string::npos);
+    EXPECT_NE(table.find("/ 21.3 OVER"), std::string::npos) << table;
+}
+
 // --scripts runs edited copies of the experiment scripts: here goto's copy lowers vmax to 0.15 m/s
 // and every run waits 4 s; the study's goto peaks at the edited limit, not the default 0.3.
 TEST(Lab4Study, RunsStudentsEditedScripts) {
