@@ -161,6 +161,9 @@ void Shell::resetSimulation() {
     opt.accuracy = accuracy_;
     opt.servo_rate = servo_;
     sim_ = std::make_unique<Simulation>(model_, opt);
+    // The actuators saturate by default, as the real arm's amplifiers do (`torqlim off` for
+    // ideal actuators, e.g. to see what a law commands).
+    sim_->setTorqueLimits(true);
     params_ = ControlParameters{};
     params_.representation = planningRepresentation(typed_rep_);
     sim_->setParameters(params_);

@@ -115,6 +115,18 @@ Exp2Metrics analyzeExperiment2(const GatherFile& g) {
     return m;
 }
 
+double timeAtTorqueLimit(const GatherFile& g, const std::vector<double>& limits) {
+    double t = 0;
+    for (std::size_t i = 0; i + 1 < g.size(); ++i) {
+        bool at = false;
+        for (std::size_t j = 0; j < limits.size() && j < static_cast<std::size_t>(g[i].tau.size());
+             ++j)
+            at = at || std::abs(g[i].tau[static_cast<Eigen::Index>(j)]) >= limits[j] - 1e-9;
+        if (at) t += g[i + 1].t - g[i].t;
+    }
+    return t;
+}
+
 double maxAngularDistance(const GatherFile& a, const GatherFile& b) {
     const std::size_t n = std::min(a.size(), b.size());
     double d = 0;
@@ -209,7 +221,7 @@ Lab4Setup setUp(const StudyOptions& o) {
 std::vector<std::string> runExperiments(const Lab4Setup& s, std::ostream& progress) {
     RunOptions opt;
     opt.out_dir = s.dirs.runs.string();
-    opt.settings = {"integrator " + s.integrator + " " + s.accuracy};
+    opt.settings = {"integrator " + s.integrator + " " + s.accuracy, "torqlim off"};  // ideal
     std::vector<std::string> errors;
     for (std::size_t k = 0; k < s.names.size(); ++k) {
         const RunOutcome r = runScript(s.model, (s.scripts / (s.names[k] + ".osc")).string(), opt);
@@ -218,6 +230,33 @@ std::vector<std::string> runExperiments(const Lab4Setup& s, std::ostream& progre
                         r.ok() ? "done" : "FAILED: " + r.describe(), r.wall);
     }
     return errors;
+}
+
+// Experiment 1 again with the actuators saturating, into runs/torqlim: the metrics (a failed run
+// keeps its error) and each run's time at a torque limit.
+void runSaturated(const Lab4Setup& s, StudyResult& result, std::ostream& progress) {
+    RunOptions opt;
+    opt.out_dir = (s.dirs.runs / "torqlim").string();
+    opt.settings = {"integrator " + s.integrator + " " + s.accuracy, "torqlim on"};
+    const std::size_t n = std::size(kExp1Controllers);
+    for (std::size_t k = 0; k < n; ++k) {
+        const RunOutcome r = runScript(s.model, (s.scripts / (s.names[k] + ".osc")).string(), opt);
+        Exp1Metrics m;
+        double at_limit = 0;
+        try {
+            if (!r.ok()) throw std::runtime_error(r.describe());
+            const GatherFile g((fs::path(opt.out_dir) / (s.names[k] + ".csv")).string());
+            m = analyzeExperiment1(g, s.limits, kPointB, kQuatB);
+            at_limit = timeAtTorqueLimit(g, s.torque_limits);
+        } catch (const std::exception& e) {
+            m.error = e.what();
+        }
+        m.controller = s.labels[k];
+        result.exp1_saturated.push_back(m);
+        result.time_at_limit.push_back(at_limit);
+        study::progress(progress, k + 1, n, s.names[k] + " with torqlim on",
+                        m.ok ? "done" : "FAILED: " + m.error, r.wall);
+    }
 }
 
 // ---- analyse ----------------------------------------------------------------------------------
@@ -560,6 +599,51 @@ std::string findings2(const StudyResult& result) {
     return f.str();
 }
 
+// Experiment 1 with ideal and with saturating actuators, side by side.
+Table saturationTable(const StudyResult& result) {
+    Table t{
+        {"controller", "time at a torque limit (s)", "time to reach B (s): ideal / saturating",
+         "peak speed (m/s): ideal / saturating", "max distance from line (m): ideal / saturating",
+         "RMS distance to B (m): ideal / saturating"},
+        {}};
+    for (std::size_t k = 0; k < result.exp1.size() && k < result.exp1_saturated.size(); ++k) {
+        const Exp1Metrics &a = result.exp1[k], &b = result.exp1_saturated[k];
+        if (!a.ok || !b.ok) {
+            t.rows.push_back({a.controller, "FAILED: " + (a.ok ? b.error : a.error)});
+            t.rows.back().resize(t.header.size(), "");
+            continue;
+        }
+        auto pair = [](double x, double y) { return fmt(x) + " / " + fmt(y); };
+        t.rows.push_back({a.controller, fmt(result.time_at_limit[k], "%.3g"),
+                          pair(a.time_to_reach, b.time_to_reach), pair(a.peak_v, b.peak_v),
+                          pair(a.max_line_distance, b.max_line_distance),
+                          pair(a.rms_distance_to_B, b.rms_distance_to_B)});
+    }
+    return t;
+}
+
+// What saturation does: which runs reach a limit, for how long, and what changes.
+std::string saturationFindings(const StudyResult& result) {
+    std::ostringstream f;
+    f << "The same runs with the actuators saturating (`torqlim on`, the shell's default, as the "
+         "real arm's amplifiers do; the runs above have ideal actuators):";
+    int limited = 0;
+    for (std::size_t k = 0; k < result.exp1.size() && k < result.exp1_saturated.size(); ++k) {
+        const Exp1Metrics &a = result.exp1[k], &b = result.exp1_saturated[k];
+        if (!a.ok || !b.ok || result.time_at_limit[k] <= 0) continue;
+        ++limited;
+        f << " " << a.controller << " is at a limit for " << fmt(result.time_at_limit[k], "%.3g")
+          << " s; it reaches B in " << fmt(b.time_to_reach) << " s (ideal " << fmt(a.time_to_reach)
+          << " s), peaks at " << fmt(b.peak_v) << " m/s (ideal " << fmt(a.peak_v) << ") and strays "
+          << fmt(b.max_line_distance * 1000, "%.3g") << " mm from the line (ideal "
+          << fmt(a.max_line_distance * 1000, "%.3g") << " mm).";
+    }
+    if (limited == 0) f << " no run reaches a torque limit.";
+    f << " The others never command more than their actuators deliver, so saturation does not "
+         "change them.";
+    return f.str();
+}
+
 // Which controllers' torques exceed the actuators' limits, and by how much.
 std::string torqueFindings(const StudyResult& result, const std::vector<double>& limits) {
     std::ostringstream f;
@@ -588,7 +672,7 @@ std::string torqueFindings(const StudyResult& result, const std::vector<double>&
 }
 
 void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, const Table& torques,
-             StudyResult& result) {
+             const Table& saturation, StudyResult& result) {
     Report report("Lab 4: operational-space control of the PUMA 560");
     report.paragraph(
         "Kit model (`data/models/puma560.yaml`), Simbody plant with motor inertia, "
@@ -604,6 +688,8 @@ void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, const Table& 
     report.table(t1);
     report.paragraph(torqueFindings(result, s.torque_limits));
     report.table(torques);
+    report.paragraph(saturationFindings(result));
+    report.table(saturation);
     report.heading("Experiment 2: the same motion in two notations");
     report.paragraph(findings2(result));
     report.figures(s.dirs.plots, "plots",
@@ -620,6 +706,7 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     const Lab4Setup s = setUp(options);
     StudyResult result;
     const std::vector<std::string> errors = runExperiments(s, progress);
+    runSaturated(s, result, progress);
     analyse(s, errors, result);
 
     Plotter p(s.dirs.plots);
@@ -628,14 +715,17 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     result.plots = p.written();
 
     const Table t1 = table1(result), t2 = table2(result),
-                torques = torqueTable(result, s.torque_limits);
+                torques = torqueTable(result, s.torque_limits),
+                saturation = saturationTable(result);
     writeFile(s.dirs.out / "exp1_table.csv", t1.csv());
     writeFile(s.dirs.out / "exp1_table.md", t1.markdown());
     writeFile(s.dirs.out / "exp1_torques.csv", torques.csv());
     writeFile(s.dirs.out / "exp1_torques.md", torques.markdown());
+    writeFile(s.dirs.out / "exp1_saturation.csv", saturation.csv());
+    writeFile(s.dirs.out / "exp1_saturation.md", saturation.markdown());
     writeFile(s.dirs.out / "exp2_table.csv", t2.csv());
     writeFile(s.dirs.out / "exp2_table.md", t2.markdown());
-    narrate(s, t1, t2, torques, result);
+    narrate(s, t1, t2, torques, saturation, result);
     return result;
 }
 

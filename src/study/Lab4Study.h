@@ -84,8 +84,16 @@ struct StudyOptions {
     std::string scripts_dir;  ///< the experiment scripts (empty: data/experiments)
 };
 
+/// Seconds during which some joint's applied torque is at its limit (|Γ_i| ≥ limit_i − 1e-9 N m),
+/// counted over the gather file's rows.
+double timeAtTorqueLimit(const GatherFile& g, const std::vector<double>& torque_limits);
+
 struct StudyResult {
     std::vector<Exp1Metrics> exp1;
+    /// Experiment 1 again with the actuators saturating (`torqlim on`), and each run's time at a
+    /// torque limit (s); same order as exp1.
+    std::vector<Exp1Metrics> exp1_saturated;
+    std::vector<double> time_at_limit;
     std::vector<Exp2Metrics> exp2;
     double exp2_max_distance = 0;
     HalfTurn half_turn;

@@ -141,7 +141,9 @@ SingularityMetrics runOne(const SingularitySetup& s, const std::string& name,
     RunOptions opt;
     opt.out_dir = (s.dirs.runs / policy).string();
     fs::create_directories(opt.out_dir);
-    opt.settings = {"integrator " + s.integrator + " " + s.accuracy, "policy " + policy};
+    // Ideal actuators: the study measures what each law commands, against the limits.
+    opt.settings = {"integrator " + s.integrator + " " + s.accuracy, "policy " + policy,
+                    "torqlim off"};
     SingularityMetrics m;
     try {
         const RunOutcome r = runScript(s.model, (scripts / (name + ".osc")).string(), opt);

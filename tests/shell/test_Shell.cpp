@@ -94,7 +94,8 @@ TEST(Shell, GoodLinesDoWhatTheySay) {
         {"integrator rk3 1e-5", "", "integrator rk3 1e-05"},
         {"servo 500", "", "servo 500 Hz (sampled)"},
         {"servo continuous", "", "(continuous)"},
-        {"reset", "", "integrator rkm 1e-06, servo 1000 Hz (sampled), friction off, torqlim off"},
+        {"torqlim off", "", "torqlim off"},
+        {"reset", "", "integrator rkm 1e-06, servo 1000 Hz (sampled), friction off, torqlim on"},
     };
     for (const GoodLine& g : lines) {
         out.str("");

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "model/ModelFile.h"
+#include "shell/Gather.h"
 #include "study/Lab4Study.h"
 #include "study/Report.h"
 
@@ -233,6 +234,28 @@ TEST(Lab4Study, TorquesAreReportedAgainstTheLimits) {
     const std::string table = report::readFile(outDir() / "exp1_torques.csv");
     EXPECT_NE(table.find("ngoto,"), std::string::npos);
     EXPECT_NE(table.find("/ 21.3 OVER"), std::string::npos) << table;
+}
+
+// Experiment 1 with the actuators saturating: every run still reaches B, no applied torque
+// exceeds its limit (read back from the gather files), and only ngoto, whose ideal command
+// exceeds joint 6's limit, spends time at a limit.
+TEST(Lab4Study, SaturatingActuatorsStayWithinTheirLimits) {
+    ASSERT_EQ(study().exp1_saturated.size(), 5u);
+    const RobotModel model = loadModelFile(defaultModelPath());
+    std::vector<double> limits;
+    for (const Joint& j : model.joints) limits.push_back(j.torque_limit);
+    for (std::size_t k = 0; k < 5; ++k) {
+        const Exp1Metrics& m = study().exp1_saturated[k];
+        ASSERT_TRUE(m.ok) << m.controller << ": " << m.error;
+        EXPECT_LT(m.final_position_error, 1e-3) << m.controller;
+        const GatherFile g(
+            (outDir() / "runs" / "torqlim" / ("exp1_" + m.controller + ".csv")).string());
+        for (const GatherRow& r : g.rows())
+            for (std::size_t j = 0; j < 6; ++j)
+                ASSERT_LE(std::abs(r.tau[static_cast<Eigen::Index>(j)]), limits[j] + 1e-9)
+                    << m.controller << " joint " << j + 1 << " t " << r.t;
+        EXPECT_EQ(study().time_at_limit[k] > 0, m.controller == "ngoto") << m.controller;
+    }
 }
 
 // --scripts runs edited copies of the experiment scripts: here goto's copy lowers vmax to 0.15 m/s
