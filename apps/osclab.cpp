@@ -7,6 +7,7 @@ int runInspect(int argc, char** argv);  // Inspect.cpp
 int runPlan(int argc, char** argv);     // Plan.cpp
 int runShell(int argc, char** argv);    // ShellCommand.cpp
 int runScriptCommand(int argc, char** argv);
+int runPlot(int argc, char** argv);  // Plot.cpp
 
 namespace {
 
@@ -24,6 +25,7 @@ void usage(std::ostream& out) {
            "  shell   [--model FILE] [--out DIR]: the lab's command shell (type help)\n"
            "  run     SCRIPT [--out DIR] [--model FILE] [--keep-going]: run a script of shell "
            "commands\n"
+           "  plot    GATHER.csv [..] [--out DIR] [--model FILE]: figures of gather files\n"
            "  help    this text (each command also answers --help)\n";
 }
 
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
     if (cmd == "plan") return runPlan(argc - 2, argv + 2);
     if (cmd == "shell") return runShell(argc - 2, argv + 2);
     if (cmd == "run") return runScriptCommand(argc - 2, argv + 2);
+    if (cmd == "plot") return runPlot(argc - 2, argv + 2);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
         usage(std::cout);
         return 0;

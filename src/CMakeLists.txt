@@ -69,6 +69,7 @@ target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warni
 add_library(osclab_study
     study/Report.cpp
     study/Study.cpp
+    study/GatherPlots.cpp
     study/Lab4Study.cpp
     study/IntegratorStudy.cpp
     study/SingularityStudy.cpp

@@ -261,23 +261,6 @@ void runSaturated(const Lab4Setup& s, StudyResult& result, std::ostream& progres
 
 // ---- analyse ----------------------------------------------------------------------------------
 
-// Derived series for the plots, one CSV per run: t, |v|, |a|, |ω|, x, y, z, angle from start,
-// approach axis (z of the tool frame) and ω components.
-void writeDerived(const GatherFile& g, const fs::path& path) {
-    std::ofstream f(path);
-    f << "t,speed,accel,omega,x,y,z,angle,ax_x,ax_y,ax_z,wx,wy,wz\n";
-    const Vector4d q0 = g[0].quat;
-    for (const GatherRow& r : g.rows()) {
-        const Vector4d& q = r.quat;
-        const Eigen::Matrix3d R =
-            Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-        f << r.t - g[0].t << "," << study::velocity(r).norm() << "," << r.accel.norm() << ","
-          << study::omega(r).norm() << "," << r.p.x() << "," << r.p.y() << "," << r.p.z() << ","
-          << angleBetween(q0, q) * 180 / M_PI << "," << R(0, 2) << "," << R(1, 2) << "," << R(2, 2)
-          << "," << r.twist[3] << "," << r.twist[4] << "," << r.twist[5] << "\n";
-    }
-}
-
 // Metrics of every run from its gather file (a failed run keeps its error).
 void analyse(const Lab4Setup& s, const std::vector<std::string>& errors, StudyResult& result) {
     const std::size_t n1 = std::size(kExp1Controllers);
@@ -289,7 +272,7 @@ void analyse(const Lab4Setup& s, const std::vector<std::string>& errors, StudyRe
         try {
             if (!errors[k].empty()) throw std::runtime_error(errors[k]);
             const GatherFile g((s.dirs.runs / (s.names[k] + ".csv")).string());
-            writeDerived(g, s.dirs.plots / (label + ".derived.csv"));
+            study::writeMotionSeries(g, s.dirs.plots / (label + ".derived.csv"));
             if (is1) m1 = analyzeExperiment1(g, s.limits, kPointB, kQuatB);
             if (!is1) m2 = analyzeExperiment2(g);
         } catch (const std::exception& e) {
@@ -310,16 +293,6 @@ void analyse(const Lab4Setup& s, const std::vector<std::string>& errors, StudyRe
 }
 
 // ---- plot -------------------------------------------------------------------------------------
-
-std::string series(const fs::path& data, const std::vector<std::string>& names,
-                   const std::string& using_, const char* style = "lines lw 2") {
-    std::string s;
-    for (const std::string& n : names) {
-        s += (s.empty() ? "" : ", ") + std::string("'") + (data / (n + ".derived.csv")).string() +
-             "' every ::1 using " + using_ + " with " + style + " title '" + n + "'";
-    }
-    return s;
-}
 
 const std::string& label(const Exp1Metrics& m) { return m.controller; }
 const std::string& label(const Exp2Metrics& m) { return m.notation; }
@@ -348,14 +321,15 @@ void plotExperiment1(Plotter& p, const fs::path& plots, const std::vector<std::s
     p.plot("exp1_path_xz",
            "set title 'Experiment 1: tip path in the (x, z) plane'\nset xlabel 'x (m)'\n"
            "set ylabel 'z (m)'\nset size ratio -1\nplot " +
-               series(plots, ok, "5:7") +
+               study::series(plots, ok, "5:7") +
                ", '-' with lines dt 2 lw 2 lc rgb 'black' title 'straight line "
                "A-B'\n0.4,0.7\n0.9,-0.1\ne");
     p.plot("exp1_speed", "set title 'Experiment 1: linear speed'\n" + time +
-                             "set ylabel '|v| (m/s)'\nplot " + series(plots, ok, "1:2") + ", " +
-                             fmt(limits.vmax) + " with lines dt 2 lw 2 lc rgb 'red' title 'vmax'");
+                             "set ylabel '|v| (m/s)'\nplot " + study::series(plots, ok, "1:2") +
+                             ", " + fmt(limits.vmax) +
+                             " with lines dt 2 lw 2 lc rgb 'red' title 'vmax'");
     // Two panels: the whole range (the spikes where a controller switches on), and up to 3 amax.
-    const std::string accel = series(plots, ok, "1:3") + ", " + fmt(limits.amax) +
+    const std::string accel = study::series(plots, ok, "1:3") + ", " + fmt(limits.amax) +
                               " with lines dt 2 lw 2 lc rgb 'red' title 'amax'\n";
     p.plot("exp1_accel",
            "set multiplot layout 2,1 title 'Experiment 1: linear acceleration'\n" + time +
@@ -364,8 +338,9 @@ void plotExperiment1(Plotter& p, const fs::path& plots, const std::vector<std::s
                "]\nset key outside below center horizontal\nplot " + accel + "unset multiplot",
            900, 900);
     p.plot("exp1_omega", "set title 'Experiment 1: angular speed'\n" + time +
-                             "set ylabel '|ω| (rad/s)'\nplot " + series(plots, ok, "1:4") + ", " +
-                             fmt(limits.wmax) + " with lines dt 2 lw 2 lc rgb 'red' title 'wmax'");
+                             "set ylabel '|ω| (rad/s)'\nplot " + study::series(plots, ok, "1:4") +
+                             ", " + fmt(limits.wmax) +
+                             " with lines dt 2 lw 2 lc rgb 'red' title 'wmax'");
 }
 
 void plotExperiment2(Plotter& p, const fs::path& plots, const std::vector<std::string>& ok) {
@@ -388,14 +363,14 @@ void plotExperiment2(Plotter& p, const fs::path& plots, const std::vector<std::s
     p.plot("exp2_angle",
            "set title 'Experiment 2: rotation angle from the start pose'\n"
            "set xlabel 't (s)'\nset ylabel 'angle (deg)'\nplot " +
-               series(plots, ok, "1:8"));
+               study::series(plots, ok, "1:8"));
     p.plot("exp2_approach",
            "set title 'Experiment 2: tool approach axis (z) on the unit sphere'\n"
            "set view 60,30\nset view equal xyz\nset xyplane at -1\nset xlabel 'x'\nset ylabel "
            "'y'\nset zlabel 'z'\n"
            "set parametric\nset urange [0:2*pi]\nset vrange [-pi/2:pi/2]\nset isosamples 13,13\n"
            "splot cos(u)*cos(v),sin(u)*cos(v),sin(v) with lines lc rgb '#dddddd' notitle, " +
-               series(plots, ok, "9:10:11"));
+               study::series(plots, ok, "9:10:11"));
     if (std::find(ok.begin(), ok.end(), "euler") != ok.end() &&
         std::find(ok.begin(), ok.end(), "quaternion") != ok.end()) {
         const std::string f = (plots / "half_turn.derived.csv").string();
@@ -409,7 +384,7 @@ void plotExperiment2(Plotter& p, const fs::path& plots, const std::vector<std::s
     p.plot("exp2_path",
            "set title 'Experiment 2: tip position path (x, y)'\nset xlabel 'x (m)'\n"
            "set ylabel 'y (m)'\nset size ratio -1\nplot " +
-               series(plots, ok, "5:6"));
+               study::series(plots, ok, "5:6"));
 }
 
 // ---- tabulate ---------------------------------------------------------------------------------
@@ -509,6 +484,19 @@ Table table2(const StudyResult& result) {
                           fmt(m.geodesic * 180 / M_PI),
                           fmt(result.exp2_max_distance * 180 / M_PI)});
     }
+    return t;
+}
+
+// Experiment 2's two geodesics against the Euler run.
+Table geodesicTable(const StudyResult& result) {
+    const HalfTurn& h = result.half_turn;
+    Table t{{"geodesic from start to goal", "rotation (deg)",
+             "largest angle from the Euler run's tip at equal times (deg)"},
+            {}};
+    t.rows.push_back(
+        {"the slerp taken (sign rule: q_f as typed)", "180", fmt(h.to_taken * 180 / M_PI)});
+    t.rows.push_back({std::string("about the opposite axis") + (h.tie ? " (equally short)" : ""),
+                      h.tie ? "180" : "(longer)", fmt(h.to_other * 180 / M_PI)});
     return t;
 }
 
@@ -695,6 +683,7 @@ void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, const Table& 
     report.figures(s.dirs.plots, "plots",
                    {"exp2_omega", "exp2_angle", "exp2_geodesics", "exp2_approach", "exp2_path"});
     report.table(t2);
+    if (result.half_turn.tie) report.table(geodesicTable(result));
     report.write(s.dirs.out);
     result.report_md = (s.dirs.out / "report.md").string();
     result.report_html = (s.dirs.out / "report.html").string();
@@ -725,6 +714,7 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     writeFile(s.dirs.out / "exp1_saturation.md", saturation.markdown());
     writeFile(s.dirs.out / "exp2_table.csv", t2.csv());
     writeFile(s.dirs.out / "exp2_table.md", t2.markdown());
+    writeFile(s.dirs.out / "exp2_geodesics.csv", geodesicTable(result).csv());
     narrate(s, t1, t2, torques, saturation, result);
     return result;
 }

@@ -1,8 +1,11 @@
 #include "study/Study.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <ostream>
+#include <stdexcept>
 
 #include "study/Report.h"
 
@@ -25,6 +28,34 @@ double power(const GatherRow& r) {
     double p = 0;
     for (Eigen::Index j = 0; j < r.tau.size(); ++j) p += r.tau[j] * r.dq[j];
     return p;
+}
+
+void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path) {
+    std::ofstream f(path);
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+    f << "t,speed,accel,omega,x,y,z,angle,ax_x,ax_y,ax_z,wx,wy,wz\n";
+    const Eigen::Vector4d q0 = g[0].quat;
+    for (const GatherRow& r : g.rows()) {
+        const Eigen::Vector4d& q = r.quat;
+        const Eigen::Matrix3d R =
+            Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+        f << r.t - g[0].t << "," << velocity(r).norm() << "," << r.accel.norm() << ","
+          << omega(r).norm() << "," << r.p.x() << "," << r.p.y() << "," << r.p.z() << ","
+          << angleBetween(q0, q) * 180 / M_PI << "," << R(0, 2) << "," << R(1, 2) << "," << R(2, 2)
+          << "," << r.twist[3] << "," << r.twist[4] << "," << r.twist[5] << "\n";
+    }
+}
+
+std::string series(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                   const std::string& using_, const char* style) {
+    std::string s;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        s += (s.empty() ? "" : ", ") + std::string("'") +
+             (dir / (names[i] + ".derived.csv")).string() + "' every ::1 using " + using_ +
+             " with " + style + " dt " + std::to_string(i % 5 + 1) + " title '" + names[i] +
+             "' noenhanced";
+    }
+    return s;
 }
 
 double angleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "shell/Gather.h"
 
@@ -30,6 +31,16 @@ inline Eigen::Vector3d desiredVelocity(const GatherRow& r) { return r.twist_d.he
 inline Eigen::Vector3d desiredOmega(const GatherRow& r) { return r.twist_d.tail<3>(); }
 /// Actuator power Γ·q̇ at a row, W (summed joint by joint).
 double power(const GatherRow& r);
+
+/// The motion of one run for plotting, as CSV: t (from the first row), |v|, |a|, |ω|, x, y, z,
+/// the angle from the start orientation (deg), the tool's approach axis (z) and ω's components.
+/// Throws std::runtime_error when the file cannot be written.
+void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path);
+
+/// gnuplot plot clauses for DIR/NAME.derived.csv of each name, `using_` columns; each curve
+/// gets its own dash pattern, so that curves lying on each other stay visible.
+std::string series(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                   const std::string& using_, const char* style = "lines lw 2");
 
 /// The angle between two unit quaternions' rotations (w x y z), rad.
 double angleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b);

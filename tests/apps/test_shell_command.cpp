@@ -107,9 +107,30 @@ TEST(ShellCommand, ABadLineOnStandardInputNamesItsLineAndExitsTwo) {
     EXPECT_EQ(k.out, "0 0 0 0 0 0\n0 0 0 0 0 0\n");
 }
 
+// `osclab plot` draws the study's figures for any gather file a user wrote.
+TEST(PlotCommand, DrawsTheFiguresOfAUsersGatherFiles) {
+    const std::string dir = tempDir("cmd_plot");
+    const std::string script = write(dir + "/s.osc", kScript);
+    ASSERT_EQ(runOsclab("run " + script + " --out " + dir).code, 0);
+    const CommandResult r = runOsclab("plot " + dir + "/g.csv --out " + dir + "/plots");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, "wrote 12 files in " + dir + "/plots\n");
+    for (const char* f : {"path_xz", "speed", "acceleration", "omega", "torque", "energy"}) {
+        for (const char* ext : {".png", ".svg"}) {
+            const fs::path p = fs::path(dir) / "plots" / (std::string(f) + ext);
+            ASSERT_TRUE(fs::exists(p)) << p;
+            EXPECT_GT(fs::file_size(p), 2000u) << p;
+        }
+    }
+    const CommandResult bad = runOsclab("plot " + dir + "/missing.csv --out " + dir + "/p2");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_EQ(lineCount(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("missing.csv: cannot read gather file"), std::string::npos) << bad.err;
+}
+
 // Every program answers --help with its usage on stdout and exit code 0.
 TEST(Programs, EveryProgramAnswersHelp) {
-    for (const std::string sub : {"", "inspect", "plan", "shell", "run"}) {
+    for (const std::string sub : {"", "inspect", "plan", "shell", "run", "plot"}) {
         const CommandResult r = runOsclab(sub + (sub.empty() ? "" : " ") + "--help");
         EXPECT_EQ(r.code, 0) << sub << ": " << r.err;
         EXPECT_EQ(r.out.rfind("usage: osclab", 0), 0u) << sub << ": " << r.out;

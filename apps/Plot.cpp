@@ -1,0 +1,57 @@
+// osclab plot: the Lab 4 study's figures for any gather files a user wrote with the shell.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "CommandLine.h"
+#include "model/ModelFile.h"
+#include "study/GatherPlots.h"
+
+namespace {
+
+using osclab::cli::UsageError;
+
+const char* kUsage =
+    "usage: osclab plot GATHER.csv [GATHER.csv ..] [--out DIR] [--model FILE]\n"
+    "  Figures (PNG and SVG) of gather files written with the shell's startgather: tip path,\n"
+    "  speed, acceleration, angular speed, torque against the actuator limits (from the model,\n"
+    "  default the kit PUMA) and energy flow, into DIR (default plots).\n";
+
+}  // namespace
+
+int runPlot(int argc, char** argv) {
+    try {
+        std::vector<std::string> files;
+        std::string out = "plots", model = osclab::defaultModelPath();
+        for (int i = 0; i < argc; ++i) {
+            const std::string a = argv[i];
+            if (osclab::cli::isHelp(a)) throw osclab::cli::HelpRequested{kUsage};
+            if (a == "--out" || a == "--model") {
+                if (i + 1 >= argc) throw UsageError(a + ": a value is missing");
+                (a == "--out" ? out : model) = argv[++i];
+            } else if (a.rfind("--", 0) == 0) {
+                throw UsageError("unknown argument '" + a + "'");
+            } else {
+                files.push_back(a);
+            }
+        }
+        if (files.empty())
+            throw UsageError("no gather file given (usage: osclab plot GATHER.csv ..)");
+        const std::vector<std::string> written =
+            osclab::plotGatherFiles(files, osclab::loadModelFile(model), out);
+        std::cout << "wrote " << written.size() << " files in " << out << "\n";
+        return 0;
+    } catch (const osclab::cli::HelpRequested& h) {
+        std::cout << h.usage;
+        return 0;
+    } catch (const UsageError& e) {
+        std::cerr << "osclab plot: " << e.what() << "\n";
+        return 2;
+    } catch (const osclab::ModelError& e) {
+        std::cerr << "osclab plot: " << e.what() << "\n";
+        return 2;
+    } catch (const std::runtime_error& e) {  // an unreadable or foreign gather file
+        std::cerr << "osclab plot: " << e.what() << "\n";
+        return 2;
+    }
+}
