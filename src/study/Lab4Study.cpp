@@ -666,7 +666,9 @@ void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, const Table& 
         "Kit model (`data/models/puma560.yaml`), Simbody plant with motor inertia, "
         "controllers sampled at 1 kHz, integrator " +
         s.integrator + " at " + s.accuracy +
-        ". Runs: `data/experiments/*.osc`, gather files in `runs/`.");
+        ". Runs: `data/experiments/*.osc`, gather files in `runs/`. The runs have ideal "
+        "actuators (`torqlim off`); experiment 1 is run again with the shell's default, "
+        "saturating actuators (`runs/torqlim/`, below).");
     report.heading(
         "Experiment 1: A = (.4, .2, .7, .8, 0, .6, 0) to B = (.9, -.2, -.1, .5, .5, "
         ".5, .5)");
