@@ -146,6 +146,40 @@ void printVector(std::ostream& out, const std::string& title, const Eigen::Matri
     printMatrix(out, title, v.transpose());
 }
 
+// With --orientation: θ of R_WT in that representation, E_o (θ̇ = E_o ω, k×3; none at a
+// singularity of the representation) and E⁺_o (ω = E⁺_o θ̇, 3×k): the lab's g_E, g_Einverse.
+// q, dq, ddq echoed as typed (no degree round trip); zero where not given.
+Eigen::VectorXd typed(const std::vector<double>& v, int n) {
+    return v.empty() ? Eigen::VectorXd::Zero(n)
+                     : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
+}
+
+// ["wrist", "elbow"]
+std::string jsonNames(const std::vector<std::string>& names) {
+    std::string s = "[";
+    for (const std::string& n : names) s += (s.size() > 1 ? ", \"" : "\"") + n + "\"";
+    return s + "]";
+}
+
+struct OrientationReport {
+    OrientationParams theta;
+    OrientationE E;
+    OrientationEplus Eplus;
+    std::string E_singular;  ///< why E_o does not exist here ("" when it does)
+};
+
+OrientationReport orientationReport(Representation rep, const Eigen::Matrix3d& R) {
+    OrientationReport r;
+    r.theta = toParameters(rep, R);
+    r.Eplus = orientationEplus(rep, r.theta);
+    try {
+        r.E = orientationE(rep, r.theta);
+    } catch (const RepresentationSingular& e) {
+        r.E_singular = e.what();
+    }
+    return r;
+}
+
 int inspect(const Options& o) {
     RobotModel model = loadModelFile(o.model);
     for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
@@ -168,30 +202,17 @@ int inspect(const Options& o) {
     Eigen::Quaterniond quat(d.R_WT);
     if (quat.w() < 0) quat.coeffs() *= -1.0;
     const Eigen::Vector4d quat_wxyz(quat.w(), quat.x(), quat.y(), quat.z());
-    // q, dq, ddq echoed as typed (no degree round trip); zero where not given.
-    const auto typed = [n](const std::vector<double>& v) {
-        return v.empty() ? Eigen::VectorXd::Zero(n)
-                         : Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
-    };
-    const Eigen::VectorXd q_typed = typed(o.q), dq_typed = typed(o.dq), ddq_typed = typed(o.ddq);
+    const Eigen::VectorXd q_typed = typed(o.q, n), dq_typed = typed(o.dq, n),
+                          ddq_typed = typed(o.ddq, n);
 
-    // With --orientation: θ of R_WT in that representation, E_o (θ̇ = E_o ω, k×3; none at a
-    // singularity of the representation) and E⁺_o (ω = E⁺_o θ̇, 3×k): the lab's g_E, g_Einverse.
-    const OrientationParams theta = toParameters(o.orientation, d.R_WT);
-    const OrientationEplus Eplus = orientationEplus(o.orientation, theta);
-    OrientationE E;
-    std::string E_singular;
-    try {
-        E = orientationE(o.orientation, theta);
-    } catch (const RepresentationSingular& e) {
-        E_singular = e.what();
-    }
+    const OrientationReport orient = orientationReport(o.orientation, d.R_WT);
+    const OrientationParams& theta = orient.theta;
+    const OrientationE& E = orient.E;
+    const OrientationEplus& Eplus = orient.Eplus;
+    const std::string& E_singular = orient.E_singular;
 
     if (o.json) {
-        std::string names = "[";
-        for (const std::string& s : sing.names())
-            names += (names.size() > 1 ? ", \"" : "\"") + s + "\"";
-        names += "]";
+        const std::string names = jsonNames(sing.names());
         std::cout << "{\"q\": " << jsonVector(q_typed) << ", \"dq\": " << jsonVector(dq_typed)
                   << ", \"ddq\": " << jsonVector(ddq_typed)
                   << ", \"position\": " << jsonVector(d.p_WT)
