@@ -531,13 +531,19 @@ void Shell::cmdStartGather(const Args& a) {
     }
     const std::string path =
         fs::path(a[0]).is_absolute() ? a[0] : (fs::path(out_dir_) / a[0]).string();
-    gather_.reset();
+    if (gather_ && fs::path(path) == fs::path(gather_->path())) {
+        throw ShellError("startgather: " + path + " is being written (stopgather first)");
+    }
+    // The new file is opened before the running one is closed: a refused startgather changes
+    // nothing.
+    std::unique_ptr<GatherWriter> next;
     try {
-        gather_ =
+        next =
             std::make_unique<GatherWriter>(path, sim_->plant().dof(), rate, overwrite, sidecar());
     } catch (const std::runtime_error& e) {
         throw ShellError(std::string("startgather: ") + e.what());
     }
+    gather_ = std::move(next);
     const Simulation& s = *sim_;
     gather_energy_ = {s.kineticEnergy() + s.potentialEnergy(), s.actuatorWork(), s.frictionWork()};
     gatherRow();
@@ -680,6 +686,10 @@ void Shell::cmdPlantEffect(const Args& a) {
 
 void Shell::cmdLoad(const Args& a) {
     expectArgs(a, 1, 1);
+    if (script_dirs_.size() >= kMaxScriptDepth) {
+        throw ShellError("load: scripts nested " + std::to_string(kMaxScriptDepth) +
+                         " deep (does a script load itself?)");
+    }
     fs::path p = a[0];
     if (p.is_relative() && !script_dirs_.empty()) p = fs::path(script_dirs_.back()) / p;
     std::ostringstream err;

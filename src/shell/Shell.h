@@ -139,7 +139,8 @@ class Shell {
     std::string integrator_ = "rkm";
     double accuracy_ = 1e-6;
     double servo_ = 1000.0;
-    std::vector<std::string> script_dirs_;
+    std::vector<std::string> script_dirs_;  // the scripts being run, innermost last
+    static constexpr std::size_t kMaxScriptDepth = 16;
 };
 
 }  // namespace osclab

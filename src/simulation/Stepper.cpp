@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <sstream>
 
 #include "simulation/CvodeStepper.h"
 #include "simulation/Rk4Stepper.h"
@@ -53,9 +54,11 @@ void requireIntegratorName(const std::string& name) {
 std::unique_ptr<Stepper> makeStepper(const Plant& plant, const std::string& name, double accuracy,
                                      int ny, const SampledModel* sampled) {
     requireIntegratorName(name);
-    if (!(accuracy > 0) || !std::isfinite(accuracy)) {
-        throw std::invalid_argument("integrator accuracy must be positive, got " +
-                                    std::to_string(accuracy));
+    // Simbody's integrators assert 0 < accuracy < 1; below 1e-16 no double can deliver it.
+    if (!(accuracy >= 1e-16 && accuracy < 1)) {
+        std::ostringstream msg;
+        msg << "integrator accuracy must be in [1e-16, 1), got " << accuracy;
+        throw std::invalid_argument(msg.str());
     }
     if (name == "rk4") return std::make_unique<Rk4Stepper>(plant, sampled);
     if (name == "cvode-bdf" || name == "cvode-adams") {

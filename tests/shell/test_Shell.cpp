@@ -165,6 +165,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadLine{"wait -1", "wait: T must be >= 0"},
                       BadLine{"friction maybe", "friction: expected on or off"},
                       BadLine{"integrator rk45", "unknown integrator 'rk45'"},
+                      BadLine{"integrator rkm 1", "accuracy must be in [1e-16, 1), got 1"},
+                      BadLine{"integrator euler 1e-300", "accuracy must be in [1e-16, 1)"},
                       BadLine{"orientation eulr", "unknown orientation representation 'eulr'"},
                       BadLine{"hold now", "hold: usage: hold"},
                       BadLine{"load /nonexistent.osc", "cannot read script"},
@@ -203,6 +205,39 @@ TEST(Shell, PolicyCommandChoosesWhatOpDynamicsDoes) {
             EXPECT_EQ(g[i].fallback, fallback) << name << " row " << i;
         }
     }
+}
+
+// A script that loads itself (or two that load each other) stops at a nesting limit with one
+// line, instead of overflowing the stack.
+TEST(Shell, ScriptsThatLoadThemselvesStopWithOneLine) {
+    const std::string dir = tempDir("shell_selfload");
+    std::ofstream(dir + "/a.osc") << "jpos\nload b.osc\n";
+    std::ofstream(dir + "/b.osc") << "load a.osc\n";
+    std::ostringstream out, err;
+    Shell shell(loadModelFile(kitModelPath()), out, dir);
+    EXPECT_EQ(shell.runScript(dir + "/a.osc", err, false), 1);
+    EXPECT_NE(err.str().find("scripts nested 16 deep (does a script load itself?)"),
+              std::string::npos)
+        << err.str().substr(0, 300);
+    EXPECT_TRUE(shell.execute("jpos"));  // the shell goes on
+}
+
+// A refused startgather (the file exists) changes nothing: the running gather goes on.
+TEST(Shell, ARefusedStartgatherKeepsTheRunningGather) {
+    const std::string dir = tempDir("shell_regather");
+    std::ofstream(dir + "/taken.csv") << "x\n";
+    std::ostringstream out;
+    Shell shell(loadModelFile(kitModelPath()), out, dir);
+    shell.execute("startgather g.csv 100");
+    shell.execute("wait 0.01");
+    EXPECT_THROW(shell.execute("startgather taken.csv"), ShellError);
+    EXPECT_THROW(shell.execute("startgather g.csv overwrite"), ShellError);  // the running one
+    shell.execute("wait 0.01");
+    shell.execute("stopgather");
+    const GatherFile g(dir + "/g.csv");
+    ASSERT_EQ(g.size(), 3u);  // t = 0, 0.01, 0.02
+    EXPECT_NEAR(g.rows().back().t, 0.02, 1e-12);
+    EXPECT_EQ(readAll(dir + "/taken.csv"), "x\n");
 }
 
 TEST(Shell, XtrackReachesThePoseThroughIk) {

@@ -94,25 +94,6 @@ TEST(CvodeStepper, FloatConservesEnergyOverFiveSeconds) {
     }
 }
 
-TEST(CvodeStepper, FailureIsReportedWithTheTime) {
-    SimulationOptions opt;
-    opt.integrator = "cvode-adams";
-    opt.accuracy = 1e-17;  // below what double precision can deliver
-    Simulation sim(loadModelFile(kitModelPath()), opt);
-    sim.setConfiguration(start());
-    try {
-        sim.advance(0.5);
-        FAIL() << "no failure";
-    } catch (const SimulationError& e) {
-        const std::string msg = e.what();
-        std::ostringstream at;  // the time in the message is the state's time
-        at << "integrator cvode-adams failed at t = " << sim.time() << " s";
-        EXPECT_NE(msg.find(at.str()), std::string::npos) << msg;
-        EXPECT_NE(msg.find("CV_"), std::string::npos) << msg;  // CVODE's flag name
-    }
-    EXPECT_TRUE(sim.plant().q(sim.state()).allFinite());
-}
-
 // A law that fails from t_bad on (it throws), so no step can cross t_bad.
 class FailsAfter : public Controller {
   public:
@@ -128,6 +109,27 @@ class FailsAfter : public Controller {
   private:
     double t_bad_;
 };
+
+TEST(CvodeStepper, FailureIsReportedWithTheTime) {
+    SimulationOptions opt;
+    opt.integrator = "cvode-adams";
+    opt.accuracy = 1e-16;  // at the edge of what double precision can deliver
+    opt.sampled = false;
+    Simulation sim(loadModelFile(kitModelPath()), opt);
+    sim.setConfiguration(start());
+    sim.setController(std::make_unique<FailsAfter>(0.02));  // and a law that fails at 0.02 s
+    try {
+        sim.advance(0.5);
+        FAIL() << "no failure";
+    } catch (const SimulationError& e) {
+        const std::string msg = e.what();
+        std::ostringstream at;  // the time in the message is the state's time
+        at << "integrator cvode-adams failed at t = " << sim.time() << " s";
+        EXPECT_NE(msg.find(at.str()), std::string::npos) << msg;
+        EXPECT_NE(msg.find("CV_"), std::string::npos) << msg;  // CVODE's flag name
+    }
+    EXPECT_TRUE(sim.plant().q(sim.state()).allFinite());
+}
 
 // After a failure the state is the last step CVODE accepted, not the trial point of its last
 // right-hand-side evaluation: here the first trial past t = 0.05 s fails, CVODE gives up, and
