@@ -531,8 +531,13 @@ void Shell::cmdStartGather(const Args& a) {
     }
     const std::string path =
         fs::path(a[0]).is_absolute() ? a[0] : (fs::path(out_dir_) / a[0]).string();
+    // The running gather's own file is replaced only on request (it then restarts there).
     if (gather_ && fs::path(path) == fs::path(gather_->path())) {
-        throw ShellError("startgather: " + path + " is being written (stopgather first)");
+        if (!overwrite) {
+            throw ShellError("startgather: " + path +
+                             " is being written (add 'overwrite' to restart it)");
+        }
+        gather_.reset();
     }
     // The new file is opened before the running one is closed: a refused startgather changes
     // nothing.

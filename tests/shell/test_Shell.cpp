@@ -231,7 +231,7 @@ TEST(Shell, ARefusedStartgatherKeepsTheRunningGather) {
     shell.execute("startgather g.csv 100");
     shell.execute("wait 0.01");
     EXPECT_THROW(shell.execute("startgather taken.csv"), ShellError);
-    EXPECT_THROW(shell.execute("startgather g.csv overwrite"), ShellError);  // the running one
+    EXPECT_THROW(shell.execute("startgather g.csv"), ShellError);  // the running one
     shell.execute("wait 0.01");
     shell.execute("stopgather");
     const GatherFile g(dir + "/g.csv");
@@ -320,7 +320,7 @@ TEST(Shell, IntegratorFailureLeavesAReadableGatherFile) {
                                            "setq 10 -30 20 0 60 0\n"
                                            "startgather f.csv\n"
                                            "wait 0.02\n"
-                                           "integrator cvode-adams 1e-17\n"
+                                           "integrator cvode-adams 1e-16\n"
                                            "wait 1\n");
     EXPECT_EQ(shell.runScript(script, err, false), 1);
     EXPECT_NE(err.str().find("script.osc:5: integrator cvode-adams failed at t = "),
