@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "trajectory/Orientation.h"
+
 namespace osclab::cli {
 
 /// Bad command-line input: reported in one line, exit code 2.
@@ -41,6 +43,17 @@ inline std::vector<double> takeNumbers(int argc, char** argv, int& i, const std:
         ++i;
     }
     return values;
+}
+
+/// The representation named after argv[i] (`flag NAME`), advancing i. Throws UsageError naming
+/// `flag` when the name is missing or unknown.
+inline Representation takeRepresentation(int argc, char** argv, int& i, const std::string& flag) {
+    if (i + 1 >= argc) throw UsageError(flag + ": missing name");
+    try {
+        return parseRepresentation(argv[++i]);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(flag + ": " + e.what());
+    }
 }
 
 }  // namespace osclab::cli

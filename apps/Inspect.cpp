@@ -62,12 +62,7 @@ Options parseOptions(int argc, char** argv) {
             if (v.size() != 1 || v[0] < 0) throw UsageError("--sbound: expected one number >= 0");
             o.sbound = v[0];
         } else if (a == "--orientation") {
-            if (i + 1 >= argc) throw UsageError("--orientation: missing name");
-            try {
-                o.orientation = parseRepresentation(argv[++i]);
-            } catch (const std::invalid_argument& e) {
-                throw UsageError(std::string("--orientation: ") + e.what());
-            }
+            o.orientation = cli::takeRepresentation(argc, argv, i, a);
             if (o.orientation == Representation::AxisAngle) {
                 throw UsageError(
                     "--orientation: axis-angle is an input form only (it has no E); use rotvec "

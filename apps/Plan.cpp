@@ -52,12 +52,7 @@ Options parseOptions(int argc, char** argv) {
             o.to = takeNumbers(argc, argv, i, a);
             o.to_given = true;
         } else if (a == "--orientation") {
-            if (i + 1 >= argc) throw UsageError("--orientation: missing name");
-            try {
-                o.rep = parseRepresentation(argv[++i]);
-            } catch (const std::invalid_argument& e) {
-                throw UsageError(std::string("--orientation: ") + e.what());
-            }
+            o.rep = cli::takeRepresentation(argc, argv, i, a);
         } else if (a == "--vmax") {
             o.limits.vmax = takeOne(argc, argv, i, a);
         } else if (a == "--amax") {
