@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
     build-essential cmake g++
     libsimbody-dev libeigen3-dev libsundials-dev libyaml-cpp-dev
+    nlohmann-json3-dev                # the sidecar JSON, escaped
     libgtest-dev googletest libbenchmark-dev
     gnuplot-nox fonts-dejavu-core
     liborocos-kdl-dev libmujoco-dev   # the benchmark peers and their cross-check tests

@@ -60,6 +60,7 @@ target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model oscla
 # osclab_shell: the lab's command shell and gather files.
 add_library(osclab_shell
     shell/Gather.cpp
+    shell/ValueRanges.cpp
     shell/RunScript.cpp
     shell/Shell.cpp
 )

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -18,6 +19,21 @@
 namespace osclab {
 
 namespace {
+
+// The largest magnitudes a model file may give: beyond any arm (docs/model-format.md), so that a
+// typo or an overflowing value (1e308) is one line here rather than a failure inside Simbody.
+constexpr double kMaxLength = 10.0;            // m: DH lengths, centres of mass, the tool
+constexpr double kMaxAngle = 4 * M_PI;         // rad: DH angles, joint limits
+constexpr double kMaxMass = 1e4;               // kg
+constexpr double kMaxInertia = 1e4;            // kg·m², a link's or a motor's
+constexpr double kMaxGearRatio = 1e4;          // |G|
+constexpr double kMaxFriction = 1e5;           // N·m, N·m·s/rad
+constexpr double kMaxTorque = 1e6;             // N·m
+constexpr double kMaxGravity = 1e3;            // m/s²
+constexpr double kMaxSmoothing = 1e2;          // rad/s
+constexpr double kMaxStopStiffness = 1e9;      // N·m/rad
+constexpr double kMaxStopDissipation = 1e6;    // s/rad
+constexpr std::size_t kSupportedJoints = 6;    // until the URDF issue makes every part n-joint
 
 // Reads one model file, keeping the origin and the key path for every message.
 class Reader {
@@ -37,12 +53,26 @@ class Reader {
         if (!node.IsMap()) fail(node, path, "expected a mapping of keys");
     }
 
-    // Every key of `node` must be one of `allowed`: typos are errors, not silently ignored.
+    // Every key of `node` must be one of `allowed` (typos are errors, not silently ignored),
+    // appear once (YAML keeps the first of two silently) and have a value (`key: ~` is not a
+    // default).
     void checkKeys(const YAML::Node& node, const std::string& path,
                    std::initializer_list<const char*> allowed) const {
         requireMap(node, path);
+        std::vector<std::pair<std::string, int>> seen;
         for (const auto& kv : node) {
-            const std::string key = kv.first.as<std::string>();
+            if (!kv.first.IsScalar()) fail(kv.first, path, "expected a key, got a structure");
+            const std::string key = kv.first.Scalar();
+            for (const auto& [k, line] : seen) {
+                if (k == key) {
+                    fail(kv.first, join(path, key),
+                         "duplicate key (also at line " + std::to_string(line + 1) + ")");
+                }
+            }
+            seen.emplace_back(key, kv.first.Mark().line);
+            if (kv.second.IsNull()) {
+                fail(kv.first, join(path, key), "has no value (give one or leave the key out)");
+            }
             bool ok = false;
             for (const char* a : allowed) ok = ok || key == a;
             if (!ok) {
@@ -71,6 +101,17 @@ class Reader {
         return value;
     }
 
+    // `v`, unless its magnitude exceeds `bound` (a value no arm has: a typo, or 1e308).
+    double bounded(double v, const YAML::Node& node, const std::string& path, double bound,
+                   const char* unit) const {
+        if (std::abs(v) > bound) {
+            std::ostringstream what;
+            what << "must be within +-" << bound << " " << unit << ", got " << v;
+            fail(node, path, what.str());
+        }
+        return v;
+    }
+
     double required(const YAML::Node& map, const std::string& path, const char* key,
                     bool angle = false) const {
         const YAML::Node v = map[key];
@@ -97,7 +138,8 @@ class Reader {
         return v;
     }
 
-    Eigen::Vector3d vec3(const YAML::Node& node, const std::string& path) const {
+    Eigen::Vector3d vec3(const YAML::Node& node, const std::string& path, double bound,
+                         const char* unit) const {
         if (!node.IsSequence() || node.size() != 3) {
             std::ostringstream what;
             what << "expected a list of 3 numbers";
@@ -105,7 +147,10 @@ class Reader {
             fail(node, path, what.str());
         }
         Eigen::Vector3d v;
-        for (int i = 0; i < 3; ++i) v[i] = number(node[i], path + "[" + std::to_string(i) + "]");
+        for (int i = 0; i < 3; ++i) {
+            const std::string p = path + "[" + std::to_string(i) + "]";
+            v[i] = bounded(number(node[i], p), node[i], p, bound, unit);
+        }
         return v;
     }
 
@@ -169,29 +214,41 @@ MassProperties readMassProperties(const Reader& r, const YAML::Node& node, const
         r.checkKeys(node, path, {"mass", "com", "inertia"});
     }
     MassProperties mp;
-    mp.mass = r.nonNegative(node, path, "mass", 0.0, true);
+    mp.mass = r.bounded(r.nonNegative(node, path, "mass", 0.0, true), node["mass"],
+                        Reader::join(path, "mass"), kMaxMass, "kg");
     const YAML::Node com = node["com"];
     if (!com.IsDefined()) r.fail(node, Reader::join(path, "com"), "missing key");
-    mp.com = r.vec3(com, Reader::join(path, "com"));
+    mp.com = r.vec3(com, Reader::join(path, "com"), kMaxLength, "m");
     const YAML::Node in = node["inertia"];
     const std::string ipath = Reader::join(path, "inertia");
     if (!in.IsDefined()) r.fail(node, ipath, "missing key");
     r.checkKeys(in, ipath, {"xx", "yy", "zz", "xy", "xz", "yz"});
-    const double xx = r.required(in, ipath, "xx"), yy = r.required(in, ipath, "yy"),
-                 zz = r.required(in, ipath, "zz");
-    const double xy = r.optional(in, ipath, "xy", 0.0), xz = r.optional(in, ipath, "xz", 0.0),
-                 yz = r.optional(in, ipath, "yz", 0.0);
+    auto moment = [&](const char* key, bool req) {
+        const double v = req ? r.required(in, ipath, key) : r.optional(in, ipath, key, 0.0);
+        return r.bounded(v, in[key], Reader::join(ipath, key), kMaxInertia, "kg m^2");
+    };
+    const double xx = moment("xx", true), yy = moment("yy", true), zz = moment("zz", true);
+    const double xy = moment("xy", false), xz = moment("xz", false), yz = moment("yz", false);
     mp.inertia_com << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+    // Inertia is the integral of r² dm: a tool without mass has none. (A link may: a table that
+    // gives only the inertia about the joint axis, as Corke's link 1, is realizable.)
+    if (allow_extra_keys_for_tool && mp.mass == 0.0 && !mp.inertia_com.isZero(0.0)) {
+        r.fail(in, ipath, "a body of mass 0 has no inertia (give its mass, or an inertia of 0)");
+    }
     return mp;
 }
 
 DhRow readDh(const Reader& r, const YAML::Node& node, const std::string& path) {
     r.checkKeys(node, path, {"alpha", "a", "d", "theta_offset"});
+    auto within = [&](double v, const char* key, double bound, const char* unit) {
+        return r.bounded(v, node[key], Reader::join(path, key), bound, unit);
+    };
     DhRow row;
-    row.alpha = r.required(node, path, "alpha", true);
-    row.a = r.required(node, path, "a");
-    row.d = r.required(node, path, "d");
-    row.theta_offset = r.optional(node, path, "theta_offset", 0.0, true);
+    row.alpha = within(r.required(node, path, "alpha", true), "alpha", kMaxAngle, "rad");
+    row.a = within(r.required(node, path, "a"), "a", kMaxLength, "m");
+    row.d = within(r.required(node, path, "d"), "d", kMaxLength, "m");
+    row.theta_offset =
+        within(r.optional(node, path, "theta_offset", 0.0, true), "theta_offset", kMaxAngle, "rad");
     return row;
 }
 
@@ -213,7 +270,8 @@ Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
         const bool reflected = m["reflected_inertia"].IsDefined();
         const bool rotor = m["rotor_inertia"].IsDefined();
         if (m["gear_ratio"].IsDefined()) {
-            gear_ratio = r.required(m, mp, "gear_ratio");
+            gear_ratio = r.bounded(r.required(m, mp, "gear_ratio"), m["gear_ratio"],
+                                   mp + ".gear_ratio", kMaxGearRatio, "");
             if (gear_ratio == 0.0) r.fail(m["gear_ratio"], mp + ".gear_ratio", "must be nonzero");
             has_gear = true;
         }
@@ -222,11 +280,15 @@ Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
                    "give either reflected_inertia or rotor_inertia with gear_ratio, not both");
         }
         if (reflected) {
-            j.motor_inertia = r.nonNegative(m, mp, "reflected_inertia", 0.0, true);
+            j.motor_inertia =
+                r.bounded(r.nonNegative(m, mp, "reflected_inertia", 0.0, true),
+                          m["reflected_inertia"], mp + ".reflected_inertia", kMaxInertia, "kg m^2");
         } else if (rotor) {
             if (!has_gear) r.fail(m, mp + ".gear_ratio", "missing key (needed by rotor_inertia)");
-            j.motor_inertia =
-                r.nonNegative(m, mp, "rotor_inertia", 0.0, true) * gear_ratio * gear_ratio;
+            j.motor_inertia = r.bounded(r.nonNegative(m, mp, "rotor_inertia", 0.0, true),
+                                        m["rotor_inertia"], mp + ".rotor_inertia", kMaxInertia,
+                                        "kg m^2") *
+                              gear_ratio * gear_ratio;
         }
     }
 
@@ -266,19 +328,26 @@ Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
             fr.coulomb_neg *= g;
             fr.static_level *= g;
         }
+        for (const double level : {fr.viscous, fr.coulomb_pos, fr.coulomb_neg, fr.static_level})
+            r.bounded(level, f, fp, kMaxFriction, "N m (s/rad) on the link side");
         j.friction = fr;
     }
 
     if (const YAML::Node l = node["limits"]) {
         const std::string lp = path + ".limits";
         r.checkKeys(l, lp, {"q_min", "q_max", "torque"});
-        j.q_min = r.optional(l, lp, "q_min", j.q_min, true);
-        j.q_max = r.optional(l, lp, "q_max", j.q_max, true);
+        if (l["q_min"])
+            j.q_min = r.bounded(r.required(l, lp, "q_min", true), l["q_min"], lp + ".q_min",
+                                kMaxAngle, "rad");
+        if (l["q_max"])
+            j.q_max = r.bounded(r.required(l, lp, "q_max", true), l["q_max"], lp + ".q_max",
+                                kMaxAngle, "rad");
         if (l["q_min"] && l["q_max"] && !(j.q_min < j.q_max)) {
             r.fail(l, lp, "q_min must be below q_max");
         }
         if (l["torque"]) {
-            j.torque_limit = r.required(l, lp, "torque");
+            j.torque_limit = r.bounded(r.required(l, lp, "torque"), l["torque"], lp + ".torque",
+                                       kMaxTorque, "N m");
             if (!(j.torque_limit > 0)) r.fail(l["torque"], lp + ".torque", "must be > 0");
         }
     }
@@ -305,12 +374,17 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
                "unknown convention '" + c + "' (expected modified or standard)");
     }
 
-    if (root["gravity"]) model.gravity = r.vec3(root["gravity"], "gravity");
+    if (root["gravity"]) model.gravity = r.vec3(root["gravity"], "gravity", kMaxGravity, "m/s^2");
 
     const YAML::Node joints = root["joints"];
     if (!joints) r.fail(root, "joints", "missing key");
     if (!joints.IsSequence() || joints.size() == 0) {
         r.fail(joints, "joints", "expected a non-empty list of joints");
+    }
+    if (joints.size() != kSupportedJoints) {
+        r.fail(joints, "joints",
+               "osclab runs 6-joint arms (n-joint models come with URDF support), this model has " +
+                   std::to_string(joints.size()));
     }
     for (std::size_t i = 0; i < joints.size(); ++i) {
         model.joints.push_back(readJoint(r, joints[i], static_cast<int>(i)));
@@ -324,17 +398,18 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
             model.tool.T_last_tool = dhTransform(model.convention, row, 0.0).matrix();
         }
         if (ee["operational_point"]) {
-            model.tool.p_tool_op =
-                r.vec3(ee["operational_point"], "end_effector.operational_point");
+            model.tool.p_tool_op = r.vec3(ee["operational_point"],
+                                          "end_effector.operational_point", kMaxLength, "m");
         }
     }
 
     if (const YAML::Node fm = root["friction_model"]) {
         r.checkKeys(fm, "friction_model", {"coulomb_velocity", "stribeck_velocity"});
         auto positive = [&](const char* key, double fallback) {
+            const std::string path = std::string("friction_model.") + key;
             const double v = r.optional(fm, "friction_model", key, fallback);
-            if (!(v > 0)) r.fail(fm[key], std::string("friction_model.") + key, "must be > 0");
-            return v;
+            if (!(v > 0)) r.fail(fm[key], path, "must be > 0");
+            return r.bounded(v, fm[key], path, kMaxSmoothing, "rad/s");
         };
         model.friction_smoothing.coulomb_velocity =
             positive("coulomb_velocity", model.friction_smoothing.coulomb_velocity);
@@ -344,9 +419,11 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
     if (const YAML::Node js = root["joint_stops"]) {
         r.checkKeys(js, "joint_stops", {"stiffness", "dissipation"});
         model.joint_stops.stiffness =
-            r.nonNegative(js, "joint_stops", "stiffness", model.joint_stops.stiffness);
-        model.joint_stops.dissipation =
-            r.nonNegative(js, "joint_stops", "dissipation", model.joint_stops.dissipation);
+            r.bounded(r.nonNegative(js, "joint_stops", "stiffness", model.joint_stops.stiffness),
+                      js["stiffness"], "joint_stops.stiffness", kMaxStopStiffness, "N m/rad");
+        model.joint_stops.dissipation = r.bounded(
+            r.nonNegative(js, "joint_stops", "dissipation", model.joint_stops.dissipation),
+            js["dissipation"], "joint_stops.dissipation", kMaxStopDissipation, "s/rad");
     }
 
     // Mass properties that no body can have: accepted with a warning when they can be realized
@@ -392,6 +469,10 @@ RobotModel parseModelText(const std::string& yaml_text, const std::string& origi
 }
 
 RobotModel loadModelFile(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        throw ModelError(path + ": is a folder, not a model file (give a .yaml file)");
+    }
     std::ifstream in(path);
     if (!in) throw ModelError(path + ": cannot open model file");
     std::stringstream text;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "model/Kinematics.h"
@@ -120,6 +121,61 @@ IkBranch PumaInverseKinematics::branchOf(const VectorXd& q) const {
     return b;
 }
 
+std::string PumaInverseKinematics::whyOutOfReach(const Vector3d& p, const Matrix3d& R) const {
+    const Vector3d w = p - R * R6_op_.transpose() * p6_op_;  // wrist centre
+    const double r = std::hypot(w.x(), w.y());
+    std::ostringstream msg;
+    msg.precision(4);
+    msg << "goal out of reach: the wrist centre would be at (" << w.x() << ", " << w.y() << ", "
+        << w.z() << ") m, ";
+    const double reach = std::sqrt(offset_ * offset_ + (a2_ + L_) * (a2_ + L_));
+    if (!w.allFinite()) {
+        msg << "not a point";
+    } else if (w.stableNorm() > reach) {
+        msg << w.stableNorm() << " m from the shoulder, beyond the arm's reach of " << reach << " m";
+    } else if (r < std::abs(offset_)) {
+        msg << r << " m from joint 1's axis, inside the shoulder offset of " << std::abs(offset_)
+            << " m (no configuration puts it that close to the axis)";
+    } else {
+        // In the arm's plane (the offset taken out) the shoulder-to-wrist distance ρ is that of
+        // a planar two-link arm with links a₂ and L: |a₂ − L| ≤ ρ ≤ a₂ + L.
+        const double rho = std::sqrt(r * r - offset_ * offset_ + w.z() * w.z());
+        msg << rho << " m from the shoulder in the arm's plane, outside the reach there of "
+            << std::abs(a2_ - L_) << " to " << a2_ + L_ << " m";
+    }
+    return msg.str();
+}
+
+bool PumaInverseKinematics::withinLimits(const VectorXd& sol, const VectorXd& q_ref, VectorXd& q,
+                                         std::string& problem) const {
+    q = sol;
+    for (int i = 0; i < 6; ++i) {
+        // The equivalent angle closest to the reference that lies within the limits; an angle
+        // within 1e-9 rad of a limit (the limits are typed in degrees) is at it.
+        const Joint& j = model_.joints[static_cast<std::size_t>(i)];
+        constexpr double kSlack = 1e-9;
+        double best_d = std::numeric_limits<double>::infinity();
+        for (int k = -2; k <= 2; ++k) {
+            const double c = sol[i] + 2 * M_PI * k;
+            if (c < j.q_min - kSlack || c > j.q_max + kSlack) continue;
+            if (std::abs(c - q_ref[i]) < best_d) {
+                best_d = std::abs(c - q_ref[i]);
+                q[i] = std::min(j.q_max, std::max(j.q_min, c));
+            }
+        }
+        if (!std::isfinite(best_d)) {
+            std::ostringstream msg;
+            msg.precision(6);
+            msg << "joint " << i + 1 << " would be " << sol[i] * 180 / M_PI
+                << " deg, outside its limits " << j.q_min * 180 / M_PI << " to "
+                << j.q_max * 180 / M_PI << " deg";
+            problem = msg.str();
+            return false;
+        }
+    }
+    return true;
+}
+
 VectorXd PumaInverseKinematics::solveNear(const Vector3d& p, const Matrix3d& R,
                                           const VectorXd& q_current) const {
     if (q_current.size() != 6) {
@@ -127,49 +183,32 @@ VectorXd PumaInverseKinematics::solveNear(const Vector3d& p, const Matrix3d& R,
                                     std::to_string(q_current.size()));
     }
     const std::vector<VectorXd> all = solveAll(p, R);
-    if (all.empty()) {
-        const Vector3d w = p - R * R6_op_.transpose() * p6_op_;
-        std::ostringstream msg;
-        msg << "goal out of reach: the wrist centre would be at (" << w.x() << ", " << w.y() << ", "
-            << w.z() << ") m, " << w.norm() << " m from the shoulder; reach is "
-            << std::sqrt(offset_ * offset_ + (a2_ + L_) * (a2_ + L_)) << " m";
-        throw IkError(msg.str());
-    }
+    if (all.empty()) throw IkError(whyOutOfReach(p, R));
     const IkBranch want = branchOf(q_current);
     std::string limit_problem;
     for (const VectorXd& sol : all) {
         if (!(branchOf(sol) == want)) continue;
-        VectorXd q = sol;
-        bool ok = true;
-        for (int i = 0; i < 6; ++i) {
-            // The equivalent angle closest to the current one that lies within the limits.
-            double best = q[i];
-            double best_d = 1e300;
-            for (int k = -2; k <= 2; ++k) {
-                const double c = sol[i] + 2 * M_PI * k;
-                const Joint& j = model_.joints[i];
-                if (c < j.q_min || c > j.q_max) continue;
-                if (std::abs(c - q_current[i]) < best_d)
-                    best_d = std::abs(c - q_current[i]), best = c;
-            }
-            if (best_d == 1e300) {
-                std::ostringstream msg;
-                msg << "goal outside the joint limits on the current branch (" << want.name()
-                    << "): joint " << i + 1 << " would be " << sol[i] * 180 / M_PI
-                    << " deg, limits " << model_.joints[i].q_min * 180 / M_PI << " to "
-                    << model_.joints[i].q_max * 180 / M_PI << " deg";
-                limit_problem = msg.str();
-                ok = false;
-                break;
-            }
-            q[i] = best;
-        }
-        if (ok) return q;
+        VectorXd q;
+        std::string problem;
+        if (withinLimits(sol, q_current, q, problem)) return q;
+        limit_problem =
+            "goal outside the joint limits on the current branch (" + want.name() + "): " + problem;
     }
     if (limit_problem.empty()) {
         limit_problem = "goal has no solution on the current branch (" + want.name() + ")";
     }
     throw IkError(limit_problem);
+}
+
+void PumaInverseKinematics::requireReachable(const Vector3d& p, const Matrix3d& R) const {
+    const std::vector<VectorXd> all = solveAll(p, R);
+    if (all.empty()) throw IkError(whyOutOfReach(p, R));
+    std::string problem;
+    for (const VectorXd& sol : all) {
+        VectorXd q;
+        if (withinLimits(sol, sol, q, problem)) return;
+    }
+    throw IkError("goal outside the joint limits on every branch (e.g. " + problem + ")");
 }
 
 }  // namespace osclab

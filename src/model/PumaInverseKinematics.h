@@ -55,10 +55,21 @@ class PumaInverseKinematics {
     Eigen::VectorXd solveNear(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                               const Eigen::VectorXd& q_current) const;
 
+    /// Throws IkError naming the reason unless some configuration within the joint limits, on
+    /// any branch, reaches (p, R).
+    void requireReachable(const Eigen::Vector3d& p, const Eigen::Matrix3d& R) const;
+
     /// The branch of a configuration.
     IkBranch branchOf(const Eigen::VectorXd& q) const;
 
   private:
+    // Why (p, R) has no solution: the wrist centre inside the shoulder-offset cylinder, or
+    // outside the reach of the arm's plane.
+    std::string whyOutOfReach(const Eigen::Vector3d& p, const Eigen::Matrix3d& R) const;
+    // `sol` with each angle moved by 2π towards q_ref where that stays within the limits, into
+    // q; false (and the first joint that cannot be placed, in `problem`) when one cannot.
+    bool withinLimits(const Eigen::VectorXd& sol, const Eigen::VectorXd& q_ref, Eigen::VectorXd& q,
+                      std::string& problem) const;
     const RobotModel& model_;
     double offset_;          // d2 + d3, m
     double a2_;              // m

@@ -1,15 +1,19 @@
 #include "shell/Shell.h"
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <ostream>
 #include <sstream>
 
 #include "model/Kinematics.h"
+#include "shell/ValueRanges.h"
 
 namespace osclab {
 
@@ -144,7 +148,7 @@ std::atomic<bool>& Shell::interrupted() {
 }
 
 Shell::Shell(RobotModel model, std::ostream& out, std::string out_dir)
-    : model_(std::move(model)), out_(out), out_dir_(std::move(out_dir)) {
+    : model_(std::move(model)), out_(out), notes_(&std::cerr), out_dir_(std::move(out_dir)) {
     try {
         ik_ = std::make_unique<PumaInverseKinematics>(model_);
     } catch (const std::invalid_argument&) {
@@ -161,6 +165,7 @@ void Shell::resetSimulation() {
     opt.accuracy = accuracy_;
     opt.servo_rate = servo_;
     sim_ = std::make_unique<Simulation>(model_, opt);
+    sim_->setInterruptFlag(&interrupted());
     // The actuators saturate by default, as the real arm's amplifiers do (`torqlim off` for
     // ideal actuators, e.g. to see what a law commands).
     sim_->setTorqueLimits(true);
@@ -169,7 +174,9 @@ void Shell::resetSimulation() {
     sim_->setParameters(params_);
 }
 
-bool Shell::execute(const std::string& raw) {
+bool Shell::execute(const std::string& line) {
+    // A UTF-8 byte-order mark (an editor's, at the start of a file) is not part of a command.
+    const std::string raw = line.rfind("\xEF\xBB\xBF", 0) == 0 ? line.substr(3) : line;
     std::istringstream in(raw.substr(0, raw.find('#')));
     std::string name;
     if (!(in >> name)) return true;
@@ -185,7 +192,11 @@ bool Shell::execute(const std::string& raw) {
     Args a{*it, name, {}};
     for (std::string w; in >> w;) a.words.push_back(w);
     sim_->setParameters(params_);
-    (this->*(it->run))(a);
+    try {
+        (this->*(it->run))(a);
+    } catch (const SimulationError& e) {
+        throw ShellError(name + ": " + e.what());  // the integrator failed, the motion diverged
+    }
     return true;
 }
 
@@ -214,11 +225,23 @@ double Shell::number(const Args& a, std::size_t i) const {
     return x;
 }
 
-double Shell::positiveValue(const Args& a, const std::string& what) const {
-    expectArgs(a, 1, 1);
-    const double v = number(a, 0);
-    if (!(v > 0)) throw ShellError(a.name() + ": " + what + " must be positive, got " + a[0]);
+double Shell::ranged(const Args& a, std::size_t i, const char* value) const {
+    const double v = number(a, i);
+    const ValueRange& r = valueRange(a.command.name, value);
+    if (!r.contains(v)) {
+        // The value's name where the command takes several (settle: TOL, TIMEOUT).
+        int ranges = 0;
+        for (const ValueRange& x : valueRanges()) ranges += a.command.name == std::string(x.command);
+        const std::string what = ranges > 1 ? std::string(value) + " " : std::string();
+        throw ShellError(a.name() + ": " + what + a[i] + " is outside the allowed range " +
+                         r.text());
+    }
     return v;
+}
+
+double Shell::rangedValue(const Args& a, const char* value) const {
+    expectArgs(a, 1, 1);
+    return ranged(a, 0, value);
 }
 
 bool Shell::onOff(const Args& a) const {
@@ -236,7 +259,20 @@ VectorXd Shell::jointGoal(const Args& a) const {
                          " joint angles (deg), got " + std::to_string(v.size()));
     }
     VectorXd q(n);
-    for (int i = 0; i < n; ++i) q[i] = v[static_cast<std::size_t>(i)] * kDeg;
+    for (int i = 0; i < n; ++i) {
+        const Joint& j = model_.joints[static_cast<std::size_t>(i)];
+        const double deg = v[static_cast<std::size_t>(i)];
+        const bool limited = std::isfinite(j.q_min) && std::isfinite(j.q_max);
+        const double lo = limited ? j.q_min / kDeg : -kUnlimitedJointRange;
+        const double hi = limited ? j.q_max / kDeg : kUnlimitedJointRange;
+        // A goal typed at a limit, rounded as printed, is at it.
+        const double slack = 1e-9 * std::max(1.0, std::abs(hi - lo));
+        if (deg < lo - slack || deg > hi + slack) {
+            throw ShellError(a.name() + ": joint " + std::to_string(i + 1) + " = " + a[i] +
+                             " deg is outside its range [" + num(lo) + ", " + num(hi) + "] deg");
+        }
+        q[i] = deg * kDeg;
+    }
     return q;
 }
 
@@ -244,7 +280,7 @@ TypedPose Shell::typedPose(const Args& a) {
     try {
         TypedPose p = parseTypedPose(typed_rep_, numbers(a, 0), true);
         for (const std::string& w : p.warnings)
-            out_ << "warning: " << a.name() << ": " << w << "\n";
+            *notes_ << "warning: " << a.name() << ": " << w << "\n";
         return p;
     } catch (const PoseInputError& e) {
         throw ShellError(a.name() + ": " + e.what() + " (orientation " +
@@ -258,6 +294,25 @@ VectorXd Shell::inverseKinematics(const Args& a, const TypedPose& pose) const {
         return ik_->solveNear(pose.p, pose.R, sim_->plant().q(sim_->state()));
     } catch (const IkError& e) {
         throw ShellError(a.name() + ": " + e.what());
+    }
+}
+
+void Shell::requireReachable(const Args& a, const TypedPose& pose) const {
+    try {
+        if (ik_) {
+            ik_->requireReachable(pose.p, pose.R);
+            return;
+        }
+    } catch (const IkError& e) {
+        throw ShellError(a.name() + ": " + e.what());
+    }
+    // Without a closed-form IK: within the chain's reach, every link length and offset in line.
+    double reach = (model_.tool.T_last_tool.topRightCorner<3, 1>()).norm() +
+                   model_.tool.p_tool_op.norm();
+    for (const Joint& j : model_.joints) reach += std::hypot(j.dh.a, j.dh.d);
+    if (!(pose.p.norm() <= reach)) {
+        throw ShellError(a.name() + ": goal out of reach: " + num(pose.p.norm()) +
+                         " m from the base, beyond the chain's reach of " + num(reach) + " m");
     }
 }
 
@@ -301,12 +356,15 @@ void Shell::cmdHold(const Args& a) {
 }
 
 void Shell::cmdGoto(const Args& a) {
+    const TypedPose p = typedPose(a);
+    requireReachable(a, p);
     sim_->setController(
-        makeOperationalGoto(typedPose(a).x, dynamicVariant(a.name()), params_, sim_->policy()));
+        makeOperationalGoto(p.x, dynamicVariant(a.name()), params_, sim_->policy()));
 }
 
 void Shell::cmdTrack(const Args& a) {
     const TypedPose p = typedPose(a);
+    requireReachable(a, p);
     Simulation& s = *sim_;
     const int k = parameterCount(params_.representation);
     const OperationalVector goal = p.x;
@@ -318,7 +376,7 @@ void Shell::cmdTrack(const Args& a) {
     out_ << a.name() << ": duration " << num(spline.duration()) << " s, set by "
          << bindingLimitName(spline.binding()) << "\n";
     if (spline.peakAngularSpeed() > params_.limits.wmax * (1 + 1e-9)) {
-        out_ << "warning: " << a.name() << ": the " << durationRuleName(params_.limits.rule)
+        *notes_ << "warning: " << a.name() << ": the " << durationRuleName(params_.limits.rule)
              << " rule plans |w| up to " << num(spline.peakAngularSpeed() / kDeg)
              << " deg/s, over wmax = " << num(params_.limits.wmax / kDeg) << " deg/s\n";
     }
@@ -328,8 +386,7 @@ void Shell::cmdTrack(const Args& a) {
 
 void Shell::cmdGain(const Args& a) {
     expectArgs(a, 1, 2);
-    const double v = number(a, 0);
-    if (!(v > 0)) throw ShellError(a.name() + ": must be positive, got " + a[0]);
+    const double v = ranged(a, 0, "VALUE");
     const std::string family = a.size() == 2 ? a[1] : "both";
     if (family != "both" && family != "joint" && family != "op") {
         throw ShellError(a.name() + ": family must be joint or op, got '" + family + "'");
@@ -339,18 +396,12 @@ void Shell::cmdGain(const Args& a) {
     if (family != "joint") (kp ? params_.operational_gains.kp : params_.operational_gains.kv) = v;
 }
 
-void Shell::cmdVmax(const Args& a) { params_.limits.vmax = positiveValue(a, "vmax"); }
-void Shell::cmdAmax(const Args& a) { params_.limits.amax = positiveValue(a, "amax"); }
-void Shell::cmdWmax(const Args& a) { params_.limits.wmax = positiveValue(a, "wmax") * kDeg; }
-void Shell::cmdDqmax(const Args& a) { params_.dqmax = positiveValue(a, "dqmax") * kDeg; }
-void Shell::cmdDdqmax(const Args& a) { params_.ddqmax = positiveValue(a, "ddqmax") * kDeg; }
-
-void Shell::cmdSbound(const Args& a) {
-    expectArgs(a, 1, 1);
-    const double v = number(a, 0);
-    if (v < 0) throw ShellError("sbound: must be >= 0, got " + a[0]);
-    params_.sbound = v;
-}
+void Shell::cmdVmax(const Args& a) { params_.limits.vmax = rangedValue(a, "M/S"); }
+void Shell::cmdAmax(const Args& a) { params_.limits.amax = rangedValue(a, "M/S^2"); }
+void Shell::cmdWmax(const Args& a) { params_.limits.wmax = rangedValue(a, "DEG/S") * kDeg; }
+void Shell::cmdDqmax(const Args& a) { params_.dqmax = rangedValue(a, "DEG/S") * kDeg; }
+void Shell::cmdDdqmax(const Args& a) { params_.ddqmax = rangedValue(a, "DEG/S^2") * kDeg; }
+void Shell::cmdSbound(const Args& a) { params_.sbound = rangedValue(a, "VALUE"); }
 
 void Shell::cmdSpline(const Args& a) {
     expectArgs(a, 1, 1);
@@ -375,10 +426,8 @@ void Shell::cmdPolicy(const Args& a) {
         if (a.size() == 2) throw ShellError(std::string("policy: usage: ") + a.command.usage);
         double sigma0 = 0.05, eps2 = 0.01;
         if (a.size() == 3) {
-            const std::vector<double> v = numbers(a, 1);
-            if (v[0] <= 0 || v[1] <= 0) throw ShellError("policy: SIGMA0 and EPS2MAX must be > 0");
-            sigma0 = v[0];
-            eps2 = v[1];
+            sigma0 = ranged(a, 1, "SIGMA0");
+            eps2 = ranged(a, 2, "EPS2MAX");
         }
         sim_->setPolicy(std::make_shared<DampedLambdaPolicy>(sigma0, eps2));
     } else {
@@ -410,11 +459,31 @@ void Shell::cmdSetx(const Args& a) {
     sim_->setController(makeFloat(sim_->plant().dof()));
 }
 
+namespace {
+// "90 s", "16.7 minutes", "2.78 hours", "11.6 days"
+std::string humanDuration(double s) {
+    char buf[48];
+    if (s < 120) {
+        std::snprintf(buf, sizeof buf, "%.3g s", s);
+    } else if (s < 7200) {
+        std::snprintf(buf, sizeof buf, "%.3g minutes", s / 60);
+    } else if (s < 172800) {
+        std::snprintf(buf, sizeof buf, "%.3g hours", s / 3600);
+    } else {
+        std::snprintf(buf, sizeof buf, "%.3g days", s / 86400);
+    }
+    return buf;
+}
+}  // namespace
+
 void Shell::cmdWait(const Args& a) {
-    expectArgs(a, 1, 1);
-    const double t = number(a, 0);
-    if (t < 0) throw ShellError("wait: T must be >= 0, got " + a[0]);
-    advance(t);
+    const double t = rangedValue(a, "T");
+    const bool long_wait = t > kLongWait;
+    if (long_wait) {
+        *notes_ << "wait: " << num(t) << " s of simulated time (" << humanDuration(t)
+                << "); progress every few seconds, Ctrl-C stops it\n";
+    }
+    advance(t, long_wait ? "wait" : nullptr);
 }
 
 double Shell::goalDistance() const {
@@ -430,9 +499,8 @@ double Shell::goalDistance() const {
 
 void Shell::cmdSettle(const Args& a) {
     expectArgs(a, 0, 2);
-    const std::vector<double> v = numbers(a, 0);
-    const double tol = v.size() > 0 ? v[0] : 1e-3, timeout = v.size() > 1 ? v[1] : 20.0;
-    if (!(tol > 0) || !(timeout > 0)) throw ShellError("settle: TOL and TIMEOUT must be positive");
+    const double tol = a.size() > 0 ? ranged(a, 0, "TOL") : 1e-3;
+    const double timeout = a.size() > 1 ? ranged(a, 1, "TIMEOUT") : 20.0;
     Simulation& s = *sim_;
     const double t_end = s.time() + timeout;
     while (true) {
@@ -450,15 +518,34 @@ void Shell::cmdSettle(const Args& a) {
     }
 }
 
-void Shell::advance(double duration) {
+void Shell::advance(double duration, const char* progress) {
     // In chunks: the gather rate (or 10 ms), so that rows land on time and Ctrl-C is noticed.
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point start = Clock::now();
+    Clock::time_point last_report = start;
+    const double t_start = sim_->time();
     const double t_end = sim_->time() + duration;
     while (sim_->time() < t_end - 1e-12) {
+        if (progress != nullptr && Clock::now() - last_report > std::chrono::seconds(5)) {
+            last_report = Clock::now();
+            const double done = (sim_->time() - t_start) / duration;
+            const double wall = std::chrono::duration<double>(last_report - start).count();
+            *notes_ << progress << ": " << num(std::round(done * 1000) / 10) << "% (t = "
+                    << num(sim_->time()) << " s), about " << humanDuration(wall * (1 - done) / done)
+                    << " of wall time left\n";
+        }
         if (interrupted().exchange(false))
             throw ShellError("interrupted at t = " + num(sim_->time()));
         double next = std::min(t_end, sim_->time() + 0.01);
         if (gather_) next = std::min(next, next_gather_);
-        if (next > sim_->time()) sim_->advance(next - sim_->time());
+        if (next > sim_->time()) {
+            try {
+                sim_->advance(next - sim_->time());
+            } catch (const SimulationInterrupted& e) {
+                interrupted() = false;
+                throw ShellError(e.what());
+            }
+        }
         if (gather_ && sim_->time() >= next_gather_ - 1e-12) {
             gatherRow();
             next_gather_ += 1.0 / gather_->rate();
@@ -526,8 +613,7 @@ void Shell::cmdStartGather(const Args& a) {
             overwrite = true;
             continue;
         }
-        rate = number(a, i);
-        if (!(rate > 0)) throw ShellError("startgather: RATE must be positive");
+        rate = ranged(a, i, "RATE");
     }
     const std::string path =
         fs::path(a[0]).is_absolute() ? a[0] : (fs::path(out_dir_) / a[0]).string();
@@ -618,33 +704,42 @@ void Shell::gatherRow() {
     gather_->write(r);
 }
 
+// The run's settings beside the gather file, written by a JSON library (names and paths are
+// escaped).
 std::string Shell::sidecar() const {
     const Simulation& s = *sim_;
     const ControlParameters& p = params_;
-    std::ostringstream j;
-    j << "{\"model\": \"" << model_.source_file << "\", \"model_name\": \"" << model_.name
-      << "\", \"mode\": \"" << modeName(s.controller().mode())
-      << "\", \"joint_kp\": " << num(p.joint_gains.kp)
-      << ", \"joint_kv\": " << num(p.joint_gains.kv)
-      << ", \"op_kp\": " << num(p.operational_gains.kp)
-      << ", \"op_kv\": " << num(p.operational_gains.kv) << ", \"vmax\": " << num(p.limits.vmax)
-      << ", \"amax\": " << num(p.limits.amax) << ", \"wmax\": " << num(p.limits.wmax)
-      << ", \"dqmax\": " << num(p.dqmax) << ", \"ddqmax\": " << num(p.ddqmax)
-      << ", \"sbound\": " << num(p.sbound) << ", \"spline\": \"" << durationRuleName(p.limits.rule)
-      << "\", \"representation\": \"" << representationName(typed_rep_) << "\", \"integrator\": \""
-      << s.options().integrator << "\", \"accuracy\": " << num(s.options().accuracy)
-      << ", \"servo_rate\": " << num(s.options().servo_rate)
-      << ", \"sampled\": " << (s.options().sampled ? "true" : "false") << ", \"policy\": \""
-      << s.policy()->name()
-      << "\", \"constraints\": " << s.plant().constraintErrors(s.state()).constraints << "}";
-    return j.str();
+    nlohmann::ordered_json j;
+    j["model"] = model_.source_file;
+    j["model_name"] = model_.name;
+    j["mode"] = modeName(s.controller().mode());
+    j["joint_kp"] = p.joint_gains.kp;
+    j["joint_kv"] = p.joint_gains.kv;
+    j["op_kp"] = p.operational_gains.kp;
+    j["op_kv"] = p.operational_gains.kv;
+    j["vmax"] = p.limits.vmax;
+    j["amax"] = p.limits.amax;
+    j["wmax"] = p.limits.wmax;
+    j["dqmax"] = p.dqmax;
+    j["ddqmax"] = p.ddqmax;
+    j["sbound"] = p.sbound;
+    j["spline"] = durationRuleName(p.limits.rule);
+    j["representation"] = representationName(typed_rep_);
+    j["integrator"] = s.options().integrator;
+    j["accuracy"] = s.options().accuracy;
+    j["servo_rate"] = s.options().servo_rate;
+    j["sampled"] = s.options().sampled;
+    j["policy"] = s.policy()->name();
+    j["constraints"] = s.plant().constraintErrors(s.state()).constraints;
+    // Invalid UTF-8 in a name (a model file's bytes) is replaced, not thrown.
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 // ---- simulation settings ------------------------------------------------------------------------
 
 void Shell::cmdIntegrator(const Args& a) {
     expectArgs(a, 1, 2);
-    const double acc = a.size() == 2 ? number(a, 1) : sim_->options().accuracy;
+    const double acc = a.size() == 2 ? ranged(a, 1, "ACCURACY") : sim_->options().accuracy;
     try {
         sim_->setIntegrator(a[0], acc);
     } catch (const std::invalid_argument& e) {
@@ -662,7 +757,7 @@ void Shell::cmdServo(const Args& a) {
         if (a[0] == "continuous") {
             sim_->setSampled(false);
         } else {
-            const double rate = positiveValue(a, "servo rate");
+            const double rate = ranged(a, 0, "HZ");
             sim_->setServoRate(rate);
             sim_->setSampled(true);
             servo_ = rate;
@@ -743,12 +838,15 @@ int Shell::runScript(const std::string& path, std::ostream& err, bool keep_going
 Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream& err,
                                           bool keep_going, bool setup_only) {
     ScriptStatus st;
+    std::error_code ec;
+    const bool folder = fs::is_directory(path, ec);
     std::ifstream in(path);
-    if (!in) {
-        err << path << ": cannot read script\n";
+    if (!in || folder) {
         st.failed = -1;
         st.first_where = path;
-        st.first_message = "cannot read script";
+        st.first_message = folder ? "cannot read script: it is a folder (give a .osc file)"
+                                  : "cannot read script";
+        err << path << ": " << st.first_message << "\n";
         return st;
     }
     script_dirs_.push_back(fs::path(path).parent_path().string());

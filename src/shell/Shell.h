@@ -54,7 +54,14 @@ class Shell {
     const Simulation& simulation() const { return *sim_; }
     /// For a study that sets a run up with commands and then drives the simulation itself.
     Simulation& simulation() { return *sim_; }
-    /// Set by a SIGINT handler: long commands (wait, settle) stop at the next chunk.
+    /// Warnings (a normalized quaternion, a spline over wmax) and the progress of long waits go
+    /// here, apart from results; stderr by default.
+    void setNotes(std::ostream& notes) { notes_ = &notes; }
+    /// A wait longer than this (s of simulated time) reports its progress.
+    static constexpr double kLongWait = 60.0;
+
+    /// Set by a SIGINT handler: a long command (wait, settle) stops between the integrator's
+    /// internal steps (Simulation::setInterruptFlag).
     static std::atomic<bool>& interrupted();
 
     /// One command of the table: its name, usage, one line of help and its handler.
@@ -76,11 +83,16 @@ class Shell {
     void expectArgs(const Args& a, std::size_t lo, std::size_t hi) const;
     std::vector<double> numbers(const Args& a, std::size_t from) const;
     double number(const Args& a, std::size_t i) const;
-    double positiveValue(const Args& a, const std::string& what) const;
+    // Argument i, within its range (ValueRanges.h) for this command's `value`.
+    double ranged(const Args& a, std::size_t i, const char* value) const;
+    // The one argument of a one-value command, within its range.
+    double rangedValue(const Args& a, const char* value) const;
     bool onOff(const Args& a) const;
     Eigen::VectorXd jointGoal(const Args& a) const;  // n angles (deg) → rad
     TypedPose typedPose(const Args& a);              // a pose in the typed representation
     Eigen::VectorXd inverseKinematics(const Args& a, const TypedPose& pose) const;
+    // Throws unless some configuration within the joint limits reaches the pose (goto, track).
+    void requireReachable(const Args& a, const TypedPose& pose) const;
 
     // ---- the commands, one handler each (a non-dynamic n* variant shares its handler) ----
     void cmdFloat(const Args& a);
@@ -120,7 +132,8 @@ class Shell {
     void cmdHelp(const Args& a);
 
     void resetSimulation();
-    void advance(double duration);
+    // With `progress` (a command's name), a line of progress on the notes stream every 5 s.
+    void advance(double duration, const char* progress = nullptr);
     void gatherRow();
     std::string sidecar() const;
     /// The distance of the tip from the controller's goal (m), for settle.
@@ -128,6 +141,7 @@ class Shell {
 
     RobotModel model_;
     std::ostream& out_;
+    std::ostream* notes_;  // warnings and progress: stderr unless setNotes
     std::string out_dir_;
     std::unique_ptr<Simulation> sim_;
     std::unique_ptr<PumaInverseKinematics> ik_;  // null when the model is not a kit PUMA

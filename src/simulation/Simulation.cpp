@@ -91,13 +91,63 @@ Simulation::Simulation(RobotModel model, SimulationOptions options)
                                     std::to_string(options_.servo_rate));
     }
     servo_ = std::make_unique<Servo>(*plant_, params_);
+    tau_scratch_.resize(plant_->dof());
     State state = plant_->makeState();
     stepper_ =
         makeStepper(*plant_, options_.integrator, options_.accuracy, state.getNY(), servo_.get());
     requireSupport(*stepper_, conditions(state));
     servo_->from_joint_state = !stepper_->realizesState();
+    installWatch();
     if (!options_.sampled) plant_->setContinuousSource(servo_.get());
     restartFrom(std::move(state));
+}
+
+void Simulation::installWatch() {
+    stepper_->setWatch([this](const State& s) { watchStep(s); });
+}
+
+void Simulation::watchStep(const State& s) const {
+    if (interrupt_ != nullptr && interrupt_->load()) {
+        std::ostringstream msg;
+        msg << "interrupted at t = " << s.getTime() << " s";
+        throw SimulationInterrupted(msg.str());
+    }
+    const std::string why = divergence(s);
+    if (!why.empty()) throw DivergenceError(why);
+}
+
+// Allocates only when the motion has diverged (it runs at every tick).
+std::string Simulation::divergence(const State& s) const {
+    const auto at = [&](auto&&... what) {
+        std::ostringstream msg;
+        msg.precision(4);
+        msg << "the motion diverged at t = " << s.getTime() << " s: ";
+        (msg << ... << what);
+        return msg.str();
+    };
+    const Vector& q = s.getQ();
+    const Vector& u = s.getU();
+    for (int i = 0; i < plant_->dof(); ++i) {
+        if (!std::isfinite(q[i]) || !std::isfinite(u[i]))
+            return at("joint ", i + 1, "'s state is not finite");
+        if (std::abs(u[i]) > kMaxJointSpeed) {
+            return at("joint ", i + 1, " turns at ", std::abs(u[i]), " rad/s, beyond the bound of ",
+                      kMaxJointSpeed, " rad/s");
+        }
+    }
+    if (!options_.sampled) return {};  // a continuous command shows in the speeds
+    plant_->appliedTorque(s, tau_scratch_);
+    const bool limited = plant_->torqueLimitsEnabled(s);
+    for (int i = 0; i < plant_->dof(); ++i) {
+        const double limit = plant_->model().joints[i].torque_limit;
+        const double bound = std::isfinite(limit) ? kMaxTorqueFactor * limit : kMaxTorque;
+        const double tau = tau_scratch_[i];
+        if (!std::isfinite(tau) || (!limited && std::abs(tau) > bound)) {
+            return at("joint ", i + 1, "'s command is ", tau, " N m, beyond the bound of ", bound,
+                      " N m");
+        }
+    }
+    return {};
 }
 
 Simulation::~Simulation() = default;
@@ -175,6 +225,7 @@ void Simulation::setIntegrator(const std::string& name, double accuracy) {
     State s = state();
     stepper_ = std::move(next);
     servo_->from_joint_state = !stepper_->realizesState();
+    installWatch();
     options_.integrator = name;
     options_.accuracy = accuracy;
     restartFrom(std::move(s));
@@ -230,7 +281,11 @@ void Simulation::advance(double duration) {
         throw std::invalid_argument("advance: expected a finite duration >= 0 s, got " +
                                     std::to_string(duration));
     }
-    const double t_end = time() + duration;
+    double t_end = time() + duration;
+    // An end within 1e-9 of a period of a tick is that tick: no step of a few ulps to reach it
+    // (which CPodes refuses, printing to stderr).
+    if (options_.sampled && std::abs(t_end - tickIndex(t_end) * period()) < 1e-9 * period())
+        t_end = std::max(time(), tickIndex(t_end) * period());
     const double r = stepper_->timeResolution();
     try {
         while (time() < t_end - r) {
@@ -244,7 +299,12 @@ void Simulation::advance(double duration) {
             if (options_.sampled && stepper_->alignsToTicks() && isTick(time())) {
                 stepper_->updState().setTime(tickIndex(time()) * period());
             }
+            watchStep(state());
         }
+    } catch (const DivergenceError&) {
+        throw;
+    } catch (const SimulationInterrupted&) {
+        throw;
     } catch (const std::exception& e) {
         std::ostringstream msg;
         msg << "integrator " << options_.integrator << " failed at t = " << time()

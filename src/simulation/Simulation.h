@@ -11,6 +11,7 @@
 // Switching controller, goal or parameter happens between steps: the held command is recomputed
 // at once and the stepper restarted.
 
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -70,9 +71,24 @@ class Simulation {
     void setJointLimits(bool on);
 
     /// Advances simulated time by `duration` ≥ 0. A time within 1e-9 of a period of a servo tick
-    /// counts as that tick. Throws SimulationError when the integrator fails; the state is then
-    /// the last one the integrator accepted.
+    /// counts as that tick. Throws SimulationError when the integrator fails and DivergenceError
+    /// when the motion leaves the physical bounds below; the state is then the last one the
+    /// integrator accepted. Throws SimulationInterrupted when the interrupt flag is raised.
+    ///
+    /// The bounds, checked at every servo tick (sampled) and every Stepper::kWatchSteps internal
+    /// steps: a finite state; every joint speed below kMaxJointSpeed; with the torque limits off,
+    /// every command finite and below kMaxTorqueFactor times its joint's torque limit (or
+    /// kMaxTorque without one); the integrator's mean step above 0.1 ns (SimbodyStepper). No arm
+    /// moves like this: a run beyond them has diverged (an unstable gain, servo rate or model),
+    /// and stopping it ends a run that would otherwise never finish.
     void advance(double duration);
+    static constexpr double kMaxJointSpeed = 1000.0;  ///< rad/s
+    static constexpr double kMaxTorqueFactor = 1e4;   ///< × the joint's torque limit
+    static constexpr double kMaxTorque = 1e7;         ///< N·m, for a joint without a limit
+
+    /// A flag advance() reads between internal steps (Ctrl-C's handler raises it); it is not
+    /// lowered here. Null: none.
+    void setInterruptFlag(const std::atomic<bool>* flag) { interrupt_ = flag; }
 
     /// A tip impulse P = [linear (N·s); angular (N·m·s)] through the plant's inertia:
     /// Δq̇ = M⁻¹ Jᵀ P.
@@ -110,6 +126,11 @@ class Simulation {
     double nextTick(double t) const;
     bool isTick(double t) const;
     double tickIndex(double t) const;  // k of the tick nearest t
+    // Why the motion at `s` has diverged (the bounds of advance()), or empty.
+    std::string divergence(const SimTK::State& s) const;
+    // The stepper's watch: the interrupt flag and the bounds.
+    void watchStep(const SimTK::State& s) const;
+    void installWatch();
 
     SimulationOptions options_;
     ControlParameters params_;
@@ -121,6 +142,8 @@ class Simulation {
     // any, is sampled again).
     double last_tick_ = -std::numeric_limits<double>::infinity();
     mutable std::unique_ptr<OpSpaceData> scratch_;
+    const std::atomic<bool>* interrupt_ = nullptr;
+    mutable Eigen::VectorXd tau_scratch_;  // the divergence check's torque, no allocation per tick
 };
 
 }  // namespace osclab

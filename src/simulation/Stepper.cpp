@@ -54,10 +54,15 @@ void requireIntegratorName(const std::string& name) {
 std::unique_ptr<Stepper> makeStepper(const Plant& plant, const std::string& name, double accuracy,
                                      int ny, const SampledModel* sampled) {
     requireIntegratorName(name);
-    // Simbody's integrators assert 0 < accuracy < 1; below 1e-16 no double can deliver it.
-    if (!(accuracy >= 1e-16 && accuracy < 1)) {
+    // Simbody's integrators assert 0 < accuracy < 1; below 1e-16 no double can deliver it, and
+    // the first- and second-order ones would need steps of nanoseconds below 1e-10.
+    const bool low_order =
+        name == "euler" || name == "semi-euler2" || name == "verlet" || name == "rk2";
+    const double lowest = low_order ? 1e-10 : 1e-16;
+    if (!(accuracy >= lowest && accuracy < 1)) {
         std::ostringstream msg;
-        msg << "integrator accuracy must be in [1e-16, 1), got " << accuracy;
+        msg << "integrator " << name << "'s accuracy must be in [" << lowest << ", 1), got "
+            << accuracy;
         throw std::invalid_argument(msg.str());
     }
     if (name == "rk4") return std::make_unique<Rk4Stepper>(plant, sampled);

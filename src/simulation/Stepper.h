@@ -6,6 +6,7 @@
 // torque) fixed. The driver's tick loop stops it at every servo tick, changes the discrete state
 // in place (updState) and restarts it; in continuous mode it advances straight to the end.
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,24 @@ class SimulationError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
 };
+
+/// The motion left every physical bound (Simulation.h: a non-finite state, a joint speed or
+/// torque beyond its bound, or the integrator's steps collapsing); what() says which and when.
+class DivergenceError : public SimulationError {
+  public:
+    using SimulationError::SimulationError;
+};
+
+/// The run was interrupted (Ctrl-C) between two of the integrator's internal steps; the state is
+/// the last one it accepted, and advancing again continues from there.
+class SimulationInterrupted : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Called by a stepper between its internal steps (every Stepper::kWatchSteps of them) with the
+/// state reached; throws to stop the stepper there (an interrupt, a divergence).
+using StepWatch = std::function<void(const SimTK::State&)>;
 
 /// Work done by the integrator since it was made.
 struct IntegratorStatistics {
@@ -75,6 +94,21 @@ class Stepper {
     /// Continues from updState() after its discrete variables changed.
     virtual void restart() = 0;
     virtual IntegratorStatistics statistics() const = 0;
+
+    /// The watch called between internal steps of one advanceTo (null: none). Steppers whose
+    /// advanceTo takes a bounded number of steps (CVODE: its step limit; rk4: one) need not call
+    /// it.
+    void setWatch(StepWatch watch) { watch_ = std::move(watch); }
+    /// How many internal steps a stepper takes between calls of the watch.
+    static constexpr int kWatchSteps = 200;
+
+  protected:
+    void watch(const SimTK::State& s) const {
+        if (watch_) watch_(s);
+    }
+
+  private:
+    StepWatch watch_;
 };
 
 /// "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams" (Simbody's

@@ -42,7 +42,8 @@ TypedPose parseTypedPose(Representation rep, const std::vector<double>& values, 
             }
             if (std::abs(n - 1.0) > 1e-9) {
                 std::ostringstream msg;
-                msg << "quaternion of length " << n << " normalized";
+                msg.precision(12);
+                msg << "the quaternion's length is " << n << ", not 1: it was scaled to unit length";
                 out.warnings.push_back(msg.str());
             }
             theta /= n;
@@ -63,7 +64,10 @@ TypedPose parseTypedPose(Representation rep, const std::vector<double>& values, 
             break;
         }
         case Representation::AxisAngle: {
-            if (!(theta.head<3>().norm() > 1e-9)) throw PoseInputError("the rotation axis is zero");
+            // Scaled by its largest component first: an axis of 1e300 has a direction too.
+            const double scale = theta.head<3>().cwiseAbs().maxCoeff();
+            if (!(scale > 0)) throw PoseInputError("the rotation axis is zero");
+            theta.head<3>() /= scale;
             theta.head<3>().normalize();
             theta[3] *= to_rad;
             break;

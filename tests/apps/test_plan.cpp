@@ -47,7 +47,7 @@ TEST(Plan, PlanAndTrackAgreeOnTies) {
     };
     for (const Tie& c : {Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".41 -.02 .43 -90 90 -180"},
                          Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".5 .05 .43 90 90 180"},
-                         Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".5 .05 .43 180 90 0"}}) {
+                         Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".3 .15 .43 180 90 0"}}) {
         const Result r = run(std::string("--orientation ") + c.rep + " --from " + c.from +
                              " --to " + c.to + " --rate 50");
         ASSERT_EQ(r.code, 0) << r.err;

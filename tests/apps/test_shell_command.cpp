@@ -74,7 +74,7 @@ TEST(RunCommand, KeepGoingRunsEveryLineAndStillExitsTwo) {
     const CommandResult r = runOsclab("run " + script + " --keep-going --out " + dir);
     EXPECT_EQ(r.code, 2);
     EXPECT_EQ(lineCount(r.err), 2) << r.err;
-    EXPECT_NE(r.err.find(":3: kp: must be positive, got -1"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(":3: kp: -1 is outside the allowed range (0, 1e+06] 1/s^2"), std::string::npos) << r.err;
     EXPECT_EQ(r.out, "0 0 0 0 0 0\n0\n");
 }
 
@@ -100,7 +100,7 @@ TEST(ShellCommand, ReadsCommandsFromStandardInput) {
 TEST(ShellCommand, ABadLineOnStandardInputNamesItsLineAndExitsTwo) {
     const CommandResult r = runOsclab("shell", "jpos\nvmax 0\njpos\n");
     EXPECT_EQ(r.code, 2);
-    EXPECT_EQ(r.err, "stdin:2: vmax: vmax must be positive, got 0\n");
+    EXPECT_EQ(r.err, "stdin:2: vmax: 0 is outside the allowed range [0.0001, 10] m/s\n");
     EXPECT_EQ(r.out, "0 0 0 0 0 0\n");  // stopped at the bad line
     const CommandResult k = runOsclab("shell --keep-going", "jpos\nvmax 0\njpos\n");
     EXPECT_EQ(k.code, 2);

@@ -154,19 +154,19 @@ INSTANTIATE_TEST_SUITE_P(
                       BadLine{"goto .4 .2 .7 2 0 0 0", "quaternion has length 2"},
                       BadLine{"xtrack 3 0 0 1 0 0 0", "xtrack: goal out of reach"},
                       BadLine{"jgoto 1 2 3", "jgoto: expected 6 joint angles (deg), got 3"},
-                      BadLine{"kp -3", "kp: must be positive"},
+                      BadLine{"kp -3", "kp: -3 is outside the allowed range (0, 1e+06] 1/s^2"},
                       BadLine{"kp 100 elbow", "family must be joint or op"},
-                      BadLine{"vmax 0", "vmax: vmax must be positive"},
-                      BadLine{"sbound -1", "sbound: must be >= 0"},
+                      BadLine{"vmax 0", "vmax: 0 is outside the allowed range [0.0001, 10] m/s"},
+                      BadLine{"sbound -1", "sbound: -1 is outside the allowed range [0, 1]"},
                       BadLine{"policy clamp", "policy: unknown policy 'clamp'"},
                       BadLine{"policy damped 0.1", "policy: usage: policy lab|none|damped"},
-                      BadLine{"policy damped 0 0.01", "SIGMA0 and EPS2MAX must be > 0"},
+                      BadLine{"policy damped 0 0.01", "policy: SIGMA0 0 is outside the allowed range (0, 1]"},
                       BadLine{"policy lab 3", "policy: usage: policy lab|none|damped"},
-                      BadLine{"wait -1", "wait: T must be >= 0"},
+                      BadLine{"wait -1", "wait: -1 is outside the allowed range [0, 1e+06] s"},
                       BadLine{"friction maybe", "friction: expected on or off"},
                       BadLine{"integrator rk45", "unknown integrator 'rk45'"},
-                      BadLine{"integrator rkm 1", "accuracy must be in [1e-16, 1), got 1"},
-                      BadLine{"integrator euler 1e-300", "accuracy must be in [1e-16, 1)"},
+                      BadLine{"integrator rkm 1", "integrator: 1 is outside the allowed range [1e-16, 1)"},
+                      BadLine{"integrator euler 1e-300", "integrator: 1e-300 is outside the allowed range [1e-16, 1)"},
                       BadLine{"orientation eulr", "unknown orientation representation 'eulr'"},
                       BadLine{"hold now", "hold: usage: hold"},
                       BadLine{"load /nonexistent.osc", "cannot read script"},
@@ -323,7 +323,7 @@ TEST(Shell, IntegratorFailureLeavesAReadableGatherFile) {
                                            "integrator cvode-adams 1e-16\n"
                                            "wait 1\n");
     EXPECT_EQ(shell.runScript(script, err, false), 1);
-    EXPECT_NE(err.str().find("script.osc:5: integrator cvode-adams failed at t = "),
+    EXPECT_NE(err.str().find("script.osc:5: wait: integrator cvode-adams failed at t = "),
               std::string::npos)
         << err.str();
     const GatherRows g = readCompleteGather(dir + "/f.csv");

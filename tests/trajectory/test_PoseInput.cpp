@@ -22,7 +22,7 @@ TEST(PoseInput, NearUnitQuaternionIsNormalizedWithWarning) {
         parseTypedPose(Representation::Quaternion, {.58, .135, .43, .71, 0, .71, 0}, true);
     EXPECT_NEAR(p.x.tail(4).norm(), 1.0, 1e-15);
     ASSERT_EQ(p.warnings.size(), 1u);
-    EXPECT_NE(p.warnings[0].find("normalized"), std::string::npos);
+    EXPECT_NE(p.warnings[0].find("scaled to unit length"), std::string::npos);
     EXPECT_TRUE(
         parseTypedPose(Representation::Quaternion, {0, 0, 0, 1, 0, 0, 0}, true).warnings.empty());
 }

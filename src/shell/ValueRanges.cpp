@@ -1,0 +1,57 @@
+#include "shell/ValueRanges.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace osclab {
+
+bool ValueRange::contains(double v) const {
+    const bool above = lo_open ? v > lo : v >= lo;
+    const bool below = hi_open ? v < hi : v <= hi;
+    return above && below;
+}
+
+std::string ValueRange::text() const {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%g, %g%s %s", lo_open ? "(" : "[", lo, hi,
+                  hi_open ? ")" : "]", unit);
+    return buf;
+}
+
+const std::vector<ValueRange>& valueRanges() {
+    static const std::vector<ValueRange> t = {
+        {"kp", "VALUE", 0, 1e6, true, false, "1/s^2",
+         "1e6 is a natural frequency of 1000 rad/s, past any servo's Nyquist rate"},
+        {"kv", "VALUE", 0, 1e4, true, false, "1/s", "1e4 is ten times a 1 kHz servo's rate"},
+        {"vmax", "M/S", 1e-4, 10, false, false, "m/s",
+         "below 0.1 mm/s a motion takes hours; no arm's tip moves 10 m/s"},
+        {"amax", "M/S^2", 1e-3, 100, false, false, "m/s^2", "10 g"},
+        {"wmax", "DEG/S", 0.01, 3600, false, false, "deg/s", "ten turns a second"},
+        {"dqmax", "DEG/S", 0.01, 3600, false, false, "deg/s", "ten turns a second"},
+        {"ddqmax", "DEG/S^2", 0.01, 1e5, false, false, "deg/s^2", "about 1700 rad/s^2"},
+        {"sbound", "VALUE", 0, 1, false, false, "",
+         "the singularity measures are at most 1 (0 turns the fallback off)"},
+        {"policy", "SIGMA0", 0, 1, true, false, "", "a singular value of J, at most 1 here"},
+        {"policy", "EPS2MAX", 0, 1, true, false, "", "the largest damping, at most 1"},
+        {"servo", "HZ", 1, 1e5, false, false, "Hz",
+         "below 1 Hz nothing is controlled; 1e5 Hz is 100 times a real servo"},
+        {"startgather", "RATE", 0.01, 1e5, false, false, "Hz", "one row per 100 s to 1e5 rows/s"},
+        {"wait", "T", 0, 1e6, false, false, "s",
+         "11.6 days of simulated time; waits over a minute show progress"},
+        {"settle", "TOL", 1e-9, 1, false, false, "m", "from a nanometre to a metre"},
+        {"settle", "TIMEOUT", 0, 1e6, true, false, "s", "as wait"},
+        {"integrator", "ACCURACY", 1e-16, 1, false, true, "",
+         "below 1e-16 no double can deliver it; euler, semi-euler2, verlet and rk2 take at "
+         "least 1e-10 (their steps would otherwise be nanoseconds)"},
+    };
+    return t;
+}
+
+const ValueRange& valueRange(const std::string& command, const std::string& value) {
+    for (const ValueRange& r : valueRanges()) {
+        if (command == r.command && value == r.value) return r;
+    }
+    throw std::logic_error("no value range for " + command + " " + value);
+}
+
+}  // namespace osclab

@@ -1,0 +1,33 @@
+#pragma once
+// The allowed range of every value the shell takes, in the units it is typed in (degrees for
+// angles). `help CMD` shows a command's ranges and docs/shell.md lists them all (a test checks
+// the list against this table). A value outside its range is refused with one line giving it.
+
+#include <string>
+#include <vector>
+
+namespace osclab {
+
+struct ValueRange {
+    const char* command;  ///< the command that takes it: "kp", "settle"
+    const char* value;    ///< the argument's name in the usage: "VALUE", "TOL"
+    double lo, hi;
+    bool lo_open, hi_open;  ///< whether lo / hi themselves are excluded
+    const char* unit;       ///< as typed: "1/s^2", "deg/s"
+    const char* why;        ///< what the bounds keep out, for the docs
+
+    bool contains(double v) const;
+    /// "(0, 1e+06] 1/s^2"
+    std::string text() const;
+};
+
+/// Every range, in the order of the docs' table.
+const std::vector<ValueRange>& valueRanges();
+
+/// The range of `value` of `command`; throws std::logic_error when there is none (a bug).
+const ValueRange& valueRange(const std::string& command, const std::string& value);
+
+/// The angle range of a joint without limits in the model (deg).
+constexpr double kUnlimitedJointRange = 360.0;
+
+}  // namespace osclab
