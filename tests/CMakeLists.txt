@@ -15,9 +15,11 @@ add_executable(osclab_tests
     control/test_Controllers.cpp
     control/test_OperationalLaws.cpp
     simulation/test_CvodeStepper.cpp
+    simulation/test_Divergence.cpp
     simulation/test_Rk4Stepper.cpp
     simulation/test_Simulation.cpp
     shell/test_Shell.cpp
+    shell/test_ShellBadInput.cpp
     apps/test_inspect.cpp
     apps/test_plan.cpp
     apps/test_shell_command.cpp

@@ -106,7 +106,8 @@ class Reader {
                    const char* unit) const {
         if (std::abs(v) > bound) {
             std::ostringstream what;
-            what << "must be within +-" << bound << " " << unit << ", got " << v;
+            what << "must be within +-" << bound << (*unit != '\0' ? " " : "") << unit << ", got "
+                 << v;
             fail(node, path, what.str());
         }
         return v;

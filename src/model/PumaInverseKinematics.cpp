@@ -165,7 +165,7 @@ bool PumaInverseKinematics::withinLimits(const VectorXd& sol, const VectorXd& q_
         }
         if (!std::isfinite(best_d)) {
             std::ostringstream msg;
-            msg.precision(6);
+            msg.precision(9);  // a limit a hair below the angle shows as below it
             msg << "joint " << i + 1 << " would be " << sol[i] * 180 / M_PI
                 << " deg, outside its limits " << j.q_min * 180 / M_PI << " to "
                 << j.q_max * 180 / M_PI << " deg";

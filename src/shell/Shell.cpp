@@ -818,6 +818,9 @@ void Shell::cmdHelp(const Args& a) {
                                      [&](const Command& c) { return a[0] == c.name; });
         if (it == table.end()) throw ShellError("help: unknown command '" + a[0] + "'");
         out_ << it->usage << "\n  " << it->help << "\n";
+        for (const ValueRange& r : valueRanges()) {
+            if (a[0] == r.command) out_ << "  " << r.value << " in " << r.text() << "\n";
+        }
         return;
     }
     std::vector<const Command*> sorted;

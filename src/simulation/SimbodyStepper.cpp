@@ -11,9 +11,10 @@ using SimTK::Integrator;
 namespace {
 
 // The mean internal step below which the steps have collapsed: no motion of an arm needs steps
-// of 0.1 ns, but a diverging one (torques growing without bound) drives them there and would
-// otherwise never reach the next tick.
-constexpr double kCollapsedStep = 1e-10;  // s
+// of 10 ns (the stiffest model effect, joint-limit stops at 1e9 N·m/rad on a wrist, needs about
+// 10 µs), but a diverging or absurdly stiff one drives them there: a simulated second would then
+// take 1e8 steps, hours of wall time.
+constexpr double kCollapsedStep = 1e-8;  // s
 
 std::string seconds(double t) {
     char buf[32];

@@ -78,7 +78,7 @@ class Simulation {
     /// The bounds, checked at every servo tick (sampled) and every Stepper::kWatchSteps internal
     /// steps: a finite state; every joint speed below kMaxJointSpeed; with the torque limits off,
     /// every command finite and below kMaxTorqueFactor times its joint's torque limit (or
-    /// kMaxTorque without one); the integrator's mean step above 0.1 ns (SimbodyStepper). No arm
+    /// kMaxTorque without one); the integrator's mean step above 10 ns (SimbodyStepper). No arm
     /// moves like this: a run beyond them has diverged (an unstable gain, servo rate or model),
     /// and stopping it ends a run that would otherwise never finish.
     void advance(double duration);

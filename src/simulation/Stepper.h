@@ -100,7 +100,7 @@ class Stepper {
     /// it.
     void setWatch(StepWatch watch) { watch_ = std::move(watch); }
     /// How many internal steps a stepper takes between calls of the watch.
-    static constexpr int kWatchSteps = 200;
+    static constexpr int kWatchSteps = 50;
 
   protected:
     void watch(const SimTK::State& s) const {

@@ -10,13 +10,6 @@
 namespace osclab::testing {
 namespace {
 
-std::string readFile(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 TEST(ModelFile, KitModelHasTheTableValues) {
     const RobotModel m = loadModelFile(kitModelPath());
     ASSERT_EQ(m.dof(), 6);
@@ -74,7 +67,7 @@ class BrokenModel : public ::testing::TestWithParam<BrokenCase> {};
 
 TEST_P(BrokenModel, GivesOneClearMessage) {
     const BrokenCase& c = GetParam();
-    std::string text = readFile(kitModelPath());
+    std::string text = readAll(kitModelPath());
     const auto at = text.find(c.find);
     ASSERT_NE(at, std::string::npos) << c.find;
     text.replace(at, std::string(c.find).size(), c.replace);
@@ -119,6 +112,33 @@ const BrokenCase kBroken[] = {
      "joints[1].dh.alpha", "got '-pie/2'"},
     {"NegativeTorqueLimit", "torque: 97.6", "torque: -97.6", "joints[0].limits.torque",
      "must be > 0"},
+    // Issue 13: what YAML keeps silently, and values no arm has (before Simbody sees them).
+    {"DuplicateKey", "      mass: 6.04\n", "      mass: 6.04\n      mass: -6.04\n",
+     "joints[2].link.mass", "duplicate key (also at line 38)"},
+    {"NullValue", "alpha: pi/2, a: 0, d: 0, theta_offset: 0}\n    link:\n      mass: 0.09",
+     "alpha: pi/2, a: 0, d: 0, theta_offset: ~}\n    link:\n      mass: 0.09",
+     "joints[5].dh.theta_offset", "has no value"},
+    {"NullSection", "    motor: {reflected_inertia: 0.193}", "    motor: ~", "joints[5].motor",
+     "has no value"},
+    {"HugeMass", "mass: 6.04", "mass: 1e308", "joints[2].link.mass",
+     "must be within +-10000 kg, got 1e+308"},
+    {"HugeCom", "com: [0, 0, -0.019]", "com: [0, 0, 1e308]", "joints[3].link.com[2]",
+     "must be within +-10 m"},
+    {"HugeInertia", "{xx: 0.00015, yy: 0.00015, zz: 0.00004}", "{xx: 1e308, yy: 1e308, zz: 1e308}",
+     "joints[5].link.inertia.xx", "must be within +-10000 kg m^2"},
+    {"HugeGearRatio", "motor: {reflected_inertia: 0.193}",
+     "motor: {rotor_inertia: 1e-4, gear_ratio: -1e308}", "joints[5].motor.gear_ratio",
+     "must be within +-10000, got -1e+308"},
+    {"HugeOperationalPoint", "operational_point: [0, 0, 0.1]", "operational_point: [0, 0, 1e300]",
+     "end_effector.operational_point[2]", "must be within +-10 m"},
+    {"HugeLength", "d: 0.4331", "d: 1e300", "joints[3].dh.d", "must be within +-10 m"},
+    {"HugeTorqueLimit", "torque: 97.6", "torque: 1e300", "joints[0].limits.torque",
+     "must be within +-1e+06 N m"},
+    {"MasslessToolWithInertia", "  mass: 0.20\n", "  mass: 0\n", "end_effector.inertia",
+     "a body of mass 0 has no inertia"},
+    {"NotSixJoints", "  - name: wrist3", "  - name: wrist3\n    dh: {alpha: 0, a: 0, d: 0}\n"
+     "    link: {mass: 0, com: [0, 0, 0], inertia: {xx: 0, yy: 0, zz: 0}}\n  - name: extra",
+     "joints", "osclab runs 6-joint arms"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Table, BrokenModel, ::testing::ValuesIn(kBroken),
@@ -126,8 +146,21 @@ INSTANTIATE_TEST_SUITE_P(Table, BrokenModel, ::testing::ValuesIn(kBroken),
                              return std::string(param_info.param.name);
                          });
 
+// A byte-order mark (an editor's) does not hide the first key; a folder is named as such.
+TEST(ModelFile, ByteOrderMarkAndFolder) {
+    const std::string text = "\xEF\xBB\xBF" + readAll(kitModelPath());
+    EXPECT_EQ(parseModelText(text, "bom.yaml").dof(), 6);
+    try {
+        loadModelFile(dataDirectory());
+        FAIL() << "a folder loaded";
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("is a folder, not a model file"), std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(ModelFile, MessageCarriesTheLineNumber) {
-    std::string text = readFile(kitModelPath());
+    std::string text = readAll(kitModelPath());
     const auto at = text.find("mass: 6.04");
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
     text.replace(at, 10, "mass: -1");
@@ -143,7 +176,7 @@ TEST(ModelFile, MessageCarriesTheLineNumber) {
 TEST(ModelFile, MissingFile) { EXPECT_THROW(loadModelFile("/nonexistent/model.yaml"), ModelError); }
 
 TEST(ModelFile, AngleForms) {
-    std::string text = readFile(kitModelPath());
+    std::string text = readAll(kitModelPath());
     const auto at = text.find("alpha: -pi/2, a: 0, d: 0.2435");
     text.replace(at, 12, "alpha: -90 deg");
     EXPECT_DOUBLE_EQ(parseModelText(text, "x").joints[1].dh.alpha, -M_PI / 2);

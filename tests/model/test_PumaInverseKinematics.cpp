@@ -81,5 +81,48 @@ TEST(PumaInverseKinematics, ClearErrors) {
     EXPECT_THROW(PumaInverseKinematics(loadModelFile(corkeModelPath())), std::invalid_argument);
 }
 
+std::string ikMessage(const PumaInverseKinematics& ik, const Eigen::Vector3d& p,
+                      const Eigen::Matrix3d& R, const VectorXd& q) {
+    try {
+        ik.solveNear(p, R, q);
+    } catch (const IkError& e) {
+        return e.what();
+    }
+    return "(solved)";
+}
+
+// Each message names the cause that holds: a wrist centre near the base's axis is inside the
+// shoulder offset (though closer than the reach), a far one beyond the reach, and a joint just
+// past a limit is printed with the digits that show it (the kit's q4 max is 3.14159 rad).
+TEST(PumaInverseKinematics, MessagesNameTheCauseThatHolds) {
+    const RobotModel m = loadModelFile(kitModelPath());
+    const PumaInverseKinematics ik(m);
+    const VectorXd q0 = VectorXd::Zero(6);
+    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+    const std::string inside = ikMessage(ik, {0, 0, 0.5}, I, q0);
+    EXPECT_NE(inside.find("inside the shoulder offset of 0.1501 m"), std::string::npos) << inside;
+    const std::string far = ikMessage(ik, {2, 0, 0}, I, q0);
+    EXPECT_NE(far.find("beyond the arm's reach of 0.8783 m"), std::string::npos) << far;
+    EXPECT_NE(ikMessage(ik, {0, 0, 1e308}, I, q0).find("beyond the arm's reach"),
+              std::string::npos);
+
+    VectorXd q(6);
+    q << 0, -45, 30, 180, 45, 0;
+    q *= M_PI / 180;
+    const ChainPoses c = computeChainPoses(m, q);
+    VectorXd near = q;
+    near[3] = 170 * M_PI / 180;
+    const std::string limit = ikMessage(ik, c.p_op, c.tool.linear(), near);
+    EXPECT_NE(limit.find("joint 4 would be 180 deg, outside its limits -129.99989 to 179.999848 deg"),
+              std::string::npos)
+        << limit;
+    // Within 1e-9 rad of a limit is at it: the solution is clamped there.
+    q[3] = m.joints[3].q_max + 5e-10;
+    const ChainPoses at = computeChainPoses(m, q);
+    near[3] = m.joints[3].q_max - 0.1;
+    const VectorXd sol = ik.solveNear(at.p_op, at.tool.linear(), near);
+    EXPECT_DOUBLE_EQ(sol[3], m.joints[3].q_max);
+}
+
 }  // namespace
 }  // namespace osclab::testing

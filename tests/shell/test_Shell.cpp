@@ -19,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readAll(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // What `status` prints, through the shell's own stream.
 std::string statusOf(Shell& shell, std::ostringstream& out) {
     out.str("");
@@ -170,7 +163,47 @@ INSTANTIATE_TEST_SUITE_P(
                       BadLine{"orientation eulr", "unknown orientation representation 'eulr'"},
                       BadLine{"hold now", "hold: usage: hold"},
                       BadLine{"load /nonexistent.osc", "cannot read script"},
-                      BadLine{"help frob", "help: unknown command 'frob'"}),
+                      BadLine{"help frob", "help: unknown command 'frob'"},
+                      // Issue 13: absurd values, each refused with its range.
+                      BadLine{"kp 1e300", "kp: 1e300 is outside the allowed range (0, 1e+06]"},
+                      BadLine{"kv 1e5 op", "kv: 1e5 is outside the allowed range (0, 10000]"},
+                      BadLine{"vmax 1e-300", "vmax: 1e-300 is outside the allowed range [0.0001"},
+                      BadLine{"amax 1e9", "amax: 1e9 is outside the allowed range [0.001, 100]"},
+                      BadLine{"wmax 1e9", "wmax: 1e9 is outside the allowed range [0.01, 3600]"},
+                      BadLine{"dqmax 0", "dqmax: 0 is outside the allowed range [0.01, 3600]"},
+                      BadLine{"ddqmax 1e9", "ddqmax: 1e9 is outside the allowed range [0.01"},
+                      BadLine{"sbound 1e300", "sbound: 1e300 is outside the allowed range [0, 1]"},
+                      BadLine{"policy damped 2 0.01", "policy: SIGMA0 2 is outside the allowed"},
+                      BadLine{"policy damped 0.1 5", "policy: EPS2MAX 5 is outside the allowed"},
+                      BadLine{"servo 1e9", "servo: 1e9 is outside the allowed range [1, 100000]"},
+                      BadLine{"servo 0.5", "servo: 0.5 is outside the allowed range [1, 100000]"},
+                      BadLine{"startgather g.csv 1e300",
+                              "startgather: 1e300 is outside the allowed range [0.01, 100000]"},
+                      BadLine{"wait 1e9", "wait: 1e9 is outside the allowed range [0, 1e+06] s"},
+                      BadLine{"settle 5", "settle: TOL 5 is outside the allowed range [1e-09, 1]"},
+                      BadLine{"settle 0.001 1e9", "settle: TIMEOUT 1e9 is outside the allowed"},
+                      BadLine{"integrator rkm 1e-17", "integrator: 1e-17 is outside the allowed"},
+                      BadLine{"integrator euler 1e-12",
+                              "integrator euler's accuracy must be in [1e-10, 1), got 1e-12"},
+                      // Joint goals within the model's limits.
+                      BadLine{"setq 1000 -500 700 0 0 400",
+                              "setq: joint 1 = 1000 deg is outside its range [-159.999865, "
+                              "159.999865] deg"},
+                      BadLine{"jgoto 500 0 0 0 0 0", "jgoto: joint 1 = 500 deg is outside"},
+                      BadLine{"njgoto 0 0 0 0 0 -300", "njgoto: joint 6 = -300 deg is outside"},
+                      BadLine{"jtrack 0 0 1e6 0 0 0", "jtrack: joint 3 = 1e6 deg is outside"},
+                      BadLine{"njtrack 0 -250 0 0 0 0", "njtrack: joint 2 = -250 deg is outside"},
+                      // Operational goals the arm cannot reach.
+                      BadLine{"goto 0 0 1e308 1 0 0 0", "goto: goal out of reach"},
+                      BadLine{"ngoto 0.9 0 0 1 0 0 0", "ngoto: goal out of reach"},
+                      BadLine{"track 0 0 0.5 1 0 0 0",
+                              "track: goal out of reach: the wrist centre would be at (0, 0, "
+                              "0.34) m, 0 m from joint 1's axis, inside the shoulder offset"},
+                      BadLine{"ntrack 5 5 5 1 0 0 0", "ntrack: goal out of reach"},
+                      BadLine{"goto .4 .15 .6 0 1 0 0",
+                              "goto: goal outside the joint limits on every branch"},
+                      // A folder is not a script.
+                      BadLine{"load /tmp", "load: /tmp: cannot read script: it is a folder"}),
     [](const ::testing::TestParamInfo<BadLine>& param_info) {
         return caseName(param_info.param.line);
     });

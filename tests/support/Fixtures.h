@@ -1,7 +1,9 @@
 #pragma once
 // Shared test helpers: the shipped models, seeded random states, realized Simbody states.
 
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "model/ModelFile.h"
@@ -13,6 +15,14 @@ namespace osclab::testing {
 
 inline std::string kitModelPath() { return dataDirectory() + "/models/puma560.yaml"; }
 inline std::string corkeModelPath() { return dataDirectory() + "/models/puma560_corke.yaml"; }
+
+/// The whole of a text file ("" when it cannot be read).
+inline std::string readAll(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
 
 inline double deg(double d) { return d * M_PI / 180.0; }
 
