@@ -23,6 +23,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 
+# The sanitizer build (scripts/sanitize.sh): AddressSanitizer and UndefinedBehaviorSanitizer on
+# osclab's code (Simbody, SUNDIALS and yaml-cpp are Debian's, not instrumented), any report fatal.
+option(OSCLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(OSCLAB_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_library(osclab_warnings INTERFACE)
 target_compile_options(osclab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)

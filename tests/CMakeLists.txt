@@ -60,3 +60,18 @@ if(TARGET osclab_peers)
     target_link_libraries(osclab_peer_tests PRIVATE osclab_peers osclab_warnings GTest::gtest_main)
     gtest_discover_tests(osclab_peer_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endif()
+
+# The fuzzer of both front doors (tests/fuzz/Fuzz.cpp): a bounded budget in the suite, shards of
+# the shell door in parallel; `osclab_fuzz shell --cases 10000` runs the full campaign.
+add_executable(osclab_fuzz fuzz/Fuzz.cpp)
+target_include_directories(osclab_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osclab_fuzz PRIVATE osclab_shell osclab_model osclab_warnings)
+add_dependencies(osclab_fuzz osclab)
+foreach(shard 0 1 2 3)
+    math(EXPR first "${shard} * 750")
+    add_test(NAME Fuzz.ShellScripts.${shard}
+        COMMAND osclab_fuzz shell --cases 750 --first ${first} --seed 13
+                --binary $<TARGET_FILE:osclab> --every 25)
+endforeach()
+add_test(NAME Fuzz.ModelFiles
+    COMMAND osclab_fuzz model --cases 5000 --seed 13 --binary $<TARGET_FILE:osclab> --every 50)

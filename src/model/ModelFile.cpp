@@ -22,18 +22,18 @@ namespace {
 
 // The largest magnitudes a model file may give: beyond any arm (docs/model-format.md), so that a
 // typo or an overflowing value (1e308) is one line here rather than a failure inside Simbody.
-constexpr double kMaxLength = 10.0;            // m: DH lengths, centres of mass, the tool
-constexpr double kMaxAngle = 4 * M_PI;         // rad: DH angles, joint limits
-constexpr double kMaxMass = 1e4;               // kg
-constexpr double kMaxInertia = 1e4;            // kg·m², a link's or a motor's
-constexpr double kMaxGearRatio = 1e4;          // |G|
-constexpr double kMaxFriction = 1e5;           // N·m, N·m·s/rad
-constexpr double kMaxTorque = 1e6;             // N·m
-constexpr double kMaxGravity = 1e3;            // m/s²
-constexpr double kMaxSmoothing = 1e2;          // rad/s
-constexpr double kMaxStopStiffness = 1e9;      // N·m/rad
-constexpr double kMaxStopDissipation = 1e6;    // s/rad
-constexpr std::size_t kSupportedJoints = 6;    // until the URDF issue makes every part n-joint
+constexpr double kMaxLength = 10.0;          // m: DH lengths, centres of mass, the tool
+constexpr double kMaxAngle = 4 * M_PI;       // rad: DH angles, joint limits
+constexpr double kMaxMass = 1e4;             // kg
+constexpr double kMaxInertia = 1e4;          // kg·m², a link's or a motor's
+constexpr double kMaxGearRatio = 1e4;        // |G|
+constexpr double kMaxFriction = 1e5;         // N·m, N·m·s/rad
+constexpr double kMaxTorque = 1e6;           // N·m
+constexpr double kMaxGravity = 1e3;          // m/s²
+constexpr double kMaxSmoothing = 1e2;        // rad/s
+constexpr double kMaxStopStiffness = 1e9;    // N·m/rad
+constexpr double kMaxStopDissipation = 1e6;  // s/rad
+constexpr std::size_t kSupportedJoints = 6;  // until the URDF issue makes every part n-joint
 
 // Reads one model file, keeping the origin and the key path for every message.
 class Reader {
@@ -286,10 +286,10 @@ Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
                           m["reflected_inertia"], mp + ".reflected_inertia", kMaxInertia, "kg m^2");
         } else if (rotor) {
             if (!has_gear) r.fail(m, mp + ".gear_ratio", "missing key (needed by rotor_inertia)");
-            j.motor_inertia = r.bounded(r.nonNegative(m, mp, "rotor_inertia", 0.0, true),
-                                        m["rotor_inertia"], mp + ".rotor_inertia", kMaxInertia,
-                                        "kg m^2") *
-                              gear_ratio * gear_ratio;
+            j.motor_inertia =
+                r.bounded(r.nonNegative(m, mp, "rotor_inertia", 0.0, true), m["rotor_inertia"],
+                          mp + ".rotor_inertia", kMaxInertia, "kg m^2") *
+                gear_ratio * gear_ratio;
         }
     }
 
@@ -394,13 +394,20 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
     if (const YAML::Node ee = root["end_effector"]) {
         model.tool.has_body = true;
         model.tool.body = readMassProperties(r, ee, "end_effector", true);
+        // The tool is a body of its own: it must be one a rigid body can be (no realization
+        // is attempted for it, unlike a link's; RealizedInertia.h).
+        if (!isRealizableInertia(model.tool.body.inertia_com)) {
+            r.fail(ee["inertia"], "end_effector.inertia",
+                   "not the inertia of a rigid body (principal moments must be >= 0 and each "
+                   "at most the sum of the other two)");
+        }
         if (ee["offset"]) {
             const DhRow row = readDh(r, ee["offset"], "end_effector.offset");
             model.tool.T_last_tool = dhTransform(model.convention, row, 0.0).matrix();
         }
         if (ee["operational_point"]) {
-            model.tool.p_tool_op = r.vec3(ee["operational_point"],
-                                          "end_effector.operational_point", kMaxLength, "m");
+            model.tool.p_tool_op =
+                r.vec3(ee["operational_point"], "end_effector.operational_point", kMaxLength, "m");
         }
     }
 

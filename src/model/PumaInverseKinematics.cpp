@@ -132,7 +132,8 @@ std::string PumaInverseKinematics::whyOutOfReach(const Vector3d& p, const Matrix
     if (!w.allFinite()) {
         msg << "not a point";
     } else if (w.stableNorm() > reach) {
-        msg << w.stableNorm() << " m from the shoulder, beyond the arm's reach of " << reach << " m";
+        msg << w.stableNorm() << " m from the shoulder, beyond the arm's reach of " << reach
+            << " m";
     } else if (r < std::abs(offset_)) {
         msg << r << " m from joint 1's axis, inside the shoulder offset of " << std::abs(offset_)
             << " m (no configuration puts it that close to the axis)";

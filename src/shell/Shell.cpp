@@ -1,7 +1,6 @@
 #include "shell/Shell.h"
 
 #include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
@@ -142,6 +142,12 @@ const std::vector<Shell::Command>& Shell::commands() {
     return t;
 }
 
+std::vector<std::string> Shell::commandNames() {
+    std::vector<std::string> names;
+    for (const Command& c : commands()) names.emplace_back(c.name);
+    return names;
+}
+
 std::atomic<bool>& Shell::interrupted() {
     static std::atomic<bool> flag{false};
     return flag;
@@ -231,7 +237,8 @@ double Shell::ranged(const Args& a, std::size_t i, const char* value) const {
     if (!r.contains(v)) {
         // The value's name where the command takes several (settle: TOL, TIMEOUT).
         int ranges = 0;
-        for (const ValueRange& x : valueRanges()) ranges += a.command.name == std::string(x.command);
+        for (const ValueRange& x : valueRanges())
+            ranges += a.command.name == std::string(x.command);
         const std::string what = ranges > 1 ? std::string(value) + " " : std::string();
         throw ShellError(a.name() + ": " + what + a[i] + " is outside the allowed range " +
                          r.text());
@@ -307,8 +314,8 @@ void Shell::requireReachable(const Args& a, const TypedPose& pose) const {
         throw ShellError(a.name() + ": " + e.what());
     }
     // Without a closed-form IK: within the chain's reach, every link length and offset in line.
-    double reach = (model_.tool.T_last_tool.topRightCorner<3, 1>()).norm() +
-                   model_.tool.p_tool_op.norm();
+    double reach =
+        (model_.tool.T_last_tool.topRightCorner<3, 1>()).norm() + model_.tool.p_tool_op.norm();
     for (const Joint& j : model_.joints) reach += std::hypot(j.dh.a, j.dh.d);
     if (!(pose.p.norm() <= reach)) {
         throw ShellError(a.name() + ": goal out of reach: " + num(pose.p.norm()) +
@@ -377,8 +384,8 @@ void Shell::cmdTrack(const Args& a) {
          << bindingLimitName(spline.binding()) << "\n";
     if (spline.peakAngularSpeed() > params_.limits.wmax * (1 + 1e-9)) {
         *notes_ << "warning: " << a.name() << ": the " << durationRuleName(params_.limits.rule)
-             << " rule plans |w| up to " << num(spline.peakAngularSpeed() / kDeg)
-             << " deg/s, over wmax = " << num(params_.limits.wmax / kDeg) << " deg/s\n";
+                << " rule plans |w| up to " << num(spline.peakAngularSpeed() / kDeg)
+                << " deg/s, over wmax = " << num(params_.limits.wmax / kDeg) << " deg/s\n";
     }
 }
 
@@ -530,9 +537,9 @@ void Shell::advance(double duration, const char* progress) {
             last_report = Clock::now();
             const double done = (sim_->time() - t_start) / duration;
             const double wall = std::chrono::duration<double>(last_report - start).count();
-            *notes_ << progress << ": " << num(std::round(done * 1000) / 10) << "% (t = "
-                    << num(sim_->time()) << " s), about " << humanDuration(wall * (1 - done) / done)
-                    << " of wall time left\n";
+            *notes_ << progress << ": " << num(std::round(done * 1000) / 10)
+                    << "% (t = " << num(sim_->time()) << " s), about "
+                    << humanDuration(wall * (1 - done) / done) << " of wall time left\n";
         }
         if (interrupted().exchange(false))
             throw ShellError("interrupted at t = " + num(sim_->time()));
@@ -847,8 +854,8 @@ Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream&
     if (!in || folder) {
         st.failed = -1;
         st.first_where = path;
-        st.first_message = folder ? "cannot read script: it is a folder (give a .osc file)"
-                                  : "cannot read script";
+        st.first_message =
+            folder ? "cannot read script: it is a folder (give a .osc file)" : "cannot read script";
         err << path << ": " << st.first_message << "\n";
         return st;
     }

@@ -67,6 +67,8 @@ class Shell {
     /// One command of the table: its name, usage, one line of help and its handler.
     struct Command;
     static const std::vector<Command>& commands();
+    /// The commands' names, in the table's order.
+    static std::vector<std::string> commandNames();
 
   private:
     /// A parsed line: the command's table entry and its arguments.

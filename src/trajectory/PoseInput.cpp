@@ -43,7 +43,8 @@ TypedPose parseTypedPose(Representation rep, const std::vector<double>& values, 
             if (std::abs(n - 1.0) > 1e-9) {
                 std::ostringstream msg;
                 msg.precision(12);
-                msg << "the quaternion's length is " << n << ", not 1: it was scaled to unit length";
+                msg << "the quaternion's length is " << n
+                    << ", not 1: it was scaled to unit length";
                 out.warnings.push_back(msg.str());
             }
             theta /= n;

@@ -74,7 +74,9 @@ TEST(RunCommand, KeepGoingRunsEveryLineAndStillExitsTwo) {
     const CommandResult r = runOsclab("run " + script + " --keep-going --out " + dir);
     EXPECT_EQ(r.code, 2);
     EXPECT_EQ(lineCount(r.err), 2) << r.err;
-    EXPECT_NE(r.err.find(":3: kp: -1 is outside the allowed range (0, 1e+06] 1/s^2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(":3: kp: -1 is outside the allowed range (0, 1e+06] 1/s^2"),
+              std::string::npos)
+        << r.err;
     EXPECT_EQ(r.out, "0 0 0 0 0 0\n0\n");
 }
 

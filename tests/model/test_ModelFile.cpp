@@ -134,9 +134,16 @@ const BrokenCase kBroken[] = {
     {"HugeLength", "d: 0.4331", "d: 1e300", "joints[3].dh.d", "must be within +-10 m"},
     {"HugeTorqueLimit", "torque: 97.6", "torque: 1e300", "joints[0].limits.torque",
      "must be within +-1e+06 N m"},
+    {"ToolNegativeMoment", "inertia: {xx: 0.01, yy: 0.01, zz: 0.02}",
+     "inertia: {xx: 0.01, yy: 0.01, zz: -0.02}", "end_effector.inertia",
+     "not the inertia of a rigid body"},
+    {"ToolTriangle", "inertia: {xx: 0.01, yy: 0.01, zz: 0.02}",
+     "inertia: {xx: 0.01, yy: 0.01, zz: 0.05}", "end_effector.inertia",
+     "not the inertia of a rigid body"},
     {"MasslessToolWithInertia", "  mass: 0.20\n", "  mass: 0\n", "end_effector.inertia",
      "a body of mass 0 has no inertia"},
-    {"NotSixJoints", "  - name: wrist3", "  - name: wrist3\n    dh: {alpha: 0, a: 0, d: 0}\n"
+    {"NotSixJoints", "  - name: wrist3",
+     "  - name: wrist3\n    dh: {alpha: 0, a: 0, d: 0}\n"
      "    link: {mass: 0, com: [0, 0, 0], inertia: {xx: 0, yy: 0, zz: 0}}\n  - name: extra",
      "joints", "osclab runs 6-joint arms"},
 };

@@ -113,8 +113,9 @@ TEST(PumaInverseKinematics, MessagesNameTheCauseThatHolds) {
     VectorXd near = q;
     near[3] = 170 * M_PI / 180;
     const std::string limit = ikMessage(ik, c.p_op, c.tool.linear(), near);
-    EXPECT_NE(limit.find("joint 4 would be 180 deg, outside its limits -129.99989 to 179.999848 deg"),
-              std::string::npos)
+    EXPECT_NE(
+        limit.find("joint 4 would be 180 deg, outside its limits -129.99989 to 179.999848 deg"),
+        std::string::npos)
         << limit;
     // Within 1e-9 rad of a limit is at it: the solution is clamped there.
     q[3] = m.joints[3].q_max + 5e-10;

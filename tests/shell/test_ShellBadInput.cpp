@@ -3,9 +3,8 @@
 // the names; an editor's byte-order mark is not a command; CPodes prints nothing of its own.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -46,12 +45,11 @@ TEST_P(ShellDivergence, StopsWithOneLineAndKeepsTheGather) {
 
 INSTANTIATE_TEST_SUITE_P(
     Issue13, ShellDivergence,
-    ::testing::Values(DivergingRun{"servo10", "torqlim off\nservo 10\njgoto 5 0 0 0 0 0"},
-                      DivergingRun{"kv2500", "torqlim off\nkv 2500\njhold"},
-                      DivergingRun{"rk4_servo10",
-                                   "torqlim off\nintegrator rk4\nservo 10\njgoto 5 0 0 0 0 0"},
-                      DivergingRun{"cvode_kv2500",
-                                   "torqlim off\nintegrator cvode-bdf\nkv 2500 joint\njhold"}),
+    ::testing::Values(
+        DivergingRun{"servo10", "torqlim off\nservo 10\njgoto 5 0 0 0 0 0"},
+        DivergingRun{"kv2500", "torqlim off\nkv 2500\njhold"},
+        DivergingRun{"rk4_servo10", "torqlim off\nintegrator rk4\nservo 10\njgoto 5 0 0 0 0 0"},
+        DivergingRun{"cvode_kv2500", "torqlim off\nintegrator cvode-bdf\nkv 2500 joint\njhold"}),
     [](const ::testing::TestParamInfo<DivergingRun>& p) { return std::string(p.param.name); });
 
 // A wait over a minute of simulated time says how long it is before it starts (on the notes

@@ -44,8 +44,8 @@ TEST_P(UnstableServo, EndsWithOneLineAndAFiniteState) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryKind, UnstableServo,
-                         ::testing::Values("rkm", "euler", "cpodes-bdf", "cvode-bdf",
-                                           "cvode-adams", "rk4"),
+                         ::testing::Values("rkm", "euler", "cpodes-bdf", "cvode-bdf", "cvode-adams",
+                                           "rk4"),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                              return caseName(p.param);
                          });

@@ -2,10 +2,9 @@
 // What every gather file a run wrote must be, whatever went wrong in the run: the documented
 // header, every row complete, no NaN anywhere (inf only where documented: cond_lambda at a
 // singular J), and a sidecar FILE.json that a JSON parser reads.
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>

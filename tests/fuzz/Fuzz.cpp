@@ -1,0 +1,536 @@
+// A seeded mutation fuzzer over osclab's two front doors: shell scripts and model files.
+//
+//   osclab_fuzz shell|model [--cases N] [--seed S] [--first K] [--cap SECONDS] [--binary PATH]
+//               [--every N] [--save DIR]
+//
+// Each case mutates one of the shipped scripts (data/experiments) or models (data/models) with
+// 1-4 random edits (a token replaced by a hostile one, a number scaled, a line deleted, doubled
+// or swapped, a random command inserted, a byte changed, the text cut short, a byte-order mark
+// or CRLF added) and runs it in-process. A case fails on: a signal or a hang (the process dies;
+// the case number is printed first, so it can be replayed with --first K --cases 1); an error
+// message that is not one line or not in the FILE:LINE form; a library's own words in a message
+// ("Simbody method", "Internal bug", "Required condition"); anything written to stderr by a
+// library; "nan" in the results; a gather file or sidecar that is malformed or holds NaN; for
+// models, an error other than ModelError. Every `--every`-th case also runs through the program
+// itself (`osclab run` or `osclab shell --model`), which must exit 0 or 2. A wait longer than the
+// cap is interrupted as Ctrl-C would (the shell's interrupt flag), so every case is bounded.
+// Exit code: 0 when every case passed, 1 otherwise (the failures listed on stdout).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "model/ModelFile.h"
+#include "shell/Shell.h"
+#include "support/GatherChecks.h"
+
+namespace fs = std::filesystem;
+using namespace osclab;
+
+namespace {
+
+// What the cases exercised, for the summary (a fuzzer whose cases all fail early tests little).
+long g_loaded = 0, g_lines_ok = 0, g_lines_failed = 0;
+
+std::string readText(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The tokens a careless or hostile user types.
+const std::vector<std::string>& hostileTokens() {
+    static const std::vector<std::string> t = {"nan",
+                                               "-nan",
+                                               "inf",
+                                               "-inf",
+                                               "1e308",
+                                               "-1e308",
+                                               "1e-308",
+                                               "0",
+                                               "-0",
+                                               "1e300",
+                                               "-1",
+                                               "0x1p3",
+                                               "1e",
+                                               ".",
+                                               "",
+                                               "~",
+                                               "null",
+                                               "[]",
+                                               "{}",
+                                               "\xc3\xa9",
+                                               "\xef\xbb\xbf",
+                                               "\x01",
+                                               "\x7f",
+                                               "\xff",
+                                               "99999999999999999999999",
+                                               "pi",
+                                               "-pi/2",
+                                               "90 deg",
+                                               "on",
+                                               "off",
+                                               "overwrite",
+                                               "quaternion",
+                                               "euler-zyz",
+                                               "axis-angle",
+                                               "dcm",
+                                               "rkm",
+                                               "cpodes-bdf",
+                                               "cvode-adams",
+                                               "rk4",
+                                               "euler",
+                                               "continuous",
+                                               "damped",
+                                               "lab",
+                                               "none",
+                                               "exact",
+                                               "joint",
+                                               "op",
+                                               "1e-17",
+                                               "1000",
+                                               "-500",
+                                               "1e6",
+                                               "0.5",
+                                               "2",
+                                               "360",
+                                               "100000",
+                                               std::string(10000, '7')};
+    return t;
+}
+
+class Mutator {
+  public:
+    Mutator(std::uint64_t seed, std::vector<std::string> commands)
+        : rng_(seed), commands_(std::move(commands)) {}
+
+    std::string mutate(std::string text) {
+        const int edits = 1 + pickInt(4);
+        for (int e = 0; e < edits; ++e) text = edit(text);
+        return text;
+    }
+
+  private:
+    std::size_t pick(std::size_t n) {
+        return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_);
+    }
+    int pickInt(int n) { return static_cast<int>(pick(static_cast<std::size_t>(n))); }
+
+    static std::vector<std::string> lines(const std::string& text) {
+        std::vector<std::string> v;
+        std::istringstream in(text);
+        for (std::string l; std::getline(in, l);) v.push_back(l);
+        if (v.empty()) v.emplace_back();
+        return v;
+    }
+    static std::string join(const std::vector<std::string>& v, const char* eol = "\n") {
+        std::string s;
+        for (const std::string& l : v) s += l + eol;
+        return s;
+    }
+
+    // A token of a line replaced: by a hostile one, or a number scaled by 10^k or negated.
+    std::string replaceToken(const std::string& line) {
+        std::vector<std::pair<std::size_t, std::size_t>> spans;  // tokens: begin, length
+        for (std::size_t i = 0; i < line.size();) {
+            while (i < line.size() &&
+                   (line[i] == ' ' || line[i] == ',' || line[i] == ':' || line[i] == '{' ||
+                    line[i] == '}' || line[i] == '[' || line[i] == ']'))
+                ++i;
+            const std::size_t b = i;
+            while (i < line.size() && line[i] != ' ' && line[i] != ',' && line[i] != ':' &&
+                   line[i] != '}' && line[i] != ']')
+                ++i;
+            if (i > b) spans.emplace_back(b, i - b);
+        }
+        if (spans.empty()) return line + " " + hostileTokens()[pick(hostileTokens().size())];
+        const auto [b, n] = spans[pick(spans.size())];
+        std::string token = line.substr(b, n);
+        char* end = nullptr;
+        const double v = std::strtod(token.c_str(), &end);
+        if (pick(2) == 0 && end == token.c_str() + token.size() && !token.empty()) {
+            char buf[40];
+            std::snprintf(buf, sizeof buf, "%.6g",
+                          pick(3) == 0 ? -v : v * std::pow(10.0, pickInt(13) - 6));
+            token = buf;
+        } else {
+            token = hostileTokens()[pick(hostileTokens().size())];
+        }
+        return line.substr(0, b) + token + line.substr(b + n);
+    }
+
+    std::string randomCommand() {
+        std::string l = commands_[pick(commands_.size())];
+        const int args = pickInt(10);
+        for (int i = 0; i < args; ++i) {
+            if (pick(2) == 0) {
+                char buf[32];
+                std::snprintf(buf, sizeof buf, " %.4g",
+                              std::uniform_real_distribution<double>(-2, 2)(rng_) *
+                                  std::pow(10.0, pickInt(5) - 2));
+                l += buf;
+            } else {
+                l += " " + hostileTokens()[pick(hostileTokens().size())];
+            }
+        }
+        return l;
+    }
+
+    std::string edit(const std::string& text) {
+        std::vector<std::string> v = lines(text);
+        const std::size_t i = pick(v.size());
+        switch (pick(10)) {
+            case 0:
+            case 1:
+            case 2:
+                v[i] = replaceToken(v[i]);
+                break;
+            case 3:
+                v.erase(v.begin() + static_cast<long>(i));
+                break;
+            case 4:
+                v.insert(v.begin() + static_cast<long>(i), v[i]);
+                break;
+            case 5:
+                std::swap(v[i], v[pick(v.size())]);
+                break;
+            case 6:
+                v.insert(v.begin() + static_cast<long>(i), randomCommand());
+                break;
+            case 7: {
+                std::string s = join(v);
+                if (!s.empty()) s[pick(s.size())] = static_cast<char>(pick(256));
+                return s;
+            }
+            case 8:
+                return text.substr(0, pick(text.size() + 1));
+            default:
+                return pick(2) == 0 ? "\xef\xbb\xbf" + text : join(v, "\r\n");
+        }
+        return join(v);
+    }
+
+    std::mt19937_64 rng_;
+    std::vector<std::string> commands_;
+};
+
+struct Options {
+    std::string door;
+    long cases = 1000, first = 0, every = 100;
+    std::uint64_t seed = 1;
+    double cap = 0.5;
+    std::string binary;
+    std::string save;  // where a failing case's text is written (FAIL lines name the file)
+};
+
+// What a case did wrong ("" when nothing).
+std::string messageProblem(const std::string& msg) {
+    for (const char* internal : {"Simbody method", "Internal bug", "Required condition",
+                                 "Eigen::", "[CPODES", "terminate called"}) {
+        if (msg.find(internal) != std::string::npos) return "a library's message: " + msg;
+    }
+    return {};
+}
+
+// Every line of `err` is one message in the FILE:LINE form of `script`.
+std::string errorProblem(const std::string& err, const std::string& script, int failed) {
+    std::istringstream in(err);
+    int n = 0;
+    for (std::string line; std::getline(in, line); ++n) {
+        if (line.rfind(script + ":", 0) != 0) return "not FILE:LINE: " + line.substr(0, 200);
+        const std::string p = messageProblem(line);
+        if (!p.empty()) return p.substr(0, 300);
+    }
+    if (n != failed) {
+        return std::to_string(failed) + " failed lines gave " + std::to_string(n) +
+               " message lines: " + err.substr(0, 300);
+    }
+    return {};
+}
+
+std::string gatherProblems(const fs::path& dir, int dof) {
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        if (e.path().extension() == ".csv") {
+            const std::string p = osclab::testing::gatherProblem(e.path().string(), dof);
+            if (!p.empty()) return p;
+        }
+    }
+    return {};
+}
+
+// Raises the shell's interrupt flag once a case has run `cap` seconds (Ctrl-C), and aborts the
+// process when it has run 60 s more: a hang.
+class Watchdog {
+  public:
+    explicit Watchdog(double cap) : cap_(cap), thread_([this] { watch(); }) {}
+    ~Watchdog() {
+        stop_ = true;
+        thread_.join();
+    }
+    void start(long case_no) {
+        case_no_ = case_no;
+        started_ = now();
+        running_ = true;
+    }
+    void finish() { running_ = false; }
+
+  private:
+    static double now() {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+            .count();
+    }
+    void watch() {
+        while (!stop_) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            if (!running_) continue;
+            const double ran = now() - started_;
+            if (ran > cap_) Shell::interrupted() = true;
+            if (ran > cap_ + 60) {
+                std::printf("FAIL case %ld: hang (no end 60 s after the interrupt)\n",
+                            case_no_.load());
+                std::fflush(stdout);
+                std::abort();
+            }
+        }
+    }
+    double cap_;
+    std::atomic<bool> stop_{false}, running_{false};
+    std::atomic<long> case_no_{0};
+    std::atomic<double> started_{0};
+    std::thread thread_;
+};
+
+// Runs `args` on the program with a wall-time limit; the exit code, or 128+signal.
+int runProgram(const std::string& binary, const std::string& args, const std::string& input,
+               std::string& err) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("osclab_fuzz_proc_" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / "stdin") << input;
+    const std::string cmd = "cd " + dir.string() + " && timeout -s INT 60 " + binary + " " + args +
+                            " < stdin > stdout 2> stderr";
+    const int status = std::system(cmd.c_str());
+    err = readText(dir / "stderr");
+    fs::remove_all(dir);
+    if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+    return WEXITSTATUS(status);
+}
+
+std::vector<fs::path> corpus(const std::string& door) {
+    std::vector<fs::path> v;
+    const fs::path root = fs::path(dataDirectory()) / (door == "shell" ? "experiments" : "models");
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+        if (e.path().extension() == (door == "shell" ? ".osc" : ".yaml")) v.push_back(e.path());
+    }
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
+// The shipped scripts wait tens of seconds; a case needs a fraction of one.
+std::string shortened(const std::string& script) {
+    std::istringstream in(script);
+    std::string out;
+    for (std::string l; std::getline(in, l);) {
+        if (l.rfind("wait ", 0) == 0 || l.rfind("settle", 0) == 0) l = "wait 0.05";
+        out += l + "\n";
+    }
+    return out;
+}
+
+// A path a mutated script may write or read: relative and inside the case's folder.
+bool confined(const std::string& script) {
+    std::istringstream in(script);
+    for (std::string l; std::getline(in, l);) {
+        std::istringstream w(l);
+        std::string cmd, arg;
+        w >> cmd >> arg;
+        const bool path = cmd == "startgather" || cmd == "load";
+        if (path &&
+            (arg.empty() ? false
+                         : arg[0] == '/' || arg[0] == '~' || arg.find("..") != std::string::npos))
+            return false;
+    }
+    return true;
+}
+
+std::string shellCase(const std::string& text, const fs::path& dir, const RobotModel& model) {
+    const std::string script = (dir / "case.osc").string();
+    std::ofstream(script, std::ios::binary) << text;
+    std::ostringstream out, err, notes;
+    Shell shell(model, out, dir.string());
+    shell.setNotes(notes);
+    Shell::interrupted() = false;
+    const Shell::ScriptStatus st = shell.runScriptLines(script, err, true, false);
+    g_lines_failed += st.failed;
+    g_lines_ok += static_cast<long>(std::count(text.begin(), text.end(), '\n')) - st.failed;
+    std::string p = errorProblem(err.str(), script, st.failed);
+    if (p.empty() && out.str().find("nan") != std::string::npos)
+        p = "nan in the results: " + out.str().substr(0, 300);
+    if (p.empty()) p = messageProblem(notes.str());
+    return p;
+}
+
+std::string modelCase(const std::string& text, const fs::path& dir) {
+    RobotModel model;
+    try {
+        model = parseModelText(text, "fuzz.yaml");
+    } catch (const ModelError& e) {
+        const std::string msg = e.what();
+        if (msg.find('\n') != std::string::npos) return "a message of several lines: " + msg;
+        if (msg.rfind("fuzz.yaml:", 0) != 0) return "not FILE:LINE: " + msg;
+        return messageProblem(msg);
+    }
+    // Loaded: the shell must run it, or refuse each line with one message.
+    ++g_loaded;
+    std::ostringstream out, notes;
+    Shell shell(model, out, dir.string());
+    shell.setNotes(notes);
+    Shell::interrupted() = false;
+    for (const char* line : {"startgather g.csv", "jhold", "wait 0.02", "jpos", "xpos", "torq",
+                             "hold", "wait 0.02", "jgoto 10 -20 30 0 20 0", "wait 0.02",
+                             "goto .4 .2 .5 1 0 0 0", "wait 0.02", "stopgather"}) {
+        try {
+            shell.execute(line);
+        } catch (const ShellError& e) {
+            const std::string msg = e.what();
+            if (msg.find('\n') != std::string::npos)
+                return std::string(line) + ": several lines: " + msg;
+            const std::string p = messageProblem(msg);
+            if (!p.empty()) return p;
+        }
+    }
+    if (out.str().find("nan") != std::string::npos) return "nan in the results: " + out.str();
+    return {};
+}
+
+bool parseOptions(int argc, char** argv, Options& o) {
+    if (argc < 2) return false;
+    o.door = argv[1];
+    if (o.door != "shell" && o.door != "model") return false;
+    for (int i = 2; i + 1 < argc; i += 2) {
+        const std::string a = argv[i], v = argv[i + 1];
+        if (a == "--cases")
+            o.cases = std::stol(v);
+        else if (a == "--first")
+            o.first = std::stol(v);
+        else if (a == "--seed")
+            o.seed = std::stoull(v);
+        else if (a == "--cap")
+            o.cap = std::stod(v);
+        else if (a == "--every")
+            o.every = std::stol(v);
+        else if (a == "--binary")
+            o.binary = fs::absolute(v).string();
+        else if (a == "--save")
+            o.save = v;
+        else
+            return false;
+    }
+    return true;
+}
+
+// Redirects the process's stderr (fd 2) to a file, so that a library printing on its own is
+// seen; returns the file.
+fs::path captureStderr() {
+    const fs::path p =
+        fs::temp_directory_path() / ("osclab_fuzz_stderr_" + std::to_string(getpid()));
+    std::FILE* f = std::fopen(p.c_str(), "w");
+    if (f != nullptr) {
+        dup2(fileno(f), 2);
+        std::fclose(f);
+    }
+    return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    if (!parseOptions(argc, argv, o)) {
+        std::fprintf(stderr,
+                     "usage: osclab_fuzz shell|model [--cases N] [--seed S] [--first K] "
+                     "[--cap SECONDS] [--every N] [--binary PATH] [--save DIR]\n");
+        return 2;
+    }
+    const std::vector<fs::path> seeds = corpus(o.door);
+    std::vector<std::string> texts;
+    for (const fs::path& p : seeds) {
+        texts.push_back(o.door == "shell" ? shortened(readText(p)) : readText(p));
+    }
+    const std::vector<std::string> commands = Shell::commandNames();
+    const RobotModel model = loadModelFile(defaultModelPath());
+    const fs::path stderr_file = captureStderr();
+    Watchdog dog(o.cap);
+    long failures = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = o.first; k < o.first + o.cases; ++k) {
+        Mutator m(o.seed * 1000003ULL + static_cast<std::uint64_t>(k), commands);
+        std::string text = m.mutate(texts[static_cast<std::size_t>(k) % texts.size()]);
+        if (o.door == "shell" && !confined(text)) continue;
+        const fs::path dir = fs::temp_directory_path() /
+                             ("osclab_fuzz_" + std::to_string(getpid()) + "_" + std::to_string(k));
+        fs::create_directories(dir);
+        std::printf("case %ld\r", k);
+        std::fflush(stdout);
+        dog.start(k);
+        std::string problem;
+        try {
+            problem = o.door == "shell" ? shellCase(text, dir, model) : modelCase(text, dir);
+        } catch (const std::exception& e) {
+            problem = std::string("escaped: ") + e.what();
+        }
+        dog.finish();
+        if (problem.empty()) problem = gatherProblems(dir, 6);
+        if (problem.empty() && fs::file_size(stderr_file) > 0) {
+            problem = "a library wrote to stderr: " + readText(stderr_file).substr(0, 300);
+            std::FILE* f = std::fopen(stderr_file.c_str(), "w");  // empty it for the next case
+            if (f != nullptr) std::fclose(f);
+        }
+        if (problem.empty() && !o.binary.empty() && k % o.every == 0) {
+            std::string err;
+            const std::string file = (dir / (o.door == "shell" ? "case.osc" : "m.yaml")).string();
+            if (o.door == "model") std::ofstream(file, std::ios::binary) << text;
+            const int code =
+                o.door == "shell"
+                    ? runProgram(o.binary, "run " + file + " --out " + dir.string(), "", err)
+                    : runProgram(o.binary, "shell --model " + file + " --out " + dir.string(),
+                                 "jhold\nwait 0.02\njpos\n", err);
+            if (code != 0 && code != 2)
+                problem = "the program exited " + std::to_string(code) + ": " + err.substr(0, 300);
+        }
+        fs::remove_all(dir);
+        if (!problem.empty()) {
+            ++failures;
+            std::printf("FAIL case %ld (%s): %s\n", k, o.door.c_str(), problem.c_str());
+            if (!o.save.empty()) {
+                const fs::path f = fs::path(o.save) / ("fuzz_" + o.door + "_" + std::to_string(k) +
+                                                       (o.door == "shell" ? ".osc" : ".yaml"));
+                std::ofstream(f, std::ios::binary) << text;
+                std::printf("  the case: %s\n", f.c_str());
+            }
+        }
+    }
+    fs::remove(stderr_file);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%s: %ld cases from %ld (seed %llu) in %.1f s, %ld failed", o.door.c_str(), o.cases,
+                o.first, static_cast<unsigned long long>(o.seed), wall, failures);
+    if (o.door == "shell") {
+        std::printf(" (script lines: %ld ran, %ld refused)\n", g_lines_ok, g_lines_failed);
+    } else {
+        std::printf(" (%ld mutated models loaded and ran)\n", g_loaded);
+    }
+    return failures == 0 ? 0 : 1;
+}
