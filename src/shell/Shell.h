@@ -32,7 +32,9 @@ class Shell {
     ~Shell();
 
     /// Executes one line (comments and blank lines do nothing). Returns false after quit/exit.
-    /// Throws ShellError for bad input and SimulationError when the integrator fails.
+    /// Throws ShellError, one line naming the command: for bad input (nothing changed), and when
+    /// the integrator fails, the motion diverges or Ctrl-C interrupts (the state is then the
+    /// last one reached).
     bool execute(const std::string& line);
 
     /// Runs a script: each line through execute(). Errors are reported as
