@@ -13,7 +13,7 @@ rm -f build-sanitize.configure.log
 cmake --build build-sanitize -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# The allocation test replaces operator new, which the sanitizer owns: it runs in the plain build.
-ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -E "Allocations|Fuzz"
+# The fuzzer runs below with its own budget (the allocation test is not built: ASan owns new).
+ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -E "Fuzz"
 build-sanitize/tests/osclab_fuzz shell --cases "$cases" --seed 21 | tr '\r' '\n' | grep -v '^case '
 build-sanitize/tests/osclab_fuzz model --cases "$cases" --seed 21 | tr '\r' '\n' | grep -v '^case '

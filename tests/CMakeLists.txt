@@ -36,12 +36,15 @@ add_dependencies(osclab_tests osclab study_lab4 study_integrators study_singular
 # Case names come from the tables (NO_PRETTY_VALUES keeps them, without gtest's byte dumps).
 gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
-# Allocation counting replaces the global operator new: its own program.
-add_executable(osclab_allocation_tests simulation/test_Allocations.cpp)
-target_include_directories(osclab_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(osclab_allocation_tests PRIVATE osclab_simulation osclab_warnings
-    GTest::gtest_main)
-gtest_discover_tests(osclab_allocation_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+# Allocation counting replaces the global operator new: its own program (not in the sanitizer
+# build, where AddressSanitizer owns operator new).
+if(NOT OSCLAB_SANITIZE)
+    add_executable(osclab_allocation_tests simulation/test_Allocations.cpp)
+    target_include_directories(osclab_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(osclab_allocation_tests PRIVATE osclab_simulation osclab_warnings
+        GTest::gtest_main)
+    gtest_discover_tests(osclab_allocation_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+endif()
 
 # Each study runs once for all its checks: one process per study, each registered as one ctest
 # test.
