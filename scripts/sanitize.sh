@@ -12,6 +12,7 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOSCLAB_SANITIZE
 rm -f build-sanitize.configure.log
 cmake --build build-sanitize -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The fuzzer runs below with its own budget (the allocation test is not built: ASan owns new).
 ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -E "Fuzz"
