@@ -113,6 +113,21 @@ class Reader {
         return v;
     }
 
+    // A required key's value within ±bound.
+    double within(const YAML::Node& map, const std::string& path, const char* key, double bound,
+                  const char* unit, bool angle = false) const {
+        return bounded(required(map, path, key, angle), map[key], join(path, key), bound, unit);
+    }
+
+    // A key's value in [0, bound] (required unless a fallback is given).
+    double nonNegativeWithin(const YAML::Node& map, const std::string& path, const char* key,
+                             double bound, const char* unit,
+                             const double* fallback = nullptr) const {
+        const double v = fallback ? nonNegative(map, path, key, *fallback)
+                                  : nonNegative(map, path, key, 0.0, true);
+        return bounded(v, map[key], join(path, key), bound, unit);
+    }
+
     double required(const YAML::Node& map, const std::string& path, const char* key,
                     bool angle = false) const {
         const YAML::Node v = map[key];
@@ -215,8 +230,7 @@ MassProperties readMassProperties(const Reader& r, const YAML::Node& node, const
         r.checkKeys(node, path, {"mass", "com", "inertia"});
     }
     MassProperties mp;
-    mp.mass = r.bounded(r.nonNegative(node, path, "mass", 0.0, true), node["mass"],
-                        Reader::join(path, "mass"), kMaxMass, "kg");
+    mp.mass = r.nonNegativeWithin(node, path, "mass", kMaxMass, "kg");
     const YAML::Node com = node["com"];
     if (!com.IsDefined()) r.fail(node, Reader::join(path, "com"), "missing key");
     mp.com = r.vec3(com, Reader::join(path, "com"), kMaxLength, "m");
@@ -241,16 +255,47 @@ MassProperties readMassProperties(const Reader& r, const YAML::Node& node, const
 
 DhRow readDh(const Reader& r, const YAML::Node& node, const std::string& path) {
     r.checkKeys(node, path, {"alpha", "a", "d", "theta_offset"});
-    auto within = [&](double v, const char* key, double bound, const char* unit) {
-        return r.bounded(v, node[key], Reader::join(path, key), bound, unit);
-    };
     DhRow row;
-    row.alpha = within(r.required(node, path, "alpha", true), "alpha", kMaxAngle, "rad");
-    row.a = within(r.required(node, path, "a"), "a", kMaxLength, "m");
-    row.d = within(r.required(node, path, "d"), "d", kMaxLength, "m");
+    row.alpha = r.within(node, path, "alpha", kMaxAngle, "rad", true);
+    row.a = r.within(node, path, "a", kMaxLength, "m");
+    row.d = r.within(node, path, "d", kMaxLength, "m");
     row.theta_offset =
-        within(r.optional(node, path, "theta_offset", 0.0, true), "theta_offset", kMaxAngle, "rad");
+        r.bounded(r.optional(node, path, "theta_offset", 0.0, true), node["theta_offset"],
+                  Reader::join(path, "theta_offset"), kMaxAngle, "rad");
     return row;
+}
+
+// A joint's motor: the link-side (reflected) inertia and the gear ratio G (0: none given).
+struct Motor {
+    double reflected_inertia = 0.0;
+    double gear_ratio = 0.0;
+};
+
+Motor readMotor(const Reader& r, const YAML::Node& m, const std::string& mp) {
+    Motor motor;
+    if (!m) return motor;
+    r.checkKeys(m, mp, {"reflected_inertia", "rotor_inertia", "gear_ratio"});
+    const bool reflected = m["reflected_inertia"].IsDefined();
+    const bool rotor = m["rotor_inertia"].IsDefined();
+    if (m["gear_ratio"].IsDefined()) {
+        motor.gear_ratio = r.within(m, mp, "gear_ratio", kMaxGearRatio, "");
+        if (motor.gear_ratio == 0.0) r.fail(m["gear_ratio"], mp + ".gear_ratio", "must be nonzero");
+    }
+    if (reflected && rotor) {
+        r.fail(m, mp, "give either reflected_inertia or rotor_inertia with gear_ratio, not both");
+    }
+    if (reflected) {
+        motor.reflected_inertia =
+            r.nonNegativeWithin(m, mp, "reflected_inertia", kMaxInertia, "kg m^2");
+    } else if (rotor) {
+        if (motor.gear_ratio == 0.0) {
+            r.fail(m, mp + ".gear_ratio", "missing key (needed by rotor_inertia)");
+        }
+        motor.reflected_inertia =
+            r.nonNegativeWithin(m, mp, "rotor_inertia", kMaxInertia, "kg m^2") * motor.gear_ratio *
+            motor.gear_ratio;
+    }
+    return motor;
 }
 
 Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
@@ -263,35 +308,10 @@ Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
     if (!node["link"]) r.fail(node, path + ".link", "missing key");
     j.link = readMassProperties(r, node["link"], path + ".link", false);
 
-    double gear_ratio = 0.0;
-    bool has_gear = false;
-    if (const YAML::Node m = node["motor"]) {
-        const std::string mp = path + ".motor";
-        r.checkKeys(m, mp, {"reflected_inertia", "rotor_inertia", "gear_ratio"});
-        const bool reflected = m["reflected_inertia"].IsDefined();
-        const bool rotor = m["rotor_inertia"].IsDefined();
-        if (m["gear_ratio"].IsDefined()) {
-            gear_ratio = r.bounded(r.required(m, mp, "gear_ratio"), m["gear_ratio"],
-                                   mp + ".gear_ratio", kMaxGearRatio, "");
-            if (gear_ratio == 0.0) r.fail(m["gear_ratio"], mp + ".gear_ratio", "must be nonzero");
-            has_gear = true;
-        }
-        if (reflected && rotor) {
-            r.fail(m, mp,
-                   "give either reflected_inertia or rotor_inertia with gear_ratio, not both");
-        }
-        if (reflected) {
-            j.motor_inertia =
-                r.bounded(r.nonNegative(m, mp, "reflected_inertia", 0.0, true),
-                          m["reflected_inertia"], mp + ".reflected_inertia", kMaxInertia, "kg m^2");
-        } else if (rotor) {
-            if (!has_gear) r.fail(m, mp + ".gear_ratio", "missing key (needed by rotor_inertia)");
-            j.motor_inertia =
-                r.bounded(r.nonNegative(m, mp, "rotor_inertia", 0.0, true), m["rotor_inertia"],
-                          mp + ".rotor_inertia", kMaxInertia, "kg m^2") *
-                gear_ratio * gear_ratio;
-        }
-    }
+    const Motor motor = readMotor(r, node["motor"], path + ".motor");
+    j.motor_inertia = motor.reflected_inertia;
+    const double gear_ratio = motor.gear_ratio;
+    const bool has_gear = gear_ratio != 0.0;
 
     if (const YAML::Node f = node["friction"]) {
         const std::string fp = path + ".friction";
@@ -337,18 +357,13 @@ Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
     if (const YAML::Node l = node["limits"]) {
         const std::string lp = path + ".limits";
         r.checkKeys(l, lp, {"q_min", "q_max", "torque"});
-        if (l["q_min"])
-            j.q_min = r.bounded(r.required(l, lp, "q_min", true), l["q_min"], lp + ".q_min",
-                                kMaxAngle, "rad");
-        if (l["q_max"])
-            j.q_max = r.bounded(r.required(l, lp, "q_max", true), l["q_max"], lp + ".q_max",
-                                kMaxAngle, "rad");
+        if (l["q_min"]) j.q_min = r.within(l, lp, "q_min", kMaxAngle, "rad", true);
+        if (l["q_max"]) j.q_max = r.within(l, lp, "q_max", kMaxAngle, "rad", true);
         if (l["q_min"] && l["q_max"] && !(j.q_min < j.q_max)) {
             r.fail(l, lp, "q_min must be below q_max");
         }
         if (l["torque"]) {
-            j.torque_limit = r.bounded(r.required(l, lp, "torque"), l["torque"], lp + ".torque",
-                                       kMaxTorque, "N m");
+            j.torque_limit = r.within(l, lp, "torque", kMaxTorque, "N m");
             if (!(j.torque_limit > 0)) r.fail(l["torque"], lp + ".torque", "must be > 0");
         }
     }
@@ -427,11 +442,11 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
     if (const YAML::Node js = root["joint_stops"]) {
         r.checkKeys(js, "joint_stops", {"stiffness", "dissipation"});
         model.joint_stops.stiffness =
-            r.bounded(r.nonNegative(js, "joint_stops", "stiffness", model.joint_stops.stiffness),
-                      js["stiffness"], "joint_stops.stiffness", kMaxStopStiffness, "N m/rad");
-        model.joint_stops.dissipation = r.bounded(
-            r.nonNegative(js, "joint_stops", "dissipation", model.joint_stops.dissipation),
-            js["dissipation"], "joint_stops.dissipation", kMaxStopDissipation, "s/rad");
+            r.nonNegativeWithin(js, "joint_stops", "stiffness", kMaxStopStiffness, "N m/rad",
+                                &model.joint_stops.stiffness);
+        model.joint_stops.dissipation =
+            r.nonNegativeWithin(js, "joint_stops", "dissipation", kMaxStopDissipation, "s/rad",
+                                &model.joint_stops.dissipation);
     }
 
     // Mass properties that no body can have: accepted with a warning when they can be realized

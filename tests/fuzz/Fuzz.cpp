@@ -33,6 +33,7 @@
 
 #include "model/ModelFile.h"
 #include "shell/Shell.h"
+#include "support/Fixtures.h"
 #include "support/GatherChecks.h"
 
 namespace fs = std::filesystem;
@@ -42,13 +43,6 @@ namespace {
 
 // What the cases exercised, for the summary (a fuzzer whose cases all fail early tests little).
 long g_loaded = 0, g_lines_ok = 0, g_lines_failed = 0;
-
-std::string readText(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 // The tokens a careless or hostile user types.
 const std::vector<std::string>& hostileTokens() {
@@ -322,7 +316,7 @@ int runProgram(const std::string& binary, const std::string& args, const std::st
     const std::string cmd = "cd " + dir.string() + " && timeout -s INT 60 " + binary + " " + args +
                             " < stdin > stdout 2> stderr";
     const int status = std::system(cmd.c_str());
-    err = readText(dir / "stderr");
+    err = osclab::testing::readAll((dir / "stderr").string());
     fs::remove_all(dir);
     if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
     return WEXITSTATUS(status);
@@ -357,9 +351,8 @@ bool confined(const std::string& script) {
         std::string cmd, arg;
         w >> cmd >> arg;
         const bool path = cmd == "startgather" || cmd == "load";
-        if (path &&
-            (arg.empty() ? false
-                         : arg[0] == '/' || arg[0] == '~' || arg.find("..") != std::string::npos))
+        if (path && !arg.empty() &&
+            (arg[0] == '/' || arg[0] == '~' || arg.find("..") != std::string::npos))
             return false;
     }
     return true;
@@ -467,7 +460,8 @@ int main(int argc, char** argv) {
     const std::vector<fs::path> seeds = corpus(o.door);
     std::vector<std::string> texts;
     for (const fs::path& p : seeds) {
-        texts.push_back(o.door == "shell" ? shortened(readText(p)) : readText(p));
+        texts.push_back(o.door == "shell" ? shortened(osclab::testing::readAll(p.string()))
+                                          : osclab::testing::readAll(p.string()));
     }
     const std::vector<std::string> commands = Shell::commandNames();
     const RobotModel model = loadModelFile(defaultModelPath());
@@ -494,7 +488,8 @@ int main(int argc, char** argv) {
         dog.finish();
         if (problem.empty()) problem = gatherProblems(dir, 6);
         if (problem.empty() && fs::file_size(stderr_file) > 0) {
-            problem = "a library wrote to stderr: " + readText(stderr_file).substr(0, 300);
+            problem = "a library wrote to stderr: " +
+                      osclab::testing::readAll(stderr_file.string()).substr(0, 300);
             std::FILE* f = std::fopen(stderr_file.c_str(), "w");  // empty it for the next case
             if (f != nullptr) std::fclose(f);
         }

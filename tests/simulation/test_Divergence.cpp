@@ -17,19 +17,25 @@ namespace {
 
 using Eigen::VectorXd;
 
-// A 10 Hz servo holding a 5° joint goto with ideal actuators: the discrete loop is unstable
-// (kv·T = 4 > 2) and the motion grows without bound at every tick.
+// A 10 Hz servo holding a 5° joint goto: the discrete loop is unstable (kv·T = 4 > 2). With ideal
+// actuators the motion grows without bound at every tick; saturating ones bound it.
+std::unique_ptr<Simulation> tenHertzGoto(const std::string& integrator, bool torque_limits) {
+    SimulationOptions opt;
+    opt.integrator = integrator;
+    opt.servo_rate = 10;
+    auto sim = std::make_unique<Simulation>(loadModelFile(kitModelPath()), opt);
+    sim->setTorqueLimits(torque_limits);
+    VectorXd goal = VectorXd::Zero(6);
+    goal[0] = 5 * M_PI / 180;
+    sim->setController(makeJointGoto(goal, true, sim->parameters()));
+    return sim;
+}
+
 class UnstableServo : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(UnstableServo, EndsWithOneLineAndAFiniteState) {
-    SimulationOptions opt;
-    opt.integrator = GetParam();
-    opt.servo_rate = 10;
-    Simulation sim(loadModelFile(kitModelPath()), opt);
-    sim.setTorqueLimits(false);
-    VectorXd goal = VectorXd::Zero(6);
-    goal[0] = 5 * M_PI / 180;
-    sim.setController(makeJointGoto(goal, true, sim.parameters()));
+    const auto owned = tenHertzGoto(GetParam(), false);
+    Simulation& sim = *owned;
     try {
         sim.advance(60.0);
         FAIL() << GetParam() << ": a diverging run ended at t = " << sim.time();
@@ -98,14 +104,7 @@ TEST(Divergence, ASpeedBeyondTheBoundIsNamed) {
 // Within bounds nothing is reported: the saturated actuators (torqlim on, the default) keep the
 // same unstable servo in a limit cycle, which is a motion, not a divergence.
 TEST(Divergence, SaturatedActuatorsDoNotDiverge) {
-    SimulationOptions opt;
-    opt.servo_rate = 10;
-    Simulation sim(loadModelFile(kitModelPath()), opt);
-    sim.setTorqueLimits(true);
-    VectorXd goal = VectorXd::Zero(6);
-    goal[0] = 5 * M_PI / 180;
-    sim.setController(makeJointGoto(goal, true, sim.parameters()));
-    EXPECT_NO_THROW(sim.advance(3.0));
+    EXPECT_NO_THROW(tenHertzGoto("rkm", true)->advance(3.0));
 }
 
 // A law that raises the interrupt flag once its time passes t_raise, as a Ctrl-C arriving in the
