@@ -3,11 +3,13 @@
 
 #include <csignal>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "CommandLine.h"
 #include "model/ModelFile.h"
 #include "shell/Shell.h"
+#include "view/LiveView.h"
 
 namespace {
 
@@ -20,17 +22,19 @@ struct ShellOptions {
     std::string out = ".";
     std::string script;
     bool keep_going = false;
+    bool viz = false;
 };
 
 const char* kShellUsage =
-    "usage: osclab shell [--model FILE] [--out DIR] [--keep-going]\n"
+    "usage: osclab shell [--model FILE] [--out DIR] [--keep-going] [--viz]\n"
     "  The lab's command shell: one command per line from the terminal or stdin (type help).\n"
     "  Gather files land in DIR (default .). On stdin, a bad line stops with exit code 2 unless\n"
-    "  --keep-going.\n";
+    "  --keep-going. --viz shows the arm live in Simbody's Visualizer, paced to real time.\n";
 const char* kRunUsage =
-    "usage: osclab run SCRIPT [--out DIR] [--model FILE] [--keep-going]\n"
+    "usage: osclab run SCRIPT [--out DIR] [--model FILE] [--keep-going] [--viz]\n"
     "  Runs a script of shell commands; a bad line is reported as SCRIPT:LINE and stops the\n"
-    "  script (exit code 2) unless --keep-going.\n";
+    "  script (exit code 2) unless --keep-going. --viz shows the arm live in Simbody's\n"
+    "  Visualizer, paced to real time (the gather files are the same as without it).\n";
 
 // Parses [--model FILE] [--out DIR] [--keep-going] and, for run, the script. Returns false on
 // bad input (reported), and sets `help` for --help (usage printed).
@@ -46,6 +50,8 @@ bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char*
             (a == "--model" ? o.model : o.out) = argv[++i];
         } else if (a == "--keep-going") {
             o.keep_going = true;
+        } else if (a == "--viz") {
+            o.viz = true;
         } else if (want_script && o.script.empty() && a.rfind("--", 0) != 0) {
             o.script = a;
         } else {
@@ -61,6 +67,21 @@ bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char*
     return true;
 }
 
+// With --viz, the live view watching `shell`; without a display (or the visualizer program) one
+// line says so and the run goes on without it.
+std::unique_ptr<view::LiveView> liveView(const ShellOptions& o, Shell& shell, const char* who) {
+    if (!o.viz) return nullptr;
+    try {
+        auto live = std::make_unique<view::LiveView>(shell.simulation().plant().model());
+        shell.setWatcher(live.get());
+        return live;
+    } catch (const view::ViewError& e) {
+        std::cerr << "osclab " << who << ": --viz: " << e.what()
+                  << "; running without the live view\n";
+        return nullptr;
+    }
+}
+
 }  // namespace
 
 int runShell(int argc, char** argv) {
@@ -70,6 +91,7 @@ int runShell(int argc, char** argv) {
     if (help) return 0;
     try {
         Shell shell(loadModelFile(o.model), std::cout, o.out);
+        const std::unique_ptr<view::LiveView> live = liveView(o, shell, "shell");
         std::signal(SIGINT, onSigint);
         const bool tty = isatty(STDIN_FILENO) != 0;
         int line_no = 0, failed = 0;
@@ -106,6 +128,7 @@ int runScriptCommand(int argc, char** argv) {
     if (help) return 0;
     try {
         Shell shell(loadModelFile(o.model), std::cout, o.out);
+        const std::unique_ptr<view::LiveView> live = liveView(o, shell, "run");
         std::signal(SIGINT, onSigint);
         const int failed = shell.runScript(o.script, std::cerr, o.keep_going);
         if (failed < 0) return 2;

@@ -8,6 +8,7 @@ int runPlan(int argc, char** argv);     // Plan.cpp
 int runShell(int argc, char** argv);    // ShellCommand.cpp
 int runScriptCommand(int argc, char** argv);
 int runPlot(int argc, char** argv);  // Plot.cpp
+int runView(int argc, char** argv);  // View.cpp
 
 namespace {
 
@@ -26,6 +27,8 @@ void usage(std::ostream& out) {
            "  run     SCRIPT [--out DIR] [--model FILE] [--keep-going]: run a script of shell "
            "commands\n"
            "  plot    GATHER.csv [..] [--out DIR] [--model FILE]: figures of gather files\n"
+           "  view    GATHER.csv [..] [--model FILE] [--out FILE.html] [--layout side|overlay]:\n"
+           "          an animated 3-D view of gather files, one self-contained page\n"
            "  help    this text (each command also answers --help)\n";
 }
 
@@ -42,6 +45,7 @@ int main(int argc, char** argv) {
     if (cmd == "shell") return runShell(argc - 2, argv + 2);
     if (cmd == "run") return runScriptCommand(argc - 2, argv + 2);
     if (cmd == "plot") return runPlot(argc - 2, argv + 2);
+    if (cmd == "view") return runView(argc - 2, argv + 2);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
         usage(std::cout);
         return 0;

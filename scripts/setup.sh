@@ -9,21 +9,36 @@ packages=(
     libgtest-dev googletest libbenchmark-dev
     gnuplot-nox fonts-dejavu-core
     liborocos-kdl-dev libmujoco-dev   # the benchmark peers and their cross-check tests
+    libx11-dev                        # the live view checks the display
+    libjs-three                       # three.js, inlined into the 3-D view's pages
 )
+# The 3-D views' tests: a real browser (headless, WebGL through SwiftShader), and Xvfb with
+# Mesa's software GL for Simbody's Visualizer, xwd and ImageMagick for its screenshots. Installed
+# with their recommended packages (xauth for xvfb-run, the GL drivers, the browser's fonts).
+view_packages=(chromium xvfb xauth x11-apps imagemagick libgl1-mesa-dri libglx-mesa0)
 
-missing=()
-for p in "${packages[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
+absent() {
+    local p
+    for p in "$@"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+    done
+}
+mapfile -t missing < <(absent "${packages[@]}")
+mapfile -t missing_view < <(absent "${view_packages[@]}")
 
-if [ ${#missing[@]} -eq 0 ]; then
-    echo "setup: all ${#packages[@]} packages present"
+if [ ${#missing[@]} -eq 0 ] && [ ${#missing_view[@]} -eq 0 ]; then
+    echo "setup: all $((${#packages[@]} + ${#view_packages[@]})) packages present"
     exit 0
 fi
 
-echo "setup: installing ${missing[*]}"
+echo "setup: installing ${missing[*]} ${missing_view[*]}"
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -q
-$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+    $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+if [ ${#missing_view[@]} -gt 0 ]; then
+    $SUDO apt-get install -y -q "${missing_view[@]}"
+fi

@@ -75,4 +75,34 @@ add_library(osclab_study
     study/IntegratorStudy.cpp
     study/SingularityStudy.cpp
 )
-target_link_libraries(osclab_study PUBLIC osclab_shell PRIVATE osclab_warnings)
+target_link_libraries(osclab_study PUBLIC osclab_shell osclab_view PRIVATE osclab_warnings)
+
+# osclab_view: the 3-D views. ArmView is pure (the model's kinematics of a run); ViewerPage
+# writes the browser viewer (viewer.js compiled in, three.js from Debian's libjs-three inlined at
+# run time); LiveView drives Simbody's Visualizer from the shell.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer.js OSCLAB_VIEWER_JS)
+configure_file(view/ViewerScript.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/view/ViewerScript.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS view/viewer.js)
+add_library(osclab_view
+    view/ArmView.cpp
+    view/LiveView.cpp
+    view/ViewerPage.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/view/ViewerScript.cpp
+)
+target_link_libraries(osclab_view PUBLIC osclab_shell PRIVATE X11::X11 osclab_warnings)
+# Debian's Simbody (built without NDEBUG) spawns simbody-visualizer_d but ships the program as
+# simbody-visualizer in its libexec folder: the build links it under the name Simbody asks for,
+# in a folder LiveView hands to Simbody's search path (nothing outside the build is touched).
+find_program(OSCLAB_SIMBODY_VISUALIZER simbody-visualizer
+    PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/simbody/libexec /usr/libexec/simbody
+          /usr/lib/simbody/libexec NO_DEFAULT_PATH)
+set(OSCLAB_VISUALIZER_LINK_DIR ${PROJECT_BINARY_DIR}/libexec/simbody)
+if(OSCLAB_SIMBODY_VISUALIZER)
+    file(MAKE_DIRECTORY ${OSCLAB_VISUALIZER_LINK_DIR})
+    file(CREATE_LINK ${OSCLAB_SIMBODY_VISUALIZER}
+        ${OSCLAB_VISUALIZER_LINK_DIR}/simbody-visualizer_d SYMBOLIC)
+else()
+    message(STATUS "simbody-visualizer not found: --viz will say so")
+endif()
+target_compile_definitions(osclab_view PRIVATE
+    OSCLAB_BUILD_VISUALIZER_DIR="${OSCLAB_VISUALIZER_LINK_DIR}")

@@ -23,10 +23,14 @@ add_executable(osclab_tests
     apps/test_inspect.cpp
     apps/test_plan.cpp
     apps/test_shell_command.cpp
+    apps/test_view_command.cpp
+    view/test_ArmView.cpp
+    view/test_LiveView.cpp
+    view/test_ViewerPage.cpp
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab_control
-    osclab_simulation osclab_shell osclab_study
+    osclab_simulation osclab_shell osclab_study osclab_view
     osclab_warnings GTest::gtest_main)
 target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"
@@ -53,6 +57,7 @@ foreach(study Lab4Study IntegratorStudy SingularityStudy)
     target_include_directories(osclab_${study}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(osclab_${study}_tests PRIVATE osclab_study osclab_warnings
         GTest::gtest_main)
+    target_compile_definitions(osclab_${study}_tests PRIVATE OSCLAB_BINARY="$<TARGET_FILE:osclab>")
     add_test(NAME ${study}.ReducedStudy COMMAND osclab_${study}_tests)
 endforeach()
 

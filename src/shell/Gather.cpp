@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace osclab {
@@ -182,6 +183,14 @@ GatherFile::GatherFile(const std::string& path) : path_(path) {
         }
         rows_.push_back(parseRow(cells, joints_, where));
     }
+}
+
+std::string sidecarModel(const std::string& gather_path) {
+    std::ifstream f(gather_path + ".json");
+    if (!f) return "";
+    const nlohmann::json j = nlohmann::json::parse(f, nullptr, /*allow_exceptions=*/false);
+    if (!j.is_object() || !j.contains("model") || !j["model"].is_string()) return "";
+    return j["model"].get<std::string>();
 }
 
 }  // namespace osclab

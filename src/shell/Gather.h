@@ -76,4 +76,8 @@ class GatherFile {
     std::vector<GatherRow> rows_;
 };
 
+/// The model file a gather file's sidecar (FILE.json) names as its "model", or empty when there
+/// is no sidecar, it is not JSON or it names none.
+std::string sidecarModel(const std::string& gather_path);
+
 }  // namespace osclab

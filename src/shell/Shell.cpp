@@ -201,8 +201,10 @@ bool Shell::execute(const std::string& line) {
     try {
         (this->*(it->run))(a);
     } catch (const SimulationError& e) {
+        watchFrame();
         throw ShellError(name + ": " + e.what());  // the integrator failed, the motion diverged
     }
+    watchFrame();
     return true;
 }
 
@@ -557,6 +559,7 @@ void Shell::advance(double duration, const char* progress) {
             gatherRow();
             next_gather_ += 1.0 / gather_->rate();
         }
+        watchFrame();
     }
 }
 
@@ -653,6 +656,47 @@ void Shell::cmdStopGather(const Args& a) {
     gather_.reset();
 }
 
+namespace {
+
+// The controller's desired tip pose (and twist) now, in the base frame: x_d in the operational
+// modes, the kinematics of q_d in the joint modes. False, leaving the outputs, without one.
+bool desiredTip(const Simulation& s, Representation rep, Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d,
+                Vector6d* twist_d) {
+    const DesiredState ds = s.controller().desired(s.time());
+    const int n = s.plant().dof();
+    if (ds.operational && ds.x.size() > 3) {
+        const int k = parameterCount(rep);
+        p_d = ds.x.head<3>();
+        R_d = toRotation(rep, ds.x.tail(k));
+        if (twist_d) *twist_d = ds.twist;
+        return true;
+    }
+    if (ds.q.size() != n) return false;
+    const ChainPoses c = computeChainPoses(s.plant().model(), ds.q);
+    p_d = c.p_op;
+    R_d = c.tool.linear();
+    for (int i = 0; i < n && twist_d; ++i) {
+        twist_d->head<3>() += c.axis[i].cross(c.p_op - c.axis_origin[i]) * ds.dq[i];
+        twist_d->tail<3>() += c.axis[i] * ds.dq[i];
+    }
+    return true;
+}
+
+}  // namespace
+
+void Shell::watchFrame() const {
+    if (watcher_ == nullptr) return;
+    const Simulation& s = *sim_;
+    ShellFrame f;
+    f.t = s.time();
+    f.model = &s.plant().model();
+    f.q = s.plant().q(s.state());
+    f.has_desired = desiredTip(s, params_.representation, f.p_WD, f.R_WD, nullptr);
+    f.mode = modeName(s.controller().mode());
+    f.fallback = s.usedFallback();
+    watcher_->frame(f);
+}
+
 // One row from the current state: the model computed once for the whole row.
 void Shell::gatherRow() {
     const Simulation& s = *sim_;
@@ -674,24 +718,10 @@ void Shell::gatherRow() {
     r.twist = d.J * d.dq;
     r.accel = (d.J * ddq + d.Jdot_qdot).head<3>();
 
-    // Desired pose and twist: the controller's, in the base frame.
-    const DesiredState ds = s.controller().desired(s.time());
+    // Desired pose and twist: the controller's, in the base frame (the tip's own without one).
     Eigen::Matrix3d R_d = d.R_WT;
     r.p_d = d.p_WT;
-    if (ds.operational && ds.x.size() > 3) {
-        const int k = parameterCount(params_.representation);
-        r.p_d = ds.x.head<3>();
-        R_d = toRotation(params_.representation, ds.x.tail(k));
-        r.twist_d = ds.twist;
-    } else if (ds.q.size() == n) {
-        const ChainPoses c = computeChainPoses(s.plant().model(), ds.q);
-        r.p_d = c.p_op;
-        R_d = c.tool.linear();
-        for (int i = 0; i < n; ++i) {
-            r.twist_d.head<3>() += c.axis[i].cross(c.p_op - c.axis_origin[i]) * ds.dq[i];
-            r.twist_d.tail<3>() += c.axis[i] * ds.dq[i];
-        }
-    }
+    desiredTip(s, params_.representation, r.p_d, R_d, &r.twist_d);
     r.quat_d = quaternionOf(R_d);
     r.mode = modeName(s.controller().mode());
     r.singular = sr.singular();

@@ -24,6 +24,26 @@ class ShellError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// What the shell shows a watcher of the run (the live 3-D view, view/LiveView.h) after every
+/// command and every chunk of simulated time (at most 10 ms): base frame W, SI units.
+struct ShellFrame {
+    double t = 0;                       ///< s
+    const RobotModel* model = nullptr;  ///< the model loaded now
+    Eigen::VectorXd q;                  ///< rad
+    bool has_desired = false;           ///< the controller has a desired tip pose
+    Eigen::Vector3d p_WD = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity();
+    std::string mode;
+    bool fallback = false;
+};
+
+/// Watches a run without changing it: frame() reads, it never steps or realizes the simulation.
+class ShellWatcher {
+  public:
+    virtual ~ShellWatcher() = default;
+    virtual void frame(const ShellFrame& f) = 0;
+};
+
 class Shell {
   public:
     /// `out` receives query results and messages; relative gather and load paths are taken in
@@ -59,6 +79,8 @@ class Shell {
     /// Warnings (a normalized quaternion, a spline over wmax) and the progress of long waits go
     /// here, apart from results; stderr by default.
     void setNotes(std::ostream& notes) { notes_ = &notes; }
+    /// A watcher told of every frame (null: none); not owned.
+    void setWatcher(ShellWatcher* watcher) { watcher_ = watcher; }
     /// A wait longer than this (s of simulated time) reports its progress.
     static constexpr double kLongWait = 60.0;
 
@@ -139,6 +161,8 @@ class Shell {
     // With `progress` (a command's name), a line of progress on the notes stream every 5 s.
     void advance(double duration, const char* progress = nullptr);
     void gatherRow();
+    // The watcher's frame, when there is one.
+    void watchFrame() const;
     std::string sidecar() const;
     /// The distance of the tip from the controller's goal (m), for settle.
     double goalDistance() const;
@@ -146,6 +170,7 @@ class Shell {
     RobotModel model_;
     std::ostream& out_;
     std::ostream* notes_;  // warnings and progress: stderr unless setNotes
+    ShellWatcher* watcher_ = nullptr;
     std::string out_dir_;
     std::unique_ptr<Simulation> sim_;
     std::unique_ptr<PumaInverseKinematics> ik_;  // null when the model is not a kit PUMA

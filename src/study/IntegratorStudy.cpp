@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/Kinematics.h"
 #include "model/ModelFile.h"
 #include "shell/RunScript.h"
 #include "study/Report.h"
@@ -117,8 +118,11 @@ std::string accuracyText(double a) {
 
 std::string sci(double v) { return fmt(v, "%.2e"); }
 
-// The states at every energy sample, the last one final.
-using Trajectory = std::vector<VectorXd>;
+// The states (q, q̇) at every energy sample and their times, the last one final.
+struct Trajectory {
+    std::vector<double> t;
+    std::vector<VectorXd> x;
+};
 
 // ---- run --------------------------------------------------------------------------------------
 
@@ -145,7 +149,8 @@ void integrate(Simulation& sim, const Scenario& sc, double cap, IntegratorRun& r
             const double residual = (sim.kineticEnergy() + sim.potentialEnergy() - E0) -
                                     (sim.actuatorWork() - W0) - (sim.frictionWork() - Wf0);
             r.energy_residual = std::max(r.energy_residual, std::abs(residual));
-            got.push_back(finalState(sim));
+            got.t.push_back(sim.time());
+            got.x.push_back(finalState(sim));
         }
         r.ok = true;
     } catch (const SimulationError& e) {
@@ -183,15 +188,16 @@ IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::str
     Trajectory got;
     integrate(setup.shell->simulation(), sc, cap, r, got);
     if (r.ok) {
-        if (got.empty() || !got.back().allFinite()) {
+        if (got.x.empty() || !got.x.back().allFinite()) {
             r.ok = false;
             r.error = "non-finite state";
         } else if (reference) {
-            if (reference->size() != got.size()) throw std::logic_error("sample count mismatch");
-            for (std::size_t i = 0; i < got.size(); ++i)
+            if (reference->x.size() != got.x.size())
+                throw std::logic_error("sample count mismatch");
+            for (std::size_t i = 0; i < got.x.size(); ++i)
                 r.peak_error =
-                    std::max(r.peak_error, (got[i] - (*reference)[i]).cwiseAbs().maxCoeff());
-            r.final_error = (got.back() - reference->back()).cwiseAbs().maxCoeff();
+                    std::max(r.peak_error, (got.x[i] - reference->x[i]).cwiseAbs().maxCoeff());
+            r.final_error = (got.x.back() - reference->x.back()).cwiseAbs().maxCoeff();
         }
     }
     if (samples) *samples = std::move(got);
@@ -490,7 +496,57 @@ std::string scenarioFindings(const IntegratorStudyResult& result, const Scenario
     return f.str();
 }
 
-void narrate(const IntegratorSetup& s, const IntegratorTables& t, IntegratorStudyResult& result) {
+// ---- view: the motion, and the run that strays furthest from it ------------------------------
+
+// A trajectory's samples as rows a view draws (no desired pose: the study compares integrators).
+std::vector<GatherRow> rowsOf(const RobotModel& model, const Trajectory& tr,
+                              const std::string& mode) {
+    std::vector<GatherRow> rows;
+    for (std::size_t k = 0; k < tr.x.size(); ++k) {
+        GatherRow r;
+        r.t = tr.t[k];
+        r.q = tr.x[k].head(model.dof());
+        r.p = computeChainPoses(model, r.q).p_op;
+        r.mode = mode;
+        rows.push_back(std::move(r));
+    }
+    return rows;
+}
+
+// Per scenario, the reference overlaid with the completed run of largest final error (run
+// again for its samples).
+std::vector<view::View> integratorViews(const IntegratorSetup& s,
+                                        const std::map<std::string, Trajectory>& reference,
+                                        const IntegratorStudyResult& result) {
+    std::vector<view::View> views;
+    for (const Scenario& sc : s.scenarios) {
+        const IntegratorRun* worst = nullptr;
+        for (const IntegratorRun& r : result.runs)
+            if (r.scenario == sc.name && r.ok && (!worst || r.final_error > worst->final_error))
+                worst = &r;
+        view::View v;
+        v.id = "integrators_" + sc.name;
+        v.layout = view::Layout::Overlay;
+        const Trajectory& ref = reference.at(sc.name);
+        v.runs.push_back(view::viewRun(s.model, rowsOf(s.model, ref, sc.name), sc.name,
+                                       "reference (rkm " + accuracyText(kReferenceAccuracy) + ")"));
+        v.title = sc.name + " in 3-D: the reference motion";
+        Trajectory got;
+        if (worst &&
+            runOne(s.model, sc, worst->integrator, worst->accuracy, s.cap, nullptr, &got).ok &&
+            !got.x.empty()) {
+            const std::string label = worst->integrator + " " + accuracyText(worst->accuracy);
+            v.runs.push_back(view::viewRun(s.model, rowsOf(s.model, got, sc.name), sc.name, label));
+            v.title += " overlaid with the run of largest final error (" + label + ", " +
+                       sci(worst->final_error) + ")";
+        }
+        views.push_back(std::move(v));
+    }
+    return views;
+}
+
+void narrate(const IntegratorSetup& s, const IntegratorTables& t,
+             const std::vector<view::View>& views, IntegratorStudyResult& result) {
     report::Report rep("Integrators on the PUMA 560: accuracy, energy and cost");
     rep.paragraph(
         "Kit model (`data/models/puma560.yaml`) with motor inertia, every integrator at "
@@ -508,9 +564,11 @@ void narrate(const IntegratorSetup& s, const IntegratorTables& t, IntegratorStud
         fmt(s.scenarios[0].sample * 1000) + " ms (float) and " + fmt(s.scenarios[1].sample * 1000) +
         " ms (track); W and W_f are integrated as states.");
     rep.table(t.refs);
-    for (const Scenario& sc : s.scenarios) {
+    for (std::size_t k = 0; k < s.scenarios.size(); ++k) {
+        const Scenario& sc = s.scenarios[k];
         rep.heading(sc.title);
         rep.paragraph(scenarioFindings(result, sc, s.names, s.accuracies));
+        rep.view(views[k]);
         rep.figures(s.dirs.plots, "plots",
                     {sc.name + "_error_vs_evaluations", sc.name + "_error_vs_wall",
                      sc.name + "_error_vs_accuracy", sc.name + "_energy"});
@@ -548,7 +606,7 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
     report::writeFile(out / "references.csv", t.refs.csv());
     report::writeFile(out / "best.csv", t.best.csv());
     report::writeFile(out / "best.md", t.best.markdown());
-    narrate(s, t, result);
+    narrate(s, t, integratorViews(s, reference, result), result);
     return result;
 }
 

@@ -673,6 +673,13 @@ void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, const Table& 
         "Experiment 1: A = (.4, .2, .7, .8, 0, .6, 0) to B = (.9, -.2, -.1, .5, .5, "
         ".5, .5)");
     report.paragraph(findings1(result, s.limits));
+    std::vector<fs::path> exp1_files;
+    const std::vector<std::string> exp1_labels(std::begin(kExp1Controllers),
+                                               std::end(kExp1Controllers));
+    for (const std::string& c : exp1_labels)
+        exp1_files.push_back(s.dirs.runs / ("exp1_" + c + ".csv"));
+    report.view(study::gatherView("exp1", "Experiment 1 in 3-D: the five controllers from A to B",
+                                  s.model, exp1_files, exp1_labels, view::Layout::SideBySide));
     report.figures(s.dirs.plots, "plots",
                    {"exp1_path_xz", "exp1_speed", "exp1_accel", "exp1_omega"});
     report.table(t1);
@@ -682,6 +689,10 @@ void narrate(const Lab4Setup& s, const Table& t1, const Table& t2, const Table& 
     report.table(saturation);
     report.heading("Experiment 2: the same motion in two notations");
     report.paragraph(findings2(result));
+    report.view(study::gatherView(
+        "exp2", "Experiment 2 in 3-D: quaternion (slerp) against Euler angles, overlaid", s.model,
+        {s.dirs.runs / "exp2_quaternion.csv", s.dirs.runs / "exp2_euler.csv"},
+        {"quaternion", "Euler Z-Y-Z"}, view::Layout::Overlay, /*tool_axes=*/true));
     report.figures(s.dirs.plots, "plots",
                    {"exp2_omega", "exp2_angle", "exp2_geodesics", "exp2_approach", "exp2_path"});
     report.table(t2);

@@ -173,9 +173,17 @@ void Report::table(const Table& t) {
     html_ += t.html();
 }
 
+void Report::view(const view::View& v) {
+    if (v.runs.empty()) return;
+    md_ += "*3-D view: " + v.title + " (animated, in report.html).*\n\n";
+    html_ += view::viewHtml(v);
+    has_views_ = true;
+}
+
 void Report::write(const fs::path& dir) const {
     writeFile(dir / "report.md", md_);
-    writeFile(dir / "report.html", html_ + "</body></html>\n");
+    writeFile(dir / "report.html",
+              html_ + (has_views_ ? view::viewerScripts() : std::string()) + "</body></html>\n");
 }
 
 }  // namespace osclab::report

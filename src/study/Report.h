@@ -1,11 +1,14 @@
 #pragma once
 // What every study writes: gnuplot figures (PNG and SVG from one script), tables (CSV, Markdown,
-// HTML), and a report as Markdown plus one self-contained HTML page with the SVGs inline.
+// HTML), and a report as Markdown plus one self-contained HTML page with the SVGs and the 3-D
+// views inline.
 
 #include <filesystem>
 #include <initializer_list>
 #include <string>
 #include <vector>
+
+#include "view/ViewerPage.h"
 
 namespace osclab::report {
 
@@ -56,11 +59,16 @@ class Report {
     void figures(const std::filesystem::path& plots_dir, const std::string& relative_dir,
                  std::initializer_list<std::string> names);
     void table(const Table& t);
-    /// Writes DIR/report.md and DIR/report.html.
+    /// An animated 3-D view of runs: the viewer in the HTML (its scripts once, at the end of the
+    /// page), a line pointing to it in the Markdown. Skipped for a view without runs.
+    void view(const view::View& v);
+    /// Writes DIR/report.md and DIR/report.html. Throws view::ViewError when the report has
+    /// views and three.js cannot be read.
     void write(const std::filesystem::path& dir) const;
 
   private:
     std::string md_, html_;
+    bool has_views_ = false;
 };
 
 }  // namespace osclab::report

@@ -381,6 +381,16 @@ void narrate(const SingularitySetup& s, const std::vector<report::Table>& tables
             }
             rep.paragraph(pairFindings(controller, none, lab, damped));
             rep.figures(s.dirs.plots, "plots", {motion + "_" + controller});
+            std::vector<fs::path> files;
+            std::vector<std::string> labels;
+            for (const std::string& policy : singularityPolicies()) {
+                files.push_back(s.dirs.runs / policy / (motion + "_" + controller + ".csv"));
+                labels.emplace_back(policyTitle(policy));
+            }
+            rep.view(study::gatherView(motion + "_" + controller,
+                                       std::string(motionTitle(motion)) + ", " + controller +
+                                           ", in 3-D: the three policies",
+                                       s.model, files, labels, view::Layout::SideBySide));
         }
     }
     rep.heading("Which policy");

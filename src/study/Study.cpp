@@ -62,4 +62,20 @@ double angleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
     return 2.0 * std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
 }
 
+view::View gatherView(const std::string& id, const std::string& title, const RobotModel& model,
+                      const std::vector<std::filesystem::path>& files,
+                      const std::vector<std::string>& labels, view::Layout layout, bool tool_axes) {
+    view::View v;
+    v.id = id;
+    v.title = title;
+    v.layout = layout;
+    v.tool_axes = tool_axes;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        if (!std::filesystem::exists(files[k])) continue;
+        const GatherFile g(files[k].string());
+        if (g.size() > 0) v.runs.push_back(view::viewRun(model, g, labels.at(k)));
+    }
+    return v;
+}
+
 }  // namespace osclab::study

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shell/Gather.h"
+#include "view/ViewerPage.h"
 
 namespace osclab::study {
 
@@ -44,5 +45,13 @@ std::string series(const std::filesystem::path& dir, const std::vector<std::stri
 
 /// The angle between two unit quaternions' rotations (w x y z), rad.
 double angleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b);
+
+/// A 3-D view of gather files (one run each, labelled by `labels`), on `model`. A file that is
+/// missing or has no rows (a run that failed before gathering) is left out; a view with no runs
+/// left has none (the report then skips it).
+view::View gatherView(const std::string& id, const std::string& title, const RobotModel& model,
+                      const std::vector<std::filesystem::path>& files,
+                      const std::vector<std::string>& labels, view::Layout layout,
+                      bool tool_axes = false);
 
 }  // namespace osclab::study

@@ -384,5 +384,56 @@ TEST(Shell, SameScriptTwiceGivesIdenticalFiles) {
     EXPECT_EQ(files[0], files[1]);
 }
 
+// A watcher (the live view's seat) sees every chunk of a wait, at most 10 ms apart, with the
+// shell's q and desired pose, and changes nothing: the gather file is the same bytes without it.
+TEST(ShellWatcher, SeesEveryChunkAndChangesNothing) {
+    struct Recorder : ShellWatcher {
+        std::vector<ShellFrame> frames;
+        void frame(const ShellFrame& f) override { frames.push_back(f); }
+    };
+    const char* lines[] = {"torqlim off",
+                           "setq 0 -45 160 0 45 0",
+                           "hold",
+                           "startgather g.csv 100",
+                           "goto 0.5 0.2 0.3 0 1 0 0",
+                           "wait 0.5",
+                           "stopgather"};
+    std::string gathered[2];
+    Recorder rec;
+    for (int watched = 0; watched < 2; ++watched) {
+        const std::string dir = tempDir("watcher_" + std::to_string(watched));
+        std::ostringstream out;
+        Shell shell(loadModelFile(kitModelPath()), out, dir);
+        if (watched) shell.setWatcher(&rec);
+        for (const char* l : lines) shell.execute(l);
+        gathered[watched] = readAll(dir + "/g.csv");
+        if (watched) {
+            EXPECT_EQ(rec.frames.back().q,
+                      shell.simulation().plant().q(shell.simulation().state()));
+        }
+    }
+    EXPECT_EQ(gathered[0], gathered[1]);
+    ASSERT_GT(rec.frames.size(), 50u);
+    double last = -1;
+    int in_goto = 0;
+    for (const ShellFrame& f : rec.frames) {
+        EXPECT_GE(f.t, last);
+        if (last >= 0) {
+            EXPECT_LE(f.t - last, 0.01 + 1e-9);
+        }
+        last = f.t;
+        ASSERT_NE(f.model, nullptr);
+        EXPECT_EQ(f.q.size(), 6);
+        if (f.mode == "goto") {
+            ++in_goto;
+            EXPECT_TRUE(f.has_desired);
+        }
+    }
+    EXPECT_GT(in_goto, 45);
+    EXPECT_NEAR(rec.frames.back().t, 0.5, 1e-9);
+    // At the end the desired tip is the goal.
+    EXPECT_LT((rec.frames.back().p_WD - Eigen::Vector3d(0.5, 0.2, 0.3)).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace osclab::testing

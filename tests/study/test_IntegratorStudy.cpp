@@ -12,6 +12,7 @@
 #include "model/ModelFile.h"
 #include "simulation/Simulation.h"
 #include "study/IntegratorStudy.h"
+#include "support/Browser.h"
 #include "support/StudyChecks.h"
 
 namespace osclab {
@@ -142,6 +143,12 @@ TEST(IntegratorStudy, PlotsAreValidAndTheReportIsComplete) {
     EXPECT_NE(md.find("## (a) float"), std::string::npos);
     EXPECT_NE(md.find("## (b) track"), std::string::npos);
     EXPECT_NE(md.find("confirmed"), std::string::npos);
+}
+
+// The report's 3-D views, drawn by a real browser with the frame at t = 1 s pinned.
+TEST(IntegratorStudy, ReportViewsDrawInABrowser) {
+    testing::expectReportViewsDrawn(study().report_md, study().report_html,
+                                    "in 3-D: the reference motion", 2);
 }
 
 }  // namespace

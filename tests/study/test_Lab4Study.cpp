@@ -12,6 +12,7 @@
 #include "shell/Gather.h"
 #include "study/Lab4Study.h"
 #include "study/Report.h"
+#include "support/Browser.h"
 
 namespace osclab {
 namespace {
@@ -288,6 +289,12 @@ TEST(Lab4Study, RunsStudentsEditedScripts) {
             EXPECT_NEAR(m.peak_v, 0.3, 0.01);  // unedited
         }
     }
+}
+
+// The report's 3-D views, drawn by a real browser with the frame at t = 1 s pinned.
+TEST(Lab4Study, ReportViewsDrawInABrowser) {
+    testing::expectReportViewsDrawn(study().report_md, study().report_html, "Experiment 1 in 3-D",
+                                    2);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "study/SingularityStudy.h"
+#include "support/Browser.h"
 #include "support/StudyChecks.h"
 
 namespace osclab {
@@ -112,6 +113,12 @@ TEST(SingularityStudy, PlotsAreValidAndTheReportIsComplete) {
     for (const char* p : {"none", "lab", "damped"}) {
         EXPECT_TRUE(fs::exists(outDir() / (std::string("table_") + p + ".csv"))) << p;
     }
+}
+
+// The report's 3-D views, drawn by a real browser with the frame at t = 1 s pinned.
+TEST(SingularityStudy, ReportViewsDrawInABrowser) {
+    testing::expectReportViewsDrawn(study().report_md, study().report_html,
+                                    "in 3-D: the three policies", 6);
 }
 
 }  // namespace

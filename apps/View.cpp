@@ -1,0 +1,136 @@
+// osclab view: the animated 3-D view of any gather files, as one self-contained HTML page.
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "CommandLine.h"
+#include "model/ModelFile.h"
+#include "study/Report.h"
+#include "view/ViewerPage.h"
+
+namespace {
+
+using osclab::cli::UsageError;
+namespace fs = std::filesystem;
+
+const char* kUsage =
+    "usage: osclab view GATHER.csv [GATHER.csv ..] [--model FILE] [--out FILE.html]\n"
+    "                   [--layout side|overlay] [--title TEXT]\n"
+    "  An animated 3-D view of gather files written with the shell's startgather: the arm from\n"
+    "  the gathered q (the model's kinematics), the tip's path and its desired path, the goal\n"
+    "  frame and where the singularity fallback is active. One self-contained page (three.js\n"
+    "  inlined), default view.html; open it in a browser, no network needed. The model is\n"
+    "  --model, else the one each file's sidecar (FILE.json) names, else the kit PUMA. Several\n"
+    "  files share one time axis, side by side (default) or overlaid in one scene.\n";
+
+struct Options {
+    std::vector<std::string> files;
+    std::string model, out = "view.html", title;
+    osclab::view::Layout layout = osclab::view::Layout::SideBySide;
+};
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int i = 0; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (osclab::cli::isHelp(a)) throw osclab::cli::HelpRequested{kUsage};
+        if (a == "--out" || a == "--model" || a == "--layout" || a == "--title") {
+            if (i + 1 >= argc) throw UsageError(a + ": a value is missing");
+            const std::string v = argv[++i];
+            if (a == "--out") o.out = v;
+            if (a == "--model") o.model = v;
+            if (a == "--title") o.title = v;
+            if (a == "--layout") {
+                if (v != "side" && v != "overlay")
+                    throw UsageError("--layout: '" + v + "' is not side or overlay");
+                o.layout =
+                    v == "side" ? osclab::view::Layout::SideBySide : osclab::view::Layout::Overlay;
+            }
+        } else if (a.rfind("--", 0) == 0) {
+            throw UsageError("unknown argument '" + a + "'");
+        } else {
+            o.files.push_back(a);
+        }
+    }
+    if (o.files.empty())
+        throw UsageError("no gather file given (usage: osclab view GATHER.csv ..)");
+    if (fs::is_directory(o.out)) throw UsageError("--out: '" + o.out + "' is a folder, not a file");
+    return o;
+}
+
+// The model of one file: --model, else the sidecar's when that file exists, else the kit PUMA.
+std::string modelFor(const Options& o, const std::string& file) {
+    if (!o.model.empty()) return o.model;
+    const std::string named = osclab::sidecarModel(file);
+    if (!named.empty() && fs::is_regular_file(named)) return named;
+    if (!named.empty()) {
+        std::cerr << "osclab view: " << file << ": its sidecar names the model " << named
+                  << ", which is not there; using the kit PUMA (pass --model FILE)\n";
+    }
+    return osclab::defaultModelPath();
+}
+
+// A run's label: its file's name without .csv, with its folder's when two files share a name
+// (runs/lab/x.csv and runs/damped/x.csv are "lab/x" and "damped/x").
+std::string label(const std::vector<std::string>& files, const std::string& file) {
+    const fs::path p(file);
+    int same = 0;
+    for (const std::string& f : files) same += fs::path(f).stem() == p.stem();
+    if (same < 2) return p.stem().string();
+    return (p.parent_path().filename() / p.stem()).string();
+}
+
+}  // namespace
+
+int runView(int argc, char** argv) {
+    try {
+        const Options o = parse(argc, argv);
+        std::map<std::string, osclab::RobotModel> models;
+        osclab::view::View view;
+        view.id = "gather";
+        view.layout = o.layout;
+        for (const std::string& file : o.files) {
+            const std::string m = modelFor(o, file);
+            if (models.count(m) == 0) models.emplace(m, osclab::loadModelFile(m));
+            const osclab::GatherFile g(file);
+            view.runs.push_back(osclab::view::viewRun(models.at(m), g, label(o.files, file)));
+        }
+        view.title = o.title.empty() ? "3-D view of " + std::to_string(o.files.size()) +
+                                           " gather file" + (o.files.size() > 1 ? "s" : "")
+                                     : o.title;
+        const std::string page = osclab::view::viewerPage(view.title, {view});
+        // Written beside and renamed: the page is either the old one or complete.
+        try {
+            const fs::path tmp = o.out + ".part";
+            osclab::report::writeFile(tmp, page);
+            fs::rename(tmp, o.out);
+        } catch (const std::exception& e) {  // a full disk, a folder not writable
+            std::cerr << "osclab view: " << e.what() << "\n";
+            return 1;
+        }
+        std::cout << "wrote " << o.out << " (" << page.size() / 1024 << " kB, " << view.runs.size()
+                  << " run" << (view.runs.size() > 1 ? "s" : "") << ")\n";
+        return 0;
+    } catch (const osclab::cli::HelpRequested& h) {
+        std::cout << h.usage;
+        return 0;
+    } catch (const UsageError& e) {
+        std::cerr << "osclab view: " << e.what() << "\n";
+        return 2;
+    } catch (const osclab::ModelError& e) {
+        std::cerr << "osclab view: " << e.what() << "\n";
+        return 2;
+    } catch (const std::invalid_argument& e) {  // joints not the model's, an empty file
+        std::cerr << "osclab view: " << e.what() << "\n";
+        return 2;
+    } catch (const osclab::view::ViewError& e) {  // three.js missing: the installation
+        std::cerr << "osclab view: " << e.what() << "\n";
+        return 1;
+    } catch (const std::runtime_error& e) {  // an unreadable or foreign gather file
+        std::cerr << "osclab view: " << e.what() << "\n";
+        return 2;
+    }
+}
