@@ -9,6 +9,7 @@ packages=(
     libgtest-dev googletest libbenchmark-dev
     gnuplot-nox fonts-dejavu-core
     liborocos-kdl-dev libmujoco-dev   # the benchmark peers and their cross-check tests
+    liburdfdom-dev                    # URDF models
     libx11-dev                        # the live view checks the display
     libjs-three                       # three.js, inlined into the 3-D view's pages
 )

@@ -8,13 +8,14 @@ add_library(osclab_model
     model/RealizedInertia.cpp
     model/SerialChainDynamics.cpp
     model/Singularity.cpp
+    model/UrdfModel.cpp
 )
 target_include_directories(osclab_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(osclab_model PRIVATE
     OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(osclab_model
     PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES}
-    PRIVATE yaml-cpp osclab_warnings)
+    PRIVATE yaml-cpp urdfdom::urdfdom_model osclab_warnings)
 
 
 # osclab_trajectory: orientation representations, E and E⁺, splines. Pure Eigen, no Simbody.

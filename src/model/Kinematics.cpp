@@ -1,5 +1,7 @@
 #include "model/Kinematics.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -27,10 +29,49 @@ Isometry3d dhTransform(DhConvention convention, const DhRow& row, double q) {
     return T;
 }
 
-Vector3d jointAxisInLink(DhConvention convention, const DhRow& row) {
-    if (convention == DhConvention::Modified) return Vector3d::UnitZ();
-    // Link i rotates about z(i−1); in frame i that axis is RotX(α)ᵀ z (translations don't matter).
-    return AngleAxisd(row.alpha, Vector3d::UnitX()).inverse() * Vector3d::UnitZ();
+JointFrame jointFrame(const RobotModel& model, int i) {
+    const Joint& j = model.joints.at(static_cast<std::size_t>(i));
+    if (model.geometry == Geometry::JointFrames) return j.frame;
+    JointFrame f;
+    if (model.convention == DhConvention::Modified) {
+        // RotX(α) TransX(a) RotZ(θ₀ + q) TransZ(d): TransZ commutes with RotZ(q).
+        f.X_PJ = dhTransform(DhConvention::Modified, j.dh, 0.0);
+    } else {
+        // RotZ(θ₀ + q) TransZ(d) TransX(a) RotX(α): the motion first, the offsets after it.
+        f.X_PJ = Isometry3d(AngleAxisd(j.dh.theta_offset, Vector3d::UnitZ()));
+        DhRow rest = j.dh;
+        rest.theta_offset = 0.0;
+        f.X_ML = dhTransform(DhConvention::Standard, rest, 0.0);
+    }
+    return f;
+}
+
+Isometry3d jointMotion(const JointFrame& f, double q) {
+    Isometry3d m = Isometry3d::Identity();
+    if (f.type == JointType::Revolute) {
+        m.linear() = AngleAxisd(q, f.axis).toRotationMatrix();
+    } else {
+        m.translation() = q * f.axis;
+    }
+    return m;
+}
+
+Vector3d jointAxisInLink(const JointFrame& frame) {
+    return frame.X_ML.linear().transpose() * frame.axis;
+}
+
+double chainReach(const RobotModel& model) {
+    double reach =
+        model.tool.T_last_tool.topRightCorner<3, 1>().norm() + model.tool.p_tool_op.norm();
+    for (int i = 0; i < model.dof(); ++i) {
+        const JointFrame f = jointFrame(model, i);
+        reach += f.X_PJ.translation().norm() + f.X_ML.translation().norm();
+        if (f.type == JointType::Prismatic) {
+            const Joint& j = model.joints[i];
+            reach += std::max(std::abs(j.q_min), std::abs(j.q_max));
+        }
+    }
+    return reach;
 }
 
 ChainPoses computeChainPoses(const RobotModel& model, const Eigen::VectorXd& q) {
@@ -43,16 +84,24 @@ ChainPoses computeChainPoses(const RobotModel& model, const Eigen::VectorXd& q) 
     out.link.reserve(n);
     out.axis.reserve(n);
     out.axis_origin.reserve(n);
+    out.prismatic.reserve(n);
     Isometry3d T = Isometry3d::Identity();
     for (int i = 0; i < n; ++i) {
-        const Isometry3d T_parent = T;
-        T = T * dhTransform(model.convention, model.joints[i].dh, q[i]);
-        if (model.convention == DhConvention::Modified) {
-            out.axis.push_back(T.linear().col(2));
-            out.axis_origin.push_back(T.translation());
+        if (model.geometry == Geometry::Dh) {
+            // The DH row's own product, as it always was (bit for bit): the same transform.
+            const Isometry3d T_parent = T;
+            T = T * dhTransform(model.convention, model.joints[i].dh, q[i]);
+            const Isometry3d& T_axis = model.convention == DhConvention::Modified ? T : T_parent;
+            out.axis.push_back(T_axis.linear().col(2));
+            out.axis_origin.push_back(T_axis.translation());
+            out.prismatic.push_back(false);
         } else {
-            out.axis.push_back(T_parent.linear().col(2));
-            out.axis_origin.push_back(T_parent.translation());
+            const JointFrame& f = model.joints[i].frame;
+            const Isometry3d T_joint = T * f.X_PJ;
+            out.axis.push_back(T_joint.linear() * f.axis);
+            out.axis_origin.push_back(T_joint.translation());
+            out.prismatic.push_back(f.type == JointType::Prismatic);
+            T = T_joint * jointMotion(f, q[i]) * f.X_ML;
         }
         out.link.push_back(T);
     }

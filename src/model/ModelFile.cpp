@@ -11,6 +11,7 @@
 
 #include "model/Kinematics.h"
 #include "model/RealizedInertia.h"
+#include "model/UrdfModel.h"
 
 #ifndef OSCLAB_SOURCE_DATA_DIR
 #error "OSCLAB_SOURCE_DATA_DIR must be defined by the build"
@@ -33,7 +34,7 @@ constexpr double kMaxGravity = 1e3;          // m/s²
 constexpr double kMaxSmoothing = 1e2;        // rad/s
 constexpr double kMaxStopStiffness = 1e9;    // N·m/rad
 constexpr double kMaxStopDissipation = 1e6;  // s/rad
-constexpr std::size_t kSupportedJoints = 6;  // until the URDF issue makes every part n-joint
+constexpr std::size_t kMaxJoints = 64;       // a serial arm's, with room
 
 // Reads one model file, keeping the origin and the key path for every message.
 class Reader {
@@ -298,6 +299,50 @@ Motor readMotor(const Reader& r, const YAML::Node& m, const std::string& mp) {
     return motor;
 }
 
+// A joint's friction (keys side, viscous, coulomb or coulomb_pos/coulomb_neg, static), on the link
+// side: motor-side levels are reflected through the gear ratio (0: none given).
+Friction readFriction(const Reader& r, const YAML::Node& f, const std::string& fp,
+                      double gear_ratio) {
+    const bool has_gear = gear_ratio != 0.0;
+    r.checkKeys(f, fp, {"side", "viscous", "coulomb", "coulomb_pos", "coulomb_neg", "static"});
+    const std::string side = f["side"] ? f["side"].as<std::string>() : "link";
+    if (side != "link" && side != "motor") {
+        r.fail(f["side"], fp + ".side", "expected 'link' or 'motor', got '" + side + "'");
+    }
+    if (f["coulomb"] && (f["coulomb_pos"] || f["coulomb_neg"])) {
+        r.fail(f, fp, "give either coulomb or coulomb_pos/coulomb_neg, not both");
+    }
+    Friction fr;
+    fr.viscous = r.nonNegative(f, fp, "viscous", 0.0);
+    if (f["coulomb"]) {
+        fr.coulomb_pos = fr.coulomb_neg = r.nonNegative(f, fp, "coulomb", 0.0);
+    } else {
+        fr.coulomb_pos = r.nonNegative(f, fp, "coulomb_pos", 0.0);
+        const double neg = r.optional(f, fp, "coulomb_neg", 0.0);
+        if (neg > 0) {
+            r.fail(
+                f["coulomb_neg"], fp + ".coulomb_neg",
+                "is the level for negative velocity and must be <= 0, got " + std::to_string(neg));
+        }
+        fr.coulomb_neg = -neg;
+    }
+    fr.static_level = r.nonNegative(f, fp, "static", 0.0);
+    if (side == "motor") {
+        if (!has_gear) {
+            r.fail(f["side"], fp + ".side", "motor-side friction needs motor.gear_ratio");
+        }
+        // Link side: viscous·G², Coulomb·|G|.
+        const double g = std::abs(gear_ratio);
+        fr.viscous *= g * g;
+        fr.coulomb_pos *= g;
+        fr.coulomb_neg *= g;
+        fr.static_level *= g;
+    }
+    for (const double level : {fr.viscous, fr.coulomb_pos, fr.coulomb_neg, fr.static_level})
+        r.bounded(level, f, fp, kMaxFriction, "N m (s/rad) on the link side");
+    return fr;
+}
+
 Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
     const std::string path = "joints[" + std::to_string(index) + "]";
     r.checkKeys(node, path, {"name", "dh", "link", "motor", "friction", "limits"});
@@ -311,48 +356,9 @@ Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
     const Motor motor = readMotor(r, node["motor"], path + ".motor");
     j.motor_inertia = motor.reflected_inertia;
     const double gear_ratio = motor.gear_ratio;
-    const bool has_gear = gear_ratio != 0.0;
 
-    if (const YAML::Node f = node["friction"]) {
-        const std::string fp = path + ".friction";
-        r.checkKeys(f, fp, {"side", "viscous", "coulomb", "coulomb_pos", "coulomb_neg", "static"});
-        const std::string side = f["side"] ? f["side"].as<std::string>() : "link";
-        if (side != "link" && side != "motor") {
-            r.fail(f["side"], fp + ".side", "expected 'link' or 'motor', got '" + side + "'");
-        }
-        if (f["coulomb"] && (f["coulomb_pos"] || f["coulomb_neg"])) {
-            r.fail(f, fp, "give either coulomb or coulomb_pos/coulomb_neg, not both");
-        }
-        Friction fr;
-        fr.viscous = r.nonNegative(f, fp, "viscous", 0.0);
-        if (f["coulomb"]) {
-            fr.coulomb_pos = fr.coulomb_neg = r.nonNegative(f, fp, "coulomb", 0.0);
-        } else {
-            fr.coulomb_pos = r.nonNegative(f, fp, "coulomb_pos", 0.0);
-            const double neg = r.optional(f, fp, "coulomb_neg", 0.0);
-            if (neg > 0) {
-                r.fail(f["coulomb_neg"], fp + ".coulomb_neg",
-                       "is the level for negative velocity and must be <= 0, got " +
-                           std::to_string(neg));
-            }
-            fr.coulomb_neg = -neg;
-        }
-        fr.static_level = r.nonNegative(f, fp, "static", 0.0);
-        if (side == "motor") {
-            if (!has_gear) {
-                r.fail(f["side"], fp + ".side", "motor-side friction needs motor.gear_ratio");
-            }
-            // Link side: viscous·G², Coulomb·|G|.
-            const double g = std::abs(gear_ratio);
-            fr.viscous *= g * g;
-            fr.coulomb_pos *= g;
-            fr.coulomb_neg *= g;
-            fr.static_level *= g;
-        }
-        for (const double level : {fr.viscous, fr.coulomb_pos, fr.coulomb_neg, fr.static_level})
-            r.bounded(level, f, fp, kMaxFriction, "N m (s/rad) on the link side");
-        j.friction = fr;
-    }
+    if (const YAML::Node f = node["friction"])
+        j.friction = readFriction(r, f, path + ".friction", gear_ratio);
 
     if (const YAML::Node l = node["limits"]) {
         const std::string lp = path + ".limits";
@@ -370,7 +376,119 @@ Joint readJoint(const Reader& r, const YAML::Node& node, int index) {
     return j;
 }
 
+// friction_model and joint_stops, shared by both forms of model file.
+void readSimulationDetails(const Reader& r, const YAML::Node& root, RobotModel& model) {
+    if (const YAML::Node fm = root["friction_model"]) {
+        r.checkKeys(fm, "friction_model", {"coulomb_velocity", "stribeck_velocity"});
+        auto positive = [&](const char* key, double fallback) {
+            const std::string path = std::string("friction_model.") + key;
+            const double v = r.optional(fm, "friction_model", key, fallback);
+            if (!(v > 0)) r.fail(fm[key], path, "must be > 0");
+            return r.bounded(v, fm[key], path, kMaxSmoothing, "rad/s");
+        };
+        model.friction_smoothing.coulomb_velocity =
+            positive("coulomb_velocity", model.friction_smoothing.coulomb_velocity);
+        model.friction_smoothing.stribeck_velocity =
+            positive("stribeck_velocity", model.friction_smoothing.stribeck_velocity);
+    }
+    if (const YAML::Node js = root["joint_stops"]) {
+        r.checkKeys(js, "joint_stops", {"stiffness", "dissipation"});
+        model.joint_stops.stiffness =
+            r.nonNegativeWithin(js, "joint_stops", "stiffness", kMaxStopStiffness, "N m/rad",
+                                &model.joint_stops.stiffness);
+        model.joint_stops.dissipation =
+            r.nonNegativeWithin(js, "joint_stops", "dissipation", kMaxStopDissipation, "s/rad",
+                                &model.joint_stops.dissipation);
+    }
+}
+
+// The overlay's end_effector: where the tool frame sits on the tip link (xyz, rpy: URDF's
+// convention), the operational point in it, and the tool's body when it has mass.
+void readUrdfTool(const Reader& r, const YAML::Node& ee, RobotModel& model) {
+    r.checkKeys(ee, "end_effector", {"xyz", "rpy", "mass", "com", "inertia", "operational_point"});
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    if (ee["xyz"]) X.translation() = r.vec3(ee["xyz"], "end_effector.xyz", kMaxLength, "m");
+    if (ee["rpy"]) {
+        const Eigen::Vector3d rpy = r.vec3(ee["rpy"], "end_effector.rpy", kMaxAngle, "rad");
+        X.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                      Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                      Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                         .toRotationMatrix();
+    }
+    model.tool.T_last_tool = (Eigen::Isometry3d(model.tool.T_last_tool) * X).matrix();
+    if (ee["operational_point"])
+        model.tool.p_tool_op =
+            r.vec3(ee["operational_point"], "end_effector.operational_point", kMaxLength, "m");
+    if (ee["mass"] || ee["com"] || ee["inertia"]) {
+        YAML::Node body;
+        for (const char* k : {"mass", "com", "inertia"})
+            if (ee[k]) body[k] = ee[k];
+        model.tool.has_body = true;
+        model.tool.body = readMassProperties(r, body, "end_effector", false);
+        if (!isRealizableInertia(model.tool.body.inertia_com))
+            r.fail(ee["inertia"], "end_effector.inertia", "not the inertia of a rigid body");
+    }
+}
+
+// A model file that names a URDF (docs/model-format.md, "URDF"): the chain from the URDF, and
+// what URDF does not carry from here (motors, friction laws, the tool, the plant's details).
+RobotModel parseUrdfOverlay(const Reader& r, const YAML::Node& root) {
+    r.checkKeys(root, "",
+                {"name", "source", "urdf", "base", "tip", "gravity", "motors", "friction",
+                 "end_effector", "friction_model", "joint_stops"});
+    namespace fs = std::filesystem;
+    fs::path urdf = root["urdf"].as<std::string>();
+    if (urdf.is_relative()) urdf = fs::path(r.origin()).parent_path() / urdf;
+    UrdfChain chain;
+    if (root["base"]) chain.base = root["base"].as<std::string>();
+    if (root["tip"]) chain.tip = root["tip"].as<std::string>();
+    // The URDF's own problems name it and its element; here they are also this file's line.
+    RobotModel model;
+    try {
+        model = loadUrdfChain(urdf.lexically_normal().string(), chain);
+    } catch (const ModelError& e) {
+        r.fail(root["urdf"], "urdf", e.what());
+    }
+    model.source_file = r.origin();
+    if (root["name"]) model.name = root["name"].as<std::string>();
+    if (root["gravity"]) model.gravity = r.vec3(root["gravity"], "gravity", kMaxGravity, "m/s^2");
+    auto jointNamed = [&](const YAML::Node& key, const std::string& path) -> Joint& {
+        const std::string name = key.as<std::string>();
+        for (Joint& j : model.joints)
+            if (j.name == name) return j;
+        r.fail(key, path, "'" + name + "' is not a joint of the chain");
+    };
+    if (const YAML::Node motors = root["motors"]) {
+        r.requireMap(motors, "motors");
+        for (const auto& kv : motors) {
+            const std::string path = "motors." + kv.first.as<std::string>();
+            jointNamed(kv.first, path).motor_inertia =
+                readMotor(r, kv.second, path).reflected_inertia;
+        }
+    }
+    if (const YAML::Node friction = root["friction"]) {
+        r.requireMap(friction, "friction");
+        for (const auto& kv : friction) {
+            const std::string path = "friction." + kv.first.as<std::string>();
+            // Link side: the overlay names no gear ratio to reflect motor-side levels through.
+            jointNamed(kv.first, path).friction = readFriction(r, kv.second, path, 0.0);
+        }
+    }
+    if (const YAML::Node ee = root["end_effector"]) readUrdfTool(r, ee, model);
+    readSimulationDetails(r, root, model);
+    InertiaRealization inertias = realizeInertias(model);
+    if (!inertias.ok()) {
+        const InertiaProblem& p = *inertias.problem;
+        r.fail(root["urdf"], "urdf", model.joints[p.joint].name + "'s link: " + p.reason);
+    }
+    for (const std::string& note : inertias.realized.notes)
+        model.warnings.push_back(r.origin() + ": " + note);
+    model.realized = std::move(inertias.realized);
+    return model;
+}
+
 RobotModel parseNode(const Reader& r, const YAML::Node& root) {
+    if (root["urdf"]) return parseUrdfOverlay(r, root);
     r.checkKeys(root, "",
                 {"name", "source", "convention", "gravity", "joints", "end_effector",
                  "friction_model", "joint_stops"});
@@ -397,10 +515,10 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
     if (!joints.IsSequence() || joints.size() == 0) {
         r.fail(joints, "joints", "expected a non-empty list of joints");
     }
-    if (joints.size() != kSupportedJoints) {
+    if (joints.size() > kMaxJoints) {
         r.fail(joints, "joints",
-               "osclab runs 6-joint arms (n-joint models come with URDF support), this model has " +
-                   std::to_string(joints.size()));
+               "has " + std::to_string(joints.size()) + " joints, more than osclab's " +
+                   std::to_string(kMaxJoints));
     }
     for (std::size_t i = 0; i < joints.size(); ++i) {
         model.joints.push_back(readJoint(r, joints[i], static_cast<int>(i)));
@@ -426,28 +544,7 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
         }
     }
 
-    if (const YAML::Node fm = root["friction_model"]) {
-        r.checkKeys(fm, "friction_model", {"coulomb_velocity", "stribeck_velocity"});
-        auto positive = [&](const char* key, double fallback) {
-            const std::string path = std::string("friction_model.") + key;
-            const double v = r.optional(fm, "friction_model", key, fallback);
-            if (!(v > 0)) r.fail(fm[key], path, "must be > 0");
-            return r.bounded(v, fm[key], path, kMaxSmoothing, "rad/s");
-        };
-        model.friction_smoothing.coulomb_velocity =
-            positive("coulomb_velocity", model.friction_smoothing.coulomb_velocity);
-        model.friction_smoothing.stribeck_velocity =
-            positive("stribeck_velocity", model.friction_smoothing.stribeck_velocity);
-    }
-    if (const YAML::Node js = root["joint_stops"]) {
-        r.checkKeys(js, "joint_stops", {"stiffness", "dissipation"});
-        model.joint_stops.stiffness =
-            r.nonNegativeWithin(js, "joint_stops", "stiffness", kMaxStopStiffness, "N m/rad",
-                                &model.joint_stops.stiffness);
-        model.joint_stops.dissipation =
-            r.nonNegativeWithin(js, "joint_stops", "dissipation", kMaxStopDissipation, "s/rad",
-                                &model.joint_stops.dissipation);
-    }
+    readSimulationDetails(r, root, model);
 
     // Mass properties that no body can have: accepted with a warning when they can be realized
     // exactly (RealizedInertia.h), an error at that joint's inertia otherwise. The plant builds
@@ -494,7 +591,21 @@ RobotModel parseModelText(const std::string& yaml_text, const std::string& origi
 RobotModel loadModelFile(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) {
-        throw ModelError(path + ": is a folder, not a model file (give a .yaml file)");
+        throw ModelError(path + ": is a folder, not a model file (give a .yaml or .urdf file)");
+    }
+    if (std::filesystem::path(path).extension() == ".urdf") {
+        // A plain URDF: its chain, without motors; the tool point at the tip link's origin.
+        RobotModel model = loadUrdfChain(path);
+        InertiaRealization inertias = realizeInertias(model);
+        if (!inertias.ok()) {
+            const InertiaProblem& p = *inertias.problem;
+            throw ModelError(path + ": <joint name='" + model.joints[p.joint].name +
+                             "'>'s link: " + p.reason);
+        }
+        for (const std::string& note : inertias.realized.notes)
+            model.warnings.push_back(path + ": " + note);
+        model.realized = std::move(inertias.realized);
+        return model;
     }
     std::ifstream in(path);
     if (!in) throw ModelError(path + ": cannot open model file");

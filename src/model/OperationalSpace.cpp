@@ -23,16 +23,14 @@ Eigen::Matrix3d toEigen(const Rotation& R) {
     return out;
 }
 
-// Tip pose and geometric Jacobian: column i = [z_i × (p_WT − o_i); z_i].
+// Tip pose and geometric Jacobian: column i = [z_i × (p_WT − o_i); z_i] (revolute), [z_i; 0]
+// (prismatic).
 void kinematicsFromGeometry(const Plant& plant, const State& state, OpSpaceData& d) {
     const Transform X_WT =
         plant.operationalBody().getBodyTransform(state) * plant.operationalFrame();
     d.p_WT = toEigen(X_WT.p());
     d.R_WT = toEigen(X_WT.R());
-    for (int i = 0; i < plant.dof(); ++i) {
-        d.J.col(i).head<3>() = d.chain.axis[i].cross(d.p_WT - d.chain.origin[i]);
-        d.J.col(i).tail<3>() = d.chain.axis[i];
-    }
+    for (int i = 0; i < plant.dof(); ++i) d.chain.jacobianColumn(i, d.p_WT, d.J.col(i));
 }
 
 // q̇ in joint order: each Pin has one mobility, in joint order, and the Weld none (Plant.cpp).
@@ -67,7 +65,9 @@ OpSpaceData::OpSpaceData(const Plant& plant)
       nx6(Eigen::MatrixXd::Zero(plant.dof(), 6)),
       JF_sim(6, plant.dof()),
       M_sim(plant.dof(), plant.dof()),
-      vec_sim(plant.dof()) {}
+      vec_sim(plant.dof()) {
+    for (int i = 0; i < plant.dof(); ++i) chain.prismatic[i] = plant.isPrismatic(i);
+}
 
 void requireStage(const State& state, Stage stage, const char* who) {
     if (state.getSystemStage() < stage) {
@@ -219,8 +219,8 @@ void computeOperationalSpace(const Plant& plant, const State& state, OpSpaceData
 
 namespace {
 
-// The chain geometry, tip pose and J at q from the DH table (the joint bodies' frames are the
-// link frames), without Simbody.
+// The chain geometry, tip pose and J at q from the joint frames (or DH rows; the joint bodies'
+// frames are the link frames), without Simbody.
 void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d,
                             const char* who) {
     const RobotModel& model = plant.model();
@@ -231,7 +231,12 @@ void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpac
     }
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     for (int i = 0; i < n; ++i) {
-        X = X * dhTransform(model.convention, model.joints[static_cast<std::size_t>(i)].dh, q[i]);
+        const Joint& j = model.joints[static_cast<std::size_t>(i)];
+        if (model.geometry == Geometry::Dh) {
+            X = X * dhTransform(model.convention, j.dh, q[i]);  // as it always was, bit for bit
+        } else {
+            X = X * j.frame.X_PJ * jointMotion(j.frame, q[i]) * j.frame.X_ML;
+        }
         plant.placeChainBody(static_cast<std::size_t>(i), X.linear(), X.translation(), d.chain);
     }
     const Eigen::Isometry3d X_WTool = X * Eigen::Isometry3d(model.tool.T_last_tool);
@@ -241,10 +246,7 @@ void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpac
     }
     d.p_WT = X_WTool * model.tool.p_tool_op;
     d.R_WT = X_WTool.linear();
-    for (int i = 0; i < n; ++i) {
-        d.J.col(i).head<3>() = d.chain.axis[i].cross(d.p_WT - d.chain.origin[i]);
-        d.J.col(i).tail<3>() = d.chain.axis[i];
-    }
+    for (int i = 0; i < n; ++i) d.chain.jacobianColumn(i, d.p_WT, d.J.col(i));
 }
 
 }  // namespace

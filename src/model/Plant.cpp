@@ -317,29 +317,27 @@ Plant::Plant(RobotModel model)
       forces_(system_) {
     const int n = model_.dof();
     if (n == 0) throw std::invalid_argument("Plant: the model has no joints");
+    for (int i = 0; i < n; ++i)
+        prismatic_.push_back(model_.geometry == Geometry::JointFrames &&
+                             model_.joints[i].frame.type == JointType::Prismatic);
 
-    // Links: a Pin per joint whose F frame (in the parent link) and M frame (in the child) place
-    // the joint so that the child's body frame is the DH link frame.
+    // Links: a Pin (revolute) or Slider (prismatic) per joint, whose F frame (in the parent link)
+    // and M frame (in the child) place the joint so that the child's body frame is the link frame.
     MobilizedBody parent = matter_.updGround();
     for (int i = 0; i < n; ++i) {
-        const DhRow& row = model_.joints[i].dh;
         Transform X_PF, X_BM;
-        if (model_.convention == DhConvention::Modified) {
-            // RotX(α) TransX(a) [RotZ(θ)] TransZ(d): TransZ commutes with RotZ, so it goes in F.
-            X_PF = toTransform(dhTransform(DhConvention::Modified, row, 0.0));
-        } else {
-            // [RotZ(θ)] TransZ(d) TransX(a) RotX(α): the offset rotation in F, the rest in M.
-            X_PF = Transform(Rotation(row.theta_offset, ZAxis), Vec3(0));
-            DhRow rest = row;
-            rest.theta_offset = 0.0;
-            X_BM = ~toTransform(dhTransform(DhConvention::Standard, rest, 0.0));
-        }
+        mobilizerFrames(i, X_PF, X_BM);
         Body::Rigid body(toSimbody(realized_.link[i]));
-        MobilizedBody::Pin pin(parent, X_PF, body, X_BM);
-        joint_bodies_.push_back(pin);
+        MobilizedBody joint;
+        if (prismatic_[i]) {
+            joint = MobilizedBody::Slider(parent, X_PF, body, X_BM);
+        } else {
+            joint = MobilizedBody::Pin(parent, X_PF, body, X_BM);
+        }
+        joint_bodies_.push_back(joint);
         X_BM_.push_back(X_BM);
-        dynamic_bodies_.push_back({pin, i, realized_.link[i]});
-        parent = pin;
+        dynamic_bodies_.push_back({joint, i, realized_.link[i]});
+        parent = joint;
     }
 
     // Tool and operational frame.
@@ -387,6 +385,31 @@ Plant::Plant(RobotModel model)
 
 Plant::~Plant() = default;
 
+void Plant::mobilizerFrames(int i, Transform& X_PF, Transform& X_BM) const {
+    if (model_.geometry == Geometry::Dh) {
+        const DhRow& row = model_.joints[i].dh;
+        if (model_.convention == DhConvention::Modified) {
+            // RotX(α) TransX(a) [RotZ(θ)] TransZ(d): TransZ commutes with RotZ, so it goes in F.
+            X_PF = toTransform(dhTransform(DhConvention::Modified, row, 0.0));
+            X_BM = Transform();
+        } else {
+            // [RotZ(θ)] TransZ(d) TransX(a) RotX(α): the offset rotation in F, the rest in M.
+            X_PF = Transform(Rotation(row.theta_offset, ZAxis), Vec3(0));
+            DhRow rest = row;
+            rest.theta_offset = 0.0;
+            X_BM = ~toTransform(dhTransform(DhConvention::Standard, rest, 0.0));
+        }
+        return;
+    }
+    // X_PB = X_PJ · motion(q) · X_ML with motion about (along) u = R_u·z (R_u·x): F = X_PJ·R_u and
+    // M = X_ML⁻¹·R_u, since the Pin turns about F's z (the Slider slides along F's x).
+    const JointFrame& f = model_.joints[i].frame;
+    const Rotation R_u = prismatic_[i] ? Rotation(UnitVec3(toVec3(f.axis)), XAxis)
+                                       : Rotation(UnitVec3(toVec3(f.axis)), ZAxis);
+    X_PF = toTransform(f.X_PJ) * Transform(R_u);
+    X_BM = toTransform(f.X_ML.inverse()) * Transform(R_u);
+}
+
 const MobilizedBody& Plant::jointBody(int i) const { return joint_bodies_.at(i); }
 
 void Plant::placeChainBody(std::size_t k, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB,
@@ -397,7 +420,7 @@ void Plant::placeChainBody(std::size_t k, const Eigen::Matrix3d& R_WB, const Eig
     chain.body[k] = placeBody(b.joint, mp.mass, mp.com, mp.inertia_com, R_WB, p_WB);
     if (k < static_cast<std::size_t>(dof())) {
         const Transform& X_BM = X_BM_[k];
-        const Vec3 z = X_BM.R().z();
+        const Vec3 z = prismatic_[k] ? X_BM.R().x() : X_BM.R().z();  // the mobilizer's axis
         const Vec3& o = X_BM.p();
         chain.axis[k] = R_WB * Eigen::Vector3d(z[0], z[1], z[2]);
         chain.origin[k] = R_WB * Eigen::Vector3d(o[0], o[1], o[2]) + p_WB;

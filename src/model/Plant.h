@@ -82,8 +82,11 @@ class Plant {
         osclab::MassProperties mass_properties;
     };
     const std::vector<DynamicBody>& dynamicBodies() const { return dynamic_bodies_; }
-    /// Joint i's M frame in its body (the Pin axis is its z axis), as in the Simbody mobilizer.
+    /// Joint i's M frame in its body (the Pin's axis is its z axis, the Slider's its x axis), as
+    /// in the Simbody mobilizer.
     const SimTK::Transform& jointFrameInBody(int i) const { return X_BM_.at(i); }
+    /// Whether joint i slides (a Slider mobilizer) rather than turns (a Pin).
+    bool isPrismatic(int i) const { return prismatic_.at(i); }
 
     /// The chain's geometry in the base frame at a state realized to Position, into `chain`
     /// (sized dof, dynamicBodies().size()): each body's pose read once, then placeChainBody.
@@ -164,12 +167,15 @@ class Plant {
     class Actuator;  // the actuator force element (Plant.cpp)
 
   private:
+    // Joint i's mobilizer frames: F in the parent link, M in its body (the link frame).
+    void mobilizerFrames(int i, SimTK::Transform& X_PF, SimTK::Transform& X_BM) const;
     RobotModel model_;
     RealizedInertias realized_;
     SimTK::MultibodySystem system_;
     SimTK::SimbodyMatterSubsystem matter_;
     SimTK::GeneralForceSubsystem forces_;
     std::vector<SimTK::MobilizedBody> joint_bodies_;
+    std::vector<bool> prismatic_;  // per joint: a Slider, not a Pin
     std::vector<SimTK::Transform> X_BM_;
     std::vector<DynamicBody> dynamic_bodies_;
     SimTK::MobilizedBody operational_body_;

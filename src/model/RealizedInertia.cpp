@@ -130,7 +130,13 @@ InertiaRealization realizeInertias(const RobotModel& model) {
             out.link.push_back(joint.link);
             continue;
         }
-        const Vector3d a = jointAxisInLink(model.convention, joint.dh);
+        const JointFrame frame = jointFrame(model, i);
+        if (frame.type == JointType::Prismatic) {
+            return failure(i,
+                           "link inertia breaks the triangle inequality (a sliding joint cannot "
+                           "take the excess into its joint-space inertia)");
+        }
+        const Vector3d a = jointAxisInLink(frame);
         double k = inertiaAboutAxisToRemove(I, a, tol);
         if (k < 0) {
             return failure(i,

@@ -1,9 +1,11 @@
 #pragma once
-// The description of a serial revolute arm: geometry (DH), mass properties, motors, friction,
-// limits, tool and gravity. Pure data, no Simbody: a RobotModel is what a model file says, checked,
-// in SI units and link-side quantities. The Simbody plant (Plant.h) is built from it.
+// The description of a serial arm: geometry (DH rows or general joint frames), mass properties,
+// motors, friction, limits, tool and gravity. Pure data, no Simbody: a RobotModel is what a model
+// file says, checked, in SI units and link-side quantities. The Simbody plant (Plant.h) is built
+// from it.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <limits>
 #include <string>
 #include <vector>
@@ -43,16 +45,38 @@ struct Friction {
     double static_level = 0.0;  // N·m
 };
 
-/// One revolute joint with the link it moves.
+/// How a joint moves: about its axis (q in rad) or along it (q in m).
+enum class JointType { Revolute, Prismatic };
+
+/// A joint's place in the chain, in general form (URDF's): link frame i = link frame i−1 · X_PJ ·
+/// motion(q) · X_ML, where motion(q) is the rotation by q about `axis` (revolute) or the
+/// translation q·axis (prismatic). X_PJ places the joint frame J in the parent link frame at
+/// q = 0, `axis` is a unit vector in J, and X_ML places the link frame in the moved joint frame
+/// (identity for URDF and modified DH; the a, d, α offsets for standard DH, whose motion comes
+/// first). jointFrame() (Kinematics.h) gives every joint's, whatever the model's geometry.
+struct JointFrame {
+    JointType type = JointType::Revolute;
+    Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    Eigen::Isometry3d X_ML = Eigen::Isometry3d::Identity();
+};
+
+/// How a model gives its joints' places: DH rows (`dh`, with the model's convention) or general
+/// joint frames (`frame`, from URDF).
+enum class Geometry { Dh, JointFrames };
+
+/// One joint with the link it moves.
 struct Joint {
     std::string name;
-    DhRow dh;
+    DhRow dh;                    ///< the joint's place when the model's geometry is Dh
+    JointFrame frame;            ///< the joint's place when the model's geometry is JointFrames
     MassProperties link;         // in link frame i (the frame the DH convention attaches to link i)
     double motor_inertia = 0.0;  // reflected to the link side, kg·m² (adds to diag of M)
     Friction friction;           // link side
     double q_min = -std::numeric_limits<double>::infinity();
     double q_max = std::numeric_limits<double>::infinity();
-    double torque_limit = std::numeric_limits<double>::infinity();  // N·m, |Γ| ≤ limit
+    double torque_limit = std::numeric_limits<double>::infinity();    // N·m, |Γ| ≤ limit
+    double velocity_limit = std::numeric_limits<double>::infinity();  // rad/s (m/s), |q̇| ≤ limit
 };
 
 /// An end-effector body rigidly fixed to the last link, and the operational point.
@@ -87,7 +111,8 @@ struct RealizedInertias {
 struct RobotModel {
     std::string name;
     std::string source_file;  // where it was loaded from, for messages
-    DhConvention convention = DhConvention::Modified;
+    Geometry geometry = Geometry::Dh;
+    DhConvention convention = DhConvention::Modified;  ///< of the DH rows (Geometry::Dh)
     std::vector<Joint> joints;
     Tool tool;
     Eigen::Vector3d gravity{0.0, 0.0, -9.81};  // in the base frame, m/s²

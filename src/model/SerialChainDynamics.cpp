@@ -11,6 +11,7 @@ SerialChainDynamics::SerialChainDynamics(int dof, int bodies)
     : axis(dof, Vector3d::UnitZ()),
       origin(dof, Vector3d::Zero()),
       body(bodies),
+      prismatic(dof, 0),
       body_inertia_(bodies),
       composite_(dof),
       force_n_(dof),
@@ -56,12 +57,12 @@ void SerialChainDynamics::computeMassMatrix(Eigen::MatrixXd& M) const {
     for (int j = 0; j < n; ++j) {
         // Force of composite j moving along S_j: (I_O ω + h × v, m v − h × ω).
         const Spatial& c = composite_[j];
-        const Vector3d w = axis[j];
-        const Vector3d v = origin[j].cross(axis[j]);
+        Vector3d w, v;
+        motion(j, w, v);
         const Vector3d n_O = c.I_O * w + c.h.cross(v);
         const Vector3d f = c.m * v - c.h.cross(w);
         for (int i = 0; i <= j; ++i) {
-            const double Mij = axis[i].dot(n_O) + origin[i].cross(axis[i]).dot(f);
+            const double Mij = project(i, n_O, f);
             M(i, j) = Mij;
             M(j, i) = Mij;
         }
@@ -72,7 +73,8 @@ void SerialChainDynamics::computeGravity(const Vector3d& g, Eigen::VectorXd& G) 
     const int n = static_cast<int>(axis.size());
     for (int i = 0; i < n; ++i) {
         const Spatial& c = composite_[i];
-        G[i] = -axis[i].dot((c.h - c.m * origin[i]).cross(g));
+        G[i] =
+            prismatic[i] ? -c.m * axis[i].dot(g) : -axis[i].dot((c.h - c.m * origin[i]).cross(g));
     }
 }
 
@@ -81,8 +83,8 @@ void SerialChainDynamics::computeVelocityProducts(const Eigen::VectorXd& dq) {
     Vector3d w = Vector3d::Zero(), v = Vector3d::Zero();
     Vector3d aw = Vector3d::Zero(), av = Vector3d::Zero();
     for (int i = 0; i < n; ++i) {
-        const Vector3d sw = axis[i];
-        const Vector3d sv = origin[i].cross(axis[i]);
+        Vector3d sw, sv;
+        motion(i, sw, sv);
         w += sw * dq[i];
         v += sv * dq[i];
         // Ṡ q̇ = (V ×m S) q̇, (ω, v) ×m (ω', v') = (ω × ω', ω × v' + v × ω')
@@ -119,7 +121,7 @@ void SerialChainDynamics::computeBias(Eigen::VectorXd& b) {
     for (int i = n - 1; i >= 0; --i) {
         f_n += force_n_[i];
         f_f += force_f_[i];
-        b[i] = axis[i].dot(f_n) + origin[i].cross(axis[i]).dot(f_f);
+        b[i] = project(i, f_n, f_f);
     }
 }
 

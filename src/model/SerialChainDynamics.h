@@ -1,5 +1,6 @@
 #pragma once
-// Joint-space terms of a serial chain of revolute joints from its world-frame geometry: pure Eigen,
+// Joint-space terms of a serial chain of revolute and prismatic joints from its world-frame
+// geometry: pure Eigen,
 // no Simbody. The plant's fast path (OperationalSpace.h) feeds it the body poses Simbody has
 // already realized; the result matches Simbody's own operators (tested).
 //
@@ -8,11 +9,11 @@
 //   body k     mass m_k, centre of mass c_k, inertia about the COM I_k; moved by joint joint_k
 //              (and by every joint before it)
 // Spatial vectors are taken about W's origin: motion (ω, v_O), force (n_O, f).
-//   S_i = (z_i, o_i × z_i)                                    motion subspace of joint i
+//   S_i = (z_i, o_i × z_i), or (0, z_i) when it slides          motion subspace of joint i
 //   M_ij = S_iᵀ I^c_max(i,j) S_j                              composite rigid bodies
 //   b = RNEA(q̈ = 0, g = 0):  V_i = V_{i−1} + S_i q̇_i,  A_i = A_{i−1} + (V_i ×m S_i) q̇_i,
 //       F_k = I_k A + V ×f I_k V,  b_i = S_iᵀ Σ_{outboard} F
-//   G_i = −z_i · ((h^c_i − m^c_i o_i) × g),   h = m c (first mass moment)
+//   G_i = −z_i · ((h^c_i − m^c_i o_i) × g),   h = m c (first mass moment); −m^c_i z_i · g sliding
 
 #include <Eigen/Core>
 #include <vector>
@@ -47,6 +48,21 @@ class SerialChainDynamics {
     /// Geometry of the current configuration (sizes dof, bodies; bodies ordered by joint).
     std::vector<Eigen::Vector3d> axis, origin;
     std::vector<ChainBody> body;
+    /// Per joint, constant: it slides along its axis, S_i = (0, z_i), instead of turning about it.
+    std::vector<char> prismatic;
+
+    /// Column i of the geometric Jacobian of a point p_W moved by joint i and every joint before
+    /// it: [z_i × (p_W − o_i); z_i] (revolute), [z_i; 0] (prismatic).
+    template <typename Column>
+    void jacobianColumn(int i, const Eigen::Vector3d& p_W, Column&& col) const {
+        if (prismatic[i]) {
+            col.template head<3>() = axis[i];
+            col.template tail<3>().setZero();
+        } else {
+            col.template head<3>() = axis[i].cross(p_W - origin[i]);
+            col.template tail<3>() = axis[i];
+        }
+    }
 
     /// Spatial and composite inertias from `body`: call after setting the geometry, before the
     /// compute functions.
@@ -65,6 +81,20 @@ class SerialChainDynamics {
     Eigen::Matrix<double, 6, 1> tipBiasAcceleration(const Eigen::Vector3d& p_W) const;
 
   private:
+    // S_i = (w, v): (z_i, o_i × z_i) turning, (0, z_i) sliding.
+    void motion(int i, Eigen::Vector3d& w, Eigen::Vector3d& v) const {
+        if (prismatic[i]) {
+            w.setZero();
+            v = axis[i];
+        } else {
+            w = axis[i];
+            v = origin[i].cross(axis[i]);
+        }
+    }
+    // S_iᵀ (n, f): the generalized force of a spatial force on joint i.
+    double project(int i, const Eigen::Vector3d& n, const Eigen::Vector3d& f) const {
+        return prismatic[i] ? axis[i].dot(f) : axis[i].dot(n) + origin[i].cross(axis[i]).dot(f);
+    }
     struct Spatial {  // inertia about W's origin
         Eigen::Matrix3d I_O;
         Eigen::Vector3d h;

@@ -31,12 +31,27 @@ std::vector<std::string> SingularityReport::names() const {
     if (wrist_lock) out.emplace_back("wrist");
     if (elbow_lock) out.emplace_back("elbow");
     if (head_lock) out.emplace_back("head");
+    if (sigma_lock) out.emplace_back("sigma");
     return out;
 }
 
 namespace {
 
 // The measures from axis points o and directions a (n of them) and J.
+// Whether the last three axes meet in one point (the PUMA's wrist), to 1e-9 of their offsets.
+bool sphericalWrist(const std::vector<Vector3d>& o, const std::vector<Vector3d>& a) {
+    auto distance = [&](int i, int j) {
+        const Vector3d n = a[i].cross(a[j]);
+        if (n.norm() < 1e-12) return (o[j] - o[i] - (o[j] - o[i]).dot(a[i]) * a[i]).norm();
+        return std::abs((o[j] - o[i]).dot(n.normalized()));
+    };
+    const double scale = 1.0 + (o[5] - o[3]).norm();
+    if (distance(3, 4) > 1e-9 * scale || distance(4, 5) > 1e-9 * scale) return false;
+    // And in the same point: the foot of axis 4 on axis 5 lies on axis 6.
+    const Vector3d c = closestPointOnFirst(o[4], a[4], o[3], a[3]);
+    return (c - o[5] - (c - o[5]).dot(a[5]) * a[5]).norm() <= 1e-9 * scale;
+}
+
 SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vector3d>& a,
                            const Matrix6Xd& J, double sbound) {
     if (!std::isfinite(sbound) || sbound < 0) {
@@ -59,7 +74,18 @@ SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vec
     r.condition =
         r.sigma_min > 0 ? r.sigma_max / r.sigma_min : std::numeric_limits<double>::infinity();
 
-    if (a.size() != 6) return r;
+    if (a.size() != 6 || !sphericalWrist(o, a)) {
+        // Any other arm: σ_min of J with its linear rows over the chain's length L = Σ|o_{i+1} −
+        // o_i| (constant: both points are fixed in link i), dimensionless.
+        double L = 0;
+        for (std::size_t i = 0; i + 1 < o.size(); ++i) L += (o[i + 1] - o[i]).norm();
+        Matrix6Xd Js = J;
+        if (L > 0) Js.topRows<3>() /= L;
+        const Eigen::JacobiSVD<Matrix6Xd> svd(Js);
+        r.sigma_scaled = J.cols() >= 6 ? svd.singularValues()(5) : 0.0;
+        r.sigma_lock = r.sigma_scaled < sbound;
+        return r;
+    }
     r.has_named = true;
 
     const Vector3d wrist_centre = closestPointOnFirst(o[4], a[4], o[3], a[3]);

@@ -23,8 +23,8 @@ struct AxisLines {
 ///  - head: the distance of the wrist centre from the plane through axis 1 parallel to axis 2,
 ///    divided by the arm's reach (link 2 + forearm); 0 when the wrist centre is over the base
 ///    axis (or, with a shoulder offset, in that plane).
-/// The named measures exist for 6-joint arms with a spherical wrist; for other arms only σ and
-/// the condition number are reported.
+/// The named measures exist for 6-joint arms with a spherical wrist; other arms have the scaled
+/// σ_min below.
 struct SingularityReport {
     double sigma_min = 0.0;  ///< smallest singular value of J (mixed units: m and rad)
     double sigma_max = 0.0;
@@ -32,10 +32,15 @@ struct SingularityReport {
     bool has_named = false;  ///< the wrist / elbow / head measures below are meaningful
     double wrist = 1.0, elbow = 1.0, head = 1.0;
     bool wrist_lock = false, elbow_lock = false, head_lock = false;
+    /// Arms without the named measures (not 6 joints with a spherical wrist: the 7-joint arms):
+    /// σ_min of J with its linear rows divided by the chain's length Σ|o_{i+1} − o_i|
+    /// (dimensionless), and its flag against sbound.
+    double sigma_scaled = 1.0;
+    bool sigma_lock = false;
     double sbound = 0.0;
 
     /// The lab's g_singularities: nonzero when any flag is set.
-    bool singular() const { return wrist_lock || elbow_lock || head_lock; }
+    bool singular() const { return wrist_lock || elbow_lock || head_lock || sigma_lock; }
     /// Names of the set flags: "wrist", "elbow", "head".
     std::vector<std::string> names() const;
 };

@@ -316,9 +316,7 @@ void Shell::requireReachable(const Args& a, const TypedPose& pose) const {
         throw ShellError(a.name() + ": " + e.what());
     }
     // Without a closed-form IK: within the chain's reach, every link length and offset in line.
-    double reach =
-        (model_.tool.T_last_tool.topRightCorner<3, 1>()).norm() + model_.tool.p_tool_op.norm();
-    for (const Joint& j : model_.joints) reach += std::hypot(j.dh.a, j.dh.d);
+    const double reach = chainReach(model_);
     if (!(pose.p.norm() <= reach)) {
         throw ShellError(a.name() + ": goal out of reach: " + num(pose.p.norm()) +
                          " m from the base, beyond the chain's reach of " + num(reach) + " m");
@@ -606,9 +604,11 @@ void Shell::cmdStatus(const Args&) {
          << (s.plant().torqueLimitsEnabled(s.state()) ? "on" : "off") << " ("
          << s.torqueLimitTicks() << " ticks clamped), jlimit "
          << (s.plant().jointLimitsEnabled(s.state()) ? "on" : "off") << "\n"
-         << "singular " << (sr.singular() ? "yes" : "no") << " (wrist " << num(sr.wrist)
-         << ", elbow " << num(sr.elbow) << ", head " << num(sr.head) << "), gather "
-         << (gather_ ? gather_->path() : std::string("off")) << "\n";
+         << "singular " << (sr.singular() ? "yes" : "no")
+         << (sr.has_named ? " (wrist " + num(sr.wrist) + ", elbow " + num(sr.elbow) + ", head " +
+                                num(sr.head) + ")"
+                          : " (scaled sigma_min " + num(sr.sigma_scaled) + ")")
+         << ", gather " << (gather_ ? gather_->path() : std::string("off")) << "\n";
 }
 
 // ---- gather files -------------------------------------------------------------------------------

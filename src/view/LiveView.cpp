@@ -13,6 +13,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "model/Kinematics.h"
 #include "model/Simbody.h"
 #include "view/ArmView.h"
 
@@ -251,14 +252,15 @@ LiveView::LiveView(const RobotModel& model) : impl_(std::make_unique<Impl>()) {
     viz.setWindowTitle("osclab: " + model.name);
     viz.setShowSimTime(false);
     viz.setShowFrameRate(false);
-    // The floor: half the arm's reach below the base, with a post up to the base.
-    double reach = model.tool.p_tool_op.norm() + model.tool.T_last_tool.block<3, 1>(0, 3).norm();
-    for (const Joint& j : model.joints) reach += std::abs(j.dh.a) + std::abs(j.dh.d);
-    const double floor = -std::ceil(reach * 5) / 10;
+    // The floor: a URDF arm stands on it (its root); a DH arm's base frame is at its shoulder,
+    // half its reach above the floor, with a post up to it.
+    const double reach = std::min(chainReach(model), 3.0);  // a sliding joint without a limit
+    const double floor = model.geometry == Geometry::JointFrames ? 0.0 : -std::ceil(reach * 5) / 10;
     viz.setGroundHeight(floor);
     viz.setBackgroundType(SimTK::Visualizer::GroundAndSky);
-    viz.addDecoration(SimTK::MobilizedBodyIndex(0), SimTK::Transform(),
-                      between(Vec3(0, 0, floor), Vec3(0, 0, 0), 0.05, Vec3(0.6, 0.62, 0.66)));
+    if (floor < 0)
+        viz.addDecoration(SimTK::MobilizedBodyIndex(0), SimTK::Transform(),
+                          between(Vec3(0, 0, floor), Vec3(0, 0, 0), 0.05, Vec3(0.6, 0.62, 0.66)));
     viz.addDecorationGenerator(new ArmDecorations(m.history));  // the Visualizer owns it
     // The camera: from the front right, above the base, looking at the workspace's middle.
     const Eigen::Vector3d target(0.3 * reach, 0, 0.1 * reach),

@@ -376,13 +376,15 @@ std::string shellCase(const std::string& text, const fs::path& dir, const RobotM
 }
 
 std::string modelCase(const std::string& text, const fs::path& dir) {
+    // Named as if beside the shipped models, so that an overlay's relative urdf: is found.
+    static const std::string origin = dataDirectory() + "/models/fuzz.yaml";
     RobotModel model;
     try {
-        model = parseModelText(text, "fuzz.yaml");
+        model = parseModelText(text, origin);
     } catch (const ModelError& e) {
         const std::string msg = e.what();
         if (msg.find('\n') != std::string::npos) return "a message of several lines: " + msg;
-        if (msg.rfind("fuzz.yaml:", 0) != 0) return "not FILE:LINE: " + msg;
+        if (msg.rfind(origin + ":", 0) != 0) return "not FILE:LINE: " + msg;
         return messageProblem(msg);
     }
     // Loaded: the shell must run it, or refuse each line with one message.
@@ -405,7 +407,7 @@ std::string modelCase(const std::string& text, const fs::path& dir) {
         }
     }
     if (out.str().find("nan") != std::string::npos) return "nan in the results: " + out.str();
-    return {};
+    return gatherProblems(dir, model.dof());  // the model's own joints
 }
 
 bool parseOptions(int argc, char** argv, Options& o) {
@@ -486,7 +488,7 @@ int main(int argc, char** argv) {
             problem = std::string("escaped: ") + e.what();
         }
         dog.finish();
-        if (problem.empty()) problem = gatherProblems(dir, 6);
+        if (problem.empty() && o.door == "shell") problem = gatherProblems(dir, 6);
         if (problem.empty() && fs::file_size(stderr_file) > 0) {
             problem = "a library wrote to stderr: " +
                       osclab::testing::readAll(stderr_file.string()).substr(0, 300);

@@ -142,10 +142,6 @@ const BrokenCase kBroken[] = {
      "not the inertia of a rigid body"},
     {"MasslessToolWithInertia", "  mass: 0.20\n", "  mass: 0\n", "end_effector.inertia",
      "a body of mass 0 has no inertia"},
-    {"NotSixJoints", "  - name: wrist3",
-     "  - name: wrist3\n    dh: {alpha: 0, a: 0, d: 0}\n"
-     "    link: {mass: 0, com: [0, 0, 0], inertia: {xx: 0, yy: 0, zz: 0}}\n  - name: extra",
-     "joints", "osclab runs 6-joint arms"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Table, BrokenModel, ::testing::ValuesIn(kBroken),

@@ -23,6 +23,19 @@ class OpSpaceTest : public ::testing::TestWithParam<std::string> {
         state_ = realizedState(plant_, q, dq);
         computeOperationalSpace(plant_, state_, d_);
     }
+    int n() const { return plant_.dof(); }
+    // A configuration away from singularities: the PUMA's named ones avoided, another arm's
+    // drawn within 90 % of its joint ranges (its singular set has measure zero).
+    VectorXd regularQ(std::mt19937& rng) const {
+        if (n() == 6) return randomRegularQ(rng);
+        VectorXd q(n());
+        for (int i = 0; i < n(); ++i) {
+            const Joint& j = plant_.model().joints[i];
+            const double mid = 0.5 * (j.q_min + j.q_max), half = 0.45 * (j.q_max - j.q_min);
+            q[i] = std::uniform_real_distribution<double>(mid - half, mid + half)(rng);
+        }
+        return q;
+    }
     Plant plant_;
     SimTK::State state_;
     OpSpaceData d_;
@@ -38,12 +51,12 @@ TEST_P(OpSpaceTest, JacobianMatchesFiniteDifferencesOfTipPose) {
     std::mt19937 rng(1);
     const double h = 1e-6;
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
-        compute(q, VectorXd::Zero(6));
+        const VectorXd q = randomVector(rng, n(), -M_PI, M_PI);
+        compute(q, VectorXd::Zero(n()));
         const Matrix6Xd J = d_.J;
         const Vector3d p0 = d_.p_WT;
         const Eigen::Matrix3d R0 = d_.R_WT;
-        for (int j = 0; j < 6; ++j) {
+        for (int j = 0; j < n(); ++j) {
             VectorXd qp = q, qm = q;
             qp[j] += h;
             qm[j] -= h;
@@ -65,8 +78,8 @@ TEST_P(OpSpaceTest, JdotQdotMatchesFiniteDifferenceOfJqdot) {
     std::mt19937 rng(2);
     const double h = 1e-6;
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
-        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        const VectorXd q = randomVector(rng, n(), -M_PI, M_PI);
+        const VectorXd dq = randomVector(rng, n(), -2, 2);
         compute(q, dq);
         const Vector6d Jdot_qdot = d_.Jdot_qdot;
         // d/dt (J(q) q̇) at fixed q̇ along q(t) = q + t q̇.
@@ -81,8 +94,8 @@ TEST_P(OpSpaceTest, JdotQdotMatchesFiniteDifferenceOfJqdot) {
 TEST_P(OpSpaceTest, MassMatrixMatchesIndependentNewtonEulerAndIsSpd) {
     std::mt19937 rng(3);
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
-        compute(q, VectorXd::Zero(6));
+        const VectorXd q = randomVector(rng, n(), -M_PI, M_PI);
+        compute(q, VectorXd::Zero(n()));
         // Columns of the reference inverse dynamics in q̈ (linear, so exact differences).
         const MatrixXd M_ref = referenceMassMatrix(plant_.model(), q);
         EXPECT_LT((d_.M - M_ref).cwiseAbs().maxCoeff(), 1e-12);
@@ -91,8 +104,8 @@ TEST_P(OpSpaceTest, MassMatrixMatchesIndependentNewtonEulerAndIsSpd) {
         // M − M_rigid(table) is exactly diag(motor inertias): the table's links, printed values.
         const MatrixXd M_rigid = referenceMassMatrix(plant_.model(), q, false);
         const MatrixXd diff = d_.M - M_rigid;
-        for (int i = 0; i < 6; ++i) {
-            for (int j = 0; j < 6; ++j) {
+        for (int i = 0; i < n(); ++i) {
+            for (int j = 0; j < n(); ++j) {
                 const double expect = i == j ? plant_.model().joints[i].motor_inertia : 0.0;
                 EXPECT_NEAR(diff(i, j), expect, 1e-12) << i << "," << j;
             }
@@ -103,9 +116,9 @@ TEST_P(OpSpaceTest, MassMatrixMatchesIndependentNewtonEulerAndIsSpd) {
 TEST_P(OpSpaceTest, InverseDynamicsMatchesIndependentNewtonEuler) {
     std::mt19937 rng(4);
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
-        const VectorXd dq = randomVector(rng, 6, -2, 2);
-        const VectorXd ddq = randomVector(rng, 6, -5, 5);
+        const VectorXd q = randomVector(rng, n(), -M_PI, M_PI);
+        const VectorXd dq = randomVector(rng, n(), -2, 2);
+        const VectorXd ddq = randomVector(rng, n(), -5, 5);
         compute(q, dq);
         const VectorXd tau_ref = referenceInverseDynamics(plant_.model(), q, dq, ddq);
         EXPECT_LT(relErr(computeInverseDynamics(plant_, state_, ddq), tau_ref), 1e-12);
@@ -121,15 +134,17 @@ TEST_P(OpSpaceTest, GravityIsGradientOfPotentialEnergy) {
     std::mt19937 rng(5);
     const double h = 1e-6;
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
-        compute(q, VectorXd::Zero(6));
-        VectorXd grad(6);
-        for (int j = 0; j < 6; ++j) {
+        const VectorXd q = randomVector(rng, n(), -M_PI, M_PI);
+        compute(q, VectorXd::Zero(n()));
+        VectorXd grad(n());
+        for (int j = 0; j < n(); ++j) {
             VectorXd qp = q, qm = q;
             qp[j] += h;
             qm[j] -= h;
-            SimTK::State sp = realizedState(plant_, qp, VectorXd::Zero(6), SimTK::Stage::Dynamics);
-            SimTK::State sm = realizedState(plant_, qm, VectorXd::Zero(6), SimTK::Stage::Dynamics);
+            SimTK::State sp =
+                realizedState(plant_, qp, VectorXd::Zero(n()), SimTK::Stage::Dynamics);
+            SimTK::State sm =
+                realizedState(plant_, qm, VectorXd::Zero(n()), SimTK::Stage::Dynamics);
             grad[j] = (plant_.system().calcPotentialEnergy(sp) -
                        plant_.system().calcPotentialEnergy(sm)) /
                       (2 * h);
@@ -143,8 +158,8 @@ TEST_P(OpSpaceTest, CoriolisSatisfiesPowerIdentity) {
     std::mt19937 rng(6);
     const double h = 1e-6;
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
-        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        const VectorXd q = randomVector(rng, n(), -M_PI, M_PI);
+        const VectorXd dq = randomVector(rng, n(), -2, 2);
         compute(q + h * dq, dq);
         const MatrixXd M_plus = d_.M;
         compute(q - h * dq, dq);
@@ -160,8 +175,8 @@ TEST_P(OpSpaceTest, CoriolisSatisfiesPowerIdentity) {
 TEST_P(OpSpaceTest, LambdaMuPMatchExplicitFormulas) {
     std::mt19937 rng(7);
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomRegularQ(rng);
-        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        const VectorXd q = regularQ(rng);
+        const VectorXd dq = randomVector(rng, n(), -2, 2);
         compute(q, dq);
         // Explicit: from the independent M, b, G and explicit inverses.
         const MatrixXd M = referenceMassMatrix(plant_.model(), q);
@@ -182,14 +197,14 @@ TEST_P(OpSpaceTest, PlantForwardDynamicsHasTheModelsMassMatrix) {
     // q̈ from Simbody (with the joint-space-inertia subsystem) equals M⁻¹(Γ − b − G).
     std::mt19937 rng(8);
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomVector(rng, 6, -M_PI, M_PI);
-        const VectorXd dq = randomVector(rng, 6, -2, 2);
-        const VectorXd tau = randomVector(rng, 6, -20, 20);
+        const VectorXd q = randomVector(rng, n(), -M_PI, M_PI);
+        const VectorXd dq = randomVector(rng, n(), -2, 2);
+        const VectorXd tau = randomVector(rng, n(), -20, 20);
         compute(q, dq);
         const VectorXd ddq = forwardDynamics(plant_, state_, tau);
         const MatrixXd M = referenceMassMatrix(plant_.model(), q);
         const VectorXd rhs =
-            tau - referenceInverseDynamics(plant_.model(), q, dq, VectorXd::Zero(6));
+            tau - referenceInverseDynamics(plant_.model(), q, dq, VectorXd::Zero(n()));
         EXPECT_LT(relErr(ddq, VectorXd(M.ldlt().solve(rhs))), 1e-11);
     }
 }
@@ -197,8 +212,8 @@ TEST_P(OpSpaceTest, PlantForwardDynamicsHasTheModelsMassMatrix) {
 TEST_P(OpSpaceTest, DynamicDecouplingGivesCommandedTipAcceleration) {
     std::mt19937 rng(9);
     for (int k = 0; k < 20; ++k) {
-        const VectorXd q = randomRegularQ(rng);
-        const VectorXd dq = randomVector(rng, 6, -1.5, 1.5);
+        const VectorXd q = regularQ(rng);
+        const VectorXd dq = randomVector(rng, n(), -1.5, 1.5);
         const Vector6d a_star = randomVector(rng, 6, -3, 3);
         compute(q, dq);
         const VectorXd tau = d_.J.transpose() * (d_.Lambda * a_star + d_.mu + d_.p);
@@ -225,8 +240,8 @@ TEST_P(OpSpaceTest, FastPathEqualsSimbodyOperators) {
     std::mt19937 rng(10);
     OpSpaceData ops(plant_);
     for (int k = 0; k < 50; ++k) {
-        const VectorXd q = randomRegularQ(rng);
-        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        const VectorXd q = regularQ(rng);
+        const VectorXd dq = randomVector(rng, n(), -2, 2);
         compute(q, dq);
         computeOperationalSpaceWithOperators(plant_, state_, ops);
         EXPECT_LT((d_.J - ops.J).cwiseAbs().maxCoeff(), 1e-13);
@@ -245,8 +260,8 @@ TEST_P(OpSpaceTest, FromJointStateEqualsTheRealizedPath) {
     std::mt19937 rng(11);
     OpSpaceData pure(plant_);
     for (int k = 0; k < 50; ++k) {
-        const VectorXd q = randomRegularQ(rng);
-        const VectorXd dq = randomVector(rng, 6, -2, 2);
+        const VectorXd q = regularQ(rng);
+        const VectorXd dq = randomVector(rng, n(), -2, 2);
         compute(q, dq);
         computeOperationalSpace(plant_, q, dq, pure);
         EXPECT_LT((d_.p_WT - pure.p_WT).cwiseAbs().maxCoeff(), 1e-13);
@@ -256,21 +271,27 @@ TEST_P(OpSpaceTest, FromJointStateEqualsTheRealizedPath) {
         EXPECT_LT((d_.M - pure.M).cwiseAbs().maxCoeff(), 1e-12);
         EXPECT_LT((d_.b - pure.b).cwiseAbs().maxCoeff(), 1e-12);
         EXPECT_LT((d_.G - pure.G).cwiseAbs().maxCoeff(), 1e-11);
-        EXPECT_LT(relErr(d_.Lambda, pure.Lambda), 1e-12);
-        EXPECT_LT(relErr(d_.mu, pure.mu), 1e-12);
-        EXPECT_LT(relErr(d_.p, pure.p), 1e-12);
+        // Λ = (J M⁻¹ Jᵀ)⁻¹ amplifies the paths' 1e-16 differences by its condition number (up
+        // to 1e4 on the 7-joint arms at random poses).
+        const Eigen::JacobiSVD<MatrixXd> svd(pure.Lambda);
+        const double cond = svd.singularValues()(0) / svd.singularValues()(5);
+        const double tol = std::max(1e-12, 1e-15 * cond);
+        EXPECT_LT(relErr(d_.Lambda, pure.Lambda), tol) << "cond(Lambda) " << cond;
+        EXPECT_LT(relErr(d_.mu, pure.mu), tol);
+        EXPECT_LT(relErr(d_.p, pure.p), tol);
     }
-    EXPECT_THROW(computeOperationalSpace(plant_, VectorXd::Zero(5), VectorXd::Zero(6), pure),
-                 std::invalid_argument);
+    EXPECT_THROW(
+        computeOperationalSpace(plant_, VectorXd::Zero(n() - 1), VectorXd::Zero(n()), pure),
+        std::invalid_argument);
     // The partial calls agree too.
     OpSpaceData part(plant_);
-    const VectorXd q = randomRegularQ(rng);
-    compute(q, VectorXd::Zero(6));
+    const VectorXd q = regularQ(rng);
+    compute(q, VectorXd::Zero(n()));
     computeKinematics(plant_, q, part);
     EXPECT_LT((d_.J - part.J).cwiseAbs().maxCoeff(), 1e-13);
     computeMassMatrix(plant_, q, part);
     EXPECT_LT((d_.M - part.M).cwiseAbs().maxCoeff(), 1e-12);
-    const VectorXd dq = randomVector(rng, 6, -2, 2);
+    const VectorXd dq = randomVector(rng, n(), -2, 2);
     compute(q, dq);
     computeJointSpaceDynamics(plant_, q, dq, part);
     EXPECT_LT((d_.b - part.b).cwiseAbs().maxCoeff(), 1e-12);
@@ -282,10 +303,15 @@ TEST_P(OpSpaceTest, RequiresRealizedState) {
     EXPECT_THROW(computeOperationalSpace(plant_, s, d_), std::logic_error);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, OpSpaceTest, ::testing::Values(kitModelPath(), corkeModelPath()),
+INSTANTIATE_TEST_SUITE_P(Models, OpSpaceTest,
+                         ::testing::Values(kitModelPath(), corkeModelPath(), fr3ModelPath(),
+                                           iiwaModelPath()),
                          [](const ::testing::TestParamInfo<std::string>& param_info) {
-                             return param_info.param.find("corke") != std::string::npos ? "Corke"
-                                                                                        : "Kit";
+                             const std::string& p = param_info.param;
+                             if (p.find("corke") != std::string::npos) return "Corke";
+                             if (p.find("fr3") != std::string::npos) return "Fr3";
+                             if (p.find("iiwa") != std::string::npos) return "Iiwa";
+                             return "Kit";
                          });
 
 TEST(OpSpaceKit, PublishedPoseQuantities) {

@@ -15,6 +15,8 @@ namespace osclab::testing {
 
 inline std::string kitModelPath() { return dataDirectory() + "/models/puma560.yaml"; }
 inline std::string corkeModelPath() { return dataDirectory() + "/models/puma560_corke.yaml"; }
+inline std::string fr3ModelPath() { return dataDirectory() + "/models/fr3.yaml"; }
+inline std::string iiwaModelPath() { return dataDirectory() + "/models/iiwa14.yaml"; }
 
 /// The whole of a text file ("" when it cannot be read).
 inline std::string readAll(const std::string& path) {
