@@ -114,8 +114,53 @@ MujocoArm::MujocoArm(const RobotModel& model) : n_(model.dof()) {
     mj_setConst(m_, d_);
 
     site_ = mj_name2id(m_, mjOBJ_SITE, "op");
+    tool_body_ = m_->site_bodyid[site_];
+    allocate();
+}
+
+MujocoArm::MujocoArm(const std::string& urdf_path, const RobotModel& model, bool exact_inertia)
+    : n_(model.dof()) {
+    char error[1000] = "";
+    m_ = mj_loadXML(urdf_path.c_str(), nullptr, error, sizeof error);
+    if (!m_) throw std::runtime_error("MuJoCo refused " + urdf_path + ": " + error);
+    if (m_->nv != n_)
+        throw std::runtime_error("MuJoCo's import of " + urdf_path + " has " +
+                                 std::to_string(m_->nv) + " dofs, the model " + std::to_string(n_));
+    for (int i = 0; i < n_; ++i) {
+        const int jnt = mj_name2id(m_, mjOBJ_JOINT, model.joints[i].name.c_str());
+        if (jnt < 0 || m_->jnt_dofadr[jnt] != i)
+            throw std::runtime_error("MuJoCo's joint order differs at " + model.joints[i].name);
+        m_->dof_armature[i] = model.joints[i].motor_inertia;
+        if (i + 1 == n_) tool_body_ = m_->jnt_bodyid[jnt];
+        if (exact_inertia) {
+            const int b = m_->jnt_bodyid[jnt];
+            const osclab::MassProperties& mp = model.joints[i].link;
+            if (std::abs(m_->body_mass[b] - mp.mass) > 1e-12 * (1 + mp.mass))
+                throw std::runtime_error("MuJoCo's body of " + model.joints[i].name +
+                                         " has another mass: the bodies do not correspond");
+            Eigen::Vector3d moments;
+            Eigen::Quaterniond axes;
+            principal(mp.inertia_com, moments, axes);
+            for (int k = 0; k < 3; ++k) m_->body_inertia[3 * b + k] = moments[k];
+            m_->body_iquat[4 * b + 0] = axes.w();
+            m_->body_iquat[4 * b + 1] = axes.x();
+            m_->body_iquat[4 * b + 2] = axes.y();
+            m_->body_iquat[4 * b + 3] = axes.z();
+            m_->body_sameframe[b] = 0;
+        }
+    }
+    for (int k = 0; k < 3; ++k) m_->opt.gravity[k] = model.gravity[k];
+    const Eigen::Isometry3d X(model.tool.T_last_tool);
+    p_local_ = X * model.tool.p_tool_op;
+    R_local_ = X.linear();
+    d_ = mj_makeData(m_);
+    mj_setConst(m_, d_);
+    allocate();
+}
+
+void MujocoArm::allocate() {
     for (int j = 0; j < m_->nv; ++j) {
-        for (int b = m_->site_bodyid[site_]; b > 0; b = m_->body_parentid[b]) {
+        for (int b = tool_body_; b > 0; b = m_->body_parentid[b]) {
             if (m_->dof_bodyid[j] == b) {
                 site_dofs_.push_back(j);
                 break;
@@ -143,13 +188,22 @@ void MujocoArm::positionStage(const Eigen::VectorXd& q) {
 }
 
 void MujocoArm::readPoseAndJacobian(OpSpaceSet& out) {
-    mj_jacSite(m_, d_, jacp_.data(), jacr_.data(), site_);
+    if (site_ >= 0) {
+        mj_jacSite(m_, d_, jacp_.data(), jacr_.data(), site_);
+        for (int r = 0; r < 3; ++r) {
+            out.p_WT[r] = d_->site_xpos[3 * site_ + r];
+            for (int c = 0; c < 3; ++c) out.R_WT(r, c) = d_->site_xmat[9 * site_ + 3 * r + c];
+        }
+    } else {
+        const Eigen::Map<const Eigen::Vector3d> p_body(d_->xpos + 3 * tool_body_);
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_body(d_->xmat +
+                                                                                    9 * tool_body_);
+        out.p_WT = p_body + R_body * p_local_;
+        out.R_WT = R_body * R_local_;
+        mj_jac(m_, d_, jacp_.data(), jacr_.data(), out.p_WT.data(), tool_body_);
+    }
     out.J.topRows<3>() = jacp_;
     out.J.bottomRows<3>() = jacr_;
-    for (int r = 0; r < 3; ++r) {
-        out.p_WT[r] = d_->site_xpos[3 * site_ + r];
-        for (int c = 0; c < 3; ++c) out.R_WT(r, c) = d_->site_xmat[9 * site_ + 3 * r + c];
-    }
 }
 
 void MujocoArm::poseAndJacobian(const Eigen::VectorXd& q, OpSpaceSet& out) {
@@ -179,7 +233,7 @@ void MujocoArm::readRest(OpSpaceSet& out) {
     mj_rne(m_, d_, 0, bias_.data());
     out.b = bias_ - out.G;
     // J̇q̇: the site body's com-based acceleration at q̈ = 0, Σ cdof_dot·q̇, taken to the site.
-    const int body = m_->site_bodyid[site_];
+    const int body = tool_body_;
     Eigen::Matrix<double, 6, 1> acc = Eigen::Matrix<double, 6, 1>::Zero();
     for (const int j : site_dofs_)
         acc += Eigen::Map<const Eigen::Matrix<double, 6, 1>>(d_->cdof_dot + 6 * j) * d_->qvel[j];

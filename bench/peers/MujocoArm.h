@@ -20,6 +20,15 @@ class MujocoArm {
   public:
     /// Throws std::runtime_error with MuJoCo's message when the generated model does not load.
     explicit MujocoArm(const RobotModel& model);
+    /// MuJoCo's own import of the URDF file `urdf_path` (mj_loadXML), the file `model` was read
+    /// from: its joints found by name, in the model's order; the model's reflected motor inertia
+    /// as each dof's armature, the model's gravity; the operational point taken on the last
+    /// moving body at the model's tool offset (mj_jac), as URDF has no site. MuJoCo's compiler
+    /// diagonalizes each inertia with an eigensolver good to about 1e-7 relative (fr3_link7's
+    /// ixx: 2.10924033e-4 compiled, 2.10923892e-4 in the file); with `exact_inertia` each moving
+    /// body's principal moments and axes are set again from the file's tensor (as read into
+    /// `model`), everything else staying MuJoCo's.
+    MujocoArm(const std::string& urdf_path, const RobotModel& model, bool exact_inertia = false);
     ~MujocoArm();
     MujocoArm(const MujocoArm&) = delete;
     MujocoArm& operator=(const MujocoArm&) = delete;
@@ -50,7 +59,11 @@ class MujocoArm {
 
     mjModel_* m_ = nullptr;
     mjData_* d_ = nullptr;
-    int n_ = 0, site_ = 0;
+    void allocate();
+    int n_ = 0, site_ = -1;  // the operational site (the generated MJCF), or -1 (URDF)
+    int tool_body_ = 0;      // the body the operational point is fixed to
+    Eigen::Vector3d p_local_ = Eigen::Vector3d::Zero();      // the point in that body (URDF)
+    Eigen::Matrix3d R_local_ = Eigen::Matrix3d::Identity();  // the tool axes in it (URDF)
     std::string xml_;
     Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jacp_, jacr_;
     Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> rows_, solved_;

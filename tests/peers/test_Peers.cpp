@@ -75,5 +75,70 @@ TEST(Peers, ADifferentInertiaIsCaught) {
     EXPECT_GT(peers::relativeDifference(a, c), 1e-5);
 }
 
+std::string sci(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+// MuJoCo importing the very URDF file osclab read (mj_loadXML, motor inertia as armature), on
+// 64 seeded states within 90 % of the joint ranges: the whole set agrees to 1e-8.
+double worstAgainstMujocosImport(const RobotModel& model, const std::string& urdf,
+                                 bool exact_inertia = false) {
+    peers::OsclabArm os(model);
+    peers::MujocoArm mj(urdf, model, exact_inertia);
+    const int n = model.dof();
+    OpSpaceSet a(n), c(n), d(n);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    double worst = 0;
+    for (int k = 0; k < 64; ++k) {
+        Eigen::VectorXd q(n), dq(n);
+        for (int i = 0; i < n; ++i) {
+            const Joint& j = model.joints[i];
+            q[i] = 0.5 * (j.q_min + j.q_max) + 0.45 * (j.q_max - j.q_min) * u(rng);
+            dq[i] = 1.5 * u(rng);
+        }
+        os.compute(q, dq, a);
+        mj.compute(q, dq, c);
+        worst = std::max(worst, peers::relativeDifference(a, c));
+        computeOperationalSpace(os.plant(), q, dq, os.data());  // and the (q, q̇) path
+        peers::copy(os.data(), d);
+        worst = std::max(worst, peers::relativeDifference(d, c));
+    }
+    return worst;
+}
+
+// The FR3's tensors have a principal moment 400 times below the others (fr3_link7): MuJoCo's
+// compiled inertias are 1e-7 off the file's there, and b and μ with them (1.7e-7 measured). With
+// the file's tensors restored (MujocoArm.h) the rest of MuJoCo's import agrees to 1e-8.
+TEST(Peers, Fr3AgreesWithMujocosImportOfTheSameUrdf) {
+    const RobotModel model = loadModelFile(fr3ModelPath());
+    const std::string urdf = dataDirectory() + "/models/fr3.urdf";
+    const double as_compiled = worstAgainstMujocosImport(model, urdf);
+    const double worst = worstAgainstMujocosImport(model, urdf, /*exact_inertia=*/true);
+    ::testing::Test::RecordProperty("fr3_mujoco_urdf_as_compiled", sci(as_compiled));
+    ::testing::Test::RecordProperty("fr3_mujoco_urdf", sci(worst));
+    EXPECT_LT(as_compiled, 1e-6);
+    EXPECT_LT(worst, 1e-8);
+}
+
+TEST(Peers, IiwaAgreesWithMujocosImportOfTheSameUrdf) {
+    const double worst = worstAgainstMujocosImport(loadModelFile(iiwaModelPath()),
+                                                   dataDirectory() + "/models/iiwa14.urdf");
+    ::testing::Test::RecordProperty("iiwa_mujoco_urdf", sci(worst));
+    EXPECT_LT(worst, 1e-8);
+}
+
+// And it can fail: one inertia component changed by 0.1 % in osclab's copy is caught.
+TEST(Peers, AChangedInertiaInOneUrdfLinkIsCaught) {
+    RobotModel model = loadModelFile(iiwaModelPath());
+    model.joints[3].link.inertia_com(0, 0) *= 1.001;
+    model.realized = {};
+    const double worst = worstAgainstMujocosImport(model, dataDirectory() + "/models/iiwa14.urdf");
+    ::testing::Test::RecordProperty("iiwa_changed_inertia", sci(worst));
+    EXPECT_GT(worst, 1e-6);
+}
+
 }  // namespace
 }  // namespace osclab::testing
