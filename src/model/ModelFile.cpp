@@ -402,6 +402,20 @@ void readSimulationDetails(const Reader& r, const YAML::Node& root, RobotModel& 
     }
 }
 
+// The realization of a URDF model's mass properties (RealizedInertia.h), its notes as warnings.
+// Throws ModelError naming the joint whose link cannot be realized.
+void realizeUrdfInertias(RobotModel& model, const std::string& origin) {
+    InertiaRealization inertias = realizeInertias(model);
+    if (!inertias.ok()) {
+        const InertiaProblem& p = *inertias.problem;
+        throw ModelError(origin + ": <joint name='" + model.joints[p.joint].name +
+                         "'>'s link: " + p.reason);
+    }
+    for (const std::string& note : inertias.realized.notes)
+        model.warnings.push_back(origin + ": " + note);
+    model.realized = std::move(inertias.realized);
+}
+
 // The overlay's end_effector: where the tool frame sits on the tip link (xyz, rpy: URDF's
 // convention), the operational point in it, and the tool's body when it has mass.
 void readUrdfTool(const Reader& r, const YAML::Node& ee, RobotModel& model) {
@@ -476,14 +490,11 @@ RobotModel parseUrdfOverlay(const Reader& r, const YAML::Node& root) {
     }
     if (const YAML::Node ee = root["end_effector"]) readUrdfTool(r, ee, model);
     readSimulationDetails(r, root, model);
-    InertiaRealization inertias = realizeInertias(model);
-    if (!inertias.ok()) {
-        const InertiaProblem& p = *inertias.problem;
-        r.fail(root["urdf"], "urdf", model.joints[p.joint].name + "'s link: " + p.reason);
+    try {
+        realizeUrdfInertias(model, r.origin());
+    } catch (const ModelError& e) {
+        r.fail(root["urdf"], "urdf", e.what());
     }
-    for (const std::string& note : inertias.realized.notes)
-        model.warnings.push_back(r.origin() + ": " + note);
-    model.realized = std::move(inertias.realized);
     return model;
 }
 
@@ -596,15 +607,7 @@ RobotModel loadModelFile(const std::string& path) {
     if (std::filesystem::path(path).extension() == ".urdf") {
         // A plain URDF: its chain, without motors; the tool point at the tip link's origin.
         RobotModel model = loadUrdfChain(path);
-        InertiaRealization inertias = realizeInertias(model);
-        if (!inertias.ok()) {
-            const InertiaProblem& p = *inertias.problem;
-            throw ModelError(path + ": <joint name='" + model.joints[p.joint].name +
-                             "'>'s link: " + p.reason);
-        }
-        for (const std::string& note : inertias.realized.notes)
-            model.warnings.push_back(path + ": " + note);
-        model.realized = std::move(inertias.realized);
+        realizeUrdfInertias(model, path);
         return model;
     }
     std::ifstream in(path);

@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "model/Kinematics.h"
 #include "model/ModelFile.h"
 
 namespace osclab {
@@ -127,18 +128,13 @@ double frozenPosition(const urdf::Joint& j) {
     return std::clamp(0.0, j.limits->lower, std::max(j.limits->lower, j.limits->upper));
 }
 
+// A joint's motion(q) (identity for a fixed joint), as the model computes it.
 Isometry3d motionOf(const urdf::Joint& j, double q) {
+    if (j.type == urdf::Joint::FIXED) return Isometry3d::Identity();
     JointFrame f;
     f.axis = Vector3d(j.axis.x, j.axis.y, j.axis.z).normalized();
     f.type = j.type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
-    Isometry3d m = Isometry3d::Identity();
-    if (j.type == urdf::Joint::FIXED) return m;
-    if (f.type == JointType::Revolute) {
-        m.linear() = Eigen::AngleAxisd(q, f.axis).toRotationMatrix();
-    } else {
-        m.translation() = q * f.axis;
-    }
-    return m;
+    return jointMotion(f, q);
 }
 
 void checkJoint(const Problems& pr, const urdf::Joint& j) {

@@ -139,8 +139,8 @@ TEST(ShellBadInput, FoldersAreNamedAsSuch) {
     std::ofstream(dir + "/s.osc") << "jpos\n";
     const CommandResult model = runOsclab("run " + dir + "/s.osc --model " + dir);
     EXPECT_EQ(model.code, 2);
-    EXPECT_EQ(model.err,
-              "osclab run: " + dir + ": is a folder, not a model file (give a .yaml or .urdf file)\n");
+    EXPECT_EQ(model.err, "osclab run: " + dir +
+                             ": is a folder, not a model file (give a .yaml or .urdf file)\n");
 }
 
 // docs/shell.md lists every range of the code's table, as the code states it, and `help CMD`
