@@ -7,6 +7,7 @@
 #include <string>
 
 #include "model/Kinematics.h"
+#include "model/Singularity.h"
 
 namespace osclab {
 
@@ -67,6 +68,8 @@ OpSpaceData::OpSpaceData(const Plant& plant)
       M_sim(plant.dof(), plant.dof()),
       vec_sim(plant.dof()) {
     for (int i = 0; i < plant.dof(); ++i) chain.prismatic[i] = plant.isPrismatic(i);
+    const ChainPoses at_zero = computeChainPoses(plant.model(), Eigen::VectorXd::Zero(plant.dof()));
+    named_singularities = hasNamedSingularities({at_zero.axis_origin, at_zero.axis});
 }
 
 void requireStage(const State& state, Stage stage, const char* who) {

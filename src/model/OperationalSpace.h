@@ -46,6 +46,9 @@ struct OpSpaceData {
 
     // Scratch
     SerialChainDynamics chain;
+    /// The arm has the PUMA's named singularity measures (Singularity.h): constant, decided once
+    /// here rather than at every servo tick.
+    bool named_singularities = false;
     Eigen::LLT<Eigen::MatrixXd> M_llt;
     Eigen::LLT<Matrix6d> Lambda_inv_llt;
     Eigen::MatrixXd nx6;  ///< n×6 work matrix (M⁻¹Jᵀ on the general-n path)

@@ -37,7 +37,6 @@ std::vector<std::string> SingularityReport::names() const {
 
 namespace {
 
-// The measures from axis points o and directions a (n of them) and J.
 // Whether the last three axes meet in one point (the PUMA's wrist), to 1e-9 of their offsets.
 bool sphericalWrist(const std::vector<Vector3d>& o, const std::vector<Vector3d>& a) {
     auto distance = [&](int i, int j) {
@@ -52,8 +51,10 @@ bool sphericalWrist(const std::vector<Vector3d>& o, const std::vector<Vector3d>&
     return (c - o[5] - (c - o[5]).dot(a[5]) * a[5]).norm() <= 1e-9 * scale;
 }
 
+// The measures from axis points o and directions a (n of them) and J; the named ones when
+// `named` (6 joints with a spherical wrist: constant for an arm, decided by the caller).
 SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vector3d>& a,
-                           const Matrix6Xd& J, double sbound) {
+                           const Matrix6Xd& J, double sbound, bool named) {
     if (!std::isfinite(sbound) || sbound < 0) {
         throw std::invalid_argument("classifySingularities: sbound must be finite and >= 0, got " +
                                     std::to_string(sbound));
@@ -74,7 +75,7 @@ SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vec
     r.condition =
         r.sigma_min > 0 ? r.sigma_max / r.sigma_min : std::numeric_limits<double>::infinity();
 
-    if (a.size() != 6 || !sphericalWrist(o, a)) {
+    if (!named) {
         // Any other arm: σ_min of J with its linear rows over the chain's length L = Σ|o_{i+1} −
         // o_i| (constant: both points are fixed in link i), dimensionless.
         double L = 0;
@@ -111,14 +112,18 @@ SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vec
 
 }  // namespace
 
+bool hasNamedSingularities(const AxisLines& axes) {
+    return axes.direction.size() == 6 && sphericalWrist(axes.origin, axes.direction);
+}
+
 SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& J, double sbound) {
-    return classify(axes.origin, axes.direction, J, sbound);
+    return classify(axes.origin, axes.direction, J, sbound, hasNamedSingularities(axes));
 }
 
 SingularityReport computeSingularities(const OpSpaceData& data, double sbound) {
     // The joint axis lines are those the fast path loaded into data.chain (the Pins' M frames),
     // so nothing is read from Simbody or allocated here.
-    return classify(data.chain.origin, data.chain.axis, data.J, sbound);
+    return classify(data.chain.origin, data.chain.axis, data.J, sbound, data.named_singularities);
 }
 
 }  // namespace osclab

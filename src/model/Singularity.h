@@ -48,6 +48,10 @@ struct SingularityReport {
 /// Default threshold for the named measures (≈ 2.9° for the wrist).
 constexpr double kDefaultSbound = 0.05;
 
+/// Whether an arm with these axis lines (at any configuration) has the named measures: 6 joints
+/// whose last three axes meet in one point (a spherical wrist, to 1e-9 of their offsets).
+bool hasNamedSingularities(const AxisLines& axes);
+
 /// The measures from axis lines and the Jacobian. Pure. Throws std::invalid_argument when
 /// sbound is negative or not finite.
 SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& J, double sbound);
