@@ -1,4 +1,4 @@
-add_executable(osclab osclab.cpp Inspect.cpp Plan.cpp Plot.cpp ShellCommand.cpp View.cpp)
+add_executable(osclab osclab.cpp ExportUrdf.cpp Inspect.cpp Plan.cpp Plot.cpp ShellCommand.cpp View.cpp)
 target_link_libraries(osclab PRIVATE osclab_model osclab_trajectory osclab_shell osclab_study osclab_view
     osclab_warnings)
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "model/ModelFile.h"
 #include "trajectory/Orientation.h"
 
 namespace osclab::cli {
@@ -55,5 +56,36 @@ inline Representation takeRepresentation(int argc, char** argv, int& i, const st
         throw UsageError(flag + ": " + e.what());
     }
 }
+
+/// Which arm a command works on: --model FILE (default the kit PUMA) and, for a URDF model, the
+/// chain's --base LINK and --tip LINK (over the model file's base: and tip:).
+struct ModelChoice {
+    std::string path = defaultModelPath();
+    UrdfChain chain;
+    bool path_given = false;  ///< --model was on the command line
+
+    /// Takes argv[i] and its value when it is one of the three flags, advancing i; false for
+    /// any other argument. Throws UsageError when the value is missing.
+    bool take(int argc, char** argv, int& i) {
+        const std::string flag = argv[i];
+        std::string* value = flag == "--model"  ? &path
+                             : flag == "--base" ? &chain.base
+                             : flag == "--tip"  ? &chain.tip
+                                                : nullptr;
+        if (!value) return false;
+        if (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0)
+            throw UsageError(flag + ": a value is missing");
+        *value = argv[++i];
+        path_given = path_given || value == &path;
+        return true;
+    }
+    RobotModel load() const { return loadModelFile(path, chain); }
+};
+
+/// The usage text's lines for the three flags.
+inline constexpr const char* kModelFlags =
+    "  --model FILE: a model file (.yaml, or .urdf: docs/model-format.md), default the kit PUMA;\n"
+    "  --base LINK, --tip LINK: a URDF model's chain (default the file's, else the root and the\n"
+    "  single leaf).\n";
 
 }  // namespace osclab::cli

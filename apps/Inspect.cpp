@@ -24,7 +24,7 @@ using cli::takeNumbers;
 using cli::UsageError;
 
 struct Options {
-    std::string model = defaultModelPath();
+    cli::ModelChoice model;
     std::vector<double> q, dq, ddq;
     bool q_given = false;
     bool deg = false;
@@ -35,8 +35,8 @@ struct Options {
 };
 
 const char* kUsage =
-    "usage: osclab inspect --q Q1..Qn [--dq ..] [--ddq ..] [--model FILE] [--deg] [--json]\n"
-    "                      [--sbound S] [--orientation NAME]\n"
+    "usage: osclab inspect --q Q1..Qn [--dq ..] [--ddq ..] [--model FILE] [--base LINK]\n"
+    "                      [--tip LINK] [--deg] [--json] [--sbound S] [--orientation NAME]\n"
     "  Kinematics, joint-space dynamics and the operational-space model at one state: tip pose,\n"
     "  J, Jdot*qdot, M, G, b, tau = M ddq + b + G, friction, Lambda, mu, p, singularity measures.\n"
     "  --deg: q, dq, ddq in degrees (default rad); --orientation: theta, E and E+ of the tip's\n"
@@ -46,7 +46,8 @@ Options parseOptions(int argc, char** argv) {
     Options o;
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
-        if (cli::isHelp(a)) throw cli::HelpRequested{kUsage};
+        if (cli::isHelp(a)) throw cli::HelpRequested{std::string(kUsage) + cli::kModelFlags};
+        if (o.model.take(argc, argv, i)) continue;
         if (a == "--q") {
             o.q = takeNumbers(argc, argv, i, a);
             o.q_given = true;
@@ -54,9 +55,6 @@ Options parseOptions(int argc, char** argv) {
             o.dq = takeNumbers(argc, argv, i, a);
         } else if (a == "--ddq") {
             o.ddq = takeNumbers(argc, argv, i, a);
-        } else if (a == "--model") {
-            if (i + 1 >= argc) throw UsageError("--model: missing file name");
-            o.model = argv[++i];
         } else if (a == "--sbound") {
             const std::vector<double> v = takeNumbers(argc, argv, i, a);
             if (v.size() != 1 || v[0] < 0) throw UsageError("--sbound: expected one number >= 0");
@@ -176,7 +174,7 @@ OrientationReport orientationReport(Representation rep, const Eigen::Matrix3d& R
 }
 
 int inspect(const Options& o) {
-    RobotModel model = loadModelFile(o.model);
+    RobotModel model = o.model.load();
     for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
     const int n = model.dof();
     const double angle = o.deg ? M_PI / 180.0 : 1.0;

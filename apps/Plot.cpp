@@ -12,7 +12,8 @@ namespace {
 using osclab::cli::UsageError;
 
 const char* kUsage =
-    "usage: osclab plot GATHER.csv [GATHER.csv ..] [--out DIR] [--model FILE]\n"
+    "usage: osclab plot GATHER.csv [GATHER.csv ..] [--out DIR] [--model FILE] [--base LINK]\n"
+    "                   [--tip LINK]\n"
     "  Figures (PNG and SVG) of gather files written with the shell's startgather: tip path,\n"
     "  speed, acceleration, angular speed, torque against the actuator limits (from the model,\n"
     "  default the kit PUMA) and energy flow, into DIR (default plots).\n";
@@ -22,13 +23,16 @@ const char* kUsage =
 int runPlot(int argc, char** argv) {
     try {
         std::vector<std::string> files;
-        std::string out = "plots", model = osclab::defaultModelPath();
+        std::string out = "plots";
+        osclab::cli::ModelChoice model;
         for (int i = 0; i < argc; ++i) {
             const std::string a = argv[i];
-            if (osclab::cli::isHelp(a)) throw osclab::cli::HelpRequested{kUsage};
-            if (a == "--out" || a == "--model") {
+            if (osclab::cli::isHelp(a))
+                throw osclab::cli::HelpRequested{std::string(kUsage) + osclab::cli::kModelFlags};
+            if (model.take(argc, argv, i)) continue;
+            if (a == "--out") {
                 if (i + 1 >= argc) throw UsageError(a + ": a value is missing");
-                (a == "--out" ? out : model) = argv[++i];
+                out = argv[++i];
             } else if (a.rfind("--", 0) == 0) {
                 throw UsageError("unknown argument '" + a + "'");
             } else {
@@ -37,8 +41,7 @@ int runPlot(int argc, char** argv) {
         }
         if (files.empty())
             throw UsageError("no gather file given (usage: osclab plot GATHER.csv ..)");
-        const std::vector<std::string> written =
-            osclab::plotGatherFiles(files, osclab::loadModelFile(model), out);
+        const std::vector<std::string> written = osclab::plotGatherFiles(files, model.load(), out);
         std::cout << "wrote " << written.size() << " files in " << out << "\n";
         return 0;
     } catch (const osclab::cli::HelpRequested& h) {

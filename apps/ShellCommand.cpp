@@ -18,7 +18,7 @@ using namespace osclab;
 void onSigint(int) { Shell::interrupted() = true; }
 
 struct ShellOptions {
-    std::string model = defaultModelPath();
+    cli::ModelChoice model;
     std::string out = ".";
     std::string script;
     bool keep_going = false;
@@ -26,28 +26,37 @@ struct ShellOptions {
 };
 
 const char* kShellUsage =
-    "usage: osclab shell [--model FILE] [--out DIR] [--keep-going] [--viz]\n"
+    "usage: osclab shell [--model FILE] [--base LINK] [--tip LINK] [--out DIR] [--keep-going]\n"
+    "                    [--viz]\n"
     "  The lab's command shell: one command per line from the terminal or stdin (type help).\n"
     "  Gather files land in DIR (default .). On stdin, a bad line stops with exit code 2 unless\n"
     "  --keep-going. --viz shows the arm live in Simbody's Visualizer, paced to real time.\n";
 const char* kRunUsage =
-    "usage: osclab run SCRIPT [--out DIR] [--model FILE] [--keep-going] [--viz]\n"
+    "usage: osclab run SCRIPT [--out DIR] [--model FILE] [--base LINK] [--tip LINK]\n"
+    "                         [--keep-going] [--viz]\n"
     "  Runs a script of shell commands; a bad line is reported as SCRIPT:LINE and stops the\n"
     "  script (exit code 2) unless --keep-going. --viz shows the arm live in Simbody's\n"
     "  Visualizer, paced to real time (the gather files are the same as without it).\n";
 
-// Parses [--model FILE] [--out DIR] [--keep-going] and, for run, the script. Returns false on
-// bad input (reported), and sets `help` for --help (usage printed).
+// Parses [--model FILE] [--base LINK] [--tip LINK] [--out DIR] [--keep-going] [--viz] and, for
+// run, the script. Returns false on bad input (reported), and sets `help` for --help (usage
+// printed).
 bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char* who, bool& help) {
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
         if (osclab::cli::isHelp(a)) {
-            std::cout << (want_script ? kRunUsage : kShellUsage);
+            std::cout << (want_script ? kRunUsage : kShellUsage) << cli::kModelFlags;
             help = true;
             return true;
         }
-        if ((a == "--model" || a == "--out") && i + 1 < argc) {
-            (a == "--model" ? o.model : o.out) = argv[++i];
+        try {
+            if (o.model.take(argc, argv, i)) continue;
+        } catch (const cli::UsageError& e) {
+            std::cerr << "osclab " << who << ": " << e.what() << "\n";
+            return false;
+        }
+        if (a == "--out" && i + 1 < argc) {
+            o.out = argv[++i];
         } else if (a == "--keep-going") {
             o.keep_going = true;
         } else if (a == "--viz") {
@@ -90,7 +99,7 @@ int runShell(int argc, char** argv) {
     if (!parse(argc, argv, false, o, "shell", help)) return 2;
     if (help) return 0;
     try {
-        Shell shell(loadModelFile(o.model), std::cout, o.out);
+        Shell shell(o.model.load(), std::cout, o.out);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "shell");
         std::signal(SIGINT, onSigint);
         const bool tty = isatty(STDIN_FILENO) != 0;
@@ -127,7 +136,7 @@ int runScriptCommand(int argc, char** argv) {
     if (!parse(argc, argv, true, o, "run", help)) return 2;
     if (help) return 0;
     try {
-        Shell shell(loadModelFile(o.model), std::cout, o.out);
+        Shell shell(o.model.load(), std::cout, o.out);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "run");
         std::signal(SIGINT, onSigint);
         const int failed = shell.runScript(o.script, std::cerr, o.keep_going);

@@ -17,8 +17,8 @@ using osclab::cli::UsageError;
 namespace fs = std::filesystem;
 
 const char* kUsage =
-    "usage: osclab view GATHER.csv [GATHER.csv ..] [--model FILE] [--out FILE.html]\n"
-    "                   [--layout side|overlay] [--title TEXT]\n"
+    "usage: osclab view GATHER.csv [GATHER.csv ..] [--model FILE] [--base LINK] [--tip LINK]\n"
+    "                   [--out FILE.html] [--layout side|overlay] [--title TEXT]\n"
     "  An animated 3-D view of gather files written with the shell's startgather: the arm from\n"
     "  the gathered q (the model's kinematics), the tip's path and its desired path, the goal\n"
     "  frame and where the singularity fallback is active. One self-contained page (three.js\n"
@@ -28,7 +28,8 @@ const char* kUsage =
 
 struct Options {
     std::vector<std::string> files;
-    std::string model, out = "view.html", title;
+    osclab::cli::ModelChoice model;
+    std::string out = "view.html", title;
     osclab::view::Layout layout = osclab::view::Layout::SideBySide;
 };
 
@@ -36,12 +37,13 @@ Options parse(int argc, char** argv) {
     Options o;
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
-        if (osclab::cli::isHelp(a)) throw osclab::cli::HelpRequested{kUsage};
-        if (a == "--out" || a == "--model" || a == "--layout" || a == "--title") {
+        if (osclab::cli::isHelp(a))
+            throw osclab::cli::HelpRequested{std::string(kUsage) + osclab::cli::kModelFlags};
+        if (o.model.take(argc, argv, i)) continue;
+        if (a == "--out" || a == "--layout" || a == "--title") {
             if (i + 1 >= argc) throw UsageError(a + ": a value is missing");
             const std::string v = argv[++i];
             if (a == "--out") o.out = v;
-            if (a == "--model") o.model = v;
             if (a == "--title") o.title = v;
             if (a == "--layout") {
                 if (v != "side" && v != "overlay")
@@ -61,16 +63,24 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
-// The model of one file: --model, else the sidecar's when that file exists, else the kit PUMA.
-std::string modelFor(const Options& o, const std::string& file) {
-    if (!o.model.empty()) return o.model;
-    const std::string named = osclab::sidecarModel(file);
-    if (!named.empty() && fs::is_regular_file(named)) return named;
-    if (!named.empty()) {
-        std::cerr << "osclab view: " << file << ": its sidecar names the model " << named
+// The model of one file: --model, else the sidecar's when that file exists (its chain, unless
+// --base or --tip says otherwise), else the kit PUMA.
+osclab::cli::ModelChoice modelFor(const Options& o, const std::string& file) {
+    if (o.model.path_given) return o.model;
+    const osclab::SidecarModel named = osclab::sidecarModel(file);
+    osclab::cli::ModelChoice m;
+    if (!named.path.empty() && fs::is_regular_file(named.path)) {
+        m.path = named.path;
+        m.chain = named.chain;
+        if (!o.model.chain.base.empty()) m.chain.base = o.model.chain.base;
+        if (!o.model.chain.tip.empty()) m.chain.tip = o.model.chain.tip;
+        return m;
+    }
+    if (!named.path.empty()) {
+        std::cerr << "osclab view: " << file << ": its sidecar names the model " << named.path
                   << ", which is not there; using the kit PUMA (pass --model FILE)\n";
     }
-    return osclab::defaultModelPath();
+    return m;
 }
 
 // A run's label: its file's name without .csv, with its folder's when two files share a name
@@ -88,13 +98,14 @@ std::string label(const std::vector<std::string>& files, const std::string& file
 int runView(int argc, char** argv) {
     try {
         const Options o = parse(argc, argv);
-        std::map<std::string, osclab::RobotModel> models;
+        std::map<std::string, osclab::RobotModel> models;  // by file, base and tip
         osclab::view::View view;
         view.id = "gather";
         view.layout = o.layout;
         for (const std::string& file : o.files) {
-            const std::string m = modelFor(o, file);
-            if (models.count(m) == 0) models.emplace(m, osclab::loadModelFile(m));
+            const osclab::cli::ModelChoice choice = modelFor(o, file);
+            const std::string m = choice.path + "\n" + choice.chain.base + "\n" + choice.chain.tip;
+            if (models.count(m) == 0) models.emplace(m, choice.load());
             const osclab::GatherFile g(file);
             view.runs.push_back(osclab::view::viewRun(models.at(m), g, label(o.files, file)));
         }

@@ -7,8 +7,9 @@ int runInspect(int argc, char** argv);  // Inspect.cpp
 int runPlan(int argc, char** argv);     // Plan.cpp
 int runShell(int argc, char** argv);    // ShellCommand.cpp
 int runScriptCommand(int argc, char** argv);
-int runPlot(int argc, char** argv);  // Plot.cpp
-int runView(int argc, char** argv);  // View.cpp
+int runPlot(int argc, char** argv);        // Plot.cpp
+int runView(int argc, char** argv);        // View.cpp
+int runExportUrdf(int argc, char** argv);  // ExportUrdf.cpp
 
 namespace {
 
@@ -29,6 +30,8 @@ void usage(std::ostream& out) {
            "  plot    GATHER.csv [..] [--out DIR] [--model FILE]: figures of gather files\n"
            "  view    GATHER.csv [..] [--model FILE] [--out FILE.html] [--layout side|overlay]:\n"
            "          an animated 3-D view of gather files, one self-contained page\n"
+           "  export-urdf [--model FILE] [--out FILE.urdf]: any model as URDF and its YAML "
+           "overlay\n"
            "  help    this text (each command also answers --help)\n";
 }
 
@@ -46,6 +49,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return runScriptCommand(argc - 2, argv + 2);
     if (cmd == "plot") return runPlot(argc - 2, argv + 2);
     if (cmd == "view") return runView(argc - 2, argv + 2);
+    if (cmd == "export-urdf") return runExportUrdf(argc - 2, argv + 2);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
         usage(std::cout);
         return 0;

@@ -1,17 +1,19 @@
-// osclab against Orocos KDL and MuJoCo on the same PUMA (and on generated chains of 12, 24 and 48
-// joints): {pose, J}, M, the full operational-space set, and one OpDynamics law
-// Γ = Jᵀ(ΛF + μ + p). Before timing anything it checks, on seeded random states, that the three
-// compute the same set to a relative 1e-8, and refuses to run otherwise.
+// osclab against Orocos KDL and MuJoCo on the same PUMA, the Franka FR3 (MuJoCo loading the same
+// URDF file, mj_loadXML) and generated chains of 12, 24 and 48 joints: {pose, J}, M, the full
+// operational-space set, and one OpDynamics law Γ = Jᵀ(ΛF + μ + p). Before timing anything it
+// checks, on seeded random states, that the three compute the same set to a relative 1e-8, and
+// refuses to run otherwise.
 //
-// osclab's full set is timed three ways: "FullSet" takes (q, q̇) and its own DH kinematics, no
-// Simbody (the like of the peers' calls, which include their own kinematics); "SimbodyRealize"
-// sets a Simbody state and realizes it first (what a Simbody user pays); "InTheLoop" starts
-// from a state Simbody has realized, as the controller sees it at a servo tick. MuJoCo
-// "InTheLoop" likewise starts after the position stage (kinematics, M factored), as after
+// osclab's full set is timed three ways: "FullSet" takes (q, q̇) and its own kinematics (DH rows or
+// joint frames), no Simbody (the like of the peers' calls, which include their own kinematics);
+// "SimbodyRealize" sets a Simbody state and realizes it first (what a Simbody user pays);
+// "InTheLoop" starts from a state Simbody has realized, as the controller sees it at a servo tick.
+// MuJoCo "InTheLoop" likewise starts after the position stage (kinematics, M factored), as after
 // mj_forward. {pose, J}, M and the OpDynamics law for osclab use the (q, q̇) path, as the
 // peers' calls start from (q, q̇) too.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -30,13 +32,27 @@ using namespace osclab;
 using namespace osclab::peers;
 
 struct Arms {
-    explicit Arms(const RobotModel& model)
-        : n(model.dof()), os(model), kdl(model), mj(model), set(n) {
+    /// MuJoCo from the MJCF generated from `model`, or, given `urdf`, its own import of that
+    /// file (the file's inertia tensors restored: MujocoArm.h).
+    explicit Arms(const RobotModel& model, const std::string& urdf = "")
+        : n(model.dof()),
+          os(model),
+          kdl(model),
+          mj(urdf.empty() ? MujocoArm(model) : MujocoArm(urdf, model, /*exact_inertia=*/true)),
+          set(n) {
         std::mt19937 rng(42);
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         for (int k = 0; k < kStates; ++k) {
             Eigen::VectorXd q(n), dq(n);
-            for (int i = 0; i < n; ++i) q[i] = 1.5 * u(rng), dq[i] = u(rng);
+            for (int i = 0; i < n; ++i) {
+                const Joint& j = model.joints[static_cast<std::size_t>(i)];
+                const bool limited = std::isfinite(j.q_min) && std::isfinite(j.q_max);
+                // within 90 % of a URDF arm's ranges; the PUMA and the generated chains as before
+                q[i] = limited && !urdf.empty()
+                           ? 0.5 * (j.q_min + j.q_max) + 0.45 * (j.q_max - j.q_min) * u(rng)
+                           : 1.5 * u(rng);
+                dq[i] = u(rng);
+            }
             if (n == 6) q[4] = 0.6 + 0.5 * u(rng);  // clear of the PUMA's wrist singularity
             qs.push_back(q);
             dqs.push_back(dq);
@@ -104,7 +120,7 @@ void osclab_FullSet_SimbodyRealize(benchmark::State& st) {
     }
 }
 
-// osclab without Simbody: link frames from the DH table (OperationalSpace.h).
+// osclab without Simbody: link frames from the model's own kinematics (OperationalSpace.h).
 void osclab_FullSet(benchmark::State& st) {
     Arms& a = arm(static_cast<int>(st.range(0)));
     int k = 0;
@@ -293,15 +309,20 @@ void printSummary(const SummaryReporter& r, std::ostream& out) {
         std::snprintf(line, sizeof line, "%-29s %6d   %9.3f   ", key.first.c_str(), key.second, o);
         out << line << cell("kdl") << cell("mujoco") << "\n";
     }
-    out << "(ratio = peer / osclab: above 1 means osclab is faster)\n";
+    out << "(ratio = peer / osclab: above 1 means osclab is faster; 6 joints: the kit PUMA, 7: "
+           "the\n"
+           " Franka FR3 with MuJoCo's own import of fr3.urdf; 12, 24, 48: generated chains)\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
-    std::vector<int> sizes = {6, 12, 24, 48};
+    std::vector<int> sizes = {6, 7, 12, 24, 48};
     arms()[6] = std::make_unique<Arms>(loadModelFile(defaultModelPath()));
+    // 7 joints: the Franka FR3, MuJoCo loading the same URDF file osclab reads.
+    arms()[7] = std::make_unique<Arms>(loadModelFile(dataDirectory() + "/models/fr3.yaml"),
+                                       dataDirectory() + "/models/fr3.urdf");
     for (int n : {12, 24, 48}) arms()[n] = std::make_unique<Arms>(generatedChain(n));
     for (int n : sizes) {
         if (!agree(arm(n), std::cerr)) {

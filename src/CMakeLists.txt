@@ -8,6 +8,7 @@ add_library(osclab_model
     model/RealizedInertia.cpp
     model/SerialChainDynamics.cpp
     model/Singularity.cpp
+    model/UrdfExport.cpp
     model/UrdfModel.cpp
 )
 target_include_directories(osclab_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,8 @@
 #include <kdl/chainjnttojacdotsolver.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 
+#include "model/Kinematics.h"
+
 namespace osclab::peers {
 
 namespace {
@@ -44,19 +46,16 @@ struct KdlArm::Impl {
 KdlArm::KdlArm(const RobotModel& model) : impl_(std::make_unique<Impl>()), n_(model.dof()) {
     Impl& k = *impl_;
     for (int i = 0; i < n_; ++i) {
-        const Joint& j = model.joints[static_cast<std::size_t>(i)];
-        const Eigen::Matrix4d T0 = dhTransform(model.convention, j.dh, 0.0);
-        if (model.convention == DhConvention::Modified) {
-            // joint i turns about z_i, through frame i's origin, which the parent sees at T0
-            const Eigen::Vector3d axis = T0.block<3, 1>(0, 2), origin = T0.block<3, 1>(0, 3);
-            const KDL::Joint joint("j" + std::to_string(i),
-                                   KDL::Vector(origin.x(), origin.y(), origin.z()),
-                                   KDL::Vector(axis.x(), axis.y(), axis.z()), KDL::Joint::RotAxis);
-            k.chain.addSegment(KDL::Segment(joint, toFrame(T0), toInertia(j.link)));
-        } else {
-            k.chain.addSegment(
-                KDL::Segment(KDL::Joint(KDL::Joint::RotZ), toFrame(T0), toInertia(j.link)));
-        }
+        // Link i = link i−1 · X_PJ · motion(q) · X_ML: a KDL joint on the axis line through X_PJ's
+        // origin (in the parent's frame), then the segment's tip X_PJ · X_ML.
+        const JointFrame f = jointFrame(model, i);
+        const Eigen::Vector3d origin = f.X_PJ.translation(), axis = f.X_PJ.linear() * f.axis;
+        const KDL::Joint joint(
+            "j" + std::to_string(i), KDL::Vector(origin.x(), origin.y(), origin.z()),
+            KDL::Vector(axis.x(), axis.y(), axis.z()),
+            f.type == JointType::Prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
+        k.chain.addSegment(KDL::Segment(joint, toFrame((f.X_PJ * f.X_ML).matrix()),
+                                        toInertia(model.joints[static_cast<std::size_t>(i)].link)));
     }
     const Tool& tool = model.tool;
     k.chain.addSegment(

@@ -1,5 +1,6 @@
 #pragma once
-// Orocos KDL on the same arm: a KDL::Chain built from the model's DH rows, raw link inertias (KDL
+// Orocos KDL on the same arm: a KDL::Chain built from the model's joint frames (a KDL joint on
+// each axis line, revolute or prismatic), raw link inertias (KDL
 // does not require them to be physically realizable), the tool and the operational point as
 // fixed segments; ChainJntToJacSolver, ChainJntToJacDotSolver, ChainDynParam, and the reflected
 // motor inertia added to M's diagonal.

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/Kinematics.h"
+
 namespace osclab::peers {
 
 namespace {
@@ -50,17 +52,17 @@ MujocoArm::MujocoArm(const RobotModel& model) : n_(model.dof()) {
       << "<flag contact='disable' constraint='disable'/></option>\n<worldbody>\n";
     for (int i = 0; i < n_; ++i) {
         const Joint& j = model.joints[static_cast<std::size_t>(i)];
-        const Eigen::Matrix4d T0 = dhTransform(model.convention, j.dh, 0.0);
-        const Eigen::Matrix3d R = T0.block<3, 3>(0, 0);
-        const Eigen::Vector3d p = T0.block<3, 1>(0, 3);
-        // the hinge in the body's own frame: z of frame i (modified) or of frame i-1 (standard)
-        Eigen::Vector3d axis(0, 0, 1), at = Eigen::Vector3d::Zero();
-        if (model.convention == DhConvention::Standard) {
-            axis = R.transpose() * Eigen::Vector3d(0, 0, 1);
-            at = -R.transpose() * p;
-        }
+        // The body is link frame i at q = 0 (X_PJ · X_ML); the joint sits on its axis line,
+        // which the body sees through X_ML⁻¹.
+        const JointFrame f = jointFrame(model, i);
+        const Eigen::Isometry3d X0 = f.X_PJ * f.X_ML;
+        const Eigen::Matrix3d R = X0.linear();
+        const Eigen::Vector3d p = X0.translation();
+        const Eigen::Vector3d axis = f.X_ML.linear().transpose() * f.axis;
+        const Eigen::Vector3d at = -(f.X_ML.linear().transpose() * f.X_ML.translation());
+        const char* type = f.type == JointType::Prismatic ? "slide" : "hinge";
         x << "<body name='link" << i + 1 << "' pos='" << vec(p) << "' quat='" << quat(R) << "'>\n"
-          << "<joint name='j" << i + 1 << "' type='hinge' pos='" << vec(at) << "' axis='"
+          << "<joint name='j" << i + 1 << "' type='" << type << "' pos='" << vec(at) << "' axis='"
           << vec(axis) << "' armature='" << j.motor_inertia << "'/>\n"
           << "<inertial pos='0 0 0' mass='1' diaginertia='1 1 1'/>\n";  // placeholder
     }
@@ -121,7 +123,27 @@ MujocoArm::MujocoArm(const RobotModel& model) : n_(model.dof()) {
 MujocoArm::MujocoArm(const std::string& urdf_path, const RobotModel& model, bool exact_inertia)
     : n_(model.dof()) {
     char error[1000] = "";
-    m_ = mj_loadXML(urdf_path.c_str(), nullptr, error, sizeof error);
+    std::string path = urdf_path;
+    if (exact_inertia) {
+        // Every moving body's inertia is set again below, so MuJoCo's compiler may balance
+        // those that break the triangle inequality (the kit PUMA's links 1 and 3), which it
+        // refuses to compile otherwise: a copy of the file with that compiler option.
+        std::ifstream in(urdf_path);
+        std::stringstream text;
+        text << in.rdbuf();
+        std::string xml = text.str();
+        const std::size_t robot = xml.find("<robot");
+        const std::size_t open_end = robot == std::string::npos ? robot : xml.find('>', robot);
+        if (open_end == std::string::npos)
+            throw std::runtime_error(urdf_path + ": no <robot> element");
+        xml.insert(open_end + 1, "<mujoco><compiler balanceinertia='true'/></mujoco>");
+        path = (std::filesystem::temp_directory_path() /
+                ("osclab_peer_" + std::to_string(getpid()) + ".urdf"))
+                   .string();
+        std::ofstream(path) << xml;
+    }
+    m_ = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+    if (path != urdf_path) std::filesystem::remove(path);
     if (!m_) throw std::runtime_error("MuJoCo refused " + urdf_path + ": " + error);
     if (m_->nv != n_)
         throw std::runtime_error("MuJoCo's import of " + urdf_path + " has " +

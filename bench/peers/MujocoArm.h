@@ -27,7 +27,8 @@ class MujocoArm {
     /// diagonalizes each inertia with an eigensolver good to about 1e-7 relative (fr3_link7's
     /// ixx: 2.10924033e-4 compiled, 2.10923892e-4 in the file); with `exact_inertia` each moving
     /// body's principal moments and axes are set again from the file's tensor (as read into
-    /// `model`), everything else staying MuJoCo's.
+    /// `model`), everything else staying MuJoCo's; the compiler then balances the inertias it
+    /// would refuse (balanceinertia, on a copy of the file), as they are replaced.
     MujocoArm(const std::string& urdf_path, const RobotModel& model, bool exact_inertia = false);
     ~MujocoArm();
     MujocoArm(const MujocoArm&) = delete;

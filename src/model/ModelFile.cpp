@@ -446,7 +446,7 @@ void readUrdfTool(const Reader& r, const YAML::Node& ee, RobotModel& model) {
 
 // A model file that names a URDF (docs/model-format.md, "URDF"): the chain from the URDF, and
 // what URDF does not carry from here (motors, friction laws, the tool, the plant's details).
-RobotModel parseUrdfOverlay(const Reader& r, const YAML::Node& root) {
+RobotModel parseUrdfOverlay(const Reader& r, const YAML::Node& root, const UrdfChain& given) {
     r.checkKeys(root, "",
                 {"name", "source", "urdf", "base", "tip", "gravity", "motors", "friction",
                  "end_effector", "friction_model", "joint_stops"});
@@ -456,6 +456,8 @@ RobotModel parseUrdfOverlay(const Reader& r, const YAML::Node& root) {
     UrdfChain chain;
     if (root["base"]) chain.base = root["base"].as<std::string>();
     if (root["tip"]) chain.tip = root["tip"].as<std::string>();
+    if (!given.base.empty()) chain.base = given.base;
+    if (!given.tip.empty()) chain.tip = given.tip;
     // The URDF's own problems name it and its element; here they are also this file's line.
     RobotModel model;
     try {
@@ -498,8 +500,12 @@ RobotModel parseUrdfOverlay(const Reader& r, const YAML::Node& root) {
     return model;
 }
 
-RobotModel parseNode(const Reader& r, const YAML::Node& root) {
-    if (root["urdf"]) return parseUrdfOverlay(r, root);
+RobotModel parseNode(const Reader& r, const YAML::Node& root, const UrdfChain& chain) {
+    if (root["urdf"]) return parseUrdfOverlay(r, root, chain);
+    if (!chain.base.empty() || !chain.tip.empty())
+        throw ModelError(r.origin() +
+                         ": --base and --tip choose the chain of a URDF model; this one is a DH "
+                         "table (its joints are the chain)");
     r.checkKeys(root, "",
                 {"name", "source", "convention", "gravity", "joints", "end_effector",
                  "friction_model", "joint_stops"});
@@ -578,7 +584,8 @@ RobotModel parseNode(const Reader& r, const YAML::Node& root) {
 
 }  // namespace
 
-RobotModel parseModelText(const std::string& yaml_text, const std::string& origin) {
+RobotModel parseModelText(const std::string& yaml_text, const std::string& origin,
+                          const UrdfChain& chain) {
     const Reader r(origin);
     YAML::Node root;
     try {
@@ -590,7 +597,7 @@ RobotModel parseModelText(const std::string& yaml_text, const std::string& origi
     }
     if (!root.IsMap()) throw ModelError(origin + ": expected a YAML mapping at the top level");
     try {
-        return parseNode(r, root);
+        return parseNode(r, root, chain);
     } catch (const YAML::Exception& e) {
         // Type conversions (a list where a name belongs, ...) that the checks above did not catch.
         std::ostringstream msg;
@@ -599,14 +606,14 @@ RobotModel parseModelText(const std::string& yaml_text, const std::string& origi
     }
 }
 
-RobotModel loadModelFile(const std::string& path) {
+RobotModel loadModelFile(const std::string& path, const UrdfChain& chain) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) {
         throw ModelError(path + ": is a folder, not a model file (give a .yaml or .urdf file)");
     }
     if (std::filesystem::path(path).extension() == ".urdf") {
         // A plain URDF: its chain, without motors; the tool point at the tip link's origin.
-        RobotModel model = loadUrdfChain(path);
+        RobotModel model = loadUrdfChain(path, chain);
         realizeUrdfInertias(model, path);
         return model;
     }
@@ -614,7 +621,7 @@ RobotModel loadModelFile(const std::string& path) {
     if (!in) throw ModelError(path + ": cannot open model file");
     std::stringstream text;
     text << in.rdbuf();
-    return parseModelText(text.str(), path);
+    return parseModelText(text.str(), path, chain);
 }
 
 std::string dataDirectory() {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "model/RobotModel.h"
+#include "model/UrdfModel.h"
 
 namespace osclab {
 
@@ -17,10 +18,13 @@ class ModelError : public std::runtime_error {
 /// Loads and checks a model file. The result is complete or not returned at all: any problem
 /// throws ModelError naming the file, the line, the key or row, and what is wrong. Accepted
 /// oddities (a non-realizable inertia that is handled exactly) land in RobotModel::warnings.
-RobotModel loadModelFile(const std::string& path);
+/// `chain` (the command line's --base and --tip) chooses the chain of a URDF model, over the
+/// file's `base:` and `tip:`; a DH model refuses it.
+RobotModel loadModelFile(const std::string& path, const UrdfChain& chain = {});
 
 /// As loadModelFile, from text; `origin` names the text in messages.
-RobotModel parseModelText(const std::string& yaml_text, const std::string& origin);
+RobotModel parseModelText(const std::string& yaml_text, const std::string& origin,
+                          const UrdfChain& chain = {});
 
 /// The folder holding models/ and experiments/: $OSCLAB_DATA if set, else the source tree's data/.
 std::string dataDirectory();

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -125,36 +126,33 @@ void computeJointSpaceDynamics(const Plant& plant, const State& state, OpSpaceDa
 
 namespace {
 
-// Fixed-size 6×6 steps for the PUMA, around one Cholesky factor M = L Lᵀ:
+// Fixed-size steps for arms of 6 and 7 joints (the PUMA, the Franka, the iiwa), around one
+// Cholesky factor M = L Lᵀ:
 //   X = L⁻¹ Jᵀ,  Λ⁻¹ = Xᵀ X,  J̄ = L⁻ᵀ X Λ,  μ = Λ (Xᵀ L⁻¹ b − J̇q̇),  p = Λ Xᵀ L⁻¹ G.
 // Substitutions are written out: Eigen routes small matrix right-hand sides through its blocked
 // level-3 solver, which costs more than the arithmetic here.
-void forwardSubstitute(const Matrix6d& L, Matrix6d& B) {  // B ← L⁻¹ B
-    for (int c = 0; c < 6; ++c) {
-        for (int r = 0; r < 6; ++r) {
+template <int N, int C>
+void forwardSubstitute(const Eigen::Matrix<double, N, N>& L,
+                       Eigen::Matrix<double, N, C>& B) {  // B ← L⁻¹ B
+    for (int c = 0; c < C; ++c) {
+        for (int r = 0; r < N; ++r) {
             double x = B(r, c);
             for (int k = 0; k < r; ++k) x -= L(r, k) * B(k, c);
             B(r, c) = x / L(r, r);
         }
     }
 }
-void backSubstituteTransposed(const Matrix6d& L, Matrix6d& B) {  // B ← L⁻ᵀ B
-    for (int c = 0; c < 6; ++c) {
-        for (int r = 5; r >= 0; --r) {
+template <int N, int C>
+void backSubstituteTransposed(const Eigen::Matrix<double, N, N>& L,
+                              Eigen::Matrix<double, N, C>& B) {  // B ← L⁻ᵀ B
+    for (int c = 0; c < C; ++c) {
+        for (int r = N - 1; r >= 0; --r) {
             double x = B(r, c);
-            for (int k = r + 1; k < 6; ++k) x -= L(k, r) * B(k, c);
+            for (int k = r + 1; k < N; ++k) x -= L(k, r) * B(k, c);
             B(r, c) = x / L(r, r);
         }
     }
 }
-void forwardSubstitute(const Matrix6d& L, Vector6d& b) {
-    for (int r = 0; r < 6; ++r) {
-        double x = b[r];
-        for (int k = 0; k < r; ++k) x -= L(r, k) * b[k];
-        b[r] = x / L(r, r);
-    }
-}
-
 // Λ from Λ⁻¹; the pseudo-inverse over its non-vanishing directions when J is singular (Λ⁻¹ only
 // semidefinite).
 void lambdaFromInverse(OpSpaceData& d) {
@@ -176,19 +174,23 @@ void lambdaFromInverse(OpSpaceData& d) {
     d.Lambda = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-void operationalSpaceTerms6(OpSpaceData& d) {
-    const Eigen::LLT<Matrix6d> llt(Matrix6d(d.M));
-    const Matrix6d L = llt.matrixL();
-    Matrix6d X = d.J.transpose();
+template <int N>
+void operationalSpaceTermsFixed(OpSpaceData& d) {
+    using MatrixN = Eigen::Matrix<double, N, N>;
+    using MatrixN6 = Eigen::Matrix<double, N, 6>;
+    using VectorN = Eigen::Matrix<double, N, 1>;
+    const Eigen::LLT<MatrixN> llt(MatrixN(d.M));
+    const MatrixN L = llt.matrixL();
+    MatrixN6 X = d.J.transpose();
     forwardSubstitute(L, X);
     d.Lambda_inv.noalias() = X.transpose() * X;
     lambdaFromInverse(d);
-    Vector6d Lb = d.b, LG = d.G;
+    VectorN Lb = d.b, LG = d.G;
     forwardSubstitute(L, Lb);
     forwardSubstitute(L, LG);
     d.mu.noalias() = d.Lambda * (X.transpose() * Lb - d.Jdot_qdot);
     d.p.noalias() = d.Lambda * (X.transpose() * LG);
-    Matrix6d Jbar = X * d.Lambda;
+    MatrixN6 Jbar = X * d.Lambda;
     backSubstituteTransposed(L, Jbar);
     d.Jbar = Jbar;
 }
@@ -197,7 +199,11 @@ void operationalSpaceTerms6(OpSpaceData& d) {
 
 void computeOperationalSpaceTerms(OpSpaceData& d) {
     if (d.M.rows() == 6) {
-        operationalSpaceTerms6(d);
+        operationalSpaceTermsFixed<6>(d);
+        return;
+    }
+    if (d.M.rows() == 7) {
+        operationalSpaceTermsFixed<7>(d);
         return;
     }
     d.M_llt.compute(d.M);
@@ -222,6 +228,27 @@ void computeOperationalSpace(const Plant& plant, const State& state, OpSpaceData
 
 namespace {
 
+// X ← X · X_PJ · motion(q) · X_ML, on the rotation and translation directly (the servo's path):
+// a turn about z, the usual URDF axis, as two columns; X_ML skipped when it is the identity.
+void appendJointFrame(const JointFrame& f, double q, Eigen::Isometry3d& X) {
+    X.translation() += X.linear() * f.X_PJ.translation();
+    X.linear() = X.linear() * f.X_PJ.linear();
+    if (f.type == JointType::Prismatic) {
+        X.translation() += X.linear() * (q * f.axis);
+    } else if (f.axis.x() == 0.0 && f.axis.y() == 0.0 && f.axis.z() == 1.0) {
+        const double c = std::cos(q), s = std::sin(q);
+        const Eigen::Vector3d x = X.linear().col(0), y = X.linear().col(1);
+        X.linear().col(0) = c * x + s * y;
+        X.linear().col(1) = c * y - s * x;
+    } else {
+        X.linear() = X.linear() * Eigen::AngleAxisd(q, f.axis).toRotationMatrix();
+    }
+    if (!f.X_ML.matrix().isIdentity(0.0)) {
+        X.translation() += X.linear() * f.X_ML.translation();
+        X.linear() = X.linear() * f.X_ML.linear();
+    }
+}
+
 // The chain geometry, tip pose and J at q from the joint frames (or DH rows; the joint bodies'
 // frames are the link frames), without Simbody.
 void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d,
@@ -238,7 +265,7 @@ void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpac
         if (model.geometry == Geometry::Dh) {
             X = X * dhTransform(model.convention, j.dh, q[i]);  // as it always was, bit for bit
         } else {
-            X = X * j.frame.X_PJ * jointMotion(j.frame, q[i]) * j.frame.X_ML;
+            appendJointFrame(j.frame, q[i], X);
         }
         plant.placeChainBody(static_cast<std::size_t>(i), X.linear(), X.translation(), d.chain);
     }

@@ -422,8 +422,8 @@ void Plant::placeChainBody(std::size_t k, const Eigen::Matrix3d& R_WB, const Eig
         const Transform& X_BM = X_BM_[k];
         const Vec3 z = prismatic_[k] ? X_BM.R().x() : X_BM.R().z();  // the mobilizer's axis
         const Vec3& o = X_BM.p();
-        chain.axis[k] = R_WB * Eigen::Vector3d(z[0], z[1], z[2]);
-        chain.origin[k] = R_WB * Eigen::Vector3d(o[0], o[1], o[2]) + p_WB;
+        chain.setJointAxis(static_cast<int>(k), R_WB * Eigen::Vector3d(z[0], z[1], z[2]),
+                           R_WB * Eigen::Vector3d(o[0], o[1], o[2]) + p_WB);
     }
 }
 

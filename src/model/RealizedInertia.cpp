@@ -102,6 +102,52 @@ InertiaRealization failure(int joint, std::string reason) {
     return r;
 }
 
+// The joint-space inertia of the bodies alone (the realized links and the tool body), without
+// M_add, at the configuration `p`: Σ_k m_k J_vkᵀ J_vk + J_ωkᵀ I_k J_ωk.
+Eigen::MatrixXd bodiesMassMatrix(const RobotModel& model, const std::vector<MassProperties>& links,
+                                 const ChainPoses& p) {
+    const int n = model.dof();
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+    auto add = [&](const MassProperties& mp, const Eigen::Isometry3d& X, int last) {
+        const Vector3d c = X * mp.com;
+        const Matrix3d I = X.linear() * mp.inertia_com * X.linear().transpose();
+        Eigen::MatrixXd Jv = Eigen::MatrixXd::Zero(3, n), Jw = Eigen::MatrixXd::Zero(3, n);
+        for (int i = 0; i <= last; ++i) {
+            if (p.prismatic[i]) {
+                Jv.col(i) = p.axis[i];
+            } else {
+                Jv.col(i) = p.axis[i].cross(c - p.axis_origin[i]);
+                Jw.col(i) = p.axis[i];
+            }
+        }
+        M += mp.mass * Jv.transpose() * Jv + Jw.transpose() * I * Jw;
+    };
+    for (int k = 0; k < n; ++k) add(links[k], p.link[k], k);
+    if (model.tool.has_body) add(model.tool.body, p.tool, n - 1);
+    return M;
+}
+
+// Simbody's forward dynamics solves with the bodies' own inertia and M_add enters as a force
+// (Plant.cpp), so every joint must move some of the bodies' inertia: the first joint whose
+// pivot of that matrix vanishes, at four seeded configurations, or none.
+std::optional<int> jointWithoutBodyInertia(const RobotModel& model,
+                                           const std::vector<MassProperties>& links,
+                                           const std::vector<ChainPoses>& samples) {
+    for (std::size_t s = 1; s < samples.size(); ++s) {
+        const Eigen::MatrixXd M = bodiesMassMatrix(model, links, samples[s]);
+        const double scale = std::max(M.diagonal().maxCoeff(), 1e-300);
+        Eigen::MatrixXd L = M;  // in-place Cholesky: the first pivot that is not positive
+        for (int j = 0; j < L.rows(); ++j) {
+            const double pivot = L(j, j) - L.row(j).head(j).squaredNorm();
+            if (!(pivot > 1e-12 * scale)) return j;
+            L(j, j) = std::sqrt(pivot);
+            for (int i = j + 1; i < L.rows(); ++i)
+                L(i, j) = (L(i, j) - L.row(i).head(j).dot(L.row(j).head(j))) / L(j, j);
+        }
+    }
+    return std::nullopt;
+}
+
 }  // namespace
 
 InertiaRealization realizeInertias(const RobotModel& model) {
@@ -174,6 +220,12 @@ InertiaRealization realizeInertias(const RobotModel& model) {
              << " kg·m² about the joint axis is carried by the constant joint-space inertia "
                 "instead (M, b and G unchanged)";
         out.notes.push_back(note.str());
+    }
+    if (const std::optional<int> j = jointWithoutBodyInertia(model, out.link, samples)) {
+        return failure(*j,
+                       "no body inertia moves with this joint (its link and those after it have "
+                       "none about its axis once the excess is taken out), and motor inertia "
+                       "alone cannot be simulated: give the link inertia about its axis");
     }
     return result;
 }

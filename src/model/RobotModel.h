@@ -110,7 +110,8 @@ struct RealizedInertias {
 /// A serial revolute arm. Every quantity is SI and link-side; angles in radians.
 struct RobotModel {
     std::string name;
-    std::string source_file;  // where it was loaded from, for messages
+    std::string source_file;            // where it was loaded from, for messages
+    std::string chain_base, chain_tip;  ///< a URDF model's chain: the links it runs between
     Geometry geometry = Geometry::Dh;
     DhConvention convention = DhConvention::Modified;  ///< of the DH rows (Geometry::Dh)
     std::vector<Joint> joints;

@@ -12,6 +12,7 @@ SerialChainDynamics::SerialChainDynamics(int dof, int bodies)
       origin(dof, Vector3d::Zero()),
       body(bodies),
       prismatic(dof, 0),
+      moment_(dof, Vector3d::Zero()),
       body_inertia_(bodies),
       composite_(dof),
       force_n_(dof),

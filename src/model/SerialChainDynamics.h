@@ -45,11 +45,19 @@ class SerialChainDynamics {
   public:
     SerialChainDynamics(int dof, int bodies);
 
-    /// Geometry of the current configuration (sizes dof, bodies; bodies ordered by joint).
+    /// Geometry of the current configuration (sizes dof, bodies; bodies ordered by joint). The
+    /// axes are read here and set through setJointAxis.
     std::vector<Eigen::Vector3d> axis, origin;
     std::vector<ChainBody> body;
     /// Per joint, constant: it slides along its axis, S_i = (0, z_i), instead of turning about it.
     std::vector<char> prismatic;
+
+    /// Joint i's axis z_i through the point o_i (and the moment o_i × z_i every S_i uses).
+    void setJointAxis(int i, const Eigen::Vector3d& z, const Eigen::Vector3d& o) {
+        axis[i] = z;
+        origin[i] = o;
+        moment_[i] = o.cross(z);
+    }
 
     /// Column i of the geometric Jacobian of a point p_W moved by joint i and every joint before
     /// it: [z_i × (p_W − o_i); z_i] (revolute), [z_i; 0] (prismatic).
@@ -88,18 +96,19 @@ class SerialChainDynamics {
             v = axis[i];
         } else {
             w = axis[i];
-            v = origin[i].cross(axis[i]);
+            v = moment_[i];
         }
     }
     // S_iᵀ (n, f): the generalized force of a spatial force on joint i.
     double project(int i, const Eigen::Vector3d& n, const Eigen::Vector3d& f) const {
-        return prismatic[i] ? axis[i].dot(f) : axis[i].dot(n) + origin[i].cross(axis[i]).dot(f);
+        return prismatic[i] ? axis[i].dot(f) : axis[i].dot(n) + moment_[i].dot(f);
     }
     struct Spatial {  // inertia about W's origin
         Eigen::Matrix3d I_O;
         Eigen::Vector3d h;
         double m;
     };
+    std::vector<Eigen::Vector3d> moment_;  // o_i × z_i
     std::vector<Spatial> body_inertia_;
     std::vector<Spatial> composite_;  // per joint: all bodies outboard of (and on) it
     std::vector<Eigen::Vector3d> force_n_, force_f_;  // per joint: its bodies' spatial force

@@ -246,10 +246,10 @@ std::vector<urdf::LinkConstSharedPtr> chainLinks(const Problems& pr, const urdf:
         if (leaves.size() != 1) {
             std::string names;
             for (const std::string& n : leaves) names += (names.empty() ? "" : ", ") + n;
-            pr.fail("the chain",
-                    "the base '" + base + "' has " + std::to_string(leaves.size()) + " leaves (" +
-                        names +
-                        "): name the tip link (tip: LINK in a model file that names the URDF)");
+            pr.fail("the chain", "the base '" + base + "' has " + std::to_string(leaves.size()) +
+                                     " leaves (" + names +
+                                     "): name the tip link (--tip LINK, or tip: LINK in a model "
+                                     "file that names the URDF)");
         }
         tip = leaves[0];
     }
@@ -304,6 +304,8 @@ RobotModel loadUrdfChain(const std::string& path, const UrdfChain& chain) {
     RobotModel model;
     model.name = u->getName();
     model.source_file = path;
+    model.chain_base = links.front()->name;
+    model.chain_tip = links.back()->name;
     model.geometry = Geometry::JointFrames;
     // Walk the path: fixed joints fold into the next joint's X_PJ (or the tool), movable ones
     // start a link whose mass is its own and its off-chain subtree's.

@@ -185,12 +185,16 @@ GatherFile::GatherFile(const std::string& path) : path_(path) {
     }
 }
 
-std::string sidecarModel(const std::string& gather_path) {
+SidecarModel sidecarModel(const std::string& gather_path) {
     std::ifstream f(gather_path + ".json");
-    if (!f) return "";
+    if (!f) return {};
     const nlohmann::json j = nlohmann::json::parse(f, nullptr, /*allow_exceptions=*/false);
-    if (!j.is_object() || !j.contains("model") || !j["model"].is_string()) return "";
-    return j["model"].get<std::string>();
+    if (!j.is_object() || !j.contains("model") || !j["model"].is_string()) return {};
+    SidecarModel m;
+    m.path = j["model"].get<std::string>();
+    if (j.contains("base") && j["base"].is_string()) m.chain.base = j["base"].get<std::string>();
+    if (j.contains("tip") && j["tip"].is_string()) m.chain.tip = j["tip"].get<std::string>();
+    return m;
 }
 
 }  // namespace osclab

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "model/UrdfModel.h"
+
 namespace osclab {
 
 /// One sample of a run. Base frame W, SI units, angles in rad; n = the model's joints.
@@ -76,8 +78,12 @@ class GatherFile {
     std::vector<GatherRow> rows_;
 };
 
-/// The model file a gather file's sidecar (FILE.json) names as its "model", or empty when there
-/// is no sidecar, it is not JSON or it names none.
-std::string sidecarModel(const std::string& gather_path);
+/// The model a gather file's sidecar (FILE.json) names: its "model" file and, for a URDF model,
+/// the chain's "base" and "tip" links.
+struct SidecarModel {
+    std::string path;  ///< empty when there is no sidecar, it is not JSON or it names none
+    UrdfChain chain;
+};
+SidecarModel sidecarModel(const std::string& gather_path);
 
 }  // namespace osclab

@@ -749,6 +749,10 @@ std::string Shell::sidecar() const {
     nlohmann::ordered_json j;
     j["model"] = model_.source_file;
     j["model_name"] = model_.name;
+    if (!model_.chain_tip.empty()) {
+        j["base"] = model_.chain_base;
+        j["tip"] = model_.chain_tip;
+    }
     j["mode"] = modeName(s.controller().mode());
     j["joint_kp"] = p.joint_gains.kp;
     j["joint_kv"] = p.joint_gains.kv;

@@ -305,12 +305,13 @@ TEST_P(OpSpaceTest, RequiresRealizedState) {
 
 INSTANTIATE_TEST_SUITE_P(Models, OpSpaceTest,
                          ::testing::Values(kitModelPath(), corkeModelPath(), fr3ModelPath(),
-                                           iiwaModelPath()),
+                                           iiwaModelPath(), kitUrdfModelPath()),
                          [](const ::testing::TestParamInfo<std::string>& param_info) {
                              const std::string& p = param_info.param;
                              if (p.find("corke") != std::string::npos) return "Corke";
                              if (p.find("fr3") != std::string::npos) return "Fr3";
                              if (p.find("iiwa") != std::string::npos) return "Iiwa";
+                             if (p.find("_urdf") != std::string::npos) return "KitUrdf";
                              return "Kit";
                          });
 

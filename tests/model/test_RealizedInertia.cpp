@@ -81,6 +81,35 @@ TEST(RealizedInertia, RejectsAxisNotAtConstantAngle) {
     }
 }
 
+// Simbody's forward dynamics solves with the bodies' own inertia (M_add enters as a force): a
+// joint that moves none of it cannot be simulated, whatever its motor inertia. Found by the model
+// fuzzer: the kit's waist alone (all its inertia is the excess about the axis) stepped into
+// Simbody's "Unable to advance time" at t = 0; it is now one line at load.
+TEST(RealizedInertia, RefusesAJointThatMovesNoBodyInertia) {
+    RobotModel m = loadModelFile(kitModelPath());
+    m.joints.resize(1);
+    m.tool = Tool{};
+    m.realized = {};
+    const InertiaRealization r = realizeInertias(m);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.problem->joint, 0);
+    EXPECT_NE(r.problem->reason.find("no body inertia moves with this joint"), std::string::npos)
+        << r.problem->reason;
+    // With a body on the next joint the waist moves that body's inertia: accepted.
+    RobotModel two = loadModelFile(kitModelPath());
+    two.joints.resize(2);
+    two.tool = Tool{};
+    two.realized = {};
+    EXPECT_TRUE(realizeInertias(two).ok());
+    // A last link without mass and only motor inertia (a URDF flange joint): refused too.
+    RobotModel bare = loadModelFile(iiwaModelPath());
+    bare.joints.back().link = MassProperties{};
+    bare.realized = {};
+    const InertiaRealization rb = realizeInertias(bare);
+    ASSERT_FALSE(rb.ok());
+    EXPECT_EQ(rb.problem->joint, 6);
+}
+
 // The loader realizes the inertias once and the plant builds from that result: the bodies the
 // plant has are the loader's, and M_add is the loader's.
 TEST(RealizedInertia, TheLoaderHandsItsRealizationToThePlant) {

@@ -4,6 +4,7 @@
 // exit code 2 for every broken file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -247,6 +248,43 @@ TEST(UrdfModel, AFrankaRunWritesACompleteSevenJointGatherFile) {
     VectorXd goal(7);
     goal << 10, -40, 5, -120, 5, 95, 40;
     EXPECT_LT((got - goal).cwiseAbs().maxCoeff(), 0.1) << r.out;
+}
+
+// --base and --tip choose the chain on the command line, over the model file's: a 5-joint FR3
+// (joints 6 and 7 frozen) through inspect and run; the sidecar records the chain, and view
+// finds the same arm from it without being told.
+TEST(UrdfModel, TheChainChosenOnTheCommandLineRunsAndIsRecorded) {
+    const std::string dir = tempDir("urdf_chain");
+    const CommandResult five =
+        runOsclab("inspect --model " + fr3ModelPath() + " --tip fr3_link5 --q 0 0 0 -1.5 0 --json");
+    ASSERT_EQ(five.code, 0) << five.err;
+    EXPECT_NE(five.err.find("fr3_joint6"), std::string::npos) << "the frozen joint is named";
+    const CommandResult seven =
+        runOsclab("inspect --model " + fr3ModelPath() + " --tip fr3_link5 --q 0 0 0 -1.5 0 0.5 0");
+    EXPECT_EQ(seven.code, 2);
+    EXPECT_NE(seven.err.find("expected 5 numbers"), std::string::npos) << seven.err;
+    const CommandResult base =
+        runOsclab("inspect --model " + fr3ModelPath() + " --base fr3_link2 --q 0 -1.5 0 1.5 0.7");
+    EXPECT_EQ(base.code, 0) << base.err;
+
+    std::ofstream(dir + "/s.osc") << "setq 0 -45 0 -135 0\njhold\nstartgather g.csv 100\n"
+                                     "jgoto 10 -40 5 -120 5\nwait 1\nstopgather\n";
+    const CommandResult r = runOsclab("run " + dir + "/s.osc --model " + fr3ModelPath() +
+                                      " --tip fr3_link5 --out " + dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(GatherFile(dir + "/g.csv").joints(), 5);
+    const SidecarModel side = sidecarModel(dir + "/g.csv");
+    EXPECT_EQ(side.path, fr3ModelPath());
+    EXPECT_EQ(side.chain.base, "base");
+    EXPECT_EQ(side.chain.tip, "fr3_link5");
+    const CommandResult v = runOsclab("view " + dir + "/g.csv --out " + dir + "/v.html");
+    EXPECT_EQ(v.code, 0) << v.err;
+
+    // A DH model has no chain to choose: one line, exit 2.
+    const CommandResult dh = runOsclab("inspect --tip tool --q 0 0 0 0 0 0");
+    EXPECT_EQ(dh.code, 2);
+    EXPECT_EQ(std::count(dh.err.begin(), dh.err.end(), '\n'), 1) << dh.err;
+    EXPECT_NE(dh.err.find("DH table"), std::string::npos) << dh.err;
 }
 
 // Broken URDF files: one line naming the file and the element, exit code 2, from any command.

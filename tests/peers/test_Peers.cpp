@@ -52,6 +52,13 @@ TEST(Peers, KitModelAgreesWithKdlAndMujoco) {
     expectAgreement(loadModelFile(kitModelPath()), "kit");
 }
 
+// Joint frames from URDF: KDL's chain and the generated MJCF from the same JointFrames.
+TEST(Peers, UrdfArmsAgreeWithKdlAndMujocoFromTheirJointFrames) {
+    expectAgreement(loadModelFile(fr3ModelPath()), "fr3");
+    expectAgreement(loadModelFile(iiwaModelPath()), "iiwa");
+    expectAgreement(loadModelFile(kitUrdfModelPath()), "kit_urdf");
+}
+
 TEST(Peers, CorkeModelAgreesWithKdlAndMujoco) {  // standard DH, a massless link 1
     expectAgreement(loadModelFile(corkeModelPath()), "corke");
 }
@@ -127,6 +134,19 @@ TEST(Peers, IiwaAgreesWithMujocosImportOfTheSameUrdf) {
     const double worst = worstAgainstMujocosImport(loadModelFile(iiwaModelPath()),
                                                    dataDirectory() + "/models/iiwa14.urdf");
     ::testing::Test::RecordProperty("iiwa_mujoco_urdf", sci(worst));
+    EXPECT_LT(worst, 1e-8);
+}
+
+// The kit PUMA as export-urdf writes it (data/models/puma560.urdf). MuJoCo refuses links 1 and 3
+// as published (they break the triangle inequality), so their tensors are restored after its
+// compiler balanced them; its joints, frames, masses, centres of mass and the tool it fuses into
+// link 6 are its own import. (The tensors themselves are checked by the round trip to the YAML,
+// tests/model/test_UrdfExport.cpp.)
+TEST(Peers, ExportedKitPumaAgreesWithMujocosImportOfTheSameUrdf) {
+    const RobotModel model = loadModelFile(dataDirectory() + "/models/puma560_urdf.yaml");
+    const double worst = worstAgainstMujocosImport(model, dataDirectory() + "/models/puma560.urdf",
+                                                   /*exact_inertia=*/true);
+    ::testing::Test::RecordProperty("kit_urdf_mujoco_urdf", sci(worst));
     EXPECT_LT(worst, 1e-8);
 }
 

@@ -17,6 +17,8 @@ inline std::string kitModelPath() { return dataDirectory() + "/models/puma560.ya
 inline std::string corkeModelPath() { return dataDirectory() + "/models/puma560_corke.yaml"; }
 inline std::string fr3ModelPath() { return dataDirectory() + "/models/fr3.yaml"; }
 inline std::string iiwaModelPath() { return dataDirectory() + "/models/iiwa14.yaml"; }
+/// The kit PUMA as `osclab export-urdf` writes it: puma560.urdf and its overlay.
+inline std::string kitUrdfModelPath() { return dataDirectory() + "/models/puma560_urdf.yaml"; }
 
 /// The whole of a text file ("" when it cannot be read).
 inline std::string readAll(const std::string& path) {
