@@ -31,6 +31,7 @@ target_link_libraries(osclab_trajectory PUBLIC Eigen3::Eigen PRIVATE osclab_warn
 # osclab_control: the control laws (OperationalLaws is pure) and the lab's controllers.
 add_library(osclab_control
     control/Controllers.cpp
+    control/NullSpace.cpp
     control/OperationalLaws.cpp
 )
 target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVATE osclab_warnings)

@@ -100,6 +100,11 @@ void DampedLambdaPolicy::torque(const ControlInput& in, const Vector6d& F, bool&
     tau += d.G;
 }
 
+NullSpaceForm nullSpaceForm(ControlMode mode, bool fallback) {
+    if (!isDynamic(mode)) return NullSpaceForm::Plain;
+    return fallback ? NullSpaceForm::Scaled : NullSpaceForm::Dynamic;
+}
+
 OperationalVector currentPose(Representation rep, const OpSpaceData& model,
                               const OrientationParams* reference) {
     const OrientationParams theta = toParameters(rep, model.R_WT, reference);
@@ -270,9 +275,18 @@ class OperationalController : public Controller {
         out.fallback = false;
         if (!isDynamic(mode_)) {
             nonDynamicLaw(in.model, F, out.tau);
-            return;
+        } else {
+            policy_->torque(in, F, out.fallback, out.tau);
         }
-        policy_->torque(in, F, out.fallback, out.tau);
+        // A redundant arm: the posture task in the null space of the 6 task coordinates. (With
+        // n = 6 the null space is empty away from singularities: nothing is added.)
+        if (in.q.size() > 6) {
+            if (scratch_.a.size() != in.q.size())
+                scratch_ = NullSpaceScratch(static_cast<int>(in.q.size()));
+            addNullSpaceTorque(params_.null_space, params_.posture,
+                               nullSpaceForm(mode_, out.fallback), in.model, in.q, scratch_,
+                               out.tau);
+        }
     }
 
   protected:
@@ -288,6 +302,9 @@ class OperationalController : public Controller {
     ControlMode mode_;
     ControlParameters params_;
     std::shared_ptr<const OpDynamicsPolicy> policy_;  // shared with the driver, which may swap it
+
+  private:
+    mutable NullSpaceScratch scratch_;  // sized at the first tick: no allocation after it
 };
 
 // Hold and goto: a fixed goal pose; they differ in the law for F.

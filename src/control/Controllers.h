@@ -7,11 +7,14 @@
 //   operational, non-dynamic   Γ = Jᵀ F + G
 //   operational, dynamic       Γ = OpDynamics(F) = Jᵀ(Λ F + μ + p), or the fallback near a
 //                              singularity (OpDynamicsPolicy)
-// with F from the PD and velocity-saturation laws (OperationalLaws.h).
+// with F from the PD and velocity-saturation laws (OperationalLaws.h). On a redundant arm
+// (n > 6) the operational modes add the posture task in the task's null space, Nᵀ Γ₀
+// (NullSpace.h).
 
 #include <memory>
 #include <string>
 
+#include "control/NullSpace.h"
 #include "control/OperationalLaws.h"
 #include "model/OperationalSpace.h"
 #include "model/Singularity.h"
@@ -47,6 +50,8 @@ struct ControlParameters {
     double ddqmax = 2.0;             ///< rad/s², every joint (joint spline)
     double sbound = kDefaultSbound;  ///< singularity threshold
     Representation representation = Representation::Quaternion;
+    NullSpacePolicy null_space = NullSpacePolicy::Dynamic;  ///< redundant arms (n > 6)
+    PostureTask posture;  ///< Γ₀ of the operational modes on a redundant arm
 };
 
 /// One instant, as the servo sees it: time, joint state, the model at that state (fast path, all
@@ -143,6 +148,12 @@ class Controller {
     /// The goal and desired motion at time t.
     virtual DesiredState desired(double t) const = 0;
 };
+
+/// The form of the null-space torque under `mode` (NullSpace.h): Plain for the non-dynamic modes;
+/// for the dynamic ones Dynamic when the policy applied Jᵀ(ΛF + μ + p), Scaled when its fallback
+/// or damping made the command (those compensate b and G in joint space themselves; the lab's
+/// fallback holds all of G).
+NullSpaceForm nullSpaceForm(ControlMode mode, bool fallback);
 
 /// The tip pose x = [p; θ] in `rep`, θ aliased to `reference` (size k) when given.
 OperationalVector currentPose(Representation rep, const OpSpaceData& model,

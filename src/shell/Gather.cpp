@@ -15,11 +15,14 @@ namespace {
 
 // The columns after the joint blocks, in GatherRow's order.
 const char* const kTail[] = {
-    "x",    "y",     "z",    "qw",       "qx",  "qy",  "qz",        "vx",          "vy",
-    "vz",   "wx",    "wy",   "wz",       "ax",  "ay",  "az",        "xd",          "yd",
-    "zd",   "qdw",   "qdx",  "qdy",      "qdz", "vdx", "vdy",       "vdz",         "wdx",
-    "wdy",  "wdz",   "mode", "singular", "ke",  "pe",  "sigma_min", "cond_lambda", "fallback",
-    "work", "fwork", "ebal", "qerr",     "uerr"};
+    "x",    "y",         "z",           "qw",         "qx",   "qy",    "qz",       "vx",
+    "vy",   "vz",        "wx",          "wy",         "wz",   "ax",    "ay",       "az",
+    "xd",   "yd",        "zd",          "qdw",        "qdx",  "qdy",   "qdz",      "vdx",
+    "vdy",  "vdz",       "wdx",         "wdy",        "wdz",  "mode",  "singular", "ke",
+    "pe",   "sigma_min", "cond_lambda", "fallback",   "work", "fwork", "ebal",     "qerr",
+    "uerr", "null_tau",  "posture_err", "self_motion"};
+// Files written before the null-space columns end at "uerr": still read, those three as 0.
+constexpr std::size_t kNullSpaceColumns = 3;
 
 void appendNumber(std::string& line, double v) {
     char buf[32];
@@ -97,6 +100,11 @@ GatherRow parseRow(const std::vector<std::string>& cells, int n, const std::stri
     g.ebal = r.number();
     g.qerr = r.number();
     g.uerr = r.number();
+    if (cells.size() == gatherColumns(n).size()) {
+        g.null_tau = r.number();
+        g.posture_err = r.number();
+        g.self_motion = r.number();
+    }
     return g;
 }
 
@@ -159,7 +167,9 @@ void GatherWriter::write(const GatherRow& g) {
         line += "inf,";
     }
     line += g.fallback ? "1," : "0,";
-    for (const double v : {g.work, g.fwork, g.ebal, g.qerr, g.uerr}) appendNumber(line, v);
+    for (const double v :
+         {g.work, g.fwork, g.ebal, g.qerr, g.uerr, g.null_tau, g.posture_err, g.self_motion})
+        appendNumber(line, v);
     line.back() = '\n';
     out_ << line << std::flush;
 }
@@ -171,7 +181,9 @@ GatherFile::GatherFile(const std::string& path) : path_(path) {
     if (!std::getline(in, line)) throw std::runtime_error(path + ": empty gather file");
     const std::vector<std::string> header = split(line);
     for (std::size_t c = 1; c < header.size() && header[c] != "dq1"; ++c) ++joints_;
-    if (header != gatherColumns(joints_)) {
+    std::vector<std::string> older = gatherColumns(joints_);
+    older.resize(older.size() - kNullSpaceColumns);
+    if (header != gatherColumns(joints_) && header != older) {
         throw std::runtime_error(path + ":1: not a gather file header (docs/shell.md)");
     }
     for (int line_no = 2; std::getline(in, line); ++line_no) {

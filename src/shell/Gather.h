@@ -33,6 +33,9 @@ struct GatherRow {
     double work = 0, fwork = 0;  ///< actuator and friction work since the start, J
     double ebal = 0;  ///< E − E₀ − (W − W₀) − (W_f − W_f0) since the gather began, J
     double qerr = 0, uerr = 0;  ///< largest constraint errors
+    /// A redundant arm's null space under an operational mode (control/NullSpace.h), else 0:
+    /// ‖NᵀΓ₀‖ (N·m), ‖q − q_p‖ (rad) and the self-motion ‖N q̇‖ (rad/s).
+    double null_tau = 0, posture_err = 0, self_motion = 0;
 };
 
 /// The CSV header for an n-joint arm: t, q1..qn, dq1..dqn, tau1..taun, then the tip, desired

@@ -82,10 +82,20 @@ const std::vector<Shell::Command>& Shell::commands() {
          &Shell::cmdJointTrack},
         {"xtrack", "xtrack X Y Z ORIENTATION..", "IK of the goal, then jtrack",
          &Shell::cmdJointTrack},
-        {"kp", "kp VALUE [joint|op]", "position gain (1/s^2) of both or one mode family",
+        {"kp", "kp VALUE [joint|op|posture]",
+         "position gain (1/s^2) of both mode families, one of them, or the posture task",
          &Shell::cmdGain},
-        {"kv", "kv VALUE [joint|op]", "velocity gain (1/s) of both or one mode family",
+        {"kv", "kv VALUE [joint|op|posture]",
+         "velocity gain (1/s) of both mode families, one of them, or the posture task",
          &Shell::cmdGain},
+        {"posture", "posture Q1..Qn|on|off",
+         "a redundant arm's posture task in the null space (deg; on: the configuration when "
+         "each task starts; off: null-space damping only)",
+         &Shell::cmdPosture},
+        {"null", "null dynamic|kinematic|none",
+         "the null-space projector of the posture task: dynamically consistent, kinematic "
+         "(1 - J+ J), or no null-space torque",
+         &Shell::cmdNull},
         {"vmax", "vmax M/S", "linear speed limit", &Shell::cmdVmax},
         {"amax", "amax M/S^2", "linear acceleration limit", &Shell::cmdAmax},
         {"wmax", "wmax DEG/S", "angular speed limit", &Shell::cmdWmax},
@@ -359,14 +369,14 @@ void Shell::cmdHold(const Args& a) {
     expectArgs(a, 0, 0);
     Simulation& s = *sim_;
     s.setController(makeOperationalHold(currentPose(params_.representation, s.model()),
-                                        dynamicVariant(a.name()), params_, s.policy()));
+                                        dynamicVariant(a.name()), taskParameters(), s.policy()));
 }
 
 void Shell::cmdGoto(const Args& a) {
     const TypedPose p = typedPose(a);
     requireReachable(a, p);
     sim_->setController(
-        makeOperationalGoto(p.x, dynamicVariant(a.name()), params_, sim_->policy()));
+        makeOperationalGoto(p.x, dynamicVariant(a.name()), taskParameters(), sim_->policy()));
 }
 
 void Shell::cmdTrack(const Args& a) {
@@ -379,7 +389,8 @@ void Shell::cmdTrack(const Args& a) {
     const OperationalSpline spline(params_.representation,
                                    currentPose(params_.representation, s.model(), &ref), goal,
                                    params_.limits, s.time());
-    s.setController(makeOperationalTrack(spline, dynamicVariant(a.name()), params_, s.policy()));
+    s.setController(
+        makeOperationalTrack(spline, dynamicVariant(a.name()), taskParameters(), s.policy()));
     out_ << a.name() << ": duration " << num(spline.duration()) << " s, set by "
          << bindingLimitName(spline.binding()) << "\n";
     if (spline.peakAngularSpeed() > params_.limits.wmax * (1 + 1e-9)) {
@@ -395,10 +406,14 @@ void Shell::cmdGain(const Args& a) {
     expectArgs(a, 1, 2);
     const double v = ranged(a, 0, "VALUE");
     const std::string family = a.size() == 2 ? a[1] : "both";
-    if (family != "both" && family != "joint" && family != "op") {
-        throw ShellError(a.name() + ": family must be joint or op, got '" + family + "'");
+    if (family != "both" && family != "joint" && family != "op" && family != "posture") {
+        throw ShellError(a.name() + ": family must be joint, op or posture, got '" + family + "'");
     }
     const bool kp = a.name() == "kp";
+    if (family == "posture") {
+        (kp ? params_.posture.gains.kp : params_.posture.gains.kv) = v;
+        return;
+    }
     if (family != "op") (kp ? params_.joint_gains.kp : params_.joint_gains.kv) = v;
     if (family != "joint") (kp ? params_.operational_gains.kp : params_.operational_gains.kv) = v;
 }
@@ -440,6 +455,35 @@ void Shell::cmdPolicy(const Args& a) {
     } else {
         throw ShellError("policy: unknown policy '" + name + "' (lab, none or damped)");
     }
+}
+
+void Shell::cmdPosture(const Args& a) {
+    expectArgs(a, 1, static_cast<std::size_t>(sim_->plant().dof()));
+    if (a.size() == 1 && (a[0] == "on" || a[0] == "off")) {
+        params_.posture.posture = a[0] == "on";
+        params_.posture.q_posture.resize(0);  // on: the configuration when each task starts
+        return;
+    }
+    params_.posture.q_posture = jointGoal(a);
+    params_.posture.posture = true;
+}
+
+void Shell::cmdNull(const Args& a) {
+    expectArgs(a, 1, 1);
+    try {
+        params_.null_space = parseNullSpacePolicy(a[0]);
+    } catch (const std::invalid_argument& e) {
+        throw ShellError("null: " + std::string(e.what()));
+    }
+}
+
+// The parameters an operational task starts with: the posture, unless one was given, is the
+// configuration now. Kept for the gather file's null-space columns.
+const ControlParameters& Shell::taskParameters() {
+    task_params_ = params_;
+    if (task_params_.posture.q_posture.size() == 0)
+        task_params_.posture.q_posture = sim_->plant().q(sim_->state());
+    return task_params_;
 }
 
 void Shell::cmdOrientation(const Args& a) {
@@ -584,6 +628,23 @@ void Shell::cmdXpos(const Args&) {
     out_ << joinNumbers(d.p_WT) << " " << joinNumbers(shown) << "\n";
 }
 
+// The status line of a redundant arm's null space ("" for n <= 6).
+std::string Shell::nullSpaceStatus() const {
+    if (sim_->plant().dof() <= 6) return "";
+    const PostureTask& t = params_.posture;
+    std::string posture = "the configuration at each task's start";
+    if (!t.posture) {
+        posture = "off (damping only)";
+    } else if (t.q_posture.size() > 0) {
+        posture.clear();
+        for (Eigen::Index i = 0; i < t.q_posture.size(); ++i)
+            posture += (i ? " " : "") + num(t.q_posture[i] / kDeg);
+        posture += " deg";
+    }
+    return "null " + nullSpacePolicyName(params_.null_space) + ", posture " + posture + ", kp " +
+           num(t.gains.kp) + " / kv " + num(t.gains.kv) + " (posture)\n";
+}
+
 void Shell::cmdStatus(const Args&) {
     const Simulation& s = *sim_;
     const SingularityReport sr = s.singularity();
@@ -604,7 +665,7 @@ void Shell::cmdStatus(const Args&) {
          << (s.plant().torqueLimitsEnabled(s.state()) ? "on" : "off") << " ("
          << s.torqueLimitTicks() << " ticks clamped), jlimit "
          << (s.plant().jointLimitsEnabled(s.state()) ? "on" : "off") << "\n"
-         << "singular " << (sr.singular() ? "yes" : "no")
+         << nullSpaceStatus() << "singular " << (sr.singular() ? "yes" : "no")
          << (sr.has_named ? " (wrist " + num(sr.wrist) + ", elbow " + num(sr.elbow) + ", head " +
                                 num(sr.head) + ")"
                           : " (scaled sigma_min " + num(sr.sigma_scaled) + ")")
@@ -738,6 +799,18 @@ void Shell::gatherRow() {
     const ConstraintErrors ce = s.plant().constraintErrors(st);
     r.qerr = ce.position;
     r.uerr = ce.velocity;
+    if (n > 6 && isOperational(s.controller().mode())) {
+        // The task's null-space terms at this row's state, with the task's own posture.
+        if (null_scratch_.a.size() != n) null_scratch_ = NullSpaceScratch(n);
+        null_tau_.setZero(n);
+        const NullSpaceTerms t =
+            addNullSpaceTorque(task_params_.null_space, task_params_.posture,
+                               nullSpaceForm(s.controller().mode(), s.usedFallback()), d, r.q,
+                               null_scratch_, null_tau_);
+        r.null_tau = t.torque_norm;
+        r.posture_err = t.posture_error;
+        r.self_motion = t.self_motion;
+    }
     gather_->write(r);
 }
 
@@ -772,6 +845,21 @@ std::string Shell::sidecar() const {
     j["sampled"] = s.options().sampled;
     j["policy"] = s.policy()->name();
     j["constraints"] = s.plant().constraintErrors(s.state()).constraints;
+    if (s.plant().dof() > 6) {  // a redundant arm: the null space of the operational modes
+        j["null_space"] = nullSpacePolicyName(p.null_space);
+        j["posture_kp"] = p.posture.gains.kp;
+        j["posture_kv"] = p.posture.gains.kv;
+        if (!p.posture.posture) {
+            j["posture"] = "off";
+        } else if (p.posture.q_posture.size() == 0) {
+            j["posture"] = "task start";
+        } else {
+            std::vector<double> deg;
+            for (Eigen::Index i = 0; i < p.posture.q_posture.size(); ++i)
+                deg.push_back(p.posture.q_posture[i] / kDeg);
+            j["posture"] = deg;
+        }
+    }
     // Invalid UTF-8 in a name (a model file's bytes) is replaced, not thrown.
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }

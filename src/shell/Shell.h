@@ -137,6 +137,10 @@ class Shell {
     void cmdSbound(const Args& a);
     void cmdSpline(const Args& a);
     void cmdPolicy(const Args& a);
+    void cmdPosture(const Args& a);
+    void cmdNull(const Args& a);
+    const ControlParameters& taskParameters();
+    std::string nullSpaceStatus() const;
     void cmdOrientation(const Args& a);
     void cmdSetq(const Args& a);
     void cmdSetx(const Args& a);
@@ -175,6 +179,9 @@ class Shell {
     std::unique_ptr<Simulation> sim_;
     std::unique_ptr<PumaInverseKinematics> ik_;  // null when the model is not a kit PUMA
     ControlParameters params_;
+    ControlParameters task_params_;  // the current operational task's (its posture)
+    NullSpaceScratch null_scratch_;  // the gather's null-space columns
+    Eigen::VectorXd null_tau_;
     Representation typed_rep_ = Representation::Quaternion;
     std::unique_ptr<GatherWriter> gather_;
     double next_gather_ = 0.0;

@@ -1,0 +1,78 @@
+#include "control/NullSpace.h"
+
+#include <Eigen/Cholesky>
+#include <stdexcept>
+
+namespace osclab {
+
+std::string nullSpacePolicyName(NullSpacePolicy policy) {
+    switch (policy) {
+        case NullSpacePolicy::Dynamic:
+            return "dynamic";
+        case NullSpacePolicy::Kinematic:
+            return "kinematic";
+        case NullSpacePolicy::None:
+            return "none";
+    }
+    return "?";
+}
+
+NullSpacePolicy parseNullSpacePolicy(const std::string& name) {
+    if (name == "dynamic") return NullSpacePolicy::Dynamic;
+    if (name == "kinematic") return NullSpacePolicy::Kinematic;
+    if (name == "none") return NullSpacePolicy::None;
+    throw std::invalid_argument("'" + name +
+                                "' is not a null-space policy (dynamic, kinematic, none)");
+}
+
+void nullSpaceProjectorTranspose(NullSpacePolicy policy, const OpSpaceData& d,
+                                 Eigen::MatrixXd& NT) {
+    const Eigen::Index n = d.J.cols();
+    NT.setIdentity(n, n);
+    switch (policy) {
+        case NullSpacePolicy::Dynamic:
+            NT.noalias() -= d.J.transpose() * d.Jbar.transpose();
+            return;
+        case NullSpacePolicy::Kinematic: {
+            // J⁺ = Jᵀ (J Jᵀ)⁻¹ for a full-rank J: Nᵀ = 1 − Jᵀ (J Jᵀ)⁻¹ J, symmetric.
+            const Matrix6d JJt = d.J * d.J.transpose();
+            const Eigen::LDLT<Matrix6d> ldlt(JJt);
+            NT.noalias() -= d.J.transpose() * ldlt.solve(d.J);
+            return;
+        }
+        case NullSpacePolicy::None:
+            NT.setZero(n, n);
+            return;
+    }
+}
+
+NullSpaceTerms addNullSpaceTorque(NullSpacePolicy policy, const PostureTask& task,
+                                  NullSpaceForm form, const OpSpaceData& d,
+                                  const Eigen::VectorXd& q, NullSpaceScratch& s,
+                                  Eigen::VectorXd& tau) {
+    NullSpaceTerms terms;
+    // The self-motion ‖(1 − J̄J) q̇‖, whatever the policy: the motion the task does not see.
+    s.a.noalias() = d.Jbar * (d.J * d.dq);
+    terms.self_motion = (d.dq - s.a).norm();
+    const bool posture = task.posture && task.q_posture.size() == q.size();
+    if (posture) terms.posture_error = (q - task.q_posture).norm();
+    if (policy == NullSpacePolicy::None) return terms;
+    s.a = -task.gains.kv * d.dq;
+    if (posture) s.a.noalias() -= task.gains.kp * (q - task.q_posture);
+    if (form == NullSpaceForm::Plain) {
+        s.gamma0 = s.a;
+    } else {
+        s.gamma0.noalias() = d.M * s.a;
+        if (form == NullSpaceForm::Dynamic) {
+            s.gamma0 += d.b;
+            s.gamma0 += d.G;
+        }
+    }
+    nullSpaceProjectorTranspose(policy, d, s.NT);
+    s.a.noalias() = s.NT * s.gamma0;
+    terms.torque_norm = s.a.norm();
+    tau += s.a;
+    return terms;
+}
+
+}  // namespace osclab

@@ -1,0 +1,73 @@
+#pragma once
+// The null space of the operational task (Khatib 1987). With the dynamically consistent
+// generalized inverse J̄ = M⁻¹ Jᵀ Λ, the projector N = 1 − J̄ J maps joint velocities onto the
+// self-motions that leave the task still, and torques Nᵀ Γ₀ cause no task acceleration:
+// J M⁻¹ Nᵀ = 0. The kinematic projector 1 − J⁺J (J⁺ the Moore–Penrose pseudo-inverse) is the
+// same only when M is a multiple of 1: its torques disturb the task, which is what the
+// redundancy study measures. Pure Eigen, no Simbody.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "control/OperationalLaws.h"
+#include "model/OperationalSpace.h"
+
+namespace osclab {
+
+/// Which projector carries the secondary torque Γ₀ into the task's null space.
+enum class NullSpacePolicy {
+    Dynamic,    ///< Nᵀ = 1 − Jᵀ J̄ᵀ (dynamically consistent)
+    Kinematic,  ///< Nᵀ = 1 − Jᵀ J⁺ᵀ (not consistent: shown for the difference)
+    None,       ///< no null-space torque at all (the self-motion is left to drift)
+};
+std::string nullSpacePolicyName(NullSpacePolicy policy);  ///< "dynamic", "kinematic", "none"
+/// The policy named `name`; throws std::invalid_argument listing the names otherwise.
+NullSpacePolicy parseNullSpacePolicy(const std::string& name);
+
+/// The secondary task below the operational one: a joint-space PD toward the posture q_p,
+/// Γ₀′ = −kp (q − q_p) − kv q̇, or, without a posture (`posture off`), the damping −kv q̇ alone.
+struct PostureTask;
+
+/// How Γ₀ is formed from Γ₀′, by what the operational part of the command already holds:
+enum class NullSpaceForm {
+    /// the dynamic law Jᵀ(ΛF + μ + p), which compensates only the task's share of b and G:
+    /// Γ₀ = M Γ₀′ + b + G, so that the arm's whole b and G are compensated (jhold's law);
+    Dynamic,
+    /// a law that compensates b and G in joint space itself (the damped policy's damping, the
+    /// lab's fallback): Γ₀ = M Γ₀′;
+    Scaled,
+    /// the non-dynamic modes, Γ = JᵀF + G: Γ₀ = Γ₀′ (the same units as njhold's).
+    Plain,
+};
+
+struct PostureTask {
+    bool posture = true;        ///< false: damping only
+    Gains gains{25.0, 10.0};    ///< 1/s², 1/s (critically damped)
+    Eigen::VectorXd q_posture;  ///< q_p; empty: the configuration when the task starts
+};
+
+/// Nᵀ (n×n) for `policy` at the model quantities of `d` (J, J̄ = M⁻¹JᵀΛ); zero for None.
+void nullSpaceProjectorTranspose(NullSpacePolicy policy, const OpSpaceData& d, Eigen::MatrixXd& NT);
+
+/// What the null-space part of a command did, for the gather file.
+struct NullSpaceTerms {
+    double torque_norm = 0.0;    ///< ‖Nᵀ Γ₀‖, N·m
+    double posture_error = 0.0;  ///< ‖q − q_p‖, rad (0 without a posture)
+    double self_motion = 0.0;    ///< ‖N q̇‖ with the dynamically consistent N, rad/s
+};
+
+/// Work space of addNullSpaceTorque, sized once for n joints (no allocation per tick).
+struct NullSpaceScratch {
+    explicit NullSpaceScratch(int n = 0) : NT(n, n), a(n), gamma0(n) {}
+    Eigen::MatrixXd NT;
+    Eigen::VectorXd a, gamma0;
+};
+
+/// Adds Nᵀ Γ₀ to tau (size n) for the posture task at q, q̇ = d.dq, Γ₀ of the given form (the
+/// posture used only when q_posture has n entries). Returns the terms.
+NullSpaceTerms addNullSpaceTorque(NullSpacePolicy policy, const PostureTask& task,
+                                  NullSpaceForm form, const OpSpaceData& d,
+                                  const Eigen::VectorXd& q, NullSpaceScratch& s,
+                                  Eigen::VectorXd& tau);
+
+}  // namespace osclab
