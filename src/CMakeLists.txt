@@ -1,5 +1,6 @@
 # osclab_model: robot description, model files, Simbody plant, operational-space model.
 add_library(osclab_model
+    model/InverseKinematics.cpp
     model/Kinematics.cpp
     model/ModelFile.cpp
     model/OperationalSpace.cpp

@@ -12,6 +12,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "model/InverseKinematics.h"
 #include "model/Kinematics.h"
 #include "shell/ValueRanges.h"
 
@@ -308,7 +309,14 @@ TypedPose Shell::typedPose(const Args& a) {
 }
 
 VectorXd Shell::inverseKinematics(const Args& a, const TypedPose& pose) const {
-    if (!ik_) throw ShellError(a.name() + ": this model has no closed-form inverse kinematics");
+    if (!ik_) {
+        // No closed form (Corke's PUMA, the 7-joint arms): damped least squares from the current
+        // configuration, near the posture when one is set.
+        const IkResult r = solveInverseKinematics(
+            model_, pose.p, pose.R, sim_->plant().q(sim_->state()), params_.posture.q_posture);
+        if (!r.ok) throw ShellError(a.name() + ": " + r.reason);
+        return r.q;
+    }
     try {
         return ik_->solveNear(pose.p, pose.R, sim_->plant().q(sim_->state()));
     } catch (const IkError& e) {
