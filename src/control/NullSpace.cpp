@@ -36,8 +36,11 @@ void nullSpaceProjectorTranspose(NullSpacePolicy policy, const OpSpaceData& d,
         case NullSpacePolicy::Kinematic: {
             // J⁺ = Jᵀ (J Jᵀ)⁻¹ for a full-rank J: Nᵀ = 1 − Jᵀ (J Jᵀ)⁻¹ J, symmetric.
             const Matrix6d JJt = d.J * d.J.transpose();
-            const Eigen::LDLT<Matrix6d> ldlt(JJt);
-            NT.noalias() -= d.J.transpose() * ldlt.solve(d.J);
+            const Matrix6d W = Eigen::LDLT<Matrix6d>(JJt).solve(Matrix6d::Identity());
+            for (Eigen::Index c = 0; c < n; ++c) {  // column by column: no n-sized temporary
+                const Vector6d w = W * d.J.col(c);
+                NT.col(c).noalias() -= d.J.transpose() * w;
+            }
             return;
         }
         case NullSpacePolicy::None:

@@ -120,6 +120,38 @@ TEST(Allocations, ControlLawAllocatesNothingPerTick) {
     }
 }
 
+// A redundant arm: the operational modes add the posture task in the null space under every
+// projector; nothing is allocated per tick after the first.
+TEST(Allocations, NullSpaceTorqueAllocatesNothingPerTick) {
+    const Plant plant(loadModelFile(fr3ModelPath()));
+    OpSpaceData d(plant);
+    Eigen::VectorXd q(7), tau(7);
+    q << 0.1, -0.6, 0.1, -2.2, 0.1, 1.6, 0.7;
+    const SimTK::State s = realizedState(plant, q, Eigen::VectorXd::Constant(7, 0.3));
+    computeOperationalSpace(plant, s, d);
+    ControlParameters params;
+    params.posture.q_posture = q + Eigen::VectorXd::Constant(7, 0.1);
+    const OperationalVector goal = currentPose(params.representation, d);
+    const auto policy = std::make_shared<LabFallbackPolicy>();
+    std::vector<std::unique_ptr<Controller>> controllers;
+    for (const NullSpacePolicy ns :
+         {NullSpacePolicy::Dynamic, NullSpacePolicy::Kinematic, NullSpacePolicy::None}) {
+        params.null_space = ns;
+        for (const bool dynamic : {false, true})
+            controllers.push_back(makeOperationalHold(goal, dynamic, params, policy));
+    }
+    const SingularityReport sr = computeSingularities(d, params.sbound);
+    const ControlInput in{0.5, d, q, sr};
+    Command out{tau, false};
+    for (const auto& c : controllers) {
+        c->command(in, out);  // warm-up: sizes the null-space scratch
+        const long before = g_allocations.load();
+        for (int k = 0; k < 100; ++k) c->command(in, out);
+        EXPECT_EQ(g_allocations.load() - before, 0) << modeName(c->mode()) << ", 100 calls";
+        EXPECT_TRUE(out.tau.allFinite());
+    }
+}
+
 // Simbody's own calls allocate: every realization to Acceleration (inside its tree forward
 // dynamics), and every step of its Runge-Kutta integrators. What one realization costs:
 long allocationsPerRealization(const Plant& plant, SimTK::Stage stage) {
