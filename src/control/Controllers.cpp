@@ -1,5 +1,7 @@
 #include "control/Controllers.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <stdexcept>
 
@@ -98,6 +100,37 @@ void DampedLambdaPolicy::torque(const ControlInput& in, const Vector6d& F, bool&
     tau.noalias() = d.J.transpose() * f;
     tau += d.b;
     tau += d.G;
+}
+
+std::string taskSpaceName(TaskSpace task) { return task == TaskSpace::Pose ? "pose" : "position"; }
+
+TaskSpace parseTaskSpace(const std::string& name) {
+    if (name == "pose") return TaskSpace::Pose;
+    if (name == "position") return TaskSpace::Position;
+    throw std::invalid_argument("'" + name + "' is not a task (pose or position)");
+}
+
+void computePositionTaskModel(const OpSpaceData& d, PositionTaskModel& t) {
+    const auto Jp = d.J.topRows<3>();
+    t.llt.compute(d.M);
+    t.X = Jp.transpose();
+    t.llt.solveInPlace(t.X);
+    const Eigen::Matrix3d Lambda_inv = Jp * t.X;
+    const Eigen::LLT<Eigen::Matrix3d> inv(Lambda_inv);
+    if (inv.info() == Eigen::Success) {
+        t.Lambda = inv.solve(Eigen::Matrix3d::Identity());
+    } else {  // a singular position Jacobian: the pseudo-inverse over what is left
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Lambda_inv);
+        const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+        Eigen::Vector3d w = Eigen::Vector3d::Zero();
+        for (int i = 0; i < 3; ++i)
+            if (eig.eigenvalues()[i] > floor) w[i] = 1.0 / eig.eigenvalues()[i];
+        t.Lambda = eig.eigenvectors() * w.asDiagonal() * eig.eigenvectors().transpose();
+    }
+    t.Jbar.noalias() = t.X * t.Lambda;
+    t.mu.noalias() = t.Jbar.transpose() * d.b;
+    t.mu.noalias() -= t.Lambda * d.Jdot_qdot.head<3>();
+    t.p.noalias() = t.Jbar.transpose() * d.G;
 }
 
 NullSpaceForm nullSpaceForm(ControlMode mode, bool fallback) {
@@ -273,6 +306,11 @@ class OperationalController : public Controller {
     void command(const ControlInput& in, Command& out) const override {
         const Vector6d F = force(in);
         out.fallback = false;
+        const int n = static_cast<int>(in.q.size());
+        if (params_.task == TaskSpace::Position) {
+            positionCommand(in, F.head<3>(), out);
+            return;
+        }
         if (!isDynamic(mode_)) {
             nonDynamicLaw(in.model, F, out.tau);
         } else {
@@ -280,13 +318,33 @@ class OperationalController : public Controller {
         }
         // A redundant arm: the posture task in the null space of the 6 task coordinates. (With
         // n = 6 the null space is empty away from singularities: nothing is added.)
-        if (in.q.size() > 6) {
-            if (scratch_.a.size() != in.q.size())
-                scratch_ = NullSpaceScratch(static_cast<int>(in.q.size()));
+        if (n > 6) {
+            if (scratch_.a.size() != n) scratch_ = NullSpaceScratch(n);
             addNullSpaceTorque(params_.null_space, params_.posture,
-                               nullSpaceForm(mode_, out.fallback), in.model, in.q, scratch_,
-                               out.tau);
+                               nullSpaceForm(mode_, out.fallback), in.model.J, in.model.Jbar,
+                               in.model, in.q, scratch_, out.tau);
         }
+    }
+
+  private:
+    // The position task: Γ = J_pᵀ(Λ_p F_p + μ_p + p_p) (dynamic) or J_pᵀ F_p + G, and the posture
+    // task in its (n − 3)-dimensional null space. The OpDynamics policy is for pose tasks.
+    void positionCommand(const ControlInput& in, const Eigen::Vector3d& Fp, Command& out) const {
+        const OpSpaceData& d = in.model;
+        const int n = static_cast<int>(in.q.size());
+        if (position_.X.rows() != n) position_ = PositionTaskModel(n);
+        if (scratch_.a.size() != n) scratch_ = NullSpaceScratch(n);
+        computePositionTaskModel(d, position_);
+        const auto Jp = d.J.topRows<3>();
+        if (isDynamic(mode_)) {
+            const Eigen::Vector3d f = position_.Lambda * Fp + position_.mu + position_.p;
+            out.tau.noalias() = Jp.transpose() * f;
+        } else {
+            out.tau.noalias() = Jp.transpose() * Fp;
+            out.tau += d.G;
+        }
+        addNullSpaceTorque(params_.null_space, params_.posture, nullSpaceForm(mode_, false), Jp,
+                           position_.Jbar, d, in.q, scratch_, out.tau);
     }
 
   protected:
@@ -303,8 +361,8 @@ class OperationalController : public Controller {
     ControlParameters params_;
     std::shared_ptr<const OpDynamicsPolicy> policy_;  // shared with the driver, which may swap it
 
-  private:
     mutable NullSpaceScratch scratch_;  // sized at the first tick: no allocation after it
+    mutable PositionTaskModel position_;
 };
 
 // Hold and goto: a fixed goal pose; they differ in the law for F.

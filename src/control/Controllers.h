@@ -41,6 +41,26 @@ std::string modeName(ControlMode mode);  ///< the shell's command name: "float",
 bool isDynamic(ControlMode mode);
 bool isOperational(ControlMode mode);
 
+/// Which of the tip's coordinates the operational modes control: all six, or its position alone
+/// (the orientation then left to the null space, where the posture task holds it).
+enum class TaskSpace { Pose, Position };
+std::string taskSpaceName(TaskSpace task);  ///< "pose", "position"
+/// The task named `name`; throws std::invalid_argument otherwise.
+TaskSpace parseTaskSpace(const std::string& name);
+
+/// The position task's model at one state: J_p (the 3 linear rows of J), Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹
+/// (its pseudo-inverse at a singular J_p), J̄_p = M⁻¹ J_pᵀ Λ_p, and the torques of the law
+/// Γ = J_pᵀ(Λ_p F_p + μ_p + p_p), μ_p = J̄_pᵀ b − Λ_p J̇_p q̇, p_p = J̄_pᵀ G. Scratch sized for n.
+struct PositionTaskModel {
+    explicit PositionTaskModel(int n = 0) : llt(n), X(n, 3), Jbar(n, 3) {}
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    Eigen::MatrixXd X;  ///< M⁻¹ J_pᵀ
+    Eigen::Matrix3d Lambda = Eigen::Matrix3d::Zero();
+    Eigen::MatrixXd Jbar;
+    Eigen::Vector3d mu = Eigen::Vector3d::Zero(), p = Eigen::Vector3d::Zero();
+};
+void computePositionTaskModel(const OpSpaceData& d, PositionTaskModel& out);
+
 /// Gains, limits and the representation in force (the shell's parameters).
 struct ControlParameters {
     Gains joint_gains;               ///< kp, kv of the joint-space modes
@@ -50,8 +70,9 @@ struct ControlParameters {
     double ddqmax = 2.0;             ///< rad/s², every joint (joint spline)
     double sbound = kDefaultSbound;  ///< singularity threshold
     Representation representation = Representation::Quaternion;
-    NullSpacePolicy null_space = NullSpacePolicy::Dynamic;  ///< redundant arms (n > 6)
-    PostureTask posture;  ///< Γ₀ of the operational modes on a redundant arm
+    NullSpacePolicy null_space = NullSpacePolicy::Dynamic;  ///< redundant tasks (n > m)
+    PostureTask posture;  ///< Γ₀ of the operational modes when the task leaves a null space
+    TaskSpace task = TaskSpace::Pose;  ///< m = 6 (pose) or 3 (position)
 };
 
 /// One instant, as the servo sees it: time, joint state, the model at that state (fast path, all

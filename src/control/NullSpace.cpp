@@ -5,6 +5,12 @@
 
 namespace osclab {
 
+namespace {
+// A task has at most 6 rows: fixed-capacity storage, no allocation.
+using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+}  // namespace
+
 std::string nullSpacePolicyName(NullSpacePolicy policy) {
     switch (policy) {
         case NullSpacePolicy::Dynamic:
@@ -25,21 +31,22 @@ NullSpacePolicy parseNullSpacePolicy(const std::string& name) {
                                 "' is not a null-space policy (dynamic, kinematic, none)");
 }
 
-void nullSpaceProjectorTranspose(NullSpacePolicy policy, const OpSpaceData& d,
+void nullSpaceProjectorTranspose(NullSpacePolicy policy, const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& Jbar,
                                  Eigen::MatrixXd& NT) {
-    const Eigen::Index n = d.J.cols();
+    const Eigen::Index n = J.cols();
     NT.setIdentity(n, n);
     switch (policy) {
         case NullSpacePolicy::Dynamic:
-            NT.noalias() -= d.J.transpose() * d.Jbar.transpose();
+            NT.noalias() -= J.transpose() * Jbar.transpose();
             return;
         case NullSpacePolicy::Kinematic: {
             // J⁺ = Jᵀ (J Jᵀ)⁻¹ for a full-rank J: Nᵀ = 1 − Jᵀ (J Jᵀ)⁻¹ J, symmetric.
-            const Matrix6d JJt = d.J * d.J.transpose();
-            const Matrix6d W = Eigen::LDLT<Matrix6d>(JJt).solve(Matrix6d::Identity());
+            const Small JJt = J * J.transpose();
+            const Small W = Eigen::LDLT<Small>(JJt).solve(Small::Identity(J.rows(), J.rows()));
             for (Eigen::Index c = 0; c < n; ++c) {  // column by column: no n-sized temporary
-                const Vector6d w = W * d.J.col(c);
-                NT.col(c).noalias() -= d.J.transpose() * w;
+                const SmallVector w = W * J.col(c);
+                NT.col(c).noalias() -= J.transpose() * w;
             }
             return;
         }
@@ -49,13 +56,20 @@ void nullSpaceProjectorTranspose(NullSpacePolicy policy, const OpSpaceData& d,
     }
 }
 
+void nullSpaceProjectorTranspose(NullSpacePolicy policy, const OpSpaceData& d,
+                                 Eigen::MatrixXd& NT) {
+    nullSpaceProjectorTranspose(policy, d.J, d.Jbar, NT);
+}
+
 NullSpaceTerms addNullSpaceTorque(NullSpacePolicy policy, const PostureTask& task,
-                                  NullSpaceForm form, const OpSpaceData& d,
-                                  const Eigen::VectorXd& q, NullSpaceScratch& s,
-                                  Eigen::VectorXd& tau) {
+                                  NullSpaceForm form, const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& Jbar,
+                                  const OpSpaceData& d, const Eigen::VectorXd& q,
+                                  NullSpaceScratch& s, Eigen::VectorXd& tau) {
     NullSpaceTerms terms;
     // The self-motion ‖(1 − J̄J) q̇‖, whatever the policy: the motion the task does not see.
-    s.a.noalias() = d.Jbar * (d.J * d.dq);
+    const SmallVector task_velocity = J * d.dq;
+    s.a.noalias() = Jbar * task_velocity;
     terms.self_motion = (d.dq - s.a).norm();
     const bool posture = task.posture && task.q_posture.size() == q.size();
     if (posture) terms.posture_error = (q - task.q_posture).norm();
@@ -71,7 +85,7 @@ NullSpaceTerms addNullSpaceTorque(NullSpacePolicy policy, const PostureTask& tas
             s.gamma0 += d.G;
         }
     }
-    nullSpaceProjectorTranspose(policy, d, s.NT);
+    nullSpaceProjectorTranspose(policy, J, Jbar, s.NT);
     s.a.noalias() = s.NT * s.gamma0;
     terms.torque_norm = s.a.norm();
     tau += s.a;

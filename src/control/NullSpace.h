@@ -24,10 +24,6 @@ std::string nullSpacePolicyName(NullSpacePolicy policy);  ///< "dynamic", "kinem
 /// The policy named `name`; throws std::invalid_argument listing the names otherwise.
 NullSpacePolicy parseNullSpacePolicy(const std::string& name);
 
-/// The secondary task below the operational one: a joint-space PD toward the posture q_p,
-/// Γ₀′ = −kp (q − q_p) − kv q̇, or, without a posture (`posture off`), the damping −kv q̇ alone.
-struct PostureTask;
-
 /// How Γ₀ is formed from Γ₀′, by what the operational part of the command already holds:
 enum class NullSpaceForm {
     /// the dynamic law Jᵀ(ΛF + μ + p), which compensates only the task's share of b and G:
@@ -40,13 +36,20 @@ enum class NullSpaceForm {
     Plain,
 };
 
+/// The secondary task below the operational one: a joint-space PD toward the posture q_p,
+/// Γ₀′ = −kp (q − q_p) − kv q̇, or, without a posture (`posture off`), the damping −kv q̇ alone.
 struct PostureTask {
     bool posture = true;        ///< false: damping only
     Gains gains{25.0, 10.0};    ///< 1/s², 1/s (critically damped)
     Eigen::VectorXd q_posture;  ///< q_p; empty: the configuration when the task starts
 };
 
-/// Nᵀ (n×n) for `policy` at the model quantities of `d` (J, J̄ = M⁻¹JᵀΛ); zero for None.
+/// Nᵀ (n×n) for `policy` of a task with Jacobian J (m×n, m ≤ 6) and J̄ = M⁻¹JᵀΛ (n×m); zero
+/// for None.
+void nullSpaceProjectorTranspose(NullSpacePolicy policy, const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& Jbar,
+                                 Eigen::MatrixXd& NT);
+/// The same for the full pose task at `d` (d.J, d.Jbar).
 void nullSpaceProjectorTranspose(NullSpacePolicy policy, const OpSpaceData& d, Eigen::MatrixXd& NT);
 
 /// What the null-space part of a command did, for the gather file.
@@ -63,11 +66,13 @@ struct NullSpaceScratch {
     Eigen::VectorXd a, gamma0;
 };
 
-/// Adds Nᵀ Γ₀ to tau (size n) for the posture task at q, q̇ = d.dq, Γ₀ of the given form (the
-/// posture used only when q_posture has n entries). Returns the terms.
+/// Adds Nᵀ Γ₀ to tau (size n) for the posture task at q, q̇ = d.dq (M, b, G from d), in the null
+/// space of the task (J, J̄), Γ₀ of the given form (the posture used only when q_posture has n
+/// entries). Returns the terms.
 NullSpaceTerms addNullSpaceTorque(NullSpacePolicy policy, const PostureTask& task,
-                                  NullSpaceForm form, const OpSpaceData& d,
-                                  const Eigen::VectorXd& q, NullSpaceScratch& s,
-                                  Eigen::VectorXd& tau);
+                                  NullSpaceForm form, const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& Jbar,
+                                  const OpSpaceData& d, const Eigen::VectorXd& q,
+                                  NullSpaceScratch& s, Eigen::VectorXd& tau);
 
 }  // namespace osclab

@@ -93,6 +93,10 @@ const std::vector<Shell::Command>& Shell::commands() {
          "a redundant arm's posture task in the null space (deg; on: the configuration when "
          "each task starts; off: null-space damping only)",
          &Shell::cmdPosture},
+        {"task", "task pose|position",
+         "what the operational modes control: the tip's pose (6 coordinates) or its position alone "
+         "(3; the orientation left to the posture task in the null space)",
+         &Shell::cmdTask},
         {"null", "null dynamic|kinematic|none",
          "the null-space projector of the posture task: dynamically consistent, kinematic "
          "(1 - J+ J), or no null-space torque",
@@ -476,6 +480,15 @@ void Shell::cmdPosture(const Args& a) {
     params_.posture.posture = true;
 }
 
+void Shell::cmdTask(const Args& a) {
+    expectArgs(a, 1, 1);
+    try {
+        params_.task = parseTaskSpace(a[0]);
+    } catch (const std::invalid_argument& e) {
+        throw ShellError("task: " + std::string(e.what()));
+    }
+}
+
 void Shell::cmdNull(const Args& a) {
     expectArgs(a, 1, 1);
     try {
@@ -638,7 +651,7 @@ void Shell::cmdXpos(const Args&) {
 
 // The status line of a redundant arm's null space ("" for n <= 6).
 std::string Shell::nullSpaceStatus() const {
-    if (sim_->plant().dof() <= 6) return "";
+    if (sim_->plant().dof() <= (params_.task == TaskSpace::Position ? 3 : 6)) return "";
     const PostureTask& t = params_.posture;
     std::string posture = "the configuration at each task's start";
     if (!t.posture) {
@@ -649,7 +662,8 @@ std::string Shell::nullSpaceStatus() const {
             posture += (i ? " " : "") + num(t.q_posture[i] / kDeg);
         posture += " deg";
     }
-    return "null " + nullSpacePolicyName(params_.null_space) + ", posture " + posture + ", kp " +
+    return "task " + taskSpaceName(params_.task) + ", null " +
+           nullSpacePolicyName(params_.null_space) + ", posture " + posture + ", kp " +
            num(t.gains.kp) + " / kv " + num(t.gains.kv) + " (posture)\n";
 }
 
@@ -807,14 +821,23 @@ void Shell::gatherRow() {
     const ConstraintErrors ce = s.plant().constraintErrors(st);
     r.qerr = ce.position;
     r.uerr = ce.velocity;
-    if (n > 6 && isOperational(s.controller().mode())) {
+    const bool position = task_params_.task == TaskSpace::Position;
+    if (n > (position ? 3 : 6) && isOperational(s.controller().mode())) {
         // The task's null-space terms at this row's state, with the task's own posture.
         if (null_scratch_.a.size() != n) null_scratch_ = NullSpaceScratch(n);
         null_tau_.setZero(n);
-        const NullSpaceTerms t =
-            addNullSpaceTorque(task_params_.null_space, task_params_.posture,
-                               nullSpaceForm(s.controller().mode(), s.usedFallback()), d, r.q,
-                               null_scratch_, null_tau_);
+        const NullSpaceForm form = nullSpaceForm(s.controller().mode(), s.usedFallback());
+        NullSpaceTerms t;
+        if (position) {
+            if (position_model_.X.rows() != n) position_model_ = PositionTaskModel(n);
+            computePositionTaskModel(d, position_model_);
+            t = addNullSpaceTorque(task_params_.null_space, task_params_.posture,
+                                   nullSpaceForm(s.controller().mode(), false), d.J.topRows<3>(),
+                                   position_model_.Jbar, d, r.q, null_scratch_, null_tau_);
+        } else {
+            t = addNullSpaceTorque(task_params_.null_space, task_params_.posture, form, d.J, d.Jbar,
+                                   d, r.q, null_scratch_, null_tau_);
+        }
         r.null_tau = t.torque_norm;
         r.posture_err = t.posture_error;
         r.self_motion = t.self_motion;
@@ -853,7 +876,8 @@ std::string Shell::sidecar() const {
     j["sampled"] = s.options().sampled;
     j["policy"] = s.policy()->name();
     j["constraints"] = s.plant().constraintErrors(s.state()).constraints;
-    if (s.plant().dof() > 6) {  // a redundant arm: the null space of the operational modes
+    if (s.plant().dof() > (p.task == TaskSpace::Position ? 3 : 6)) {  // a null space
+        j["task"] = taskSpaceName(p.task);
         j["null_space"] = nullSpacePolicyName(p.null_space);
         j["posture_kp"] = p.posture.gains.kp;
         j["posture_kv"] = p.posture.gains.kv;

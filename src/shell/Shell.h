@@ -139,6 +139,7 @@ class Shell {
     void cmdPolicy(const Args& a);
     void cmdPosture(const Args& a);
     void cmdNull(const Args& a);
+    void cmdTask(const Args& a);
     const ControlParameters& taskParameters();
     std::string nullSpaceStatus() const;
     void cmdOrientation(const Args& a);
@@ -182,6 +183,7 @@ class Shell {
     ControlParameters task_params_;  // the current operational task's (its posture)
     NullSpaceScratch null_scratch_;  // the gather's null-space columns
     Eigen::VectorXd null_tau_;
+    PositionTaskModel position_model_;
     Representation typed_rep_ = Representation::Quaternion;
     std::unique_ptr<GatherWriter> gather_;
     double next_gather_ = 0.0;

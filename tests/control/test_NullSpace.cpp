@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "control/Controllers.h"
 #include "control/NullSpace.h"
 #include "shell/Gather.h"
 #include "support/Fixtures.h"
@@ -184,6 +185,50 @@ TEST(NullSpace, WithoutNullSpaceControlTheElbowFallsAndThePostureHoldsIt) {
     EXPECT_NE(st.out.find("null dynamic, posture 10 -40 0 -120 0 90 40 deg, kp 36 / kv 10"),
               std::string::npos)
         << st.out;
+}
+
+// The position task (3 rows) leaves the PUMA a 3-dimensional null space: J_p M⁻¹ N_pᵀ = 0 with
+// J̄_p = M⁻¹J_pᵀΛ_p, and the posture torque in it leaves the tip's path of a track alone.
+TEST(NullSpace, APositionTaskOnThePumaHasAConsistentNullSpace) {
+    const Plant plant(loadModelFile(kitModelPath()));
+    OpSpaceData d(plant);
+    PositionTaskModel pt(6);
+    std::mt19937 rng(4);
+    double worst = 0;
+    for (int k = 0; k < 16; ++k) {
+        computeOperationalSpace(plant, randomRegularQ(rng), randomVector(rng, 6, -1, 1), d);
+        computePositionTaskModel(d, pt);
+        MatrixXd NT;
+        nullSpaceProjectorTranspose(NullSpacePolicy::Dynamic, d.J.topRows<3>(), pt.Jbar, NT);
+        const MatrixXd Minv = d.M.inverse();
+        worst = std::max(worst, relMax(d.J.topRows<3>() * Minv * NT, Minv.cwiseAbs().maxCoeff()));
+        EXPECT_NEAR(NT.trace(), 3.0, 1e-9);
+    }
+    EXPECT_LT(worst, 1e-10);
+
+    const std::string dir = tempDir("nullspace_position");
+    auto run = [&](const std::string& policy) {
+        std::ofstream(dir + "/" + policy + ".osc")
+            << "integrator rkm 1e-10\nservo continuous\ntorqlim off\nsetq 10 -30 150 0 60 0\n"
+               "task position\nposture 0 -40 160 20 40 30\nkp 100 posture\nkv 20 posture\nnull "
+            << policy << "\nhold\nstartgather " << policy
+            << ".csv 200\ntrack 0.45 0.1 0.3 1 0 0 0\nwait 1.5\nstopgather\n";
+        const CommandResult r = runOsclab("run " + dir + "/" + policy + ".osc --out " + dir);
+        EXPECT_EQ(r.code, 0) << r.err;
+        return GatherFile(dir + "/" + policy + ".csv");
+    };
+    const GatherFile none = run("none"), dynamic = run("dynamic"), kinematic = run("kinematic");
+    double d_dyn = 0, d_kin = 0, joints = 0;
+    for (std::size_t k = 0; k < none.size(); ++k) {
+        d_dyn = std::max(d_dyn, (dynamic[k].p - none[k].p).cwiseAbs().maxCoeff());
+        d_kin = std::max(d_kin, (kinematic[k].p - none[k].p).cwiseAbs().maxCoeff());
+        joints = std::max(joints, (dynamic[k].q - none[k].q).cwiseAbs().maxCoeff());
+    }
+    ::testing::Test::RecordProperty("puma_position_dynamic_vs_none", sci(d_dyn));
+    ::testing::Test::RecordProperty("puma_position_kinematic_vs_none", sci(d_kin));
+    EXPECT_LT(d_dyn, 1e-8);
+    EXPECT_GT(d_kin, 1e-4);
+    EXPECT_GT(joints, 0.05) << "the posture moved the wrist in the null space (rad)";
 }
 
 }  // namespace

@@ -152,6 +152,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"null dynamik",
                 "null: 'dynamik' is not a null-space policy (dynamic, kinematic, none)"},
         BadLine{"posture 10 20", "posture: expected 6 joint angles (deg), got 2"},
+        BadLine{"task orientation", "task: 'orientation' is not a task (pose or position)"},
         BadLine{"posture", "posture: usage: posture Q1..Qn|on|off"},
         BadLine{"kv 0 posture", "kv: 0 is outside the allowed range (0, 10000]"},
         BadLine{"vmax 0", "vmax: 0 is outside the allowed range [0.0001, 10] m/s"},

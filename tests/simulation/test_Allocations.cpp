@@ -121,7 +121,7 @@ TEST(Allocations, ControlLawAllocatesNothingPerTick) {
 }
 
 // A redundant arm: the operational modes add the posture task in the null space under every
-// projector; nothing is allocated per tick after the first.
+// projector, for pose and position tasks; nothing is allocated per tick after the first.
 TEST(Allocations, NullSpaceTorqueAllocatesNothingPerTick) {
     const Plant plant(loadModelFile(fr3ModelPath()));
     OpSpaceData d(plant);
@@ -137,8 +137,11 @@ TEST(Allocations, NullSpaceTorqueAllocatesNothingPerTick) {
     for (const NullSpacePolicy ns :
          {NullSpacePolicy::Dynamic, NullSpacePolicy::Kinematic, NullSpacePolicy::None}) {
         params.null_space = ns;
-        for (const bool dynamic : {false, true})
-            controllers.push_back(makeOperationalHold(goal, dynamic, params, policy));
+        for (const TaskSpace task : {TaskSpace::Pose, TaskSpace::Position}) {
+            params.task = task;
+            for (const bool dynamic : {false, true})
+                controllers.push_back(makeOperationalHold(goal, dynamic, params, policy));
+        }
     }
     const SingularityReport sr = computeSingularities(d, params.sbound);
     const ControlInput in{0.5, d, q, sr};
