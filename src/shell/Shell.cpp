@@ -53,7 +53,8 @@ struct Shell::Command {
     void (Shell::*run)(const Args&);
 };
 
-// Every command: name, arguments, one line of help, handler. `help` lists them by name.
+// Every command: name, arguments, one line of help, handler. `help` lists them by name. Over 100
+// lines because it is one table, read top to bottom as `help` prints it: split, it would be two.
 const std::vector<Shell::Command>& Shell::commands() {
     static const std::vector<Command> t = {
         {"float", "float", "no control torque (the arm falls)", &Shell::cmdFloat},
