@@ -53,8 +53,7 @@ struct Shell::Command {
     void (Shell::*run)(const Args&);
 };
 
-// Every command: name, arguments, one line of help, handler. `help` lists them by name. Over 100
-// lines because it is one table, read top to bottom as `help` prints it: split, it would be two.
+// Every command: name, arguments, one line of help, handler. `help` lists them by name.
 const std::vector<Shell::Command>& Shell::commands() {
     static const std::vector<Command> t = {
         {"float", "float", "no control torque (the arm falls)", &Shell::cmdFloat},
@@ -91,12 +90,10 @@ const std::vector<Shell::Command>& Shell::commands() {
          "velocity gain (1/s) of both mode families, one of them, or the posture task",
          &Shell::cmdGain},
         {"posture", "posture Q1..Qn|on|off",
-         "a redundant arm's posture task in the null space (deg; on: the configuration when "
-         "each task starts; off: null-space damping only)",
+         "the posture task in the null space (deg; on: at each task's start; off: damping only)",
          &Shell::cmdPosture},
         {"task", "task pose|position",
-         "what the operational modes control: the tip's pose (6 coordinates) or its position alone "
-         "(3; the orientation left to the posture task in the null space)",
+         "what the operational modes control: the tip's pose, or its position alone",
          &Shell::cmdTask},
         {"null", "null dynamic|kinematic|none",
          "the null-space projector of the posture task: dynamically consistent, kinematic "
