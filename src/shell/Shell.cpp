@@ -824,14 +824,15 @@ void Shell::gatherRow() {
         // The task's null-space terms at this row's state, with the task's own posture.
         if (null_scratch_.a.size() != n) null_scratch_ = NullSpaceScratch(n);
         null_tau_.setZero(n);
+        // (A position task's command never comes from a fallback: usedFallback() is false.)
         const NullSpaceForm form = nullSpaceForm(s.controller().mode(), s.usedFallback());
         NullSpaceTerms t;
         if (position) {
             if (position_model_.X.rows() != n) position_model_ = PositionTaskModel(n);
             computePositionTaskModel(d, position_model_);
-            t = addNullSpaceTorque(task_params_.null_space, task_params_.posture,
-                                   nullSpaceForm(s.controller().mode(), false), d.J.topRows<3>(),
-                                   position_model_.Jbar, d, r.q, null_scratch_, null_tau_);
+            t = addNullSpaceTorque(task_params_.null_space, task_params_.posture, form,
+                                   d.J.topRows<3>(), position_model_.Jbar, d, r.q, null_scratch_,
+                                   null_tau_);
         } else {
             t = addNullSpaceTorque(task_params_.null_space, task_params_.posture, form, d.J, d.Jbar,
                                    d, r.q, null_scratch_, null_tau_);
