@@ -59,7 +59,11 @@ std::string series(const std::filesystem::path& dir, const std::vector<std::stri
 }
 
 double angleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
-    return 2.0 * std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
+    // 2 atan2(sin, cos) of the half angle: sin from the part of a orthogonal to b, so that small
+    // angles keep their precision (acos of a dot product near 1 loses half the digits).
+    const Eigen::Vector4d ua = a.normalized(), ub = b.normalized();
+    const double c = ua.dot(ub);
+    return 2.0 * std::atan2((ua - c * ub).norm(), std::abs(c));
 }
 
 view::View gatherView(const std::string& id, const std::string& title, const RobotModel& model,
