@@ -33,6 +33,7 @@ target_link_libraries(osclab_trajectory PUBLIC Eigen3::Eigen PRIVATE osclab_warn
 add_library(osclab_control
     control/Controllers.cpp
     control/NullSpace.cpp
+    control/TaskHierarchy.cpp
     control/OperationalLaws.cpp
 )
 target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVATE osclab_warnings)

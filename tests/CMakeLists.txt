@@ -17,6 +17,7 @@ add_executable(osclab_tests
     trajectory/test_PoseInput.cpp
     control/test_Controllers.cpp
     control/test_NullSpace.cpp
+    control/test_TaskHierarchy.cpp
     control/test_OperationalLaws.cpp
     simulation/test_CvodeStepper.cpp
     simulation/test_Divergence.cpp

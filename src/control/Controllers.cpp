@@ -102,12 +102,35 @@ void DampedLambdaPolicy::torque(const ControlInput& in, const Vector6d& F, bool&
     tau += d.G;
 }
 
-std::string taskSpaceName(TaskSpace task) { return task == TaskSpace::Pose ? "pose" : "position"; }
+std::string taskSpaceName(TaskSpace task) {
+    switch (task) {
+        case TaskSpace::Pose:
+            return "pose";
+        case TaskSpace::Position:
+            return "position";
+        case TaskSpace::Hierarchy:
+            return "hierarchy";
+    }
+    return "?";
+}
 
 TaskSpace parseTaskSpace(const std::string& name) {
     if (name == "pose") return TaskSpace::Pose;
     if (name == "position") return TaskSpace::Position;
-    throw std::invalid_argument("'" + name + "' is not a task (pose or position)");
+    if (name == "hierarchy") return TaskSpace::Hierarchy;
+    throw std::invalid_argument("'" + name + "' is not a task (pose, position or hierarchy)");
+}
+
+int taskRows(const ControlParameters& p, int n) {
+    switch (p.task) {
+        case TaskSpace::Pose:
+            return 6;
+        case TaskSpace::Position:
+            return 3;
+        case TaskSpace::Hierarchy:
+            return TaskHierarchy(p.hierarchy, p.posture).firstRows(n);
+    }
+    return 6;
 }
 
 void computePositionTaskModel(const OpSpaceData& d, PositionTaskModel& t) {
@@ -300,16 +323,29 @@ class OperationalController : public Controller {
             throw std::invalid_argument("the dynamic mode " + modeName(mode) +
                                         " expects an OpDynamics policy, got null");
         }
+        if (p.task == TaskSpace::Hierarchy)
+            hierarchy_ = std::make_shared<const TaskHierarchy>(p.hierarchy, p.posture);
     }
     ControlMode mode() const override { return mode_; }
 
-    void command(const ControlInput& in, Command& out) const override {
+    void command(const ControlInput& in, Command& out) const override { apply(in, out); }
+    NullSpaceTerms nullSpaceTerms(const ControlInput& in) const override {
+        Command out;
+        return apply(in, out);
+    }
+
+  private:
+    NullSpaceTerms apply(const ControlInput& in, Command& out) const {
         const Vector6d F = force(in);
         out.fallback = false;
         const int n = static_cast<int>(in.q.size());
-        if (params_.task == TaskSpace::Position) {
-            positionCommand(in, F.head<3>(), out);
-            return;
+        if (params_.task == TaskSpace::Position) return positionCommand(in, F.head<3>(), out);
+        if (hierarchy_) {
+            const OpSpaceData& d = in.model;
+            const HierarchyInput h{d.M, d.b, d.G, in.q, d.dq, d.J, d.Jdot_qdot, F};
+            return hierarchy_
+                ->torque(params_.null_space, isDynamic(mode_), h, hierarchy_scratch_, out.tau)
+                .null_space;
         }
         if (!isDynamic(mode_)) {
             nonDynamicLaw(in.model, F, out.tau);
@@ -318,18 +354,17 @@ class OperationalController : public Controller {
         }
         // A redundant arm: the posture task in the null space of the 6 task coordinates. (With
         // n = 6 the null space is empty away from singularities: nothing is added.)
-        if (n > 6) {
-            if (scratch_.a.size() != n) scratch_ = NullSpaceScratch(n);
-            addNullSpaceTorque(params_.null_space, params_.posture,
-                               nullSpaceForm(mode_, out.fallback), in.model.J, in.model.Jbar,
-                               in.model, in.q, scratch_, out.tau);
-        }
+        if (n <= 6) return {};
+        if (scratch_.a.size() != n) scratch_ = NullSpaceScratch(n);
+        return addNullSpaceTorque(params_.null_space, params_.posture,
+                                  nullSpaceForm(mode_, out.fallback), in.model.J, in.model.Jbar,
+                                  in.model, in.q, scratch_, out.tau);
     }
 
-  private:
     // The position task: Γ = J_pᵀ(Λ_p F_p + μ_p + p_p) (dynamic) or J_pᵀ F_p + G, and the posture
     // task in its (n − 3)-dimensional null space. The OpDynamics policy is for pose tasks.
-    void positionCommand(const ControlInput& in, const Eigen::Vector3d& Fp, Command& out) const {
+    NullSpaceTerms positionCommand(const ControlInput& in, const Eigen::Vector3d& Fp,
+                                   Command& out) const {
         const OpSpaceData& d = in.model;
         const int n = static_cast<int>(in.q.size());
         if (position_.X.rows() != n) position_ = PositionTaskModel(n);
@@ -343,8 +378,8 @@ class OperationalController : public Controller {
             out.tau.noalias() = Jp.transpose() * Fp;
             out.tau += d.G;
         }
-        addNullSpaceTorque(params_.null_space, params_.posture, nullSpaceForm(mode_, false), Jp,
-                           position_.Jbar, d, in.q, scratch_, out.tau);
+        return addNullSpaceTorque(params_.null_space, params_.posture, nullSpaceForm(mode_, false),
+                                  Jp, position_.Jbar, d, in.q, scratch_, out.tau);
     }
 
   protected:
@@ -363,6 +398,8 @@ class OperationalController : public Controller {
 
     mutable NullSpaceScratch scratch_;  // sized at the first tick: no allocation after it
     mutable PositionTaskModel position_;
+    std::shared_ptr<const TaskHierarchy> hierarchy_;  // TaskSpace::Hierarchy only
+    mutable HierarchyScratch hierarchy_scratch_;
 };
 
 // Hold and goto: a fixed goal pose; they differ in the law for F.

@@ -13,9 +13,11 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "control/NullSpace.h"
 #include "control/OperationalLaws.h"
+#include "control/TaskHierarchy.h"
 #include "model/OperationalSpace.h"
 #include "model/Singularity.h"
 #include "trajectory/CubicSpline.h"
@@ -41,10 +43,11 @@ std::string modeName(ControlMode mode);  ///< the shell's command name: "float",
 bool isDynamic(ControlMode mode);
 bool isOperational(ControlMode mode);
 
-/// Which of the tip's coordinates the operational modes control: all six, or its position alone
-/// (the orientation then left to the null space, where the posture task holds it).
-enum class TaskSpace { Pose, Position };
-std::string taskSpaceName(TaskSpace task);  ///< "pose", "position"
+/// Which of the tip's coordinates the operational modes control: all six, its position alone
+/// (the orientation then left to the null space, where the posture task holds it), or a task
+/// hierarchy (TaskHierarchy.h: by default position, then orientation, then posture).
+enum class TaskSpace { Pose, Position, Hierarchy };
+std::string taskSpaceName(TaskSpace task);  ///< "pose", "position", "hierarchy"
 /// The task named `name`; throws std::invalid_argument otherwise.
 TaskSpace parseTaskSpace(const std::string& name);
 
@@ -73,7 +76,12 @@ struct ControlParameters {
     NullSpacePolicy null_space = NullSpacePolicy::Dynamic;  ///< redundant tasks (n > m)
     PostureTask posture;  ///< Γ₀ of the operational modes when the task leaves a null space
     TaskSpace task = TaskSpace::Pose;  ///< m = 6 (pose) or 3 (position)
+    /// The levels of TaskSpace::Hierarchy, highest priority first (checkHierarchy).
+    std::vector<std::string> hierarchy = defaultHierarchy();
 };
+/// The dimension m of the task `p` controls on an arm of n joints (the first level's for a
+/// hierarchy): the arm has a null space below it when n > m.
+int taskRows(const ControlParameters& p, int n);
 
 /// One instant, as the servo sees it: time, joint state, the model at that state (fast path, all
 /// of it) and the singularity report.
@@ -168,6 +176,10 @@ class Controller {
     }
     /// The goal and desired motion at time t.
     virtual DesiredState desired(double t) const = 0;
+    /// What the part of the command below the operational task (the null space, the lower
+    /// levels of a hierarchy) does at this instant: zero for the joint-space modes and for arms
+    /// without a null space. Evaluates the command again (allocates).
+    virtual NullSpaceTerms nullSpaceTerms(const ControlInput&) const { return {}; }
 };
 
 /// The form of the null-space torque under `mode` (NullSpace.h): Plain for the non-dynamic modes;

@@ -1,6 +1,7 @@
 #include "control/NullSpace.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <stdexcept>
 
 namespace osclab {
@@ -61,6 +62,27 @@ void nullSpaceProjectorTranspose(NullSpacePolicy policy, const OpSpaceData& d,
     nullSpaceProjectorTranspose(policy, d.J, d.Jbar, NT);
 }
 
+void addJointLimitPush(const JointLimitAvoidance& limits, const Eigen::VectorXd& q,
+                       Eigen::VectorXd& a) {
+    if (!limits.on || limits.q_min.size() != q.size() || limits.q_max.size() != q.size()) return;
+    const double r0 = limits.margin;
+    const double k = limits.gain * r0 * r0 * r0;
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+        const double below = q[i] - limits.q_min[i], above = limits.q_max[i] - q[i];
+        const double rho = std::max(std::min(below, above), 0.25 * r0);
+        if (!(std::min(below, above) < r0)) continue;  // outside the margin (or no finite limit)
+        const double push = k * (1.0 / rho - 1.0 / r0) / (rho * rho);
+        a[i] += below < above ? push : -push;
+    }
+}
+
+void postureAcceleration(const PostureTask& task, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& dq, Eigen::VectorXd& a) {
+    a = -task.gains.kv * dq;
+    if (task.hasPosture(q)) a.noalias() -= task.gains.kp * (q - task.q_posture);
+    addJointLimitPush(task.limits, q, a);
+}
+
 NullSpaceTerms addNullSpaceTorque(NullSpacePolicy policy, const PostureTask& task,
                                   NullSpaceForm form, const Eigen::Ref<const Eigen::MatrixXd>& J,
                                   const Eigen::Ref<const Eigen::MatrixXd>& Jbar,
@@ -71,11 +93,9 @@ NullSpaceTerms addNullSpaceTorque(NullSpacePolicy policy, const PostureTask& tas
     const SmallVector task_velocity = J * d.dq;
     s.a.noalias() = Jbar * task_velocity;
     terms.self_motion = (d.dq - s.a).norm();
-    const bool posture = task.posture && task.q_posture.size() == q.size();
-    if (posture) terms.posture_error = (q - task.q_posture).norm();
+    if (task.hasPosture(q)) terms.posture_error = (q - task.q_posture).norm();
     if (policy == NullSpacePolicy::None) return terms;
-    s.a = -task.gains.kv * d.dq;
-    if (posture) s.a.noalias() -= task.gains.kp * (q - task.q_posture);
+    postureAcceleration(task, q, d.dq, s.a);
     if (form == NullSpaceForm::Plain) {
         s.gamma0 = s.a;
     } else {
@@ -88,6 +108,7 @@ NullSpaceTerms addNullSpaceTorque(NullSpacePolicy policy, const PostureTask& tas
     nullSpaceProjectorTranspose(policy, J, Jbar, s.NT);
     s.a.noalias() = s.NT * s.gamma0;
     terms.torque_norm = s.a.norm();
+    terms.power = s.a.dot(d.dq);
     tau += s.a;
     return terms;
 }

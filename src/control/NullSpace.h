@@ -36,13 +36,40 @@ enum class NullSpaceForm {
     Plain,
 };
 
+/// The null-space joint-limit task: a joint within `margin` of a limit is pushed back by Khatib's
+/// FIRAS potential (1986), a_i = k ρ₀³ (1/ρ − 1/ρ₀)/ρ² at the distance ρ < ρ₀ from the limit
+/// (ρ₀ = margin; ρ taken no smaller than ρ₀/4, so the push stays finite past the limit): 4k at
+/// half the margin, 48k at a quarter of it and beyond, zero (and smooth) at the margin's edge. It
+/// acts in the task's null space, so it never disturbs the task: it uses the redundancy to stay
+/// off the limits, and where the task itself needs a joint at its limit the plant's stops
+/// (`jlimit`) still hold it.
+struct JointLimitAvoidance {
+    bool on = false;
+    double margin = 0.17453292519943295;  ///< ρ₀, rad (10°)
+    double gain = 10.0;                   ///< k, 1/s²
+    Eigen::VectorXd q_min, q_max;         ///< the joints' limits; empty: none known (no push)
+};
+/// Adds the push of `limits` at q to a (size n): a_i += k ρ₀³ (1/ρ − 1/ρ₀)/ρ², away from the
+/// nearer limit.
+void addJointLimitPush(const JointLimitAvoidance& limits, const Eigen::VectorXd& q,
+                       Eigen::VectorXd& a);
+
 /// The secondary task below the operational one: a joint-space PD toward the posture q_p,
-/// Γ₀′ = −kp (q − q_p) − kv q̇, or, without a posture (`posture off`), the damping −kv q̇ alone.
+/// Γ₀′ = −kp (q − q_p) − kv q̇, or, without a posture (`posture off`), the damping −kv q̇ alone;
+/// plus the joint-limit push when that is on.
 struct PostureTask {
     bool posture = true;        ///< false: damping only
     Gains gains{25.0, 10.0};    ///< 1/s², 1/s (critically damped)
     Eigen::VectorXd q_posture;  ///< q_p; empty: the configuration when the task starts
+    JointLimitAvoidance limits;
+    /// Whether the PD toward q_p acts at q (a posture set, of q's size).
+    bool hasPosture(const Eigen::VectorXd& q) const {
+        return posture && q_posture.size() == q.size();
+    }
 };
+/// Γ₀′ of `task` at q, q̇ into a (size n).
+void postureAcceleration(const PostureTask& task, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& dq, Eigen::VectorXd& a);
 
 /// Nᵀ (n×n) for `policy` of a task with Jacobian J (m×n, m ≤ 6) and J̄ = M⁻¹JᵀΛ (n×m); zero
 /// for None.
@@ -57,6 +84,7 @@ struct NullSpaceTerms {
     double torque_norm = 0.0;    ///< ‖Nᵀ Γ₀‖, N·m
     double posture_error = 0.0;  ///< ‖q − q_p‖, rad (0 without a posture)
     double self_motion = 0.0;    ///< ‖N q̇‖ with the dynamically consistent N, rad/s
+    double power = 0.0;          ///< (Nᵀ Γ₀)·q̇, W: what the null-space torque puts in
 };
 
 /// Work space of addNullSpaceTorque, sized once for n joints (no allocation per tick).

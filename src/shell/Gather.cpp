@@ -15,14 +15,16 @@ namespace {
 
 // The columns after the joint blocks, in GatherRow's order.
 const char* const kTail[] = {
-    "x",    "y",         "z",           "qw",         "qx",   "qy",    "qz",       "vx",
-    "vy",   "vz",        "wx",          "wy",         "wz",   "ax",    "ay",       "az",
-    "xd",   "yd",        "zd",          "qdw",        "qdx",  "qdy",   "qdz",      "vdx",
-    "vdy",  "vdz",       "wdx",         "wdy",        "wdz",  "mode",  "singular", "ke",
-    "pe",   "sigma_min", "cond_lambda", "fallback",   "work", "fwork", "ebal",     "qerr",
-    "uerr", "null_tau",  "posture_err", "self_motion"};
-// Files written before the null-space columns end at "uerr": still read, those three as 0.
-constexpr std::size_t kNullSpaceColumns = 3;
+    "x",    "y",         "z",           "qw",          "qx",        "qy",    "qz",       "vx",
+    "vy",   "vz",        "wx",          "wy",          "wz",        "ax",    "ay",       "az",
+    "xd",   "yd",        "zd",          "qdw",         "qdx",       "qdy",   "qdz",      "vdx",
+    "vdy",  "vdz",       "wdx",         "wdy",         "wdz",       "mode",  "singular", "ke",
+    "pe",   "sigma_min", "cond_lambda", "fallback",    "work",      "fwork", "ebal",     "qerr",
+    "uerr", "null_tau",  "posture_err", "self_motion", "null_power"};
+// Older files are still read, the missing columns as 0: those written before the null-space
+// columns end at "uerr", those written before the null-space power at "self_motion".
+constexpr std::size_t kNullSpaceColumns = 4;
+constexpr std::size_t kPowerColumns = 1;
 
 void appendNumber(std::string& line, double v) {
     char buf[32];
@@ -100,11 +102,13 @@ GatherRow parseRow(const std::vector<std::string>& cells, int n, const std::stri
     g.ebal = r.number();
     g.qerr = r.number();
     g.uerr = r.number();
-    if (cells.size() == gatherColumns(n).size()) {
+    const std::size_t full = gatherColumns(n).size();
+    if (cells.size() + kPowerColumns >= full) {
         g.null_tau = r.number();
         g.posture_err = r.number();
         g.self_motion = r.number();
     }
+    if (cells.size() == full) g.null_power = r.number();
     return g;
 }
 
@@ -167,8 +171,8 @@ void GatherWriter::write(const GatherRow& g) {
         line += "inf,";
     }
     line += g.fallback ? "1," : "0,";
-    for (const double v :
-         {g.work, g.fwork, g.ebal, g.qerr, g.uerr, g.null_tau, g.posture_err, g.self_motion})
+    for (const double v : {g.work, g.fwork, g.ebal, g.qerr, g.uerr, g.null_tau, g.posture_err,
+                           g.self_motion, g.null_power})
         appendNumber(line, v);
     line.back() = '\n';
     out_ << line << std::flush;
@@ -181,9 +185,10 @@ GatherFile::GatherFile(const std::string& path) : path_(path) {
     if (!std::getline(in, line)) throw std::runtime_error(path + ": empty gather file");
     const std::vector<std::string> header = split(line);
     for (std::size_t c = 1; c < header.size() && header[c] != "dq1"; ++c) ++joints_;
-    std::vector<std::string> older = gatherColumns(joints_);
-    older.resize(older.size() - kNullSpaceColumns);
-    if (header != gatherColumns(joints_) && header != older) {
+    std::vector<std::string> older = gatherColumns(joints_), oldest = older;
+    older.resize(older.size() - kPowerColumns);
+    oldest.resize(oldest.size() - kNullSpaceColumns);
+    if (header != gatherColumns(joints_) && header != older && header != oldest) {
         throw std::runtime_error(path + ":1: not a gather file header (docs/shell.md)");
     }
     for (int line_no = 2; std::getline(in, line); ++line_no) {

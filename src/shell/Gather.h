@@ -36,6 +36,7 @@ struct GatherRow {
     /// A redundant arm's null space under an operational mode (control/NullSpace.h), else 0:
     /// ‖NᵀΓ₀‖ (N·m), ‖q − q_p‖ (rad) and the self-motion ‖N q̇‖ (rad/s).
     double null_tau = 0, posture_err = 0, self_motion = 0;
+    double null_power = 0;  ///< W, (NᵀΓ₀)·q̇: the power of the null-space torque
 };
 
 /// The CSV header for an n-joint arm: t, q1..qn, dq1..dqn, tau1..taun, then the tip, desired

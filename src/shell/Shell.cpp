@@ -92,9 +92,12 @@ const std::vector<Shell::Command>& Shell::commands() {
         {"posture", "posture Q1..Qn|on|off",
          "the posture task in the null space (deg; on: at each task's start; off: damping only)",
          &Shell::cmdPosture},
-        {"task", "task pose|position",
-         "what the operational modes control: the tip's pose, or its position alone",
+        {"task", "task pose|position|hierarchy [LEVEL..]",
+         "what the operational modes control: the tip's pose, its position, or prioritized levels",
          &Shell::cmdTask},
+        {"limitavoid", "limitavoid on|off [MARGIN]",
+         "the null-space joint-limit task: push joints within MARGIN deg (10) of a limit back",
+         &Shell::cmdLimitAvoid},
         {"null", "null dynamic|kinematic|none",
          "the null-space projector of the posture task: dynamically consistent, kinematic "
          "(1 - J+ J), or no null-space torque",
@@ -479,12 +482,37 @@ void Shell::cmdPosture(const Args& a) {
 }
 
 void Shell::cmdTask(const Args& a) {
-    expectArgs(a, 1, 1);
+    expectArgs(a, 1, 5);
     try {
-        params_.task = parseTaskSpace(a[0]);
+        const TaskSpace task = parseTaskSpace(a[0]);
+        if (task != TaskSpace::Hierarchy) {
+            expectArgs(a, 1, 1);
+            params_.task = task;
+            return;
+        }
+        std::vector<std::string> levels;
+        for (std::size_t i = 1; i < a.size(); ++i) levels.push_back(a[i]);
+        if (levels.empty()) levels = defaultHierarchy();
+        checkHierarchy(levels);
+        params_.task = task;
+        params_.hierarchy = levels;
     } catch (const std::invalid_argument& e) {
         throw ShellError("task: " + std::string(e.what()));
     }
+}
+
+void Shell::cmdLimitAvoid(const Args& a) {
+    expectArgs(a, 1, 2);
+    JointLimitAvoidance& l = params_.posture.limits;
+    if (a[0] != "on" && a[0] != "off")
+        throw ShellError("limitavoid: expected on or off, got '" + a[0] + "'");
+    if (a[0] == "off") {
+        expectArgs(a, 1, 1);
+        l.on = false;
+        return;
+    }
+    if (a.size() == 2) l.margin = ranged(a, 1, "MARGIN") * kDeg;
+    l.on = true;
 }
 
 void Shell::cmdNull(const Args& a) {
@@ -502,6 +530,14 @@ const ControlParameters& Shell::taskParameters() {
     task_params_ = params_;
     if (task_params_.posture.q_posture.size() == 0)
         task_params_.posture.q_posture = sim_->plant().q(sim_->state());
+    JointLimitAvoidance& limits = task_params_.posture.limits;
+    const int n = sim_->plant().dof();
+    limits.q_min.resize(n);
+    limits.q_max.resize(n);
+    for (int i = 0; i < n; ++i) {
+        limits.q_min[i] = model_.joints[static_cast<std::size_t>(i)].q_min;
+        limits.q_max[i] = model_.joints[static_cast<std::size_t>(i)].q_max;
+    }
     return task_params_;
 }
 
@@ -649,7 +685,7 @@ void Shell::cmdXpos(const Args&) {
 
 // The status line of a redundant arm's null space ("" for n <= 6).
 std::string Shell::nullSpaceStatus() const {
-    if (sim_->plant().dof() <= (params_.task == TaskSpace::Position ? 3 : 6)) return "";
+    if (sim_->plant().dof() <= taskRows(params_, sim_->plant().dof())) return "";
     const PostureTask& t = params_.posture;
     std::string posture = "the configuration at each task's start";
     if (!t.posture) {
@@ -660,9 +696,14 @@ std::string Shell::nullSpaceStatus() const {
             posture += (i ? " " : "") + num(t.q_posture[i] / kDeg);
         posture += " deg";
     }
-    return "task " + taskSpaceName(params_.task) + ", null " +
-           nullSpacePolicyName(params_.null_space) + ", posture " + posture + ", kp " +
-           num(t.gains.kp) + " / kv " + num(t.gains.kv) + " (posture)\n";
+    std::string task = taskSpaceName(params_.task);
+    if (params_.task == TaskSpace::Hierarchy)
+        for (const std::string& level : params_.hierarchy) task += " " + level;
+    return "task " + task + ", null " + nullSpacePolicyName(params_.null_space) + ", posture " +
+           posture + ", kp " + num(t.gains.kp) + " / kv " + num(t.gains.kv) +
+           " (posture), limitavoid " +
+           (t.limits.on ? "on (" + num(t.limits.margin / kDeg) + " deg)" : std::string("off")) +
+           "\n";
 }
 
 void Shell::cmdStatus(const Args&) {
@@ -819,27 +860,13 @@ void Shell::gatherRow() {
     const ConstraintErrors ce = s.plant().constraintErrors(st);
     r.qerr = ce.position;
     r.uerr = ce.velocity;
-    const bool position = task_params_.task == TaskSpace::Position;
-    if (n > (position ? 3 : 6) && isOperational(s.controller().mode())) {
-        // The task's null-space terms at this row's state, with the task's own posture.
-        if (null_scratch_.a.size() != n) null_scratch_ = NullSpaceScratch(n);
-        null_tau_.setZero(n);
-        // (A position task's command never comes from a fallback: usedFallback() is false.)
-        const NullSpaceForm form = nullSpaceForm(s.controller().mode(), s.usedFallback());
-        NullSpaceTerms t;
-        if (position) {
-            if (position_model_.X.rows() != n) position_model_ = PositionTaskModel(n);
-            computePositionTaskModel(d, position_model_);
-            t = addNullSpaceTorque(task_params_.null_space, task_params_.posture, form,
-                                   d.J.topRows<3>(), position_model_.Jbar, d, r.q, null_scratch_,
-                                   null_tau_);
-        } else {
-            t = addNullSpaceTorque(task_params_.null_space, task_params_.posture, form, d.J, d.Jbar,
-                                   d, r.q, null_scratch_, null_tau_);
-        }
+    if (isOperational(s.controller().mode())) {
+        // What the command does below the task, evaluated by the controller at this row's state.
+        const NullSpaceTerms t = s.controller().nullSpaceTerms(ControlInput{r.t, d, r.q, sr});
         r.null_tau = t.torque_norm;
         r.posture_err = t.posture_error;
         r.self_motion = t.self_motion;
+        r.null_power = t.power;
     }
     gather_->write(r);
 }
@@ -875,8 +902,10 @@ std::string Shell::sidecar() const {
     j["sampled"] = s.options().sampled;
     j["policy"] = s.policy()->name();
     j["constraints"] = s.plant().constraintErrors(s.state()).constraints;
-    if (s.plant().dof() > (p.task == TaskSpace::Position ? 3 : 6)) {  // a null space
+    if (s.plant().dof() > taskRows(p, s.plant().dof())) {  // a null space
         j["task"] = taskSpaceName(p.task);
+        if (p.task == TaskSpace::Hierarchy) j["hierarchy"] = p.hierarchy;
+        j["limit_avoidance_deg"] = p.posture.limits.on ? p.posture.limits.margin / kDeg : 0.0;
         j["null_space"] = nullSpacePolicyName(p.null_space);
         j["posture_kp"] = p.posture.gains.kp;
         j["posture_kv"] = p.posture.gains.kv;

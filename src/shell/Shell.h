@@ -140,6 +140,7 @@ class Shell {
     void cmdPosture(const Args& a);
     void cmdNull(const Args& a);
     void cmdTask(const Args& a);
+    void cmdLimitAvoid(const Args& a);
     const ControlParameters& taskParameters();
     std::string nullSpaceStatus() const;
     void cmdOrientation(const Args& a);
@@ -181,9 +182,6 @@ class Shell {
     std::unique_ptr<PumaInverseKinematics> ik_;  // null when the model is not a kit PUMA
     ControlParameters params_;
     ControlParameters task_params_;  // the current operational task's (its posture)
-    NullSpaceScratch null_scratch_;  // the gather's null-space columns
-    Eigen::VectorXd null_tau_;
-    PositionTaskModel position_model_;
     Representation typed_rep_ = Representation::Quaternion;
     std::unique_ptr<GatherWriter> gather_;
     double next_gather_ = 0.0;

@@ -33,6 +33,8 @@ const std::vector<ValueRange>& valueRanges() {
          "the singularity measures are at most 1 (0 turns the fallback off)"},
         {"policy", "SIGMA0", 0, 1, true, false, "", "a singular value of J, at most 1 here"},
         {"policy", "EPS2MAX", 0, 1, true, false, "", "the largest damping, at most 1"},
+        {"limitavoid", "MARGIN", 0.1, 90, false, false, "deg",
+         "the band next to each limit where the push acts; past 90 deg it is most of the range"},
         {"servo", "HZ", 1, 1e5, false, false, "Hz",
          "below 1 Hz nothing is controlled; 1e5 Hz is 100 times a real servo"},
         {"startgather", "RATE", 0.01, 1e5, false, false, "Hz", "one row per 100 s to 1e5 rows/s"},

@@ -4,12 +4,14 @@
 // does not.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
 #include "control/Controllers.h"
 #include "control/NullSpace.h"
 #include "shell/Gather.h"
 #include "support/Fixtures.h"
+#include "support/GatheredRuns.h"
 #include "support/RunCommand.h"
 #include "support/TempDir.h"
 
@@ -18,26 +20,6 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-// Seeded states within 90 % of the joint ranges, with the model computed at each.
-template <typename Check>
-void onSeededStates(const std::string& model_path, int count, Check check) {
-    const Plant plant(loadModelFile(model_path));
-    OpSpaceData d(plant);
-    std::mt19937 rng(23);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const int n = plant.dof();
-    for (int k = 0; k < count; ++k) {
-        VectorXd q(n), dq(n);
-        for (int i = 0; i < n; ++i) {
-            const Joint& j = plant.model().joints[i];
-            q[i] = 0.5 * (j.q_min + j.q_max) + 0.45 * (j.q_max - j.q_min) * u(rng);
-            dq[i] = u(rng);
-        }
-        computeOperationalSpace(plant, q, dq, d);
-        check(d, q);
-    }
-}
 
 std::string sci(double v) {
     char b[32];
@@ -107,28 +89,18 @@ TEST(NullSpace, NamesAndOneLineForAnUnknownPolicy) {
 // switch depend on the configuration, which the null-space motion changes (with them on, the
 // runs differ by 2.7e-2 under the dynamic projector too, measured).
 GatherFile trackRun(const std::string& dir, const std::string& policy) {
-    std::ofstream(dir + "/" + policy + ".osc")
-        << "integrator rkm 1e-10\nservo continuous\ntorqlim off\npolicy none\nsetq 0 -45 0 -135 0 "
-           "90 45\n"
-           "posture 20 -30 25 -110 -20 100 60\nkp 100 posture\nkv 20 posture\nnull "
-        << policy << "\nhold\nstartgather " << policy
-        << ".csv 200\ntrack 0.35 0.1 0.45 0 1 0 0\nwait 1.5\nstopgather\n";
-    const CommandResult r =
-        runOsclab("run " + dir + "/" + policy + ".osc --model " + fr3ModelPath() + " --out " + dir);
-    EXPECT_EQ(r.code, 0) << r.err;
-    return GatherFile(dir + "/" + policy + ".csv");
+    return runGathered(
+        fr3ModelPath(), dir, policy,
+        "integrator rkm 1e-10\nservo continuous\ntorqlim off\npolicy none\nsetq 0 -45 "
+        "0 -135 0 90 45\nposture 20 -30 25 -110 -20 100 60\nkp 100 posture\nkv 20 "
+        "posture\nnull " +
+            policy + "\nhold\nstartgather " + policy +
+            ".csv 200\ntrack 0.35 0.1 0.45 0 1 0 0\nwait 1.5\nstopgather\n");
 }
 
-// Largest difference between two runs' tip positions and orientations (m, quaternion units,
-// a quaternion and its negative being one rotation).
+// Largest difference between two runs' tip positions and orientations.
 double largestTaskDifference(const GatherFile& a, const GatherFile& b) {
-    EXPECT_EQ(a.size(), b.size());
-    double worst = 0;
-    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
-        worst = std::max({worst, (a[k].p - b[k].p).cwiseAbs().maxCoeff(),
-                          std::min((a[k].quat - b[k].quat).cwiseAbs().maxCoeff(),
-                                   (a[k].quat + b[k].quat).cwiseAbs().maxCoeff())});  // q ≡ −q
-    return worst;
+    return std::max(largestPositionDifference(a, b), largestOrientationDifference(a, b));
 }
 
 // Dynamic consistency shown in simulation: the task moves the same with the posture torque as
@@ -229,6 +201,86 @@ TEST(NullSpace, APositionTaskOnThePumaHasAConsistentNullSpace) {
     EXPECT_LT(d_dyn, 1e-8);
     EXPECT_GT(d_kin, 1e-4);
     EXPECT_GT(joints, 0.05) << "the posture moved the wrist in the null space (rad)";
+}
+
+}  // namespace
+}  // namespace osclab::testing
+
+namespace osclab::testing {
+namespace {
+
+// The null-space joint-limit task: a position task on the FR3 leaves joint 7 (the flange's turn,
+// on whose axis the tip lies) wholly to the null space, and the posture asks for 170 deg, 2.8 deg
+// short of the limit 172.8. With `limitavoid on` (margin 10 deg) the push stops the joint
+// further from the limit; the tip holds its position either way (the push is in the null space).
+TEST(NullSpace, TheJointLimitTaskKeepsAJointOffItsLimitWithoutMovingTheTip) {
+    const std::string dir = tempDir("nullspace_limits");
+    auto run = [&](const std::string& avoid) {
+        return runGathered(
+            fr3ModelPath(), dir, avoid,
+            "setq 0 -45 0 -135 0 90 45\ntask position\nposture 0 -45 0 -135 0 90 170\n"
+            "limitavoid " +
+                avoid + "\nhold\nstartgather " + avoid + ".csv 50\nwait 4\nstopgather\n");
+    };
+    const GatherFile off = run("off"), on = run("on");
+    const double q7_max = 3.0159;  // rad, fr3.urdf
+    const double off_gap = q7_max - off.rows().back().q[6];
+    const double on_gap = q7_max - on.rows().back().q[6];
+    ::testing::Test::RecordProperty("gap_off_deg", sci(off_gap * 180 / M_PI));
+    ::testing::Test::RecordProperty("gap_on_deg", sci(on_gap * 180 / M_PI));
+    EXPECT_LT(off_gap, deg(3.0)) << "without it the posture takes the joint near its limit";
+    EXPECT_GT(on_gap, deg(7.0)) << "with it the joint stays well inside the 10 deg margin";
+    for (const GatherFile* g : {&off, &on})
+        for (const GatherRow& r : g->rows()) EXPECT_LT((r.p - (*g)[0].p).norm(), 1e-5);
+    std::ofstream(dir + "/st.osc") << "limitavoid on 15\nstatus\n";
+    EXPECT_NE(runOsclab("run " + dir + "/st.osc --model " + fr3ModelPath())
+                  .out.find("limitavoid on (15 deg)"),
+              std::string::npos);
+}
+
+// The singularity policies on a 7-joint arm, from σ_min(J) (6×7): a track on the iiwa from
+// q = (0 −10 0 90 0 −10 0) to (0 10 0 90 0 10 0) deg passes within σ_min 0.003 of the
+// configuration where joints 1 and 3 and joints 5 and 7 line up. The lab's switch and the damping
+// act exactly where their measures say (σ_min < 0.05 for the damping), the switch makes the
+// torque jump and the damping does not, and every policy ends at the goal.
+TEST(NullSpace, TheSingularityPoliciesActFromSigmaMinOnASevenJointArm) {
+    const std::string dir = tempDir("redundant_singular");
+    auto run = [&](const std::string& policy) {
+        return runGathered(iiwaModelPath(), dir, policy,
+                           "torqlim off\npolicy " + policy +
+                               "\nsetq 0 -10 0 90 0 -10 0\nhold\nstartgather " + policy +
+                               ".csv\ntrack -0.439392137 0 0.886173065 0.819152044 0 -0.573576436 "
+                               "0\nwait 4\nstopgather\n");
+    };
+    auto peakJump = [](const GatherFile& g) {
+        double j = 0;
+        for (std::size_t k = 1; k < g.size(); ++k)
+            j = std::max(j, (g[k].tau - g[k - 1].tau).norm());
+        return j;
+    };
+    double lowest = 1e300;
+    std::map<std::string, GatherFile> runs;
+    for (const std::string p : {"none", "lab", "damped"}) runs.emplace(p, run(p));
+    for (auto& [policy, g] : runs) {
+        int active = 0, wrong = 0;
+        for (const GatherRow& r : g.rows()) {
+            lowest = std::min(lowest, r.sigma_min);
+            active += r.fallback;
+            const bool expected =
+                policy == "lab" ? r.singular : policy == "damped" && r.sigma_min < 0.05;
+            wrong += r.fallback != expected;
+        }
+        EXPECT_LE(wrong, 2) << policy << ": the policy acts where its measure says";
+        if (policy != "none") {
+            EXPECT_GT(active, 100) << policy;
+        }
+        EXPECT_LT((g.rows().back().p - g.rows().back().p_d).norm(), 1e-6) << policy;
+    }
+    EXPECT_LT(lowest, 0.01);
+    ::testing::Test::RecordProperty("lowest_sigma_min", sci(lowest));
+    ::testing::Test::RecordProperty("jump_lab", sci(peakJump(runs.at("lab"))));
+    ::testing::Test::RecordProperty("jump_damped", sci(peakJump(runs.at("damped"))));
+    EXPECT_GT(peakJump(runs.at("lab")), 5 * peakJump(runs.at("damped")));
 }
 
 }  // namespace

@@ -69,6 +69,27 @@ inline Eigen::VectorXd forwardDynamics(const Plant& plant, SimTK::State s,
     return ddq;
 }
 
+/// Calls check(d, q) for `count` seeded states within 90 % of the joint ranges (seed 23), |q̇_i| < 1
+/// rad/s, with the model computed at each.
+template <typename Check>
+void onSeededStates(const std::string& model_path, int count, Check check) {
+    const Plant plant(loadModelFile(model_path));
+    OpSpaceData d(plant);
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const int n = plant.dof();
+    for (int k = 0; k < count; ++k) {
+        Eigen::VectorXd q(n), dq(n);
+        for (int i = 0; i < n; ++i) {
+            const Joint& j = plant.model().joints[i];
+            q[i] = 0.5 * (j.q_min + j.q_max) + 0.45 * (j.q_max - j.q_min) * u(rng);
+            dq[i] = u(rng);
+        }
+        computeOperationalSpace(plant, q, dq, d);
+        check(d, q);
+    }
+}
+
 /// Relative difference ‖a − b‖ / max(‖b‖, floor).
 template <typename A, typename B>
 double relErr(const A& a, const B& b, double floor = 1.0) {
