@@ -10,3 +10,6 @@ target_link_libraries(study_integrators PRIVATE osclab_study osclab_warnings)
 
 add_executable(study_singularity study_singularity.cpp)
 target_link_libraries(study_singularity PRIVATE osclab_study osclab_warnings)
+
+add_executable(study_redundancy study_redundancy.cpp)
+target_link_libraries(study_redundancy PRIVATE osclab_study osclab_warnings)

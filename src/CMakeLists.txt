@@ -79,6 +79,7 @@ add_library(osclab_study
     study/Lab4Study.cpp
     study/IntegratorStudy.cpp
     study/SingularityStudy.cpp
+    study/RedundancyStudy.cpp
 )
 target_link_libraries(osclab_study PUBLIC osclab_shell osclab_view PRIVATE osclab_warnings)
 

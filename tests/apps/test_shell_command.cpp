@@ -138,7 +138,8 @@ TEST(Programs, EveryProgramAnswersHelp) {
         EXPECT_EQ(r.out.rfind("usage: osclab", 0), 0u) << sub << ": " << r.out;
         EXPECT_EQ(r.err, "") << sub;
     }
-    for (const std::string program : {"study_lab4", "study_integrators", "study_singularity"}) {
+    for (const std::string program :
+         {"study_lab4", "study_integrators", "study_singularity", "study_redundancy"}) {
         const CommandResult r = runProgram(std::string(OSCLAB_APPS_DIR) + "/" + program, "--help");
         EXPECT_EQ(r.code, 0) << program << ": " << r.err;
         EXPECT_EQ(r.out.rfind("usage: " + program, 0), 0u) << program << ": " << r.out;

@@ -1,0 +1,155 @@
+// The redundancy study, reduced (--quick): every run completes; the answers the report gives hold
+// in the numbers (dynamic consistency to integration error and not under the kinematic
+// projector, the self-motion stopped by the posture task and not without null-space control,
+// the hierarchy's upper levels untouched); the metrics recomputed from the gather files by
+// separate code; and the figures, tables, report and its 3-D views complete.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "model/Kinematics.h"
+#include "model/ModelFile.h"
+#include "study/RedundancyStudy.h"
+#include "support/Browser.h"
+#include "support/StudyChecks.h"
+
+namespace osclab {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::expectValidPlots;
+using testing::inlineSvgCount;
+using testing::readText;
+
+const RedundancyStudyResult& study() {
+    static const RedundancyStudyResult r = [] {
+        RedundancyStudyOptions o;
+        o.out_dir =
+            (fs::path(::testing::TempDir()) / ("redundancy_" + std::to_string(getpid()))).string();
+        o.quick = true;
+        std::ostringstream progress;
+        RedundancyStudyResult res = runRedundancyStudy(o, progress);
+        EXPECT_NE(progress.str().find("[34/34] iiwa track h2_kinematic"), std::string::npos)
+            << progress.str();
+        return res;
+    }();
+    return r;
+}
+
+fs::path outDir() { return fs::path(study().report_md).parent_path(); }
+
+const RedundancyMetrics& get(const std::string& arm, const std::string& controller,
+                             const std::string& variant) {
+    for (const RedundancyMetrics& m : study().runs)
+        if (m.arm == arm && m.controller == controller && m.variant == variant) return m;
+    throw std::runtime_error("no run " + arm + " " + controller + " " + variant);
+}
+
+TEST(RedundancyStudy, EveryRunCompletes) {
+    ASSERT_EQ(study().runs.size(), 34u);
+    for (const RedundancyMetrics& m : study().runs)
+        EXPECT_TRUE(m.ok) << m.arm << " " << m.controller << " " << m.variant << ": " << m.error;
+}
+
+// Dynamic consistency: with the posture torque acting (it moves the elbow), the tip's path is the
+// one without null-space torque to integration error (accuracy 1e-8 here); the kinematic
+// projector moves it a hundred times more at least; a 1 kHz servo's hold lies in between.
+TEST(RedundancyStudy, ThePostureTorqueLeavesTheTaskAloneOnlyWhenConsistent) {
+    for (const std::string arm : {"fr3", "iiwa"}) {
+        for (const std::string c : {"track", "goto"}) {
+            const RedundancyMetrics &p = get(arm, c, "posture"), &k = get(arm, c, "kinematic"),
+                                    &d = get(arm, c, "damping"), &p1 = get(arm, c, "posture_1khz");
+            EXPECT_GT(p.peak_null_torque, 0.5) << arm << " " << c;
+            EXPECT_GT(p.elbow_difference, 0.01) << arm << " " << c << ": the elbow moved (m)";
+            EXPECT_LT(p.task_difference, 1e-7) << arm << " " << c;
+            EXPECT_LT(p.orientation_difference, 1e-6) << arm << " " << c;
+            EXPECT_LT(d.task_difference, 1e-7) << arm << " " << c;
+            EXPECT_GT(k.task_difference, 100 * p.task_difference) << arm << " " << c;
+            EXPECT_GT(k.task_difference, 1e-5) << arm << " " << c;
+            EXPECT_GT(p1.task_difference, p.task_difference) << arm << " " << c;
+        }
+    }
+}
+
+// Self-motion: without null-space torque the arm keeps moving in its null space; the posture
+// task and damping alone both stop it.
+TEST(RedundancyStudy, ThePostureTaskStopsTheSelfMotion) {
+    for (const std::string arm : {"fr3", "iiwa"}) {
+        for (const std::string c : {"track", "goto"}) {
+            const RedundancyMetrics &n = get(arm, c, "none"), &p = get(arm, c, "posture"),
+                                    &d = get(arm, c, "damping");
+            EXPECT_GT(n.final_self_motion, 0.5) << arm << " " << c << " (rad/s)";
+            EXPECT_LT(p.final_self_motion, 1e-2) << arm << " " << c;
+            EXPECT_LT(d.final_self_motion, 1e-3) << arm << " " << c;
+            EXPECT_GT(n.final_posture_error, p.final_posture_error) << arm << " " << c;
+            EXPECT_EQ(n.null_energy_in, 0.0);
+            EXPECT_GT(p.null_energy_in - p.null_energy_out, 0.0) << "the posture torque did work";
+        }
+    }
+}
+
+// The hierarchy: the posture level (partly achievable) leaves position and orientation alone, the
+// orientation level leaves the position alone, and neither under the kinematic projectors.
+TEST(RedundancyStudy, AHierarchysLowerLevelsLeaveTheUpperOnesAlone) {
+    for (const std::string arm : {"fr3", "iiwa"}) {
+        const RedundancyMetrics &h3 = get(arm, "track", "h3"), &h2 = get(arm, "track", "h2"),
+                                &h3k = get(arm, "track", "h3_kinematic"),
+                                &h2k = get(arm, "track", "h2_kinematic");
+        EXPECT_LT(h3.task_difference, 1e-7) << arm;
+        EXPECT_LT(h3.orientation_difference, 1e-6) << arm;
+        EXPECT_LT(h2.task_difference, 1e-7) << arm;
+        EXPECT_GT(h3k.task_difference, 100 * h3.task_difference) << arm;
+        EXPECT_GT(h2k.task_difference, 100 * h2.task_difference) << arm;
+        EXPECT_GT(h3.elbow_difference, 0.01) << arm << ": the posture level moved the elbow";
+        // partly achievable: closer to the posture than without the level, but not at it
+        EXPECT_LT(h3.final_hierarchy_posture_distance, h2.final_hierarchy_posture_distance) << arm;
+        EXPECT_GT(h3.final_hierarchy_posture_distance, 0.1) << arm;
+    }
+}
+
+// The energy of the null-space torque and the elbow difference, from the CSV by separate code.
+TEST(RedundancyStudy, MetricsRecomputedFromTheGatherFiles) {
+    const GatherFile g((outDir() / "runs" / "posture" / "fr3_track.csv").string());
+    const GatherFile none((outDir() / "runs" / "none" / "fr3_track.csv").string());
+    double in = 0, out = 0, elbow = 0, tip = 0;
+    const RobotModel model = loadModelFile(dataDirectory() + "/models/fr3.yaml");
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        const double dt = i + 1 < g.size() ? g[i + 1].t - g[i].t : 0.0;
+        (g[i].null_power > 0 ? in : out) += g[i].null_power * dt;
+        const ChainPoses a = computeChainPoses(model, g[i].q),
+                         b = computeChainPoses(model, none[i].q);
+        elbow = std::max(elbow, (a.link[3].translation() - b.link[3].translation()).norm());
+        tip = std::max(tip, (g[i].p - none[i].p).norm());
+    }
+    const RedundancyMetrics& m = get("fr3", "track", "posture");
+    EXPECT_NEAR(m.null_energy_in, in, 1e-9 * std::abs(in) + 1e-15);
+    EXPECT_NEAR(m.null_energy_out, out, 1e-9 * std::abs(out) + 1e-15);
+    EXPECT_NEAR(m.elbow_difference, elbow, 1e-12);
+    EXPECT_NEAR(m.task_difference, tip, 1e-15);
+    EXPECT_NE(readText(outDir() / "table_fr3.csv").find("track,posture task (dynamic N)"),
+              std::string::npos);
+}
+
+TEST(RedundancyStudy, PlotsAreValidAndTheReportIsComplete) {
+    EXPECT_EQ(study().plots.size(), 12u);  // 6 figures × PNG and SVG
+    expectValidPlots(study().plots);
+    EXPECT_EQ(inlineSvgCount(readText(study().report_html)), 6u);
+    const std::string md = readText(study().report_md);
+    for (const char* h :
+         {"## Franka FR3", "## KUKA iiwa 14", "**Dynamic consistency.**", "**Self-motion.**",
+          "**Energy.**", "**Hierarchy.**", "## Franka FR3: every run"})
+        EXPECT_NE(md.find(h), std::string::npos) << h;
+    EXPECT_EQ(md.find("not every"), std::string::npos);
+    EXPECT_EQ(md.find("nan"), std::string::npos);
+}
+
+// The report's 3-D views, drawn by a real browser with the frame at t = 1 s pinned.
+TEST(RedundancyStudy, ReportViewsDrawInABrowser) {
+    testing::expectReportViewsDrawn(study().report_md, study().report_html, "in 3-D:", 4);
+}
+
+}  // namespace
+}  // namespace osclab
