@@ -34,6 +34,7 @@ add_library(osclab_control
     control/Controllers.cpp
     control/NullSpace.cpp
     control/TaskHierarchy.cpp
+    control/SampledDamping.cpp
     control/OperationalLaws.cpp
 )
 target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVATE osclab_warnings)

@@ -18,6 +18,7 @@ add_executable(osclab_tests
     control/test_Controllers.cpp
     control/test_NullSpace.cpp
     control/test_TaskHierarchy.cpp
+    control/test_SampledDamping.cpp
     control/test_OperationalLaws.cpp
     simulation/test_CvodeStepper.cpp
     simulation/test_Divergence.cpp

@@ -12,6 +12,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "control/SampledDamping.h"
 #include "model/InverseKinematics.h"
 #include "model/Kinematics.h"
 #include "shell/ValueRanges.h"
@@ -353,6 +354,31 @@ namespace {
 bool dynamicVariant(const std::string& name) { return name[0] != 'n'; }
 }  // namespace
 
+// One line when the damping of the mode just started diverges under the servo's hold
+// (SampledDamping.h): the arm would chatter at its torque limits instead of holding.
+void Shell::warnIfDampingUnstable(const std::string& command) {
+    const Simulation& s = *sim_;
+    const ControlMode mode = s.controller().mode();
+    if (!s.options().sampled || mode == ControlMode::Float) return;
+    const OpSpaceData& d = s.model();
+    const int n = s.plant().dof();
+    const bool operational = isOperational(mode);
+    const double kv = operational ? params_.operational_gains.kv : params_.joint_gains.kv;
+    Eigen::MatrixXd D1;
+    if (isDynamic(mode)) {
+        D1 = d.M;  // kv M (joint), about kv JᵀΛJ, at most kv M (operational)
+    } else {
+        D1 = operational ? Eigen::MatrixXd(d.J.transpose() * d.J) : Eigen::MatrixXd::Identity(n, n);
+    }
+    const SampledDamping sd = sampledDamping(d.M, D1, kv, 1.0 / s.options().servo_rate);
+    if (sd.ratio <= 1.0) return;
+    *notes_ << "warning: " << command << ": at the " << num(s.options().servo_rate)
+            << " Hz servo the damping kv = " << num(kv) << " diverges along joint " << sd.joint + 1
+            << " (" << model_.joints[static_cast<std::size_t>(sd.joint)].name << "): it needs kv < "
+            << num(sd.kv_max)
+            << (isDynamic(mode) ? "" : " here, or the dynamic mode, which scales it by M") << "\n";
+}
+
 void Shell::cmdFloat(const Args& a) {
     expectArgs(a, 0, 0);
     sim_->setController(makeFloat(sim_->plant().dof()));
@@ -362,10 +388,12 @@ void Shell::cmdJointHold(const Args& a) {
     expectArgs(a, 0, 0);
     Simulation& s = *sim_;
     s.setController(makeJointHold(s.plant().q(s.state()), dynamicVariant(a.name()), params_));
+    warnIfDampingUnstable(a.name());
 }
 
 void Shell::cmdJointGoto(const Args& a) {
     sim_->setController(makeJointGoto(jointGoal(a), dynamicVariant(a.name()), params_));
+    warnIfDampingUnstable(a.name());
 }
 
 void Shell::cmdJointTrack(const Args& a) {
@@ -376,6 +404,7 @@ void Shell::cmdJointTrack(const Args& a) {
     const JointSpline spline(s.plant().q(s.state()), q_goal, VectorXd::Constant(n, params_.dqmax),
                              VectorXd::Constant(n, params_.ddqmax), s.time());
     s.setController(makeJointTrack(spline, dynamicVariant(a.name()), params_));
+    warnIfDampingUnstable(a.name());
 }
 
 void Shell::cmdHold(const Args& a) {
@@ -383,6 +412,7 @@ void Shell::cmdHold(const Args& a) {
     Simulation& s = *sim_;
     s.setController(makeOperationalHold(currentPose(params_.representation, s.model()),
                                         dynamicVariant(a.name()), taskParameters(), s.policy()));
+    warnIfDampingUnstable(a.name());
 }
 
 void Shell::cmdGoto(const Args& a) {
@@ -390,6 +420,7 @@ void Shell::cmdGoto(const Args& a) {
     requireReachable(a, p);
     sim_->setController(
         makeOperationalGoto(p.x, dynamicVariant(a.name()), taskParameters(), sim_->policy()));
+    warnIfDampingUnstable(a.name());
 }
 
 void Shell::cmdTrack(const Args& a) {
@@ -404,6 +435,7 @@ void Shell::cmdTrack(const Args& a) {
                                    params_.limits, s.time());
     s.setController(
         makeOperationalTrack(spline, dynamicVariant(a.name()), taskParameters(), s.policy()));
+    warnIfDampingUnstable(a.name());
     out_ << a.name() << ": duration " << num(spline.duration()) << " s, set by "
          << bindingLimitName(spline.binding()) << "\n";
     if (spline.peakAngularSpeed() > params_.limits.wmax * (1 + 1e-9)) {

@@ -141,6 +141,7 @@ class Shell {
     void cmdNull(const Args& a);
     void cmdTask(const Args& a);
     void cmdLimitAvoid(const Args& a);
+    void warnIfDampingUnstable(const std::string& command);
     const ControlParameters& taskParameters();
     std::string nullSpaceStatus() const;
     void cmdOrientation(const Args& a);

@@ -6,6 +6,7 @@
 
 #include <map>
 #include <random>
+#include <sstream>
 
 #include "control/Controllers.h"
 #include "control/NullSpace.h"
@@ -281,6 +282,90 @@ TEST(NullSpace, TheSingularityPoliciesActFromSigmaMinOnASevenJointArm) {
     ::testing::Test::RecordProperty("jump_lab", sci(peakJump(runs.at("lab"))));
     ::testing::Test::RecordProperty("jump_damped", sci(peakJump(runs.at("damped"))));
     EXPECT_GT(peakJump(runs.at("lab")), 5 * peakJump(runs.at("damped")));
+}
+
+}  // namespace
+}  // namespace osclab::testing
+
+namespace osclab::testing {
+namespace {
+
+// Every mode of the lab, and the position and hierarchy tasks, through the shell on both 7-joint
+// arms: each runs (exit 0, its status line; xtrack and nxtrack are the IK and then jtrack and
+// njtrack), and the operational goals are reached.
+TEST(NullSpace, EveryModeRunsOnBothSevenJointArmsThroughTheShell) {
+    struct Arm {
+        std::string model, start, joint_goal, pose_goal;
+    };
+    const Arm arms[] = {
+        {fr3ModelPath(),
+         "3.30461952 -30.8550526 13.7787706 -115.608604 7.03791711 85.518874 60.7457163",
+         "10 -25 10 -110 10 90 50", "0.5 0 0.4 0.054119610 -0.378837271 0.914594075 -0.130656297"},
+        {iiwaModelPath(),
+         "16.6632309 -2.63585515 6.22953399 -93.1296328 0.28593297 89.4906862 22.883684",
+         "20 5 10 -85 5 80 30", "0.5 0 0.4 -0.1 0.7 0.7 -0.1"},
+    };
+    const std::string dir = tempDir("redundant_modes");
+    for (const Arm& arm : arms) {
+        std::string script = "setq " + arm.start + "\n";
+        const std::vector<std::string> modes = {"float",
+                                                "njhold",
+                                                "jhold",
+                                                "njgoto " + arm.joint_goal,
+                                                "jgoto " + arm.start,
+                                                "njtrack " + arm.joint_goal,
+                                                "jtrack " + arm.start,
+                                                "nhold",
+                                                "hold",
+                                                "ngoto " + arm.pose_goal,
+                                                "goto " + arm.pose_goal,
+                                                "ntrack " + arm.pose_goal,
+                                                "track " + arm.pose_goal,
+                                                "nxtrack " + arm.pose_goal,
+                                                "xtrack " + arm.pose_goal};
+        for (const std::string& m : modes) script += m + "\nwait 1.5\nstatus\n";
+        // From rest at the start again (the FR3's wrist chatters under the non-dynamic modes'
+        // kv, and the shell says so): the xtrack to its end.
+        script += "setq " + arm.start + "\nxtrack " + arm.pose_goal + "\nwait 5\n";
+        script +=
+            "xpos\ntask position\ntrack 0.45 0.05 0.5 1 0 0 0\nwait 5\nxpos\n"
+            "task hierarchy\nlimitavoid on\ngoto " +
+            arm.pose_goal + "\nwait 3\nxpos\n";
+        std::ofstream(dir + "/modes.osc") << script;
+        const CommandResult r = runOsclab("run " + dir + "/modes.osc --model " + arm.model);
+        ASSERT_EQ(r.code, 0) << arm.model << ": " << r.err;
+        EXPECT_EQ(r.err.find("warning: njhold") != std::string::npos, arm.model == fr3ModelPath())
+            << r.err;
+        for (const std::string& m : modes) {
+            std::string name = m.substr(0, m.find(' '));
+            if (name == "nxtrack" || name == "xtrack")
+                name = name == "xtrack" ? "jtrack" : "njtrack";
+            EXPECT_NE(r.out.find("mode " + name + ","), std::string::npos)
+                << arm.model << " " << name;
+        }
+        // The three xpos lines: after xtrack, the position task and the hierarchy's goto.
+        std::istringstream out(r.out);
+        std::vector<std::vector<double>> poses;
+        for (std::string line; std::getline(out, line);) {
+            std::istringstream l(line);
+            std::vector<double> v;
+            for (double x; l >> x;) v.push_back(x);
+            if (v.size() == 7 && l.eof()) poses.push_back(v);
+        }
+        ASSERT_EQ(poses.size(), 3u) << r.out;
+        const std::vector<double> goal = [&] {
+            std::istringstream g(arm.pose_goal);
+            std::vector<double> v;
+            for (double x; g >> x;) v.push_back(x);
+            return v;
+        }();
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_NEAR(poses[0][i], goal[i], 1e-4) << "xtrack";
+            EXPECT_NEAR(poses[2][i], goal[i], 1e-3) << "the hierarchy's goto";
+        }
+        EXPECT_NEAR(poses[1][0], 0.45, 1e-3) << "the position task";
+        EXPECT_NEAR(poses[1][2], 0.5, 1e-3);
+    }
 }
 
 }  // namespace
