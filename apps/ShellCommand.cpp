@@ -23,20 +23,23 @@ struct ShellOptions {
     std::string script;
     bool keep_going = false;
     bool viz = false;
+    std::string plant;  ///< --plant FILE: the true arm (the shell's `plant FILE`)
 };
 
 const char* kShellUsage =
-    "usage: osclab shell [--model FILE] [--base LINK] [--tip LINK] [--out DIR] [--keep-going]\n"
-    "                    [--viz]\n"
+    "usage: osclab shell [--model FILE] [--base LINK] [--tip LINK] [--plant FILE] [--out DIR]\n"
+    "                    [--keep-going] [--viz]\n"
     "  The lab's command shell: one command per line from the terminal or stdin (type help).\n"
     "  Gather files land in DIR (default .). On stdin, a bad line stops with exit code 2 unless\n"
     "  --keep-going. --viz shows the arm live in Simbody's Visualizer, paced to real time.\n";
 const char* kRunUsage =
     "usage: osclab run SCRIPT [--out DIR] [--model FILE] [--base LINK] [--tip LINK]\n"
-    "                         [--keep-going] [--viz]\n"
+    "                         [--plant FILE] [--keep-going] [--viz]\n"
     "  Runs a script of shell commands; a bad line is reported as SCRIPT:LINE and stops the\n"
     "  script (exit code 2) unless --keep-going. --viz shows the arm live in Simbody's\n"
-    "  Visualizer, paced to real time (the gather files are the same as without it).\n";
+    "  Visualizer, paced to real time (the gather files are the same as without it).\n"
+    "  --plant FILE: the plant simulates the arm in FILE while the controllers compute from\n"
+    "  the model (as the shell's `plant FILE`, before the first line).\n";
 
 // Parses [--model FILE] [--base LINK] [--tip LINK] [--out DIR] [--keep-going] [--viz] and, for
 // run, the script. Returns false on bad input (reported), and sets `help` for --help (usage
@@ -57,6 +60,8 @@ bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char*
         }
         if (a == "--out" && i + 1 < argc) {
             o.out = argv[++i];
+        } else if (a == "--plant" && i + 1 < argc) {
+            o.plant = argv[++i];
         } else if (a == "--keep-going") {
             o.keep_going = true;
         } else if (a == "--viz") {
@@ -100,6 +105,7 @@ int runShell(int argc, char** argv) {
     if (help) return 0;
     try {
         Shell shell(o.model.load(), std::cout, o.out);
+        if (!o.plant.empty()) shell.execute("plant " + o.plant);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "shell");
         std::signal(SIGINT, onSigint);
         const bool tty = isatty(STDIN_FILENO) != 0;
@@ -124,6 +130,9 @@ int runShell(int argc, char** argv) {
     } catch (const ModelError& e) {
         std::cerr << "osclab shell: " << e.what() << "\n";
         return 2;
+    } catch (const ShellError& e) {
+        std::cerr << "osclab shell: --plant: " << e.what() << "\n";
+        return 2;
     } catch (const std::exception& e) {
         std::cerr << "osclab shell: " << e.what() << "\n";
         return 1;
@@ -137,6 +146,7 @@ int runScriptCommand(int argc, char** argv) {
     if (help) return 0;
     try {
         Shell shell(o.model.load(), std::cout, o.out);
+        if (!o.plant.empty()) shell.execute("plant " + o.plant);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "run");
         std::signal(SIGINT, onSigint);
         const int failed = shell.runScript(o.script, std::cerr, o.keep_going);
@@ -144,6 +154,9 @@ int runScriptCommand(int argc, char** argv) {
         return failed > 0 ? 2 : 0;
     } catch (const ModelError& e) {
         std::cerr << "osclab run: " << e.what() << "\n";
+        return 2;
+    } catch (const ShellError& e) {
+        std::cerr << "osclab run: --plant: " << e.what() << "\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "osclab run: " << e.what() << "\n";

@@ -3,6 +3,7 @@ add_library(osclab_model
     model/InverseKinematics.cpp
     model/Kinematics.cpp
     model/ModelFile.cpp
+    model/ModelPerturbation.cpp
     model/OperationalSpace.cpp
     model/Plant.cpp
     model/PumaInverseKinematics.cpp

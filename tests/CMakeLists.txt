@@ -6,6 +6,7 @@ add_executable(osclab_tests
     model/test_Kinematics.cpp
     model/test_ModelFile.cpp
     model/test_OperationalSpace.cpp
+    model/test_ModelPerturbation.cpp
     model/test_Plant.cpp
     model/test_PumaInverseKinematics.cpp
     model/test_RealizedInertia.cpp

@@ -15,6 +15,8 @@
 #include "control/SampledDamping.h"
 #include "model/InverseKinematics.h"
 #include "model/Kinematics.h"
+#include "model/ModelFile.h"
+#include "model/ModelPerturbation.h"
 #include "shell/ValueRanges.h"
 
 namespace osclab {
@@ -54,7 +56,9 @@ struct Shell::Command {
     void (Shell::*run)(const Args&);
 };
 
-// Every command: name, arguments, one line of help, handler. `help` lists them by name.
+// Every command: name, arguments, one line of help, handler. `help` lists them by name. One
+// table over 100 lines on purpose: it is data, one entry per command in `help`'s order, and
+// splitting it would only separate entries that are read together.
 const std::vector<Shell::Command>& Shell::commands() {
     static const std::vector<Command> t = {
         {"float", "float", "no control torque (the arm falls)", &Shell::cmdFloat},
@@ -96,6 +100,13 @@ const std::vector<Shell::Command>& Shell::commands() {
         {"task", "task pose|position|hierarchy [LEVEL..]",
          "what the operational modes control: the tip's pose, its position, or prioritized levels",
          &Shell::cmdTask},
+        {"payload", "payload MASS [CX CY CZ]",
+         "an unmodelled load (kg) at the tool (m, tool frame) in the plant only",
+         &Shell::cmdPayload},
+        {"perturb", "perturb LINK mass|com|inertia FACTOR",
+         "scale a link's mass, centre of mass or inertia in the plant only", &Shell::cmdPerturb},
+        {"plant", "plant FILE|same", "the true arm from another model file, or the model again",
+         &Shell::cmdPlant},
         {"limitavoid", "limitavoid on|off [MARGIN]",
          "the null-space joint-limit task: push joints within MARGIN deg (10) of a limit back",
          &Shell::cmdLimitAvoid},
@@ -188,6 +199,7 @@ void Shell::resetSimulation() {
     opt.accuracy = accuracy_;
     opt.servo_rate = servo_;
     sim_ = std::make_unique<Simulation>(model_, opt);
+    true_arm_ = TrueArm{};
     sim_->setInterruptFlag(&interrupted());
     // The actuators saturate by default, as the real arm's amplifiers do (`torqlim off` for
     // ideal actuators, e.g. to see what a law commands).
@@ -410,7 +422,7 @@ void Shell::cmdJointTrack(const Args& a) {
 void Shell::cmdHold(const Args& a) {
     expectArgs(a, 0, 0);
     Simulation& s = *sim_;
-    s.setController(makeOperationalHold(currentPose(params_.representation, s.model()),
+    s.setController(makeOperationalHold(currentPose(params_.representation, s.controllerModel()),
                                         dynamicVariant(a.name()), taskParameters(), s.policy()));
     warnIfDampingUnstable(a.name());
 }
@@ -431,8 +443,8 @@ void Shell::cmdTrack(const Args& a) {
     const OperationalVector goal = p.x;
     const OrientationParams ref = goal.tail(k);
     const OperationalSpline spline(params_.representation,
-                                   currentPose(params_.representation, s.model(), &ref), goal,
-                                   params_.limits, s.time());
+                                   currentPose(params_.representation, s.controllerModel(), &ref),
+                                   goal, params_.limits, s.time());
     s.setController(
         makeOperationalTrack(spline, dynamicVariant(a.name()), taskParameters(), s.policy()));
     warnIfDampingUnstable(a.name());
@@ -531,6 +543,83 @@ void Shell::cmdTask(const Args& a) {
     } catch (const std::invalid_argument& e) {
         throw ShellError("task: " + std::string(e.what()));
     }
+}
+
+// ---- the true arm (the plant) beside the controller's model ---------------------------------
+
+void Shell::cmdPayload(const Args& a) {
+    if (a.size() != 1 && a.size() != 4)
+        throw ShellError(std::string("payload: usage: ") + a.command.usage);
+    TrueArm next = true_arm_;
+    next.payload_mass = ranged(a, 0, "MASS");
+    next.payload_com.setZero();
+    for (std::size_t i = 1; i < a.size(); ++i)
+        next.payload_com[static_cast<Eigen::Index>(i - 1)] = ranged(a, i, "C");
+    installTrueArm(a.name(), next);
+}
+
+void Shell::cmdPerturb(const Args& a) {
+    expectArgs(a, 3, 3);
+    const int joint = jointIndex(model_, a[0]);
+    if (joint < 0) {
+        throw ShellError("perturb: no link '" + a[0] + "' (1.." + std::to_string(model_.dof()) +
+                         " or a joint's name)");
+    }
+    TrueArm next = true_arm_;
+    try {
+        next.perturbations.push_back({joint, parseLinkProperty(a[1]), ranged(a, 2, "FACTOR")});
+    } catch (const std::invalid_argument& e) {
+        throw ShellError("perturb: " + std::string(e.what()));
+    }
+    installTrueArm(a.name(), next);
+}
+
+void Shell::cmdPlant(const Args& a) {
+    expectArgs(a, 1, 1);
+    TrueArm next;  // `same`: no file, no payload, no perturbation
+    if (a[0] != "same") {
+        fs::path p = a[0];
+        if (p.is_relative() && !script_dirs_.empty() && !fs::exists(p))
+            p = fs::path(script_dirs_.back()) / p;
+        next.file = p.string();
+    }
+    installTrueArm(a.name(), next);
+}
+
+RobotModel Shell::TrueArm::build(const RobotModel& model) const {
+    RobotModel arm = file.empty() ? model : loadModelFile(file);
+    for (const Perturbation& p : perturbations)
+        arm = withPerturbedLink(arm, p.joint, p.property, p.factor);
+    return withPayload(arm, payload_mass, payload_com);
+}
+
+// A new plant for the true arm `next`, the arm at rest where it is, time back at 0, under float;
+// the settings (parameters, integrator, servo, policy, plant switches) kept. Refused, changing
+// nothing, while a gather file is open or when the arm cannot be built.
+void Shell::installTrueArm(const std::string& command, const TrueArm& next) {
+    if (gather_) throw ShellError(command + ": stop the gather first (the plant is rebuilt)");
+    const Simulation& old = *sim_;
+    std::unique_ptr<Simulation> sim;
+    try {
+        const RobotModel arm = next.build(model_);
+        if (arm.dof() != model_.dof()) {
+            throw std::invalid_argument(arm.source_file + " has " + std::to_string(arm.dof()) +
+                                        " joints, the model " + std::to_string(model_.dof()));
+        }
+        sim = std::make_unique<Simulation>(arm, old.options());
+        if (!next.same()) sim->setControllerModel(&model_);
+    } catch (const std::exception& e) {
+        throw ShellError(command + ": " + e.what());
+    }
+    sim->setInterruptFlag(&interrupted());
+    sim->setTorqueLimits(old.plant().torqueLimitsEnabled(old.state()));
+    sim->setFriction(old.plant().frictionEnabled(old.state()));
+    sim->setJointLimits(old.plant().jointLimitsEnabled(old.state()));
+    sim->setPolicy(old.policy());
+    sim->setParameters(params_);
+    sim->setConfiguration(old.plant().q(old.state()));
+    sim_ = std::move(sim);
+    true_arm_ = next;
 }
 
 void Shell::cmdLimitAvoid(const Args& a) {
@@ -894,7 +983,11 @@ void Shell::gatherRow() {
     r.uerr = ce.velocity;
     if (isOperational(s.controller().mode())) {
         // What the command does below the task, evaluated by the controller at this row's state.
-        const NullSpaceTerms t = s.controller().nullSpaceTerms(ControlInput{r.t, d, r.q, sr});
+        // (With a controller model that is not the plant, the controller's own quantities.)
+        const OpSpaceData& cm = s.controllerModel();
+        const SingularityReport csr =
+            s.hasControllerModel() ? computeSingularities(cm, params_.sbound) : sr;
+        const NullSpaceTerms t = s.controller().nullSpaceTerms(ControlInput{r.t, cm, r.q, csr});
         r.null_tau = t.torque_norm;
         r.posture_err = t.posture_error;
         r.self_motion = t.self_motion;
@@ -933,6 +1026,19 @@ std::string Shell::sidecar() const {
     j["servo_rate"] = s.options().servo_rate;
     j["sampled"] = s.options().sampled;
     j["policy"] = s.policy()->name();
+    if (!true_arm_.same()) {  // the plant is not the controller's model
+        nlohmann::ordered_json plant;
+        plant["model"] = true_arm_.file.empty() ? model_.source_file : true_arm_.file;
+        plant["payload_kg"] = true_arm_.payload_mass;
+        plant["payload_com"] = {true_arm_.payload_com.x(), true_arm_.payload_com.y(),
+                                true_arm_.payload_com.z()};
+        std::vector<std::string> perturbed;
+        for (const TrueArm::Perturbation& x : true_arm_.perturbations)
+            perturbed.push_back(model_.joints[static_cast<std::size_t>(x.joint)].name + " " +
+                                linkPropertyName(x.property) + " x" + num(x.factor));
+        plant["perturbations"] = perturbed;
+        j["plant"] = plant;
+    }
     j["constraints"] = s.plant().constraintErrors(s.state()).constraints;
     if (s.plant().dof() > taskRows(p, s.plant().dof())) {  // a null space
         j["task"] = taskSpaceName(p.task);

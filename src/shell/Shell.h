@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "model/ModelPerturbation.h"
 #include "model/PumaInverseKinematics.h"
 #include "shell/Gather.h"
 #include "simulation/Simulation.h"
@@ -141,6 +142,24 @@ class Shell {
     void cmdNull(const Args& a);
     void cmdTask(const Args& a);
     void cmdLimitAvoid(const Args& a);
+    void cmdPayload(const Args& a);
+    void cmdPerturb(const Args& a);
+    void cmdPlant(const Args& a);
+    /// The true arm the plant simulates, as changes to the model (or another file).
+    struct TrueArm {
+        struct Perturbation {
+            int joint;
+            LinkProperty property;
+            double factor;
+        };
+        std::string file;  ///< empty: the model itself
+        double payload_mass = 0;
+        Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();
+        std::vector<Perturbation> perturbations;
+        bool same() const { return file.empty() && payload_mass == 0 && perturbations.empty(); }
+        RobotModel build(const RobotModel& model) const;
+    };
+    void installTrueArm(const std::string& command, const TrueArm& next);
     void warnIfDampingUnstable(const std::string& command);
     const ControlParameters& taskParameters();
     std::string nullSpaceStatus() const;
@@ -174,7 +193,8 @@ class Shell {
     /// The distance of the tip from the controller's goal (m), for settle.
     double goalDistance() const;
 
-    RobotModel model_;
+    RobotModel model_;  // the controller's model (and the plant's, unless true_arm_ says more)
+    TrueArm true_arm_;
     std::ostream& out_;
     std::ostream* notes_;  // warnings and progress: stderr unless setNotes
     ShellWatcher* watcher_ = nullptr;

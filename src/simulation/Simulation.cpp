@@ -24,20 +24,27 @@ class Simulation::Servo : public CommandSource, public SampledModel {
 
     void command(const State& state, Command& out) const override {
         plant_.q(state, q_);
-        if (from_joint_state) {
+        if (from_joint_state || model_plant_) {
             const SimTK::Vector& u = state.getU();
             for (int i = 0; i < plant_.dof(); ++i) dq_[i] = u[i];
+        }
+        // The plant's own model: what rk4's first stage reuses (modelAt), and the controller's
+        // when it has no model of its own.
+        if (from_joint_state) {
             computeOperationalSpace(plant_, q_, dq_, data_);
-        } else {
+        } else if (!model_plant_) {
             computeOperationalSpace(plant_, state, data_);
         }
+        // The controller's model of the arm, when it is not the plant (ModelPerturbation.h).
+        if (model_plant_) computeOperationalSpace(*model_plant_, q_, dq_, *model_data_);
+        const OpSpaceData& model = model_plant_ ? *model_data_ : data_;
         // Only OpDynamics (dynamic operational modes) reads the singularity report; the SVD of J
         // is not spent on the others at every tick.
         const ControlMode mode = controller_->mode();
         const SingularityReport sing = isOperational(mode) && isDynamic(mode)
-                                           ? computeSingularities(data_, sbound_)
+                                           ? computeSingularities(model, sbound_)
                                            : SingularityReport{};
-        const ControlInput in{state.getTime(), data_, q_, sing};
+        const ControlInput in{state.getTime(), model, q_, sing};
         controller_->command(in, out);
     }
 
@@ -68,11 +75,18 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     }
     const Controller& controller() const { return *controller_; }
     long limitTicks() const { return limit_ticks_; }
+    /// The controller's model of the arm (null: the plant's own).
+    void setModelPlant(const Plant* model) {
+        model_plant_ = model;
+        model_data_ = model ? std::make_unique<OpSpaceData>(*model) : nullptr;
+    }
     /// The model from (q, q̇) without realizing the State (a stepper that does not realize it).
     bool from_joint_state = false;
 
   private:
     const Plant& plant_;
+    const Plant* model_plant_ = nullptr;
+    mutable std::unique_ptr<OpSpaceData> model_data_;
     mutable OpSpaceData data_;
     mutable Eigen::VectorXd q_, dq_;  // scratch: no allocation per tick
     Command held_;                    // scratch for the sampled command
@@ -321,6 +335,26 @@ void Simulation::applyTipImpulse(const Vector6d& impulse) {
     const Eigen::VectorXd dq = plant_->dq(s) + d.M.llt().solve(d.J.transpose() * impulse);
     plant_->setJointState(s, plant_->q(s), dq);
     restartFrom(std::move(s));
+}
+
+void Simulation::setControllerModel(const RobotModel* model) {
+    if (model && model->dof() != plant_->dof()) {
+        throw std::invalid_argument("the controller's model has " + std::to_string(model->dof()) +
+                                    " joints, the plant " + std::to_string(plant_->dof()));
+    }
+    controller_plant_ = model ? std::make_unique<Plant>(*model) : nullptr;
+    controller_scratch_.reset();
+    servo_->setModelPlant(controller_plant_.get());
+    restartFrom(state());  // the held command from the new model
+}
+
+const OpSpaceData& Simulation::controllerModel() const {
+    if (!controller_plant_) return model();
+    if (!controller_scratch_)
+        controller_scratch_ = std::make_unique<OpSpaceData>(*controller_plant_);
+    const State& s = state();
+    computeOperationalSpace(*controller_plant_, plant_->q(s), plant_->dq(s), *controller_scratch_);
+    return *controller_scratch_;
 }
 
 const OpSpaceData& Simulation::model() const {

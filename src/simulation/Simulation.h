@@ -94,8 +94,18 @@ class Simulation {
     /// Δq̇ = M⁻¹ Jᵀ P.
     void applyTipImpulse(const Vector6d& impulse);
 
-    /// The model quantities at the current state (fast path, realized to Velocity).
+    /// The model quantities of the plant (the true arm) at the current state (fast path,
+    /// realized to Velocity).
     const OpSpaceData& model() const;
+    /// The controller's model of the arm: by default the plant's own; another model (an arm
+    /// without the payload or the perturbation the plant has, ModelPerturbation.h) makes every
+    /// controller compute Λ, μ, p, J̄ from it while the plant simulates the true arm. Null resets.
+    /// Throws std::invalid_argument for a model of another joint count.
+    void setControllerModel(const RobotModel* model);
+    bool hasControllerModel() const { return controller_plant_ != nullptr; }
+    const Plant* controllerPlant() const { return controller_plant_.get(); }
+    /// The controller's model quantities at the current state (model() without one).
+    const OpSpaceData& controllerModel() const;
     SingularityReport singularity() const;
     /// The torques the actuator applies now, and whether the singularity fallback (or damping)
     /// made them (Plant::appliedTorque, in either servo mode).
@@ -142,6 +152,8 @@ class Simulation {
     // any, is sampled again).
     double last_tick_ = -std::numeric_limits<double>::infinity();
     mutable std::unique_ptr<OpSpaceData> scratch_;
+    std::unique_ptr<Plant> controller_plant_;  // the controller's model; null: the plant's
+    mutable std::unique_ptr<OpSpaceData> controller_scratch_;
     const std::atomic<bool>* interrupt_ = nullptr;
     mutable Eigen::VectorXd tau_scratch_;  // the divergence check's torque, no allocation per tick
 };

@@ -22,12 +22,6 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::string sci(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
-
 double relMax(const MatrixXd& a, double scale) { return a.cwiseAbs().maxCoeff() / scale; }
 
 class NullSpaceIdentities : public ::testing::TestWithParam<std::string> {};

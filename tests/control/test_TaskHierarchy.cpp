@@ -23,12 +23,6 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::string sci(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
-
 // The hierarchy `names` at state d with command F, posture q_p.
 VectorXd hierarchyTorque(const std::vector<std::string>& names, NullSpacePolicy policy,
                          bool dynamic, const OpSpaceData& d, const VectorXd& q, const Vector6d& F,

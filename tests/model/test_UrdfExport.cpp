@@ -27,12 +27,6 @@ namespace fs = std::filesystem;
 using Eigen::Matrix3d;
 using Eigen::VectorXd;
 
-std::string sci(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
-
 // max |a − b| / max(1, max |a|): relative to the quantity.
 template <typename A, typename B>
 double rel(const A& a, const B& b) {

@@ -1,6 +1,7 @@
 #pragma once
 // Shared test helpers: the shipped models, seeded random states, realized Simbody states.
 
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -88,6 +89,13 @@ void onSeededStates(const std::string& model_path, int count, Check check) {
         computeOperationalSpace(plant, q, dq, d);
         check(d, q);
     }
+}
+
+/// A figure for RecordProperty: three significant digits.
+inline std::string sci(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
 }
 
 /// Relative difference ‖a − b‖ / max(‖b‖, floor).
