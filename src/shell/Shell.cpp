@@ -56,11 +56,20 @@ struct Shell::Command {
     void (Shell::*run)(const Args&);
 };
 
-// Every command: name, arguments, one line of help, handler. `help` lists them by name. One
-// table over 100 lines on purpose: it is data, one entry per command in `help`'s order, and
-// splitting it would only separate entries that are read together.
+// Every command: name, arguments, one line of help, handler, in `help`'s order: the control
+// modes, then the parameters, settings and the rest.
 const std::vector<Shell::Command>& Shell::commands() {
-    static const std::vector<Command> t = {
+    static const std::vector<Command> t = [] {
+        std::vector<Command> all = modeCommands();
+        const std::vector<Command> rest = settingCommands();
+        all.insert(all.end(), rest.begin(), rest.end());
+        return all;
+    }();
+    return t;
+}
+
+std::vector<Shell::Command> Shell::modeCommands() {
+    return {
         {"float", "float", "no control torque (the arm falls)", &Shell::cmdFloat},
         {"njhold", "njhold", "hold the joint configuration, non-dynamic (G = G' + G)",
          &Shell::cmdJointHold},
@@ -88,6 +97,11 @@ const std::vector<Shell::Command>& Shell::commands() {
          &Shell::cmdJointTrack},
         {"xtrack", "xtrack X Y Z ORIENTATION..", "IK of the goal, then jtrack",
          &Shell::cmdJointTrack},
+    };
+}
+
+std::vector<Shell::Command> Shell::settingCommands() {
+    return {
         {"kp", "kp VALUE [joint|op|posture]",
          "position gain (1/s^2) of both mode families, one of them, or the posture task",
          &Shell::cmdGain},
@@ -167,7 +181,6 @@ const std::vector<Shell::Command>& Shell::commands() {
         {"quit", "quit", "leave (also exit)", nullptr},
         {"exit", "exit", "leave", nullptr},
     };
-    return t;
 }
 
 std::vector<std::string> Shell::commandNames() {

@@ -92,6 +92,8 @@ class Shell {
     /// One command of the table: its name, usage, one line of help and its handler.
     struct Command;
     static const std::vector<Command>& commands();
+    static std::vector<Command> modeCommands();     // the table's first part: the control modes
+    static std::vector<Command> settingCommands();  // and the rest
     /// The commands' names, in the table's order.
     static std::vector<std::string> commandNames();
 
