@@ -7,9 +7,10 @@ int runInspect(int argc, char** argv);  // Inspect.cpp
 int runPlan(int argc, char** argv);     // Plan.cpp
 int runShell(int argc, char** argv);    // ShellCommand.cpp
 int runScriptCommand(int argc, char** argv);
-int runPlot(int argc, char** argv);        // Plot.cpp
-int runView(int argc, char** argv);        // View.cpp
-int runExportUrdf(int argc, char** argv);  // ExportUrdf.cpp
+int runPlot(int argc, char** argv);          // Plot.cpp
+int runView(int argc, char** argv);          // View.cpp
+int runExportUrdf(int argc, char** argv);    // ExportUrdf.cpp
+int runSweepCommand(int argc, char** argv);  // Sweep.cpp
 
 namespace {
 
@@ -32,6 +33,8 @@ void usage(std::ostream& out) {
            "          an animated 3-D view of gather files, one self-contained page\n"
            "  export-urdf [--model FILE] [--out FILE.urdf]: any model as URDF and its YAML "
            "overlay\n"
+           "  sweep   SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume], or sweep merge\n"
+           "          DIR... --out FILE: a parameter sweep's cases, in shards and jobs\n"
            "  help    this text (each command also answers --help)\n";
 }
 
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
     if (cmd == "plot") return runPlot(argc - 2, argv + 2);
     if (cmd == "view") return runView(argc - 2, argv + 2);
     if (cmd == "export-urdf") return runExportUrdf(argc - 2, argv + 2);
+    if (cmd == "sweep") return runSweepCommand(argc - 2, argv + 2);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
         usage(std::cout);
         return 0;

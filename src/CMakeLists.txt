@@ -114,3 +114,11 @@ else()
 endif()
 target_compile_definitions(osclab_view PRIVATE
     OSCLAB_BUILD_VISUALIZER_DIR="${OSCLAB_VISUALIZER_LINK_DIR}")
+
+# osclab_sweep: parameter sweeps: the spec and its cases (pure), and running them in shards and
+# jobs, one row per case, merged into one table.
+add_library(osclab_sweep
+    sweep/SweepSpec.cpp
+    sweep/SweepRun.cpp
+)
+target_link_libraries(osclab_sweep PUBLIC osclab_shell PRIVATE yaml-cpp osclab_warnings)

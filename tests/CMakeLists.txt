@@ -20,6 +20,7 @@ add_executable(osclab_tests
     control/test_NullSpace.cpp
     control/test_TaskHierarchy.cpp
     control/test_SampledDamping.cpp
+    sweep/test_Sweep.cpp
     control/test_OperationalLaws.cpp
     simulation/test_CvodeStepper.cpp
     simulation/test_Divergence.cpp
@@ -37,7 +38,7 @@ add_executable(osclab_tests
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab_control
-    osclab_simulation osclab_shell osclab_study osclab_view
+    osclab_simulation osclab_shell osclab_study osclab_sweep osclab_view
     osclab_warnings GTest::gtest_main)
 target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"

@@ -132,7 +132,7 @@ TEST(PlotCommand, DrawsTheFiguresOfAUsersGatherFiles) {
 
 // Every program answers --help with its usage on stdout and exit code 0.
 TEST(Programs, EveryProgramAnswersHelp) {
-    for (const std::string sub : {"", "inspect", "plan", "shell", "run", "plot"}) {
+    for (const std::string sub : {"", "inspect", "plan", "shell", "run", "plot", "sweep"}) {
         const CommandResult r = runOsclab(sub + (sub.empty() ? "" : " ") + "--help");
         EXPECT_EQ(r.code, 0) << sub << ": " << r.err;
         EXPECT_EQ(r.out.rfind("usage: osclab", 0), 0u) << sub << ": " << r.out;

@@ -1,0 +1,124 @@
+// osclab sweep: a parameter sweep's cases run in this process or in jobs, one shard of it, or
+// the shards' rows merged into one table (docs/sweeps.md).
+#include <algorithm>
+#include <charconv>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "CommandLine.h"
+#include "model/ModelFile.h"
+#include "study/Report.h"
+#include "sweep/SweepRun.h"
+
+namespace osclab {
+
+namespace {
+
+const char* kUsage =
+    "usage: osclab sweep SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume]\n"
+    "       osclab sweep merge DIR... --out FILE\n"
+    "  Runs every case of SPEC (docs/sweeps.md), or those with index % N == I, J processes at a\n"
+    "  time, one row per case in DIR/cases/; DIR/table.csv when every case is done there.\n"
+    "  --resume skips cases whose row exists. merge combines shards' rows into FILE (CSV).\n"
+    "  Exit code 0: every case ran; 1: a case failed (its row says why) or rows are missing;\n"
+    "  2: bad input.\n";
+
+int number(const std::string& flag, const std::string& text, int lo, int hi) {
+    int v = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi)
+        throw cli::UsageError(flag + ": '" + text + "' is not a whole number in [" +
+                              std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+}
+
+int merge(int argc, char** argv) {
+    std::vector<std::string> dirs;
+    std::string out;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--out") {
+            if (i + 1 >= argc) throw cli::UsageError("--out: a file is missing");
+            out = argv[++i];
+        } else if (a.rfind("--", 0) == 0) {
+            throw cli::UsageError("unknown argument '" + a + "'");
+        } else {
+            dirs.push_back(a);
+        }
+    }
+    if (dirs.empty() || out.empty())
+        throw cli::UsageError("usage: osclab sweep merge DIR... --out FILE");
+    const std::string table = sweep::mergeTables(dirs);
+    report::writeFile(out, table);
+    std::cout << out << ": " << std::count(table.begin(), table.end(), '\n') - 1 << " cases\n";
+    return 0;
+}
+
+int run(int argc, char** argv) {
+    std::string spec_path;
+    sweep::SweepOptions o;
+    for (int i = 0; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) throw cli::UsageError(a + ": a value is missing");
+            return argv[++i];
+        };
+        if (a == "--out") {
+            o.out_dir = value();
+        } else if (a == "--shard") {
+            const std::string v = value();
+            const auto slash = v.find('/');
+            if (slash == std::string::npos)
+                throw cli::UsageError("--shard: expected I/N, got '" + v + "'");
+            o.shards = number("--shard", v.substr(slash + 1), 1, 1000000);
+            o.shard = number("--shard", v.substr(0, slash), 0, o.shards - 1);
+        } else if (a == "--jobs") {
+            o.jobs = number("--jobs", value(), 1, 1024);
+        } else if (a == "--resume") {
+            o.resume = true;
+        } else if (a.rfind("--", 0) == 0 || !spec_path.empty()) {
+            throw cli::UsageError("unknown argument '" + a + "'");
+        } else {
+            spec_path = a;
+        }
+    }
+    if (spec_path.empty() || o.out_dir.empty())
+        throw cli::UsageError(
+            "usage: osclab sweep SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume]");
+    const sweep::Spec spec = sweep::loadSpec(spec_path);
+    const sweep::RunSummary s = sweep::runSweep(spec, o, std::cerr);
+    std::cout << o.out_dir << ": " << s.total << " cases in this shard, " << s.skipped
+              << " already done, " << s.failed << " failed\n";
+    return s.failed > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+}  // namespace osclab
+
+int runSweepCommand(int argc, char** argv) {
+    using namespace osclab;
+    try {
+        for (int i = 0; i < argc; ++i) {
+            if (cli::isHelp(argv[i])) {
+                std::cout << kUsage;
+                return 0;
+            }
+        }
+        if (argc >= 1 && std::string(argv[0]) == "merge") return merge(argc, argv);
+        return run(argc, argv);
+    } catch (const cli::UsageError& e) {
+        std::cerr << "osclab sweep: " << e.what() << "\n";
+        return 2;
+    } catch (const sweep::SpecError& e) {
+        std::cerr << "osclab sweep: " << e.what() << "\n";
+        return 2;
+    } catch (const ModelError& e) {
+        std::cerr << "osclab sweep: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "osclab sweep: " << e.what() << "\n";
+        return 1;
+    }
+}

@@ -1,0 +1,56 @@
+#pragma once
+// Running a sweep's cases (docs/sweeps.md): each case is one run of the base script on a fresh
+// shell, the spec's settings and the case's lines first; its metrics, computed from the gather
+// file the script wrote, are one row in DIR/cases/ID.csv (written whole, then renamed, so a row
+// on disk is always complete). A failed case is a row with its error. Rows hold no wall time
+// (that goes to ID.wall), so the merged table of a sweep run in shards, by any number of jobs,
+// is byte-identical to the table of the sweep run whole.
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "shell/Gather.h"
+#include "sweep/SweepSpec.h"
+
+namespace osclab::sweep {
+
+/// The metrics of a case's gather file (pure).
+struct CaseMetrics {
+    double rms_error = 0, final_error = 0;  ///< m, ‖p − p_d‖ over the run and at its end
+    double time_to_goal = -1;  ///< s from the first row until within 1 mm of the final p_d for good
+    double peak_speed = 0;     ///< m/s, ‖v‖
+    double peak_torque_ratio = 0;  ///< max |Γ_i| / limit_i
+    double fallback_time = 0;      ///< s with the fallback or damping active
+    double net_work = 0;           ///< J, W(end) − W(0)
+    double energy_residual = 0;    ///< J, the largest |energy-balance residual|
+};
+CaseMetrics caseMetrics(const GatherFile& g, const std::vector<double>& torque_limits);
+
+/// The header of the table: case, seed, the parameters, status, the metrics, error.
+std::string tableHeader(const Spec& spec);
+
+struct SweepOptions {
+    std::string out_dir;
+    int shard = 0, shards = 1;  ///< this process runs the cases with index % shards == shard
+    int jobs = 1;               ///< processes
+    bool resume = false;        ///< skip cases whose row exists
+};
+
+struct RunSummary {
+    long total = 0;    ///< cases in this shard
+    long skipped = 0;  ///< already done (--resume)
+    long failed = 0;   ///< rows with an error, of those in this shard
+};
+
+/// Runs the shard's cases, `jobs` processes at a time, with progress on `progress` (cases done
+/// of total, rate, time left). Writes DIR/sweep.json and, when the whole sweep is done in this
+/// directory, DIR/table.csv. Throws std::runtime_error when DIR cannot be written, or when it
+/// holds another spec's sweep.
+RunSummary runSweep(const Spec& spec, const SweepOptions& options, std::ostream& progress);
+
+/// The table of the sweeps in `dirs` (shards of one spec): header and rows in case order.
+/// Throws std::runtime_error naming the missing cases or the directory of another spec.
+std::string mergeTables(const std::vector<std::string>& dirs);
+
+}  // namespace osclab::sweep

@@ -1,0 +1,192 @@
+// Parameter sweeps (src/sweep/): the spec's cases are a pure function of the spec and the index
+// (grid order, stable seeds, draws from the stated distributions), a bad spec is one line, and
+// the merged table is byte-identical whether the sweep runs whole, in shards, in job processes,
+// resumed, or through GNU parallel; a failed case is a row with its error, never a lost sweep.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "support/Fixtures.h"
+#include "support/RunCommand.h"
+#include "support/TempDir.h"
+#include "sweep/SweepSpec.h"
+
+namespace osclab::testing {
+namespace {
+
+std::string writeSpec(const std::string& dir, const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name) << text;
+    return dir + "/" + name;
+}
+
+std::string holdScript(const std::string& dir) {
+    std::ofstream(dir + "/hold.osc") << "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\n"
+                                        "startgather hold.csv 100\nwait 0.3\nstopgather\n";
+    return "script: hold.osc\n";
+}
+
+TEST(SweepSpec, CasesArePureFunctionsOfTheSpecAndTheIndex) {
+    const std::string dir = tempDir("sweep_spec");
+    const std::string spec_path =
+        writeSpec(dir, "s.yaml",
+                  holdScript(dir) +
+                      "seed: 11\nsamples: 3\nparameters:\n  - {name: a, values: [1, 2]}\n"
+                      "  - {name: b, range: [0, 1, 0.5]}\n  - {name: u, uniform: [2, 3]}\n"
+                      "lines: [\"kp {a} op\", \"kv {b}{u} op\"]\n");
+    const sweep::Spec spec = sweep::loadSpec(spec_path);
+    ASSERT_EQ(sweep::caseCount(spec), 2 * 3 * 3);
+    std::set<std::uint64_t> seeds;
+    for (long i = 0; i < sweep::caseCount(spec); ++i) {
+        const sweep::Case c = sweep::makeCase(spec, i);
+        // grid last-fastest, then the sample: a = i / 9, b = (i / 3) % 3
+        EXPECT_EQ(c.values[0], 1.0 + static_cast<double>(i / 9));
+        EXPECT_EQ(c.values[1], 0.5 * static_cast<double>((i / 3) % 3));
+        EXPECT_GE(c.values[2], 2.0);
+        EXPECT_LT(c.values[2], 3.0);
+        EXPECT_EQ(c.lines[0], "kp " + sweep::formatValue(c.values[0]) + " op");
+        seeds.insert(c.seed);
+        // the same case again, from a spec loaded again
+        const sweep::Case again = sweep::makeCase(sweep::loadSpec(spec_path), i);
+        EXPECT_EQ(again.seed, c.seed);
+        EXPECT_EQ(again.values, c.values);
+        EXPECT_EQ(again.lines, c.lines);
+    }
+    EXPECT_EQ(seeds.size(), 18u) << "every case its own seed";
+    EXPECT_EQ(sweep::makeCase(spec, 5).id, "case-00005");
+    EXPECT_THROW(sweep::makeCase(spec, 18), std::out_of_range);
+}
+
+// Normal draws have the stated mean and deviation (4000 cases, to 4 standard errors).
+TEST(SweepSpec, NormalDrawsHaveTheirMeanAndDeviation) {
+    const std::string dir = tempDir("sweep_normal");
+    const sweep::Spec spec = sweep::loadSpec(writeSpec(
+        dir, "n.yaml",
+        holdScript(dir) + "samples: 4000\nparameters:\n  - {name: x, normal: [1.5, 0.2]}\n"));
+    double sum = 0, sq = 0;
+    const long n = sweep::caseCount(spec);
+    for (long i = 0; i < n; ++i) {
+        const double x = sweep::makeCase(spec, i).values[0];
+        sum += x;
+        sq += x * x;
+    }
+    const double count = static_cast<double>(n);
+    const double mean = sum / count, sd = std::sqrt(sq / count - mean * mean);
+    EXPECT_NEAR(mean, 1.5, 4 * 0.2 / std::sqrt(count));
+    EXPECT_NEAR(sd, 0.2, 4 * 0.2 / std::sqrt(2.0 * count));
+}
+
+TEST(SweepSpec, ABadSpecIsOneLine) {
+    const std::string dir = tempDir("sweep_bad");
+    const std::string ok = holdScript(dir);
+    const std::pair<std::string, std::string> bad[] = {
+        {"parameters: []\n", "no script:"},
+        {"script: missing.osc\n", "script: cannot find"},
+        {ok + "colour: red\n", "unknown entry 'colour'"},
+        {ok + "parameters:\n  - {name: a, range: [1, 0, 1]}\n", "needs from <= to and step > 0"},
+        {ok + "parameters:\n  - {name: a, values: [1, x]}\n", "expected a number"},
+        {ok + "parameters:\n  - {name: a, values: [1]}\n  - {name: a, values: [2]}\n",
+         "parameter 'a' is named twice"},
+        {ok + "parameters:\n  - {name: a, uniform: [3, 2]}\n", "needs lo < hi"},
+        {ok + "lines: [\"kp {b}\"]\n", "'{b}' is not a parameter"},
+        {ok + "parameters: [\n", "line "},
+    };
+    int k = 0;
+    for (const auto& [text, message] : bad) {
+        const std::string path = writeSpec(dir, "bad" + std::to_string(k++) + ".yaml", text);
+        try {
+            sweep::loadSpec(path);
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const sweep::SpecError& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find(message), std::string::npos) << what;
+            EXPECT_EQ(what.rfind(path, 0), 0u) << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+        }
+        const CommandResult r = runOsclab("sweep " + path + " --out " + dir + "/out");
+        EXPECT_EQ(r.code, 2) << text;
+    }
+}
+
+// One small sweep (a hold on the PUMA under an unmodelled payload, two gains, random link-2
+// mass errors; 8 cases, one of them failing), run every way.
+TEST(Sweep, TheMergedTableIsTheSameHoweverTheSweepRuns) {
+    const std::string dir = tempDir("sweep_run");
+    const std::string spec = writeSpec(
+        dir, "s.yaml",
+        holdScript(dir) +
+            "seed: 7\nsamples: 2\nsettings: [\"integrator rkm 1e-5\"]\nparameters:\n"
+            "  - {name: payload, values: [0, 2]}\n  - {name: kp, values: [100, -400]}\n"
+            "  - {name: mass2, uniform: [0.7, 1.3]}\n"
+            "lines: [\"payload {payload}\", \"perturb 2 mass {mass2}\", \"kp {kp} op\"]\n");
+    auto sweep = [&](const std::string& args) { return runOsclab("sweep " + spec + " " + args); };
+    const CommandResult whole = sweep("--out " + dir + "/whole");
+    EXPECT_EQ(whole.code, 1) << "the kp = -400 cases fail: " << whole.err;
+    EXPECT_NE(whole.err.find("[8/8] cases"), std::string::npos) << whole.err;
+    const std::string table = readAll(dir + "/whole/table.csv");
+    std::istringstream rows(table);
+    int ok = 0, failed = 0, lines = 0;
+    for (std::string row; std::getline(rows, row); ++lines) {
+        ok += row.find(",ok,") != std::string::npos;
+        failed += row.find(",error,") != std::string::npos;
+    }
+    EXPECT_EQ(lines, 9);
+    EXPECT_EQ(ok, 4);
+    EXPECT_EQ(failed, 4);
+    EXPECT_NE(table.find("kp: -400 is outside the allowed range"), std::string::npos) << table;
+
+    for (int s = 0; s < 3; ++s)
+        sweep("--out " + dir + "/shards --shard " + std::to_string(s) + "/3");
+    EXPECT_EQ(runOsclab("sweep merge " + dir + "/shards --out " + dir + "/shards.csv").code, 0);
+    EXPECT_EQ(readAll(dir + "/shards.csv"), table);
+
+    EXPECT_EQ(sweep("--out " + dir + "/jobs --jobs 2").code, 1);
+    EXPECT_EQ(readAll(dir + "/jobs/table.csv"), table);
+
+    // Resume: nothing is run again, and a lost row is run again.
+    std::remove((dir + "/jobs/cases/case-00003.csv").c_str());
+    const CommandResult resumed = sweep("--out " + dir + "/jobs --resume");
+    EXPECT_NE(resumed.out.find("8 cases in this shard, 7 already done"), std::string::npos)
+        << resumed.out;
+    EXPECT_EQ(readAll(dir + "/jobs/table.csv"), table);
+
+    // Shards in separate directories, one missing: merge says which.
+    sweep("--out " + dir + "/a --shard 0/2");
+    const CommandResult partial = runOsclab("sweep merge " + dir + "/a --out " + dir + "/p.csv");
+    EXPECT_EQ(partial.code, 1);
+    EXPECT_NE(partial.err.find("4 of 8 cases have no row (case 1, 3, 5, 7)"), std::string::npos)
+        << partial.err;
+    sweep("--out " + dir + "/b --shard 1/2");
+    EXPECT_EQ(runOsclab("sweep merge " + dir + "/a " + dir + "/b --out " + dir + "/ab.csv").code,
+              0);
+    EXPECT_EQ(readAll(dir + "/ab.csv"), table);
+
+    // GNU parallel drives four shards into one directory (docs/sweeps.md's one-liner).
+    if (std::system("parallel --version > /dev/null 2>&1") != 0)
+        GTEST_SKIP() << "GNU parallel is not installed (scripts/setup.sh installs it)";
+    const std::string osclab = std::string(OSCLAB_BINARY);
+    const std::string line = "parallel --will-cite " + osclab + " sweep " + spec + " --out " + dir +
+                             "/gnu --shard {}/4 ::: 0 1 2 3 > /dev/null 2>&1";
+    std::system(line.c_str());
+    EXPECT_EQ(runOsclab("sweep merge " + dir + "/gnu --out " + dir + "/gnu.csv").code, 0);
+    EXPECT_EQ(readAll(dir + "/gnu.csv"), table);
+}
+
+TEST(Sweep, BadArgumentsAreOneLine) {
+    const std::string dir = tempDir("sweep_args");
+    const std::string spec = writeSpec(dir, "s.yaml", holdScript(dir));
+    for (const std::string& args :
+         {std::string(), spec, spec + " --out x --shard 3/2", spec + " --out x --jobs 0",
+          spec + " --out x --frob", std::string("merge --out x.csv")}) {
+        const CommandResult r = runOsclab("sweep " + args);
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    }
+    EXPECT_EQ(runOsclab("sweep --help").code, 0);
+}
+
+}  // namespace
+}  // namespace osclab::testing
