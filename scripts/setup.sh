@@ -13,6 +13,7 @@ packages=(
     libx11-dev                        # the live view checks the display
     libjs-three                       # three.js, inlined into the 3-D view's pages
     parallel                          # GNU parallel: sweeps in shards on one machine (and its test)
+    slurm-wlm munge                   # Slurm: the sweep's job array, tested on a loopback cluster
 )
 # The 3-D views' tests: a real browser (headless, WebGL through SwiftShader), and Xvfb with
 # Mesa's software GL for Simbody's Visualizer, xwd and ImageMagick for its screenshots. Installed

@@ -43,6 +43,7 @@ target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab
 target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"
     OSCLAB_APPS_DIR="$<TARGET_FILE_DIR:osclab>"
+    OSCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>)
 add_dependencies(osclab_tests osclab study_lab4 study_integrators study_singularity study_redundancy)
 # Case names come from the tables (NO_PRETTY_VALUES keeps them, without gtest's byte dumps).

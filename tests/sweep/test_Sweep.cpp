@@ -1,16 +1,20 @@
 // Parameter sweeps (src/sweep/): the spec's cases are a pure function of the spec and the index
 // (grid order, stable seeds, draws from the stated distributions), a bad spec is one line, and
 // the merged table is byte-identical whether the sweep runs whole, in shards, in job processes,
-// resumed, or through GNU parallel; a failed case is a row with its error, never a lost sweep.
+// resumed, through GNU parallel, or as a Slurm job array on a loopback cluster; a failed case is a
+// row with its error, never a lost sweep.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "support/Fixtures.h"
+#include "support/LoopbackCluster.h"
 #include "support/RunCommand.h"
 #include "support/TempDir.h"
 #include "sweep/SweepSpec.h"
@@ -111,6 +115,52 @@ TEST(SweepSpec, ABadSpecIsOneLine) {
     }
 }
 
+// The paths that need other programs: the table they produced, or none after saying in `skipped`
+// why they could not run.
+std::string skipped;
+
+std::optional<std::string> gnuParallelTable(const std::string& spec, const std::string& dir) {
+    if (std::system("parallel --version > /dev/null 2>&1") != 0) {
+        skipped += "GNU parallel is not installed (scripts/setup.sh installs it). ";
+        return std::nullopt;
+    }
+    const std::string line = "parallel --will-cite " + std::string(OSCLAB_BINARY) + " sweep " +
+                             spec + " --out " + dir +
+                             "/gnu --shard {}/4 ::: 0 1 2 3 > /dev/null 2>&1";
+    std::system(line.c_str());
+    EXPECT_EQ(runOsclab("sweep merge " + dir + "/gnu --out " + dir + "/gnu.csv").code, 0);
+    return readAll(dir + "/gnu.csv");
+}
+
+// Submits the sweep to a loopback Slurm cluster as a 4-task array and a dependent merge job,
+// waits for the merge, and stops every daemon the cluster started.
+std::optional<std::string> slurmArrayTable(const std::string& spec, const std::string& dir) {
+    LoopbackCluster cluster(dir + "/cluster");
+    if (!cluster.up()) {
+        skipped += "Slurm: the loopback cluster did not start: " + cluster.error();
+        return std::nullopt;
+    }
+    EXPECT_EQ(cluster.pids().size(), 3u) << "munged, slurmctld, slurmd";
+    const CommandResult submitted =
+        cluster.run("OSCLAB=" + std::string(OSCLAB_BINARY) + " " + OSCLAB_SOURCE_DIR +
+                    "/scripts/slurm/submit.sh " + spec + " " + dir + "/slurm 4");
+    EXPECT_EQ(submitted.code, 0) << submitted.err;
+    std::istringstream ids(submitted.out);
+    std::string word, array, merge;
+    ids >> word >> array >> word >> merge;
+    if (submitted.code != 0 || merge.empty()) return "";  // not the table: the test fails
+    EXPECT_EQ(cluster.waitForJob(merge, std::chrono::seconds(120)), "COMPLETED")
+        << "merge job " << merge << " of array " << array;
+    for (int task = 0; task < 4; ++task) {
+        const std::string log =
+            readAll(dir + "/slurm/slurm-" + array + "_" + std::to_string(task) + ".out");
+        EXPECT_NE(log.find("2 cases in this shard"), std::string::npos)
+            << "task " << task << ": " << log;
+    }
+    EXPECT_TRUE(cluster.stop()) << "a daemon outlived loopback-cluster.sh stop";
+    return readAll(dir + "/slurm/table.csv");
+}
+
 // One small sweep (a hold on the PUMA under an unmodelled payload, two gains, random link-2
 // mass errors; 8 cases, one of them failing), run every way.
 TEST(Sweep, TheMergedTableIsTheSameHoweverTheSweepRuns) {
@@ -164,15 +214,17 @@ TEST(Sweep, TheMergedTableIsTheSameHoweverTheSweepRuns) {
               0);
     EXPECT_EQ(readAll(dir + "/ab.csv"), table);
 
-    // GNU parallel drives four shards into one directory (docs/sweeps.md's one-liner).
-    if (std::system("parallel --version > /dev/null 2>&1") != 0)
-        GTEST_SKIP() << "GNU parallel is not installed (scripts/setup.sh installs it)";
-    const std::string osclab = std::string(OSCLAB_BINARY);
-    const std::string line = "parallel --will-cite " + osclab + " sweep " + spec + " --out " + dir +
-                             "/gnu --shard {}/4 ::: 0 1 2 3 > /dev/null 2>&1";
-    std::system(line.c_str());
-    EXPECT_EQ(runOsclab("sweep merge " + dir + "/gnu --out " + dir + "/gnu.csv").code, 0);
-    EXPECT_EQ(readAll(dir + "/gnu.csv"), table);
+    // GNU parallel drives four shards into one directory (docs/sweeps.md's one-liner), and a
+    // Slurm job array of four tasks and its merge job (scripts/slurm/submit.sh) do the same.
+    const std::optional<std::string> gnu = gnuParallelTable(spec, dir);
+    const std::optional<std::string> slurm = slurmArrayTable(spec, dir);
+    if (gnu) {
+        EXPECT_EQ(*gnu, table);
+    }
+    if (slurm) {
+        EXPECT_EQ(*slurm, table);
+    }
+    if (!gnu || !slurm) GTEST_SKIP() << skipped;
 }
 
 TEST(Sweep, BadArgumentsAreOneLine) {
