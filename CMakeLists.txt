@@ -22,6 +22,7 @@ find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
+find_package(muparser REQUIRED CONFIG)  # the sweep's formula parameters (libmuparser-dev)
 find_package(urdfdom REQUIRED CONFIG)  # URDF models (liburdfdom-dev)
 find_package(X11 REQUIRED)  # the live view checks the display before Simbody's Visualizer
 

@@ -14,3 +14,5 @@ target_link_libraries(study_singularity PRIVATE osclab_study osclab_warnings)
 
 add_executable(study_redundancy study_redundancy.cpp)
 target_link_libraries(study_redundancy PRIVATE osclab_study osclab_warnings)
+add_executable(study_robustness study_robustness.cpp)
+target_link_libraries(study_robustness PRIVATE osclab_study osclab_warnings)

@@ -12,6 +12,7 @@ packages=(
     liburdfdom-dev                    # URDF models
     libx11-dev                        # the live view checks the display
     libjs-three                       # three.js, inlined into the 3-D view's pages
+    libmuparser-dev                   # muparser: the sweep's formula parameters
     parallel                          # GNU parallel: sweeps in shards on one machine (and its test)
     slurm-wlm munge                   # Slurm: the sweep's job array, tested on a loopback cluster
 )

@@ -73,7 +73,7 @@ add_library(osclab_shell
 )
 target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warnings)
 
-# osclab_study: the studies (Lab 4) over the shell's scripts and gather files.
+# osclab_study: the studies (Lab 4 and after; robustness over sweeps) over the shell's scripts and gather files.
 add_library(osclab_study
     study/Report.cpp
     study/Study.cpp
@@ -82,8 +82,10 @@ add_library(osclab_study
     study/IntegratorStudy.cpp
     study/SingularityStudy.cpp
     study/RedundancyStudy.cpp
+    study/RobustnessStudy.cpp
 )
-target_link_libraries(osclab_study PUBLIC osclab_shell osclab_view PRIVATE osclab_warnings)
+target_link_libraries(osclab_study PUBLIC osclab_shell osclab_view osclab_sweep PRIVATE
+    osclab_warnings)
 
 # osclab_view: the 3-D views. ArmView is pure (the model's kinematics of a run); ViewerPage
 # writes the browser viewer (viewer.js compiled in, three.js from Debian's libjs-three inlined at
@@ -121,4 +123,5 @@ add_library(osclab_sweep
     sweep/SweepSpec.cpp
     sweep/SweepRun.cpp
 )
-target_link_libraries(osclab_sweep PUBLIC osclab_shell PRIVATE yaml-cpp osclab_warnings)
+target_link_libraries(osclab_sweep PUBLIC osclab_shell PRIVATE yaml-cpp muparser::muparser
+    osclab_warnings)

@@ -45,7 +45,8 @@ target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_APPS_DIR="$<TARGET_FILE_DIR:osclab>"
     OSCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>)
-add_dependencies(osclab_tests osclab study_lab4 study_integrators study_singularity study_redundancy)
+add_dependencies(osclab_tests osclab study_lab4 study_integrators study_singularity study_redundancy
+    study_robustness)
 # Case names come from the tables (NO_PRETTY_VALUES keeps them, without gtest's byte dumps).
 gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
@@ -61,7 +62,7 @@ endif()
 
 # Each study runs once for all its checks: one process per study, each registered as one ctest
 # test.
-foreach(study Lab4Study IntegratorStudy SingularityStudy RedundancyStudy)
+foreach(study Lab4Study IntegratorStudy SingularityStudy RedundancyStudy RobustnessStudy)
     add_executable(osclab_${study}_tests study/test_${study}.cpp)
     target_include_directories(osclab_${study}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(osclab_${study}_tests PRIVATE osclab_study osclab_warnings

@@ -139,15 +139,18 @@ void runCases(const Spec& spec, const RobotModel& model, const std::vector<long>
     }
 }
 
-std::string identity(const Spec& spec) {
+}  // namespace
+
+std::string sweepIdentity(const Spec& spec) {
     nlohmann::ordered_json j;
     j["spec"] = fs::absolute(spec.path).lexically_normal().string();
     j["cases"] = caseCount(spec);
     j["header"] = tableHeader(spec);
+    // the texts too: a spec or script edited since is another sweep, whose rows do not mix
+    j["spec_text"] = readText(spec.path);
+    j["script_text"] = readText(spec.script);
     return j.dump(2) + "\n";
 }
-
-}  // namespace
 
 CaseMetrics caseMetrics(const GatherFile& g, const std::vector<double>& limits) {
     CaseMetrics m;
@@ -191,9 +194,9 @@ RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progr
     const fs::path dir = o.out_dir;
     fs::create_directories(dir / "cases");
     const fs::path id_file = dir / "sweep.json";
-    if (fs::exists(id_file) && readText(id_file) != identity(spec))
+    if (fs::exists(id_file) && readText(id_file) != sweepIdentity(spec))
         throw std::runtime_error(dir.string() + " holds another sweep (" + id_file.string() + ")");
-    writeWhole(id_file, identity(spec));
+    writeWhole(id_file, sweepIdentity(spec));
     const RobotModel model = loadModelFile(spec.model.empty() ? defaultModelPath() : spec.model);
     RunSummary sum;
     std::vector<long> todo;

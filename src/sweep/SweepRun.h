@@ -43,6 +43,10 @@ struct RunSummary {
     long failed = 0;   ///< rows with an error, of those in this shard
 };
 
+/// What DIR/sweep.json records of a spec: its path, case count, table header, and the texts of
+/// the spec and its script. Directories of different identities never mix (runSweep, merge).
+std::string sweepIdentity(const Spec& spec);
+
 /// Runs the shard's cases, `jobs` processes at a time, with progress on `progress` (cases done
 /// of total, rate, time left). Writes DIR/sweep.json and, when the whole sweep is done in this
 /// directory, DIR/table.csv. Throws std::runtime_error when DIR cannot be written, or when it

@@ -1,5 +1,6 @@
 #include "sweep/SweepSpec.h"
 
+#include <muParser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
@@ -43,7 +44,7 @@ Parameter parameter(const Spec& s, const YAML::Node& n, std::size_t k) {
     Parameter p;
     const std::string where = "parameters[" + std::to_string(k) + "]";
     if (!n.IsMap() || !n["name"])
-        fail(s, where + ": expected {name: NAME, values|range|uniform|normal: ...}");
+        fail(s, where + ": expected {name: NAME, values|range|uniform|normal|expr: ...}");
     p.name = n["name"].as<std::string>();
     const std::string at = where + " (" + p.name + ")";
     if (p.name.empty() || p.name.find_first_of("{} ,") != std::string::npos)
@@ -68,10 +69,43 @@ Parameter parameter(const Spec& s, const YAML::Node& n, std::size_t k) {
         p.b = r[1];
         if (uniform ? !(r[1] > r[0]) : !(r[1] >= 0))
             fail(s, at + (uniform ? ": needs lo < hi" : ": needs sd >= 0"));
+    } else if (n["expr"]) {
+        p.kind = Parameter::Kind::Expression;
+        p.expr = n["expr"].as<std::string>();
     } else {
-        fail(s, at + ": expected values, range, uniform or normal");
+        fail(s, at + ": expected values, range, uniform, normal or expr");
     }
     return p;
+}
+
+// The value of expression parameter k, from the values of the parameters before it. Throws
+// mu::Parser::exception_type.
+double evaluate(const std::vector<Parameter>& ps, std::size_t k, std::vector<double>& values) {
+    mu::Parser parser;
+    for (std::size_t j = 0; j < k; ++j) {
+        try {
+            parser.DefineVar(ps[j].name, &values[j]);
+        } catch (const mu::Parser::exception_type&) {
+            // not a name muparser takes (it allows letters, digits and _): not usable in formulas
+        }
+    }
+    parser.SetExpr(ps[k].expr);
+    return parser.Eval();
+}
+
+// Every expression reads only parameters before it and parses: checked on ones.
+void checkExpressions(const Spec& s) {
+    std::vector<double> ones(s.parameters.size(), 1.0);
+    for (std::size_t k = 0; k < s.parameters.size(); ++k) {
+        const Parameter& p = s.parameters[k];
+        if (p.kind != Parameter::Kind::Expression) continue;
+        try {
+            evaluate(s.parameters, k, ones);
+        } catch (const mu::Parser::exception_type& e) {
+            fail(s, "parameters[" + std::to_string(k) + "] (" + p.name + ").expr '" + p.expr +
+                        "': " + e.GetMsg() + " (a formula may use the parameters before it)");
+        }
+    }
 }
 
 // splitmix64: a case's seed from the spec's seed and its index (stable on every machine).
@@ -132,6 +166,7 @@ Spec loadSpec(const std::string& path) {
         for (std::size_t j = 0; j < i; ++j)
             if (s.parameters[i].name == s.parameters[j].name)
                 fail(s, "parameter '" + s.parameters[i].name + "' is named twice");
+    checkExpressions(s);
     if (root["lines"])
         for (const auto& l : root["lines"]) s.lines.push_back(l.as<std::string>());
     // Every {NAME} in the lines names a parameter.
@@ -194,6 +229,9 @@ Case makeCase(const Spec& spec, long index) {
             c.values[k] = p.a + p.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
         }
     }
+    for (std::size_t k = 0; k < spec.parameters.size(); ++k)  // formulas, in the spec's order
+        if (spec.parameters[k].kind == Parameter::Kind::Expression)
+            c.values[k] = evaluate(spec.parameters, k, c.values);
     for (std::string l : spec.lines) {
         for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
             const std::string key = "{" + spec.parameters[k].name + "}";

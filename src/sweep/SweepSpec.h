@@ -1,10 +1,10 @@
 #pragma once
 // A parameter sweep's specification and its cases (docs/sweeps.md): a base script, the
-// parameters to vary (lists, ranges, and seeded random draws, uniform or normal), and the shell
-// lines the parameters become. The grid parameters combine as their product, each grid point
-// takes `samples` draws of the random ones, and every case has a stable index, id and seed
-// derived from the spec alone, so a case is the same whichever shard or machine runs it. Pure:
-// no simulation here.
+// parameters to vary (lists, ranges, seeded random draws, uniform or normal, and expressions of
+// the parameters before them), and the shell lines the parameters become. The grid parameters
+// combine as their product, each grid point takes `samples` draws of the random ones, and every
+// case has a stable index, id and seed derived from the spec alone, so a case is the same whichever
+// shard or machine runs it. Pure: no simulation here.
 
 #include <cstdint>
 #include <stdexcept>
@@ -20,11 +20,14 @@ class SpecError : public std::runtime_error {
 };
 
 struct Parameter {
-    enum class Kind { Values, Uniform, Normal };
+    enum class Kind { Values, Uniform, Normal, Expression };
     std::string name;
     Kind kind = Kind::Values;
     std::vector<double> values;  ///< Values (a list, or a range expanded)
     double a = 0, b = 0;         ///< Uniform [a, b), or Normal mean a, deviation b
+    /// Expression: a formula of the parameters before this one (muparser syntax: + - * / ^,
+    /// sqrt, sin, abs, min, max, ...), e.g. "2*sqrt(kp)" or "1 + eps*u".
+    std::string expr;
 };
 
 struct Spec {
@@ -52,7 +55,8 @@ struct Case {
 
 /// How many cases the spec has: the product of the grid parameters' sizes, times `samples`.
 long caseCount(const Spec& spec);
-/// Case `index` (0 ≤ index < caseCount): grid parameters varying last-fastest, then the sample.
+/// Case `index` (0 ≤ index < caseCount): grid parameters varying last-fastest, then the sample;
+/// then the draws, and last the expressions, each in the spec's order.
 Case makeCase(const Spec& spec, long index);
 /// A value as the sweep writes it: the shortest text that reads back as the same double.
 std::string formatValue(double v);

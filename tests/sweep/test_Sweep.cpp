@@ -64,6 +64,46 @@ TEST(SweepSpec, CasesArePureFunctionsOfTheSpecAndTheIndex) {
     EXPECT_THROW(sweep::makeCase(spec, 18), std::out_of_range);
 }
 
+// Formula parameters: paired gains (kv = 2 sqrt(kp), critical damping) and draws scaled by a
+// grid parameter (a relative error of size eps), evaluated after the grid and the draws.
+TEST(SweepSpec, FormulasUseTheParametersBeforeThem) {
+    const std::string dir = tempDir("sweep_expr");
+    const sweep::Spec spec = sweep::loadSpec(
+        writeSpec(dir, "e.yaml",
+                  holdScript(dir) +
+                      "samples: 5\nparameters:\n  - {name: kp, values: [400, 1600]}\n"
+                      "  - {name: eps, values: [0, 0.3]}\n  - {name: u, uniform: [-1, 1]}\n"
+                      "  - {name: kv, expr: \"2*sqrt(kp)\"}\n  - {name: m2, expr: \"1 + eps*u\"}\n"
+                      "lines: [\"kv {kv} op\", \"perturb 2 mass {m2}\"]\n"));
+    ASSERT_EQ(sweep::caseCount(spec), 2 * 2 * 5) << "formulas are no grid";
+    for (long i = 0; i < sweep::caseCount(spec); ++i) {
+        const sweep::Case c = sweep::makeCase(spec, i);
+        EXPECT_EQ(c.values[3], 2 * std::sqrt(c.values[0]));
+        EXPECT_EQ(c.values[4], 1 + c.values[1] * c.values[2]);
+        if (c.values[1] == 0) {
+            EXPECT_EQ(c.values[4], 1.0);
+        }
+        EXPECT_EQ(c.lines[0], "kv " + sweep::formatValue(c.values[3]) + " op");
+    }
+    const std::string ok = holdScript(dir) + "parameters:\n  - {name: a, values: [1]}\n";
+    const std::pair<std::string, std::string> bad[] = {
+        {ok + "  - {name: b, expr: \"2*c\"}\n", "(b).expr '2*c': Unexpected token \"c\""},
+        {ok + "  - {name: b, expr: \"c\"}\n  - {name: c, values: [1]}\n",
+         "a formula may use the parameters before it"},
+        {ok + "  - {name: b, expr: \"2*(a\"}\n", "(b).expr '2*(a': "},
+    };
+    int k = 0;
+    for (const auto& [text, message] : bad) {
+        try {
+            sweep::loadSpec(writeSpec(dir, "bad" + std::to_string(k++) + ".yaml", text));
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const sweep::SpecError& e) {
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        }
+    }
+}
+
 // Normal draws have the stated mean and deviation (4000 cases, to 4 standard errors).
 TEST(SweepSpec, NormalDrawsHaveTheirMeanAndDeviation) {
     const std::string dir = tempDir("sweep_normal");
@@ -225,6 +265,21 @@ TEST(Sweep, TheMergedTableIsTheSameHoweverTheSweepRuns) {
         EXPECT_EQ(*slurm, table);
     }
     if (!gnu || !slurm) GTEST_SKIP() << skipped;
+}
+
+// A spec or script edited since a directory's rows were written is another sweep: its rows are
+// not mixed in (runSweep and merge refuse the directory).
+TEST(Sweep, AnEditedSpecIsAnotherSweep) {
+    const std::string dir = tempDir("sweep_edited");
+    const std::string spec = writeSpec(dir, "s.yaml",
+                                       holdScript(dir) +
+                                           "parameters:\n  - {name: kp, values: [100]}\n"
+                                           "lines: [\"kp {kp} op\"]\n");
+    EXPECT_EQ(runOsclab("sweep " + spec + " --out " + dir + "/out").code, 0);
+    std::ofstream(dir + "/hold.osc", std::ios::app) << "# edited\n";
+    const CommandResult r = runOsclab("sweep " + spec + " --out " + dir + "/out --resume");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("holds another sweep"), std::string::npos) << r.err;
 }
 
 TEST(Sweep, BadArgumentsAreOneLine) {
