@@ -2,6 +2,7 @@
 // the shards' rows merged into one table (docs/sweeps.md).
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -20,7 +21,8 @@ const char* kUsage =
     "       osclab sweep merge DIR... --out FILE\n"
     "  Runs every case of SPEC (docs/sweeps.md), or those with index % N == I, J processes at a\n"
     "  time, one row per case in DIR/cases/; DIR/table.csv when every case is done there.\n"
-    "  --resume skips cases whose row exists. merge combines shards' rows into FILE (CSV).\n"
+    "  --resume skips cases whose row exists. merge combines shards' rows into FILE (CSV), and\n"
+    "  their wall times into FILE's name with .walls.csv (machine-dependent, so apart).\n"
     "  Exit code 0: every case ran; 1: a case failed (its row says why) or rows are missing;\n"
     "  2: bad input.\n";
 
@@ -51,6 +53,9 @@ int merge(int argc, char** argv) {
         throw cli::UsageError("usage: osclab sweep merge DIR... --out FILE");
     const std::string table = sweep::mergeTables(dirs);
     report::writeFile(out, table);
+    std::filesystem::path walls = out;
+    walls.replace_extension(".walls.csv");
+    report::writeFile(walls, sweep::mergeWalls(dirs));
     std::cout << out << ": " << std::count(table.begin(), table.end(), '\n') - 1 << " cases\n";
     return 0;
 }

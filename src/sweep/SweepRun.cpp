@@ -258,8 +258,10 @@ RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progr
         const std::string row = readText(dir / "cases" / (makeCase(spec, i).id + ".csv"));
         if (row.find(",error,") != std::string::npos) ++sum.failed;
     }
-    if (rowsDone(dir / "cases", 0, 1) == caseCount(spec))
+    if (rowsDone(dir / "cases", 0, 1) == caseCount(spec)) {
         writeWhole(dir / "table.csv", mergeTables({dir.string()}));
+        writeWhole(dir / "table.walls.csv", mergeWalls({dir.string()}));
+    }
     return sum;
 }
 
@@ -299,6 +301,25 @@ std::string mergeTables(const std::vector<std::string>& dirs) {
                                  (n_missing > 5 ? ", ..." : "") + "): run their shards");
     std::string table = header;
     for (const auto& [i, row] : rows) table += row;
+    return table;
+}
+
+std::string mergeWalls(const std::vector<std::string>& dirs) {
+    std::map<long, std::string> walls;
+    for (const std::string& d : dirs) {
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(fs::path(d) / "cases", ec)) {
+            const long i = e.path().extension() == ".csv" ? indexOf(e.path()) : -1;
+            if (i < 0) continue;
+            fs::path wall = e.path();
+            wall.replace_extension(".wall");
+            std::string w = fs::exists(wall) ? readText(wall) : std::string();
+            if (!w.empty() && w.back() == '\n') w.pop_back();
+            walls[i] = e.path().stem().string() + "," + w + "\n";
+        }
+    }
+    std::string table = "case,wall_s\n";
+    for (const auto& [i, row] : walls) table += row;
     return table;
 }
 

@@ -53,6 +53,10 @@ std::string sweepIdentity(const Spec& spec);
 /// holds another spec's sweep.
 RunSummary runSweep(const Spec& spec, const SweepOptions& options, std::ostream& progress);
 
+/// The cases' wall times (s) in `dirs`, as CSV (case, wall_s) in case order: apart from the
+/// table, which stays the same on every machine. Empty where a row has no wall file.
+std::string mergeWalls(const std::vector<std::string>& dirs);
+
 /// The table of the sweeps in `dirs` (shards of one spec): header and rows in case order.
 /// Throws std::runtime_error naming the missing cases or the directory of another spec.
 std::string mergeTables(const std::vector<std::string>& dirs);

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "study/RobustnessStudy.h"
+#include "support/RunCommand.h"
 #include "support/StudyChecks.h"
 #include "sweep/SweepSpec.h"
 
@@ -211,6 +212,20 @@ TEST(RobustnessStudy, TheFullStudysSpecsAreWhatItSays) {
         EXPECT_FALSE(fs::exists(fs::path(w.table_path).parent_path())) << "nothing ran";
     }
     EXPECT_EQ(total, r.full_cases);
+}
+
+// The program: bad arguments are one line and exit code 2; --help is the usage.
+TEST(RobustnessStudy, TheProgramSaysWhatIsWrongInOneLine) {
+    const std::string program =
+        (fs::path(OSCLAB_BINARY).parent_path() / "study_robustness").string();
+    for (const char* args : {"--jobs 0", "--jobs x", "--out", "--frob"}) {
+        const testing::CommandResult r = testing::runProgram(program, args);
+        EXPECT_EQ(r.code, 2) << args;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    }
+    const testing::CommandResult help = testing::runProgram(program, "--help");
+    EXPECT_EQ(help.code, 0);
+    EXPECT_NE(help.out.find("usage: study_robustness"), std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -232,6 +233,18 @@ TEST(Sweep, TheMergedTableIsTheSameHoweverTheSweepRuns) {
         sweep("--out " + dir + "/shards --shard " + std::to_string(s) + "/3");
     EXPECT_EQ(runOsclab("sweep merge " + dir + "/shards --out " + dir + "/shards.csv").code, 0);
     EXPECT_EQ(readAll(dir + "/shards.csv"), table);
+    // The wall times, apart from the table: one per case, in case order, each > 0.
+    std::istringstream walls(readAll(dir + "/shards.walls.csv"));
+    std::string wall_row;
+    std::getline(walls, wall_row);
+    EXPECT_EQ(wall_row, "case,wall_s");
+    for (int k = 0; k < 8; ++k) {
+        ASSERT_TRUE(std::getline(walls, wall_row));
+        EXPECT_EQ(wall_row.substr(0, 11), "case-0000" + std::to_string(k) + ",");
+        EXPECT_GT(std::stod(wall_row.substr(11)), 0) << wall_row;
+    }
+    EXPECT_FALSE(std::getline(walls, wall_row));
+    EXPECT_TRUE(std::filesystem::exists(dir + "/whole/table.walls.csv"));
 
     EXPECT_EQ(sweep("--out " + dir + "/jobs --jobs 2").code, 1);
     EXPECT_EQ(readAll(dir + "/jobs/table.csv"), table);
