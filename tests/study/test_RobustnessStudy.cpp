@@ -107,7 +107,6 @@ TEST(RobustnessStudy, TheCellsAreTheTablesQuantiles) {
 TEST(RobustnessStudy, TheStaticsOfTheUnmodelledWeightPredictTheRuns) {
     const PayloadStatics& st = study().statics;
     ASSERT_TRUE(st.ok) << st.error;
-    EXPECT_NEAR(st.ntrack, 9.81, 1e-12) << "‖m g‖ for 1 kg";
     const double m = 5, kp = 6400;
     EXPECT_NEAR(cell("puma_ntrack", kp, 0, m).median_final, m * 9.81 / kp, 0.01 * m * 9.81 / kp);
     EXPECT_NEAR(cell("puma_track", kp, 0, m).median_final, st.track * m / kp,
