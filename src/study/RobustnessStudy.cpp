@@ -147,8 +147,14 @@ Rows parseTable(const std::string& csv) {
     std::string line;
     if (!std::getline(in, line)) throw std::runtime_error("the sweep table is empty");
     t.header = splitCsv(line);
-    while (std::getline(in, line))
-        if (!line.empty()) t.rows.push_back(splitCsv(line));
+    while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        t.rows.push_back(splitCsv(line));
+        if (t.rows.back().size() != t.header.size())
+            throw std::runtime_error("the sweep table's row " + std::to_string(t.rows.size()) +
+                                     " has " + std::to_string(t.rows.back().size()) +
+                                     " fields, not " + std::to_string(t.header.size()));
+    }
     return t;
 }
 double num(const std::string& s) { return s.empty() ? kNaN : std::stod(s); }

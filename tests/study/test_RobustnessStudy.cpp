@@ -160,6 +160,17 @@ TEST(RobustnessStudy, TrackBeatsNtrackCaseByCase) {
     EXPECT_NE(md.find("36 of 36 paired cases"), std::string::npos);
 }
 
+TEST(RobustnessStudy, ATableWithABrokenRowIsOneError) {
+    const std::string table = readText(study().sweeps[0].table_path);
+    const std::string broken = table.substr(0, table.find('\n', table.find('\n') + 1)) + ",1\n";
+    try {
+        summarizeSweep(broken, "puma_track");
+        ADD_FAILURE() << "accepted a row with an extra field";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("row 1 has"), std::string::npos) << e.what();
+    }
+}
+
 TEST(RobustnessStudy, CrossingInterpolatesTheFirstFallThroughOne) {
     EXPECT_DOUBLE_EQ(crossing({0, 1, 2}, {3, 2, 0.5}), 1 + 1.0 / 1.5);
     EXPECT_TRUE(std::isnan(crossing({0, 1, 2}, {3, 2, 1.5})));
