@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <ostream>
@@ -99,64 +98,18 @@ std::string specText(const SweepDef& d, const Grid& g, int links) {
     return y.str();
 }
 
-double summedWall(const fs::path& cases) {
-    double s = 0;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(cases, ec)) {
-        if (e.path().extension() != ".wall") continue;
-        std::ifstream f(e.path());
-        double w = 0;
-        if (f >> w) s += w;
-    }
-    return s;
+// The cases' wall times summed, from the sweep's table.walls.csv (s).
+double summedWall(const fs::path& walls_csv) {
+    const sweep::SweepTable t = sweep::parseTable(report::readFile(walls_csv));
+    const std::size_t wall = t.column("wall_s");
+    double sum = 0;
+    for (const auto& r : t.rows)
+        if (!r[wall].empty()) sum += std::stod(r[wall]);
+    return sum;
 }
 
 // ---- the table ----------------------------------------------------------------------------------
 
-std::vector<std::string> splitCsv(const std::string& line) {
-    std::vector<std::string> f(1);
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-        const char c = line[i];
-        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-            f.back() += '"';
-            ++i;
-        } else if (c == '"') {
-            quoted = !quoted;
-        } else if (c == ',' && !quoted) {
-            f.emplace_back();
-        } else {
-            f.back() += c;
-        }
-    }
-    return f;
-}
-
-struct Rows {
-    std::vector<std::string> header;
-    std::vector<std::vector<std::string>> rows;
-    std::size_t column(const std::string& name) const {
-        const auto it = std::find(header.begin(), header.end(), name);
-        if (it == header.end()) throw std::runtime_error("the sweep table has no column " + name);
-        return static_cast<std::size_t>(it - header.begin());
-    }
-};
-Rows parseTable(const std::string& csv) {
-    Rows t;
-    std::istringstream in(csv);
-    std::string line;
-    if (!std::getline(in, line)) throw std::runtime_error("the sweep table is empty");
-    t.header = splitCsv(line);
-    while (std::getline(in, line)) {
-        if (line.empty()) continue;
-        t.rows.push_back(splitCsv(line));
-        if (t.rows.back().size() != t.header.size())
-            throw std::runtime_error("the sweep table's row " + std::to_string(t.rows.size()) +
-                                     " has " + std::to_string(t.rows.back().size()) +
-                                     " fields, not " + std::to_string(t.header.size()));
-    }
-    return t;
-}
 double num(const std::string& s) { return s.empty() ? kNaN : std::stod(s); }
 
 }  // namespace
@@ -171,7 +124,7 @@ double quantile(std::vector<double> v, double q) {
 }
 
 std::vector<RobustnessCell> summarizeSweep(const std::string& csv, const std::string& sweep) {
-    const Rows t = parseTable(csv);
+    const sweep::SweepTable t = sweep::parseTable(csv);
     const std::size_t kp = t.column("kp"), eps = t.column("eps"), payload = t.column("payload"),
                       status = t.column("status"), rms = t.column("rms_error_m"),
                       fin = t.column("final_error_m"), goal = t.column("time_to_goal_s"),
@@ -219,7 +172,7 @@ std::vector<RobustnessCell> summarizeSweep(const std::string& csv, const std::st
 }
 
 PairedComparison comparePaired(const std::string& track_csv, const std::string& ntrack_csv) {
-    const Rows a = parseTable(track_csv), b = parseTable(ntrack_csv);
+    const sweep::SweepTable a = sweep::parseTable(track_csv), b = sweep::parseTable(ntrack_csv);
     if (a.rows.size() != b.rows.size())
         throw std::runtime_error("the track and ntrack tables have different cases");
     const std::size_t rms = a.column("rms_error_m"), st = a.column("status");
@@ -340,7 +293,7 @@ void runSweeps(Study& s, std::ostream& progress) {
         so.resume = true;
         const sweep::RunSummary sum = sweep::runSweep(spec, so, progress);
         w.failed = sum.failed;
-        w.cpu_seconds = summedWall(dir / "cases");
+        w.cpu_seconds = summedWall(dir / "table.walls.csv");
         s.tables[w.name] = report::readFile(w.table_path);
         const std::vector<RobustnessCell> cells = summarizeSweep(s.tables[w.name], w.name);
         s.r.cells.insert(s.r.cells.end(), cells.begin(), cells.end());

@@ -36,6 +36,26 @@ std::string quoted(std::string s) {
     return q + "\"";
 }
 
+// One CSV line's fields: the reader of what quoted() writes.
+std::vector<std::string> splitCsv(const std::string& line) {
+    std::vector<std::string> f(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+            f.back() += '"';
+            ++i;
+        } else if (c == '"') {
+            quoted = !quoted;
+        } else if (c == ',' && !quoted) {
+            f.emplace_back();
+        } else {
+            f.back() += c;
+        }
+    }
+    return f;
+}
+
 // Written beside the target, then renamed: a file on disk is always whole. The part's name is
 // the process's own, so shards sharing a directory never write one part together.
 void writeWhole(const fs::path& path, const std::string& text) {
@@ -321,6 +341,29 @@ std::string mergeWalls(const std::vector<std::string>& dirs) {
     std::string table = "case,wall_s\n";
     for (const auto& [i, row] : walls) table += row;
     return table;
+}
+
+std::size_t SweepTable::column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error("the sweep table has no column " + name);
+    return static_cast<std::size_t>(it - header.begin());
+}
+
+SweepTable parseTable(const std::string& csv) {
+    SweepTable t;
+    std::istringstream in(csv);
+    std::string line;
+    if (!std::getline(in, line)) throw std::runtime_error("the sweep table is empty");
+    t.header = splitCsv(line);
+    while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        t.rows.push_back(splitCsv(line));
+        if (t.rows.back().size() != t.header.size())
+            throw std::runtime_error("the sweep table's row " + std::to_string(t.rows.size()) +
+                                     " has " + std::to_string(t.rows.back().size()) +
+                                     " fields, not " + std::to_string(t.header.size()));
+    }
+    return t;
 }
 
 }  // namespace osclab::sweep

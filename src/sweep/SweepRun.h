@@ -53,6 +53,17 @@ std::string sweepIdentity(const Spec& spec);
 /// holds another spec's sweep.
 RunSummary runSweep(const Spec& spec, const SweepOptions& options, std::ostream& progress);
 
+/// A sweep table read back (as runSweep and merge write it): the header and each row's fields,
+/// a quoted error text unquoted.
+struct SweepTable {
+    std::vector<std::string> header;
+    std::vector<std::vector<std::string>> rows;
+    /// The index of a column. Throws std::runtime_error naming a column the table lacks.
+    std::size_t column(const std::string& name) const;
+};
+/// Throws std::runtime_error for an empty table, or a row whose fields are not the header's.
+SweepTable parseTable(const std::string& csv);
+
 /// The cases' wall times (s) in `dirs`, as CSV (case, wall_s) in case order: apart from the
 /// table, which stays the same on every machine. Empty where a row has no wall file.
 std::string mergeWalls(const std::vector<std::string>& dirs);
