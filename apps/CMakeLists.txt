@@ -1,5 +1,5 @@
-add_executable(osclab osclab.cpp ExportUrdf.cpp Inspect.cpp Plan.cpp Plot.cpp ShellCommand.cpp Sweep.cpp
-    View.cpp)
+add_executable(osclab osclab.cpp ExportUrdf.cpp Inspect.cpp Plan.cpp Plot.cpp Rerun.cpp
+    ShellCommand.cpp Sweep.cpp View.cpp)
 target_link_libraries(osclab PRIVATE osclab_model osclab_trajectory osclab_shell osclab_study osclab_sweep osclab_view
     osclab_warnings)
 

@@ -33,12 +33,16 @@ double takeOne(int argc, char** argv, int& i, const std::string& flag) {
 }
 
 const char* kUsage =
-    "usage: osclab plan --from X.. --to X.. [--orientation NAME] [--vmax V] [--amax A] [--wmax W]\n"
-    "                   [--rate HZ] [--spline exact|lab]\n"
+    "usage: osclab plan --from X.. --to X.. [--orientation NAME] [--vmax M/S] [--amax M/S^2]\n"
+    "                   [--wmax DEG/S] [--rate HZ] [--spline lab|exact] [--tie handout|typed]\n"
+    "                   [--alias typed|nearest]\n"
     "  The cubic-spline trajectory between two poses (x y z, then the orientation in NAME, angles\n"
-    "  in degrees) as CSV on stdout, sampled at HZ (default 100); a summary line on stderr.\n"
-    "  --spline: the duration rule for wmax, the path's peak |w| (exact, default) or the\n"
-    "  assignment's 1.5|E+ dtheta|/wmax (lab).\n";
+    "  in degrees) as CSV on stdout (SI: m, m/s, rad/s, m/s^2), sampled at HZ (default 100); a\n"
+    "  summary line on stderr. Limits: vmax in m/s (0.3), amax in m/s^2 (1), wmax in deg/s (60),\n"
+    "  as the shell takes them. The rules are the shell's, the assignment's by default:\n"
+    "  --spline the duration for wmax, the assignment's 1.5|E+ dtheta|/wmax (lab) or the path's\n"
+    "  peak |w| (exact); --tie the slerp's goal sign, negated when q_f.q_i < 0 (handout) or\n"
+    "  < -1e-9 (typed); --alias a 3-parameter goal as typed or its equivalent nearest the start.\n";
 
 Options parseOptions(int argc, char** argv) {
     Options o;
@@ -58,15 +62,18 @@ Options parseOptions(int argc, char** argv) {
         } else if (a == "--amax") {
             o.limits.amax = takeOne(argc, argv, i, a);
         } else if (a == "--wmax") {
-            o.limits.wmax = takeOne(argc, argv, i, a);
+            o.limits.wmax = takeOne(argc, argv, i, a) * M_PI / 180;  // deg/s, as the shell
         } else if (a == "--rate") {
             o.rate = takeOne(argc, argv, i, a);
-        } else if (a == "--spline") {
-            if (i + 1 >= argc) throw UsageError("--spline: missing rule (exact or lab)");
+        } else if (a == "--spline" || a == "--tie" || a == "--alias") {
+            if (i + 1 >= argc) throw UsageError(a + ": missing rule");
             try {
-                o.limits.rule = parseDurationRule(argv[++i]);
+                const std::string rule = argv[++i];
+                if (a == "--spline") o.limits.rule = parseDurationRule(rule);
+                if (a == "--tie") o.limits.tie = parseTieRule(rule);
+                if (a == "--alias") o.limits.alias = parseAliasRule(rule);
             } catch (const std::invalid_argument& e) {
-                throw UsageError(std::string("--spline: ") + e.what());
+                throw UsageError(a + ": " + e.what());
             }
         } else {
             throw UsageError("unknown argument '" + a + "'");
@@ -119,13 +126,22 @@ int plan(const Options& o) {
     }
     std::fprintf(stderr,
                  "plan: %s, duration %.4f s set by %s (%s rule); turns through %.3f deg (geodesic "
-                 "%.3f deg); sampled peaks |v| %.4f m/s, |a| %.4f m/s^2, |w| %.4f rad/s (limits "
-                 "%.4g, %.4g, %.4g)\n",
+                 "%.3f deg); sampled peaks |v| %.4f m/s, |a| %.4f m/s^2, |w| %.4f deg/s (limits "
+                 "%.4g m/s, %.4g m/s^2, %.4g deg/s)\n",
                  representationName(spline.representation()).c_str(), spline.duration(),
                  bindingLimitName(spline.binding()).c_str(),
                  durationRuleName(o.limits.rule).c_str(), spline.pathAngle() * 180 / M_PI,
-                 spline.rotationAngle() * 180 / M_PI, peak_v, peak_a, peak_w, o.limits.vmax,
-                 o.limits.amax, o.limits.wmax);
+                 spline.rotationAngle() * 180 / M_PI, peak_v, peak_a, peak_w * 180 / M_PI,
+                 o.limits.vmax, o.limits.amax, o.limits.wmax * 180 / M_PI);
+    if (spline.goalChanged()) {
+        std::fprintf(stderr, "plan: note: the goal's %s by the %s rule\n",
+                     spline.representation() == Representation::Quaternion
+                         ? "quaternion was negated (q_f.q_i < 0)"
+                         : "angles were moved to their equivalent nearest the start",
+                     spline.representation() == Representation::Quaternion
+                         ? ("tie " + tieRuleName(o.limits.tie)).c_str()
+                         : "alias nearest");
+    }
     return 0;
 }
 

@@ -3,6 +3,8 @@
 #include <iostream>
 #include <string>
 
+#include "Version.h"
+
 int runInspect(int argc, char** argv);  // Inspect.cpp
 int runPlan(int argc, char** argv);     // Plan.cpp
 int runShell(int argc, char** argv);    // ShellCommand.cpp
@@ -11,6 +13,7 @@ int runPlot(int argc, char** argv);          // Plot.cpp
 int runView(int argc, char** argv);          // View.cpp
 int runExportUrdf(int argc, char** argv);    // ExportUrdf.cpp
 int runSweepCommand(int argc, char** argv);  // Sweep.cpp
+int runRerun(int argc, char** argv);         // Rerun.cpp
 
 namespace {
 
@@ -35,6 +38,9 @@ void usage(std::ostream& out) {
            "overlay\n"
            "  sweep   SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume], or sweep merge\n"
            "          DIR... --out FILE: a parameter sweep's cases, in shards and jobs\n"
+           "  rerun   FILE.csv.json [--out DIR]: a gather file run again from its sidecar, and\n"
+           "          compared with the original\n"
+           "  --version  osclab's version and commit\n"
            "  help    this text (each command also answers --help)\n";
 }
 
@@ -54,6 +60,11 @@ int main(int argc, char** argv) {
     if (cmd == "view") return runView(argc - 2, argv + 2);
     if (cmd == "export-urdf") return runExportUrdf(argc - 2, argv + 2);
     if (cmd == "sweep") return runSweepCommand(argc - 2, argv + 2);
+    if (cmd == "rerun") return runRerun(argc - 2, argv + 2);
+    if (cmd == "--version" || cmd == "version") {
+        std::cout << "osclab " << osclab::version() << " (" << osclab::commit() << ")\n";
+        return 0;
+    }
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
         usage(std::cout);
         return 0;

@@ -7,7 +7,7 @@ packages=(
     libsimbody-dev libeigen3-dev libsundials-dev libyaml-cpp-dev
     nlohmann-json3-dev                # the sidecar JSON, escaped
     libgtest-dev googletest libbenchmark-dev
-    gnuplot-nox fonts-dejavu-core
+    gnuplot-x11 fonts-dejavu-core     # gnuplot with its X11 terminal (the shell's live plots)
     liborocos-kdl-dev libmujoco-dev   # the benchmark peers and their cross-check tests
     liburdfdom-dev                    # URDF models
     libx11-dev                        # the live view checks the display
@@ -17,9 +17,10 @@ packages=(
     slurm-wlm munge                   # Slurm: the sweep's job array, tested on a loopback cluster
 )
 # The 3-D views' tests: a real browser (headless, WebGL through SwiftShader), and Xvfb with
-# Mesa's software GL for Simbody's Visualizer, xwd and ImageMagick for its screenshots. Installed
+# Mesa's software GL for Simbody's Visualizer, xwd and ImageMagick for its screenshots, xwininfo
+# for the live plot's window. Installed
 # with their recommended packages (xauth for xvfb-run, the GL drivers, the browser's fonts).
-view_packages=(chromium xvfb xauth x11-apps imagemagick libgl1-mesa-dri libglx-mesa0)
+view_packages=(chromium xvfb xauth x11-apps x11-utils imagemagick libgl1-mesa-dri libglx-mesa0)
 
 absent() {
     local p

@@ -64,13 +64,27 @@ add_library(osclab_simulation
 target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model osclab_cvode
     PRIVATE osclab_warnings)
 
-# osclab_shell: the lab's command shell and gather files.
+# The version and commit every sidecar records (Version.h), written at every build, changed only
+# when they change.
+set(OSCLAB_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/Version.cpp)
+add_custom_target(osclab_version_file
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+            -DOUT=${OSCLAB_VERSION_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/WriteVersion.cmake
+    BYPRODUCTS ${OSCLAB_VERSION_CPP}
+    COMMENT "osclab version and commit")
+
+# osclab_shell: the lab's command shell, gather files and reruns from their sidecars.
 add_library(osclab_shell
     shell/Gather.cpp
+    shell/LivePlot.cpp
     shell/ValueRanges.cpp
+    shell/Rerun.cpp
     shell/RunScript.cpp
     shell/Shell.cpp
+    shell/ShellRecord.cpp
+    ${OSCLAB_VERSION_CPP}
 )
+add_dependencies(osclab_shell osclab_version_file)
 target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warnings)
 
 # osclab_study: the studies (Lab 4 and after; robustness over sweeps) over the shell's scripts and gather files.

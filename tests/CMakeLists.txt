@@ -28,6 +28,8 @@ add_executable(osclab_tests
     simulation/test_Simulation.cpp
     shell/test_Shell.cpp
     shell/test_ShellBadInput.cpp
+    shell/test_Rerun.cpp
+    shell/test_LivePlot.cpp
     apps/test_inspect.cpp
     apps/test_plan.cpp
     apps/test_shell_command.cpp

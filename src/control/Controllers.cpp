@@ -198,19 +198,25 @@ class FloatController : public Controller {
 // intermediate lives in scratch sized at construction: no allocation per tick.
 class JointController : public Controller {
   public:
-    JointController(ControlMode mode, Gains gains, int n)
-        : mode_(mode), gains_(gains), q_d_(n), dq_d_(n), ddq_d_(n), g_(n) {}
+    JointController(ControlMode mode, Gains gains, bool feedforward, int n)
+        : mode_(mode),
+          gains_(gains),
+          feedforward_(feedforward),
+          q_d_(n),
+          dq_d_(n),
+          ddq_d_(n),
+          g_(n) {}
     ControlMode mode() const override { return mode_; }
 
     void command(const ControlInput& in, Command& out) const override {
         desiredJoint(in.t, q_d_, dq_d_, ddq_d_);
         g_ = -gains_.kp * (in.q - q_d_) - gains_.kv * (in.model.dq - dq_d_);
+        if (feedforward_) g_ += ddq_d_;
         out.fallback = false;
         if (!isDynamic(mode_)) {
             out.tau = g_ + in.model.G;
             return;
         }
-        g_ += ddq_d_;
         out.tau.noalias() = in.model.M * g_;
         out.tau += in.model.b + in.model.G;
     }
@@ -230,6 +236,7 @@ class JointController : public Controller {
     virtual double endTime() const { return -1e300; }
     ControlMode mode_;
     Gains gains_;
+    bool feedforward_;  // q̈_d added to Γ′ (a hold's is zero)
 
   private:
     mutable VectorXd q_d_, dq_d_, ddq_d_, g_;
@@ -238,7 +245,7 @@ class JointController : public Controller {
 class JointHold : public JointController {
   public:
     JointHold(const VectorXd& q, bool dynamic, Gains g)
-        : JointController(dynamic ? ControlMode::JHold : ControlMode::NJHold, g,
+        : JointController(dynamic ? ControlMode::JHold : ControlMode::NJHold, g, false,
                           static_cast<int>(q.size())),
           q_(q) {}
 
@@ -294,8 +301,8 @@ class JointGoto : public Controller {
 
 class JointTrack : public JointController {
   public:
-    JointTrack(const JointSpline& s, bool dynamic, Gains g)
-        : JointController(dynamic ? ControlMode::JTrack : ControlMode::NJTrack, g,
+    JointTrack(const JointSpline& s, bool dynamic, Gains g, bool feedforward)
+        : JointController(dynamic ? ControlMode::JTrack : ControlMode::NJTrack, g, feedforward,
                           static_cast<int>(s.goal().size())),
           spline_(s) {
         spline_.evaluate(s.startTime(), sample_);  // sizes the scratch
@@ -332,6 +339,10 @@ class OperationalController : public Controller {
     NullSpaceTerms nullSpaceTerms(const ControlInput& in) const override {
         Command out;
         return apply(in, out);
+    }
+    bool operationalForce(const ControlInput& in, Vector6d& F) const override {
+        F = force(in);
+        return true;
     }
 
   private:
@@ -476,7 +487,7 @@ class OperationalTrack : public OperationalController {
     Vector6d force(const ControlInput& in) const override {
         const OperationalSample s = spline_.evaluate(in.t);
         Vector6d ff = Vector6d::Zero();
-        if (isDynamic(mode_)) ff << s.accel, s.alpha;
+        if (params_.feedforward) ff << s.accel, s.alpha;
         return pdForce(params_.representation, pose(in, s.x), twist(in), s.x, s.twist, ff,
                        params_.operational_gains);
     }
@@ -499,7 +510,7 @@ std::unique_ptr<Controller> makeJointGoto(const VectorXd& q, bool dynamic,
 
 std::unique_ptr<Controller> makeJointTrack(const JointSpline& s, bool dynamic,
                                            const ControlParameters& p) {
-    return std::make_unique<JointTrack>(s, dynamic, p.joint_gains);
+    return std::make_unique<JointTrack>(s, dynamic, p.joint_gains, p.feedforward);
 }
 
 std::unique_ptr<Controller> makeOperationalHold(const OperationalVector& x, bool dynamic,

@@ -3,11 +3,14 @@
 // one instant's model quantities (ControlInput), which the servo builds from (t, state) alone.
 //
 //   joint space, non-dynamic   Γ = Γ′ + G,           Γ′ = −kp(q − q_d) − kv(q̇ − q̇_d)
-//   joint space, dynamic       Γ = M Γ′ + b + G,     Γ′ = q̈_d − kp(q − q_d) − kv(q̇ − q̇_d)
+//   joint space, dynamic       Γ = M Γ′ + b + G
 //   operational, non-dynamic   Γ = Jᵀ F + G
 //   operational, dynamic       Γ = OpDynamics(F) = Jᵀ(Λ F + μ + p), or the fallback near a
 //                              singularity (OpDynamicsPolicy)
-// with F from the PD and velocity-saturation laws (OperationalLaws.h). On a redundant arm
+// with F from the PD and velocity-saturation laws (OperationalLaws.h): the assignment's
+// F = −kp E⁺(x − x_d) − kv(v − E⁺ẋ_d) for tracking. With ControlParameters::feedforward
+// (osclab's option) every tracking mode adds the desired acceleration, q̈_d to Γ′ and
+// [a_d; ω̇_d] to F, non-dynamic ones included. On a redundant arm
 // (n > 6) the operational modes add the posture task in the task's null space, Nᵀ Γ₀
 // (NullSpace.h).
 
@@ -73,6 +76,9 @@ struct ControlParameters {
     double ddqmax = 2.0;             ///< rad/s², every joint (joint spline)
     double sbound = kDefaultSbound;  ///< singularity threshold
     Representation representation = Representation::Quaternion;
+    /// Tracking modes add the desired acceleration (q̈_d to Γ′, [a_d; ω̇_d] to F). Off: the
+    /// assignment's PD laws.
+    bool feedforward = false;
     NullSpacePolicy null_space = NullSpacePolicy::Dynamic;  ///< redundant tasks (n > m)
     PostureTask posture;  ///< Γ₀ of the operational modes when the task leaves a null space
     TaskSpace task = TaskSpace::Pose;  ///< m = 6 (pose) or 3 (position)
@@ -141,6 +147,8 @@ class DampedLambdaPolicy : public OpDynamicsPolicy {
     explicit DampedLambdaPolicy(double sigma0 = 0.05, double epsilon2_max = 0.01)
         : sigma0_(sigma0), epsilon2_max_(epsilon2_max) {}
     std::string name() const override { return "damped-lambda"; }
+    double sigma0() const { return sigma0_; }
+    double epsilon2Max() const { return epsilon2_max_; }
     using OpDynamicsPolicy::torque;
     void torque(const ControlInput& in, const Vector6d& F, bool& fallback,
                 Eigen::VectorXd& tau) const override;
@@ -180,6 +188,9 @@ class Controller {
     /// levels of a hierarchy) does at this instant: zero for the joint-space modes and for arms
     /// without a null space. Evaluates the command again (allocates).
     virtual NullSpaceTerms nullSpaceTerms(const ControlInput&) const { return {}; }
+    /// The operational force F the mode's law commands at this instant, into F ([linear;
+    /// angular]); false, leaving F, for the joint-space modes and float.
+    virtual bool operationalForce(const ControlInput&, Vector6d&) const { return false; }
 };
 
 /// The form of the null-space torque under `mode` (NullSpace.h): Plain for the non-dynamic modes;
@@ -212,8 +223,8 @@ std::unique_ptr<Controller> makeOperationalHold(const OperationalVector& x_goal,
 std::unique_ptr<Controller> makeOperationalGoto(const OperationalVector& x_goal, bool dynamic,
                                                 const ControlParameters& params,
                                                 std::shared_ptr<const OpDynamicsPolicy> policy);
-/// ntrack / track along an operational spline (F with the spline's feed-forward acceleration in
-/// the dynamic mode; without it in the non-dynamic one, where F is applied as a force).
+/// ntrack / track along an operational spline: the assignment's F = −kp E⁺(x − x_d) −
+/// kv(v − E⁺ẋ_d), plus [a_d; ω̇_d] when params.feedforward.
 std::unique_ptr<Controller> makeOperationalTrack(const OperationalSpline& spline, bool dynamic,
                                                  const ControlParameters& params,
                                                  std::shared_ptr<const OpDynamicsPolicy> policy);

@@ -183,20 +183,34 @@ VectorXd PumaInverseKinematics::solveNear(const Vector3d& p, const Matrix3d& R,
         throw std::invalid_argument("solveNear: expected q of size 6, got " +
                                     std::to_string(q_current.size()));
     }
+    return solveOnBranch(p, R, branchOf(q_current), q_current, "the current branch");
+}
+
+VectorXd PumaInverseKinematics::solveOnBranch(const Vector3d& p, const Matrix3d& R,
+                                              const IkBranch& want, const VectorXd& q_ref) const {
+    if (q_ref.size() != 6) {
+        throw std::invalid_argument("solveOnBranch: expected q of size 6, got " +
+                                    std::to_string(q_ref.size()));
+    }
+    return solveOnBranch(p, R, want, q_ref, "the branch asked for");
+}
+
+VectorXd PumaInverseKinematics::solveOnBranch(const Vector3d& p, const Matrix3d& R,
+                                              const IkBranch& want, const VectorXd& q_ref,
+                                              const char* which) const {
     const std::vector<VectorXd> all = solveAll(p, R);
     if (all.empty()) throw IkError(whyOutOfReach(p, R));
-    const IkBranch want = branchOf(q_current);
     std::string limit_problem;
     for (const VectorXd& sol : all) {
         if (!(branchOf(sol) == want)) continue;
         VectorXd q;
         std::string problem;
-        if (withinLimits(sol, q_current, q, problem)) return q;
-        limit_problem =
-            "goal outside the joint limits on the current branch (" + want.name() + "): " + problem;
+        if (withinLimits(sol, q_ref, q, problem)) return q;
+        limit_problem = std::string("goal outside the joint limits on ") + which + " (" +
+                        want.name() + "): " + problem;
     }
     if (limit_problem.empty()) {
-        limit_problem = "goal has no solution on the current branch (" + want.name() + ")";
+        limit_problem = std::string("goal has no solution on ") + which + " (" + want.name() + ")";
     }
     throw IkError(limit_problem);
 }

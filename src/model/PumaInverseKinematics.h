@@ -55,6 +55,11 @@ class PumaInverseKinematics {
     Eigen::VectorXd solveNear(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                               const Eigen::VectorXd& q_current) const;
 
+    /// The solution on `branch`, each angle moved by 2π towards q_ref where that stays within
+    /// the joint limits. Throws IkError as solveNear, naming the branch.
+    Eigen::VectorXd solveOnBranch(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
+                                  const IkBranch& branch, const Eigen::VectorXd& q_ref) const;
+
     /// Throws IkError naming the reason unless some configuration within the joint limits, on
     /// any branch, reaches (p, R).
     void requireReachable(const Eigen::Vector3d& p, const Eigen::Matrix3d& R) const;
@@ -63,6 +68,10 @@ class PumaInverseKinematics {
     IkBranch branchOf(const Eigen::VectorXd& q) const;
 
   private:
+    // solveOnBranch, `which` naming the branch in messages ("the current branch").
+    Eigen::VectorXd solveOnBranch(const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
+                                  const IkBranch& branch, const Eigen::VectorXd& q_ref,
+                                  const char* which) const;
     // Why (p, R) has no solution: the wrist centre inside the shoulder-offset cylinder, or
     // outside the reach of the arm's plane.
     std::string whyOutOfReach(const Eigen::Vector3d& p, const Eigen::Matrix3d& R) const;

@@ -122,6 +122,28 @@ std::vector<std::string> gatherColumns(int joints) {
     return v;
 }
 
+std::vector<double> gatherValues(const GatherRow& g) {
+    std::vector<double> v{g.t};
+    for (const Eigen::VectorXd* x : {&g.q, &g.dq, &g.tau})
+        for (Eigen::Index i = 0; i < x->size(); ++i) v.push_back((*x)[i]);
+    auto all = [&v](const auto& x) {
+        for (Eigen::Index i = 0; i < x.size(); ++i) v.push_back(x[i]);
+    };
+    all(g.p);
+    all(g.quat);
+    all(g.twist);
+    all(g.accel);
+    all(g.p_d);
+    all(g.quat_d);
+    all(g.twist_d);
+    v.push_back(std::nan(""));  // mode
+    for (const double x : {g.singular ? 1.0 : 0.0, g.ke, g.pe, g.sigma_min, g.cond_lambda,
+                           g.fallback ? 1.0 : 0.0, g.work, g.fwork, g.ebal, g.qerr, g.uerr,
+                           g.null_tau, g.posture_err, g.self_motion, g.null_power})
+        v.push_back(x);
+    return v;
+}
+
 GatherWriter::GatherWriter(const std::string& path, int joints, double rate, bool overwrite,
                            const std::string& sidecar_json)
     : path_(path), joints_(joints), rate_(rate) {
@@ -133,9 +155,7 @@ GatherWriter::GatherWriter(const std::string& path, int joints, double rate, boo
     if (!parent.empty()) fs::create_directories(parent, ec);
     out_.open(path, std::ios::trunc);
     if (!out_) throw std::runtime_error("cannot write " + path);
-    std::ofstream side(path + ".json", std::ios::trunc);
-    if (!side) throw std::runtime_error("cannot write " + path + ".json");
-    side << sidecar_json << "\n";
+    writeSidecar(sidecar_json);
     std::string header;
     for (const std::string& c : gatherColumns(joints)) header += (header.empty() ? "" : ",") + c;
     out_ << header << "\n" << std::flush;
@@ -176,6 +196,20 @@ void GatherWriter::write(const GatherRow& g) {
         appendNumber(line, v);
     line.back() = '\n';
     out_ << line << std::flush;
+    ++rows_;
+}
+
+void GatherWriter::writeSidecar(const std::string& sidecar_json) const {
+    const std::string side = path_ + ".json", part = side + ".part";
+    {
+        std::ofstream f(part, std::ios::trunc);
+        f << sidecar_json << "\n";
+        f.close();
+        if (!f) throw std::runtime_error("cannot write " + part);
+    }
+    std::error_code ec;
+    fs::rename(part, side, ec);
+    if (ec) throw std::runtime_error("cannot write " + side + ": " + ec.message());
 }
 
 GatherFile::GatherFile(const std::string& path) : path_(path) {

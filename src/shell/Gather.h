@@ -43,6 +43,9 @@ struct GatherRow {
 /// and diagnostic columns in GatherRow's order.
 std::vector<std::string> gatherColumns(int joints);
 
+/// A row's values in the order of gatherColumns (the mode column, text, as NaN).
+std::vector<double> gatherValues(const GatherRow& row);
+
 /// Writes a gather file: the header and the sidecar at once, then one flushed row per write(),
 /// so a file cut short by an error or a signal is complete up to its last row.
 class GatherWriter {
@@ -53,13 +56,18 @@ class GatherWriter {
                  const std::string& sidecar_json);
     /// One row (its vectors of size `joints`), flushed.
     void write(const GatherRow& row);
+    /// Replaces FILE.json with `sidecar_json`, whole: written beside it, then renamed over it.
+    /// Throws std::runtime_error naming the file when it cannot be written.
+    void writeSidecar(const std::string& sidecar_json) const;
     double rate() const { return rate_; }
     const std::string& path() const { return path_; }
+    long rows() const { return rows_; }  ///< written so far
 
   private:
     std::string path_;
     int joints_;
     double rate_;
+    long rows_ = 0;
     std::ofstream out_;
     std::string line_;  // reused: no allocation per row once grown
 };

@@ -11,12 +11,15 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include "control/SampledDamping.h"
 #include "model/InverseKinematics.h"
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"
 #include "model/ModelPerturbation.h"
+#include "shell/LivePlot.h"
+#include "shell/Rerun.h"
 #include "shell/ValueRanges.h"
 
 namespace osclab {
@@ -54,6 +57,8 @@ struct Shell::Command {
     const char* usage;
     const char* help;
     void (Shell::*run)(const Args&);
+    /// Reports or displays only: not in the session's command log (commandLog, the sidecar).
+    bool query = false;
 };
 
 // Every command: name, arguments, one line of help, handler, in `help`'s order: the control
@@ -135,10 +140,22 @@ std::vector<Shell::Command> Shell::settingCommands() {
         {"ddqmax", "ddqmax DEG/S^2", "joint acceleration limit", &Shell::cmdDdqmax},
         {"sbound", "sbound VALUE", "singularity threshold (dimensionless, default 0.05)",
          &Shell::cmdSbound},
-        {"spline", "spline exact|lab",
-         "track's duration rule for wmax: the path's peak |w| (exact, default) or the "
-         "assignment's 1.5|E+ dtheta|/wmax (lab)",
+        {"spline", "spline lab|exact",
+         "track's duration for wmax: the assignment's 1.5|E+ dtheta|/wmax (lab, default) or "
+         "the path's peak |w| (exact)",
          &Shell::cmdSpline},
+        {"feedforward", "feedforward on|off",
+         "add the desired acceleration to every tracking law (off, default: the assignment's)",
+         &Shell::cmdFeedforward},
+        {"tie", "tie handout|typed",
+         "slerp's goal sign: negated when q_f.q_i < 0 (handout, default) or < -1e-9 (typed)",
+         &Shell::cmdTie},
+        {"alias", "alias typed|nearest",
+         "3-parameter goals as typed (default) or the equivalent nearest the start",
+         &Shell::cmdAlias},
+        {"elbow", "elbow BITS|current",
+         "IK branch of setx, xtrack: 1 shoulder back, 2 elbow down, 4 wrist flip (kit PUMA)",
+         &Shell::cmdElbow},
         {"policy", "policy lab|none|damped [SIGMA0 EPS2MAX]",
          "what OpDynamics does near singularities (controllers made from now on)",
          &Shell::cmdPolicy},
@@ -154,17 +171,28 @@ std::vector<Shell::Command> Shell::settingCommands() {
         {"settle", "settle [TOL] [TIMEOUT]",
          "advance until the tip is still and at its goal (m, s; default 0.001, 20)",
          &Shell::cmdSettle},
-        {"jpos", "jpos", "joint angles (deg)", &Shell::cmdJpos},
-        {"jvel", "jvel", "joint velocities (deg/s)", &Shell::cmdJvel},
-        {"torq", "torq", "joint torques applied (N m)", &Shell::cmdTorq},
-        {"xpos", "xpos", "tip pose in the current representation (m, deg)", &Shell::cmdXpos},
-        {"curtime", "curtime", "simulated time (s)", &Shell::cmdCurtime},
-        {"status", "status", "mode, parameters, integrator, plant effects, singularity",
-         &Shell::cmdStatus},
+        {"jpos", "jpos", "joint angles (deg)", &Shell::cmdJpos, true},
+        {"jvel", "jvel", "joint velocities (deg/s)", &Shell::cmdJvel, true},
+        {"torq", "torq", "joint torques applied (N m)", &Shell::cmdTorq, true},
+        {"xpos", "xpos", "tip pose in the current representation (m, deg)", &Shell::cmdXpos, true},
+        {"wforce", "wforce", "the operational force F commanded and the wrench at the tool",
+         &Shell::cmdWforce, true},
+        {"curtime", "curtime", "simulated time (s)", &Shell::cmdCurtime, true},
+        {"simspeed", "simspeed [RATE|max]",
+         "simulated s per wall s of the last run; RATE paces runs at most RATE x real time",
+         &Shell::cmdSimspeed, true},
+        {"status", "status", "mode, law, parameters, integrator, plant effects, singularity",
+         &Shell::cmdStatus, true},
         {"startgather", "startgather FILE [RATE] [overwrite]",
          "record to CSV (+ FILE.json) at RATE Hz (default: every servo tick)",
          &Shell::cmdStartGather},
         {"stopgather", "stopgather", "close the gather file", &Shell::cmdStopGather},
+        {"startplot", "startplot COLUMN..",
+         "plot gather columns live in a gnuplot window (needs a display)", &Shell::cmdStartPlot,
+         true},
+        {"stopplot", "stopplot", "close the live plot", &Shell::cmdStopPlot, true},
+        {"plotrate", "plotrate HZ", "live plot redraws per second of wall time (default 5)",
+         &Shell::cmdPlotRate, true},
         {"integrator", "integrator NAME [ACCURACY]",
          "rkm, rk3, rk2, euler, semi-euler2, verlet, cpodes-bdf, cpodes-adams, cvode-bdf, "
          "cvode-adams, rk4 (one step per servo tick; no friction or stops)",
@@ -175,17 +203,23 @@ std::vector<Shell::Command> Shell::settingCommands() {
         {"friction", "friction on|off", "joint friction in the plant", &Shell::cmdPlantEffect},
         {"torqlim", "torqlim on|off", "actuator torque limits", &Shell::cmdPlantEffect},
         {"jlimit", "jlimit on|off", "joint-limit stops in the plant", &Shell::cmdPlantEffect},
-        {"load", "load SCRIPT", "run the commands of a script file", &Shell::cmdLoad},
+        {"load", "load SCRIPT", "run the commands of a script file", &Shell::cmdLoad, true},
         {"reset", "reset", "back to the initial state and default parameters", &Shell::cmdReset},
-        {"help", "help [CMD]", "this list, or one command", &Shell::cmdHelp},
-        {"quit", "quit", "leave (also exit)", nullptr},
-        {"exit", "exit", "leave", nullptr},
+        {"help", "help [CMD]", "this list, or one command", &Shell::cmdHelp, true},
+        {"quit", "quit", "leave (also exit)", nullptr, true},
+        {"exit", "exit", "leave", nullptr, true},
     };
 }
 
 std::vector<std::string> Shell::commandNames() {
     std::vector<std::string> names;
     for (const Command& c : commands()) names.emplace_back(c.name);
+    return names;
+}
+
+std::vector<std::string> Shell::modeCommandNames() {
+    std::vector<std::string> names;
+    for (const Command& c : modeCommands()) names.emplace_back(c.name);
     return names;
 }
 
@@ -201,10 +235,17 @@ Shell::Shell(RobotModel model, std::ostream& out, std::string out_dir)
     } catch (const std::invalid_argument&) {
         ik_.reset();  // xtrack then reports that this model has no closed-form IK
     }
+    model_digest_ = modelDigest(model_);
     resetSimulation();
 }
 
-Shell::~Shell() = default;
+Shell::~Shell() {
+    try {
+        closeGather();
+    } catch (const std::exception& e) {  // the rows are written; only the final sidecar is lost
+        *notes_ << "warning: " << e.what() << "\n";
+    }
+}
 
 void Shell::resetSimulation() {
     SimulationOptions opt;
@@ -240,12 +281,36 @@ bool Shell::execute(const std::string& line) {
     Args a{*it, name, {}};
     for (std::string w; in >> w;) a.words.push_back(w);
     sim_->setParameters(params_);
+    // The session's record of the command (not of a query): the line as run, its times, and
+    // why it ended early when it failed after moving time on. A line refused as bad input
+    // changed nothing and is not recorded.
+    const double t0 = sim_->time();
+    record_line_.clear();
+    auto record = [&](const std::string& error) {
+        if (it->query || name == "reset") return;
+        std::string as_run = record_line_;
+        if (as_run.empty()) {
+            as_run = name;
+            for (const std::string& w : a.words) as_run += " " + w;
+        }
+        const bool interrupted = error.rfind("interrupted at", 0) == 0 ||
+                                 error.find(": interrupted at") != std::string::npos;
+        log_.push_back({t0, sim_->time(), as_run, error, interrupted});
+        updateSidecar();
+    };
     try {
         (this->*(it->run))(a);
     } catch (const SimulationError& e) {
         watchFrame();
-        throw ShellError(name + ": " + e.what());  // the integrator failed, the motion diverged
+        const ShellError failed(name + ": " + e.what());  // the integrator failed, it diverged
+        if (sim_->time() != t0) record(failed.what());
+        throw failed;
+    } catch (const ShellError& e) {
+        if (sim_->time() != t0) record(e.what());  // a settle that timed out, Ctrl-C
+        throw;
     }
+    record("");
+    if (plot_) plot_->redraw();
     watchFrame();
     return true;
 }
@@ -349,7 +414,9 @@ VectorXd Shell::inverseKinematics(const Args& a, const TypedPose& pose) const {
         return r.q;
     }
     try {
-        return ik_->solveNear(pose.p, pose.R, sim_->plant().q(sim_->state()));
+        const VectorXd q = sim_->plant().q(sim_->state());
+        if (elbow_) return ik_->solveOnBranch(pose.p, pose.R, *elbow_, q);
+        return ik_->solveNear(pose.p, pose.R, q);
     } catch (const IkError& e) {
         throw ShellError(a.name() + ": " + e.what());
     }
@@ -453,16 +520,34 @@ void Shell::cmdTrack(const Args& a) {
     requireReachable(a, p);
     Simulation& s = *sim_;
     const int k = parameterCount(params_.representation);
-    const OperationalVector goal = p.x;
-    const OrientationParams ref = goal.tail(k);
+    // From the arm's orientation as it is (principal values: a quaternion with w >= 0), to the
+    // goal as typed; the spline applies the tie and alias rules.
     const OperationalSpline spline(params_.representation,
-                                   currentPose(params_.representation, s.controllerModel(), &ref),
-                                   goal, params_.limits, s.time());
+                                   currentPose(params_.representation, s.controllerModel()), p.x,
+                                   params_.limits, s.time());
     s.setController(
         makeOperationalTrack(spline, dynamicVariant(a.name()), taskParameters(), s.policy()));
     warnIfDampingUnstable(a.name());
     out_ << a.name() << ": duration " << num(spline.duration()) << " s, set by "
          << bindingLimitName(spline.binding()) << "\n";
+    if (spline.goalChanged()) {
+        // What the rule did to the goal typed, in the units typed.
+        const OrientationParams typed = p.x.tail(k), used = spline.goal().tail(k);
+        const bool deg = hasAngles(params_.representation);
+        std::string was, now;
+        for (int i = 0; i < k; ++i) {
+            was += (i ? " " : "") + num(deg ? typed[i] / kDeg : typed[i]);
+            now += (i ? " " : "") + num(deg ? used[i] / kDeg : used[i]);
+        }
+        if (params_.representation == Representation::Quaternion) {
+            *notes_ << "note: " << a.name() << ": the goal quaternion " << was << " was negated to "
+                    << now << " (q_f.q_i = " << num(spline.quaternionDot()) << " < 0, tie "
+                    << tieRuleName(params_.limits.tie) << ")\n";
+        } else {
+            *notes_ << "note: " << a.name() << ": the goal angles " << was
+                    << " deg were wrapped to " << now << " deg (alias nearest)\n";
+        }
+    }
     if (spline.peakAngularSpeed() > params_.limits.wmax * (1 + 1e-9)) {
         *notes_ << "warning: " << a.name() << ": the " << durationRuleName(params_.limits.rule)
                 << " rule plans |w| up to " << num(spline.peakAngularSpeed() / kDeg)
@@ -502,6 +587,45 @@ void Shell::cmdSpline(const Args& a) {
     } catch (const std::invalid_argument& e) {
         throw ShellError("spline: " + std::string(e.what()));
     }
+}
+
+void Shell::cmdFeedforward(const Args& a) { params_.feedforward = onOff(a); }
+
+void Shell::cmdTie(const Args& a) {
+    expectArgs(a, 1, 1);
+    try {
+        params_.limits.tie = parseTieRule(a[0]);
+    } catch (const std::invalid_argument& e) {
+        throw ShellError("tie: " + std::string(e.what()));
+    }
+}
+
+void Shell::cmdAlias(const Args& a) {
+    expectArgs(a, 1, 1);
+    try {
+        params_.limits.alias = parseAliasRule(a[0]);
+    } catch (const std::invalid_argument& e) {
+        throw ShellError("alias: " + std::string(e.what()));
+    }
+}
+
+// The kit's bit field: bit 0 the shoulder behind, bit 1 the elbow down, bit 2 the wrist flipped
+// (sin q5 < 0); `current` keeps the arm's own branch (osclab's default).
+void Shell::cmdElbow(const Args& a) {
+    expectArgs(a, 1, 1);
+    if (!ik_) {
+        throw ShellError("elbow: " + model_.name +
+                         " has no closed-form IK (its numerical IK looks near the configuration)");
+    }
+    if (a[0] == "current") {
+        elbow_.reset();
+        return;
+    }
+    const double bits = number(a, 0);
+    if (bits != std::floor(bits) || bits < 0 || bits > 7)
+        throw ShellError("elbow: expected 0 to 7 or current, got '" + a[0] + "'");
+    const int b = static_cast<int>(bits);
+    elbow_ = IkBranch{(b & 1) == 0, (b & 2) == 0, (b & 4) == 0};
 }
 
 void Shell::cmdPolicy(const Args& a) {
@@ -595,6 +719,9 @@ void Shell::cmdPlant(const Args& a) {
         if (p.is_relative() && !script_dirs_.empty() && !fs::exists(p))
             p = fs::path(script_dirs_.back()) / p;
         next.file = p.string();
+        std::error_code ec;
+        const fs::path absolute = fs::absolute(p, ec);
+        record_line_ = "plant " + (ec ? p : absolute).string();  // rerun from anywhere
     }
     installTrueArm(a.name(), next);
 }
@@ -791,7 +918,19 @@ void Shell::advance(double duration, const char* progress) {
             next_gather_ += 1.0 / gather_->rate();
         }
         watchFrame();
+        // simspeed RATE: no faster than RATE × real time (it changes nothing in the run).
+        // Slept in slices of at most 50 ms, so that Ctrl-C stops a slow-motion run at once.
+        if (pace_ > 0) {
+            const double due = (sim_->time() - t_start) / pace_;
+            for (double wall = std::chrono::duration<double>(Clock::now() - start).count();
+                 due > wall && !interrupted().load();
+                 wall = std::chrono::duration<double>(Clock::now() - start).count())
+                std::this_thread::sleep_for(
+                    std::chrono::duration<double>(std::min(0.05, due - wall)));
+        }
     }
+    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    if (wall > 0 && sim_->time() > t_start) measured_speed_ = (sim_->time() - t_start) / wall;
 }
 
 // ---- queries ------------------------------------------------------------------------------------
@@ -804,6 +943,69 @@ void Shell::cmdJvel(const Args&) {
 }
 void Shell::cmdTorq(const Args&) { out_ << joinNumbers(sim_->appliedTorque()) << "\n"; }
 void Shell::cmdCurtime(const Args&) { out_ << num(sim_->time()) << "\n"; }
+
+// F as the mode's law commands it at this instant, and the wrench at the operational point
+// beyond gravity's compensation, f = J̄ᵀ(Γ − G) with the controller's J̄ and G (= ΛF + μ under
+// OpDynamics, F under JᵀF + G; J⁻ᵀ(Γ − G) for the PUMA's square J).
+void Shell::cmdWforce(const Args& a) {
+    expectArgs(a, 0, 0);
+    const Simulation& s = *sim_;
+    const OpSpaceData& cm = s.controllerModel();
+    const SingularityReport sr = computeSingularities(cm, params_.sbound);
+    const VectorXd q = s.plant().q(s.state());
+    Vector6d F;
+    if (s.controller().operationalForce(ControlInput{s.time(), cm, q, sr}, F)) {
+        out_ << "F " << joinNumbers(F) << "   (" << modeName(s.controller().mode())
+             << "'s law: " << (isDynamic(s.controller().mode()) ? "m/s^2, rad/s^2" : "N, N m")
+             << ")\n";
+    } else {
+        out_ << "F none   (" << modeName(s.controller().mode()) << " is not an operational mode)\n";
+    }
+    // With the controller's model: what the actuators exert beyond its gravity compensation
+    // (an unmodelled load's weight shows here).
+    const Vector6d f = cm.Jbar.transpose() * (s.appliedTorque() - cm.G);
+    out_ << "f " << joinNumbers(f)
+         << "   (N, N m at the operational point, base frame, beyond gravity)\n";
+}
+
+void Shell::cmdSimspeed(const Args& a) {
+    expectArgs(a, 0, 1);
+    if (a.size() == 1) {
+        pace_ = a[0] == "max" ? 0.0 : ranged(a, 0, "RATE");
+        return;
+    }
+    out_ << (measured_speed_ > 0 ? num(measured_speed_) : std::string("none yet"))
+         << "   (simulated s per wall s of the last run; paced "
+         << (pace_ > 0 ? "at most " + num(pace_) + " x real time" : std::string("no")) << ")\n";
+}
+
+void Shell::cmdStartPlot(const Args& a) {
+    if (a.size() == 0) throw ShellError("startplot: usage: " + std::string(a.command.usage));
+    if (!gather_)
+        throw ShellError(
+            "startplot: no gather file is open (startgather first: it plots its rows)");
+    const std::vector<std::string> columns = gatherColumns(sim_->plant().dof());
+    for (const std::string& w : a.words)
+        if (std::find(columns.begin(), columns.end(), w) == columns.end() || w == "mode")
+            throw ShellError("startplot: '" + w + "' is not a gather column (docs/shell.md)");
+    plot_.reset();
+    try {
+        plot_ = std::make_unique<LivePlot>(a.words, plot_rate_);
+    } catch (const LivePlotUnavailable& e) {
+        // Not an error: the run goes on, recorded in its gather file.
+        *notes_ << "startplot: " << e.what() << "; plot the gather file afterwards (osclab plot)\n";
+    }
+}
+
+void Shell::cmdStopPlot(const Args& a) {
+    expectArgs(a, 0, 0);
+    plot_.reset();
+}
+
+void Shell::cmdPlotRate(const Args& a) {
+    plot_rate_ = rangedValue(a, "HZ");
+    if (plot_) plot_->setRate(plot_rate_);
+}
 
 void Shell::cmdXpos(const Args&) {
     const OpSpaceData& d = sim_->model();
@@ -840,6 +1042,27 @@ std::string Shell::nullSpaceStatus() const {
            "\n";
 }
 
+std::string Shell::lawStatus() const {
+    const ControlParameters& p = params_;
+    const char* handout = " (the assignment's)";
+    const char* option = " (osclab's option)";
+    std::string s = "law: tracking F = -kp E+(x - x_d) - kv(v - E+ dx_d)";
+    s += p.feedforward ? " + a_d, feedforward on" + std::string(option)
+                       : ", feedforward off" + std::string(handout);
+    s += "; spline " + durationRuleName(p.limits.rule) +
+         (p.limits.rule == DurationRule::Lab ? handout : option);
+    s += ", tie " + tieRuleName(p.limits.tie) +
+         (p.limits.tie == TieRule::Handout ? handout : option);
+    s += ", alias " + aliasRuleName(p.limits.alias) +
+         (p.limits.alias == AliasRule::Typed ? handout : option);
+    if (ik_)
+        s += ", elbow " +
+             (elbow_ ? std::to_string((elbow_->shoulder_front ? 0 : 1) +
+                                      (elbow_->elbow_up ? 0 : 2) + (elbow_->wrist_positive ? 0 : 4))
+                     : std::string("current"));
+    return s + "\n";
+}
+
 void Shell::cmdStatus(const Args&) {
     const Simulation& s = *sim_;
     const SingularityReport sr = s.singularity();
@@ -853,8 +1076,8 @@ void Shell::cmdStatus(const Args&) {
          << " deg/s, ddqmax " << num(p.ddqmax / kDeg) << " deg/s^2, sbound " << num(p.sbound)
          << ", policy " << s.policy()->name() << ", spline " << durationRuleName(p.limits.rule)
          << "\n"
-         << "integrator " << s.options().integrator << " " << num(s.options().accuracy)
-         << ", servo " << num(s.options().servo_rate) << " Hz"
+         << lawStatus() << "integrator " << s.options().integrator << " "
+         << num(s.options().accuracy) << ", servo " << num(s.options().servo_rate) << " Hz"
          << (s.options().sampled ? " (sampled)" : " (continuous)") << ", friction "
          << (s.plant().frictionEnabled(s.state()) ? "on" : "off") << ", torqlim "
          << (s.plant().torqueLimitsEnabled(s.state()) ? "on" : "off") << " ("
@@ -889,17 +1112,22 @@ void Shell::cmdStartGather(const Args& a) {
             throw ShellError("startgather: " + path +
                              " is being written (add 'overwrite' to restart it)");
         }
-        gather_.reset();
+        closeGather();
     }
     // The new file is opened before the running one is closed: a refused startgather changes
-    // nothing.
+    // nothing. Its record starts now: the settings, the mode, and this command's place in the
+    // log (pushed when the command returns).
+    GatherRecord record{
+        settingsJson(), sim_->time(), log_.size(), modeName(sim_->controller().mode()), path, rate};
     std::unique_ptr<GatherWriter> next;
     try {
-        next =
-            std::make_unique<GatherWriter>(path, sim_->plant().dof(), rate, overwrite, sidecar());
+        next = std::make_unique<GatherWriter>(path, sim_->plant().dof(), rate, overwrite,
+                                              sidecar(record, nullptr));
     } catch (const std::runtime_error& e) {
         throw ShellError(std::string("startgather: ") + e.what());
     }
+    closeGather();
+    gather_record_ = std::move(record);
     gather_ = std::move(next);
     const Simulation& s = *sim_;
     gather_energy_ = {s.kineticEnergy() + s.potentialEnergy(), s.actuatorWork(), s.frictionWork()};
@@ -909,7 +1137,7 @@ void Shell::cmdStartGather(const Args& a) {
 
 void Shell::cmdStopGather(const Args& a) {
     expectArgs(a, 0, 0);
-    gather_.reset();
+    closeGather();
 }
 
 namespace {
@@ -1007,72 +1235,16 @@ void Shell::gatherRow() {
         r.null_power = t.power;
     }
     gather_->write(r);
-}
-
-// The run's settings beside the gather file, written by a JSON library (names and paths are
-// escaped).
-std::string Shell::sidecar() const {
-    const Simulation& s = *sim_;
-    const ControlParameters& p = params_;
-    nlohmann::ordered_json j;
-    j["model"] = model_.source_file;
-    j["model_name"] = model_.name;
-    if (!model_.chain_tip.empty()) {
-        j["base"] = model_.chain_base;
-        j["tip"] = model_.chain_tip;
+    if (plot_) {
+        // The live plot's columns, by their place in the gather file's header.
+        const std::vector<std::string> names = gatherColumns(n);
+        const std::vector<double> all = gatherValues(r);
+        std::vector<double> v;
+        for (const std::string& c : plot_->columns())
+            v.push_back(all[static_cast<std::size_t>(std::find(names.begin(), names.end(), c) -
+                                                     names.begin())]);
+        plot_->add(r.t, v);
     }
-    j["mode"] = modeName(s.controller().mode());
-    j["joint_kp"] = p.joint_gains.kp;
-    j["joint_kv"] = p.joint_gains.kv;
-    j["op_kp"] = p.operational_gains.kp;
-    j["op_kv"] = p.operational_gains.kv;
-    j["vmax"] = p.limits.vmax;
-    j["amax"] = p.limits.amax;
-    j["wmax"] = p.limits.wmax;
-    j["dqmax"] = p.dqmax;
-    j["ddqmax"] = p.ddqmax;
-    j["sbound"] = p.sbound;
-    j["spline"] = durationRuleName(p.limits.rule);
-    j["representation"] = representationName(typed_rep_);
-    j["integrator"] = s.options().integrator;
-    j["accuracy"] = s.options().accuracy;
-    j["servo_rate"] = s.options().servo_rate;
-    j["sampled"] = s.options().sampled;
-    j["policy"] = s.policy()->name();
-    if (!true_arm_.same()) {  // the plant is not the controller's model
-        nlohmann::ordered_json plant;
-        plant["model"] = true_arm_.file.empty() ? model_.source_file : true_arm_.file;
-        plant["payload_kg"] = true_arm_.payload_mass;
-        plant["payload_com"] = {true_arm_.payload_com.x(), true_arm_.payload_com.y(),
-                                true_arm_.payload_com.z()};
-        std::vector<std::string> perturbed;
-        for (const TrueArm::Perturbation& x : true_arm_.perturbations)
-            perturbed.push_back(model_.joints[static_cast<std::size_t>(x.joint)].name + " " +
-                                linkPropertyName(x.property) + " x" + num(x.factor));
-        plant["perturbations"] = perturbed;
-        j["plant"] = plant;
-    }
-    j["constraints"] = s.plant().constraintErrors(s.state()).constraints;
-    if (s.plant().dof() > taskRows(p, s.plant().dof())) {  // a null space
-        j["task"] = taskSpaceName(p.task);
-        if (p.task == TaskSpace::Hierarchy) j["hierarchy"] = p.hierarchy;
-        j["limit_avoidance_deg"] = p.posture.limits.on ? p.posture.limits.margin / kDeg : 0.0;
-        j["null_space"] = nullSpacePolicyName(p.null_space);
-        j["posture_kp"] = p.posture.gains.kp;
-        j["posture_kv"] = p.posture.gains.kv;
-        if (!p.posture.posture) {
-            j["posture"] = "off";
-        } else if (p.posture.q_posture.size() == 0) {
-            j["posture"] = "task start";
-        } else {
-            std::vector<double> deg;
-            for (Eigen::Index i = 0; i < p.posture.q_posture.size(); ++i)
-                deg.push_back(p.posture.q_posture[i] / kDeg);
-            j["posture"] = deg;
-        }
-    }
-    // Invalid UTF-8 in a name (a model file's bytes) is replaced, not thrown.
-    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 // ---- simulation settings ------------------------------------------------------------------------
@@ -1142,7 +1314,9 @@ void Shell::cmdLoad(const Args& a) {
 
 void Shell::cmdReset(const Args& a) {
     expectArgs(a, 0, 0);
-    gather_.reset();
+    closeGather();
+    log_.clear();  // a fresh session: the commands before it make nothing after it
+    elbow_.reset();
     typed_rep_ = Representation::Quaternion;
     integrator_ = "rkm";
     accuracy_ = 1e-6;

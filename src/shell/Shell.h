@@ -20,6 +20,8 @@
 
 namespace osclab {
 
+class LivePlot;  // shell/LivePlot.h
+
 class ShellError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
@@ -89,13 +91,31 @@ class Shell {
     /// internal steps (Simulation::setInterruptFlag).
     static std::atomic<bool>& interrupted();
 
+    /// One command the session ran (a query or `help` is not one): the simulated time when it
+    /// started and when it ended, the line as run (paths resolved), and why it ended early when
+    /// it did after moving time on (a settle that timed out, a divergence, Ctrl-C). The sidecar
+    /// of every gather file holds the session's commands up to the file's end, and `osclab
+    /// rerun` runs them again (shell/Rerun.h).
+    struct LoggedCommand {
+        double t = 0, t_end = 0;  ///< s
+        std::string line;
+        std::string error;  ///< empty when it completed
+        bool interrupted = false;
+    };
+    /// The commands since the session started (or since the last `reset`).
+    const std::vector<LoggedCommand>& commandLog() const { return log_; }
+    /// Every setting that changes the physics or the control, as the sidecar records it (SI
+    /// units, angles in rad).
+    std::string settingsText() const;
+
     /// One command of the table: its name, usage, one line of help and its handler.
     struct Command;
     static const std::vector<Command>& commands();
     static std::vector<Command> modeCommands();     // the table's first part: the control modes
     static std::vector<Command> settingCommands();  // and the rest
-    /// The commands' names, in the table's order.
+    /// The commands' names, in the table's order; the control modes' alone.
     static std::vector<std::string> commandNames();
+    static std::vector<std::string> modeCommandNames();
 
   private:
     /// A parsed line: the command's table entry and its arguments.
@@ -139,6 +159,10 @@ class Shell {
     void cmdDdqmax(const Args& a);
     void cmdSbound(const Args& a);
     void cmdSpline(const Args& a);
+    void cmdFeedforward(const Args& a);
+    void cmdTie(const Args& a);
+    void cmdAlias(const Args& a);
+    void cmdElbow(const Args& a);
     void cmdPolicy(const Args& a);
     void cmdPosture(const Args& a);
     void cmdNull(const Args& a);
@@ -175,9 +199,14 @@ class Shell {
     void cmdTorq(const Args& a);
     void cmdXpos(const Args& a);
     void cmdCurtime(const Args& a);
+    void cmdWforce(const Args& a);
+    void cmdSimspeed(const Args& a);
     void cmdStatus(const Args& a);
     void cmdStartGather(const Args& a);
     void cmdStopGather(const Args& a);
+    void cmdStartPlot(const Args& a);
+    void cmdStopPlot(const Args& a);
+    void cmdPlotRate(const Args& a);
     void cmdIntegrator(const Args& a);
     void cmdServo(const Args& a);
     void cmdPlantEffect(const Args& a);  // friction, torqlim, jlimit
@@ -191,7 +220,28 @@ class Shell {
     void gatherRow();
     // The watcher's frame, when there is one.
     void watchFrame() const;
-    std::string sidecar() const;
+    // ---- recording (ShellRecord.cpp) ----
+    // The settings as JSON (nlohmann::ordered_json's text), and the sidecar of the open gather
+    // file: the settings when it started, the commands so far, its rows.
+    std::string settingsJson() const;
+    // The open gather file's record: the settings when it started, its first row's time, the
+    // index in log_ of the startgather that opened it (pushed when that command returns), and
+    // the mode it started under.
+    struct GatherRecord {
+        std::string settings;
+        double t0 = 0;
+        std::size_t command = 0;
+        std::string mode_at_start;
+        std::string file;  ///< the path as opened
+        double rate = 0;   ///< Hz
+    };
+    std::string sidecar(const GatherRecord& record, const GatherWriter* writer) const;
+    // The sidecar rewritten (whole) after a command while a gather file is open.
+    void updateSidecar();
+    // Closes the open gather file, its sidecar final.
+    void closeGather();
+    // The law and rules in force, for status ("the assignment's" or "osclab's option").
+    std::string lawStatus() const;
     /// The distance of the tip from the controller's goal (m), for settle.
     double goalDistance() const;
 
@@ -208,6 +258,15 @@ class Shell {
     Representation typed_rep_ = Representation::Quaternion;
     std::unique_ptr<GatherWriter> gather_;
     double next_gather_ = 0.0;
+    GatherRecord gather_record_;  // the open gather file's
+    std::vector<LoggedCommand> log_;
+    std::string record_line_;        // a handler's own record of its line (a resolved path), if any
+    std::string model_digest_;       // of the controller's model (shell/Rerun.h, modelDigest)
+    std::optional<IkBranch> elbow_;  // the IK branch setx and xtrack use; none: the current one
+    double pace_ = 0.0;              // simspeed: at most this × real time; 0: as fast as it can
+    double measured_speed_ = 0.0;    // simulated s per wall s of the last advance
+    std::unique_ptr<LivePlot> plot_;
+    double plot_rate_ = 5.0;                 // live plot redraws per wall second
     std::array<double, 3> gather_energy_{};  // E, W, W_f when the gather started
     std::string integrator_ = "rkm";
     double accuracy_ = 1e-6;

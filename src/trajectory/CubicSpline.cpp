@@ -30,6 +30,24 @@ DurationRule parseDurationRule(const std::string& name) {
     throw std::invalid_argument("unknown duration rule '" + name + "' (expected exact or lab)");
 }
 
+std::string tieRuleName(TieRule r) { return r == TieRule::Typed ? "typed" : "handout"; }
+
+TieRule parseTieRule(const std::string& name) {
+    if (name == "handout") return TieRule::Handout;
+    if (name == "typed") return TieRule::Typed;
+    throw std::invalid_argument("unknown tie rule '" + name + "' (expected handout or typed)");
+}
+
+double tieThreshold(TieRule r) { return r == TieRule::Typed ? -1e-9 : 0.0; }
+
+std::string aliasRuleName(AliasRule r) { return r == AliasRule::Nearest ? "nearest" : "typed"; }
+
+AliasRule parseAliasRule(const std::string& name) {
+    if (name == "typed") return AliasRule::Typed;
+    if (name == "nearest") return AliasRule::Nearest;
+    throw std::invalid_argument("unknown alias rule '" + name + "' (expected typed or nearest)");
+}
+
 std::string bindingLimitName(BindingLimit b) {
     switch (b) {
         case BindingLimit::LinearVelocity:
@@ -68,19 +86,35 @@ OperationalSpline::OperationalSpline(Representation rep, const OperationalVector
     checkPositive("amax", limits.amax);
     checkPositive("wmax", limits.wmax);
 
-    R0_ = toRotation(rep, x0_.tail(k));
-    if (rep == Representation::Quaternion) x0_.tail(4) = toParameters(rep, R0_, nullptr);
-    const OrientationParams th0 = x0_.tail(k);
-    xf_.tail(k) = alias(rep, xf_.tail(k), th0);
-    if (rep == Representation::Quaternion) {
-        // Normalized, and the short way round: q_f·q_i ≥ 0.
-        const OrientationParams qf = toParameters(rep, toRotation(rep, xf_.tail(4)), &th0);
-        xf_.tail(4) = qf;
-    }
+    R0_ = toRotation(rep, x0_.tail(k));  // both checked here (a zero quaternion, a zero axis)
     R1_ = toRotation(rep, xf_.tail(k));
-    const Vector3d r01 = logRotation(R0_.transpose() * R1_);  // u·φ in the start frame
-    angle_ = r01.norm();
-    if (angle_ > 1e-15) axis_W_ = R0_ * (r01 / angle_);
+    if (rep == Representation::Quaternion) {
+        // The assignment's slerp, from the quaternions as given: q_f negated by the tie rule
+        // (q_f·q_i summed λ0 first, as written), then q_if = q̄_i q_f = (cos φ/2, u sin φ/2).
+        q_dot_ = x0_[3] * xf_[3] + x0_[4] * xf_[4] + x0_[5] * xf_[5] + x0_[6] * xf_[6];
+        q_dot_ /= x0_.tail(4).norm() * xf_.tail(4).norm();
+        const Eigen::Quaterniond qi =
+            Eigen::Quaterniond(x0_[3], x0_[4], x0_[5], x0_[6]).normalized();
+        Eigen::Quaterniond qf = Eigen::Quaterniond(xf_[3], xf_[4], xf_[5], xf_[6]).normalized();
+        if (q_dot_ < tieThreshold(limits.tie)) {
+            qf.coeffs() *= -1.0;
+            goal_changed_ = true;
+        }
+        x0_.tail(4) << qi.w(), qi.x(), qi.y(), qi.z();
+        xf_.tail(4) << qf.w(), qf.x(), qf.y(), qf.z();
+        const Eigen::Quaterniond rel = qi.conjugate() * qf;
+        const double sin_half = rel.vec().norm();
+        angle_ = 2.0 * std::atan2(sin_half, rel.w());
+        if (sin_half > 0.0) axis_i_ = rel.vec() / sin_half;
+        axis_W_ = R0_ * axis_i_;
+    } else if (limits.alias == AliasRule::Nearest && rep != Representation::DirectionCosines) {
+        const OrientationParams typed = xf_.tail(k);
+        xf_.tail(k) = alias(rep, typed, x0_.tail(k));
+        goal_changed_ = xf_.tail(k) != typed;
+    }
+    const OrientationParams th0 = x0_.tail(k);
+    R1_ = toRotation(rep, xf_.tail(k));
+    geodesic_ = logRotation(R0_.transpose() * R1_).norm();
 
     // Duration: the largest of the three bounds.
     const double dp = (xf_.head<3>() - x0_.head<3>()).norm();
@@ -141,7 +175,7 @@ OrientationParams OperationalSpline::paramsAt(double s) const {
 Matrix3d OperationalSpline::orientationAt(double s) const {
     switch (rep_) {
         case Representation::Quaternion:
-            // q_n = q_i ⊗ (cos(φ_n/2), u sin(φ_n/2)): R_n = R_i Rot(u, s φ).
+            // q_n = q_i ⊗ (cos(φ_n/2), u sin(φ_n/2)): R_n = R_i Rot(u, s φ) = Rot(R_i u, s φ) R_i.
             return expRotation(s * angle_ * axis_W_) * R0_;
         case Representation::DirectionCosines:
             return orthonormalize(R0_ + s * (R1_ - R0_));
@@ -198,8 +232,14 @@ OperationalSample OperationalSpline::evaluate(double t) const {
     out.xdot.head<3>() = v;
     switch (rep_) {
         case Representation::Quaternion: {
-            const OrientationParams q0 = x0_.tail(4);
-            const OrientationParams q = toParameters(rep_, out.R, &q0);
+            // q_n = q_i ⊗ (cos(φ_n/2), u sin(φ_n/2)), continuous from q_i to q_f.
+            const double half = 0.5 * ts.s * angle_;
+            const Eigen::Quaterniond qi(x0_[3], x0_[4], x0_[5], x0_[6]);
+            const Eigen::Quaterniond qn =
+                qi * Eigen::Quaterniond(std::cos(half), std::sin(half) * axis_i_.x(),
+                                        std::sin(half) * axis_i_.y(), std::sin(half) * axis_i_.z());
+            OrientationParams q(4);
+            q << qn.w(), qn.x(), qn.y(), qn.z();
             out.x.tail(4) = q;
             out.xdot.tail(4) = orientationE(rep_, q) * w;  // λ̇ = E ω
             break;

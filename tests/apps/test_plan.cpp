@@ -96,12 +96,43 @@ TEST(Plan, ExperimentOneQuaternion) {
     EXPECT_NE(r.err.find("set by vmax"), std::string::npos) << r.err;
 }
 
-TEST(Plan, EulerAnglesInDegrees) {
+// Angles and wmax in degrees, as the shell takes them: experiment 2's Z-Y-Z move at wmax 30 deg/s
+// lasts the assignment's 1.5|E⁺(θ₀)Δθ|/wmax, with E⁺(0, 90°, 0) Δθ = (−π, 0, −π/2) rad.
+TEST(Plan, EulerAnglesAndWmaxInDegrees) {
     const Result r =
         run("--orientation euler-zyz --from .58 .1501 .43 0 90 0 "
-            "--to .41 -.02 .43 -90 90 -180 --wmax 0.5");
+            "--to .41 -.02 .43 -90 90 -180 --wmax 30");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("set by wmax"), std::string::npos) << r.err;
+    const double T = 1.5 * std::hypot(M_PI, M_PI / 2) / (30 * M_PI / 180);
+    char expected[64];
+    std::snprintf(expected, sizeof expected, "duration %.4f s", T);
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("30 deg/s)"), std::string::npos) << r.err;
+    std::string header;
+    const auto data = rows(r.out, header);
+    EXPECT_NEAR(data.back()[0], T, 1e-6);
+}
+
+// The assignment's slerp at an exact half-turn: the start (.71, 0, .71, 0) and the goal
+// ±(.5, .5, −.5, .5) have q_f·q_i = 0, so the sign typed decides. The two signs give the two
+// geodesics, each with its midpoint along q_i ± q_f.
+TEST(Plan, AHalfTurnFollowsTheTypedSign) {
+    const Eigen::Vector4d qi = Eigen::Vector4d(.71, 0, .71, 0).normalized();
+    for (const double sign : {1.0, -1.0}) {
+        const Eigen::Vector4d qf = sign * Eigen::Vector4d(.5, .5, -.5, .5);
+        char to[128];
+        std::snprintf(to, sizeof to, "--to .58 .1501 .43 %g %g %g %g", qf[0], qf[1], qf[2], qf[3]);
+        const Result r = run(std::string("--from .58 .1501 .43 .71 0 .71 0 ") + to + " --rate 100");
+        ASSERT_EQ(r.code, 0) << r.err;
+        std::string header;
+        const auto data = rows(r.out, header);
+        // The row nearest the middle (τ = ½, a quarter-turn of the quaternion along its arc)
+        const auto& mid = data[data.size() / 2];
+        const Eigen::Vector4d q(mid[4], mid[5], mid[6], mid[7]);
+        EXPECT_GT(std::abs(q.dot((qi + qf).normalized())), 1 - 1e-4) << sign;
+        EXPECT_LT(std::abs(q.dot((qi - qf).normalized())), 1e-2) << sign;  // not the other
+    }
 }
 
 struct BadArgs {

@@ -117,3 +117,55 @@ TEST(OpDynamicsPolicies, DampedHoldsAPoseInsideItsDampedRegion) {
 
 }  // namespace
 }  // namespace osclab::testing
+
+namespace osclab::testing {
+namespace {
+
+// The tracking laws with and without feed-forward, at one mid-spline instant of a moving state:
+// the assignment's law has none, and `feedforward on` adds exactly the desired acceleration,
+// Jᵀ Λ [a_d; ω̇_d] under OpDynamics, Jᵀ [a_d; ω̇_d] under Jᵀ F + G, M q̈_d in jtrack and q̈_d in
+// njtrack. So the difference of the two commands is computed here from the spline alone.
+TEST(TrackingLaws, FeedforwardAddsExactlyTheDesiredAcceleration) {
+    Evaluator ev;
+    std::mt19937 rng(25);
+    const VectorXd q = randomRegularQ(rng), dq = randomVector(rng, 6, -0.5, 0.5);
+    const SimTK::State s = realizedState(ev.plant, q, dq);
+    computeOperationalSpace(ev.plant, s, ev.data);
+    const SingularityReport sing = computeSingularities(ev.data, kDefaultSbound);
+    ASSERT_FALSE(sing.singular());
+    const double t = 0.8;
+    const ControlInput in{t, ev.data, q, sing};
+    ControlParameters off, on;
+    on.feedforward = true;
+    EXPECT_FALSE(off.feedforward);  // the assignment's law is the default
+
+    OperationalVector goal = currentPose(off.representation, ev.data);
+    goal.head<3>() += Eigen::Vector3d(0.1, -0.05, 0.08);
+    const OperationalSpline spline(off.representation, currentPose(off.representation, ev.data),
+                                   goal, off.limits, 0.0);
+    const OperationalSample d = spline.evaluate(t);
+    Vector6d a_d;
+    a_d << d.accel, d.alpha;
+    ASSERT_GT(a_d.norm(), 1e-3);
+    const auto policy = std::make_shared<NoFallbackPolicy>();
+    for (const bool dynamic : {true, false}) {
+        const VectorXd diff = makeOperationalTrack(spline, dynamic, on, policy)->command(in).tau -
+                              makeOperationalTrack(spline, dynamic, off, policy)->command(in).tau;
+        const VectorXd expected = dynamic ? VectorXd(ev.data.J.transpose() * ev.data.Lambda * a_d)
+                                          : VectorXd(ev.data.J.transpose() * a_d);
+        EXPECT_LT(relErr(diff, expected), 1e-9) << (dynamic ? "track" : "ntrack");
+    }
+    const JointSpline js(q - VectorXd::Constant(6, 0.3), q + VectorXd::Constant(6, 0.2),
+                         VectorXd::Constant(6, 1.0), VectorXd::Constant(6, 2.0), 0.0);
+    const VectorXd ddq_d = js.evaluate(t).ddq;
+    ASSERT_GT(ddq_d.norm(), 1e-3);
+    for (const bool dynamic : {true, false}) {
+        const VectorXd diff = makeJointTrack(js, dynamic, on)->command(in).tau -
+                              makeJointTrack(js, dynamic, off)->command(in).tau;
+        const VectorXd expected = dynamic ? VectorXd(ev.data.M * ddq_d) : ddq_d;
+        EXPECT_LT(relErr(diff, expected), 1e-12) << (dynamic ? "jtrack" : "njtrack");
+    }
+}
+
+}  // namespace
+}  // namespace osclab::testing

@@ -126,7 +126,7 @@ TEST(PerturbedLink, TheControllerKeepsItsModelWhileThePlantCarriesTheLoad) {
     for (const GatherRow& r : loaded.rows()) EXPECT_LT(std::abs(r.ebal), 1e-9);
     const std::string sidecar = readAll(dir + "/loaded.csv.json");
     EXPECT_NE(sidecar.find("\"payload_kg\": 3.0"), std::string::npos) << sidecar;
-    EXPECT_EQ(readAll(dir + "/back.csv.json").find("\"plant\""), std::string::npos);
+    EXPECT_NE(readAll(dir + "/back.csv.json").find("\"plant\": \"same\""), std::string::npos);
     // --plant FILE is the shell's `plant FILE` before the script: the same gather file.
     std::ofstream(dir + "/flag.osc") << "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\nstartgather "
                                         "flag.csv 100\nwait 2\nstopgather\n";

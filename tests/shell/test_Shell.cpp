@@ -88,7 +88,25 @@ TEST(Shell, GoodLinesDoWhatTheySay) {
         {"servo 500", "", "servo 500 Hz (sampled)"},
         {"servo continuous", "", "(continuous)"},
         {"torqlim off", "", "torqlim off"},
+        {"spline exact", "", "spline exact (osclab's option)"},
+        {"spline lab", "", "spline lab (the assignment's)"},
+        {"feedforward on", "", "+ a_d, feedforward on (osclab's option)"},
+        {"feedforward off", "", "feedforward off (the assignment's)"},
+        {"tie typed", "", "tie typed (osclab's option)"},
+        {"alias nearest", "", "alias nearest (osclab's option)"},
+        {"elbow 6", "", "elbow 6"},
+        {"elbow current", "", "elbow current"},
+        {"wforce", "f ", ""},
+        {"simspeed", "simulated s per wall s", ""},
+        {"simspeed 2", "", ""},
+        {"simspeed max", "", ""},
+        {"plotrate 10", "", ""},
+        {"stopplot", "", ""},
         {"reset", "", "integrator rkm 1e-06, servo 1000 Hz (sampled), friction off, torqlim on"},
+        {"status",
+         "feedforward off (the assignment's); spline lab (the assignment's), tie "
+         "handout (the assignment's), alias typed (the assignment's), elbow current",
+         ""},
     };
     for (const GoodLine& g : lines) {
         out.str("");
@@ -224,7 +242,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"ntrack 5 5 5 1 0 0 0", "ntrack: goal out of reach"},
         BadLine{"goto .4 .15 .6 0 1 0 0", "goto: goal outside the joint limits on every branch"},
         // A folder is not a script.
-        BadLine{"load /tmp", "load: /tmp: cannot read script: it is a folder"}),
+        BadLine{"load /tmp", "load: /tmp: cannot read script: it is a folder"},
+        // The law's options and the kit's other commands.
+        BadLine{"feedforward maybe", "feedforward: expected on or off"},
+        BadLine{"spline chord", "spline: unknown duration rule 'chord' (expected exact or lab)"},
+        BadLine{"tie short", "tie: unknown tie rule 'short' (expected handout or typed)"},
+        BadLine{"alias closest", "alias: unknown alias rule 'closest' (expected typed or nearest)"},
+        BadLine{"elbow 8", "elbow: expected 0 to 7 or current, got '8'"},
+        BadLine{"elbow 1.5", "elbow: expected 0 to 7 or current, got '1.5'"},
+        BadLine{"simspeed 0", "simspeed: 0 is outside the allowed range [0.001, 1000] x real"},
+        BadLine{"plotrate 100", "plotrate: 100 is outside the allowed range [0.1, 60] Hz"},
+        BadLine{"startplot q1", "startplot: no gather file is open"},
+        BadLine{"wforce now", "wforce: usage: wforce"}),
     [](const ::testing::TestParamInfo<BadLine>& param_info) {
         return caseName(param_info.param.line);
     });
@@ -248,7 +277,7 @@ TEST(Shell, PolicyCommandChoosesWhatOpDynamicsDoes) {
         EXPECT_EQ(shell.simulation().policy()->name(), expected);
         EXPECT_EQ(shell.simulation().usedFallback(), fallback) << name;
         const std::string side = readAll(dir + "/p.csv.json");
-        EXPECT_NE(side.find(std::string("\"policy\": \"") + expected + "\""), std::string::npos)
+        EXPECT_NE(side.find(std::string("\"policy\": \"") + name + "\""), std::string::npos)
             << side;
         EXPECT_NE(side.find("\"constraints\": 0"), std::string::npos) << side;
         const GatherFile g(dir + "/p.csv");
@@ -454,6 +483,169 @@ TEST(ShellWatcher, SeesEveryChunkAndChangesNothing) {
     EXPECT_NEAR(rec.frames.back().t, 0.5, 1e-9);
     // At the end the desired tip is the goal.
     EXPECT_LT((rec.frames.back().p_WD - Eigen::Vector3d(0.5, 0.2, 0.3)).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace osclab::testing
+
+namespace osclab::testing {
+namespace {
+
+// The assignment's E⁺ for a quaternion (λ0..λ3), rows 4 to 6 of its 6×7 matrix, as the handout
+// prints it.
+Eigen::Matrix<double, 3, 4> handoutEplus(const Eigen::Vector4d& l) {
+    Eigen::Matrix<double, 3, 4> E;
+    E << -2 * l[1], 2 * l[0], -2 * l[3], 2 * l[2],  //
+        -2 * l[2], 2 * l[3], 2 * l[0], -2 * l[1],   //
+        -2 * l[3], -2 * l[2], 2 * l[1], 2 * l[0];
+    return E;
+}
+
+// Γ rebuilt from a gather file's row, independently of the controllers: the model at the row's
+// (q, q̇), x and x_d from its columns, F = −kp E⁺(x − x_d) − kv(v − v_d) (+ a_d), and
+// Γ = Jᵀ(ΛF + μ + p). The command computed at a servo tick is held until the next, so it is
+// the next row's applied torque (rows at every tick).
+double worstLawResidual(const GatherFile& g, bool with_feedforward, double kp, double kv) {
+    Plant plant(loadModelFile(kitModelPath()));
+    OpSpaceData d(plant);
+    double worst = 0;
+    for (std::size_t i = 100; i + 1 < g.size() && g[i].t < 4.5; i += 37) {
+        const GatherRow& r = g[i];
+        computeOperationalSpace(plant, realizedState(plant, r.q, r.dq), d);
+        Eigen::Vector4d lam = r.quat, lam_d = r.quat_d;
+        if (lam.dot(lam_d) < 0) lam = -lam;  // the equivalent of x nearest x_d
+        Vector6d e, a_d = Vector6d::Zero();
+        e << r.p - r.p_d, handoutEplus(lam) * (lam - lam_d);
+        if (with_feedforward)  // from the desired twist's central difference over two ticks
+            a_d = (g[i + 1].twist_d - g[i - 1].twist_d) / (g[i + 1].t - g[i - 1].t);
+        const Vector6d F = -kp * e - kv * (d.J * r.dq - r.twist_d) + a_d;
+        const Eigen::VectorXd tau = d.J.transpose() * (d.Lambda * F + d.mu + d.p);
+        worst = std::max(worst, (tau - g[i + 1].tau).cwiseAbs().maxCoeff());
+    }
+    return worst;
+}
+
+// The check: rebuilding Γ at gathered states shows which law ran. The default is the
+// assignment's (residual at the gather file's 9 digits), `feedforward on` adds a_d; each run's
+// torques miss the other law by newton-metres.
+TEST(Shell, TrackRunsTheAssignmentsLawUnlessFeedforwardIsOn) {
+    const std::string dir = tempDir("shell_law");
+    for (const bool ff : {false, true}) {
+        std::ostringstream out;
+        Shell shell(loadModelFile(kitModelPath()), out, dir);
+        for (const std::string& line :
+             {std::string("torqlim off"), std::string(ff ? "feedforward on" : "feedforward off"),
+              std::string("setq 10.8 -32.2 23.5 -10.5 82.3 -1.6"),
+              std::string("setx .4 .2 .7 .8 0 .6 0"), std::string("track .9 -.2 -.1 .5 .5 .5 .5"),
+              std::string("startgather g.csv overwrite"), std::string("wait 5"),
+              std::string("stopgather")})
+            shell.execute(line);
+        const GatherFile g(dir + "/g.csv");
+        const double own = worstLawResidual(g, ff, 400, 40);
+        const double other = worstLawResidual(g, !ff, 400, 40);
+        RecordProperty(ff ? "feedforward_residual_Nm" : "assignment_residual_Nm", sci(own));
+        EXPECT_LT(own, 1e-3) << (ff ? "feedforward" : "assignment");
+        EXPECT_GT(other, 0.1) << "the two laws are not told apart";
+    }
+}
+
+// wforce: F as the law commands it, and the wrench beyond the controller's gravity
+// compensation. Holding an unmodelled 2 kg at the operational point, at rest, that wrench is
+// the load's weight carried upward: (0, 0, 2 g) N and no moment.
+TEST(Shell, WforceShowsTheWrenchThatHoldsAnUnmodelledLoad) {
+    std::ostringstream out;
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_wforce"));
+    const Eigen::Vector3d op = shell.simulation().plant().model().tool.p_tool_op;
+    std::ostringstream payload;
+    payload << "payload 2 " << op.x() << " " << op.y() << " " << op.z();
+    for (const std::string& line : {std::string("torqlim off"), payload.str(),
+                                    std::string("setq 10.8 -32.2 23.5 -10.5 82.3 -1.6"),
+                                    std::string("hold"), std::string("wait 3")})
+        shell.execute(line);
+    out.str("");
+    shell.execute("wforce");
+    std::istringstream in(out.str());
+    std::string tag;
+    Vector6d F, f;
+    in >> tag;
+    ASSERT_EQ(tag, "F") << out.str();
+    for (int i = 0; i < 6; ++i) in >> F[i];
+    in.ignore(1000, '\n');
+    in >> tag;
+    ASSERT_EQ(tag, "f") << out.str();
+    for (int i = 0; i < 6; ++i) in >> f[i];
+    Vector6d weight = Vector6d::Zero();
+    weight[2] = 2 * 9.81;
+    EXPECT_LT((f - weight).norm(), 1e-3 * weight.norm()) << out.str();
+    // Under hold, F = −kp E⁺(x − x_d) − kv v: the displacement the load causes, times kp.
+    EXPECT_GT(F.head<3>().norm(), 0.1) << out.str();
+}
+
+// elbow BITS chooses the closed-form IK's branch for setx (bit 0 the shoulder behind, bit 1 the
+// elbow down, bit 2 the wrist flipped); `current` keeps the arm's own.
+TEST(Shell, ElbowChoosesTheIkBranch) {
+    std::ostringstream out;
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_elbow"));
+    const RobotModel& m = shell.simulation().plant().model();
+    const PumaInverseKinematics ik(m);
+    shell.execute("setq 10.8 -32.2 23.5 -10.5 82.3 -1.6");
+    const IkBranch start = ik.branchOf(shell.simulation().plant().q(shell.simulation().state()));
+    int reached = 0;
+    for (int bits = 0; bits < 8; ++bits) {
+        const IkBranch want{(bits & 1) == 0, (bits & 2) == 0, (bits & 4) == 0};
+        shell.execute("elbow " + std::to_string(bits));
+        try {
+            shell.execute("setx .4 .2 .4 .8 0 .6 0");
+        } catch (const ShellError& e) {  // a branch outside the joint limits says so
+            EXPECT_NE(std::string(e.what()).find("on the branch asked for (" + want.name()),
+                      std::string::npos)
+                << e.what();
+            continue;
+        }
+        ++reached;
+        const Eigen::VectorXd q = shell.simulation().plant().q(shell.simulation().state());
+        EXPECT_TRUE(ik.branchOf(q) == want) << bits;
+        EXPECT_LT((shell.simulation().model().p_WT - Eigen::Vector3d(.4, .2, .4)).norm(), 1e-9);
+    }
+    EXPECT_GE(reached, 2);
+    shell.execute("elbow 0");
+    shell.execute("setx .4 .2 .4 .8 0 .6 0");
+    shell.execute("elbow current");  // from here on the current branch
+    shell.execute("setx .45 .2 .4 .8 0 .6 0");
+    EXPECT_TRUE(ik.branchOf(shell.simulation().plant().q(shell.simulation().state())) ==
+                (IkBranch{true, true, true}));
+    (void)start;
+    Shell fr3(loadModelFile(fr3ModelPath()), out, tempDir("shell_elbow_fr3"));
+    EXPECT_THROW(fr3.execute("elbow 1"), ShellError);
+}
+
+// The typed goal and the rules: experiment 2's Z-Y-Z goal keeps its −180° (no note), `alias
+// nearest` wraps it and says so; a quaternion negated by the handout's rule is said too.
+TEST(Shell, WhatTheRulesDoToAGoalIsSaid) {
+    std::ostringstream out, notes;
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_rules"));
+    shell.setNotes(notes);
+    for (const char* line :
+         {"orientation euler-zyz", "setq 0 0 0 0 90 0", "track .41 -.02 .43 -90 90 -180"})
+        shell.execute(line);
+    EXPECT_EQ(notes.str().find("note:"), std::string::npos) << notes.str();
+    const DesiredState end = shell.simulation().controller().desired(1e3);
+    EXPECT_DOUBLE_EQ(end.x[5], -M_PI);
+    shell.execute("alias nearest");
+    shell.execute("track .41 -.02 .43 -90 90 -180");
+    EXPECT_NE(notes.str().find("note: track: the goal angles -90 90 -180 deg were wrapped to "
+                               "-90 90 180 deg (alias nearest)"),
+              std::string::npos)
+        << notes.str();
+    notes.str("");
+    for (const char* line : {"orientation quaternion", "setq 0 0 0 0 90 0",
+                             "track .5 .1 .5 -.5 -.5 -.5 .5"})  // q_f·q_i < 0
+        shell.execute(line);
+    EXPECT_NE(
+        notes.str().find(
+            "note: track: the goal quaternion -0.5 -0.5 -0.5 0.5 was negated to 0.5 0.5 0.5 -0.5"),
+        std::string::npos)
+        << notes.str();
 }
 
 }  // namespace

@@ -207,10 +207,13 @@ TEST(Simulation, NGotoSpeedBounds) {
     EXPECT_LE(w_exp1, p.limits.wmax * 1.02);
 }
 
-double trackRms(bool dynamic) {
+// RMS ‖p − p_d‖ over experiment 1's spline (sampled every 1 ms), under track or ntrack, with or
+// without the feed-forward a_d.
+double trackRms(bool dynamic, bool feedforward) {
     Simulation sim(loadModelFile(kitModelPath()));
     sim.setConfiguration(configurationAtA());
-    const ControlParameters& p = sim.parameters();
+    ControlParameters p = sim.parameters();
+    p.feedforward = feedforward;
     const OperationalSpline s(p.representation, currentPose(p.representation, sim.model()), kPoseB,
                               p.limits, sim.time());
     sim.setController(makeOperationalTrack(s, dynamic, p, sim.policy()));
@@ -224,12 +227,54 @@ double trackRms(bool dynamic) {
     return std::sqrt(se / n);
 }
 
+// What track's error should be under the assignment's law (no feed-forward): with the inertia
+// decoupled, the position error e = p − p_d obeys ë + kv ė + kp e = −a_d(t), a_d the spline's
+// acceleration. Integrated here by RK4 (0.1 ms), independently of the simulation.
+double decoupledLoopRms(double kp, double kv) {
+    Simulation sim(loadModelFile(kitModelPath()));
+    sim.setConfiguration(configurationAtA());
+    const ControlParameters& p = sim.parameters();
+    const OperationalSpline s(p.representation, currentPose(p.representation, sim.model()), kPoseB,
+                              p.limits, 0.0);
+    using V = Eigen::Matrix<double, 6, 1>;  // [e; ė]
+    auto f = [&](double t, const V& y) {
+        V d;
+        d.head<3>() = y.tail<3>();
+        d.tail<3>() = -kp * y.head<3>() - kv * y.tail<3>() - s.evaluate(t).accel;
+        return d;
+    };
+    V y = V::Zero();
+    const double h = 1e-4;
+    double se = 0;
+    int n = 0;
+    for (int k = 0; k * h < s.endTime() - 1e-12; ++k) {
+        const double t = k * h;
+        const V k1 = f(t, y), k2 = f(t + h / 2, y + h / 2 * k1), k3 = f(t + h / 2, y + h / 2 * k2),
+                k4 = f(t + h, y + h * k3);
+        y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+        if ((k + 1) % 10 == 0) {
+            se += y.head<3>().squaredNorm();
+            ++n;
+        }
+    }
+    return std::sqrt(se / n);
+}
+
+// Under the assignment's law both controllers lack the feed-forward; track's Λ decouples the
+// arm, so its error is the decoupled loop's response to a_d (predicted above, within 3 %), and
+// ntrack's is larger by the inertia it ignores. Adding a_d (feedforward on) leaves track only
+// the servo's and the integrator's error, orders of magnitude less.
 TEST(Simulation, TrackFollowsTenTimesBetterThanNTrackOnExperimentOne) {
-    const double rms_track = trackRms(true), rms_ntrack = trackRms(false);
+    const double rms_track = trackRms(true, false), rms_ntrack = trackRms(false, false);
+    const double rms_ff = trackRms(true, true);
+    const double predicted = decoupledLoopRms(400, 40);
     RecordProperty("rms_track_m", std::to_string(rms_track));
     RecordProperty("rms_ntrack_m", std::to_string(rms_ntrack));
+    RecordProperty("rms_track_feedforward_m", std::to_string(rms_ff));
+    RecordProperty("rms_decoupled_loop_m", std::to_string(predicted));
     EXPECT_LT(rms_track * 10, rms_ntrack) << rms_track << " vs " << rms_ntrack;
-    EXPECT_LT(rms_track, 1e-4);
+    EXPECT_NEAR(rms_track, predicted, 0.03 * predicted);
+    EXPECT_LT(rms_ff * 100, rms_track) << rms_ff << " vs " << rms_track;
 }
 
 TEST(Simulation, HoldRejectsAPush) {

@@ -97,9 +97,12 @@ TEST(OperationalSpline, EndpointsAndZeroEndVelocities) {
     }
 }
 
+// Under osclab's exact rule every sampled peak is within its limit and the binding one is
+// reached.
 TEST(OperationalSpline, PeaksWithinLimitsAndBindingLimitReached) {
-    for (const MotionLimits lim : {MotionLimits{}, MotionLimits{0.05, 1.0, 1.0},
-                                   MotionLimits{1.0, 0.05, 2.0}, MotionLimits{1.0, 1.0, 0.2}}) {
+    for (MotionLimits lim : {MotionLimits{}, MotionLimits{0.05, 1.0, 1.0},
+                             MotionLimits{1.0, 0.05, 2.0}, MotionLimits{1.0, 1.0, 0.2}}) {
+        lim.rule = DurationRule::Exact;
         for (const Case& c : cases()) {
             const OperationalSpline s(c.rep, c.from, c.to, lim);
             const Peaks p = samplePeaks(s);
@@ -123,6 +126,35 @@ TEST(OperationalSpline, PeaksWithinLimitsAndBindingLimitReached) {
             }
             EXPECT_GT(reached, 0.99)
                 << representationName(c.rep) << " " << bindingLimitName(s.binding());
+        }
+    }
+}
+
+// The default is the assignment's rule, computed here from its formula with the handout's E⁺
+// for quaternions: T = max(1.5|Δp|/vmax, √(6|Δp|/amax), 1.5|E⁺(λ₀)(λ_f − λ₀)|/wmax), λ_f the
+// alias with λ_f·λ₀ ≥ 0. Its linear peaks keep vmax and amax (those bounds are exact).
+TEST(OperationalSpline, TheDefaultDurationIsTheAssignmentsRule) {
+    EXPECT_EQ(MotionLimits{}.rule, DurationRule::Lab);
+    for (const MotionLimits lim : {MotionLimits{}, MotionLimits{0.05, 1.0, 1.0},
+                                   MotionLimits{1.0, 0.05, 2.0}, MotionLimits{1.0, 1.0, 0.2}}) {
+        for (const Case& c : cases()) {
+            if (c.rep != Representation::Quaternion) continue;
+            const OperationalSpline s(c.rep, c.from, c.to, lim);
+            const Eigen::Vector4d li = c.from.tail(4).normalized();
+            const double l0 = li[0], l1 = li[1], l2 = li[2], l3 = li[3];
+            Eigen::Matrix<double, 3, 4> Eplus;          // the assignment's E⁺, rows 4 to 6
+            Eplus << -2 * l1, 2 * l0, -2 * l3, 2 * l2,  //
+                -2 * l2, 2 * l3, 2 * l0, -2 * l1,       //
+                -2 * l3, -2 * l2, 2 * l1, 2 * l0;
+            Eigen::Vector4d lf = c.to.tail(4).normalized();
+            if (lf.dot(li) < 0) lf = -lf;
+            const double dp = (c.to.head<3>() - c.from.head<3>()).norm();
+            const double T = std::max({1.5 * dp / lim.vmax, std::sqrt(6 * dp / lim.amax),
+                                       1.5 * (Eplus * (lf - li)).norm() / lim.wmax});
+            EXPECT_NEAR(s.duration(), T, 1e-12 * T);
+            const Peaks p = samplePeaks(s);
+            EXPECT_LE(p.v, lim.vmax * 1.0001);
+            EXPECT_LE(p.a, lim.amax * 1.0001);
         }
     }
 }
@@ -182,14 +214,78 @@ TEST(OperationalSpline, SlerpTakesTheShortWay) {
     EXPECT_GE(s.goal().tail(4).dot(s.start().tail(4)), 0.0);
 }
 
-TEST(OperationalSpline, EulerAliasingMakesTheShortMove) {
+// By default the angles are interpolated as typed (the assignment's linear interpolation): from
+// 359° to 1° is a 358° move. `alias nearest` makes it the 2° one, and says it changed the goal.
+TEST(OperationalSpline, EulerGoalAsTypedUnlessAliasNearest) {
     const double d = M_PI / 180;
     OperationalVector a(6), b(6);
     a << 0, 0, 0, 359 * d, 30 * d, 0;
     b << 0, 0, 0, 1 * d, 30 * d, 0;
-    const OperationalSpline s(Representation::EulerZYZ, a, b, MotionLimits{});
+    const OperationalSpline typed(Representation::EulerZYZ, a, b, MotionLimits{});
+    EXPECT_EQ(typed.goal(), b);
+    EXPECT_FALSE(typed.goalChanged());
+    EXPECT_NEAR(typed.pathAngle(), 358 * d, 1e-6);
+    MotionLimits nearest;
+    nearest.alias = AliasRule::Nearest;
+    const OperationalSpline s(Representation::EulerZYZ, a, b, nearest);
     EXPECT_NEAR(s.rotationAngle(), 2 * d, 1e-9);
     EXPECT_NEAR(s.goal()[3], 361 * d, 1e-12);
+    EXPECT_NEAR(s.pathAngle(), 2 * d, 1e-9);
+    EXPECT_TRUE(s.goalChanged());
+    EXPECT_EQ(parseAliasRule("nearest"), AliasRule::Nearest);
+    EXPECT_THROW(parseAliasRule("closest"), std::invalid_argument);
+}
+
+// Experiment 2's typed Z-Y-Z goal keeps its −180°: ψ runs from 0 to −180, not to +180.
+TEST(OperationalSpline, ExperimentTwosEulerGoalKeepsItsTypedAngles) {
+    const double d = M_PI / 180;
+    OperationalVector a(6), b(6);
+    a << .58, .1501, .43, 0, 90 * d, 0;
+    b << .41, -.02, .43, -90 * d, 90 * d, -180 * d;
+    const OperationalSpline s(Representation::EulerZYZ, a, b, MotionLimits{});
+    EXPECT_EQ(s.goal()[5], -M_PI);
+    EXPECT_NEAR(s.evaluate(s.duration() / 2).x[5], -M_PI / 2, 1e-12);  // halfway: −90°
+}
+
+// The assignment's slerp at an exact half-turn (q_f·q_i = 0): both aliases pass its test, so the
+// goal's typed sign decides the axis. From the identity to (0, 1, 0, 0) and to (0, −1, 0, 0):
+// two geodesics, each the one the rule names, with the midpoint ∝ q_i + q_f.
+TEST(OperationalSpline, AnExactHalfTurnFollowsTheTypedSign) {
+    for (const double sign : {1.0, -1.0}) {
+        const OperationalVector from = pose7(0, 0, 0, 1, 0, 0, 0);
+        const OperationalVector to = pose7(0, 0, 0, 0, sign, 0, 0);
+        const OperationalSpline s(Representation::Quaternion, from, to, MotionLimits{});
+        EXPECT_FALSE(s.goalChanged());
+        EXPECT_NEAR(s.slerpAngle(), M_PI, 1e-15);
+        const Eigen::Vector4d mid = s.evaluate(s.duration() / 2).x.tail(4);
+        const Eigen::Vector4d expected =
+            (from.tail(4) + to.tail(4)).normalized();  // (1, ±1, 0, 0)/√2
+        EXPECT_LT((mid - expected).norm(), 1e-12) << sign;
+        EXPECT_LT((s.slerpAxis() - sign * Vector3d::UnitX()).norm(), 1e-15) << sign;
+    }
+}
+
+// The handout's rule negates q_f when q_f·q_i < 0, by however little (a rounding residue
+// decides a near half-turn); `tie typed` keeps the typed sign within 1e-9 of a half-turn.
+TEST(OperationalSpline, TieRules) {
+    const double e = 1e-12;  // q_f·q_i = −e
+    const OperationalVector from = pose7(0, 0, 0, 1, 0, 0, 0);
+    const OperationalVector to = pose7(0, 0, 0, -e, std::sqrt(1 - e * e), 0, 0);
+    const OperationalSpline handout(Representation::Quaternion, from, to, MotionLimits{});
+    EXPECT_TRUE(handout.goalChanged());
+    EXPECT_NEAR(handout.quaternionDot(), -e, 1e-20);
+    EXPECT_LT((handout.slerpAxis() + Vector3d::UnitX()).norm(), 1e-12);  // about −x
+    MotionLimits typed;
+    typed.tie = TieRule::Typed;
+    const OperationalSpline t(Representation::Quaternion, from, to, typed);
+    EXPECT_FALSE(t.goalChanged());
+    EXPECT_LT((t.slerpAxis() - Vector3d::UnitX()).norm(), 1e-12);  // about +x, as typed
+    EXPECT_NEAR(t.slerpAngle(), M_PI + 2 * e, 1e-15);  // the long way by 2e: a tie within 1e-9
+    // Past the threshold the typed rule takes the short way too.
+    const OperationalVector far = pose7(0, 0, 0, -1e-6, std::sqrt(1 - 1e-12), 0, 0);
+    EXPECT_TRUE(OperationalSpline(Representation::Quaternion, from, far, typed).goalChanged());
+    EXPECT_EQ(parseTieRule("typed"), TieRule::Typed);
+    EXPECT_THROW(parseTieRule("short"), std::invalid_argument);
 }
 
 TEST(OperationalSpline, ZeroMoveAndBadInput) {
@@ -213,7 +309,7 @@ TEST(OperationalSpline, DurationRulesOnAHalfTurn) {
     x0 << .58, .1501, .43, std::sqrt(0.5), 0, std::sqrt(0.5), 0;
     xf << .41, -.02, .43, 0, -std::sqrt(0.5), 0, std::sqrt(0.5);  // q_f · q_0 = 0
     MotionLimits exact, lab;
-    lab.rule = DurationRule::Lab;
+    exact.rule = DurationRule::Exact;
     const OperationalSpline se(Representation::Quaternion, x0, xf, exact);
     const OperationalSpline sl(Representation::Quaternion, x0, xf, lab);
     EXPECT_NEAR(se.rotationAngle(), M_PI, 1e-9);

@@ -1,0 +1,71 @@
+// osclab rerun: a gather file run again from its sidecar, and compared with the original.
+#include "shell/Rerun.h"
+
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "CommandLine.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: osclab rerun FILE.csv.json [--out DIR]\n"
+    "  Runs again what a gather file's sidecar describes (the model, every setting and the\n"
+    "  session's commands with their times) and writes the gather file into DIR (default\n"
+    "  rerun/) under its own name, with its sidecar. FILE.csv names its sidecar too.\n"
+    "  Compares it with the original: exit code 0 when they are byte-identical (or the original\n"
+    "  is gone), 1 when they differ (the first differing line is named), 2 for bad input (not a\n"
+    "  sidecar, one that records no commands, a model that is gone or changed).\n";
+
+}  // namespace
+
+int runRerun(int argc, char** argv) {
+    std::string sidecar, out = "rerun";
+    for (int i = 0; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (osclab::cli::isHelp(a)) {
+            std::cout << kUsage;
+            return 0;
+        }
+        if (a == "--out") {
+            if (i + 1 >= argc) {
+                std::cerr << "osclab rerun: --out: a folder is missing\n";
+                return 2;
+            }
+            out = argv[++i];
+        } else if (a.rfind("--", 0) == 0 || !sidecar.empty()) {
+            std::cerr << "osclab rerun: unknown argument '" << a << "'\n";
+            return 2;
+        } else {
+            sidecar = a;
+        }
+    }
+    if (sidecar.empty()) {
+        std::cerr << "osclab rerun: usage: osclab rerun FILE.csv.json [--out DIR]\n";
+        return 2;
+    }
+    if (sidecar.size() > 4 && sidecar.compare(sidecar.size() - 4, 4, ".csv") == 0 &&
+        std::filesystem::exists(sidecar + ".json"))
+        sidecar += ".json";
+    try {
+        const osclab::RerunResult r = osclab::rerunGather(sidecar, out, std::cerr);
+        std::cout << "rerun: " << r.written << " (" << r.commands << " commands)";
+        if (!r.compared) {
+            std::cout << "; the original " << r.original << " is gone, nothing to compare\n";
+            return 0;
+        }
+        if (r.identical) {
+            std::cout << ", byte-identical to " << r.original << "\n";
+            return 0;
+        }
+        std::cout << ", differs from " << r.original << " from " << r.difference << "\n";
+        return 1;
+    } catch (const osclab::RerunError& e) {
+        std::cerr << "osclab rerun: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "osclab rerun: " << e.what() << "\n";
+        return 1;
+    }
+}

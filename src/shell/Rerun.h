@@ -1,0 +1,44 @@
+#pragma once
+// Running a gather file again from its sidecar: FILE.csv.json records the model (and its
+// digest), every setting and the session's commands with their times up to the file's end
+// (shell/ShellRecord.cpp); `osclab rerun` runs those commands in a new shell on the same model
+// and writes the same gather file, byte for byte, where the code did not change.
+
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+
+#include "model/RobotModel.h"
+
+namespace osclab {
+
+/// The digest of what a model is, not how its file is written: FNV-1a (64 bits) over its export
+/// as URDF plus overlay (every joint frame, mass property, limit, motor, friction law, tool and
+/// gravity; model/UrdfExport.h), "fnv1a64:" and 16 hex digits. A model URDF cannot express is
+/// digested from its file's bytes ("fnv1a64-file:").
+std::string modelDigest(const RobotModel& model);
+
+/// A sidecar that cannot be rerun: not a sidecar, written before sidecars recorded commands, a
+/// model that is gone or changed, a command that fails now. what() is one line.
+class RerunError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+struct RerunResult {
+    std::string original;    ///< the gather file the sidecar describes (it may be gone)
+    std::string written;     ///< the gather file the rerun wrote (with its own sidecar)
+    long commands = 0;       ///< commands run again
+    bool compared = false;   ///< the original exists and was compared
+    bool identical = false;  ///< byte for byte
+    std::string difference;  ///< where they first differ ("line 57"), when they do
+};
+
+/// Runs again what `sidecar_path` (FILE.csv.json) describes, writing the gather file into
+/// `out_dir` under its own name (other gather files the session wrote go to a scratch folder,
+/// removed after), and compares it with the original when that exists. Notes (a commit other
+/// than the one that wrote it, an interrupted original) go to `notes`. Throws RerunError.
+RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_dir,
+                        std::ostream& notes);
+
+}  // namespace osclab

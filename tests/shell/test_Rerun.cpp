@@ -1,0 +1,212 @@
+// Every gather file can be run again from its sidecar (src/shell/Rerun.cpp, ShellRecord.cpp):
+// the sidecar records every setting and the session's commands with their times, and `osclab
+// rerun` writes the same file byte for byte, also for sessions that change settings while they
+// gather, write other files first, run a continuous servo under an adaptive integrator (where
+// the chunks of the run decide the steps), or were stopped by Ctrl-C. A sidecar that cannot be
+// rerun is refused in one line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "model/ModelFile.h"
+#include "shell/Rerun.h"
+#include "shell/Shell.h"
+#include "support/Fixtures.h"
+#include "support/RunCommand.h"
+#include "support/TempDir.h"
+
+namespace osclab {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::readAll;
+
+// Runs `lines` in a new shell on the kit PUMA, gathering into dir.
+void session(const std::string& dir, const std::vector<std::string>& lines,
+             ShellWatcher* watcher = nullptr) {
+    std::ostringstream out, notes;
+    Shell shell(loadModelFile(testing::kitModelPath()), out, dir);
+    shell.setNotes(notes);
+    shell.setWatcher(watcher);
+    for (const std::string& l : lines) {
+        try {
+            shell.execute(l);
+        } catch (const ShellError&) {  // the interrupted command of the Ctrl-C test
+        }
+    }
+}
+
+RerunResult rerun(const std::string& sidecar, const std::string& out) {
+    std::ostringstream notes;
+    return rerunGather(sidecar, out, notes);
+}
+
+// The issue's example: a gather started under float, then driven by goto and track, with the
+// settings changed on the way; the sidecar names the modes with their goals, and the rerun is
+// the same file.
+TEST(Rerun, ASessionThatChangesItsSettingsWhileGatheringIsTheSameFileAgain) {
+    const std::string dir = testing::tempDir("rerun_session");
+    session(dir, {"torqlim off", "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6", "startgather g.csv 100",
+                  "wait 0.2", "goto .5 .1 .5 .8 0 .6 0", "wait 0.5", "kp 900 op", "kv 60 op",
+                  "feedforward on", "track .55 0 .45 .8 0 .6 0", "wait 1.5", "friction on",
+                  "wait 0.3", "stopgather"});
+    const nlohmann::json side = nlohmann::json::parse(readAll(dir + "/g.csv.json"));
+    EXPECT_EQ(side["mode_at_start"], "float");
+    ASSERT_EQ(side["modes"].size(), 3u);
+    EXPECT_EQ(side["modes"][1]["command"], "goto .5 .1 .5 .8 0 .6 0");
+    EXPECT_EQ(side["modes"][2]["command"], "track .55 0 .45 .8 0 .6 0");
+    EXPECT_DOUBLE_EQ(side["modes"][2]["t"].get<double>(), 0.7);
+    EXPECT_EQ(side["torqlim"], false);
+    EXPECT_EQ(side["gather"]["complete"], true);
+    EXPECT_EQ(side["gather"]["rows"], 251);
+    const RerunResult r = rerun(dir + "/g.csv.json", dir + "/again");
+    EXPECT_TRUE(r.compared);
+    EXPECT_TRUE(r.identical) << r.difference;
+    EXPECT_EQ(readAll(r.written), readAll(dir + "/g.csv"));
+    EXPECT_GT(readAll(r.written).size(), 10000u);
+}
+
+// Other gather files before this one (at other rates: the shell advances in chunks up to each
+// gather row) and a continuous servo under an adaptive integrator, whose steps the chunks
+// decide: the rerun replays them all, writing the others elsewhere.
+TEST(Rerun, OtherGatherFilesAndAnAdaptiveIntegratorAreReplayed) {
+    const std::string dir = testing::tempDir("rerun_chunks");
+    session(dir, {"servo continuous", "integrator rkm 1e-5", "setq 0 -45 160 0 45 0", "hold",
+                  "startgather first.csv 37", "goto 0.5 0.2 0.3 0 1 0 0", "wait 0.6",
+                  "startgather second.csv 73", "wait 0.4", "stopgather", "wait 0.1",
+                  "startgather third.csv", "jgoto 0 -30 150 0 40 10", "wait 0.5"});
+    for (const char* f : {"first", "second", "third"}) {
+        const RerunResult r = rerun(dir + "/" + f + ".csv.json", dir + "/again");
+        EXPECT_TRUE(r.identical) << f << ": " << r.difference;
+        EXPECT_EQ(fs::path(r.written).filename(), std::string(f) + ".csv");
+    }
+    // The third file was never stopped: the shell closed it when the session ended.
+    EXPECT_EQ(nlohmann::json::parse(readAll(dir + "/third.csv.json"))["gather"]["complete"], true);
+    // Not the same file when the chunks differ: the same commands without the first gather.
+    const std::string other = testing::tempDir("rerun_chunks_other");
+    session(other, {"servo continuous", "integrator rkm 1e-5", "setq 0 -45 160 0 45 0", "hold",
+                    "goto 0.5 0.2 0.3 0 1 0 0", "wait 0.6", "startgather second.csv 73", "wait 0.4",
+                    "stopgather"});
+    EXPECT_NE(readAll(other + "/second.csv"), readAll(dir + "/second.csv"))
+        << "the chunks did not matter: this test proves nothing";
+}
+
+// Ctrl-C (here raised by a watcher at t = 0.3 s, between two chunks) ends the wait early; the
+// sidecar records where, and the rerun goes exactly as far.
+struct InterruptAt : ShellWatcher {
+    double t;
+    explicit InterruptAt(double at) : t(at) {}
+    void frame(const ShellFrame& f) override {
+        if (f.t >= t - 1e-12 && t > 0) {
+            Shell::interrupted() = true;
+            t = -1;
+        }
+    }
+};
+
+TEST(Rerun, AnInterruptedWaitIsRerunAsFarAsItWent) {
+    const std::string dir = testing::tempDir("rerun_interrupt");
+    InterruptAt ctrl_c(0.3);
+    session(dir,
+            {"setq 10.8 -32.2 23.5 -10.5 82.3 -1.6", "startgather g.csv",
+             "track .5 .1 .5 .8 0 .6 0", "wait 5", "stopgather"},
+            &ctrl_c);
+    const nlohmann::json side = nlohmann::json::parse(readAll(dir + "/g.csv.json"));
+    const nlohmann::json& wait = side["commands"][3];
+    EXPECT_EQ(wait["line"], "wait 5");
+    EXPECT_EQ(wait["interrupted"], true);
+    EXPECT_NEAR(wait["t_end"].get<double>(), 0.3, 1e-9);
+    const RerunResult r = rerun(dir + "/g.csv.json", dir + "/again");
+    EXPECT_TRUE(r.identical) << r.difference;
+}
+
+// The sidecar records the plant's switches: the same script with and without torque limits no
+// longer has identical sidecars (the issue's exp1_ngoto, 21.3 N m against the table's 41.06).
+TEST(Rerun, TheSidecarRecordsEverySettingThatChangesThePhysics) {
+    const std::string dir = testing::tempDir("rerun_settings");
+    const std::vector<std::string> run = {"setq 10.8 -32.2 23.5 -10.5 82.3 -1.6",
+                                          "ngoto .9 -.2 -.1 .5 .5 .5 .5", "startgather g.csv 200",
+                                          "wait 0.2", "stopgather"};
+    std::vector<std::string> ideal = run;
+    ideal.insert(ideal.begin(), "torqlim off");
+    session(dir + "/on", run);
+    session(dir + "/off", ideal);
+    const nlohmann::json on = nlohmann::json::parse(readAll(dir + "/on/g.csv.json"));
+    const nlohmann::json off = nlohmann::json::parse(readAll(dir + "/off/g.csv.json"));
+    EXPECT_EQ(on["torqlim"], true);
+    EXPECT_EQ(off["torqlim"], false);
+    EXPECT_NE(readAll(dir + "/on/g.csv"), readAll(dir + "/off/g.csv"));
+    for (const char* key : {"friction", "jlimit", "feedforward", "spline", "tie", "alias", "policy",
+                            "integrator", "accuracy", "servo_rate", "sampled", "model",
+                            "model_digest", "plant", "osclab", "commit", "null_space", "task"})
+        EXPECT_TRUE(on.contains(key)) << key;
+    EXPECT_TRUE(rerun(dir + "/off/g.csv.json", dir + "/again").identical);
+}
+
+// A sidecar that cannot be rerun gets one line: not JSON, no commands (an old file), a model
+// whose content changed since the run, a rerun over the original itself.
+TEST(Rerun, WhatCannotBeRerunIsRefusedInOneLine) {
+    const std::string dir = testing::tempDir("rerun_bad");
+    std::ofstream(dir + "/junk.csv.json") << "not json";
+    std::ofstream(dir + "/old.csv.json") << R"({"model": "x.yaml", "mode": "track"})";
+    EXPECT_THROW(rerun(dir + "/junk.csv.json", dir), RerunError);
+    try {
+        rerun(dir + "/old.csv.json", dir);
+        ADD_FAILURE() << "an old sidecar was rerun";
+    } catch (const RerunError& e) {
+        EXPECT_NE(std::string(e.what()).find("records no commands"), std::string::npos);
+    }
+    // A copy of the kit's model, then the copy's first link made heavier.
+    const std::string model = dir + "/arm.yaml";
+    fs::copy_file(testing::kitModelPath(), model);
+    std::ofstream(dir + "/s.osc") << "setq 0 -45 160 0 45 0\nhold\nstartgather g.csv 100\n"
+                                     "wait 0.1\nstopgather\n";
+    ASSERT_EQ(testing::runOsclab("run " + dir + "/s.osc --model " + model + " --out " + dir).code,
+              0);
+    EXPECT_EQ(testing::runOsclab("rerun " + dir + "/g.csv --out " + dir + "/again").code, 0);
+    EXPECT_THROW(rerun(dir + "/g.csv.json", dir), RerunError);  // over the original
+    std::string text = readAll(model);
+    const std::size_t at = text.find("mass: 17.40");  // link 2's
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 11, "mass: 17.41");
+    std::ofstream(model) << text;
+    const testing::CommandResult r =
+        testing::runOsclab("rerun " + dir + "/g.csv.json --out " + dir + "/changed");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("is not the one the run used"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// `osclab rerun` as a user runs it: exit 0 and "byte-identical" for the same file, 1 naming the
+// first differing line when the original was edited afterwards.
+TEST(Rerun, TheCommandSaysWhetherTheFilesAreTheSame) {
+    const std::string dir = testing::tempDir("rerun_cli");
+    std::ofstream(dir + "/s.osc") << "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\n"
+                                     "startgather g.csv 100\nwait 0.3\nstopgather\n";
+    ASSERT_EQ(testing::runOsclab("run " + dir + "/s.osc --out " + dir).code, 0);
+    const testing::CommandResult same =
+        testing::runOsclab("rerun " + dir + "/g.csv.json --out " + dir + "/a");
+    EXPECT_EQ(same.code, 0) << same.err;
+    EXPECT_NE(same.out.find("byte-identical to " + dir + "/g.csv"), std::string::npos) << same.out;
+    std::string csv = readAll(dir + "/g.csv");
+    const std::size_t line5 = [&] {
+        std::size_t p = 0;
+        for (int i = 0; i < 4; ++i) p = csv.find('\n', p) + 1;
+        return p;
+    }();
+    csv[line5] = csv[line5] == '0' ? '1' : '0';  // the time of row 4
+    std::ofstream(dir + "/g.csv") << csv;
+    const testing::CommandResult edited =
+        testing::runOsclab("rerun " + dir + "/g.csv.json --out " + dir + "/b");
+    EXPECT_EQ(edited.code, 1);
+    EXPECT_NE(edited.out.find("differs from " + dir + "/g.csv from line 5"), std::string::npos)
+        << edited.out;
+    EXPECT_EQ(testing::runOsclab("rerun").code, 2);
+    EXPECT_EQ(testing::runOsclab("rerun --help").code, 0);
+}
+
+}  // namespace
+}  // namespace osclab
