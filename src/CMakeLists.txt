@@ -89,6 +89,7 @@ target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warni
 
 # osclab_study: the studies (Lab 4 and after; robustness over sweeps) over the shell's scripts and gather files.
 add_library(osclab_study
+    study/Claims.cpp
     study/Report.cpp
     study/Study.cpp
     study/GatherPlots.cpp

@@ -286,6 +286,7 @@ bool Shell::execute(const std::string& line) {
     // changed nothing and is not recorded.
     const double t0 = sim_->time();
     record_line_.clear();
+    record_planned_.clear();
     auto record = [&](const std::string& error) {
         if (it->query || name == "reset") return;
         std::string as_run = record_line_;
@@ -295,7 +296,7 @@ bool Shell::execute(const std::string& line) {
         }
         const bool interrupted = error.rfind("interrupted at", 0) == 0 ||
                                  error.find(": interrupted at") != std::string::npos;
-        log_.push_back({t0, sim_->time(), as_run, error, interrupted});
+        log_.push_back({t0, sim_->time(), as_run, error, interrupted, record_planned_});
         updateSidecar();
     };
     try {
@@ -497,6 +498,13 @@ void Shell::cmdJointTrack(const Args& a) {
                              VectorXd::Constant(n, params_.ddqmax), s.time());
     s.setController(makeJointTrack(spline, dynamicVariant(a.name()), params_));
     warnIfDampingUnstable(a.name());
+    nlohmann::ordered_json plan;
+    plan["t0"] = spline.startTime();
+    plan["duration"] = spline.duration();
+    plan["binding_joint"] = spline.bindingJoint() + 1;
+    plan["binding"] = spline.bindingIsSpeed() ? "dqmax" : "ddqmax";
+    plan["q_goal"] = std::vector<double>(q_goal.data(), q_goal.data() + q_goal.size());
+    record_planned_ = plan.dump();
 }
 
 void Shell::cmdHold(const Args& a) {
@@ -530,6 +538,27 @@ void Shell::cmdTrack(const Args& a) {
     warnIfDampingUnstable(a.name());
     out_ << a.name() << ": duration " << num(spline.duration()) << " s, set by "
          << bindingLimitName(spline.binding()) << "\n";
+    nlohmann::ordered_json plan;
+    plan["t0"] = spline.startTime();
+    plan["duration"] = spline.duration();
+    plan["binding"] = bindingLimitName(spline.binding());
+    plan["rule"] = durationRuleName(params_.limits.rule);
+    plan["geodesic"] = spline.rotationAngle();
+    plan["path_angle"] = spline.pathAngle();
+    plan["peak_w"] = spline.peakAngularSpeed();
+    plan["start"] = std::vector<double>(spline.start().data(),
+                                        spline.start().data() + spline.start().size());
+    plan["goal"] = std::vector<double>(spline.goal().data(),
+                                       spline.goal().data() + spline.goal().size());
+    plan["goal_changed"] = spline.goalChanged();
+    if (params_.representation == Representation::Quaternion) {
+        plan["q_dot"] = spline.quaternionDot();
+        plan["tie"] = tieRuleName(params_.limits.tie);
+        plan["slerp_angle"] = spline.slerpAngle();
+        plan["slerp_axis"] = {spline.slerpAxis().x(), spline.slerpAxis().y(),
+                              spline.slerpAxis().z()};
+    }
+    record_planned_ = plan.dump();
     if (spline.goalChanged()) {
         // What the rule did to the goal typed, in the units typed.
         const OrientationParams typed = p.x.tail(k), used = spline.goal().tail(k);
@@ -1367,11 +1396,18 @@ Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream&
         return st;
     }
     script_dirs_.push_back(fs::path(path).parent_path().string());
+    // setup_only holds for the scripts this one loads too: the first startgather at any depth
+    // ends them all.
+    const bool outermost = setup_only && !setup_only_;
+    if (setup_only) setup_only_ = true;
     int line_no = 0;
-    for (std::string line; std::getline(in, line);) {
+    for (std::string line; std::getline(in, line) && !stopped_at_gather_;) {
         ++line_no;
-        if (setup_only && line.substr(0, line.find('#')).find("startgather") != std::string::npos)
+        if (setup_only_ &&
+            line.substr(0, line.find('#')).find("startgather") != std::string::npos) {
+            stopped_at_gather_ = true;
             break;
+        }
         try {
             if (!execute(line)) break;
         } catch (const std::exception& e) {
@@ -1385,6 +1421,7 @@ Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream&
         }
     }
     script_dirs_.pop_back();
+    if (outermost) setup_only_ = stopped_at_gather_ = false;
     return st;
 }
 

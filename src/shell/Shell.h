@@ -72,7 +72,7 @@ class Shell {
         std::string first_message;  ///< the error's message
     };
     /// As runScript, reporting the first failure apart; with `setup_only` it stops before the
-    /// script's first startgather.
+    /// first startgather, in the script or in one it loads.
     ScriptStatus runScriptLines(const std::string& path, std::ostream& err, bool keep_going,
                                 bool setup_only);
 
@@ -101,6 +101,10 @@ class Shell {
         std::string line;
         std::string error;  ///< empty when it completed
         bool interrupted = false;
+        /// What a spline command planned (JSON object text, empty for others): its start and
+        /// duration, the limit and rule that set it, and for an operational spline the path's
+        /// angles, peak |ω| and the slerp's tie (q_f·q_i, the axis, whether q_f was negated).
+        std::string planned;
     };
     /// The commands since the session started (or since the last `reset`).
     const std::vector<LoggedCommand>& commandLog() const { return log_; }
@@ -260,7 +264,8 @@ class Shell {
     double next_gather_ = 0.0;
     GatherRecord gather_record_;  // the open gather file's
     std::vector<LoggedCommand> log_;
-    std::string record_line_;        // a handler's own record of its line (a resolved path), if any
+    std::string record_line_;     // a handler's own record of its line (a resolved path), if any
+    std::string record_planned_;  // a spline command's plan, for its log entry
     std::string model_digest_;       // of the controller's model (shell/Rerun.h, modelDigest)
     std::optional<IkBranch> elbow_;  // the IK branch setx and xtrack use; none: the current one
     double pace_ = 0.0;              // simspeed: at most this × real time; 0: as fast as it can
@@ -272,6 +277,8 @@ class Shell {
     double accuracy_ = 1e-6;
     double servo_ = 1000.0;
     std::vector<std::string> script_dirs_;  // the scripts being run, innermost last
+    bool setup_only_ = false;         // runScriptLines(setup_only) is running: stop at a gather
+    bool stopped_at_gather_ = false;  // and it reached one (in this script or one it loads)
     static constexpr std::size_t kMaxScriptDepth = 16;
 };
 

@@ -35,6 +35,7 @@ json commandJson(const Shell::LoggedCommand& c) {
     json j;
     j["t"] = c.t;
     j["line"] = c.line;
+    if (!c.planned.empty()) j["planned"] = json::parse(c.planned);
     if (!c.error.empty()) {
         j["t_end"] = c.t_end;
         j["error"] = c.error;

@@ -1,7 +1,12 @@
 #pragma once
 // The Lab 4 study: both experiments of the assignment run end to end through the shell's scripts
-// (data/experiments/), analysed from their gather files, plotted with gnuplot, and reported.
+// (data/experiments/, every setting in lab4/settings.osc), analysed from their gather files and
+// sidecars, plotted with gnuplot, and reported. The laws and rules are the assignment's; the
+// study adds osclab's feed-forward as an extra pair of experiment 1 (to attribute the gap between
+// track and ntrack), experiment 1 with saturating actuators, and experiment 2 under the other
+// typed sign and osclab's tie rule (to show what decides the half-turn).
 
+#include <Eigen/Core>
 #include <iosfwd>
 #include <limits>
 #include <string>
@@ -14,19 +19,23 @@ namespace osclab {
 
 constexpr double kNotReached = std::numeric_limits<double>::quiet_NaN();
 
-/// Experiment 1, one controller: from A to B.
+/// Experiment 1, one run: from A to B.
 struct Exp1Metrics {
-    std::string controller;
+    std::string controller;  ///< the run's label: "ngoto" … "xtrack", "track + feed-forward"
+    std::string command;     ///< the command typed: "xtrack"
+    std::string mode;        ///< the mode it ran under (the gather's): "jtrack" for xtrack
+    bool feedforward = false;
     bool ok = false;
     std::string error;                          ///< why the run failed, when it did
     double time_to_reach = kNotReached;         ///< s until within 1 mm and 0.01 rad of B for good
     double peak_v = 0, peak_a = 0, peak_w = 0;  ///< m/s, m/s², rad/s
     double over_v = 0, over_a = 0, over_w = 0;  ///< fraction of the time above vmax, amax, wmax
     double max_line_distance = 0;               ///< m from the straight line A-B
-    /// m, |p − p_d| against the controller's own desired motion: the spline for track,
-    /// ntrack and xtrack (a tracking error), the fixed goal B for goto and ngoto.
-    double rms_error = 0, peak_error = 0;
-    bool tracks = false;  ///< the desired motion moves (a spline): rms_error is a tracking error
+    /// A spline run (track, ntrack, xtrack): its planned start and duration (s, the sidecar's),
+    /// and |p − p_d| over the rows within it, RMS and peak (m). NaN for goto and ngoto.
+    bool tracks = false;
+    double spline_t0 = kNotReached, spline_duration = kNotReached;
+    double rms_error = kNotReached, peak_error = kNotReached;
     double rms_distance_to_B = 0;                                  ///< m, |p − p_B| over the run
     double final_position_error = 0, final_orientation_error = 0;  ///< m, rad
     double peak_torque = 0;                                        ///< N m, over joints and time
@@ -44,37 +53,56 @@ struct Exp2Metrics {
     std::string notation;
     bool ok = false;
     std::string error;
-    double duration = 0;         ///< s, while the desired motion moves
-    double peak_w = 0;           ///< rad/s
+    double duration = 0;         ///< s, the planned spline's (the sidecar's)
+    std::string binding;         ///< the limit that set it
+    double planned_peak_w = 0;   ///< rad/s, of the planned path
+    double peak_w = 0;           ///< rad/s, of the tip
     double angle_travelled = 0;  ///< rad, ∫|ω| dt of the tip
-    double angle_desired = 0;    ///< rad, ∫|ω_d| dt of the desired trajectory
+    double angle_desired = 0;    ///< rad, ∫|ω_d| dt of the planned path
     double geodesic = 0;         ///< rad between the start and goal orientations
 };
 
-/// Metrics from gather files (pure: the same numbers from the same files).
+/// Metrics from a gather file (pure: the same numbers from the same file). With a window
+/// (t0, duration), the tracking error is taken over the rows with t0 ≤ t ≤ t0 + duration.
 Exp1Metrics analyzeExperiment1(const GatherFile& g, const MotionLimits& limits,
-                               const Eigen::Vector3d& p_B, const Eigen::Vector4d& q_B);
+                               const Eigen::Vector3d& p_B, const Eigen::Vector4d& q_B,
+                               double window_t0 = kNotReached,
+                               double window_duration = kNotReached);
 Exp2Metrics analyzeExperiment2(const GatherFile& g);
 /// The largest angle between the two runs' tip orientations at equal times, rad.
 double maxAngularDistance(const GatherFile& a, const GatherFile& b);
+/// The same between their desired orientations.
+double maxDesiredDistance(const GatherFile& a, const GatherFile& b);
 
-/// Experiment 2's half-turn: the two geodesics from the start to the goal orientation when they
-/// are a half-turn apart (q_f·q_0 = 0: two 180° rotations about opposite axes, equally short),
-/// against the Euler run.
+/// RMS |e| of the decoupled error loop ë + kv ė + kp e = −a_d(t) over the samples `times`: what
+/// track's position error is under the assignment's law when Λ, μ and p decouple the arm
+/// exactly (no feed-forward: the loop lags the spline's acceleration a_d). Integrated by RK4 at
+/// 0.1 ms from e = ė = 0 at the spline's start.
+double decoupledLoopRms(const OperationalSpline& spline, double kp, double kv,
+                        const std::vector<double>& times);
+
+/// Experiment 2's half-turn: the start and goal orientations a half-turn apart (q_f·q_i = 0 up to
+/// rounding), so the slerp's axis is decided by the sign rule.
 struct HalfTurn {
-    bool tie = false;         ///< |q_f·q_0| < 1e-9: the slerp's direction is a tie
-    double q_dot = 0;         ///< q_f·q_0 of the quaternion run's desired path
-    double to_taken = 0;      ///< rad: largest angle, at equal times, Euler tip to the slerp taken
-    double to_other = 0;      ///< rad: the same to the geodesic about the opposite axis
-    double lab_duration = 0;  ///< s: the assignment's duration rule for the quaternion run
-    double lab_peak_w = 0;    ///< rad/s: the |ω| that duration plans
+    double q_dot = 0;      ///< q_f·q_i of the run (the sidecar's): a rounding residue
+    bool negated = false;  ///< the handout's rule negated q_f
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();  ///< the slerp's axis, base frame
+    double to_taken = 0;  ///< rad: largest angle, at equal times, Euler tip to the slerp taken
+    double to_other = 0;  ///< rad: the same to the geodesic about the opposite axis
+    /// Rows of the desired path that differ (in any printed digit of the desired orientation)
+    /// between the typed goal's run and the run with its other sign typed, under the handout's
+    /// rule, of `rows` compared (−1 when that run failed)
+    long other_sign_rows = -1, rows = 0;
+    /// rad: the same between the handout's run and the same goal under `tie typed`
+    double tie_typed = kNotReached;
+    double exact_duration = 0;  ///< s: osclab's exact rule for the same slerp
 };
 
 /// From the quaternion run (its desired slerp path, whose mirror about the opposite axis is the
-/// other geodesic) and the Euler run (its tip), with the limits for the lab rule's figures. Also
-/// writes t, the angle to the taken and to the other geodesic (deg) to `derived` when given.
+/// other geodesic) and the Euler run (its tip). Also writes t, the angle to the taken and to the
+/// other geodesic (deg) to `derived` when given.
 HalfTurn analyzeHalfTurn(const GatherFile& quaternion, const GatherFile& euler,
-                         const MotionLimits& limits, const std::string& derived = "");
+                         const std::string& derived = "");
 
 struct StudyOptions {
     std::string out_dir = "out/lab4";
@@ -89,16 +117,20 @@ struct StudyOptions {
 double timeAtTorqueLimit(const GatherFile& g, const std::vector<double>& torque_limits);
 
 struct StudyResult {
+    /// Experiment 1: the assignment's five controllers, then track and ntrack with osclab's
+    /// feed-forward (labels "ntrack + feed-forward", "track + feed-forward").
     std::vector<Exp1Metrics> exp1;
-    /// Experiment 1 again with the actuators saturating (`torqlim on`), and each run's time at a
-    /// torque limit (s); same order as exp1.
+    /// track's RMS error as the decoupled loop predicts it (decoupledLoopRms), m.
+    double track_predicted_rms = kNotReached;
+    /// The assignment's five again with the actuators saturating (`torqlim on`), and each run's
+    /// time at a torque limit (s); the same order.
     std::vector<Exp1Metrics> exp1_saturated;
     std::vector<double> time_at_limit;
     std::vector<Exp2Metrics> exp2;
     double exp2_max_distance = 0;
     HalfTurn half_turn;
     std::vector<std::string> plots;  ///< PNG and SVG files written
-    std::string report_md, report_html;
+    std::string report_md, report_html, claims_json;
 };
 
 /// Runs the study, writing everything under options.out_dir; one progress line per run on

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shell/Gather.h"
+#include "study/Report.h"
 #include "view/ViewerPage.h"
 
 namespace osclab::study {
@@ -33,25 +34,60 @@ inline Eigen::Vector3d desiredOmega(const GatherRow& r) { return r.twist_d.tail<
 /// Actuator power Γ·q̇ at a row, W (summed joint by joint).
 double power(const GatherRow& r);
 
-/// The motion of one run for plotting, as CSV: t (from the first row), |v|, |a|, |ω|, x, y, z,
-/// the angle from the start orientation (deg), the tool's approach axis (z) and ω's components.
-/// Throws std::runtime_error when the file cannot be written.
+/// The motion of one run for plotting, as CSV: t (the run's own, as gathered), |v|, |a|, |ω|,
+/// x, y, z, the angle from the start orientation (deg), the tool's approach axis (z), ω's
+/// components, the desired position xd, yd, zd, and the tracking errors |p − p_d| (m) and the
+/// angle between the orientation and the desired one (deg; 0 without one). Throws
+/// std::runtime_error when the file cannot be written.
 void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path);
 
 /// gnuplot plot clauses for DIR/NAME.derived.csv of each name, `using_` columns; each curve
-/// gets its own dash pattern, so that curves lying on each other stay visible.
+/// gets its own dash pattern and colour (colors[i], default view::runColors()[i], the 3-D
+/// view's for the same run) and its title (titles[i], default the name), so that curves lying
+/// on each other stay visible and a run looks the same in every figure.
 std::string series(const std::filesystem::path& dir, const std::vector<std::string>& names,
-                   const std::string& using_, const char* style = "lines lw 2");
+                   const std::string& using_, const char* style = "lines lw 2",
+                   const std::vector<std::string>& colors = {},
+                   const std::vector<std::string>& titles = {});
 
 /// The angle between two unit quaternions' rotations (w x y z), rad.
 double angleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b);
 
-/// A 3-D view of gather files (one run each, labelled by `labels`), on `model`. A file that is
-/// missing or has no rows (a run that failed before gathering) is left out; a view with no runs
-/// left has none (the report then skips it).
+/// A 3-D view of gather files (one run each, labelled by `labels`, coloured by `colors`, default
+/// view::runColors() by the file's place), on `model`. A file that is missing or has no rows (a
+/// run that failed before gathering) is left out, the others keeping their colours; a view with
+/// no runs left has none (the report then skips it).
 view::View gatherView(const std::string& id, const std::string& title, const RobotModel& model,
                       const std::vector<std::filesystem::path>& files,
                       const std::vector<std::string>& labels, view::Layout layout,
-                      bool tool_axes = false);
+                      bool tool_axes = false, const std::vector<std::string>& colors = {});
+
+/// What a gather file's sidecar says its spline command planned (the last spline command at or
+/// before the file's start, or during it): shell/Shell.h LoggedCommand::planned.
+struct PlannedSpline {
+    bool found = false;
+    std::string command;          ///< the line, e.g. "track .9 -.2 -.1 .5 .5 .5 .5"
+    double t0 = 0, duration = 0;  ///< s
+    std::string binding, rule;    ///< "vmax", "lab"
+    double geodesic = 0, path_angle = 0, peak_w = 0;  ///< rad, rad, rad/s (operational)
+    double q_dot = 0;                                 ///< q_f·q_i (quaternion)
+    bool goal_changed = false;  ///< q_f negated by the tie rule, angles by the alias rule
+    Eigen::Vector3d slerp_axis = Eigen::Vector3d::Zero();  ///< base frame (quaternion)
+    double slerp_angle = 0;                                ///< rad
+    std::vector<double> start, goal;  ///< x as planned (the goal after the rules)
+};
+/// Throws std::runtime_error naming the sidecar when it cannot be read.
+PlannedSpline plannedSpline(const std::filesystem::path& gather_csv);
+
+/// The sidecar of a gather file as JSON text (FILE.json). Throws std::runtime_error naming it
+/// when it is missing.
+std::string sidecarText(const std::filesystem::path& gather_csv);
+
+/// A report's parameters table from the runs' sidecars: model, gains, limits, servo,
+/// integrator, the plant's switches, the laws and rules, each with its value (and, where the
+/// runs differ, every value with the runs it holds for) and its source (the assignment's, the
+/// kit's, osclab's default or option). `extra` rows (parameter, value, source) follow.
+report::Table parametersTable(const std::vector<std::filesystem::path>& gather_csvs,
+                              const std::vector<std::vector<std::string>>& extra = {});
 
 }  // namespace osclab::study

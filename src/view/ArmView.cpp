@@ -107,10 +107,9 @@ ViewRun viewRun(const RobotModel& model, const std::vector<GatherRow>& gather,
     ViewRun run;
     run.has_desired = false;
     run.label = label;
-    const double t0 = gather[0].t;
     for (std::size_t k : frameRows(gather, fps)) {
         const GatherRow& r = gather[k];
-        run.t.push_back(r.t - t0);
+        run.t.push_back(r.t);  // the run's own time, as gathered
         run.arm.push_back(armPose(model, r.q));
         run.tip_discrepancy = std::max(run.tip_discrepancy, (run.arm.back().p_WO - r.p).norm());
         run.p_WD.push_back(r.p_d);

@@ -37,12 +37,13 @@ inline constexpr double kFramesPerSecond = 30.0;
 /// std::invalid_argument unless fps > 0.
 std::vector<std::size_t> frameRows(const std::vector<GatherRow>& rows, double fps);
 
-/// One run as the views draw it: per frame (size frames()), the time from the run's first row,
-/// the arm, the desired tip pose, the mode and whether the singularity fallback made the
-/// command.
+/// One run as the views draw it: per frame (size frames()), the run's own time (as gathered,
+/// not re-based), the arm, the desired tip pose, the mode and whether the singularity fallback
+/// made the command.
 struct ViewRun {
     std::string label;
-    std::vector<double> t;  // s from the first row
+    std::string color;      ///< "#rrggbb"; empty: the page's palette by the run's place
+    std::vector<double> t;  // s, the gather file's times
     std::vector<ArmPose> arm;
     std::vector<Eigen::Vector3d> p_WD;     // desired tip position
     std::vector<Eigen::Quaterniond> R_WD;  // desired tip orientation

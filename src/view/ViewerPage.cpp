@@ -23,9 +23,10 @@ void append(nlohmann::json& flat, const Eigen::Quaterniond& q) {
     for (double v : {q.w(), q.x(), q.y(), q.z()}) flat.push_back(std::round(v * 1e6) / 1e6);
 }
 
-nlohmann::json runJson(const ViewRun& r) {
+nlohmann::json runJson(const ViewRun& r, std::size_t index) {
     nlohmann::json j;
     j["label"] = r.label;
+    j["color"] = r.color.empty() ? runColors()[index % runColors().size()] : r.color;
     j["joints"] = r.arm.empty() ? 0 : r.arm[0].joint_origin.size();
     nlohmann::json t = nlohmann::json::array(), links = nlohmann::json::array(),
                    origin = nlohmann::json::array(), axis = nlohmann::json::array(),
@@ -92,6 +93,13 @@ std::string escapeHtml(const std::string& s) {
 
 }  // namespace
 
+const std::vector<std::string>& runColors() {
+    // matplotlib's "tab10", as gnuplot draws a study's 2-D figures in the same order.
+    static const std::vector<std::string> c = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
+                                               "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+    return c;
+}
+
 fs::path threeJsPath() {
     const char* env = std::getenv("OSCLAB_THREE_JS");
     return env != nullptr && *env != '\0' ? fs::path(env)
@@ -128,7 +136,8 @@ std::string viewJson(const View& view) {
     j["tool_axes"] = view.tool_axes;
     j["floor"] = floorHeight(view.runs);
     j["runs"] = nlohmann::json::array();
-    for (const ViewRun& r : view.runs) j["runs"].push_back(runJson(r));
+    for (std::size_t i = 0; i < view.runs.size(); ++i)
+        j["runs"].push_back(runJson(view.runs[i], i));
     return j.dump();
 }
 

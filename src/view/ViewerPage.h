@@ -31,6 +31,10 @@ struct View {
     bool tool_axes = true;  ///< also draw the desired frame's axes at the ghost tip
 };
 
+/// The colours of runs, by their place in a view (a run's own `color` overrides): the studies'
+/// 2-D figures draw each run in the same colour as its 3-D view.
+const std::vector<std::string>& runColors();
+
 /// The file the page inlines: $OSCLAB_THREE_JS when set, else Debian's
 /// /usr/share/javascript/three/three.min.js (package libjs-three).
 std::filesystem::path threeJsPath();

@@ -32,6 +32,9 @@
         return renderer;
     }
 
+    // A run's colour: its own (the study's, matching its 2-D figures), else the palette's.
+    function runColor(run, i) { return run.color || RUN_COLORS[i % RUN_COLORS.length]; }
+
     function vec(a, i) { return new THREE.Vector3(a[3 * i], a[3 * i + 1], a[3 * i + 2]); }
 
     // A unit cylinder along +y centred at the origin, placed between two points by each frame.
@@ -212,13 +215,19 @@
     function View(root, data) {
         this.root = root;
         this.data = data;
-        this.time = 0;
         this.speed = 1;
         this.playing = true;
         this.draws = 0;
-        this.duration = 0;
+        // The runs' own times (as gathered): the view runs from the earliest start to the
+        // latest end; "duration" is that end time.
+        this.start = Infinity;
+        this.duration = -Infinity;
         var self = this;
-        data.runs.forEach(function (r) { self.duration = Math.max(self.duration, r.t[r.t.length - 1]); });
+        data.runs.forEach(function (r) {
+            self.start = Math.min(self.start, r.t[0]);
+            self.duration = Math.max(self.duration, r.t[r.t.length - 1]);
+        });
+        this.time = this.start;
         var box = bounds(data);
         this.center = box.getCenter(new THREE.Vector3());
         this.extent = box.getSize(new THREE.Vector3()).length();
@@ -233,7 +242,8 @@
         var bar = el('div', {'class': 'osclab-view-bar'}, this.root);
         this.playButton = el('button', {type: 'button', text: 'Pause'}, bar);
         this.playButton.onclick = function () { self.setPlaying(!self.playing); };
-        this.slider = el('input', {type: 'range', min: 0, max: this.duration, step: 'any', value: 0,
+        this.slider = el('input', {type: 'range', min: this.start, max: this.duration, step: 'any',
+                                   value: this.start,
                                    style: 'width:45%;vertical-align:middle'}, bar);
         this.slider.oninput = function () {
             self.setPlaying(false);
@@ -264,7 +274,7 @@
         data.runs.forEach(function (r, i) {
             var s = el('span', {style: 'margin-right:14px'}, legend);
             el('span', {style: 'display:inline-block;width:12px;height:12px;vertical-align:middle;' +
-                               'background:' + RUN_COLORS[i % RUN_COLORS.length]}, s);
+                               'background:' + runColor(r, i)}, s);
             el('span', {text: ' ' + r.label}, s);
         });
         el('div', {text: 'Magenta dot: the tip (drawn over the arm). Faint sphere: the desired tip; ' +
@@ -276,12 +286,13 @@
         this.drawStrip();
     };
     View.prototype.drawStrip = function () {
-        var ctx = this.strip.getContext('2d'), w = this.strip.width, T = this.duration || 1;
+        var ctx = this.strip.getContext('2d'), w = this.strip.width, t0 = this.start,
+            T = (this.duration - this.start) || 1;
         ctx.fillStyle = '#dde'; ctx.fillRect(0, 0, w, 6);
         ctx.fillStyle = FALLBACK_COLOR;
         this.data.runs.forEach(function (r) {
             for (var k = 0; k < r.t.length; ++k) {
-                if (r.fallback[k]) ctx.fillRect(Math.floor(r.t[k] / T * w), 0, 2, 6);
+                if (r.fallback[k]) ctx.fillRect(Math.floor((r.t[k] - t0) / T * w), 0, 2, 6);
             }
         });
     };
@@ -293,7 +304,7 @@
         groups.forEach(function (g) {
             var scene = sceneFor(data, self.extent);
             var drawings = g.map(function (i) {
-                return new RunDrawing(scene, data.runs[i], RUN_COLORS[i % RUN_COLORS.length],
+                return new RunDrawing(scene, data.runs[i], runColor(data.runs[i], i),
                                       data.tool_axes);
             });
             self.panels.push({scene: scene, drawings: drawings,
@@ -347,8 +358,12 @@
         c.lookAt(o.target);
         c.updateMatrixWorld();
     };
+    // Panels fill rows of this.cols; a last row with fewer is centred (no empty panel).
     View.prototype.panelOrigin = function (p) {
-        return {x: (p % this.cols) * this.panelW, y: Math.floor(p / this.cols) * this.panelH};
+        var row = Math.floor(p / this.cols), n = this.panels.length;
+        var inRow = Math.min(this.cols, n - row * this.cols);
+        var offset = Math.floor((this.cols - inRow) * this.panelW / 2);
+        return {x: offset + (p % this.cols) * this.panelW, y: row * this.panelH};
     };
     // Renders every panel at the current time into the view's canvas, with its labels.
     View.prototype.draw = function (hideArms) {
@@ -437,7 +452,7 @@
             var v = new View(roots[i], JSON.parse(script.textContent));
             if (pin !== null) {
                 v.setPlaying(false);
-                v.time = Math.max(0, Math.min(v.duration, pin));
+                v.time = Math.max(v.start, Math.min(v.duration, pin));
             }
             v.record();
             v.root.setAttribute('data-ready', '1');
@@ -459,7 +474,7 @@
             views.forEach(function (v) {
                 if (!v.playing || visible.get(v.root) === false) return;
                 v.time += dt * v.speed;
-                if (v.time > v.duration + 0.75) v.time = 0;  // a short rest at the end, then again
+                if (v.time > v.duration + 0.75) v.time = v.start;  // a short rest at the end, again
                 v.draw();
             });
             window.requestAnimationFrame(tick);
