@@ -6,12 +6,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
 #include "model/ModelFile.h"
 #include "shell/RunScript.h"
+#include "study/Claims.h"
 #include "study/Report.h"
 #include "study/Study.h"
 
@@ -47,7 +50,7 @@ void writeDerived(const GatherFile& g, const fs::path& path) {
     for (const GatherRow& r : g.rows()) {
         const double dq = r.dq.cwiseAbs().maxCoeff();
         const double cond = r.cond_lambda;
-        f << r.t - g[0].t << "," << r.sigma_min << "," << (std::isfinite(cond) ? cond : 1e300)
+        f << r.t << "," << r.sigma_min << "," << (std::isfinite(cond) ? cond : 1e300)
           << "," << r.tau.norm() << "," << dq << "," << study::power(r) << "," << r.work - w0 << ","
           << std::max(1e-12, (r.p - r.p_d).norm()) << "," << (r.fallback ? 1 : 0) << "\n";
     }
@@ -141,15 +144,23 @@ SingularityMetrics runOne(const SingularitySetup& s, const std::string& name,
     RunOptions opt;
     opt.out_dir = (s.dirs.runs / policy).string();
     fs::create_directories(opt.out_dir);
-    // Ideal actuators: the study measures what each law commands, against the limits.
-    opt.settings = {"integrator " + s.integrator + " " + s.accuracy, "policy " + policy,
-                    "torqlim off"};
+    // The policy varies; every other setting is in the scripts (singularity/settings.osc:
+    // ideal actuators, so that the study measures what each law commands, against the limits).
+    opt.settings = {"integrator " + s.integrator + " " + s.accuracy, "policy " + policy};
     SingularityMetrics m;
     try {
         const RunOutcome r = runScript(s.model, (scripts / (name + ".osc")).string(), opt);
-        if (!r.ok()) throw std::runtime_error(r.describe());
+        // A run that diverged is a finding (what the law does there), its gather file complete
+        // up to the divergence; any other failure is the run's.
+        const bool diverged = !r.ok() && r.error.find("diverged") != std::string::npos;
+        if (!r.ok() && !diverged) throw std::runtime_error(r.describe());
         const GatherFile g((fs::path(opt.out_dir) / (name + ".csv")).string());
         m = analyzeSingularityRun(g, s.limits);
+        m.diverged = diverged;
+        if (diverged) {
+            m.diverged_at = g.rows().back().t;
+            m.error = r.error;
+        }
         writeDerived(g, s.dirs.plots / (name + "_" + policy + ".derived.csv"));
     } catch (const std::exception& e) {
         m = SingularityMetrics{};
@@ -173,8 +184,9 @@ std::vector<SingularityMetrics> runAll(const SingularitySetup& s, std::ostream& 
                 const double secs =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                 study::progress(progress, runs.size() + 1, total, name + " policy " + policy,
-                                m.ok ? "peak torque " + fmt(m.peak_torque, "%.1f") + " N m"
-                                     : "FAILED: " + m.error,
+                                !m.ok        ? "FAILED: " + m.error
+                                : m.diverged ? "DIVERGED: " + m.error
+                                             : "peak torque " + fmt(m.peak_torque, "%.1f") + " N m",
                                 secs);
                 runs.push_back(m);
             }
@@ -237,31 +249,60 @@ void plotRuns(const fs::path& plots, SingularityStudyResult& result) {
 
 // ---- tabulate ---------------------------------------------------------------------------------
 
-report::Table tableFor(const SingularityStudyResult& result, const std::string& policy) {
-    report::Table t{{"motion", "controller", "min sigma_min(J)", "peak cond(Lambda)",
-                     "peak torque (N m)", "peak torque near singularity (N m)",
-                     "largest torque jump per tick (N m)", "peak joint speed (rad/s)",
-                     "energy injected (J)", "net work (J)", "RMS tracking error (m)",
-                     "peak tracking error (m)", "max distance from line (m)", "final error (m)",
-                     "time in fallback (s)", "peak torque / limit", "time over torque limits (s)"},
-                    {}};
+// The runs' metrics by theme, one row per motion, controller and policy.
+report::Table themeTable(const SingularityStudyResult& result, std::vector<std::string> header,
+                         const std::function<std::vector<std::string>(const SingularityMetrics&)>&
+                             cells) {
+    report::Table t{{"motion", "controller", "policy"}, {}};
+    t.header.insert(t.header.end(), header.begin(), header.end());
     for (const SingularityMetrics& m : result.runs) {
-        if (m.policy != policy) continue;
         if (!m.ok) {
-            t.rows.push_back({m.motion, m.controller, "FAILED: " + m.error});
+            t.rows.push_back({m.motion, m.controller, m.policy, "FAILED: " + m.error});
             t.rows.back().resize(t.header.size(), "");
             continue;
         }
-        t.rows.push_back({m.motion, m.controller, fmt(m.min_sigma, "%.3g"),
-                          fmt(m.peak_cond, "%.3g"), fmt(m.peak_torque, "%.4g"),
-                          fmt(m.peak_torque_near, "%.4g"), fmt(m.peak_torque_jump, "%.3g"),
-                          fmt(m.peak_joint_speed, "%.3g"), fmt(m.energy_injected, "%.4g"),
-                          fmt(m.net_work, "%.4g"), fmt(m.rms_tracking_error, "%.3g"),
-                          fmt(m.peak_tracking_error, "%.3g"), fmt(m.peak_line_distance, "%.3g"),
-                          fmt(m.final_error, "%.3g"), fmt(m.time_in_fallback, "%.3g"),
-                          fmt(m.peak_limit_ratio, "%.3g"), fmt(m.time_over_limits, "%.3g")});
+        std::vector<std::string> row{m.motion, m.controller, policyTitle(m.policy)};
+        for (const std::string& c : cells(m)) row.push_back(c);
+        t.rows.push_back(row);
     }
     return t;
+}
+
+std::vector<std::pair<std::string, report::Table>> tables(const SingularityStudyResult& r) {
+    return {
+        {"torque",
+         themeTable(r,
+                    {"min sigma_min(J)", "peak cond(Lambda)", "peak torque (N m)",
+                     "peak torque near the singularity (N m)",
+                     "largest torque jump per tick (N m)", "peak torque / limit",
+                     "time over torque limits (s)", "time in fallback (s)"},
+                    [](const SingularityMetrics& m) {
+                        return std::vector<std::string>{
+                            fmt(m.min_sigma, "%.3g"),        fmt(m.peak_cond, "%.3g"),
+                            fmt(m.peak_torque, "%.4g"),      fmt(m.peak_torque_near, "%.4g"),
+                            fmt(m.peak_torque_jump, "%.3g"), fmt(m.peak_limit_ratio, "%.3g"),
+                            fmt(m.time_over_limits, "%.3g"), fmt(m.time_in_fallback, "%.3g")};
+                    })},
+        {"motion", themeTable(r,
+                              {"ended", "peak joint speed (rad/s)",
+                               "RMS |p - p_d| over the run (m)", "peak |p - p_d| over the run (m)",
+                               "max distance from the line start-goal (m)", "final error (m)"},
+                              [](const SingularityMetrics& m) {
+                                  return std::vector<std::string>{
+                                      m.diverged ? "diverged at t = " + fmt(m.diverged_at) + " s"
+                                                 : std::string("completed"),
+                                      fmt(m.peak_joint_speed, "%.3g"),
+                                      fmt(m.rms_tracking_error, "%.3g"),
+                                      fmt(m.peak_tracking_error, "%.3g"),
+                                      fmt(m.peak_line_distance, "%.3g"),
+                                      fmt(m.final_error, "%.3g")};
+                              })},
+        {"energy", themeTable(r, {"energy injected (J)", "net work (J)"},
+                              [](const SingularityMetrics& m) {
+                                  return std::vector<std::string>{fmt(m.energy_injected, "%.4g"),
+                                                                  fmt(m.net_work, "%.4g")};
+                              })},
+    };
 }
 
 // ---- narrate ----------------------------------------------------------------------------------
@@ -274,47 +315,60 @@ const SingularityMetrics* find(const SingularityStudyResult& result, const std::
     return nullptr;
 }
 
-// The paragraph for one motion and controller under the three policies.
-std::string pairFindings(const char* controller, const SingularityMetrics* none,
-                         const SingularityMetrics* lab, const SingularityMetrics* damped) {
+// The paragraph for one motion and controller under the three policies; every number a claim
+// "sing.MOTION.CONTROLLER.POLICY.METRIC".
+std::string pairFindings(const std::string& motion, const char* controller,
+                         const SingularityMetrics* none, const SingularityMetrics* lab,
+                         const SingularityMetrics* damped, report::Claims& c) {
     std::ostringstream f;
     f << "**" << controller << ".** ";
     if (!(none && lab && damped)) {
         f << "Not every policy's run completed; see the tables.";
         return f.str();
     }
-    f << "σ_min(J) falls to " << fmt(none->min_sigma, "%.3g") << " (no fallback), "
-      << fmt(lab->min_sigma, "%.3g") << " (lab) and " << fmt(damped->min_sigma, "%.3g")
-      << " (damped). Near the singularity the "
-      << "torque norm peaks at " << fmt(none->peak_torque_near, "%.4g") << " N m without fallback, "
-      << fmt(lab->peak_torque_near, "%.4g") << " N m with the lab's switch and "
-      << fmt(damped->peak_torque_near, "%.4g")
+    const std::string id = "sing." + motion + "." + controller + ".";
+    // The three policies' values of one metric: "a (no fallback), b (lab) and c (damped)".
+    auto three = [&](const char* metric, double SingularityMetrics::*v, const char* format,
+                     const char* sep1 = ", ", const char* sep2 = " and ") {
+        return c.say(id + "none." + metric, none->*v, format) + sep1 +
+               c.say(id + "lab." + metric, lab->*v, format) + sep2 +
+               c.say(id + "damped." + metric, damped->*v, format);
+    };
+    const bool track = std::string(controller) == "track";
+    f << "σ_min(J) falls to "
+      << three("min_sigma", &SingularityMetrics::min_sigma, "%.3g", " (no fallback), ",
+               " (lab) and ")
+      << " (damped). Near the singularity the torque norm peaks at "
+      << three("peak_torque_near", &SingularityMetrics::peak_torque_near, "%.4g",
+               " N m without fallback, ", " N m with the lab's switch and ")
       << " N m damped; the largest change between two ticks is "
-      << fmt(none->peak_torque_jump, "%.3g") << ", " << fmt(lab->peak_torque_jump, "%.3g")
-      << " and " << fmt(damped->peak_torque_jump, "%.3g") << " N m. The fastest joint turns at "
-      << fmt(none->peak_joint_speed, "%.3g") << ", " << fmt(lab->peak_joint_speed, "%.3g")
-      << " and " << fmt(damped->peak_joint_speed, "%.3g")
-      << " rad/s. Energy injected: " << fmt(none->energy_injected, "%.4g") << ", "
-      << fmt(lab->energy_injected, "%.4g") << " and " << fmt(damped->energy_injected, "%.4g")
-      << " J. "
-      << (std::string(controller) == "track"
-              ? "Peak tracking error: " + fmt(none->peak_tracking_error, "%.3g") + ", " +
-                    fmt(lab->peak_tracking_error, "%.3g") + " and " +
-                    fmt(damped->peak_tracking_error, "%.3g") + " m. "
-              : "Largest distance from the straight line: " +
-                    fmt(none->peak_line_distance, "%.3g") + ", " +
-                    fmt(lab->peak_line_distance, "%.3g") + " and " +
-                    fmt(damped->peak_line_distance, "%.3g") + " m. ")
-      << "Time in fallback: lab " << fmt(lab->time_in_fallback, "%.3g") << " s, damping active "
-      << fmt(damped->time_in_fallback, "%.3g")
-      << " s. Final distance from the goal: " << fmt(none->final_error, "%.2g") << ", "
-      << fmt(lab->final_error, "%.2g") << " and " << fmt(damped->final_error, "%.2g") << " m.";
+      << three("peak_torque_jump", &SingularityMetrics::peak_torque_jump, "%.3g")
+      << " N m. The fastest joint turns at "
+      << three("peak_joint_speed", &SingularityMetrics::peak_joint_speed, "%.3g")
+      << " rad/s. Energy injected: "
+      << three("energy_injected", &SingularityMetrics::energy_injected, "%.4g") << " J. "
+      << (track ? "Peak tracking error: " : "Largest distance from the straight line: ")
+      << (track ? three("peak_tracking_error", &SingularityMetrics::peak_tracking_error, "%.3g")
+                : three("peak_line_distance", &SingularityMetrics::peak_line_distance, "%.3g"))
+      << " m. Time in fallback: lab "
+      << c.say(id + "lab.time_in_fallback", lab->time_in_fallback, "%.3g")
+      << " s, damping active "
+      << c.say(id + "damped.time_in_fallback", damped->time_in_fallback, "%.3g")
+      << " s. Final distance from the goal: "
+      << three("final_error", &SingularityMetrics::final_error, "%.2g") << " m.";
+    for (const SingularityMetrics* m : {none, lab, damped}) {
+        if (!m->diverged) continue;
+        f << " **Under " << policyTitle(m->policy) << " the motion diverged** at t = "
+          << c.say(id + m->policy + ".diverged_at", m->diverged_at)
+          << " s: its command left the physical bounds (the run stopped there, its gather file "
+             "complete up to it, and its numbers above are up to there).";
+    }
     return f.str();
 }
 
 // "Which policy": the comparison over every run.
 std::string policyFindings(const SingularityStudyResult& result, int compared,
-                           int damped_lower_peak, int damped_smaller_jump) {
+                           int damped_lower_peak, int damped_smaller_jump, report::Claims& c) {
     double over[3] = {0, 0, 0}, err[3] = {0, 0, 0}, final_err[3] = {0, 0, 0}, ratio[3] = {0, 0, 0};
     for (const SingularityMetrics& m : result.runs) {
         if (!m.ok) continue;
@@ -323,23 +377,48 @@ std::string policyFindings(const SingularityStudyResult& result, int compared,
         ratio[i] = std::max(ratio[i], m.peak_limit_ratio);
         err[i] = std::max(err[i], m.controller == std::string("track") ? m.peak_tracking_error
                                                                        : m.peak_line_distance);
-        final_err[i] = std::max(final_err[i], m.final_error);
+        if (!m.diverged) final_err[i] = std::max(final_err[i], m.final_error);
     }
+    long diverged = 0;
+    std::string which;
+    for (const SingularityMetrics& m : result.runs) {
+        if (!m.ok || !m.diverged) continue;
+        which += std::string(which.empty() ? "" : ", ") + m.controller + " " +
+                 motionTitle(m.motion) + " under " + policyTitle(m.policy);
+        ++diverged;
+    }
+    const char* p[] = {"none", "lab", "damped"};
+    auto id = [&](const char* what, int i) { return std::string("sing.all.") + what + "." + p[i]; };
     std::ostringstream f;
-    f << "Over the " << compared << " motion-controller pairs, the damped policy has the "
-      << "lowest peak torque near the singularity in " << damped_lower_peak << " and a "
+    f << "Over the " << c.count("sing.all.pairs", compared)
+      << " motion-controller pairs, the damped policy has the "
+      << "lowest peak torque near the singularity in "
+      << c.count("sing.all.damped_lowest_peak", damped_lower_peak) << " and a "
       << "largest tick-to-tick torque change no larger than the lab's switch in "
-      << damped_smaller_jump << ". The commanded torque reaches " << fmt(ratio[0], "%.3g")
+      << c.count("sing.all.damped_smaller_jump", damped_smaller_jump)
+      << ". The commanded torque reaches " << c.say(id("limit_ratio", 0), ratio[0], "%.3g")
       << " times a joint's actuator limit (limits not enforced here) without fallback, "
-      << fmt(ratio[1], "%.3g") << " times with the lab's switch and " << fmt(ratio[2], "%.3g")
-      << " times damped; summed over all runs it is over a limit for " << fmt(over[0], "%.3g")
-      << " s without fallback, " << fmt(over[1], "%.3g") << " s with the lab's switch and "
-      << fmt(over[2], "%.3g") << " s damped. The price is accuracy where the damping acts: "
+      << c.say(id("limit_ratio", 1), ratio[1], "%.3g") << " times with the lab's switch and "
+      << c.say(id("limit_ratio", 2), ratio[2], "%.3g")
+      << " times damped; summed over all runs it is over a limit for "
+      << c.say(id("time_over", 0), over[0], "%.3g") << " s without fallback, "
+      << c.say(id("time_over", 1), over[1], "%.3g") << " s with the lab's switch and "
+      << c.say(id("time_over", 2), over[2], "%.3g")
+      << " s damped. The price is accuracy where the damping acts: "
       << "the largest tracking error (track) or distance from the line (goto) is "
-      << fmt(err[0], "%.3g") << " m without fallback, " << fmt(err[1], "%.3g")
-      << " m with the switch and " << fmt(err[2], "%.3g") << " m damped, and the slowest run ends "
-      << fmt(final_err[0], "%.2g") << ", " << fmt(final_err[1], "%.2g") << " and "
-      << fmt(final_err[2], "%.2g") << " m from its goal. "
+      << c.say(id("error", 0), err[0], "%.3g") << " m without fallback, "
+      << c.say(id("error", 1), err[1], "%.3g") << " m with the switch and "
+      << c.say(id("error", 2), err[2], "%.3g")
+      << " m damped, and the slowest of the runs that completed ends "
+      << c.say(id("final_error", 0), final_err[0], "%.2g") << ", "
+      << c.say(id("final_error", 1), final_err[1], "%.2g") << " and "
+      << c.say(id("final_error", 2), final_err[2], "%.2g") << " m from its goal. "
+      << (diverged > 0 ? c.count("sing.all.diverged", diverged) + " run" +
+                             (diverged > 1 ? "s" : "") + " diverged (" + which +
+                             "): without the feed-forward the assignment's law lags its spline, and "
+                             "the undamped Λ amplifies whatever error lies along the singular "
+                             "direction. "
+                       : std::string())
       << "Why: without fallback Λ grows as 1/σ² and the torque with it wherever F has a "
          "component along the singular direction. The lab's switch changes the law "
          "discontinuously as a measure crosses sbound (the torque jumps between two ticks), "
@@ -353,33 +432,56 @@ std::string policyFindings(const SingularityStudyResult& result, int compared,
     return f.str();
 }
 
-void narrate(const SingularitySetup& s, const std::vector<report::Table>& tables,
+// Every run's gather file, in the study's order.
+std::vector<fs::path> runFiles(const SingularitySetup& s) {
+    std::vector<fs::path> files;
+    for (const std::string& motion : singularityMotions())
+        for (const char* controller : kControllers)
+            for (const std::string& policy : singularityPolicies())
+                files.push_back(s.dirs.runs / policy / (motion + "_" + controller + ".csv"));
+    return files;
+}
+
+void narrate(const SingularitySetup& s,
+             const std::vector<std::pair<std::string, report::Table>>& themed,
              SingularityStudyResult& result) {
     report::Report rep("Singularities and the OpDynamics policy on the PUMA 560");
+    report::Claims c;
+    const nlohmann::json damped = nlohmann::json::parse(
+        study::sidecarText(s.dirs.runs / "damped" / "wrist_cross_goto.csv"), nullptr, false);
+    const double sigma0 = damped.is_object() ? damped.value("policy_sigma0", 0.0) : 0.0;
+    const double eps2 = damped.is_object() ? damped.value("policy_eps2max", 0.0) : 0.0;
     rep.paragraph(
-        "Kit model with motor inertia, controllers sampled at 1 kHz, " + s.integrator + " at " +
-        s.accuracy +
-        ", gathered every servo tick. Scripts: `data/experiments/singularity/*.osc`; gather "
-        "files in `runs/POLICY/`. Policies: *no fallback* applies Γ = Jᵀ(ΛF + μ + p) "
-        "everywhere (Λ a pseudo-inverse at a singular J); the *lab fallback* switches to "
-        "Γ = JᵀF + G while a singularity measure is below sbound = 0.05; *damped Lambda* uses "
-        "Λ_d = (JM⁻¹Jᵀ + ε²1)⁻¹ with ε² rising smoothly from 0 to 0.01 as σ_min(J) falls below "
-        "0.05. \"Near the singularity\" means σ_min(J) < 0.05. \"Time in fallback\" counts the "
-        "lab's switch or the damping being active.");
+        "Three motions of the kit model, each under goto and track, each with three OpDynamics "
+        "policies, gathered every servo tick. Scripts: `data/experiments/singularity/*.osc` "
+        "(every setting but the policy in `settings.osc`); gather files in `runs/POLICY/`, each "
+        "to be run again with `osclab rerun`. Policies: *no fallback* applies "
+        "Γ = Jᵀ(ΛF + μ + p) everywhere (Λ a pseudo-inverse at a singular J); the *lab fallback* "
+        "switches to Γ = JᵀF + G while a singularity measure is below sbound = " +
+        c.say("param.sbound",
+              nlohmann::json::parse(study::sidecarText(runFiles(s)[0]), nullptr, false)
+                  .value("sbound", 0.0)) +
+        "; *damped Lambda* uses Λ_d = (JM⁻¹Jᵀ + ε²·I)⁻¹ with ε² rising smoothly from zero to " +
+        c.say("param.eps2max", eps2) + " as σ_min(J) falls below " +
+        c.say("param.sigma0", sigma0) + ". \"Near the singularity\" means σ_min(J) < " +
+        c.say("def.near_sigma", kNearSigma) +
+        ". \"Time in fallback\" counts the lab's switch or the damping being active. The "
+        "parameters, read from the runs' sidecars:");
+    rep.table(study::parametersTable(runFiles(s)));
     int damped_lower_peak = 0, damped_smaller_jump = 0, compared = 0;
     for (const std::string& motion : singularityMotions()) {
         rep.heading(std::string("Motion ") + motionTitle(motion) + " (`" + motion + "`)");
         for (const char* controller : kControllers) {
             const SingularityMetrics *none = find(result, motion, controller, "none"),
                                      *lab = find(result, motion, controller, "lab"),
-                                     *damped = find(result, motion, controller, "damped");
-            if (none && lab && damped) {
+                                     *dmp = find(result, motion, controller, "damped");
+            if (none && lab && dmp) {
                 ++compared;
-                damped_lower_peak += damped->peak_torque_near <= lab->peak_torque_near &&
-                                     damped->peak_torque_near <= none->peak_torque_near;
-                damped_smaller_jump += damped->peak_torque_jump <= lab->peak_torque_jump;
+                damped_lower_peak += dmp->peak_torque_near <= lab->peak_torque_near &&
+                                     dmp->peak_torque_near <= none->peak_torque_near;
+                damped_smaller_jump += dmp->peak_torque_jump <= lab->peak_torque_jump;
             }
-            rep.paragraph(pairFindings(controller, none, lab, damped));
+            rep.paragraph(pairFindings(motion, controller, none, lab, dmp, c));
             rep.figures(s.dirs.plots, "plots", {motion + "_" + controller});
             std::vector<fs::path> files;
             std::vector<std::string> labels;
@@ -394,12 +496,13 @@ void narrate(const SingularitySetup& s, const std::vector<report::Table>& tables
         }
     }
     rep.heading("Which policy");
-    rep.paragraph(policyFindings(result, compared, damped_lower_peak, damped_smaller_jump));
-    for (std::size_t i = 0; i < tables.size(); ++i) {
-        rep.heading(std::string("Policy: ") + policyTitle(singularityPolicies()[i]));
-        rep.table(tables[i]);
+    rep.paragraph(policyFindings(result, compared, damped_lower_peak, damped_smaller_jump, c));
+    for (const auto& [theme, table] : themed) {
+        rep.heading("Every run: " + theme);
+        rep.table(table);
     }
     rep.write(s.dirs.out);
+    report::writeFile(s.dirs.out / "claims.json", c.json());
     result.report_md = (s.dirs.out / "report.md").string();
     result.report_html = (s.dirs.out / "report.html").string();
 }
@@ -412,13 +515,12 @@ SingularityStudyResult runSingularityStudy(const SingularityStudyOptions& option
     SingularityStudyResult result;
     result.runs = runAll(s, progress);
     plotRuns(s.dirs.plots, result);
-    std::vector<report::Table> tables;
-    for (const std::string& policy : singularityPolicies()) {
-        tables.push_back(tableFor(result, policy));
-        report::writeFile(s.dirs.out / ("table_" + policy + ".csv"), tables.back().csv());
-        report::writeFile(s.dirs.out / ("table_" + policy + ".md"), tables.back().markdown());
+    const std::vector<std::pair<std::string, report::Table>> themed = tables(result);
+    for (const auto& [theme, table] : themed) {
+        report::writeFile(s.dirs.out / ("table_" + theme + ".csv"), table.csv());
+        report::writeFile(s.dirs.out / ("table_" + theme + ".md"), table.markdown());
     }
-    narrate(s, tables, result);
+    narrate(s, themed, result);
     return result;
 }
 

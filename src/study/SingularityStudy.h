@@ -32,6 +32,10 @@ struct SingularityMetrics {
     double time_in_fallback = 0;    ///< s with the fallback (lab) or damping (damped) active
     double peak_limit_ratio = 0;    ///< largest |Γ_i| / (joint i's torque limit)
     double time_over_limits = 0;    ///< s with some |Γ_i| above its limit (limits not enforced)
+    /// The motion diverged (Simulation::advance's bounds) at `diverged_at` (s, its last row):
+    /// the metrics are those of the gather file up to there, and `error` says why.
+    bool diverged = false;
+    double diverged_at = 0;
 };
 
 /// Metrics of one gather file (pure), with the joints' torque limits (N·m). Throws
