@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"
 #include "shell/RunScript.h"
+#include "study/Claims.h"
 #include "study/Report.h"
 #include "study/Study.h"
 
@@ -154,6 +156,7 @@ RedundancyMetrics analyzeRedundancyRun(const GatherFile& g) {
         // The rows are the servo's samples: the power held over the interval to the next row.
         m.null_energy_in += std::max(0.0, r.null_power) * dt;
         m.null_energy_out += std::min(0.0, r.null_power) * dt;
+        m.joint_path_length += r.dq.norm() * dt;
     }
     m.rms_position_error = std::sqrt(sp / static_cast<double>(n));
     m.rms_orientation_error = std::sqrt(so / static_cast<double>(n));
@@ -237,7 +240,7 @@ void writeDerived(const GatherFile& g, const VectorXd& hierarchy_posture, const 
     double energy = 0;
     for (std::size_t i = 0; i < g.size(); ++i) {
         const GatherRow& r = g[i];
-        f << r.t - g[0].t << "," << std::max(1e-12, (r.p - r.p_d).norm()) << ","
+        f << r.t << "," << std::max(1e-12, (r.p - r.p_d).norm()) << ","
           << std::max(1e-12, angleOf(r)) << "," << r.self_motion << "," << r.null_tau << ","
           << r.null_power << "," << energy << "," << (r.q - g[0].q).norm() << ","
           << (r.q - hierarchy_posture).norm() << "\n";
@@ -258,9 +261,10 @@ RedundancyMetrics runOne(const RedundancySetup& s, const Arm& arm, const std::st
     RunOptions opt;
     opt.out_dir = (s.dirs.runs / v.name).string();
     fs::create_directories(opt.out_dir);
-    // Ideal actuators and no singularity switch: clamping and the switch depend on the
-    // configuration, which the null-space motion changes (the study compares configurations).
-    opt.settings = {"integrator " + s.integrator + " " + s.accuracy, "torqlim off", "policy none"};
+    // The variant's settings; every other setting is in the scripts (redundancy/settings.osc:
+    // ideal actuators and no singularity switch, since clamping and the switch depend on the
+    // configuration, which the null-space motion changes).
+    opt.settings = {"integrator " + s.integrator + " " + s.accuracy};
     opt.settings.insert(opt.settings.end(), v.settings.begin(), v.settings.end());
     if (v.name.rfind("h3", 0) == 0) opt.settings.push_back("posture " + arm.hierarchy_posture);
     RedundancyMetrics m;
@@ -308,7 +312,7 @@ void compareAll(const RedundancySetup& s, std::vector<RedundancyMetrics>& runs) 
         std::ofstream f(s.dirs.plots / (runName(m.arm, m.controller, m.variant) + ".diff.csv"));
         f << "t,position,orientation\n";
         for (std::size_t k = 0; k < a.size(); ++k)
-            f << a[k].t - a[0].t << "," << std::max(kFloor, (a[k].p - b[k].p).norm()) << ","
+            f << a[k].t << "," << std::max(kFloor, (a[k].p - b[k].p).norm()) << ","
               << std::max(kFloor, study::angleBetween(a[k].quat, b[k].quat)) << "\n";
     }
 }
@@ -409,15 +413,14 @@ void plotArm(report::Plotter& p, const Arm& arm) {
 
 // ---- tabulate -----------------------------------------------------------------------------------
 
-report::Table runTable(const RedundancyStudyResult& result, const std::string& arm) {
-    report::Table t{
-        {"controller", "variant", "compared with", "max tip difference (m)",
-         "max orientation difference (rad)", "max elbow difference (m)",
-         "RMS distance from p_d (m)", "RMS angle from R_d (rad)", "final position error (m)",
-         "joint travel (rad)", "final posture error (rad)", "peak self-motion (rad/s)",
-         "final self-motion (rad/s)", "peak null-space torque (N m)", "null-space energy in (J)",
-         "null-space energy out (J)", "actuator work (J)", "peak torque (N m)", "wall (s)"},
-        {}};
+// One arm's runs by theme: the row's controller, variant and what it is compared with, then
+// the theme's cells.
+report::Table themeTable(const RedundancyStudyResult& result, const std::string& arm,
+                         std::vector<std::string> header,
+                         const std::function<std::vector<std::string>(const RedundancyMetrics&)>&
+                             cells) {
+    report::Table t{{"controller", "variant"}, {}};
+    t.header.insert(t.header.end(), header.begin(), header.end());
     for (const RedundancyMetrics& m : result.runs) {
         if (m.arm != arm) continue;
         const std::string title = variantNamed(m.variant).title;
@@ -426,18 +429,53 @@ report::Table runTable(const RedundancyStudyResult& result, const std::string& a
             t.rows.back().resize(t.header.size(), "");
             continue;
         }
-        t.rows.push_back({m.controller, title,
-                          variantNamed(variantNamed(m.variant).compare_with).title,
-                          fmt(m.task_difference, "%.3g"), fmt(m.orientation_difference, "%.3g"),
-                          fmt(m.elbow_difference, "%.3g"), fmt(m.rms_position_error, "%.3g"),
-                          fmt(m.rms_orientation_error, "%.3g"), fmt(m.final_position_error, "%.3g"),
-                          fmt(m.final_joint_travel, "%.3g"), fmt(m.final_posture_error, "%.3g"),
-                          fmt(m.peak_self_motion, "%.3g"), fmt(m.final_self_motion, "%.3g"),
-                          fmt(m.peak_null_torque, "%.3g"), fmt(m.null_energy_in, "%.3g"),
-                          fmt(m.null_energy_out, "%.3g"), fmt(m.actuator_work, "%.4g"),
-                          fmt(m.peak_torque, "%.4g"), fmt(m.wall, "%.2f")});
+        std::vector<std::string> row{m.controller, title};
+        for (const std::string& c : cells(m)) row.push_back(c);
+        t.rows.push_back(row);
     }
     return t;
+}
+
+std::vector<std::pair<std::string, report::Table>> tables(const RedundancyStudyResult& r,
+                                                          const std::string& arm) {
+    return {
+        {"the task",
+         themeTable(r, arm,
+                    {"compared with", "max tip difference (m)", "max orientation difference (rad)",
+                     "max elbow difference (m)", "RMS |p - p_d| over the run (m)",
+                     "RMS angle from R_d over the run (rad)", "final |p - p_d| (m)"},
+                    [](const RedundancyMetrics& m) {
+                        return std::vector<std::string>{
+                            variantNamed(variantNamed(m.variant).compare_with).title,
+                            fmt(m.task_difference, "%.3g"),
+                            fmt(m.orientation_difference, "%.3g"),
+                            fmt(m.elbow_difference, "%.3g"),
+                            fmt(m.rms_position_error, "%.3g"),
+                            fmt(m.rms_orientation_error, "%.3g"),
+                            fmt(m.final_position_error, "%.3g")};
+                    })},
+        {"the joints",
+         themeTable(r, arm,
+                    {"|q_end - q_0| (rad)", "joint path, integral of |dq/dt| (rad)",
+                     "final posture error (rad)", "peak self-motion (rad/s)",
+                     "final self-motion (rad/s)"},
+                    [](const RedundancyMetrics& m) {
+                        return std::vector<std::string>{
+                            fmt(m.final_joint_travel, "%.3g"), fmt(m.joint_path_length, "%.3g"),
+                            fmt(m.final_posture_error, "%.3g"), fmt(m.peak_self_motion, "%.3g"),
+                            fmt(m.final_self_motion, "%.3g")};
+                    })},
+        {"torque and energy",
+         themeTable(r, arm,
+                    {"peak null-space torque (N m)", "null-space energy in (J)",
+                     "null-space energy out (J)", "actuator work (J)", "peak torque (N m)"},
+                    [](const RedundancyMetrics& m) {
+                        return std::vector<std::string>{
+                            fmt(m.peak_null_torque, "%.3g"), fmt(m.null_energy_in, "%.3g"),
+                            fmt(m.null_energy_out, "%.3g"), fmt(m.actuator_work, "%.4g"),
+                            fmt(m.peak_torque, "%.4g")};
+                    })},
+    };
 }
 
 // ---- narrate ------------------------------------------------------------------------------------
@@ -450,145 +488,215 @@ const RedundancyMetrics* get(const RedundancyStudyResult& r, const std::string& 
 }
 
 // A difference between two runs for a sentence: 0 means equal in every printed digit.
-std::string difference(double v, const char* unit) {
-    if (v == 0) return std::string("0 ") + unit + " (equal in every printed digit)";
-    return fmt(v, "%.2g") + " " + unit;
+std::string difference(report::Claims& c, const std::string& id, double v, const char* unit) {
+    if (v == 0) {
+        c.say(id, v, "%.2g");
+        return std::string("nothing (") + unit + ": equal in every printed digit)";
+    }
+    return c.say(id, v, "%.2g") + " " + unit;
+}
+
+// The claim id of a run's metric: "red.ARM.CONTROLLER.VARIANT.METRIC".
+std::string rid(const Arm& arm, const char* controller, const char* variant, const char* what) {
+    return std::string("red.") + arm.name + "." + controller + "." + variant + "." + what;
 }
 
 std::string consistencyFindings(const RedundancyStudyResult& r, const Arm& arm,
-                                const std::string& accuracy) {
+                                report::Claims& c) {
     std::ostringstream f;
     f << "**Dynamic consistency.** ";
-    for (const char* c : kControllers) {
-        const auto *p = get(r, arm.name, c, "posture"), *k = get(r, arm.name, c, "kinematic"),
-                   *p1 = get(r, arm.name, c, "posture_1khz"), *d = get(r, arm.name, c, "damping");
+    for (const char* ctl : kControllers) {
+        const auto *p = get(r, arm.name, ctl, "posture"), *k = get(r, arm.name, ctl, "kinematic"),
+                   *p1 = get(r, arm.name, ctl, "posture_1khz"),
+                   *d = get(r, arm.name, ctl, "damping");
         if (!(p && k && p1 && d)) {
-            f << c << ": not every run completed; see the table. ";
+            f << ctl << ": not every run completed; see the table. ";
             continue;
         }
-        f << "Under " << c << " the posture task's null-space torque peaks at "
-          << fmt(p->peak_null_torque, "%.3g") << " N m and moves the elbow up to "
-          << fmt(p->elbow_difference, "%.3g") << " m from where it goes without it, yet the tip's "
-          << "path differs from the run without null-space torque by at most "
-          << difference(p->task_difference, "m") << " and "
-          << difference(p->orientation_difference, "rad") << " (integrator accuracy " << accuracy
-          << "; damping alone: " << difference(d->task_difference, "m")
-          << "). Through the kinematic projector 1 − J⁺J the "
-          << "same posture task moves the tip by up to " << fmt(k->task_difference, "%.3g")
-          << " m and " << fmt(k->orientation_difference, "%.3g")
+        auto say = [&](const RedundancyMetrics* m, const char* variant, const char* what,
+                       double v, const char* format = "%.3g") {
+            (void)m;
+            return c.say(rid(arm, ctl, variant, what), v, format);
+        };
+        f << "Under " << ctl << " the posture task's null-space torque peaks at "
+          << say(p, "posture", "peak_null_torque", p->peak_null_torque)
+          << " N m and moves the elbow up to "
+          << say(p, "posture", "elbow_difference", p->elbow_difference)
+          << " m from where it goes without null-space torque (damping alone moves it "
+          << say(d, "damping", "elbow_difference", d->elbow_difference)
+          << " m: the task's motion itself drives the self-motion, and either stops it), yet the "
+             "tip's path differs from the run without null-space torque by at most "
+          << difference(c, rid(arm, ctl, "posture", "task_difference"), p->task_difference, "m")
+          << " and "
+          << difference(c, rid(arm, ctl, "posture", "orientation_difference"),
+                        p->orientation_difference, "rad")
+          << " (damping alone: "
+          << difference(c, rid(arm, ctl, "damping", "task_difference"), d->task_difference, "m")
+          << "). Through the kinematic projector I − J⁺J the same posture task moves the tip by up "
+             "to "
+          << say(k, "kinematic", "task_difference", k->task_difference) << " m and "
+          << say(k, "kinematic", "orientation_difference", k->orientation_difference)
           << " rad: N_kᵀ carries part of Γ₀ (with the null space's share of gravity) into the "
-             "task, where the task's law does not expect it; the joints travel "
-          << fmt(k->final_joint_travel, "%.3g") << " rad in all (against "
-          << fmt(p->final_joint_travel, "%.3g") << " rad)";
-        if (std::string(c) == "track")
-            f << " and the RMS angle from R_d is " << fmt(k->rms_orientation_error, "%.3g")
-              << " rad (against " << fmt(p->rms_orientation_error, "%.2g") << ")";
-        f << ". At a 1 kHz servo the consistent torque, held between ticks, moves the tip by "
-          << fmt(p1->task_difference, "%.2g") << " m. ";
+             "task, where the task's law does not expect it; its joints' path is "
+          << say(k, "kinematic", "joint_path_length", k->joint_path_length)
+          << " rad long (∫‖q̇‖dt, against "
+          << say(p, "posture", "joint_path_length", p->joint_path_length) << " rad), and they end "
+          << say(k, "kinematic", "final_joint_travel", k->final_joint_travel)
+          << " rad from where they started (‖q_end − q_0‖, against "
+          << say(p, "posture", "final_joint_travel", p->final_joint_travel) << " rad)";
+        if (std::string(ctl) == "track")
+            f << "; the RMS angle from R_d is "
+              << say(k, "kinematic", "rms_orientation_error", k->rms_orientation_error)
+              << " rad (against "
+              << say(p, "posture", "rms_orientation_error", p->rms_orientation_error, "%.2g")
+              << ")";
+        f << ". At the servo's zero-order hold the consistent torque, held between ticks, moves "
+             "the tip by "
+          << say(p1, "posture_1khz", "task_difference", p1->task_difference, "%.2g") << " m. ";
     }
     return f.str();
 }
 
-std::string selfMotionFindings(const RedundancyStudyResult& r, const Arm& arm) {
+std::string selfMotionFindings(const RedundancyStudyResult& r, const Arm& arm, report::Claims& c) {
     std::ostringstream f;
-    f << "**Self-motion.** ";
-    for (const char* c : kControllers) {
-        const auto *p = get(r, arm.name, c, "posture"), *n = get(r, arm.name, c, "none"),
-                   *d = get(r, arm.name, c, "damping");
+    f << "**Self-motion, and what the posture task adds to damping.** ";
+    for (const char* ctl : kControllers) {
+        const auto *p = get(r, arm.name, ctl, "posture"), *n = get(r, arm.name, ctl, "none"),
+                   *d = get(r, arm.name, ctl, "damping");
         if (!(p && n && d)) continue;
-        f << "Under " << c << ", with no null-space torque the self-motion reaches "
-          << fmt(n->peak_self_motion, "%.3g") << " rad/s and is still "
-          << fmt(n->final_self_motion, "%.3g") << " rad/s at the end; the elbow ends "
-          << fmt(n->final_elbow_difference, "%.3g") << " m from where the posture task holds it "
-          << "and the joints " << fmt(n->final_posture_error, "%.3g")
-          << " rad from the start configuration (the posture), against "
-          << fmt(p->final_posture_error, "%.3g")
-          << " rad with the posture task, whose self-motion ends at "
-          << fmt(p->final_self_motion, "%.2g") << " rad/s. Damping alone stops the self-motion ("
-          << fmt(d->final_self_motion, "%.2g") << " rad/s at the end) but not where the posture "
-          << "would: its elbow ends " << fmt(d->final_elbow_difference, "%.3g")
-          << " m from the posture run's. ";
+        auto say = [&](const char* variant, const char* what, double v,
+                       const char* format = "%.3g") {
+            return c.say(rid(arm, ctl, variant, what), v, format);
+        };
+        f << "Under " << ctl << ", with no null-space torque the self-motion reaches "
+          << say("none", "peak_self_motion", n->peak_self_motion) << " rad/s and is still "
+          << say("none", "final_self_motion", n->final_self_motion)
+          << " rad/s at the end; its elbow ends "
+          << say("none", "final_elbow_difference", n->final_elbow_difference)
+          << " m from where the posture task holds it. Damping alone stops the self-motion too ("
+          << say("damping", "final_self_motion", d->final_self_motion, "%.2g")
+          << " rad/s at the end; the posture task's "
+          << say("posture", "final_self_motion", p->final_self_motion, "%.2g")
+          << "), but wherever the motion left the arm: its joints end "
+          << say("damping", "final_joint_travel", d->final_joint_travel)
+          << " rad from the start configuration, the posture task's "
+          << say("posture", "final_joint_travel", p->final_joint_travel)
+          << " rad (its posture is that configuration; no posture without null-space torque: "
+          << say("none", "final_joint_travel", n->final_joint_travel)
+          << " rad), and the two elbows end "
+          << say("damping", "final_elbow_difference", d->final_elbow_difference)
+          << " m apart. What the posture task adds is where the arm settles, not that it settles. ";
     }
     return f.str();
 }
 
-std::string energyFindings(const RedundancyStudyResult& r, const Arm& arm) {
+std::string energyFindings(const RedundancyStudyResult& r, const Arm& arm, report::Claims& c) {
     std::ostringstream f;
     f << "**Energy.** ";
-    for (const char* c : kControllers) {
-        const auto *p = get(r, arm.name, c, "posture"), *d = get(r, arm.name, c, "damping"),
-                   *k = get(r, arm.name, c, "kinematic");
+    for (const char* ctl : kControllers) {
+        const auto *p = get(r, arm.name, ctl, "posture"), *d = get(r, arm.name, ctl, "damping"),
+                   *k = get(r, arm.name, ctl, "kinematic");
         if (!(p && d && k)) continue;
-        f << "Under " << c << " the posture task's null-space torque puts in "
-          << fmt(p->null_energy_in, "%.3g") << " J and takes out "
-          << fmt(-p->null_energy_out, "%.3g") << " J (net " << fmt(p->null_energy_net, "%.3g")
-          << " J, against " << fmt(p->actuator_work, "%.3g")
-          << " J of actuator work in all); damping alone " << fmt(d->null_energy_in, "%.3g")
-          << " J in and " << fmt(-d->null_energy_out, "%.3g")
+        auto say = [&](const char* variant, const char* what, double v,
+                       const char* format = "%.3g") {
+            return c.say(rid(arm, ctl, variant, what), v, format);
+        };
+        f << "Under " << ctl << " the posture task's null-space torque puts in "
+          << say("posture", "null_energy_in", p->null_energy_in) << " J and takes out "
+          << say("posture", "null_energy_out_magnitude", -p->null_energy_out) << " J (net "
+          << say("posture", "null_energy_net", p->null_energy_net) << " J, against "
+          << say("posture", "actuator_work", p->actuator_work)
+          << " J of actuator work in all); damping alone "
+          << say("damping", "null_energy_in", d->null_energy_in) << " J in and "
+          << say("damping", "null_energy_out_magnitude", -d->null_energy_out)
           << " J out (its Γ₀ also holds the null space's share of gravity and of b, which does "
              "work as the arm moves); the kinematic projector's "
-          << fmt(k->null_energy_in, "%.3g") << " J in and " << fmt(-k->null_energy_out, "%.3g")
-          << " J out. ";
+          << say("kinematic", "null_energy_in", k->null_energy_in) << " J in and "
+          << say("kinematic", "null_energy_out_magnitude", -k->null_energy_out) << " J out. ";
     }
     return f.str();
 }
 
-std::string hierarchyFindings(const RedundancyStudyResult& r, const Arm& arm) {
+std::string hierarchyFindings(const RedundancyStudyResult& r, const Arm& arm, report::Claims& c) {
     const auto *h3 = get(r, arm.name, "track", "h3"), *h2 = get(r, arm.name, "track", "h2"),
                *h1 = get(r, arm.name, "track", "h1"),
                *h3k = get(r, arm.name, "track", "h3_kinematic"),
                *h2k = get(r, arm.name, "track", "h2_kinematic");
     if (!(h3 && h2 && h1 && h3k && h2k)) return "Not every hierarchy run completed; see the table.";
+    auto say = [&](const char* variant, const char* what, double v, const char* format = "%.3g") {
+        return c.say(rid(arm, "track", variant, what), v, format);
+    };
     std::ostringstream f;
-    f << "**Hierarchy.** Level 3, the posture (" << arm.hierarchy_posture
-      << " deg), has one dimension of seven left by the pose: the joints start "
-      << fmt(h3->start_posture_error, "%.3g") << " rad from it and end "
-      << fmt(h3->final_hierarchy_posture_distance, "%.3g") << " rad from it, against "
-      << fmt(h2->final_hierarchy_posture_distance, "%.3g")
+    f << "**Hierarchy.** The lowest level, the posture (`posture " << arm.hierarchy_posture
+      << "`), has one dimension of seven left by the pose: the joints start "
+      << say("h3", "start_posture_error", h3->start_posture_error) << " rad from it and end "
+      << say("h3", "final_hierarchy_posture_distance", h3->final_hierarchy_posture_distance)
+      << " rad from it, against "
+      << say("h2", "final_hierarchy_posture_distance", h2->final_hierarchy_posture_distance)
       << " rad without the posture level: it is only partly achieved. It leaves the levels above "
          "alone: the tip's path differs from the hierarchy without it by "
-      << difference(h3->task_difference, "m") << " and "
-      << difference(h3->orientation_difference, "rad") << ", while the elbow moves up to "
-      << fmt(h3->elbow_difference, "%.3g")
-      << " m. Level 2 leaves level 1 alone too: with the orientation controlled the tip's position "
-         "differs from the position-only run by "
-      << difference(h2->task_difference, "m")
+      << difference(c, rid(arm, "track", "h3", "task_difference"), h3->task_difference, "m")
+      << " and "
+      << difference(c, rid(arm, "track", "h3", "orientation_difference"),
+                    h3->orientation_difference, "rad")
+      << ", while the elbow moves up to " << say("h3", "elbow_difference", h3->elbow_difference)
+      << " m. The orientation level leaves the position level alone too: with the orientation "
+         "controlled the tip's position differs from the position-only run by "
+      << difference(c, rid(arm, "track", "h2", "task_difference"), h2->task_difference, "m")
       << ". Under the kinematic projectors the posture level moves the tip by "
-      << fmt(h3k->task_difference, "%.3g") << " m and " << fmt(h3k->orientation_difference, "%.3g")
+      << say("h3_kinematic", "task_difference", h3k->task_difference) << " m and "
+      << say("h3_kinematic", "orientation_difference", h3k->orientation_difference)
       << " rad, and the orientation level moves the position by "
-      << fmt(h2k->task_difference, "%.3g") << " m.";
+      << say("h2_kinematic", "task_difference", h2k->task_difference) << " m.";
     return f.str();
+}
+
+// Every run's gather file.
+std::vector<fs::path> runFiles(const RedundancySetup& s) {
+    std::vector<fs::path> files;
+    for (const Arm& arm : arms()) {
+        for (const char* c : kControllers)
+            for (const Variant& v : variants()) files.push_back(gatherPath(s, arm.name, c, v.name));
+        for (const Variant& v : hierarchies())
+            files.push_back(gatherPath(s, arm.name, "track", v.name));
+    }
+    return files;
 }
 
 void narrate(const RedundancySetup& s, RedundancyStudyResult& result) {
     report::Report rep("Redundancy: the null space of the Franka FR3 and the KUKA iiwa 14");
+    report::Claims c;
     rep.paragraph(
-        "Lab 4's experiment-1 motion, its translation halved and its rotation (91°) kept, on two "
-        "7-joint arms (data/experiments/redundancy/*.osc), under `track` and `goto`. " +
-        s.integrator + " at " + s.accuracy +
-        ", ideal actuators (`torqlim off`) and no singularity switch (`policy none`), so that two "
-        "runs differ only by their null-space torque; the servo is continuous (the controller "
-        "evaluated at every step of the integrator) except in the two 1 kHz runs. The posture "
-        "task is Γ₀′ = −kp(q − q_p) − kv q̇ with kp 25, kv 10 and q_p the configuration at the "
-        "start; the arm's Γ = Jᵀ(ΛF + μ + p) + Nᵀ(MΓ₀′ + b + G) with the dynamically consistent "
-        "N = 1 − J̄J, J̄ = M⁻¹JᵀΛ, or 1 − J⁺J (kinematic). Differences are at equal times, every "
-        "5 ms, and \"the elbow\" is the origin of link 4. The gather files print 9 significant "
-        "digits, so differences below about 1e-9 m (or rad) are below their resolution; the "
-        "figures draw a difference of 0 at 1e-11. Gather files in `runs/VARIANT/`.");
+        "Lab 4's experiment-1 motion, its translation halved and its rotation kept, on two "
+        "7-joint arms (`data/experiments/redundancy/*.osc`, every setting but the variants' in "
+        "`settings.osc`), under `track` and `goto`: ideal actuators and no singularity switch, so "
+        "that two runs differ only by their null-space torque; the servo is continuous (the "
+        "controller evaluated at every step of the integrator) except in the two runs at the "
+        "servo's rate. The posture task is Γ₀′ = −kp(q − q_p) − kv q̇ with q_p the configuration "
+        "at the start; the arm's Γ = Jᵀ(ΛF + μ + p) + Nᵀ(MΓ₀′ + b + G) with the dynamically "
+        "consistent N = I − J̄J, J̄ = M⁻¹JᵀΛ, or I − J⁺J (kinematic). Differences are at equal "
+        "times, at every row of the gather files, and \"the elbow\" is the origin of the fourth "
+        "link. The gather files print nine significant digits, so differences under about "
+        "one nm (or one nrad) are below their resolution; the figures draw a difference of "
+        "zero at the bottom of their axis. Gather files in `runs/VARIANT/`, each to be run "
+        "again with `osclab rerun`. The parameters, read from the runs' sidecars:");
+    rep.table(study::parametersTable(
+        runFiles(s), {{"posture task kp, kv", "25 1/s^2, 10 1/s", "osclab's default"}}));
     for (const Arm& arm : arms()) {
         rep.heading(arm.title);
-        rep.paragraph(consistencyFindings(result, arm, s.accuracy));
-        rep.paragraph(selfMotionFindings(result, arm));
-        rep.paragraph(energyFindings(result, arm));
+        rep.paragraph(consistencyFindings(result, arm, c));
+        rep.paragraph(selfMotionFindings(result, arm, c));
+        rep.paragraph(energyFindings(result, arm, c));
         rep.figures(s.dirs.plots, "plots", {arm.name + "_track", arm.name + "_goto"});
         rep.view(study::gatherView(
             arm.name + "_track_null",
-            arm.title + ", track, in 3-D: posture task and no null-space torque",
+            arm.title + ", track, in 3-D: posture task, damping only and no null-space torque",
             s.models.at(arm.name),
-            {gatherPath(s, arm.name, "track", "posture"), gatherPath(s, arm.name, "track", "none")},
-            {"posture task", "no null-space torque"}, view::Layout::SideBySide));
+            {gatherPath(s, arm.name, "track", "posture"), gatherPath(s, arm.name, "track", "damping"),
+             gatherPath(s, arm.name, "track", "none")},
+            {"posture task", "damping only", "no null-space torque"}, view::Layout::SideBySide));
         rep.heading(arm.title + ": a three-level hierarchy");
-        rep.paragraph(hierarchyFindings(result, arm));
+        rep.paragraph(hierarchyFindings(result, arm, c));
         rep.figures(s.dirs.plots, "plots", {arm.name + "_hierarchy"});
         rep.view(study::gatherView(
             arm.name + "_hierarchy",
@@ -597,10 +705,13 @@ void narrate(const RedundancySetup& s, RedundancyStudyResult& result) {
             {gatherPath(s, arm.name, "track", "h3"), gatherPath(s, arm.name, "track", "h2")},
             {"position > orientation > posture", "position > orientation"},
             view::Layout::SideBySide));
-        rep.heading(arm.title + ": every run");
-        rep.table(runTable(result, arm.name));
+        for (const auto& [theme, table] : tables(result, arm.name)) {
+            rep.heading(arm.title + ": every run, " + theme);
+            rep.table(table);
+        }
     }
     rep.write(s.dirs.out);
+    report::writeFile(s.dirs.out / "claims.json", c.json());
     result.report_md = (s.dirs.out / "report.md").string();
     result.report_html = (s.dirs.out / "report.html").string();
 }
@@ -616,9 +727,13 @@ RedundancyStudyResult runRedundancyStudy(const RedundancyStudyOptions& options,
     for (const Arm& arm : arms()) plotArm(p, arm);
     result.plots = p.written();
     for (const Arm& arm : arms()) {
-        const report::Table t = runTable(result, arm.name);
-        report::writeFile(s.dirs.out / ("table_" + arm.name + ".csv"), t.csv());
-        report::writeFile(s.dirs.out / ("table_" + arm.name + ".md"), t.markdown());
+        const char* names[] = {"task", "joints", "energy"};
+        int k = 0;
+        for (const auto& [theme, t] : tables(result, arm.name)) {
+            const std::string stem = "table_" + arm.name + "_" + names[k++];
+            report::writeFile(s.dirs.out / (stem + ".csv"), t.csv());
+            report::writeFile(s.dirs.out / (stem + ".md"), t.markdown());
+        }
     }
     narrate(s, result);
     return result;

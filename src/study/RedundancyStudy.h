@@ -35,7 +35,8 @@ struct RedundancyMetrics {
     double null_energy_net = 0;                   ///< J, ∫ (NᵀΓ₀)·q̇ dt
     double actuator_work = 0;                     ///< J, W(end) − W(0)
     double peak_torque = 0;                       ///< N m, largest ‖Γ‖
-    double final_joint_travel = 0;                ///< rad, ‖q(end) − q(0)‖
+    double final_joint_travel = 0;                ///< rad, ‖q(end) − q(0)‖ (not the path)
+    double joint_path_length = 0;                 ///< rad, ∫‖q̇‖ dt (the path the joints take)
     double final_hierarchy_posture_distance = 0;  ///< rad, ‖q(end) − q_p‖, the hierarchy's q_p
     double wall = 0;                              ///< s
     // Against the run this variant is compared with (RedundancyComparison): filled by the study.

@@ -8,12 +8,16 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"
 #include "study/RedundancyStudy.h"
 #include "support/Browser.h"
+#include "support/Claims.h"
+#include "support/Reruns.h"
 #include "support/StudyChecks.h"
 
 namespace osclab {
@@ -110,6 +114,136 @@ TEST(RedundancyStudy, AHierarchysLowerLevelsLeaveTheUpperOnesAlone) {
     }
 }
 
+// ---- every number of the report, recomputed from the gather files by the test's own code ----
+
+const testing::Csv& csvOf(const std::string& arm, const std::string& controller,
+                          const std::string& variant) {
+    static std::map<std::string, std::unique_ptr<testing::Csv>> cache;
+    const fs::path f = outDir() / "runs" / variant / (arm + "_" + controller + ".csv");
+    auto& c = cache[f.string()];
+    if (!c) c = std::make_unique<testing::Csv>(f);
+    return *c;
+}
+
+Eigen::VectorXd qAt(const testing::Csv& g, std::size_t i) {
+    Eigen::VectorXd q(7);
+    for (int j = 0; j < 7; ++j) q[j] = g["q" + std::to_string(j + 1)][i];
+    return q;
+}
+
+// The angle between two rotations (w x y z), keeping small angles' digits: 2 atan2 of the half
+// angle's sine and cosine.
+double angle(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+    const Eigen::Vector4d u = a.normalized(), v = b.normalized();
+    const double c = u.dot(v);
+    return 2 * std::atan2((u - c * v).norm(), std::abs(c));
+}
+Eigen::Vector4d quatAt(const testing::Csv& g, const char* prefix, std::size_t i) {
+    const std::string p = prefix;
+    return {g[p + "w"][i], g[p + "x"][i], g[p + "y"][i], g[p + "z"][i]};
+}
+
+// What each variant is compared with (the study's pairs, docs/control.md "The redundancy study").
+std::string comparedWith(const std::string& v) {
+    static const std::map<std::string, std::string> pairs = {{"posture", "none"},
+                                                             {"damping", "none"},
+                                                             {"none", "posture"},
+                                                             {"kinematic", "none"},
+                                                             {"posture_1khz", "none_1khz"},
+                                                             {"none_1khz", "posture_1khz"},
+                                                             {"h3", "h2"},
+                                                             {"h2", "h1"},
+                                                             {"h1", "h3"},
+                                                             {"h3_kinematic", "h2_kinematic"},
+                                                             {"h2_kinematic", "h1"}};
+    return pairs.at(v);
+}
+
+const RobotModel& modelOf(const std::string& arm) {
+    static const RobotModel fr3 = loadModelFile(dataDirectory() + "/models/fr3.yaml"),
+                            iiwa = loadModelFile(dataDirectory() + "/models/iiwa14.yaml");
+    return arm == "fr3" ? fr3 : iiwa;
+}
+
+double redundancyMetric(const std::string& arm, const std::string& c, const std::string& v,
+                        const std::string& what) {
+    const testing::Csv& g = csvOf(arm, c, v);
+    const std::size_t n = g.rows();
+    if (what == "task_difference" || what == "orientation_difference" ||
+        what == "elbow_difference" || what == "final_elbow_difference") {
+        const testing::Csv& h = csvOf(arm, c, comparedWith(v));
+        double d = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (what == "task_difference")
+                d = std::max(d, std::hypot(g["x"][i] - h["x"][i], g["y"][i] - h["y"][i],
+                                           g["z"][i] - h["z"][i]));
+            if (what == "orientation_difference")
+                d = std::max(d, angle(quatAt(g, "q", i), quatAt(h, "q", i)));
+            if (what == "elbow_difference" || (what == "final_elbow_difference" && i + 1 == n)) {
+                const Eigen::Vector3d a =
+                    computeChainPoses(modelOf(arm), qAt(g, i)).link[3].translation();
+                const Eigen::Vector3d b =
+                    computeChainPoses(modelOf(arm), qAt(h, i)).link[3].translation();
+                d = std::max(d, (a - b).norm());
+            }
+        }
+        return d;
+    }
+    double v_ = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double dt = i + 1 < n ? g["t"][i + 1] - g["t"][i] : 0;
+        double dq = 0;
+        for (int j = 1; j <= 7; ++j) dq += std::pow(g["dq" + std::to_string(j)][i], 2);
+        if (what == "peak_null_torque") v_ = std::max(v_, g["null_tau"][i]);
+        if (what == "peak_self_motion") v_ = std::max(v_, g["self_motion"][i]);
+        if (what == "joint_path_length") v_ += std::sqrt(dq) * dt;
+        if (what == "null_energy_in") v_ += std::max(0.0, g["null_power"][i]) * dt;
+        if (what == "null_energy_out_magnitude") v_ -= std::min(0.0, g["null_power"][i]) * dt;
+        if (what == "null_energy_net") v_ += g["null_power"][i] * dt;
+        if (what == "rms_orientation_error")
+            v_ +=
+                std::pow(angle(quatAt(g, "q", i), quatAt(g, "qd", i)), 2) / static_cast<double>(n);
+    }
+    if (what == "rms_orientation_error") v_ = std::sqrt(v_);
+    if (what == "final_self_motion") v_ = g["self_motion"][n - 1];
+    if (what == "final_joint_travel") v_ = (qAt(g, n - 1) - qAt(g, 0)).norm();
+    if (what == "actuator_work") v_ = g["work"][n - 1] - g["work"][0];
+    if (what == "start_posture_error") v_ = g["posture_err"][0];
+    if (what == "final_hierarchy_posture_distance") {
+        const std::vector<double> qp =
+            testing::sidecarOf(outDir() / "runs" / "h3" / (arm + "_track.csv"))["posture"];
+        v_ = (qAt(g, n - 1) - Eigen::Map<const Eigen::VectorXd>(qp.data(), 7)).norm();
+    }
+    return v_;
+}
+
+TEST(RedundancyStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
+    testing::checkClaims(
+        outDir(),
+        {{"red\\.(fr3|iiwa)\\.(track|goto)\\.(\\w+)\\.(\\w+)",
+          [](const std::smatch& m) { return redundancyMetric(m[1], m[2], m[3], m[4]); }, 1e-9}},
+        {"KUKA iiwa 14", "7-joint", "experiment-1", "Lab 4's"});
+}
+
+TEST(RedundancyStudy, EveryRunIsRerunByteForByteFromItsSidecar) {
+    EXPECT_EQ(testing::expectEveryRunReruns(outDir() / "runs"), 34);
+}
+
+// What the posture task adds to damping, from the runs: both stop the self-motion (the elbow's
+// drift from the run without null-space torque is the task's own, the same for both), and the
+// posture task decides where the arm settles.
+TEST(RedundancyStudy, ThePostureTaskDecidesWhereTheArmSettlesNotThatItSettles) {
+    for (const std::string arm : {"fr3", "iiwa"}) {
+        for (const std::string c : {"track", "goto"}) {
+            const RedundancyMetrics &p = get(arm, c, "posture"), &d = get(arm, c, "damping");
+            EXPECT_NEAR(p.elbow_difference, d.elbow_difference, 0.05 * p.elbow_difference)
+                << arm << " " << c;
+            EXPECT_GT(d.final_elbow_difference, 0.01) << arm << " " << c;
+            EXPECT_GE(p.joint_path_length, p.final_joint_travel) << arm << " " << c;
+        }
+    }
+}
+
 // The energy of the null-space torque and the elbow difference, from the CSV by separate code.
 TEST(RedundancyStudy, MetricsRecomputedFromTheGatherFiles) {
     const GatherFile g((outDir() / "runs" / "posture" / "fr3_track.csv").string());
@@ -129,7 +263,7 @@ TEST(RedundancyStudy, MetricsRecomputedFromTheGatherFiles) {
     EXPECT_NEAR(m.null_energy_out, out, 1e-9 * std::abs(out) + 1e-15);
     EXPECT_NEAR(m.elbow_difference, elbow, 1e-12);
     EXPECT_NEAR(m.task_difference, tip, 1e-15);
-    EXPECT_NE(readText(outDir() / "table_fr3.csv").find("track,posture task (dynamic N)"),
+    EXPECT_NE(readText(outDir() / "table_fr3_task.csv").find("track,posture task (dynamic N)"),
               std::string::npos);
 }
 
@@ -138,9 +272,12 @@ TEST(RedundancyStudy, PlotsAreValidAndTheReportIsComplete) {
     expectValidPlots(study().plots);
     EXPECT_EQ(inlineSvgCount(readText(study().report_html)), 6u);
     const std::string md = readText(study().report_md);
-    for (const char* h :
-         {"## Franka FR3", "## KUKA iiwa 14", "**Dynamic consistency.**", "**Self-motion.**",
-          "**Energy.**", "**Hierarchy.**", "## Franka FR3: every run"})
+    for (const char* h : {"## Franka FR3", "## KUKA iiwa 14", "**Dynamic consistency.**",
+                          "**Self-motion, and what the posture task adds to damping.**",
+                          "**Energy.**", "**Hierarchy.**", "## Franka FR3: every run, the joints",
+                          "| parameter | value | source |",
+                          "| servo sampled (zero-order hold) | off (26 runs); on (8 runs) |",
+                          "| joint path, integral of |dq/dt| (rad) |"})
         EXPECT_NE(md.find(h), std::string::npos) << h;
     EXPECT_EQ(md.find("not every"), std::string::npos);
     EXPECT_EQ(md.find("nan"), std::string::npos);
