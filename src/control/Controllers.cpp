@@ -359,7 +359,7 @@ class OperationalController : public Controller {
                 .null_space;
         }
         if (!isDynamic(mode_)) {
-            nonDynamicLaw(in.model, F, out.tau);
+            nonDynamicLaw(in.model, params_.stiffness_scale * F, out.tau);
         } else {
             policy_->torque(in, F, out.fallback, out.tau);
         }

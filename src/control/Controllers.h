@@ -79,6 +79,11 @@ struct ControlParameters {
     /// Tracking modes add the desired acceleration (q̈_d to Γ′, [a_d; ω̇_d] to F). Off: the
     /// assignment's PD laws.
     bool feedforward = false;
+    /// The non-dynamic operational modes apply Γ = Jᵀ S F + G with S = `stiffness_scale`: the
+    /// identity (the assignment's JᵀF + G), or, for osclab's matched-stiffness option, the
+    /// model's Λ at the task's start, so that the closed loop has the stiffness kp·Λ the dynamic
+    /// law has there (pose tasks; the shell's `nstiffness lambda`).
+    Matrix6d stiffness_scale = Matrix6d::Identity();
     NullSpacePolicy null_space = NullSpacePolicy::Dynamic;  ///< redundant tasks (n > m)
     PostureTask posture;  ///< Γ₀ of the operational modes when the task leaves a null space
     TaskSpace task = TaskSpace::Pose;  ///< m = 6 (pose) or 3 (position)

@@ -147,6 +147,9 @@ std::vector<Shell::Command> Shell::settingCommands() {
         {"feedforward", "feedforward on|off",
          "add the desired acceleration to every tracking law (off, default: the assignment's)",
          &Shell::cmdFeedforward},
+        {"nstiffness", "nstiffness unit|lambda",
+         "non-dynamic modes: J^T F + G (unit, default) or J^T L0 F + G, L0 = Lambda at the start",
+         &Shell::cmdStiffness},
         {"tie", "tie handout|typed",
          "slerp's goal sign: negated when q_f.q_i < 0 (handout, default) or < -1e-9 (typed)",
          &Shell::cmdTie},
@@ -546,10 +549,10 @@ void Shell::cmdTrack(const Args& a) {
     plan["geodesic"] = spline.rotationAngle();
     plan["path_angle"] = spline.pathAngle();
     plan["peak_w"] = spline.peakAngularSpeed();
-    plan["start"] = std::vector<double>(spline.start().data(),
-                                        spline.start().data() + spline.start().size());
-    plan["goal"] = std::vector<double>(spline.goal().data(),
-                                       spline.goal().data() + spline.goal().size());
+    plan["start"] =
+        std::vector<double>(spline.start().data(), spline.start().data() + spline.start().size());
+    plan["goal"] =
+        std::vector<double>(spline.goal().data(), spline.goal().data() + spline.goal().size());
     plan["goal_changed"] = spline.goalChanged();
     if (params_.representation == Representation::Quaternion) {
         plan["q_dot"] = spline.quaternionDot();
@@ -619,6 +622,13 @@ void Shell::cmdSpline(const Args& a) {
 }
 
 void Shell::cmdFeedforward(const Args& a) { params_.feedforward = onOff(a); }
+
+void Shell::cmdStiffness(const Args& a) {
+    expectArgs(a, 1, 1);
+    if (a[0] != "unit" && a[0] != "lambda")
+        throw ShellError("nstiffness: expected unit or lambda, got '" + a[0] + "'");
+    matched_stiffness_ = a[0] == "lambda";
+}
 
 void Shell::cmdTie(const Args& a) {
     expectArgs(a, 1, 1);
@@ -827,6 +837,14 @@ const ControlParameters& Shell::taskParameters() {
     for (int i = 0; i < n; ++i) {
         limits.q_min[i] = model_.joints[static_cast<std::size_t>(i)].q_min;
         limits.q_max[i] = model_.joints[static_cast<std::size_t>(i)].q_max;
+    }
+    // nstiffness lambda: the non-dynamic laws scaled by the controller's Λ here, at the start.
+    task_params_.stiffness_scale = Matrix6d::Identity();
+    if (matched_stiffness_) {
+        if (params_.task != TaskSpace::Pose)
+            throw ShellError("nstiffness lambda applies to pose tasks (task pose), not to '" +
+                             taskSpaceName(params_.task) + "'");
+        task_params_.stiffness_scale = sim_->controllerModel().Lambda;
     }
     return task_params_;
 }
@@ -1084,6 +1102,8 @@ std::string Shell::lawStatus() const {
          (p.limits.tie == TieRule::Handout ? handout : option);
     s += ", alias " + aliasRuleName(p.limits.alias) +
          (p.limits.alias == AliasRule::Typed ? handout : option);
+    s += ", nstiffness " + std::string(matched_stiffness_ ? "lambda" : "unit") +
+         (matched_stiffness_ ? option : handout);
     if (ik_)
         s += ", elbow " +
              (elbow_ ? std::to_string((elbow_->shoulder_front ? 0 : 1) +
@@ -1346,6 +1366,7 @@ void Shell::cmdReset(const Args& a) {
     closeGather();
     log_.clear();  // a fresh session: the commands before it make nothing after it
     elbow_.reset();
+    matched_stiffness_ = false;
     typed_rep_ = Representation::Quaternion;
     integrator_ = "rkm";
     accuracy_ = 1e-6;

@@ -164,6 +164,7 @@ class Shell {
     void cmdSbound(const Args& a);
     void cmdSpline(const Args& a);
     void cmdFeedforward(const Args& a);
+    void cmdStiffness(const Args& a);  // nstiffness
     void cmdTie(const Args& a);
     void cmdAlias(const Args& a);
     void cmdElbow(const Args& a);
@@ -268,6 +269,7 @@ class Shell {
     std::string record_planned_;  // a spline command's plan, for its log entry
     std::string model_digest_;       // of the controller's model (shell/Rerun.h, modelDigest)
     std::optional<IkBranch> elbow_;  // the IK branch setx and xtrack use; none: the current one
+    bool matched_stiffness_ = false;  // nstiffness lambda
     double pace_ = 0.0;              // simspeed: at most this × real time; 0: as fast as it can
     double measured_speed_ = 0.0;    // simulated s per wall s of the last advance
     std::unique_ptr<LivePlot> plot_;

@@ -90,6 +90,7 @@ std::string Shell::settingsJson() const {
     j["spline"] = durationRuleName(p.limits.rule);
     j["tie"] = tieRuleName(p.limits.tie);
     j["alias"] = aliasRuleName(p.limits.alias);
+    j["nstiffness"] = matched_stiffness_ ? "lambda" : "unit";
     j["joint_kp"] = p.joint_gains.kp;
     j["joint_kv"] = p.joint_gains.kv;
     j["op_kp"] = p.operational_gains.kp;

@@ -15,6 +15,7 @@
 #include "model/OperationalSpace.h"
 #include "model/Plant.h"
 #include "model/PumaInverseKinematics.h"
+#include "study/Claims.h"
 #include "study/Report.h"
 #include "study/Study.h"
 #include "sweep/SweepRun.h"
@@ -36,11 +37,21 @@ struct SweepDef {
     const char* title;
     const char* controller;
     const char* model_file;  // in data/models; empty: the default (the kit PUMA)
+    const char* script;      // data/experiments/robustness/SCRIPT.osc
+    const char* setting;     // a shell line before the case's lines (osclab's options), or ""
+    const char* label;       // in figures and tables
 };
+// The assignment's track and ntrack at equal gain numbers; ntrack at track's closed-loop
+// stiffness (its F scaled by the model's Λ at the start: track's kp is an acceleration gain,
+// its stiffness kp·Λ); track with osclab's feed-forward; and track on the FR3.
 const SweepDef kSweeps[] = {
-    {"puma_track", "puma", "kit PUMA 560", "track", ""},
-    {"puma_ntrack", "puma", "kit PUMA 560", "ntrack", ""},
-    {"fr3_track", "fr3", "Franka FR3", "track", "fr3.yaml"},
+    {"puma_track", "puma", "kit PUMA 560", "track", "", "puma_track", "", "PUMA track"},
+    {"puma_ntrack", "puma", "kit PUMA 560", "ntrack", "", "puma_ntrack", "", "PUMA ntrack"},
+    {"puma_ntrack_lambda", "puma", "kit PUMA 560", "ntrack at matched stiffness", "", "puma_ntrack",
+     "nstiffness lambda", "PUMA ntrack, stiffness kp Lambda"},
+    {"puma_track_ff", "puma", "kit PUMA 560", "track with feed-forward", "", "puma_track",
+     "feedforward on", "PUMA track + feed-forward"},
+    {"fr3_track", "fr3", "Franka FR3", "track", "fr3.yaml", "fr3_track", "", "FR3 track"},
 };
 
 // The grid: the lab's gains and two stiffer sets (kv = 2√kp, critical damping), error sizes,
@@ -49,14 +60,16 @@ struct Grid {
     std::vector<double> kp, eps, payload;
     int samples = 1;
     double accuracy = 1e-6;
+    bool keep_gather = false;  // the quick study keeps every case's gather file (to rerun)
 };
 Grid grid(bool quick) {
-    if (quick) return {{400, 1600, 6400}, {0, 0.3}, {0, 2.5, 5}, 2, 1e-5};
+    if (quick) return {{400, 1600, 6400}, {0, 0.3}, {0, 2.5, 5}, 2, 1e-5, true};
     return {{400, 1600, 6400},
             {0, 0.1, 0.2, 0.3},
             {0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4, 4.5, 5},
             16,
-            1e-6};
+            1e-6,
+            false};
 }
 long gridCases(const Grid& g) {
     return static_cast<long>(g.kp.size() * g.eps.size() * g.payload.size()) * g.samples;
@@ -77,10 +90,12 @@ std::string specText(const SweepDef& d, const Grid& g, int links) {
       << " (src/study/RobustnessStudy.h).\n# Run it alone: osclab sweep THIS.yaml --out DIR "
          "[--jobs J], or on Slurm: scripts/slurm/submit.sh THIS.yaml DIR N\n"
       << "script: "
-      << (data / "experiments" / "robustness" / (std::string(d.name) + ".osc")).string() << "\n";
+      << (data / "experiments" / "robustness" / (std::string(d.script) + ".osc")).string() << "\n";
     if (*d.model_file) y << "model: " << (data / "models" / d.model_file).string() << "\n";
     y << "seed: 17\nsamples: " << g.samples << "\nsettings: [\"integrator rkm "
-      << sweep::formatValue(g.accuracy) << "\"]\nparameters:\n"
+      << sweep::formatValue(g.accuracy) << "\""
+      << (*d.setting ? ", \"" + std::string(d.setting) + "\"" : std::string()) << "]\n"
+      << (g.keep_gather ? "keep_gather: true\n" : "") << "parameters:\n"
       << "  - {name: kp, values: " << list(g.kp) << "}\n"
       << "  - {name: eps, values: " << list(g.eps) << "}\n"
       << "  - {name: payload, values: " << list(g.payload) << "}\n";
@@ -200,6 +215,7 @@ PairedComparison comparePaired(const std::string& track_csv, const std::string& 
         }
     }
     p.median_ratio = ratios.empty() ? kNaN : quantile(ratios, 0.5);
+    p.max_ratio = ratios.empty() ? kNaN : *std::max_element(ratios.begin(), ratios.end());
     if (ratios.empty()) p.min_ratio = kNaN;
     return p;
 }
@@ -225,8 +241,9 @@ PayloadStatics payloadStatics() {
         // B on the branch of A (the closed form setx uses): where the track ends
         const Eigen::VectorXd q_b =
             PumaInverseKinematics(model).solveNear({0.9, -0.2, -0.1}, R_b, q_a);
-        OpSpaceData d(plant);
+        OpSpaceData d(plant), at_a(plant);
         computeOperationalSpace(plant, q_b, Eigen::VectorXd::Zero(6), d);
+        computeOperationalSpace(plant, q_a, Eigen::VectorXd::Zero(6), at_a);
         // The load sits at the tool frame's origin (`payload M`), r from the operational point:
         // the wrench at the operational point is [m g; r × m g].
         const Eigen::Vector3d r = d.R_WT * (-model.tool.p_tool_op);
@@ -234,6 +251,7 @@ PayloadStatics payloadStatics() {
         w << model.gravity, r.cross(model.gravity);  // for m = 1 kg
         s.track = (d.Lambda_inv * w).head<3>().norm();
         s.ntrack = w.head<3>().norm();
+        s.ntrack_lambda = (at_a.Lambda_inv * w).head<3>().norm();
         s.ok = true;
     } catch (const std::exception& e) {
         s.error = e.what();
@@ -299,6 +317,8 @@ void runSweeps(Study& s, std::ostream& progress) {
         s.r.cells.insert(s.r.cells.end(), cells.begin(), cells.end());
     }
     s.r.paired = comparePaired(s.tables.at("puma_track"), s.tables.at("puma_ntrack"));
+    s.r.paired_lambda = comparePaired(s.tables.at("puma_track"), s.tables.at("puma_ntrack_lambda"));
+    s.r.paired_ff = comparePaired(s.tables.at("puma_track_ff"), s.tables.at("puma_track"));
     s.r.statics = payloadStatics();
 }
 
@@ -314,7 +334,6 @@ double median(const Study& s, const std::string& sweep, double kp, double eps, d
     const RobustnessCell* c = cell(s, sweep, kp, eps, payload);
     return c ? c->median : kNaN;
 }
-std::string mm(double v) { return fmt(1e3 * v, "%.3g") + " mm"; }
 std::string kpName(double kp) { return "kp " + fmt(kp, "%.0f"); }
 
 // ---- plot ---------------------------------------------------------------------------------------
@@ -333,20 +352,23 @@ std::string payloadFile(const Study& s, const std::string& sweep, double kp, dou
     return f.string();
 }
 
-// ntrack's median over track's, along the payload (at one eps) or along eps (at one payload).
-std::vector<double> ratios(const Study& s, double kp, double eps, double payload, bool along_eps) {
+// A sweep's median (ntrack's, by default) over track's, along the payload (at one eps) or along
+// eps (at one payload).
+std::vector<double> ratios(const Study& s, double kp, double eps, double payload, bool along_eps,
+                           const std::string& over = "puma_ntrack") {
     std::vector<double> r;
     for (double x : along_eps ? s.g.eps : s.g.payload) {
         const double e = along_eps ? x : eps, m = along_eps ? payload : x;
-        r.push_back(median(s, "puma_ntrack", kp, e, m) / median(s, "puma_track", kp, e, m));
+        r.push_back(median(s, over, kp, e, m) / median(s, "puma_track", kp, e, m));
     }
     return r;
 }
-std::string ratioFile(const Study& s, double kp, double eps, double payload, bool along_eps) {
+std::string ratioFile(const Study& s, double kp, double eps, double payload, bool along_eps,
+                      const std::string& over = "puma_ntrack") {
     const fs::path f =
-        s.dirs.plots /
-        ("ratio_k" + tag(kp) + (along_eps ? "_p" + tag(payload) : "_e" + tag(eps)) + ".dat");
-    const std::vector<double> r = ratios(s, kp, eps, payload, along_eps);
+        s.dirs.plots / ("ratio_" + over + "_k" + tag(kp) +
+                        (along_eps ? "_p" + tag(payload) : "_e" + tag(eps)) + ".dat");
+    const std::vector<double> r = ratios(s, kp, eps, payload, along_eps, over);
     const std::vector<double>& x = along_eps ? s.g.eps : s.g.payload;
     std::ostringstream d;
     d << (along_eps ? "# link error (%), " : "# payload (kg), ")
@@ -373,8 +395,7 @@ void plotPayload(Study& s, report::Plotter& p) {
         body += "set title '" + gainsTitle(kp) + "'\nplot ";
         int color = 1;
         for (const SweepDef& d : kSweeps) {
-            const std::string label =
-                std::string(d.arm == std::string("puma") ? "PUMA " : "FR3 ") + d.controller;
+            const std::string label = d.label;
             const std::string f1 = payloadFile(s, d.name, kp, e_max),
                               f0 = payloadFile(s, d.name, kp, 0);
             const std::string lc = " lc " + std::to_string(color++);
@@ -390,12 +411,12 @@ void plotPayload(Study& s, report::Plotter& p) {
 }
 
 void plotHeatMap(Study& s, report::Plotter& p) {
-    std::string body =
-        "set multiplot layout 1,3 title 'Median RMS tracking error (mm) over the "
-        "gains and the link errors, no payload'\n"
-        "set xlabel 'gains'\nset ylabel 'link mass and centre-of-mass error, up to "
-        "+- (%)'\nset logscale cb\nset cblabel '(mm)'\n"
-        "set palette rgb 33,13,10\nunset key\nset xtics (";
+    std::string body = "set multiplot layout 1," + std::to_string(std::size(kSweeps)) +
+                       " title 'Median RMS tracking error (mm) over the "
+                       "gains and the link errors, no payload'\n"
+                       "set xlabel 'gains'\nset ylabel 'link mass and centre-of-mass error, up to "
+                       "+- (%)'\nset logscale cb\nset cblabel '(mm)'\n"
+                       "set palette rgb 33,13,10\nunset key\nset xtics (";
     for (std::size_t i = 0; i < s.g.kp.size(); ++i)
         body += (i ? ", '" : "'") + kpName(s.g.kp[i]) + "' " + std::to_string(i);
     body += ")\nset ytics (";
@@ -422,35 +443,36 @@ void plotHeatMap(Study& s, report::Plotter& p) {
             t << "\n";
         }
         report::writeFile(f, t.str());
-        body += "set title '" + std::string(d.arm == std::string("puma") ? "PUMA " : "FR3 ") +
-                d.controller + "'\nplot '" + f.string() + "' using 1:2:3 with image, '" +
-                f.string() + "' using 1:2:(sprintf('%.3g', $3)) with labels font ',9'\n";
+        body += "set title '" + std::string(d.label) + "' font ',9'\nplot '" + f.string() +
+                "' using 1:2:3 with image, '" + f.string() +
+                "' using 1:2:(sprintf('%.3g', $3)) with labels font ',9'\n";
     }
-    p.plot("robustness_heatmap", body + "unset multiplot\n", 1500, 500);
+    p.plot("robustness_heatmap", body + "unset multiplot\n", 2000, 500);
 }
 
 void plotCrossover(Study& s, report::Plotter& p) {
-    const double e_max = s.g.eps.back(), m_max = s.g.payload.back();
-    std::string
-        left = "set title 'along the payload'\nset xlabel 'payload (kg)'\nplot ",
-        right = "set title 'along the link errors'\nset xlabel 'link error, up to +- (%)'\nplot ";
+    const double e_max = s.g.eps.back();
+    std::string left =
+                    "set title 'at equal gain numbers (ntrack)'\nset xlabel 'payload (kg)'\nplot ",
+                right =
+                    "set title 'at equal closed-loop stiffness (ntrack, F scaled by Lambda at A)'\n"
+                    "set xlabel 'payload (kg)'\nplot ";
     int color = 1;
     for (double kp : s.g.kp) {
         const std::string lc = " lc " + std::to_string(color++), k = kpName(kp);
-        left += "'" + ratioFile(s, kp, e_max, 0, false) + "' using 1:2 with linespoints lw 2 pt 7" +
-                lc + " title '" + k + ", links +-" + fmt(100 * e_max, "%.0f") + " %', '" +
-                ratioFile(s, kp, 0, 0, false) + "' using 1:2 with lines dt 2" + lc + " title '" +
-                k + ", links exact', ";
-        right += "'" + ratioFile(s, kp, 0, m_max, true) + "' using 1:2 with linespoints lw 2 pt 7" +
-                 lc + " title '" + k + ", " + fmt(m_max, "%.3g") + " kg', '" +
-                 ratioFile(s, kp, 0, 0, true) + "' using 1:2 with lines dt 2" + lc + " title '" +
-                 k + ", no payload', ";
+        for (auto [side, over] :
+             {std::pair{&left, "puma_ntrack"}, std::pair{&right, "puma_ntrack_lambda"}}) {
+            *side += "'" + ratioFile(s, kp, e_max, 0, false, over) +
+                     "' using 1:2 with linespoints lw 2 pt 7" + lc + " title '" + k + ", links +-" +
+                     fmt(100 * e_max, "%.0f") + " %', '" + ratioFile(s, kp, 0, 0, false, over) +
+                     "' using 1:2 with lines dt 2" + lc + " title '" + k + ", links exact', ";
+        }
     }
     const std::string one = "1 with lines lc 'black' dt 3 lw 2 title 'crossover: ntrack as good'\n";
     const std::string body =
         "set multiplot layout 1,2 title 'Where does track stop beating ntrack? PUMA, median RMS "
-        "error of ntrack over track (same gains)'\nset ylabel 'ntrack / track'\nset logscale y\n"
-        "set yrange [0.5:*]\nset key inside top right font ',8'\n" +
+        "error of ntrack over track'\nset ylabel 'ntrack / track'\nset logscale y\n"
+        "set key inside top right font ',8'\n" +
         left + one + right + one + "unset multiplot\n";
     p.plot("robustness_crossover", body, 1300, 560);
 }
@@ -503,10 +525,41 @@ report::Table gainTable(const Study& s) {
     return t;
 }
 
-// ---- narrate ------------------------------------------------------------------------------------
+// ---- narrate (every number a claim: claims.json) ----------------------------------------------
 
-std::string sizeFindings(const Study& s) {
-    const Grid full = grid(false);
+// The narrative's words for grid values and results, each recorded as a claim.
+struct Say {
+    const Study& s;
+    report::Claims& c;
+    // "kp 400": the grid's i-th gain.
+    std::string kp(double v) {
+        const auto i = std::find(s.g.kp.begin(), s.g.kp.end(), v) - s.g.kp.begin();
+        return "kp " + c.say("grid.kp." + std::to_string(i), v, "%.0f");
+    }
+    std::string eps(double v) {  // "±30 %"
+        const auto i = std::find(s.g.eps.begin(), s.g.eps.end(), v) - s.g.eps.begin();
+        return "±" + c.say("grid.eps." + std::to_string(i), 100 * v, "%.0f") + " %";
+    }
+    std::string kg(double v) {
+        const auto i = std::find(s.g.payload.begin(), s.g.payload.end(), v) - s.g.payload.begin();
+        return c.say("grid.payload." + std::to_string(i), v, "%.3g") + " kg";
+    }
+    // A cell's median RMS (or final) error, "20.3 mm".
+    std::string median(const std::string& sweep, double kp, double e, double m,
+                       bool final = false) {
+        const RobustnessCell* x = cell(s, sweep, kp, e, m);
+        const double v = x ? (final ? x->median_final : x->median) : kNaN;
+        const auto ki = std::find(s.g.kp.begin(), s.g.kp.end(), kp) - s.g.kp.begin();
+        const auto ei = std::find(s.g.eps.begin(), s.g.eps.end(), e) - s.g.eps.begin();
+        const auto mi = std::find(s.g.payload.begin(), s.g.payload.end(), m) - s.g.payload.begin();
+        return c.say("cell." + sweep + "." + std::to_string(ki) + "." + std::to_string(ei) + "." +
+                         std::to_string(mi) + (final ? ".median_final_mm" : ".median_mm"),
+                     1e3 * v, "%.3g") +
+               " mm";
+    }
+};
+
+std::string sizeFindings(const Study& s, report::Claims& c) {
     long cases = 0, failed = 0;
     double cpu = 0;
     for (const RobustnessSweep& w : s.r.sweeps) {
@@ -515,76 +568,82 @@ std::string sizeFindings(const Study& s) {
         cpu += w.cpu_seconds;
     }
     const double per_case = cases ? cpu / static_cast<double>(cases) : 0;
+    const double hours = static_cast<double>(s.r.full_cases) * per_case / 3600;
     std::ostringstream f;
-    f << "**Size.** This run: " << cases << " cases in " << s.r.sweeps.size() << " sweeps ("
-      << failed << " failed), " << fmt(cpu, "%.0f") << " CPU-seconds of cases, "
-      << fmt(per_case, "%.2f") << " s per case on this machine. The full study (without "
-      << "`--quick`: kp " << list(full.kp) << ", link errors up to ±" << list(full.eps)
-      << ", payloads " << list(full.payload) << " kg, " << full.samples
-      << " draws each, integrator accuracy " << fmt(full.accuracy, "%g") << ") has "
-      << s.r.full_cases << " cases, about "
-      << fmt(static_cast<double>(s.r.full_cases) * per_case / 3600, "%.1f")
-      << " CPU-hours at this run's rate per case (the servo's 1 kHz, not the accuracy, sets "
-         "the steps): a cluster job (see the last section), or "
-      << fmt(static_cast<double>(s.r.full_cases) * per_case / 3600 /
-                 std::max(1u, std::thread::hardware_concurrency()),
-             "%.1f")
+    f << "**Size.** This run: " << c.count("size.cases", cases) << " cases in "
+      << c.count("size.sweeps", static_cast<long>(s.r.sweeps.size())) << " sweeps ("
+      << c.count("size.failed", failed) << " failed), " << c.say("size.cpu_s", cpu, "%.0f")
+      << " CPU-seconds of cases, " << c.say("size.per_case_s", per_case, "%.2f")
+      << " s per case on this machine. The full study (`study_robustness` without `--quick`: its "
+         "grid is in the specs, `--specs-only` writes them) has "
+      << c.count("size.full_cases", s.r.full_cases) << " cases, about "
+      << c.say("size.full_cpu_hours", hours, "%.1f")
+      << " CPU-hours at this run's rate per case (the servo, not the accuracy, sets the steps): "
+         "a cluster job (see the last section), or "
+      << c.say("size.full_hours_per_core",
+               hours / std::max(1u, std::thread::hardware_concurrency()), "%.1f")
       << " hours with one job per core here.";
     return f.str();
 }
 
-std::string payloadFindings(const Study& s) {
+std::string payloadFindings(const Study& s, report::Claims& c) {
+    Say say{s, c};
     const double m = s.g.payload.back(), lab = s.g.kp.front(), stiff = s.g.kp.back();
+    const std::vector<std::string> compared = {"puma_track", "puma_ntrack", "fr3_track"};
     std::ostringstream f;
     f << "**Payload.** With the links exact, the median RMS error grows with the unmodelled "
          "payload. At "
-      << fmt(m, "%.3g") << " kg and the lab's gains: ";
-    for (const SweepDef& d : kSweeps)
-        f << d.title << " under " << d.controller << " " << mm(median(s, d.name, lab, 0, m)) << " ("
-          << mm(median(s, d.name, lab, 0, 0)) << " without payload); ";
-    f << "at " << kpName(stiff) << ": ";
-    for (const SweepDef& d : kSweeps)
-        f << (d.arm == std::string("puma") ? "PUMA " : "FR3 ") << d.controller << " "
-          << mm(median(s, d.name, stiff, 0, m)) << "; ";
-    f << fmt(stiff / lab, "%.3g") << " times the gain divides the error by ";
-    for (const SweepDef& d : kSweeps)
-        f << fmt(median(s, d.name, lab, 0, m) / median(s, d.name, stiff, 0, m), "%.3g") << " ("
-          << (d.arm == std::string("puma") ? "PUMA " : "FR3 ") << d.controller << ")"
-          << (&d == &kSweeps[std::size(kSweeps) - 1] ? "" : ", ");
-    f << ": against a constant load the loop is a spring of stiffness kp.";
+      << say.kg(m) << " and the lab's gains: ";
+    for (const std::string& w : compared)
+        f << w << " " << say.median(w, lab, 0, m) << " (" << say.median(w, lab, 0, 0)
+          << " without payload); ";
+    f << "at " << say.kp(stiff) << ": ";
+    for (const std::string& w : compared) f << w << " " << say.median(w, stiff, 0, m) << "; ";
+    f << c.say("payload.gain_ratio", stiff / lab, "%.3g")
+      << " times the gain divides the error by ";
+    for (const std::string& w : compared)
+        f << c.say("payload.divides." + w, median(s, w, lab, 0, m) / median(s, w, stiff, 0, m),
+                   "%.3g")
+          << " (" << w << ")" << (w == compared.back() ? "" : ", ");
+    f << ": against a constant load the loop is a spring of stiffness kp (track: kp·Λ).";
     if (s.r.statics.ok) {
         const PayloadStatics& st = s.r.statics;
         const RobustnessCell *t = cell(s, "puma_track", stiff, 0, m),
                              *n = cell(s, "puma_ntrack", stiff, 0, m);
-        f << " **Why.** The load hangs at the flange, 0.1 m from the operational point: there "
-             "it is the wrench w = [m g; r × m g]. At rest at B it is balanced under track when "
-             "Λ F = −w, that is e = Λ⁻¹w/kp, and under ntrack when F = −w, e = w/kp. From the "
-             "model's Λ at B: "
-          << mm(st.track * m / stiff) << " (track) and " << mm(st.ntrack * m / stiff)
-          << " (ntrack) at " << fmt(m, "%.3g") << " kg and " << kpName(stiff);
+        f << " **Why.** The load hangs at the flange, "
+          << c.say("statics.r_m", loadModelFile(defaultModelPath()).tool.p_tool_op.norm(), "%.3g")
+          << " m from the operational point: there it is the wrench w = [m g; r × m g]. At rest "
+             "at B it is balanced under track when Λ F = −w, that is e = Λ⁻¹w/kp, and under "
+             "ntrack when F = −w, e = w/kp. From the model's Λ at B: "
+          << c.say("statics.track_mm", 1e3 * st.track * m / stiff, "%.3g") << " mm (track) and "
+          << c.say("statics.ntrack_mm", 1e3 * st.ntrack * m / stiff, "%.3g") << " mm (ntrack) at "
+          << say.kg(m) << " and " << say.kp(stiff);
         if (t && n)
-            f << "; the runs end at " << mm(t->median_final) << " and " << mm(n->median_final);
-        f << ". Λ at B divides the same load by " << fmt(st.ntrack / st.track, "%.3g")
-          << " (in the tip's displacement), which is the margin by which track wins against an "
-             "unmodelled load at equal gains.";
+            f << "; the runs end at " << say.median("puma_track", stiff, 0, m, true) << " and "
+              << say.median("puma_ntrack", stiff, 0, m, true);
+        f << ". Λ at B divides the same load's displacement by "
+          << c.say("statics.lambda_ratio", st.ntrack / st.track, "%.3g") << ".";
     } else {
         f << " (The statics could not be computed: " << s.r.statics.error << ".)";
     }
     return f.str();
 }
 
-std::string linkFindings(const Study& s) {
+std::string linkFindings(const Study& s, report::Claims& c) {
+    Say say{s, c};
     const double e = s.g.eps.back();
     std::ostringstream f;
-    f << "**Link errors.** Without payload, link mass and centre-of-mass errors of up to ±"
-      << fmt(100 * e, "%.0f") << " % give median RMS errors of ";
-    for (const SweepDef& d : kSweeps) {
-        f << d.controller << " on the " << d.title << ": ";
+    f << "**Link errors.** Without payload, link mass and centre-of-mass errors of up to "
+      << say.eps(e) << " give median RMS errors of ";
+    for (const std::string w : {"puma_track", "puma_ntrack", "fr3_track"}) {
+        f << w << ": ";
         for (double kp : s.g.kp) {
-            const RobustnessCell* c = cell(s, d.name, kp, e, 0);
-            if (!c) continue;
-            f << mm(c->median) << " (90 %: " << mm(c->p90) << ", exact links "
-              << mm(median(s, d.name, kp, 0, 0)) << ") at " << kpName(kp)
+            const RobustnessCell* x = cell(s, w, kp, e, 0);
+            if (!x) continue;
+            const auto ki = std::find(s.g.kp.begin(), s.g.kp.end(), kp) - s.g.kp.begin();
+            f << say.median(w, kp, e, 0) << " (the 90th percentile "
+              << c.say("cell." + w + "." + std::to_string(ki) + ".p90_mm", 1e3 * x->p90, "%.3g")
+              << " mm, exact links " << say.median(w, kp, 0, 0) << ") at " << say.kp(kp)
               << (kp == s.g.kp.back() ? "; " : ", ");
         }
     }
@@ -593,103 +652,112 @@ std::string linkFindings(const Study& s) {
     return f.str();
 }
 
-std::string crossoverFindings(const Study& s) {
-    const PairedComparison& pc = s.r.paired;
-    const double e = s.g.eps.back();
+std::string comparisonFindings(const Study& s, report::Claims& c) {
+    Say say{s, c};
+    const PairedComparison &pc = s.r.paired, &pl = s.r.paired_lambda;
+    const double stiff = s.g.kp.back(), m = s.g.payload.back();
     std::ostringstream f;
-    f << "**The crossover.** Case by case (the same gains, payload and link-error draws under "
-         "both controllers), track's RMS error is the smaller in "
-      << pc.track_better << " of " << pc.pairs << " paired cases on the PUMA. ntrack's error is "
-      << fmt(pc.median_ratio, "%.3g") << " times track's at the median, and "
-      << fmt(pc.min_ratio, "%.3g") << " times at the narrowest (" << kpName(pc.at_kp) << ", links ±"
-      << fmt(100 * pc.at_eps, "%.0f") << " %, " << fmt(pc.at_payload, "%.3g") << " kg). ";
-    int crossings = 0;
-    std::ostringstream where;
-    for (double kp : s.g.kp)
-        for (double eps : s.g.eps) {
-            const double x = crossing(s.g.payload, ratios(s, kp, eps, 0, false));
-            if (!std::isnan(x)) {
-                ++crossings;
-                where << kpName(kp) << " with links ±" << fmt(100 * eps, "%.0f")
-                      << " %: " << fmt(x, "%.3g") << " kg; ";
-            }
-        }
-    if (crossings == 0) {
-        f << "Along the payload, at every gain set and link-error size, the ratio of the medians "
-             "never falls to 1 between 0 and "
-          << fmt(s.g.payload.back(), "%.3g")
-          << " kg: **at equal gains, track does not stop beating ntrack anywhere in this range**. "
-             "The statics say why: both laws see the same force error, and track's Λ scales its "
-             "feedback by the arm's own mass. ";
-    } else {
-        f << "Along the payload the medians cross at: " << where.str();
+    f << "**What \"equal gains\" compares.** The lab's comparison gives both laws the same gain "
+         "numbers, but they are not the same quantity: track's kp is an acceleration gain "
+         "(1/s², its F an acceleration that Λ turns into a force), so its closed-loop stiffness "
+         "is kp·Λ (N/m); ntrack's kp is the stiffness itself (its F a force). At equal gain "
+         "numbers, case by case (the same payload and link-error draws), track's RMS error is the "
+         "smaller in "
+      << c.count("paired.gains.track_better", pc.track_better) << " of "
+      << c.count("paired.gains.pairs", pc.pairs) << " cases; ntrack's is "
+      << c.say("paired.gains.median_ratio", pc.median_ratio, "%.3g")
+      << " times track's at the median and "
+      << c.say("paired.gains.min_ratio", pc.min_ratio, "%.3g") << " times at the narrowest. ";
+    f << "At equal closed-loop stiffness, ntrack's F scaled by the model's Λ at the start A "
+         "(`nstiffness lambda`, so that its stiffness is kp·Λ_A where track's is kp·Λ(q)): "
+         "track is the smaller in "
+      << c.count("paired.stiffness.track_better", pl.track_better) << " of "
+      << c.count("paired.stiffness.pairs", pl.pairs) << " cases, ntrack's error "
+      << c.say("paired.stiffness.median_ratio", pl.median_ratio, "%.3g")
+      << " times track's at the median (from "
+      << c.say("paired.stiffness.min_ratio", pl.min_ratio, "%.3g") << " to "
+      << c.say("paired.stiffness.max_ratio", pl.max_ratio, "%.3g") << "). ";
+    const PayloadStatics& st = s.r.statics;
+    if (st.ok) {
+        const bool stiffer = st.ntrack_lambda < st.track;
+        f << "Against the load the matched ntrack balances Λ_A F = −w at B: e = Λ_A⁻¹w/kp, "
+          << c.say("statics.ntrack_lambda_mm", 1e3 * st.ntrack_lambda * m / stiff, "%.3g")
+          << " mm at " << say.kg(m) << " and " << say.kp(stiff) << " (the run ends at "
+          << say.median("puma_ntrack_lambda", stiff, 0, m, true) << "), against track's Λ_B⁻¹w/kp ("
+          << say.median("puma_track", stiff, 0, m, true) << " at the end): the model's Λ, "
+          << (stiffer ? "frozen at A, is heavier along the load than the arm's own at B"
+                      : "frozen at A, is lighter along the load than the arm's own at B")
+          << ". So under a load the lab's comparison is decided by the stiffness each law's gain "
+             "number stands for, not by the decoupling. Without a load, where the decoupling "
+             "acts on the motion itself, the matched ntrack's error is "
+          << say.median("puma_ntrack_lambda", s.g.kp.front(), 0, 0) << " against track's "
+          << say.median("puma_track", s.g.kp.front(), 0, 0)
+          << " (links exact, the lab's gains): what ntrack lacks there is μ, p and Λ's change "
+             "along the path. ";
     }
-    // The gain that buys ntrack what decoupling gives track.
-    int beats = 0, cells = 0;
-    double lowest = kNaN, highest = kNaN;
-    for (double eps : s.g.eps)
-        for (double m : s.g.payload) {
-            const double n = median(s, "puma_ntrack", s.g.kp.back(), eps, m),
-                         t = median(s, "puma_track", s.g.kp.front(), eps, m);
-            if (std::isnan(n) || std::isnan(t)) continue;
-            ++cells;
-            if (n < t) {
-                ++beats;
-                lowest = std::isnan(lowest) ? m : std::min(lowest, m);
-                highest = std::isnan(highest) ? m : std::max(highest, m);
-            }
-        }
-    f << "What ntrack needs instead is gain: at " << kpName(s.g.kp.back()) << " its median beats "
-      << "track's at the lab's " << kpName(s.g.kp.front()) << " in " << beats << " of " << cells
-      << " grid cells";
-    if (beats > 0)
-        f << " (payloads " << fmt(lowest, "%.3g") << " to " << fmt(highest, "%.3g") << " kg)";
-    f << "; at ±" << fmt(100 * e, "%.0f") << " % and " << fmt(s.g.payload.back(), "%.3g")
-      << " kg it is " << mm(median(s, "puma_ntrack", s.g.kp.back(), e, s.g.payload.back()))
-      << " against " << mm(median(s, "puma_track", s.g.kp.front(), e, s.g.payload.back())) << ".";
     return f.str();
 }
 
-std::string gainFindings(const Study& s) {
+std::string feedforwardFindings(const Study& s, report::Claims& c) {
+    Say say{s, c};
+    const PairedComparison& pf = s.r.paired_ff;
+    const double lab = s.g.kp.front(), m = s.g.payload.back();
+    std::ostringstream f;
+    f << "**The feed-forward's share.** With osclab's feed-forward (`feedforward on`) track's "
+         "RMS error is the smaller in "
+      << c.count("paired.ff.better", pf.track_better) << " of "
+      << c.count("paired.ff.pairs", pf.pairs) << " cases. Without payload and with the links "
+      << "exact it falls from " << say.median("puma_track", lab, 0, 0) << " to "
+      << say.median("puma_track_ff", lab, 0, 0)
+      << " at the lab's gains: there the error is "
+         "the lag behind the spline's acceleration. At "
+      << say.kg(m) << " it is " << say.median("puma_track_ff", lab, 0, m) << " against "
+      << say.median("puma_track", lab, 0, m)
+      << ": the static droop under a load is not the feed-forward's to remove.";
+    return f.str();
+}
+
+std::string gainFindings(const Study& s, report::Claims& c) {
+    Say say{s, c};
     const double e = s.g.eps.back();
     std::ostringstream f;
     f << "**Which gains survive.** The largest payload up to which the median final error stays "
-         "below 1 mm, with links ±"
-      << fmt(100 * e, "%.0f") << " %: ";
+         "below "
+      << c.say("def.survive_mm", 1.0, "%.0f") << " mm, with links " << say.eps(e) << ": ";
     double best = -1;
     std::string best_name;
     for (const SweepDef& d : kSweeps) {
-        f << d.title << " " << d.controller << ": ";
+        f << d.name << ": ";
         for (double kp : s.g.kp) {
             double up_to = -1;
-            for (double m : s.g.payload) {
-                const RobustnessCell* c = cell(s, d.name, kp, e, m);
-                if (!c || !(c->median_final < 1e-3)) break;
-                up_to = m;
+            for (double pm : s.g.payload) {
+                const RobustnessCell* x = cell(s, d.name, kp, e, pm);
+                if (!x || !(x->median_final < 1e-3)) break;
+                up_to = pm;
             }
-            f << kpName(kp) << " "
+            f << say.kp(kp) << " "
               << (up_to < 0    ? "none"
                   : up_to == 0 ? "without payload only"
-                               : fmt(up_to, "%.3g") + " kg")
+                               : "up to " + say.kg(up_to))
               << (kp == s.g.kp.back() ? "; " : ", ");
             if (up_to > best) {
                 best = up_to;
-                best_name = std::string(d.title) + " " + d.controller + " at " + kpName(kp);
+                best_name = std::string(d.name) + " at kp " + fmt(kp, "%.0f");
             }
         }
     }
-    if (best < 0)
-        f << "no gain set holds 1 mm at these link errors.";
-    else
-        f << "the most tolerant is the " << best_name << " (" << fmt(best, "%.3g")
-          << " kg). The gain table below gives every gain set's worst case.";
+    if (best < 0) {
+        f << "no gain set holds it at these link errors.";
+    } else {
+        f << "the gain table below gives every gain set's worst case.";
+    }
     return f.str();
 }
 
 std::string clusterSection(const Study& s) {
     std::ostringstream f;
     f << "The specs are in `" << (s.dirs.out / "specs").string()
-      << "/` (one per arm and controller). This study ran them with `--jobs` here; to run the "
+      << "/` (one per sweep). This study ran them with `--jobs` here; to run the "
          "full study on Slurm, write its specs (`study_robustness --out DIR --specs-only`), "
          "submit each as a job array into `DIR/sweeps/NAME` (`scripts/slurm/submit.sh "
          "DIR/specs/NAME.yaml DIR/sweeps/NAME 64` for each NAME), and when the merges are done "
@@ -700,17 +768,33 @@ std::string clusterSection(const Study& s) {
 
 void writeReport(Study& s) {
     report::Report rep("Robustness: operational-space control under model error");
+    report::Claims c;
     rep.paragraph(
         "The controller computes Λ, μ, p and J̄ from the model; the plant carries what the model "
         "does not know: a payload at the tool and link mass and centre-of-mass errors (each "
         "link's factors 1 + eps·u, u uniform in [−1, 1), drawn per case from the sweep's seed). "
-        "Lab 4's experiment-1 motion A → B under track and ntrack on the kit PUMA, and the "
-        "redundancy study's version of it under track on the Franka FR3, each at the lab's gains "
-        "(kp 400, kv 40) and two stiffer sets (kv = 2√kp). Servo 1 kHz, torque limits on. "
-        "Error: RMS ‖p − p_d‖ over the run (spline and 1 s of settling on the PUMA).");
+        "Lab 4's experiment-1 motion A → B under the assignment's track and ntrack on the kit "
+        "PUMA, the same under ntrack at track's closed-loop stiffness and under track with "
+        "osclab's feed-forward, and the redundancy study's version of it under track on the "
+        "Franka FR3; each at the lab's gains and two stiffer sets (kv = 2√kp). Error: RMS "
+        "‖p − p_d‖ over the run (the spline and a second of settling on the PUMA). Sweeps: "
+        "`sweeps/NAME/`, one row per case. The parameters of the runs (from the scripts' "
+        "settings; the gains, payloads and link errors are the sweeps'):");
+    std::vector<fs::path> samples;  // one case's gather file per sweep (the quick study keeps them)
+    for (const RobustnessSweep& w : s.r.sweeps) {
+        const fs::path runs = fs::path(w.table_path).parent_path() / "runs";
+        std::error_code ec;
+        for (const auto& e : fs::recursive_directory_iterator(runs, ec))
+            if (e.path().extension() == ".csv") {
+                samples.push_back(e.path());
+                break;
+            }
+    }
+    if (!samples.empty()) rep.table(study::parametersTable(samples));
     rep.heading("Findings");
-    for (const std::string& f : {sizeFindings(s), payloadFindings(s), linkFindings(s),
-                                 crossoverFindings(s), gainFindings(s)})
+    for (const std::string& f :
+         {sizeFindings(s, c), payloadFindings(s, c), linkFindings(s, c), comparisonFindings(s, c),
+          feedforwardFindings(s, c), gainFindings(s, c)})
         rep.paragraph(f);
     rep.heading("Figures");
     rep.figures(s.dirs.plots, "plots",
@@ -719,8 +803,8 @@ void writeReport(Study& s) {
     rep.table(gainTable(s));
     report::writeFile(s.dirs.out / "gains.csv", gainTable(s).csv());
     for (const RobustnessSweep& w : s.r.sweeps) {
-        rep.heading(w.title + " under " + w.controller + " (" + std::to_string(w.cases) +
-                    " cases, table: sweeps/" + w.name + "/table.csv)");
+        rep.heading(w.name + ": " + w.title + " under " + w.controller + " (table: sweeps/" +
+                    w.name + "/table.csv)");
         const report::Table t = cellTable(s, w.name);
         rep.table(t);
         report::writeFile(s.dirs.out / (w.name + "_cells.csv"), t.csv());
@@ -728,6 +812,7 @@ void writeReport(Study& s) {
     rep.heading("Running it on a cluster");
     rep.paragraph(clusterSection(s));
     rep.write(s.dirs.out);
+    report::writeFile(s.dirs.out / "claims.json", c.json());
     s.r.report_md = (s.dirs.out / "report.md").string();
     s.r.report_html = (s.dirs.out / "report.html").string();
 }

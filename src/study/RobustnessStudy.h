@@ -46,13 +46,14 @@ double quantile(std::vector<double> values, double q);
 /// of first appearance. Pure. Throws std::runtime_error when a column is missing.
 std::vector<RobustnessCell> summarizeSweep(const std::string& table_csv, const std::string& sweep);
 
-/// track against ntrack, case by case (the same grid point and the same draws).
+/// Two sweeps of one grid compared case by case (the same grid point and the same draws), the
+/// first ("track") against the second ("ntrack").
 struct PairedComparison {
     long pairs = 0;         ///< cases both ran
-    long track_better = 0;  ///< cases where track's RMS error is the smaller
-    /// The smallest ratio ntrack RMS / track RMS over the cases, and its case's grid point.
+    long track_better = 0;  ///< cases where the first's RMS error is the smaller
+    /// The smallest ratio second RMS / first RMS over the cases, and its case's grid point.
     double min_ratio = 0, at_kp = 0, at_eps = 0, at_payload = 0;
-    double median_ratio = 0;
+    double median_ratio = 0, max_ratio = 0;
 };
 /// Pure. Throws std::runtime_error when the tables are not of one grid (the case ids and grid
 /// values differ).
@@ -72,6 +73,9 @@ struct PayloadStatics {
     bool ok = false;
     std::string error;
     double track = 0, ntrack = 0;
+    /// ntrack at matched stiffness (`nstiffness lambda`): its F scaled by Λ at the start A, so
+    /// it balances the load when Λ_A F = −w: e = Λ_A⁻¹ w / kp.
+    double ntrack_lambda = 0;
 };
 PayloadStatics payloadStatics();
 
@@ -85,7 +89,11 @@ struct RobustnessStudyOptions {
 struct RobustnessStudyResult {
     std::vector<RobustnessSweep> sweeps;
     std::vector<RobustnessCell> cells;
-    PairedComparison paired;  ///< PUMA track against PUMA ntrack
+    PairedComparison paired;  ///< PUMA track against PUMA ntrack (equal gain numbers)
+    /// PUMA track against ntrack at matched stiffness (its F scaled by Λ at the start)
+    PairedComparison paired_lambda;
+    /// PUMA track with feed-forward against track without (track_better: with it is better)
+    PairedComparison paired_ff;
     PayloadStatics statics;
     long full_cases = 0;  ///< the cases of the full study (what --quick reduces)
     std::vector<std::string> plots;

@@ -6,13 +6,22 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <thread>
 
+#include "model/ModelFile.h"
+#include "model/OperationalSpace.h"
+#include "model/Plant.h"
+#include "model/PumaInverseKinematics.h"
 #include "study/RobustnessStudy.h"
+#include "support/Claims.h"
+#include "support/Fixtures.h"
+#include "support/Reruns.h"
 #include "support/RunCommand.h"
 #include "support/StudyChecks.h"
 #include "sweep/SweepSpec.h"
@@ -65,18 +74,19 @@ std::vector<std::map<std::string, std::string>> rows(const std::string& table_pa
 }
 
 const double kKp[] = {400, 1600, 6400}, kEps[] = {0, 0.3}, kPayload[] = {0, 2.5, 5};
-const char* const kSweepNames[] = {"puma_track", "puma_ntrack", "fr3_track"};
+const char* const kSweepNames[] = {"puma_track", "puma_ntrack", "puma_ntrack_lambda",
+                                   "puma_track_ff", "fr3_track"};
 
 TEST(RobustnessStudy, EveryCaseRuns) {
-    ASSERT_EQ(study().sweeps.size(), 3u);
+    ASSERT_EQ(study().sweeps.size(), 5u);
     for (const RobustnessSweep& w : study().sweeps) {
         EXPECT_EQ(w.cases, 36) << w.name;
         EXPECT_EQ(w.failed, 0) << w.name;
         EXPECT_EQ(rows(w.table_path).size(), 36u) << w.name;
         EXPECT_GT(w.cpu_seconds, 0) << w.name;
     }
-    EXPECT_EQ(study().cells.size(), 3u * 3 * 2 * 3);
-    EXPECT_EQ(study().full_cases, 6336);
+    EXPECT_EQ(study().cells.size(), 5u * 3 * 2 * 3);
+    EXPECT_EQ(study().full_cases, 10560);
 }
 
 // Each cell's median, 10 % and 90 % are those of its two samples' RMS errors, recounted here.
@@ -112,6 +122,9 @@ TEST(RobustnessStudy, TheStaticsOfTheUnmodelledWeightPredictTheRuns) {
     EXPECT_NEAR(cell("puma_track", kp, 0, m).median_final, st.track * m / kp,
                 0.01 * st.track * m / kp);
     EXPECT_GT(st.ntrack / st.track, 2) << "Λ divides the load's displacement";
+    // ntrack at matched stiffness: its F scaled by Λ at A, e = Λ_A⁻¹ w / kp.
+    EXPECT_NEAR(cell("puma_ntrack_lambda", kp, 0, m).median_final, st.ntrack_lambda * m / kp,
+                0.01 * st.ntrack_lambda * m / kp);
 }
 
 TEST(RobustnessStudy, ErrorsGrowWithTheModelErrorAndFallWithTheGain) {
@@ -126,9 +139,10 @@ TEST(RobustnessStudy, ErrorsGrowWithTheModelErrorAndFallWithTheGain) {
                 EXPECT_GT(cell(s, 1600, eps, m).median, 2 * cell(s, 6400, eps, m).median) << s;
             }
         }
-        // The link errors add to every error; track's own error without them is integration
-        // error and the hold's, far below.
-        const double factor = std::string(s).find("ntrack") == std::string::npos ? 100 : 1;
+        // The link errors add to every error; with the feed-forward track's own error without
+        // them is integration error and the hold's, far below (without it, the lag behind the
+        // spline's acceleration).
+        const double factor = std::string(s).find("_ff") != std::string::npos ? 100 : 1;
         for (double kp : kKp)
             EXPECT_GT(cell(s, kp, 0.3, 0).median, factor * cell(s, kp, 0, 0).median) << s << kp;
     }
@@ -155,9 +169,197 @@ TEST(RobustnessStudy, TrackBeatsNtrackCaseByCase) {
     EXPECT_DOUBLE_EQ(p.min_ratio, min_ratio);
     EXPECT_EQ(better, 36);
     const std::string md = readText(study().report_md);
-    EXPECT_NE(md.find("track does not stop beating ntrack anywhere in this range"),
-              std::string::npos);
-    EXPECT_NE(md.find("36 of 36 paired cases"), std::string::npos);
+    EXPECT_NE(md.find("track's RMS error is the smaller in 36 of 36 cases"), std::string::npos);
+}
+
+// ---- every number of the report, recomputed from the sweeps' tables by the test's own code ----
+
+// R's type-7 quantile, written here.
+double quantile7(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const double h = q * static_cast<double>(v.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(h), hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+std::string tablePath(const std::string& sweep) {
+    return (outDir() / "sweeps" / sweep / "table.csv").string();
+}
+
+// The values of a column over one grid point's cases.
+std::vector<double> cellValues(const std::string& sweep, double kp, double eps, double payload,
+                               const char* column) {
+    std::vector<double> v;
+    for (const auto& r : rows(tablePath(sweep)))
+        if (std::stod(r.at("kp")) == kp && std::stod(r.at("eps")) == eps &&
+            std::stod(r.at("payload")) == payload)
+            v.push_back(std::stod(r.at(column)));
+    return v;
+}
+
+// A grid's values from a spec's text: "{name: kp, values: [400, 1600, 6400]}".
+std::vector<double> gridValues(const fs::path& spec, const std::string& name) {
+    const std::string text = readText(spec);
+    const std::size_t at = text.find("{name: " + name + ", values: [");
+    EXPECT_NE(at, std::string::npos) << name;
+    std::istringstream in(text.substr(text.find('[', at) + 1));
+    std::vector<double> v;
+    for (std::string x; std::getline(in, x, ',');) {
+        v.push_back(std::stod(x));
+        if (x.find(']') != std::string::npos) break;
+    }
+    return v;
+}
+std::vector<double> quickGrid(const std::string& name) {
+    return gridValues(outDir() / "specs" / "puma_track.yaml", name);
+}
+
+// Case by case: the first sweep's RMS error against the second's.
+struct Paired {
+    double better = 0, pairs = 0, median = 0, min = 1e300, max = 0;
+};
+Paired paired(const std::string& first, const std::string& second) {
+    const auto a = rows(tablePath(first)), b = rows(tablePath(second));
+    Paired p;
+    std::vector<double> ratios;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const double x = std::stod(a[i].at("rms_error_m")), y = std::stod(b[i].at("rms_error_m"));
+        ++p.pairs;
+        p.better += x < y;
+        ratios.push_back(y / x);
+        p.min = std::min(p.min, y / x);
+        p.max = std::max(p.max, y / x);
+    }
+    p.median = quantile7(ratios, 0.5);
+    return p;
+}
+
+// The statics of a 1 kg weight at the tool frame's origin, with Λ⁻¹ = J M⁻¹ Jᵀ from Simbody's
+// own operators (the study takes the fast path) at A and at B: |(Λ⁻¹w)_p| at B (track), |w_p|
+// (ntrack), |(Λ_A⁻¹ w)_p| (ntrack at matched stiffness).
+struct Statics {
+    double track, ntrack, lambda;
+};
+Statics statics() {
+    const RobotModel model = loadModelFile(defaultModelPath());
+    Plant plant(model);
+    Eigen::VectorXd q_a(6);
+    q_a << 10.8, -32.2, 23.5, -10.5, 82.3, -1.6;
+    q_a *= M_PI / 180;
+    const Eigen::VectorXd q_b = PumaInverseKinematics(model).solveNear(
+        {0.9, -0.2, -0.1}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5).toRotationMatrix(), q_a);
+    OpSpaceData b(plant), a(plant);
+    computeOperationalSpace(plant, testing::realizedState(plant, q_b, Eigen::VectorXd::Zero(6)), b);
+    computeOperationalSpace(plant, testing::realizedState(plant, q_a, Eigen::VectorXd::Zero(6)), a);
+    const Eigen::Vector3d r = b.R_WT * (-model.tool.p_tool_op);
+    Eigen::Matrix<double, 6, 1> w;
+    w << model.gravity, r.cross(model.gravity);
+    return {(b.Lambda_inv * w).head<3>().norm(), w.head<3>().norm(),
+            (a.Lambda_inv * w).head<3>().norm()};
+}
+
+TEST(RobustnessStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
+    using M = std::smatch;
+    {  // the full study's specs, whose grid the size sentence states
+        RobustnessStudyOptions o;
+        o.out_dir = (outDir() / "full").string();
+        o.specs_only = true;
+        std::ostringstream progress;
+        runRobustnessStudy(o, progress);
+    }
+    const std::string sweep = "(puma_track|puma_ntrack|puma_ntrack_lambda|puma_track_ff|fr3_track)";
+    auto at = [](const char* name, const std::string& i) { return quickGrid(name)[std::stoul(i)]; };
+    const Statics st = statics();
+    testing::checkClaims(
+        outDir(),
+        {{"grid\\.(kp|payload)\\.(\\d+)", [=](const M& m) { return at(m.str(1).c_str(), m[2]); }},
+         {"grid\\.eps\\.(\\d+)", [=](const M& m) { return 100 * at("eps", m[1]); }},
+         {"cell\\." + sweep + "\\.(\\d)\\.(\\d)\\.(\\d)\\.(median|median_final)_mm",
+          [=](const M& m) {
+              return 1e3 * quantile7(cellValues(m[1], at("kp", m[2]), at("eps", m[3]),
+                                                at("payload", m[4]),
+                                                m[5] == "median" ? "rms_error_m" : "final_error_m"),
+                                     0.5);
+          }},
+         {"cell\\." + sweep + "\\.(\\d)\\.p90_mm",
+          [=](const M& m) {
+              const std::vector<double> e = quickGrid("eps");
+              return 1e3 *
+                     quantile7(cellValues(m[1], at("kp", m[2]), e.back(), 0, "rms_error_m"), 0.9);
+          }},
+         {"payload\\.gain_ratio",
+          [](const M&) { return quickGrid("kp").back() / quickGrid("kp").front(); }},
+         {"payload\\.divides\\." + sweep,
+          [](const M& m) {
+              const std::vector<double> kp = quickGrid("kp"), pl = quickGrid("payload");
+              return quantile7(cellValues(m[1], kp.front(), 0, pl.back(), "rms_error_m"), 0.5) /
+                     quantile7(cellValues(m[1], kp.back(), 0, pl.back(), "rms_error_m"), 0.5);
+          }},
+         {"statics\\.r_m",
+          [](const M&) { return loadModelFile(defaultModelPath()).tool.p_tool_op.norm(); }},
+         {"statics\\.(track|ntrack|ntrack_lambda)_mm",
+          [=](const M& m) {
+              const double v = m[1] == "track"    ? st.track
+                               : m[1] == "ntrack" ? st.ntrack
+                                                  : st.lambda;
+              return 1e3 * v * quickGrid("payload").back() / quickGrid("kp").back();
+          },
+          1e-6},
+         {"statics\\.lambda_ratio", [=](const M&) { return st.ntrack / st.track; }, 1e-6},
+         {"paired\\.(gains|stiffness|ff)\\.(track_better|better|pairs|median_ratio|min_ratio|max_"
+          "ratio)",
+          [](const M& m) {
+              const Paired p = m[1] == "gains"       ? paired("puma_track", "puma_ntrack")
+                               : m[1] == "stiffness" ? paired("puma_track", "puma_ntrack_lambda")
+                                                     : paired("puma_track_ff", "puma_track");
+              const std::string w = m[2];
+              return w == "pairs"          ? p.pairs
+                     : w == "median_ratio" ? p.median
+                     : w == "min_ratio"    ? p.min
+                     : w == "max_ratio"    ? p.max
+                                           : p.better;
+          }},
+         {"size\\.(cases|sweeps|failed|cpu_s|per_case_s|full_cases|full_cpu_hours|full_hours_per_"
+          "core)",
+          [](const M& m) {
+              double cases = 0, failed = 0, cpu = 0;
+              for (const char* w : kSweepNames) {
+                  for (const auto& r : rows(tablePath(w))) {
+                      ++cases;
+                      failed += r.at("status") != "ok";
+                  }
+                  for (const auto& r : rows((outDir() / "sweeps" / w / "table.walls.csv").string()))
+                      cpu += std::stod(r.at("wall_s"));
+              }
+              // The full grid: the product of the full specs' value counts and the draws.
+              const double full =
+                  5.0 *
+                  static_cast<double>(
+                      gridValues(outDir() / "full" / "specs" / "puma_track.yaml", "kp").size() *
+                      gridValues(outDir() / "full" / "specs" / "puma_track.yaml", "eps").size() *
+                      gridValues(outDir() / "full" / "specs" / "puma_track.yaml", "payload")
+                          .size()) *
+                  16;
+              const std::string w = m[1];
+              const double hours = full * cpu / cases / 3600;
+              return w == "cases"        ? cases
+                     : w == "sweeps"     ? 5.0
+                     : w == "failed"     ? failed
+                     : w == "cpu_s"      ? cpu
+                     : w == "per_case_s" ? cpu / cases
+                     : w == "full_cases" ? full
+                     : w == "full_cpu_hours"
+                         ? hours
+                         : hours / std::max(1u, std::thread::hardware_concurrency());
+          },
+          1e-9},
+         {"def\\.survive_mm", [](const M&) { return 1.0; }}},
+        {"PUMA 560", "Lab 4's", "experiment-1", "1 + eps·u", "[−1, 1)", "2√kp", "1/s²"});
+}
+
+// Every case's gather file (the quick study keeps them) rerun from its sidecar, byte for byte.
+TEST(RobustnessStudy, EveryRunIsRerunByteForByteFromItsSidecar) {
+    EXPECT_EQ(testing::expectEveryRunRerunsWithTheCommand(outDir() / "sweeps", 2), 180);
 }
 
 TEST(RobustnessStudy, ATableWithABrokenRowIsOneError) {
@@ -181,14 +383,18 @@ TEST(RobustnessStudy, FiguresTablesAndReportAreComplete) {
     expectValidPlots(study().plots);
     EXPECT_EQ(study().plots.size(), 6u) << "three figures, PNG and SVG";
     const std::string md = readText(study().report_md), html = readText(study().report_html);
-    for (const char* part : {"## Findings", "**Payload.**", "**Link errors.**",
-                             "**The crossover.**", "**Which gains survive.**", "**Size.**",
-                             "## Gains", "## Running it on a cluster", "scripts/slurm/submit.sh"})
+    for (const char* part :
+         {"## Findings", "**Payload.**", "**Link errors.**", "**What \"equal gains\" compares.**",
+          "**The feed-forward's share.**", "**Which gains survive.**", "**Size.**", "## Gains",
+          "## Running it on a cluster", "scripts/slurm/submit.sh", "| parameter | value | source |",
+          "| feed-forward a_d | off (4 runs); on (1 runs) |",
+          "| non-dynamic stiffness (nstiffness) | unit (4 runs); lambda (1 runs) |"})
         EXPECT_NE(md.find(part), std::string::npos) << part;
     EXPECT_EQ(md.find("nan"), std::string::npos) << "every number computed";
     EXPECT_EQ(inlineSvgCount(html), 3u);
     for (const char* f :
-         {"gains.csv", "puma_track_cells.csv", "puma_ntrack_cells.csv", "fr3_track_cells.csv"})
+         {"gains.csv", "puma_track_cells.csv", "puma_ntrack_cells.csv",
+          "puma_ntrack_lambda_cells.csv", "puma_track_ff_cells.csv", "fr3_track_cells.csv"})
         EXPECT_TRUE(fs::exists(outDir() / f)) << f;
 }
 
@@ -218,6 +424,7 @@ TEST(RobustnessStudy, TheFullStudysSpecsAreWhatItSays) {
     for (const RobustnessSweep& w : r.sweeps) {
         const sweep::Spec spec = sweep::loadSpec(w.spec_path);
         EXPECT_EQ(sweep::caseCount(spec), 2112) << w.name;
+        EXPECT_EQ(readText(w.spec_path).find("keep_gather"), std::string::npos) << w.name;
         total += sweep::caseCount(spec);
         EXPECT_FALSE(fs::exists(fs::path(w.table_path).parent_path())) << "nothing ran";
     }

@@ -120,7 +120,8 @@ inline void checkClaims(const std::filesystem::path& report_dir,
     std::sort(texts.begin(), texts.end(),
               [](const std::string& a, const std::string& b) { return a.size() > b.size(); });
     std::ifstream md(report_dir / "report.md");
-    const std::regex number(R"((^|[^A-Za-z0-9_.])(\d+(\.\d+)?(e[-+]?\d+)?))");
+    // A number: not part of a word (q5, lab4, 90th).
+    const std::regex number(R"((^|[^A-Za-z0-9_.])(\d+(\.\d+)?(e[-+]?\d+)?)(?![A-Za-z0-9]))");
     for (std::string line; std::getline(md, line);) {
         if (line.empty() || line[0] == '|' || line[0] == '#' || line.rfind("![", 0) == 0 ||
             line.rfind("*3-D view", 0) == 0)

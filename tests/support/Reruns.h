@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -38,3 +39,47 @@ inline int expectEveryRunReruns(const std::filesystem::path& runs) {
 }
 
 }  // namespace osclab::testing
+
+#ifdef OSCLAB_BINARY
+#include "support/RunCommand.h"
+
+namespace osclab::testing {
+
+/// The same through `osclab rerun`, `jobs` processes at a time (for a study of many runs);
+/// returns how many were rerun, every one expected byte-identical.
+inline int expectEveryRunRerunsWithTheCommand(const std::filesystem::path& runs, int jobs) {
+    namespace fs = std::filesystem;
+    const fs::path scratch =
+        fs::path(::testing::TempDir()) / ("osclab_reruns_cmd_" + std::to_string(getpid()));
+    fs::remove_all(scratch);
+    fs::create_directories(scratch);
+    std::ofstream list(scratch / "list.txt");
+    int n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(runs)) {
+        if (e.path().extension() != ".csv" || !fs::exists(e.path().string() + ".json")) continue;
+        list << e.path().string() << ".json\n";
+        ++n;
+    }
+    list.close();
+    // Each rerun into its own folder; every line of output one rerun's verdict.
+    const CommandResult r = runProgram(
+        "xargs", "-a " + (scratch / "list.txt").string() + " -P " + std::to_string(jobs) +
+                     " -I{} sh -c '" + std::string(OSCLAB_BINARY) + " rerun {} --out " +
+                     scratch.string() + "/$(echo {} | md5sum | cut -c1-12) || echo FAILED {}'");
+    EXPECT_EQ(r.code, 0) << r.err;
+    int identical = 0;
+    std::istringstream out(r.out);
+    for (std::string line; std::getline(out, line);) {
+        if (line.find("byte-identical") != std::string::npos) {
+            ++identical;
+        } else {
+            ADD_FAILURE() << line;
+        }
+    }
+    EXPECT_EQ(identical, n) << r.err;
+    fs::remove_all(scratch);
+    return n;
+}
+
+}  // namespace osclab::testing
+#endif
