@@ -16,6 +16,7 @@
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"
 #include "shell/RunScript.h"
+#include "study/Claims.h"
 #include "study/Report.h"
 #include "study/Study.h"
 
@@ -407,15 +408,13 @@ IntegratorTables tabulate(const IntegratorStudyResult& result) {
     return {runs, refs, best};
 }
 
-// ---- narrate (every number from the runs) -----------------------------------------------------
+// ---- narrate (every number from the runs, and a claim: claims.json) --------------------------
 
 // How the servo bounds the steps in the track scenario: the loosest setting's steps per
 // integrator and where the accuracy starts to add steps.
 std::string servoFindings(const IntegratorStudyResult& result, const Scenario& sc,
-                          const std::vector<std::string>& names) {
+                          const std::vector<std::string>& names, report::Claims& c) {
     std::ostringstream f;
-    // The servo stops every integrator at each tick: where does the accuracy start to
-    // change the steps?
     std::string bound;
     for (const std::string& n : names) {
         const IntegratorRun* loosest = nullptr;
@@ -430,17 +429,20 @@ std::string servoFindings(const IntegratorStudyResult& result, const Scenario& s
             }
         }
         if (!loosest) continue;
-        bound += (bound.empty() ? "" : "; ") + n + " " + std::to_string(loosest->steps) +
-                 " steps, " +
-                 (first == 0 ? "at every accuracy" : "more from " + accuracyText(first));
+        const std::string id = "int." + sc.name + "." + n;
+        bound += (bound.empty() ? "" : "; ") + n + " " +
+                 c.count(id + ".loosest_steps", loosest->steps) + " steps, " +
+                 (first == 0 ? "at every accuracy"
+                             : "more from " + c.say(id + ".more_steps_from", first, "%.0e"));
     }
-    const double ticks = std::round(
-        (result.runs.empty() ? 0.0 : [&] {
-            for (const IntegratorRun& r : result.runs)
-                if (r.scenario == sc.name && r.ok) return r.reached;
-            return 0.0;
-        }()) * 1000.0);
-    f << " The servo stops every integrator at each of its " << fmt(ticks, "%.0f")
+    double reached = 0;
+    for (const IntegratorRun& r : result.runs)
+        if (r.scenario == sc.name && r.ok) {
+            reached = r.reached;
+            break;
+        }
+    f << " The servo stops every integrator at each of its "
+      << c.say("int." + sc.name + ".ticks", std::round(reached * 1000.0), "%.0f")
       << " ticks, and the loose settings take about one step per tick whatever the "
          "accuracy (loosest setting: "
       << bound
@@ -453,15 +455,20 @@ std::string servoFindings(const IntegratorStudyResult& result, const Scenario& s
 // The paragraph of one scenario: cheapest runs, stopped runs, energy, and for track the servo.
 std::string scenarioFindings(const IntegratorStudyResult& result, const Scenario& sc,
                              const std::vector<std::string>& names,
-                             const std::vector<double>& accuracies) {
+                             const std::vector<double>& accuracies, report::Claims& c) {
     std::ostringstream f;
     int n_best = 0;
     for (const auto& b : result.best) {
         if (b.scenario != sc.name) continue;
-        f << (n_best++ ? " " : "") << "For a final-state error of at most " << accuracyText(b.level)
+        const std::string id = "int." + sc.name + ".best." + accuracyText(b.level) + "." +
+                               b.integrator + "." + accuracyText(b.accuracy);
+        f << (n_best++ ? " " : "") << "For a final-state error of at most "
+          << c.say("int." + sc.name + ".level." + accuracyText(b.level), b.level, "%.0e")
           << ", the cheapest is " << b.integrator << " at "
-          << (b.integrator == "rk4" ? "its fixed 1 ms step" : accuracyText(b.accuracy)) << " ("
-          << fmt(b.wall, "%.3g") << " s, " << b.evaluations << " evaluations).";
+          << (b.integrator == "rk4" ? std::string("its fixed step, one servo period")
+                                    : c.say(id + ".accuracy", b.accuracy, "%.0e"))
+          << " (" << c.say(id + ".wall", b.wall, "%.3g") << " s, "
+          << c.count(id + ".evaluations", b.evaluations) << " evaluations).";
     }
     if (n_best == 0) f << "No run reached an error level the reference resolves.";
     int stopped = 0;
@@ -473,7 +480,9 @@ std::string scenarioFindings(const IntegratorStudyResult& result, const Scenario
                 which += (which.empty() ? "" : ", ") + r.integrator;
         }
     }
-    if (stopped) f << " " << stopped << " runs stopped early (" << which << "); see the table.";
+    if (stopped)
+        f << " " << c.count("int." + sc.name + ".stopped", stopped) << " runs stopped early ("
+          << which << "); see the table.";
     double worst_energy = 0, best_energy = 1e300;
     std::string worst_name, best_name;
     for (const IntegratorRun& r : result.runs) {
@@ -488,11 +497,13 @@ std::string scenarioFindings(const IntegratorStudyResult& result, const Scenario
         }
     }
     if (!best_name.empty()) {
-        f << " At " << accuracyText(accuracies.back()) << " the " << sc.energy_label
-          << " ranges from " << sci(best_energy) << " (" << best_name << ") to "
-          << sci(worst_energy) << " (" << worst_name << ").";
+        f << " At " << c.say("int.tightest", accuracies.back(), "%.0e") << " the "
+          << sc.energy_label << " ranges from "
+          << c.say("int." + sc.name + ".energy_min", best_energy, "%.2e") << " (" << best_name
+          << ") to " << c.say("int." + sc.name + ".energy_max", worst_energy, "%.2e") << " ("
+          << worst_name << ").";
     }
-    if (sc.name == "track") f << servoFindings(result, sc, names);
+    if (sc.name == "track") f << servoFindings(result, sc, names, c);
     return f.str();
 }
 
@@ -548,26 +559,31 @@ std::vector<view::View> integratorViews(const IntegratorSetup& s,
 void narrate(const IntegratorSetup& s, const IntegratorTables& t,
              const std::vector<view::View>& views, IntegratorStudyResult& result) {
     report::Report rep("Integrators on the PUMA 560: accuracy, energy and cost");
+    report::Claims c;
     rep.paragraph(
-        "Kit model (`data/models/puma560.yaml`) with motor inertia, every integrator at "
-        "accuracies " +
-        accuracyText(s.accuracies.front()) + " to " + accuracyText(s.accuracies.back()) +
-        " (CVODE: rtol = atol = accuracy/sqrt(ny), the same meaning as Simbody's max-norm "
-        "accuracy; rk4 steps once per servo period whatever the setting). The error is the largest "
-        "difference in any joint "
-        "angle (rad) or rate (rad/s) at the end, against a reference (Runge-Kutta-Merson at " +
-        accuracyText(kReferenceAccuracy) +
-        ") that a second integrator of another family confirms; errors below the reference's "
-        "disagreement are drawn at it. A run "
-        "that takes more than " +
-        fmt(s.cap) + " s of wall time is stopped. Energy is sampled every " +
-        fmt(s.scenarios[0].sample * 1000) + " ms (float) and " + fmt(s.scenarios[1].sample * 1000) +
-        " ms (track); W and W_f are integrated as states.");
+        "The kit model with its motor inertia, every integrator at the accuracies below (CVODE: "
+        "rtol = atol = accuracy divided by the square root of the states' count, the same "
+        "meaning as Simbody's max-norm accuracy; rk4 steps once per servo period whatever the "
+        "setting). The error is the largest difference in any joint angle (rad) or rate (rad/s) "
+        "at the end, against a reference (Runge-Kutta-Merson at a tight accuracy) that a second "
+        "integrator of another family confirms; errors below the reference's disagreement are "
+        "drawn at it. A run that takes more than the wall-time cap is stopped. W and W_f are "
+        "integrated as states. The scenarios' scripts are `data/experiments/integrators/"
+        "float.osc` and `data/experiments/exp1_track.osc` (their settings in the scripts).");
+    report::Table params{{"parameter", "value"}, {}};
+    std::string accs;
+    for (const double a : s.accuracies) accs += (accs.empty() ? "" : ", ") + accuracyText(a);
+    params.rows.push_back({"accuracies studied", accs});
+    params.rows.push_back({"reference", "rkm at " + accuracyText(kReferenceAccuracy)});
+    params.rows.push_back({"wall-time cap per run (s)", fmt(s.cap)});
+    for (const Scenario& sc : s.scenarios)
+        params.rows.push_back({"energy sampled (" + sc.name + ", ms)", fmt(sc.sample * 1000)});
+    rep.table(params);
     rep.table(t.refs);
     for (std::size_t k = 0; k < s.scenarios.size(); ++k) {
         const Scenario& sc = s.scenarios[k];
         rep.heading(sc.title);
-        rep.paragraph(scenarioFindings(result, sc, s.names, s.accuracies));
+        rep.paragraph(scenarioFindings(result, sc, s.names, s.accuracies, c));
         rep.view(views[k]);
         rep.figures(s.dirs.plots, "plots",
                     {sc.name + "_error_vs_evaluations", sc.name + "_error_vs_wall",
@@ -578,6 +594,7 @@ void narrate(const IntegratorSetup& s, const IntegratorTables& t,
     rep.heading("All runs");
     rep.table(t.runs);
     rep.write(s.dirs.out);
+    report::writeFile(s.dirs.out / "claims.json", c.json());
     result.report_md = (s.dirs.out / "report.md").string();
     result.report_html = (s.dirs.out / "report.html").string();
 }

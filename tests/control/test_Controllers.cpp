@@ -169,3 +169,38 @@ TEST(TrackingLaws, FeedforwardAddsExactlyTheDesiredAcceleration) {
 
 }  // namespace
 }  // namespace osclab::testing
+
+namespace osclab::testing {
+namespace {
+
+// osclab's matched-stiffness option: the non-dynamic law with F scaled by a fixed matrix S
+// (the shell's `nstiffness lambda` puts the model's Λ at the task's start there) commands
+// Γ = Jᵀ S F + G, which is the dynamic law's Jᵀ Λ F + G-part where S = Λ and the arm is at rest.
+TEST(TrackingLaws, TheMatchedStiffnessScalesTheNonDynamicForceByS) {
+    Evaluator ev;
+    std::mt19937 rng(7);
+    const VectorXd q = randomRegularQ(rng);
+    computeOperationalSpace(ev.plant, realizedState(ev.plant, q, VectorXd::Zero(6)), ev.data);
+    const SingularityReport sing = computeSingularities(ev.data, kDefaultSbound);
+    const ControlInput in{0.0, ev.data, q, sing};
+    ControlParameters unit, scaled;
+    scaled.stiffness_scale = ev.data.Lambda;
+    OperationalVector goal = currentPose(unit.representation, ev.data);
+    goal.head<3>() += Eigen::Vector3d(0.01, 0.02, -0.01);
+    const auto policy = std::make_shared<LabFallbackPolicy>();
+    Vector6d F;
+    ASSERT_TRUE(makeOperationalHold(goal, false, unit, policy)->operationalForce(in, F));
+    const VectorXd plain = makeOperationalHold(goal, false, unit, policy)->command(in).tau;
+    const VectorXd matched = makeOperationalHold(goal, false, scaled, policy)->command(in).tau;
+    EXPECT_LT(relErr(plain, ev.data.J.transpose() * F + ev.data.G), 1e-12);
+    EXPECT_LT(relErr(matched, ev.data.J.transpose() * ev.data.Lambda * F + ev.data.G), 1e-12);
+    // At rest (μ = 0 here) the dynamic hold's torque is the matched one with p for G.
+    const VectorXd dynamic =
+        makeOperationalHold(goal, true, unit, std::make_shared<NoFallbackPolicy>())
+            ->command(in)
+            .tau;
+    EXPECT_LT(relErr(dynamic, matched), 1e-9);
+}
+
+}  // namespace
+}  // namespace osclab::testing

@@ -96,6 +96,9 @@ TEST(Shell, GoodLinesDoWhatTheySay) {
         {"alias nearest", "", "alias nearest (osclab's option)"},
         {"elbow 6", "", "elbow 6"},
         {"elbow current", "", "elbow current"},
+        {"nstiffness lambda", "", "nstiffness lambda (osclab's option)"},
+        {"nhold", "", "mode nhold"},
+        {"nstiffness unit", "", "nstiffness unit (the assignment's)"},
         {"wforce", "f ", ""},
         {"simspeed", "simulated s per wall s", ""},
         {"simspeed 2", "", ""},
@@ -105,7 +108,8 @@ TEST(Shell, GoodLinesDoWhatTheySay) {
         {"reset", "", "integrator rkm 1e-06, servo 1000 Hz (sampled), friction off, torqlim on"},
         {"status",
          "feedforward off (the assignment's); spline lab (the assignment's), tie "
-         "handout (the assignment's), alias typed (the assignment's), elbow current",
+         "handout (the assignment's), alias typed (the assignment's), nstiffness unit (the "
+         "assignment's), elbow current",
          ""},
     };
     for (const GoodLine& g : lines) {
@@ -253,7 +257,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"simspeed 0", "simspeed: 0 is outside the allowed range [0.001, 1000] x real"},
         BadLine{"plotrate 100", "plotrate: 100 is outside the allowed range [0.1, 60] Hz"},
         BadLine{"startplot q1", "startplot: no gather file is open"},
-        BadLine{"wforce now", "wforce: usage: wforce"}),
+        BadLine{"wforce now", "wforce: usage: wforce"},
+        BadLine{"nstiffness heavy", "nstiffness: expected unit or lambda, got 'heavy'"}),
     [](const ::testing::TestParamInfo<BadLine>& param_info) {
         return caseName(param_info.param.line);
     });

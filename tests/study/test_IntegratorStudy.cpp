@@ -7,12 +7,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "model/ModelFile.h"
 #include "simulation/Simulation.h"
 #include "study/IntegratorStudy.h"
 #include "support/Browser.h"
+#include "support/Claims.h"
 #include "support/StudyChecks.h"
 
 namespace osclab {
@@ -49,6 +51,128 @@ const IntegratorRun& run(const std::string& scenario, const std::string& integra
             std::abs(r.accuracy / accuracy - 1) < 1e-9)
             return r;
     throw std::runtime_error("no run " + scenario + " " + integrator);
+}
+
+// ---- every number of the report, recomputed from its tables by the test's own code ---------
+
+// runs.csv as rows of name -> text (no cell holds a comma).
+std::vector<std::map<std::string, std::string>> table(const std::string& name) {
+    std::istringstream in(readText(fs::path(study().report_md).parent_path() / name));
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    for (std::istringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+    std::vector<std::map<std::string, std::string>> out;
+    while (std::getline(in, line)) {
+        std::map<std::string, std::string> r;
+        std::istringstream f(line);
+        for (const std::string& h : header) std::getline(f, r[h], ',');
+        out.push_back(r);
+    }
+    return out;
+}
+
+double disagreement(const std::string& scenario) {
+    for (const auto& r : table("references.csv"))
+        if (r.at("scenario") == scenario) return std::stod(r.at("disagreement along the run"));
+    return std::nan("");
+}
+
+// The final error of a run as a number: "<= X (reference)" is below X.
+double finalError(const std::map<std::string, std::string>& r) {
+    const std::string e = r.at("final-state error");
+    return e.rfind("<= ", 0) == 0 ? 0.0 : std::stod(e);
+}
+
+TEST(IntegratorStudy, EveryClaimOfTheReportIsRecomputedFromItsTables) {
+    using M = std::smatch;
+    const auto runs = table("runs.csv");
+    auto eligible = [&](const std::string& sc, double level) {
+        std::vector<std::map<std::string, std::string>> v;
+        for (const auto& r : runs)
+            if (r.at("scenario") == sc && r.at("status") == "ok" && finalError(r) <= level)
+                v.push_back(r);
+        return v;
+    };
+    auto find = [&](const std::string& sc, const std::string& n, const std::string& acc) {
+        for (const auto& r : runs)
+            if (r.at("scenario") == sc && r.at("integrator") == n && r.at("accuracy") == acc)
+                return r;
+        ADD_FAILURE() << "no run " << sc << " " << n << " " << acc;
+        return runs.front();
+    };
+    testing::checkClaims(
+        fs::path(study().report_md).parent_path(),
+        {// an error level the study names: resolved by the reference (10 times its disagreement)
+         {"int\\.(float|track)\\.level\\.(.+)",
+          [&](const M& m) {
+              const double level = std::stod(m[2]);
+              return level >= 10 * disagreement(m[1]) ? level : std::nan("");
+          }},
+         // the cheapest run's wall time is the least among the runs reaching the level
+         {"int\\.(float|track)\\.best\\.([^.]+\\.?[^.]*)\\.([a-z0-9-]+)\\.(1e-\\d+)\\.wall",
+          [&](const M& m) {
+              double least = 1e300;
+              for (const auto& r : eligible(m[1], std::stod(m[2])))
+                  least = std::min(least, std::stod(r.at("wall time (s)")));
+              return least;
+          }},
+         {"int\\.(float|track)\\.best\\.([^.]+\\.?[^.]*)\\.([a-z0-9-]+)\\.(1e-\\d+)\\.evaluations",
+          [&](const M& m) { return std::stod(find(m[1], m[3], m[4]).at("evaluations")); }},
+         {"int\\.(float|track)\\.best\\.([^.]+\\.?[^.]*)\\.([a-z0-9-]+)\\.(1e-\\d+)\\.accuracy",
+          [&](const M& m) { return std::stod(m[4]); }},
+         {"int\\.(float|track)\\.stopped",
+          [&](const M& m) {
+              double n = 0;
+              for (const auto& r : runs)
+                  n += r.at("scenario") == m.str(1) && r.at("status") != "ok" &&
+                       r.at("status").rfind("not run", 0) != 0;
+              return n;
+          }},
+         {"int\\.tightest",
+          [&](const M&) {
+              double t = 1;
+              for (const auto& r : runs) t = std::min(t, std::stod(r.at("accuracy")));
+              return t;
+          }},
+         {"int\\.(float|track)\\.energy_(min|max)",
+          [&](const M& m) {
+              double lo = 1e300, hi = 0;
+              for (const auto& r : runs)
+                  if (r.at("scenario") == m.str(1) && r.at("status") == "ok" &&
+                      r.at("accuracy") == "1e-09") {
+                      lo = std::min(lo, std::stod(r.at("peak energy residual (J)")));
+                      hi = std::max(hi, std::stod(r.at("peak energy residual (J)")));
+                  }
+              return m[2] == "min" ? lo : hi;
+          }},
+         // the track scenario runs to the end of experiment 1's spline: 1.5 |A − B| / vmax
+         {"int\\.track\\.ticks",
+          [&](const M&) { return std::round(1.5 * std::sqrt(1.05) / 0.3 * 1000); }},
+         {"int\\.track\\.([a-z0-9-]+)\\.loosest_steps",
+          [&](const M& m) {
+              for (const auto& r : runs)  // the first (loosest) accuracy of the integrator
+                  if (r.at("scenario") == "track" && r.at("integrator") == m.str(1) &&
+                      r.at("status") == "ok")
+                      return std::stod(r.at("steps"));
+              return std::nan("");
+          }},
+         {"int\\.track\\.([a-z0-9-]+)\\.more_steps_from",
+          [&](const M& m) {
+              double loosest = 0;
+              for (const auto& r : runs) {
+                  if (r.at("scenario") != "track" || r.at("integrator") != m.str(1) ||
+                      r.at("status") != "ok")
+                      continue;
+                  if (loosest == 0) {
+                      loosest = std::stod(r.at("steps"));
+                  } else if (std::stod(r.at("steps")) > 1.05 * loosest) {
+                      return std::stod(r.at("accuracy"));
+                  }
+              }
+              return std::nan("");
+          }}},
+        {"PUMA 560"});
 }
 
 TEST(IntegratorStudy, ReferencesAreConfirmedByASecondIntegrator) {
