@@ -2,11 +2,14 @@
 // Command-line parsing shared by the osclab subcommands: numbers after a flag, strictly parsed.
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "model/ModelFile.h"
+#include "shell/Gather.h"
 #include "trajectory/Orientation.h"
 
 namespace osclab::cli {
@@ -81,6 +84,30 @@ struct ModelChoice {
     }
     RobotModel load() const { return loadModelFile(path, chain); }
 };
+
+/// The model of a gather file: `given` when --model was on the command line, else the one its
+/// sidecar (FILE.json) names when that file exists (its chain, unless --base or --tip says
+/// otherwise), else the kit PUMA (with one line on stderr, from `who`, when the sidecar names a
+/// model that is gone).
+inline ModelChoice modelForGather(const ModelChoice& given, const std::string& file,
+                                  const char* who) {
+    if (given.path_given) return given;
+    const SidecarModel named = sidecarModel(file);
+    ModelChoice m;
+    std::error_code ec;
+    if (!named.path.empty() && std::filesystem::is_regular_file(named.path, ec)) {
+        m.path = named.path;
+        m.chain = named.chain;
+        if (!given.chain.base.empty()) m.chain.base = given.chain.base;
+        if (!given.chain.tip.empty()) m.chain.tip = given.chain.tip;
+        return m;
+    }
+    if (!named.path.empty()) {
+        std::cerr << "osclab " << who << ": " << file << ": its sidecar names the model "
+                  << named.path << ", which is not there; using the kit PUMA (pass --model FILE)\n";
+    }
+    return m;
+}
 
 /// The usage text's lines for the three flags.
 inline constexpr const char* kModelFlags =

@@ -14,9 +14,11 @@ using osclab::cli::UsageError;
 const char* kUsage =
     "usage: osclab plot GATHER.csv [GATHER.csv ..] [--out DIR] [--model FILE] [--base LINK]\n"
     "                   [--tip LINK]\n"
-    "  Figures (PNG and SVG) of gather files written with the shell's startgather: tip path,\n"
-    "  speed, acceleration, angular speed, torque against the actuator limits (from the model,\n"
-    "  default the kit PUMA) and energy flow, into DIR (default plots).\n";
+    "  Figures (PNG and SVG) of gather files written with the shell's startgather, in the runs'\n"
+    "  own time: tip path, the path against the desired one, the tracking error, speed,\n"
+    "  acceleration, angular speed, torque against the actuator limits and energy flow, into\n"
+    "  DIR (default plots). Each file's model (its torque limits) is the one its sidecar\n"
+    "  names, unless --model; each file has one colour, each curve its own dash pattern.\n";
 
 }  // namespace
 
@@ -41,8 +43,13 @@ int runPlot(int argc, char** argv) {
         }
         if (files.empty())
             throw UsageError("no gather file given (usage: osclab plot GATHER.csv ..)");
-        const std::vector<std::string> written = osclab::plotGatherFiles(files, model.load(), out);
-        std::cout << "wrote " << written.size() << " files in " << out << "\n";
+        std::vector<osclab::RobotModel> models;
+        for (const std::string& f : files)
+            models.push_back(osclab::cli::modelForGather(model, f, "plot").load());
+        const osclab::GatherPlotFiles written = osclab::plotGatherFiles(files, models, out);
+        std::cout << "wrote " << written.count() << " files in " << out << " ("
+                  << written.figures.size() / 2 << " figures as PNG and SVG, "
+                  << written.data.size() << " data files)\n";
         return 0;
     } catch (const osclab::cli::HelpRequested& h) {
         std::cout << h.usage;

@@ -63,26 +63,6 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
-// The model of one file: --model, else the sidecar's when that file exists (its chain, unless
-// --base or --tip says otherwise), else the kit PUMA.
-osclab::cli::ModelChoice modelFor(const Options& o, const std::string& file) {
-    if (o.model.path_given) return o.model;
-    const osclab::SidecarModel named = osclab::sidecarModel(file);
-    osclab::cli::ModelChoice m;
-    if (!named.path.empty() && fs::is_regular_file(named.path)) {
-        m.path = named.path;
-        m.chain = named.chain;
-        if (!o.model.chain.base.empty()) m.chain.base = o.model.chain.base;
-        if (!o.model.chain.tip.empty()) m.chain.tip = o.model.chain.tip;
-        return m;
-    }
-    if (!named.path.empty()) {
-        std::cerr << "osclab view: " << file << ": its sidecar names the model " << named.path
-                  << ", which is not there; using the kit PUMA (pass --model FILE)\n";
-    }
-    return m;
-}
-
 // A run's label: its file's name without .csv, with its folder's when two files share a name
 // (runs/lab/x.csv and runs/damped/x.csv are "lab/x" and "damped/x").
 std::string label(const std::vector<std::string>& files, const std::string& file) {
@@ -103,7 +83,8 @@ int runView(int argc, char** argv) {
         view.id = "gather";
         view.layout = o.layout;
         for (const std::string& file : o.files) {
-            const osclab::cli::ModelChoice choice = modelFor(o, file);
+            const osclab::cli::ModelChoice choice =
+                osclab::cli::modelForGather(o.model, file, "view");
             const std::string m = choice.path + "\n" + choice.chain.base + "\n" + choice.chain.tip;
             if (models.count(m) == 0) models.emplace(m, choice.load());
             const osclab::GatherFile g(file);

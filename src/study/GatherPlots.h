@@ -1,7 +1,7 @@
 #pragma once
 // The Lab 4 study's figures for any gather files a user wrote with the shell (`osclab plot`):
-// tip path, speed, acceleration and angular speed, the torques against the actuators' limits,
-// and the energy flow.
+// tip path (and the desired path against it), speed, acceleration, angular speed, the tracking
+// error, the torques against the actuators' limits, and the energy flow, in the runs' own time.
 
 #include <filesystem>
 #include <string>
@@ -11,11 +11,19 @@
 
 namespace osclab {
 
+/// What plotGatherFiles wrote: the figures (PNG and SVG) and the data files they plot.
+struct GatherPlotFiles {
+    std::vector<std::string> figures, data;
+    std::size_t count() const { return figures.size() + data.size(); }
+};
+
 /// Reads each gather file (named in the figures by its file name without .csv), writes the plot
-/// data and the figures (PNG and SVG) into `out`, and returns the figure files written. The
-/// model gives the torque limits. Throws std::runtime_error naming the file when a gather file
-/// cannot be read or its joints are not the model's, or gnuplot fails.
-std::vector<std::string> plotGatherFiles(const std::vector<std::string>& gather_files,
-                                         const RobotModel& model, const std::filesystem::path& out);
+/// data and the figures into `out`. `models[i]` is the arm of file i (its torque limits);
+/// each file's curves have one colour and each curve of a figure its own dash pattern. Throws
+/// std::runtime_error naming the file when a gather file cannot be read or its joints are not
+/// its model's, or gnuplot fails.
+GatherPlotFiles plotGatherFiles(const std::vector<std::string>& gather_files,
+                                const std::vector<RobotModel>& models,
+                                const std::filesystem::path& out);
 
 }  // namespace osclab

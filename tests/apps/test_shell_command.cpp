@@ -9,6 +9,7 @@
 #include <string>
 
 #include "shell/Gather.h"
+#include "support/Fixtures.h"
 #include "support/RunCommand.h"
 #include "support/TempDir.h"
 
@@ -116,14 +117,40 @@ TEST(PlotCommand, DrawsTheFiguresOfAUsersGatherFiles) {
     ASSERT_EQ(runOsclab("run " + script + " --out " + dir).code, 0);
     const CommandResult r = runOsclab("plot " + dir + "/g.csv --out " + dir + "/plots");
     EXPECT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(r.out, "wrote 12 files in " + dir + "/plots\n");
-    for (const char* f : {"path_xz", "speed", "acceleration", "omega", "torque", "energy"}) {
+    // Every file written is counted: 8 figures as PNG and SVG, and each gather file's two data
+    // files.
+    EXPECT_EQ(r.out,
+              "wrote 18 files in " + dir + "/plots (8 figures as PNG and SVG, 2 data files)\n");
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(fs::path(dir) / "plots"))
+        files += e.path().extension() != ".gp";
+    EXPECT_EQ(files, 18u);
+    for (const char* f : {"path_xz", "path_desired", "tracking_error", "speed", "acceleration",
+                          "omega", "torque", "energy"}) {
         for (const char* ext : {".png", ".svg"}) {
             const fs::path p = fs::path(dir) / "plots" / (std::string(f) + ext);
             ASSERT_TRUE(fs::exists(p)) << p;
             EXPECT_GT(fs::file_size(p), 2000u) << p;
         }
     }
+    // W and E − E₀ of one file: the file's colour, two dash patterns (neither hides the other).
+    const std::string energy = readAll(dir + "/plots/energy.svg");
+    EXPECT_NE(energy.find("stroke-dasharray"), std::string::npos);
+    // The run's own time: a gather started 0.5 s into the session plots from t = 0.5.
+    const std::string late = write(dir + "/late.osc",
+                                   "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\nwait 0.5\n"
+                                   "startgather late.csv 100\nwait 0.2\nstopgather\n");
+    ASSERT_EQ(runOsclab("run " + late + " --out " + dir).code, 0);
+    ASSERT_EQ(runOsclab("plot " + dir + "/late.csv --out " + dir + "/p3").code, 0);
+    const std::string derived = readAll(dir + "/p3/late.derived.csv");
+    EXPECT_EQ(derived.substr(derived.find('\n') + 1, 4), "0.5,") << derived.substr(0, 200);
+    // The model from the sidecar: a FR3 gather file plots without --model.
+    const std::string fr3 = write(dir + "/fr3.osc",
+                                  "setq 0 -45 0 -135 0 90 45\nkv 0.1 joint\njhold\n"
+                                  "startgather fr3.csv 100\nwait 0.1\nstopgather\n");
+    ASSERT_EQ(runOsclab("run " + fr3 + " --model " + fr3ModelPath() + " --out " + dir).code, 0);
+    const CommandResult f = runOsclab("plot " + dir + "/fr3.csv --out " + dir + "/p4");
+    EXPECT_EQ(f.code, 0) << f.err;
     const CommandResult bad = runOsclab("plot " + dir + "/missing.csv --out " + dir + "/p2");
     EXPECT_EQ(bad.code, 2);
     EXPECT_EQ(lineCount(bad.err), 1) << bad.err;

@@ -11,6 +11,7 @@
 #include "support/Fixtures.h"
 #include "support/TempDir.h"
 #include "view/ArmView.h"
+#include "view/ViewerPage.h"
 
 namespace osclab {
 namespace {
@@ -130,6 +131,35 @@ TEST(ArmView, FloorLiesBelowTheLowestPointAndNeverAboveTheBase) {
     a.links.push_back(Eigen::Vector3d(0.3, 0, -0.42));
     low.arm = {a};
     EXPECT_NEAR(view::floorHeight({high, low}), -0.5, 1e-12);  // -0.47 rounded down
+}
+
+}  // namespace
+}  // namespace osclab
+
+namespace osclab {
+namespace {
+
+// A file gathered from t = 4 s shows those times (not re-based to 0), in the run and in the
+// page's JSON, with the run's colour.
+TEST(ArmView, AFileGatheredLaterKeepsItsOwnTimes) {
+    const std::string dir = testing::tempDir("armview_times");
+    std::ostringstream out;
+    Shell shell(loadModelFile(testing::kitModelPath()), out, dir);
+    for (const char* line :
+         {"setq 20 -30 150 10 40 -20", "jhold", "wait 4", "startgather late.csv 100",
+          "jgoto 35 -40 150 10 40 -20", "wait 2.07", "stopgather"})
+        shell.execute(line);
+    view::ViewRun run = view::viewRun(loadModelFile(testing::kitModelPath()),
+                                      GatherFile(dir + "/late.csv"), "late");
+    EXPECT_DOUBLE_EQ(run.t.front(), 4.0);
+    EXPECT_NEAR(run.t.back(), 6.07, 1e-9);
+    run.color = "#123456";
+    view::View v;
+    v.id = "late";
+    v.runs.push_back(run);
+    const std::string json = view::viewJson(v);
+    EXPECT_NE(json.find("\"t\":[4.0,"), std::string::npos) << json.substr(0, 300);
+    EXPECT_NE(json.find("\"color\":\"#123456\""), std::string::npos);
 }
 
 }  // namespace

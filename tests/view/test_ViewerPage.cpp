@@ -167,3 +167,24 @@ TEST(ViewerPageInBrowser, OverlaidRunsDrawBothTips) {
 
 }  // namespace
 }  // namespace osclab
+
+namespace osclab {
+namespace {
+
+// The view runs in the runs' own time: a file gathered from t = 4 s pinned at #t=5 shows t = 5,
+// and a time before its start is its start.
+TEST(ViewerPageInBrowser, AViewRunsInTheRunsOwnTime) {
+    if (const std::string why = testing::browserUnavailable(); !why.empty()) GTEST_SKIP() << why;
+    const std::string dir = testing::tempDir("viewer_own_time");
+    std::ofstream(dir + "/late.osc") << "setq 20 -30 150 10 40 -20\njhold\nwait 4\n"
+                                        "startgather late.csv 100\njgoto 35 -40 150 10 40 -20\n"
+                                        "wait 2\nstopgather\n";
+    ASSERT_EQ(testing::runOsclab("run " + dir + "/late.osc --out " + dir).code, 0);
+    const fs::path page = fs::path(dir) / "late.html";
+    ASSERT_EQ(testing::runOsclab("view " + dir + "/late.csv --out " + page.string()).code, 0);
+    EXPECT_EQ(attribute(testing::loadPage(page, "#t=5"), "osclab-view", "data-time"), "5.000000");
+    EXPECT_EQ(attribute(testing::loadPage(page, "#t=1"), "osclab-view", "data-time"), "4.000000");
+}
+
+}  // namespace
+}  // namespace osclab
