@@ -55,21 +55,9 @@ const IntegratorRun& run(const std::string& scenario, const std::string& integra
 
 // ---- every number of the report, recomputed from its tables by the test's own code ---------
 
-// runs.csv as rows of name -> text (no cell holds a comma).
+// A table the study wrote, as rows of name -> text.
 std::vector<std::map<std::string, std::string>> table(const std::string& name) {
-    std::istringstream in(readText(fs::path(study().report_md).parent_path() / name));
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> header;
-    for (std::istringstream h(line); std::getline(h, line, ',');) header.push_back(line);
-    std::vector<std::map<std::string, std::string>> out;
-    while (std::getline(in, line)) {
-        std::map<std::string, std::string> r;
-        std::istringstream f(line);
-        for (const std::string& h : header) std::getline(f, r[h], ',');
-        out.push_back(r);
-    }
-    return out;
+    return testing::tableRows(fs::path(study().report_md).parent_path() / name);
 }
 
 double disagreement(const std::string& scenario) {

@@ -55,22 +55,9 @@ const RobustnessCell& cell(const std::string& sweep, double kp, double eps, doub
     throw std::runtime_error("no cell " + sweep);
 }
 
-// The rows of a table as column name -> text, read with the plain comma split (ok rows hold no
-// quoted error text).
+// The rows of a table as column name -> text (ok rows hold no quoted error text).
 std::vector<std::map<std::string, std::string>> rows(const std::string& table_path) {
-    std::istringstream in(readText(table_path));
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> header;
-    for (std::istringstream h(line); std::getline(h, line, ',');) header.push_back(line);
-    std::vector<std::map<std::string, std::string>> out;
-    while (std::getline(in, line)) {
-        std::map<std::string, std::string> r;
-        std::istringstream f(line);
-        for (const std::string& name : header) std::getline(f, r[name], ',');
-        out.push_back(r);
-    }
-    return out;
+    return testing::tableRows(table_path);
 }
 
 const double kKp[] = {400, 1600, 6400}, kEps[] = {0, 0.3}, kPayload[] = {0, 2.5, 5};

@@ -66,6 +66,24 @@ class Csv {
     std::size_t rows_ = 0;
 };
 
+/// A CSV table as rows of column name -> text, read with the plain comma split (for tables
+/// whose cells hold no comma).
+inline std::vector<std::map<std::string, std::string>> tableRows(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    for (std::istringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+    std::vector<std::map<std::string, std::string>> out;
+    while (std::getline(in, line)) {
+        std::map<std::string, std::string> r;
+        std::istringstream f(line);
+        for (const std::string& name : header) std::getline(f, r[name], ',');
+        out.push_back(r);
+    }
+    return out;
+}
+
 /// A sidecar (FILE.csv.json) as JSON.
 inline nlohmann::json sidecarOf(const std::filesystem::path& csv) {
     std::ifstream in(csv.string() + ".json");
