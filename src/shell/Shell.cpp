@@ -84,9 +84,13 @@ std::vector<Shell::Command> Shell::modeCommands() {
          &Shell::cmdJointGoto},
         {"jgoto", "jgoto Q1..Qn", "joint goto (deg), velocity saturated at dqmax, dynamic",
          &Shell::cmdJointGoto},
-        {"njtrack", "njtrack Q1..Qn", "joint cubic spline (dqmax, ddqmax), non-dynamic",
+        {"njtrack", "njtrack Q1..Qn",
+         "joint cubic spline (dqmax, ddqmax), non-dynamic (G' + G), G' = -kp(q - q_d) - kv(dq - "
+         "dq_d), the assignment's law (feedforward on adds ddq_d)",
          &Shell::cmdJointTrack},
-        {"jtrack", "jtrack Q1..Qn", "joint cubic spline (dqmax, ddqmax), dynamic",
+        {"jtrack", "jtrack Q1..Qn",
+         "joint cubic spline (dqmax, ddqmax), dynamic (M G' + b + G), G' = -kp(q - q_d) - kv(dq "
+         "- dq_d), the assignment's law (feedforward on adds ddq_d)",
          &Shell::cmdJointTrack},
         {"nhold", "nhold", "hold the tip pose, non-dynamic (J^T F + G)", &Shell::cmdHold},
         {"hold", "hold", "hold the tip pose, dynamic (OpDynamics)", &Shell::cmdHold},
@@ -94,9 +98,13 @@ std::vector<Shell::Command> Shell::modeCommands() {
          &Shell::cmdGoto},
         {"goto", "goto X Y Z ORIENTATION..", "straight line at v <= vmax, w <= wmax, dynamic",
          &Shell::cmdGoto},
-        {"ntrack", "ntrack X Y Z ORIENTATION..", "cubic spline under vmax, amax, wmax, non-dynamic",
+        {"ntrack", "ntrack X Y Z ORIENTATION..",
+         "cubic spline under vmax, amax, wmax, non-dynamic (J^T F + G), F = -kp E+(x - x_d) - "
+         "kv(v - E+ dx_d), the assignment's law (feedforward on adds a_d)",
          &Shell::cmdTrack},
-        {"track", "track X Y Z ORIENTATION..", "cubic spline under vmax, amax, wmax, dynamic",
+        {"track", "track X Y Z ORIENTATION..",
+         "cubic spline under vmax, amax, wmax, dynamic (J^T(Lambda F + mu + p)), F = -kp E+(x - "
+         "x_d) - kv(v - E+ dx_d), the assignment's law (feedforward on adds a_d)",
          &Shell::cmdTrack},
         {"nxtrack", "nxtrack X Y Z ORIENTATION..", "IK of the goal, then njtrack",
          &Shell::cmdJointTrack},

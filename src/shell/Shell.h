@@ -265,13 +265,13 @@ class Shell {
     double next_gather_ = 0.0;
     GatherRecord gather_record_;  // the open gather file's
     std::vector<LoggedCommand> log_;
-    std::string record_line_;     // a handler's own record of its line (a resolved path), if any
-    std::string record_planned_;  // a spline command's plan, for its log entry
+    std::string record_line_;        // a handler's own record of its line (a resolved path), if any
+    std::string record_planned_;     // a spline command's plan, for its log entry
     std::string model_digest_;       // of the controller's model (shell/Rerun.h, modelDigest)
     std::optional<IkBranch> elbow_;  // the IK branch setx and xtrack use; none: the current one
     bool matched_stiffness_ = false;  // nstiffness lambda
-    double pace_ = 0.0;              // simspeed: at most this × real time; 0: as fast as it can
-    double measured_speed_ = 0.0;    // simulated s per wall s of the last advance
+    double pace_ = 0.0;               // simspeed: at most this × real time; 0: as fast as it can
+    double measured_speed_ = 0.0;     // simulated s per wall s of the last advance
     std::unique_ptr<LivePlot> plot_;
     double plot_rate_ = 5.0;                 // live plot redraws per wall second
     std::array<double, 3> gather_energy_{};  // E, W, W_f when the gather started

@@ -415,10 +415,9 @@ void plotArm(report::Plotter& p, const Arm& arm) {
 
 // One arm's runs by theme: the row's controller, variant and what it is compared with, then
 // the theme's cells.
-report::Table themeTable(const RedundancyStudyResult& result, const std::string& arm,
-                         std::vector<std::string> header,
-                         const std::function<std::vector<std::string>(const RedundancyMetrics&)>&
-                             cells) {
+report::Table themeTable(
+    const RedundancyStudyResult& result, const std::string& arm, std::vector<std::string> header,
+    const std::function<std::vector<std::string>(const RedundancyMetrics&)>& cells) {
     report::Table t{{"controller", "variant"}, {}};
     t.header.insert(t.header.end(), header.begin(), header.end());
     for (const RedundancyMetrics& m : result.runs) {
@@ -455,16 +454,16 @@ std::vector<std::pair<std::string, report::Table>> tables(const RedundancyStudyR
                             fmt(m.final_position_error, "%.3g")};
                     })},
         {"the joints",
-         themeTable(r, arm,
-                    {"|q_end - q_0| (rad)", "joint path, integral of |dq/dt| (rad)",
-                     "final posture error (rad)", "peak self-motion (rad/s)",
-                     "final self-motion (rad/s)"},
-                    [](const RedundancyMetrics& m) {
-                        return std::vector<std::string>{
-                            fmt(m.final_joint_travel, "%.3g"), fmt(m.joint_path_length, "%.3g"),
-                            fmt(m.final_posture_error, "%.3g"), fmt(m.peak_self_motion, "%.3g"),
-                            fmt(m.final_self_motion, "%.3g")};
-                    })},
+         themeTable(
+             r, arm,
+             {"|q_end - q_0| (rad)", "joint path, integral of |dq/dt| (rad)",
+              "final posture error (rad)", "peak self-motion (rad/s)", "final self-motion (rad/s)"},
+             [](const RedundancyMetrics& m) {
+                 return std::vector<std::string>{
+                     fmt(m.final_joint_travel, "%.3g"), fmt(m.joint_path_length, "%.3g"),
+                     fmt(m.final_posture_error, "%.3g"), fmt(m.peak_self_motion, "%.3g"),
+                     fmt(m.final_self_motion, "%.3g")};
+             })},
         {"torque and energy",
          themeTable(r, arm,
                     {"peak null-space torque (N m)", "null-space energy in (J)",
@@ -501,8 +500,7 @@ std::string rid(const Arm& arm, const char* controller, const char* variant, con
     return std::string("red.") + arm.name + "." + controller + "." + variant + "." + what;
 }
 
-std::string consistencyFindings(const RedundancyStudyResult& r, const Arm& arm,
-                                report::Claims& c) {
+std::string consistencyFindings(const RedundancyStudyResult& r, const Arm& arm, report::Claims& c) {
     std::ostringstream f;
     f << "**Dynamic consistency.** ";
     for (const char* ctl : kControllers) {
@@ -513,8 +511,8 @@ std::string consistencyFindings(const RedundancyStudyResult& r, const Arm& arm,
             f << ctl << ": not every run completed; see the table. ";
             continue;
         }
-        auto say = [&](const RedundancyMetrics* m, const char* variant, const char* what,
-                       double v, const char* format = "%.3g") {
+        auto say = [&](const RedundancyMetrics* m, const char* variant, const char* what, double v,
+                       const char* format = "%.3g") {
             (void)m;
             return c.say(rid(arm, ctl, variant, what), v, format);
         };
@@ -692,8 +690,8 @@ void narrate(const RedundancySetup& s, RedundancyStudyResult& result) {
             arm.name + "_track_null",
             arm.title + ", track, in 3-D: posture task, damping only and no null-space torque",
             s.models.at(arm.name),
-            {gatherPath(s, arm.name, "track", "posture"), gatherPath(s, arm.name, "track", "damping"),
-             gatherPath(s, arm.name, "track", "none")},
+            {gatherPath(s, arm.name, "track", "posture"),
+             gatherPath(s, arm.name, "track", "damping"), gatherPath(s, arm.name, "track", "none")},
             {"posture task", "damping only", "no null-space torque"}, view::Layout::SideBySide));
         rep.heading(arm.title + ": a three-level hierarchy");
         rep.paragraph(hierarchyFindings(result, arm, c));

@@ -28,15 +28,15 @@ struct RedundancyMetrics {
     double final_position_error = 0;                               ///< m, at the end
     double start_posture_error = 0, final_posture_error = 0;       ///< rad, ‖q − q_p‖
     double peak_self_motion = 0;                                   ///< rad/s, largest ‖N q̇‖
-    double final_self_motion = 0;                 ///< rad/s, ‖N q̇‖ at the end
-    double peak_null_torque = 0;                  ///< N m, largest ‖NᵀΓ₀‖
-    double null_energy_in = 0;                    ///< J, ∫ max((NᵀΓ₀)·q̇, 0) dt
-    double null_energy_out = 0;                   ///< J, ∫ min((NᵀΓ₀)·q̇, 0) dt (≤ 0)
-    double null_energy_net = 0;                   ///< J, ∫ (NᵀΓ₀)·q̇ dt
-    double actuator_work = 0;                     ///< J, W(end) − W(0)
-    double peak_torque = 0;                       ///< N m, largest ‖Γ‖
-    double final_joint_travel = 0;                ///< rad, ‖q(end) − q(0)‖ (not the path)
-    double joint_path_length = 0;                 ///< rad, ∫‖q̇‖ dt (the path the joints take)
+    double final_self_motion = 0;   ///< rad/s, ‖N q̇‖ at the end
+    double peak_null_torque = 0;    ///< N m, largest ‖NᵀΓ₀‖
+    double null_energy_in = 0;      ///< J, ∫ max((NᵀΓ₀)·q̇, 0) dt
+    double null_energy_out = 0;     ///< J, ∫ min((NᵀΓ₀)·q̇, 0) dt (≤ 0)
+    double null_energy_net = 0;     ///< J, ∫ (NᵀΓ₀)·q̇ dt
+    double actuator_work = 0;       ///< J, W(end) − W(0)
+    double peak_torque = 0;         ///< N m, largest ‖Γ‖
+    double final_joint_travel = 0;  ///< rad, ‖q(end) − q(0)‖ (not the path)
+    double joint_path_length = 0;   ///< rad, ∫‖q̇‖ dt (the path the joints take)
     double final_hierarchy_posture_distance = 0;  ///< rad, ‖q(end) − q_p‖, the hierarchy's q_p
     double wall = 0;                              ///< s
     // Against the run this variant is compared with (RedundancyComparison): filled by the study.

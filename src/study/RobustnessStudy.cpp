@@ -379,8 +379,24 @@ std::string ratioFile(const Study& s, double kp, double eps, double payload, boo
     return f.string();
 }
 
-std::string gainsTitle(double kp) {
-    return "kp " + fmt(kp, "%.0f") + " 1/s^2, kv " + fmt(2 * std::sqrt(kp), "%.0f") + " 1/s";
+// The units of a sweep's gains. track's kp is an acceleration gain (1/s^2: Λ turns its F into a
+// force); the assignment's ntrack applies F as a force, so the same number is a stiffness (N/m
+// along the position, N m/rad about the orientation); under `nstiffness lambda` ntrack's F is
+// scaled by Λ_A and kp is an acceleration gain again.
+struct GainUnits {
+    const char* kp;
+    const char* kv;
+};
+GainUnits gainUnits(const std::string& sweep) {
+    for (const SweepDef& d : kSweeps)
+        if (sweep == d.name && std::string(d.controller) == "ntrack") return {"N/m", "N s/m"};
+    return {"1/s^2", "1/s"};
+}
+
+std::string gainsTitle(double kp, const std::string& sweep) {
+    const GainUnits u = gainUnits(sweep);
+    return "kp " + fmt(kp, "%.0f") + " " + u.kp + ", kv " + fmt(2 * std::sqrt(kp), "%.0f") + " " +
+           u.kv;
 }
 
 void plotPayload(Study& s, report::Plotter& p) {
@@ -392,7 +408,8 @@ void plotPayload(Study& s, report::Plotter& p) {
         "set logscale y\nset key inside top left font ',8'\n"
         "set style fill transparent solid 0.2 noborder\n";
     for (double kp : s.g.kp) {
-        body += "set title '" + gainsTitle(kp) + "'\nplot ";
+        body += "set title 'kp " + fmt(kp, "%.0f") + ", kv " + fmt(2 * std::sqrt(kp), "%.0f") +
+                " (track: 1/s^2, 1/s; ntrack: N/m, N s/m)'\nplot ";
         int color = 1;
         for (const SweepDef& d : kSweeps) {
             const std::string label = d.label;
@@ -480,10 +497,12 @@ void plotCrossover(Study& s, report::Plotter& p) {
 // ---- tabulate -----------------------------------------------------------------------------------
 
 report::Table cellTable(const Study& s, const std::string& sweep) {
-    report::Table t{{"kp (1/s^2)", "kv (1/s)", "link error (+-%)", "payload (kg)", "cases",
-                     "failed", "median RMS error (mm)", "10 % (mm)", "90 % (mm)",
-                     "median final error (mm)", "reached within 1 mm", "peak |torque|/limit"},
-                    {}};
+    const GainUnits u = gainUnits(sweep);
+    report::Table t{
+        {std::string("kp (") + u.kp + ")", std::string("kv (") + u.kv + ")", "link error (+-%)",
+         "payload (kg)", "cases", "failed", "median RMS error (mm)", "10 % (mm)", "90 % (mm)",
+         "median final error (mm)", "reached within 1 mm", "peak |torque|/limit"},
+        {}};
     for (const RobustnessCell& c : s.r.cells) {
         if (c.sweep != sweep) continue;
         t.rows.push_back({fmt(c.kp, "%.0f"), fmt(2 * std::sqrt(c.kp), "%.0f"),
@@ -516,7 +535,7 @@ report::Table gainTable(const Study& s) {
                 ++n;
             }
             const RobustnessCell* big = cell(s, d.name, kp, s.g.eps.back(), s.g.payload.back());
-            t.rows.push_back({std::string(d.title) + ", " + d.controller, gainsTitle(kp),
+            t.rows.push_back({std::string(d.title) + ", " + d.controller, gainsTitle(kp, d.name),
                               fmt(1e3 * worst, "%.3g"), fmt(1e3 * worst90, "%.3g"),
                               report::pct(n ? reached / n : 0),
                               big ? report::pct(big->reached) : "", fmt(torque, "%.3g")});

@@ -50,8 +50,8 @@ void writeDerived(const GatherFile& g, const fs::path& path) {
     for (const GatherRow& r : g.rows()) {
         const double dq = r.dq.cwiseAbs().maxCoeff();
         const double cond = r.cond_lambda;
-        f << r.t << "," << r.sigma_min << "," << (std::isfinite(cond) ? cond : 1e300)
-          << "," << r.tau.norm() << "," << dq << "," << study::power(r) << "," << r.work - w0 << ","
+        f << r.t << "," << r.sigma_min << "," << (std::isfinite(cond) ? cond : 1e300) << ","
+          << r.tau.norm() << "," << dq << "," << study::power(r) << "," << r.work - w0 << ","
           << std::max(1e-12, (r.p - r.p_d).norm()) << "," << (r.fallback ? 1 : 0) << "\n";
     }
 }
@@ -250,9 +250,9 @@ void plotRuns(const fs::path& plots, SingularityStudyResult& result) {
 // ---- tabulate ---------------------------------------------------------------------------------
 
 // The runs' metrics by theme, one row per motion, controller and policy.
-report::Table themeTable(const SingularityStudyResult& result, std::vector<std::string> header,
-                         const std::function<std::vector<std::string>(const SingularityMetrics&)>&
-                             cells) {
+report::Table themeTable(
+    const SingularityStudyResult& result, std::vector<std::string> header,
+    const std::function<std::vector<std::string>(const SingularityMetrics&)>& cells) {
     report::Table t{{"motion", "controller", "policy"}, {}};
     t.header.insert(t.header.end(), header.begin(), header.end());
     for (const SingularityMetrics& m : result.runs) {
@@ -273,9 +273,8 @@ std::vector<std::pair<std::string, report::Table>> tables(const SingularityStudy
         {"torque",
          themeTable(r,
                     {"min sigma_min(J)", "peak cond(Lambda)", "peak torque (N m)",
-                     "peak torque near the singularity (N m)",
-                     "largest torque jump per tick (N m)", "peak torque / limit",
-                     "time over torque limits (s)", "time in fallback (s)"},
+                     "peak torque near the singularity (N m)", "largest torque jump per tick (N m)",
+                     "peak torque / limit", "time over torque limits (s)", "time in fallback (s)"},
                     [](const SingularityMetrics& m) {
                         return std::vector<std::string>{
                             fmt(m.min_sigma, "%.3g"),        fmt(m.peak_cond, "%.3g"),
@@ -351,8 +350,7 @@ std::string pairFindings(const std::string& motion, const char* controller,
       << (track ? three("peak_tracking_error", &SingularityMetrics::peak_tracking_error, "%.3g")
                 : three("peak_line_distance", &SingularityMetrics::peak_line_distance, "%.3g"))
       << " m. Time in fallback: lab "
-      << c.say(id + "lab.time_in_fallback", lab->time_in_fallback, "%.3g")
-      << " s, damping active "
+      << c.say(id + "lab.time_in_fallback", lab->time_in_fallback, "%.3g") << " s, damping active "
       << c.say(id + "damped.time_in_fallback", damped->time_in_fallback, "%.3g")
       << " s. Final distance from the goal: "
       << three("final_error", &SingularityMetrics::final_error, "%.2g") << " m.";
@@ -413,12 +411,13 @@ std::string policyFindings(const SingularityStudyResult& result, int compared,
       << c.say(id("final_error", 0), final_err[0], "%.2g") << ", "
       << c.say(id("final_error", 1), final_err[1], "%.2g") << " and "
       << c.say(id("final_error", 2), final_err[2], "%.2g") << " m from its goal. "
-      << (diverged > 0 ? c.count("sing.all.diverged", diverged) + " run" +
-                             (diverged > 1 ? "s" : "") + " diverged (" + which +
-                             "): without the feed-forward the assignment's law lags its spline, and "
-                             "the undamped Λ amplifies whatever error lies along the singular "
-                             "direction. "
-                       : std::string())
+      << (diverged > 0
+              ? c.count("sing.all.diverged", diverged) + " run" + (diverged > 1 ? "s" : "") +
+                    " diverged (" + which +
+                    "): without the feed-forward the assignment's law lags its spline, and "
+                    "the undamped Λ amplifies whatever error lies along the singular "
+                    "direction. "
+              : std::string())
       << "Why: without fallback Λ grows as 1/σ² and the torque with it wherever F has a "
          "component along the singular direction. The lab's switch changes the law "
          "discontinuously as a measure crosses sbound (the torque jumps between two ticks), "
@@ -462,9 +461,8 @@ void narrate(const SingularitySetup& s,
               nlohmann::json::parse(study::sidecarText(runFiles(s)[0]), nullptr, false)
                   .value("sbound", 0.0)) +
         "; *damped Lambda* uses Λ_d = (JM⁻¹Jᵀ + ε²·I)⁻¹ with ε² rising smoothly from zero to " +
-        c.say("param.eps2max", eps2) + " as σ_min(J) falls below " +
-        c.say("param.sigma0", sigma0) + ". \"Near the singularity\" means σ_min(J) < " +
-        c.say("def.near_sigma", kNearSigma) +
+        c.say("param.eps2max", eps2) + " as σ_min(J) falls below " + c.say("param.sigma0", sigma0) +
+        ". \"Near the singularity\" means σ_min(J) < " + c.say("def.near_sigma", kNearSigma) +
         ". \"Time in fallback\" counts the lab's switch or the damping being active. The "
         "parameters, read from the runs' sidecars:");
     rep.table(study::parametersTable(runFiles(s)));

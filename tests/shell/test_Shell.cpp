@@ -54,6 +54,11 @@ TEST(Shell, GoodLinesDoWhatTheySay) {
         {"   # a comment", "", "mode float"},
         {"help", "goto X Y Z ORIENTATION..", ""},
         {"help goto", "straight line at v <= vmax", ""},
+        // The tracking modes' help names the law in force and the option that changes it.
+        {"help track", "F = -kp E+(x - x_d) - kv(v - E+ dx_d), the assignment's law", ""},
+        {"help ntrack", "non-dynamic (J^T F + G), F = -kp E+(x - x_d)", ""},
+        {"help jtrack", "feedforward on adds ddq_d", ""},
+        {"help njtrack", "non-dynamic (G' + G)", ""},
         {"setq 10 -30 20 0 60 0", "", "mode float, t = 0 s"},
         {"jpos", "10 -30 20 0 60 0", ""},
         {"kp 300", "", "kp 300 / 300 (joint / op)"},

@@ -126,8 +126,8 @@ inline void checkClaims(const std::filesystem::path& report_dir,
         std::snprintf(buf, sizeof buf, format.c_str(), v);
         const std::string printed = std::isnan(v) ? "not reached" : buf;
         if (printed == text) continue;
-        if (!std::isnan(v) && std::strtod(printed.c_str(), nullptr) ==
-                                  std::strtod(text.c_str(), nullptr))
+        if (!std::isnan(v) &&
+            std::strtod(printed.c_str(), nullptr) == std::strtod(text.c_str(), nullptr))
             continue;  // "-0.000" and "0.000"
         const double stated = c["value"].is_null() ? std::nan("") : c["value"].get<double>();
         EXPECT_LE(std::abs(v - stated), match->tolerance * std::abs(stated))
