@@ -118,10 +118,12 @@ int runShell(int argc, char** argv) {
                 if (!shell.execute(line)) break;
             } catch (const std::exception& e) {
                 ++failed;
+                const bool failure = dynamic_cast<const ShellFailure*>(&e) != nullptr;
                 if (tty) {
                     std::cerr << e.what() << "\n";
                 } else {
                     std::cerr << "stdin:" << line_no << ": " << e.what() << "\n";
+                    if (failure) return 1;  // the disk takes no more: stop, files whole
                     if (!o.keep_going) return 2;
                 }
             }
@@ -149,9 +151,11 @@ int runScriptCommand(int argc, char** argv) {
         if (!o.plant.empty()) shell.execute("plant " + o.plant);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "run");
         std::signal(SIGINT, onSigint);
-        const int failed = shell.runScript(o.script, std::cerr, o.keep_going);
-        if (failed < 0) return 2;
-        return failed > 0 ? 2 : 0;
+        const Shell::ScriptStatus st =
+            shell.runScriptLines(o.script, std::cerr, o.keep_going, false);
+        if (st.failure) return 1;  // a file the disk did not take: every file written is whole
+        if (st.failed < 0) return 2;
+        return st.failed > 0 ? 2 : 0;
     } catch (const ModelError& e) {
         std::cerr << "osclab run: " << e.what() << "\n";
         return 2;

@@ -16,14 +16,24 @@ namespace osclab {
 
 namespace {
 
+const char* kRunUsage =
+    "usage: osclab sweep SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume [--retry-errors]] "
+    "[--case-timeout S] [--base LINK] [--tip LINK] (osclab sweep --help)";
+
 const char* kUsage =
-    "usage: osclab sweep SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume]\n"
+    "usage: osclab sweep SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume [--retry-errors]]\n"
+    "                    [--case-timeout S] [--base LINK] [--tip LINK]\n"
     "       osclab sweep merge DIR... --out FILE\n"
     "  Runs every case of SPEC (docs/sweeps.md), or those with index % N == I, J processes at a\n"
     "  time, one row per case in DIR/cases/; DIR/table.csv when every case is done there.\n"
-    "  --resume skips cases whose row exists. merge combines shards' rows into FILE (CSV), and\n"
-    "  their wall times into FILE's name with .walls.csv (machine-dependent, so apart).\n"
-    "  Exit code 0: every case ran; 1: a case failed (its row says why) or rows are missing;\n"
+    "  --resume skips cases whose whole row exists; --retry-errors runs their error rows again.\n"
+    "  --case-timeout S (0 < S <= 1e6, default the spec's case_timeout, 3600) ends a case that\n"
+    "  runs longer as an error row. --base/--tip choose a URDF model's chain (over the spec's).\n"
+    "  Sweeps of one spec may share DIR at once: each case runs in the one that claims it first.\n"
+    "  merge combines shards' rows into FILE (CSV), and their wall times into FILE's name with\n"
+    "  .walls.csv (machine-dependent, so apart).\n"
+    "  Exit code 0: every case ran; 1: a case failed (its row says why), rows are missing, a file\n"
+    "  could not be written or the sweep was interrupted (the rows on disk are whole: --resume);\n"
     "  2: bad input.\n";
 
 int number(const std::string& flag, const std::string& text, int lo, int hi) {
@@ -61,7 +71,8 @@ int merge(int argc, char** argv) {
 }
 
 int run(int argc, char** argv) {
-    std::string spec_path;
+    std::string spec_path, base, tip;
+    bool retry = false;
     sweep::SweepOptions o;
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
@@ -82,16 +93,32 @@ int run(int argc, char** argv) {
             o.jobs = number("--jobs", value(), 1, 1024);
         } else if (a == "--resume") {
             o.resume = true;
+        } else if (a == "--retry-errors") {
+            retry = true;
+        } else if (a == "--case-timeout") {
+            const std::string v = value();
+            double t = 0;
+            const auto r = std::from_chars(v.data(), v.data() + v.size(), t);
+            if (r.ec != std::errc() || r.ptr != v.data() + v.size() || !(t > 0) || t > 1e6)
+                throw cli::UsageError("--case-timeout: '" + v +
+                                      "' is not a number of seconds in (0, 1e6]");
+            o.case_timeout = t;
+        } else if (a == "--base") {
+            base = value();
+        } else if (a == "--tip") {
+            tip = value();
         } else if (a.rfind("--", 0) == 0 || !spec_path.empty()) {
             throw cli::UsageError("unknown argument '" + a + "'");
         } else {
             spec_path = a;
         }
     }
-    if (spec_path.empty() || o.out_dir.empty())
-        throw cli::UsageError(
-            "usage: osclab sweep SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume]");
-    const sweep::Spec spec = sweep::loadSpec(spec_path);
+    if (spec_path.empty() || o.out_dir.empty()) throw cli::UsageError(kRunUsage);
+    if (retry && !o.resume) throw cli::UsageError("--retry-errors: goes with --resume");
+    o.retry_errors = retry;
+    sweep::Spec spec = sweep::loadSpec(spec_path);
+    if (!base.empty()) spec.base = base;
+    if (!tip.empty()) spec.tip = tip;
     const sweep::RunSummary s = sweep::runSweep(spec, o, std::cerr);
     std::cout << o.out_dir << ": " << s.total << " cases in this shard, " << s.skipped
               << " already done, " << s.failed << " failed\n";
@@ -122,6 +149,9 @@ int runSweepCommand(int argc, char** argv) {
     } catch (const ModelError& e) {
         std::cerr << "osclab sweep: " << e.what() << "\n";
         return 2;
+    } catch (const sweep::SweepFailure& e) {
+        std::cerr << "osclab sweep: " << e.what() << "\n";
+        return 1;
     } catch (const std::exception& e) {
         std::cerr << "osclab sweep: " << e.what() << "\n";
         return 1;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "Version.h"
+#include "io/Files.h"
 
 int runInspect(int argc, char** argv);  // Inspect.cpp
 int runPlan(int argc, char** argv);     // Plan.cpp
@@ -47,6 +48,7 @@ void usage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    osclab::io::reportFileSizeLimitAsError();  // a write past ulimit -f fails, reported
     if (argc < 2) {
         usage(std::cerr);
         return 2;

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "StudyCommandLine.h"
+#include "io/Files.h"
 #include "study/Lab4Study.h"
 
 namespace {
@@ -17,6 +18,7 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+    osclab::io::reportFileSizeLimitAsError();  // a write past ulimit -f fails, reported
     return osclab::cli::runStudyProgram("study_lab4", [&] {
         osclab::cli::StudyFlags f;
         osclab::StudyOptions o;

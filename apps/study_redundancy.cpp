@@ -5,6 +5,7 @@
 #include <string>
 
 #include "StudyCommandLine.h"
+#include "io/Files.h"
 #include "study/RedundancyStudy.h"
 
 namespace {
@@ -16,6 +17,7 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+    osclab::io::reportFileSizeLimitAsError();  // a write past ulimit -f fails, reported
     return osclab::cli::runStudyProgram("study_redundancy", [&] {
         osclab::cli::StudyFlags f;
         for (int i = 1; i < argc; ++i) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "StudyCommandLine.h"
+#include "io/Files.h"
 #include "study/RobustnessStudy.h"
 
 namespace {
@@ -23,6 +24,7 @@ const char* kShort = "usage: study_robustness [--out DIR] [--quick] [--jobs J] [
 }  // namespace
 
 int main(int argc, char** argv) {
+    osclab::io::reportFileSizeLimitAsError();  // a write past ulimit -f fails, reported
     return osclab::cli::runStudyProgram("study_robustness", [&] {
         osclab::RobustnessStudyOptions o;
         for (int i = 1; i < argc; ++i) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "StudyCommandLine.h"
+#include "io/Files.h"
 #include "study/SingularityStudy.h"
 
 namespace {
@@ -14,6 +15,7 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+    osclab::io::reportFileSizeLimitAsError();  // a write past ulimit -f fails, reported
     return osclab::cli::runStudyProgram("study_singularity", [&] {
         osclab::cli::StudyFlags f;
         for (int i = 1; i < argc; ++i) {

@@ -1,3 +1,8 @@
+# osclab_io: files that are whole (every write checked, replaced only by a complete copy).
+add_library(osclab_io io/Files.cpp)
+target_include_directories(osclab_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osclab_io PRIVATE osclab_warnings)
+
 # osclab_model: robot description, model files, Simbody plant, operational-space model.
 add_library(osclab_model
     model/InverseKinematics.cpp
@@ -12,6 +17,7 @@ add_library(osclab_model
     model/Singularity.cpp
     model/UrdfExport.cpp
     model/UrdfModel.cpp
+    model/UrdfScan.cpp
 )
 target_include_directories(osclab_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(osclab_model PRIVATE
@@ -85,7 +91,7 @@ add_library(osclab_shell
     ${OSCLAB_VERSION_CPP}
 )
 add_dependencies(osclab_shell osclab_version_file)
-target_link_libraries(osclab_shell PUBLIC osclab_simulation PRIVATE osclab_warnings)
+target_link_libraries(osclab_shell PUBLIC osclab_simulation osclab_io PRIVATE osclab_warnings)
 
 # osclab_study: the studies (Lab 4 and after; robustness over sweeps) over the shell's scripts and gather files.
 add_library(osclab_study

@@ -21,6 +21,9 @@ add_executable(osclab_tests
     control/test_TaskHierarchy.cpp
     control/test_SampledDamping.cpp
     sweep/test_Sweep.cpp
+    sweep/test_SweepFailures.cpp
+    io/test_Files.cpp
+    apps/test_NoShell.cpp
     control/test_OperationalLaws.cpp
     simulation/test_CvodeStepper.cpp
     simulation/test_Divergence.cpp
@@ -81,11 +84,11 @@ if(TARGET osclab_peers)
     gtest_discover_tests(osclab_peer_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endif()
 
-# The fuzzer of both front doors (tests/fuzz/Fuzz.cpp): a bounded budget in the suite, shards of
+# The fuzzer of the front doors (tests/fuzz/Fuzz.cpp): a bounded budget in the suite, shards of
 # the shell door in parallel; `osclab_fuzz shell --cases 10000` runs the full campaign.
 add_executable(osclab_fuzz fuzz/Fuzz.cpp)
 target_include_directories(osclab_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(osclab_fuzz PRIVATE osclab_shell osclab_model osclab_warnings)
+target_link_libraries(osclab_fuzz PRIVATE osclab_shell osclab_model osclab_sweep osclab_warnings)
 add_dependencies(osclab_fuzz osclab)
 foreach(shard 0 1 2 3)
     math(EXPR first "${shard} * 750")
@@ -95,3 +98,7 @@ foreach(shard 0 1 2 3)
 endforeach()
 add_test(NAME Fuzz.ModelFiles
     COMMAND osclab_fuzz model --cases 5000 --seed 13 --binary $<TARGET_FILE:osclab> --every 50)
+add_test(NAME Fuzz.UrdfFiles COMMAND osclab_fuzz urdf --cases 3000 --seed 13)
+add_test(NAME Fuzz.SweepSpecs COMMAND osclab_fuzz spec --cases 3000 --seed 13)
+add_test(NAME Fuzz.WriteFailures
+    COMMAND osclab_fuzz write --cases 100 --seed 13 --binary $<TARGET_FILE:osclab>)

@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <sstream>
 
+#include "model/Bounds.h"
 #include "model/Kinematics.h"
 #include "model/RealizedInertia.h"
 #include "model/UrdfModel.h"
@@ -21,20 +22,7 @@ namespace osclab {
 
 namespace {
 
-// The largest magnitudes a model file may give: beyond any arm (docs/model-format.md), so that a
-// typo or an overflowing value (1e308) is one line here rather than a failure inside Simbody.
-constexpr double kMaxLength = 10.0;          // m: DH lengths, centres of mass, the tool
-constexpr double kMaxAngle = 4 * M_PI;       // rad: DH angles, joint limits
-constexpr double kMaxMass = 1e4;             // kg
-constexpr double kMaxInertia = 1e4;          // kg·m², a link's or a motor's
-constexpr double kMaxGearRatio = 1e4;        // |G|
-constexpr double kMaxFriction = 1e5;         // N·m, N·m·s/rad
-constexpr double kMaxTorque = 1e6;           // N·m
-constexpr double kMaxGravity = 1e3;          // m/s²
-constexpr double kMaxSmoothing = 1e2;        // rad/s
-constexpr double kMaxStopStiffness = 1e9;    // N·m/rad
-constexpr double kMaxStopDissipation = 1e6;  // s/rad
-constexpr std::size_t kMaxJoints = 64;       // a serial arm's, with room
+using namespace bounds;
 
 // Reads one model file, keeping the origin and the key path for every message.
 class Reader {
@@ -232,6 +220,11 @@ MassProperties readMassProperties(const Reader& r, const YAML::Node& node, const
     }
     MassProperties mp;
     mp.mass = r.nonNegativeWithin(node, path, "mass", kMaxMass, "kg");
+    if (mp.mass > 0 && mp.mass < kMinMass) {
+        std::ostringstream what;
+        what << "is 0 or at least " << kMinMass << " kg, got " << mp.mass;
+        r.fail(node["mass"], Reader::join(path, "mass"), what.str());
+    }
     const YAML::Node com = node["com"];
     if (!com.IsDefined()) r.fail(node, Reader::join(path, "com"), "missing key");
     mp.com = r.vec3(com, Reader::join(path, "com"), kMaxLength, "m");

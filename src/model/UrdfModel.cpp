@@ -12,8 +12,10 @@
 #include <map>
 #include <sstream>
 
+#include "model/Bounds.h"
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"
+#include "model/UrdfScan.h"
 
 namespace osclab {
 
@@ -191,27 +193,6 @@ MassProperties subtreeMass(const Problems& pr, const urdf::Link& link,
     return m;
 }
 
-// Every number in an attribute must be finite: urdfdom reads "inf" in an rpy without a word and
-// makes a rotation of it. Checked on the text, so that the message can give the line.
-void requireFiniteNumbers(const Problems& pr, const std::string& path) {
-    std::ifstream in(path);
-    std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
-        for (std::size_t q = line.find_first_of("'\""); q != std::string::npos;) {
-            const std::size_t end = line.find(line[q], q + 1);
-            if (end == std::string::npos) break;
-            std::istringstream words(line.substr(q + 1, end - q - 1));
-            for (std::string w; words >> w;) {
-                char* stop = nullptr;
-                const double v = std::strtod(w.c_str(), &stop);
-                if (stop == w.c_str() + w.size() && !w.empty() && !std::isfinite(v))
-                    pr.fail("line " + std::to_string(n), "'" + w + "' is not a finite number");
-            }
-            q = line.find_first_of("'\"", end + 1);
-        }
-    }
-}
-
 // A serial arm's description is a tree: no link is the child of two joints (a closed loop,
 // which urdfdom accepts, keeping the last), and no joint's child is the root.
 void requireTree(const Problems& pr, const urdf::ModelInterface& u) {
@@ -286,7 +267,13 @@ RobotModel loadUrdfChain(const std::string& path, const UrdfChain& chain) {
     const Problems pr(path);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) pr.fail("the file", "cannot be read");
-    requireFiniteNumbers(pr, path);
+    {
+        std::ifstream in(path, std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        if (!in && !in.eof()) pr.fail("the file", "cannot be read");
+        checkUrdfText(text.str(), path);
+    }
     urdf::ModelInterfaceSharedPtr u;
     {
         const CapturedMessages messages;
@@ -338,6 +325,10 @@ RobotModel loadUrdfChain(const std::string& path, const UrdfChain& chain) {
     }
     if (model.joints.empty())
         pr.fail("the chain", "has no revolute, continuous or prismatic joint");
+    if (model.joints.size() > bounds::kMaxJoints)
+        pr.fail("the chain", "has " + std::to_string(model.joints.size()) +
+                                 " moving joints; osclab takes up to " +
+                                 std::to_string(bounds::kMaxJoints));
     model.tool.T_last_tool = X_pending.matrix();
     double moving_mass = 0;
     for (const Joint& j : model.joints) moving_mass += j.link.mass;

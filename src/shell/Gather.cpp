@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -153,12 +154,11 @@ GatherWriter::GatherWriter(const std::string& path, int joints, double rate, boo
     const fs::path parent = fs::path(path).parent_path();
     std::error_code ec;
     if (!parent.empty()) fs::create_directories(parent, ec);
-    out_.open(path, std::ios::trunc);
-    if (!out_) throw std::runtime_error("cannot write " + path);
+    out_ = io::LineFile(path);
     writeSidecar(sidecar_json);
     std::string header;
     for (const std::string& c : gatherColumns(joints)) header += (header.empty() ? "" : ",") + c;
-    out_ << header << "\n" << std::flush;
+    out_.append(header + "\n");
 }
 
 void GatherWriter::write(const GatherRow& g) {
@@ -195,21 +195,12 @@ void GatherWriter::write(const GatherRow& g) {
                            g.self_motion, g.null_power})
         appendNumber(line, v);
     line.back() = '\n';
-    out_ << line << std::flush;
+    out_.append(line);
     ++rows_;
 }
 
 void GatherWriter::writeSidecar(const std::string& sidecar_json) const {
-    const std::string side = path_ + ".json", part = side + ".part";
-    {
-        std::ofstream f(part, std::ios::trunc);
-        f << sidecar_json << "\n";
-        f.close();
-        if (!f) throw std::runtime_error("cannot write " + part);
-    }
-    std::error_code ec;
-    fs::rename(part, side, ec);
-    if (ec) throw std::runtime_error("cannot write " + side + ": " + ec.message());
+    io::writeWhole(path_ + ".json", sidecar_json + "\n");
 }
 
 GatherFile::GatherFile(const std::string& path) : path_(path) {

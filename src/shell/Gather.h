@@ -4,11 +4,11 @@
 // serves both, so the layout (docs/shell.md) is written down once: gatherColumns().
 
 #include <Eigen/Core>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "io/Files.h"
 #include "model/UrdfModel.h"
 
 namespace osclab {
@@ -46,19 +46,24 @@ std::vector<std::string> gatherColumns(int joints);
 /// A row's values in the order of gatherColumns (the mode column, text, as NaN).
 std::vector<double> gatherValues(const GatherRow& row);
 
-/// Writes a gather file: the header and the sidecar at once, then one flushed row per write(),
-/// so a file cut short by an error or a signal is complete up to its last row.
+/// Writes a gather file: the header and the sidecar at once, then one row per write(), each
+/// reaching the OS at once, so a file cut short by an error or a signal is complete up to its
+/// last row. A row the disk cannot take is cut off again: the file on disk always ends with a
+/// whole row.
 class GatherWriter {
   public:
     /// Opens `path` (refusing an existing file unless `overwrite`; creating its folder), writes
-    /// the header and FILE.json with `sidecar_json`. Throws std::runtime_error naming the file.
+    /// the header and FILE.json with `sidecar_json`. Throws io::FileError when a file cannot be
+    /// written, std::runtime_error naming the file for an existing one.
     GatherWriter(const std::string& path, int joints, double rate, bool overwrite,
                  const std::string& sidecar_json);
-    /// One row (its vectors of size `joints`), flushed.
+    /// One row (its vectors of size `joints`). Throws io::FileError (the row not written).
     void write(const GatherRow& row);
     /// Replaces FILE.json with `sidecar_json`, whole: written beside it, then renamed over it.
-    /// Throws std::runtime_error naming the file when it cannot be written.
+    /// Throws io::FileError naming the file when it cannot be written.
     void writeSidecar(const std::string& sidecar_json) const;
+    /// Closes the file, checked. Throws io::FileError.
+    void close() { out_.close(); }
     double rate() const { return rate_; }
     const std::string& path() const { return path_; }
     long rows() const { return rows_; }  ///< written so far
@@ -68,7 +73,7 @@ class GatherWriter {
     int joints_;
     double rate_;
     long rows_ = 0;
-    std::ofstream out_;
+    io::LineFile out_;
     std::string line_;  // reused: no allocation per row once grown
 };
 

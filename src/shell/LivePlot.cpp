@@ -118,6 +118,7 @@ void LivePlot::redraw() {
     if (!dirty_ || fd_ < 0 || t_.empty()) return;
     std::string cmd = "plot ";
     for (std::size_t c = 0; c < columns_.size(); ++c)
+        // The titles are gather column names (startplot refuses any other word): no user text.
         cmd += std::string(c ? ", " : "") + "'-' using 1:2 with lines lw 2 title '" + columns_[c] +
                "'";
     cmd += "\n";

@@ -18,7 +18,11 @@ RunOutcome runScript(const RobotModel& model, const std::string& script,
         if (st.failed != 0) {
             r.error = st.first_message;
             r.where = st.first_where;
+            r.failure = st.failure;
         }
+    } catch (const ShellFailure& e) {  // a setting line, or the shell's own files
+        r.error = e.what();
+        r.failure = true;
     } catch (const std::exception& e) {
         r.error = e.what();
     }

@@ -22,8 +22,11 @@ struct RunOptions {
 struct RunOutcome {
     std::string error;  ///< empty on success; else the first error's message
     std::string
-        where;        ///< "FILE:LINE" of that error, empty when a setting line or the shell failed
-    double wall = 0;  ///< s
+        where;  ///< "FILE:LINE" of that error, empty when a setting line or the shell failed
+    /// The error is a failure of the run's files (a disk that takes no more: ShellFailure),
+    /// not of its input.
+    bool failure = false;
+    double wall = 0;                             ///< s
     std::unique_ptr<std::ostringstream> output;  ///< what the shell printed
     std::unique_ptr<Shell> shell;                ///< null only when the shell could not be made
     bool ok() const { return error.empty(); }

@@ -1180,6 +1180,8 @@ void Shell::cmdStartGather(const Args& a) {
     try {
         next = std::make_unique<GatherWriter>(path, sim_->plant().dof(), rate, overwrite,
                                               sidecar(record, nullptr));
+    } catch (const io::FileError& e) {
+        throw ShellFailure(std::string("startgather: ") + e.what());
     } catch (const std::runtime_error& e) {
         throw ShellError(std::string("startgather: ") + e.what());
     }
@@ -1238,6 +1240,21 @@ void Shell::watchFrame() const {
     watcher_->frame(f);
 }
 
+// The gather ends where the disk stopped taking rows; the run stops with it.
+void Shell::gatherFailed(const io::FileError& e) {
+    const std::unique_ptr<GatherWriter> closing = std::move(gather_);
+    const std::string why = e.what();
+    try {
+        closing->close();
+        closing->writeSidecar(sidecar(gather_record_, closing.get(), why));
+    } catch (const io::FileError&) {
+        // The disk takes nothing more: the sidecar stays the one written after the last
+        // command, and the rows are whole.
+    }
+    throw ShellFailure(why + " (the gather stopped at t = " + num(sim_->time()) + " s; its " +
+                       std::to_string(closing->rows()) + " rows are whole)");
+}
+
 // One row from the current state: the model computed once for the whole row.
 void Shell::gatherRow() {
     const Simulation& s = *sim_;
@@ -1291,7 +1308,11 @@ void Shell::gatherRow() {
         r.self_motion = t.self_motion;
         r.null_power = t.power;
     }
-    gather_->write(r);
+    try {
+        gather_->write(r);
+    } catch (const io::FileError& e) {
+        gatherFailed(e);
+    }
     if (plot_) {
         // The live plot's columns, by their place in the gather file's header.
         const std::vector<std::string> names = gatherColumns(n);
@@ -1362,9 +1383,11 @@ void Shell::cmdLoad(const Args& a) {
     fs::path p = a[0];
     if (p.is_relative() && !script_dirs_.empty()) p = fs::path(script_dirs_.back()) / p;
     std::ostringstream err;
-    if (runScript(p.string(), err, false) != 0) {
+    const ScriptStatus st = runScriptLines(p.string(), err, false, setup_only_);
+    if (st.failed != 0) {
         std::string msg = err.str();
         if (!msg.empty() && msg.back() == '\n') msg.pop_back();
+        if (st.failure) throw ShellFailure("load: " + msg);  // the scripts around it stop too
         throw ShellError("load: " + msg);
     }
 }
@@ -1445,6 +1468,12 @@ Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream&
             if (st.failed++ == 0) {
                 st.first_where = where;
                 st.first_message = e.what();
+            }
+            // A file the disk does not take stops the script whatever keep_going: the next
+            // lines would fail the same way.
+            if (dynamic_cast<const ShellFailure*>(&e) != nullptr) {
+                st.failure = true;
+                break;
             }
             if (!keep_going) break;
         }

@@ -27,6 +27,14 @@ class ShellError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// A command that failed for a reason outside its input: a gather file or sidecar the disk
+/// cannot take. The run stops (exit code 1, not the 2 of bad input); every file it wrote is
+/// whole up to its last row.
+class ShellFailure : public ShellError {
+  public:
+    using ShellError::ShellError;
+};
+
 /// What the shell shows a watcher of the run (the live 3-D view, view/LiveView.h) after every
 /// command and every chunk of simulated time (at most 10 ms): base frame W, SI units.
 struct ShellFrame {
@@ -70,6 +78,7 @@ class Shell {
         int failed = 0;
         std::string first_where;    ///< "FILE:LINE"
         std::string first_message;  ///< the error's message
+        bool failure = false;       ///< a ShellFailure stopped the script (whatever keep_going)
     };
     /// As runScript, reporting the first failure apart; with `setup_only` it stops before the
     /// first startgather, in the script or in one it loads.
@@ -240,7 +249,12 @@ class Shell {
         std::string file;  ///< the path as opened
         double rate = 0;   ///< Hz
     };
-    std::string sidecar(const GatherRecord& record, const GatherWriter* writer) const;
+    // `stopped`: why a gather ended before its stopgather (its sidecar then says so).
+    std::string sidecar(const GatherRecord& record, const GatherWriter* writer,
+                        const std::string& stopped = "") const;
+    // The disk did not take a gather row: the gather ends there (its file whole up to its last
+    // row, its sidecar saying why) and the command stops with a ShellFailure.
+    [[noreturn]] void gatherFailed(const io::FileError& e);
     // The sidecar rewritten (whole) after a command while a gather file is open.
     void updateSidecar();
     // Closes the open gather file, its sidecar final.

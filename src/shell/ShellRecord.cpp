@@ -142,7 +142,8 @@ std::string Shell::settingsJson() const {
 
 std::string Shell::settingsText() const { return settingsJson(); }
 
-std::string Shell::sidecar(const GatherRecord& record, const GatherWriter* writer) const {
+std::string Shell::sidecar(const GatherRecord& record, const GatherWriter* writer,
+                           const std::string& stopped) const {
     json j = json::parse(record.settings);
     json gather;
     gather["file"] = fs::path(record.file).filename().string();
@@ -150,7 +151,8 @@ std::string Shell::sidecar(const GatherRecord& record, const GatherWriter* write
     gather["t_start"] = record.t0;
     gather["t_end"] = sim_->time();
     gather["rows"] = writer ? writer->rows() : 0;
-    gather["complete"] = writer == nullptr ? false : writer != gather_.get();
+    gather["complete"] = writer == nullptr ? false : writer != gather_.get() && stopped.empty();
+    if (!stopped.empty()) gather["stopped"] = stopped;
     gather["command"] = record.command;  // commands[command] is the startgather
     j["gather"] = gather;
     j["mode_at_start"] = record.mode_at_start;
@@ -184,8 +186,8 @@ void Shell::updateSidecar() {
     if (!gather_) return;
     try {
         gather_->writeSidecar(sidecar(gather_record_, gather_.get()));
-    } catch (const std::runtime_error& e) {
-        throw ShellError(e.what());
+    } catch (const io::FileError& e) {
+        throw ShellFailure(e.what());
     }
 }
 
@@ -193,7 +195,12 @@ void Shell::closeGather() {
     if (!gather_) return;
     const std::unique_ptr<GatherWriter> closing = std::move(gather_);
     // gather_ is now null: the sidecar says the file is complete.
-    closing->writeSidecar(sidecar(gather_record_, closing.get()));
+    try {
+        closing->close();
+        closing->writeSidecar(sidecar(gather_record_, closing.get()));
+    } catch (const io::FileError& e) {
+        throw ShellFailure(e.what());
+    }
 }
 
 }  // namespace osclab

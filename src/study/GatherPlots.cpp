@@ -1,8 +1,9 @@
 #include "study/GatherPlots.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "shell/Gather.h"
@@ -19,8 +20,7 @@ namespace {
 // t, the largest |Γ_i|/limit_i over the joints (%), W − W₀, W_f − W_f0 and E − E₀ (J).
 void writeEffortSeries(const GatherFile& g, const std::vector<double>& limits,
                        const fs::path& path) {
-    std::ofstream f(path);
-    if (!f) throw std::runtime_error("cannot write " + path.string());
+    std::ostringstream f;
     f << "t,torque_percent,work,friction_work,energy_change\n";
     const GatherRow& r0 = g[0];
     for (const GatherRow& r : g.rows()) {
@@ -30,6 +30,7 @@ void writeEffortSeries(const GatherFile& g, const std::vector<double>& limits,
         f << r.t << "," << 100 * ratio << "," << r.work - r0.work << "," << r.fwork - r0.fwork
           << "," << (r.ke + r.pe) - (r0.ke + r0.pe) << "\n";
     }
+    report::writeFile(path, f.str());
 }
 
 // One figure's curves: for each file and each (suffix, column, title) its own dash pattern, in
@@ -39,20 +40,36 @@ struct Curve {
     std::string using_;  // "1:2"
     std::string what;    // appended to the file's name in the key
 };
-std::string curves(const fs::path& dir, const std::vector<std::string>& names,
-                   const std::vector<Curve>& each) {
+// `data[i]` names file i's data files (of our own making), `titles[i]` its key (the file's name
+// as given, quoted for gnuplot).
+std::string curves(const fs::path& dir, const std::vector<std::string>& data,
+                   const std::vector<std::string>& titles, const std::vector<Curve>& each) {
     std::string s;
     int dash = 0;
     const std::vector<std::string>& palette = view::runColors();
-    for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t i = 0; i < data.size(); ++i) {
         for (const Curve& c : each) {
-            s += (s.empty() ? "" : ", ") + std::string("'") +
-                 (dir / (names[i] + c.suffix)).string() + "' every ::1 using " + c.using_ +
-                 " with lines lw 2 dt " + std::to_string(dash++ % 5 + 1) + " lc rgb '" +
-                 palette[i % palette.size()] + "' title '" + names[i] + c.what + "' noenhanced";
+            s += (s.empty() ? "" : ", ") + report::gnuplotFile(dir / (data[i] + c.suffix)) +
+                 " every ::1 using " + c.using_ + " with lines lw 2 dt " +
+                 std::to_string(dash++ % 5 + 1) + " lc rgb '" + palette[i % palette.size()] +
+                 "' title " + report::gnuplotString(titles[i] + c.what) + " noenhanced";
         }
     }
     return s;
+}
+
+// A data file's name for a gather file: its stem with every character but letters, digits,
+// '.', '-' and '_' made '_', and a number added when two files would share it.
+std::string dataName(const std::string& file, const std::vector<std::string>& taken) {
+    std::string name = fs::path(file).stem().string();
+    for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_')
+            c = '_';
+    if (name.empty() || name[0] == '.' || name[0] == '-') name = "run" + name;
+    std::string unique = name;
+    for (int k = 2; std::find(taken.begin(), taken.end(), unique) != taken.end(); ++k)
+        unique = name + "-" + std::to_string(k);
+    return unique;
 }
 
 }  // namespace
@@ -63,7 +80,7 @@ GatherPlotFiles plotGatherFiles(const std::vector<std::string>& files,
         throw std::invalid_argument("plotGatherFiles: " + std::to_string(files.size()) +
                                     " files, " + std::to_string(models.size()) + " models");
     fs::create_directories(out);
-    std::vector<std::string> names;
+    std::vector<std::string> names, titles;
     GatherPlotFiles written;
     for (std::size_t k = 0; k < files.size(); ++k) {
         const std::string& file = files[k];
@@ -77,12 +94,13 @@ GatherPlotFiles plotGatherFiles(const std::vector<std::string>& files,
         if (g.size() < 2) throw std::runtime_error(file + ": too few rows to plot");
         std::vector<double> limits;
         for (const Joint& j : model.joints) limits.push_back(j.torque_limit);
-        const std::string name = fs::path(file).stem().string();
+        const std::string name = dataName(file, names);
         study::writeMotionSeries(g, out / (name + ".derived.csv"));
         writeEffortSeries(g, limits, out / (name + ".effort.csv"));
         written.data.push_back((out / (name + ".derived.csv")).string());
         written.data.push_back((out / (name + ".effort.csv")).string());
         names.push_back(name);
+        titles.push_back(fs::path(file).stem().string());
     }
     report::Plotter p(out);
     const std::string time = "set xlabel 't (s)'\nset key outside below\n";
@@ -91,31 +109,31 @@ GatherPlotFiles plotGatherFiles(const std::vector<std::string>& files,
     p.plot("path_xz",
            "set title 'tip path in the (x, z) plane'\nset xlabel 'x (m)'\n"
            "set ylabel 'z (m)'\nset size ratio -1\nset key outside below\nplot " +
-               curves(out, names, {{d, "5:7", ""}}));
+               curves(out, names, titles, {{d, "5:7", ""}}));
     p.plot("path_desired",
            "set title 'tip path against the desired path, (x, z) plane'\nset xlabel 'x (m)'\n"
            "set ylabel 'z (m)'\nset size ratio -1\nset key outside below\nplot " +
-               curves(out, names, {{d, "5:7", ": actual"}, {d, "15:17", ": desired"}}));
+               curves(out, names, titles, {{d, "5:7", ": actual"}, {d, "15:17", ": desired"}}));
     p.plot("tracking_error", "set title 'tracking error against the desired pose'\n" + time +
                                  "set ylabel '|p - p_d| (m)'\nset y2label 'angle (deg)'\n"
                                  "set ytics nomirror\nset y2tics\nplot " +
-                                 curves(out, names,
+                                 curves(out, names, titles,
                                         {{d, "1:18", ": |p - p_d| (m)"},
                                          {d, "1:19 axes x1y2", ": angle from R_d (deg)"}}));
     p.plot("speed", "set title 'linear speed'\n" + time + "set ylabel '|v| (m/s)'\nplot " +
-                        curves(out, names, {{d, "1:2", ""}}));
+                        curves(out, names, titles, {{d, "1:2", ""}}));
     p.plot("acceleration", "set title 'linear acceleration'\n" + time +
                                "set ylabel '|a| (m/s^2)'\nplot " +
-                               curves(out, names, {{d, "1:3", ""}}));
+                               curves(out, names, titles, {{d, "1:3", ""}}));
     p.plot("omega", "set title 'angular speed'\n" + time + "set ylabel '|ω| (rad/s)'\nplot " +
-                        curves(out, names, {{d, "1:4", ""}}));
+                        curves(out, names, titles, {{d, "1:4", ""}}));
     p.plot("torque", "set title 'largest joint torque against its actuator limit'\n" + time +
                          "set ylabel 'max_i |Γ_i| / limit_i (%)'\nplot " +
-                         curves(out, names, {{e, "1:2", ""}}) +
+                         curves(out, names, titles, {{e, "1:2", ""}}) +
                          ", 100 with lines dt 2 lw 2 lc rgb 'red' title 'limit'");
-    p.plot("energy",
-           "set title 'energy flow'\n" + time + "set ylabel 'J'\nplot " +
-               curves(out, names, {{e, "1:3", ": actuator work W"}, {e, "1:5", ": E - E_0"}}));
+    p.plot("energy", "set title 'energy flow'\n" + time + "set ylabel 'J'\nplot " +
+                         curves(out, names, titles,
+                                {{e, "1:3", ": actuator work W"}, {e, "1:5", ": E - E_0"}}));
     written.figures = p.written();
     return written;
 }

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -309,7 +308,7 @@ double resolutionOf(const IntegratorStudyResult& result, const std::string& scen
 // The points of one scenario and integrator for the plots; false when it has none.
 bool writePlotData(const IntegratorStudyResult& result, const Scenario& sc, const std::string& n,
                    const fs::path& data) {
-    std::ofstream f(data);
+    std::ostringstream f;
     f << "accuracy,final_error,evaluations,wall,energy_residual\n";
     int points = 0;
     for (const IntegratorRun& r : result.runs) {
@@ -320,6 +319,7 @@ bool writePlotData(const IntegratorStudyResult& result, const Scenario& sc, cons
           << std::max(r.wall, 1e-6) << "," << std::max(r.energy_residual, 1e-16) << "\n";
         ++points;
     }
+    report::writeFile(data, f.str());
     return points > 0;
 }
 
@@ -331,7 +331,7 @@ void plotScenarios(const IntegratorSetup& s, IntegratorStudyResult& result) {
         for (const std::string& n : s.names) {
             const fs::path data = plots / (sc.name + "_" + n + ".csv");
             if (!writePlotData(result, sc, n, data)) continue;
-            const std::string src = "'" + data.string() + "' every ::1 using ";
+            const std::string src = report::gnuplotFile(data) + " every ::1 using ";
             const std::string style = " with linespoints lw 2 pt 7 title '" + n + "'";
             vs_evals += (vs_evals.empty() ? "" : ", ") + src + "3:2" + style;
             vs_wall += (vs_wall.empty() ? "" : ", ") + src + "4:2" + style;

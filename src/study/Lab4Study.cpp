@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -228,11 +227,8 @@ HalfTurn analyzeHalfTurn(const GatherFile& quaternion, const GatherFile& euler,
     const std::size_t n = std::min(quaternion.size(), euler.size());
     if (n < 2) throw std::runtime_error(quaternion.path() + ": too few rows");
     const Eigen::Quaterniond q0 = toQuaternion(quaternion[0].quat_d);
-    std::ofstream f;
-    if (!derived.empty()) {
-        f.open(derived);
-        f << "t,to_taken,to_other\n";
-    }
+    std::ostringstream f;
+    f << "t,to_taken,to_other\n";
     for (std::size_t i = 0; i < n; ++i) {
         // The taken slerp at this time, and its mirror: the same angle about the opposite axis.
         const Eigen::Quaterniond taken = toQuaternion(quaternion[i].quat_d);
@@ -243,8 +239,9 @@ HalfTurn analyzeHalfTurn(const GatherFile& quaternion, const GatherFile& euler,
         const double a = tip.angularDistance(taken), b = tip.angularDistance(other);
         h.to_taken = std::max(h.to_taken, a);
         h.to_other = std::max(h.to_other, b);
-        if (f) f << euler[i].t << "," << a * 180 / M_PI << "," << b * 180 / M_PI << "\n";
+        f << euler[i].t << "," << a * 180 / M_PI << "," << b * 180 / M_PI << "\n";
     }
+    if (!derived.empty()) report::writeFile(derived, f.str());
     return h;
 }
 
@@ -515,10 +512,10 @@ void plotExperiment2(Plotter& p, const fs::path& plots, const StudyResult& resul
     };
     std::string comps;
     for (std::size_t k = 0; k < ok.size(); ++k) {
-        const std::string f = (plots / (ok[k] + ".derived.csv")).string();
+        const std::string f = report::gnuplotFile(plots / (ok[k] + ".derived.csv"));
         for (int c = 0; c < 3; ++c) {
-            comps += (comps.empty() ? "" : ", ") + std::string("'") + f +
-                     "' every ::1 using 1:" + std::to_string(12 + c) + " with lines lw 2 dt " +
+            comps += (comps.empty() ? "" : ", ") + f +
+                     " every ::1 using 1:" + std::to_string(12 + c) + " with lines lw 2 dt " +
                      std::to_string(k + 1) + " lc " + std::to_string(c + 1) + " title '" + ok[k] +
                      " ω_" + "xyz"[c] + "'";
         }
@@ -542,15 +539,15 @@ void plotExperiment2(Plotter& p, const fs::path& plots, const StudyResult& resul
                "notitle, " +
                series("9:10:11"));
     if (ok.size() == 2) {
-        const std::string f = (plots / "half_turn.derived.csv").string();
+        const std::string f = report::gnuplotFile(plots / "half_turn.derived.csv");
         p.plot("exp2_geodesics",
                "set title 'Experiment 2: the Euler run against the two 180-degree geodesics'\n"
                "set xlabel 't (s)'\nset ylabel 'angle from the geodesic (deg)'\n" +
-                   key + "plot '" + f +
-                   "' every ::1 using 1:2 with lines lw 2 dt 1 lc rgb '#1f77b4' title 'to the "
-                   "slerp taken', '" +
+                   key + "plot " + f +
+                   " every ::1 using 1:2 with lines lw 2 dt 1 lc rgb '#1f77b4' title 'to the "
+                   "slerp taken', " +
                    f +
-                   "' every ::1 using 1:3 with lines lw 2 dt 2 lc rgb '#d62728' title 'to the "
+                   " every ::1 using 1:3 with lines lw 2 dt 2 lc rgb '#d62728' title 'to the "
                    "other geodesic (opposite axis)'");
     }
     p.plot("exp2_path",

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <ostream>
@@ -234,7 +233,7 @@ std::vector<Vector3d> elbowPath(const RobotModel& model, const GatherFile& g) {
 // Series for the plots: t, position and orientation error, ‖N q̇‖, ‖NᵀΓ₀‖, its power and
 // energy, the distance from the start configuration and from the hierarchy's posture.
 void writeDerived(const GatherFile& g, const VectorXd& hierarchy_posture, const fs::path& path) {
-    std::ofstream f(path);
+    std::ostringstream f;
     f << "t,position_error,orientation_error,self_motion,null_torque,null_power,null_energy,"
          "joint_travel,posture_distance\n";
     double energy = 0;
@@ -246,6 +245,7 @@ void writeDerived(const GatherFile& g, const VectorXd& hierarchy_posture, const 
           << (r.q - hierarchy_posture).norm() << "\n";
         if (i + 1 < g.size()) energy += r.null_power * (g[i + 1].t - r.t);
     }
+    report::writeFile(path, f.str());
 }
 
 VectorXd degrees(const std::string& text) {
@@ -309,11 +309,13 @@ void compareAll(const RedundancySetup& s, std::vector<RedundancyMetrics>& runs) 
         m.orientation_difference = d.orientation;
         m.elbow_difference = d.elbow;
         m.final_elbow_difference = d.final_elbow;
-        std::ofstream f(s.dirs.plots / (runName(m.arm, m.controller, m.variant) + ".diff.csv"));
+        std::ostringstream f;
         f << "t,position,orientation\n";
         for (std::size_t k = 0; k < a.size(); ++k)
             f << a[k].t << "," << std::max(kFloor, (a[k].p - b[k].p).norm()) << ","
               << std::max(kFloor, study::angleBetween(a[k].quat, b[k].quat)) << "\n";
+        report::writeFile(s.dirs.plots / (runName(m.arm, m.controller, m.variant) + ".diff.csv"),
+                          f.str());
     }
 }
 
@@ -358,8 +360,8 @@ std::string panel(const fs::path& plots, const std::string& prefix,
     for (const std::string& v : variants_) {
         const fs::path f = plots / (prefix + v + suffix);
         if (!fs::exists(f)) continue;
-        curves += (curves.empty() ? "" : ", ") + std::string("'") + f.string() +
-                  "' every ::1 using 1:" + std::to_string(col) + " with lines lw 2 dt " +
+        curves += (curves.empty() ? "" : ", ") + report::gnuplotFile(f) +
+                  " every ::1 using 1:" + std::to_string(col) + " with lines lw 2 dt " +
                   std::to_string(dash++) + " title '" + variantNamed(v).title + "'";
     }
     return curves.empty() ? "" : s + "plot " + curves + "\n";

@@ -1,11 +1,18 @@
 #include "study/Report.h"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "io/Files.h"
 
 namespace osclab::report {
 
@@ -20,28 +27,71 @@ std::string fmt(double v, const char* format) {
 
 std::string pct(double v) { return fmt(100.0 * v, "%.1f%%"); }
 
+std::string gnuplotString(std::string_view text) {
+    // Double quotes, for the newline's escape; inside them gnuplot expands `command` and
+    // backslash escapes, so backquotes, backslashes and quotes are escaped too.
+    std::string s = "\"";
+    for (const char c : text) {
+        if (c == '\\' || c == '"' || c == '`') {
+            s += '\\';
+            s += c;
+        } else if (c == '\n') {
+            s += "\\n";
+        } else if (c == '\r') {
+            s += "\\r";
+        } else {
+            s += c;
+        }
+    }
+    return s + "\"";
+}
+
+std::string gnuplotFile(const fs::path& path) {
+    return gnuplotString(fs::absolute(path).lexically_normal().string());
+}
+
+namespace {
+
+// gnuplot on `script`, what it prints into `log`: a program and its arguments, no shell in
+// between. Its exit code, or -1 when it could not start or did not exit.
+int runGnuplot(const fs::path& script, const fs::path& log) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    const std::string program = "gnuplot", file = fs::absolute(script).string();
+    char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(file.c_str()), nullptr};
+    pid_t pid = 0;
+    const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) return -1;
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
 void Plotter::plot(const std::string& name, const std::string& body, int width, int height) {
     const std::string size = " size " + std::to_string(width) + "," + std::to_string(height);
     for (const char* kind : {"png", "svg"}) {
         const fs::path out = dir_ / (name + "." + kind);
         const fs::path gp = dir_ / (name + "." + kind + ".gp");
-        {
-            std::ofstream f(gp);
-            if (!f) throw std::runtime_error("cannot write " + gp.string());
-            f << (std::string(kind) == "png"
-                      ? "set terminal pngcairo" + size + " enhanced font 'DejaVu Sans,11'\n"
-                      : "set terminal svg" + size +
-                            " enhanced font 'DejaVu Sans,11' background '#ffffff'\n")
-              << "set output '" << out.string() << "'\n"
-              << "set encoding utf8\n"
-              << "set datafile separator ','\nset grid\nset key outside below center horizontal\n"
-              << body << "\nunset output\n";
-        }
+        writeFile(gp, (std::string(kind) == "png"
+                           ? "set terminal pngcairo" + size + " enhanced font 'DejaVu Sans,11'\n"
+                           : "set terminal svg" + size +
+                                 " enhanced font 'DejaVu Sans,11' background '#ffffff'\n") +
+                          "set output " + gnuplotFile(out) + "\n" + "set encoding utf8\n" +
+                          "set datafile separator ','\nset grid\nset key outside below center "
+                          "horizontal\n" +
+                          body + "\nunset output\n");
         // gnuplot's own output (warnings such as an empty range) goes to a log, shown only
         // when it fails.
         const fs::path log = dir_ / (name + "." + kind + ".log");
-        const std::string cmd = "gnuplot '" + gp.string() + "' > '" + log.string() + "' 2>&1";
-        if (std::system(cmd.c_str()) != 0 || !fs::exists(out) || fs::file_size(out) == 0) {
+        if (runGnuplot(gp, log) != 0 || !fs::exists(out) || fs::file_size(out) == 0) {
             std::string said = readFile(log);
             if (said.size() > 400) said = "..." + said.substr(said.size() - 400);
             throw std::runtime_error("gnuplot failed on " + gp.string() + ": " + said);
@@ -89,13 +139,7 @@ std::string Table::html() const {
     return s + "</table>";
 }
 
-void writeFile(const fs::path& path, const std::string& text) {
-    std::ofstream f(path);
-    if (!f) throw std::runtime_error("cannot write " + path.string());
-    f << text;
-    f.close();
-    if (!f) throw std::runtime_error("cannot write " + path.string());
-}
+void writeFile(const fs::path& path, const std::string& text) { io::writeWhole(path, text); }
 
 std::string readFile(const fs::path& path) {
     std::ifstream f(path);

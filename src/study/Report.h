@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "view/ViewerPage.h"
@@ -16,6 +17,15 @@ namespace osclab::report {
 std::string fmt(double v, const char* format = "%.4g");
 /// 100·v with one decimal and a percent sign.
 std::string pct(double v);
+
+/// `text` as a gnuplot string that gnuplot reads back as the same text: double-quoted, with
+/// backslash, quote and backquote (gnuplot's command substitution) escaped and a line break as
+/// \n, so that no text of a user's ends the string or the command. Tested by gnuplot printing
+/// it back (tests/apps/test_NoShell.cpp). For titles, labels and file names.
+std::string gnuplotString(std::string_view text);
+/// A file's path for a gnuplot script: absolute (so that it never starts with '<' or '|', which
+/// gnuplot reads as a pipe from or to a command), as a gnuplotString.
+std::string gnuplotFile(const std::filesystem::path& path);
 
 /// Runs gnuplot on NAME.gp bodies, writing DIR/NAME.png and DIR/NAME.svg. The body holds the
 /// axes, labels (with units) and plot commands; the terminal, output and grid come from here.
@@ -44,7 +54,8 @@ struct Table {
 /// escaped.
 std::string inlineHtml(const std::string& markdown);
 
-/// Throws std::runtime_error when the file cannot be written.
+/// Writes `text` to `path` whole (io::writeWhole: written beside it, then renamed). Throws
+/// io::FileError naming the file and the OS error.
 void writeFile(const std::filesystem::path& path, const std::string& text);
 std::string readFile(const std::filesystem::path& path);
 

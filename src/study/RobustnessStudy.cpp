@@ -413,13 +413,13 @@ void plotPayload(Study& s, report::Plotter& p) {
         int color = 1;
         for (const SweepDef& d : kSweeps) {
             const std::string label = d.label;
-            const std::string f1 = payloadFile(s, d.name, kp, e_max),
-                              f0 = payloadFile(s, d.name, kp, 0);
+            const std::string f1 = report::gnuplotFile(payloadFile(s, d.name, kp, e_max)),
+                              f0 = report::gnuplotFile(payloadFile(s, d.name, kp, 0));
             const std::string lc = " lc " + std::to_string(color++);
-            body += "'" + f1 + "' using 1:3:4 with filledcurves" + lc + " notitle, '" + f1 +
-                    "' using 1:2 with linespoints lw 2 pt 7 ps 0.6" + lc + " title '" + label +
-                    ", links +-" + fmt(100 * e_max, "%.0f") + " %', '" + f0 +
-                    "' using 1:2 with lines dt 2" + lc + " title '" + label + ", links exact', ";
+            body += f1 + " using 1:3:4 with filledcurves" + lc + " notitle, " + f1 +
+                    " using 1:2 with linespoints lw 2 pt 7 ps 0.6" + lc + " title '" + label +
+                    ", links +-" + fmt(100 * e_max, "%.0f") + " %', " + f0 +
+                    " using 1:2 with lines dt 2" + lc + " title '" + label + ", links exact', ";
         }
         body.resize(body.size() - 2);
         body += "\n";
@@ -460,9 +460,9 @@ void plotHeatMap(Study& s, report::Plotter& p) {
             t << "\n";
         }
         report::writeFile(f, t.str());
-        body += "set title '" + std::string(d.label) + "' font ',9'\nplot '" + f.string() +
-                "' using 1:2:3 with image, '" + f.string() +
-                "' using 1:2:(sprintf('%.3g', $3)) with labels font ',9'\n";
+        body += "set title '" + std::string(d.label) + "' font ',9'\nplot " +
+                report::gnuplotFile(f) + " using 1:2:3 with image, " + report::gnuplotFile(f) +
+                " using 1:2:(sprintf('%.3g', $3)) with labels font ',9'\n";
     }
     p.plot("robustness_heatmap", body + "unset multiplot\n", 2000, 500);
 }
@@ -479,10 +479,11 @@ void plotCrossover(Study& s, report::Plotter& p) {
         const std::string lc = " lc " + std::to_string(color++), k = kpName(kp);
         for (auto [side, over] :
              {std::pair{&left, "puma_ntrack"}, std::pair{&right, "puma_ntrack_lambda"}}) {
-            *side += "'" + ratioFile(s, kp, e_max, 0, false, over) +
-                     "' using 1:2 with linespoints lw 2 pt 7" + lc + " title '" + k + ", links +-" +
-                     fmt(100 * e_max, "%.0f") + " %', '" + ratioFile(s, kp, 0, 0, false, over) +
-                     "' using 1:2 with lines dt 2" + lc + " title '" + k + ", links exact', ";
+            *side += report::gnuplotFile(ratioFile(s, kp, e_max, 0, false, over)) +
+                     " using 1:2 with linespoints lw 2 pt 7" + lc + " title '" + k + ", links +-" +
+                     fmt(100 * e_max, "%.0f") + " %', " +
+                     report::gnuplotFile(ratioFile(s, kp, 0, 0, false, over)) +
+                     " using 1:2 with lines dt 2" + lc + " title '" + k + ", links exact', ";
         }
     }
     const std::string one = "1 with lines lc 'black' dt 3 lw 2 title 'crossover: ntrack as good'\n";

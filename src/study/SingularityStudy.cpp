@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -44,7 +43,7 @@ const char* motionTitle(const std::string& m) {
 
 // Series for the plots: t, σ_min, cond Λ, ‖Γ‖, max|q̇|, power, W, tracking error, fallback.
 void writeDerived(const GatherFile& g, const fs::path& path) {
-    std::ofstream f(path);
+    std::ostringstream f;
     f << "t,sigma_min,cond_lambda,torque_norm,max_joint_speed,power,work,error,fallback\n";
     const double w0 = g[0].work;
     for (const GatherRow& r : g.rows()) {
@@ -54,6 +53,7 @@ void writeDerived(const GatherFile& g, const fs::path& path) {
           << r.tau.norm() << "," << dq << "," << study::power(r) << "," << r.work - w0 << ","
           << std::max(1e-12, (r.p - r.p_d).norm()) << "," << (r.fallback ? 1 : 0) << "\n";
     }
+    report::writeFile(path, f.str());
 }
 
 }  // namespace
@@ -205,8 +205,8 @@ std::string panel(const fs::path& plots, const std::string& name,
                           : "unset logscale y\nset format y '%g'\n") +
                     "plot ";
     for (std::size_t i = 0; i < ok.size(); ++i) {
-        const std::string f = (plots / (name + "_" + ok[i] + ".derived.csv")).string();
-        s += (i ? ", " : "") + std::string("'") + f + "' every ::1 using 1:(" +
+        const std::string f = report::gnuplotFile(plots / (name + "_" + ok[i] + ".derived.csv"));
+        s += (i ? ", " : "") + f + " every ::1 using 1:(" +
              (offset != 0 ? "$" + std::to_string(col) + "+" + fmt(offset * static_cast<double>(i))
                           : "$" + std::to_string(col)) +
              ") with lines lw 2 title '" + policyTitle(ok[i]) + "'";

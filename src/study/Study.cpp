@@ -3,9 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "study/Report.h"
@@ -32,8 +32,7 @@ double power(const GatherRow& r) {
 }
 
 void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path) {
-    std::ofstream f(path);
-    if (!f) throw std::runtime_error("cannot write " + path.string());
+    std::ostringstream f;
     f << "t,speed,accel,omega,x,y,z,angle,ax_x,ax_y,ax_z,wx,wy,wz,xd,yd,zd,error,angle_error\n";
     const Eigen::Vector4d q0 = g[0].quat;
     for (const GatherRow& r : g.rows()) {
@@ -48,6 +47,7 @@ void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path) {
           << r.p_d.y() << "," << r.p_d.z() << "," << (r.p - r.p_d).norm() << ","
           << (r.quat_d.norm() > 0.5 ? angleBetween(r.quat_d, q) * 180 / M_PI : 0.0) << "\n";
     }
+    report::writeFile(path, f.str());
 }
 
 std::string series(const std::filesystem::path& dir, const std::vector<std::string>& names,
@@ -58,10 +58,9 @@ std::string series(const std::filesystem::path& dir, const std::vector<std::stri
     for (std::size_t i = 0; i < names.size(); ++i) {
         const std::string color = i < colors.size() ? colors[i] : palette[i % palette.size()];
         const std::string title = i < titles.size() ? titles[i] : names[i];
-        s += (s.empty() ? "" : ", ") + std::string("'") +
-             (dir / (names[i] + ".derived.csv")).string() + "' every ::1 using " + using_ +
-             " with " + style + " dt " + std::to_string(i % 5 + 1) + " lc rgb '" + color +
-             "' title '" + title + "' noenhanced";
+        s += (s.empty() ? "" : ", ") + report::gnuplotFile(dir / (names[i] + ".derived.csv")) +
+             " every ::1 using " + using_ + " with " + style + " dt " + std::to_string(i % 5 + 1) +
+             " lc rgb '" + color + "' title " + report::gnuplotString(title) + " noenhanced";
     }
     return s;
 }

@@ -1,19 +1,32 @@
 #include "sweep/SweepRun.h"
 
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstring>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 
+#include "io/Files.h"
 #include "model/ModelFile.h"
 #include "shell/RunScript.h"
 
@@ -56,41 +69,33 @@ std::vector<std::string> splitCsv(const std::string& line) {
     return f;
 }
 
-// Written beside the target, then renamed: a file on disk is always whole. The part's name is
-// the process's own, so shards sharing a directory never write one part together.
-void writeWhole(const fs::path& path, const std::string& text) {
-    const fs::path part = path.string() + ".part" + std::to_string(getpid());
-    {
-        std::ofstream f(part, std::ios::trunc);
-        f << text;
-        if (!f) throw std::runtime_error("cannot write " + part.string());
-    }
-    fs::rename(part, path);
-}
+using io::writeWhole;
 
-std::string readText(const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
+std::string readText(const fs::path& p) { return io::readWhole(p); }
 
-// The case's row: case, seed, values, status, metrics, error.
+// A failure of the machine inside a case (its gather file cannot be written, its folder cannot
+// be made): no row, the sweep stops.
+struct CaseFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// The case's row: case, seed, values, status, metrics, error. Throws CaseFailure.
 std::string runCase(const Spec& spec, const RobotModel& model, const Case& c, const fs::path& dir,
                     double& wall) {
     const fs::path run_dir = dir / "runs" / c.id;
-    fs::remove_all(run_dir);
-    fs::create_directories(run_dir);
-    ::osclab::RunOptions opt;
-    opt.out_dir = run_dir.string();
-    opt.settings = spec.settings;
-    opt.settings.insert(opt.settings.end(), c.lines.begin(), c.lines.end());
     const auto start = std::chrono::steady_clock::now();
     std::string row = c.id + "," + std::to_string(c.seed);
     for (double v : c.values) row += "," + formatValue(v);
     std::string metrics, error;
     try {
+        fs::remove_all(run_dir);
+        fs::create_directories(run_dir);
+        ::osclab::RunOptions opt;
+        opt.out_dir = run_dir.string();
+        opt.settings = spec.settings;
+        opt.settings.insert(opt.settings.end(), c.lines.begin(), c.lines.end());
         const RunOutcome r = runScript(model, spec.script, opt);
+        if (r.failure) throw CaseFailure(r.describe());
         if (!r.ok()) throw std::runtime_error(r.describe());
         std::vector<fs::path> gathers;
         for (const auto& e : fs::directory_iterator(run_dir))
@@ -105,14 +110,32 @@ std::string runCase(const Spec& spec, const RobotModel& model, const Case& c, co
                          m.peak_torque_ratio, m.fallback_time, m.net_work, m.energy_residual})
             metrics += "," + formatValue(v);
         metrics += "," + std::to_string(st.steps) + "," + std::to_string(st.evaluations);
+    } catch (const CaseFailure&) {
+        throw;
+    } catch (const fs::filesystem_error& e) {
+        throw CaseFailure(e.what());
+    } catch (const io::FileError& e) {
+        throw CaseFailure(e.what());
     } catch (const std::exception& e) {
         error = e.what();
         metrics = std::string(std::size(kMetricColumns), ',');
     }
-    if (!spec.keep_gather) fs::remove_all(run_dir);
+    try {
+        if (!spec.keep_gather) fs::remove_all(run_dir);
+    } catch (const fs::filesystem_error& e) {
+        throw CaseFailure(e.what());
+    }
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return row + (error.empty() ? ",ok" : ",error") + metrics + "," +
            (error.empty() ? "" : quoted(error)) + "\n";
+}
+
+// The row of a case that did not end by itself (timed out, its process killed).
+std::string errorRow(const Case& c, const std::string& error) {
+    std::string row = c.id + "," + std::to_string(c.seed);
+    for (double v : c.values) row += "," + formatValue(v);
+    return row + ",error" + std::string(std::size(kMetricColumns), ',') + "," + quoted(error) +
+           "\n";
 }
 
 long indexOf(const fs::path& row_file) {
@@ -120,14 +143,23 @@ long indexOf(const fs::path& row_file) {
     return stem.rfind("case-", 0) == 0 ? std::atol(stem.c_str() + 5) : -1;
 }
 
-long rowsDone(const fs::path& cases, int shard, int shards) {
-    long n = 0;
+// The row file's text if it is a whole row of this sweep, else empty.
+std::string wholeRow(const fs::path& file, const std::string& header) {
     std::error_code ec;
-    for (const auto& e : fs::directory_iterator(cases, ec)) {
-        const long i = e.path().extension() == ".csv" ? indexOf(e.path()) : -1;
-        if (i >= 0 && i % shards == shard) ++n;
+    if (!fs::is_regular_file(file, ec)) return {};
+    try {
+        std::string text = io::readWhole(file);
+        return isWholeRow(text, header) ? text : std::string();
+    } catch (const io::FileError&) {
+        return {};
     }
-    return n;
+}
+
+bool isErrorRow(const std::string& text) {
+    const std::vector<std::string> f =
+        splitCsv(text.substr(0, text.size() - 1).substr(text.find('\n') + 1));
+    return std::find(f.begin(), f.end(), "error") != f.end() &&
+           std::find(f.begin(), f.end(), "ok") == f.end();
 }
 
 void progressLine(std::ostream& out, long done, long total, double seconds) {
@@ -140,30 +172,263 @@ void progressLine(std::ostream& out, long done, long total, double seconds) {
     out << "\n" << std::flush;
 }
 
-// The cases one process runs: `mine`, each row written whole.
-void runCases(const Spec& spec, const RobotModel& model, const std::vector<long>& mine,
-              const fs::path& dir, std::ostream* progress, long total, long already) {
-    const auto start = std::chrono::steady_clock::now();
-    long done = already;
-    for (long index : mine) {
-        const Case c = makeCase(spec, index);
-        double wall = 0;
-        const std::string row = runCase(spec, model, c, dir, wall);
-        writeWhole(dir / "cases" / (c.id + ".csv"), tableHeader(spec) + row);
-        writeWhole(dir / "cases" / (c.id + ".wall"), formatValue(wall) + "\n");
-        ++done;
-        if (progress)
-            progressLine(
-                *progress, done, total,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+// ---- claims: an advisory lock on cases/ID.lock per running case ---------------------------------
+
+// A claim on one case, or none (another sweep holds it). The lock file is removed on release;
+// a claim taken on a file that was removed meanwhile is not a claim, and is taken again.
+class Claim {
+  public:
+    static std::optional<Claim> tryTake(const fs::path& lock_file) {
+        for (;;) {
+            const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+            if (fd < 0)
+                throw SweepFailure("cannot create " + lock_file.string() + ": " +
+                                   std::strerror(errno));
+            if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+                const int err = errno;
+                ::close(fd);
+                if (err == EWOULDBLOCK) return std::nullopt;
+                throw SweepFailure("cannot lock " + lock_file.string() + ": " + std::strerror(err));
+            }
+            struct stat held {
+            }, now{};
+            if (::fstat(fd, &held) == 0 && ::stat(lock_file.c_str(), &now) == 0 &&
+                held.st_ino == now.st_ino && held.st_dev == now.st_dev)
+                return Claim(fd, lock_file);
+            ::close(fd);  // released and removed by its holder between our open and our lock
+        }
     }
+    Claim() = default;  ///< no claim
+    Claim(Claim&& o) noexcept : fd_(std::exchange(o.fd_, -1)), file_(std::move(o.file_)) {}
+    Claim& operator=(Claim&& o) noexcept {
+        release();
+        fd_ = std::exchange(o.fd_, -1);
+        file_ = std::move(o.file_);
+        return *this;
+    }
+    ~Claim() { release(); }
+    int fd() const { return fd_; }
+    void release() {
+        if (fd_ < 0) return;
+        ::unlink(file_.c_str());
+        ::flock(fd_, LOCK_UN);
+        ::close(fd_);
+        fd_ = -1;
+    }
+
+  private:
+    Claim(int fd, fs::path file) : fd_(fd), file_(std::move(file)) {}
+    int fd_ = -1;
+    fs::path file_;
+};
+
+// ---- signals: SIGINT and SIGTERM end the sweep between cases ------------------------------------
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void onStopSignal(int sig) { g_stop_signal = sig; }
+
+class StopSignals {
+  public:
+    StopSignals() {
+        g_stop_signal = 0;
+        struct sigaction sa {};
+        sa.sa_handler = onStopSignal;
+        sigemptyset(&sa.sa_mask);
+        ::sigaction(SIGINT, &sa, &old_int_);
+        ::sigaction(SIGTERM, &sa, &old_term_);
+    }
+    ~StopSignals() {
+        ::sigaction(SIGINT, &old_int_, nullptr);
+        ::sigaction(SIGTERM, &old_term_, nullptr);
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+
+  private:
+    struct sigaction old_int_ {
+    }, old_term_{};
+};
+
+std::string signalName(int sig) {
+    const char* d = ::strsignal(sig);
+    return "signal " + std::to_string(sig) + (d ? std::string(" (") + d + ")" : std::string());
 }
 
+// ---- the case processes ------------------------------------------------------------------------
+
+struct Running {
+    long index = 0;
+    pid_t pid = -1;
+    int pipe = -1;  ///< the case process's report: "R" row "\x1f" wall, or "F" failure
+    std::string report;
+    std::chrono::steady_clock::time_point start;
+    bool timed_out = false;
+    Claim claim;
+};
+
+constexpr std::size_t kMaxReport = 16 * 1024;  // below a pipe's capacity: the child never blocks
+
+// In the case process: runs the case, writes its report to `fd`, and ends (never returns).
+[[noreturn]] void caseProcess(const Spec& spec, const RobotModel& model, long index,
+                              const fs::path& dir, int fd, pid_t parent) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(4);  // the sweep died before the line above
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    ::sigaction(SIGINT, &dfl, nullptr);
+    ::sigaction(SIGTERM, &dfl, nullptr);
+    std::string report;
+    try {
+        double wall = 0;
+        const std::string row = runCase(spec, model, makeCase(spec, index), dir, wall);
+        report = "R" + row + "\x1f" + formatValue(wall);
+    } catch (const std::exception& e) {
+        report = std::string("F") + e.what();
+    } catch (...) {
+        report = "Fan unknown failure in the case process";
+    }
+    if (report.size() > kMaxReport) report.resize(kMaxReport);
+    for (std::size_t at = 0; at < report.size();) {
+        const ssize_t n = ::write(fd, report.data() + at, report.size() - at);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) ::_exit(5);
+        at += static_cast<std::size_t>(n);
+    }
+    ::_exit(0);
+}
+
+class CaseRunner {
+  public:
+    CaseRunner(const Spec& spec, const RobotModel& model, const fs::path& dir, double timeout)
+        : spec_(spec), model_(model), dir_(dir), timeout_(timeout) {}
+    CaseRunner(const CaseRunner&) = delete;
+    CaseRunner& operator=(const CaseRunner&) = delete;
+    ~CaseRunner() { killAll(); }
+
+    std::size_t running() const { return running_.size(); }
+
+    void start(long index, Claim claim) {
+        int fds[2];
+        if (::pipe2(fds, O_CLOEXEC) != 0)
+            throw SweepFailure(std::string("cannot start a case process: ") + std::strerror(errno));
+        std::cout << std::flush;
+        std::cerr << std::flush;
+        const pid_t parent = ::getpid();
+        const pid_t pid = ::fork();
+        if (pid < 0) {
+            const int err = errno;
+            ::close(fds[0]);
+            ::close(fds[1]);
+            throw SweepFailure(std::string("cannot start a case process: ") + std::strerror(err));
+        }
+        if (pid == 0) {
+            ::close(fds[0]);
+            for (const Running& r : running_) {  // not the other cases' claims and reports
+                ::close(r.claim.fd());
+                ::close(r.pipe);
+            }
+            ::close(claim.fd());
+            caseProcess(spec_, model_, index, dir_, fds[1], parent);
+        }
+        ::close(fds[1]);
+        Running r;
+        r.index = index;
+        r.pid = pid;
+        r.pipe = fds[0];
+        r.start = std::chrono::steady_clock::now();
+        r.claim = std::move(claim);
+        running_.push_back(std::move(r));
+    }
+
+    // Waits up to `ms` for a case to end; returns the ended ones. Ends cases past the timeout.
+    std::vector<Running> wait(int ms) {
+        std::vector<pollfd> fds;
+        for (const Running& r : running_) fds.push_back({r.pipe, POLLIN, 0});
+        const int n = ::poll(fds.data(), fds.size(), ms);
+        if (n > 0) {
+            for (std::size_t k = 0; k < fds.size(); ++k) {
+                if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+                char buf[4096];
+                const ssize_t got = ::read(running_[k].pipe, buf, sizeof buf);
+                if (got > 0) running_[k].report.append(buf, static_cast<std::size_t>(got));
+                if (got == 0) running_[k].pipe = closePipe(running_[k].pipe);
+            }
+        }
+        const auto now = std::chrono::steady_clock::now();
+        for (Running& r : running_) {
+            if (!r.timed_out && std::chrono::duration<double>(now - r.start).count() > timeout_) {
+                r.timed_out = true;
+                ::kill(r.pid, SIGKILL);
+            }
+        }
+        std::vector<Running> ended;
+        for (std::size_t k = 0; k < running_.size();) {
+            Running& r = running_[k];
+            if (r.pipe >= 0) {  // still writing, or running
+                ++k;
+                continue;
+            }
+            int status = 0;
+            while (::waitpid(r.pid, &status, 0) < 0 && errno == EINTR) {
+            }
+            r.pid = -1;
+            if (WIFSIGNALED(status) && r.report.empty())
+                r.report = "S" + std::to_string(WTERMSIG(status));
+            else if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && r.report.empty())
+                r.report = "Fthe case process ended with exit code " +
+                           std::to_string(WEXITSTATUS(status)) + " and no row";
+            ended.push_back(std::move(r));
+            running_.erase(running_.begin() + static_cast<std::ptrdiff_t>(k));
+        }
+        return ended;
+    }
+
+    void killAll() {
+        for (Running& r : running_) {
+            if (r.pid > 0) {
+                ::kill(r.pid, SIGKILL);
+                while (::waitpid(r.pid, nullptr, 0) < 0 && errno == EINTR) {
+                }
+            }
+            closePipe(r.pipe);
+        }
+        running_.clear();
+    }
+
+  private:
+    static int closePipe(int fd) {
+        if (fd >= 0) ::close(fd);
+        return -1;
+    }
+    const Spec& spec_;
+    const RobotModel& model_;
+    fs::path dir_;
+    double timeout_;
+    std::vector<Running> running_;
+};
+
 }  // namespace
+
+bool isWholeRow(const std::string& text, const std::string& header) {
+    if (text.size() <= header.size() || text.compare(0, header.size(), header) != 0 ||
+        text.back() != '\n')
+        return false;
+    const std::string row = text.substr(header.size(), text.size() - header.size() - 1);
+    if (row.empty() || row.find('\n') != std::string::npos) return false;
+    const std::vector<std::string> h = splitCsv(header.substr(0, header.size() - 1));
+    const std::vector<std::string> f = splitCsv(row);
+    if (f.size() != h.size()) return false;
+    const auto status = std::find(h.begin(), h.end(), "status");
+    if (status == h.end()) return false;
+    const std::string& st = f[static_cast<std::size_t>(status - h.begin())];
+    return st == "ok" || st == "error";
+}
 
 std::string sweepIdentity(const Spec& spec) {
     nlohmann::ordered_json j;
     j["spec"] = fs::absolute(spec.path).lexically_normal().string();
+    if (!spec.base.empty()) j["base"] = spec.base;  // a URDF's chain is another arm
+    if (!spec.tip.empty()) j["tip"] = spec.tip;
     j["cases"] = caseCount(spec);
     j["header"] = tableHeader(spec);
     // the texts too: a spec or script edited since is another sweep, whose rows do not mix
@@ -212,75 +477,152 @@ std::string tableHeader(const Spec& spec) {
 
 RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progress) {
     const fs::path dir = o.out_dir;
-    fs::create_directories(dir / "cases");
     const fs::path id_file = dir / "sweep.json";
-    if (fs::exists(id_file) && readText(id_file) != sweepIdentity(spec))
-        throw std::runtime_error(dir.string() + " holds another sweep (" + id_file.string() + ")");
-    writeWhole(id_file, sweepIdentity(spec));
-    const RobotModel model = loadModelFile(spec.model.empty() ? defaultModelPath() : spec.model);
+    const std::string identity = sweepIdentity(spec);
+    // Everything that can refuse the start does so before anything is written.
+    UrdfChain chain;
+    chain.base = spec.base;
+    chain.tip = spec.tip;
+    const RobotModel model =
+        loadModelFile(spec.model.empty() ? defaultModelPath() : spec.model, chain);
+    const double timeout = o.case_timeout > 0 ? o.case_timeout : spec.case_timeout;
+    if (fs::exists(id_file) && io::readWhole(id_file) != identity) {
+        std::string other = "another spec";
+        try {
+            other = nlohmann::json::parse(io::readWhole(id_file)).at("spec").get<std::string>();
+        } catch (const std::exception&) {
+        }
+        throw SpecError(dir.string() + " holds another sweep (of " + other +
+                        ", or of an earlier text of this spec or its script): give another "
+                        "--out, or remove " +
+                        dir.string() + " to start this one afresh");
+    }
+    try {
+        fs::create_directories(dir / "cases");
+        if (!fs::exists(id_file)) writeWhole(id_file, identity);
+    } catch (const fs::filesystem_error& e) {
+        throw SweepFailure(e.what());
+    } catch (const io::FileError& e) {
+        throw SweepFailure(e.what());
+    }
+    const std::string header = tableHeader(spec);
+    const fs::path cases = dir / "cases";
+    auto rowFile = [&](long i) { return cases / (makeCase(spec, i).id + ".csv"); };
+    auto lockFile = [&](long i) { return cases / (makeCase(spec, i).id + ".lock"); };
+
     RunSummary sum;
-    std::vector<long> todo;
+    std::set<long> stale;  // rows there at the start, run again unless --resume keeps them
+    std::deque<long> todo;
     for (long i = o.shard; i < caseCount(spec); i += o.shards) {
         ++sum.total;
-        const fs::path row = dir / "cases" / (makeCase(spec, i).id + ".csv");
-        if (o.resume && fs::exists(row)) {
+        const std::string row = wholeRow(rowFile(i), header);
+        const bool keep = o.resume && !row.empty() && !(o.retry_errors && isErrorRow(row));
+        if (keep) {
             ++sum.skipped;
-        } else {
-            todo.push_back(i);
+            continue;
         }
+        if (fs::exists(rowFile(i))) stale.insert(i);
+        todo.push_back(i);
     }
-    if (o.jobs <= 1 || todo.size() <= 1) {
-        runCases(spec, model, todo, dir, &progress, sum.total, sum.skipped);
-    } else {
-        // Processes, not threads: each case is a whole shell and simulation.
-        progress << std::flush;
-        std::vector<pid_t> children;
-        for (int j = 0; j < o.jobs; ++j) {
-            std::vector<long> mine;
-            for (std::size_t k = static_cast<std::size_t>(j); k < todo.size();
-                 k += static_cast<std::size_t>(o.jobs))
-                mine.push_back(todo[k]);
-            const pid_t pid = fork();
-            if (pid < 0) throw std::runtime_error("cannot start a job process");
-            if (pid == 0) {
-                int code = 0;
-                try {
-                    runCases(spec, model, mine, dir, nullptr, 0, 0);
-                } catch (...) {
-                    code = 1;
+
+    const StopSignals signals;
+    CaseRunner runner(spec, model, dir, timeout);
+    const auto start = std::chrono::steady_clock::now();
+    long done = sum.skipped;
+    std::string failure;
+    std::deque<long> deferred;  // claimed by another sweep when we came to them
+    auto finished = [&]() {
+        ++done;
+        progressLine(
+            progress, done, sum.total,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    };
+    auto writeRow = [&](long i, const std::string& row, const std::string& wall) {
+        try {
+            writeWhole(rowFile(i), header + row);
+            if (!wall.empty()) writeWhole(cases / (makeCase(spec, i).id + ".wall"), wall + "\n");
+        } catch (const io::FileError& e) {
+            if (failure.empty()) failure = e.what();
+        }
+    };
+    while (failure.empty() && !g_stop_signal &&
+           (!todo.empty() || !deferred.empty() || runner.running() > 0)) {
+        while (failure.empty() && !g_stop_signal &&
+               runner.running() < static_cast<std::size_t>(std::max(1, o.jobs)) && !todo.empty()) {
+            const long i = todo.front();
+            todo.pop_front();
+            try {
+                std::optional<Claim> claim = Claim::tryTake(lockFile(i));
+                if (!claim) {
+                    deferred.push_back(i);
+                    continue;
                 }
-                _exit(code);
+                // A row written since the start, by a sweep sharing the folder, is done.
+                if (!stale.count(i) && !wholeRow(rowFile(i), header).empty()) {
+                    ++sum.skipped;
+                    finished();
+                    continue;
+                }
+                runner.start(i, std::move(*claim));
+            } catch (const SweepFailure& e) {
+                failure = e.what();
             }
-            children.push_back(pid);
         }
-        const auto start = std::chrono::steady_clock::now();
-        long shown = -1;
-        for (std::size_t left = children.size(); left > 0;) {
-            int status = 0;
-            const pid_t pid = waitpid(-1, &status, WNOHANG);
-            if (pid > 0) {
-                --left;
-                if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-                    throw std::runtime_error("a job process failed (its cases have no rows)");
+        if (todo.empty() && runner.running() == 0 && !deferred.empty()) {
+            // Only cases another sweep is running are left: wait for it, then take any it gave up.
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            todo.swap(deferred);
+            continue;
+        }
+        for (Running& r : runner.wait(100)) {
+            const Case c = makeCase(spec, r.index);
+            if (r.timed_out) {
+                writeRow(r.index, errorRow(c, "timed out after " + formatValue(timeout) + " s"),
+                         formatValue(timeout));
+            } else if (r.report.rfind("R", 0) == 0) {
+                const std::size_t sep = r.report.find('\x1f');
+                writeRow(r.index, r.report.substr(1, sep - 1),
+                         sep == std::string::npos ? std::string() : r.report.substr(sep + 1));
+            } else if (r.report.rfind("S", 0) == 0) {
+                const int sig = std::atoi(r.report.c_str() + 1);
+                if (g_stop_signal && (sig == SIGINT || sig == SIGTERM)) continue;  // no row
+                writeRow(r.index, errorRow(c, "the case's process ended by " + signalName(sig)),
+                         "");
             } else {
-                std::this_thread::sleep_for(std::chrono::milliseconds(200));
+                if (failure.empty()) failure = c.id + ": " + r.report.substr(1);
+                continue;
             }
-            const long done = rowsDone(dir / "cases", o.shard, o.shards);
-            if (done != shown) {
-                progressLine(progress, done, sum.total,
-                             std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                                 .count());
-                shown = done;
-            }
+            if (!failure.empty()) continue;
+            finished();
         }
     }
-    for (long i = o.shard; i < caseCount(spec); i += o.shards) {
-        const std::string row = readText(dir / "cases" / (makeCase(spec, i).id + ".csv"));
-        if (row.find(",error,") != std::string::npos) ++sum.failed;
+    runner.killAll();
+    if (g_stop_signal && failure.empty()) failure = "interrupted by " + signalName(g_stop_signal);
+    if (!failure.empty()) {
+        long rows = 0;
+        for (long i = o.shard; i < caseCount(spec); i += o.shards)
+            rows += wholeRow(rowFile(i), header).empty() ? 0 : 1;
+        throw SweepFailure(failure + "; " + std::to_string(rows) + " of " +
+                           std::to_string(sum.total) +
+                           " cases of this shard have whole rows, --resume runs the others");
     }
-    if (rowsDone(dir / "cases", 0, 1) == caseCount(spec)) {
-        writeWhole(dir / "table.csv", mergeTables({dir.string()}));
-        writeWhole(dir / "table.walls.csv", mergeWalls({dir.string()}));
+    bool all = true;
+    for (long i = o.shard; i < caseCount(spec); i += o.shards) {
+        const std::string row = wholeRow(rowFile(i), header);
+        if (row.empty())
+            all = false;
+        else if (isErrorRow(row))
+            ++sum.failed;
+    }
+    try {
+        for (long i = 0; i < caseCount(spec) && all; ++i)
+            all = !wholeRow(rowFile(i), header).empty();
+        if (all) {
+            writeWhole(dir / "table.csv", mergeTables({dir.string()}));
+            writeWhole(dir / "table.walls.csv", mergeWalls({dir.string()}));
+        }
+    } catch (const io::FileError& e) {
+        throw SweepFailure(e.what());
     }
     return sum;
 }
@@ -306,6 +648,11 @@ std::string mergeTables(const std::vector<std::string>& dirs) {
             const long i = e.path().extension() == ".csv" ? indexOf(e.path()) : -1;
             if (i < 0) continue;
             const std::string text = readText(e.path());
+            if (!isWholeRow(text, header))
+                throw std::runtime_error(e.path().string() +
+                                         ": not a whole row of this sweep (osclab sweep SPEC "
+                                         "--out " +
+                                         d + " --resume runs its case again)");
             rows[i] = text.substr(text.find('\n') + 1);
         }
     }

@@ -1,10 +1,16 @@
 #pragma once
 // Running a sweep's cases (docs/sweeps.md): each case is one run of the base script on a fresh
-// shell, the spec's settings and the case's lines first; its metrics, computed from the gather
-// file the script wrote, are one row in DIR/cases/ID.csv (written whole, then renamed, so a row
-// on disk is always complete). A failed case is a row with its error. Rows hold no wall time
-// (that goes to ID.wall), so the merged table of a sweep run in shards, by any number of jobs,
-// is byte-identical to the table of the sweep run whole.
+// shell, in a process of its own, the spec's settings and the case's lines first; its metrics,
+// computed from the gather file the script wrote, are one row in DIR/cases/ID.csv (written whole,
+// then renamed, so a row on disk is always complete). A failed case is a row with its error; a
+// failure of the machine (a disk that takes no more) is no row at all and stops the sweep. Rows
+// hold no wall time (that goes to ID.wall), so the merged table of a sweep run in shards, by any
+// number of jobs, is byte-identical to the table of the sweep run whole.
+//
+// A case is claimed before it runs (an advisory lock on DIR/cases/ID.lock, held by the sweep's
+// own process): sweeps of one spec may share a folder at the same time, and each case runs once,
+// in the sweep that claims it first. The case processes die with the sweep (PR_SET_PDEATHSIG), so
+// a killed sweep leaves no process writing behind it and releases its claims.
 
 #include <iosfwd>
 #include <string>
@@ -33,15 +39,30 @@ std::string tableHeader(const Spec& spec);
 struct SweepOptions {
     std::string out_dir;
     int shard = 0, shards = 1;  ///< this process runs the cases with index % shards == shard
-    int jobs = 1;               ///< processes
-    bool resume = false;        ///< skip cases whose row exists
+    int jobs = 1;               ///< case processes at a time
+    bool resume = false;        ///< skip cases whose row exists (and parses)
+    bool retry_errors = false;  ///< with resume: run again the cases whose row is an error
+    /// s of wall time a case may take before it is ended as an error row; 0: the spec's
+    /// case_timeout.
+    double case_timeout = 0;
 };
 
 struct RunSummary {
     long total = 0;    ///< cases in this shard
-    long skipped = 0;  ///< already done (--resume)
+    long skipped = 0;  ///< already done (--resume), or run by a sweep sharing the folder
     long failed = 0;   ///< rows with an error, of those in this shard
 };
+
+/// A failure of the sweep itself, not of a case: a row or file that cannot be written, a case
+/// process that cannot start, an interrupt. The rows on disk are whole; `--resume` continues.
+class SweepFailure : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Whether `text` is a whole row file of a sweep with table header `header`: the header line and
+/// one row of as many fields, ending in a newline, its status ok or error.
+bool isWholeRow(const std::string& text, const std::string& header);
 
 /// What DIR/sweep.json records of a spec: its path, case count, table header, and the texts of
 /// the spec and its script. Directories of different identities never mix (runSweep, merge).
@@ -49,8 +70,9 @@ std::string sweepIdentity(const Spec& spec);
 
 /// Runs the shard's cases, `jobs` processes at a time, with progress on `progress` (cases done
 /// of total, rate, time left). Writes DIR/sweep.json and, when the whole sweep is done in this
-/// directory, DIR/table.csv. Throws std::runtime_error when DIR cannot be written, or when it
-/// holds another spec's sweep.
+/// directory, DIR/table.csv. Throws ModelError for the spec's model, SpecError when DIR holds
+/// another spec's sweep (before anything is written), and SweepFailure when a file cannot be
+/// written or the sweep is interrupted (SIGINT, SIGTERM).
 RunSummary runSweep(const Spec& spec, const SweepOptions& options, std::ostream& progress);
 
 /// A sweep table read back (as runSweep and merge write it): the header and each row's fields,

@@ -3,10 +3,14 @@
 #include <muParser.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
+#include <set>
+#include <sstream>
 
 namespace osclab::sweep {
 
@@ -18,6 +22,92 @@ constexpr long kMaxCases = 10'000'000;
 
 [[noreturn]] void fail(const Spec& s, const std::string& what) {
     throw SpecError(s.path + ": " + what);
+}
+
+// The keys of a map, each once: yaml-cpp keeps the last of a key written twice, unseen.
+void uniqueKeys(const Spec& s, const YAML::Node& map, const std::string& where) {
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+        if (!seen.insert(key).second)
+            fail(s, where + (where.empty() ? "" : ": ") + "'" + key + "' is written twice");
+    }
+}
+
+// A string entry: a scalar (not a list or a map).
+std::string text(const Spec& s, const YAML::Node& n, const std::string& where) {
+    if (!n.IsScalar()) fail(s, where + ": expected a string");
+    return n.Scalar();
+}
+
+// A list of strings (a single string is refused: its lines would not be what runs).
+std::vector<std::string> texts(const Spec& s, const YAML::Node& n, const std::string& where) {
+    if (!n.IsSequence()) fail(s, where + ": expected a list of strings");
+    std::vector<std::string> v;
+    for (std::size_t i = 0; i < n.size(); ++i)
+        v.push_back(text(s, n[i], where + "[" + std::to_string(i) + "]"));
+    return v;
+}
+
+bool boolean(const Spec& s, const YAML::Node& n, const std::string& where) {
+    const std::string t = n.IsScalar() ? n.Scalar() : std::string();
+    if (t == "true") return true;
+    if (t == "false") return false;
+    fail(s, where + ": expected true or false");
+}
+
+// A whole number in [lo, hi] (digits only).
+std::uint64_t whole(const Spec& s, const YAML::Node& n, const std::string& where, std::uint64_t lo,
+                    std::uint64_t hi) {
+    const std::string t = n.IsScalar() ? n.Scalar() : std::string();
+    std::uint64_t v = 0;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || v < lo || v > hi)
+        fail(s, where + ": expected a whole number in [" + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "]");
+    return v;
+}
+
+// `t` with its control characters written as escapes, so that a message stays one line.
+std::string shown(const std::string& t) {
+    std::string o;
+    for (char c : t) {
+        if (c == '\n')
+            o += "\\n";
+        else if (c == '\r')
+            o += "\\r";
+        else if (c == '\t')
+            o += "\\t";
+        else if (static_cast<unsigned char>(c) < 0x20)
+            o += "?";
+        else
+            o += c;
+    }
+    return o;
+}
+
+bool isIdentifier(const std::string& name) {
+    if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_'))
+        return false;
+    for (char c : name)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+    return true;
+}
+
+// A shell line that would change the session's files: load (another script), quit and exit,
+// startgather to a path outside the case's folder. Empty when the line is not one.
+std::string sessionCommand(const std::string& line) {
+    std::istringstream in(line);
+    std::string word, path;
+    in >> word;
+    if (word == "load" || word == "quit" || word == "exit") return word;
+    if (word == "startgather" && in >> path) {
+        const fs::path p(path);
+        if (p.is_absolute()) return "startgather to an absolute path";
+        for (const auto& part : p)
+            if (part == "..") return "startgather outside the case's folder";
+    }
+    return {};
 }
 
 double number(const Spec& s, const YAML::Node& n, const std::string& where) {
@@ -45,10 +135,23 @@ Parameter parameter(const Spec& s, const YAML::Node& n, std::size_t k) {
     const std::string where = "parameters[" + std::to_string(k) + "]";
     if (!n.IsMap() || !n["name"])
         fail(s, where + ": expected {name: NAME, values|range|uniform|normal|expr: ...}");
-    p.name = n["name"].as<std::string>();
-    const std::string at = where + " (" + p.name + ")";
-    if (p.name.empty() || p.name.find_first_of("{} ,") != std::string::npos)
-        fail(s, at + ": a name is one word without braces");
+    uniqueKeys(s, n, where);
+    p.name = text(s, n["name"], where + ".name");
+    const std::string at = where + " (" + shown(p.name) + ")";
+    if (!isIdentifier(p.name))
+        fail(s, where + ".name: '" + shown(p.name) +
+                    "' is not a name (a letter or _, then letters, digits and _)");
+    int kinds = 0;
+    for (const auto& kv : n) {
+        const std::string key = kv.first.Scalar();
+        if (key == "values" || key == "range" || key == "uniform" || key == "normal" ||
+            key == "expr")
+            ++kinds;
+        else if (key != "name")
+            fail(s,
+                 at + ": unknown key '" + key + "' (name, values, range, uniform, normal, expr)");
+    }
+    if (kinds > 1) fail(s, at + ": give one of values, range, uniform, normal and expr");
     if (n["values"]) {
         p.values = numbers(s, n["values"], at + ".values", 0);
         if (p.values.empty()) fail(s, at + ".values: the list is empty");
@@ -71,7 +174,7 @@ Parameter parameter(const Spec& s, const YAML::Node& n, std::size_t k) {
             fail(s, at + (uniform ? ": needs lo < hi" : ": needs sd >= 0"));
     } else if (n["expr"]) {
         p.kind = Parameter::Kind::Expression;
-        p.expr = n["expr"].as<std::string>();
+        p.expr = text(s, n["expr"], at + ".expr");
     } else {
         fail(s, at + ": expected values, range, uniform, normal or expr");
     }
@@ -134,29 +237,44 @@ Spec loadSpec(const std::string& path) {
         fail(s, "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
     }
     if (!root.IsMap()) fail(s, "expected a map (script:, parameters:, lines:)");
+    uniqueKeys(s, root, "");
     for (const auto& kv : root) {
-        const std::string key = kv.first.as<std::string>();
-        if (key != "script" && key != "model" && key != "seed" && key != "samples" &&
-            key != "settings" && key != "parameters" && key != "lines" && key != "keep_gather")
+        const std::string key = kv.first.Scalar();
+        if (key != "script" && key != "model" && key != "base" && key != "tip" && key != "seed" &&
+            key != "samples" && key != "settings" && key != "parameters" && key != "lines" &&
+            key != "keep_gather" && key != "case_timeout" && key != "allow_session_commands")
             fail(s, "unknown entry '" + key + "'");
     }
     const fs::path dir = fs::path(path).parent_path();
     auto file = [&](const char* key) {
-        const fs::path p = root[key].as<std::string>();
+        const fs::path p = text(s, root[key], key);
+        if (p.empty()) fail(s, std::string(key) + ": expected a file name");
         return (p.is_relative() ? dir / p : p).lexically_normal().string();
     };
     if (!root["script"]) fail(s, "no script:");
     s.script = file("script");
-    if (!fs::exists(s.script)) fail(s, "script: cannot find " + s.script);
+    std::error_code ec;
+    if (fs::is_directory(s.script, ec))
+        fail(s, "script: " + shown(s.script) + " is a folder, not a script");
+    if (!fs::is_regular_file(s.script, ec))
+        fail(s, "script: cannot find " + shown(s.script) + (ec ? " (" + ec.message() + ")" : ""));
     if (root["model"]) s.model = file("model");
-    if (root["seed"]) s.seed = root["seed"].as<std::uint64_t>();
-    if (root["samples"]) {
-        s.samples = root["samples"].as<int>();
-        if (s.samples < 1 || s.samples > 1'000'000) fail(s, "samples: between 1 and 1e6");
+    if (root["base"]) s.base = text(s, root["base"], "base");
+    if (root["tip"]) s.tip = text(s, root["tip"], "tip");
+    if (root["seed"])
+        s.seed = whole(s, root["seed"], "seed", 0, std::numeric_limits<std::uint64_t>::max());
+    if (root["samples"])
+        s.samples = static_cast<int>(whole(s, root["samples"], "samples", 1, 1'000'000));
+    if (root["keep_gather"]) s.keep_gather = boolean(s, root["keep_gather"], "keep_gather");
+    if (root["allow_session_commands"])
+        s.allow_session_commands =
+            boolean(s, root["allow_session_commands"], "allow_session_commands");
+    if (root["case_timeout"]) {
+        s.case_timeout = number(s, root["case_timeout"], "case_timeout");
+        if (!(s.case_timeout > 0) || s.case_timeout > 1e6)
+            fail(s, "case_timeout: expected seconds in (0, 1e6]");
     }
-    if (root["keep_gather"]) s.keep_gather = root["keep_gather"].as<bool>();
-    if (root["settings"])
-        for (const auto& l : root["settings"]) s.settings.push_back(l.as<std::string>());
+    if (root["settings"]) s.settings = texts(s, root["settings"], "settings");
     if (root["parameters"]) {
         if (!root["parameters"].IsSequence()) fail(s, "parameters: expected a list");
         for (std::size_t k = 0; k < root["parameters"].size(); ++k)
@@ -167,8 +285,21 @@ Spec loadSpec(const std::string& path) {
             if (s.parameters[i].name == s.parameters[j].name)
                 fail(s, "parameter '" + s.parameters[i].name + "' is named twice");
     checkExpressions(s);
-    if (root["lines"])
-        for (const auto& l : root["lines"]) s.lines.push_back(l.as<std::string>());
+    if (root["lines"]) s.lines = texts(s, root["lines"], "lines");
+    if (!s.allow_session_commands) {
+        for (const char* key : {"settings", "lines"}) {
+            const std::vector<std::string>& ls =
+                std::string(key) == "settings" ? s.settings : s.lines;
+            for (std::size_t i = 0; i < ls.size(); ++i) {
+                const std::string what = sessionCommand(ls[i]);
+                if (!what.empty())
+                    fail(s, std::string(key) + "[" + std::to_string(i) + "]: '" + shown(ls[i]) +
+                                "': " + what +
+                                " changes the session's files, which a case may not (unless "
+                                "allow_session_commands: true)");
+            }
+        }
+    }
     // Every {NAME} in the lines names a parameter.
     for (const std::string& l : s.lines) {
         for (std::size_t at = l.find('{'); at != std::string::npos; at = l.find('{', at + 1)) {

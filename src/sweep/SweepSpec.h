@@ -31,15 +31,21 @@ struct Parameter {
 };
 
 struct Spec {
-    std::string path;    ///< the spec file
-    std::string script;  ///< the base script (resolved against the spec's folder)
-    std::string model;   ///< the model file; empty: the default
+    std::string path;       ///< the spec file
+    std::string script;     ///< the base script (resolved against the spec's folder)
+    std::string model;      ///< the model file; empty: the default
+    std::string base, tip;  ///< a URDF model's chain (over the model file's own); empty: its own
     std::uint64_t seed = 1;
     int samples = 1;                    ///< draws of the random parameters per grid point
     std::vector<std::string> settings;  ///< shell lines before the script, every case
     std::vector<Parameter> parameters;  ///< in the spec's order
     std::vector<std::string> lines;     ///< templates: {NAME} is the case's value of NAME
     bool keep_gather = false;           ///< keep each case's gather files
+    /// s of wall time one case may take, (0, 1e6]; a case that takes longer is an error row
+    double case_timeout = 3600;
+    /// settings and lines may use the commands that change the session's files (load, quit,
+    /// exit, startgather outside the case's folder); refused unless the spec says so
+    bool allow_session_commands = false;
 };
 
 /// Reads and checks a spec (yaml). Throws SpecError.

@@ -74,6 +74,26 @@ std::string scriptSafe(std::string s) {
     return s;
 }
 
+// JSON inside <script type='application/json'>: "<!--" and "<script" there change how the HTML
+// parser ends the element (a title "<!--<script>" swallowed the rest of the page), so no '<',
+// '>' or '&' is left as itself. They occur only inside the JSON's strings, where \u003c and
+// the others read back as the same characters.
+std::string jsonInHtml(const std::string& json) {
+    std::string out;
+    out.reserve(json.size());
+    for (char c : json) {
+        if (c == '<')
+            out += "\\u003c";
+        else if (c == '>')
+            out += "\\u003e";
+        else if (c == '&')
+            out += "\\u0026";
+        else
+            out += c;
+    }
+    return out;
+}
+
 std::string escapeHtml(const std::string& s) {
     std::string out;
     for (char c : s) {
@@ -145,7 +165,7 @@ std::string viewHtml(const View& view, bool heading) {
     return "<div class='osclab-view' id='view-" + view.id + "' data-title=\"" +
            escapeHtml(view.title) + "\">" +
            (heading ? "<h3>" + escapeHtml(view.title) + "</h3>" : std::string()) +
-           "<script type='application/json'>" + scriptSafe(viewJson(view)) + "</script></div>\n";
+           "<script type='application/json'>" + jsonInHtml(viewJson(view)) + "</script></div>\n";
 }
 
 std::string viewerPage(const std::string& title, const std::vector<View>& views) {

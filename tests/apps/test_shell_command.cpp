@@ -10,6 +10,7 @@
 
 #include "shell/Gather.h"
 #include "support/Fixtures.h"
+#include "support/GatherChecks.h"
 #include "support/RunCommand.h"
 #include "support/TempDir.h"
 
@@ -79,6 +80,33 @@ TEST(RunCommand, KeepGoingRunsEveryLineAndStillExitsTwo) {
               std::string::npos)
         << r.err;
     EXPECT_EQ(r.out, "0 0 0 0 0 0\n0\n");
+}
+
+// A disk that takes no more (a file-size limit, as `ulimit -f` sets it): exit 1 with one line
+// naming the file and the OS error, the gather file ending with its last whole row, the sidecar
+// saying where the gather stopped, and the lines after it not run. Today: exit 0, nothing on
+// stderr, the gather file cut mid-number.
+TEST(RunCommand, AFullDiskStopsTheRunWithWholeRows) {
+    const std::string dir = tempDir("run_full");
+    std::ofstream(dir + "/s.osc") << "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\n"
+                                     "startgather g.csv 100\nwait 3\nstopgather\n"
+                                     "startgather after.csv\nwait 0.1\nstopgather\n";
+    const CommandResult r = runProgram(
+        "bash", "-c 'ulimit -f 20; cd " + dir + " && exec " + OSCLAB_BINARY + " run s.osc'");
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("s.osc:4: cannot write ./g.csv: File too large"), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("the gather stopped at t = "), std::string::npos) << r.err;
+    EXPECT_EQ(gatherProblem(dir + "/g.csv"), "") << "every row whole, the sidecar readable";
+    const std::string text = readAll(dir + "/g.csv");
+    EXPECT_LE(text.size(), 20u * 1024);
+    EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 10);
+    const std::string side = readAll(dir + "/g.csv.json");
+    EXPECT_NE(side.find("\"complete\": false"), std::string::npos) << side;
+    EXPECT_NE(side.find("\"stopped\": \"cannot write ./g.csv: File too large\""), std::string::npos)
+        << side;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/after.csv")) << "the script went on";
 }
 
 TEST(RunCommand, BadArgumentsExitTwoWithOneLine) {

@@ -1,7 +1,16 @@
-// A seeded mutation fuzzer over osclab's two front doors: shell scripts and model files.
+// A seeded mutation fuzzer over osclab's front doors: shell scripts, model files (YAML and
+// URDF), sweep specs, and the files a run writes when the disk takes no more.
 //
-//   osclab_fuzz shell|model [--cases N] [--seed S] [--first K] [--cap SECONDS] [--binary PATH]
-//               [--every N] [--save DIR]
+//   osclab_fuzz shell|model|urdf|spec|write [--cases N] [--seed S] [--first K] [--cap SECONDS]
+//               [--binary PATH] [--every N] [--save DIR]
+//
+// urdf: the shipped URDF files, also with a number attribute made hostile ("1.5kg", "0x10", an
+// entity for nan, 1e300, a subnormal mass), elements nested up to 50000 deep, or a joint copied
+// many times; each must load or be one ModelError line naming the file. spec: a sweep spec with
+// entries of the wrong type, written twice or mutated as text; loadSpec must accept it or throw
+// one SpecError line naming the file. write: `osclab run` of a shipped script under a random
+// file-size limit (RLIMIT_FSIZE, as a full disk); it must exit 0, 1 (with one line naming the
+// file and the OS error) or 2, every gather file it leaves ending in a whole row.
 //
 // Each case mutates one of the shipped scripts (data/experiments) or models (data/models) with
 // 1-4 random edits (a token replaced by a hostile one, a number scaled, a line deleted, doubled
@@ -15,6 +24,7 @@
 // itself (`osclab run` or `osclab shell --model`), which must exit 0 or 2. A wait longer than the
 // cap is interrupted as Ctrl-C would (the shell's interrupt flag), so every case is bounded.
 // Exit code: 0 when every case passed, 1 otherwise (the failures listed on stdout).
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -35,6 +45,7 @@
 #include "shell/Shell.h"
 #include "support/Fixtures.h"
 #include "support/GatherChecks.h"
+#include "sweep/SweepSpec.h"
 
 namespace fs = std::filesystem;
 using namespace osclab;
@@ -107,12 +118,19 @@ const std::vector<std::string>& hostileTokens() {
 
 class Mutator {
   public:
-    Mutator(std::uint64_t seed, std::vector<std::string> commands)
-        : rng_(seed), commands_(std::move(commands)) {}
+    Mutator(std::uint64_t seed, std::vector<std::string> commands, std::string door = "shell")
+        : rng_(seed), commands_(std::move(commands)), door_(std::move(door)) {}
 
     std::string mutate(std::string text) {
         const int edits = 1 + pickInt(4);
-        for (int e = 0; e < edits; ++e) text = edit(text);
+        for (int e = 0; e < edits; ++e) {
+            if (door_ == "urdf" && pick(2) == 0)
+                text = urdfEdit(text);
+            else if (door_ == "spec" && pick(2) == 0)
+                text = specEdit(text);
+            else
+                text = edit(text);
+        }
         return text;
     }
 
@@ -216,8 +234,96 @@ class Mutator {
         return join(v);
     }
 
+    // A quoted attribute value replaced by a hostile number text, deep nesting, or a joint
+    // element copied many times.
+    std::string urdfEdit(const std::string& text) {
+        static const std::vector<std::string> numbers = {
+            "1.5kg",   "abc", "",      "0x10",  "0.0l",    "&#110;an",  "&#x6e;an",
+            "nan",     "inf", "-inf",  "1e300", "-1e300",  "4.9e-324",  "1e-320",
+            "1e999",   "+1",  " 1 ",   "1,5",   "1 2 3 4", "0 0 1e300", "1e4",
+            "10.0001", "-0",  "&amp;", "&#0;"};
+        switch (pick(4)) {
+            case 0:
+            case 1: {
+                std::vector<std::size_t> quotes;
+                for (std::size_t i = text.find("=\""); i != std::string::npos;
+                     i = text.find("=\"", i + 1))
+                    quotes.push_back(i + 2);
+                for (std::size_t i = text.find("='"); i != std::string::npos;
+                     i = text.find("='", i + 1))
+                    quotes.push_back(i + 2);
+                if (quotes.empty()) return text;
+                const std::size_t b = quotes[pick(quotes.size())];
+                const std::size_t e = text.find_first_of("\"'", b);
+                if (e == std::string::npos) return text;
+                return text.substr(0, b) + numbers[pick(numbers.size())] + text.substr(e);
+            }
+            case 2: {
+                static const int depths[] = {10, 63, 64, 65, 1000, 50000};
+                const int d = depths[pick(std::size(depths))];
+                std::string open, close;
+                for (int i = 0; i < d; ++i) {
+                    open += "<n>";
+                    close += "</n>";
+                }
+                const std::size_t at = text.find("<link");
+                return at == std::string::npos
+                           ? open + text + close
+                           : text.substr(0, at) + open + close + text.substr(at);
+            }
+            default: {
+                const std::size_t b = text.find("<joint");
+                const std::size_t e = b == std::string::npos ? b : text.find("</joint>", b);
+                if (e == std::string::npos) return text;
+                const std::string joint = text.substr(b, e + 8 - b);
+                std::string copies;
+                const int n = 1 + pickInt(300);
+                for (int i = 0; i < n; ++i) copies += joint + "\n";
+                return text.substr(0, b) + copies + text.substr(b);
+            }
+        }
+    }
+
+    // A value of an entry replaced by one of another type, or an entry written twice.
+    std::string specEdit(const std::string& text) {
+        static const std::vector<std::string> values = {"abc",
+                                                        "[a, b]",
+                                                        "{x: 1}",
+                                                        "\"kp {kp} op\"",
+                                                        "~",
+                                                        "",
+                                                        "1e999",
+                                                        "-1",
+                                                        "true",
+                                                        "maybe",
+                                                        "0x10",
+                                                        "[1, [2]]",
+                                                        ".",
+                                                        "many",
+                                                        "[]",
+                                                        "{}",
+                                                        "\"a\\nb\"",
+                                                        "1e6",
+                                                        "0",
+                                                        "[\"load x.osc\"]",
+                                                        "[\"startgather /tmp/x.csv\"]",
+                                                        "[quit]",
+                                                        "3601",
+                                                        "1e7"};
+        std::vector<std::string> v = lines(text);
+        const std::size_t i = pick(v.size());
+        const std::size_t colon = v[i].find(':');
+        if (pick(4) == 0) {
+            v.insert(v.begin() + static_cast<long>(i), v[i]);  // written twice
+        } else if (colon != std::string::npos) {
+            v[i] = v[i].substr(0, colon + 1) + " " + values[pick(values.size())];
+        }
+        return join(v);
+    }
+
     std::mt19937_64 rng_;
     std::vector<std::string> commands_;
+    std::string door_;
 };
 
 struct Options {
@@ -315,6 +421,8 @@ int runProgram(const std::string& binary, const std::string& args, const std::st
     std::ofstream(dir / "stdin") << input;
     const std::string cmd = "cd " + dir.string() + " && timeout -s INT 60 " + binary + " " + args +
                             " < stdin > stdout 2> stderr";
+    // std::system: for `timeout` and the redirections; the words are the fuzzer's own binary
+    // and temporary paths (the mutated text goes in a file, never on the command line).
     const int status = std::system(cmd.c_str());
     err = osclab::testing::readAll((dir / "stderr").string());
     fs::remove_all(dir);
@@ -324,12 +432,28 @@ int runProgram(const std::string& binary, const std::string& args, const std::st
 
 std::vector<fs::path> corpus(const std::string& door) {
     std::vector<fs::path> v;
-    const fs::path root = fs::path(dataDirectory()) / (door == "shell" ? "experiments" : "models");
+    const bool scripts = door == "shell" || door == "write";
+    const fs::path root = fs::path(dataDirectory()) / (scripts ? "experiments" : "models");
+    const char* ext = scripts ? ".osc" : door == "urdf" ? ".urdf" : ".yaml";
     for (const auto& e : fs::recursive_directory_iterator(root)) {
-        if (e.path().extension() == (door == "shell" ? ".osc" : ".yaml")) v.push_back(e.path());
+        if (e.path().extension() == ext) v.push_back(e.path());
     }
     std::sort(v.begin(), v.end());
     return v;
+}
+
+// The sweep specs the spec door mutates: docs/sweeps.md's example and a small one.
+std::vector<std::string> specCorpus() {
+    return {"script: hold.osc\nmodel: " + dataDirectory() +
+                "/models/puma560.yaml\nseed: 7\nsamples: 2\n"
+                "settings: [\"integrator rkm 1e-5\", \"torqlim off\"]\nparameters:\n"
+                "  - {name: payload, values: [0, 1, 2.5]}\n  - {name: kp, range: [100, 400, 150]}\n"
+                "  - {name: mass2, uniform: [0.7, 1.3]}\n  - {name: com3, normal: [1.0, 0.1]}\n"
+                "  - {name: kv, expr: \"2*sqrt(kp)\"}\nlines:\n  - \"payload {payload}\"\n"
+                "  - \"kp {kp} op\"\n  - \"kv {kv} op\"\n  - \"perturb 2 mass {mass2}\"\n"
+                "keep_gather: false\ncase_timeout: 600\n",
+            "script: hold.osc\nparameters:\n  - name: kp\n    values: [100, 200]\n"
+            "lines: [\"kp {kp} op\"]\nallow_session_commands: false\nbase: \"\"\n"};
 }
 
 // The shipped scripts wait tens of seconds; a case needs a fraction of one.
@@ -375,19 +499,8 @@ std::string shellCase(const std::string& text, const fs::path& dir, const RobotM
     return p;
 }
 
-std::string modelCase(const std::string& text, const fs::path& dir) {
-    // Named as if beside the shipped models, so that an overlay's relative urdf: is found.
-    static const std::string origin = dataDirectory() + "/models/fuzz.yaml";
-    RobotModel model;
-    try {
-        model = parseModelText(text, origin);
-    } catch (const ModelError& e) {
-        const std::string msg = e.what();
-        if (msg.find('\n') != std::string::npos) return "a message of several lines: " + msg;
-        if (msg.rfind(origin + ":", 0) != 0) return "not FILE:LINE: " + msg;
-        return messageProblem(msg);
-    }
-    // Loaded: the shell must run it, or refuse each line with one message.
+// A model that loaded: the shell must run it, or refuse each line with one message.
+std::string loadedModelProblem(const RobotModel& model, const fs::path& dir) {
     ++g_loaded;
     std::ostringstream out, notes;
     Shell shell(model, out, dir.string());
@@ -410,10 +523,147 @@ std::string modelCase(const std::string& text, const fs::path& dir) {
     return gatherProblems(dir, model.dof());  // the model's own joints
 }
 
+std::string modelCase(const std::string& text, const fs::path& dir) {
+    // Named as if beside the shipped models, so that an overlay's relative urdf: is found.
+    static const std::string origin = dataDirectory() + "/models/fuzz.yaml";
+    RobotModel model;
+    try {
+        model = parseModelText(text, origin);
+    } catch (const ModelError& e) {
+        const std::string msg = e.what();
+        if (msg.find('\n') != std::string::npos) return "a message of several lines: " + msg;
+        if (msg.rfind(origin + ":", 0) != 0) return "not FILE:LINE: " + msg;
+        return messageProblem(msg);
+    }
+    return loadedModelProblem(model, dir);
+}
+
+// The chain a shipped URDF's overlay names (data/models/*.yaml: urdf:, base:, tip:).
+UrdfChain overlayChain(const fs::path& urdf) {
+    UrdfChain chain;
+    for (const auto& e : fs::directory_iterator(urdf.parent_path())) {
+        if (e.path().extension() != ".yaml") continue;
+        std::istringstream in(osclab::testing::readAll(e.path().string()));
+        UrdfChain c;
+        bool names = false;
+        for (std::string l; std::getline(in, l);) {
+            auto value = [&](const std::string& key) {
+                std::string v = l.substr(key.size());
+                v.erase(0, v.find_first_not_of(" \""));
+                v.erase(v.find_last_not_of(" \"") + 1);
+                return v;
+            };
+            if (l.rfind("urdf:", 0) == 0) names = value("urdf:") == urdf.filename().string();
+            if (l.rfind("base:", 0) == 0) c.base = value("base:");
+            if (l.rfind("tip:", 0) == 0) c.tip = value("tip:");
+        }
+        if (names) chain = c;
+    }
+    return chain;
+}
+
+std::string urdfCase(const std::string& text, const fs::path& dir, const UrdfChain& chain) {
+    const std::string path = (dir / "m.urdf").string();
+    std::ofstream(path, std::ios::binary) << text;
+    RobotModel model;
+    try {
+        model = loadModelFile(path, chain);
+    } catch (const ModelError& e) {
+        const std::string msg = e.what();
+        if (msg.find('\n') != std::string::npos) return "a message of several lines: " + msg;
+        if (msg.rfind(path + ":", 0) != 0) return "not FILE: " + msg.substr(0, 300);
+        return messageProblem(msg);
+    }
+    return loadedModelProblem(model, dir);
+}
+
+std::string specCase(const std::string& text, const fs::path& dir) {
+    std::ofstream(dir / "hold.osc") << "hold\nstartgather g.csv\nwait 0.1\nstopgather\n";
+    const std::string path = (dir / "s.yaml").string();
+    std::ofstream(path, std::ios::binary) << text;
+    try {
+        const sweep::Spec spec = sweep::loadSpec(path);
+        ++g_loaded;
+        const long n = sweep::caseCount(spec);
+        for (long i : {0L, n / 2, n - 1}) sweep::makeCase(spec, i);
+        if (!spec.allow_session_commands)
+            for (const std::vector<std::string>* ls : {&spec.settings, &spec.lines})
+                for (const std::string& l : *ls) {
+                    std::istringstream words(l);
+                    std::string first;
+                    words >> first;
+                    if (first == "load" || first == "quit" || first == "exit")
+                        return "a session command accepted: " + l;
+                }
+    } catch (const sweep::SpecError& e) {
+        const std::string msg = e.what();
+        if (msg.find('\n') != std::string::npos) return "a message of several lines: " + msg;
+        if (msg.rfind(path + ":", 0) != 0) return "not FILE: " + msg.substr(0, 300);
+        if (msg.find("yaml-cpp") != std::string::npos ||
+            msg.find("bad conversion") != std::string::npos)
+            return "yaml-cpp's words: " + msg;
+    }
+    return {};
+}
+
+// `binary run SCRIPT` in `dir` under a file-size limit of `limit` bytes; the exit code (128 +
+// signal), stderr in `err`.
+int runLimited(const std::string& binary, const fs::path& dir, const std::string& script,
+               rlim_t limit, std::string& err) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        if (chdir(dir.c_str()) != 0) _exit(126);
+        std::FILE* e = std::freopen("stderr.txt", "w", stderr);  // written before the limit
+        if (e == nullptr || !std::freopen("/dev/null", "w", stdout)) _exit(125);
+        const rlimit lim{limit, limit};
+        setrlimit(RLIMIT_FSIZE, &lim);
+        alarm(60);  // a hang
+        execl(binary.c_str(), binary.c_str(), "run", script.c_str(), "--out", "out",
+              static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    err = osclab::testing::readAll((dir / "stderr.txt").string());
+    return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
+}
+
+// A shipped script run where it is (its `load`s are relative to it), its files into DIR/out.
+std::string writeCase(const fs::path& script, const fs::path& dir, const std::string& binary,
+                      std::mt19937_64& rng) {
+    if (binary.empty()) return "the write door needs --binary";
+    fs::create_directories(dir / "out");
+    const rlim_t limit = std::uniform_int_distribution<rlim_t>(0, 120000)(rng);
+    std::string err;
+    const int code = runLimited(binary, dir, script.string(), limit, err);
+    if (code != 0 && code != 1 && code != 2)
+        return "exit " + std::to_string(code) + " at a limit of " + std::to_string(limit) +
+               " bytes: " + err.substr(0, 300);
+    if (code == 1) {
+        ++g_lines_failed;  // runs that met the limit
+        std::istringstream in(err);
+        std::string last;
+        for (std::string l; std::getline(in, l);) last = l;
+        if (last.find("File too large") == std::string::npos)
+            return "exit 1 without the OS error: " + err.substr(0, 300);
+    }
+    ++g_loaded;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "out")) {
+        if (e.path().extension() != ".csv" || fs::file_size(e.path()) == 0) continue;
+        std::string p = osclab::testing::gatherProblem(e.path().string(), 6);
+        if (code == 1 && p.size() > 14 && p.compare(p.size() - 14, 14, ".json: missing") == 0)
+            p.clear();  // the sidecar did not fit either: the message said so
+        if (!p.empty()) return "at a limit of " + std::to_string(limit) + " bytes: " + p;
+    }
+    return {};
+}
+
 bool parseOptions(int argc, char** argv, Options& o) {
     if (argc < 2) return false;
     o.door = argv[1];
-    if (o.door != "shell" && o.door != "model") return false;
+    if (o.door != "shell" && o.door != "model" && o.door != "urdf" && o.door != "spec" &&
+        o.door != "write")
+        return false;
     for (int i = 2; i + 1 < argc; i += 2) {
         const std::string a = argv[i], v = argv[i + 1];
         if (a == "--cases")
@@ -454,16 +704,23 @@ fs::path captureStderr() {
 int main(int argc, char** argv) {
     Options o;
     if (!parseOptions(argc, argv, o)) {
-        std::fprintf(stderr,
-                     "usage: osclab_fuzz shell|model [--cases N] [--seed S] [--first K] "
-                     "[--cap SECONDS] [--every N] [--binary PATH] [--save DIR]\n");
+        std::fprintf(
+            stderr,
+            "usage: osclab_fuzz shell|model|urdf|spec|write [--cases N] [--seed S] [--first K] "
+            "[--cap SECONDS] [--every N] [--binary PATH] [--save DIR]\n");
         return 2;
     }
-    const std::vector<fs::path> seeds = corpus(o.door);
     std::vector<std::string> texts;
-    for (const fs::path& p : seeds) {
-        texts.push_back(o.door == "shell" ? shortened(osclab::testing::readAll(p.string()))
-                                          : osclab::testing::readAll(p.string()));
+    std::vector<UrdfChain> chains;  // the urdf door's: each file's chain, as its overlay names it
+    const std::vector<fs::path> paths = o.door == "spec" ? std::vector<fs::path>{} : corpus(o.door);
+    if (o.door == "spec") {
+        texts = specCorpus();
+    } else {
+        for (const fs::path& p : paths) {
+            const std::string t = osclab::testing::readAll(p.string());
+            texts.push_back(o.door == "shell" || o.door == "write" ? shortened(t) : t);
+            chains.push_back(o.door == "urdf" ? overlayChain(p) : UrdfChain{});
+        }
     }
     const std::vector<std::string> commands = Shell::commandNames();
     const RobotModel model = loadModelFile(defaultModelPath());
@@ -472,9 +729,12 @@ int main(int argc, char** argv) {
     long failures = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = o.first; k < o.first + o.cases; ++k) {
-        Mutator m(o.seed * 1000003ULL + static_cast<std::uint64_t>(k), commands);
-        std::string text = m.mutate(texts[static_cast<std::size_t>(k) % texts.size()]);
-        if (o.door == "shell" && !confined(text)) continue;
+        const std::uint64_t case_seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(k);
+        Mutator m(case_seed, commands, o.door);
+        std::string text = texts[static_cast<std::size_t>(k) % texts.size()];
+        // The write door runs the scripts as shipped: the file-size limit is its mutation.
+        if (o.door != "write") text = m.mutate(text);
+        if ((o.door == "shell" || o.door == "write") && !confined(text)) continue;
         const fs::path dir = fs::temp_directory_path() /
                              ("osclab_fuzz_" + std::to_string(getpid()) + "_" + std::to_string(k));
         fs::create_directories(dir);
@@ -483,7 +743,15 @@ int main(int argc, char** argv) {
         dog.start(k);
         std::string problem;
         try {
-            problem = o.door == "shell" ? shellCase(text, dir, model) : modelCase(text, dir);
+            std::mt19937_64 rng(case_seed);
+            problem = o.door == "shell"   ? shellCase(text, dir, model)
+                      : o.door == "model" ? modelCase(text, dir)
+                      : o.door == "urdf"
+                          ? urdfCase(text, dir, chains[static_cast<std::size_t>(k) % chains.size()])
+                      : o.door == "spec"
+                          ? specCase(text, dir)
+                          : writeCase(paths[static_cast<std::size_t>(k) % paths.size()], dir,
+                                      o.binary, rng);
         } catch (const std::exception& e) {
             problem = std::string("escaped: ") + e.what();
         }
@@ -495,7 +763,8 @@ int main(int argc, char** argv) {
             std::FILE* f = std::fopen(stderr_file.c_str(), "w");  // empty it for the next case
             if (f != nullptr) std::fclose(f);
         }
-        if (problem.empty() && !o.binary.empty() && k % o.every == 0) {
+        if (problem.empty() && !o.binary.empty() && k % o.every == 0 &&
+            (o.door == "shell" || o.door == "model")) {
             std::string err;
             const std::string file = (dir / (o.door == "shell" ? "case.osc" : "m.yaml")).string();
             if (o.door == "model") std::ofstream(file, std::ios::binary) << text;
@@ -526,6 +795,11 @@ int main(int argc, char** argv) {
                 o.first, static_cast<unsigned long long>(o.seed), wall, failures);
     if (o.door == "shell") {
         std::printf(" (script lines: %ld ran, %ld refused)\n", g_lines_ok, g_lines_failed);
+    } else if (o.door == "spec") {
+        std::printf(" (%ld mutated specs accepted)\n", g_loaded);
+    } else if (o.door == "write") {
+        std::printf(" (%ld runs checked, %ld of them stopped by the limit)\n", g_loaded,
+                    g_lines_failed);
     } else {
         std::printf(" (%ld mutated models loaded and ran)\n", g_loaded);
     }

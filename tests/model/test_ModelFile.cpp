@@ -122,6 +122,9 @@ const BrokenCase kBroken[] = {
      "has no value"},
     {"HugeMass", "mass: 6.04", "mass: 1e308", "joints[2].link.mass",
      "must be within +-10000 kg, got 1e+308"},
+    // Issue 26: a subnormal mass made Simbody's inertia per unit mass a NaN.
+    {"SubnormalMass", "mass: 6.04", "mass: 4.9e-324", "joints[2].link.mass",
+     "is 0 or at least 1e-09 kg, got 4.94066e-324"},
     {"HugeCom", "com: [0, 0, -0.019]", "com: [0, 0, 1e308]", "joints[3].link.com[2]",
      "must be within +-10 m"},
     {"HugeInertia", "{xx: 0.00015, yy: 0.00015, zz: 0.00004}", "{xx: 1e308, yy: 1e308, zz: 1e308}",

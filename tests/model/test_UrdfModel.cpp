@@ -327,7 +327,7 @@ const BadUrdf kBadUrdf[] = {
      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>",
      "no link that moves has mass"},
     {"NegativeMass", "<mass value='2'/>", "<mass value='-2'/>",
-     "<link name='a'> <inertial> <mass>"},
+     "line 3: <mass value='-2'>: value: must be >= 0, got -2"},
     {"NotPositiveDefinite", "ixx='0.02' ixy='0.001'", "ixx='-0.02' ixy='0.001'",
      "is not positive semi-definite"},
     {"UnknownJointType", "type='revolute'>", "type='spherical'>", "j1"},
@@ -336,7 +336,37 @@ const BadUrdf kBadUrdf[] = {
      "link='a'/></joint>\n<joint name='fix'",
      "is the child of two joints"},
     {"Mimic", "<axis xyz='0 1 1'/>", "<axis xyz='0 1 1'/><mimic joint='j1'/>", "mimic"},
-    {"NotANumber", "xyz='0.4 0 0'", "xyz='nan 0 0'", "line 8: 'nan' is not a finite number"},
+    {"NotANumber", "xyz='0.4 0 0'", "xyz='nan 0 0'",
+     "line 8: <origin xyz='nan 0 0'>: xyz: 'nan' is not a finite number"},
+    // Numbers urdfdom reads as 0 (issue 26): each parsed whole, with the line, element, attribute.
+    {"MassWithUnit", "<mass value='2'/>", "<mass value='1.5kg'/>",
+     "line 3: <mass value='1.5kg'>: value: '1.5kg' is not a number"},
+    {"MassAbc", "<mass value='2'/>", "<mass value='abc'/>", "value: 'abc' is not a number"},
+    {"MassEmpty", "<mass value='2'/>", "<mass value=''/>", "value: expected a number, got 0"},
+    {"MassHex", "<mass value='2'/>", "<mass value='0x10'/>", "value: '0x10' is not a number"},
+    {"MassSuffix", "<mass value='2'/>", "<mass value='0.0l'/>", "value: '0.0l' is not a number"},
+    {"NanEntity", "<mass value='2'/>", "<mass value='&#110;an'/>",
+     "value: 'nan' is not a finite number"},
+    {"TwoNumbersForThree", "xyz='0.4 0 0'", "xyz='0.4 0'", "xyz: expected 3 numbers, got 2"},
+    {"InertiaWord", "ixx='0.02'", "ixx='big'", "<inertia ixx='big'>: ixx: 'big' is not a number"},
+    {"EffortWord", "effort='50' velocity='2'/></joint>\n</robot>",
+     "effort='fifty' velocity='2'/></joint>\n</robot>", "effort: 'fifty' is not a number"},
+    // The magnitudes table of the YAML models.
+    {"FarOrigin", "xyz='0.4 0 0'", "xyz='0 0 1e300'",
+     "line 8: <origin xyz='0 0 1e300'>: xyz: must be within +-10 m, got 1e+300"},
+    {"HugeMass", "<mass value='2'/>", "<mass value='1e300'/>",
+     "value: must be within +-10000 kg, got 1e+300"},
+    {"SubnormalMass", "<mass value='2'/>", "<mass value='4.9e-324'/>",
+     "value: is 0 or at least 1e-09 kg, got 4.94066e-324"},
+    {"HugeInertia", "izz='0.025'", "izz='1e9'", "izz: must be within +-10000 kg m^2, got 1e+09"},
+    {"HugeLimit", "lower='-3' upper='3' effort='50' velocity='2'/></joint>\n</robot>",
+     "lower='-3' upper='300' effort='50' velocity='2'/></joint>\n</robot>",
+     "upper: must be within +-12.5664 rad, got 300"},
+    {"HugeEffort", "effort='50' velocity='2'/></joint>\n</robot>",
+     "effort='1e9' velocity='2'/></joint>\n</robot>", "effort: must be within +-1e+06"},
+    {"HugeRpy", "rpy='0.3 -0.2 0.5'", "rpy='0.3 -0.2 1e20'", "rpy: must be within +-12.5664 rad"},
+    {"OutOfRange", "<mass value='2'/>", "<mass value='1e999'/>",
+     "'1e999' is out of a double's range"},
     {"ZeroAxis", "<axis xyz='0 1 1'/>", "<axis xyz='0 0 0'/>", "<axis>: is zero"},
     {"Floating", "type='revolute'><parent link='base'/>", "type='floating'><parent link='base'/>",
      "floating"},
@@ -344,7 +374,7 @@ const BadUrdf kBadUrdf[] = {
      "lower='3' upper='-3' effort='50' velocity='2'/></joint>\n</robot>",
      "lower must be below upper"},
     {"NegativeEffort", "effort='50' velocity='2'/></joint>\n</robot>",
-     "effort='-50' velocity='2'/></joint>\n</robot>", "effort and velocity must be >= 0"},
+     "effort='-50' velocity='2'/></joint>\n</robot>", "effort: must be >= 0, got -50"},
     {"TwoLeaves", "</robot>",
      "<link name='c'/><joint name='jc' type='fixed'><parent link='a'/><child link='c'/></joint>"
      "</robot>",
@@ -355,11 +385,49 @@ const BadUrdf kBadUrdf[] = {
      "type='fixed'><parent link='base'/><child link='a'/></joint></robot>",
      "has no revolute, continuous or prismatic joint"},
     {"InfiniteAngle", "<inertial><origin xyz='0.1 0 0' rpy='0.3 -0.2 0.5'/>",
-     "<inertial><origin xyz='0.1 0 0' rpy='0.3 -0.2 inf'/>", "line 3: 'inf' is not a finite"},
+     "<inertial><origin xyz='0.1 0 0' rpy='0.3 -0.2 inf'/>",
+     "line 3: <origin rpy='0.3 -0.2 inf'>: rpy: 'inf' is not a finite"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Table, BrokenUrdf, ::testing::ValuesIn(kBadUrdf),
                          [](const ::testing::TestParamInfo<BadUrdf>& i) { return i.param.name; });
+
+// A chain of `n` continuous joints, each link 1 kg.
+std::string longChain(int n) {
+    std::ostringstream u;
+    u << "<robot name='long'>\n<link name='l0'/>\n";
+    for (int i = 1; i <= n; ++i)
+        u << "<link name='l" << i << "'><inertial><mass value='1'/><inertia ixx='0.01' ixy='0' "
+          << "ixz='0' iyy='0.01' iyz='0' izz='0.01'/></inertial></link>\n<joint name='j" << i
+          << "' type='continuous'><parent link='l" << i - 1 << "'/><child link='l" << i
+          << "'/><origin xyz='0 0 0.01'/><axis xyz='0 0 1'/></joint>\n";
+    return u.str() + "</robot>\n";
+}
+
+// Depth and size are bounded before any XML parser reads the file (50000 nested elements
+// overflowed tinyxml's stack: exit 139; 2000 joints loaded in 81 s), one line each, exit 2.
+TEST(UrdfModel, DepthAndSizeAreBoundedBeforeParsing) {
+    const std::string dir = tempDir("urdf_size");
+    std::string deep = "<robot name='t'>";
+    for (int i = 0; i < 50000; ++i) deep += "<a>";
+    for (int i = 0; i < 50000; ++i) deep += "</a>";
+    deep += "</robot>\n";
+    const std::pair<std::string, std::string> cases[] = {
+        {deep, "line 1: elements nested more than 64 deep"},
+        {longChain(2000), "more than 256 <joint> elements"},
+        {longChain(100), "the chain: has 100 moving joints; osclab takes up to 64"},
+    };
+    int k = 0;
+    for (const auto& [text, says] : cases) {
+        const std::string path = writeFile(dir, "big" + std::to_string(k++) + ".urdf", text);
+        const CommandResult r = runOsclab("inspect --model " + path + " --q 0");
+        EXPECT_EQ(r.code, 2) << says << ": " << r.err.substr(0, 300);
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err.substr(0, 300);
+        EXPECT_NE(r.err.find(says), std::string::npos) << r.err.substr(0, 300);
+    }
+    // 64 moving joints still load.
+    EXPECT_EQ(loadModelFile(writeFile(dir, "ok.urdf", longChain(64))).joints.size(), 64u);
+}
 
 // A base or tip that is not a link, or a tip not below the base, from the overlay.
 TEST(UrdfModel, BaseAndTipMustBeLinksOnOnePath) {

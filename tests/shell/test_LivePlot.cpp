@@ -63,6 +63,7 @@ TEST(LivePlot, ColumnsMustBeTheGatherFilesAndAGatherMustBeOpen) {
 }
 
 TEST(LivePlotUnderXvfb, AWindowWhileItRunsAndNoneAfter) {
+    // std::system: a fixed probe for programs on PATH, no text from outside the test.
     if (std::system("command -v xvfb-run >/dev/null && command -v xwininfo >/dev/null") != 0)
         GTEST_SKIP() << "xvfb-run or xwininfo is missing (bash scripts/setup.sh)";
     const std::string dir = testing::tempDir("liveplot_xvfb");

@@ -42,6 +42,8 @@ inline CommandResult runProgram(const std::string& program, const std::string& a
     }
     const std::string cmd = program + " " + args + " 2>" + err_file + " <" + stdin_from;
     CommandResult r{};
+    // popen: the tests write their command lines (the binary, their own temporary paths, and
+    // quoting where they mean to); the product itself never runs a shell (issue 26).
     FILE* p = popen(cmd.c_str(), "r");
     std::array<char, 4096> buf{};
     while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();

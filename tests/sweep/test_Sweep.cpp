@@ -138,6 +138,32 @@ TEST(SweepSpec, ABadSpecIsOneLine) {
         {ok + "parameters:\n  - {name: a, uniform: [3, 2]}\n", "needs lo < hi"},
         {ok + "lines: [\"kp {b}\"]\n", "'{b}' is not a parameter"},
         {ok + "parameters: [\n", "line "},
+        // Issue 26: a wrong type is one line naming the entry and the type (it ran, or was
+        // yaml-cpp's "bad conversion", exit 1).
+        {ok + "parameters:\n  - {name: kp, values: [1]}\nlines: \"kp {kp} op\"\n",
+         "lines: expected a list of strings"},
+        {ok + "settings: \"kp -5 op\"\n", "settings: expected a list of strings"},
+        {ok + "settings: [[kp, -5]]\n", "settings[0]: expected a string"},
+        {ok + "seed: abc\n", "seed: expected a whole number"},
+        {ok + "seed: -1\n", "seed: expected a whole number"},
+        {ok + "samples: many\n", "samples: expected a whole number in [1, 1000000]"},
+        {ok + "keep_gather: maybe\n", "keep_gather: expected true or false"},
+        {"script: [a, b]\n", "script: expected a string"},
+        {"script: .\n", "is a folder, not a script"},
+        {ok + "parameters:\n  - {name: a, values: [1], range: [1, 2, 1]}\n",
+         "give one of values, range, uniform, normal and expr"},
+        {ok + "parameters:\n  - {name: a, values: [1], colour: red}\n", "unknown key 'colour'"},
+        {ok + "seed: 1\nseed: 2\n", "'seed' is written twice"},
+        {ok + "parameters:\n  - {name: a, name: b, values: [1]}\n", "'name' is written twice"},
+        {ok + "parameters:\n  - {name: \"k\\np\", values: [1]}\n", "'k\\np' is not a name"},
+        {ok + "parameters:\n  - {name: 2x, values: [1]}\n", "'2x' is not a name"},
+        {ok + "settings: [\"load other.osc\"]\n", "load changes the session's files"},
+        {ok + "lines: [\"startgather /tmp/x.csv\"]\n", "startgather to an absolute path"},
+        {ok + "lines: [\"startgather ../x.csv\"]\n", "startgather outside the case's folder"},
+        {ok + "settings: [quit]\n", "quit changes the session's files"},
+        {ok + "case_timeout: 0\n", "case_timeout: expected seconds in (0, 1e6]"},
+        {ok + "case_timeout: [1]\n", "case_timeout: expected a number"},
+        {ok + "base: [a]\n", "base: expected a string"},
     };
     int k = 0;
     for (const auto& [text, message] : bad) {
@@ -150,10 +176,24 @@ TEST(SweepSpec, ABadSpecIsOneLine) {
             EXPECT_NE(what.find(message), std::string::npos) << what;
             EXPECT_EQ(what.rfind(path, 0), 0u) << what;
             EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+            EXPECT_EQ(what.find("yaml-cpp"), std::string::npos) << what;
         }
         const CommandResult r = runOsclab("sweep " + path + " --out " + dir + "/out");
         EXPECT_EQ(r.code, 2) << text;
     }
+}
+
+// The commands that change a session's files run when the spec opts in.
+TEST(SweepSpec, SessionCommandsNeedTheSpecsConsent) {
+    const std::string dir = tempDir("sweep_consent");
+    const std::string path =
+        writeSpec(dir, "s.yaml",
+                  holdScript(dir) +
+                      "settings: [\"load other.osc\", \"startgather /tmp/x.csv\"]\n"
+                      "allow_session_commands: true\n");
+    const sweep::Spec spec = sweep::loadSpec(path);
+    EXPECT_TRUE(spec.allow_session_commands);
+    EXPECT_EQ(spec.settings.size(), 2u);
 }
 
 // The paths that need other programs: the table they produced, or none after saying in `skipped`
@@ -161,6 +201,8 @@ TEST(SweepSpec, ABadSpecIsOneLine) {
 std::string skipped;
 
 std::optional<std::string> gnuParallelTable(const std::string& spec, const std::string& dir) {
+    // std::system: a shell is the point here (docs/sweeps.md's GNU parallel one-liner, as a user
+    // types it); its words are this test's own temporary paths.
     if (std::system("parallel --version > /dev/null 2>&1") != 0) {
         skipped += "GNU parallel is not installed (scripts/setup.sh installs it). ";
         return std::nullopt;
@@ -182,6 +224,21 @@ std::optional<std::string> slurmArrayTable(const std::string& spec, const std::s
         return std::nullopt;
     }
     EXPECT_EQ(cluster.pids().size(), 3u) << "munged, slurmctld, slurmd";
+    // A folder with % (Slurm expands %x, %j in the job's paths: every task failed to launch)
+    // and a spec named like an option are refused in one line, exit 2, before any sbatch.
+    const std::string submit = "OSCLAB=" + std::string(OSCLAB_BINARY) + " " + OSCLAB_SOURCE_DIR +
+                               "/scripts/slurm/submit.sh ";
+    const CommandResult pct = cluster.run(submit + spec + " '" + dir + "/slurm%x%j' 2");
+    EXPECT_EQ(pct.code, 2) << pct.err;
+    EXPECT_NE(pct.err.find("choose a name without %"), std::string::npos) << pct.err;
+    EXPECT_EQ(std::count(pct.err.begin(), pct.err.end(), '\n'), 1) << pct.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/slurm%x%j"));
+    std::filesystem::copy_file(spec, dir + "/-s.yaml");
+    const CommandResult dash = cluster.run("sh -c 'cd " + dir + " && " + submit + "-s.yaml d 2'");
+    EXPECT_EQ(dash.code, 2) << dash.err;
+    EXPECT_NE(dash.err.find("usage:"), std::string::npos) << dash.err;
+    EXPECT_NE(dash.err.find("./-s.yaml"), std::string::npos) << dash.err;
+    EXPECT_EQ(std::count(dash.err.begin(), dash.err.end(), '\n'), 1) << dash.err;
     const CommandResult submitted =
         cluster.run("OSCLAB=" + std::string(OSCLAB_BINARY) + " " + OSCLAB_SOURCE_DIR +
                     "/scripts/slurm/submit.sh " + spec + " " + dir + "/slurm 4");
@@ -291,8 +348,12 @@ TEST(Sweep, AnEditedSpecIsAnotherSweep) {
     EXPECT_EQ(runOsclab("sweep " + spec + " --out " + dir + "/out").code, 0);
     std::ofstream(dir + "/hold.osc", std::ios::app) << "# edited\n";
     const CommandResult r = runOsclab("sweep " + spec + " --out " + dir + "/out --resume");
-    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("holds another sweep"), std::string::npos) << r.err;
+    // ... and says how to go on: another folder, or this one removed.
+    EXPECT_NE(r.err.find("give another --out, or remove " + dir + "/out"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST(Sweep, BadArgumentsAreOneLine) {

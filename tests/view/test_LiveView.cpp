@@ -72,6 +72,7 @@ TEST(LiveView, WithoutADisplayOneLineSaysSoAndTheRunGoesOn) {
 }
 
 TEST(LiveViewUnderXvfb, ShowsTheArmAndChangesNothingInTheRun) {
+    // std::system: fixed probes and ImageMagick on this test's own temporary paths.
     if (std::system("command -v xvfb-run >/dev/null && command -v xwd >/dev/null && "
                     "command -v convert >/dev/null") != 0)
         GTEST_SKIP() << "xvfb-run, xwd or ImageMagick's convert is missing (bash scripts/setup.sh)";

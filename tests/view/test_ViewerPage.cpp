@@ -111,6 +111,37 @@ TEST(ViewerPage, PageIsSelfContainedAndThreeJsIsRequired) {
 // The whole path through a real browser: `osclab view` writes the page, chromium draws it with
 // the frame at t = 1 s pinned, and the tip marker lies where the gather file's row says, in the
 // marker's colour at the pixel it projects to.
+// A title or run label with "<!--<script>" (or "</script>", "&") cannot end the data's element:
+// the page's JSON has no '<', '>' or '&' of its own, reads back as the same text, and a browser
+// draws the page (it came up blank when the title swallowed the document).
+TEST(ViewerPageInBrowser, HostileTitlesAndNamesDrawThePage) {
+    const std::string dir = testing::tempDir("viewer_hostile");
+    const std::string hostile = "<!--<script>&</script>";
+    const std::string file = gatheredGoto(dir, "run");
+    fs::copy_file(file, dir + "/" + hostile.substr(0, 4) + "x.csv");  // "<!--x.csv"
+    fs::copy_file(file + ".json", dir + "/" + hostile.substr(0, 4) + "x.csv.json");
+    view::View v = viewOf({file, dir + "/<!--x.csv"});
+    v.title = hostile;
+    v.runs[0].label = hostile;
+    const std::string page = view::viewerPage(hostile, {v});
+    const std::size_t at = page.find("<script type='application/json'>");
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t from = at + std::string("<script type='application/json'>").size();
+    const std::string json = page.substr(from, page.find("</script>", from) - from);
+    EXPECT_EQ(json.find_first_of("<>&"), std::string::npos) << json.substr(0, 200);
+    const nlohmann::json j = nlohmann::json::parse(json);
+    EXPECT_EQ(j["title"], hostile);
+    EXPECT_EQ(j["runs"][0]["label"], hostile);
+
+    if (const std::string why = testing::browserUnavailable(); !why.empty()) GTEST_SKIP() << why;
+    const fs::path html = fs::path(dir) / "hostile.html";
+    const testing::CommandResult r =
+        testing::runProgram(OSCLAB_BINARY, "view '" + file + "' '" + dir + "/<!--x.csv' --title '" +
+                                               hostile + "' --out " + html.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    testing::expectViewsDrawn(testing::loadPage(html, "#t=1"), 1);
+}
+
 TEST(ViewerPageInBrowser, PinnedFrameShowsTheTipWhereTheGatherFileSays) {
     if (const std::string why = testing::browserUnavailable(); !why.empty()) GTEST_SKIP() << why;
     const std::string dir = testing::tempDir("viewer_browser");
