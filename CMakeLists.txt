@@ -8,15 +8,19 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 # Debian's Simbody 3.7 is built without NDEBUG; its headers compiled with -DNDEBUG give a
-# different class layout and crash in realizeTopology. Release is therefore optimized but keeps
-# NDEBUG undefined (src/model/Simbody.h refuses to compile otherwise).
-set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no -DNDEBUG, see above)" FORCE)
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags" FORCE)
+# different class layout and crash in realizeTopology. osclab's own targets are therefore
+# optimized (-O2 in Release and RelWithDebInfo) with NDEBUG undefined (src/model/Simbody.h
+# refuses to compile otherwise). Set on the targets (osclab_build, which every osclab target
+# takes through osclab_warnings), not forced into the cache: a project that adds osclab with
+# add_subdirectory keeps its own flags for its own targets.
+add_library(osclab_build INTERFACE)
+target_compile_options(osclab_build INTERFACE
+    $<$<CONFIG:Release>:-O2> $<$<CONFIG:RelWithDebInfo>:-O2 -g> -UNDEBUG)
 
 find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -38,13 +42,20 @@ endif()
 add_library(osclab_warnings INTERFACE)
 target_compile_options(osclab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+target_link_libraries(osclab_warnings INTERFACE osclab_build)
 
 enable_testing()
 
 add_subdirectory(src)
 add_subdirectory(apps)
 
+# The optional parts (a library user who only wants the API needs none of them): the benchmarks
+# (Google Benchmark) and their peers (Orocos KDL, MuJoCo), the tests (GoogleTest), and within the
+# tests the ones that need a browser (Chromium) or a loopback Slurm cluster.
 option(OSCLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(OSCLAB_BUILD_PEERS "Build the Orocos KDL and MuJoCo peers (benchmarks, cross-checks)" ON)
+option(OSCLAB_TEST_BROWSER "Run the tests that draw pages in Chromium" ON)
+option(OSCLAB_TEST_CLUSTER "Run the tests that start a loopback Slurm cluster" ON)
 if(OSCLAB_BUILD_BENCH)
     find_package(benchmark REQUIRED)
     add_subdirectory(bench)

@@ -1,12 +1,19 @@
 // osclab shell / osclab run: the lab's command shell, interactive or over a script.
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
+#include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "CommandLine.h"
+#include "Terminal.h"
 #include "model/ModelFile.h"
 #include "shell/Shell.h"
 #include "view/LiveView.h"
@@ -96,6 +103,61 @@ std::unique_ptr<view::LiveView> liveView(const ShellOptions& o, Shell& shell, co
     }
 }
 
+// On a terminal, after a line that started a motion: one line saying so, with the planned
+// duration when the command planned one ("track: started, 0.798 s; wait or settle to run it").
+void sayStarted(const Shell& shell, const std::string& line, std::size_t logged_before) {
+    std::istringstream words(line);
+    std::string name;
+    words >> name;
+    const std::vector<std::string> modes = Shell::modeCommandNames();
+    if (std::find(modes.begin(), modes.end(), name) == modes.end()) return;
+    if (name.find("hold") != std::string::npos || name == "float") return;  // no motion
+    if (shell.commandLog().size() <= logged_before) return;  // refused, or nothing ran
+    std::string duration;
+    const std::string& planned = shell.commandLog().back().planned;
+    if (!planned.empty()) {
+        const nlohmann::json j = nlohmann::json::parse(planned, nullptr, false);
+        if (j.is_object() && j.contains("duration") && j["duration"].is_number()) {
+            std::ostringstream d;
+            d << ", " << std::setprecision(3) << j["duration"].get<double>() << " s";
+            duration = d.str();
+        }
+    }
+    std::cout << name << ": started" << duration << "; wait or settle to run it\n";
+}
+
+// The interactive loop: line editing and history (libedit), a line saying a motion started, the
+// nearest names for an unknown command. A bad line is reported and the session goes on.
+int terminalLoop(Shell& shell) {
+    terminal::LineEditor editor;
+    for (;;) {
+        const std::optional<std::string> line = editor.readLine("osclab> ");
+        if (!line) break;
+        Shell::interrupted() = false;  // a Ctrl-C at the prompt is not one for the next wait
+        const std::size_t logged = shell.commandLog().size();
+        try {
+            if (!shell.execute(*line)) break;
+            sayStarted(shell, *line, logged);
+        } catch (const std::exception& e) {
+            std::string said = e.what();
+            std::istringstream words(*line);
+            std::string name;
+            words >> name;
+            if (said.rfind("unknown command '", 0) == 0) {
+                const std::vector<std::string> near = Shell::nearestCommands(name);
+                for (std::size_t k = 0; k < near.size(); ++k)
+                    said += (k == 0                 ? "; did you mean "
+                             : k + 1 == near.size() ? " or "
+                                                    : ", ") +
+                            near[k];
+                if (!near.empty()) said += "?";
+            }
+            std::cerr << said << "\n";
+        }
+    }
+    return 0;
+}
+
 }  // namespace
 
 int runShell(int argc, char** argv) {
@@ -108,27 +170,21 @@ int runShell(int argc, char** argv) {
         if (!o.plant.empty()) shell.execute("plant " + o.plant);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "shell");
         std::signal(SIGINT, onSigint);
-        const bool tty = isatty(STDIN_FILENO) != 0;
+        if (isatty(STDIN_FILENO) != 0) return terminalLoop(shell);
         int line_no = 0, failed = 0;
-        for (std::string line;;) {
-            if (tty) std::cout << "osclab> " << std::flush;
-            if (!std::getline(std::cin, line)) break;
+        for (std::string line; std::getline(std::cin, line);) {
             ++line_no;
             try {
                 if (!shell.execute(line)) break;
             } catch (const std::exception& e) {
                 ++failed;
-                const bool failure = dynamic_cast<const ShellFailure*>(&e) != nullptr;
-                if (tty) {
-                    std::cerr << e.what() << "\n";
-                } else {
-                    std::cerr << "stdin:" << line_no << ": " << e.what() << "\n";
-                    if (failure) return 1;  // the disk takes no more: stop, files whole
-                    if (!o.keep_going) return 2;
-                }
+                std::cerr << "stdin:" << line_no << ": " << e.what() << "\n";
+                if (dynamic_cast<const ShellFailure*>(&e) != nullptr)
+                    return 1;  // the disk takes no more: stop, files whole
+                if (!o.keep_going) return 2;
             }
         }
-        return failed > 0 && !tty ? 2 : 0;
+        return failed > 0 ? 2 : 0;
     } catch (const ModelError& e) {
         std::cerr << "osclab shell: " << e.what() << "\n";
         return 2;

@@ -5,10 +5,12 @@ target_link_libraries(bench_model PRIVATE osclab_model osclab_warnings benchmark
 # The peers, Orocos KDL and MuJoCo: optional, used here only (and in the cross-check test).
 # (Debian's mujoco CMake config names a missing qhull include directory, so the library and
 # header are found directly.)
-find_package(orocos_kdl QUIET)
-find_library(MUJOCO_LIBRARY mujoco)
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-if(orocos_kdl_FOUND AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
+if(OSCLAB_BUILD_PEERS)
+    find_package(orocos_kdl QUIET)
+    find_library(MUJOCO_LIBRARY mujoco)
+    find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+endif()
+if(OSCLAB_BUILD_PEERS AND orocos_kdl_FOUND AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
     add_library(osclab_peers STATIC peers/OpSpaceSet.cpp peers/KdlArm.cpp peers/MujocoArm.cpp)
     target_include_directories(osclab_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
         ${orocos_kdl_INCLUDE_DIRS} ${MUJOCO_INCLUDE_DIR})
@@ -23,5 +25,6 @@ if(orocos_kdl_FOUND AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
     target_link_libraries(sim_speed PRIVATE osclab_peers osclab_study osclab_warnings)
     set(OSCLAB_HAVE_PEERS ON PARENT_SCOPE)
 else()
-    message(STATUS "Orocos KDL or MuJoCo not found: the peer benchmarks are not built")
+    message(STATUS "OSCLAB_BUILD_PEERS is off, or Orocos KDL or MuJoCo not found: the peer "
+        "benchmarks are not built")
 endif()

@@ -1,8 +1,30 @@
 #!/usr/bin/env bash
 # Configures and builds osclab (Release: -O2, NDEBUG not defined; see CMakeLists.txt) in build/.
+#
+#   bash scripts/build.sh          everything: library, programs, tests, benchmarks
+#   bash scripts/build.sh --main   what the main job runs: study_lab4 (and the libraries it needs)
+#                                  (a build folder configured before keeps its options)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.configure.log 2>&1 || { cat build.configure.log >&2; exit 1; }
+main_only=0
+case "${1:-}" in
+    --main) main_only=1 ;;
+    "") ;;
+    *) echo "usage: bash scripts/build.sh [--main]" >&2; exit 2 ;;
+esac
+if [ "$main_only" -eq 1 ]; then
+    bash scripts/setup.sh --main
+    options=()
+    # A first configure for the main job leaves out what it does not run (and whose packages it
+    # did not install); the test command turns them on.
+    [ -f build/CMakeCache.txt ] || options=(-DOSCLAB_BUILD_TESTS=OFF -DOSCLAB_BUILD_BENCH=OFF)
+    targets=(--target study_lab4)
+else
+    bash scripts/setup.sh
+    options=(-DOSCLAB_BUILD_TESTS=ON -DOSCLAB_BUILD_BENCH=ON)
+    targets=()
+fi
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${options[@]}" > build.configure.log 2>&1 ||
+    { cat build.configure.log >&2; exit 1; }
 rm -f build.configure.log
-cmake --build build -j "$(nproc)"
+cmake --build build -j "$(nproc)" "${targets[@]}"

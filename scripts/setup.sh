@@ -1,18 +1,33 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package osclab needs. Idempotent: does nothing when all are present.
+# Installs the Debian 12 packages osclab needs. Idempotent: does nothing when all are present.
+#
+#   bash scripts/setup.sh          everything: the library, the programs and the whole test suite
+#   bash scripts/setup.sh --main   what the main job (scripts/run.sh) builds and runs
 set -euo pipefail
 
+main_only=0
+case "${1:-}" in
+    --main) main_only=1 ;;
+    "") ;;
+    *) echo "usage: bash scripts/setup.sh [--main]" >&2; exit 2 ;;
+esac
+
+# The library, the osclab program and the studies.
 packages=(
     build-essential cmake g++
     libsimbody-dev libeigen3-dev libsundials-dev libyaml-cpp-dev
     nlohmann-json3-dev                # the sidecar JSON, escaped
-    libgtest-dev googletest libbenchmark-dev
     gnuplot-x11 fonts-dejavu-core     # gnuplot with its X11 terminal (the shell's live plots)
-    liborocos-kdl-dev libmujoco-dev   # the benchmark peers and their cross-check tests
     liburdfdom-dev                    # URDF models
     libx11-dev                        # the live view checks the display
     libjs-three                       # three.js, inlined into the 3-D view's pages
     libmuparser-dev                   # muparser: the sweep's formula parameters
+    libedit-dev                       # line editing in the shell on a terminal (BSD)
+)
+# The tests and benchmarks only.
+test_packages=(
+    libgtest-dev googletest libbenchmark-dev
+    liborocos-kdl-dev libmujoco-dev   # the benchmark peers and their cross-check tests
     parallel                          # GNU parallel: sweeps in shards on one machine (and its test)
     slurm-wlm munge                   # Slurm: the sweep's job array, tested on a loopback cluster
 )
@@ -21,6 +36,11 @@ packages=(
 # for the live plot's window. Installed
 # with their recommended packages (xauth for xvfb-run, the GL drivers, the browser's fonts).
 view_packages=(chromium xvfb xauth x11-apps x11-utils imagemagick libgl1-mesa-dri libglx-mesa0)
+if [ "$main_only" -eq 1 ]; then
+    test_packages=()
+    view_packages=()
+fi
+packages+=("${test_packages[@]}")
 
 absent() {
     local p

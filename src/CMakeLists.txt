@@ -20,8 +20,10 @@ add_library(osclab_model
     model/UrdfScan.cpp
 )
 target_include_directories(osclab_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(osclab_model PRIVATE
-    OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# On the one file that uses it, so that the target's flags stay those of the shared PCH (below).
+set_source_files_properties(model/ModelFile.cpp PROPERTIES
+    COMPILE_DEFINITIONS OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    SKIP_PRECOMPILE_HEADERS ON)
 target_link_libraries(osclab_model
     PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES}
     PRIVATE yaml-cpp urdfdom::urdfdom_model osclab_warnings)
@@ -135,8 +137,9 @@ if(OSCLAB_SIMBODY_VISUALIZER)
 else()
     message(STATUS "simbody-visualizer not found: --viz will say so")
 endif()
-target_compile_definitions(osclab_view PRIVATE
-    OSCLAB_BUILD_VISUALIZER_DIR="${OSCLAB_VISUALIZER_LINK_DIR}")
+set_source_files_properties(view/LiveView.cpp PROPERTIES
+    COMPILE_DEFINITIONS OSCLAB_BUILD_VISUALIZER_DIR="${OSCLAB_VISUALIZER_LINK_DIR}"
+    SKIP_PRECOMPILE_HEADERS ON)
 
 # osclab_sweep: parameter sweeps: the spec and its cases (pure), and running them in shards and
 # jobs, one row per case, merged into one table.
@@ -146,3 +149,23 @@ add_library(osclab_sweep
 )
 target_link_libraries(osclab_sweep PUBLIC osclab_shell PRIVATE yaml-cpp muparser::muparser
     osclab_warnings)
+
+# Precompiled headers (README, "Build times"): Simbody.h alone takes about 4 s to parse in every
+# translation unit that includes it, and most do. One PCH (Simbody, Eigen), made for osclab_model
+# and reused by the libraries and programs that include Simbody (gcc takes a PCH only under the
+# same command-line macros: hence the per-file definitions above); not for the pure trajectory
+# library, the io layer, or the shared CVODE library (other code-generation flags). The tests,
+# with macros of their own, make their own.
+option(OSCLAB_PCH "Precompile Simbody's and Eigen's headers" ON)
+if(OSCLAB_PCH)
+    target_precompile_headers(osclab_model PRIVATE
+        "${CMAKE_CURRENT_SOURCE_DIR}/model/Simbody.h" <Eigen/Dense>)
+endif()
+function(osclab_use_pch target)
+    if(OSCLAB_PCH)
+        target_precompile_headers(${target} REUSE_FROM osclab_model)
+    endif()
+endfunction()
+foreach(t osclab_control osclab_simulation osclab_shell osclab_study osclab_view osclab_sweep)
+    osclab_use_pch(${t})
+endforeach()

@@ -24,6 +24,7 @@ add_executable(osclab_tests
     sweep/test_SweepFailures.cpp
     io/test_Files.cpp
     apps/test_NoShell.cpp
+    apps/test_Terminal.cpp
     control/test_OperationalLaws.cpp
     simulation/test_CvodeStepper.cpp
     simulation/test_Divergence.cpp
@@ -42,6 +43,10 @@ add_executable(osclab_tests
     view/test_ViewerPage.cpp
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(OSCLAB_PCH)
+    target_precompile_headers(osclab_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/model/Simbody.h"
+        <Eigen/Dense>)
+endif()
 target_link_libraries(osclab_tests PRIVATE osclab_model osclab_trajectory osclab_control
     osclab_simulation osclab_shell osclab_study osclab_sweep osclab_view
     osclab_warnings GTest::gtest_main)
@@ -49,7 +54,9 @@ target_compile_definitions(osclab_tests PRIVATE
     OSCLAB_BINARY="$<TARGET_FILE:osclab>"
     OSCLAB_APPS_DIR="$<TARGET_FILE_DIR:osclab>"
     OSCLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>)
+    $<$<CONFIG:Release>:OSCLAB_RELEASE_BUILD>
+    $<$<NOT:$<BOOL:${OSCLAB_TEST_BROWSER}>>:OSCLAB_NO_BROWSER_TESTS>
+    $<$<NOT:$<BOOL:${OSCLAB_TEST_CLUSTER}>>:OSCLAB_NO_CLUSTER_TESTS>)
 add_dependencies(osclab_tests osclab study_lab4 study_integrators study_singularity study_redundancy
     study_robustness)
 # Case names come from the tables (NO_PRETTY_VALUES keeps them, without gtest's byte dumps).

@@ -228,6 +228,57 @@ std::vector<std::string> Shell::commandNames() {
     return names;
 }
 
+const std::vector<std::pair<std::string, std::vector<std::string>>>& Shell::commandThemes() {
+    static const std::vector<std::pair<std::string, std::vector<std::string>>> themes = {
+        {"motion in operational space",
+         {"nhold", "hold", "ngoto", "goto", "ntrack", "track", "nxtrack", "xtrack", "float"}},
+        {"motion in joint space", {"njhold", "jhold", "njgoto", "jgoto", "njtrack", "jtrack"}},
+        {"gains and limits",
+         {"kp", "kv", "vmax", "amax", "wmax", "dqmax", "ddqmax", "sbound", "nstiffness", "torqlim",
+          "jlimit"}},
+        {"laws and rules",
+         {"spline", "feedforward", "tie", "alias", "policy", "orientation", "elbow"}},
+        {"task and null space", {"task", "posture", "null", "limitavoid"}},
+        {"the arm and the plant",
+         {"setq", "setx", "payload", "perturb", "plant", "friction", "robottype", "reset"}},
+        {"time and integration", {"wait", "settle", "integrator", "servo", "simspeed"}},
+        {"what the arm is doing", {"jpos", "jvel", "torq", "xpos", "wforce", "curtime", "status"}},
+        {"recording", {"startgather", "stopgather", "startplot", "stopplot", "plotrate"}},
+        {"the session", {"load", "help", "quit", "exit"}},
+    };
+    return themes;
+}
+
+std::vector<std::string> Shell::nearestCommands(const std::string& word, std::size_t count) {
+    // Levenshtein distance, one row at a time.
+    auto distance = [](const std::string& a, const std::string& b) {
+        std::vector<std::size_t> row(b.size() + 1);
+        for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+        for (std::size_t i = 1; i <= a.size(); ++i) {
+            std::size_t diagonal = row[0];
+            row[0] = i;
+            for (std::size_t j = 1; j <= b.size(); ++j) {
+                const std::size_t up = row[j];
+                row[j] = std::min(
+                    {row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+                diagonal = up;
+            }
+        }
+        return row[b.size()];
+    };
+    std::vector<std::pair<std::size_t, std::string>> near;
+    for (const Command& c : commands()) {
+        const std::size_t d = distance(word, c.name);
+        if (d <= 2) near.emplace_back(d, c.name);
+    }
+    std::stable_sort(near.begin(), near.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<std::string> names;
+    for (const auto& n : near)
+        if (names.size() < count) names.push_back(n.second);
+    return names;
+}
+
 std::vector<std::string> Shell::modeCommandNames() {
     std::vector<std::string> names;
     for (const Command& c : modeCommands()) names.emplace_back(c.name);
@@ -1418,14 +1469,19 @@ void Shell::cmdHelp(const Args& a) {
         }
         return;
     }
-    std::vector<const Command*> sorted;
-    for (const Command& c : table) sorted.push_back(&c);
-    std::sort(sorted.begin(), sorted.end(),
-              [](const Command* x, const Command* y) { return std::string(x->name) < y->name; });
-    for (const Command* c : sorted) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf, "%-36s %s\n", c->usage, c->help);
-        out_ << buf;
+    // By theme, in the table's order within each (help CMD gives one command's ranges).
+    bool first = true;
+    for (const auto& [theme, names] : commandThemes()) {
+        out_ << (first ? "" : "\n") << theme << ":\n";
+        first = false;
+        for (const std::string& name : names) {
+            const auto it = std::find_if(table.begin(), table.end(),
+                                         [&](const Command& c) { return name == c.name; });
+            if (it == table.end()) continue;
+            char buf[200];
+            std::snprintf(buf, sizeof buf, "  %-36s %s\n", it->usage, it->help);
+            out_ << buf;
+        }
     }
 }
 

@@ -129,6 +129,11 @@ class Shell {
     /// The commands' names, in the table's order; the control modes' alone.
     static std::vector<std::string> commandNames();
     static std::vector<std::string> modeCommandNames();
+    /// The commands by theme, as `help` lists them: (theme, names), every command in one.
+    static const std::vector<std::pair<std::string, std::vector<std::string>>>& commandThemes();
+    /// Up to `count` command names nearest to `word` (edit distance at most 2, nearest first):
+    /// what a terminal suggests for an unknown command.
+    static std::vector<std::string> nearestCommands(const std::string& word, std::size_t count = 3);
 
   private:
     /// A parsed line: the command's table entry and its arguments.

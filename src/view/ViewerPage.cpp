@@ -120,6 +120,23 @@ const std::vector<std::string>& runColors() {
     return c;
 }
 
+// three.js's licence, which goes with every copy (Debian's three.min.js carries none; the terms
+// are those of /usr/share/doc/libjs-three/copyright).
+const char* const kThreeJsLicence =
+    "/*! three.js, Copyright (c) 2010-2017 three.js authors. MIT (Expat) License: Permission is "
+    "hereby granted, free of charge, to any person obtaining a copy of this software and "
+    "associated documentation files (the \"Software\"), to deal in the Software without "
+    "restriction, including without limitation the rights to use, copy, modify, merge, publish, "
+    "distribute, sublicense, and/or sell copies of the Software, and to permit persons to whom "
+    "the Software is furnished to do so, subject to the following conditions: The above "
+    "copyright notice and this permission notice shall be included in all copies or substantial "
+    "portions of the Software. THE SOFTWARE IS PROVIDED \"AS IS\", WITHOUT WARRANTY OF ANY KIND, "
+    "EXPRESS OR IMPLIED, INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY, FITNESS "
+    "FOR A PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL THE AUTHORS OR COPYRIGHT "
+    "HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER LIABILITY, WHETHER IN AN ACTION OF "
+    "CONTRACT, TORT OR OTHERWISE, ARISING FROM, OUT OF OR IN CONNECTION WITH THE SOFTWARE OR THE "
+    "USE OR OTHER DEALINGS IN THE SOFTWARE. */\n";
+
 fs::path threeJsPath() {
     const char* env = std::getenv("OSCLAB_THREE_JS");
     return env != nullptr && *env != '\0' ? fs::path(env)
@@ -140,7 +157,8 @@ std::string viewerScripts() {
     return "<script>window.addEventListener('error',function(e){var d=document.documentElement;"
            "d.setAttribute('data-script-errors',(d.getAttribute('data-script-errors')||'')+"
            "String(e.message)+' | ');});</script>\n<script>" +
-           scriptSafe(s.str()) + "</script>\n<script>" + scriptSafe(viewerScript()) + "</script>\n";
+           std::string(kThreeJsLicence) + scriptSafe(s.str()) + "</script>\n<script>" +
+           scriptSafe(viewerScript()) + "</script>\n";
 }
 
 std::string viewJson(const View& view) {

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <tuple>
 
@@ -45,6 +46,31 @@ struct GoodLine {
     const char* printed;  ///< in the line's own output ("" for none)
     const char* status;   ///< in `status` afterwards ("" for none)
 };
+
+// help groups the commands by theme: every command of the table in exactly one theme, and
+// the list shows each once under its theme's heading.
+TEST(Shell, HelpListsEveryCommandOnceByTheme) {
+    std::map<std::string, int> themed;
+    for (const auto& [theme, names] : Shell::commandThemes())
+        for (const std::string& n : names) ++themed[n];
+    for (const std::string& name : Shell::commandNames())
+        EXPECT_EQ(themed[name], 1) << name << " is in " << themed[name] << " themes";
+    EXPECT_EQ(themed.size(), Shell::commandNames().size()) << "a theme names no command";
+    std::ostringstream out;
+    Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_help"));
+    shell.execute("help");
+    const std::string help = out.str();
+    for (const auto& [theme, names] : Shell::commandThemes()) {
+        const std::size_t heading = help.find(theme + ":\n");
+        ASSERT_NE(heading, std::string::npos) << theme;
+        for (const std::string& n : names)
+            EXPECT_NE(help.find("\n  " + n, heading), std::string::npos) << n << " under " << theme;
+    }
+    // The nearest names for a typo (the terminal's "did you mean").
+    EXPECT_EQ(Shell::nearestCommands("nhld").front(), "nhold");
+    EXPECT_EQ(Shell::nearestCommands("trak").front(), "track");
+    EXPECT_TRUE(Shell::nearestCommands("zzzzzzzz").empty());
+}
 
 TEST(Shell, GoodLinesDoWhatTheySay) {
     std::ostringstream out;

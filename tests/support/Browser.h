@@ -39,6 +39,9 @@ inline std::string chromiumFlags() {
 
 /// Empty when the browser starts and renders a page; else why not.
 inline std::string browserUnavailable() {
+#ifdef OSCLAB_NO_BROWSER_TESTS
+    return "the browser tests are off (-DOSCLAB_TEST_BROWSER=OFF)";
+#endif
     static const std::string why = [] {
         const CommandResult r = runProgram("timeout 60 " + chromiumProgram(),
                                            chromiumFlags() + " --dump-dom about:blank");

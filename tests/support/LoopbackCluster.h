@@ -22,6 +22,10 @@ namespace osclab::testing {
 class LoopbackCluster {
   public:
     explicit LoopbackCluster(std::string dir) : dir_(std::move(dir)) {
+#ifdef OSCLAB_NO_CLUSTER_TESTS
+        error_ = "the cluster tests are off (-DOSCLAB_TEST_CLUSTER=OFF)";
+        return;
+#endif
         const CommandResult r = runProgram("bash", script() + " start " + dir_);
         if (r.code != 0) {
             error_ = r.err.substr(0, r.err.find('\n'));

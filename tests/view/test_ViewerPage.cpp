@@ -44,6 +44,17 @@ view::View viewOf(const std::vector<std::string>& files) {
     return v;
 }
 
+// three.js goes into every page with its licence (MIT asks it of every copy; Debian's minified
+// file has none of its own).
+TEST(ViewerPage, InlinesThreeJsWithItsLicence) {
+    const std::string page =
+        view::viewerPage("t", {viewOf({gatheredGoto(testing::tempDir("viewer_licence"))})});
+    const std::size_t licence =
+        page.find("three.js, Copyright (c) 2010-2017 three.js authors. MIT");
+    ASSERT_NE(licence, std::string::npos);
+    EXPECT_LT(licence, page.find("THREE")) << "before the library it covers";
+}
+
 TEST(ViewerPage, JsonCarriesEveryFrameRounded) {
     const std::string file = gatheredGoto(testing::tempDir("viewer_json"));
     const view::View v = viewOf({file});
