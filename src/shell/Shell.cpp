@@ -569,8 +569,23 @@ void Shell::cmdJointTrack(const Args& a) {
     record_planned_ = plan.dump();
 }
 
+// An operational mode needs at least as many joints as its task has rows: a 6-row pose task on
+// a 3-joint arm cannot be met (it ended 10 cm off with every tick clamped), so it is refused in
+// one line that names the task that fits.
+void Shell::requireTaskFits(const Args& a) const {
+    if (params_.task == TaskSpace::Hierarchy) return;  // lower levels give way by design
+    const int n = sim_->plant().dof(), rows = taskRows(params_, n);
+    if (rows <= n) return;
+    throw ShellError(a.name() + ": the " + (params_.task == TaskSpace::Pose ? "pose" : "position") +
+                     " task has " + std::to_string(rows) + " rows and this arm " +
+                     std::to_string(n) + " joint" + (n == 1 ? "" : "s") +
+                     (n >= 3 ? ": use task position (3 rows), or joint space (jgoto, jtrack)"
+                             : ": use joint space (jhold, jgoto, jtrack)"));
+}
+
 void Shell::cmdHold(const Args& a) {
     expectArgs(a, 0, 0);
+    requireTaskFits(a);
     Simulation& s = *sim_;
     s.setController(makeOperationalHold(currentPose(params_.representation, s.controllerModel()),
                                         dynamicVariant(a.name()), taskParameters(), s.policy()));
@@ -578,6 +593,7 @@ void Shell::cmdHold(const Args& a) {
 }
 
 void Shell::cmdGoto(const Args& a) {
+    requireTaskFits(a);
     const TypedPose p = typedPose(a);
     requireReachable(a, p);
     sim_->setController(
@@ -586,6 +602,7 @@ void Shell::cmdGoto(const Args& a) {
 }
 
 void Shell::cmdTrack(const Args& a) {
+    requireTaskFits(a);
     const TypedPose p = typedPose(a);
     requireReachable(a, p);
     Simulation& s = *sim_;

@@ -159,6 +159,7 @@ class Shell {
     TypedPose typedPose(const Args& a);              // a pose in the typed representation
     Eigen::VectorXd inverseKinematics(const Args& a, const TypedPose& pose) const;
     // Throws unless some configuration within the joint limits reaches the pose (goto, track).
+    void requireTaskFits(const Args& a) const;
     void requireReachable(const Args& a, const TypedPose& pose) const;
 
     // ---- the commands, one handler each (a non-dynamic n* variant shares its handler) ----

@@ -72,6 +72,37 @@ TEST(Shell, HelpListsEveryCommandOnceByTheme) {
     EXPECT_TRUE(Shell::nearestCommands("zzzzzzzz").empty());
 }
 
+// A task with more rows than the arm has joints cannot be met: refused in one line naming the
+// task that fits (a 6-row pose goal on a 3-joint arm was accepted and ended 10 cm off with 978
+// clamped ticks). The kit PUMA's first three joints make the arm.
+TEST(Shell, ATaskWiderThanTheArmIsRefused) {
+    const std::string kit = readAll(kitModelPath());
+    const std::string three =
+        kit.substr(0, kit.find("  - name: wrist1")) + kit.substr(kit.find("end_effector:"));
+    std::ostringstream out;
+    Shell shell(parseModelText(three, "arm3.yaml"), out, tempDir("shell_arm3"));
+    ASSERT_EQ(shell.simulation().plant().dof(), 3);
+    shell.execute("setq 10 -30 20");
+    for (const std::string line :
+         {"hold", "nhold", "goto .4 .2 .5 1 0 0 0", "track .4 .2 .5 1 0 0 0"}) {
+        try {
+            shell.execute(line);
+            ADD_FAILURE() << line << " accepted";
+        } catch (const ShellError& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("the pose task has 6 rows and this arm 3 joints: use task "
+                                "position (3 rows)"),
+                      std::string::npos)
+                << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos);
+        }
+    }
+    // The position task fits, and joint space always does.
+    shell.execute("task position");
+    EXPECT_NO_THROW(shell.execute("hold"));
+    EXPECT_NO_THROW(shell.execute("jgoto 0 -30 20"));
+}
+
 TEST(Shell, GoodLinesDoWhatTheySay) {
     std::ostringstream out;
     Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_good"));
