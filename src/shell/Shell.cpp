@@ -455,7 +455,35 @@ VectorXd Shell::jointGoal(const Args& a) const {
     return q;
 }
 
+// Under `task position` a goal is a point: x y z alone is a whole command, and an orientation
+// typed after it is checked but not pursued, so that it sets neither the motion nor its duration
+// (the goal's orientation is the arm's as it is).
+TypedPose Shell::positionGoal(const Args& a) {
+    const std::vector<double> v = numbers(a, 0);
+    TypedPose p;
+    if (v.size() == 3) {
+        p.representation = params_.representation;
+    } else {
+        try {
+            p = parseTypedPose(typed_rep_, v, true);
+        } catch (const PoseInputError& e) {
+            throw ShellError(a.name() +
+                             ": under task position a goal is X Y Z (m), or a pose whose "
+                             "orientation is left as it is: " +
+                             e.what() + " (orientation " + representationName(typed_rep_) + ")");
+        }
+        *notes_
+            << "note: " << a.name()
+            << ": task position: the orientation typed is not pursued (the arm keeps its own)\n";
+    }
+    p.x = currentPose(params_.representation, sim_->controllerModel());
+    p.p = Eigen::Vector3d(v[0], v[1], v[2]);
+    p.x.head<3>() = p.p;
+    return p;
+}
+
 TypedPose Shell::typedPose(const Args& a) {
+    if (params_.task == TaskSpace::Position) return positionGoal(a);
     try {
         TypedPose p = parseTypedPose(typed_rep_, numbers(a, 0), true);
         for (const std::string& w : p.warnings)
@@ -487,7 +515,7 @@ VectorXd Shell::inverseKinematics(const Args& a, const TypedPose& pose) const {
 
 void Shell::requireReachable(const Args& a, const TypedPose& pose) const {
     try {
-        if (ik_) {
+        if (ik_ && params_.task != TaskSpace::Position) {  // a point needs no orientation
             ik_->requireReachable(pose.p, pose.R);
             return;
         }

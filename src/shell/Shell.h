@@ -160,6 +160,7 @@ class Shell {
     Eigen::VectorXd inverseKinematics(const Args& a, const TypedPose& pose) const;
     // Throws unless some configuration within the joint limits reaches the pose (goto, track).
     void requireTaskFits(const Args& a) const;
+    TypedPose positionGoal(const Args& a);
     void requireReachable(const Args& a, const TypedPose& pose) const;
 
     // ---- the commands, one handler each (a non-dynamic n* variant shares its handler) ----

@@ -103,6 +103,30 @@ TEST(Shell, ATaskWiderThanTheArmIsRefused) {
     EXPECT_NO_THROW(shell.execute("jgoto 0 -30 20"));
 }
 
+// Under task position a goal is a point: `track X Y Z` is a whole command and the tip gets
+// there; an orientation typed after it is not pursued and does not set the duration (both
+// plans take the same time).
+TEST(Shell, APositionTaskTakesAPoint) {
+    std::ostringstream out;
+    Shell shell(loadModelFile(fr3ModelPath()), out, tempDir("shell_point"));
+    for (const char* line : {"task position", "jhold", "hold"}) shell.execute(line);
+    const std::size_t mark = out.str().size();
+    shell.execute("track .45 .1 .5");
+    shell.execute("wait 4");
+    const Eigen::Vector3d tip = shell.simulation().model().p_WT;
+    EXPECT_LT((tip - Eigen::Vector3d(.45, .1, .5)).norm(), 1e-5) << tip.transpose();
+    const std::string point_plan = out.str().substr(mark, out.str().find('\n', mark) - mark);
+    EXPECT_NE(point_plan.find("track: duration "), std::string::npos) << point_plan;
+    // The same point again from the same start, with an orientation half a turn away typed.
+    Shell again(loadModelFile(fr3ModelPath()), out, tempDir("shell_point2"));
+    for (const char* line : {"task position", "jhold", "hold"}) again.execute(line);
+    const std::size_t mark2 = out.str().size();
+    again.execute("track .45 .1 .5 0 0 0 1");
+    EXPECT_EQ(out.str().substr(mark2, out.str().find('\n', mark2) - mark2), point_plan);
+    // Not a point: one line.
+    EXPECT_THROW(again.execute("goto .45 .1"), ShellError);
+}
+
 TEST(Shell, GoodLinesDoWhatTheySay) {
     std::ostringstream out;
     Shell shell(loadModelFile(kitModelPath()), out, tempDir("shell_good"));
