@@ -113,6 +113,8 @@ std::vector<Shell::Command> Shell::modeCommands() {
     };
 }
 
+// Over 100 lines on purpose: it is the command table's data (one entry per command: name,
+// usage, help, handler), read as a table; splitting it would scatter the table, not simplify it.
 std::vector<Shell::Command> Shell::settingCommands() {
     return {
         {"kp", "kp VALUE [joint|op|posture]",

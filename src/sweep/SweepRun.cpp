@@ -475,17 +475,49 @@ std::string tableHeader(const Spec& spec) {
     return h + ",error\n";
 }
 
-RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progress) {
-    const fs::path dir = o.out_dir;
+namespace {
+
+// What a case process that ended leaves: its row and wall time, or a failure of the machine (no
+// row), or nothing (stopped by SIGINT or SIGTERM).
+struct EndedCase {
+    std::string row, wall, failure;
+};
+EndedCase endedCase(const Spec& spec, const Running& r, double timeout) {
+    const Case c = makeCase(spec, r.index);
+    if (r.timed_out)
+        return {errorRow(c, "timed out after " + formatValue(timeout) + " s"), formatValue(timeout),
+                ""};
+    if (r.report.rfind("R", 0) == 0) {
+        const std::size_t sep = r.report.find('\x1f');
+        return {r.report.substr(1, sep - 1),
+                sep == std::string::npos ? std::string() : r.report.substr(sep + 1), ""};
+    }
+    if (r.report.rfind("S", 0) == 0) {
+        const int sig = std::atoi(r.report.c_str() + 1);
+        if (g_stop_signal && (sig == SIGINT || sig == SIGTERM)) return {};
+        return {errorRow(c, "the case's process ended by " + signalName(sig)), "", ""};
+    }
+    return {"", "", c.id + ": " + r.report.substr(1)};
+}
+
+// The sweep stopped by `failure`: what it says, with the whole rows there are (--resume runs the
+// others).
+SweepFailure stopped(const Spec& spec, const SweepOptions& o, const std::string& header,
+                     const std::string& failure, long total) {
+    long rows = 0;
+    for (long i = o.shard; i < caseCount(spec); i += o.shards)
+        rows += wholeRow(fs::path(o.out_dir) / "cases" / (makeCase(spec, i).id + ".csv"), header)
+                        .empty()
+                    ? 0
+                    : 1;
+    return SweepFailure(failure + "; " + std::to_string(rows) + " of " + std::to_string(total) +
+                        " cases of this shard have whole rows, --resume runs the others");
+}
+
+// DIR for a sweep of `identity`: refused (SpecError) when it holds another sweep; made, with its
+// sweep.json, otherwise. Throws SweepFailure when it cannot be written.
+void claimFolder(const fs::path& dir, const std::string& identity) {
     const fs::path id_file = dir / "sweep.json";
-    const std::string identity = sweepIdentity(spec);
-    // Everything that can refuse the start does so before anything is written.
-    UrdfChain chain;
-    chain.base = spec.base;
-    chain.tip = spec.tip;
-    const RobotModel model =
-        loadModelFile(spec.model.empty() ? defaultModelPath() : spec.model, chain);
-    const double timeout = o.case_timeout > 0 ? o.case_timeout : spec.case_timeout;
     if (fs::exists(id_file) && io::readWhole(id_file) != identity) {
         std::string other = "another spec";
         try {
@@ -505,6 +537,48 @@ RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progr
     } catch (const io::FileError& e) {
         throw SweepFailure(e.what());
     }
+}
+
+// After the shard's cases: the error rows among them; and the table, when every case of the spec
+// has a whole row in DIR.
+long finishShard(const Spec& spec, const SweepOptions& o, const std::string& header) {
+    const fs::path dir = o.out_dir;
+    auto rowFile = [&](long i) { return dir / "cases" / (makeCase(spec, i).id + ".csv"); };
+    long failed = 0;
+    bool all = true;
+    for (long i = o.shard; i < caseCount(spec); i += o.shards) {
+        const std::string row = wholeRow(rowFile(i), header);
+        if (row.empty())
+            all = false;
+        else if (isErrorRow(row))
+            ++failed;
+    }
+    try {
+        for (long i = 0; i < caseCount(spec) && all; ++i)
+            all = !wholeRow(rowFile(i), header).empty();
+        if (all) {
+            writeWhole(dir / "table.csv", mergeTables({dir.string()}));
+            writeWhole(dir / "table.walls.csv", mergeWalls({dir.string()}));
+        }
+    } catch (const io::FileError& e) {
+        throw SweepFailure(e.what());
+    }
+    return failed;
+}
+
+}  // namespace
+
+RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progress) {
+    const fs::path dir = o.out_dir;
+    const std::string identity = sweepIdentity(spec);
+    // Everything that can refuse the start does so before anything is written.
+    UrdfChain chain;
+    chain.base = spec.base;
+    chain.tip = spec.tip;
+    const RobotModel model =
+        loadModelFile(spec.model.empty() ? defaultModelPath() : spec.model, chain);
+    const double timeout = o.case_timeout > 0 ? o.case_timeout : spec.case_timeout;
+    claimFolder(dir, identity);
     const std::string header = tableHeader(spec);
     const fs::path cases = dir / "cases";
     auto rowFile = [&](long i) { return cases / (makeCase(spec, i).id + ".csv"); };
@@ -575,55 +649,18 @@ RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progr
             continue;
         }
         for (Running& r : runner.wait(100)) {
-            const Case c = makeCase(spec, r.index);
-            if (r.timed_out) {
-                writeRow(r.index, errorRow(c, "timed out after " + formatValue(timeout) + " s"),
-                         formatValue(timeout));
-            } else if (r.report.rfind("R", 0) == 0) {
-                const std::size_t sep = r.report.find('\x1f');
-                writeRow(r.index, r.report.substr(1, sep - 1),
-                         sep == std::string::npos ? std::string() : r.report.substr(sep + 1));
-            } else if (r.report.rfind("S", 0) == 0) {
-                const int sig = std::atoi(r.report.c_str() + 1);
-                if (g_stop_signal && (sig == SIGINT || sig == SIGTERM)) continue;  // no row
-                writeRow(r.index, errorRow(c, "the case's process ended by " + signalName(sig)),
-                         "");
-            } else {
-                if (failure.empty()) failure = c.id + ": " + r.report.substr(1);
-                continue;
-            }
+            const EndedCase e = endedCase(spec, r, timeout);
+            if (!e.failure.empty() && failure.empty()) failure = e.failure;
+            if (e.row.empty()) continue;  // a failure, or stopped by a signal: no row
+            writeRow(r.index, e.row, e.wall);
             if (!failure.empty()) continue;
             finished();
         }
     }
     runner.killAll();
     if (g_stop_signal && failure.empty()) failure = "interrupted by " + signalName(g_stop_signal);
-    if (!failure.empty()) {
-        long rows = 0;
-        for (long i = o.shard; i < caseCount(spec); i += o.shards)
-            rows += wholeRow(rowFile(i), header).empty() ? 0 : 1;
-        throw SweepFailure(failure + "; " + std::to_string(rows) + " of " +
-                           std::to_string(sum.total) +
-                           " cases of this shard have whole rows, --resume runs the others");
-    }
-    bool all = true;
-    for (long i = o.shard; i < caseCount(spec); i += o.shards) {
-        const std::string row = wholeRow(rowFile(i), header);
-        if (row.empty())
-            all = false;
-        else if (isErrorRow(row))
-            ++sum.failed;
-    }
-    try {
-        for (long i = 0; i < caseCount(spec) && all; ++i)
-            all = !wholeRow(rowFile(i), header).empty();
-        if (all) {
-            writeWhole(dir / "table.csv", mergeTables({dir.string()}));
-            writeWhole(dir / "table.walls.csv", mergeWalls({dir.string()}));
-        }
-    } catch (const io::FileError& e) {
-        throw SweepFailure(e.what());
-    }
+    if (!failure.empty()) throw stopped(spec, o, header, failure, sum.total);
+    sum.failed = finishShard(spec, o, header);
     return sum;
 }
 
