@@ -45,9 +45,11 @@ target_compile_options(osclab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 target_link_libraries(osclab_warnings INTERFACE osclab_build)
 
 enable_testing()
+include(GNUInstallDirs)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+include(cmake/OsclabPackage.cmake)  # install(), osclabConfig.cmake, osclab::osclab
 
 # The optional parts (a library user who only wants the API needs none of them): the benchmarks
 # (Google Benchmark) and their peers (Orocos KDL, MuJoCo), the tests (GoogleTest), and within the

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "model/ModelFile.h"
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "trajectory/Orientation.h"
 
 namespace osclab::cli {

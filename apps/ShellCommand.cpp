@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <iomanip>
 #include <iostream>
@@ -22,7 +23,9 @@ namespace {
 
 using namespace osclab;
 
-void onSigint(int) { Shell::interrupted() = true; }
+// Raised by Ctrl-C; every shell of this program reads it (Session::useInterruptFlag).
+std::atomic<bool> g_interrupted{false};
+void onSigint(int) { g_interrupted = true; }
 
 struct ShellOptions {
     cli::ModelChoice model;
@@ -133,7 +136,7 @@ int terminalLoop(Shell& shell) {
     for (;;) {
         const std::optional<std::string> line = editor.readLine("osclab> ");
         if (!line) break;
-        Shell::interrupted() = false;  // a Ctrl-C at the prompt is not one for the next wait
+        g_interrupted = false;  // a Ctrl-C at the prompt is not one for the next wait
         const std::size_t logged = shell.commandLog().size();
         try {
             if (!shell.execute(*line)) break;
@@ -167,6 +170,7 @@ int runShell(int argc, char** argv) {
     if (help) return 0;
     try {
         Shell shell(o.model.load(), std::cout, o.out);
+        shell.session().useInterruptFlag(g_interrupted);
         if (!o.plant.empty()) shell.execute("plant " + o.plant);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "shell");
         std::signal(SIGINT, onSigint);
@@ -204,6 +208,7 @@ int runScriptCommand(int argc, char** argv) {
     if (help) return 0;
     try {
         Shell shell(o.model.load(), std::cout, o.out);
+        shell.session().useInterruptFlag(g_interrupted);
         if (!o.plant.empty()) shell.execute("plant " + o.plant);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "run");
         std::signal(SIGINT, onSigint);

@@ -131,6 +131,7 @@ Row runMujoco(const RobotModel& model, int integrator, const char* name, double 
     axes.direction.resize(6);
     Eigen::VectorXd q(6);
     Command cmd{Eigen::VectorXd::Zero(6), false};
+    ControllerWorkspace workspace;
     const int steps = static_cast<int>(std::lround(duration / 0.001));
     double best = 1e300;
     for (int k = 0; k < repeats; ++k) {
@@ -147,7 +148,7 @@ Row runMujoco(const RobotModel& model, int integrator, const char* name, double 
             }
             const SingularityReport sr = classifySingularities(axes, od.J, params.sbound);
             const ControlInput in{t0 + d->time, od, q, sr};
-            controller.command(in, cmd);
+            controller.command(in, workspace, cmd);
             for (int i = 0; i < 6; ++i) d->qfrc_applied[i] = cmd.tau[i];
             mj_step(m, d);
         }

@@ -1,12 +1,15 @@
 # osclab_io: files that are whole (every write checked, replaced only by a complete copy).
 add_library(osclab_io io/Files.cpp)
-target_include_directories(osclab_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(osclab_io PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/osclab>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(osclab_io PRIVATE osclab_warnings)
 
 # osclab_model: robot description, model files, Simbody plant, operational-space model.
 add_library(osclab_model
     model/InverseKinematics.cpp
     model/Kinematics.cpp
+    model/ModelDigest.cpp
     model/ModelFile.cpp
     model/ModelPerturbation.cpp
     model/OperationalSpace.cpp
@@ -19,13 +22,20 @@ add_library(osclab_model
     model/UrdfModel.cpp
     model/UrdfScan.cpp
 )
-target_include_directories(osclab_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# On the one file that uses it, so that the target's flags stay those of the shared PCH (below).
-set_source_files_properties(model/ModelFile.cpp PROPERTIES
-    COMPILE_DEFINITIONS OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-    SKIP_PRECOMPILE_HEADERS ON)
+# osclab_data: where the data (models, experiment scripts) is, in a shared library of its own so
+# that an installed osclab finds share/osclab relative to itself (model/DataDirectory.cpp).
+file(RELATIVE_PATH OSCLAB_LIB_TO_DATA ${CMAKE_INSTALL_FULL_LIBDIR}
+    ${CMAKE_INSTALL_FULL_DATADIR}/osclab)
+add_library(osclab_data SHARED model/DataDirectory.cpp)
+target_compile_definitions(osclab_data PRIVATE
+    OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" OSCLAB_LIB_TO_DATA="${OSCLAB_LIB_TO_DATA}")
+target_include_directories(osclab_data PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osclab_data PRIVATE Eigen3::Eigen ${CMAKE_DL_LIBS} osclab_warnings)
+
+target_include_directories(osclab_model PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/osclab>)
 target_link_libraries(osclab_model
-    PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES}
+    PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES} osclab_data
     PRIVATE yaml-cpp urdfdom::urdfdom_model osclab_warnings)
 
 
@@ -35,7 +45,8 @@ add_library(osclab_trajectory
     trajectory/Orientation.cpp
     trajectory/PoseInput.cpp
 )
-target_include_directories(osclab_trajectory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(osclab_trajectory PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/osclab>)
 target_link_libraries(osclab_trajectory PUBLIC Eigen3::Eigen PRIVATE osclab_warnings)
 
 # osclab_control: the control laws (OperationalLaws is pure) and the lab's controllers.
@@ -55,7 +66,8 @@ target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVA
 # receives vectors of the wrong layout. Linking the static archives here with their symbols
 # hidden (--exclude-libs) and bound locally (-Bsymbolic) keeps both copies apart.
 add_library(osclab_cvode SHARED simulation/CvodeStepper.cpp)
-target_include_directories(osclab_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(osclab_cvode PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/osclab>)
 target_link_libraries(osclab_cvode
     PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES}
     PRIVATE SUNDIALS::cvode_static SUNDIALS::sunlinsoldense_static SUNDIALS::sunmatrixdense_static
@@ -81,19 +93,29 @@ add_custom_target(osclab_version_file
     BYPRODUCTS ${OSCLAB_VERSION_CPP}
     COMMENT "osclab version and commit")
 
-# osclab_shell: the lab's command shell, gather files and reruns from their sidecars.
+# osclab_session: the typed API (session/Session.h): a session's model, true arm, parameters,
+# mode, servo and integrator, its run loop, and the Recorder of gather rows (file or memory).
+add_library(osclab_session
+    session/Gather.cpp
+    session/Recorder.cpp
+    session/Session.cpp
+    session/SessionRun.cpp
+    session/ValueRanges.cpp
+    ${OSCLAB_VERSION_CPP}
+)
+add_dependencies(osclab_session osclab_version_file)
+target_link_libraries(osclab_session PUBLIC osclab_simulation osclab_io PRIVATE osclab_warnings)
+
+# osclab_shell: the lab's command shell over a Session, and reruns from the sidecars.
 add_library(osclab_shell
-    shell/Gather.cpp
     shell/LivePlot.cpp
-    shell/ValueRanges.cpp
     shell/Rerun.cpp
     shell/RunScript.cpp
     shell/Shell.cpp
     shell/ShellRecord.cpp
-    ${OSCLAB_VERSION_CPP}
+    shell/ShellTable.cpp
 )
-add_dependencies(osclab_shell osclab_version_file)
-target_link_libraries(osclab_shell PUBLIC osclab_simulation osclab_io PRIVATE osclab_warnings)
+target_link_libraries(osclab_shell PUBLIC osclab_session PRIVATE osclab_warnings)
 
 # osclab_study: the studies (Lab 4 and after; robustness over sweeps) over the shell's scripts and gather files.
 add_library(osclab_study
@@ -166,6 +188,6 @@ function(osclab_use_pch target)
         target_precompile_headers(${target} REUSE_FROM osclab_model)
     endif()
 endfunction()
-foreach(t osclab_control osclab_simulation osclab_shell osclab_study osclab_view osclab_sweep)
+foreach(t osclab_control osclab_simulation osclab_session osclab_shell osclab_study osclab_view osclab_sweep)
     osclab_use_pch(${t})
 endforeach()

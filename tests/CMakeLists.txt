@@ -30,6 +30,7 @@ add_executable(osclab_tests
     simulation/test_Divergence.cpp
     simulation/test_Rk4Stepper.cpp
     simulation/test_Simulation.cpp
+    session/test_Session.cpp
     shell/test_Shell.cpp
     shell/test_ShellBadInput.cpp
     shell/test_Rerun.cpp
@@ -109,3 +110,10 @@ add_test(NAME Fuzz.UrdfFiles COMMAND osclab_fuzz urdf --cases 3000 --seed 13)
 add_test(NAME Fuzz.SweepSpecs COMMAND osclab_fuzz spec --cases 3000 --seed 13)
 add_test(NAME Fuzz.WriteFailures
     COMMAND osclab_fuzz write --cases 100 --seed 13 --binary $<TARGET_FILE:osclab>)
+
+# The installed package: install, find_package from examples/cpp with a user's flags, relocate,
+# and the API's gather file byte-identical to the shell's (tests/package/test_package.sh).
+add_test(NAME package.install_find_package_example
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.install_find_package_example PROPERTIES TIMEOUT 600)

@@ -184,7 +184,7 @@ class FloatController : public Controller {
   public:
     explicit FloatController(int n) : n_(n) {}
     ControlMode mode() const override { return ControlMode::Float; }
-    void command(const ControlInput&, Command& out) const override {
+    void command(const ControlInput&, ControllerWorkspace&, Command& out) const override {
         out.tau.setZero(n_);
         out.fallback = false;
     }
@@ -195,51 +195,51 @@ class FloatController : public Controller {
 };
 
 // Joint space: the law shared by hold, goto and track; they differ in q_d, q̇_d, q̈_d. Every
-// intermediate lives in scratch sized at construction: no allocation per tick.
+// intermediate lives in the workspace, sized at the first tick: no allocation after it.
 class JointController : public Controller {
   public:
     JointController(ControlMode mode, Gains gains, bool feedforward, int n)
-        : mode_(mode),
-          gains_(gains),
-          feedforward_(feedforward),
-          q_d_(n),
-          dq_d_(n),
-          ddq_d_(n),
-          g_(n) {}
+        : mode_(mode), gains_(gains), feedforward_(feedforward), n_(n) {}
     ControlMode mode() const override { return mode_; }
 
-    void command(const ControlInput& in, Command& out) const override {
-        desiredJoint(in.t, q_d_, dq_d_, ddq_d_);
-        g_ = -gains_.kp * (in.q - q_d_) - gains_.kv * (in.model.dq - dq_d_);
-        if (feedforward_) g_ += ddq_d_;
+    void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
+        if (ws.q_d.size() != n_) {
+            ws.q_d.resize(n_);
+            ws.dq_d.resize(n_);
+            ws.ddq_d.resize(n_);
+            ws.g.resize(n_);
+        }
+        desiredJoint(in.t, ws.q_d, ws.dq_d, ws.ddq_d, ws.sample);
+        ws.g = -gains_.kp * (in.q - ws.q_d) - gains_.kv * (in.model.dq - ws.dq_d);
+        if (feedforward_) ws.g += ws.ddq_d;
         out.fallback = false;
         if (!isDynamic(mode_)) {
-            out.tau = g_ + in.model.G;
+            out.tau = ws.g + in.model.G;
             return;
         }
-        out.tau.noalias() = in.model.M * g_;
+        out.tau.noalias() = in.model.M * ws.g;
         out.tau += in.model.b + in.model.G;
     }
     DesiredState desired(double t) const override {
         DesiredState d;
-        d.q.resize(q_d_.size());
-        d.dq.resize(q_d_.size());
-        VectorXd ddq(q_d_.size());
-        desiredJoint(t, d.q, d.dq, ddq);
+        d.q.resize(n_);
+        d.dq.resize(n_);
+        VectorXd ddq(n_);
+        JointSpline::Sample sample;
+        desiredJoint(t, d.q, d.dq, ddq, sample);
         d.end_time = endTime();
         return d;
     }
 
   protected:
-    /// q_d, q̇_d, q̈_d at t into the (sized) vectors.
-    virtual void desiredJoint(double t, VectorXd& q, VectorXd& dq, VectorXd& ddq) const = 0;
+    /// q_d, q̇_d, q̈_d at t into the (sized) vectors, with `sample` as a spline's scratch.
+    virtual void desiredJoint(double t, VectorXd& q, VectorXd& dq, VectorXd& ddq,
+                              JointSpline::Sample& sample) const = 0;
     virtual double endTime() const { return -1e300; }
     ControlMode mode_;
     Gains gains_;
     bool feedforward_;  // q̈_d added to Γ′ (a hold's is zero)
-
-  private:
-    mutable VectorXd q_d_, dq_d_, ddq_d_, g_;
+    int n_;
 };
 
 class JointHold : public JointController {
@@ -250,7 +250,8 @@ class JointHold : public JointController {
           q_(q) {}
 
   private:
-    void desiredJoint(double, VectorXd& q, VectorXd& dq, VectorXd& ddq) const override {
+    void desiredJoint(double, VectorXd& q, VectorXd& dq, VectorXd& ddq,
+                      JointSpline::Sample&) const override {
         q = q_;
         dq.setZero();
         ddq.setZero();
@@ -265,23 +266,23 @@ class JointGoto : public Controller {
         : mode_(dynamic ? ControlMode::JGoto : ControlMode::NJGoto),
           q_(q),
           gains_(g),
-          dqmax_(dqmax),
-          dq_d_(q.size()),
-          g_(q.size()) {}
+          dqmax_(dqmax) {}
     ControlMode mode() const override { return mode_; }
-    void command(const ControlInput& in, Command& out) const override {
+    void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
         // q̇_d = −(kp/kv)(q − q_d), scaled uniformly so that max |q̇_d,i| ≤ dqmax (a straight line
         // in joint space).
-        dq_d_ = -(gains_.kp / gains_.kv) * (in.q - q_);
-        const double peak = dq_d_.cwiseAbs().maxCoeff();
-        if (peak > dqmax_) dq_d_ *= dqmax_ / peak;
-        g_ = -gains_.kv * (in.model.dq - dq_d_);
+        VectorXd& dq_d = ws.dq_d;
+        VectorXd& g = ws.g;
+        dq_d = -(gains_.kp / gains_.kv) * (in.q - q_);
+        const double peak = dq_d.cwiseAbs().maxCoeff();
+        if (peak > dqmax_) dq_d *= dqmax_ / peak;
+        g = -gains_.kv * (in.model.dq - dq_d);
         out.fallback = false;
         if (!isDynamic(mode_)) {
-            out.tau = g_ + in.model.G;
+            out.tau = g + in.model.G;
             return;
         }
-        out.tau.noalias() = in.model.M * g_;
+        out.tau.noalias() = in.model.M * g;
         out.tau += in.model.b + in.model.G;
     }
     DesiredState desired(double) const override {
@@ -296,7 +297,6 @@ class JointGoto : public Controller {
     VectorXd q_;
     Gains gains_;
     double dqmax_;
-    mutable VectorXd dq_d_, g_;
 };
 
 class JointTrack : public JointController {
@@ -304,20 +304,18 @@ class JointTrack : public JointController {
     JointTrack(const JointSpline& s, bool dynamic, Gains g, bool feedforward)
         : JointController(dynamic ? ControlMode::JTrack : ControlMode::NJTrack, g, feedforward,
                           static_cast<int>(s.goal().size())),
-          spline_(s) {
-        spline_.evaluate(s.startTime(), sample_);  // sizes the scratch
-    }
+          spline_(s) {}
 
   private:
-    void desiredJoint(double t, VectorXd& q, VectorXd& dq, VectorXd& ddq) const override {
-        spline_.evaluate(t, sample_);
-        q = sample_.q;
-        dq = sample_.dq;
-        ddq = sample_.ddq;
+    void desiredJoint(double t, VectorXd& q, VectorXd& dq, VectorXd& ddq,
+                      JointSpline::Sample& sample) const override {
+        spline_.evaluate(t, sample);
+        q = sample.q;
+        dq = sample.dq;
+        ddq = sample.ddq;
     }
     double endTime() const override { return spline_.endTime(); }
     JointSpline spline_;
-    mutable JointSpline::Sample sample_;
 };
 
 // Operational space: F from the mode's law, then Γ = Jᵀ F + G or OpDynamics(F).
@@ -335,10 +333,13 @@ class OperationalController : public Controller {
     }
     ControlMode mode() const override { return mode_; }
 
-    void command(const ControlInput& in, Command& out) const override { apply(in, out); }
+    void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
+        apply(in, ws, out);
+    }
     NullSpaceTerms nullSpaceTerms(const ControlInput& in) const override {
+        ControllerWorkspace ws;
         Command out;
-        return apply(in, out);
+        return apply(in, ws, out);
     }
     bool operationalForce(const ControlInput& in, Vector6d& F) const override {
         F = force(in);
@@ -346,16 +347,16 @@ class OperationalController : public Controller {
     }
 
   private:
-    NullSpaceTerms apply(const ControlInput& in, Command& out) const {
+    NullSpaceTerms apply(const ControlInput& in, ControllerWorkspace& ws, Command& out) const {
         const Vector6d F = force(in);
         out.fallback = false;
         const int n = static_cast<int>(in.q.size());
-        if (params_.task == TaskSpace::Position) return positionCommand(in, F.head<3>(), out);
+        if (params_.task == TaskSpace::Position) return positionCommand(in, F.head<3>(), ws, out);
         if (hierarchy_) {
             const OpSpaceData& d = in.model;
             const HierarchyInput h{d.M, d.b, d.G, in.q, d.dq, d.J, d.Jdot_qdot, F};
             return hierarchy_
-                ->torque(params_.null_space, isDynamic(mode_), h, hierarchy_scratch_, out.tau)
+                ->torque(params_.null_space, isDynamic(mode_), h, ws.hierarchy, out.tau)
                 .null_space;
         }
         if (!isDynamic(mode_)) {
@@ -366,31 +367,32 @@ class OperationalController : public Controller {
         // A redundant arm: the posture task in the null space of the 6 task coordinates. (With
         // n = 6 the null space is empty away from singularities: nothing is added.)
         if (n <= 6) return {};
-        if (scratch_.a.size() != n) scratch_ = NullSpaceScratch(n);
+        if (ws.null_space.a.size() != n) ws.null_space = NullSpaceScratch(n);
         return addNullSpaceTorque(params_.null_space, params_.posture,
                                   nullSpaceForm(mode_, out.fallback), in.model.J, in.model.Jbar,
-                                  in.model, in.q, scratch_, out.tau);
+                                  in.model, in.q, ws.null_space, out.tau);
     }
 
     // The position task: Γ = J_pᵀ(Λ_p F_p + μ_p + p_p) (dynamic) or J_pᵀ F_p + G, and the posture
     // task in its (n − 3)-dimensional null space. The OpDynamics policy is for pose tasks.
     NullSpaceTerms positionCommand(const ControlInput& in, const Eigen::Vector3d& Fp,
-                                   Command& out) const {
+                                   ControllerWorkspace& ws, Command& out) const {
         const OpSpaceData& d = in.model;
         const int n = static_cast<int>(in.q.size());
-        if (position_.X.rows() != n) position_ = PositionTaskModel(n);
-        if (scratch_.a.size() != n) scratch_ = NullSpaceScratch(n);
-        computePositionTaskModel(d, position_);
+        PositionTaskModel& position = ws.position;
+        if (position.X.rows() != n) position = PositionTaskModel(n);
+        if (ws.null_space.a.size() != n) ws.null_space = NullSpaceScratch(n);
+        computePositionTaskModel(d, position);
         const auto Jp = d.J.topRows<3>();
         if (isDynamic(mode_)) {
-            const Eigen::Vector3d f = position_.Lambda * Fp + position_.mu + position_.p;
+            const Eigen::Vector3d f = position.Lambda * Fp + position.mu + position.p;
             out.tau.noalias() = Jp.transpose() * f;
         } else {
             out.tau.noalias() = Jp.transpose() * Fp;
             out.tau += d.G;
         }
         return addNullSpaceTorque(params_.null_space, params_.posture, nullSpaceForm(mode_, false),
-                                  Jp, position_.Jbar, d, in.q, scratch_, out.tau);
+                                  Jp, position.Jbar, d, in.q, ws.null_space, out.tau);
     }
 
   protected:
@@ -406,11 +408,7 @@ class OperationalController : public Controller {
     ControlMode mode_;
     ControlParameters params_;
     std::shared_ptr<const OpDynamicsPolicy> policy_;  // shared with the driver, which may swap it
-
-    mutable NullSpaceScratch scratch_;  // sized at the first tick: no allocation after it
-    mutable PositionTaskModel position_;
     std::shared_ptr<const TaskHierarchy> hierarchy_;  // TaskSpace::Hierarchy only
-    mutable HierarchyScratch hierarchy_scratch_;
 };
 
 // Hold and goto: a fixed goal pose; they differ in the law for F.

@@ -21,6 +21,7 @@
 #include "control/NullSpace.h"
 #include "control/OperationalLaws.h"
 #include "control/TaskHierarchy.h"
+#include "control/TaskSpace.h"
 #include "model/OperationalSpace.h"
 #include "model/Singularity.h"
 #include "trajectory/CubicSpline.h"
@@ -45,14 +46,6 @@ enum class ControlMode {
 std::string modeName(ControlMode mode);  ///< the shell's command name: "float", "njhold", ...
 bool isDynamic(ControlMode mode);
 bool isOperational(ControlMode mode);
-
-/// Which of the tip's coordinates the operational modes control: all six, its position alone
-/// (the orientation then left to the null space, where the posture task holds it), or a task
-/// hierarchy (TaskHierarchy.h: by default position, then orientation, then posture).
-enum class TaskSpace { Pose, Position, Hierarchy };
-std::string taskSpaceName(TaskSpace task);  ///< "pose", "position", "hierarchy"
-/// The task named `name`; throws std::invalid_argument otherwise.
-TaskSpace parseTaskSpace(const std::string& name);
 
 /// The position task's model at one state: J_p (the 3 linear rows of J), Λ_p = (J_p M⁻¹ J_pᵀ)⁻¹
 /// (its pseudo-inverse at a singular J_p), J̄_p = M⁻¹ J_pᵀ Λ_p, and the torques of the law
@@ -173,18 +166,31 @@ struct DesiredState {
 
 /// A control mode: a law from one instant's input to the command, like a system with an input
 /// and an output port. Its output is a value (the command); it keeps no state between calls.
+/// A controller's per-tick scratch, owned by whoever evaluates it (the servo of a Simulation,
+/// a benchmark loop), as Pinocchio's Data, MuJoCo's mjData or Drake's Context hold theirs: a
+/// controller itself is immutable, so that one controller can serve several drivers on several
+/// threads, each with its workspace. Sized at the first tick (for one arm); no allocation after.
+struct ControllerWorkspace {
+    Eigen::VectorXd q_d, dq_d, ddq_d, g;  ///< joint space: the desired motion and Γ′
+    JointSpline::Sample sample;           ///< a joint spline's sample
+    NullSpaceScratch null_space;          ///< the posture task below an operational task
+    PositionTaskModel position;           ///< the position task's model
+    HierarchyScratch hierarchy;           ///< a task hierarchy's levels
+};
+
 class Controller {
   public:
     virtual ~Controller() = default;
     virtual ControlMode mode() const = 0;
     /// The command at this instant into `out`: Γ (size n) and whether the singularity fallback
-    /// or damping made it (dynamic operational modes; false otherwise). Allocates nothing when
-    /// out.tau has size n.
-    virtual void command(const ControlInput& in, Command& out) const = 0;
-    /// The same, returned (allocates).
+    /// or damping made it (dynamic operational modes; false otherwise), with its intermediates
+    /// in `ws`. Allocates nothing when out.tau has size n and `ws` has served this arm before.
+    virtual void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const = 0;
+    /// The same, returned, with a workspace of its own (allocates).
     Command command(const ControlInput& in) const {
+        ControllerWorkspace ws;
         Command out;
-        command(in, out);
+        command(in, ws, out);
         return out;
     }
     /// The goal and desired motion at time t.

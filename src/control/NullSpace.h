@@ -10,19 +10,10 @@
 #include <string>
 
 #include "control/OperationalLaws.h"
+#include "control/TaskSpace.h"
 #include "model/OperationalSpace.h"
 
 namespace osclab {
-
-/// Which projector carries the secondary torque Γ₀ into the task's null space.
-enum class NullSpacePolicy {
-    Dynamic,    ///< Nᵀ = 1 − Jᵀ J̄ᵀ (dynamically consistent)
-    Kinematic,  ///< Nᵀ = 1 − Jᵀ J⁺ᵀ (not consistent: shown for the difference)
-    None,       ///< no null-space torque at all (the self-motion is left to drift)
-};
-std::string nullSpacePolicyName(NullSpacePolicy policy);  ///< "dynamic", "kinematic", "none"
-/// The policy named `name`; throws std::invalid_argument listing the names otherwise.
-NullSpacePolicy parseNullSpacePolicy(const std::string& name);
 
 /// How Γ₀ is formed from Γ₀′, by what the operational part of the command already holds:
 enum class NullSpaceForm {

@@ -14,10 +14,6 @@
 #include "model/RealizedInertia.h"
 #include "model/UrdfModel.h"
 
-#ifndef OSCLAB_SOURCE_DATA_DIR
-#error "OSCLAB_SOURCE_DATA_DIR must be defined by the build"
-#endif
-
 namespace osclab {
 
 namespace {
@@ -615,11 +611,6 @@ RobotModel loadModelFile(const std::string& path, const UrdfChain& chain) {
     std::stringstream text;
     text << in.rdbuf();
     return parseModelText(text.str(), path, chain);
-}
-
-std::string dataDirectory() {
-    if (const char* env = std::getenv("OSCLAB_DATA"); env != nullptr && *env != '\0') return env;
-    return OSCLAB_SOURCE_DATA_DIR;
 }
 
 std::string defaultModelPath() { return dataDirectory() + "/models/puma560.yaml"; }

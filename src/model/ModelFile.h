@@ -26,7 +26,9 @@ RobotModel loadModelFile(const std::string& path, const UrdfChain& chain = {});
 RobotModel parseModelText(const std::string& yaml_text, const std::string& origin,
                           const UrdfChain& chain = {});
 
-/// The folder holding models/ and experiments/: $OSCLAB_DATA if set, else the source tree's data/.
+/// The folder holding models/ and experiments/: $OSCLAB_DATA if set; else the installed data
+/// (share/osclab beside the lib folder that holds libosclab_data.so, when it is there); else
+/// the source tree's data/ (a build tree). model/DataDirectory.cpp.
 std::string dataDirectory();
 
 /// data/models/puma560.yaml, the course kit model.

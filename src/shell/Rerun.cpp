@@ -21,20 +21,6 @@ using json = nlohmann::json;
 
 namespace {
 
-std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 0xcbf29ce484222325ULL) {
-    for (const unsigned char c : text) {
-        h ^= c;
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
-std::string hex(std::uint64_t h) {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    return buf;
-}
-
 std::string readAll(const fs::path& p) {
     std::ifstream f(p, std::ios::binary);
     std::stringstream s;
@@ -76,15 +62,6 @@ const json& field(const json& j, const char* key, const std::string& where) {
 }
 
 }  // namespace
-
-std::string modelDigest(const RobotModel& model) {
-    try {
-        const UrdfExport e = exportUrdf(model, "model.urdf");
-        return "fnv1a64:" + hex(fnv1a(e.overlay, fnv1a(e.urdf)));
-    } catch (const ExportError&) {
-        return "fnv1a64-file:" + hex(fnv1a(readAll(model.source_file)));
-    }
-}
 
 RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_dir,
                         std::ostream& notes) {

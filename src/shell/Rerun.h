@@ -8,15 +8,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/ModelDigest.h"
 #include "model/RobotModel.h"
 
 namespace osclab {
-
-/// The digest of what a model is, not how its file is written: FNV-1a (64 bits) over its export
-/// as URDF plus overlay (every joint frame, mass property, limit, motor, friction law, tool and
-/// gravity; model/UrdfExport.h), "fnv1a64:" and 16 hex digits. A model URDF cannot express is
-/// digested from its file's bytes ("fnv1a64-file:").
-std::string modelDigest(const RobotModel& model);
 
 /// A sidecar that cannot be rerun: not a sidecar, written before sidecars recorded commands, a
 /// model that is gone or changed, a command that fails now. what() is one line.

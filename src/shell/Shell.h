@@ -1,7 +1,8 @@
 #pragma once
-// The lab's command shell (the CS225A course kit's commands) over a Simulation: one command per
-// line, degrees for angles typed by a person, SI units in files. A bad line throws ShellError
-// with one line naming the command and what is wrong, and changes nothing.
+// The lab's command shell (the CS225A course kit's commands) over a Session (session/Session.h):
+// one command per line, degrees for angles typed by a person, SI units in files. Each command's
+// handler parses its line and calls one Session method. A bad line throws ShellError with one
+// line naming the command and what is wrong, and changes nothing.
 
 #include <array>
 #include <atomic>
@@ -12,48 +13,21 @@
 #include <string>
 #include <vector>
 
-#include "model/ModelPerturbation.h"
-#include "model/PumaInverseKinematics.h"
-#include "shell/Gather.h"
+#include "session/Recorder.h"
+#include "session/Session.h"
 #include "simulation/Simulation.h"
-#include "trajectory/PoseInput.h"
 
 namespace osclab {
 
 class LivePlot;  // shell/LivePlot.h
 
-class ShellError : public std::runtime_error {
-  public:
-    using std::runtime_error::runtime_error;
-};
-
-/// A command that failed for a reason outside its input: a gather file or sidecar the disk
-/// cannot take. The run stops (exit code 1, not the 2 of bad input); every file it wrote is
-/// whole up to its last row.
-class ShellFailure : public ShellError {
-  public:
-    using ShellError::ShellError;
-};
-
-/// What the shell shows a watcher of the run (the live 3-D view, view/LiveView.h) after every
-/// command and every chunk of simulated time (at most 10 ms): base frame W, SI units.
-struct ShellFrame {
-    double t = 0;                       ///< s
-    const RobotModel* model = nullptr;  ///< the model loaded now
-    Eigen::VectorXd q;                  ///< rad
-    bool has_desired = false;           ///< the controller has a desired tip pose
-    Eigen::Vector3d p_WD = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity();
-    std::string mode;
-    bool fallback = false;
-};
-
-/// Watches a run without changing it: frame() reads, it never steps or realizes the simulation.
-class ShellWatcher {
-  public:
-    virtual ~ShellWatcher() = default;
-    virtual void frame(const ShellFrame& f) = 0;
-};
+/// Bad input (nothing changed), or a run that ended early: the session's error, one line
+/// naming the command. ShellFailure: a file the disk does not take (exit code 1, not 2).
+using ShellError = SessionError;
+using ShellFailure = SessionFailure;
+/// What the shell shows a watcher of the run (the live 3-D view): the session's frames.
+using ShellFrame = SessionFrame;
+using ShellWatcher = SessionWatcher;
 
 class Shell {
   public:
@@ -85,38 +59,28 @@ class Shell {
     ScriptStatus runScriptLines(const std::string& path, std::ostream& err, bool keep_going,
                                 bool setup_only);
 
-    const Simulation& simulation() const { return *sim_; }
+    /// The session the commands run on.
+    const Session& session() const { return *session_; }
+    Session& session() { return *session_; }
+    const Simulation& simulation() const { return session_->simulation(); }
     /// For a study that sets a run up with commands and then drives the simulation itself.
-    Simulation& simulation() { return *sim_; }
+    Simulation& simulation() { return session_->simulation(); }
     /// Warnings (a normalized quaternion, a spline over wmax) and the progress of long waits go
     /// here, apart from results; stderr by default.
-    void setNotes(std::ostream& notes) { notes_ = &notes; }
+    void setNotes(std::ostream& notes) { session_->setNotes(notes); }
     /// A watcher told of every frame (null: none); not owned.
-    void setWatcher(ShellWatcher* watcher) { watcher_ = watcher; }
+    void setWatcher(ShellWatcher* watcher) { session_->setWatcher(watcher); }
     /// A wait longer than this (s of simulated time) reports its progress.
-    static constexpr double kLongWait = 60.0;
+    static constexpr double kLongWait = Session::kLongRun;
 
-    /// Set by a SIGINT handler: a long command (wait, settle) stops between the integrator's
-    /// internal steps (Simulation::setInterruptFlag).
-    static std::atomic<bool>& interrupted();
+    /// This shell's interrupt flag (its session's): raised by a SIGINT handler, a long command
+    /// (wait, settle) stops between the integrator's internal steps.
+    std::atomic<bool>& interruptFlag() { return session_->interruptFlag(); }
 
-    /// One command the session ran (a query or `help` is not one): the simulated time when it
-    /// started and when it ended, the line as run (paths resolved), and why it ended early when
-    /// it did after moving time on (a settle that timed out, a divergence, Ctrl-C). The sidecar
-    /// of every gather file holds the session's commands up to the file's end, and `osclab
-    /// rerun` runs them again (shell/Rerun.h).
-    struct LoggedCommand {
-        double t = 0, t_end = 0;  ///< s
-        std::string line;
-        std::string error;  ///< empty when it completed
-        bool interrupted = false;
-        /// What a spline command planned (JSON object text, empty for others): its start and
-        /// duration, the limit and rule that set it, and for an operational spline the path's
-        /// angles, peak |ω| and the slerp's tie (q_f·q_i, the axis, whether q_f was negated).
-        std::string planned;
-    };
+    /// One command the session ran (a query or `help` is not one): session/Session.h.
+    using LoggedCommand = osclab::LoggedCommand;
     /// The commands since the session started (or since the last `reset`).
-    const std::vector<LoggedCommand>& commandLog() const { return log_; }
+    const std::vector<LoggedCommand>& commandLog() const { return session_->commandLog(); }
     /// Every setting that changes the physics or the control, as the sidecar records it (SI
     /// units, angles in rad).
     std::string settingsText() const;
@@ -156,18 +120,18 @@ class Shell {
     double rangedValue(const Args& a, const char* value) const;
     bool onOff(const Args& a) const;
     Eigen::VectorXd jointGoal(const Args& a) const;  // n angles (deg) → rad
-    TypedPose typedPose(const Args& a);              // a pose in the typed representation
-    Eigen::VectorXd inverseKinematics(const Args& a, const TypedPose& pose) const;
-    // Throws unless some configuration within the joint limits reaches the pose (goto, track).
-    void requireTaskFits(const Args& a) const;
-    TypedPose positionGoal(const Args& a);
-    void requireReachable(const Args& a, const TypedPose& pose) const;
+    Pose typedPose(const Args& a) const;             // x y z and the orientation typed
+    Law law(const Args& a) const;                    // the n* variant is the non-dynamic one
+    // A name among `names` (the parse functions of the rules), or one line naming the command.
+    template <class Parse>
+    auto parsed(const Args& a, Parse&& parse) const -> decltype(parse(std::string()));
 
     // ---- the commands, one handler each (a non-dynamic n* variant shares its handler) ----
     void cmdFloat(const Args& a);
     void cmdJointHold(const Args& a);
     void cmdJointGoto(const Args& a);
-    void cmdJointTrack(const Args& a);  // njtrack, jtrack, nxtrack, xtrack
+    void cmdJointTrack(const Args& a);  // njtrack, jtrack
+    void cmdXtrack(const Args& a);      // nxtrack, xtrack
     void cmdHold(const Args& a);
     void cmdGoto(const Args& a);
     void cmdTrack(const Args& a);
@@ -192,24 +156,6 @@ class Shell {
     void cmdPayload(const Args& a);
     void cmdPerturb(const Args& a);
     void cmdPlant(const Args& a);
-    /// The true arm the plant simulates, as changes to the model (or another file).
-    struct TrueArm {
-        struct Perturbation {
-            int joint;
-            LinkProperty property;
-            double factor;
-        };
-        std::string file;  ///< empty: the model itself
-        double payload_mass = 0;
-        Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();
-        std::vector<Perturbation> perturbations;
-        bool same() const { return file.empty() && payload_mass == 0 && perturbations.empty(); }
-        RobotModel build(const RobotModel& model) const;
-    };
-    void installTrueArm(const std::string& command, const TrueArm& next);
-    void warnIfDampingUnstable(const std::string& command);
-    const ControlParameters& taskParameters();
-    std::string nullSpaceStatus() const;
     void cmdOrientation(const Args& a);
     void cmdSetq(const Args& a);
     void cmdSetx(const Args& a);
@@ -235,70 +181,16 @@ class Shell {
     void cmdReset(const Args& a);
     void cmdHelp(const Args& a);
 
-    void resetSimulation();
-    // With `progress` (a command's name), a line of progress on the notes stream every 5 s.
-    void advance(double duration, const char* progress = nullptr);
-    void gatherRow();
-    // The watcher's frame, when there is one.
-    void watchFrame() const;
-    // ---- recording (ShellRecord.cpp) ----
-    // The settings as JSON (nlohmann::ordered_json's text), and the sidecar of the open gather
-    // file: the settings when it started, the commands so far, its rows.
-    std::string settingsJson() const;
-    // The open gather file's record: the settings when it started, its first row's time, the
-    // index in log_ of the startgather that opened it (pushed when that command returns), and
-    // the mode it started under.
-    struct GatherRecord {
-        std::string settings;
-        double t0 = 0;
-        std::size_t command = 0;
-        std::string mode_at_start;
-        std::string file;  ///< the path as opened
-        double rate = 0;   ///< Hz
-    };
-    // `stopped`: why a gather ended before its stopgather (its sidecar then says so).
-    std::string sidecar(const GatherRecord& record, const GatherWriter* writer,
-                        const std::string& stopped = "") const;
-    // The disk did not take a gather row: the gather ends there (its file whole up to its last
-    // row, its sidecar saying why) and the command stops with a ShellFailure.
-    [[noreturn]] void gatherFailed(const io::FileError& e);
-    // The sidecar rewritten (whole) after a command while a gather file is open.
-    void updateSidecar();
     // Closes the open gather file, its sidecar final.
     void closeGather();
-    // The law and rules in force, for status ("the assignment's" or "osclab's option").
-    std::string lawStatus() const;
-    /// The distance of the tip from the controller's goal (m), for settle.
-    double goalDistance() const;
 
-    RobotModel model_;  // the controller's model (and the plant's, unless true_arm_ says more)
-    TrueArm true_arm_;
     std::ostream& out_;
-    std::ostream* notes_;  // warnings and progress: stderr unless setNotes
-    ShellWatcher* watcher_ = nullptr;
     std::string out_dir_;
-    std::unique_ptr<Simulation> sim_;
-    std::unique_ptr<PumaInverseKinematics> ik_;  // null when the model is not a kit PUMA
-    ControlParameters params_;
-    ControlParameters task_params_;  // the current operational task's (its posture)
-    Representation typed_rep_ = Representation::Quaternion;
-    std::unique_ptr<GatherWriter> gather_;
-    double next_gather_ = 0.0;
-    GatherRecord gather_record_;  // the open gather file's
-    std::vector<LoggedCommand> log_;
-    std::string record_line_;        // a handler's own record of its line (a resolved path), if any
-    std::string record_planned_;     // a spline command's plan, for its log entry
-    std::string model_digest_;       // of the controller's model (shell/Rerun.h, modelDigest)
-    std::optional<IkBranch> elbow_;  // the IK branch setx and xtrack use; none: the current one
-    bool matched_stiffness_ = false;  // nstiffness lambda
-    double pace_ = 0.0;               // simspeed: at most this × real time; 0: as fast as it can
-    double measured_speed_ = 0.0;     // simulated s per wall s of the last advance
+    std::unique_ptr<Session> session_;
+    std::unique_ptr<Recorder> gather_;  // the open gather file's recorder
     std::unique_ptr<LivePlot> plot_;
-    double plot_rate_ = 5.0;                 // live plot redraws per wall second
-    std::array<double, 3> gather_energy_{};  // E, W, W_f when the gather started
-    std::string integrator_ = "rkm";
-    double accuracy_ = 1e-6;
-    double servo_ = 1000.0;
+    double plot_rate_ = 5.0;                // live plot redraws per wall second
+    std::string record_line_;               // a handler's own record of its line (a resolved path)
     std::vector<std::string> script_dirs_;  // the scripts being run, innermost last
     bool setup_only_ = false;         // runScriptLines(setup_only) is running: stop at a gather
     bool stopped_at_gather_ = false;  // and it reached one (in this script or one it loads)

@@ -45,7 +45,7 @@ class Simulation::Servo : public CommandSource, public SampledModel {
                                            ? computeSingularities(model, sbound_)
                                            : SingularityReport{};
         const ControlInput in{state.getTime(), model, q_, sing};
-        controller_->command(in, out);
+        controller_->command(in, workspace_, out);
     }
 
     // A sample: the held command from (t, state). At a servo tick (`tick`) a command beyond a
@@ -92,6 +92,7 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     Command held_;                    // scratch for the sampled command
     double sampled_time_ = -1e300;
     std::unique_ptr<Controller> controller_;
+    mutable ControllerWorkspace workspace_;  // the controller's scratch: this servo's own
     double sbound_;
     long limit_ticks_ = 0;
 };

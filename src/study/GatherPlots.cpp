@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "study/Report.h"
 #include "study/Study.h"
 #include "view/ViewerPage.h"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "trajectory/CubicSpline.h"
 
 namespace osclab {

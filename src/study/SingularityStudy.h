@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "shell/Gather.h"
+#include "session/Gather.h"
 
 namespace osclab {
 

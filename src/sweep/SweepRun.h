@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "sweep/SweepSpec.h"
 
 namespace osclab::sweep {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "model/RobotModel.h"
-#include "shell/Gather.h"
+#include "session/Gather.h"
 
 namespace osclab::view {
 

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "support/Fixtures.h"
 #include "support/GatherChecks.h"
 #include "support/RunCommand.h"

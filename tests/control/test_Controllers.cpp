@@ -3,7 +3,10 @@
 // the torques bounded where the undamped law does not.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
+#include <thread>
+#include <vector>
 
 #include "control/Controllers.h"
 #include "simulation/Simulation.h"
@@ -200,6 +203,67 @@ TEST(TrackingLaws, TheMatchedStiffnessScalesTheNonDynamicForceByS) {
             ->command(in)
             .tau;
     EXPECT_LT(relErr(dynamic, matched), 1e-9);
+}
+
+// Controllers are immutable: their per-tick scratch lives in the caller's workspace, so one
+// controller serves two threads at once and each gets the serial results bit for bit (with the
+// scratch inside the controller, as before, the two threads would write into the same vectors).
+TEST(ControllerWorkspaces, OneControllerServesTwoThreadsWithTheSerialResults) {
+    const Plant plant(loadModelFile(fr3ModelPath()));
+    const int n = plant.dof();
+    std::vector<VectorXd> qs, dqs;
+    std::vector<std::unique_ptr<OpSpaceData>> data;
+    for (int k = 0; k < 40; ++k) {
+        VectorXd q(n), dq(n);
+        for (int i = 0; i < n; ++i) {
+            q[i] = 0.3 * std::sin(0.7 * k + i) + (i == 3 ? -1.8 : 0.0);
+            dq[i] = 0.2 * std::cos(1.3 * k + 2 * i);
+        }
+        qs.push_back(q);
+        dqs.push_back(dq);
+        data.push_back(std::make_unique<OpSpaceData>(plant));
+        computeOperationalSpace(plant, realizedState(plant, q, dq), *data.back());
+    }
+    ControlParameters pose, position, hierarchy;
+    position.task = TaskSpace::Position;
+    hierarchy.task = TaskSpace::Hierarchy;
+    for (ControlParameters* p : {&pose, &position, &hierarchy}) p->posture.q_posture = qs[0];
+    const auto policy = std::make_shared<LabFallbackPolicy>();
+    const OperationalVector x = currentPose(pose.representation, *data[5]);
+    const JointSpline js(qs[0], qs[7], VectorXd::Constant(n, 1.0), VectorXd::Constant(n, 2.0));
+    std::vector<std::unique_ptr<Controller>> controllers;
+    controllers.push_back(makeOperationalHold(x, true, pose, policy));
+    controllers.push_back(makeOperationalGoto(x, false, position, policy));
+    controllers.push_back(makeOperationalHold(x, true, hierarchy, policy));
+    controllers.push_back(makeJointTrack(js, true, pose));
+    for (const auto& c : controllers) {
+        auto run = [&](int offset, std::vector<VectorXd>& taus) {
+            ControllerWorkspace ws;
+            Command out;
+            for (int rep = 0; rep < 50; ++rep) {
+                for (std::size_t k = 0; k < qs.size(); ++k) {
+                    const std::size_t j = (k + static_cast<std::size_t>(offset)) % qs.size();
+                    const SingularityReport sr = computeSingularities(*data[j], kDefaultSbound);
+                    c->command(ControlInput{0.01 * static_cast<double>(j), *data[j], qs[j], sr}, ws,
+                               out);
+                    if (rep == 0)
+                        taus[j] = out.tau;
+                    else if (out.tau != taus[j])
+                        taus[j].setConstant(NAN);  // not reproducible
+                }
+            }
+        };
+        std::vector<VectorXd> serial(qs.size()), a(qs.size()), b(qs.size());
+        run(0, serial);
+        std::thread t1([&] { run(0, a); }), t2([&] { run(17, b); });
+        t1.join();
+        t2.join();
+        for (std::size_t k = 0; k < qs.size(); ++k) {
+            ASSERT_TRUE(serial[k].allFinite()) << modeName(c->mode());
+            EXPECT_TRUE(a[k] == serial[k]) << modeName(c->mode()) << " state " << k;
+            EXPECT_TRUE(b[k] == serial[k]) << modeName(c->mode()) << " state " << k;
+        }
+    }
 }
 
 }  // namespace

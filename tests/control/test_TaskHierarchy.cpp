@@ -11,7 +11,7 @@
 
 #include "control/Controllers.h"
 #include "control/TaskHierarchy.h"
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "support/Fixtures.h"
 #include "support/GatheredRuns.h"
 #include "support/RunCommand.h"

@@ -54,6 +54,8 @@ namespace {
 
 // What the cases exercised, for the summary (a fuzzer whose cases all fail early tests little).
 long g_loaded = 0, g_lines_ok = 0, g_lines_failed = 0;
+// The interrupt every case's shell reads (Session::useInterruptFlag): the watchdog raises it.
+std::atomic<bool> g_interrupt{false};
 
 // The tokens a careless or hostile user types.
 const std::vector<std::string>& hostileTokens() {
@@ -396,7 +398,7 @@ class Watchdog {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
             if (!running_) continue;
             const double ran = now() - started_;
-            if (ran > cap_) Shell::interrupted() = true;
+            if (ran > cap_) g_interrupt = true;
             if (ran > cap_ + 60) {
                 std::printf("FAIL case %ld: hang (no end 60 s after the interrupt)\n",
                             case_no_.load());
@@ -488,7 +490,8 @@ std::string shellCase(const std::string& text, const fs::path& dir, const RobotM
     std::ostringstream out, err, notes;
     Shell shell(model, out, dir.string());
     shell.setNotes(notes);
-    Shell::interrupted() = false;
+    shell.session().useInterruptFlag(g_interrupt);
+    g_interrupt = false;
     const Shell::ScriptStatus st = shell.runScriptLines(script, err, true, false);
     g_lines_failed += st.failed;
     g_lines_ok += static_cast<long>(std::count(text.begin(), text.end(), '\n')) - st.failed;
@@ -505,7 +508,8 @@ std::string loadedModelProblem(const RobotModel& model, const fs::path& dir) {
     std::ostringstream out, notes;
     Shell shell(model, out, dir.string());
     shell.setNotes(notes);
-    Shell::interrupted() = false;
+    shell.session().useInterruptFlag(g_interrupt);
+    g_interrupt = false;
     for (const char* line : {"startgather g.csv", "jhold", "wait 0.02", "jpos", "xpos", "torq",
                              "hold", "wait 0.02", "jgoto 10 -20 30 0 20 0", "wait 0.02",
                              "goto .4 .2 .5 1 0 0 0", "wait 0.02", "stopgather"}) {

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "model/ModelPerturbation.h"
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "support/Fixtures.h"
 #include "support/RunCommand.h"
 #include "support/TempDir.h"

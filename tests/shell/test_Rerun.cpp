@@ -6,6 +6,7 @@
 // rerun is refused in one line.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -24,6 +25,10 @@ namespace {
 namespace fs = std::filesystem;
 using testing::readAll;
 
+// The flag the sessions of these tests read (Session::useInterruptFlag), as a program's SIGINT
+// handler raises one.
+std::atomic<bool> g_interrupt{false};
+
 // Runs `lines` in a new shell on the kit PUMA, gathering into dir.
 void session(const std::string& dir, const std::vector<std::string>& lines,
              ShellWatcher* watcher = nullptr) {
@@ -31,6 +36,7 @@ void session(const std::string& dir, const std::vector<std::string>& lines,
     Shell shell(loadModelFile(testing::kitModelPath()), out, dir);
     shell.setNotes(notes);
     shell.setWatcher(watcher);
+    shell.session().useInterruptFlag(g_interrupt);
     for (const std::string& l : lines) {
         try {
             shell.execute(l);
@@ -101,7 +107,7 @@ struct InterruptAt : ShellWatcher {
     explicit InterruptAt(double at) : t(at) {}
     void frame(const ShellFrame& f) override {
         if (f.t >= t - 1e-12 && t > 0) {
-            Shell::interrupted() = true;
+            g_interrupt = true;
             t = -1;
         }
     }

@@ -10,7 +10,8 @@
 #include <sstream>
 #include <tuple>
 
-#include "shell/Gather.h"
+#include "model/PumaInverseKinematics.h"
+#include "session/Gather.h"
 #include "shell/Shell.h"
 #include "support/Fixtures.h"
 #include "support/TempDir.h"

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "model/ModelFile.h"
+#include "session/ValueRanges.h"
 #include "shell/Shell.h"
-#include "shell/ValueRanges.h"
 #include "support/CaseName.h"
 #include "support/Fixtures.h"
 #include "support/GatherChecks.h"

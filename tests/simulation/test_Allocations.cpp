@@ -111,9 +111,10 @@ TEST(Allocations, ControlLawAllocatesNothingPerTick) {
     EXPECT_EQ(g_allocations.load() - before, 0) << "computeSingularities, 100 calls";
     Command out{tau, false};
     for (const auto& c : controllers) {
-        c->command(in, out);  // warm-up
+        ControllerWorkspace ws;
+        c->command(in, ws, out);  // warm-up: sizes the workspace
         before = g_allocations.load();
-        for (int k = 0; k < 100; ++k) c->command(in, out);
+        for (int k = 0; k < 100; ++k) c->command(in, ws, out);
         EXPECT_EQ(g_allocations.load() - before, 0)
             << modeName(c->mode()) << " Controller::command, 100 calls";
         EXPECT_TRUE(out.tau.allFinite()) << modeName(c->mode());
@@ -147,9 +148,10 @@ TEST(Allocations, NullSpaceTorqueAllocatesNothingPerTick) {
     const ControlInput in{0.5, d, q, sr};
     Command out{tau, false};
     for (const auto& c : controllers) {
-        c->command(in, out);  // warm-up: sizes the null-space scratch
+        ControllerWorkspace ws;
+        c->command(in, ws, out);  // warm-up: sizes the workspace (the null-space scratch)
         const long before = g_allocations.load();
-        for (int k = 0; k < 100; ++k) c->command(in, out);
+        for (int k = 0; k < 100; ++k) c->command(in, ws, out);
         EXPECT_EQ(g_allocations.load() - before, 0) << modeName(c->mode()) << ", 100 calls";
         EXPECT_TRUE(out.tau.allFinite());
     }

@@ -99,7 +99,7 @@ class FailsAfter : public Controller {
   public:
     explicit FailsAfter(double t_bad) : t_bad_(t_bad) {}
     ControlMode mode() const override { return ControlMode::Float; }
-    void command(const ControlInput& in, Command& out) const override {
+    void command(const ControlInput& in, ControllerWorkspace&, Command& out) const override {
         if (in.t >= t_bad_) throw std::runtime_error("no law past t_bad");
         out.tau.setZero(6);
         out.fallback = false;

@@ -62,7 +62,7 @@ INSTANTIATE_TEST_SUITE_P(EveryKind, UnstableServo,
 class StiffLaw : public Controller {
   public:
     ControlMode mode() const override { return ControlMode::Float; }
-    void command(const ControlInput& in, Command& out) const override {
+    void command(const ControlInput& in, ControllerWorkspace&, Command& out) const override {
         out.tau = -1e9 * in.model.dq;
         out.fallback = false;
     }
@@ -116,7 +116,7 @@ class RaisesFlag : public Controller {
     RaisesFlag(std::atomic<bool>& flag, double t_raise, double damping)
         : flag_(flag), t_raise_(t_raise), damping_(damping) {}
     ControlMode mode() const override { return ControlMode::Float; }
-    void command(const ControlInput& in, Command& out) const override {
+    void command(const ControlInput& in, ControllerWorkspace&, Command& out) const override {
         if (in.t > t_raise_) flag_ = true;
         out.tau = -damping_ * in.model.dq;
         out.fallback = false;

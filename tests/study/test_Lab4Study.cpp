@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "model/ModelFile.h"
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "shell/RunScript.h"
 #include "study/Lab4Study.h"
 #include "study/Report.h"

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "shell/Gather.h"
+#include "session/Gather.h"
 #include "support/RunCommand.h"
 
 namespace osclab::testing {

@@ -1,4 +1,4 @@
-#include "shell/ValueRanges.h"
+#include "session/ValueRanges.h"
 
 #include <cstdio>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "shell/Gather.h"
+#include "session/Gather.h"
 
 #include <cmath>
 #include <cstdio>

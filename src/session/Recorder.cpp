@@ -1,0 +1,256 @@
+// Gather rows of a session's run, to a file or to memory (session/Recorder.h).
+#include "session/Recorder.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "model/Kinematics.h"
+#include "session/SessionImpl.h"
+
+namespace osclab {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+// Unit quaternion (w, x, y, z) of R with w ≥ 0.
+Eigen::Vector4d quaternionOf(const Eigen::Matrix3d& R) {
+    Eigen::Quaterniond q(R);
+    if (q.w() < 0) q.coeffs() *= -1;
+    return {q.w(), q.x(), q.y(), q.z()};
+}
+
+json commandJson(const LoggedCommand& c) {
+    json j;
+    j["t"] = c.t;
+    j["line"] = c.line;
+    if (!c.planned.empty()) j["planned"] = json::parse(c.planned);
+    if (!c.error.empty()) {
+        j["t_end"] = c.t_end;
+        j["error"] = c.error;
+        if (c.interrupted) j["interrupted"] = true;
+    }
+    return j;
+}
+
+std::string dump(const json& j) {
+    // Invalid UTF-8 in a name (a model file's bytes) is replaced, not thrown.
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// The commands that set the controller (their first word): the control modes, and setq, setx
+// and the true arm's, which leave the arm under float.
+bool isModeCommand(const std::string& word) {
+    return std::find(sessionModeCommands().begin(), sessionModeCommands().end(), word) !=
+           sessionModeCommands().end();
+}
+
+}  // namespace
+
+const std::vector<std::string>& sessionModeCommands() {
+    static const std::vector<std::string> names = {
+        "float", "njhold", "jhold", "njgoto", "jgoto", "njtrack", "jtrack", "nhold",
+        "hold",  "ngoto",  "goto",  "ntrack", "track", "nxtrack", "xtrack"};
+    return names;
+}
+
+Recorder::Recorder(const Session& session, double rate)
+    : session_(&session),
+      rate_(rate > 0 ? rate : session.simulation().options().servo_rate),
+      columns_(gatherColumns(session.dof())) {}
+
+Recorder::Recorder(const Session& session, const std::string& path, double rate, bool overwrite)
+    : Recorder(session, rate) {
+    path_ = path;
+    // The record starts now: the settings, the mode, and the place in the log of the command
+    // that opens it (pushed when that command returns).
+    settings_ = session.settingsJson();
+    t0_ = session.time();
+    command_ = session.commandLog().size();
+    mode_at_start_ = session.modeName();
+    try {
+        writer_ = std::make_unique<GatherWriter>(path, session.dof(), rate_, overwrite,
+                                                 sidecar("", false));
+    } catch (const io::FileError& e) {
+        throw SessionFailure(std::string("startgather: ") + e.what());
+    } catch (const std::runtime_error& e) {
+        throw SessionError(std::string("startgather: ") + e.what());
+    }
+}
+
+Recorder::~Recorder() = default;
+
+void Recorder::start() {
+    const Simulation& s = session_->simulation();
+    energy0_[0] = s.kineticEnergy() + s.potentialEnergy();
+    energy0_[1] = s.actuatorWork();
+    energy0_[2] = s.frictionWork();
+    next_ = s.time();
+    sample();
+}
+
+// One row from the current state: the model computed once for the whole row.
+GatherRow Recorder::row() const {
+    const Simulation& s = session_->simulation();
+    const ControlParameters& params = session_->parameters();
+    const SimTK::State& st = s.state();
+    const OpSpaceData& d = s.model();
+    const SingularityReport sr = computeSingularities(d, params.sbound);
+    s.plant().system().realize(st, SimTK::Stage::Acceleration);
+    const int n = s.plant().dof();
+    Eigen::VectorXd ddq(n);
+    for (int i = 0; i < n; ++i) ddq[i] = st.getUDot()[i];
+
+    GatherRow r;
+    r.t = s.time();
+    r.q = s.plant().q(st);
+    r.dq = d.dq;
+    r.tau = s.appliedTorque();
+    r.p = d.p_WT;
+    r.quat = quaternionOf(d.R_WT);
+    r.twist = d.J * d.dq;
+    r.accel = (d.J * ddq + d.Jdot_qdot).head<3>();
+    // Desired pose and twist: the controller's, in the base frame (the tip's own without one).
+    Eigen::Matrix3d R_d = d.R_WT;
+    r.p_d = d.p_WT;
+    session_->desiredTip(r.p_d, R_d, &r.twist_d);
+    r.quat_d = quaternionOf(R_d);
+    r.mode = osclab::modeName(s.controller().mode());
+    r.singular = sr.singular();
+    r.ke = s.kineticEnergy();
+    r.pe = s.potentialEnergy();
+    r.sigma_min = sr.sigma_min;
+    r.cond_lambda = lambdaCondition(d);
+    r.fallback = s.usedFallback();
+    r.work = s.actuatorWork();
+    r.fwork = s.frictionWork();
+    // Energy balance since the recording started: zero up to integration error.
+    r.ebal = (r.ke + r.pe - energy0_[0]) - (r.work - energy0_[1]) - (r.fwork - energy0_[2]);
+    const ConstraintErrors ce = s.plant().constraintErrors(st);
+    r.qerr = ce.position;
+    r.uerr = ce.velocity;
+    if (isOperational(s.controller().mode())) {
+        // What the command does below the task, evaluated by the controller at this row's state.
+        // (With a controller model that is not the plant, the controller's own quantities.)
+        const OpSpaceData& cm = s.controllerModel();
+        const SingularityReport csr =
+            s.hasControllerModel() ? computeSingularities(cm, params.sbound) : sr;
+        const NullSpaceTerms t = s.controller().nullSpaceTerms(ControlInput{r.t, cm, r.q, csr});
+        r.null_tau = t.torque_norm;
+        r.posture_err = t.posture_error;
+        r.self_motion = t.self_motion;
+        r.null_power = t.power;
+    }
+    return r;
+}
+
+void Recorder::sample() {
+    if (finished_) return;
+    const GatherRow r = row();
+    if (writer_) {
+        try {
+            writer_->write(r);
+        } catch (const io::FileError& e) {
+            // The recording ends where the disk stopped taking rows; the run stops with it.
+            failed_ = finished_ = true;
+            const std::string why = e.what();
+            try {
+                writer_->close();
+                writer_->writeSidecar(sidecar(why, false));
+            } catch (const io::FileError&) {
+                // The disk takes nothing more: the sidecar stays the one written after the
+                // last command, and the rows are whole.
+            }
+            throw SessionFailure(why +
+                                 " (the gather stopped at t = " + detail::num(session_->time()) +
+                                 " s; its " + std::to_string(writer_->rows()) + " rows are whole)");
+        }
+    } else {
+        const std::vector<double> v = gatherValues(r);
+        memory_.insert(memory_.end(), v.begin(), v.end());
+    }
+    ++rows_;
+    next_ += 1.0 / rate_;
+    if (on_row_) on_row_(r);
+}
+
+Eigen::MatrixXd Recorder::rows() const {
+    const auto cols = static_cast<Eigen::Index>(columns_.size());
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(memory_.size()) / std::max<Eigen::Index>(cols, 1),
+                      cols);
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+        for (Eigen::Index j = 0; j < cols; ++j)
+            m(i, j) = memory_[static_cast<std::size_t>(i * cols + j)];
+    return m;
+}
+
+Eigen::VectorXd Recorder::column(const std::string& name) const {
+    const auto it = std::find(columns_.begin(), columns_.end(), name);
+    if (it == columns_.end()) throw SessionError("recorder: no column '" + name + "'");
+    return rows().col(it - columns_.begin());
+}
+
+std::string Recorder::sidecar(const std::string& stopped, bool complete) const {
+    json j = json::parse(settings_);
+    const std::vector<LoggedCommand>& log = session_->commandLog();
+    json gather;
+    gather["file"] = fs::path(path_).filename().string();
+    gather["rate"] = rate_;
+    gather["t_start"] = t0_;
+    gather["t_end"] = session_->time();
+    gather["rows"] = writer_ ? writer_->rows() : 0;
+    gather["complete"] = complete;
+    if (!stopped.empty()) gather["stopped"] = stopped;
+    gather["command"] = command_;  // commands[command] is the command that started it
+    j["gather"] = gather;
+    j["mode_at_start"] = mode_at_start_;
+    // The controllers the file ran under: the one at its start and every mode command after.
+    json modes = json::array();
+    auto word = [&](std::size_t i) { return log[i].line.substr(0, log[i].line.find(' ')); };
+    std::size_t first = command_;  // the mode command the file started under, if any
+    for (std::size_t i = std::min(command_, log.size()); i-- > 0;) {
+        const std::string w = word(i);
+        if (isModeCommand(w) || w == "setq" || w == "setx" || w == "plant" || w == "payload" ||
+            w == "perturb") {  // the last that set the controller (setq, setx: float)
+            first = i;
+            break;
+        }
+    }
+    for (std::size_t i = first; i < log.size(); ++i) {
+        if (isModeCommand(word(i)) || (i == first && i < command_))
+            modes.push_back({{"t", log[i].t}, {"command", log[i].line}});
+    }
+    j["modes"] = modes;
+    json commands = json::array();
+    for (const LoggedCommand& c : log) commands.push_back(commandJson(c));
+    j["commands"] = commands;
+    return dump(j);
+}
+
+void Recorder::writeSidecar() const {
+    if (!writer_ || finished_) return;
+    try {
+        writer_->writeSidecar(sidecar("", false));
+    } catch (const io::FileError& e) {
+        throw SessionFailure(e.what());
+    }
+}
+
+void Recorder::finish() {
+    if (finished_) return;
+    finished_ = true;
+    if (!writer_) return;
+    try {
+        writer_->close();
+        writer_->writeSidecar(sidecar("", true));
+    } catch (const io::FileError& e) {
+        throw SessionFailure(e.what());
+    }
+}
+
+}  // namespace osclab

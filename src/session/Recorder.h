@@ -1,0 +1,86 @@
+#pragma once
+// A Recorder: gather rows of a Session's run at a rate, to a gather file (CSV with its JSON
+// sidecar, the shell's startgather) or to memory (rows as an Eigen matrix with named columns).
+// Attached to the session (Session::attach), it takes its first row at once and one row every
+// 1/rate s of simulated time while the session runs; detached, a file's sidecar is final.
+//
+// The layout is the gather file's (session/Gather.h, docs/shell.md): t, q1..qn, dq1..dqn,
+// tau1..taun, the tip, the desired tip and the diagnostics, SI units and rad. A file recording
+// the disk does not take stops with SessionFailure; the file is whole up to its last row and its
+// sidecar says why it stopped.
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "session/Gather.h"
+
+namespace osclab {
+
+class Session;
+
+class Recorder {
+  public:
+    /// Rows in memory at `rate` Hz (0: the session's servo rate).
+    explicit Recorder(const Session& session, double rate = 0);
+    /// Rows to the gather file `path` (its folder created) at `rate` Hz (0: the servo rate), the
+    /// sidecar PATH.json beside it. An existing file is refused unless `overwrite`. Opens the
+    /// file at once: throws SessionError for an existing file, SessionFailure when it cannot be
+    /// written.
+    Recorder(const Session& session, const std::string& path, double rate, bool overwrite = false);
+    ~Recorder();
+    Recorder(const Recorder&) = delete;
+    Recorder& operator=(const Recorder&) = delete;
+
+    double rate() const { return rate_; }              ///< Hz
+    const std::string& path() const { return path_; }  ///< empty in memory
+    bool toFile() const { return writer_ != nullptr; }
+    long rowCount() const { return rows_; }
+    /// The column names (gatherColumns); `mode` is text in the file and NaN in memory.
+    const std::vector<std::string>& columns() const { return columns_; }
+    /// The rows recorded in memory, one per row, columns() wide (empty for a file recording).
+    Eigen::MatrixXd rows() const;
+    /// The values of `column` over the memory rows. Throws SessionError for an unknown name.
+    Eigen::VectorXd column(const std::string& name) const;
+    /// Called with every row as it is recorded (the live plot); null: none.
+    void onRow(std::function<void(const GatherRow&)> callback) { on_row_ = std::move(callback); }
+    /// True once the disk refused a row: the recording ended there.
+    bool failed() const { return failed_; }
+    /// True once the recording ended (detached, or failed).
+    bool finished() const { return finished_; }
+
+    // ---- driven by the Session ----
+    void start();                              ///< the first row, now
+    double nextTime() const { return next_; }  ///< when the next row is due (s)
+    void sample();                             ///< a row now; the next due 1/rate later
+    /// The sidecar rewritten (whole) with the session's commands so far (a file recording).
+    void writeSidecar() const;
+    /// The recording ends: a file's final sidecar ("complete": true).
+    void finish();
+
+  private:
+    GatherRow row() const;
+    std::string sidecar(const std::string& stopped, bool complete) const;
+
+    const Session* session_;
+    std::string path_;
+    double rate_;
+    std::vector<std::string> columns_;
+    std::unique_ptr<GatherWriter> writer_;
+    std::vector<double> memory_;  // rows × columns, row-major
+    long rows_ = 0;
+    double next_ = 0;
+    double energy0_[3] = {0, 0, 0};  // E, W, W_f when the recording started
+    // The sidecar's record: the settings when it started, its first row's time, the index in
+    // the command log of the command that started it, and the mode it started under.
+    std::string settings_;
+    double t0_ = 0;
+    std::size_t command_ = 0;
+    std::string mode_at_start_;
+    std::function<void(const GatherRow&)> on_row_;
+    bool failed_ = false, finished_ = false;
+};
+
+}  // namespace osclab

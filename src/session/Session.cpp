@@ -1,0 +1,646 @@
+// The Session's modes, parameters and the true arm (session/Session.h). Its run loop, queries
+// and record are in SessionRun.cpp.
+#include "session/Session.h"
+
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "control/SampledDamping.h"
+#include "model/InverseKinematics.h"
+#include "model/Kinematics.h"
+#include "model/ModelDigest.h"
+#include "model/ModelFile.h"
+#include "model/PumaInverseKinematics.h"
+#include "session/Recorder.h"
+#include "session/SessionImpl.h"
+#include "session/ValueRanges.h"
+#include "trajectory/PoseInput.h"
+
+namespace osclab {
+
+using detail::num;
+using Eigen::VectorXd;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+// The command's name for a law: the n* variant is the non-dynamic one.
+std::string named(const char* command, Law law) {
+    return (law == Law::NonDynamic ? "n" : "") + std::string(command);
+}
+}  // namespace
+
+Session::Session(RobotModel model) : m_(std::make_unique<Impl>(std::move(model))) {}
+Session::~Session() = default;
+
+Session::Impl::Impl(RobotModel m) : model(std::move(m)) {
+    try {
+        ik = std::make_unique<PumaInverseKinematics>(model);
+    } catch (const std::invalid_argument&) {
+        ik.reset();  // xtrack then reports that this model has no closed-form IK
+    }
+    digest = osclab::modelDigest(model);
+    resetSimulation();
+}
+
+Session::Impl::~Impl() = default;
+
+void Session::Impl::resetSimulation() {
+    SimulationOptions opt;
+    opt.integrator = integrator;
+    opt.accuracy = accuracy;
+    opt.servo_rate = servo;
+    sim = std::make_unique<Simulation>(model, opt);
+    true_arm = TrueArm{};
+    sim->setInterruptFlag(interrupt);
+    // The actuators saturate by default, as the real arm's amplifiers do (`torqlim off` for
+    // ideal actuators, e.g. to see what a law commands).
+    sim->setTorqueLimits(true);
+    params = ControlParameters{};
+    params.representation = planningRepresentation(typed_rep);
+    sim->setParameters(params);
+}
+
+// A value of command `command` within its range (ValueRanges.h, in the units typed: `scale`
+// converts SI to them).
+double Session::Impl::ranged(const char* command, const char* value, double v, double scale) {
+    const double typed = v * scale;
+    const ValueRange& r = valueRange(command, value);
+    if (!std::isfinite(v) || !r.contains(typed)) {
+        int ranges = 0;
+        for (const ValueRange& x : valueRanges()) ranges += std::string(command) == x.command;
+        const std::string what = ranges > 1 ? std::string(value) + " " : std::string();
+        throw SessionError(std::string(command) + ": " + what + num(typed) +
+                           " is outside the allowed range " + r.text());
+    }
+    return v;
+}
+
+// q (rad) for `command`: n finite angles within the joints' ranges.
+VectorXd Session::Impl::jointGoal(const std::string& command, const VectorXd& q,
+                                  const std::vector<std::string>& typed) const {
+    const int n = sim->plant().dof();
+    if (q.size() != n) {
+        throw SessionError(command + ": expected " + std::to_string(n) +
+                           " joint angles (deg), got " + std::to_string(q.size()));
+    }
+    for (int i = 0; i < n; ++i) {
+        const Joint& j = model.joints[static_cast<std::size_t>(i)];
+        const double deg = q[i] / kDeg;
+        const bool limited = std::isfinite(j.q_min) && std::isfinite(j.q_max);
+        const double lo = limited ? j.q_min / kDeg : -kUnlimitedJointRange;
+        const double hi = limited ? j.q_max / kDeg : kUnlimitedJointRange;
+        // A goal typed at a limit, rounded as printed, is at it.
+        const double slack = 1e-9 * std::max(1.0, std::abs(hi - lo));
+        if (!std::isfinite(deg) || deg < lo - slack || deg > hi + slack) {
+            const auto k = static_cast<std::size_t>(i);
+            throw SessionError(command + ": joint " + std::to_string(i + 1) + " = " +
+                               (k < typed.size() ? typed[k] : num(deg)) +
+                               " deg is outside its range [" + num(lo) + ", " + num(hi) + "] deg");
+        }
+    }
+    return q;
+}
+
+// The goal as the planner takes it. Under task position a goal is a point: its orientation, if
+// one is given, is checked but not pursued, so that it sets neither the motion nor its duration
+// (the goal's orientation is the arm's as it is).
+TypedPose Session::Impl::typedPose(const std::string& command, const Pose& pose) {
+    std::vector<double> v(pose.position.data(), pose.position.data() + 3);
+    const Representation rep = pose.orientation ? pose.orientation->representation : typed_rep;
+    const bool degrees = pose.orientation && pose.orientation->unit == AngleUnit::Degree;
+    if (pose.orientation)
+        v.insert(v.end(), pose.orientation->values.begin(), pose.orientation->values.end());
+    if (params.task == TaskSpace::Position) {
+        TypedPose p;
+        if (!pose.orientation) {
+            p.representation = params.representation;
+        } else {
+            try {
+                p = parseTypedPose(rep, v, degrees);
+            } catch (const PoseInputError& e) {
+                throw SessionError(command +
+                                   ": under task position a goal is X Y Z (m), or a pose whose "
+                                   "orientation is left as it is: " +
+                                   e.what() + " (orientation " + representationName(rep) + ")");
+            }
+            *notes << "note: " << command
+                   << ": task position: the orientation typed is not pursued (the arm keeps its "
+                      "own)\n";
+        }
+        p.x = currentPose(params.representation, sim->controllerModel());
+        p.p = pose.position;
+        p.x.head<3>() = p.p;
+        return p;
+    }
+    try {
+        TypedPose p = parseTypedPose(rep, v, degrees);
+        for (const std::string& w : p.warnings)
+            *notes << "warning: " << command << ": " << w << "\n";
+        if (p.representation != params.representation) {
+            // A pose in another representation than the session's: its rotation, in the
+            // representation the session plans in.
+            p.representation = params.representation;
+            const OrientationParams th = toParameters(params.representation, p.R);
+            p.x.resize(3 + th.size());
+            p.x << p.p, th;
+        }
+        return p;
+    } catch (const PoseInputError& e) {
+        throw SessionError(command + ": " + e.what() + " (orientation " + representationName(rep) +
+                           ")");
+    }
+}
+
+VectorXd Session::Impl::inverseKinematics(const std::string& command, const TypedPose& pose) const {
+    if (!ik) {
+        // No closed form (Corke's PUMA, the 7-joint arms): damped least squares from the current
+        // configuration, near the posture when one is set.
+        const IkResult r = solveInverseKinematics(
+            model, pose.p, pose.R, sim->plant().q(sim->state()), params.posture.q_posture);
+        if (!r.ok) throw SessionError(command + ": " + r.reason);
+        return r.q;
+    }
+    try {
+        const VectorXd q = sim->plant().q(sim->state());
+        if (elbow) {
+            const int b = *elbow;
+            return ik->solveOnBranch(pose.p, pose.R,
+                                     IkBranch{(b & 1) == 0, (b & 2) == 0, (b & 4) == 0}, q);
+        }
+        return ik->solveNear(pose.p, pose.R, q);
+    } catch (const IkError& e) {
+        throw SessionError(command + ": " + e.what());
+    }
+}
+
+void Session::Impl::requireReachable(const std::string& command, const TypedPose& pose) const {
+    try {
+        if (ik && params.task != TaskSpace::Position) {  // a point needs no orientation
+            ik->requireReachable(pose.p, pose.R);
+            return;
+        }
+    } catch (const IkError& e) {
+        throw SessionError(command + ": " + e.what());
+    }
+    // Without a closed-form IK: within the chain's reach, every link length and offset in line.
+    const double reach = chainReach(model);
+    if (!(pose.p.norm() <= reach)) {
+        throw SessionError(command + ": goal out of reach: " + num(pose.p.norm()) +
+                           " m from the base, beyond the chain's reach of " + num(reach) + " m");
+    }
+}
+
+// An operational mode needs at least as many joints as its task has rows: a 6-row pose task on
+// a 3-joint arm cannot be met (it ended 10 cm off with every tick clamped), so it is refused in
+// one line that names the task that fits.
+void Session::Impl::requireTaskFits(const std::string& command) const {
+    if (params.task == TaskSpace::Hierarchy) return;  // lower levels give way by design
+    const int n = sim->plant().dof(), rows = taskRows(params, n);
+    if (rows <= n) return;
+    throw SessionError(command + ": the " + (params.task == TaskSpace::Pose ? "pose" : "position") +
+                       " task has " + std::to_string(rows) + " rows and this arm " +
+                       std::to_string(n) + " joint" + (n == 1 ? "" : "s") +
+                       (n >= 3 ? ": use task position (3 rows), or joint space (jgoto, jtrack)"
+                               : ": use joint space (jhold, jgoto, jtrack)"));
+}
+
+// One line when the damping of the mode just started diverges under the servo's hold
+// (SampledDamping.h): the arm would chatter at its torque limits instead of holding.
+void Session::Impl::warnIfDampingUnstable(const std::string& command) const {
+    const Simulation& s = *sim;
+    const ControlMode mode = s.controller().mode();
+    if (!s.options().sampled || mode == ControlMode::Float) return;
+    const OpSpaceData& d = s.model();
+    const int n = s.plant().dof();
+    const bool operational = isOperational(mode);
+    const double kv = operational ? params.operational_gains.kv : params.joint_gains.kv;
+    Eigen::MatrixXd D1;
+    if (isDynamic(mode)) {
+        D1 = d.M;  // kv M (joint), about kv JᵀΛJ, at most kv M (operational)
+    } else {
+        D1 = operational ? Eigen::MatrixXd(d.J.transpose() * d.J) : Eigen::MatrixXd::Identity(n, n);
+    }
+    const SampledDamping sd = sampledDamping(d.M, D1, kv, 1.0 / s.options().servo_rate);
+    if (sd.ratio <= 1.0) return;
+    *notes << "warning: " << command << ": at the " << num(s.options().servo_rate)
+           << " Hz servo the damping kv = " << num(kv) << " diverges along joint " << sd.joint + 1
+           << " (" << model.joints[static_cast<std::size_t>(sd.joint)].name << "): it needs kv < "
+           << num(sd.kv_max)
+           << (isDynamic(mode) ? "" : " here, or the dynamic mode, which scales it by M") << "\n";
+}
+
+// The parameters an operational task starts with: the posture, unless one was given, is the
+// configuration now. Kept for the gather file's null-space columns.
+const ControlParameters& Session::Impl::startTask() {
+    task_params = params;
+    if (task_params.posture.q_posture.size() == 0)
+        task_params.posture.q_posture = sim->plant().q(sim->state());
+    JointLimitAvoidance& limits = task_params.posture.limits;
+    const int n = sim->plant().dof();
+    limits.q_min.resize(n);
+    limits.q_max.resize(n);
+    for (int i = 0; i < n; ++i) {
+        limits.q_min[i] = model.joints[static_cast<std::size_t>(i)].q_min;
+        limits.q_max[i] = model.joints[static_cast<std::size_t>(i)].q_max;
+    }
+    // nstiffness lambda: the non-dynamic laws scaled by the controller's Λ here, at the start.
+    task_params.stiffness_scale = Matrix6d::Identity();
+    if (matched_stiffness) {
+        if (params.task != TaskSpace::Pose)
+            throw SessionError("nstiffness lambda applies to pose tasks (task pose), not to '" +
+                               taskSpaceName(params.task) + "'");
+        task_params.stiffness_scale = sim->controllerModel().Lambda;
+    }
+    return task_params;
+}
+
+void Session::Impl::start(std::unique_ptr<Controller> controller, const std::string& command) {
+    sim->setController(std::move(controller));
+    warnIfDampingUnstable(command);
+}
+
+void Session::requireJointGoal(const std::string& command, const VectorXd& q,
+                               const std::vector<std::string>& typed) const {
+    m_->jointGoal(command, q, typed);
+}
+
+// ---- the control modes --------------------------------------------------------------------------
+
+void Session::floatArm() {
+    m_->plan.clear();
+    m_->sim->setController(makeFloat(m_->sim->plant().dof()));
+}
+
+void Session::jointHold(Law law) {
+    m_->plan.clear();
+    Simulation& s = *m_->sim;
+    m_->start(makeJointHold(s.plant().q(s.state()), law == Law::Dynamic, m_->params),
+              named("jhold", law));
+}
+
+void Session::jointGoto(const VectorXd& q, Law law) {
+    m_->plan.clear();
+    const std::string command = named("jgoto", law);
+    m_->start(makeJointGoto(m_->jointGoal(command, q), law == Law::Dynamic, m_->params), command);
+}
+
+double Session::Impl::jointSpline(const std::string& command, const VectorXd& q_goal, Law law) {
+    Simulation& s = *sim;
+    const int n = s.plant().dof();
+    const JointSpline spline(s.plant().q(s.state()), q_goal, VectorXd::Constant(n, params.dqmax),
+                             VectorXd::Constant(n, params.ddqmax), s.time());
+    start(makeJointTrack(spline, law == Law::Dynamic, params), command);
+    nlohmann::ordered_json p;
+    p["t0"] = spline.startTime();
+    p["duration"] = spline.duration();
+    p["binding_joint"] = spline.bindingJoint() + 1;
+    p["binding"] = spline.bindingIsSpeed() ? "dqmax" : "ddqmax";
+    p["q_goal"] = std::vector<double>(q_goal.data(), q_goal.data() + q_goal.size());
+    plan = p.dump();
+    return spline.duration();
+}
+
+double Session::jointTrack(const VectorXd& q, Law law) {
+    m_->plan.clear();
+    const std::string command = named("jtrack", law);
+    return m_->jointSpline(command, m_->jointGoal(command, q), law);
+}
+
+double Session::xtrack(const Pose& goal, Law law) {
+    m_->plan.clear();
+    const std::string command = named("xtrack", law);
+    return m_->jointSpline(command, m_->inverseKinematics(command, m_->typedPose(command, goal)),
+                           law);
+}
+
+void Session::hold(Law law) {
+    m_->plan.clear();
+    const std::string command = named("hold", law);
+    m_->requireTaskFits(command);
+    Simulation& s = *m_->sim;
+    const OperationalVector x = currentPose(m_->params.representation, s.controllerModel());
+    m_->start(makeOperationalHold(x, law == Law::Dynamic, m_->startTask(), s.policy()), command);
+}
+
+// An operational mode's goal: a task the arm can carry out, a pose that is one, within reach.
+TypedPose Session::Impl::operationalGoal(const std::string& command, const Pose& goal) {
+    plan.clear();
+    requireTaskFits(command);
+    const TypedPose p = typedPose(command, goal);
+    requireReachable(command, p);
+    return p;
+}
+
+void Session::gotoPose(const Pose& goal, Law law) {
+    const std::string command = named("goto", law);
+    const TypedPose p = m_->operationalGoal(command, goal);
+    m_->start(makeOperationalGoto(p.x, law == Law::Dynamic, m_->startTask(), m_->sim->policy()),
+              command);
+}
+
+TrackPlan Session::track(const Pose& goal, Law law) {
+    const std::string command = named("track", law);
+    return m_->operationalSpline(command, m_->operationalGoal(command, goal), law);
+}
+
+// ---- gains and limits ---------------------------------------------------------------------------
+
+namespace {
+void setGain(ControlParameters& params, bool kp, double v, GainFamily family) {
+    if (family == GainFamily::Posture) {
+        (kp ? params.posture.gains.kp : params.posture.gains.kv) = v;
+        return;
+    }
+    if (family != GainFamily::Operational) (kp ? params.joint_gains.kp : params.joint_gains.kv) = v;
+    if (family != GainFamily::Joint)
+        (kp ? params.operational_gains.kp : params.operational_gains.kv) = v;
+}
+}  // namespace
+
+void Session::setKp(double kp, GainFamily family) {
+    setGain(m_->params, true, Impl::ranged("kp", "VALUE", kp), family);
+    m_->changed();
+}
+void Session::setKv(double kv, GainFamily family) {
+    setGain(m_->params, false, Impl::ranged("kv", "VALUE", kv), family);
+    m_->changed();
+}
+void Session::setGains(double kp, double kv, GainFamily family) {
+    Impl::ranged("kp", "VALUE", kp);
+    Impl::ranged("kv", "VALUE", kv);
+    setKp(kp, family);
+    setKv(kv, family);
+}
+void Session::setVmax(double v) {
+    m_->params.limits.vmax = Impl::ranged("vmax", "M/S", v);
+    m_->changed();
+}
+void Session::setAmax(double a) {
+    m_->params.limits.amax = Impl::ranged("amax", "M/S^2", a);
+    m_->changed();
+}
+void Session::setWmax(double w) {
+    m_->params.limits.wmax = Impl::ranged("wmax", "DEG/S", w, 1 / kDeg);
+    m_->changed();
+}
+void Session::setDqmax(double dq) {
+    m_->params.dqmax = Impl::ranged("dqmax", "DEG/S", dq, 1 / kDeg);
+    m_->changed();
+}
+void Session::setDdqmax(double ddq) {
+    m_->params.ddqmax = Impl::ranged("ddqmax", "DEG/S^2", ddq, 1 / kDeg);
+    m_->changed();
+}
+void Session::setLimits(double vmax, double amax, double wmax) {
+    Impl::ranged("vmax", "M/S", vmax);
+    Impl::ranged("amax", "M/S^2", amax);
+    Impl::ranged("wmax", "DEG/S", wmax, 1 / kDeg);
+    setVmax(vmax);
+    setAmax(amax);
+    setWmax(wmax);
+}
+void Session::setSbound(double sbound) {
+    m_->params.sbound = Impl::ranged("sbound", "VALUE", sbound);
+    m_->changed();
+}
+
+// ---- laws and rules -----------------------------------------------------------------------------
+
+void Session::setDurationRule(DurationRule rule) {
+    m_->params.limits.rule = rule;
+    m_->changed();
+}
+void Session::setFeedforward(bool on) {
+    m_->params.feedforward = on;
+    m_->changed();
+}
+void Session::setMatchedStiffness(bool on) { m_->matched_stiffness = on; }
+void Session::setTieRule(TieRule rule) {
+    m_->params.limits.tie = rule;
+    m_->changed();
+}
+void Session::setAliasRule(AliasRule rule) {
+    m_->params.limits.alias = rule;
+    m_->changed();
+}
+
+// The kit's bit field: bit 0 the shoulder behind, bit 1 the elbow down, bit 2 the wrist flipped
+// (sin q5 < 0); none keeps the arm's own branch (osclab's default).
+void Session::setElbow(ElbowBits bits) {
+    if (!m_->ik) {
+        throw SessionError(
+            "elbow: " + m_->model.name +
+            " has no closed-form IK (its numerical IK looks near the configuration)");
+    }
+    if (bits && (*bits < 0 || *bits > 7))
+        throw SessionError("elbow: expected 0 to 7 or current, got '" + std::to_string(*bits) +
+                           "'");
+    m_->elbow = bits;
+}
+
+void Session::setPolicy(Policy policy, double sigma0, double eps2max) {
+    if (policy == Policy::Lab) {
+        m_->sim->setPolicy(std::make_shared<LabFallbackPolicy>());
+    } else if (policy == Policy::None) {
+        m_->sim->setPolicy(std::make_shared<NoFallbackPolicy>());
+    } else {
+        Impl::ranged("policy", "SIGMA0", sigma0);
+        Impl::ranged("policy", "EPS2MAX", eps2max);
+        m_->sim->setPolicy(std::make_shared<DampedLambdaPolicy>(sigma0, eps2max));
+    }
+}
+
+void Session::setOrientation(Representation rep) {
+    m_->typed_rep = rep;
+    m_->params.representation = planningRepresentation(rep);
+    m_->changed();
+}
+
+// ---- the task and the null space ----------------------------------------------------------------
+
+void Session::setTask(TaskSpace task, std::vector<std::string> levels) {
+    if (task != TaskSpace::Hierarchy) {
+        if (!levels.empty())
+            throw SessionError("task: usage: task pose|position|hierarchy [LEVEL..]");
+        m_->params.task = task;
+        m_->changed();
+        return;
+    }
+    if (levels.empty()) levels = defaultHierarchy();
+    try {
+        checkHierarchy(levels);
+    } catch (const std::invalid_argument& e) {
+        throw SessionError("task: " + std::string(e.what()));
+    }
+    m_->params.task = task;
+    m_->params.hierarchy = std::move(levels);
+    m_->changed();
+}
+
+void Session::setPosture(bool on) {
+    m_->params.posture.posture = on;
+    m_->params.posture.q_posture.resize(0);  // on: the configuration when each task starts
+    m_->changed();
+}
+
+void Session::setPosture(const VectorXd& q) {
+    m_->params.posture.q_posture = m_->jointGoal("posture", q);
+    m_->params.posture.posture = true;
+    m_->changed();
+}
+
+void Session::setNullSpace(NullSpacePolicy policy) {
+    m_->params.null_space = policy;
+    m_->changed();
+}
+
+void Session::setLimitAvoidance(bool on, std::optional<double> margin) {
+    JointLimitAvoidance& l = m_->params.posture.limits;
+    if (on && margin) l.margin = Impl::ranged("limitavoid", "MARGIN", *margin, 1 / kDeg);
+    l.on = on;
+    m_->changed();
+}
+
+// ---- the true arm (the plant) beside the controller's model -------------------------------------
+
+RobotModel Session::TrueArm::build(const RobotModel& model) const {
+    RobotModel arm = file.empty() ? model : loadModelFile(file);
+    for (const Perturbation& p : perturbations)
+        arm = withPerturbedLink(arm, p.joint, p.property, p.factor);
+    return withPayload(arm, payload_mass, payload_com);
+}
+
+// A new plant for the true arm `next`, the arm at rest where it is, time back at 0, under float;
+// the settings (parameters, integrator, servo, policy, plant switches) kept. Refused, changing
+// nothing, while a recorder is attached or when the arm cannot be built.
+void Session::Impl::installTrueArm(const std::string& command, const TrueArm& next) {
+    if (!recorders.empty())
+        throw SessionError(command + ": stop the gather first (the plant is rebuilt)");
+    const Simulation& old = *sim;
+    std::unique_ptr<Simulation> s;
+    try {
+        const RobotModel arm = next.build(model);
+        if (arm.dof() != model.dof()) {
+            throw std::invalid_argument(arm.source_file + " has " + std::to_string(arm.dof()) +
+                                        " joints, the model " + std::to_string(model.dof()));
+        }
+        s = std::make_unique<Simulation>(arm, old.options());
+        if (!next.same()) s->setControllerModel(&model);
+    } catch (const std::exception& e) {
+        throw SessionError(command + ": " + e.what());
+    }
+    s->setInterruptFlag(interrupt);
+    s->setTorqueLimits(old.plant().torqueLimitsEnabled(old.state()));
+    s->setFriction(old.plant().frictionEnabled(old.state()));
+    s->setJointLimits(old.plant().jointLimitsEnabled(old.state()));
+    s->setPolicy(old.policy());
+    s->setParameters(params);
+    s->setConfiguration(old.plant().q(old.state()));
+    sim = std::move(s);
+    true_arm = next;
+}
+
+void Session::setPayload(double mass, const Eigen::Vector3d& com) {
+    TrueArm next = m_->true_arm;
+    next.payload_mass = Impl::ranged("payload", "MASS", mass);
+    for (int i = 0; i < 3; ++i) Impl::ranged("payload", "C", com[i]);
+    next.payload_com = com;
+    m_->installTrueArm("payload", next);
+}
+
+void Session::perturb(int joint, LinkProperty property, double factor) {
+    if (joint < 0 || joint >= m_->model.dof()) {
+        throw SessionError("perturb: no link '" + std::to_string(joint + 1) + "' (1.." +
+                           std::to_string(m_->model.dof()) + " or a joint's name)");
+    }
+    TrueArm next = m_->true_arm;
+    next.perturbations.push_back({joint, property, Impl::ranged("perturb", "FACTOR", factor)});
+    m_->installTrueArm("perturb", next);
+}
+
+void Session::setPlant(const std::string& file) {
+    TrueArm next;  // empty: no file, no payload, no perturbation
+    next.file = file;
+    m_->installTrueArm("plant", next);
+}
+
+void Session::reset() {
+    m_->elbow.reset();
+    m_->matched_stiffness = false;
+    m_->typed_rep = Representation::Quaternion;
+    m_->integrator = "rkm";
+    m_->accuracy = 1e-6;
+    m_->servo = 1000.0;
+    m_->plan.clear();
+    m_->log.clear();  // a fresh session: the commands before it make nothing after it
+    m_->resetSimulation();
+}
+
+// ---- the arm's state ----------------------------------------------------------------------------
+
+void Session::setQ(const VectorXd& q) {
+    m_->plan.clear();
+    m_->sim->setConfiguration(m_->jointGoal("setq", q));
+    m_->sim->setController(makeFloat(m_->sim->plant().dof()));
+}
+
+void Session::setX(const Pose& pose) {
+    m_->plan.clear();
+    const VectorXd q = m_->inverseKinematics("setx", m_->typedPose("setx", pose));
+    m_->sim->setConfiguration(q);
+    m_->sim->setController(makeFloat(m_->sim->plant().dof()));
+}
+
+// ---- plant effects, integrator and servo --------------------------------------------------------
+// The simulation refuses what its integrator cannot do (rk4: continuous control, friction,
+// stops): one line naming the command, and nothing changed.
+
+namespace {
+template <class F>
+void simulationSetting(const char* command, F&& f) {
+    try {
+        f();
+    } catch (const std::invalid_argument& e) {
+        throw SessionError(std::string(command) + ": " + e.what());
+    }
+}
+}  // namespace
+
+void Session::setFriction(bool on) {
+    simulationSetting("friction", [&] { m_->sim->setFriction(on); });
+}
+void Session::setTorqueLimits(bool on) {
+    simulationSetting("torqlim", [&] { m_->sim->setTorqueLimits(on); });
+}
+void Session::setJointLimits(bool on) {
+    simulationSetting("jlimit", [&] { m_->sim->setJointLimits(on); });
+}
+
+void Session::setIntegrator(const std::string& name, std::optional<double> accuracy) {
+    const double acc =
+        accuracy ? Impl::ranged("integrator", "ACCURACY", *accuracy) : m_->sim->options().accuracy;
+    simulationSetting("integrator", [&] { m_->sim->setIntegrator(name, acc); });
+    m_->integrator = name;
+    m_->accuracy = acc;
+}
+
+void Session::setServoRate(double hz) {
+    Impl::ranged("servo", "HZ", hz);
+    simulationSetting("servo", [&] {
+        m_->sim->setServoRate(hz);
+        m_->sim->setSampled(true);
+    });
+    m_->servo = hz;
+}
+
+void Session::setContinuous() {
+    simulationSetting("servo", [&] { m_->sim->setSampled(false); });
+}
+
+void Session::setPace(double rate) {
+    m_->pace = rate == 0 ? 0.0 : Impl::ranged("simspeed", "RATE", rate);
+}
+
+}  // namespace osclab

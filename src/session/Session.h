@@ -1,0 +1,293 @@
+#pragma once
+// A Session: what one shell session owns, as a typed C++ API. The model and its chain, the
+// controller's model and the true arm the plant simulates (payload, perturbations, another
+// model file), the control parameters (held here once), the mode and its goal, the servo and the
+// integrator. Every shell command is one method (docs/api.md lists them side by side); the shell
+// (shell/Shell.h) parses a line and calls it.
+//
+// Units: SI, angles in rad, except where a Pose says otherwise (a Pose knows its orientation's
+// representation and whether its angles are in degrees). Bad input throws SessionError with the
+// one line the shell prints for it (the shell adds FILE:LINE), and changes nothing.
+//
+// This header and the others a library user includes (session/Pose.h, session/Recorder.h,
+// model/RobotModel.h, model/ModelFile.h, trajectory/*) include neither Simbody nor SUNDIALS: a
+// program built with -DNDEBUG, -O3 or C++20 compiles against them (the Simbody parts stay
+// behind a pointer, see the package test).
+
+#include <Eigen/Core>
+#include <atomic>
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "control/TaskSpace.h"
+#include "model/ModelPerturbation.h"
+#include "model/RobotModel.h"
+#include "session/Pose.h"
+#include "trajectory/CubicSpline.h"
+#include "trajectory/Orientation.h"
+
+namespace osclab {
+
+class Simulation;             // simulation/Simulation.h
+struct ControlParameters;     // control/Controllers.h
+class PumaInverseKinematics;  // model/PumaInverseKinematics.h
+class Recorder;               // session/Recorder.h
+
+/// A value or a request the session cannot take (nothing changed), or a run that ended early
+/// (a divergence, the integrator's failure, an interrupt: the state is the last one reached).
+/// what() is one line, starting with the shell command's name ("goto: goal out of reach: …").
+class SessionError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+/// A failure outside the input: a file the disk does not take. Its recording is whole up to its
+/// last row (exit code 1 in the programs, not the 2 of bad input).
+class SessionFailure : public SessionError {
+  public:
+    using SessionError::SessionError;
+};
+
+/// The two families of laws: the non-dynamic (the shell's n* commands: Γ = JᵀF + G, G′ + G) and
+/// the dynamic (Γ = Jᵀ(ΛF + μ + p), M G′ + b + G).
+enum class Law { NonDynamic, Dynamic };
+
+/// Whose gains a setKp/setKv sets.
+enum class GainFamily { Both, Joint, Operational, Posture };
+
+/// The IK branch setX and xtrack use on the kit PUMA (its closed-form IK): the kit's bits, 1 the
+/// shoulder back, 2 the elbow down, 4 the wrist flipped. None: the arm's current branch.
+using ElbowBits = std::optional<int>;
+
+/// What the session tells a watcher (the live 3-D view) after every command and every chunk of
+/// simulated time (at most 10 ms): base frame W, SI units.
+struct SessionFrame {
+    double t = 0;                       ///< s
+    const RobotModel* model = nullptr;  ///< the plant's model
+    Eigen::VectorXd q;                  ///< rad
+    bool has_desired = false;           ///< the controller has a desired tip pose
+    Eigen::Vector3d p_WD = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d R_WD = Eigen::Matrix3d::Identity();
+    std::string mode;
+    bool fallback = false;
+};
+
+/// Watches a run without changing it: frame() reads, it never steps or realizes the simulation.
+class SessionWatcher {
+  public:
+    virtual ~SessionWatcher() = default;
+    virtual void frame(const SessionFrame& f) = 0;
+};
+
+/// One command of the session (a query is not one), as its sidecar records it and `osclab
+/// rerun` runs it again (shell/Rerun.h): the simulated time when it started and ended, the line
+/// as run (paths resolved), why it ended early when it did after moving time on, and what a
+/// spline command planned (JSON text: its start, duration, binding limit, the slerp's tie, …).
+struct LoggedCommand {
+    double t = 0, t_end = 0;  ///< s
+    std::string line;
+    std::string error;  ///< empty when it completed
+    bool interrupted = false;
+    std::string planned;
+};
+
+/// What a track planned: its duration (s) and the limit that set it ("vmax", "amax", "wmax").
+struct TrackPlan {
+    double duration = 0;
+    std::string binding;
+};
+
+/// The commands that start a control mode (float, njhold, …, xtrack): what a sidecar lists
+/// under "modes".
+const std::vector<std::string>& sessionModeCommands();
+
+class Session {
+  public:
+    /// The arm of `model` at q = 0, at rest, under float, with the default parameters (the
+    /// assignment's laws and rules), the rkm integrator at 1e-6 and a 1000 Hz sampled servo,
+    /// torque limits on. Throws SessionError when Simbody cannot build the model's plant.
+    explicit Session(RobotModel model);
+    ~Session();
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
+
+    // ---- the control modes (each starts now; run() moves time on) ----
+    void floatArm();                                                   ///< float: no torque
+    void jointHold(Law law = Law::Dynamic);                            ///< jhold, njhold
+    void jointGoto(const Eigen::VectorXd& q, Law law = Law::Dynamic);  ///< jgoto (rad)
+    /// jtrack (rad): the joint cubic spline under dqmax, ddqmax; returns its duration (s).
+    double jointTrack(const Eigen::VectorXd& q, Law law = Law::Dynamic);
+    void hold(Law law = Law::Dynamic);                        ///< hold, nhold: the tip pose now
+    void gotoPose(const Pose& goal, Law law = Law::Dynamic);  ///< goto, ngoto
+    /// track, ntrack: the operational cubic spline; returns its duration and binding limit.
+    TrackPlan track(const Pose& goal, Law law = Law::Dynamic);
+    /// xtrack, nxtrack: the goal's IK, then the joint spline; returns its duration (s).
+    double xtrack(const Pose& goal, Law law = Law::Dynamic);
+
+    // ---- gains and limits ----
+    void setKp(double kp, GainFamily family = GainFamily::Both);  ///< 1/s²
+    void setKv(double kv, GainFamily family = GainFamily::Both);  ///< 1/s
+    void setGains(double kp, double kv, GainFamily family = GainFamily::Both);
+    void setVmax(double v);      ///< m/s
+    void setAmax(double a);      ///< m/s²
+    void setWmax(double w);      ///< rad/s
+    void setDqmax(double dq);    ///< rad/s
+    void setDdqmax(double ddq);  ///< rad/s²
+    /// vmax, amax, wmax at once (m/s, m/s², rad/s).
+    void setLimits(double vmax, double amax, double wmax);
+    void setSbound(double sbound);  ///< the singularity threshold (dimensionless)
+
+    // ---- laws and rules (the assignment's by default; the others are osclab's options) ----
+    void setDurationRule(DurationRule rule);  ///< spline lab|exact
+    void setFeedforward(bool on);
+    void setMatchedStiffness(bool on);  ///< nstiffness lambda (on) | unit
+    void setTieRule(TieRule rule);
+    void setAliasRule(AliasRule rule);
+    void setElbow(ElbowBits bits);  ///< the kit PUMA only; 0..7 or none (current)
+    /// policy lab|none|damped SIGMA0 EPS2MAX: what OpDynamics does near singularities.
+    enum class Policy { Lab, None, Damped };
+    void setPolicy(Policy policy, double sigma0 = 0.05, double eps2max = 0.01);
+    /// The representation the operational modes plan in (and poseShown, the shell's typed
+    /// poses and xpos use); axis-angle plans as a quaternion. A goal Pose in another
+    /// representation is converted to this one (its rotation: a quaternion goal under Euler
+    /// angles plans in the Euler angles of that rotation, their principal values).
+    void setOrientation(Representation rep);
+
+    // ---- the task and the null space ----
+    void setTask(TaskSpace task, std::vector<std::string> levels = {});  ///< levels: hierarchy
+    void setPosture(bool on);                   ///< on: the configuration at each task's start
+    void setPosture(const Eigen::VectorXd& q);  ///< a fixed posture (rad)
+    void setNullSpace(NullSpacePolicy policy);
+    void setLimitAvoidance(bool on, std::optional<double> margin = std::nullopt);  ///< rad
+
+    // ---- the arm and the plant ----
+    void setQ(const Eigen::VectorXd& q);  ///< at rest at q (rad), under float
+    void setX(const Pose& pose);          ///< at rest at the pose's IK, under float
+    /// An unmodelled load at the tool, in the plant only (kg; m in the tool frame).
+    void setPayload(double mass, const Eigen::Vector3d& com = Eigen::Vector3d::Zero());
+    /// Scales link `joint`'s (0-based) mass, centre of mass or inertia in the plant only.
+    void perturb(int joint, LinkProperty property, double factor);
+    /// The true arm from another model file (its path as given), or the model again (empty).
+    void setPlant(const std::string& file);
+    void setFriction(bool on);
+    void setTorqueLimits(bool on);
+    void setJointLimits(bool on);
+    /// Back to the initial state and the default parameters (the model kept).
+    void reset();
+
+    // ---- time and integration ----
+    /// Advances simulated time by `seconds`, recording through every attached Recorder.
+    void run(double seconds);
+    /// Runs until the tip is within `tol` (m) of its goal, slower than `tol` m/s and the desired
+    /// motion finished; throws SessionError after `timeout` s.
+    void settle(double tol = 1e-3, double timeout = 20.0);
+    void setIntegrator(const std::string& name, std::optional<double> accuracy = std::nullopt);
+    void setServoRate(double hz);  ///< sampled at hz (zero-order hold)
+    void setContinuous();          ///< the controller evaluated at every force evaluation
+    /// At most `rate` × real time (0: as fast as it can); changes nothing in the run.
+    void setPace(double rate);
+    double pace() const;
+    /// Simulated s per wall s of the last run (0: none yet).
+    double measuredSpeed() const;
+
+    // ---- what the arm is doing (SI units, rad) ----
+    double time() const;
+    int dof() const;
+    Eigen::VectorXd q() const;
+    Eigen::VectorXd dq() const;
+    Eigen::VectorXd torque() const;  ///< the torques applied now (N·m)
+    /// The tip's pose in `rep` ([p; θ], rad).
+    Eigen::VectorXd pose(Representation rep) const;
+    /// The tip's pose in the session's representation, angles in degrees: what xpos prints.
+    Eigen::VectorXd poseShown() const;
+    /// F as the mode's law commands it now (false outside the operational modes), and the
+    /// wrench at the operational point beyond gravity's compensation, f = J̄ᵀ(Γ − G) (N, N·m).
+    bool operationalForce(Eigen::Matrix<double, 6, 1>& F) const;
+    Eigen::Matrix<double, 6, 1> tipWrench() const;
+    /// The controller's desired tip pose now (base frame): x_d in the operational modes, the
+    /// kinematics of q_d in the joint modes; with `twist_d`, its twist [v; ω]. False, leaving
+    /// the outputs, without one (float, a hold of the joints' own q).
+    bool desiredTip(Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d,
+                    Eigen::Matrix<double, 6, 1>* twist_d = nullptr) const;
+    std::string modeName() const;
+    /// Throws SessionError "COMMAND: …" unless q (rad) has one finite angle per joint within
+    /// the joints' ranges; `typed` (the angles as a person typed them, in degrees) names a
+    /// value in the message as it was typed.
+    void requireJointGoal(const std::string& command, const Eigen::VectorXd& q,
+                          const std::vector<std::string>& typed = {}) const;
+    /// The tip's distance from the controller's goal (m).
+    double goalDistance() const;
+    /// What `status` prints: mode, law and rules, parameters, integrator, plant effects,
+    /// singularity (several lines, each ending in a newline).
+    std::string status() const;
+    /// Every setting that changes the physics or the control, as the sidecar records it (JSON,
+    /// SI units, angles in rad).
+    std::string settingsJson() const;
+
+    // ---- recording and watching ----
+    /// Records through `recorder` from now on (its first row now); not owned.
+    void attach(Recorder& recorder);
+    void detach(Recorder& recorder);
+    void setWatcher(SessionWatcher* watcher);  ///< told of every frame (null: none); not owned
+    /// Tells the watcher of the current frame (after a command).
+    void watchFrame() const;
+    /// Warnings and the progress of long runs (stderr by default); not owned.
+    void setNotes(std::ostream& notes);
+    std::ostream& notes() const;
+    /// The session's command log (for the sidecar and `osclab rerun`): its driver (the shell)
+    /// adds a line per command.
+    const std::vector<LoggedCommand>& commandLog() const;
+    void logCommand(LoggedCommand command);
+    /// What the last track, jtrack or xtrack planned (JSON text; empty after other commands).
+    const std::string& lastPlan() const;
+    void clearLastPlan();
+
+    /// This session's interrupt flag: raised (from a signal handler or another thread), a run
+    /// stops between the integrator's steps with SessionError "…interrupted at t = …". Lowered
+    /// when a run stops on it.
+    std::atomic<bool>& interruptFlag();
+    /// Reads `flag` instead of its own from now on (one flag a program's SIGINT handler raises
+    /// for every session it runs); not owned, it must outlive the session.
+    void useInterruptFlag(std::atomic<bool>& flag);
+
+    // ---- the parts, for the shell, the studies and the recorders ----
+    const RobotModel& model() const;  ///< the controller's model
+    const Simulation& simulation() const;
+    Simulation& simulation();
+    const ControlParameters& parameters() const;
+    /// The parameters of the operational task last started (its posture, limits, stiffness).
+    const ControlParameters& taskParameters() const;
+    Representation orientation() const;
+    bool hasClosedFormIk() const;
+    ElbowBits elbow() const;
+    bool matchedStiffness() const;
+    /// The true arm: the model file it was loaded from (empty: the model) and its changes.
+    struct TrueArm {
+        struct Perturbation {
+            int joint;
+            LinkProperty property;
+            double factor;
+        };
+        std::string file;
+        double payload_mass = 0;
+        Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();
+        std::vector<Perturbation> perturbations;
+        bool same() const { return file.empty() && payload_mass == 0 && perturbations.empty(); }
+        RobotModel build(const RobotModel& model) const;
+    };
+    const TrueArm& trueArm() const;
+    /// The digest of the controller's model (shell/Rerun.h, modelDigest).
+    const std::string& modelDigest() const;
+    /// A run longer than this (s of simulated time) reports its progress.
+    static constexpr double kLongRun = 60.0;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> m_;
+};
+
+}  // namespace osclab

@@ -1,0 +1,77 @@
+#pragma once
+// The Session's parts (session/Session.h): internal to the library, with Simbody behind it. Not
+// installed.
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/Controllers.h"
+#include "model/PumaInverseKinematics.h"
+#include "session/Session.h"
+#include "simulation/Simulation.h"
+#include "trajectory/PoseInput.h"
+
+namespace osclab {
+
+namespace detail {
+std::string num(double v);  ///< "%.9g", −0 as 0
+}  // namespace detail
+
+struct Session::Impl {
+    explicit Impl(RobotModel model);
+    ~Impl();
+
+    // A rebuilt simulation with the default parameters (the integrator and servo kept).
+    void resetSimulation();
+    // The parameters changed: controllers made from now on take them.
+    void changed() { sim->setParameters(params); }
+    // `v` (SI) of `command`'s `value` within its range, `scale` converting to the typed unit.
+    static double ranged(const char* command, const char* value, double v, double scale = 1.0);
+    Eigen::VectorXd jointGoal(const std::string& command, const Eigen::VectorXd& q,
+                              const std::vector<std::string>& typed = {}) const;
+    TypedPose typedPose(const std::string& command, const Pose& pose);
+    Eigen::VectorXd inverseKinematics(const std::string& command, const TypedPose& pose) const;
+    void requireReachable(const std::string& command, const TypedPose& pose) const;
+    void requireTaskFits(const std::string& command) const;
+    TypedPose operationalGoal(const std::string& command, const Pose& goal);
+    void warnIfDampingUnstable(const std::string& command) const;
+    const ControlParameters& startTask();
+    void start(std::unique_ptr<Controller> controller, const std::string& command);
+    double jointSpline(const std::string& command, const Eigen::VectorXd& q_goal, Law law);
+    TrackPlan operationalSpline(const std::string& command, const TypedPose& goal, Law law);
+    void installTrueArm(const std::string& command, const TrueArm& next);
+    // With `progress` (a command's name), a line of progress on the notes stream every 5 s.
+    void advance(double duration, const char* progress);
+    std::string nullSpaceStatus() const;
+    bool desiredTip(Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d, Vector6d* twist_d) const;
+    // The watcher's frame, when there is one.
+    void watch() const;
+    std::string lawStatus() const;
+
+    RobotModel model;  // the controller's model (and the plant's, unless true_arm says more)
+    TrueArm true_arm;
+    std::string digest;
+    std::unique_ptr<Simulation> sim;
+    std::unique_ptr<PumaInverseKinematics> ik;  // null when the model is not a kit PUMA
+    ControlParameters params;
+    ControlParameters task_params;  // the current operational task's (its posture)
+    Representation typed_rep = Representation::Quaternion;
+    ElbowBits elbow;                 // the IK branch setx and xtrack use; none: the current one
+    bool matched_stiffness = false;  // nstiffness lambda
+    std::string integrator = "rkm";
+    double accuracy = 1e-6;
+    double servo = 1000.0;
+    double pace = 0.0;            // at most this × real time; 0: as fast as it can
+    double measured_speed = 0.0;  // simulated s per wall s of the last run
+    std::atomic<bool> own_interrupt{false};
+    std::atomic<bool>* interrupt = &own_interrupt;  // the session's own, or one it was given
+    std::ostream* notes = &std::cerr;
+    SessionWatcher* watcher = nullptr;
+    std::vector<Recorder*> recorders;
+    std::vector<LoggedCommand> log;
+    std::string plan;  // the last spline command's, JSON
+};
+
+}  // namespace osclab

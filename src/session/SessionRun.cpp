@@ -1,0 +1,518 @@
+// The Session's run loop, its queries, its status and its record (session/Session.h); the modes
+// and parameters are in Session.cpp.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "Version.h"
+#include "model/Kinematics.h"
+#include "model/ModelDigest.h"
+#include "session/Recorder.h"
+#include "session/SessionImpl.h"
+
+namespace osclab {
+
+namespace fs = std::filesystem;
+using detail::num;
+using Eigen::VectorXd;
+using json = nlohmann::ordered_json;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+// "90 s", "16.7 minutes", "2.78 hours", "11.6 days"
+std::string humanDuration(double s) {
+    char buf[48];
+    if (s < 120) {
+        std::snprintf(buf, sizeof buf, "%.3g s", s);
+    } else if (s < 7200) {
+        std::snprintf(buf, sizeof buf, "%.3g minutes", s / 60);
+    } else if (s < 172800) {
+        std::snprintf(buf, sizeof buf, "%.3g hours", s / 3600);
+    } else {
+        std::snprintf(buf, sizeof buf, "%.3g days", s / 86400);
+    }
+    return buf;
+}
+
+std::string absolutePath(const std::string& path) {
+    if (path.empty()) return path;
+    std::error_code ec;
+    const fs::path a = fs::absolute(path, ec);
+    return ec ? path : a.lexically_normal().string();
+}
+
+std::string policyName(const OpDynamicsPolicy& p) {
+    if (dynamic_cast<const LabFallbackPolicy*>(&p)) return "lab";
+    if (dynamic_cast<const NoFallbackPolicy*>(&p)) return "none";
+    if (dynamic_cast<const DampedLambdaPolicy*>(&p)) return "damped";
+    return p.name();
+}
+}  // namespace
+
+std::string detail::num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v == 0.0 ? 0.0 : v);
+    return buf;
+}
+
+// ---- the operational spline ---------------------------------------------------------------------
+
+TrackPlan Session::Impl::operationalSpline(const std::string& command, const TypedPose& p,
+                                           Law law) {
+    Simulation& s = *sim;
+    const int k = parameterCount(params.representation);
+    // From the arm's orientation as it is (principal values: a quaternion with w >= 0), to the
+    // goal as typed; the spline applies the tie and alias rules.
+    const OperationalSpline spline(params.representation,
+                                   currentPose(params.representation, s.controllerModel()), p.x,
+                                   params.limits, s.time());
+    start(makeOperationalTrack(spline, law == Law::Dynamic, startTask(), s.policy()), command);
+    json j;
+    j["t0"] = spline.startTime();
+    j["duration"] = spline.duration();
+    j["binding"] = bindingLimitName(spline.binding());
+    j["rule"] = durationRuleName(params.limits.rule);
+    j["geodesic"] = spline.rotationAngle();
+    j["path_angle"] = spline.pathAngle();
+    j["peak_w"] = spline.peakAngularSpeed();
+    j["start"] =
+        std::vector<double>(spline.start().data(), spline.start().data() + spline.start().size());
+    j["goal"] =
+        std::vector<double>(spline.goal().data(), spline.goal().data() + spline.goal().size());
+    j["goal_changed"] = spline.goalChanged();
+    if (params.representation == Representation::Quaternion) {
+        j["q_dot"] = spline.quaternionDot();
+        j["tie"] = tieRuleName(params.limits.tie);
+        j["slerp_angle"] = spline.slerpAngle();
+        j["slerp_axis"] = {spline.slerpAxis().x(), spline.slerpAxis().y(), spline.slerpAxis().z()};
+    }
+    plan = j.dump();
+    if (spline.goalChanged()) {
+        // What the rule did to the goal typed, in the units typed.
+        const OrientationParams typed = p.x.tail(k), used = spline.goal().tail(k);
+        const bool deg = hasAngles(params.representation);
+        std::string was, now;
+        for (int i = 0; i < k; ++i) {
+            was += (i ? " " : "") + num(deg ? typed[i] / kDeg : typed[i]);
+            now += (i ? " " : "") + num(deg ? used[i] / kDeg : used[i]);
+        }
+        if (params.representation == Representation::Quaternion) {
+            *notes << "note: " << command << ": the goal quaternion " << was << " was negated to "
+                   << now << " (q_f.q_i = " << num(spline.quaternionDot()) << " < 0, tie "
+                   << tieRuleName(params.limits.tie) << ")\n";
+        } else {
+            *notes << "note: " << command << ": the goal angles " << was << " deg were wrapped to "
+                   << now << " deg (alias nearest)\n";
+        }
+    }
+    if (spline.peakAngularSpeed() > params.limits.wmax * (1 + 1e-9)) {
+        *notes << "warning: " << command << ": the " << durationRuleName(params.limits.rule)
+               << " rule plans |w| up to " << num(spline.peakAngularSpeed() / kDeg)
+               << " deg/s, over wmax = " << num(params.limits.wmax / kDeg) << " deg/s\n";
+    }
+    return {spline.duration(), bindingLimitName(spline.binding())};
+}
+
+// ---- time ---------------------------------------------------------------------------------------
+
+void Session::run(double seconds) {
+    Impl::ranged("wait", "T", seconds);
+    const bool long_run = seconds > kLongRun;
+    if (long_run) {
+        *m_->notes << "wait: " << num(seconds) << " s of simulated time (" << humanDuration(seconds)
+                   << "); progress every few seconds, Ctrl-C stops it\n";
+    }
+    m_->advance(seconds, long_run ? "wait" : nullptr);
+}
+
+void Session::settle(double tol, double timeout) {
+    Impl::ranged("settle", "TOL", tol);
+    Impl::ranged("settle", "TIMEOUT", timeout);
+    Simulation& s = *m_->sim;
+    const double t_end = s.time() + timeout;
+    while (true) {
+        const double err = goalDistance();
+        const OpSpaceData& d = s.model();
+        const double speed = (d.J * d.dq).head<3>().norm();
+        // At the goal, still, and the desired motion itself finished (a spline's end).
+        const bool finished = s.time() >= s.controller().desired(s.time()).end_time;
+        if (err < tol && speed < tol && finished) break;
+        if (s.time() >= t_end) {
+            throw SessionError("settle: not settled within " + num(timeout) + " s (error " +
+                               num(err) + " m, speed " + num(speed) + " m/s)");
+        }
+        m_->advance(0.01, nullptr);
+    }
+}
+
+void Session::Impl::advance(double duration, const char* progress) {
+    // In chunks: the recorders' next rows (or 10 ms), so that rows land on time and an
+    // interrupt is noticed.
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point t_wall0 = Clock::now();
+    Clock::time_point last_report = t_wall0;
+    const double t_start = sim->time();
+    const double t_end = sim->time() + duration;
+    while (sim->time() < t_end - 1e-12) {
+        if (progress != nullptr && Clock::now() - last_report > std::chrono::seconds(5)) {
+            last_report = Clock::now();
+            const double done = (sim->time() - t_start) / duration;
+            const double wall = std::chrono::duration<double>(last_report - t_wall0).count();
+            *notes << progress << ": " << num(std::round(done * 1000) / 10)
+                   << "% (t = " << num(sim->time()) << " s), about "
+                   << humanDuration(wall * (1 - done) / done) << " of wall time left\n";
+        }
+        if (interrupt->exchange(false))
+            throw SessionError("interrupted at t = " + num(sim->time()));
+        double next = std::min(t_end, sim->time() + 0.01);
+        for (const Recorder* r : recorders) next = std::min(next, r->nextTime());
+        if (next > sim->time()) {
+            try {
+                sim->advance(next - sim->time());
+            } catch (const SimulationInterrupted& e) {
+                *interrupt = false;
+                throw SessionError(e.what());
+            }
+        }
+        for (std::size_t i = 0; i < recorders.size(); ++i) {
+            Recorder* r = recorders[i];
+            if (sim->time() < r->nextTime() - 1e-12) continue;
+            try {
+                r->sample();
+            } catch (const SessionFailure&) {
+                recorders.erase(recorders.begin() + static_cast<std::ptrdiff_t>(i));
+                throw;
+            }
+        }
+        watch();
+        // A pace: no faster than `pace` × real time (it changes nothing in the run). Slept in
+        // slices of at most 50 ms, so that an interrupt stops a slow-motion run at once.
+        if (pace > 0) {
+            const double due = (sim->time() - t_start) / pace;
+            for (double wall = std::chrono::duration<double>(Clock::now() - t_wall0).count();
+                 due > wall && !interrupt->load();
+                 wall = std::chrono::duration<double>(Clock::now() - t_wall0).count())
+                std::this_thread::sleep_for(
+                    std::chrono::duration<double>(std::min(0.05, due - wall)));
+        }
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - t_wall0).count();
+    if (wall > 0 && sim->time() > t_start) measured_speed = (sim->time() - t_start) / wall;
+}
+
+double Session::pace() const { return m_->pace; }
+double Session::measuredSpeed() const { return m_->measured_speed; }
+
+// ---- queries ------------------------------------------------------------------------------------
+
+double Session::time() const { return m_->sim->time(); }
+int Session::dof() const { return m_->sim->plant().dof(); }
+VectorXd Session::q() const { return m_->sim->plant().q(m_->sim->state()); }
+VectorXd Session::dq() const { return m_->sim->plant().dq(m_->sim->state()); }
+VectorXd Session::torque() const { return m_->sim->appliedTorque(); }
+std::string Session::modeName() const { return osclab::modeName(m_->sim->controller().mode()); }
+
+VectorXd Session::pose(Representation rep) const {
+    const OpSpaceData& d = m_->sim->model();
+    const OrientationParams th = toParameters(rep, d.R_WT);
+    VectorXd x(3 + th.size());
+    x << d.p_WT, th;
+    return x;
+}
+
+VectorXd Session::poseShown() const {
+    const Representation rep = m_->typed_rep;
+    VectorXd x = pose(rep);
+    for (Eigen::Index i = 3; i < x.size(); ++i) {
+        const bool angle = hasAngles(rep) && (rep != Representation::AxisAngle || i == 6);
+        if (angle) x[i] /= kDeg;
+    }
+    return x;
+}
+
+// F as the mode's law commands it at this instant, and the wrench at the operational point
+// beyond gravity's compensation, f = J̄ᵀ(Γ − G) with the controller's J̄ and G (= ΛF + μ under
+// OpDynamics, F under JᵀF + G; J⁻ᵀ(Γ − G) for the PUMA's square J).
+bool Session::operationalForce(Vector6d& F) const {
+    const Simulation& s = *m_->sim;
+    const OpSpaceData& cm = s.controllerModel();
+    const SingularityReport sr = computeSingularities(cm, m_->params.sbound);
+    const VectorXd q = s.plant().q(s.state());
+    return s.controller().operationalForce(ControlInput{s.time(), cm, q, sr}, F);
+}
+
+Vector6d Session::tipWrench() const {
+    const Simulation& s = *m_->sim;
+    const OpSpaceData& cm = s.controllerModel();
+    return cm.Jbar.transpose() * (s.appliedTorque() - cm.G);
+}
+
+bool Session::desiredTip(Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d, Vector6d* twist_d) const {
+    return m_->desiredTip(p_d, R_d, twist_d);
+}
+
+bool Session::Impl::desiredTip(Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d,
+                               Vector6d* twist_d) const {
+    const Simulation& s = *sim;
+    const DesiredState ds = s.controller().desired(s.time());
+    const int n = s.plant().dof();
+    if (ds.operational && ds.x.size() > 3) {
+        const int k = parameterCount(params.representation);
+        p_d = ds.x.head<3>();
+        R_d = toRotation(params.representation, ds.x.tail(k));
+        if (twist_d) *twist_d = ds.twist;
+        return true;
+    }
+    if (ds.q.size() != n) return false;
+    const ChainPoses c = computeChainPoses(s.plant().model(), ds.q);
+    p_d = c.p_op;
+    R_d = c.tool.linear();
+    for (int i = 0; i < n && twist_d; ++i) {
+        twist_d->head<3>() += c.axis[i].cross(c.p_op - c.axis_origin[i]) * ds.dq[i];
+        twist_d->tail<3>() += c.axis[i] * ds.dq[i];
+    }
+    return true;
+}
+
+double Session::goalDistance() const {
+    const Simulation& s = *m_->sim;
+    const DesiredState ds = s.controller().desired(s.time());
+    const OpSpaceData& d = s.model();
+    if (ds.operational && ds.x.size() > 3) return (d.p_WT - ds.x.head<3>()).norm();
+    if (ds.q.size() == s.plant().dof()) {
+        return (computeChainPoses(s.plant().model(), ds.q).p_op - d.p_WT).norm();
+    }
+    return 0.0;
+}
+
+// ---- status -------------------------------------------------------------------------------------
+
+// The status line of a redundant arm's null space ("" when the task leaves none).
+std::string Session::Impl::nullSpaceStatus() const {
+    if (sim->plant().dof() <= taskRows(params, sim->plant().dof())) return "";
+    const PostureTask& t = params.posture;
+    std::string posture = "the configuration at each task's start";
+    if (!t.posture) {
+        posture = "off (damping only)";
+    } else if (t.q_posture.size() > 0) {
+        posture.clear();
+        for (Eigen::Index i = 0; i < t.q_posture.size(); ++i)
+            posture += (i ? " " : "") + num(t.q_posture[i] / kDeg);
+        posture += " deg";
+    }
+    std::string task = taskSpaceName(params.task);
+    if (params.task == TaskSpace::Hierarchy)
+        for (const std::string& level : params.hierarchy) task += " " + level;
+    return "task " + task + ", null " + nullSpacePolicyName(params.null_space) + ", posture " +
+           posture + ", kp " + num(t.gains.kp) + " / kv " + num(t.gains.kv) +
+           " (posture), limitavoid " +
+           (t.limits.on ? "on (" + num(t.limits.margin / kDeg) + " deg)" : std::string("off")) +
+           "\n";
+}
+
+std::string Session::Impl::lawStatus() const {
+    const ControlParameters& p = params;
+    const char* handout = " (the assignment's)";
+    const char* option = " (osclab's option)";
+    std::string s = "law: tracking F = -kp E+(x - x_d) - kv(v - E+ dx_d)";
+    s += p.feedforward ? " + a_d, feedforward on" + std::string(option)
+                       : ", feedforward off" + std::string(handout);
+    s += "; spline " + durationRuleName(p.limits.rule) +
+         (p.limits.rule == DurationRule::Lab ? handout : option);
+    s += ", tie " + tieRuleName(p.limits.tie) +
+         (p.limits.tie == TieRule::Handout ? handout : option);
+    s += ", alias " + aliasRuleName(p.limits.alias) +
+         (p.limits.alias == AliasRule::Typed ? handout : option);
+    s += ", nstiffness " + std::string(matched_stiffness ? "lambda" : "unit") +
+         (matched_stiffness ? option : handout);
+    if (ik) s += ", elbow " + (elbow ? std::to_string(*elbow) : std::string("current"));
+    return s + "\n";
+}
+
+std::string Session::status() const {
+    const Simulation& s = *m_->sim;
+    const SingularityReport sr = s.singularity();
+    const ControlParameters& p = m_->params;
+    std::ostringstream out;
+    out << "mode " << modeName() << ", t = " << num(s.time()) << " s, orientation "
+        << representationName(m_->typed_rep) << "\n"
+        << "kp " << num(p.joint_gains.kp) << " / " << num(p.operational_gains.kp)
+        << " (joint / op), kv " << num(p.joint_gains.kv) << " / " << num(p.operational_gains.kv)
+        << ", vmax " << num(p.limits.vmax) << " m/s, amax " << num(p.limits.amax) << " m/s^2, wmax "
+        << num(p.limits.wmax / kDeg) << " deg/s, dqmax " << num(p.dqmax / kDeg) << " deg/s, ddqmax "
+        << num(p.ddqmax / kDeg) << " deg/s^2, sbound " << num(p.sbound) << ", policy "
+        << s.policy()->name() << ", spline " << durationRuleName(p.limits.rule) << "\n"
+        << m_->lawStatus() << "integrator " << s.options().integrator << " "
+        << num(s.options().accuracy) << ", servo " << num(s.options().servo_rate) << " Hz"
+        << (s.options().sampled ? " (sampled)" : " (continuous)") << ", friction "
+        << (s.plant().frictionEnabled(s.state()) ? "on" : "off") << ", torqlim "
+        << (s.plant().torqueLimitsEnabled(s.state()) ? "on" : "off") << " (" << s.torqueLimitTicks()
+        << " ticks clamped), jlimit " << (s.plant().jointLimitsEnabled(s.state()) ? "on" : "off")
+        << "\n"
+        << m_->nullSpaceStatus() << "singular " << (sr.singular() ? "yes" : "no")
+        << (sr.has_named ? " (wrist " + num(sr.wrist) + ", elbow " + num(sr.elbow) + ", head " +
+                               num(sr.head) + ")"
+                         : " (scaled sigma_min " + num(sr.sigma_scaled) + ")");
+    return out.str();
+}
+
+// ---- the record ---------------------------------------------------------------------------------
+
+// Every setting that changes the physics or the control, SI units and radians.
+std::string Session::settingsJson() const {
+    const Simulation& s = *m_->sim;
+    const ControlParameters& p = m_->params;
+    const RobotModel& model = m_->model;
+    const TrueArm& arm = m_->true_arm;
+    json j;
+    j["osclab"] = version();
+    j["commit"] = commit();
+    j["model"] = absolutePath(model.source_file);
+    j["model_name"] = model.name;
+    j["model_digest"] = m_->digest;
+    if (!model.chain_tip.empty()) {
+        j["base"] = model.chain_base;
+        j["tip"] = model.chain_tip;
+    }
+    if (arm.same()) {
+        j["plant"] = "same";  // the plant is the controller's model
+    } else {
+        json plant;
+        plant["model"] =
+            arm.file.empty() ? absolutePath(model.source_file) : absolutePath(arm.file);
+        plant["model_digest"] = osclab::modelDigest(s.plant().model());
+        plant["payload_kg"] = arm.payload_mass;
+        plant["payload_com"] = {arm.payload_com.x(), arm.payload_com.y(), arm.payload_com.z()};
+        std::vector<std::string> perturbed;
+        for (const TrueArm::Perturbation& x : arm.perturbations) {
+            char factor[32];
+            std::snprintf(factor, sizeof factor, "%.9g", x.factor);
+            perturbed.push_back(model.joints[static_cast<std::size_t>(x.joint)].name + " " +
+                                linkPropertyName(x.property) + " x" + factor);
+        }
+        plant["perturbations"] = perturbed;
+        j["plant"] = plant;
+    }
+    j["representation"] = representationName(m_->typed_rep);
+    j["feedforward"] = p.feedforward;
+    j["spline"] = durationRuleName(p.limits.rule);
+    j["tie"] = tieRuleName(p.limits.tie);
+    j["alias"] = aliasRuleName(p.limits.alias);
+    j["nstiffness"] = m_->matched_stiffness ? "lambda" : "unit";
+    j["joint_kp"] = p.joint_gains.kp;
+    j["joint_kv"] = p.joint_gains.kv;
+    j["op_kp"] = p.operational_gains.kp;
+    j["op_kv"] = p.operational_gains.kv;
+    j["vmax"] = p.limits.vmax;
+    j["amax"] = p.limits.amax;
+    j["wmax"] = p.limits.wmax;
+    j["dqmax"] = p.dqmax;
+    j["ddqmax"] = p.ddqmax;
+    j["sbound"] = p.sbound;
+    j["policy"] = policyName(*s.policy());
+    if (const auto* d = dynamic_cast<const DampedLambdaPolicy*>(s.policy().get())) {
+        j["policy_sigma0"] = d->sigma0();
+        j["policy_eps2max"] = d->epsilon2Max();
+    }
+    j["integrator"] = s.options().integrator;
+    j["accuracy"] = s.options().accuracy;
+    j["servo_rate"] = s.options().servo_rate;
+    j["sampled"] = s.options().sampled;
+    j["friction"] = s.plant().frictionEnabled(s.state());
+    j["torqlim"] = s.plant().torqueLimitsEnabled(s.state());
+    j["jlimit"] = s.plant().jointLimitsEnabled(s.state());
+    if (m_->ik) {
+        if (m_->elbow) {
+            j["elbow"] = *m_->elbow;
+        } else {
+            j["elbow"] = "current";
+        }
+    }
+    j["task"] = taskSpaceName(p.task);
+    if (p.task == TaskSpace::Hierarchy) j["hierarchy"] = p.hierarchy;
+    j["null_space"] = nullSpacePolicyName(p.null_space);
+    j["posture_kp"] = p.posture.gains.kp;
+    j["posture_kv"] = p.posture.gains.kv;
+    if (!p.posture.posture) {
+        j["posture"] = "off";
+    } else if (p.posture.q_posture.size() == 0) {
+        j["posture"] = "task start";
+    } else {
+        j["posture"] = std::vector<double>(p.posture.q_posture.data(),
+                                           p.posture.q_posture.data() + p.posture.q_posture.size());
+    }
+    j["limit_avoidance"] = p.posture.limits.on ? p.posture.limits.margin : 0.0;
+    j["constraints"] = s.plant().constraintErrors(s.state()).constraints;
+    j["units"] = "SI; angles in rad (wmax rad/s, posture and limit_avoidance rad)";
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// ---- recording and watching ---------------------------------------------------------------------
+
+void Session::attach(Recorder& recorder) {
+    if (std::find(m_->recorders.begin(), m_->recorders.end(), &recorder) != m_->recorders.end())
+        return;
+    recorder.start();
+    m_->recorders.push_back(&recorder);
+}
+
+void Session::detach(Recorder& recorder) {
+    const auto it = std::find(m_->recorders.begin(), m_->recorders.end(), &recorder);
+    if (it != m_->recorders.end()) m_->recorders.erase(it);
+    recorder.finish();
+}
+
+void Session::Impl::watch() const {
+    if (watcher == nullptr) return;
+    const Simulation& s = *sim;
+    SessionFrame f;
+    f.t = s.time();
+    f.model = &s.plant().model();
+    f.q = s.plant().q(s.state());
+    f.has_desired = desiredTip(f.p_WD, f.R_WD, nullptr);
+    f.mode = osclab::modeName(s.controller().mode());
+    f.fallback = s.usedFallback();
+    watcher->frame(f);
+}
+
+void Session::setWatcher(SessionWatcher* watcher) { m_->watcher = watcher; }
+void Session::watchFrame() const { m_->watch(); }
+
+void Session::setNotes(std::ostream& notes) { m_->notes = &notes; }
+std::ostream& Session::notes() const { return *m_->notes; }
+const std::vector<LoggedCommand>& Session::commandLog() const { return m_->log; }
+
+void Session::logCommand(LoggedCommand command) {
+    m_->log.push_back(std::move(command));
+    for (const Recorder* r : m_->recorders) r->writeSidecar();
+}
+
+const std::string& Session::lastPlan() const { return m_->plan; }
+void Session::clearLastPlan() { m_->plan.clear(); }
+std::atomic<bool>& Session::interruptFlag() { return *m_->interrupt; }
+
+void Session::useInterruptFlag(std::atomic<bool>& flag) {
+    m_->interrupt = &flag;
+    m_->sim->setInterruptFlag(&flag);
+}
+
+const RobotModel& Session::model() const { return m_->model; }
+const Simulation& Session::simulation() const { return *m_->sim; }
+Simulation& Session::simulation() { return *m_->sim; }
+const ControlParameters& Session::parameters() const { return m_->params; }
+const ControlParameters& Session::taskParameters() const { return m_->task_params; }
+Representation Session::orientation() const { return m_->typed_rep; }
+bool Session::hasClosedFormIk() const { return m_->ik != nullptr; }
+ElbowBits Session::elbow() const { return m_->elbow; }
+bool Session::matchedStiffness() const { return m_->matched_stiffness; }
+const Session::TrueArm& Session::trueArm() const { return m_->true_arm; }
+const std::string& Session::modelDigest() const { return m_->digest; }
+
+}  // namespace osclab

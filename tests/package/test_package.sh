@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The package test: install osclab into a temporary prefix, build examples/cpp against it with a
+# user's flags that Simbody's headers refuse (-DNDEBUG, -O3, C++20) after moving the prefix (the
+# install is relocatable), run the example, and compare its gather file with the one the installed shell
+# writes for the same motion: byte for byte.
+#   bash tests/package/test_package.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1
+source=$2
+work=$(mktemp -d "${TMPDIR:-/tmp}/osclab_package.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+cmake --install "$build" --prefix "$work/prefix" > "$work/install.log" ||
+    { cat "$work/install.log" >&2; fail "cmake --install"; }
+for f in include/osclab/osclab.h include/osclab/session/Session.h; do
+    [ -f "$work/prefix/$f" ] || fail "$f not installed"
+done
+config=$(find "$work/prefix" -name osclabConfig.cmake)
+[ -n "$config" ] || fail "osclabConfig.cmake not installed"
+[ -f "$(dirname "$config")/osclabConfigVersion.cmake" ] || fail "no version file"
+if grep -rl 'Simbody.h\|SimTKcommon' "$work/prefix/include/osclab" > "$work/simbody.txt"; then
+    fail "public headers include Simbody: $(cat "$work/simbody.txt")"
+fi
+
+# Relocated: the package, its libraries and its data are found where the tree is now.
+mv "$work/prefix" "$work/moved"
+# The user's flags, which Simbody's own headers do not take.
+cmake -S "$source/examples/cpp" -B "$work/example" -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_PREFIX_PATH="$work/moved" -DCMAKE_CXX_STANDARD=20 \
+    -DCMAKE_CXX_FLAGS="-DNDEBUG -O3" > "$work/configure.log" 2>&1 ||
+    { cat "$work/configure.log" >&2; fail "configuring the example with find_package(osclab)"; }
+cmake --build "$work/example" > "$work/build.log" 2>&1 ||
+    { cat "$work/build.log" >&2; fail "building the example"; }
+
+mkdir -p "$work/api" "$work/shell"
+(cd "$work/api" && env -u OSCLAB_DATA "$work/example/fr3_track" fr3_track.csv) > "$work/api.out" ||
+    { cat "$work/api.out" >&2; fail "the example failed"; }
+cat "$work/api.out"
+data=$(sed -n 's/^data: //p' "$work/api.out")
+case "$data" in
+    "$work/moved/"*) ;;
+    *) fail "the example found its data at '$data', not in the installed tree $work/moved" ;;
+esac
+osclab=$work/moved/bin/osclab
+env -u OSCLAB_DATA "$osclab" run "$source/examples/cpp/fr3_track.osc" --out "$work/shell" \
+    --model "$work/moved/share/osclab/models/fr3.urdf" > "$work/shell.out" 2>&1 ||
+    { cat "$work/shell.out" >&2; fail "osclab run fr3_track.osc"; }
+rows=$(($(wc -l < "$work/api/fr3_track.csv") - 1))
+[ "$rows" -gt 600 ] || fail "the example's gather file has $rows rows"
+cmp "$work/api/fr3_track.csv" "$work/shell/fr3_track.csv" ||
+    fail "the API's gather file differs from the shell's"
+echo "package: installed, example built with -DNDEBUG -O3 C++20, relocated; $rows rows, identical to the shell's"

@@ -1,0 +1,244 @@
+// The typed API under the shell (session/Session.h, session/Recorder.h): the same motion through
+// the API and through shell lines gives the same gather file byte for byte; a memory recording
+// holds the file's rows; bad values throw the shell's one line and change nothing; sessions are
+// independent (their own interrupt flag; two on two threads give the serial results).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "model/ModelFile.h"
+#include "session/Recorder.h"
+#include "session/Session.h"
+#include "shell/Shell.h"
+#include "support/Fixtures.h"
+#include "support/TempDir.h"
+
+namespace osclab {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::VectorXd degrees(std::initializer_list<double> d) {
+    Eigen::VectorXd q(static_cast<Eigen::Index>(d.size()));
+    Eigen::Index i = 0;
+    for (double v : d) q[i++] = v * kDeg;  // as the shell converts what is typed
+    return q;
+}
+
+// A motion through every family of the API: joint goto and spline, IK spline, operational goto,
+// hold and track, with changed gains and limits, recorded at 100 Hz.
+void apiMotion(Session& s, Recorder& r, Recorder* also = nullptr) {
+    s.setQ(degrees({10.8, -32.2, 23.5, -10.5, 82.3, -1.6}));
+    s.attach(r);
+    if (also) s.attach(*also);
+    s.setGains(150, 25, GainFamily::Joint);
+    s.jointGoto(degrees({0, -20, 30, 0, 40, 0}));
+    s.run(0.4);
+    s.jointTrack(degrees({5, -25, 35, 5, 45, 5}), Law::NonDynamic);
+    s.run(0.4);
+    s.hold();
+    s.run(0.2);
+    s.setVmax(0.3);
+    s.gotoPose(Pose::with({0.45, 0.15, 0.45}, Orientation::quaternion(0.8, 0, 0.6, 0)));
+    s.run(0.4);
+    s.setWmax(45 * kDeg);
+    s.setOrientation(Representation::EulerZYZ);  // planned in Euler angles, as typed
+    s.track(Pose::with({0.5, 0.1, 0.5},
+                       Orientation::of(Representation::EulerZYZ, {10, 40, -5}, AngleUnit::Degree)));
+    s.run(0.5);
+    s.setOrientation(Representation::Quaternion);
+    s.xtrack(Pose::with({0.45, 0.15, 0.45}, Orientation::quaternion(0.8, 0, 0.6, 0)));
+    s.run(0.4);
+}
+
+const char* kShellMotion[] = {
+    "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6",
+    "startgather g.csv 100",
+    "kp 150 joint",
+    "kv 25 joint",
+    "jgoto 0 -20 30 0 40 0",
+    "wait 0.4",
+    "njtrack 5 -25 35 5 45 5",
+    "wait 0.4",
+    "hold",
+    "wait 0.2",
+    "vmax 0.3",
+    "goto 0.45 0.15 0.45 0.8 0 0.6 0",
+    "wait 0.4",
+    "wmax 45",
+    "orientation euler-zyz",
+    "track 0.5 0.1 0.5 10 40 -5",
+    "wait 0.5",
+    "orientation quaternion",
+    "xtrack 0.45 0.15 0.45 0.8 0 0.6 0",
+    "wait 0.4",
+    "stopgather",
+};
+
+TEST(Session, TheApiAndTheShellWriteTheSameGatherFile) {
+    const std::string dir = testing::tempDir("session_same_file");
+    {
+        std::ostringstream out, notes;
+        Shell shell(loadModelFile(testing::kitModelPath()), out, dir + "/shell");
+        shell.setNotes(notes);
+        for (const char* line : kShellMotion) shell.execute(line);
+    }
+    Session s(loadModelFile(testing::kitModelPath()));
+    std::ostringstream notes;
+    s.setNotes(notes);
+    Recorder file(s, dir + "/api/g.csv", 100);
+    apiMotion(s, file);
+    s.detach(file);
+    const std::string a = testing::readAll(dir + "/shell/g.csv"),
+                      b = testing::readAll(dir + "/api/g.csv");
+    ASSERT_GT(std::count(a.begin(), a.end(), '\n'), 200);
+    EXPECT_TRUE(a == b) << "the API's gather file differs from the shell's";
+    // Every mode ran (xtrack runs as a joint spline).
+    for (const char* mode : {",jgoto,", ",njtrack,", ",hold,", ",goto,", ",track,", ",jtrack,"})
+        EXPECT_NE(a.find(mode), std::string::npos) << mode;
+}
+
+TEST(Session, AMemoryRecordingHoldsTheFileRows) {
+    const std::string dir = testing::tempDir("session_memory");
+    Session s(loadModelFile(testing::kitModelPath()));
+    std::ostringstream notes;
+    s.setNotes(notes);
+    Recorder file(s, dir + "/g.csv", 100);
+    Recorder memory(s, 100);
+    apiMotion(s, file, &memory);
+    s.detach(file);
+    s.detach(memory);
+    const GatherFile back(dir + "/g.csv");
+    const Eigen::MatrixXd rows = memory.rows();
+    ASSERT_EQ(static_cast<std::size_t>(rows.rows()), back.size());
+    ASSERT_EQ(memory.columns(), gatherColumns(6));
+    const Eigen::Index mode = std::find(memory.columns().begin(), memory.columns().end(), "mode") -
+                              memory.columns().begin();
+    for (std::size_t i = 0; i < back.size(); ++i) {
+        const std::vector<double> v = gatherValues(back[i]);
+        for (Eigen::Index j = 0; j < rows.cols(); ++j) {
+            if (j == mode) continue;  // text in the file, NaN in memory
+            const double x = rows(static_cast<Eigen::Index>(i), j),
+                         y = v[static_cast<std::size_t>(j)];
+            // The file prints 9 significant digits.
+            ASSERT_NEAR(x, y, 1e-8 * std::max(1.0, std::abs(y)))
+                << memory.columns()[static_cast<std::size_t>(j)] << " row " << i;
+        }
+    }
+    EXPECT_EQ(memory.column("t").size(), rows.rows());
+    EXPECT_THROW(memory.column("no_such_column"), SessionError);
+}
+
+TEST(Session, ABadValueThrowsTheShellsLineAndChangesNothing) {
+    Session s(loadModelFile(testing::kitModelPath()));
+    std::ostringstream notes;
+    s.setNotes(notes);
+    const std::string before = s.settingsJson();
+    auto message = [](auto&& f) {
+        try {
+            f();
+        } catch (const SessionError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    EXPECT_EQ(message([&] { s.setVmax(-1); }).rfind("vmax: -1 is outside the allowed range", 0),
+              0u);
+    EXPECT_EQ(message([&] { s.setKp(std::nan("")); }).rfind("kp: nan is outside", 0), 0u);
+    EXPECT_EQ(message([&] {
+                  s.jointGoto(degrees({0, 0, 1e6, 0, 0, 0}));
+              }).rfind("jgoto: joint 3 = 1000000 deg is outside its range", 0),
+              0u);
+    EXPECT_EQ(message([&] {
+                  s.jointGoto(degrees({0, 0}));
+              }),
+              "jgoto: expected 6 joint angles (deg), got 2");
+    EXPECT_EQ(message([&] {
+                  s.gotoPose(Pose::with({3, 0, 0}, Orientation::quaternion(1, 0, 0, 0)));
+              }).rfind("goto: ", 0),
+              0u);
+    EXPECT_NE(message([&] {
+                  s.track(Pose::point(0.4, 0.1, 0.4), Law::NonDynamic);
+              }).find("ntrack: a quaternion pose is x y z and 4 orientation values"),
+              std::string::npos);
+    EXPECT_EQ(message([&] {
+                  s.setTask(TaskSpace::Hierarchy, {"position", "nonsense"});
+              }).rfind("task: ", 0),
+              0u);
+    EXPECT_EQ(message([&] { s.setIntegrator("rk9"); }).rfind("integrator: ", 0), 0u);
+    EXPECT_EQ(s.settingsJson(), before);
+    EXPECT_EQ(s.modeName(), "float");
+    EXPECT_EQ(s.time(), 0.0);
+}
+
+TEST(Session, UnderTaskPositionAPointIsAWholeGoal) {
+    Session s(loadModelFile(dataDirectory() + "/models/fr3.urdf"));
+    std::ostringstream notes;
+    s.setNotes(notes);
+    s.setQ(degrees({0, -30, 0, -120, 0, 90, 45}));
+    s.setTask(TaskSpace::Position);
+    const Eigen::Vector3d goal(0.45, 0.1, 0.35);
+    s.track(Pose::point(goal));
+    s.settle(1e-3, 10);
+    EXPECT_LT((s.pose(Representation::Quaternion).head<3>() - goal).norm(), 1e-3);
+    EXPECT_TRUE(notes.str().empty()) << notes.str();  // no orientation was typed: no note
+}
+
+TEST(Session, EachSessionHasItsOwnInterruptFlag) {
+    Session a(loadModelFile(testing::kitModelPath())), b(loadModelFile(testing::kitModelPath()));
+    std::ostringstream notes;
+    a.setNotes(notes);
+    b.setNotes(notes);
+    a.jointHold();
+    b.jointHold();
+    a.interruptFlag() = true;
+    b.run(0.05);  // a's flag does not stop b
+    EXPECT_NEAR(b.time(), 0.05, 1e-12);
+    try {
+        a.run(0.05);
+        FAIL() << "a's run was not interrupted";
+    } catch (const SessionError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("interrupted at t = 0", 0), 0u) << e.what();
+    }
+    EXPECT_FALSE(a.interruptFlag().load());  // lowered when the run stopped on it
+    a.run(0.05);
+    EXPECT_NEAR(a.time(), 0.05, 1e-12);
+}
+
+TEST(Session, TwoSessionsOnTwoThreadsGiveTheSerialResults) {
+    auto once = [] {
+        Session s(loadModelFile(testing::kitModelPath()));
+        std::ostringstream notes;
+        s.setNotes(notes);
+        Recorder r(s, 200);
+        apiMotion(s, r);
+        return r.rows();
+    };
+    const Eigen::MatrixXd serial = once();
+    Eigen::MatrixXd x, y;
+    std::thread t1([&] { x = once(); }), t2([&] { y = once(); });
+    t1.join();
+    t2.join();
+    auto same = [](const Eigen::MatrixXd& p, const Eigen::MatrixXd& q) {
+        // Equal bit for bit, the mode column (NaN) included.
+        return p.rows() == q.rows() && p.cols() == q.cols() &&
+               std::memcmp(p.data(), q.data(),
+                           sizeof(double) * static_cast<std::size_t>(p.size())) == 0;
+    };
+    EXPECT_TRUE(same(serial, x));
+    EXPECT_TRUE(same(serial, y));
+}
+
+TEST(Session, TheModeCommandsAreTheShells) {
+    EXPECT_EQ(sessionModeCommands(), Shell::modeCommandNames());
+}
+
+}  // namespace
+}  // namespace osclab
