@@ -133,6 +133,15 @@ int taskRows(const ControlParameters& p, int n) {
     return 6;
 }
 
+TaskJacobian taskJacobian(const ControlParameters& p) {
+    if (p.task == TaskSpace::Position) return TaskJacobian::Position;
+    if (p.task == TaskSpace::Hierarchy && !p.hierarchy.empty()) {
+        if (p.hierarchy.front() == "position") return TaskJacobian::Position;
+        if (p.hierarchy.front() == "orientation") return TaskJacobian::Orientation;
+    }
+    return TaskJacobian::Pose;
+}
+
 void computePositionTaskModel(const OpSpaceData& d, PositionTaskModel& t) {
     const auto Jp = d.J.topRows<3>();
     t.llt.compute(d.M);

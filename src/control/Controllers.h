@@ -86,6 +86,10 @@ struct ControlParameters {
 /// The dimension m of the task `p` controls on an arm of n joints (the first level's for a
 /// hierarchy): the arm has a null space below it when n > m.
 int taskRows(const ControlParameters& p, int n);
+/// The rows of J the task `p` controls first (its singularity measures, Singularity.h): the
+/// pose's six, the position's or the orientation's three; a hierarchy's first level's (a
+/// posture level first: the pose's).
+TaskJacobian taskJacobian(const ControlParameters& p);
 
 /// One instant, as the servo sees it: time, joint state, the model at that state (fast path, all
 /// of it) and the singularity report.

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -70,7 +71,8 @@ SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vec
         const Eigen::JacobiSVD<Matrix6Xd> svd(J);
         const auto& s = svd.singularValues();
         r.sigma_max = s.size() > 0 ? s(0) : 0.0;
-        r.sigma_min = J.cols() >= 6 ? s(5) : 0.0;  // fewer than 6 joints: rank-deficient
+        // Fewer than 6 joints: the smallest of the arm's own (J has rank n at most).
+        r.sigma_min = s.size() > 0 ? s(std::min<Eigen::Index>(6, J.cols()) - 1) : 0.0;
     }
     r.condition =
         r.sigma_min > 0 ? r.sigma_max / r.sigma_min : std::numeric_limits<double>::infinity();
@@ -83,7 +85,8 @@ SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vec
         Matrix6Xd Js = J;
         if (L > 0) Js.topRows<3>() /= L;
         const Eigen::JacobiSVD<Matrix6Xd> svd(Js);
-        r.sigma_scaled = J.cols() >= 6 ? svd.singularValues()(5) : 0.0;
+        const auto& s = svd.singularValues();
+        r.sigma_scaled = s.size() > 0 ? s(std::min<Eigen::Index>(6, J.cols()) - 1) : 0.0;
         r.sigma_lock = r.sigma_scaled < sbound;
         return r;
     }
@@ -120,9 +123,41 @@ SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& 
     return classify(axes.origin, axes.direction, J, sbound, hasNamedSingularities(axes));
 }
 
-SingularityReport computeSingularities(const OpSpaceData& data, double sbound) {
+namespace {
+
+// A 3-row task's measures: the singular values of its rows (the linear ones over the chain's
+// length L for the scaled σ). Transposed, n × 3 with at most 64 rows (the chain's bound): fixed
+// maximum sizes, no allocation.
+SingularityReport classifyRows(const std::vector<Vector3d>& o, const Matrix6Xd& J, double sbound,
+                               bool linear) {
+    if (!std::isfinite(sbound) || sbound < 0) {
+        throw std::invalid_argument("classifySingularities: sbound must be finite and >= 0, got " +
+                                    std::to_string(sbound));
+    }
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 64, 3>;
+    const Rows Jt = (linear ? J.topRows<3>() : J.bottomRows<3>()).transpose();
+    SingularityReport r;
+    r.sbound = sbound;
+    const Eigen::Index k = std::min<Eigen::Index>(3, J.cols());
+    const Eigen::JacobiSVD<Rows> svd(Jt);
+    r.sigma_max = k > 0 ? svd.singularValues()(0) : 0.0;
+    r.sigma_min = k > 0 ? svd.singularValues()(k - 1) : 0.0;
+    r.condition =
+        r.sigma_min > 0 ? r.sigma_max / r.sigma_min : std::numeric_limits<double>::infinity();
+    double L = 0;
+    for (std::size_t i = 0; i + 1 < o.size(); ++i) L += (o[i + 1] - o[i]).norm();
+    r.sigma_scaled = linear && L > 0 ? r.sigma_min / L : r.sigma_min;
+    r.sigma_lock = r.sigma_scaled < sbound;
+    return r;
+}
+
+}  // namespace
+
+SingularityReport computeSingularities(const OpSpaceData& data, double sbound, TaskJacobian task) {
     // The joint axis lines are those the fast path loaded into data.chain (the Pins' M frames),
     // so nothing is read from Simbody or allocated here.
+    if (task != TaskJacobian::Pose)
+        return classifyRows(data.chain.origin, data.J, sbound, task == TaskJacobian::Position);
     return classify(data.chain.origin, data.chain.axis, data.J, sbound, data.named_singularities);
 }
 

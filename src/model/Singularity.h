@@ -32,9 +32,9 @@ struct SingularityReport {
     bool has_named = false;  ///< the wrist / elbow / head measures below are meaningful
     double wrist = 1.0, elbow = 1.0, head = 1.0;
     bool wrist_lock = false, elbow_lock = false, head_lock = false;
-    /// Arms without the named measures (not 6 joints with a spherical wrist: the 7-joint arms):
-    /// σ_min of J with its linear rows divided by the chain's length Σ|o_{i+1} − o_i|
-    /// (dimensionless), and its flag against sbound.
+    /// Arms without the named measures (not 6 joints with a spherical wrist: the 7-joint arms),
+    /// and the 3-row tasks: σ_min of the task's rows of J with the linear rows divided by the
+    /// chain's length Σ|o_{i+1} − o_i| (dimensionless), and its flag against sbound.
     double sigma_scaled = 1.0;
     bool sigma_lock = false;
     double sbound = 0.0;
@@ -44,6 +44,12 @@ struct SingularityReport {
     /// Names of the set flags: "wrist", "elbow", "head".
     std::vector<std::string> names() const;
 };
+
+/// Which rows of J the measures are taken over: the active task's (the first level's in a
+/// hierarchy). Pose: all six, with the named measures on an arm that has them; Position: the
+/// three linear rows; Orientation: the three angular rows. The named measures are the PUMA's
+/// pose singularities and are left out of the 3-row tasks.
+enum class TaskJacobian { Pose, Position, Orientation };
 
 /// Default threshold for the named measures (≈ 2.9° for the wrist).
 constexpr double kDefaultSbound = 0.05;
@@ -57,8 +63,11 @@ bool hasNamedSingularities(const AxisLines& axes);
 SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& J, double sbound);
 
 /// The measures at the configuration `data` was computed for (its J and the joint axis lines in
-/// data.chain, from either path of OperationalSpace.h): nothing is read from Simbody or
-/// allocated. Throws std::invalid_argument when sbound is negative or not finite.
-SingularityReport computeSingularities(const OpSpaceData& data, double sbound = kDefaultSbound);
+/// data.chain, from either path of OperationalSpace.h), over the rows of `task`: nothing is read
+/// from Simbody or allocated. σ_min is the k-th singular value of those rows, k = min(rows, n):
+/// an arm with fewer joints than the task has rows is measured by how close it is to losing one
+/// of its own. Throws std::invalid_argument when sbound is negative or not finite.
+SingularityReport computeSingularities(const OpSpaceData& data, double sbound = kDefaultSbound,
+                                       TaskJacobian task = TaskJacobian::Pose);
 
 }  // namespace osclab

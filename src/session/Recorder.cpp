@@ -100,7 +100,11 @@ GatherRow Recorder::row() const {
     const ControlParameters& params = session_->parameters();
     const SimTK::State& st = s.state();
     const OpSpaceData& d = s.model();
+    // The servo's report (the pose policy's), and the active task's measures for the columns.
     const SingularityReport sr = computeSingularities(d, params.sbound);
+    const TaskJacobian task = taskJacobian(params);
+    const SingularityReport shown =
+        task == TaskJacobian::Pose ? sr : computeSingularities(d, params.sbound, task);
     s.plant().system().realize(st, SimTK::Stage::Acceleration);
     const int n = s.plant().dof();
     Eigen::VectorXd ddq(n);
@@ -121,10 +125,10 @@ GatherRow Recorder::row() const {
     session_->desiredTip(r.p_d, R_d, &r.twist_d);
     r.quat_d = quaternionOf(R_d);
     r.mode = osclab::modeName(s.controller().mode());
-    r.singular = sr.singular();
+    r.singular = shown.singular();
     r.ke = s.kineticEnergy();
     r.pe = s.potentialEnergy();
-    r.sigma_min = sr.sigma_min;
+    r.sigma_min = shown.sigma_min;
     r.cond_lambda = lambdaCondition(d);
     r.fallback = s.usedFallback();
     r.work = s.actuatorWork();

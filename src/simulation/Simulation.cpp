@@ -367,7 +367,7 @@ const OpSpaceData& Simulation::model() const {
 }
 
 SingularityReport Simulation::singularity() const {
-    return computeSingularities(model(), params_.sbound);
+    return computeSingularities(model(), params_.sbound, taskJacobian(params_));
 }
 
 Eigen::VectorXd Simulation::appliedTorque() const {

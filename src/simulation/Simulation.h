@@ -106,6 +106,8 @@ class Simulation {
     const Plant* controllerPlant() const { return controller_plant_.get(); }
     /// The controller's model quantities at the current state (model() without one).
     const OpSpaceData& controllerModel() const;
+    /// The singularity measures of the active task's rows of J (taskJacobian of the
+    /// parameters) at the current state.
     SingularityReport singularity() const;
     /// The torques the actuator applies now, and whether the singularity fallback (or damping)
     /// made them (Plant::appliedTorque, in either servo mode).

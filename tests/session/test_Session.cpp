@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "model/ModelFile.h"
+#include "model/OperationalSpace.h"
 #include "session/Recorder.h"
 #include "session/Session.h"
 #include "shell/Shell.h"
@@ -189,6 +190,71 @@ TEST(Session, UnderTaskPositionAPointIsAWholeGoal) {
     s.settle(1e-3, 10);
     EXPECT_LT((s.pose(Representation::Quaternion).head<3>() - goal).norm(), 1e-3);
     EXPECT_TRUE(notes.str().empty()) << notes.str();  // no orientation was typed: no note
+}
+
+// The gather's singularity columns measure the active task's rows of J: σ_min is σ_3 of the
+// linear rows under task position (and σ_6 of all six under task pose), recomputed here by a
+// plain SVD at each row's configuration; a 3-joint arm on a position task is not singular
+// (before, every row said singular = 1 and σ_min = 0).
+TEST(Session, TheSingularityColumnsAreThoseOfTheActiveTask) {
+    // The PUMA's first three joints with the tool 0.43 m out along link 3's x axis (the kit's
+    // tool sits on axis 3, where the elbow cannot move it: a 3-joint arm of rank 2).
+    const std::string kit = testing::readAll(testing::kitModelPath());
+    std::string three =
+        kit.substr(0, kit.find("  - name: wrist1")) + kit.substr(kit.find("end_effector:"));
+    const std::string on_axis = "offset: {alpha: 0, a: 0, d: 0.06";
+    ASSERT_NE(three.find(on_axis), std::string::npos);
+    three.replace(three.find(on_axis), on_axis.size(), "offset: {alpha: 0, a: 0.43, d: 0.06");
+    struct Arm {
+        RobotModel model;
+        Eigen::VectorXd q0;
+        Eigen::Vector3d goal;
+    };
+    const std::vector<Arm> arms = {
+        {parseModelText(three, "arm3.yaml"), degrees({10, -30, 40}), {0.55, 0.25, 0.45}},
+        {loadModelFile(dataDirectory() + "/models/fr3.urdf"),
+         degrees({0, -30, 0, -120, 0, 90, 45}),
+         {0.45, 0.1, 0.35}}};
+    for (const Arm& arm : arms) {
+        for (const TaskSpace task : {TaskSpace::Position, TaskSpace::Pose}) {
+            if (task == TaskSpace::Pose && arm.model.dof() < 6) continue;
+            Session s(arm.model);
+            std::ostringstream notes;
+            s.setNotes(notes);
+            s.setQ(arm.q0);
+            s.setTask(task);
+            Recorder r(s, 100);
+            s.attach(r);
+            if (task == TaskSpace::Position) {
+                s.track(Pose::point(arm.goal));
+            } else {
+                s.hold();
+            }
+            s.run(1.0);
+            const Eigen::MatrixXd rows = r.rows();
+            const auto col = [&](const std::string& name) {
+                return std::find(r.columns().begin(), r.columns().end(), name) -
+                       r.columns().begin();
+            };
+            const Plant plant(arm.model);
+            OpSpaceData d(plant);
+            const int n = arm.model.dof();
+            for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+                const Eigen::VectorXd q = rows.row(i).segment(1, n).transpose();
+                computeOperationalSpace(plant, testing::realizedState(plant, q, q * 0), d);
+                const Eigen::MatrixXd Jt = task == TaskSpace::Position
+                                               ? Eigen::MatrixXd(d.J.topRows(3))
+                                               : Eigen::MatrixXd(d.J);
+                const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jt).singularValues();
+                const double expected = sv(std::min<Eigen::Index>(Jt.rows(), n) - 1);
+                ASSERT_NEAR(rows(i, col("sigma_min")), expected, 1e-9 * sv(0))
+                    << arm.model.name << " " << taskSpaceName(task) << " row " << i;
+                ASSERT_EQ(rows(i, col("singular")), 0.0)
+                    << arm.model.name << " " << taskSpaceName(task) << " row " << i;
+            }
+            EXPECT_GT(rows.rows(), 90);
+        }
+    }
 }
 
 TEST(Session, EachSessionHasItsOwnInterruptFlag) {
