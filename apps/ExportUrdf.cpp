@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 #include "model/ModelFile.h"
 #include "model/UrdfExport.h"
 #include "study/Report.h"
@@ -101,19 +102,6 @@ int exportUrdf(const Options& o) {
 }  // namespace
 
 int runExportUrdf(int argc, char** argv) {
-    try {
-        return exportUrdf(parse(argc, argv));
-    } catch (const osclab::cli::HelpRequested& h) {
-        std::cout << h.usage;
-        return 0;
-    } catch (const UsageError& e) {
-        std::cerr << "osclab export-urdf: " << e.what() << "\n";
-        return 2;
-    } catch (const osclab::ModelError& e) {
-        std::cerr << "osclab export-urdf: " << e.what() << "\n";
-        return 2;
-    } catch (const osclab::ExportError& e) {
-        std::cerr << "osclab export-urdf: " << e.what() << "\n";
-        return 2;
-    }
+    return osclab::cli::runProgram("osclab export-urdf",
+                                   [&] { return exportUrdf(parse(argc, argv)); });
 }

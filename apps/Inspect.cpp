@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 #include "model/ModelFile.h"
 #include "model/OperationalSpace.h"
 #include "model/Plant.h"
@@ -274,19 +275,5 @@ int inspect(const Options& o) {
 }  // namespace
 
 int runInspect(int argc, char** argv) {
-    try {
-        return inspect(parseOptions(argc, argv));
-    } catch (const cli::HelpRequested& h) {
-        std::cout << h.usage;
-        return 0;
-    } catch (const UsageError& e) {
-        std::cerr << "osclab inspect: " << e.what() << "\n";
-        return 2;
-    } catch (const ModelError& e) {
-        std::cerr << "osclab inspect: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "osclab inspect: internal error: " << e.what() << "\n";
-        return 1;
-    }
+    return cli::runProgram("osclab inspect", [&] { return inspect(parseOptions(argc, argv)); });
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 #include "trajectory/CubicSpline.h"
 #include "trajectory/PoseInput.h"
 
@@ -148,16 +149,5 @@ int plan(const Options& o) {
 }  // namespace
 
 int runPlan(int argc, char** argv) {
-    try {
-        return plan(parseOptions(argc, argv));
-    } catch (const cli::HelpRequested& h) {
-        std::cout << h.usage;
-        return 0;
-    } catch (const UsageError& e) {
-        std::cerr << "osclab plan: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "osclab plan: internal error: " << e.what() << "\n";
-        return 1;
-    }
+    return cli::runProgram("osclab plan", [&] { return plan(parseOptions(argc, argv)); });
 }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 #include "model/ModelFile.h"
 #include "study/GatherPlots.h"
 
@@ -23,45 +24,37 @@ const char* kUsage =
 }  // namespace
 
 int runPlot(int argc, char** argv) {
-    try {
-        std::vector<std::string> files;
-        std::string out = "plots";
-        osclab::cli::ModelChoice model;
-        for (int i = 0; i < argc; ++i) {
-            const std::string a = argv[i];
-            if (osclab::cli::isHelp(a))
-                throw osclab::cli::HelpRequested{std::string(kUsage) + osclab::cli::kModelFlags};
-            if (model.take(argc, argv, i)) continue;
-            if (a == "--out") {
-                if (i + 1 >= argc) throw UsageError(a + ": a value is missing");
-                out = argv[++i];
-            } else if (a.rfind("--", 0) == 0) {
-                throw UsageError("unknown argument '" + a + "'");
-            } else {
-                files.push_back(a);
+    return osclab::cli::runProgram(
+        "osclab plot",
+        [&] {
+            std::vector<std::string> files;
+            std::string out = "plots";
+            osclab::cli::ModelChoice model;
+            for (int i = 0; i < argc; ++i) {
+                const std::string a = argv[i];
+                if (osclab::cli::isHelp(a))
+                    throw osclab::cli::HelpRequested{std::string(kUsage) +
+                                                     osclab::cli::kModelFlags};
+                if (model.take(argc, argv, i)) continue;
+                if (a == "--out") {
+                    if (i + 1 >= argc) throw UsageError(a + ": a value is missing");
+                    out = argv[++i];
+                } else if (a.rfind("--", 0) == 0) {
+                    throw UsageError("unknown argument '" + a + "'");
+                } else {
+                    files.push_back(a);
+                }
             }
-        }
-        if (files.empty())
-            throw UsageError("no gather file given (usage: osclab plot GATHER.csv ..)");
-        std::vector<osclab::RobotModel> models;
-        for (const std::string& f : files)
-            models.push_back(osclab::cli::modelForGather(model, f, "plot").load());
-        const osclab::GatherPlotFiles written = osclab::plotGatherFiles(files, models, out);
-        std::cout << "wrote " << written.count() << " files in " << out << " ("
-                  << written.figures.size() / 2 << " figures as PNG and SVG, "
-                  << written.data.size() << " data files)\n";
-        return 0;
-    } catch (const osclab::cli::HelpRequested& h) {
-        std::cout << h.usage;
-        return 0;
-    } catch (const UsageError& e) {
-        std::cerr << "osclab plot: " << e.what() << "\n";
-        return 2;
-    } catch (const osclab::ModelError& e) {
-        std::cerr << "osclab plot: " << e.what() << "\n";
-        return 2;
-    } catch (const std::runtime_error& e) {  // an unreadable or foreign gather file
-        std::cerr << "osclab plot: " << e.what() << "\n";
-        return 2;
-    }
+            if (files.empty())
+                throw UsageError("no gather file given (usage: osclab plot GATHER.csv ..)");
+            std::vector<osclab::RobotModel> models;
+            for (const std::string& f : files)
+                models.push_back(osclab::cli::modelForGather(model, f, "plot").load());
+            const osclab::GatherPlotFiles written = osclab::plotGatherFiles(files, models, out);
+            std::cout << "wrote " << written.count() << " files in " << out << " ("
+                      << written.figures.size() / 2 << " figures as PNG and SVG, "
+                      << written.data.size() << " data files)\n";
+            return 0;
+        },
+        osclab::cli::kRuntimeErrorIsInput);  // an unreadable or foreign gather file
 }

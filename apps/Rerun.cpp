@@ -6,6 +6,7 @@
 #include <string>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 
 namespace {
 
@@ -48,7 +49,7 @@ int runRerun(int argc, char** argv) {
     if (sidecar.size() > 4 && sidecar.compare(sidecar.size() - 4, 4, ".csv") == 0 &&
         std::filesystem::exists(sidecar + ".json"))
         sidecar += ".json";
-    try {
+    return osclab::cli::runProgram("osclab rerun", [&] {
         const osclab::RerunResult r = osclab::rerunGather(sidecar, out, std::cerr);
         std::cout << "rerun: " << r.written << " (" << r.commands << " commands)";
         if (!r.compared) {
@@ -61,11 +62,5 @@ int runRerun(int argc, char** argv) {
         }
         std::cout << ", differs from " << r.original << " from " << r.difference << "\n";
         return 1;
-    } catch (const osclab::RerunError& e) {
-        std::cerr << "osclab rerun: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "osclab rerun: " << e.what() << "\n";
-        return 1;
-    }
+    });
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 #include "Terminal.h"
 #include "model/ModelFile.h"
 #include "shell/Shell.h"
@@ -161,6 +162,16 @@ int terminalLoop(Shell& shell) {
     return 0;
 }
 
+// --plant FILE: the shell's `plant FILE` before the first line, its error named by the flag.
+void plantFromOption(Shell& shell, const std::string& plant) {
+    if (plant.empty()) return;
+    try {
+        shell.execute("plant " + plant);
+    } catch (const ShellError& e) {
+        throw ShellError(std::string("--plant: ") + e.what());
+    }
+}
+
 }  // namespace
 
 int runShell(int argc, char** argv) {
@@ -168,10 +179,10 @@ int runShell(int argc, char** argv) {
     bool help = false;
     if (!parse(argc, argv, false, o, "shell", help)) return 2;
     if (help) return 0;
-    try {
+    return cli::runProgram("osclab shell", [&] {
         Shell shell(o.model.load(), std::cout, o.out);
         shell.session().useInterruptFlag(g_interrupted);
-        if (!o.plant.empty()) shell.execute("plant " + o.plant);
+        plantFromOption(shell, o.plant);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "shell");
         std::signal(SIGINT, onSigint);
         if (isatty(STDIN_FILENO) != 0) return terminalLoop(shell);
@@ -189,16 +200,7 @@ int runShell(int argc, char** argv) {
             }
         }
         return failed > 0 ? 2 : 0;
-    } catch (const ModelError& e) {
-        std::cerr << "osclab shell: " << e.what() << "\n";
-        return 2;
-    } catch (const ShellError& e) {
-        std::cerr << "osclab shell: --plant: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "osclab shell: " << e.what() << "\n";
-        return 1;
-    }
+    });
 }
 
 int runScriptCommand(int argc, char** argv) {
@@ -206,10 +208,10 @@ int runScriptCommand(int argc, char** argv) {
     bool help = false;
     if (!parse(argc, argv, true, o, "run", help)) return 2;
     if (help) return 0;
-    try {
+    return cli::runProgram("osclab run", [&] {
         Shell shell(o.model.load(), std::cout, o.out);
         shell.session().useInterruptFlag(g_interrupted);
-        if (!o.plant.empty()) shell.execute("plant " + o.plant);
+        plantFromOption(shell, o.plant);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "run");
         std::signal(SIGINT, onSigint);
         const Shell::ScriptStatus st =
@@ -217,14 +219,5 @@ int runScriptCommand(int argc, char** argv) {
         if (st.failure) return 1;  // a file the disk did not take: every file written is whole
         if (st.failed < 0) return 2;
         return st.failed > 0 ? 2 : 0;
-    } catch (const ModelError& e) {
-        std::cerr << "osclab run: " << e.what() << "\n";
-        return 2;
-    } catch (const ShellError& e) {
-        std::cerr << "osclab run: --plant: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "osclab run: " << e.what() << "\n";
-        return 1;
-    }
+    });
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 #include "model/ModelFile.h"
 #include "simulation/Simulation.h"
 
@@ -50,23 +51,10 @@ inline bool takeStudyFlag(int argc, char** argv, int& i, StudyFlags& f) {
     return true;
 }
 
-/// Runs a study program's body, turning exceptions into one line on stderr and an exit code.
+/// Runs a study program's body: its exit code, or that of what it threw (ExitCodes.h, the one
+/// path every osclab program takes).
 inline int runStudyProgram(const char* name, const std::function<int()>& body) {
-    try {
-        return body();
-    } catch (const HelpRequested& h) {
-        std::cout << h.usage;
-        return 0;
-    } catch (const UsageError& e) {
-        std::cerr << name << ": " << e.what() << "\n";
-        return 2;
-    } catch (const ModelError& e) {
-        std::cerr << name << ": " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << name << ": " << e.what() << "\n";
-        return 1;
-    }
+    return runProgram(name, body);
 }
 
 }  // namespace osclab::cli

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 #include "model/ModelFile.h"
 #include "study/Report.h"
 #include "sweep/SweepRun.h"
@@ -131,29 +132,10 @@ int run(int argc, char** argv) {
 
 int runSweepCommand(int argc, char** argv) {
     using namespace osclab;
-    try {
-        for (int i = 0; i < argc; ++i) {
-            if (cli::isHelp(argv[i])) {
-                std::cout << kUsage;
-                return 0;
-            }
-        }
+    return cli::runProgram("osclab sweep", [&] {
+        for (int i = 0; i < argc; ++i)
+            if (cli::isHelp(argv[i])) throw cli::HelpRequested{kUsage};
         if (argc >= 1 && std::string(argv[0]) == "merge") return merge(argc, argv);
         return run(argc, argv);
-    } catch (const cli::UsageError& e) {
-        std::cerr << "osclab sweep: " << e.what() << "\n";
-        return 2;
-    } catch (const sweep::SpecError& e) {
-        std::cerr << "osclab sweep: " << e.what() << "\n";
-        return 2;
-    } catch (const ModelError& e) {
-        std::cerr << "osclab sweep: " << e.what() << "\n";
-        return 2;
-    } catch (const sweep::SweepFailure& e) {
-        std::cerr << "osclab sweep: " << e.what() << "\n";
-        return 1;
-    } catch (const std::exception& e) {
-        std::cerr << "osclab sweep: " << e.what() << "\n";
-        return 1;
-    }
+    });
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "CommandLine.h"
+#include "ExitCodes.h"
 #include "model/ModelFile.h"
 #include "study/Report.h"
 #include "view/ViewerPage.h"
@@ -76,53 +77,40 @@ std::string label(const std::vector<std::string>& files, const std::string& file
 }  // namespace
 
 int runView(int argc, char** argv) {
-    try {
-        const Options o = parse(argc, argv);
-        std::map<std::string, osclab::RobotModel> models;  // by file, base and tip
-        osclab::view::View view;
-        view.id = "gather";
-        view.layout = o.layout;
-        for (const std::string& file : o.files) {
-            const osclab::cli::ModelChoice choice =
-                osclab::cli::modelForGather(o.model, file, "view");
-            const std::string m = choice.path + "\n" + choice.chain.base + "\n" + choice.chain.tip;
-            if (models.count(m) == 0) models.emplace(m, choice.load());
-            const osclab::GatherFile g(file);
-            view.runs.push_back(osclab::view::viewRun(models.at(m), g, label(o.files, file)));
-        }
-        view.title = o.title.empty() ? "3-D view of " + std::to_string(o.files.size()) +
-                                           " gather file" + (o.files.size() > 1 ? "s" : "")
-                                     : o.title;
-        const std::string page = osclab::view::viewerPage(view.title, {view});
-        // Written beside and renamed: the page is either the old one or complete.
-        try {
-            const fs::path tmp = o.out + ".part";
-            osclab::report::writeFile(tmp, page);
-            fs::rename(tmp, o.out);
-        } catch (const std::exception& e) {  // a full disk, a folder not writable
-            std::cerr << "osclab view: " << e.what() << "\n";
-            return 1;
-        }
-        std::cout << "wrote " << o.out << " (" << page.size() / 1024 << " kB, " << view.runs.size()
-                  << " run" << (view.runs.size() > 1 ? "s" : "") << ")\n";
-        return 0;
-    } catch (const osclab::cli::HelpRequested& h) {
-        std::cout << h.usage;
-        return 0;
-    } catch (const UsageError& e) {
-        std::cerr << "osclab view: " << e.what() << "\n";
-        return 2;
-    } catch (const osclab::ModelError& e) {
-        std::cerr << "osclab view: " << e.what() << "\n";
-        return 2;
-    } catch (const std::invalid_argument& e) {  // joints not the model's, an empty file
-        std::cerr << "osclab view: " << e.what() << "\n";
-        return 2;
-    } catch (const osclab::view::ViewError& e) {  // three.js missing: the installation
-        std::cerr << "osclab view: " << e.what() << "\n";
-        return 1;
-    } catch (const std::runtime_error& e) {  // an unreadable or foreign gather file
-        std::cerr << "osclab view: " << e.what() << "\n";
-        return 2;
-    }
+    // An unreadable or foreign gather file, joints not the model's, an empty file: bad input.
+    return osclab::cli::runProgram(
+        "osclab view",
+        [&] {
+            const Options o = parse(argc, argv);
+            std::map<std::string, osclab::RobotModel> models;  // by file, base and tip
+            osclab::view::View view;
+            view.id = "gather";
+            view.layout = o.layout;
+            for (const std::string& file : o.files) {
+                const osclab::cli::ModelChoice choice =
+                    osclab::cli::modelForGather(o.model, file, "view");
+                const std::string m =
+                    choice.path + "\n" + choice.chain.base + "\n" + choice.chain.tip;
+                if (models.count(m) == 0) models.emplace(m, choice.load());
+                const osclab::GatherFile g(file);
+                view.runs.push_back(osclab::view::viewRun(models.at(m), g, label(o.files, file)));
+            }
+            view.title = o.title.empty() ? "3-D view of " + std::to_string(o.files.size()) +
+                                               " gather file" + (o.files.size() > 1 ? "s" : "")
+                                         : o.title;
+            const std::string page = osclab::view::viewerPage(view.title, {view});
+            // Written beside and renamed: the page is either the old one or complete.
+            try {
+                const fs::path tmp = o.out + ".part";
+                osclab::report::writeFile(tmp, page);
+                fs::rename(tmp, o.out);
+            } catch (const std::exception& e) {  // a full disk, a folder not writable
+                std::cerr << "osclab view: " << e.what() << "\n";
+                return 1;
+            }
+            std::cout << "wrote " << o.out << " (" << page.size() / 1024 << " kB, "
+                      << view.runs.size() << " run" << (view.runs.size() > 1 ? "s" : "") << ")\n";
+            return 0;
+        },
+        osclab::cli::kRuntimeErrorIsInput | osclab::cli::kInvalidArgumentIsInput);
 }

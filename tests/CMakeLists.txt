@@ -23,6 +23,7 @@ add_executable(osclab_tests
     sweep/test_Sweep.cpp
     sweep/test_SweepFailures.cpp
     io/test_Files.cpp
+    apps/test_ExitCodes.cpp
     apps/test_NoShell.cpp
     apps/test_Terminal.cpp
     control/test_OperationalLaws.cpp
