@@ -8,20 +8,16 @@ target_include_directories(osclab PRIVATE ${OSCLAB_EDIT_INCLUDE_DIR})
 target_link_libraries(osclab PRIVATE osclab_model osclab_trajectory osclab_shell osclab_study osclab_sweep osclab_view
     ${OSCLAB_EDIT_LIBRARY} osclab_warnings)
 
-add_executable(study_lab4 study_lab4.cpp)
-target_link_libraries(study_lab4 PRIVATE osclab_study osclab_warnings)
+# The five study programs: one table of programs (StudyPrograms.cpp, compiled once) and one main
+# (study_main.cpp) built under each program's name.
+add_library(osclab_study_programs OBJECT StudyPrograms.cpp)
+target_link_libraries(osclab_study_programs PRIVATE osclab_study osclab_warnings)
+foreach(study lab4 integrators singularity redundancy robustness)
+    add_executable(study_${study} study_main.cpp $<TARGET_OBJECTS:osclab_study_programs>)
+    target_compile_definitions(study_${study} PRIVATE OSCLAB_STUDY="study_${study}")
+    target_link_libraries(study_${study} PRIVATE osclab_study osclab_warnings)
+endforeach()
 
-add_executable(study_integrators study_integrators.cpp)
-target_link_libraries(study_integrators PRIVATE osclab_study osclab_warnings)
-
-add_executable(study_singularity study_singularity.cpp)
-target_link_libraries(study_singularity PRIVATE osclab_study osclab_warnings)
-
-add_executable(study_redundancy study_redundancy.cpp)
-target_link_libraries(study_redundancy PRIVATE osclab_study osclab_warnings)
-add_executable(study_robustness study_robustness.cpp)
-target_link_libraries(study_robustness PRIVATE osclab_study osclab_warnings)
-
-foreach(t osclab study_lab4 study_integrators study_singularity study_redundancy study_robustness)
+foreach(t osclab osclab_study_programs)
     osclab_use_pch(${t})
 endforeach()

@@ -624,6 +624,7 @@ IntegratorStudyResult runIntegratorStudy(const IntegratorStudyOptions& options,
     report::writeFile(out / "best.csv", t.best.csv());
     report::writeFile(out / "best.md", t.best.markdown());
     narrate(s, t, integratorViews(s, reference, result), result);
+    for (const auto& ref : result.references) result.complete = result.complete && ref.confirmed;
     return result;
 }
 

@@ -11,6 +11,7 @@
 #include <iosfwd>
 #include <string>
 #include <vector>
+#include "study/Study.h"
 
 namespace osclab {
 
@@ -39,14 +40,16 @@ struct IntegratorReference {
     bool confirmed = false;   ///< disagreement ≤ kReferenceTolerance
 };
 
-struct IntegratorStudyOptions {
-    std::string out_dir = "out/integrators";
-    bool quick = false;  ///< three accuracies (1e-3, 1e-6, 1e-9) and a 2 s wall-time cap per run
+/// quick: three accuracies (1e-3, 1e-6, 1e-9) and a 2 s wall-time cap per run. The study runs
+/// every integrator at every accuracy: integrator and accuracy must be left empty.
+struct IntegratorStudyOptions : study::Options {
+    IntegratorStudyOptions() { out_dir = "out/integrators"; }
     std::vector<std::string> integrators;  ///< empty: all of integratorNames()
     double cap_seconds = 10;               ///< wall-time cap per run (quick: 2)
 };
 
-struct IntegratorStudyResult {
+/// complete: every reference confirmed.
+struct IntegratorStudyResult : study::Result {
     std::vector<IntegratorReference> references;
     std::vector<IntegratorRun> runs;
     /// Per scenario and error level: the cheapest run (by wall time) reaching it.
@@ -58,8 +61,6 @@ struct IntegratorStudyResult {
         long evaluations = 0;
     };
     std::vector<Best> best;
-    std::vector<std::string> plots;
-    std::string report_md, report_html;
 };
 
 constexpr double kReferenceTolerance = 1e-8;

@@ -1030,6 +1030,8 @@ StudyResult runLab4Study(const StudyOptions& options, std::ostream& progress) {
     writeFile(s.dirs.out / "exp2_table.md", t2.markdown());
     writeFile(s.dirs.out / "exp2_geodesics.csv", geodesicTable(result).csv());
     narrate(s, result, exp1_tables, torques, saturation, t2);
+    for (const auto& m : result.exp1) result.complete = result.complete && m.ok;
+    for (const auto& m : result.exp2) result.complete = result.complete && m.ok;
     return result;
 }
 

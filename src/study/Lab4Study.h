@@ -14,6 +14,7 @@
 
 #include "session/Gather.h"
 #include "trajectory/CubicSpline.h"
+#include "study/Study.h"
 
 namespace osclab {
 
@@ -104,11 +105,9 @@ struct HalfTurn {
 HalfTurn analyzeHalfTurn(const GatherFile& quaternion, const GatherFile& euler,
                          const std::string& derived = "");
 
-struct StudyOptions {
-    std::string out_dir = "out/lab4";
-    bool quick = false;       ///< integrator accuracy 1e-5 instead of 1e-6
-    std::string integrator;   ///< empty: rkm (see integratorNames())
-    double accuracy = 0;      ///< 0: by quick
+/// quick: integrator accuracy 1e-5 instead of 1e-6; integrator empty: rkm; accuracy 0: by quick.
+struct StudyOptions : study::Options {
+    StudyOptions() { out_dir = "out/lab4"; }
     std::string scripts_dir;  ///< the experiment scripts (empty: data/experiments)
 };
 
@@ -116,7 +115,7 @@ struct StudyOptions {
 /// counted over the gather file's rows.
 double timeAtTorqueLimit(const GatherFile& g, const std::vector<double>& torque_limits);
 
-struct StudyResult {
+struct StudyResult : study::Result {
     /// Experiment 1: the assignment's five controllers, then track and ntrack with osclab's
     /// feed-forward (labels "ntrack + feed-forward", "track + feed-forward").
     std::vector<Exp1Metrics> exp1;
@@ -129,8 +128,7 @@ struct StudyResult {
     std::vector<Exp2Metrics> exp2;
     double exp2_max_distance = 0;
     HalfTurn half_turn;
-    std::vector<std::string> plots;  ///< PNG and SVG files written
-    std::string report_md, report_html, claims_json;
+    std::string claims_json;
 };
 
 /// Runs the study, writing everything under options.out_dir; one progress line per run on

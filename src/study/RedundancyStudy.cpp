@@ -328,13 +328,11 @@ std::vector<RedundancyMetrics> runAll(const RedundancySetup& s, std::ostream& pr
     }
     std::vector<RedundancyMetrics> runs;
     for (const auto& [arm, controller, v] : plan) {
-        const auto start = std::chrono::steady_clock::now();
-        RedundancyMetrics m = runOne(s, *arm, controller, *v);
+        RedundancyMetrics m;
+        const double secs = study::runTimed([&] { m = runOne(s, *arm, controller, *v); });
         m.arm = arm->name;
         m.controller = controller;
         m.variant = v->name;
-        const double secs =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         study::progress(progress, runs.size() + 1, plan.size(),
                         arm->name + " " + controller + " " + v->name,
                         m.ok ? "peak null-space torque " + fmt(m.peak_null_torque, "%.3g") + " N m"
@@ -736,6 +734,7 @@ RedundancyStudyResult runRedundancyStudy(const RedundancyStudyOptions& options,
         }
     }
     narrate(s, result);
+    for (const auto& m : result.runs) result.complete = result.complete && m.ok;
     return result;
 }
 

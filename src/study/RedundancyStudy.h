@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "session/Gather.h"
+#include "study/Study.h"
 
 namespace osclab {
 
@@ -59,17 +60,14 @@ RunDifference compareRuns(const GatherFile& a, const GatherFile& b,
                           const std::vector<Eigen::Vector3d>& elbow_a,
                           const std::vector<Eigen::Vector3d>& elbow_b);
 
-struct RedundancyStudyOptions {
-    std::string out_dir = "out/redundancy";
-    bool quick = false;      ///< integrator accuracy 1e-8 instead of 1e-10
-    std::string integrator;  ///< empty: rkm
-    double accuracy = 0;     ///< 0: by quick
+/// quick: integrator accuracy 1e-8 instead of 1e-10; integrator empty: rkm; accuracy 0: by quick.
+struct RedundancyStudyOptions : study::Options {
+    RedundancyStudyOptions() { out_dir = "out/redundancy"; }
 };
 
-struct RedundancyStudyResult {
+/// complete: every run ok.
+struct RedundancyStudyResult : study::Result {
     std::vector<RedundancyMetrics> runs;
-    std::vector<std::string> plots;
-    std::string report_md, report_html;
 };
 
 /// The arms (their model files in data/models) and the variants, in order.

@@ -850,6 +850,7 @@ RobustnessStudyResult runRobustnessStudy(const RobustnessStudyOptions& o, std::o
     plotCrossover(s, p);
     s.r.plots = p.written();
     writeReport(s);
+    for (const RobustnessSweep& w : s.r.sweeps) s.r.complete = s.r.complete && w.failed == 0;
     return s.r;
 }
 

@@ -13,6 +13,7 @@
 #include <iosfwd>
 #include <string>
 #include <vector>
+#include "study/Study.h"
 
 namespace osclab {
 
@@ -79,14 +80,16 @@ struct PayloadStatics {
 };
 PayloadStatics payloadStatics();
 
-struct RobustnessStudyOptions {
-    std::string out_dir = "out/robustness";
-    bool quick = false;       ///< 108 cases instead of 6336 (see the .cpp), accuracy 1e-5
+/// quick: 108 cases instead of 6336 (see the .cpp), accuracy 1e-5. The sweeps set their own
+/// integrator: integrator and accuracy must be left empty.
+struct RobustnessStudyOptions : study::Options {
+    RobustnessStudyOptions() { out_dir = "out/robustness"; }
     int jobs = 0;             ///< processes; 0: one per core
     bool specs_only = false;  ///< write the specs (and say how to submit them), run nothing
 };
 
-struct RobustnessStudyResult {
+/// complete: no case failed.
+struct RobustnessStudyResult : study::Result {
     std::vector<RobustnessSweep> sweeps;
     std::vector<RobustnessCell> cells;
     PairedComparison paired;  ///< PUMA track against PUMA ntrack (equal gain numbers)
@@ -96,8 +99,6 @@ struct RobustnessStudyResult {
     PairedComparison paired_ff;
     PayloadStatics statics;
     long full_cases = 0;  ///< the cases of the full study (what --quick reduces)
-    std::vector<std::string> plots;
-    std::string report_md, report_html;
 };
 
 /// Writes the specs, runs every sweep (resuming: rows already in DIR are kept, so a study whose

@@ -176,13 +176,11 @@ std::vector<SingularityMetrics> runAll(const SingularitySetup& s, std::ostream& 
         for (const char* controller : kControllers) {
             const std::string name = motion + "_" + controller;
             for (const std::string& policy : singularityPolicies()) {
-                const auto start = std::chrono::steady_clock::now();
-                SingularityMetrics m = runOne(s, name, policy);
+                SingularityMetrics m;
+                const double secs = study::runTimed([&] { m = runOne(s, name, policy); });
                 m.motion = motion;
                 m.controller = controller;
                 m.policy = policy;
-                const double secs =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                 study::progress(progress, runs.size() + 1, total, name + " policy " + policy,
                                 !m.ok        ? "FAILED: " + m.error
                                 : m.diverged ? "DIVERGED: " + m.error
@@ -519,6 +517,7 @@ SingularityStudyResult runSingularityStudy(const SingularityStudyOptions& option
         report::writeFile(s.dirs.out / ("table_" + theme + ".md"), table.markdown());
     }
     narrate(s, themed, result);
+    for (const auto& m : result.runs) result.complete = result.complete && m.ok;
     return result;
 }
 

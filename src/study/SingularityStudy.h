@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "session/Gather.h"
+#include "study/Study.h"
 
 namespace osclab {
 
@@ -43,17 +44,14 @@ struct SingularityMetrics {
 SingularityMetrics analyzeSingularityRun(const GatherFile& g,
                                          const std::vector<double>& torque_limits);
 
-struct SingularityStudyOptions {
-    std::string out_dir = "out/singularity";
-    bool quick = false;      ///< integrator accuracy 1e-5 instead of 1e-6
-    std::string integrator;  ///< empty: rkm
-    double accuracy = 0;     ///< 0: by quick
+/// quick: integrator accuracy 1e-5 instead of 1e-6; integrator empty: rkm; accuracy 0: by quick.
+struct SingularityStudyOptions : study::Options {
+    SingularityStudyOptions() { out_dir = "out/singularity"; }
 };
 
-struct SingularityStudyResult {
+/// complete: every run ok.
+struct SingularityStudyResult : study::Result {
     std::vector<SingularityMetrics> runs;
-    std::vector<std::string> plots;
-    std::string report_md, report_html;
 };
 
 /// The motions, controllers and policies studied, in order.

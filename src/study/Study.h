@@ -4,6 +4,7 @@
 // narrate, each its own step; the steps share what is here.
 
 #include <Eigen/Core>
+#include <chrono>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -14,6 +15,34 @@
 #include "view/ViewerPage.h"
 
 namespace osclab::study {
+
+/// What every study takes (each study's options derive from it): the folder it writes under,
+/// the reduced run of the tests and CI, and the integrator and its accuracy (empty, 0: the
+/// study's own choice). A study that runs every integrator itself refuses the last two.
+struct Options {
+    std::string out_dir;
+    bool quick = false;
+    std::string integrator;
+    double accuracy = 0;
+};
+
+/// What every study gives back (each study's result derives from it): the figures and the
+/// report it wrote, and whether everything it ran went as it should (a program's exit code 0,
+/// else 1: a run that failed is in the tables and the report, and the others still ran).
+struct Result {
+    std::vector<std::string> plots;  ///< PNG and SVG files written
+    std::string report_md, report_html;
+    bool complete = true;
+};
+
+/// Runs `run()` and returns the wall time it took (s): the one clock of the studies' per-run
+/// timings.
+template <class Run>
+double runTimed(Run&& run) {
+    const auto start = std::chrono::steady_clock::now();
+    run();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 /// The folders a study writes: DIR, DIR/plots and (with `runs`) DIR/runs, created here. Throws
 /// std::filesystem::filesystem_error when they cannot be made.
