@@ -142,13 +142,14 @@ const StudyProgram kPrograms[] = {
     {"study_robustness",
      "usage: study_robustness [--out DIR] [--quick] [--jobs J] [--specs-only]\n"
      "  Lab 4's experiment 1 under track and ntrack on the kit PUMA and track on the Franka FR3,\n"
-     "  with an unmodelled payload (0-5 kg) and link mass and centre-of-mass errors (up to +-30 %,\n"
+     "  with an unmodelled payload (0-5 kg) and link mass and centre-of-mass errors (up to +-30 "
+     "%,\n"
      "  seeded draws), at the lab's gains and two stiffer sets: one sweep per arm and controller\n"
      "  (DIR/specs/, rows in DIR/sweeps/), figures, tables and a report under DIR (default\n"
      "  out/robustness). Rows already in DIR are kept, so a study whose sweeps ran on a cluster\n"
-     "  only analyses. --quick: 108 cases instead of 6336. --jobs J: processes (default: one per\n"
-     "  core). --specs-only: write the specs and stop. Exit code 0: every case ran; 1: a case or\n"
-     "  the output failed; 2: bad input.\n",
+     "  only analyses. --quick: 108 cases instead of 6336. --jobs J: cases at a time (default:\n"
+     "  one per core). --specs-only: write the specs and stop. Exit code 0: every case ran; 1: a\n"
+     "  case or the output failed; 2: bad input.\n",
      false,
      [](int argc, char** argv, int& i, StudyExtras& x) {
          const std::string a = argv[i];

@@ -11,6 +11,7 @@ RunOutcome runScript(const RobotModel& model, const std::string& script,
     r.output = std::make_unique<std::ostringstream>();
     try {
         r.shell = std::make_unique<Shell>(model, *r.output, options.out_dir);
+        if (options.interrupt) r.shell->session().useInterruptFlag(*options.interrupt);
         for (const std::string& line : options.settings) r.shell->execute(line);
         std::ostringstream err;
         const Shell::ScriptStatus st =

@@ -3,6 +3,7 @@
 // lines first (integrator, policy, ...), then the script, or only its setup (the lines before
 // its first startgather) when the caller drives the simulation itself.
 
+#include <atomic>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -16,6 +17,9 @@ struct RunOptions {
     std::string out_dir = ".";          ///< where the script's gather files land
     std::vector<std::string> settings;  ///< shell lines run before the script
     bool setup_only = false;            ///< stop before the script's first startgather
+    /// A flag that stops the run between integrator steps when raised (not owned; null: the
+    /// session's own).
+    std::atomic<bool>* interrupt = nullptr;
 };
 
 /// What came of a run. The shell stays alive for the caller (its simulation at the end state).

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "session/Gather.h"
-#include "trajectory/CubicSpline.h"
 #include "study/Study.h"
+#include "trajectory/CubicSpline.h"
 
 namespace osclab {
 

@@ -13,6 +13,7 @@
 #include <iosfwd>
 #include <string>
 #include <vector>
+
 #include "study/Study.h"
 
 namespace osclab {
@@ -84,7 +85,7 @@ PayloadStatics payloadStatics();
 /// integrator: integrator and accuracy must be left empty.
 struct RobustnessStudyOptions : study::Options {
     RobustnessStudyOptions() { out_dir = "out/robustness"; }
-    int jobs = 0;             ///< processes; 0: one per core
+    int jobs = 0;             ///< cases at a time (threads); 0: one per core
     bool specs_only = false;  ///< write the specs (and say how to submit them), run nothing
 };
 

@@ -1,16 +1,15 @@
 #include "sweep/SweepRun.h"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <sys/file.h>
-#include <sys/prctl.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstring>
 #include <deque>
@@ -18,6 +17,8 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
@@ -81,7 +82,7 @@ struct CaseFailure : std::runtime_error {
 
 // The case's row: case, seed, values, status, metrics, error. Throws CaseFailure.
 std::string runCase(const Spec& spec, const RobotModel& model, const Case& c, const fs::path& dir,
-                    double& wall) {
+                    double& wall, std::atomic<bool>* interrupt) {
     const fs::path run_dir = dir / "runs" / c.id;
     const auto start = std::chrono::steady_clock::now();
     std::string row = c.id + "," + std::to_string(c.seed);
@@ -94,6 +95,7 @@ std::string runCase(const Spec& spec, const RobotModel& model, const Case& c, co
         opt.out_dir = run_dir.string();
         opt.settings = spec.settings;
         opt.settings.insert(opt.settings.end(), c.lines.begin(), c.lines.end());
+        opt.interrupt = interrupt;
         const RunOutcome r = runScript(model, spec.script, opt);
         if (r.failure) throw CaseFailure(r.describe());
         if (!r.ok()) throw std::runtime_error(r.describe());
@@ -130,7 +132,7 @@ std::string runCase(const Spec& spec, const RobotModel& model, const Case& c, co
            (error.empty() ? "" : quoted(error)) + "\n";
 }
 
-// The row of a case that did not end by itself (timed out, its process killed).
+// The row of a case that did not end by itself (timed out).
 std::string errorRow(const Case& c, const std::string& error) {
     std::string row = c.id + "," + std::to_string(c.seed);
     for (double v : c.values) row += "," + formatValue(v);
@@ -254,53 +256,70 @@ std::string signalName(int sig) {
     return "signal " + std::to_string(sig) + (d ? std::string(" (") + d + ")" : std::string());
 }
 
-// ---- the case processes ------------------------------------------------------------------------
+// ---- the cases, on threads ----------------------------------------------------------------------
+// Each case runs on a thread of its own, its shell reading the case's own interrupt flag
+// (Session::useInterruptFlag): a case past its timeout, or the sweep stopped by a signal, raises
+// it and the case ends between two integrator steps. Nothing forks: sessions are independent, so
+// the library runs cases side by side in one process (docs/sweeps.md, "Cases on threads").
+
+// What a case's thread leaves: its report, "R" row "\x1f" wall, or "F" failure.
+struct CaseSlot {
+    std::atomic<bool> interrupt{false};
+    std::atomic<bool> done{false};
+    std::string report;  // written before done is set
+};
+
+// Shared by the runner and its threads (a thread that outlives the runner, see kGrace, keeps it).
+struct CaseSignal {
+    std::mutex mutex;
+    std::condition_variable ended;
+};
 
 struct Running {
     long index = 0;
-    pid_t pid = -1;
-    int pipe = -1;  ///< the case process's report: "R" row "\x1f" wall, or "F" failure
+    std::shared_ptr<CaseSlot> slot;
+    std::thread thread;
     std::string report;
-    std::chrono::steady_clock::time_point start;
+    std::chrono::steady_clock::time_point start, interrupted;
     bool timed_out = false;
     Claim claim;
 };
 
-constexpr std::size_t kMaxReport = 16 * 1024;  // below a pipe's capacity: the child never blocks
+// How long a case whose flag was raised may take to notice it (it is read between integrator
+// steps) before the sweep stops waiting for it: its row is then the timeout's, and its thread is
+// left to end by itself.
+constexpr std::chrono::seconds kGrace{20};
 
-// In the case process: runs the case, writes its report to `fd`, and ends (never returns).
-[[noreturn]] void caseProcess(const Spec& spec, const RobotModel& model, long index,
-                              const fs::path& dir, int fd, pid_t parent) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(4);  // the sweep died before the line above
-    struct sigaction dfl {};
-    dfl.sa_handler = SIG_DFL;
-    ::sigaction(SIGINT, &dfl, nullptr);
-    ::sigaction(SIGTERM, &dfl, nullptr);
+// On a case's thread: runs the case and leaves its report in `slot`.
+void caseThread(const std::shared_ptr<const Spec>& spec,
+                const std::shared_ptr<const RobotModel>& model, long index, const fs::path& dir,
+                const std::shared_ptr<CaseSlot>& slot, const std::shared_ptr<CaseSignal>& signal) {
     std::string report;
     try {
         double wall = 0;
-        const std::string row = runCase(spec, model, makeCase(spec, index), dir, wall);
+        const std::string row =
+            runCase(*spec, *model, makeCase(*spec, index), dir, wall, &slot->interrupt);
         report = "R" + row + "\x1f" + formatValue(wall);
     } catch (const std::exception& e) {
         report = std::string("F") + e.what();
     } catch (...) {
-        report = "Fan unknown failure in the case process";
+        report = "Fan unknown failure in the case";
     }
-    if (report.size() > kMaxReport) report.resize(kMaxReport);
-    for (std::size_t at = 0; at < report.size();) {
-        const ssize_t n = ::write(fd, report.data() + at, report.size() - at);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) ::_exit(5);
-        at += static_cast<std::size_t>(n);
+    {
+        const std::lock_guard<std::mutex> lock(signal->mutex);
+        slot->report = std::move(report);
+        slot->done = true;
     }
-    ::_exit(0);
+    signal->ended.notify_all();
 }
 
 class CaseRunner {
   public:
     CaseRunner(const Spec& spec, const RobotModel& model, const fs::path& dir, double timeout)
-        : spec_(spec), model_(model), dir_(dir), timeout_(timeout) {}
+        : spec_(std::make_shared<const Spec>(spec)),
+          model_(std::make_shared<const RobotModel>(model)),
+          dir_(dir),
+          timeout_(timeout) {}
     CaseRunner(const CaseRunner&) = delete;
     CaseRunner& operator=(const CaseRunner&) = delete;
     ~CaseRunner() { killAll(); }
@@ -308,102 +327,80 @@ class CaseRunner {
     std::size_t running() const { return running_.size(); }
 
     void start(long index, Claim claim) {
-        int fds[2];
-        if (::pipe2(fds, O_CLOEXEC) != 0)
-            throw SweepFailure(std::string("cannot start a case process: ") + std::strerror(errno));
-        std::cout << std::flush;
-        std::cerr << std::flush;
-        const pid_t parent = ::getpid();
-        const pid_t pid = ::fork();
-        if (pid < 0) {
-            const int err = errno;
-            ::close(fds[0]);
-            ::close(fds[1]);
-            throw SweepFailure(std::string("cannot start a case process: ") + std::strerror(err));
-        }
-        if (pid == 0) {
-            ::close(fds[0]);
-            for (const Running& r : running_) {  // not the other cases' claims and reports
-                ::close(r.claim.fd());
-                ::close(r.pipe);
-            }
-            ::close(claim.fd());
-            caseProcess(spec_, model_, index, dir_, fds[1], parent);
-        }
-        ::close(fds[1]);
         Running r;
         r.index = index;
-        r.pid = pid;
-        r.pipe = fds[0];
+        r.slot = std::make_shared<CaseSlot>();
         r.start = std::chrono::steady_clock::now();
         r.claim = std::move(claim);
+        try {
+            r.thread = std::thread(caseThread, spec_, model_, index, dir_, r.slot, signal_);
+        } catch (const std::system_error& e) {
+            throw SweepFailure(std::string("cannot start a case: ") + e.what());
+        }
         running_.push_back(std::move(r));
     }
 
-    // Waits up to `ms` for a case to end; returns the ended ones. Ends cases past the timeout.
+    // Waits up to `ms` for a case to end; returns the ended ones. Interrupts cases past the
+    // timeout (and gives up on one that has not noticed within kGrace).
     std::vector<Running> wait(int ms) {
-        std::vector<pollfd> fds;
-        for (const Running& r : running_) fds.push_back({r.pipe, POLLIN, 0});
-        const int n = ::poll(fds.data(), fds.size(), ms);
-        if (n > 0) {
-            for (std::size_t k = 0; k < fds.size(); ++k) {
-                if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-                char buf[4096];
-                const ssize_t got = ::read(running_[k].pipe, buf, sizeof buf);
-                if (got > 0) running_[k].report.append(buf, static_cast<std::size_t>(got));
-                if (got == 0) running_[k].pipe = closePipe(running_[k].pipe);
-            }
+        {
+            std::unique_lock<std::mutex> lock(signal_->mutex);
+            signal_->ended.wait_for(lock, std::chrono::milliseconds(ms), [&] {
+                return std::any_of(running_.begin(), running_.end(),
+                                   [](const Running& r) { return r.slot->done.load(); });
+            });
         }
         const auto now = std::chrono::steady_clock::now();
-        for (Running& r : running_) {
-            if (!r.timed_out && std::chrono::duration<double>(now - r.start).count() > timeout_) {
-                r.timed_out = true;
-                ::kill(r.pid, SIGKILL);
-            }
-        }
         std::vector<Running> ended;
         for (std::size_t k = 0; k < running_.size();) {
             Running& r = running_[k];
-            if (r.pipe >= 0) {  // still writing, or running
+            if (!r.timed_out && std::chrono::duration<double>(now - r.start).count() > timeout_) {
+                r.timed_out = true;
+                r.interrupted = now;
+                r.slot->interrupt = true;
+            }
+            const bool done = r.slot->done.load();
+            if (!done && !(r.timed_out && now - r.interrupted > kGrace)) {
                 ++k;
                 continue;
             }
-            int status = 0;
-            while (::waitpid(r.pid, &status, 0) < 0 && errno == EINTR) {
+            if (done) {
+                r.thread.join();
+                const std::lock_guard<std::mutex> lock(signal_->mutex);
+                r.report = r.slot->report;
+            } else {
+                r.thread.detach();  // it ends by itself; its slot and inputs are its own
             }
-            r.pid = -1;
-            if (WIFSIGNALED(status) && r.report.empty())
-                r.report = "S" + std::to_string(WTERMSIG(status));
-            else if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && r.report.empty())
-                r.report = "Fthe case process ended with exit code " +
-                           std::to_string(WEXITSTATUS(status)) + " and no row";
             ended.push_back(std::move(r));
             running_.erase(running_.begin() + static_cast<std::ptrdiff_t>(k));
         }
         return ended;
     }
 
+    // Interrupts every running case and waits for each (up to kGrace): their reports are
+    // dropped (no rows).
     void killAll() {
+        for (Running& r : running_) r.slot->interrupt = true;
+        const auto give_up = std::chrono::steady_clock::now() + kGrace;
         for (Running& r : running_) {
-            if (r.pid > 0) {
-                ::kill(r.pid, SIGKILL);
-                while (::waitpid(r.pid, nullptr, 0) < 0 && errno == EINTR) {
-                }
+            std::unique_lock<std::mutex> lock(signal_->mutex);
+            signal_->ended.wait_until(lock, give_up, [&] { return r.slot->done.load(); });
+            lock.unlock();
+            if (r.slot->done) {
+                r.thread.join();
+            } else {
+                r.thread.detach();
             }
-            closePipe(r.pipe);
         }
         running_.clear();
     }
 
   private:
-    static int closePipe(int fd) {
-        if (fd >= 0) ::close(fd);
-        return -1;
-    }
-    const Spec& spec_;
-    const RobotModel& model_;
+    std::shared_ptr<const Spec> spec_;
+    std::shared_ptr<const RobotModel> model_;
     fs::path dir_;
     double timeout_;
+    std::shared_ptr<CaseSignal> signal_ = std::make_shared<CaseSignal>();
     std::vector<Running> running_;
 };
 
@@ -477,8 +474,7 @@ std::string tableHeader(const Spec& spec) {
 
 namespace {
 
-// What a case process that ended leaves: its row and wall time, or a failure of the machine (no
-// row), or nothing (stopped by SIGINT or SIGTERM).
+// What a case that ended leaves: its row and wall time, or a failure of the machine (no row).
 struct EndedCase {
     std::string row, wall, failure;
 };
@@ -491,11 +487,6 @@ EndedCase endedCase(const Spec& spec, const Running& r, double timeout) {
         const std::size_t sep = r.report.find('\x1f');
         return {r.report.substr(1, sep - 1),
                 sep == std::string::npos ? std::string() : r.report.substr(sep + 1), ""};
-    }
-    if (r.report.rfind("S", 0) == 0) {
-        const int sig = std::atoi(r.report.c_str() + 1);
-        if (g_stop_signal && (sig == SIGINT || sig == SIGTERM)) return {};
-        return {errorRow(c, "the case's process ended by " + signalName(sig)), "", ""};
     }
     return {"", "", c.id + ": " + r.report.substr(1)};
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Running a sweep's cases (docs/sweeps.md): each case is one run of the base script on a fresh
-// shell, in a process of its own, the spec's settings and the case's lines first; its metrics,
+// shell, on a thread of its own, the spec's settings and the case's lines first; its metrics,
 // computed from the gather file the script wrote, are one row in DIR/cases/ID.csv (written whole,
 // then renamed, so a row on disk is always complete). A failed case is a row with its error; a
 // failure of the machine (a disk that takes no more) is no row at all and stops the sweep. Rows
@@ -9,8 +9,9 @@
 //
 // A case is claimed before it runs (an advisory lock on DIR/cases/ID.lock, held by the sweep's
 // own process): sweeps of one spec may share a folder at the same time, and each case runs once,
-// in the sweep that claims it first. The case processes die with the sweep (PR_SET_PDEATHSIG), so
-// a killed sweep leaves no process writing behind it and releases its claims.
+// in the sweep that claims it first. Nothing forks: the cases are threads of the sweep's process
+// (their sessions independent, each with its own interrupt flag), so a killed sweep leaves
+// nothing writing behind it and its claims are released by the kernel.
 
 #include <iosfwd>
 #include <string>
@@ -39,7 +40,7 @@ std::string tableHeader(const Spec& spec);
 struct SweepOptions {
     std::string out_dir;
     int shard = 0, shards = 1;  ///< this process runs the cases with index % shards == shard
-    int jobs = 1;               ///< case processes at a time
+    int jobs = 1;               ///< cases at a time (threads)
     bool resume = false;        ///< skip cases whose row exists (and parses)
     bool retry_errors = false;  ///< with resume: run again the cases whose row is an error
     /// s of wall time a case may take before it is ended as an error row; 0: the spec's
@@ -54,7 +55,7 @@ struct RunSummary {
 };
 
 /// A failure of the sweep itself, not of a case: a row or file that cannot be written, a case
-/// process that cannot start, an interrupt. The rows on disk are whole; `--resume` continues.
+/// that cannot start, an interrupt. The rows on disk are whole; `--resume` continues.
 class SweepFailure : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
@@ -68,7 +69,7 @@ bool isWholeRow(const std::string& text, const std::string& header);
 /// the spec and its script. Directories of different identities never mix (runSweep, merge).
 std::string sweepIdentity(const Spec& spec);
 
-/// Runs the shard's cases, `jobs` processes at a time, with progress on `progress` (cases done
+/// Runs the shard's cases, `jobs` at a time on threads, with progress on `progress` (cases done
 /// of total, rate, time left). Writes DIR/sweep.json and, when the whole sweep is done in this
 /// directory, DIR/table.csv. Throws ModelError for the spec's model, SpecError when DIR holds
 /// another spec's sweep (before anything is written), and SweepFailure when a file cannot be

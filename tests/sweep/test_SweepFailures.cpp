@@ -187,9 +187,8 @@ TEST(SweepFailures, TwoSweepsShareAFolderByClaimingCases) {
     EXPECT_EQ(both.find("holds another sweep"), std::string::npos) << both;
 }
 
-// kill -9 of a --jobs 2 sweep: its case processes die with it (none is left writing), and an
-// immediate --resume ends with the reference table, no error row. Today the orphans ran on and
-// the resume turned a case into an error row for good.
+// kill -9 of a --jobs 2 sweep: its cases (threads of the sweep's one process) die with it, none
+// is left writing, and an immediate --resume ends with the reference table, no error row.
 TEST(SweepFailures, AKilledSweepLeavesNoProcessAndResumes) {
     const std::string dir = tempDir("sweep_kill9");
     const std::string spec = writeSweep(dir, 6, 15);
@@ -201,7 +200,7 @@ TEST(SweepFailures, AKilledSweepLeavesNoProcessAndResumes) {
            !fs::exists(out + "/cases/case-00001.csv") && std::chrono::steady_clock::now() < give_up)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the next cases started
-    EXPECT_EQ(processesNaming(out), 3) << "the sweep and its two case processes";
+    EXPECT_EQ(processesNaming(out), 1) << "the sweep, its two cases on threads of its own";
     kill(sweep, SIGKILL);
     EXPECT_EQ(waitFor(sweep), 128 + SIGKILL);
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
