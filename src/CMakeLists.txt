@@ -124,6 +124,7 @@ add_library(osclab_study
     study/Study.cpp
     study/GatherPlots.cpp
     study/Lab4Study.cpp
+    study/Lab4Report.cpp
     study/IntegratorStudy.cpp
     study/SingularityStudy.cpp
     study/RedundancyStudy.cpp
