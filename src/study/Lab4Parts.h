@@ -14,6 +14,17 @@
 
 namespace osclab::lab4 {
 
+// The names both files use.
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+using Eigen::Vector4d;
+using report::Claims;
+using report::fmt;
+using report::pct;
+using report::Report;
+using report::Table;
+using report::writeFile;
+
 inline const Eigen::Vector3d kPointB(.9, -.2, -.1);
 inline constexpr double kReachMm = 1, kReachRad = 0.01;  // "reached B": within these for good
 inline const Eigen::Vector4d kQuatB(.5, .5, .5, .5);

@@ -14,16 +14,6 @@
 
 namespace osclab::lab4 {
 
-namespace fs = std::filesystem;
-using Eigen::Vector3d;
-using Eigen::Vector4d;
-using report::Claims;
-using report::fmt;
-using report::pct;
-using report::Report;
-using report::Table;
-using report::writeFile;
-
 // ---- tabulate ----------------------------------------------------------------------------------
 
 namespace {

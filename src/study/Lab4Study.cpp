@@ -19,16 +19,7 @@
 
 namespace osclab {
 
-namespace fs = std::filesystem;
-using Eigen::Vector3d;
-using Eigen::Vector4d;
-using report::Claims;
-using report::fmt;
-using report::pct;
 using report::Plotter;
-using report::Report;
-using report::Table;
-using report::writeFile;
 using study::angleBetween;
 
 using namespace lab4;
