@@ -129,6 +129,7 @@ add_library(osclab_study
     study/SingularityStudy.cpp
     study/RedundancyStudy.cpp
     study/RobustnessStudy.cpp
+    study/RobustnessReport.cpp
 )
 target_link_libraries(osclab_study PUBLIC osclab_shell osclab_view osclab_sweep PRIVATE
     osclab_warnings)
