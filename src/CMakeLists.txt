@@ -99,6 +99,7 @@ add_library(osclab_session
     session/Gather.cpp
     session/Recorder.cpp
     session/Session.cpp
+    session/SessionGoals.cpp
     session/SessionRun.cpp
     session/ValueRanges.cpp
     ${OSCLAB_VERSION_CPP}
