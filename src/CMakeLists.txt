@@ -129,6 +129,7 @@ add_library(osclab_study
     study/IntegratorStudy.cpp
     study/SingularityStudy.cpp
     study/RedundancyStudy.cpp
+    study/RedundancyReport.cpp
     study/RobustnessStudy.cpp
     study/RobustnessReport.cpp
 )
