@@ -172,6 +172,7 @@ set_source_files_properties(view/LiveView.cpp PROPERTIES
 add_library(osclab_sweep
     sweep/SweepSpec.cpp
     sweep/SweepRun.cpp
+    sweep/SweepCases.cpp
 )
 target_link_libraries(osclab_sweep PUBLIC osclab_shell PRIVATE yaml-cpp muparser::muparser
     osclab_warnings)
