@@ -63,6 +63,110 @@ const json& field(const json& j, const char* key, const std::string& where) {
 
 }  // namespace
 
+namespace {
+
+// The model, as the run had it: its file and chain, refused when its digest is not the run's.
+RobotModel sidecarModel(const json& j, const std::string& sidecar_path, std::ostream& notes) {
+    UrdfChain chain;
+    if (j.contains("base")) chain.base = j.at("base").get<std::string>();
+    if (j.contains("tip")) chain.tip = j.at("tip").get<std::string>();
+    const std::string model_path = field(j, "model", sidecar_path).get<std::string>();
+    RobotModel model;
+    try {
+        model = loadModelFile(model_path, chain);
+    } catch (const std::exception& e) {
+        throw RerunError(sidecar_path + ": its model cannot be loaded: " + e.what());
+    }
+    const std::string digest = modelDigest(model);
+    if (j.contains("model_digest") && j.at("model_digest").get<std::string>() != digest) {
+        throw RerunError(sidecar_path + ": the model " + model_path +
+                         " is not the one the run used (digest " + digest + ", the run's " +
+                         j.at("model_digest").get<std::string>() + ")");
+    }
+    if (j.contains("commit") && j.at("commit").get<std::string>() != commit()) {
+        notes << "rerun: " << sidecar_path << " was written by osclab "
+              << j.at("commit").get<std::string>() << ", this is " << commit()
+              << ": the file is the same only where the code computing it did not change\n";
+    }
+    return model;
+}
+
+// Where the file goes (out_dir/its name), never over the original.
+fs::path rerunTarget(const json& gather, const std::string& out_dir, const std::string& original) {
+    const std::string name = gather.at("file").get<std::string>();
+    const fs::path target = fs::absolute(fs::path(out_dir) / name).lexically_normal();
+    std::error_code ec;
+    if (fs::exists(original) && fs::equivalent(target, original, ec)) {
+        throw RerunError("the rerun would write over " + original + " itself: give another --out");
+    }
+    fs::create_directories(target.parent_path(), ec);
+    return target;
+}
+
+// Command i of the run as it is run again: its own startgather into `target`, the session's
+// other gather files into `scratch`.
+std::string replayedLine(const json& c, std::size_t i, std::size_t own, const fs::path& target,
+                         const fs::path& scratch) {
+    const std::string line = c.at("line").get<std::string>();
+    if (line.rfind("startgather", 0) != 0) return line;
+    return redirected(
+        line, i == own ? target.string() : (scratch / ("g" + std::to_string(i) + ".csv")).string());
+}
+
+// Runs the session's commands again in a new shell on `model`; returns how many ran.
+long replay(const json& j, const RobotModel& model, const fs::path& target,
+            const std::string& sidecar_path, std::ostream& notes) {
+    const json& gather = field(j, "gather", sidecar_path);
+    const json& commands = field(j, "commands", sidecar_path);
+    const fs::path scratch =
+        fs::temp_directory_path() / ("osclab-rerun-" + std::to_string(getpid()));
+    std::error_code ec;
+    fs::create_directories(scratch, ec);
+    struct Cleanup {
+        fs::path dir;
+        ~Cleanup() {
+            std::error_code e;
+            fs::remove_all(dir, e);
+        }
+    } cleanup{scratch};
+    std::ostringstream out, quiet;
+    Shell shell(model, out, scratch.string());
+    shell.setNotes(quiet);
+    const std::size_t own = gather.at("command").get<std::size_t>();
+    long ran = 0;
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+        const json& c = commands[i];
+        const double t = c.at("t").get<double>(), now = shell.simulation().time();
+        std::string line = replayedLine(c, i, own, target, scratch);
+        if (std::abs(now - t) > 1e-9 * std::max(1.0, std::abs(t))) {
+            notes << "rerun: command " << i + 1 << " (" << line << ") starts at t = " << now
+                  << " s, the run's at " << t << " s\n";
+        }
+        if (c.value("interrupted", false)) {  // Ctrl-C stopped it: as far as it went
+            char wait[64];
+            std::snprintf(wait, sizeof wait, "wait %.17g", c.at("t_end").get<double>() - now);
+            line = wait;
+        }
+        const bool failed = c.contains("error") && !c.value("interrupted", false);
+        try {
+            shell.execute(line);
+            if (failed) {
+                notes << "rerun: command " << i + 1 << " (" << line << ") failed in the run ("
+                      << c.at("error").get<std::string>() << ") and not in the rerun\n";
+            }
+        } catch (const std::exception& e) {
+            if (!failed) {
+                throw RerunError(sidecar_path + ": command " + std::to_string(i + 1) + " (" + line +
+                                 ") fails in the rerun: " + e.what());
+            }
+        }
+        ++ran;
+    }
+    return ran;  // the shell closes the gather file
+}
+
+}  // namespace
+
 RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_dir,
                         std::ostream& notes) {
     std::ifstream in(sidecar_path);
@@ -81,100 +185,17 @@ RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_
                                               suffix) == 0
                      ? sidecar_path.substr(0, sidecar_path.size() - suffix.size())
                      : sidecar_path;
-    const json& gather = field(j, "gather", sidecar_path);
-    const json& commands = field(j, "commands", sidecar_path);
     try {
-        // The model, as the run had it.
-        UrdfChain chain;
-        if (j.contains("base")) chain.base = j.at("base").get<std::string>();
-        if (j.contains("tip")) chain.tip = j.at("tip").get<std::string>();
-        const std::string model_path = field(j, "model", sidecar_path).get<std::string>();
-        RobotModel model;
-        try {
-            model = loadModelFile(model_path, chain);
-        } catch (const std::exception& e) {
-            throw RerunError(sidecar_path + ": its model cannot be loaded: " + e.what());
-        }
-        const std::string digest = modelDigest(model);
-        if (j.contains("model_digest") && j.at("model_digest").get<std::string>() != digest) {
-            throw RerunError(sidecar_path + ": the model " + model_path +
-                             " is not the one the run used (digest " + digest + ", the run's " +
-                             j.at("model_digest").get<std::string>() + ")");
-        }
-        if (j.contains("commit") && j.at("commit").get<std::string>() != commit()) {
-            notes << "rerun: " << sidecar_path << " was written by osclab "
-                  << j.at("commit").get<std::string>() << ", this is " << commit()
-                  << ": the file is the same only where the code computing it did not change\n";
-        }
+        const RobotModel model = sidecarModel(j, sidecar_path, notes);
+        const json& gather = field(j, "gather", sidecar_path);
         if (!gather.value("complete", false)) {
             notes << "rerun: " << sidecar_path
                   << " describes a file that was not closed (the run was stopped): the rerun "
                      "runs its commands to their end\n";
         }
-        // Where the file and the session's other gather files go.
-        const std::string name = gather.at("file").get<std::string>();
-        const fs::path target = fs::absolute(fs::path(out_dir) / name).lexically_normal();
-        std::error_code ec;
-        if (fs::exists(r.original) && fs::equivalent(target, r.original, ec)) {
-            throw RerunError("the rerun would write over " + r.original +
-                             " itself: give another --out");
-        }
-        fs::create_directories(target.parent_path(), ec);
+        const fs::path target = rerunTarget(gather, out_dir, r.original);
         r.written = target.string();
-        const fs::path scratch =
-            fs::temp_directory_path() / ("osclab-rerun-" + std::to_string(getpid()));
-        fs::create_directories(scratch, ec);
-        struct Cleanup {
-            fs::path dir;
-            ~Cleanup() {
-                std::error_code e;
-                fs::remove_all(dir, e);
-            }
-        } cleanup{scratch};
-
-        std::ostringstream out, quiet;
-        {
-            Shell shell(model, out, scratch.string());
-            shell.setNotes(quiet);
-            const std::size_t own = gather.at("command").get<std::size_t>();
-            for (std::size_t i = 0; i < commands.size(); ++i) {
-                const json& c = commands[i];
-                std::string line = c.at("line").get<std::string>();
-                if (line.rfind("startgather", 0) == 0) {
-                    line = redirected(
-                        line, i == own ? target.string()
-                                       : (scratch / ("g" + std::to_string(i) + ".csv")).string());
-                }
-                const double t = c.at("t").get<double>();
-                if (std::abs(shell.simulation().time() - t) > 1e-9 * std::max(1.0, std::abs(t))) {
-                    notes << "rerun: command " << i + 1 << " (" << line
-                          << ") starts at t = " << shell.simulation().time() << " s, the run's at "
-                          << t << " s\n";
-                }
-                if (c.value("interrupted", false)) {
-                    // Ctrl-C stopped it: as far as it went.
-                    char wait[64];
-                    std::snprintf(wait, sizeof wait, "wait %.17g",
-                                  c.at("t_end").get<double>() - shell.simulation().time());
-                    line = wait;
-                }
-                const bool failed = c.contains("error") && !c.value("interrupted", false);
-                try {
-                    shell.execute(line);
-                    if (failed) {
-                        notes << "rerun: command " << i + 1 << " (" << line
-                              << ") failed in the run (" << c.at("error").get<std::string>()
-                              << ") and not in the rerun\n";
-                    }
-                } catch (const std::exception& e) {
-                    if (!failed) {
-                        throw RerunError(sidecar_path + ": command " + std::to_string(i + 1) +
-                                         " (" + line + ") fails in the rerun: " + e.what());
-                    }
-                }
-                ++r.commands;
-            }
-        }  // the shell closes the gather file
+        r.commands = replay(j, model, target, sidecar_path, notes);
         if (fs::exists(r.original)) {
             r.compared = true;
             const long line = firstDifference(readAll(r.original), readAll(r.written));

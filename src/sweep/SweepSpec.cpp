@@ -225,9 +225,10 @@ double unit(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p
 
 }  // namespace
 
-Spec loadSpec(const std::string& path) {
-    Spec s;
-    s.path = path;
+namespace {
+
+// The spec's YAML: a map of known entries, each once.
+YAML::Node specRoot(Spec& s, const std::string& path) {
     YAML::Node root;
     try {
         root = YAML::LoadFile(path);
@@ -245,7 +246,12 @@ Spec loadSpec(const std::string& path) {
             key != "keep_gather" && key != "case_timeout" && key != "allow_session_commands")
             fail(s, "unknown entry '" + key + "'");
     }
-    const fs::path dir = fs::path(path).parent_path();
+    return root;
+}
+
+// The files (relative to the spec's folder) and the scalar entries.
+void readEntries(Spec& s, const YAML::Node& root) {
+    const fs::path dir = fs::path(s.path).parent_path();
     auto file = [&](const char* key) {
         const fs::path p = text(s, root[key], key);
         if (p.empty()) fail(s, std::string(key) + ": expected a file name");
@@ -274,7 +280,10 @@ Spec loadSpec(const std::string& path) {
         if (!(s.case_timeout > 0) || s.case_timeout > 1e6)
             fail(s, "case_timeout: expected seconds in (0, 1e6]");
     }
-    if (root["settings"]) s.settings = texts(s, root["settings"], "settings");
+}
+
+// The parameters, each named once, their formulas over the ones before them.
+void readParameters(Spec& s, const YAML::Node& root) {
     if (root["parameters"]) {
         if (!root["parameters"].IsSequence()) fail(s, "parameters: expected a list");
         for (std::size_t k = 0; k < root["parameters"].size(); ++k)
@@ -285,7 +294,11 @@ Spec loadSpec(const std::string& path) {
             if (s.parameters[i].name == s.parameters[j].name)
                 fail(s, "parameter '" + s.parameters[i].name + "' is named twice");
     checkExpressions(s);
-    if (root["lines"]) s.lines = texts(s, root["lines"], "lines");
+}
+
+// The settings and lines: no session command unless the spec allows them, and every {NAME} in
+// the lines a parameter.
+void checkLines(Spec& s) {
     if (!s.allow_session_commands) {
         for (const char* key : {"settings", "lines"}) {
             const std::vector<std::string>& ls =
@@ -311,6 +324,19 @@ Spec loadSpec(const std::string& path) {
             if (!known) fail(s, "lines: '{" + name + "}' is not a parameter");
         }
     }
+}
+
+}  // namespace
+
+Spec loadSpec(const std::string& path) {
+    Spec s;
+    s.path = path;
+    const YAML::Node root = specRoot(s, path);
+    readEntries(s, root);
+    if (root["settings"]) s.settings = texts(s, root["settings"], "settings");
+    readParameters(s, root);
+    if (root["lines"]) s.lines = texts(s, root["lines"], "lines");
+    checkLines(s);
     double count = s.samples;
     for (const Parameter& p : s.parameters)
         if (p.kind == Parameter::Kind::Values) count *= static_cast<double>(p.values.size());
