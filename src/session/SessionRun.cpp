@@ -365,6 +365,29 @@ std::string Session::status() const {
 
 // ---- the record ---------------------------------------------------------------------------------
 
+namespace {
+
+// The true arm as the sidecar records it: "same", or its model, payload and perturbations.
+json plantJson(const Session::TrueArm& arm, const RobotModel& model, const RobotModel& plant) {
+    if (arm.same()) return "same";  // the plant is the controller's model
+    json j;
+    j["model"] = arm.file.empty() ? absolutePath(model.source_file) : absolutePath(arm.file);
+    j["model_digest"] = osclab::modelDigest(plant);
+    j["payload_kg"] = arm.payload_mass;
+    j["payload_com"] = {arm.payload_com.x(), arm.payload_com.y(), arm.payload_com.z()};
+    std::vector<std::string> perturbed;
+    for (const Session::TrueArm::Perturbation& x : arm.perturbations) {
+        char factor[32];
+        std::snprintf(factor, sizeof factor, "%.9g", x.factor);
+        perturbed.push_back(model.joints[static_cast<std::size_t>(x.joint)].name + " " +
+                            linkPropertyName(x.property) + " x" + factor);
+    }
+    j["perturbations"] = perturbed;
+    return j;
+}
+
+}  // namespace
+
 // Every setting that changes the physics or the control, SI units and radians.
 std::string Session::settingsJson() const {
     const Simulation& s = *m_->sim;
@@ -381,25 +404,7 @@ std::string Session::settingsJson() const {
         j["base"] = model.chain_base;
         j["tip"] = model.chain_tip;
     }
-    if (arm.same()) {
-        j["plant"] = "same";  // the plant is the controller's model
-    } else {
-        json plant;
-        plant["model"] =
-            arm.file.empty() ? absolutePath(model.source_file) : absolutePath(arm.file);
-        plant["model_digest"] = osclab::modelDigest(s.plant().model());
-        plant["payload_kg"] = arm.payload_mass;
-        plant["payload_com"] = {arm.payload_com.x(), arm.payload_com.y(), arm.payload_com.z()};
-        std::vector<std::string> perturbed;
-        for (const TrueArm::Perturbation& x : arm.perturbations) {
-            char factor[32];
-            std::snprintf(factor, sizeof factor, "%.9g", x.factor);
-            perturbed.push_back(model.joints[static_cast<std::size_t>(x.joint)].name + " " +
-                                linkPropertyName(x.property) + " x" + factor);
-        }
-        plant["perturbations"] = perturbed;
-        j["plant"] = plant;
-    }
+    j["plant"] = plantJson(arm, model, s.plant().model());
     j["representation"] = representationName(m_->typed_rep);
     j["feedforward"] = p.feedforward;
     j["spline"] = durationRuleName(p.limits.rule);
