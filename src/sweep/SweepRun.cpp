@@ -292,6 +292,35 @@ long finishShard(const Spec& spec, const SweepOptions& o, const std::string& hea
 
 }  // namespace
 
+namespace {
+
+// The shard's cases: those to run (todo), those whose rows were there at the start (stale: run
+// again unless --resume keeps them), and the count kept.
+struct ShardPlan {
+    RunSummary sum;
+    std::set<long> stale;
+    std::deque<long> todo;
+};
+ShardPlan planShard(const Spec& spec, const SweepOptions& o, const fs::path& cases,
+                    const std::string& header) {
+    ShardPlan p;
+    for (long i = o.shard; i < caseCount(spec); i += o.shards) {
+        ++p.sum.total;
+        const fs::path row_file = cases / (makeCase(spec, i).id + ".csv");
+        const std::string row = wholeRow(row_file, header);
+        const bool keep = o.resume && !row.empty() && !(o.retry_errors && isErrorRow(row));
+        if (keep) {
+            ++p.sum.skipped;
+            continue;
+        }
+        if (fs::exists(row_file)) p.stale.insert(i);
+        p.todo.push_back(i);
+    }
+    return p;
+}
+
+}  // namespace
+
 RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progress) {
     const fs::path dir = o.out_dir;
     const std::string identity = sweepIdentity(spec);
@@ -308,20 +337,10 @@ RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progr
     auto rowFile = [&](long i) { return cases / (makeCase(spec, i).id + ".csv"); };
     auto lockFile = [&](long i) { return cases / (makeCase(spec, i).id + ".lock"); };
 
-    RunSummary sum;
-    std::set<long> stale;  // rows there at the start, run again unless --resume keeps them
-    std::deque<long> todo;
-    for (long i = o.shard; i < caseCount(spec); i += o.shards) {
-        ++sum.total;
-        const std::string row = wholeRow(rowFile(i), header);
-        const bool keep = o.resume && !row.empty() && !(o.retry_errors && isErrorRow(row));
-        if (keep) {
-            ++sum.skipped;
-            continue;
-        }
-        if (fs::exists(rowFile(i))) stale.insert(i);
-        todo.push_back(i);
-    }
+    ShardPlan plan = planShard(spec, o, cases, header);
+    RunSummary& sum = plan.sum;
+    const std::set<long>& stale = plan.stale;
+    std::deque<long>& todo = plan.todo;
 
     const StopSignals signals;
     CaseRunner runner(spec, model, dir, timeout);
