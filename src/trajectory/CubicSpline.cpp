@@ -120,7 +120,31 @@ OperationalSpline::OperationalSpline(Representation rep, const OperationalVector
     const double dp = (xf_.head<3>() - x0_.head<3>()).norm();
     const double T_v = 1.5 * dp / limits.vmax;
     const double T_a = std::sqrt(6.0 * dp / limits.amax);
-    // Peak of 6τ(1−τ)|w(s(τ))| over τ: dense samples, then golden-section refinement.
+    const double best = peakUnitRate();
+    peak_rate_ = best;
+    // The lab's rule: the orientation change as a chord through E⁺ at the start.
+    const double T_w =
+        limits.rule == DurationRule::Exact
+            ? best / limits.wmax
+            : 1.5 * (orientationEplus(rep, th0) * (xf_.tail(k) - th0)).norm() / limits.wmax;
+    path_angle_ = integratedAngle();
+
+    T_ = std::max({T_v, T_a, T_w});
+    if (T_ <= 0.0) {
+        binding_ = BindingLimit::None;
+        T_ = 0.0;
+    } else if (T_ == T_v) {
+        binding_ = BindingLimit::LinearVelocity;
+    } else if (T_ == T_a) {
+        binding_ = BindingLimit::LinearAcceleration;
+    } else {
+        binding_ = BindingLimit::AngularVelocity;
+    }
+}
+
+// Peak of 6τ(1−τ)|w(s(τ))| over τ (the angular speed per 1/T): dense samples, then
+// golden-section refinement.
+double OperationalSpline::peakUnitRate() const {
     auto rate = [&](double tau) {
         const TimeScaling ts = cubicTimeScaling(tau);
         return ts.ds * angularRate(ts.s).norm();
@@ -139,32 +163,17 @@ OperationalSpline::OperationalSpline(Representation rep, const OperationalVector
         const double m2 = lo + 0.618033988749895 * (hi - lo);
         (rate(m1) < rate(m2)) ? lo = m1 : hi = m2;
     }
-    best = std::max(best, rate(0.5 * (lo + hi)));
-    peak_rate_ = best;
-    // The lab's rule: the orientation change as a chord through E⁺ at the start.
-    const double T_w =
-        limits.rule == DurationRule::Exact
-            ? best / limits.wmax
-            : 1.5 * (orientationEplus(rep, th0) * (xf_.tail(k) - th0)).norm() / limits.wmax;
-    // ∫₀¹ |w(s)| ds by Simpson's rule.
+    return std::max(best, rate(0.5 * (lo + hi)));
+}
+
+// ∫₀¹ |w(s)| ds by Simpson's rule: the angle the path turns through.
+double OperationalSpline::integratedAngle() const {
     constexpr int kIntervals = 2000;
     double integral = angularRate(0.0).norm() + angularRate(1.0).norm();
     for (int i = 1; i < kIntervals; ++i) {
         integral += (i % 2 ? 4.0 : 2.0) * angularRate(static_cast<double>(i) / kIntervals).norm();
     }
-    path_angle_ = integral / (3.0 * kIntervals);
-
-    T_ = std::max({T_v, T_a, T_w});
-    if (T_ <= 0.0) {
-        binding_ = BindingLimit::None;
-        T_ = 0.0;
-    } else if (T_ == T_v) {
-        binding_ = BindingLimit::LinearVelocity;
-    } else if (T_ == T_a) {
-        binding_ = BindingLimit::LinearAcceleration;
-    } else {
-        binding_ = BindingLimit::AngularVelocity;
-    }
+    return integral / (3.0 * kIntervals);
 }
 
 OrientationParams OperationalSpline::paramsAt(double s) const {

@@ -132,6 +132,8 @@ class OperationalSpline {
   private:
     Eigen::Matrix3d orientationAt(double s) const;
     Eigen::Vector3d angularRate(double s) const;  // ω per unit ṡ
+    double peakUnitRate() const;     // max over τ of 6τ(1−τ)|ω(s(τ))| per unit ṡ
+    double integratedAngle() const;  // ∫₀¹ |ω(s)| ds
     OrientationParams paramsAt(double s) const;
 
     Representation rep_;
