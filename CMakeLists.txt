@@ -54,7 +54,7 @@ include(cmake/OsclabPackage.cmake)  # install(), osclabConfig.cmake, osclab::osc
 # The optional parts (a library user who only wants the API needs none of them): the benchmarks
 # (Google Benchmark) and their peers (Orocos KDL, MuJoCo), the tests (GoogleTest), and within the
 # tests the ones that need a browser (Chromium) or a loopback Slurm cluster.
-option(OSCLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(OSCLAB_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(OSCLAB_BUILD_PEERS "Build the Orocos KDL and MuJoCo peers (benchmarks, cross-checks)" ON)
 option(OSCLAB_TEST_BROWSER "Run the tests that draw pages in Chromium" ON)
 option(OSCLAB_TEST_CLUSTER "Run the tests that start a loopback Slurm cluster" ON)
@@ -63,7 +63,7 @@ if(OSCLAB_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
 
-option(OSCLAB_BUILD_TESTS "Build the test suite" ON)
+option(OSCLAB_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 if(OSCLAB_BUILD_TESTS)
     find_package(GTest REQUIRED)
     add_subdirectory(tests)
