@@ -127,6 +127,7 @@ add_library(osclab_study
     study/Lab4Study.cpp
     study/Lab4Report.cpp
     study/IntegratorStudy.cpp
+    study/IntegratorReport.cpp
     study/SingularityStudy.cpp
     study/RedundancyStudy.cpp
     study/RedundancyReport.cpp
