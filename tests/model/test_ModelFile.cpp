@@ -120,6 +120,9 @@ const BrokenCase kBroken[] = {
      "joints[5].dh.theta_offset", "has no value"},
     {"NullSection", "    motor: {reflected_inertia: 0.193}", "    motor: ~", "joints[5].motor",
      "has no value"},
+    // A quoted key with a line break in it: the message stays one line (the fuzzer, seed 1).
+    {"KeyWithALineBreak", "      mass: 6.04\n", "      mass: 6.04\n      \"ma\\nss\": 1\n",
+     "joints[2].link.ma\\nss", "unknown key"},
     {"HugeMass", "mass: 6.04", "mass: 1e308", "joints[2].link.mass",
      "must be within +-10000 kg, got 1e+308"},
     // Issue 26: a subnormal mass made Simbody's inertia per unit mass a NaN.
