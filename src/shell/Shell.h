@@ -100,6 +100,10 @@ class Shell {
     static std::vector<std::string> nearestCommands(const std::string& word, std::size_t count = 3);
 
   private:
+    // The two halves of settingCommands() (ShellTable.cpp).
+    static std::vector<Command> parameterCommands();
+    static std::vector<Command> sessionCommands();
+
     /// A parsed line: the command's table entry and its arguments.
     struct Args {
         const Command& command;

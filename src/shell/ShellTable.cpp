@@ -60,9 +60,17 @@ std::vector<Shell::Command> Shell::modeCommands() {
     };
 }
 
-// Over 100 lines on purpose: it is the command table's data (one entry per command: name,
-// usage, help, handler), read as a table; splitting it would scatter the table, not simplify it.
+// The table's second part: the parameters, laws, task and orientation, then the arm, time,
+// queries, recording and the session.
 std::vector<Shell::Command> Shell::settingCommands() {
+    std::vector<Command> all = parameterCommands();
+    const std::vector<Command> rest = sessionCommands();
+    all.insert(all.end(), rest.begin(), rest.end());
+    return all;
+}
+
+// Gains, limits, laws and rules, the task and null space, the true arm, the orientation.
+std::vector<Shell::Command> Shell::parameterCommands() {
     return {
         {"kp", "kp VALUE [joint|op|posture]",
          "position gain (1/s^2) of both mode families, one of them, or the posture task",
@@ -124,6 +132,12 @@ std::vector<Shell::Command> Shell::settingCommands() {
          "axis-angle",
          &Shell::cmdOrientation},
         {"robottype", "robottype NAME", "alias of orientation", &Shell::cmdOrientation},
+    };
+}
+
+// The arm's state, time, queries, recording, integration and the session.
+std::vector<Shell::Command> Shell::sessionCommands() {
+    return {
         {"setq", "setq Q1..Qn", "place the arm at rest at a configuration (deg)", &Shell::cmdSetq},
         {"setx", "setx X Y Z ORIENTATION..", "place the arm at rest at a pose (IK, current branch)",
          &Shell::cmdSetx},
