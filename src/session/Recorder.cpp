@@ -83,7 +83,15 @@ Recorder::Recorder(const Session& session, const std::string& path, double rate,
     }
 }
 
-Recorder::~Recorder() = default;
+// Destroyed while attached: detached first, so that the session never reads a dead recorder.
+Recorder::~Recorder() {
+    if (attached_ == nullptr) return;
+    try {
+        attached_->detach(*this);
+    } catch (const std::exception& e) {
+        attached_->notes() << "warning: " << e.what() << "\n";
+    }
+}
 
 void Recorder::start() {
     const Simulation& s = session_->simulation();
@@ -196,7 +204,11 @@ Eigen::MatrixXd Recorder::rows() const {
 Eigen::VectorXd Recorder::column(const std::string& name) const {
     const auto it = std::find(columns_.begin(), columns_.end(), name);
     if (it == columns_.end()) throw SessionError("recorder: no column '" + name + "'");
-    return rows().col(it - columns_.begin());
+    const std::size_t j = static_cast<std::size_t>(it - columns_.begin()), cols = columns_.size();
+    Eigen::VectorXd v(static_cast<Eigen::Index>(memory_.size() / cols));
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+        v[i] = memory_[static_cast<std::size_t>(i) * cols + j];
+    return v;
 }
 
 std::string Recorder::sidecar(const std::string& stopped, bool complete) const {

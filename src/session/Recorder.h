@@ -48,7 +48,8 @@ class Recorder {
     void onRow(std::function<void(const GatherRow&)> callback) { on_row_ = std::move(callback); }
     /// True once the disk refused a row: the recording ended there.
     bool failed() const { return failed_; }
-    /// True once the recording ended (detached, or failed).
+    /// True once the recording ended (detached, failed, or its session destroyed). Destroying an
+    /// attached recorder detaches it; a recorder outlives its session safely (inert after it).
     bool finished() const { return finished_; }
 
     // ---- driven by the Session ----
@@ -64,7 +65,9 @@ class Recorder {
     GatherRow row() const;
     std::string sidecar(const std::string& stopped, bool complete) const;
 
+    friend class Session;  // attach and detach keep attached_
     const Session* session_;
+    Session* attached_ = nullptr;  // the session recording through it now
     std::string path_;
     double rate_;
     std::vector<std::string> columns_;

@@ -30,7 +30,18 @@ std::string named(const char* command, Law law) {
 }  // namespace
 
 Session::Session(RobotModel model) : m_(std::make_unique<Impl>(std::move(model))) {}
-Session::~Session() = default;
+// A recorder still attached ends here, its file's sidecar final (a disk that takes no more is
+// said on the notes stream: a destructor does not throw); it records nothing after.
+Session::~Session() {
+    for (Recorder* r : m_->recorders) {
+        r->attached_ = nullptr;
+        try {
+            r->finish();
+        } catch (const std::exception& e) {
+            *m_->notes << "warning: " << e.what() << "\n";
+        }
+    }
+}
 
 Session::Impl::Impl(RobotModel m) : model(std::move(m)) {
     try {
@@ -64,14 +75,8 @@ void Session::Impl::resetSimulation() {
 // converts SI to them).
 double Session::Impl::ranged(const char* command, const char* value, double v, double scale) {
     const double typed = v * scale;
-    const ValueRange& r = valueRange(command, value);
-    if (!std::isfinite(v) || !r.contains(typed)) {
-        int ranges = 0;
-        for (const ValueRange& x : valueRanges()) ranges += std::string(command) == x.command;
-        const std::string what = ranges > 1 ? std::string(value) + " " : std::string();
-        throw SessionError(std::string(command) + ": " + what + num(typed) +
-                           " is outside the allowed range " + r.text());
-    }
+    if (!std::isfinite(v) || !valueRange(command, value).contains(typed))
+        throw SessionError(outOfRange(command, value, num(typed)));
     return v;
 }
 

@@ -229,7 +229,8 @@ class Session {
     std::string settingsJson() const;
 
     // ---- recording and watching ----
-    /// Records through `recorder` from now on (its first row now); not owned.
+    /// Records through `recorder` (made for this session: SessionError otherwise) from now on,
+    /// its first row now; not owned. A recorder that ended is not attached again.
     void attach(Recorder& recorder);
     void detach(Recorder& recorder);
     void setWatcher(SessionWatcher* watcher);  ///< told of every frame (null: none); not owned

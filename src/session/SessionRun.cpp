@@ -188,6 +188,7 @@ void Session::Impl::advance(double duration, const char* progress) {
                 r->sample();
             } catch (const SessionFailure&) {
                 recorders.erase(recorders.begin() + static_cast<std::ptrdiff_t>(i));
+                r->attached_ = nullptr;
                 throw;
             }
         }
@@ -462,15 +463,17 @@ std::string Session::settingsJson() const {
 // ---- recording and watching ---------------------------------------------------------------------
 
 void Session::attach(Recorder& recorder) {
-    if (std::find(m_->recorders.begin(), m_->recorders.end(), &recorder) != m_->recorders.end())
-        return;
+    if (recorder.session_ != this) throw SessionError("recorder: it was made for another session");
+    if (recorder.attached_ == this || recorder.finished()) return;
     recorder.start();
     m_->recorders.push_back(&recorder);
+    recorder.attached_ = this;
 }
 
 void Session::detach(Recorder& recorder) {
     const auto it = std::find(m_->recorders.begin(), m_->recorders.end(), &recorder);
     if (it != m_->recorders.end()) m_->recorders.erase(it);
+    recorder.attached_ = nullptr;
     recorder.finish();
 }
 

@@ -64,4 +64,14 @@ const ValueRange& valueRange(const std::string& command, const std::string& valu
     throw std::logic_error("no value range for " + command + " " + value);
 }
 
+std::string outOfRange(const std::string& command, const std::string& value,
+                       const std::string& shown) {
+    // The value's name where the command takes several (settle: TOL, TIMEOUT).
+    int ranges = 0;
+    for (const ValueRange& x : valueRanges()) ranges += command == x.command;
+    const std::string what = ranges > 1 ? value + " " : std::string();
+    return command + ": " + what + shown + " is outside the allowed range " +
+           valueRange(command, value).text();
+}
+
 }  // namespace osclab

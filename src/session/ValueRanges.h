@@ -27,6 +27,12 @@ const std::vector<ValueRange>& valueRanges();
 /// The range of `value` of `command`; throws std::logic_error when there is none (a bug).
 const ValueRange& valueRange(const std::string& command, const std::string& value);
 
+/// The one line for `value` of `command` outside its range, the value as `shown` (as typed, or
+/// printed): "settle: TOL -1 is outside the allowed range (0, 1] m" (the value's name only
+/// where the command takes several).
+std::string outOfRange(const std::string& command, const std::string& value,
+                       const std::string& shown);
+
 /// The angle range of a joint without limits in the model (deg).
 constexpr double kUnlimitedJointRange = 360.0;
 

@@ -137,16 +137,8 @@ double Shell::number(const Args& a, std::size_t i) const {
 
 double Shell::ranged(const Args& a, std::size_t i, const char* value) const {
     const double v = number(a, i);
-    const ValueRange& r = valueRange(a.command.name, value);
-    if (!r.contains(v)) {
-        // The value's name where the command takes several (settle: TOL, TIMEOUT).
-        int ranges = 0;
-        for (const ValueRange& x : valueRanges())
-            ranges += a.command.name == std::string(x.command);
-        const std::string what = ranges > 1 ? std::string(value) + " " : std::string();
-        throw ShellError(a.name() + ": " + what + a[i] + " is outside the allowed range " +
-                         r.text());
-    }
+    if (!valueRange(a.command.name, value).contains(v))
+        throw ShellError(outOfRange(a.command.name, value, a[i]));
     return v;
 }
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -300,6 +301,43 @@ TEST(Session, TwoSessionsOnTwoThreadsGiveTheSerialResults) {
     };
     EXPECT_TRUE(same(serial, x));
     EXPECT_TRUE(same(serial, y));
+}
+
+// A recorder destroyed while attached is detached (its file's sidecar final), and one that
+// outlives its session ends with it: the session never reads a dead recorder, and a recording
+// never reads a dead session.
+TEST(Session, ARecorderEndsSafelyBeforeOrAfterItsSession) {
+    const std::string dir = testing::tempDir("session_recorder_life");
+    std::ostringstream notes;
+    Session s(loadModelFile(testing::kitModelPath()));
+    s.setNotes(notes);
+    s.jointHold();
+    {
+        Recorder early(s, dir + "/early.csv", 100);
+        s.attach(early);
+        s.run(0.1);
+    }  // destroyed attached
+    s.run(0.1);
+    const nlohmann::json a = nlohmann::json::parse(testing::readAll(dir + "/early.csv.json"));
+    EXPECT_EQ(a["gather"]["complete"], true);
+    EXPECT_EQ(a["gather"]["rows"], 11);
+
+    auto gone = std::make_unique<Session>(loadModelFile(testing::kitModelPath()));
+    gone->setNotes(notes);
+    Recorder memory(*gone, 100), file(*gone, dir + "/late.csv", 100);
+    gone->attach(memory);
+    gone->attach(file);
+    EXPECT_THROW(s.attach(memory), SessionError);  // made for another session
+    gone->jointHold();
+    gone->run(0.1);
+    gone.reset();  // the recorders end with it
+    EXPECT_TRUE(memory.finished());
+    EXPECT_EQ(memory.rows().rows(), 11);
+    EXPECT_EQ(memory.column("t").size(), 11);
+    EXPECT_DOUBLE_EQ(memory.column("t")[10], memory.rows()(10, 0));
+    const nlohmann::json b = nlohmann::json::parse(testing::readAll(dir + "/late.csv.json"));
+    EXPECT_EQ(b["gather"]["complete"], true);
+    EXPECT_TRUE(notes.str().empty()) << notes.str();
 }
 
 TEST(Session, TheModeCommandsAreTheShells) {
