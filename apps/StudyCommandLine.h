@@ -1,14 +1,11 @@
 #pragma once
-// What the study programs share on the command line: the common flags and the exit codes
-// (0 everything ran, 1 a run or the output failed, 2 bad input).
+// What the study programs share on the command line: the common flags (their exit codes are
+// every program's, ExitCodes.h).
 #include <algorithm>
-#include <exception>
-#include <functional>
 #include <iostream>
 #include <string>
 
 #include "CommandLine.h"
-#include "ExitCodes.h"
 #include "model/ModelFile.h"
 #include "simulation/Simulation.h"
 
@@ -49,12 +46,6 @@ inline bool takeStudyFlag(int argc, char** argv, int& i, StudyFlags& f) {
         return false;
     }
     return true;
-}
-
-/// Runs a study program's body: its exit code, or that of what it threw (ExitCodes.h, the one
-/// path every osclab program takes).
-inline int runStudyProgram(const char* name, const std::function<int()>& body) {
-    return runProgram(name, body);
 }
 
 }  // namespace osclab::cli

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ExitCodes.h"
 #include "StudyCommandLine.h"
 #include "io/Files.h"
 #include "study/IntegratorStudy.h"
@@ -194,7 +195,7 @@ int runStudy(const StudyProgram& p, int argc, char** argv) {
 int studyMain(const std::string& name, int argc, char** argv) {
     io::reportFileSizeLimitAsError();  // a write past ulimit -f fails, reported
     for (const StudyProgram& p : kPrograms)
-        if (name == p.name) return runStudyProgram(p.name, [&] { return runStudy(p, argc, argv); });
+        if (name == p.name) return runProgram(p.name, [&] { return runStudy(p, argc, argv); });
     std::cerr << name << ": not a study program (study_lab4, study_integrators, "
               << "study_singularity, study_redundancy, study_robustness)\n";
     return 2;
