@@ -56,11 +56,7 @@ Session::Impl::Impl(RobotModel m) : model(std::move(m)) {
 Session::Impl::~Impl() = default;
 
 void Session::Impl::resetSimulation() {
-    SimulationOptions opt;
-    opt.integrator = integrator;
-    opt.accuracy = accuracy;
-    opt.servo_rate = servo;
-    sim = std::make_unique<Simulation>(model, opt);
+    sim = std::make_unique<Simulation>(model, SimulationOptions{});  // rkm 1e-6, 1000 Hz sampled
     true_arm = TrueArm{};
     sim->setInterruptFlag(interrupt);
     // The actuators saturate by default, as the real arm's amplifiers do (`torqlim off` for
@@ -430,9 +426,6 @@ void Session::reset() {
     m_->elbow.reset();
     m_->matched_stiffness = false;
     m_->typed_rep = Representation::Quaternion;
-    m_->integrator = "rkm";
-    m_->accuracy = 1e-6;
-    m_->servo = 1000.0;
     m_->plan.clear();
     m_->log.clear();  // a fresh session: the commands before it make nothing after it
     m_->resetSimulation();
@@ -482,8 +475,6 @@ void Session::setIntegrator(const std::string& name, std::optional<double> accur
     const double acc =
         accuracy ? Impl::ranged("integrator", "ACCURACY", *accuracy) : m_->sim->options().accuracy;
     simulationSetting("integrator", [&] { m_->sim->setIntegrator(name, acc); });
-    m_->integrator = name;
-    m_->accuracy = acc;
 }
 
 void Session::setServoRate(double hz) {
@@ -492,7 +483,6 @@ void Session::setServoRate(double hz) {
         m_->sim->setServoRate(hz);
         m_->sim->setSampled(true);
     });
-    m_->servo = hz;
 }
 
 void Session::setContinuous() {

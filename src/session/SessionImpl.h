@@ -23,7 +23,7 @@ struct Session::Impl {
     explicit Impl(RobotModel model);
     ~Impl();
 
-    // A rebuilt simulation with the default parameters (the integrator and servo kept).
+    // A new simulation: the defaults of parameters, integrator and servo (SimulationOptions).
     void resetSimulation();
     // The parameters changed: controllers made from now on take them.
     void changed() { sim->setParameters(params); }
@@ -60,9 +60,6 @@ struct Session::Impl {
     Representation typed_rep = Representation::Quaternion;
     ElbowBits elbow;                 // the IK branch setx and xtrack use; none: the current one
     bool matched_stiffness = false;  // nstiffness lambda
-    std::string integrator = "rkm";
-    double accuracy = 1e-6;
-    double servo = 1000.0;
     double pace = 0.0;            // at most this × real time; 0: as fast as it can
     double measured_speed = 0.0;  // simulated s per wall s of the last run
     std::atomic<bool> own_interrupt{false};
