@@ -100,6 +100,8 @@ add_library(osclab_session
     session/Recorder.cpp
     session/Session.cpp
     session/SessionGoals.cpp
+    session/SessionLog.cpp
+    session/SessionPlant.cpp
     session/SessionRun.cpp
     session/ValueRanges.cpp
     ${OSCLAB_VERSION_CPP}
@@ -122,6 +124,7 @@ target_link_libraries(osclab_shell PUBLIC osclab_session PRIVATE osclab_warnings
 add_library(osclab_study
     study/Claims.cpp
     study/Report.cpp
+    study/Motion.cpp
     study/Study.cpp
     study/GatherPlots.cpp
     study/Lab4Study.cpp

@@ -95,6 +95,14 @@ Recorder::~Recorder() {
 
 void Recorder::start() {
     const Simulation& s = session_->simulation();
+    if (writer_) {
+        // The record starts at the attach (a recorder may be made earlier): the settings, the
+        // mode and the place in the log of its startgather then.
+        settings_ = session_->settingsJson();
+        t0_ = session_->time();
+        command_ = session_->commandLog().size();
+        mode_at_start_ = session_->modeName();
+    }
     energy0_[0] = s.kineticEnergy() + s.potentialEnergy();
     energy0_[1] = s.actuatorWork();
     energy0_[2] = s.frictionWork();

@@ -3,6 +3,7 @@
 #include "session/Session.h"
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -134,21 +135,33 @@ void Session::Impl::start(std::unique_ptr<Controller> controller, const std::str
 // ---- the control modes --------------------------------------------------------------------------
 
 void Session::floatArm() {
-    m_->plan.clear();
-    m_->sim->setController(makeFloat(m_->sim->plant().dof()));
+    m_->logged([] { return Impl::Lines{"float"}; },
+               [&] {
+                   m_->plan.clear();
+                   m_->sim->setController(makeFloat(m_->sim->plant().dof()));
+               });
 }
 
 void Session::jointHold(Law law) {
-    m_->plan.clear();
-    Simulation& s = *m_->sim;
-    m_->start(makeJointHold(s.plant().q(s.state()), law == Law::Dynamic, m_->params),
-              named("jhold", law));
+    const std::string command = named("jhold", law);
+    m_->logged([&] { return Impl::Lines{command}; },
+               [&] {
+                   m_->plan.clear();
+                   Simulation& s = *m_->sim;
+                   m_->start(makeJointHold(s.plant().q(s.state()), law == Law::Dynamic, m_->params),
+                             command);
+               });
 }
 
 void Session::jointGoto(const VectorXd& q, Law law) {
-    m_->plan.clear();
     const std::string command = named("jgoto", law);
-    m_->start(makeJointGoto(m_->jointGoal(command, q), law == Law::Dynamic, m_->params), command);
+    m_->logged([&] { return Impl::Lines{command + " " + detail::degreeList(q)}; },
+               [&] {
+                   m_->plan.clear();
+                   m_->start(
+                       makeJointGoto(m_->jointGoal(command, q), law == Law::Dynamic, m_->params),
+                       command);
+               });
 }
 
 double Session::Impl::jointSpline(const std::string& command, const VectorXd& q_goal, Law law) {
@@ -168,37 +181,55 @@ double Session::Impl::jointSpline(const std::string& command, const VectorXd& q_
 }
 
 double Session::jointTrack(const VectorXd& q, Law law) {
-    m_->plan.clear();
     const std::string command = named("jtrack", law);
-    return m_->jointSpline(command, m_->jointGoal(command, q), law);
+    return m_->logged([&] { return Impl::Lines{command + " " + detail::degreeList(q)}; },
+                      [&] {
+                          m_->plan.clear();
+                          return m_->jointSpline(command, m_->jointGoal(command, q), law);
+                      });
 }
 
 double Session::xtrack(const Pose& goal, Law law) {
-    m_->plan.clear();
     const std::string command = named("xtrack", law);
-    return m_->jointSpline(command, m_->inverseKinematics(command, m_->typedPose(command, goal)),
-                           law);
+    return m_->logged([&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
+                      [&] {
+                          m_->plan.clear();
+                          return m_->jointSpline(
+                              command, m_->inverseKinematics(command, m_->typedPose(command, goal)),
+                              law);
+                      });
 }
 
 void Session::hold(Law law) {
-    m_->plan.clear();
     const std::string command = named("hold", law);
-    m_->requireTaskFits(command);
-    Simulation& s = *m_->sim;
-    const OperationalVector x = currentPose(m_->params.representation, s.controllerModel());
-    m_->start(makeOperationalHold(x, law == Law::Dynamic, m_->startTask(), s.policy()), command);
+    m_->logged(
+        [&] { return Impl::Lines{command}; },
+        [&] {
+            m_->plan.clear();
+            m_->requireTaskFits(command);
+            Simulation& s = *m_->sim;
+            const OperationalVector x = currentPose(m_->params.representation, s.controllerModel());
+            m_->start(makeOperationalHold(x, law == Law::Dynamic, m_->startTask(), s.policy()),
+                      command);
+        });
 }
 
 void Session::gotoPose(const Pose& goal, Law law) {
     const std::string command = named("goto", law);
-    const TypedPose p = m_->operationalGoal(command, goal);
-    m_->start(makeOperationalGoto(p.x, law == Law::Dynamic, m_->startTask(), m_->sim->policy()),
-              command);
+    m_->logged([&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
+               [&] {
+                   const TypedPose p = m_->operationalGoal(command, goal);
+                   m_->start(makeOperationalGoto(p.x, law == Law::Dynamic, m_->startTask(),
+                                                 m_->sim->policy()),
+                             command);
+               });
 }
 
 TrackPlan Session::track(const Pose& goal, Law law) {
     const std::string command = named("track", law);
-    return m_->operationalSpline(command, m_->operationalGoal(command, goal), law);
+    return m_->logged(
+        [&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
+        [&] { return m_->operationalSpline(command, m_->operationalGoal(command, goal), law); });
 }
 
 // ---- gains and limits ---------------------------------------------------------------------------
@@ -213,43 +244,69 @@ void setGain(ControlParameters& params, bool kp, double v, GainFamily family) {
     if (family != GainFamily::Joint)
         (kp ? params.operational_gains.kp : params.operational_gains.kv) = v;
 }
+
+// The shell's gain line: "kp 400", "kv 40 op".
+std::string gainLine(const char* name, double v, GainFamily family) {
+    static const char* const suffix[] = {"", " joint", " op", " posture"};
+    return name + (" " + detail::exact(v)) + suffix[static_cast<int>(family)];
+}
 }  // namespace
 
 void Session::setKp(double kp, GainFamily family) {
-    setGain(m_->params, true, Impl::ranged("kp", "VALUE", kp), family);
-    m_->changed();
+    m_->logged([&] { return Impl::Lines{gainLine("kp", kp, family)}; },
+               [&] {
+                   setGain(m_->params, true, Impl::ranged("kp", "VALUE", kp), family);
+                   m_->changed();
+               });
 }
 void Session::setKv(double kv, GainFamily family) {
-    setGain(m_->params, false, Impl::ranged("kv", "VALUE", kv), family);
-    m_->changed();
+    m_->logged([&] { return Impl::Lines{gainLine("kv", kv, family)}; },
+               [&] {
+                   setGain(m_->params, false, Impl::ranged("kv", "VALUE", kv), family);
+                   m_->changed();
+               });
 }
 void Session::setGains(double kp, double kv, GainFamily family) {
-    Impl::ranged("kp", "VALUE", kp);
-    Impl::ranged("kv", "VALUE", kv);
-    setKp(kp, family);
-    setKv(kv, family);
+    m_->logged(
+        [&] {
+            return Impl::Lines{gainLine("kp", kp, family), gainLine("kv", kv, family)};
+        },
+        [&] {
+            Impl::ranged("kp", "VALUE", kp);
+            Impl::ranged("kv", "VALUE", kv);
+            setKp(kp, family);
+            setKv(kv, family);
+        });
 }
-void Session::setVmax(double v) {
-    m_->params.limits.vmax = Impl::ranged("vmax", "M/S", v);
-    m_->changed();
+
+// A parameter's setter: `value` within its range (`scale` to the typed unit) into `field`, and
+// its shell line "NAME TEXT" logged (TEXT in the typed unit: degrees for an angular one).
+void Session::Impl::setParameter(const char* name, const char* value, double& field, double v,
+                                 double scale) {
+    logged(
+        [&] {
+            return Lines{std::string(name) + " " +
+                         (scale == 1.0 ? detail::exact(v) : detail::degrees(v))};
+        },
+        [&] {
+            field = ranged(name, value, v, scale);
+            changed();
+        });
 }
-void Session::setAmax(double a) {
-    m_->params.limits.amax = Impl::ranged("amax", "M/S^2", a);
-    m_->changed();
-}
+
+void Session::setVmax(double v) { m_->setParameter("vmax", "M/S", m_->params.limits.vmax, v); }
+void Session::setAmax(double a) { m_->setParameter("amax", "M/S^2", m_->params.limits.amax, a); }
 void Session::setWmax(double w) {
-    m_->params.limits.wmax = Impl::ranged("wmax", "DEG/S", w, 1 / kDeg);
-    m_->changed();
+    m_->setParameter("wmax", "DEG/S", m_->params.limits.wmax, w, 1 / kDeg);
 }
 void Session::setDqmax(double dq) {
-    m_->params.dqmax = Impl::ranged("dqmax", "DEG/S", dq, 1 / kDeg);
-    m_->changed();
+    m_->setParameter("dqmax", "DEG/S", m_->params.dqmax, dq, 1 / kDeg);
 }
 void Session::setDdqmax(double ddq) {
-    m_->params.ddqmax = Impl::ranged("ddqmax", "DEG/S^2", ddq, 1 / kDeg);
-    m_->changed();
+    m_->setParameter("ddqmax", "DEG/S^2", m_->params.ddqmax, ddq, 1 / kDeg);
 }
 void Session::setLimits(double vmax, double amax, double wmax) {
+    // Checked first, so that a refused value changes none of the three.
     Impl::ranged("vmax", "M/S", vmax);
     Impl::ranged("amax", "M/S^2", amax);
     Impl::ranged("wmax", "DEG/S", wmax, 1 / kDeg);
@@ -258,70 +315,103 @@ void Session::setLimits(double vmax, double amax, double wmax) {
     setWmax(wmax);
 }
 void Session::setSbound(double sbound) {
-    m_->params.sbound = Impl::ranged("sbound", "VALUE", sbound);
-    m_->changed();
+    m_->setParameter("sbound", "VALUE", m_->params.sbound, sbound);
 }
 
 // ---- laws and rules -----------------------------------------------------------------------------
 
+namespace {
+const char* onOff(bool on) { return on ? "on" : "off"; }
+}  // namespace
+
 void Session::setDurationRule(DurationRule rule) {
-    m_->params.limits.rule = rule;
-    m_->changed();
+    m_->setting("spline " + durationRuleName(rule), [&] {
+        m_->params.limits.rule = rule;
+        m_->changed();
+    });
 }
 void Session::setFeedforward(bool on) {
-    m_->params.feedforward = on;
-    m_->changed();
+    m_->setting(std::string("feedforward ") + onOff(on), [&] {
+        m_->params.feedforward = on;
+        m_->changed();
+    });
 }
-void Session::setMatchedStiffness(bool on) { m_->matched_stiffness = on; }
+void Session::setMatchedStiffness(bool on) {
+    m_->setting(std::string("nstiffness ") + (on ? "lambda" : "unit"),
+                [&] { m_->matched_stiffness = on; });
+}
 void Session::setTieRule(TieRule rule) {
-    m_->params.limits.tie = rule;
-    m_->changed();
+    m_->setting("tie " + tieRuleName(rule), [&] {
+        m_->params.limits.tie = rule;
+        m_->changed();
+    });
 }
 void Session::setAliasRule(AliasRule rule) {
-    m_->params.limits.alias = rule;
-    m_->changed();
+    m_->setting("alias " + aliasRuleName(rule), [&] {
+        m_->params.limits.alias = rule;
+        m_->changed();
+    });
 }
 
 // The kit's bit field: bit 0 the shoulder behind, bit 1 the elbow down, bit 2 the wrist flipped
 // (sin q5 < 0); none keeps the arm's own branch (osclab's default).
 void Session::setElbow(ElbowBits bits) {
-    if (!m_->ik) {
+    m_->setting(bits ? "elbow " + std::to_string(*bits) : "elbow current",
+                [&] { m_->setElbowBits(bits); });
+}
+
+void Session::Impl::setElbowBits(ElbowBits bits) {
+    if (!ik) {
         throw SessionError(
-            "elbow: " + m_->model.name +
+            "elbow: " + model.name +
             " has no closed-form IK (its numerical IK looks near the configuration)");
     }
     if (bits && (*bits < 0 || *bits > 7))
         throw SessionError("elbow: expected 0 to 7 or current, got '" + std::to_string(*bits) +
                            "'");
-    m_->elbow = bits;
+    elbow = bits;
 }
 
 void Session::setPolicy(Policy policy, double sigma0, double eps2max) {
-    if (policy == Policy::Lab) {
-        m_->sim->setPolicy(std::make_shared<LabFallbackPolicy>());
-    } else if (policy == Policy::None) {
-        m_->sim->setPolicy(std::make_shared<NoFallbackPolicy>());
-    } else {
-        Impl::ranged("policy", "SIGMA0", sigma0);
-        Impl::ranged("policy", "EPS2MAX", eps2max);
-        m_->sim->setPolicy(std::make_shared<DampedLambdaPolicy>(sigma0, eps2max));
-    }
+    const std::string line = policy == Policy::Lab    ? "policy lab"
+                             : policy == Policy::None ? "policy none"
+                                                      : "policy damped " + detail::exact(sigma0) +
+                                                            " " + detail::exact(eps2max);
+    m_->setting(line, [&] {
+        if (policy == Policy::Lab) {
+            m_->sim->setPolicy(std::make_shared<LabFallbackPolicy>());
+        } else if (policy == Policy::None) {
+            m_->sim->setPolicy(std::make_shared<NoFallbackPolicy>());
+        } else {
+            Impl::ranged("policy", "SIGMA0", sigma0);
+            Impl::ranged("policy", "EPS2MAX", eps2max);
+            m_->sim->setPolicy(std::make_shared<DampedLambdaPolicy>(sigma0, eps2max));
+        }
+    });
 }
 
 void Session::setOrientation(Representation rep) {
-    m_->typed_rep = rep;
-    m_->params.representation = planningRepresentation(rep);
-    m_->changed();
+    m_->setting("orientation " + representationName(rep), [&] {
+        m_->typed_rep = rep;
+        m_->params.representation = planningRepresentation(rep);
+        m_->changed();
+    });
 }
 
 // ---- the task and the null space ----------------------------------------------------------------
 
 void Session::setTask(TaskSpace task, std::vector<std::string> levels) {
+    std::string line = "task " + taskSpaceName(task);
+    for (const std::string& l : levels) line += " " + l;
+    m_->setting(line, [&] { m_->setTaskLevels(task, std::move(levels)); });
+}
+
+void Session::Impl::setTaskLevels(TaskSpace task, std::vector<std::string> levels) {
     if (task != TaskSpace::Hierarchy) {
         if (!levels.empty())
             throw SessionError("task: usage: task pose|position|hierarchy [LEVEL..]");
-        m_->params.task = task;
-        m_->changed();
+        params.task = task;
+        changed();
         return;
     }
     if (levels.empty()) levels = defaultHierarchy();
@@ -330,167 +420,64 @@ void Session::setTask(TaskSpace task, std::vector<std::string> levels) {
     } catch (const std::invalid_argument& e) {
         throw SessionError("task: " + std::string(e.what()));
     }
-    m_->params.task = task;
-    m_->params.hierarchy = std::move(levels);
-    m_->changed();
+    params.task = task;
+    params.hierarchy = std::move(levels);
+    changed();
 }
 
 void Session::setPosture(bool on) {
-    m_->params.posture.posture = on;
-    m_->params.posture.q_posture.resize(0);  // on: the configuration when each task starts
-    m_->changed();
+    m_->setting(std::string("posture ") + onOff(on), [&] {
+        m_->params.posture.posture = on;
+        m_->params.posture.q_posture.resize(0);  // on: the configuration when each task starts
+        m_->changed();
+    });
 }
 
 void Session::setPosture(const VectorXd& q) {
-    m_->params.posture.q_posture = m_->jointGoal("posture", q);
-    m_->params.posture.posture = true;
-    m_->changed();
+    m_->setting("posture " + detail::degreeList(q), [&] {
+        m_->params.posture.q_posture = m_->jointGoal("posture", q);
+        m_->params.posture.posture = true;
+        m_->changed();
+    });
 }
 
 void Session::setNullSpace(NullSpacePolicy policy) {
-    m_->params.null_space = policy;
-    m_->changed();
+    m_->setting("null " + nullSpacePolicyName(policy), [&] {
+        m_->params.null_space = policy;
+        m_->changed();
+    });
 }
 
 void Session::setLimitAvoidance(bool on, std::optional<double> margin) {
-    JointLimitAvoidance& l = m_->params.posture.limits;
-    if (on && margin) l.margin = Impl::ranged("limitavoid", "MARGIN", *margin, 1 / kDeg);
-    l.on = on;
-    m_->changed();
-}
-
-// ---- the true arm (the plant) beside the controller's model -------------------------------------
-
-RobotModel Session::TrueArm::build(const RobotModel& model) const {
-    RobotModel arm = file.empty() ? model : loadModelFile(file);
-    for (const Perturbation& p : perturbations)
-        arm = withPerturbedLink(arm, p.joint, p.property, p.factor);
-    return withPayload(arm, payload_mass, payload_com);
-}
-
-// A new plant for the true arm `next`, the arm at rest where it is, time back at 0, under float;
-// the settings (parameters, integrator, servo, policy, plant switches) kept. Refused, changing
-// nothing, while a recorder is attached or when the arm cannot be built.
-void Session::Impl::installTrueArm(const std::string& command, const TrueArm& next) {
-    if (!recorders.empty())
-        throw SessionError(command + ": stop the gather first (the plant is rebuilt)");
-    const Simulation& old = *sim;
-    std::unique_ptr<Simulation> s;
-    try {
-        const RobotModel arm = next.build(model);
-        if (arm.dof() != model.dof()) {
-            throw std::invalid_argument(arm.source_file + " has " + std::to_string(arm.dof()) +
-                                        " joints, the model " + std::to_string(model.dof()));
-        }
-        s = std::make_unique<Simulation>(arm, old.options());
-        if (!next.same()) s->setControllerModel(&model);
-    } catch (const std::exception& e) {
-        throw SessionError(command + ": " + e.what());
-    }
-    s->setInterruptFlag(interrupt);
-    s->setTorqueLimits(old.plant().torqueLimitsEnabled(old.state()));
-    s->setFriction(old.plant().frictionEnabled(old.state()));
-    s->setJointLimits(old.plant().jointLimitsEnabled(old.state()));
-    s->setPolicy(old.policy());
-    s->setParameters(params);
-    s->setConfiguration(old.plant().q(old.state()));
-    sim = std::move(s);
-    true_arm = next;
-}
-
-void Session::setPayload(double mass, const Eigen::Vector3d& com) {
-    TrueArm next = m_->true_arm;
-    next.payload_mass = Impl::ranged("payload", "MASS", mass);
-    for (int i = 0; i < 3; ++i) Impl::ranged("payload", "C", com[i]);
-    next.payload_com = com;
-    m_->installTrueArm("payload", next);
-}
-
-void Session::perturb(int joint, LinkProperty property, double factor) {
-    if (joint < 0 || joint >= m_->model.dof()) {
-        throw SessionError("perturb: no link '" + std::to_string(joint + 1) + "' (1.." +
-                           std::to_string(m_->model.dof()) + " or a joint's name)");
-    }
-    TrueArm next = m_->true_arm;
-    next.perturbations.push_back({joint, property, Impl::ranged("perturb", "FACTOR", factor)});
-    m_->installTrueArm("perturb", next);
-}
-
-void Session::setPlant(const std::string& file) {
-    TrueArm next;  // empty: no file, no payload, no perturbation
-    next.file = file;
-    m_->installTrueArm("plant", next);
-}
-
-void Session::reset() {
-    m_->elbow.reset();
-    m_->matched_stiffness = false;
-    m_->typed_rep = Representation::Quaternion;
-    m_->plan.clear();
-    m_->log.clear();  // a fresh session: the commands before it make nothing after it
-    m_->resetSimulation();
+    std::string line = std::string("limitavoid ") + onOff(on);
+    if (on && margin) line += " " + detail::degrees(*margin);
+    m_->setting(line, [&] {
+        JointLimitAvoidance& l = m_->params.posture.limits;
+        if (on && margin) l.margin = Impl::ranged("limitavoid", "MARGIN", *margin, 1 / kDeg);
+        l.on = on;
+        m_->changed();
+    });
 }
 
 // ---- the arm's state ----------------------------------------------------------------------------
 
 void Session::setQ(const VectorXd& q) {
-    m_->plan.clear();
-    m_->sim->setConfiguration(m_->jointGoal("setq", q));
-    m_->sim->setController(makeFloat(m_->sim->plant().dof()));
+    m_->logged([&] { return Impl::Lines{"setq " + detail::degreeList(q)}; },
+               [&] {
+                   m_->plan.clear();
+                   m_->sim->setConfiguration(m_->jointGoal("setq", q));
+                   m_->sim->setController(makeFloat(m_->sim->plant().dof()));
+               });
 }
 
 void Session::setX(const Pose& pose) {
-    m_->plan.clear();
-    const VectorXd q = m_->inverseKinematics("setx", m_->typedPose("setx", pose));
-    m_->sim->setConfiguration(q);
-    m_->sim->setController(makeFloat(m_->sim->plant().dof()));
-}
-
-// ---- plant effects, integrator and servo --------------------------------------------------------
-// The simulation refuses what its integrator cannot do (rk4: continuous control, friction,
-// stops): one line naming the command, and nothing changed.
-
-namespace {
-template <class F>
-void simulationSetting(const char* command, F&& f) {
-    try {
-        f();
-    } catch (const std::invalid_argument& e) {
-        throw SessionError(std::string(command) + ": " + e.what());
-    }
-}
-}  // namespace
-
-void Session::setFriction(bool on) {
-    simulationSetting("friction", [&] { m_->sim->setFriction(on); });
-}
-void Session::setTorqueLimits(bool on) {
-    simulationSetting("torqlim", [&] { m_->sim->setTorqueLimits(on); });
-}
-void Session::setJointLimits(bool on) {
-    simulationSetting("jlimit", [&] { m_->sim->setJointLimits(on); });
-}
-
-void Session::setIntegrator(const std::string& name, std::optional<double> accuracy) {
-    const double acc =
-        accuracy ? Impl::ranged("integrator", "ACCURACY", *accuracy) : m_->sim->options().accuracy;
-    simulationSetting("integrator", [&] { m_->sim->setIntegrator(name, acc); });
-}
-
-void Session::setServoRate(double hz) {
-    Impl::ranged("servo", "HZ", hz);
-    simulationSetting("servo", [&] {
-        m_->sim->setServoRate(hz);
-        m_->sim->setSampled(true);
-    });
-}
-
-void Session::setContinuous() {
-    simulationSetting("servo", [&] { m_->sim->setSampled(false); });
-}
-
-void Session::setPace(double rate) {
-    m_->pace = rate == 0 ? 0.0 : Impl::ranged("simspeed", "RATE", rate);
+    m_->logged([&] { return Impl::Lines{"setx " + m_->poseText(pose)}; },
+               [&] {
+                   m_->plan.clear();
+                   const VectorXd q = m_->inverseKinematics("setx", m_->typedPose("setx", pose));
+                   m_->sim->setConfiguration(q);
+                   m_->sim->setController(makeFloat(m_->sim->plant().dof()));
+               });
 }
 
 }  // namespace osclab

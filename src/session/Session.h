@@ -239,9 +239,16 @@ class Session {
     /// Warnings and the progress of long runs (stderr by default); not owned.
     void setNotes(std::ostream& notes);
     std::ostream& notes() const;
-    /// The session's command log (for the sidecar and `osclab rerun`): its driver (the shell)
-    /// adds a line per command.
+    /// The session's command log (for the sidecar and `osclab rerun`): the shell line of every
+    /// command since the session began (or its last reset), queries left out. By default each
+    /// command method logs its own line as it returns (setKp(400) logs "kp 400", run(4) "wait
+    /// 4", attaching a file Recorder "startgather PATH RATE overwrite"), its numbers written so
+    /// that the shell reads back the same doubles; a call a method makes is not logged apart.
     const std::vector<LoggedCommand>& commandLog() const;
+    /// Off: the methods log nothing, and the session's driver logs the lines it ran as typed
+    /// (the shell does, with logCommand). On by default.
+    void setCallLog(bool on);
+    bool callLog() const;
     void logCommand(LoggedCommand command);
     /// What the last track, jtrack or xtrack planned (JSON text; empty after other commands).
     const std::string& lastPlan() const;

@@ -38,9 +38,14 @@ VectorXd Session::Impl::jointGoal(const std::string& command, const VectorXd& q,
         const double slack = 1e-9 * std::max(1.0, std::abs(hi - lo));
         if (!std::isfinite(deg) || deg < lo - slack || deg > hi + slack) {
             const auto k = static_cast<std::size_t>(i);
-            throw SessionError(command + ": joint " + std::to_string(i + 1) + " = " +
-                               (k < typed.size() ? typed[k] : num(deg)) +
-                               " deg is outside its range [" + num(lo) + ", " + num(hi) + "] deg");
+            const bool as_typed = k < typed.size(),
+                       radians = as_typed && typed[k].size() > 3 &&
+                                 typed[k].compare(typed[k].size() - 3, 3, "rad") == 0;
+            const std::string value = !as_typed ? num(deg) + " deg"
+                                      : radians ? typed[k] + " (" + num(deg) + " deg)"
+                                                : typed[k] + " deg";
+            throw SessionError(command + ": joint " + std::to_string(i + 1) + " = " + value +
+                               " is outside its range [" + num(lo) + ", " + num(hi) + "] deg");
         }
     }
     return q;

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "control/Controllers.h"
@@ -17,6 +18,11 @@ namespace osclab {
 
 namespace detail {
 std::string num(double v);  ///< "%.9g", −0 as 0
+/// The shortest text that reads back as `v` (0 as "0"): a number in a logged shell line.
+std::string exact(double v);
+/// An angle `rad` as degrees whose text the shell turns back into `rad` exactly.
+std::string degrees(double rad);
+std::string degreeList(const Eigen::VectorXd& q);  ///< degrees(q_i), space-separated
 }  // namespace detail
 
 struct Session::Impl {
@@ -44,11 +50,62 @@ struct Session::Impl {
     void installTrueArm(const std::string& command, const TrueArm& next);
     // With `progress` (a command's name), a line of progress on the notes stream every 5 s.
     void advance(double duration, const char* progress);
+    void settle(double tol, double timeout);
+    double goalDistance() const;
     std::string nullSpaceStatus() const;
     bool desiredTip(Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d, Vector6d* twist_d) const;
     // The watcher's frame, when there is one.
     void watch() const;
     std::string lawStatus() const;
+
+    // ---- the session's own command log (Session::setCallLog; SessionLog.cpp) ----
+    using Lines = std::vector<std::string>;
+    // Runs `body`, a command method's work; when the session logs its calls and this one is not
+    // made inside another, then logs `lines()` (its shell lines, made after the body), with the
+    // times and, when it failed after time moved on (a run stopped by Ctrl-C, a divergence), the
+    // error.
+    template <class LinesFn, class Body>
+    auto logged(LinesFn&& lines, Body&& body) -> decltype(body()) {
+        if (!log_calls || call_depth > 0) return body();
+        struct Depth {
+            int& d;
+            explicit Depth(int& x) : d(++x) {}
+            ~Depth() { --d; }
+        };
+        const double t0 = sim->time();
+        plan.clear();
+        try {
+            if constexpr (std::is_void_v<decltype(body())>) {
+                {
+                    const Depth depth(call_depth);
+                    body();
+                }
+                record(t0, lines(), "");
+            } else {
+                auto result = [&] {
+                    const Depth depth(call_depth);
+                    return body();
+                }();
+                record(t0, lines(), "");
+                return result;
+            }
+        } catch (const std::exception& e) {
+            if (sim->time() != t0) record(t0, lines(), e.what());
+            throw;
+        }
+    }
+    void record(double t0, const Lines& lines, const std::string& error);
+    // A setting without a range: `apply` it and log `line`.
+    template <class Apply>
+    void setting(const std::string& line, Apply&& apply) {
+        logged([&] { return Lines{line}; }, std::forward<Apply>(apply));
+    }
+    void setParameter(const char* name, const char* value, double& field, double v,
+                      double scale = 1.0);
+    void setElbowBits(ElbowBits bits);
+    void setTaskLevels(TaskSpace task, std::vector<std::string> levels);
+    // The shell's text of a goal pose under the session's representation.
+    std::string poseText(const Pose& pose) const;
 
     RobotModel model;  // the controller's model (and the plant's, unless true_arm says more)
     TrueArm true_arm;
@@ -60,15 +117,17 @@ struct Session::Impl {
     Representation typed_rep = Representation::Quaternion;
     ElbowBits elbow;                 // the IK branch setx and xtrack use; none: the current one
     bool matched_stiffness = false;  // nstiffness lambda
-    double pace = 0.0;            // at most this × real time; 0: as fast as it can
-    double measured_speed = 0.0;  // simulated s per wall s of the last run
+    double pace = 0.0;               // at most this × real time; 0: as fast as it can
+    double measured_speed = 0.0;     // simulated s per wall s of the last run
     std::atomic<bool> own_interrupt{false};
     std::atomic<bool>* interrupt = &own_interrupt;  // the session's own, or one it was given
     std::ostream* notes = &std::cerr;
     SessionWatcher* watcher = nullptr;
     std::vector<Recorder*> recorders;
     std::vector<LoggedCommand> log;
-    std::string plan;  // the last spline command's, JSON
+    std::string plan;       // the last spline command's, JSON
+    bool log_calls = true;  // each command method logs its shell line (off: the shell logs)
+    int call_depth = 0;     // > 0 inside a command method: the calls it makes are not logged
 };
 
 }  // namespace osclab

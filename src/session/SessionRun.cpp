@@ -123,19 +123,29 @@ TrackPlan Session::Impl::operationalSpline(const std::string& command, const Typ
 // ---- time ---------------------------------------------------------------------------------------
 
 void Session::run(double seconds) {
-    Impl::ranged("wait", "T", seconds);
-    const bool long_run = seconds > kLongRun;
-    if (long_run) {
-        *m_->notes << "wait: " << num(seconds) << " s of simulated time (" << humanDuration(seconds)
-                   << "); progress every few seconds, Ctrl-C stops it\n";
-    }
-    m_->advance(seconds, long_run ? "wait" : nullptr);
+    m_->logged([&] { return Impl::Lines{"wait " + detail::exact(seconds)}; },
+               [&] {
+                   Impl::ranged("wait", "T", seconds);
+                   const bool long_run = seconds > kLongRun;
+                   if (long_run) {
+                       *m_->notes << "wait: " << num(seconds) << " s of simulated time ("
+                                  << humanDuration(seconds)
+                                  << "); progress every few seconds, Ctrl-C stops it\n";
+                   }
+                   m_->advance(seconds, long_run ? "wait" : nullptr);
+               });
 }
 
 void Session::settle(double tol, double timeout) {
+    m_->logged(
+        [&] { return Impl::Lines{"settle " + detail::exact(tol) + " " + detail::exact(timeout)}; },
+        [&] { m_->settle(tol, timeout); });
+}
+
+void Session::Impl::settle(double tol, double timeout) {
     Impl::ranged("settle", "TOL", tol);
     Impl::ranged("settle", "TIMEOUT", timeout);
-    Simulation& s = *m_->sim;
+    Simulation& s = *sim;
     const double t_end = s.time() + timeout;
     while (true) {
         const double err = goalDistance();
@@ -148,7 +158,7 @@ void Session::settle(double tol, double timeout) {
             throw SessionError("settle: not settled within " + num(timeout) + " s (error " +
                                num(err) + " m, speed " + num(speed) + " m/s)");
         }
-        m_->advance(0.01, nullptr);
+        advance(0.01, nullptr);
     }
 }
 
@@ -282,8 +292,10 @@ bool Session::Impl::desiredTip(Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d,
     return true;
 }
 
-double Session::goalDistance() const {
-    const Simulation& s = *m_->sim;
+double Session::goalDistance() const { return m_->goalDistance(); }
+
+double Session::Impl::goalDistance() const {
+    const Simulation& s = *sim;
     const DesiredState ds = s.controller().desired(s.time());
     const OpSpaceData& d = s.model();
     if (ds.operational && ds.x.size() > 3) return (d.p_WT - ds.x.head<3>()).norm();
@@ -462,19 +474,35 @@ std::string Session::settingsJson() const {
 
 // ---- recording and watching ---------------------------------------------------------------------
 
+// A file recorder's start and end are the shell's startgather and stopgather in the log (the
+// startgather at the index its sidecar names); a memory recorder has no line.
 void Session::attach(Recorder& recorder) {
     if (recorder.session_ != this) throw SessionError("recorder: it was made for another session");
     if (recorder.attached_ == this || recorder.finished()) return;
-    recorder.start();
-    m_->recorders.push_back(&recorder);
-    recorder.attached_ = this;
+    auto attach = [&] {
+        recorder.start();
+        m_->recorders.push_back(&recorder);
+        recorder.attached_ = this;
+    };
+    if (!recorder.toFile()) return attach();
+    m_->logged(
+        [&] {
+            return Impl::Lines{"startgather " + recorder.path() + " " +
+                               detail::exact(recorder.rate()) + " overwrite"};
+        },
+        attach);
 }
 
 void Session::detach(Recorder& recorder) {
     const auto it = std::find(m_->recorders.begin(), m_->recorders.end(), &recorder);
-    if (it != m_->recorders.end()) m_->recorders.erase(it);
-    recorder.attached_ = nullptr;
-    recorder.finish();
+    const bool was_attached = it != m_->recorders.end();
+    auto detach = [&] {
+        if (was_attached) m_->recorders.erase(it);
+        recorder.attached_ = nullptr;
+        recorder.finish();
+    };
+    if (!was_attached || !recorder.toFile()) return detach();
+    m_->logged([] { return Impl::Lines{"stopgather"}; }, detach);
 }
 
 void Session::Impl::watch() const {

@@ -44,7 +44,9 @@ std::string joinNumbers(const VectorXd& v, double scale = 1.0) {
 Shell::Shell(RobotModel model, std::ostream& out, std::string out_dir)
     : out_(out),
       out_dir_(std::move(out_dir)),
-      session_(std::make_unique<Session>(std::move(model))) {}
+      session_(std::make_unique<Session>(std::move(model))) {
+    session_->setCallLog(false);  // the shell logs each line as it was typed (execute)
+}
 
 Shell::~Shell() {
     try {
@@ -118,12 +120,6 @@ void Shell::expectArgs(const Args& a, std::size_t lo, std::size_t hi) const {
     }
 }
 
-std::vector<double> Shell::numbers(const Args& a, std::size_t from) const {
-    std::vector<double> v;
-    for (std::size_t i = from; i < a.size(); ++i) v.push_back(number(a, i));
-    return v;
-}
-
 double Shell::number(const Args& a, std::size_t i) const {
     const std::string& w = a[i];
     char* end = nullptr;
@@ -133,6 +129,32 @@ double Shell::number(const Args& a, std::size_t i) const {
     }
     if (!std::isfinite(x)) throw ShellError(a.name() + ": '" + w + "' is not finite");
     return x;
+}
+
+// An angle word: degrees, or radians with the suffix rad ("0.5rad", what the session's own log
+// writes for a radian value no degree text gives back exactly). Radians.
+double Shell::angle(const Args& a, std::size_t i) const {
+    const std::string& w = a[i];
+    if (w.size() > 3 && w.compare(w.size() - 3, 3, "rad") == 0) {
+        const std::string bare = w.substr(0, w.size() - 3);
+        char* end = nullptr;
+        const double x = std::strtod(bare.c_str(), &end);
+        if (end != bare.c_str() + bare.size())
+            throw ShellError(a.name() + ": '" + w +
+                             "' is not an angle (degrees, or radians as 0.5rad)");
+        if (!std::isfinite(x)) throw ShellError(a.name() + ": '" + w + "' is not finite");
+        return x;
+    }
+    return number(a, i) * kDeg;
+}
+
+// An angle (rad) within the range of `value`, which is in degrees.
+double Shell::rangedAngle(const Args& a, std::size_t i, const char* value) const {
+    const bool radians = a[i].size() > 3 && a[i].compare(a[i].size() - 3, 3, "rad") == 0;
+    const double v = angle(a, i), degrees = radians ? v / kDeg : number(a, i);
+    if (!valueRange(a.command.name, value).contains(degrees))
+        throw ShellError(outOfRange(a.command.name, value, a[i]));
+    return v;
 }
 
 double Shell::ranged(const Args& a, std::size_t i, const char* value) const {
@@ -147,6 +169,11 @@ double Shell::rangedValue(const Args& a, const char* value) const {
     return ranged(a, 0, value);
 }
 
+double Shell::rangedAngleValue(const Args& a, const char* value) const {
+    expectArgs(a, 1, 1);
+    return rangedAngle(a, 0, value);
+}
+
 bool Shell::onOff(const Args& a) const {
     if (a.size() != 1 || (a[0] != "on" && a[0] != "off")) {
         throw ShellError(a.name() + ": expected on or off");
@@ -156,9 +183,8 @@ bool Shell::onOff(const Args& a) const {
 
 // n angles in degrees, as radians, within the joints' ranges (named as typed when not).
 VectorXd Shell::jointGoal(const Args& a) const {
-    const std::vector<double> v = numbers(a, 0);
-    VectorXd q(static_cast<Eigen::Index>(v.size()));
-    for (std::size_t i = 0; i < v.size(); ++i) q[static_cast<Eigen::Index>(i)] = v[i] * kDeg;
+    VectorXd q(static_cast<Eigen::Index>(a.size()));
+    for (std::size_t i = 0; i < a.size(); ++i) q[static_cast<Eigen::Index>(i)] = angle(a, i);
     session_->requireJointGoal(a.name(), q, a.words);
     return q;
 }
@@ -166,11 +192,16 @@ VectorXd Shell::jointGoal(const Args& a) const {
 // x y z (m) and the orientation's values in the representation typed (degrees for angles).
 // Under task position x y z alone is a point; under task pose the orientation is needed.
 Pose Shell::typedPose(const Args& a) const {
-    const std::vector<double> v = numbers(a, 0);
     const Representation rep = session_->orientation();
+    std::vector<double> v;  // the angles in rad (as parseTypedPose turns degrees into rad)
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const bool is_angle =
+            i >= 3 && hasAngles(rep) && (rep != Representation::AxisAngle || i == 6);
+        v.push_back(is_angle ? angle(a, i) : number(a, i));
+    }
     if (v.size() < 3) {
         try {  // fewer numbers than a position: the pose reader says what a pose is
-            parseTypedPose(rep, v, true);
+            parseTypedPose(rep, v, false);
         } catch (const PoseInputError& e) {
             throw ShellError(a.name() + ": " + e.what() + " (orientation " +
                              representationName(rep) + ")");
@@ -178,7 +209,7 @@ Pose Shell::typedPose(const Args& a) const {
     }
     Pose p = Pose::point(v[0], v[1], v[2]);
     if (v.size() > 3 || session_->parameters().task != TaskSpace::Position)
-        p.orientation = Orientation::of(rep, {v.begin() + 3, v.end()}, AngleUnit::Degree);
+        p.orientation = Orientation::of(rep, {v.begin() + 3, v.end()}, AngleUnit::Radian);
     return p;
 }
 
@@ -248,9 +279,9 @@ void Shell::cmdGain(const Args& a) {
 
 void Shell::cmdVmax(const Args& a) { session_->setVmax(rangedValue(a, "M/S")); }
 void Shell::cmdAmax(const Args& a) { session_->setAmax(rangedValue(a, "M/S^2")); }
-void Shell::cmdWmax(const Args& a) { session_->setWmax(rangedValue(a, "DEG/S") * kDeg); }
-void Shell::cmdDqmax(const Args& a) { session_->setDqmax(rangedValue(a, "DEG/S") * kDeg); }
-void Shell::cmdDdqmax(const Args& a) { session_->setDdqmax(rangedValue(a, "DEG/S^2") * kDeg); }
+void Shell::cmdWmax(const Args& a) { session_->setWmax(rangedAngleValue(a, "DEG/S")); }
+void Shell::cmdDqmax(const Args& a) { session_->setDqmax(rangedAngleValue(a, "DEG/S")); }
+void Shell::cmdDdqmax(const Args& a) { session_->setDdqmax(rangedAngleValue(a, "DEG/S^2")); }
 void Shell::cmdSbound(const Args& a) { session_->setSbound(rangedValue(a, "VALUE")); }
 void Shell::cmdSpline(const Args& a) { session_->setDurationRule(parsed(a, parseDurationRule)); }
 void Shell::cmdFeedforward(const Args& a) { session_->setFeedforward(onOff(a)); }
@@ -318,7 +349,7 @@ void Shell::cmdLimitAvoid(const Args& a) {
         throw ShellError("limitavoid: expected on or off, got '" + a[0] + "'");
     if (a[0] == "off") expectArgs(a, 1, 1);
     std::optional<double> margin;
-    if (a.size() == 2) margin = ranged(a, 1, "MARGIN") * kDeg;
+    if (a.size() == 2) margin = rangedAngle(a, 1, "MARGIN");
     session_->setLimitAvoidance(a[0] == "on", margin);
 }
 

@@ -116,10 +116,12 @@ class Shell {
 
     // ---- argument helpers (each throws ShellError naming the command) ----
     void expectArgs(const Args& a, std::size_t lo, std::size_t hi) const;
-    std::vector<double> numbers(const Args& a, std::size_t from) const;
     double number(const Args& a, std::size_t i) const;
     // Argument i, within its range (ValueRanges.h) for this command's `value`.
     double ranged(const Args& a, std::size_t i, const char* value) const;
+    double angle(const Args& a, std::size_t i) const;
+    double rangedAngle(const Args& a, std::size_t i, const char* value) const;
+    double rangedAngleValue(const Args& a, const char* value) const;
     // The one argument of a one-value command, within its range.
     double rangedValue(const Args& a, const char* value) const;
     bool onOff(const Args& a) const;

@@ -4,10 +4,12 @@
 // 3-D views) takes from the runs and figures (IntegratorStudy.cpp).
 
 #include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "session/Session.h"
 #include "study/IntegratorStudy.h"
 #include "study/Report.h"
 #include "study/Study.h"
@@ -24,7 +26,10 @@ inline constexpr double kReferenceAccuracy = 1e-13;
 struct Scenario {
     std::string name;
     std::string title;
-    std::string script;     // its setup (the lines before any startgather) makes the run
+    // The run's setup after the integrator: through the Session API, or (the Lab 4 motion)
+    // the lab's script, whose setup (the lines before its first startgather) makes the run.
+    std::function<void(Session&)> setup;
+    std::string script;
     double hold_after = 0;  // s simulated after the desired motion ends
     double duration = 0;    // s simulated when there is no desired motion
     double sample = 0;      // s between energy samples (the integrator stops there)

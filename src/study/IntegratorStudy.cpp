@@ -14,9 +14,11 @@
 
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"
+#include "session/Session.h"
 #include "shell/RunScript.h"
 #include "study/Claims.h"
 #include "study/IntegratorParts.h"
+#include "study/Motion.h"
 #include "study/Report.h"
 #include "study/Study.h"
 
@@ -72,7 +74,17 @@ std::vector<Scenario> scenarios() {
     std::vector<Scenario> s(2);
     s[0].name = "float";
     s[0].title = "(a) float: falling from a non-equilibrium pose, friction off, 5 s";
-    s[0].script = (experiments / "integrators" / "float.osc").string();
+    // The arm falls from a non-equilibrium pose, friction off, the (zero) control evaluated
+    // continuously so that no servo tick bounds the integrator's steps (the shell's lines:
+    // data/experiments/integrators/float.osc).
+    s[0].setup = [](Session& session) {
+        session.setFriction(false);
+        session.setJointLimits(false);
+        session.setTorqueLimits(false);
+        session.setQ(study::degrees("10 -35 25 20 50 -15"));
+        session.setContinuous();
+        session.floatArm();
+    };
     s[0].duration = 5.0;
     s[0].sample = 0.05;
     s[0].energy_label = "peak energy drift |E - E0| (J)";
@@ -158,16 +170,28 @@ IntegratorRun runOne(const RobotModel& model, const Scenario& sc, const std::str
     r.scenario = sc.name;
     r.integrator = integrator;
     r.accuracy = accuracy;
-    RunOptions opt;
-    opt.settings = {"integrator " + integrator + " " + accuracyText(accuracy)};
-    opt.setup_only = true;
-    const RunOutcome setup = runScript(model, sc.script, opt);
-    if (!setup.ok()) {  // the integrator refuses the scenario (rk4: continuous)
-        r.error = "not run: " + setup.error;
-        return r;
-    }
     Trajectory got;
-    integrate(setup.shell->simulation(), sc, cap, r, got);
+    if (sc.setup) {
+        Session session(model);
+        try {
+            session.setIntegrator(integrator, std::stod(accuracyText(accuracy)));
+            sc.setup(session);
+        } catch (const SessionError& e) {  // the integrator refuses the scenario (rk4: continuous)
+            r.error = std::string("not run: ") + e.what();
+            return r;
+        }
+        integrate(session.simulation(), sc, cap, r, got);
+    } else {
+        RunOptions opt;
+        opt.settings = {"integrator " + integrator + " " + accuracyText(accuracy)};
+        opt.setup_only = true;
+        const RunOutcome setup = runScript(model, sc.script, opt);
+        if (!setup.ok()) {
+            r.error = "not run: " + setup.error;
+            return r;
+        }
+        integrate(setup.shell->simulation(), sc, cap, r, got);
+    }
     if (r.ok) {
         if (got.x.empty() || !got.x.back().allFinite()) {
             r.ok = false;

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "control/TaskSpace.h"
 #include "study/RedundancyStudy.h"
 #include "study/Report.h"
 #include "study/Study.h"
@@ -17,10 +18,13 @@ namespace osclab::redundancy {
 
 inline const char* kControllers[] = {"track", "goto"};
 
-// A variant: its settings (shell lines before the script) and the run it is compared with.
+// A variant: its null-space settings and the run it is compared with.
 struct Variant {
     std::string name, title, compare_with;
-    std::vector<std::string> settings;
+    double servo_hz = 0;  // 0: the controller evaluated continuously
+    NullSpacePolicy null = NullSpacePolicy::Dynamic;
+    bool posture = true;                 // off: damping only in the null space
+    std::vector<std::string> hierarchy;  // the task hierarchy's levels (empty: the pose task)
 };
 /// The null-space variants of each controller, and the hierarchy runs (track).
 const std::vector<Variant>& variants();

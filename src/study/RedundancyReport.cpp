@@ -277,8 +277,10 @@ void narrate(const RedundancySetup& s, RedundancyStudyResult& result) {
     report::Claims c;
     rep.paragraph(
         "Lab 4's experiment-1 motion, its translation halved and its rotation kept, on two "
-        "7-joint arms (`data/experiments/redundancy/*.osc`, every setting but the variants' in "
-        "`settings.osc`), under `track` and `goto`: ideal actuators and no singularity switch, so "
+        "7-joint arms, built with the Session API (the scripts `data/experiments/redundancy/*.osc` "
+        "run the same lines from the shell, every setting but the variants' in `settings.osc`, "
+        "and give the same gather files), under `track` and `goto`: ideal actuators and no "
+        "singularity switch, so "
         "that two runs differ only by their null-space torque; the servo is continuous (the "
         "controller evaluated at every step of the integrator) except in the two runs at the "
         "servo's rate. The posture task is Γ₀′ = −kp(q − q_p) − kv q̇ with q_p the configuration "

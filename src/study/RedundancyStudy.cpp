@@ -12,8 +12,9 @@
 
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"
-#include "shell/RunScript.h"
+#include "session/Session.h"
 #include "study/Claims.h"
+#include "study/Motion.h"
 #include "study/RedundancyParts.h"
 #include "study/Report.h"
 #include "study/Study.h"
@@ -35,19 +36,14 @@ constexpr double kFloor = 1e-11;
 // at every force evaluation) so that two runs differ only by what the null-space torque does
 // and the integrator's error; the *_1khz pair shows what a real servo's zero-order hold adds.
 const std::vector<Variant>& variants() {
+    using N = NullSpacePolicy;
     static const std::vector<Variant> v = {
-        {"posture", "posture task (dynamic N)", "none", {"servo continuous", "null dynamic"}},
-        {"damping",
-         "damping only (dynamic N)",
-         "none",
-         {"servo continuous", "null dynamic", "posture off"}},
-        {"none", "no null-space torque", "posture", {"servo continuous", "null none"}},
-        {"kinematic", "posture task (kinematic N)", "none", {"servo continuous", "null kinematic"}},
-        {"posture_1khz", "posture task, 1 kHz servo", "none_1khz", {"servo 1000", "null dynamic"}},
-        {"none_1khz",
-         "no null-space torque, 1 kHz servo",
-         "posture_1khz",
-         {"servo 1000", "null none"}},
+        {"posture", "posture task (dynamic N)", "none", 0, N::Dynamic},
+        {"damping", "damping only (dynamic N)", "none", 0, N::Dynamic, false},
+        {"none", "no null-space torque", "posture", 0, N::None},
+        {"kinematic", "posture task (kinematic N)", "none", 0, N::Kinematic},
+        {"posture_1khz", "posture task, 1 kHz servo", "none_1khz", 1000, N::Dynamic},
+        {"none_1khz", "no null-space torque, 1 kHz servo", "posture_1khz", 1000, N::None},
     };
     return v;
 }
@@ -55,27 +51,31 @@ const std::vector<Variant>& variants() {
 // The hierarchy runs (track): position > orientation > posture, with a posture the pose leaves
 // one dimension for, and the same without the lowest levels.
 const std::vector<Variant>& hierarchies() {
+    using N = NullSpacePolicy;
     static const std::vector<Variant> v = {
         {"h3",
          "position > orientation > posture",
          "h2",
-         {"servo continuous", "null dynamic", "task hierarchy position orientation posture"}},
-        {"h2",
-         "position > orientation",
-         "h1",
-         {"servo continuous", "null dynamic", "task hierarchy position orientation"}},
-        {"h1",
-         "position alone",
-         "h3",
-         {"servo continuous", "null dynamic", "task hierarchy position"}},
+         0,
+         N::Dynamic,
+         true,
+         {"position", "orientation", "posture"}},
+        {"h2", "position > orientation", "h1", 0, N::Dynamic, true, {"position", "orientation"}},
+        {"h1", "position alone", "h3", 0, N::Dynamic, true, {"position"}},
         {"h3_kinematic",
          "position > orientation > posture, kinematic N",
          "h2_kinematic",
-         {"servo continuous", "null kinematic", "task hierarchy position orientation posture"}},
+         0,
+         N::Kinematic,
+         true,
+         {"position", "orientation", "posture"}},
         {"h2_kinematic",
          "position > orientation, kinematic N",
          "h1",
-         {"servo continuous", "null kinematic", "task hierarchy position orientation"}},
+         0,
+         N::Kinematic,
+         true,
+         {"position", "orientation"}},
     };
     return v;
 }
@@ -229,38 +229,73 @@ void writeDerived(const GatherFile& g, const VectorXd& hierarchy_posture, const 
     report::writeFile(path, f.str());
 }
 
-VectorXd degrees(const std::string& text) {
-    std::istringstream in(text);
-    std::vector<double> v;
-    for (double x; in >> x;) v.push_back(x * M_PI / 180.0);
-    return Eigen::Map<VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+// The motions (data/experiments/redundancy/ARM_CONTROLLER.osc run the same from the shell):
+// Lab 4's experiment-1 motion scaled to each arm's workspace, from A (at rest, given as joint
+// angles so that every variant starts in the same configuration whatever posture it sets) to B.
+study::Motion motion(const std::string& arm, const std::string& controller) {
+    if (arm == "fr3") {
+        // A = (0.35, 0.15, 0.65) m: the numerical IK of A from q = (0 -45 0 -135 0 90 45) deg,
+        // the flange pointing down; B = (0.6, -0.05, 0.25) m, turned as the lab's A -> B is.
+        return {
+            study::degrees(
+                "3.30461952 -30.8550526 13.7787706 -115.608604 7.03791711 85.518874 60.7457163"),
+            Pose::with({0.6, -0.05, 0.25}, Orientation::quaternion(0.054119610, -0.378837271,
+                                                                   0.914594075, -0.130656297)),
+            controller, 200, 4};
+    }
+    return {study::degrees(
+                "16.6632309 -2.63585515 6.22953399 -93.1296328 0.28593297 89.4906862 22.883684"),
+            Pose::with({0.6, -0.05, 0.25}, Orientation::quaternion(-0.1, 0.7, 0.7, -0.1)),
+            controller, 200, 4};
+}
+
+// The variant's settings, then every other setting the runs rely on (redundancy/settings.osc):
+// ideal actuators and no singularity switch, since clamping and the switch depend on the
+// configuration, which the null-space motion changes.
+void settings(Session& s, const RedundancySetup& setup, const Arm& arm, const Variant& v) {
+    s.setIntegrator(setup.integrator, std::stod(setup.accuracy));
+    if (v.servo_hz > 0) {
+        s.setServoRate(v.servo_hz);
+    } else {
+        s.setContinuous();
+    }
+    s.setNullSpace(v.null);
+    if (!v.posture) s.setPosture(false);
+    if (!v.hierarchy.empty()) s.setTask(TaskSpace::Hierarchy, v.hierarchy);
+    if (v.name.rfind("h3", 0) == 0) s.setPosture(study::degrees(arm.hierarchy_posture));
+    s.setTorqueLimits(false);
+    s.setPolicy(Session::Policy::None);
+    s.setFriction(false);
+    s.setJointLimits(false);
+    s.setGains(400, 40);
+    s.setGains(25, 10, GainFamily::Posture);
+    s.setLimits(0.3, 1, 60 * study::kDeg);
+    s.setFeedforward(false);  // the assignment's law
+    s.setDurationRule(DurationRule::Lab);
+    s.setTieRule(TieRule::Handout);
+    s.setLimitAvoidance(false);
 }
 
 RedundancyMetrics runOne(const RedundancySetup& s, const Arm& arm, const std::string& controller,
                          const Variant& v) {
-    const fs::path scripts = fs::path(dataDirectory()) / "experiments" / "redundancy";
-    RunOptions opt;
-    opt.out_dir = (s.dirs.runs / v.name).string();
-    fs::create_directories(opt.out_dir);
-    // The variant's settings; every other setting is in the scripts (redundancy/settings.osc:
-    // ideal actuators and no singularity switch, since clamping and the switch depend on the
-    // configuration, which the null-space motion changes).
-    opt.settings = {"integrator " + s.integrator + " " + s.accuracy};
-    opt.settings.insert(opt.settings.end(), v.settings.begin(), v.settings.end());
-    if (v.name.rfind("h3", 0) == 0) opt.settings.push_back("posture " + arm.hierarchy_posture);
+    const fs::path gather = gatherPath(s, arm.name, controller, v.name);
+    fs::create_directories(gather.parent_path());
     RedundancyMetrics m;
     try {
-        const RunOutcome r =
-            runScript(s.models.at(arm.name),
-                      (scripts / (arm.name + "_" + controller + ".osc")).string(), opt);
-        if (!r.ok()) throw std::runtime_error(r.describe());
-        const GatherFile g(gatherPath(s, arm.name, controller, v.name).string());
+        const double wall = study::runTimed([&] {
+            Session session(s.models.at(arm.name));
+            settings(session, s, arm, v);
+            const std::string error =
+                study::runMotion(session, motion(arm.name, controller), gather);
+            if (!error.empty()) throw std::runtime_error(error);
+        });
+        const GatherFile g(gather.string());
         m = analyzeRedundancyRun(g);
-        const VectorXd q_p = degrees(arm.hierarchy_posture);
+        const VectorXd q_p = study::degrees(arm.hierarchy_posture);
         m.final_hierarchy_posture_distance = (g.rows().back().q - q_p).norm();
         writeDerived(g, q_p,
                      s.dirs.plots / (runName(arm.name, controller, v.name) + ".derived.csv"));
-        m.wall = r.wall;
+        m.wall = wall;
     } catch (const std::exception& e) {
         m = RedundancyMetrics{};
         m.error = e.what();

@@ -7,13 +7,15 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
 #include "model/ModelFile.h"
-#include "shell/RunScript.h"
+#include "session/Session.h"
 #include "study/Claims.h"
+#include "study/Motion.h"
 #include "study/Report.h"
 #include "study/Study.h"
 
@@ -137,29 +139,75 @@ SingularitySetup setUp(const SingularityStudyOptions& o) {
     return s;
 }
 
-// One run: the motion's script under a controller and a policy, analysed from its gather file.
-SingularityMetrics runOne(const SingularitySetup& s, const std::string& name,
-                          const std::string& policy) {
-    const fs::path scripts = fs::path(dataDirectory()) / "experiments" / "singularity";
-    RunOptions opt;
-    opt.out_dir = (s.dirs.runs / policy).string();
-    fs::create_directories(opt.out_dir);
-    // The policy varies; every other setting is in the scripts (singularity/settings.osc:
-    // ideal actuators, so that the study measures what each law commands, against the limits).
-    opt.settings = {"integrator " + s.integrator + " " + s.accuracy, "policy " + policy};
+// The motions (data/experiments/singularity/*.osc run the same from the shell): the start at
+// rest and the goal, the pose of another configuration (deg).
+study::Motion motion(const std::string& name, const std::string& controller) {
+    struct Spec {
+        const char* start;
+        Pose goal;
+    };
+    static const std::map<std::string, Spec> specs = {
+        // through the wrist singularity: q5 from +30 to -30 deg in the arm's plane, crossing 0;
+        // the goal is the pose of (0 -30 45 0 -30 0) deg
+        {"wrist_cross",
+         {"0 -45 30 0 30 0", Pose::with({0.425024956, 0.1501, 0.794044634},
+                                        Orientation::quaternion(0.991444861, 0, -0.130526192, 0))}},
+        // near it: as wrist_cross with q4 = 20 deg, the path passing close to q5 = 0
+        {"wrist_near",
+         {"0 -45 30 20 30 0", Pose::with({0.429685153, 0.122738389, 0.792795938},
+                                         Orientation::quaternion(0.976382586, 0.0664522807,
+                                                                 -0.128543206, 0.160429997))}},
+        // towards the elbow singularity: the goal is the pose of (0 -60 91 0 30 0) deg, the arm
+        // almost stretched (elbow measure 0.029, below sbound 0.05)
+        {"elbow",
+         {"0 -60 50 0 30 0", Pose::with({0.561501647, 0.1501, 0.833213739},
+                                        Orientation::quaternion(0.86162916, 0, 0.507538363, 0))}},
+    };
+    const Spec& spec = specs.at(name);
+    return {study::degrees(spec.start), spec.goal, controller, 0, 4};
+}
+
+// Every setting the runs rely on but the policy (singularity/settings.osc): ideal actuators, so
+// that the study measures what each policy commands, against the limits.
+void settings(Session& s, const SingularitySetup& setup, const std::string& policy) {
+    s.setIntegrator(setup.integrator, std::stod(setup.accuracy));
+    s.setPolicy(policy == "none"  ? Session::Policy::None
+                : policy == "lab" ? Session::Policy::Lab
+                                  : Session::Policy::Damped);
+    s.setTorqueLimits(false);
+    s.setFriction(false);
+    s.setJointLimits(false);
+    s.setServoRate(1000);
+    s.setGains(400, 40);
+    s.setLimits(0.3, 1, 60 * study::kDeg);
+    s.setFeedforward(false);  // the assignment's law
+    s.setDurationRule(DurationRule::Lab);
+    s.setTieRule(TieRule::Handout);
+    s.setSbound(0.05);
+}
+
+// One run: a motion under a controller and a policy, built with the Session API, analysed from
+// its gather file.
+SingularityMetrics runOne(const SingularitySetup& s, const std::string& motion_name,
+                          const std::string& controller, const std::string& policy) {
+    const std::string name = motion_name + "_" + controller;
+    const fs::path dir = s.dirs.runs / policy;
+    fs::create_directories(dir);
     SingularityMetrics m;
     try {
-        const RunOutcome r = runScript(s.model, (scripts / (name + ".osc")).string(), opt);
+        Session session(s.model);
+        settings(session, s, policy);
         // A run that diverged is a finding (what the law does there), its gather file complete
         // up to the divergence; any other failure is the run's.
-        const bool diverged = !r.ok() && r.error.find("diverged") != std::string::npos;
-        if (!r.ok() && !diverged) throw std::runtime_error(r.describe());
-        const GatherFile g((fs::path(opt.out_dir) / (name + ".csv")).string());
+        const std::string error =
+            study::runMotion(session, motion(motion_name, controller), dir / (name + ".csv"));
+        const bool diverged = !error.empty();
+        const GatherFile g((dir / (name + ".csv")).string());
         m = analyzeSingularityRun(g, s.limits);
         m.diverged = diverged;
         if (diverged) {
             m.diverged_at = g.rows().back().t;
-            m.error = r.error;
+            m.error = error;
         }
         writeDerived(g, s.dirs.plots / (name + "_" + policy + ".derived.csv"));
     } catch (const std::exception& e) {
@@ -177,7 +225,8 @@ std::vector<SingularityMetrics> runAll(const SingularitySetup& s, std::ostream& 
             const std::string name = motion + "_" + controller;
             for (const std::string& policy : singularityPolicies()) {
                 SingularityMetrics m;
-                const double secs = study::runTimed([&] { m = runOne(s, name, policy); });
+                const double secs =
+                    study::runTimed([&] { m = runOne(s, motion, controller, policy); });
                 m.motion = motion;
                 m.controller = controller;
                 m.policy = policy;
@@ -450,9 +499,10 @@ void narrate(const SingularitySetup& s,
     const double eps2 = damped.is_object() ? damped.value("policy_eps2max", 0.0) : 0.0;
     rep.paragraph(
         "Three motions of the kit model, each under goto and track, each with three OpDynamics "
-        "policies, gathered every servo tick. Scripts: `data/experiments/singularity/*.osc` "
-        "(every setting but the policy in `settings.osc`); gather files in `runs/POLICY/`, each "
-        "to be run again with `osclab rerun`. Policies: *no fallback* applies "
+        "policies, gathered every servo tick, built with the Session API; the scripts "
+        "`data/experiments/singularity/*.osc` run the same lines from the shell (every setting "
+        "but the policy in `settings.osc`) and give the same gather files. Gather files in "
+        "`runs/POLICY/`, each to be run again with `osclab rerun`. Policies: *no fallback* applies "
         "Γ = Jᵀ(ΛF + μ + p) everywhere (Λ a pseudo-inverse at a singular J); the *lab fallback* "
         "switches to Γ = JᵀF + G while a singularity measure is below sbound = " +
         c.say("param.sbound",

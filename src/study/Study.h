@@ -1,5 +1,6 @@
 #pragma once
-// The skeleton every study follows (docs/architecture.md): run its scripts (shell/RunScript.h),
+// The skeleton every study follows (docs/architecture.md): build its runs with the Session API
+// (study/Motion.h; the Lab 4 study runs the lab's scripts, shell/RunScript.h),
 // analyse the gather files into metrics (pure functions of the files), plot, tabulate and
 // narrate, each its own step; the steps share what is here.
 

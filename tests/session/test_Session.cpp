@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -17,6 +18,8 @@
 #include "model/OperationalSpace.h"
 #include "session/Recorder.h"
 #include "session/Session.h"
+#include "session/SessionImpl.h"
+#include "shell/Rerun.h"
 #include "shell/Shell.h"
 #include "support/Fixtures.h"
 #include "support/TempDir.h"
@@ -105,6 +108,96 @@ TEST(Session, TheApiAndTheShellWriteTheSameGatherFile) {
     // Every mode ran (xtrack runs as a joint spline).
     for (const char* mode : {",jgoto,", ",njtrack,", ",hold,", ",goto,", ",track,", ",jtrack,"})
         EXPECT_NE(a.find(mode), std::string::npos) << mode;
+}
+
+// A session driven from C++ logs the shell line of each call (setCallLog): the log is the shell
+// motion's, line for line, and the file's sidecar reruns (osclab rerun) to the same file, byte
+// for byte: the lines' numbers read back as the doubles the calls were given.
+TEST(Session, TheApiLogsTheShellLinesAndItsSidecarReruns) {
+    const std::string dir = testing::tempDir("session_log");
+    Session s(loadModelFile(testing::kitModelPath()));
+    std::ostringstream notes;
+    s.setNotes(notes);
+    ASSERT_TRUE(s.callLog());
+    Recorder file(s, dir + "/api/g.csv", 100);
+    apiMotion(s, file);
+    s.detach(file);
+    std::vector<std::string> logged;
+    for (const LoggedCommand& c : s.commandLog()) logged.push_back(c.line);
+    std::vector<std::string> expected(std::begin(kShellMotion), std::end(kShellMotion));
+    expected[1] = "startgather " + dir + "/api/g.csv 100 overwrite";  // the path as given
+    EXPECT_EQ(logged, expected);
+    // The track's plan is logged with its line, as the shell logs it.
+    const auto track =
+        std::find_if(s.commandLog().begin(), s.commandLog().end(),
+                     [](const LoggedCommand& c) { return c.line.rfind("track", 0) == 0; });
+    ASSERT_NE(track, s.commandLog().end());
+    EXPECT_NE(track->planned.find("\"duration\""), std::string::npos) << track->planned;
+
+    std::ostringstream rerun_notes;
+    const RerunResult r = rerunGather(dir + "/api/g.csv.json", dir + "/rerun", rerun_notes);
+    EXPECT_TRUE(r.compared);
+    EXPECT_TRUE(r.identical) << r.difference << "\n" << rerun_notes.str();
+    EXPECT_EQ(r.commands, static_cast<long>(expected.size()) - 1);  // up to the stopgather
+}
+
+// Angles go into the log in degrees that the shell turns back into the very radians given; other
+// numbers in their shortest exact text; a call made inside another is not logged apart; a session
+// whose driver logs (the shell) logs nothing itself.
+TEST(Session, LoggedNumbersReadBackExactly) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> angle(-4 * M_PI, 4 * M_PI), any(-1e3, 1e3);
+    int suffixed = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const double rad = angle(rng), x = any(rng);
+        // As the shell reads an angle: degrees, or radians with the suffix rad.
+        const std::string text = detail::degrees(rad);
+        const bool radians = text.size() > 3 && text.compare(text.size() - 3, 3, "rad") == 0;
+        const double back = radians ? std::strtod(text.substr(0, text.size() - 3).c_str(), nullptr)
+                                    : std::strtod(text.c_str(), nullptr) * kDeg;
+        ASSERT_EQ(back, rad) << rad << " logged as " << text;
+        suffixed += radians;
+        ASSERT_EQ(std::strtod(detail::exact(x).c_str(), nullptr), x) << x;
+    }
+    // Most radian values have no degree text that the shell turns back into them.
+    EXPECT_GT(suffixed, 1000);
+    EXPECT_EQ(detail::degrees(30 * kDeg), "30");
+    EXPECT_EQ(detail::exact(0.1501), "0.1501");
+    EXPECT_EQ(detail::exact(1e-6), "1e-06");
+
+    Session s(loadModelFile(testing::kitModelPath()));
+    s.setLimits(0.25, 0.8, 50 * kDeg);  // three setters, each its line
+    s.setPolicy(Session::Policy::Damped, 0.04, 0.02);
+    s.setIntegrator("rk3", 1e-7);
+    s.setPosture(degrees({0, -30, 60, 0, 30, 0}));
+    std::vector<std::string> logged;
+    for (const LoggedCommand& c : s.commandLog()) logged.push_back(c.line);
+    EXPECT_EQ(logged, (std::vector<std::string>{"vmax 0.25", "amax 0.8", "wmax 50",
+                                                "policy damped 0.04 0.02", "integrator rk3 1e-07",
+                                                "posture 0 -30 60 0 30 0"}));
+    // The shell reads an angle with the suffix rad as radians, exactly.
+    {
+        std::ostringstream out;
+        Shell shell(loadModelFile(testing::kitModelPath()), out, ".");
+        shell.execute("setq 0.5rad -30 -1.25e-1rad 0 30 0");
+        EXPECT_EQ(shell.session().q()[0], 0.5);
+        EXPECT_EQ(shell.session().q()[2], -0.125);
+        EXPECT_EQ(shell.session().q()[1], -30 * kDeg);
+        try {
+            shell.execute("setq 0.5xrad 0 0 0 0 0");
+            ADD_FAILURE() << "accepted";
+        } catch (const ShellError& e) {
+            EXPECT_STREQ(e.what(),
+                         "setq: '0.5xrad' is not an angle (degrees, or radians as 0.5rad)");
+        }
+    }
+    s.setCallLog(false);
+    s.setKp(100);
+    EXPECT_EQ(s.commandLog().size(), logged.size());
+    // A refused value logs nothing.
+    s.setCallLog(true);
+    EXPECT_THROW(s.setKp(-1), SessionError);
+    EXPECT_EQ(s.commandLog().size(), logged.size());
 }
 
 TEST(Session, AMemoryRecordingHoldsTheFileRows) {

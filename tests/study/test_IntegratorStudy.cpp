@@ -11,7 +11,10 @@
 #include <sstream>
 
 #include "model/ModelFile.h"
+#include "session/Session.h"
+#include "shell/RunScript.h"
 #include "simulation/Simulation.h"
+#include "study/IntegratorParts.h"
 #include "study/IntegratorStudy.h"
 #include "support/Browser.h"
 #include "support/Claims.h"
@@ -191,6 +194,41 @@ TEST(IntegratorStudy, ErrorsFallAsTheAccuracyTightens) {
 
 // The float scenario again, through the Simulation API rather than the shell, with the same
 // sampling: the study's final error and energy drift are the numbers this computes.
+// Scenario (a) is built with the Session API; data/experiments/integrators/float.osc runs the
+// same lines from the shell: the same settings, and the same fall, bit for bit.
+TEST(IntegratorStudy, TheFloatScenarioIsItsScript) {
+    const RobotModel model = loadModelFile(defaultModelPath());
+    const integrators::Scenario sc = integrators::scenarios()[0];
+    ASSERT_EQ(sc.name, "float");
+    ASSERT_TRUE(sc.setup);
+    Session api(model);
+    api.setIntegrator("rkm", 1e-6);
+    sc.setup(api);
+    RunOptions opt;
+    opt.settings = {"integrator rkm 1e-06"};
+    opt.setup_only = true;
+    const RunOutcome r =
+        runScript(model, dataDirectory() + "/experiments/integrators/float.osc", opt);
+    ASSERT_TRUE(r.ok()) << r.describe();
+    Simulation &a = api.simulation(), &b = r.shell->simulation();
+    EXPECT_FALSE(a.options().sampled);
+    EXPECT_EQ(a.options().sampled, b.options().sampled);
+    EXPECT_EQ(a.plant().frictionEnabled(a.state()), b.plant().frictionEnabled(b.state()));
+    EXPECT_EQ(a.plant().torqueLimitsEnabled(a.state()), b.plant().torqueLimitsEnabled(b.state()));
+    EXPECT_EQ(a.plant().jointLimitsEnabled(a.state()), b.plant().jointLimitsEnabled(b.state()));
+    EXPECT_EQ(api.modeName(), r.shell->session().modeName());
+    a.advance(1.0);
+    b.advance(1.0);
+    const Eigen::VectorXd qa = a.plant().q(a.state()), qb = b.plant().q(b.state());
+    Eigen::VectorXd q0(6);
+    q0 << 10, -35, 25, 20, 50, -15;
+    EXPECT_GT((qa - q0 * M_PI / 180).norm(), 0.1);  // it fell
+    for (Eigen::Index i = 0; i < qa.size(); ++i) {
+        EXPECT_EQ(qa[i], qb[i]) << "q" << i + 1;
+        EXPECT_EQ(a.plant().dq(a.state())[i], b.plant().dq(b.state())[i]) << "dq" << i + 1;
+    }
+}
+
 TEST(IntegratorStudy, FloatNumbersRecomputedThroughTheSimulationApi) {
     auto final = [](const std::string& integrator, double accuracy, double* drift) {
         SimulationOptions o;

@@ -14,6 +14,7 @@
 
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"
+#include "shell/RunScript.h"
 #include "study/RedundancyStudy.h"
 #include "support/Browser.h"
 #include "support/Claims.h"
@@ -227,6 +228,45 @@ TEST(RedundancyStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
 
 TEST(RedundancyStudy, EveryRunIsRerunByteForByteFromItsSidecar) {
     EXPECT_EQ(testing::expectEveryRunReruns(outDir() / "runs"), 34);
+}
+
+// The study builds its runs with the Session API; the scripts of data/experiments/redundancy run
+// the same lines from the shell, after the variant's, and give the same gather files byte for
+// byte: every motion under the posture variant, and the hierarchy with its posture (h3).
+TEST(RedundancyStudy, TheScriptsGiveTheApisGatherFiles) {
+    const fs::path scripts = fs::path(dataDirectory()) / "experiments" / "redundancy";
+    struct Run {
+        std::string arm, controller, variant;
+        std::vector<std::string> lines;  // the variant's, as typed
+    };
+    std::vector<Run> runs;
+    for (const char* arm : {"fr3", "iiwa"})
+        for (const char* controller : {"track", "goto"})
+            runs.push_back({arm, controller, "posture", {"servo continuous", "null dynamic"}});
+    runs.push_back(
+        {"fr3",
+         "track",
+         "h3",
+         {"servo continuous", "null dynamic", "task hierarchy position orientation posture",
+          "posture 33.4 -12.1 -6.6 -116.0 -4.0 87.3 72.5"}});
+    runs.push_back({"iiwa", "goto", "none_1khz", {"servo 1000", "null none"}});
+    const fs::path dir = outDir().parent_path() / (outDir().filename().string() + "_scripts");
+    for (const Run& run : runs) {
+        const RobotModel model = loadModelFile(dataDirectory() + "/models/" +
+                                               (run.arm == "fr3" ? "fr3.yaml" : "iiwa14.yaml"));
+        RunOptions opt;
+        opt.out_dir = (dir / run.variant).string();
+        opt.settings = {"integrator rkm 1e-08"};  // the quick study's
+        opt.settings.insert(opt.settings.end(), run.lines.begin(), run.lines.end());
+        const std::string name = run.arm + "_" + run.controller;
+        const RunOutcome r = runScript(model, (scripts / (name + ".osc")).string(), opt);
+        EXPECT_TRUE(r.ok()) << name << " " << run.variant << ": " << r.describe();
+        const std::string shell = readText(dir / run.variant / (name + ".csv")),
+                          api = readText(outDir() / "runs" / run.variant / (name + ".csv"));
+        EXPECT_GT(shell.size(), 100000u) << name;
+        EXPECT_TRUE(shell == api) << name << " " << run.variant
+                                  << ": the script's gather file differs from the study's";
+    }
 }
 
 // What the posture task adds to damping, from the runs: both stop the self-motion (the elbow's

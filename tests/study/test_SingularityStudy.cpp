@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "model/ModelFile.h"
+#include "shell/RunScript.h"
 #include "study/SingularityStudy.h"
 #include "support/Browser.h"
 #include "support/Claims.h"
@@ -249,6 +250,32 @@ TEST(SingularityStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
 
 TEST(SingularityStudy, EveryRunIsRerunByteForByteFromItsSidecar) {
     EXPECT_EQ(testing::expectEveryRunReruns(outDir() / "runs"), 18);
+}
+
+// The study builds its runs with the Session API; the scripts of data/experiments/singularity run
+// the same lines from the shell and give the same gather files, byte for byte: every motion under
+// one policy, and every policy for one motion.
+TEST(SingularityStudy, TheScriptsGiveTheApisGatherFiles) {
+    const RobotModel model = loadModelFile(defaultModelPath());
+    const fs::path scripts = fs::path(dataDirectory()) / "experiments" / "singularity";
+    std::vector<std::pair<std::string, std::string>> runs = {{"wrist_cross_goto", "none"},
+                                                             {"wrist_cross_goto", "lab"}};
+    for (const std::string& motion : singularityMotions())
+        for (const char* controller : {"goto", "track"})
+            runs.emplace_back(motion + "_" + controller, "damped");
+    const fs::path dir = outDir().parent_path() / (outDir().filename().string() + "_scripts");
+    for (const auto& [name, policy] : runs) {
+        RunOptions opt;
+        opt.out_dir = (dir / policy).string();
+        opt.settings = {"integrator rkm 1e-05", "policy " + policy};  // the quick study's
+        const RunOutcome r = runScript(model, (scripts / (name + ".osc")).string(), opt);
+        EXPECT_TRUE(r.ok()) << name << " " << policy << ": " << r.describe();
+        const std::string shell = readText(dir / policy / (name + ".csv")),
+                          api = readText(outDir() / "runs" / policy / (name + ".csv"));
+        EXPECT_GT(shell.size(), 100000u) << name;
+        EXPECT_TRUE(shell == api) << name << " under " << policy
+                                  << ": the script's gather file differs from the study's";
+    }
 }
 
 // Peak torque near the singularity and time in fallback, from the CSV by separate code.
