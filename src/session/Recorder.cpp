@@ -67,12 +67,7 @@ Recorder::Recorder(const Session& session, double rate)
 Recorder::Recorder(const Session& session, const std::string& path, double rate, bool overwrite)
     : Recorder(session, rate) {
     path_ = path;
-    // The record starts now: the settings, the mode, and the place in the log of the command
-    // that opens it (pushed when that command returns).
-    settings_ = session.settingsJson();
-    t0_ = session.time();
-    command_ = session.commandLog().size();
-    mode_at_start_ = session.modeName();
+    markStart();  // for the sidecar written as the file opens; again at attach
     try {
         writer_ = std::make_unique<GatherWriter>(path, session.dof(), rate_, overwrite,
                                                  sidecar("", false));
@@ -93,16 +88,18 @@ Recorder::~Recorder() {
     }
 }
 
+// The sidecar's record of the recording's start: the settings, its time, the mode, and the place
+// in the log of the command that starts it (pushed when that command returns).
+void Recorder::markStart() {
+    settings_ = session_->settingsJson();
+    t0_ = session_->time();
+    command_ = session_->commandLog().size();
+    mode_at_start_ = session_->modeName();
+}
+
 void Recorder::start() {
     const Simulation& s = session_->simulation();
-    if (writer_) {
-        // The record starts at the attach (a recorder may be made earlier): the settings, the
-        // mode and the place in the log of its startgather then.
-        settings_ = session_->settingsJson();
-        t0_ = session_->time();
-        command_ = session_->commandLog().size();
-        mode_at_start_ = session_->modeName();
-    }
+    if (writer_) markStart();  // a recorder may be made before it is attached
     energy0_[0] = s.kineticEnergy() + s.potentialEnergy();
     energy0_[1] = s.actuatorWork();
     energy0_[2] = s.frictionWork();

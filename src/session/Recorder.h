@@ -63,6 +63,7 @@ class Recorder {
 
   private:
     GatherRow row() const;
+    void markStart();
     std::string sidecar(const std::string& stopped, bool complete) const;
 
     friend class Session;  // attach and detach keep attached_

@@ -95,6 +95,13 @@ struct LoggedCommand {
     std::string planned;
 };
 
+/// Whether a command's error says that its run was interrupted (Ctrl-C, a raised interrupt
+/// flag): "interrupted at t = …", alone or after the command's name.
+inline bool isInterruption(const std::string& error) {
+    return error.rfind("interrupted at", 0) == 0 ||
+           error.find(": interrupted at") != std::string::npos;
+}
+
 /// What a track planned: its duration (s) and the limit that set it ("vmax", "amax", "wmax").
 struct TrackPlan {
     double duration = 0;

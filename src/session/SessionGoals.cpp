@@ -38,9 +38,7 @@ VectorXd Session::Impl::jointGoal(const std::string& command, const VectorXd& q,
         const double slack = 1e-9 * std::max(1.0, std::abs(hi - lo));
         if (!std::isfinite(deg) || deg < lo - slack || deg > hi + slack) {
             const auto k = static_cast<std::size_t>(i);
-            const bool as_typed = k < typed.size(),
-                       radians = as_typed && typed[k].size() > 3 &&
-                                 typed[k].compare(typed[k].size() - 3, 3, "rad") == 0;
+            const bool as_typed = k < typed.size(), radians = as_typed && isRadianText(typed[k]);
             const std::string value = !as_typed ? num(deg) + " deg"
                                       : radians ? typed[k] + " (" + num(deg) + " deg)"
                                                 : typed[k] + " deg";

@@ -95,6 +95,7 @@ struct Session::Impl {
         }
     }
     void record(double t0, const Lines& lines, const std::string& error);
+    void append(LoggedCommand command);  // into the log, every file recorder's sidecar rewritten
     // A setting without a range: `apply` it and log `line`.
     template <class Apply>
     void setting(const std::string& line, Apply&& apply) {

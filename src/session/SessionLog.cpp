@@ -28,8 +28,8 @@ std::string detail::exact(double v) {
 std::string detail::degrees(double rad) {
     if (rad == 0.0) return "0";
     // The shortest of the texts of rad / kDeg and its neighbours a few ulps away that the shell
-    // turns back into `rad`; else (a value no degree text gives: deg × π/180 misses about half the
-    // doubles) the radians themselves, with the shell's suffix rad.
+    // turns back into `rad`; else (a value that deg × π/180 gives for no double deg: about one in
+    // eleven, tests/session) the radians themselves, with the shell's suffix rad.
     const double d = rad / kDeg;
     std::string best;
     double up = d, down = d;
@@ -86,12 +86,13 @@ std::string Session::Impl::poseText(const Pose& pose) const {
 }
 
 void Session::Impl::record(double t0, const Lines& lines, const std::string& error) {
-    const bool interrupted = error.rfind("interrupted at", 0) == 0 ||
-                             error.find(": interrupted at") != std::string::npos;
-    for (const std::string& line : lines) {
-        log.push_back({t0, sim->time(), line, error, interrupted, plan});
-    }
-    for (const Recorder* r : recorders) r->writeSidecar();
+    for (const std::string& line : lines)
+        append({t0, sim->time(), line, error, isInterruption(error), plan});
+}
+
+void Session::Impl::append(LoggedCommand command) {
+    log.push_back(std::move(command));
+    for (const Recorder* r : recorders) r->writeSidecar();  // each file's sidecar up to date
 }
 
 void Session::setCallLog(bool on) { m_->log_calls = on; }

@@ -525,10 +525,7 @@ void Session::setNotes(std::ostream& notes) { m_->notes = &notes; }
 std::ostream& Session::notes() const { return *m_->notes; }
 const std::vector<LoggedCommand>& Session::commandLog() const { return m_->log; }
 
-void Session::logCommand(LoggedCommand command) {
-    m_->log.push_back(std::move(command));
-    for (const Recorder* r : m_->recorders) r->writeSidecar();
-}
+void Session::logCommand(LoggedCommand command) { m_->append(std::move(command)); }
 
 const std::string& Session::lastPlan() const { return m_->plan; }
 void Session::clearLastPlan() { m_->plan.clear(); }

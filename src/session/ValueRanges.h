@@ -33,6 +33,12 @@ const ValueRange& valueRange(const std::string& command, const std::string& valu
 std::string outOfRange(const std::string& command, const std::string& value,
                        const std::string& shown);
 
+/// Whether an angle's text is in radians: a number with the suffix rad ("0.5rad"), as the shell
+/// reads it and a session's own log writes it; otherwise an angle's text is in degrees.
+inline bool isRadianText(const std::string& text) {
+    return text.size() > 3 && text.compare(text.size() - 3, 3, "rad") == 0;
+}
+
 /// The angle range of a joint without limits in the model (deg).
 constexpr double kUnlimitedJointRange = 360.0;
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -47,13 +48,17 @@ std::vector<std::string> words(const std::string& line) {
     return w;
 }
 
-// `startgather FILE [RATE] [overwrite]` writing `file` instead, overwriting it.
+// `startgather FILE [RATE] [overwrite]` writing `file` instead, overwriting it. The options are
+// the last two words at most (a path a program gave the API may hold spaces).
 std::string redirected(const std::string& line, const std::string& file) {
     const std::vector<std::string> w = words(line);
-    std::string out = "startgather " + file;
-    for (std::size_t i = 2; i < w.size(); ++i)
-        if (w[i] != "overwrite") out += " " + w[i];
-    return out + " overwrite";
+    std::string rate;
+    for (std::size_t i = w.size(); i-- > 2 && i + 2 >= w.size();) {
+        char* end = nullptr;
+        std::strtod(w[i].c_str(), &end);
+        if (w[i] != "overwrite" && *end == '\0' && end != w[i].c_str()) rate = " " + w[i];
+    }
+    return "startgather " + file + rate + " overwrite";
 }
 
 const json& field(const json& j, const char* key, const std::string& where) {

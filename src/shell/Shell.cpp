@@ -87,9 +87,7 @@ bool Shell::execute(const std::string& line) {
             as_run = name;
             for (const std::string& w : a.words) as_run += " " + w;
         }
-        const bool interrupted = error.rfind("interrupted at", 0) == 0 ||
-                                 error.find(": interrupted at") != std::string::npos;
-        s.logCommand({t0, s.time(), as_run, error, interrupted, s.lastPlan()});
+        s.logCommand({t0, s.time(), as_run, error, isInterruption(error), s.lastPlan()});
     };
     try {
         (this->*(it->run))(a);
@@ -135,7 +133,7 @@ double Shell::number(const Args& a, std::size_t i) const {
 // writes for a radian value no degree text gives back exactly). Radians.
 double Shell::angle(const Args& a, std::size_t i) const {
     const std::string& w = a[i];
-    if (w.size() > 3 && w.compare(w.size() - 3, 3, "rad") == 0) {
+    if (isRadianText(w)) {
         const std::string bare = w.substr(0, w.size() - 3);
         char* end = nullptr;
         const double x = std::strtod(bare.c_str(), &end);
@@ -150,8 +148,7 @@ double Shell::angle(const Args& a, std::size_t i) const {
 
 // An angle (rad) within the range of `value`, which is in degrees.
 double Shell::rangedAngle(const Args& a, std::size_t i, const char* value) const {
-    const bool radians = a[i].size() > 3 && a[i].compare(a[i].size() - 3, 3, "rad") == 0;
-    const double v = angle(a, i), degrees = radians ? v / kDeg : number(a, i);
+    const double v = angle(a, i), degrees = isRadianText(a[i]) ? v / kDeg : number(a, i);
     if (!valueRange(a.command.name, value).contains(degrees))
         throw ShellError(outOfRange(a.command.name, value, a[i]));
     return v;

@@ -119,13 +119,13 @@ TEST(Session, TheApiLogsTheShellLinesAndItsSidecarReruns) {
     std::ostringstream notes;
     s.setNotes(notes);
     ASSERT_TRUE(s.callLog());
-    Recorder file(s, dir + "/api/g.csv", 100);
+    Recorder file(s, dir + "/api run/g.csv", 100);
     apiMotion(s, file);
     s.detach(file);
     std::vector<std::string> logged;
     for (const LoggedCommand& c : s.commandLog()) logged.push_back(c.line);
     std::vector<std::string> expected(std::begin(kShellMotion), std::end(kShellMotion));
-    expected[1] = "startgather " + dir + "/api/g.csv 100 overwrite";  // the path as given
+    expected[1] = "startgather " + dir + "/api run/g.csv 100 overwrite";  // as given, a space too
     EXPECT_EQ(logged, expected);
     // The track's plan is logged with its line, as the shell logs it.
     const auto track =
@@ -135,7 +135,7 @@ TEST(Session, TheApiLogsTheShellLinesAndItsSidecarReruns) {
     EXPECT_NE(track->planned.find("\"duration\""), std::string::npos) << track->planned;
 
     std::ostringstream rerun_notes;
-    const RerunResult r = rerunGather(dir + "/api/g.csv.json", dir + "/rerun", rerun_notes);
+    const RerunResult r = rerunGather(dir + "/api run/g.csv.json", dir + "/rerun", rerun_notes);
     EXPECT_TRUE(r.compared);
     EXPECT_TRUE(r.identical) << r.difference << "\n" << rerun_notes.str();
     EXPECT_EQ(r.commands, static_cast<long>(expected.size()) - 1);  // up to the stopgather
@@ -159,8 +159,10 @@ TEST(Session, LoggedNumbersReadBackExactly) {
         suffixed += radians;
         ASSERT_EQ(std::strtod(detail::exact(x).c_str(), nullptr), x) << x;
     }
-    // Most radian values have no degree text that the shell turns back into them.
-    EXPECT_GT(suffixed, 1000);
+    // About one radian value in eleven has no degree text that the shell turns back into it
+    // (docs/api.md: 1811 of these 20000).
+    EXPECT_GT(suffixed, 1500) << suffixed << " of 20000";
+    EXPECT_LT(suffixed, 2200) << suffixed << " of 20000";
     EXPECT_EQ(detail::degrees(30 * kDeg), "30");
     EXPECT_EQ(detail::exact(0.1501), "0.1501");
     EXPECT_EQ(detail::exact(1e-6), "1e-06");
