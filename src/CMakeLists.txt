@@ -7,6 +7,7 @@ target_link_libraries(osclab_io PRIVATE osclab_warnings)
 
 # osclab_model: robot description, model files, Simbody plant, operational-space model.
 add_library(osclab_model
+    model/ChainStructure.cpp
     model/InverseKinematics.cpp
     model/Kinematics.cpp
     model/ModelDigest.cpp

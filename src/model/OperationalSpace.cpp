@@ -41,35 +41,37 @@ void readJointVelocities(const Plant& plant, const State& state, OpSpaceData& d)
     for (int i = 0; i < plant.dof(); ++i) d.dq[i] = u[i];
 }
 
-void massMatrixFromGeometry(const Plant& plant, OpSpaceData& d) {
+void massMatrixFromGeometry(const Eigen::MatrixXd& M_add, OpSpaceData& d) {
     d.chain.computeMassMatrix(d.M);
-    d.M += plant.M_add();
+    d.M += M_add;
 }
 
 }  // namespace
 
-OpSpaceData::OpSpaceData(const Plant& plant)
+OpSpaceData::OpSpaceData(const Plant& plant) : OpSpaceData(plant.structure()) {}
+
+OpSpaceData::OpSpaceData(const ChainStructure& arm)
     : p_WT(Eigen::Vector3d::Zero()),
       R_WT(Eigen::Matrix3d::Identity()),
-      J(Matrix6Xd::Zero(6, plant.dof())),
+      J(Matrix6Xd::Zero(6, arm.dof())),
       Jdot_qdot(Vector6d::Zero()),
-      dq(Eigen::VectorXd::Zero(plant.dof())),
-      M(Eigen::MatrixXd::Zero(plant.dof(), plant.dof())),
-      b(Eigen::VectorXd::Zero(plant.dof())),
-      G(Eigen::VectorXd::Zero(plant.dof())),
+      dq(Eigen::VectorXd::Zero(arm.dof())),
+      M(Eigen::MatrixXd::Zero(arm.dof(), arm.dof())),
+      b(Eigen::VectorXd::Zero(arm.dof())),
+      G(Eigen::VectorXd::Zero(arm.dof())),
       Lambda_inv(Matrix6d::Zero()),
       Lambda(Matrix6d::Zero()),
-      Jbar(Eigen::MatrixXd::Zero(plant.dof(), 6)),
+      Jbar(Eigen::MatrixXd::Zero(arm.dof(), 6)),
       mu(Vector6d::Zero()),
       p(Vector6d::Zero()),
-      chain(plant.dof(), static_cast<int>(plant.dynamicBodies().size())),
-      M_llt(plant.dof()),
-      nx6(Eigen::MatrixXd::Zero(plant.dof(), 6)),
-      JF_sim(6, plant.dof()),
-      M_sim(plant.dof(), plant.dof()),
-      vec_sim(plant.dof()) {
-    for (int i = 0; i < plant.dof(); ++i) chain.prismatic[i] = plant.isPrismatic(i);
-    const ChainPoses at_zero = computeChainPoses(plant.model(), Eigen::VectorXd::Zero(plant.dof()));
+      chain(arm.dof(), static_cast<int>(arm.bodies().size())),
+      M_llt(arm.dof()),
+      nx6(Eigen::MatrixXd::Zero(arm.dof(), 6)),
+      JF_sim(6, arm.dof()),
+      M_sim(arm.dof(), arm.dof()),
+      vec_sim(arm.dof()) {
+    for (int i = 0; i < arm.dof(); ++i) chain.prismatic[i] = arm.isPrismatic(i);
+    const ChainPoses at_zero = computeChainPoses(arm.model(), Eigen::VectorXd::Zero(arm.dof()));
     named_singularities = hasNamedSingularities({at_zero.axis_origin, at_zero.axis});
 }
 
@@ -110,14 +112,14 @@ void computeMassMatrix(const Plant& plant, const State& state, OpSpaceData& d) {
     requireStage(state, Stage::Position, "computeMassMatrix");
     plant.readChainGeometry(state, d.chain);
     d.chain.updateInertias();
-    massMatrixFromGeometry(plant, d);
+    massMatrixFromGeometry(plant.M_add(), d);
 }
 
 void computeJointSpaceDynamics(const Plant& plant, const State& state, OpSpaceData& d) {
     requireStage(state, Stage::Velocity, "computeJointSpaceDynamics");
     plant.readChainGeometry(state, d.chain);
     d.chain.updateInertias();
-    massMatrixFromGeometry(plant, d);
+    massMatrixFromGeometry(plant.M_add(), d);
     readJointVelocities(plant, state, d);
     d.chain.computeVelocityProducts(d.dq);
     d.chain.computeBias(d.b);
@@ -220,7 +222,7 @@ void computeOperationalSpaceTerms(OpSpaceData& d) {
 void computeOperationalSpace(const Plant& plant, const State& state, OpSpaceData& d) {
     velocityKinematics(plant, state, d, "computeOperationalSpace");
     d.chain.updateInertias();
-    massMatrixFromGeometry(plant, d);
+    massMatrixFromGeometry(plant.M_add(), d);
     d.chain.computeBias(d.b);
     d.chain.computeGravity(plant.model().gravity, d.G);
     computeOperationalSpaceTerms(d);
@@ -251,10 +253,10 @@ void appendJointFrame(const JointFrame& f, double q, Eigen::Isometry3d& X) {
 
 // The chain geometry, tip pose and J at q from the joint frames (or DH rows; the joint bodies'
 // frames are the link frames), without Simbody.
-void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d,
+void geometryFromJointState(const ChainStructure& arm, const Eigen::VectorXd& q, OpSpaceData& d,
                             const char* who) {
-    const RobotModel& model = plant.model();
-    const int n = plant.dof();
+    const RobotModel& model = arm.model();
+    const int n = arm.dof();
     if (q.size() != n) {
         throw std::invalid_argument(std::string(who) + ": expected q of size " + std::to_string(n) +
                                     ", got " + std::to_string(q.size()));
@@ -267,12 +269,12 @@ void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpac
         } else {
             appendJointFrame(j.frame, q[i], X);
         }
-        plant.placeChainBody(static_cast<std::size_t>(i), X.linear(), X.translation(), d.chain);
+        arm.placeBody(static_cast<std::size_t>(i), X.linear(), X.translation(), d.chain);
     }
     const Eigen::Isometry3d X_WTool = X * Eigen::Isometry3d(model.tool.T_last_tool);
-    if (plant.dynamicBodies().size() > static_cast<std::size_t>(n)) {  // the welded tool body
-        plant.placeChainBody(static_cast<std::size_t>(n), X_WTool.linear(), X_WTool.translation(),
-                             d.chain);
+    if (arm.bodies().size() > static_cast<std::size_t>(n)) {  // the welded tool body
+        arm.placeBody(static_cast<std::size_t>(n), X_WTool.linear(), X_WTool.translation(),
+                      d.chain);
     }
     d.p_WT = X_WTool * model.tool.p_tool_op;
     d.R_WT = X_WTool.linear();
@@ -281,47 +283,63 @@ void geometryFromJointState(const Plant& plant, const Eigen::VectorXd& q, OpSpac
 
 }  // namespace
 
-void computeKinematics(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d) {
-    geometryFromJointState(plant, q, d, "computeKinematics");
+void computeKinematics(const ChainStructure& arm, const Eigen::VectorXd& q, OpSpaceData& d) {
+    geometryFromJointState(arm, q, d, "computeKinematics");
 }
 
-void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d) {
-    geometryFromJointState(plant, q, d, "computeMassMatrix");
+void computeMassMatrix(const ChainStructure& arm, const Eigen::VectorXd& q, OpSpaceData& d) {
+    geometryFromJointState(arm, q, d, "computeMassMatrix");
     d.chain.updateInertias();
-    massMatrixFromGeometry(plant, d);
+    massMatrixFromGeometry(arm.M_add(), d);
 }
 
 namespace {
 
 // Geometry, J, M, b and G (and the velocity products) from (q, q̇).
-void jointSpaceFromJointState(const Plant& plant, const Eigen::VectorXd& q,
+void jointSpaceFromJointState(const ChainStructure& arm, const Eigen::VectorXd& q,
                               const Eigen::VectorXd& dq, OpSpaceData& d, const char* who) {
-    if (dq.size() != plant.dof()) {
+    if (dq.size() != arm.dof()) {
         throw std::invalid_argument(std::string(who) + ": expected dq of size " +
-                                    std::to_string(plant.dof()) + ", got " +
+                                    std::to_string(arm.dof()) + ", got " +
                                     std::to_string(dq.size()));
     }
-    geometryFromJointState(plant, q, d, who);
+    geometryFromJointState(arm, q, d, who);
     d.dq = dq;
     d.chain.updateInertias();
-    massMatrixFromGeometry(plant, d);
+    massMatrixFromGeometry(arm.M_add(), d);
     d.chain.computeVelocityProducts(d.dq);
     d.chain.computeBias(d.b);
-    d.chain.computeGravity(plant.model().gravity, d.G);
+    d.chain.computeGravity(arm.model().gravity, d.G);
 }
 
 }  // namespace
 
-void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,
+void computeJointSpaceDynamics(const ChainStructure& arm, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& dq, OpSpaceData& d) {
-    jointSpaceFromJointState(plant, q, dq, d, "computeJointSpaceDynamics");
+    jointSpaceFromJointState(arm, q, dq, d, "computeJointSpaceDynamics");
 }
 
-void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
+void computeOperationalSpace(const ChainStructure& arm, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& dq, OpSpaceData& d) {
-    jointSpaceFromJointState(plant, q, dq, d, "computeOperationalSpace");
+    jointSpaceFromJointState(arm, q, dq, d, "computeOperationalSpace");
     d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);  // reads the velocity products only
     computeOperationalSpaceTerms(d);
+}
+
+// The (q, q̇) path with a plant at hand: its structure.
+void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& dq, OpSpaceData& d) {
+    computeOperationalSpace(plant.structure(), q, dq, d);
+}
+void computeKinematics(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d) {
+    computeKinematics(plant.structure(), q, d);
+}
+void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& d) {
+    computeMassMatrix(plant.structure(), q, d);
+}
+void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& dq, OpSpaceData& d) {
+    computeJointSpaceDynamics(plant.structure(), q, dq, d);
 }
 
 // ---- Simbody operators

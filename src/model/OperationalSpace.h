@@ -1,7 +1,8 @@
 #pragma once
 // Kinematics, joint-space dynamics and Khatib's operational-space quantities of the plant's
-// operational frame T, computed from a realized SimTK::State: a fast path over the realized body
-// poses, and the same with Simbody's operators as the reference.
+// operational frame T, computed from a realized SimTK::State (a fast path over the realized body
+// poses, and the same with Simbody's operators as the reference), or from (q, q̇) alone on the
+// arm's ChainStructure, with no Simbody system built.
 //
 // Conventions (shared/reference/puma560.md):
 //   M(q) q̈ + b(q, q̇) + G(q) + τ_f(q̇) = Γ,   M = M_rigid + M_add (Plant.h)
@@ -12,6 +13,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "model/ChainStructure.h"
 #include "model/Plant.h"
 #include "model/SerialChainDynamics.h"
 
@@ -25,6 +27,8 @@ using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 /// construction; the compute functions do not allocate).
 struct OpSpaceData {
     explicit OpSpaceData(const Plant& plant);
+    /// Sized for `arm` alone: for the (q, q̇) path without a plant.
+    explicit OpSpaceData(const ChainStructure& arm);
 
     // Kinematics (Stage::Position)
     Eigen::Vector3d p_WT;  ///< operational point in the base frame, m
@@ -81,17 +85,25 @@ void computeOperationalSpaceTerms(OpSpaceData& data);
 
 /// All of the above. Needs Stage::Velocity.
 void computeOperationalSpace(const Plant& plant, const SimTK::State& state, OpSpaceData& data);
-/// The same set from (q, q̇) alone, without realizing a Simbody state: the link frames come from
-/// the DH table (Kinematics.h), the rest as above. Pure Eigen, for callers that hold a state
-/// outside Simbody (a sweep, another simulator's state). Agrees with the realized path to 1e-12
-/// (tested). Throws std::invalid_argument on a size mismatch.
-void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
+/// The same set from (q, q̇) alone, on the arm's structure (ChainStructure.h, made from its
+/// model): no Simbody system built and no state realized. The link frames come from the DH table
+/// or the joint frames (Kinematics.h), the rest as above. Pure Eigen, for callers that hold a
+/// state outside Simbody (a sweep, another simulator's state, Python). Agrees with the realized
+/// path to 1e-12 (tested). Throws std::invalid_argument on a size mismatch.
+void computeOperationalSpace(const ChainStructure& arm, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& dq, OpSpaceData& data);
 /// p_WT, R_WT and J from q alone (as above).
-void computeKinematics(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
+void computeKinematics(const ChainStructure& arm, const Eigen::VectorXd& q, OpSpaceData& data);
 /// M from q alone (as above).
-void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
+void computeMassMatrix(const ChainStructure& arm, const Eigen::VectorXd& q, OpSpaceData& data);
 /// p_WT, R_WT, J, M, b and G from (q, q̇) alone (as above): what forward dynamics needs.
+void computeJointSpaceDynamics(const ChainStructure& arm, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& dq, OpSpaceData& data);
+/// The same four on a plant's structure (plant.structure()).
+void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& dq, OpSpaceData& data);
+void computeKinematics(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
+void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
 void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& dq, OpSpaceData& data);
 

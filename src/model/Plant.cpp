@@ -312,14 +312,14 @@ class EnergyFlowSubsystem : public Subsystem {
 
 Plant::Plant(RobotModel model)
     : model_(std::move(model)),
-      realized_(realizedInertiasOf(model_)),
+      structure_([this]() -> const RobotModel& {
+          if (model_.dof() == 0) throw std::invalid_argument("Plant: the model has no joints");
+          return model_;
+      }()),
       matter_(system_),
       forces_(system_) {
     const int n = model_.dof();
-    if (n == 0) throw std::invalid_argument("Plant: the model has no joints");
-    for (int i = 0; i < n; ++i)
-        prismatic_.push_back(model_.geometry == Geometry::JointFrames &&
-                             model_.joints[i].frame.type == JointType::Prismatic);
+    const RealizedInertias& realized = structure_.realized();
 
     // Links: a Pin (revolute) or Slider (prismatic) per joint, whose F frame (in the parent link)
     // and M frame (in the child) place the joint so that the child's body frame is the link frame.
@@ -327,16 +327,16 @@ Plant::Plant(RobotModel model)
     for (int i = 0; i < n; ++i) {
         Transform X_PF, X_BM;
         mobilizerFrames(i, X_PF, X_BM);
-        Body::Rigid body(toSimbody(realized_.link[i]));
+        Body::Rigid body(toSimbody(realized.link[i]));
         MobilizedBody joint;
-        if (prismatic_[i]) {
+        if (structure_.isPrismatic(i)) {
             joint = MobilizedBody::Slider(parent, X_PF, body, X_BM);
         } else {
             joint = MobilizedBody::Pin(parent, X_PF, body, X_BM);
         }
         joint_bodies_.push_back(joint);
         X_BM_.push_back(X_BM);
-        dynamic_bodies_.push_back({joint, i, realized_.link[i]});
+        dynamic_bodies_.push_back({joint, i, realized.link[i]});
         parent = joint;
     }
 
@@ -379,8 +379,8 @@ Plant::Plant(RobotModel model)
                        .getMySubsystemIndex();  // the system owns the subsystem
 
     // Must be the last force subsystem: it reads the totals of all the others.
-    if (realized_.M_add.cwiseAbs().maxCoeff() > 0.0)
-        JointInertiaSubsystem(system_, *this, realized_.M_add);
+    if (realized.M_add.cwiseAbs().maxCoeff() > 0.0)
+        JointInertiaSubsystem(system_, *this, realized.M_add);
 }
 
 Plant::~Plant() = default;
@@ -404,8 +404,8 @@ void Plant::mobilizerFrames(int i, Transform& X_PF, Transform& X_BM) const {
     // X_PB = X_PJ · motion(q) · X_ML with motion about (along) u = R_u·z (R_u·x): F = X_PJ·R_u and
     // M = X_ML⁻¹·R_u, since the Pin turns about F's z (the Slider slides along F's x).
     const JointFrame& f = model_.joints[i].frame;
-    const Rotation R_u = prismatic_[i] ? Rotation(UnitVec3(toVec3(f.axis)), XAxis)
-                                       : Rotation(UnitVec3(toVec3(f.axis)), ZAxis);
+    const Rotation R_u = structure_.isPrismatic(i) ? Rotation(UnitVec3(toVec3(f.axis)), XAxis)
+                                                   : Rotation(UnitVec3(toVec3(f.axis)), ZAxis);
     X_PF = toTransform(f.X_PJ) * Transform(R_u);
     X_BM = toTransform(f.X_ML.inverse()) * Transform(R_u);
 }
@@ -415,16 +415,7 @@ const MobilizedBody& Plant::jointBody(int i) const { return joint_bodies_.at(i);
 void Plant::placeChainBody(std::size_t k, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB,
                            SerialChainDynamics& chain) const {
     assert(k < dynamic_bodies_.size() && chain.body.size() == dynamic_bodies_.size());
-    const DynamicBody& b = dynamic_bodies_[k];
-    const osclab::MassProperties& mp = b.mass_properties;
-    chain.body[k] = placeBody(b.joint, mp.mass, mp.com, mp.inertia_com, R_WB, p_WB);
-    if (k < static_cast<std::size_t>(dof())) {
-        const Transform& X_BM = X_BM_[k];
-        const Vec3 z = prismatic_[k] ? X_BM.R().x() : X_BM.R().z();  // the mobilizer's axis
-        const Vec3& o = X_BM.p();
-        chain.setJointAxis(static_cast<int>(k), R_WB * Eigen::Vector3d(z[0], z[1], z[2]),
-                           R_WB * Eigen::Vector3d(o[0], o[1], o[2]) + p_WB);
-    }
+    structure_.placeBody(k, R_WB, p_WB, chain);  // its axes are the mobilizers' (tested)
 }
 
 void Plant::readChainGeometry(const State& state, SerialChainDynamics& chain) const {
@@ -538,7 +529,7 @@ void Plant::setEnergyFlow(State& state, double actuator_work, double friction_wo
 double Plant::kineticEnergy(const State& state) const {
     system_.realize(state, Stage::Velocity);
     const Eigen::VectorXd v = dq(state);
-    return system_.calcKineticEnergy(state) + 0.5 * v.dot(realized_.M_add * v);
+    return system_.calcKineticEnergy(state) + 0.5 * v.dot(M_add() * v);
 }
 
 double Plant::potentialEnergy(const State& state) const {

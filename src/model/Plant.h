@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <memory>
 
+#include "model/ChainStructure.h"
 #include "model/RealizedInertia.h"
 #include "model/RobotModel.h"
 #include "model/SerialChainDynamics.h"
@@ -86,7 +87,7 @@ class Plant {
     /// in the Simbody mobilizer.
     const SimTK::Transform& jointFrameInBody(int i) const { return X_BM_.at(i); }
     /// Whether joint i slides (a Slider mobilizer) rather than turns (a Pin).
-    bool isPrismatic(int i) const { return prismatic_.at(i); }
+    bool isPrismatic(int i) const { return structure_.isPrismatic(i); }
 
     /// The chain's geometry in the base frame at a state realized to Position, into `chain`
     /// (sized dof, dynamicBodies().size()): each body's pose read once, then placeChainBody.
@@ -99,7 +100,9 @@ class Plant {
                         SerialChainDynamics& chain) const;
 
     /// The constant joint-space inertia added to Simbody's rigid-body M (n×n): M = M_rigid + M_add.
-    const Eigen::MatrixXd& M_add() const { return realized_.M_add; }
+    const Eigen::MatrixXd& M_add() const { return structure_.M_add(); }
+    /// The arm's structure without Simbody (ChainStructure.h): what the (q, q̇) path reads.
+    const ChainStructure& structure() const { return structure_; }
 
     /// A new State at q = 0, at rest, plant effects off, zero commanded torque, realized to
     /// Instance. Realizes the system's topology on first use.
@@ -170,12 +173,11 @@ class Plant {
     // Joint i's mobilizer frames: F in the parent link, M in its body (the link frame).
     void mobilizerFrames(int i, SimTK::Transform& X_PF, SimTK::Transform& X_BM) const;
     RobotModel model_;
-    RealizedInertias realized_;
+    ChainStructure structure_;  // the realized inertias, the joints' axes in their bodies
     SimTK::MultibodySystem system_;
     SimTK::SimbodyMatterSubsystem matter_;
     SimTK::GeneralForceSubsystem forces_;
     std::vector<SimTK::MobilizedBody> joint_bodies_;
-    std::vector<bool> prismatic_;  // per joint: a Slider, not a Pin
     std::vector<SimTK::Transform> X_BM_;
     std::vector<DynamicBody> dynamic_bodies_;
     SimTK::MobilizedBody operational_body_;

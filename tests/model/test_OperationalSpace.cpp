@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "model/ChainStructure.h"
 #include "model/Kinematics.h"
 #include "support/Fixtures.h"
 #include "support/ReferenceDynamics.h"
@@ -256,14 +257,22 @@ TEST_P(OpSpaceTest, FastPathEqualsSimbodyOperators) {
 }
 
 TEST_P(OpSpaceTest, FromJointStateEqualsTheRealizedPath) {
-    // Link frames from the DH table instead of Simbody's realized body poses.
+    // Link frames from the DH table or the joint frames instead of Simbody's realized body
+    // poses, on the arm's structure made from the model file alone: no Simbody system built.
+    const ChainStructure arm(loadModelFile(GetParam()));
     std::mt19937 rng(11);
-    OpSpaceData pure(plant_);
+    OpSpaceData pure(arm), through_plant(plant_);
     for (int k = 0; k < 50; ++k) {
         const VectorXd q = regularQ(rng);
         const VectorXd dq = randomVector(rng, n(), -2, 2);
         compute(q, dq);
-        computeOperationalSpace(plant_, q, dq, pure);
+        computeOperationalSpace(arm, q, dq, pure);
+        // The plant's overload is the same computation on its own structure, bit for bit.
+        computeOperationalSpace(plant_, q, dq, through_plant);
+        EXPECT_EQ(pure.M, through_plant.M);
+        EXPECT_EQ(pure.Lambda, through_plant.Lambda);
+        EXPECT_EQ(pure.mu, through_plant.mu);
+        EXPECT_EQ(pure.J, through_plant.J);
         EXPECT_LT((d_.p_WT - pure.p_WT).cwiseAbs().maxCoeff(), 1e-13);
         EXPECT_LT((d_.R_WT - pure.R_WT).cwiseAbs().maxCoeff(), 1e-13);
         EXPECT_LT((d_.J - pure.J).cwiseAbs().maxCoeff(), 1e-13);
@@ -280,20 +289,19 @@ TEST_P(OpSpaceTest, FromJointStateEqualsTheRealizedPath) {
         EXPECT_LT(relErr(d_.mu, pure.mu), tol);
         EXPECT_LT(relErr(d_.p, pure.p), tol);
     }
-    EXPECT_THROW(
-        computeOperationalSpace(plant_, VectorXd::Zero(n() - 1), VectorXd::Zero(n()), pure),
-        std::invalid_argument);
+    EXPECT_THROW(computeOperationalSpace(arm, VectorXd::Zero(n() - 1), VectorXd::Zero(n()), pure),
+                 std::invalid_argument);
     // The partial calls agree too.
-    OpSpaceData part(plant_);
+    OpSpaceData part(arm);
     const VectorXd q = regularQ(rng);
     compute(q, VectorXd::Zero(n()));
-    computeKinematics(plant_, q, part);
+    computeKinematics(arm, q, part);
     EXPECT_LT((d_.J - part.J).cwiseAbs().maxCoeff(), 1e-13);
-    computeMassMatrix(plant_, q, part);
+    computeMassMatrix(arm, q, part);
     EXPECT_LT((d_.M - part.M).cwiseAbs().maxCoeff(), 1e-12);
     const VectorXd dq = randomVector(rng, n(), -2, 2);
     compute(q, dq);
-    computeJointSpaceDynamics(plant_, q, dq, part);
+    computeJointSpaceDynamics(arm, q, dq, part);
     EXPECT_LT((d_.b - part.b).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((d_.G - part.G).cwiseAbs().maxCoeff(), 1e-11);
 }
