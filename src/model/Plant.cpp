@@ -336,7 +336,7 @@ Plant::Plant(RobotModel model)
         }
         joint_bodies_.push_back(joint);
         X_BM_.push_back(X_BM);
-        dynamic_bodies_.push_back({joint, i, realized.link[i]});
+        dynamic_bodies_.push_back({joint, i});
         parent = joint;
     }
 
@@ -345,7 +345,7 @@ Plant::Plant(RobotModel model)
     if (model_.tool.has_body) {
         Body::Rigid tool(toSimbody(model_.tool.body));
         operational_body_ = MobilizedBody::Weld(parent, X_last_tool, tool, Transform());
-        dynamic_bodies_.push_back({operational_body_, n - 1, model_.tool.body});
+        dynamic_bodies_.push_back({operational_body_, n - 1});
         X_BT_ = Transform(toVec3(model_.tool.p_tool_op));  // tool axes, tip offset
     } else {
         operational_body_ = parent;

@@ -75,12 +75,11 @@ class Plant {
     const SimTK::MobilizedBody& operationalBody() const;
     const SimTK::Transform& operationalFrame() const { return X_BT_; }
 
-    /// Every moving body with the joint that moves it and its realized mass properties (body
-    /// frame), ordered by joint: the links, then the welded tool.
+    /// Every moving body with the joint that moves it, ordered by joint: the links, then the
+    /// welded tool (structure().bodies() in the same order holds their mass properties).
     struct DynamicBody {
         SimTK::MobilizedBody mobod;
         int joint;
-        osclab::MassProperties mass_properties;
     };
     const std::vector<DynamicBody>& dynamicBodies() const { return dynamic_bodies_; }
     /// Joint i's M frame in its body (the Pin's axis is its z axis, the Slider's its x axis), as
