@@ -39,6 +39,17 @@ if(OSCLAB_SANITIZE)
     add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Unity builds (README, "Build times"): each target's sources are compiled in batches of eight
+# per translation unit, so the Eigen, Simbody and GoogleTest templates they share are
+# instantiated and optimized once per batch instead of once per file. OFF gives one object per
+# source file (a faster rebuild after editing one file, and a check that every file includes what
+# it uses).
+option(OSCLAB_UNITY_BUILD "Compile each target's sources in batches of eight (unity build)" ON)
+if(OSCLAB_UNITY_BUILD)
+    set(CMAKE_UNITY_BUILD ON)
+    set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 add_library(osclab_warnings INTERFACE)
 target_compile_options(osclab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)

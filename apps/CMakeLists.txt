@@ -7,6 +7,9 @@ add_executable(osclab osclab.cpp ExportUrdf.cpp Inspect.cpp Plan.cpp Plot.cpp Re
 target_include_directories(osclab PRIVATE ${OSCLAB_EDIT_INCLUDE_DIR})
 target_link_libraries(osclab PRIVATE osclab_model osclab_trajectory osclab_shell osclab_study osclab_sweep osclab_view
     ${OSCLAB_EDIT_LIBRARY} osclab_warnings)
+# Each subcommand file is a program of its own (its Options, usage and parser in an anonymous
+# namespace): compiled one by one, not in a unity batch.
+set_target_properties(osclab PROPERTIES UNITY_BUILD OFF)
 
 # The five study programs: one table of programs (StudyPrograms.cpp, compiled once) and one main
 # (study_main.cpp) built under each program's name.

@@ -22,8 +22,6 @@ using detail::num;
 using Eigen::VectorXd;
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
-
 // The command's name for a law: the n* variant is the non-dynamic one.
 std::string named(const char* command, Law law) {
     return (law == Law::NonDynamic ? "n" : "") + std::string(command);
@@ -320,9 +318,7 @@ void Session::setSbound(double sbound) {
 
 // ---- laws and rules -----------------------------------------------------------------------------
 
-namespace {
-const char* onOff(bool on) { return on ? "on" : "off"; }
-}  // namespace
+using detail::onOff;
 
 void Session::setDurationRule(DurationRule rule) {
     m_->setting("spline " + durationRuleName(rule), [&] {

@@ -16,10 +16,6 @@ namespace osclab {
 using detail::num;
 using Eigen::VectorXd;
 
-namespace {
-constexpr double kDeg = M_PI / 180.0;
-}  // namespace
-
 // q (rad) for `command`: n finite angles within the joints' ranges.
 VectorXd Session::Impl::jointGoal(const std::string& command, const VectorXd& q,
                                   const std::vector<std::string>& typed) const {

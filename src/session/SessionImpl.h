@@ -11,6 +11,7 @@
 #include "control/Controllers.h"
 #include "model/PumaInverseKinematics.h"
 #include "session/Session.h"
+#include "session/ValueRanges.h"
 #include "simulation/Simulation.h"
 #include "trajectory/PoseInput.h"
 
@@ -23,6 +24,7 @@ std::string exact(double v);
 /// An angle `rad` as degrees whose text the shell turns back into `rad` exactly.
 std::string degrees(double rad);
 std::string degreeList(const Eigen::VectorXd& q);  ///< degrees(q_i), space-separated
+inline const char* onOff(bool on) { return on ? "on" : "off"; }
 }  // namespace detail
 
 struct Session::Impl {

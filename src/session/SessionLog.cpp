@@ -14,10 +14,6 @@
 
 namespace osclab {
 
-namespace {
-constexpr double kDeg = M_PI / 180.0;  // the shell's: a typed angle is deg × kDeg
-}  // namespace
-
 std::string detail::exact(double v) {
     if (v == 0.0) return "0";
     char buf[32];

@@ -9,9 +9,7 @@
 
 namespace osclab {
 
-namespace {
-const char* onOff(bool on) { return on ? "on" : "off"; }
-}  // namespace
+using detail::onOff;
 
 // ---- the true arm (the plant) beside the controller's model -------------------------------------
 

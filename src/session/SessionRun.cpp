@@ -24,8 +24,6 @@ using Eigen::VectorXd;
 using json = nlohmann::ordered_json;
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
-
 // "90 s", "16.7 minutes", "2.78 hours", "11.6 days"
 std::string humanDuration(double s) {
     char buf[48];

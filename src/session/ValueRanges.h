@@ -3,10 +3,15 @@
 // angles). `help CMD` shows a command's ranges and docs/shell.md lists them all (a test checks
 // the list against this table). A value outside its range is refused with one line giving it.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 namespace osclab {
+
+/// Radians per degree: an angle typed in degrees is `deg * kDeg`, the one conversion of the shell
+/// and the session (whose logged degrees are chosen to come back through it exactly).
+inline constexpr double kDeg = M_PI / 180.0;
 
 struct ValueRange {
     const char* command;  ///< the command that takes it: "kp", "settle"

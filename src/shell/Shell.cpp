@@ -25,8 +25,6 @@ using Eigen::VectorXd;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
 std::string num(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.9g", v == 0.0 ? 0.0 : v);

@@ -17,7 +17,7 @@ namespace {
 
 using Result = osclab::testing::CommandResult;
 
-Result run(const std::string& args) { return osclab::testing::runOsclab("" + args); }
+using osclab::testing::runOsclab;
 
 // Top-level keys of a JSON object (strings at depth 1 followed by ':').
 std::set<std::string> topLevelKeys(const std::string& json) {
@@ -58,7 +58,7 @@ std::vector<double> numbers(const std::string& json, const std::string& key) {
 }
 
 TEST(Inspect, JsonHasExactlyTheDocumentedKeys) {
-    const Result r = run("inspect --q 0.1 -0.2 0.3 0.4 0.5 0.6 --dq 1 2 3 4 5 6 --json");
+    const Result r = runOsclab("inspect --q 0.1 -0.2 0.3 0.4 0.5 0.6 --dq 1 2 3 4 5 6 --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const std::set<std::string> expected = {
         "q",         "dq", "ddq",       "position",  "rotation",      "quaternion", "J",
@@ -74,7 +74,8 @@ TEST(Inspect, JsonHasExactlyTheDocumentedKeys) {
 // singularity of the representation E is null and E⁺_o is still given.
 TEST(Inspect, OrientationGivesThetaEAndEplus) {
     for (const std::string rep : {"quaternion", "euler-zyz", "euler-zxz", "rpy", "rotvec", "dcm"}) {
-        const Result r = run("inspect --q 0.1 -0.2 0.3 0.4 0.5 0.6 --json --orientation " + rep);
+        const Result r =
+            runOsclab("inspect --q 0.1 -0.2 0.3 0.4 0.5 0.6 --json --orientation " + rep);
         ASSERT_EQ(r.code, 0) << rep << ": " << r.err;
         const osclab::Representation R = osclab::parseRepresentation(rep);
         const int k = osclab::parameterCount(R);
@@ -92,17 +93,17 @@ TEST(Inspect, OrientationGivesThetaEAndEplus) {
         EXPECT_LT((Epm * Em - Eigen::Matrix3d::Identity()).norm(), 1e-9) << rep;
     }
     // Z-Y-Z at its singularity (θ2 = 0: q5 = 0 with q2 = q3 = 0 points z6 along z0).
-    const Result s = run("inspect --q 0 0 0 0 0 0 --orientation euler-zyz --json");
+    const Result s = runOsclab("inspect --q 0 0 0 0 0 0 --orientation euler-zyz --json");
     ASSERT_EQ(s.code, 0) << s.err;
     EXPECT_NE(s.out.find("\"E\": null"), std::string::npos) << s.out;
     EXPECT_EQ(numbers(s.out, "Eplus").size(), 9u);
-    const Result t = run("inspect --q 0 0 0 0 0 0 --orientation euler-zyz");
+    const Result t = runOsclab("inspect --q 0 0 0 0 0 0 --orientation euler-zyz");
     EXPECT_NE(t.out.find("E_o (euler-zyz): none here"), std::string::npos) << t.out;
-    EXPECT_EQ(run("inspect --q 0 0 0 0 0 0 --orientation axis-angle").code, 2);
+    EXPECT_EQ(runOsclab("inspect --q 0 0 0 0 0 0 --orientation axis-angle").code, 2);
 }
 
 TEST(Inspect, PublishedPoseInDegrees) {
-    const Result r = run("inspect --deg --q 0 0 0 0 90 0 --json");
+    const Result r = runOsclab("inspect --deg --q 0 0 0 0 90 0 --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const std::vector<double> p = numbers(r.out, "position");
     ASSERT_EQ(p.size(), 3u);
@@ -117,28 +118,28 @@ TEST(Inspect, PublishedPoseInDegrees) {
 }
 
 TEST(Inspect, WristSingularityIsNamed) {
-    const Result r = run("inspect --q 0 -0.5 0.5 0 0 0 --json");
+    const Result r = runOsclab("inspect --q 0 -0.5 0.5 0 0 0 --json");
     ASSERT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("\"singularities\": [\"wrist\"]"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("\"singular\": true"), std::string::npos);
 }
 
 TEST(Inspect, TextOutputRuns) {
-    const Result r = run("inspect --q 0 0 0 0 0 0");
+    const Result r = runOsclab("inspect --q 0 0 0 0 0 0");
     ASSERT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Lambda"), std::string::npos);
     EXPECT_NE(r.err.find("warning:"), std::string::npos);  // the kit's non-realizable links
 }
 
-struct BadArgs {
+struct InspectCase {
     const char* args;
     const char* message;
 };
 
-class InspectBadInput : public ::testing::TestWithParam<BadArgs> {};
+class InspectBadInput : public ::testing::TestWithParam<InspectCase> {};
 
 TEST_P(InspectBadInput, ExitsTwoWithOneMessage) {
-    const Result r = run(GetParam().args);
+    const Result r = runOsclab(GetParam().args);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
@@ -146,17 +147,17 @@ TEST_P(InspectBadInput, ExitsTwoWithOneMessage) {
 
 INSTANTIATE_TEST_SUITE_P(
     Table, InspectBadInput,
-    ::testing::Values(BadArgs{"inspect --q 1 2 3",
-                              "--q: expected 6 numbers (one per joint), got 3"},
-                      BadArgs{"inspect --q 1 2 3 4 5 x", "--q: 'x' is not a number"},
-                      BadArgs{"inspect --q 1 2 3 4 5 nan", "--q: 'nan' is not finite"},
-                      BadArgs{"inspect --q 0 0 0 0 0 0 --dq 1", "--dq: expected 6 numbers"},
-                      BadArgs{"inspect --dq 0 0 0 0 0 0", "--q is required"},
-                      BadArgs{"inspect --q 0 0 0 0 0 0 --frobnicate", "unknown argument"},
-                      BadArgs{"inspect --q 0 0 0 0 0 0 --model /nonexistent.yaml",
-                              "/nonexistent.yaml: cannot open model file"},
-                      BadArgs{"frobnicate", "unknown command 'frobnicate'"}),
-    [](const ::testing::TestParamInfo<BadArgs>& param_info) {
+    ::testing::Values(InspectCase{"inspect --q 1 2 3",
+                                  "--q: expected 6 numbers (one per joint), got 3"},
+                      InspectCase{"inspect --q 1 2 3 4 5 x", "--q: 'x' is not a number"},
+                      InspectCase{"inspect --q 1 2 3 4 5 nan", "--q: 'nan' is not finite"},
+                      InspectCase{"inspect --q 0 0 0 0 0 0 --dq 1", "--dq: expected 6 numbers"},
+                      InspectCase{"inspect --dq 0 0 0 0 0 0", "--q is required"},
+                      InspectCase{"inspect --q 0 0 0 0 0 0 --frobnicate", "unknown argument"},
+                      InspectCase{"inspect --q 0 0 0 0 0 0 --model /nonexistent.yaml",
+                                  "/nonexistent.yaml: cannot open model file"},
+                      InspectCase{"frobnicate", "unknown command 'frobnicate'"}),
+    [](const ::testing::TestParamInfo<InspectCase>& param_info) {
         return osclab::testing::caseName(param_info.param.args);
     });
 
@@ -164,7 +165,7 @@ TEST(Inspect, BrokenModelFileExitsTwo) {
     const std::string path =
         ::testing::TempDir() + "broken_model_" + std::to_string(getpid()) + ".yaml";
     std::ofstream(path) << "name: x\nconvention: craig\njoints: []\n";
-    const Result r = run("inspect --q 0 --model " + path);
+    const Result r = runOsclab("inspect --q 0 --model " + path);
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find(path + ":2: convention: unknown convention 'craig'"), std::string::npos)
         << r.err;

@@ -18,7 +18,7 @@ namespace {
 
 using Result = osclab::testing::CommandResult;
 
-Result run(const std::string& args) { return osclab::testing::runOsclab("plan " + args); }
+Result runPlan(const std::string& args) { return osclab::testing::runOsclab("plan " + args); }
 
 std::vector<std::vector<double>> rows(const std::string& csv, std::string& header) {
     std::istringstream in(csv);
@@ -48,8 +48,8 @@ TEST(Plan, PlanAndTrackAgreeOnTies) {
     for (const Tie& c : {Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".41 -.02 .43 -90 90 -180"},
                          Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".5 .05 .43 90 90 180"},
                          Tie{"euler-zyz", ".58 .1501 .43 0 90 0", ".3 .15 .43 180 90 0"}}) {
-        const Result r = run(std::string("--orientation ") + c.rep + " --from " + c.from +
-                             " --to " + c.to + " --rate 50");
+        const Result r = runPlan(std::string("--orientation ") + c.rep + " --from " + c.from +
+                                 " --to " + c.to + " --rate 50");
         ASSERT_EQ(r.code, 0) << r.err;
         std::string header;
         const auto planned = rows(r.out, header);
@@ -75,7 +75,7 @@ TEST(Plan, PlanAndTrackAgreeOnTies) {
 }
 
 TEST(Plan, ExperimentOneQuaternion) {
-    const Result r = run("--from .4 .2 .7 .8 0 .6 0 --to .9 -.2 -.1 .5 .5 .5 .5 --rate 200");
+    const Result r = runPlan("--from .4 .2 .7 .8 0 .6 0 --to .9 -.2 -.1 .5 .5 .5 .5 --rate 200");
     ASSERT_EQ(r.code, 0) << r.err;
     std::string header;
     const auto data = rows(r.out, header);
@@ -99,9 +99,9 @@ TEST(Plan, ExperimentOneQuaternion) {
 // Angles and wmax in degrees, as the shell takes them: experiment 2's Z-Y-Z move at wmax 30 deg/s
 // lasts the assignment's 1.5|E⁺(θ₀)Δθ|/wmax, with E⁺(0, 90°, 0) Δθ = (−π, 0, −π/2) rad.
 TEST(Plan, EulerAnglesAndWmaxInDegrees) {
-    const Result r =
-        run("--orientation euler-zyz --from .58 .1501 .43 0 90 0 "
-            "--to .41 -.02 .43 -90 90 -180 --wmax 30");
+    const Result r = runPlan(
+        "--orientation euler-zyz --from .58 .1501 .43 0 90 0 "
+        "--to .41 -.02 .43 -90 90 -180 --wmax 30");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("set by wmax"), std::string::npos) << r.err;
     const double T = 1.5 * std::hypot(M_PI, M_PI / 2) / (30 * M_PI / 180);
@@ -123,7 +123,8 @@ TEST(Plan, AHalfTurnFollowsTheTypedSign) {
         const Eigen::Vector4d qf = sign * Eigen::Vector4d(.5, .5, -.5, .5);
         char to[128];
         std::snprintf(to, sizeof to, "--to .58 .1501 .43 %g %g %g %g", qf[0], qf[1], qf[2], qf[3]);
-        const Result r = run(std::string("--from .58 .1501 .43 .71 0 .71 0 ") + to + " --rate 100");
+        const Result r =
+            runPlan(std::string("--from .58 .1501 .43 .71 0 .71 0 ") + to + " --rate 100");
         ASSERT_EQ(r.code, 0) << r.err;
         std::string header;
         const auto data = rows(r.out, header);
@@ -135,15 +136,15 @@ TEST(Plan, AHalfTurnFollowsTheTypedSign) {
     }
 }
 
-struct BadArgs {
+struct PlanCase {
     const char* args;
     const char* message;
 };
 
-class PlanBadInput : public ::testing::TestWithParam<BadArgs> {};
+class PlanBadInput : public ::testing::TestWithParam<PlanCase> {};
 
 TEST_P(PlanBadInput, ExitsTwoWithOneMessage) {
-    const Result r = run(GetParam().args);
+    const Result r = runPlan(GetParam().args);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
@@ -153,20 +154,20 @@ TEST_P(PlanBadInput, ExitsTwoWithOneMessage) {
 INSTANTIATE_TEST_SUITE_P(
     Table, PlanBadInput,
     ::testing::Values(
-        BadArgs{"--from 0 0 0 1 0 0 --to 0 0 0 1 0 0 0",
-                "--from: a quaternion pose is x y z and 4"},
-        BadArgs{"--from 0 0 0 1 0 0 x --to 0 0 0 1 0 0 0", "--from: 'x' is not a number"},
-        BadArgs{"--from 0 0 0 0 0 0 0 --to 0 0 0 1 0 0 0", "--from: quaternion has length 0"},
-        BadArgs{"--from 0 0 0 1.2 0 0 0 --to 0 0 0 1 0 0 0", "--from: quaternion has length 1.2"},
-        BadArgs{"--orientation dcm --from 0 0 0 1 0 0 0 1 0 0 0 1 --to 0 0 0 2 0 0 0 1 0 0 0 1",
-                "--to: the 9 values are not a rotation matrix"},
-        BadArgs{"--from 0 0 0 1 0 0 0 --to 0 0 0 1 0 0 0 --vmax 0", "--vmax: must be positive"},
-        BadArgs{"--from 0 0 0 1 0 0 0 --to 0 0 0 1 0 0 0 --amax -1", "--amax: must be positive"},
-        BadArgs{"--orientation eulr --from 0 0 0 0 0 0 --to 0 0 0 0 0 0",
-                "unknown orientation representation 'eulr'"},
-        BadArgs{"--from 0 0 0 1 0 0 0", "--to is required"},
-        BadArgs{"--from 0 0 0 1 0 0 nan --to 0 0 0 1 0 0 0", "'nan' is not finite"}),
-    [](const ::testing::TestParamInfo<BadArgs>& param_info) {
+        PlanCase{"--from 0 0 0 1 0 0 --to 0 0 0 1 0 0 0",
+                 "--from: a quaternion pose is x y z and 4"},
+        PlanCase{"--from 0 0 0 1 0 0 x --to 0 0 0 1 0 0 0", "--from: 'x' is not a number"},
+        PlanCase{"--from 0 0 0 0 0 0 0 --to 0 0 0 1 0 0 0", "--from: quaternion has length 0"},
+        PlanCase{"--from 0 0 0 1.2 0 0 0 --to 0 0 0 1 0 0 0", "--from: quaternion has length 1.2"},
+        PlanCase{"--orientation dcm --from 0 0 0 1 0 0 0 1 0 0 0 1 --to 0 0 0 2 0 0 0 1 0 0 0 1",
+                 "--to: the 9 values are not a rotation matrix"},
+        PlanCase{"--from 0 0 0 1 0 0 0 --to 0 0 0 1 0 0 0 --vmax 0", "--vmax: must be positive"},
+        PlanCase{"--from 0 0 0 1 0 0 0 --to 0 0 0 1 0 0 0 --amax -1", "--amax: must be positive"},
+        PlanCase{"--orientation eulr --from 0 0 0 0 0 0 --to 0 0 0 0 0 0",
+                 "unknown orientation representation 'eulr'"},
+        PlanCase{"--from 0 0 0 1 0 0 0", "--to is required"},
+        PlanCase{"--from 0 0 0 1 0 0 nan --to 0 0 0 1 0 0 0", "'nan' is not finite"}),
+    [](const ::testing::TestParamInfo<PlanCase>& param_info) {
         return osclab::testing::caseName(param_info.param.args);
     });
 

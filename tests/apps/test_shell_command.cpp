@@ -24,12 +24,6 @@ std::string write(const std::string& path, const std::string& text) {
     return path;
 }
 
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (const char c : s) n += c == '\n';
-    return n;
-}
-
 const char* kScript =
     "# a short run\n"
     "setq 10 -30 20 0 60 0\n"

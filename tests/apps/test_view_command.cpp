@@ -15,12 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int lineCount(const std::string& s) {
-    int n = 0;
-    for (const char c : s) n += c == '\n';
-    return n;
-}
-
 // A short gathered run with `osclab run`, its sidecar naming the kit model.
 std::string gathered(const std::string& dir) {
     std::ofstream(dir + "/s.osc") << "setq 10 -30 20 0 60 0\njhold\nstartgather g.csv 100\n"

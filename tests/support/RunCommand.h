@@ -30,6 +30,13 @@ inline CommandResult runOsclab(const std::string& args, const std::string& input
     return runProgram(OSCLAB_BINARY, args, input);
 }
 
+/// The number of lines of a program's output.
+inline int lineCount(const std::string& s) {
+    int n = 0;
+    for (const char c : s) n += c == '\n';
+    return n;
+}
+
 /// The same for any program (a path).
 inline CommandResult runProgram(const std::string& program, const std::string& args,
                                 const std::string& input) {
