@@ -24,6 +24,9 @@ else
     options=(-DOSCLAB_BUILD_TESTS=ON -DOSCLAB_BUILD_BENCH=ON)
     targets=()
 fi
+# A new build folder is made for Ninja, which keeps both cores busy across targets; one
+# configured before keeps its generator.
+[ -f build/CMakeCache.txt ] || options+=(-G Ninja)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${options[@]}" > build.configure.log 2>&1 ||
     { cat build.configure.log >&2; exit 1; }
 rm -f build.configure.log

@@ -15,6 +15,7 @@ esac
 # The library, the osclab program and the studies.
 packages=(
     build-essential cmake g++
+    ninja-build                       # Ninja: the build's scheduler (scripts/build.sh)
     libsimbody-dev libeigen3-dev libsundials-dev libyaml-cpp-dev
     nlohmann-json3-dev                # the sidecar JSON, escaped
     gnuplot-x11 fonts-dejavu-core     # gnuplot with its X11 terminal (the shell's live plots)

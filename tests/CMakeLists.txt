@@ -75,15 +75,18 @@ if(NOT OSCLAB_SANITIZE)
     gtest_discover_tests(osclab_allocation_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endif()
 
-# Each study runs once for all its checks: one process per study, each registered as one ctest
-# test.
-foreach(study Lab4Study IntegratorStudy SingularityStudy RedundancyStudy RobustnessStudy)
-    add_executable(osclab_${study}_tests study/test_${study}.cpp)
-    target_include_directories(osclab_${study}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(osclab_${study}_tests PRIVATE osclab_study osclab_warnings
-        GTest::gtest_main)
-    target_compile_definitions(osclab_${study}_tests PRIVATE OSCLAB_BINARY="$<TARGET_FILE:osclab>")
-    add_test(NAME ${study}.ReducedStudy COMMAND osclab_${study}_tests)
+# Each study runs once for all its checks: one program for the five (compiled together, their
+# GoogleTest and Eigen templates once), run once per study, each registered as one ctest test
+# that runs its own tests only (each study is a function-local static, made on first use).
+set(OSCLAB_STUDIES Lab4Study IntegratorStudy SingularityStudy RedundancyStudy RobustnessStudy)
+list(TRANSFORM OSCLAB_STUDIES PREPEND study/test_ OUTPUT_VARIABLE study_test_sources)
+list(TRANSFORM study_test_sources APPEND .cpp)
+add_executable(osclab_study_tests ${study_test_sources})
+target_include_directories(osclab_study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(osclab_study_tests PRIVATE osclab_study osclab_warnings GTest::gtest_main)
+target_compile_definitions(osclab_study_tests PRIVATE OSCLAB_BINARY="$<TARGET_FILE:osclab>")
+foreach(study ${OSCLAB_STUDIES})
+    add_test(NAME ${study}.ReducedStudy COMMAND osclab_study_tests --gtest_filter=${study}.*)
 endforeach()
 
 # Cross-checks against Orocos KDL and MuJoCo, when the bench found them (bench/CMakeLists.txt).

@@ -20,7 +20,8 @@
 #include "support/Claims.h"
 #include "support/StudyChecks.h"
 
-namespace osclab {
+// A namespace of its own: the five study tests are compiled as one unity batch.
+namespace osclab::integrator_study_tests {
 namespace {
 
 namespace fs = std::filesystem;
@@ -302,4 +303,4 @@ TEST(IntegratorStudy, ReportViewsDrawInABrowser) {
 }
 
 }  // namespace
-}  // namespace osclab
+}  // namespace osclab::integrator_study_tests

@@ -23,7 +23,8 @@
 #include "support/Claims.h"
 #include "support/Reruns.h"
 
-namespace osclab {
+// A namespace of its own: the five study tests are compiled as one unity batch.
+namespace osclab::lab4_study_tests {
 namespace {
 
 namespace fs = std::filesystem;
@@ -801,4 +802,4 @@ TEST(Lab4Study, ReportViewsDrawInABrowser) {
 }
 
 }  // namespace
-}  // namespace osclab
+}  // namespace osclab::lab4_study_tests

@@ -21,7 +21,8 @@
 #include "support/Reruns.h"
 #include "support/StudyChecks.h"
 
-namespace osclab {
+// A namespace of its own: the five study tests are compiled as one unity batch.
+namespace osclab::redundancy_study_tests {
 namespace {
 
 namespace fs = std::filesystem;
@@ -329,4 +330,4 @@ TEST(RedundancyStudy, ReportViewsDrawInABrowser) {
 }
 
 }  // namespace
-}  // namespace osclab
+}  // namespace osclab::redundancy_study_tests

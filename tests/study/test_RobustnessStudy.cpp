@@ -26,7 +26,8 @@
 #include "support/StudyChecks.h"
 #include "sweep/SweepSpec.h"
 
-namespace osclab {
+// A namespace of its own: the five study tests are compiled as one unity batch.
+namespace osclab::robustness_study_tests {
 namespace {
 
 namespace fs = std::filesystem;
@@ -433,4 +434,4 @@ TEST(RobustnessStudy, TheProgramSaysWhatIsWrongInOneLine) {
 }
 
 }  // namespace
-}  // namespace osclab
+}  // namespace osclab::robustness_study_tests

@@ -20,7 +20,8 @@
 #include "support/Reruns.h"
 #include "support/StudyChecks.h"
 
-namespace osclab {
+// A namespace of its own: the five study tests are compiled as one unity batch.
+namespace osclab::singularity_study_tests {
 namespace {
 
 namespace fs = std::filesystem;
@@ -323,4 +324,4 @@ TEST(SingularityStudy, ReportViewsDrawInABrowser) {
 }
 
 }  // namespace
-}  // namespace osclab
+}  // namespace osclab::singularity_study_tests
