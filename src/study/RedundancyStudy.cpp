@@ -38,12 +38,12 @@ constexpr double kFloor = 1e-11;
 const std::vector<Variant>& variants() {
     using N = NullSpacePolicy;
     static const std::vector<Variant> v = {
-        {"posture", "posture task (dynamic N)", "none", 0, N::Dynamic},
-        {"damping", "damping only (dynamic N)", "none", 0, N::Dynamic, false},
-        {"none", "no null-space torque", "posture", 0, N::None},
-        {"kinematic", "posture task (kinematic N)", "none", 0, N::Kinematic},
-        {"posture_1khz", "posture task, 1 kHz servo", "none_1khz", 1000, N::Dynamic},
-        {"none_1khz", "no null-space torque, 1 kHz servo", "posture_1khz", 1000, N::None},
+        {"posture", "posture task (dynamic N)", "none", 0, N::Dynamic, true, {}},
+        {"damping", "damping only (dynamic N)", "none", 0, N::Dynamic, false, {}},
+        {"none", "no null-space torque", "posture", 0, N::None, true, {}},
+        {"kinematic", "posture task (kinematic N)", "none", 0, N::Kinematic, true, {}},
+        {"posture_1khz", "posture task, 1 kHz servo", "none_1khz", 1000, N::Dynamic, true, {}},
+        {"none_1khz", "no null-space torque, 1 kHz servo", "posture_1khz", 1000, N::None, true, {}},
     };
     return v;
 }

@@ -168,7 +168,8 @@ TEST_P(OpSpaceTest, CoriolisSatisfiesPowerIdentity) {
         compute(q, dq);
         const MatrixXd Mdot = (M_plus - M_minus) / (2 * h);
         const double lhs = dq.dot(d_.b);
-        const double rhs = 0.5 * dq.dot(Mdot * dq);
+        const VectorXd Mdot_dq = Mdot * dq;
+        const double rhs = 0.5 * dq.dot(Mdot_dq);
         EXPECT_NEAR(lhs, rhs, 1e-6 * std::max(1.0, std::abs(rhs)));
     }
 }

@@ -25,7 +25,8 @@ TEST(Plant, ReleaseBuildIsOptimizedAndRuns) {
 // Total mechanical energy, with the kinetic energy of M_add that Simbody's bodies do not hold.
 double totalEnergy(const Plant& plant, const SimTK::State& s) {
     const VectorXd dq = plant.dq(s);
-    return plant.system().calcEnergy(s) + 0.5 * dq.dot(plant.M_add() * dq);
+    const VectorXd p_add = plant.M_add() * dq;
+    return plant.system().calcEnergy(s) + 0.5 * dq.dot(p_add);
 }
 
 TEST(Plant, FloatingArmConservesEnergy) {
