@@ -58,8 +58,19 @@ target_link_libraries(osclab_warnings INTERFACE osclab_build)
 enable_testing()
 include(GNUInstallDirs)
 
+# The Python module (python/, docs/python.md) links the static libraries into a shared module:
+# they are compiled as position-independent code when it is built.
+option(OSCLAB_BUILD_PYTHON "Build the Python module (pybind11, for /usr/bin/python3)"
+    ${PROJECT_IS_TOP_LEVEL})
+if(OSCLAB_BUILD_PYTHON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(apps)
+if(OSCLAB_BUILD_PYTHON)
+    add_subdirectory(python)
+endif()
 include(cmake/OsclabPackage.cmake)  # install(), osclabConfig.cmake, osclab::osclab
 
 # The optional parts (a library user who only wants the API needs none of them): the benchmarks

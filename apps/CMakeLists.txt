@@ -10,6 +10,13 @@ target_link_libraries(osclab PRIVATE osclab_model osclab_trajectory osclab_shell
 # Each subcommand file is a program of its own (its Options, usage and parser in an anonymous
 # namespace): compiled one by one, not in a unity batch.
 set_target_properties(osclab PROPERTIES UNITY_BUILD OFF)
+# With the Python module the libraries, and the precompiled header this program shares with
+# them, are position-independent code: its files are compiled the same way (-fPIC, not the
+# executables' -fPIE) to use that header.
+if(CMAKE_POSITION_INDEPENDENT_CODE)
+    set_target_properties(osclab PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+    target_compile_options(osclab PRIVATE -fPIC)
+endif()
 
 # The five study programs: one table of programs (StudyPrograms.cpp, compiled once) and one main
 # (study_main.cpp) built under each program's name.

@@ -12,8 +12,8 @@
 
 #include "CommandLine.h"
 #include "ExitCodes.h"
+#include "model/Inspection.h"
 #include "model/ModelFile.h"
-#include "model/OperationalSpace.h"
 #include "model/Plant.h"
 #include "model/Singularity.h"
 #include "trajectory/Orientation.h"
@@ -155,25 +155,6 @@ std::string jsonNames(const std::vector<std::string>& names) {
     return s + "]";
 }
 
-struct OrientationReport {
-    OrientationParams theta;
-    OrientationE E;
-    OrientationEplus Eplus;
-    std::string E_singular;  ///< why E_o does not exist here ("" when it does)
-};
-
-OrientationReport orientationReport(Representation rep, const Eigen::Matrix3d& R) {
-    OrientationReport r;
-    r.theta = toParameters(rep, R);
-    r.Eplus = orientationEplus(rep, r.theta);
-    try {
-        r.E = orientationE(rep, r.theta);
-    } catch (const RepresentationSingular& e) {
-        r.E_singular = e.what();
-    }
-    return r;
-}
-
 int inspect(const Options& o) {
     RobotModel model = o.model.load();
     for (const std::string& w : model.warnings) std::cerr << "warning: " << w << "\n";
@@ -184,22 +165,15 @@ int inspect(const Options& o) {
     const Eigen::VectorXd ddq = toJointVector(o.ddq, n, "--ddq", angle, false);
 
     const Plant plant(std::move(model));
-    SimTK::State state = plant.makeState();
-    plant.setJointState(state, q, dq);
-    plant.system().realize(state, SimTK::Stage::Velocity);
-
-    OpSpaceData d(plant);
-    computeOperationalSpace(plant, state, d);
-    const SingularityReport sing = computeSingularities(d, o.sbound);
-    const Eigen::VectorXd tau = d.M * ddq + d.b + d.G;
-    const Eigen::VectorXd friction = plant.frictionTorque(dq);
-    Eigen::Quaterniond quat(d.R_WT);
-    if (quat.w() < 0) quat.coeffs() *= -1.0;
-    const Eigen::Vector4d quat_wxyz(quat.w(), quat.x(), quat.y(), quat.z());
+    const Inspection d = osclab::inspect(plant, q, dq, ddq, o.sbound);
+    const SingularityReport& sing = d.singularity;
+    const Eigen::VectorXd& tau = d.tau;
+    const Eigen::VectorXd& friction = d.friction;
+    const Eigen::Vector4d& quat_wxyz = d.quaternion;
     const Eigen::VectorXd q_typed = typed(o.q, n), dq_typed = typed(o.dq, n),
                           ddq_typed = typed(o.ddq, n);
 
-    const OrientationReport orient = orientationReport(o.orientation, d.R_WT);
+    const OrientationReport orient = orientationReport(o.orientation, d.rotation);
     const OrientationParams& theta = orient.theta;
     const OrientationE& E = orient.E;
     const OrientationEplus& Eplus = orient.Eplus;
@@ -209,8 +183,8 @@ int inspect(const Options& o) {
         const std::string names = jsonNames(sing.names());
         std::cout << "{\"q\": " << jsonVector(q_typed) << ", \"dq\": " << jsonVector(dq_typed)
                   << ", \"ddq\": " << jsonVector(ddq_typed)
-                  << ", \"position\": " << jsonVector(d.p_WT)
-                  << ", \"rotation\": " << jsonMatrix(d.R_WT)
+                  << ", \"position\": " << jsonVector(d.position)
+                  << ", \"rotation\": " << jsonMatrix(d.rotation)
                   << ", \"quaternion\": " << jsonVector(quat_wxyz) << ", \"J\": " << jsonMatrix(d.J)
                   << ", \"Jdot_qdot\": " << jsonVector(d.Jdot_qdot)
                   << ", \"M\": " << jsonMatrix(d.M) << ", \"G\": " << jsonVector(d.G)
@@ -236,8 +210,8 @@ int inspect(const Options& o) {
     printVector(out, "q (" + au + ")", q_typed);
     printVector(out, "dq (" + au + "/s)", dq_typed);
     printVector(out, "ddq (" + au + "/s^2)", ddq_typed);
-    printVector(out, "tip position p_WT (m, base frame)", d.p_WT);
-    printMatrix(out, "tip rotation R_WT", d.R_WT);
+    printVector(out, "tip position p_WT (m, base frame)", d.position);
+    printMatrix(out, "tip rotation R_WT", d.rotation);
     printVector(out, "tip quaternion (w, x, y, z)", quat_wxyz);
     printMatrix(out, "J (6 x n; rows vx vy vz [m/s per rad/s], wx wy wz [rad/s per rad/s])", d.J);
     printVector(out, "Jdot*qdot (m/s^2, rad/s^2)", d.Jdot_qdot);

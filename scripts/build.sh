@@ -3,6 +3,7 @@
 #
 #   bash scripts/build.sh          everything: library, programs, tests, benchmarks
 #   bash scripts/build.sh --main   what the main job runs: study_lab4 (and the libraries it needs)
+#                                  and the Python module
 #                                  (a build folder configured before keeps its options)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,4 +31,31 @@ fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${options[@]}" > build.configure.log 2>&1 ||
     { cat build.configure.log >&2; exit 1; }
 rm -f build.configure.log
+if [ "$main_only" -eq 1 ] && grep -q '^OSCLAB_BUILD_PYTHON:BOOL=ON' build/CMakeCache.txt; then
+    targets+=(osclab_python)
+fi
 cmake --build build -j "$(nproc)" "${targets[@]}"
+
+# `import osclab` for Debian's /usr/bin/python3 in any new terminal: a .pth file naming
+# build/python in its site directory (as root: /usr/local/lib/python3.X/dist-packages; else the
+# user's site directory). docs/python.md.
+if [ -d build/python/osclab ]; then
+    site=$(/usr/bin/python3 - <<'PY'
+import os, site
+for d in site.getsitepackages() + [site.getusersitepackages()]:
+    try:
+        os.makedirs(d, exist_ok=True)
+        if os.access(d, os.W_OK):
+            print(d)
+            break
+    except OSError:
+        pass
+PY
+)
+    if [ -n "$site" ]; then
+        echo "$PWD/build/python" > "$site/osclab.pth"
+        echo "build: import osclab registered for /usr/bin/python3 ($site/osclab.pth)"
+    else
+        echo "build: no writable site directory; use PYTHONPATH=$PWD/build/python" >&2
+    fi
+fi

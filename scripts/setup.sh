@@ -24,6 +24,7 @@ packages=(
     libjs-three                       # three.js, inlined into the 3-D view's pages
     libmuparser-dev                   # muparser: the sweep's formula parameters
     libedit-dev                       # line editing in the shell on a terminal (BSD)
+    pybind11-dev python3-dev python3-numpy  # the Python module, for Debian's /usr/bin/python3
 )
 # The tests and benchmarks only.
 test_packages=(
@@ -31,6 +32,7 @@ test_packages=(
     liborocos-kdl-dev libmujoco-dev   # the benchmark peers and their cross-check tests
     parallel                          # GNU parallel: sweeps in shards on one machine (and its test)
     slurm-wlm munge                   # Slurm: the sweep's job array, tested on a loopback cluster
+    python3-pytest                    # the Python module's tests
 )
 # The 3-D views' tests: a real browser (headless, WebGL through SwiftShader), and Xvfb with
 # Mesa's software GL for Simbody's Visualizer, xwd and ImageMagick for its screenshots, xwininfo

@@ -8,6 +8,7 @@ target_link_libraries(osclab_io PRIVATE osclab_warnings)
 # osclab_model: robot description, model files, Simbody plant, operational-space model.
 add_library(osclab_model
     model/ChainStructure.cpp
+    model/Inspection.cpp
     model/InverseKinematics.cpp
     model/Kinematics.cpp
     model/ModelDigest.cpp

@@ -122,3 +122,13 @@ add_test(NAME package.install_find_package_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${PROJECT_BINARY_DIR}
             ${PROJECT_SOURCE_DIR})
 set_tests_properties(package.install_find_package_example PROPERTIES TIMEOUT 600)
+
+# The Python module's tests (tests/python, pytest on Debian's /usr/bin/python3), against the
+# built module and the osclab program.
+if(OSCLAB_BUILD_PYTHON)
+    add_test(NAME python.pytest
+        COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider -s ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.pytest PROPERTIES TIMEOUT 600
+        ENVIRONMENT "PYTHONPATH=${OSCLAB_PYTHON_DIR};OSCLAB_BINARY=$<TARGET_FILE:osclab>")
+    add_dependencies(osclab_tests osclab_python)
+endif()

@@ -503,4 +503,16 @@ Matrix3d orthonormalize(const Matrix3d& M) {
     return svd.matrixU() * D * svd.matrixV().transpose();
 }
 
+OrientationReport orientationReport(Representation rep, const Eigen::Matrix3d& R) {
+    OrientationReport r;
+    r.theta = toParameters(rep, R);
+    r.Eplus = orientationEplus(rep, r.theta);
+    try {
+        r.E = orientationE(rep, r.theta);
+    } catch (const RepresentationSingular& e) {
+        r.E_singular = e.what();
+    }
+    return r;
+}
+
 }  // namespace osclab

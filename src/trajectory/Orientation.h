@@ -82,6 +82,16 @@ OrientationE orientationE(Representation rep, const OrientationParams& theta);
 /// roll-pitch-yaw, and for the rotation vector 2(1 − cos φ)/φ²); 1 for the others.
 double singularityMeasure(Representation rep, const OrientationParams& theta);
 
+/// θ of R in `rep`, E_o (θ̇ = E_o ω, k×3) and E⁺_o (ω = E⁺_o θ̇, 3×k): what `osclab inspect
+/// --orientation` and Python's `osclab.quantities` report (the lab's g_E, g_Einverse).
+struct OrientationReport {
+    OrientationParams theta;
+    OrientationE E;  ///< empty when E_o does not exist at θ
+    OrientationEplus Eplus;
+    std::string E_singular;  ///< why E_o does not exist here ("" when it does)
+};
+OrientationReport orientationReport(Representation rep, const Eigen::Matrix3d& R);
+
 /// x = [p; θ] helpers and the full E, E⁺ with the identity block for the linear part.
 OperationalE operationalE(Representation rep, const OperationalVector& x);
 OperationalEplus operationalEplus(Representation rep, const OperationalVector& x);

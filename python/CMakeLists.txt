@@ -1,0 +1,22 @@
+# The Python module (docs/python.md): osclab/_osclab*.so beside osclab/__init__.py in
+# build/python/, for Debian's /usr/bin/python3 (the interpreter apt's python3-* packages serve).
+set(PYBIND11_FINDPYTHON ON)
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+find_package(pybind11 2.10 REQUIRED CONFIG)
+
+# One file per area, as Pinocchio's bindings/python (NO_EXTRAS: osclab's own -O2, no LTO).
+pybind11_add_module(osclab_python MODULE NO_EXTRAS
+    bindings/module.cpp bindings/errors.cpp bindings/model.cpp bindings/trajectory.cpp
+    bindings/session.cpp bindings/sweep.cpp)
+target_link_libraries(osclab_python PRIVATE osclab_sweep osclab_session osclab_model osclab_trajectory
+    osclab_warnings)
+# pybind11 2.10's Eigen caster trips GCC 12's -Wmaybe-uninitialized (a false positive in
+# pybind11/eigen/matrix.h, loading a fixed-size matrix).
+target_compile_options(osclab_python PRIVATE -Wno-maybe-uninitialized)
+set(OSCLAB_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
+set_target_properties(osclab_python PROPERTIES OUTPUT_NAME _osclab
+    LIBRARY_OUTPUT_DIRECTORY ${OSCLAB_PYTHON_DIR}/osclab)
+# The pure-Python part, copied beside the module at every build.
+add_custom_command(TARGET osclab_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different
+            ${CMAKE_CURRENT_SOURCE_DIR}/osclab/__init__.py ${OSCLAB_PYTHON_DIR}/osclab/__init__.py)

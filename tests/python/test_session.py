@@ -1,0 +1,165 @@
+"""The Session from Python: the same motion as an `osclab run` script gives the same gather file
+byte for byte, errors map to Python's, runs release the GIL and stop on Ctrl-C."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import osclab
+
+DEG = np.pi / 180
+SCRIPT = """\
+kp 400
+kv 40
+orientation quaternion
+setq 10.8 -32.2 23.5 -10.5 82.3 -1.6
+track .9 -.2 -.1 .5 .5 .5 .5
+startgather {path} 200 overwrite
+wait 1.5
+stopgather
+"""
+
+
+def python_motion(session, path):
+    session.set_gains(400, 40)
+    session.set_orientation("quaternion")
+    session.set_q(np.array([10.8, -32.2, 23.5, -10.5, 82.3, -1.6]) * DEG)
+    plan = session.track(osclab.Pose([.9, -.2, -.1], [.5, .5, .5, .5]))
+    rec = osclab.Recorder(session, path, 200, overwrite=True)
+    session.attach(rec)
+    session.run(1.5)
+    session.detach(rec)
+    return plan
+
+
+def test_python_and_the_shell_write_the_same_gather_file(osclab_binary, puma, tmp_path):
+    shell_csv, py_csv = tmp_path / "shell.csv", tmp_path / "py.csv"
+    script = tmp_path / "motion.osc"
+    script.write_text(SCRIPT.format(path=shell_csv))
+    subprocess.run([osclab_binary, "run", str(script)], check=True, capture_output=True)
+    plan = python_motion(osclab.Session(puma), str(py_csv))
+    assert plan["binding"] in ("vmax", "amax", "wmax") and plan["duration"] > 1
+    assert py_csv.read_bytes() == shell_csv.read_bytes()
+    # And the Python run's sidecar reruns to the same file (its commands logged as shell lines).
+    out = subprocess.run([osclab_binary, "rerun", str(py_csv) + ".json", "--out",
+                          str(tmp_path / "rerun")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "rerun" / "py.csv").read_bytes() == py_csv.read_bytes()
+
+
+def test_memory_rows_are_the_files_rows(puma, tmp_path):
+    s = osclab.Session(puma)
+    mem = osclab.Recorder(s, 200)
+    f = osclab.Recorder(s, str(tmp_path / "g.csv"), 200)
+    s.attach(mem)
+    s.attach(f)
+    s.hold()
+    s.run(0.3)
+    s.detach(f)
+    table = osclab.gather_array(mem)
+    assert table.dtype.names == tuple(mem.columns)
+    disk = np.genfromtxt(tmp_path / "g.csv", delimiter=",", names=True)
+    assert len(table) == len(disk) == 61
+    np.testing.assert_allclose(table["q2"], disk["q2"], rtol=1e-8, atol=1e-12)
+
+
+def test_bad_values_raise_the_shells_line_and_change_nothing(puma):
+    s = osclab.Session(puma)
+    before = s.status()
+    for call, text in [(lambda: s.set_kp(-1), "kp: -1 is outside the allowed range"),
+                       (lambda: s.set_q(np.zeros(5)), "setq"),
+                       (lambda: s.goto(osclab.Pose([5, 0, 0], [1, 0, 0, 0])), "goto"),
+                       (lambda: s.set_integrator("euler-ish"), "euler-ish"),
+                       (lambda: s.hold("sideways"), "law")]:
+        with pytest.raises(osclab.Error, match=None) as e:
+            call()
+        assert text in str(e.value), str(e.value)
+    assert s.status() == before
+
+
+def test_a_divergence_raises_its_own_error_with_time_and_joint(puma):
+    # A 10 Hz servo holding a 5 degree joint goto: the sampled loop is unstable (kv T = 4 > 2),
+    # and with ideal actuators the motion grows until the divergence check stops it.
+    s = osclab.Session(puma)
+    s.set_servo_rate(10)
+    s.set_torque_limits(False)
+    s.joint_goto(np.array([5, 0, 0, 0, 0, 0]) * DEG)
+    with pytest.raises(osclab.DivergenceError) as e:
+        s.run(60)
+    assert 0 < e.value.t < 60 and 1 <= e.value.joint <= 6
+    assert "diverged at t =" in str(e.value)
+    assert s.time == pytest.approx(e.value.t, abs=0.1)
+
+
+def run_pair(model, threads):
+    def one(i, out):
+        s = osclab.Session(model)
+        rec = osclab.Recorder(s, 100)
+        s.attach(rec)
+        s.set_q(np.array([10.8, -32.2, 23.5, -10.5, 82.3, -1.6]) * DEG)
+        s.track(osclab.Pose([.9, -.2, -.1], [.5, .5, .5, .5]))
+        s.run(2.0)
+        out[i] = rec.rows()
+
+    out = [None, None]
+    start = time.perf_counter()
+    if threads:
+        ts = [threading.Thread(target=one, args=(i, out)) for i in range(2)]
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+    else:
+        one(0, out)
+        one(1, out)
+    return out, time.perf_counter() - start
+
+
+def test_two_sessions_on_two_threads_give_the_serial_results(puma):
+    serial, t_serial = run_pair(puma, threads=False)
+    parallel, t_parallel = run_pair(puma, threads=True)
+    for a, b in zip(serial, parallel):
+        np.testing.assert_array_equal(a, b)
+    # Measured, not asserted (timing is the machine's): the GIL is released during run().
+    print(f"two runs: serial {t_serial:.2f} s, on two threads {t_parallel:.2f} s")
+
+
+def test_ctrl_c_stops_a_run_and_the_recording_is_whole(tmp_path):
+    path = tmp_path / "long.csv"
+    code = textwrap.dedent(f"""
+        import sys, time, osclab
+        s = osclab.Session()
+        rec = osclab.Recorder(s, {str(path)!r}, 100)
+        s.attach(rec)
+        s.hold()
+        print("running", flush=True)
+        t0 = time.perf_counter()
+        try:
+            s.run(1000)
+        except KeyboardInterrupt as e:
+            print("interrupted", s.time, time.perf_counter(), e, flush=True)
+            s.detach(rec)
+            sys.exit(0)
+        sys.exit(3)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
+                         env=dict(os.environ))
+    assert p.stdout.readline().strip() == "running"
+    time.sleep(1.0)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert p.returncode == 0, out
+    words = out.split()
+    assert words[0] == "interrupted" and 0 < float(words[1]) < 1000
+    print(f"stopped {float(words[2]) - sent:.3f} s after the signal")
+    lines = path.read_text().splitlines()
+    assert len(lines) > 2 and all(len(l.split(",")) == len(lines[0].split(",")) for l in lines)
+    sidecar = (tmp_path / "long.csv.json").read_text()
+    assert '"complete": true' in sidecar
