@@ -8,6 +8,7 @@
 
 #include <random>
 
+#include "model/Inspection.h"
 #include "model/ModelFile.h"
 #include "model/OperationalSpace.h"
 #include "model/Plant.h"
@@ -116,6 +117,20 @@ void BM_FullSet_Realized(benchmark::State& st) {
     }
 }
 BENCHMARK(BM_FullSet_Realized);
+
+// What osclab.quantities (Python) and `osclab inspect` compute per call: a new state, realized,
+// the full set, the singularity measures, τ and the friction (docs/python.md's overhead table).
+void BM_Inspection(benchmark::State& st) {
+    Setup& s = setup();
+    const Eigen::VectorXd ddq = Eigen::VectorXd::Zero(6);
+    int k = 0;
+    for (auto _ : st) {
+        const Inspection d = inspect(s.plant, s.qs[k], s.dqs[k], ddq, kDefaultSbound);
+        benchmark::DoNotOptimize(d.Lambda.data());
+        k = (k + 1) % Setup::kStates;
+    }
+}
+BENCHMARK(BM_Inspection);
 
 // ---- the same with Simbody's operators (calcFrameJacobian, calcM, calcResidual..., J^T F) -------
 

@@ -163,3 +163,28 @@ def test_ctrl_c_stops_a_run_and_the_recording_is_whole(tmp_path):
     assert len(lines) > 2 and all(len(l.split(",")) == len(lines[0].split(",")) for l in lines)
     sidecar = (tmp_path / "long.csv.json").read_text()
     assert '"complete": true' in sidecar
+
+
+def resident_mb():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def test_a_thousand_sessions_leave_resident_memory_flat(puma):
+    def cycle(count):
+        for _ in range(count):
+            s = osclab.Session(puma)
+            rec = osclab.Recorder(s, 100)
+            s.attach(rec)
+            s.hold()
+            s.run(0.01)
+            del rec, s
+
+    cycle(100)  # the allocator's pools and the module's caches warmed
+    warm = resident_mb()
+    cycle(900)
+    grown = resident_mb() - warm
+    print(f"1000 sessions: resident {warm:.1f} MB after 100, +{grown:.2f} MB after 900 more")
+    # A live session and its recorder hold about 210 KB (measured: 100 kept alive); 900 leaked
+    # would be some 180 MB.
+    assert grown < 8, grown
