@@ -33,7 +33,8 @@ test_packages=(
     parallel                          # GNU parallel: sweeps in shards on one machine (and its test)
     slurm-wlm munge                   # Slurm: the sweep's job array, tested on a loopback cluster
     python3-pytest                    # the Python module's tests
-    python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel  # and its notebooks
+    python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel python3-nbconvert
+                                      # its notebooks, run and exported by the tests
 )
 # The 3-D views' tests: a real browser (headless, WebGL through SwiftShader), and Xvfb with
 # Mesa's software GL for Simbody's Visualizer, xwd and ImageMagick for its screenshots, xwininfo

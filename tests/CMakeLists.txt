@@ -44,6 +44,7 @@ add_executable(osclab_tests
     view/test_ArmView.cpp
     view/test_LiveView.cpp
     view/test_ViewerPage.cpp
+    study/test_Report.cpp
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(OSCLAB_PCH)

@@ -1,7 +1,7 @@
 #pragma once
 // The Python module `osclab._osclab`, one file per area as Pinocchio's bindings/python is laid
 // out: model (models, the quantities `osclab inspect` prints), trajectory (orientations, E and
-// E⁺), session (the Session, poses, the Recorder), sweep (specs, runs, tables). Errors (errors.cpp)
+// E⁺), session (the Session, poses, the Recorder), sweep (specs, runs, tables), view (the 3-D view of recorded runs). Errors (errors.cpp)
 // are translated once for all: bad input raises osclab.Error (a ValueError) with the shell's one
 // line.
 
@@ -16,6 +16,7 @@ void bindModel(pybind11::module_& m);
 void bindTrajectory(pybind11::module_& m);
 void bindSession(pybind11::module_& m);
 void bindSweep(pybind11::module_& m);
+void bindView(pybind11::module_& m);
 
 /// Raises osclab.Error (a ValueError) with `message`.
 [[noreturn]] void raiseError(const std::string& message);

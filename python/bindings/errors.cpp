@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "Bindings.h"
+#include "io/Files.h"
 #include "model/ModelFile.h"
 #include "model/UrdfExport.h"
 #include "session/Session.h"
@@ -10,6 +11,7 @@
 #include "sweep/SweepSpec.h"
 #include "trajectory/Orientation.h"
 #include "trajectory/PoseInput.h"
+#include "view/ViewerPage.h"
 
 namespace py = pybind11;
 
@@ -83,6 +85,10 @@ void bindErrors(py::module_& m) {
         } catch (const sweep::SweepFailure& e) {
             PyErr_SetString(g_failure, e.what());
         } catch (const sweep::SpecError& e) {
+            PyErr_SetString(g_error, e.what());
+        } catch (const io::FileError& e) {
+            PyErr_SetString(g_failure, e.what());
+        } catch (const view::ViewError& e) {
             PyErr_SetString(g_error, e.what());
         } catch (const ModelError& e) {
             PyErr_SetString(g_error, e.what());

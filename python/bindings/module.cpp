@@ -9,4 +9,5 @@ PYBIND11_MODULE(_osclab, m) {
     osclab::python::bindTrajectory(m);
     osclab::python::bindSession(m);
     osclab::python::bindSweep(m);
+    osclab::python::bindView(m);
 }

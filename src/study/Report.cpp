@@ -102,12 +102,26 @@ void Plotter::plot(const std::string& name, const std::string& body, int width, 
     }
 }
 
+namespace {
+// A field as RFC 4180 writes it: in quotes (a quote doubled) when it holds a comma, a quote or a
+// line break ("joint path, integral of |dq/dt| (rad)"), as it is otherwise.
+std::string csvField(const std::string& f) {
+    if (f.find_first_of(",\"\n\r") == std::string::npos) return f;
+    std::string q = "\"";
+    for (const char c : f) {
+        if (c == '"') q += '"';
+        q += c;
+    }
+    return q + '"';
+}
+}  // namespace
+
 std::string Table::csv() const {
     std::string s;
-    for (std::size_t i = 0; i < header.size(); ++i) s += (i ? "," : "") + header[i];
+    for (std::size_t i = 0; i < header.size(); ++i) s += (i ? "," : "") + csvField(header[i]);
     s += "\n";
     for (const auto& r : rows) {
-        for (std::size_t i = 0; i < r.size(); ++i) s += (i ? "," : "") + r[i];
+        for (std::size_t i = 0; i < r.size(); ++i) s += (i ? "," : "") + csvField(r[i]);
         s += "\n";
     }
     return s;

@@ -1,6 +1,10 @@
 """Every notebook in examples/notebooks runs top to bottom (nbclient, Debian's ipykernel), and
 what it prints and writes equals the C++ study's for the same runs."""
 import csv
+import json
+from html import unescape as html_unescape
+import re
+import shutil
 import glob
 import os
 import subprocess
@@ -11,7 +15,7 @@ from nbclient import NotebookClient
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 NOTEBOOKS = os.path.join(HERE, "..", "..", "examples", "notebooks")
-STUDY_LAB4 = os.path.join(os.path.dirname(os.environ.get("OSCLAB_BINARY", "")), "study_lab4")
+APPS = os.path.dirname(os.environ.get("OSCLAB_BINARY", ""))
 
 
 def execute(name, env, cwd):
@@ -34,13 +38,14 @@ def printed(nb):
 
 def test_every_notebook_is_tested():
     assert sorted(os.path.basename(p) for p in glob.glob(os.path.join(NOTEBOOKS, "*.ipynb"))) == \
-        ["lab4_experiment1.ipynb"]
+        ["fr3_redundancy.ipynb", "lab4_experiment1.ipynb"]
 
 
 @pytest.fixture(scope="module")
 def lab4_study(tmp_path_factory):
     out = tmp_path_factory.mktemp("study")
-    subprocess.run([STUDY_LAB4, "--quick", "--out", str(out)], check=True, capture_output=True)
+    subprocess.run([os.path.join(APPS, "study_lab4"), "--quick", "--out", str(out)], check=True,
+                   capture_output=True)
     return out
 
 
@@ -69,3 +74,65 @@ def test_lab4_notebook_equals_the_study(lab4_study, tmp_path):
     images = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
               if "image/png" in o.get("data", {})]
     assert len(images) == 1
+
+
+@pytest.fixture(scope="module")
+def redundancy_study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("redundancy")
+    subprocess.run([os.path.join(APPS, "study_redundancy"), "--quick", "--out", str(out)],
+                   check=True, capture_output=True)
+    return out
+
+
+def chromium_dom(page, tmp_path):
+    """The DOM of `page` after its scripts ran, in Debian's headless chromium (WebGL through
+    SwiftShader, no network), as tests/support/Browser.h loads the study reports."""
+    chromium = os.environ.get("OSCLAB_CHROMIUM") or shutil.which("chromium")
+    if not chromium:
+        pytest.fail("chromium is not installed (bash scripts/setup.sh installs it)")
+    out = subprocess.run(
+        ["timeout", "120", chromium, "--headless=new", "--no-sandbox",
+         "--enable-unsafe-swiftshader", "--no-first-run", "--disable-background-networking",
+         "--host-resolver-rules=MAP * ~NOTFOUND", f"--user-data-dir={tmp_path}/profile",
+         "--virtual-time-budget=10000", "--dump-dom", "file://" + str(page)],
+        capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return out.stdout
+
+
+def test_fr3_notebook_equals_the_study_and_its_view_draws(redundancy_study, tmp_path):
+    runs = tmp_path / "runs"
+    nb = execute("fr3_redundancy.ipynb",
+                 {"OSCLAB_QUICK": "1", "OSCLAB_NOTEBOOK_OUT": str(runs)}, tmp_path)
+    for variant in ["posture", "none"]:
+        ours = (runs / variant / "fr3_track.csv").read_bytes()
+        assert ours == (redundancy_study / "runs" / variant / "fr3_track.csv").read_bytes()
+    # The printed table: the study's joints table, track rows, to its digits.
+    with open(redundancy_study / "table_fr3_joints.csv") as f:
+        study = {r["variant"]: r for r in csv.DictReader(f) if r["controller"] == "track"}
+    names = ["|q_end - q_0| (rad)", "joint path, integral of |dq/dt| (rad)",
+             "peak self-motion (rad/s)", "final self-motion (rad/s)"]
+    checked = 0
+    for line in printed(nb).splitlines():
+        words = line.split()
+        if words and words[0] in ("posture", "none"):
+            title = line.split("   ")[-1].strip()
+            assert words[1:5] == [study[title][n] for n in names], line
+            checked += 1
+    assert checked == 2
+    # Exported to HTML, the inline 3-D view draws in a real browser.
+    from nbconvert import HTMLExporter
+    html, _ = HTMLExporter().from_notebook_node(nb)
+    page = tmp_path / "fr3_redundancy.html"
+    page.write_text(html)
+    dom = chromium_dom(page, tmp_path)
+    root = re.search(r"<html[^>]*>", dom).group(0)  # the viewer's record of the page
+    assert 'data-views="1"' in root, "the viewer did not start: " + root
+    assert "data-view-error" not in root, root
+    view = re.search(r'<div[^>]*class="osclab-view"[^>]*>', dom)
+    assert view and 'data-ready="1"' in view.group(0), "the view was not drawn"
+    # The arms changed pixels of the canvas, and a tip is drawn inside it for each of the two runs.
+    assert int(re.search(r'data-arm-pixels="(\d+)"', view.group(0)).group(1)) > 100
+    tips = json.loads(html_unescape(re.search(r'data-tip-pixel="([^"]*)"', view.group(0)).group(1)))
+    width, height = map(int, re.search(r'data-canvas="(\d+)x(\d+)"', view.group(0)).groups())
+    assert len(tips) == 2 and all(0 <= x < width and 0 <= y < height for x, y in tips), tips

@@ -24,6 +24,27 @@
 
 namespace osclab::testing {
 
+/// The fields of one CSV line as RFC 4180 writes them (a quoted field may hold commas and
+/// doubled quotes): the tests' own reader, apart from the library's.
+inline std::vector<std::string> csvFields(const std::string& line) {
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+            fields.back() += '"';
+            ++i;
+        } else if (c == '"') {
+            quoted = !quoted;
+        } else if (c == ',' && !quoted) {
+            fields.emplace_back();
+        } else {
+            fields.back() += c;
+        }
+    }
+    return fields;
+}
+
 /// A CSV file as columns of numbers by header name (text cells read as NaN): the test's own
 /// reader, apart from the library's GatherFile.
 class Csv {
@@ -33,18 +54,19 @@ class Csv {
         EXPECT_TRUE(in.good()) << path;
         std::string line;
         std::getline(in, line);
-        std::stringstream hs(line);
-        for (std::string h; std::getline(hs, h, ',');) names_.push_back(h);
+        names_ = csvFields(line);
         columns_.resize(names_.size());
         while (std::getline(in, line)) {
-            std::stringstream ls(line);
-            std::size_t c = 0;
-            for (std::string cell; std::getline(ls, cell, ',') && c < names_.size(); ++c) {
-                char* end = nullptr;
-                const double v = std::strtod(cell.c_str(), &end);
-                columns_[c].push_back(end == cell.c_str() ? std::nan("") : v);
+            const std::vector<std::string> cells = csvFields(line);
+            for (std::size_t c = 0; c < names_.size(); ++c) {
+                double v = std::nan("");
+                if (c < cells.size()) {
+                    char* end = nullptr;
+                    const double x = std::strtod(cells[c].c_str(), &end);
+                    if (end != cells[c].c_str()) v = x;
+                }
+                columns_[c].push_back(v);
             }
-            for (; c < names_.size(); ++c) columns_[c].push_back(std::nan(""));
             ++rows_;
         }
     }
@@ -66,19 +88,18 @@ class Csv {
     std::size_t rows_ = 0;
 };
 
-/// A CSV table as rows of column name -> text, read with the plain comma split (for tables
-/// whose cells hold no comma).
+/// A CSV table as rows of column name -> text.
 inline std::vector<std::map<std::string, std::string>> tableRows(const std::filesystem::path& p) {
     std::ifstream in(p);
     std::string line;
     std::getline(in, line);
-    std::vector<std::string> header;
-    for (std::istringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+    const std::vector<std::string> header = csvFields(line);
     std::vector<std::map<std::string, std::string>> out;
     while (std::getline(in, line)) {
         std::map<std::string, std::string> r;
-        std::istringstream f(line);
-        for (const std::string& name : header) std::getline(f, r[name], ',');
+        const std::vector<std::string> cells = csvFields(line);
+        for (std::size_t i = 0; i < header.size(); ++i)
+            r[header[i]] = i < cells.size() ? cells[i] : "";
         out.push_back(r);
     }
     return out;
