@@ -310,6 +310,11 @@ void bindSession(py::module_& m) {
           "The controller sampled at hz (zero-order hold).");
     s.def("set_continuous", &Session::setContinuous,
           "The controller evaluated at every force evaluation.");
+    s.def("set_pace", &Session::setPace, py::arg("rate"),
+          "simspeed: at most rate x real time (0: as fast as it can); changes nothing in the run.");
+    s.def_property_readonly("pace", &Session::pace, "The pace set (0: none).");
+    s.def_property_readonly("measured_speed", &Session::measuredSpeed,
+                            "Simulated s per wall s of the last run (0: none yet).");
 
     // ---- what the arm is doing ----
     s.def_property_readonly("time", &Session::time, "Simulated time (s).");
@@ -323,6 +328,34 @@ void bindSession(py::module_& m) {
         [](const Session& x, const std::string& rep) { return x.pose(parseRepresentation(rep)); },
         py::arg("representation") = "quaternion", "The tip's pose [p (m); theta (rad)].");
     s.def("goal_distance", &Session::goalDistance, "The tip's distance from its goal (m).");
+    s.def("pose_shown", &Session::poseShown,
+          "xpos: the tip's pose in the session's representation, angles in degrees.");
+    s.def(
+        "operational_force",
+        [](const Session& x) -> py::object {
+            Eigen::Matrix<double, 6, 1> F;
+            if (!x.operationalForce(F)) return py::none();
+            return py::cast(Vector6d(F));
+        },
+        "F as the mode's law commands it now (N, N m), or None outside the operational modes.");
+    s.def(
+        "tip_wrench", [](const Session& x) { return Vector6d(x.tipWrench()); },
+        "wforce: the wrench at the operational point beyond gravity's compensation, "
+        "f = Jbar^T (tau - G) (N, N m).");
+    s.def(
+        "desired_tip",
+        [](const Session& x) -> py::object {
+            Eigen::Vector3d p;
+            Eigen::Matrix3d R;
+            Eigen::Matrix<double, 6, 1> twist;
+            if (!x.desiredTip(p, R, &twist)) return py::none();
+            py::dict d;
+            d["p"] = p;
+            d["R"] = R;
+            d["twist"] = Vector6d(twist);
+            return d;
+        },
+        "The controller's desired tip now: {'p' (m), 'R', 'twist' [v; w]}, or None without one.");
     s.def("status", &Session::status, "What `status` prints.");
     s.def(
         "settings",

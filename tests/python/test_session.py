@@ -188,3 +188,19 @@ def test_a_thousand_sessions_leave_resident_memory_flat(puma):
     # A live session and its recorder hold about 210 KB (measured: 100 kept alive); 900 leaked
     # would be some 180 MB.
     assert grown < 8, grown
+
+
+def test_the_readings_of_the_state(puma):
+    s = osclab.Session(puma)
+    assert s.operational_force() is None and s.desired_tip() is None  # float: no law, no goal
+    s.set_q(np.array([10.8, -32.2, 23.5, -10.5, 82.3, -1.6]) * DEG)
+    s.hold()
+    s.run(0.2)
+    F = s.operational_force()
+    assert F.shape == (6,) and np.all(np.isfinite(F))
+    d = s.desired_tip()
+    np.testing.assert_allclose(d["p"], s.pose("quaternion")[:3], atol=1e-4)  # holding: still
+    shown = s.pose_shown()
+    np.testing.assert_allclose(shown[:3], s.pose("quaternion")[:3], rtol=0, atol=0)
+    assert s.measured_speed > 0 and s.pace == 0
+    assert s.tip_wrench().shape == (6,)
