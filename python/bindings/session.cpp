@@ -328,6 +328,21 @@ void bindSession(py::module_& m) {
         [](const Session& x, const std::string& rep) { return x.pose(parseRepresentation(rep)); },
         py::arg("representation") = "quaternion", "The tip's pose [p (m); theta (rad)].");
     s.def("goal_distance", &Session::goalDistance, "The tip's distance from its goal (m).");
+    s.def(
+        "command",
+        [](const Session& x, const VectorXd& q, const VectorXd& dq, std::optional<double> t) {
+            bool fallback = false;
+            const VectorXd tau = x.commandAt(t ? *t : x.time(), q, dq, &fallback);
+            py::dict d;
+            d["tau"] = tau;
+            d["fallback"] = fallback;
+            return d;
+        },
+        py::arg("q"), py::arg("dq"), py::arg("t") = py::none(),
+        "The active controller's command at the joint state q (rad), dq (rad/s) and time t (s; "
+        "None: the session's time): {'tau' (N m), 'fallback'}. The servo's own computation, on "
+        "the controller's model: a loop of your own can drive its plant with it (docs/"
+        "python.md). Changes nothing.");
     s.def("pose_shown", &Session::poseShown,
           "xpos: the tip's pose in the session's representation, angles in degrees.");
     s.def(

@@ -226,6 +226,12 @@ class Session {
     /// value in the message as it was typed.
     void requireJointGoal(const std::string& command, const Eigen::VectorXd& q,
                           const std::vector<std::string>& typed = {}) const;
+    /// The torques (N m) the active controller commands at time t (s) and the joint state q,
+    /// q̇ (rad, rad/s): the servo's computation, on the controller's model, for a loop of one's
+    /// own (docs/python.md). `fallback`: whether the singularity fallback or damping made it.
+    /// Changes nothing; SessionError "command: …" unless q and q̇ have n finite values.
+    Eigen::VectorXd commandAt(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                              bool* fallback = nullptr) const;
     /// The tip's distance from the controller's goal (m).
     double goalDistance() const;
     /// What `status` prints: mode, law and rules, parameters, integrator, plant effects,

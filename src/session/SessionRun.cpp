@@ -257,6 +257,21 @@ bool Session::operationalForce(Vector6d& F) const {
     return s.controller().operationalForce(ControlInput{s.time(), cm, q, sr}, F);
 }
 
+VectorXd Session::commandAt(double t, const VectorXd& q, const VectorXd& dq, bool* fallback) const {
+    const int n = dof();
+    for (const auto& [name, v] : {std::pair<const char*, const VectorXd*>{"q", &q}, {"dq", &dq}}) {
+        if (v->size() != n) {
+            throw SessionError(std::string("command: ") + name + ": expected " + std::to_string(n) +
+                               " values (one per joint), got " + std::to_string(v->size()));
+        }
+        if (!v->allFinite()) throw SessionError(std::string("command: ") + name + " is not finite");
+    }
+    if (!std::isfinite(t)) throw SessionError("command: t is not finite");
+    const Command c = m_->sim->commandAt(t, q, dq);
+    if (fallback != nullptr) *fallback = c.fallback;
+    return c.tau;
+}
+
 Vector6d Session::tipWrench() const {
     const Simulation& s = *m_->sim;
     const OpSpaceData& cm = s.controllerModel();

@@ -74,6 +74,7 @@ class Simulation::Servo : public CommandSource, public SampledModel {
         sbound_ = sbound;
     }
     const Controller& controller() const { return *controller_; }
+    double sbound() const { return sbound_; }
     long limitTicks() const { return limit_ticks_; }
     /// The controller's model of the arm (null: the plant's own).
     void setModelPlant(const Plant* model) {
@@ -220,6 +221,22 @@ void Simulation::setController(std::unique_ptr<Controller> controller) {
 }
 
 const Controller& Simulation::controller() const { return servo_->controller(); }
+
+// The servo's computation at a given (t, q, q̇): the controller's model from the joint state, the
+// singularity report where OpDynamics reads it, then the law.
+Command Simulation::commandAt(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
+    const Plant& model = controller_plant_ ? *controller_plant_ : *plant_;
+    OpSpaceData data(model);
+    computeOperationalSpace(model, q, dq, data);
+    const ControlMode mode = controller().mode();
+    const SingularityReport sing = isOperational(mode) && isDynamic(mode)
+                                       ? computeSingularities(data, servo_->sbound())
+                                       : SingularityReport{};
+    ControllerWorkspace ws;
+    Command out;
+    controller().command(ControlInput{t, data, q, sing}, ws, out);
+    return out;
+}
 
 void Simulation::setConfiguration(const Eigen::VectorXd& q) {
     if (q.size() != plant_->dof() || !q.allFinite()) {

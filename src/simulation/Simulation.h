@@ -57,6 +57,9 @@ class Simulation {
     /// Makes `controller` active now (between steps).
     void setController(std::unique_ptr<Controller> controller);
     const Controller& controller() const;
+    /// What the active controller commands at (t, q, q̇) (s, rad, rad/s; sizes n): the servo's
+    /// computation from the joint state, on the controller's model. Changes nothing (allocates).
+    Command commandAt(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const;
 
     /// Places the arm at rest at q (time unchanged). Throws std::invalid_argument on a size
     /// mismatch or a non-finite value.

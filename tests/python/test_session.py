@@ -204,3 +204,44 @@ def test_the_readings_of_the_state(puma):
     np.testing.assert_allclose(shown[:3], s.pose("quaternion")[:3], rtol=0, atol=0)
     assert s.measured_speed > 0 and s.pace == 0
     assert s.tip_wrench().shape == (6,)
+
+
+@pytest.mark.parametrize("payload", [0.0, 2.0])
+def test_the_controller_in_a_loop_of_ones_own_commands_what_the_servo_applies(puma, payload):
+    # Under the continuous servo the applied torque is the controller's command at the state
+    # now: command(q, dq, t) must give it (two paths: the actuator's realized state, and the
+    # joint state handed in), with and without a plant that differs from the controller's model.
+    s = osclab.Session(puma)
+    s.set_continuous()
+    s.set_payload(payload)
+    s.set_q(np.array([10.8, -32.2, 23.5, -10.5, 82.3, -1.6]) * DEG)
+    s.track(osclab.Pose([.9, -.2, -.1], [.5, .5, .5, .5]))
+    s.run(0.7)
+    c = s.command(s.q, s.dq)
+    assert c["fallback"] is False
+    np.testing.assert_allclose(c["tau"], s.torque, rtol=1e-9, atol=1e-9)
+    # Another state gives another command, and asking changes nothing.
+    before = s.status()
+    other = s.command(s.q + 0.01, s.dq)
+    assert np.max(np.abs(other["tau"] - c["tau"])) > 1e-3
+    assert s.status() == before
+    with pytest.raises(osclab.Error, match="command: dq: expected 6 values"):
+        s.command(s.q, np.zeros(5))
+
+
+def test_a_loop_of_ones_own_with_osclabs_dynamics(puma):
+    # The controller's command and the plant's M, b, G from osclab, the integration here
+    # (semi-implicit Euler at 1 kHz): the tip holds its pose against gravity.
+    s = osclab.Session(puma)
+    q = np.array([10.8, -32.2, 23.5, -10.5, 82.3, -1.6]) * DEG
+    s.set_q(q)
+    s.hold()
+    p0 = osclab.quantities(puma, q)["position"]
+    dq = np.zeros(6)
+    for k in range(1000):
+        tau = s.command(q, dq, t=k * 1e-3)["tau"]
+        d = osclab.quantities(puma, q, dq)
+        dq = dq + np.linalg.solve(d["M"], tau - d["b"] - d["G"]) * 1e-3
+        q = q + dq * 1e-3
+    drift = np.linalg.norm(osclab.quantities(puma, q)["position"] - p0)
+    assert drift < 1e-4, drift
