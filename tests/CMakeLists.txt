@@ -125,11 +125,16 @@ add_test(NAME package.install_find_package_example
 set_tests_properties(package.install_find_package_example PROPERTIES TIMEOUT 600)
 
 # The Python module's tests (tests/python, pytest on Debian's /usr/bin/python3), against the
-# built module and the osclab program.
+# built module and the osclab program: one ctest test per file, so that they run in parallel.
 if(OSCLAB_BUILD_PYTHON)
-    add_test(NAME python.pytest
-        COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider -s ${CMAKE_CURRENT_SOURCE_DIR}/python)
-    set_tests_properties(python.pytest PROPERTIES TIMEOUT 600
-        ENVIRONMENT "PYTHONPATH=${OSCLAB_PYTHON_DIR};OSCLAB_BINARY=$<TARGET_FILE:osclab>")
+    file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+    foreach(file ${python_tests})
+        get_filename_component(area ${file} NAME_WE)
+        string(REPLACE "test_" "" area ${area})
+        add_test(NAME python.${area}
+            COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider -s ${file})
+        set_tests_properties(python.${area} PROPERTIES TIMEOUT 600
+            ENVIRONMENT "PYTHONPATH=${OSCLAB_PYTHON_DIR};OSCLAB_BINARY=$<TARGET_FILE:osclab>")
+    endforeach()
     add_dependencies(osclab_tests osclab_python)
 endif()
