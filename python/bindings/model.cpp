@@ -91,6 +91,13 @@ py::dict quantities(const PyModel& m, const VectorXd& q, const std::optional<Vec
     return r;
 }
 
+// One value of every joint (base to tip).
+VectorXd jointValues(const PyModel& p, double Joint::*field) {
+    VectorXd v(p.model.dof());
+    for (int i = 0; i < p.model.dof(); ++i) v[i] = p.model.joints[i].*field;
+    return v;
+}
+
 }  // namespace
 
 void bindModel(py::module_& m) {
@@ -114,28 +121,13 @@ void bindModel(py::module_& m) {
             },
             "The joints' names, base to tip.")
         .def_property_readonly(
-            "q_min",
-            [](const PyModel& p) {
-                VectorXd v(p.model.dof());
-                for (int i = 0; i < p.model.dof(); ++i) v[i] = p.model.joints[i].q_min;
-                return v;
-            },
+            "q_min", [](const PyModel& p) { return jointValues(p, &Joint::q_min); },
             "Lower joint limits (rad; m for a prismatic joint; -inf: none).")
         .def_property_readonly(
-            "q_max",
-            [](const PyModel& p) {
-                VectorXd v(p.model.dof());
-                for (int i = 0; i < p.model.dof(); ++i) v[i] = p.model.joints[i].q_max;
-                return v;
-            },
+            "q_max", [](const PyModel& p) { return jointValues(p, &Joint::q_max); },
             "Upper joint limits (rad; m for a prismatic joint; inf: none).")
         .def_property_readonly(
-            "torque_limits",
-            [](const PyModel& p) {
-                VectorXd v(p.model.dof());
-                for (int i = 0; i < p.model.dof(); ++i) v[i] = p.model.joints[i].torque_limit;
-                return v;
-            },
+            "torque_limits", [](const PyModel& p) { return jointValues(p, &Joint::torque_limit); },
             "|tau_i| <= limit (N m; inf: none).")
         .def_property_readonly(
             "warnings", [](const PyModel& p) { return p.model.warnings; },
