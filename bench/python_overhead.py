@@ -57,7 +57,9 @@ def cxx_inspection(build):
 
 def python_run(path):
     s = osclab.Session()
-    s.set_torque_limits(False), s.set_friction(False), s.set_joint_limits(False)
+    s.set_torque_limits(False)
+    s.set_friction(False)
+    s.set_joint_limits(False)
     s.set_orientation("quaternion")
     s.set_q(np.radians([10.8, -32.2, 23.5, -10.5, 82.3, -1.6]))
     s.set_x(osclab.Pose([.4, .2, .7], [.8, 0, .6, 0]))

@@ -1,9 +1,9 @@
 #pragma once
 // The Python module `osclab._osclab`, one file per area as Pinocchio's bindings/python is laid
 // out: model (models, the quantities `osclab inspect` prints), trajectory (orientations, E and
-// E⁺), session (the Session, poses, the Recorder), sweep (specs, runs, tables), view (the 3-D view of recorded runs). Errors (errors.cpp)
-// are translated once for all: bad input raises osclab.Error (a ValueError) with the shell's one
-// line.
+// E⁺), session (the Session, poses, the Recorder), sweep (specs, runs, tables), view (the 3-D view
+// of recorded runs). Errors (errors.cpp) are translated once for all: bad input raises osclab.Error
+// (a ValueError) with the shell's one line.
 
 #include <pybind11/pybind11.h>
 

@@ -69,13 +69,8 @@ void bindErrors(py::module_& m) {
             PyErr_SetString(g_failure, e.what());
         } catch (const SessionError& e) {
             const std::string what = e.what();
-            if (isInterruption(what)) {
-                PyErr_SetString(PyExc_KeyboardInterrupt, what.c_str());
-            } else if (what.find("diverged at t = ") != std::string::npos) {
-                raiseDivergence(what);
-            } else {
-                PyErr_SetString(g_error, what.c_str());
-            }
+            // A divergence is not a SessionError: Session::run lets the DivergenceError through.
+            PyErr_SetString(isInterruption(what) ? PyExc_KeyboardInterrupt : g_error, what.c_str());
         } catch (const DivergenceError& e) {
             raiseDivergence(e.what());
         } catch (const SimulationError& e) {

@@ -104,9 +104,7 @@ Pose makePose(const Eigen::Vector3d& position, const std::optional<std::vector<d
 
 constexpr const char* kLawDoc = " law: 'dynamic' (the default) or 'non-dynamic' (the n* command).";
 
-}  // namespace
-
-void bindSession(py::module_& m) {
+void bindPose(py::module_& m) {
     py::class_<Pose>(m, "Pose",
                      "A goal pose: the tip's position (m, base frame) and optionally an "
                      "orientation as values in a representation (angles in rad, or degrees "
@@ -134,19 +132,9 @@ void bindSession(py::module_& m) {
             "degrees",
             [](const Pose& p) { return p.orientation && p.orientation->unit == AngleUnit::Degree; },
             "Whether its angles are in degrees.");
+}
 
-    py::class_<Session> s(
-        m, "Session",
-        "One arm under the lab's control modes: what a shell session owns, as methods (docs/"
-        "python.md lists the shell command of each). SI units, angles in rad. Bad input raises "
-        "osclab.Error with the shell's one line and changes nothing. Each command is logged as "
-        "its shell line, so a gather file recorded here reruns with `osclab rerun`.");
-    s.def(py::init([](const PyModel& model) { return newSession(model.model); }), py::arg("model"),
-          "The arm of `model` at q = 0, at rest, under float, with the assignment's laws and "
-          "default parameters, the rkm integrator at 1e-6 and a 1000 Hz sampled servo.");
-    s.def(py::init([] { return newSession(loadModelFile(defaultModelPath())); }),
-          "The kit PUMA 560 (osclab.default_model_path()).");
-
+void bindModes(py::class_<Session>& s) {
     // ---- the control modes ----
     s.def("float_arm", &Session::floatArm, "float: no torque.");
     s.def(
@@ -194,7 +182,9 @@ void bindSession(py::module_& m) {
                      "(s).") +
          kLawDoc)
             .c_str());
+}
 
+void bindSettings(py::class_<Session>& s) {
     // ---- gains, limits, laws and rules ----
     s.def(
         "set_kp", [](Session& x, double v, const std::string& f) { x.setKp(v, family(f)); },
@@ -266,7 +256,9 @@ void bindSession(py::module_& m) {
         py::arg("policy"), "null 'dynamic' | 'kinematic' | 'none'.");
     s.def("set_limit_avoidance", &Session::setLimitAvoidance, py::arg("on"),
           py::arg("margin") = py::none(), "Joint-limit avoidance in the null space (margin, rad).");
+}
 
+void bindArmAndTime(py::class_<Session>& s) {
     // ---- the arm and the plant ----
     s.def("set_q", &Session::setQ, py::arg("q"), "At rest at q (rad), under float.");
     s.def("set_x", &Session::setX, py::arg("pose"), "At rest at the pose's IK, under float.");
@@ -315,7 +307,9 @@ void bindSession(py::module_& m) {
     s.def_property_readonly("pace", &Session::pace, "The pace set (0: none).");
     s.def_property_readonly("measured_speed", &Session::measuredSpeed,
                             "Simulated s per wall s of the last run (0: none yet).");
+}
 
+void bindReadings(py::class_<Session>& s) {
     // ---- what the arm is doing ----
     s.def_property_readonly("time", &Session::time, "Simulated time (s).");
     s.def_property_readonly("dof", &Session::dof, "The number of joints.");
@@ -397,7 +391,9 @@ void bindSession(py::module_& m) {
           "Records through `recorder` from now on (its first row now).");
     s.def("detach", &Session::detach, py::arg("recorder"),
           "Stops recording through it (a file's sidecar final).");
+}
 
+void bindRecorder(py::module_& m) {
     py::class_<Recorder>(
         m, "Recorder",
         "Gather rows of a session's run at a rate: in memory (Recorder(session, rate)) or to a "
@@ -418,6 +414,28 @@ void bindSession(py::module_& m) {
         .def("rows", &Recorder::rows,
              "The memory rows as a 2-D array, one column per name ('mode' is NaN here).")
         .def("column", &Recorder::column, py::arg("name"), "One column's values.");
+}
+
+}  // namespace
+
+void bindSession(py::module_& m) {
+    bindPose(m);
+    py::class_<Session> s(
+        m, "Session",
+        "One arm under the lab's control modes: what a shell session owns, as methods (docs/"
+        "python.md lists the shell command of each). SI units, angles in rad. Bad input raises "
+        "osclab.Error with the shell's one line and changes nothing. Each command is logged as "
+        "its shell line, so a gather file recorded here reruns with `osclab rerun`.");
+    s.def(py::init([](const PyModel& model) { return newSession(model.model); }), py::arg("model"),
+          "The arm of `model` at q = 0, at rest, under float, with the assignment's laws and "
+          "default parameters, the rkm integrator at 1e-6 and a 1000 Hz sampled servo.");
+    s.def(py::init([] { return newSession(loadModelFile(defaultModelPath())); }),
+          "The kit PUMA 560 (osclab.default_model_path()).");
+    bindModes(s);
+    bindSettings(s);
+    bindArmAndTime(s);
+    bindReadings(s);
+    bindRecorder(m);
 }
 
 }  // namespace osclab::python

@@ -49,9 +49,7 @@ py::dict sampleDict(const OperationalSample& s) {
     return r;
 }
 
-}  // namespace
-
-void bindTrajectory(py::module_& m) {
+void bindOrientations(py::module_& m) {
     m.def(
         "representations",
         [] {
@@ -96,7 +94,9 @@ void bindTrajectory(py::module_& m) {
         },
         py::arg("representation"), py::arg("theta"),
         "E+_o(theta), 3 x k: w = E+_o dtheta/dt (the lab's g_Einverse).");
+}
 
+void bindSpline(py::module_& m) {
     py::class_<OperationalSpline>(
         m, "Spline",
         "The operational cubic spline from x0 to xf = [p (m); theta] in one representation "
@@ -163,6 +163,13 @@ void bindTrajectory(py::module_& m) {
             py::arg("rate") = 100.0,
             "The path sampled at `rate` Hz from start to end (what `osclab plan` prints): t (s), "
             "p, v (m/s), w (rad/s), a (m/s^2) as arrays, one row per sample.");
+}
+
+}  // namespace
+
+void bindTrajectory(py::module_& m) {
+    bindOrientations(m);
+    bindSpline(m);
 }
 
 }  // namespace osclab::python
