@@ -7,6 +7,9 @@ target_link_libraries(osclab_io PRIVATE osclab_warnings)
 
 # osclab_model: robot description, model files, Simbody plant, operational-space model.
 add_library(osclab_model
+    contact/ForceSensor.cpp
+    contact/PlantContact.cpp
+    contact/Scene.cpp
     model/ChainStructure.cpp
     model/Inspection.cpp
     model/InverseKinematics.cpp
@@ -54,6 +57,7 @@ target_link_libraries(osclab_trajectory PUBLIC Eigen3::Eigen PRIVATE osclab_warn
 # osclab_control: the control laws (OperationalLaws is pure) and the lab's controllers.
 add_library(osclab_control
     control/Controllers.cpp
+    control/MotionForce.cpp
     control/NullSpace.cpp
     control/TaskHierarchy.cpp
     control/SampledDamping.cpp

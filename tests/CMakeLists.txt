@@ -2,6 +2,8 @@ include(GoogleTest)
 
 # One test program; files mirror src/ (tests/model/test_X.cpp tests src/model/X.cpp).
 add_executable(osclab_tests
+    contact/test_PlantContact.cpp
+    contact/test_Scene.cpp
     model/test_ChainStructure.cpp
     model/test_InverseKinematics.cpp
     model/test_Kinematics.cpp

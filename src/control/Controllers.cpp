@@ -9,6 +9,20 @@ namespace osclab {
 
 using Eigen::VectorXd;
 
+std::string contactPhaseName(ContactPhase phase) {
+    switch (phase) {
+        case ContactPhase::None:
+            return "none";
+        case ContactPhase::Approach:
+            return "approach";
+        case ContactPhase::Contact:
+            return "contact";
+        case ContactPhase::Release:
+            return "release";
+    }
+    return "?";
+}
+
 std::string modeName(ControlMode mode) {
     switch (mode) {
         case ControlMode::Float:

@@ -91,13 +91,38 @@ int taskRows(const ControlParameters& p, int n);
 /// posture level first: the pose's).
 TaskJacobian taskJacobian(const ControlParameters& p);
 
+/// The phase of a force task (control/MotionForce.h): moving towards the surface, in contact
+/// under force control, or lifting off from it. None for every other controller.
+enum class ContactPhase { None, Approach, Contact, Release };
+/// "none", "approach", "contact", "release".
+std::string contactPhaseName(ContactPhase phase);
+
+/// What a controller remembers from one servo tick to the next: the discrete state of a force
+/// task (its phase and the force error's integral). It lives with the driver that evaluates the
+/// controller (the Simulation), as the discrete variables of a Drake Context do; a controller
+/// only computes its next value (Controller::updateMemory) at a servo tick.
+struct ControllerMemory {
+    ContactPhase phase = ContactPhase::None;
+    double t_phase = 0;   ///< s, when the phase began
+    double integral = 0;  ///< ∫ (F_d − f_s) dt over the contact phase, N·s
+    /// The tip where contact was detected (the release lifts off from it, the impedance law
+    /// presses below it), base frame, m.
+    Eigen::Vector3d p_contact = Eigen::Vector3d::Zero();
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< the force task's direction then
+};
+
 /// One instant, as the servo sees it: time, joint state, the model at that state (fast path, all
-/// of it) and the singularity report.
+/// of it) and the singularity report; with a scene, the wrist sensor's reading and the
+/// controller's memory.
 struct ControlInput {
     double t;
     const OpSpaceData& model;  ///< holds q̇ as model.dq
     const Eigen::VectorXd& q;
     const SingularityReport& singularity;
+    /// The sensed contact wrench on the tool, [force; moment about the operational point] in the
+    /// base frame (N, N·m); null: no sensor (free space).
+    const Vector6d* wrench = nullptr;
+    const ControllerMemory* memory = nullptr;  ///< null: the controller has none
 };
 
 /// What OpDynamics does with F. Replaceable: a later study compares policies.
@@ -206,6 +231,22 @@ class Controller {
     /// The operational force F the mode's law commands at this instant, into F ([linear;
     /// angular]); false, leaving F, for the joint-space modes and float.
     virtual bool operationalForce(const ControlInput&, Vector6d&) const { return false; }
+
+    /// Whether the controller keeps a memory (ControllerMemory) between servo ticks; the driver
+    /// then calls updateMemory at every tick, before the command.
+    virtual bool hasMemory() const { return false; }
+    /// The memory when the controller starts, from the input and the previous controller's
+    /// memory `previous` (a force task carries its contact over).
+    virtual ControllerMemory initialMemory(const ControlInput&, const ControllerMemory&) const {
+        return {};
+    }
+    /// The memory at a servo tick of `period` s: `memory` advanced by one tick to `in`.
+    virtual void updateMemory(const ControlInput&, double /*period*/, ControllerMemory&) const {}
+    /// The force task's desired force on the surface at this instant (base frame, N): zero for
+    /// every controller without one and outside the contact phase.
+    virtual Eigen::Vector3d desiredForce(const ControlInput&) const {
+        return Eigen::Vector3d::Zero();
+    }
 };
 
 /// The form of the null-space torque under `mode` (NullSpace.h): Plain for the non-dynamic modes;

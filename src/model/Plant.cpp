@@ -310,7 +310,7 @@ class EnergyFlowSubsystem : public Subsystem {
     }
 };
 
-Plant::Plant(RobotModel model)
+Plant::Plant(RobotModel model, Scene scene)
     : model_(std::move(model)),
       structure_([this]() -> const RobotModel& {
           if (model_.dof() == 0) throw std::invalid_argument("Plant: the model has no joints");
@@ -347,9 +347,11 @@ Plant::Plant(RobotModel model)
         operational_body_ = MobilizedBody::Weld(parent, X_last_tool, tool, Transform());
         dynamic_bodies_.push_back({operational_body_, n - 1});
         X_BT_ = Transform(toVec3(model_.tool.p_tool_op));  // tool axes, tip offset
+        X_BS_ = Transform();
     } else {
         operational_body_ = parent;
         X_BT_ = Transform(X_last_tool.R(), X_last_tool * toVec3(model_.tool.p_tool_op));
+        X_BS_ = X_last_tool;
     }
 
     Force::Gravity(forces_, matter_, toVec3(model_.gravity));
@@ -377,6 +379,11 @@ Plant::Plant(RobotModel model)
 
     energy_flow_ = EnergyFlowSubsystem(system_, new EnergyFlowGuts(*this, *actuator))
                        .getMySubsystemIndex();  // the system owns the subsystem
+
+    if (!scene.empty()) {
+        contact_ = std::make_unique<PlantContact>(system_, matter_, operational_body_, X_BT_, X_BS_,
+                                                  std::move(scene));
+    }
 
     // Must be the last force subsystem: it reads the totals of all the others.
     if (realized.M_add.cwiseAbs().maxCoeff() > 0.0)
@@ -535,6 +542,14 @@ double Plant::kineticEnergy(const State& state) const {
 double Plant::potentialEnergy(const State& state) const {
     system_.realize(state, Stage::Dynamics);
     return system_.calcPotentialEnergy(state);
+}
+
+ContactReading Plant::contact(const State& state) const {
+    return contact_ ? contact_->read(state) : ContactReading{};
+}
+
+double Plant::contactDissipation(const State& state) const {
+    return contact_ ? contact_->dissipatedEnergy(state) : 0.0;
 }
 
 ConstraintErrors constraintErrors(const SimTK::MultibodySystem& system, const State& state) {

@@ -15,6 +15,8 @@
 #include <Eigen/Core>
 #include <memory>
 
+#include "contact/PlantContact.h"
+#include "contact/Scene.h"
 #include "model/ChainStructure.h"
 #include "model/RealizedInertia.h"
 #include "model/RobotModel.h"
@@ -54,9 +56,11 @@ ConstraintErrors constraintErrors(const SimTK::MultibodySystem& system, const Si
 class Plant {
   public:
     /// Builds the system from a checked model (see ModelFile.h), with its realized inertias
-    /// (RobotModel::realized, or realized here for a model built in code). Throws
-    /// std::invalid_argument when the model has no joints or its inertias cannot be realized.
-    explicit Plant(RobotModel model);
+    /// (RobotModel::realized, or realized here for a model built in code), and the scene's
+    /// surfaces with contact at the tool (PlantContact.h) when `scene` has any; without one the
+    /// system has no contact subsystem at all. Throws std::invalid_argument when the model has no
+    /// joints or its inertias cannot be realized.
+    explicit Plant(RobotModel model, Scene scene = {});
     ~Plant();
     Plant(const Plant&) = delete;
     Plant& operator=(const Plant&) = delete;
@@ -163,6 +167,18 @@ class Plant {
     /// with every run so that a plant that gains constraints shows how well they hold.
     ConstraintErrors constraintErrors(const SimTK::State& state) const;
 
+    /// The scene the tool can touch (null without one).
+    const Scene* scene() const { return contact_ ? &contact_->scene() : nullptr; }
+    /// The contact at `state` (realized to Velocity here): all zero without a scene.
+    ContactReading contact(const SimTK::State& state) const;
+    /// The energy the contact has dissipated since the state began (0 without a scene), J. With
+    /// contact, E(t) − E(0) − W − W_f + E_diss vanishes up to integration error, the contact's
+    /// elastic energy being part of potentialEnergy().
+    double contactDissipation(const SimTK::State& state) const;
+    /// The wrist force/torque sensor's frame in operationalBody(): the tool's frame (the flange)
+    /// for a model with a tool body, the tool mount in the last link otherwise.
+    const SimTK::Transform& sensorFrame() const { return X_BS_; }
+
     /// Link-side friction torques at q̇ by the model's law (whether or not friction is on).
     Eigen::VectorXd frictionTorque(const Eigen::VectorXd& dq) const;
 
@@ -180,7 +196,8 @@ class Plant {
     std::vector<SimTK::Transform> X_BM_;
     std::vector<DynamicBody> dynamic_bodies_;
     SimTK::MobilizedBody operational_body_;
-    SimTK::Transform X_BT_;
+    SimTK::Transform X_BT_, X_BS_;
+    std::unique_ptr<PlantContact> contact_;
     SimTK::ForceIndex friction_index_;
     std::vector<SimTK::ForceIndex> stop_indices_;
     SimTK::ForceIndex actuator_index_;

@@ -35,6 +35,10 @@ std::string Rk4Stepper::unsupported(const StepperConditions& c) const {
         return "integrator rk4 does not model friction (its smoothed Coulomb term is too stiff for "
                "one step per servo period): turn friction off or use rkm";
     }
+    if (c.contact) {
+        return "integrator rk4 does not model contact (a scene is loaded): use rkm or cvode-bdf, "
+               "or scene none";
+    }
     return {};
 }
 

@@ -44,14 +44,61 @@ class Simulation::Servo : public CommandSource, public SampledModel {
         const SingularityReport sing = isOperational(mode) && isDynamic(mode)
                                            ? computeSingularities(model, sbound_)
                                            : SingularityReport{};
-        const ControlInput in{state.getTime(), model, q_, sing};
+        // An ideal sensor under continuous control reads the contact at every evaluation.
+        if (plant_.scene() && continuous_ && sensor_.model().ideal())
+            sensed_ = toOperationalPoint(state, plant_.contact(state).wrench_S);
+        const ControlInput in{state.getTime(), model, q_, sing, plant_.scene() ? &sensed_ : nullptr,
+                              &memory_};
+        if (start_memory_) {
+            memory_ = controller_->hasMemory() ? controller_->initialMemory(in, memory_)
+                                               : ControllerMemory{};
+            start_memory_ = false;
+        }
+        if (tick_memory_ && controller_->hasMemory())
+            controller_->updateMemory(in, period_, memory_);
+        tick_memory_ = false;
         controller_->command(in, workspace_, out);
+    }
+
+    // The sensor's reading in the sensor frame S as the wrench at the operational point T in the
+    // base frame: f_W = R_WS f_S, m_T = R_WS m_S − (p_T − p_S) × f_W.
+    Vector6d toOperationalPoint(const State& state, const Vector6d& w_S) const {
+        const Transform X_WB = plant_.operationalBody().getBodyTransform(state);
+        const Transform X_WS = X_WB * plant_.sensorFrame();
+        const Vec3 p_T = X_WB * plant_.operationalFrame().p();
+        const Vec3 f = X_WS.R() * Vec3(w_S[0], w_S[1], w_S[2]);
+        const Vec3 m = X_WS.R() * Vec3(w_S[3], w_S[4], w_S[5]) - (p_T - X_WS.p()) % f;
+        Vector6d out;
+        out << f[0], f[1], f[2], m[0], m[1], m[2];
+        return out;
+    }
+
+    // At a servo tick: the sensor samples the contact, then the safety bound.
+    void sampleSensor(const State& state) {
+        const Vector6d& w_S = sensor_.sample(plant_.contact(state).wrench_S, period_);
+        sensed_ = toOperationalPoint(state, w_S);
+        const double f = sensed_.head<3>().norm();
+        if (f > force_bound_) {
+            std::ostringstream msg;
+            msg.precision(4);
+            msg << "the sensed contact force " << f << " N passed the safety bound of "
+                << force_bound_ << " N at t = " << state.getTime() << " s: the run stopped";
+            throw ForceBoundExceeded(msg.str());
+        }
+    }
+
+    void resetSensor(const State& state) {
+        plant_.system().realize(state, Stage::Velocity);
+        sensor_.reset(plant_.contact(state).wrench_S);
+        sensed_ = toOperationalPoint(state, sensor_.reading());
     }
 
     // A sample: the held command from (t, state). At a servo tick (`tick`) a command beyond a
     // joint's torque limit is counted while the limits are on.
     void sample(State& state, bool tick) {
         if (!from_joint_state) plant_.system().realize(state, Stage::Velocity);
+        if (tick && plant_.scene()) sampleSensor(state);
+        tick_memory_ = tick;
         command(state, held_);
         sampled_time_ = state.getTime();
         if (tick && plant_.torqueLimitsEnabled(state)) {
@@ -72,7 +119,25 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     void setController(std::unique_ptr<Controller> c, double sbound) {
         controller_ = std::move(c);
         sbound_ = sbound;
+        start_memory_ = true;  // at the next command
     }
+    bool hasMemory() const { return controller_->hasMemory(); }
+    const ControllerMemory& memory() const { return memory_; }
+    void release(double t) {
+        if (!controller_->hasMemory())
+            throw std::invalid_argument("release: the mode has no force task (fcontrol on)");
+        memory_.phase = ContactPhase::Release;
+        memory_.t_phase = t;
+    }
+    const Vector6d& sensed() const { return sensed_; }
+    void setSensor(const SensorModel& m, const State& state) {
+        sensor_ = ForceSensor(m);
+        if (plant_.scene()) resetSensor(state);
+    }
+    const SensorModel& sensorModel() const { return sensor_.model(); }
+    double period_ = 1e-3;
+    double force_bound_ = Simulation::kDefaultForceBound;
+    bool continuous_ = false;
     const Controller& controller() const { return *controller_; }
     double sbound() const { return sbound_; }
     long limitTicks() const { return limit_ticks_; }
@@ -94,14 +159,18 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     double sampled_time_ = -1e300;
     std::unique_ptr<Controller> controller_;
     mutable ControllerWorkspace workspace_;  // the controller's scratch: this servo's own
+    ForceSensor sensor_;
+    mutable Vector6d sensed_ = Vector6d::Zero();  // the sensor's reading at T, base frame
+    mutable ControllerMemory memory_;
+    mutable bool start_memory_ = true, tick_memory_ = false;
     double sbound_;
     long limit_ticks_ = 0;
 };
 
-Simulation::Simulation(RobotModel model, SimulationOptions options)
+Simulation::Simulation(RobotModel model, SimulationOptions options, Scene scene)
     : options_(std::move(options)),
       policy_(std::make_shared<LabFallbackPolicy>()),
-      plant_(std::make_unique<Plant>(std::move(model))) {
+      plant_(std::make_unique<Plant>(std::move(model), std::move(scene))) {
     if (!(options_.servo_rate > 0) || !std::isfinite(options_.servo_rate)) {
         throw std::invalid_argument("servo rate must be a positive number of Hz, got " +
                                     std::to_string(options_.servo_rate));
@@ -113,8 +182,11 @@ Simulation::Simulation(RobotModel model, SimulationOptions options)
         makeStepper(*plant_, options_.integrator, options_.accuracy, state.getNY(), servo_.get());
     requireSupport(*stepper_, conditions(state));
     servo_->from_joint_state = !stepper_->realizesState();
+    servo_->period_ = period();
+    servo_->continuous_ = !options_.sampled;
     installWatch();
     if (!options_.sampled) plant_->setContinuousSource(servo_.get());
+    if (plant_->scene()) servo_->setSensor(SensorModel{}, state);
     restartFrom(std::move(state));
 }
 
@@ -173,6 +245,7 @@ StepperConditions Simulation::conditions(const State& s) const {
     c.sampled = options_.sampled;
     c.friction = plant_->frictionEnabled(s);
     c.joint_limits = plant_->jointLimitsEnabled(s);
+    c.contact = plant_->scene() != nullptr;
     return c;
 }
 
@@ -234,7 +307,9 @@ Command Simulation::commandAt(double t, const Eigen::VectorXd& q, const Eigen::V
                                        : SingularityReport{};
     ControllerWorkspace ws;
     Command out;
-    controller().command(ControlInput{t, data, q, sing}, ws, out);
+    const ControlInput in{
+        t, data, q, sing, plant_->scene() ? &servo_->sensed() : nullptr, &servo_->memory()};
+    controller().command(in, ws, out);
     return out;
 }
 
@@ -269,6 +344,7 @@ void Simulation::setServoRate(double hz) {
                                     std::to_string(hz));
     }
     options_.servo_rate = hz;
+    servo_->period_ = period();
     restartFrom(state());
 }
 
@@ -277,6 +353,7 @@ void Simulation::setSampled(bool sampled) {
     c.sampled = sampled;
     requireSupport(*stepper_, c);
     options_.sampled = sampled;
+    servo_->continuous_ = !sampled;
     plant_->setContinuousSource(sampled ? nullptr : servo_.get());
     restartFrom(state());
 }
@@ -319,21 +396,24 @@ void Simulation::advance(double duration) {
     if (options_.sampled && std::abs(t_end - tickIndex(t_end) * period()) < 1e-9 * period())
         t_end = std::max(time(), tickIndex(t_end) * period());
     const double r = stepper_->timeResolution();
+    // A controller with a memory (a force task) updates it at the servo ticks in either mode.
+    const bool ticks = options_.sampled || servo_->hasMemory();
     try {
         while (time() < t_end - r) {
-            if (options_.sampled && isTick(time()) && tickIndex(time()) != last_tick_) {
+            if (ticks && isTick(time()) && tickIndex(time()) != last_tick_) {
                 last_tick_ = tickIndex(time());
                 servo_->sample(stepper_->updState(), true);
                 stepper_->restart();
             }
-            stepper_->advanceTo(options_.sampled ? std::min(t_end, nextTick(time())) : t_end,
-                                t_end);
+            stepper_->advanceTo(ticks ? std::min(t_end, nextTick(time())) : t_end, t_end);
             if (options_.sampled && stepper_->alignsToTicks() && isTick(time())) {
                 stepper_->updState().setTime(tickIndex(time()) * period());
             }
             watchStep(state());
         }
     } catch (const DivergenceError&) {
+        throw;
+    } catch (const ForceBoundExceeded&) {
         throw;
     } catch (const SimulationInterrupted&) {
         throw;
@@ -399,6 +479,36 @@ bool Simulation::usedFallback() const {
 }
 
 long Simulation::torqueLimitTicks() const { return servo_->limitTicks(); }
+
+ContactReading Simulation::contact() const { return plant_->contact(state()); }
+double Simulation::contactDissipation() const { return plant_->contactDissipation(state()); }
+const Vector6d& Simulation::sensedWrench() const { return servo_->sensed(); }
+void Simulation::setSensor(const SensorModel& model) {
+    servo_->setSensor(model, state());
+    restartFrom(state());
+}
+const SensorModel& Simulation::sensor() const { return servo_->sensorModel(); }
+void Simulation::setForceBound(double newtons) {
+    if (!(newtons > 0) || !std::isfinite(newtons)) {
+        throw std::invalid_argument("the force bound must be a positive number of N, got " +
+                                    std::to_string(newtons));
+    }
+    servo_->force_bound_ = newtons;
+}
+double Simulation::forceBound() const { return servo_->force_bound_; }
+const ControllerMemory& Simulation::controllerMemory() const { return servo_->memory(); }
+Eigen::Vector3d Simulation::desiredForce() const {
+    const OpSpaceData& d = controllerModel();
+    const Eigen::VectorXd q = plant_->q(state());
+    const ControlInput in{
+        time(),           d, q, SingularityReport{}, plant_->scene() ? &servo_->sensed() : nullptr,
+        &servo_->memory()};
+    return controller().desiredForce(in);
+}
+void Simulation::releaseContact() {
+    servo_->release(time());
+    restartFrom(state());
+}
 
 double Simulation::kineticEnergy() const { return plant_->kineticEnergy(state()); }
 double Simulation::potentialEnergy() const { return plant_->potentialEnergy(state()); }

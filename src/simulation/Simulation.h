@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "contact/ForceSensor.h"
 #include "control/Controllers.h"
 #include "model/Plant.h"
 #include "simulation/Stepper.h"
@@ -34,11 +35,11 @@ struct SimulationOptions {
 
 class Simulation {
   public:
-    /// Builds the plant from `model`, the arm at q = 0, at rest, under `float`. Throws
-    /// std::invalid_argument for an unknown integrator or a non-positive rate or accuracy.
-    /// Throws std::invalid_argument for an unknown integrator, a non-positive rate or accuracy, or
-    /// an integrator that cannot run under the options (rk4 needs a sampled servo).
-    explicit Simulation(RobotModel model, SimulationOptions options = {});
+    /// Builds the plant from `model` and `scene` (none: free space), the arm at q = 0, at rest,
+    /// under `float`. Throws std::invalid_argument for an unknown integrator, a non-positive rate
+    /// or accuracy, or an integrator that cannot run under the options (rk4 needs a sampled
+    /// servo and no scene).
+    explicit Simulation(RobotModel model, SimulationOptions options = {}, Scene scene = {});
     ~Simulation();
     Simulation(const Simulation&) = delete;
     Simulation& operator=(const Simulation&) = delete;
@@ -92,6 +93,30 @@ class Simulation {
     /// A flag advance() reads between internal steps (Ctrl-C's handler raises it); it is not
     /// lowered here. Null: none.
     void setInterruptFlag(const std::atomic<bool>* flag) { interrupt_ = flag; }
+
+    // ---- contact (a scene in the plant; docs/contact.md) ----
+    /// The contact now (all zero without a scene).
+    ContactReading contact() const;
+    /// The energy the contact has dissipated since the start, J (0 without a scene).
+    double contactDissipation() const;
+    /// The wrist sensor's reading as the controller sees it: the contact wrench on the tool,
+    /// [force; moment about the operational point], base frame (N, N·m); held between ticks.
+    const Vector6d& sensedWrench() const;
+    /// The sensor's model (ForceSensor.h); the sensor starts over from the wrench now.
+    void setSensor(const SensorModel& model);
+    const SensorModel& sensor() const;
+    /// The safety bound on the sensed force |f| (N, > 0): a servo tick that senses more stops
+    /// the run with ForceBoundExceeded. Default kDefaultForceBound.
+    void setForceBound(double newtons);
+    double forceBound() const;
+    static constexpr double kDefaultForceBound = 200.0;  ///< N
+    /// The active controller's memory (a force task's phase; ControllerMemory{} for the others).
+    const ControllerMemory& controllerMemory() const;
+    /// The force task's desired force now (zero without one or outside contact), N.
+    Eigen::Vector3d desiredForce() const;
+    /// Starts the force task's release (lift-off) now. Throws std::invalid_argument when the
+    /// active controller has no force task.
+    void releaseContact();
 
     /// A tip impulse P = [linear (N·s); angular (N·m·s)] through the plant's inertia:
     /// Δq̇ = M⁻¹ Jᵀ P.

@@ -30,6 +30,13 @@ class DivergenceError : public SimulationError {
     using SimulationError::SimulationError;
 };
 
+/// The sensed contact force passed the safety bound (Simulation::setForceBound): the run stops
+/// at that servo tick; what() says when and how large it was.
+class ForceBoundExceeded : public SimulationError {
+  public:
+    using SimulationError::SimulationError;
+};
+
 /// The run was interrupted (Ctrl-C) between two of the integrator's internal steps; the state is
 /// the last one it accepted, and advancing again continues from there.
 class SimulationInterrupted : public std::runtime_error {
@@ -53,6 +60,7 @@ struct StepperConditions {
     bool sampled = true;        ///< zero-order-hold servo (false: control evaluated continuously)
     bool friction = false;      ///< joint friction on
     bool joint_limits = false;  ///< joint-limit stops on
+    bool contact = false;       ///< a scene's contact in the plant
 };
 
 /// The model the servo computed at its last sample, when `state` is still that sample's state;
