@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "CommandLine.h"
@@ -35,22 +36,24 @@ struct ShellOptions {
     bool keep_going = false;
     bool viz = false;
     std::string plant;  ///< --plant FILE: the true arm (the shell's `plant FILE`)
+    std::string scene;  ///< --scene FILE: the surfaces (the shell's `scene FILE`)
 };
 
 const char* kShellUsage =
     "usage: osclab shell [--model FILE] [--base LINK] [--tip LINK] [--plant FILE] [--out DIR]\n"
-    "                    [--keep-going] [--viz]\n"
+    "                    [--scene FILE] [--keep-going] [--viz]\n"
     "  The lab's command shell: one command per line from the terminal or stdin (type help).\n"
     "  Gather files land in DIR (default .). On stdin, a bad line stops with exit code 2 unless\n"
     "  --keep-going. --viz shows the arm live in Simbody's Visualizer, paced to real time.\n";
 const char* kRunUsage =
     "usage: osclab run SCRIPT [--out DIR] [--model FILE] [--base LINK] [--tip LINK]\n"
-    "                         [--plant FILE] [--keep-going] [--viz]\n"
+    "                         [--plant FILE] [--scene FILE] [--keep-going] [--viz]\n"
     "  Runs a script of shell commands; a bad line is reported as SCRIPT:LINE and stops the\n"
     "  script (exit code 2) unless --keep-going. --viz shows the arm live in Simbody's\n"
     "  Visualizer, paced to real time (the gather files are the same as without it).\n"
     "  --plant FILE: the plant simulates the arm in FILE while the controllers compute from\n"
-    "  the model (as the shell's `plant FILE`, before the first line).\n";
+    "  the model (as the shell's `plant FILE`, before the first line).\n"
+    "  --scene FILE: surfaces the tool can touch (data/scenes/*.yaml; the shell's `scene FILE`).\n";
 
 // Parses [--model FILE] [--base LINK] [--tip LINK] [--out DIR] [--keep-going] [--viz] and, for
 // run, the script. Returns false on bad input (reported), and sets `help` for --help (usage
@@ -73,6 +76,8 @@ bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char*
             o.out = argv[++i];
         } else if (a == "--plant" && i + 1 < argc) {
             o.plant = argv[++i];
+        } else if (a == "--scene" && i + 1 < argc) {
+            o.scene = argv[++i];
         } else if (a == "--keep-going") {
             o.keep_going = true;
         } else if (a == "--viz") {
@@ -162,13 +167,17 @@ int terminalLoop(Shell& shell) {
     return 0;
 }
 
-// --plant FILE: the shell's `plant FILE` before the first line, its error named by the flag.
-void plantFromOption(Shell& shell, const std::string& plant) {
-    if (plant.empty()) return;
-    try {
-        shell.execute("plant " + plant);
-    } catch (const ShellError& e) {
-        throw ShellError(std::string("--plant: ") + e.what());
+// --plant FILE and --scene FILE: the shell's `plant FILE` and `scene FILE` before the first
+// line, each error named by its flag.
+void plantFromOption(Shell& shell, const ShellOptions& o) {
+    for (const auto& [flag, command, file] :
+         {std::tuple{"--plant", "plant ", o.plant}, std::tuple{"--scene", "scene ", o.scene}}) {
+        if (file.empty()) continue;
+        try {
+            shell.execute(command + file);
+        } catch (const ShellError& e) {
+            throw ShellError(std::string(flag) + ": " + e.what());
+        }
     }
 }
 
@@ -182,7 +191,7 @@ int runShell(int argc, char** argv) {
     return cli::runProgram("osclab shell", [&] {
         Shell shell(o.model.load(), std::cout, o.out);
         shell.session().useInterruptFlag(g_interrupted);
-        plantFromOption(shell, o.plant);
+        plantFromOption(shell, o);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "shell");
         std::signal(SIGINT, onSigint);
         if (isatty(STDIN_FILENO) != 0) return terminalLoop(shell);
@@ -211,7 +220,7 @@ int runScriptCommand(int argc, char** argv) {
     return cli::runProgram("osclab run", [&] {
         Shell shell(o.model.load(), std::cout, o.out);
         shell.session().useInterruptFlag(g_interrupted);
-        plantFromOption(shell, o.plant);
+        plantFromOption(shell, o);
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "run");
         std::signal(SIGINT, onSigint);
         const Shell::ScriptStatus st =

@@ -107,6 +107,7 @@ add_library(osclab_session
     session/Session.cpp
     session/SessionGoals.cpp
     session/SessionLog.cpp
+    session/SessionForce.cpp
     session/SessionPlant.cpp
     session/SessionRun.cpp
     session/ValueRanges.cpp
@@ -122,6 +123,7 @@ add_library(osclab_shell
     shell/RunScript.cpp
     shell/Shell.cpp
     shell/ShellRecord.cpp
+    shell/ShellForce.cpp
     shell/ShellTable.cpp
 )
 target_link_libraries(osclab_shell PUBLIC osclab_session PRIVATE osclab_warnings)

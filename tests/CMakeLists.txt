@@ -2,6 +2,7 @@ include(GoogleTest)
 
 # One test program; files mirror src/ (tests/model/test_X.cpp tests src/model/X.cpp).
 add_executable(osclab_tests
+    contact/test_ForceSensor.cpp
     contact/test_PlantContact.cpp
     contact/test_Scene.cpp
     model/test_ChainStructure.cpp
@@ -20,6 +21,7 @@ add_executable(osclab_tests
     trajectory/test_CubicSpline.cpp
     trajectory/test_PoseInput.cpp
     control/test_Controllers.cpp
+    control/test_MotionForce.cpp
     control/test_NullSpace.cpp
     control/test_TaskHierarchy.cpp
     control/test_SampledDamping.cpp

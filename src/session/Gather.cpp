@@ -22,6 +22,10 @@ const char* const kTail[] = {
     "vdy",  "vdz",       "wdx",         "wdy",         "wdz",       "mode",  "singular", "ke",
     "pe",   "sigma_min", "cond_lambda", "fallback",    "work",      "fwork", "ebal",     "qerr",
     "uerr", "null_tau",  "posture_err", "self_motion", "null_power"};
+// With a scene, after them.
+const char* const kContactTail[] = {"fsx", "fsy", "fsz", "msx",  "msy",    "msz",   "ftx",  "fty",
+                                    "ftz", "mtx", "mty", "mtz",  "fdx",    "fdy",   "fdz",  "depth",
+                                    "cx",  "cy",  "cz",  "slip", "cpower", "ediss", "phase"};
 // Older files are still read, the missing columns as 0: those written before the null-space
 // columns end at "uerr", those written before the null-space power at "self_motion".
 constexpr std::size_t kNullSpaceColumns = 4;
@@ -74,7 +78,8 @@ class CellReader {
     std::size_t next_ = 0;
 };
 
-GatherRow parseRow(const std::vector<std::string>& cells, int n, const std::string& where) {
+GatherRow parseRow(const std::vector<std::string>& cells, int n, bool contact,
+                   const std::string& where) {
     CellReader r(cells, where);
     GatherRow g;
     g.t = r.number();
@@ -103,23 +108,37 @@ GatherRow parseRow(const std::vector<std::string>& cells, int n, const std::stri
     g.ebal = r.number();
     g.qerr = r.number();
     g.uerr = r.number();
-    const std::size_t full = gatherColumns(n).size();
+    const std::size_t full = gatherColumns(n, contact).size();
     if (cells.size() + kPowerColumns >= full) {
         g.null_tau = r.number();
         g.posture_err = r.number();
         g.self_motion = r.number();
     }
     if (cells.size() == full) g.null_power = r.number();
+    if (contact) {
+        g.has_contact = true;
+        r.numbers(g.wrench_sensed);
+        r.numbers(g.wrench_true);
+        r.numbers(g.force_d);
+        g.depth = r.number();
+        r.numbers(g.contact_point);
+        g.slip = r.number();
+        g.cpower = r.number();
+        g.ediss = r.number();
+        g.phase = static_cast<int>(r.number());
+    }
     return g;
 }
 
 }  // namespace
 
-std::vector<std::string> gatherColumns(int joints) {
+std::vector<std::string> gatherColumns(int joints, bool contact) {
     std::vector<std::string> v{"t"};
     for (const char* p : {"q", "dq", "tau"})
         for (int i = 1; i <= joints; ++i) v.push_back(p + std::to_string(i));
     for (const char* s : kTail) v.emplace_back(s);
+    if (contact)
+        for (const char* s : kContactTail) v.emplace_back(s);
     return v;
 }
 
@@ -142,12 +161,21 @@ std::vector<double> gatherValues(const GatherRow& g) {
                            g.fallback ? 1.0 : 0.0, g.work, g.fwork, g.ebal, g.qerr, g.uerr,
                            g.null_tau, g.posture_err, g.self_motion, g.null_power})
         v.push_back(x);
+    if (g.has_contact) {
+        all(g.wrench_sensed);
+        all(g.wrench_true);
+        all(g.force_d);
+        v.push_back(g.depth);
+        all(g.contact_point);
+        for (const double x : {g.slip, g.cpower, g.ediss, static_cast<double>(g.phase)})
+            v.push_back(x);
+    }
     return v;
 }
 
 GatherWriter::GatherWriter(const std::string& path, int joints, double rate, bool overwrite,
-                           const std::string& sidecar_json)
-    : path_(path), joints_(joints), rate_(rate) {
+                           const std::string& sidecar_json, bool contact)
+    : path_(path), joints_(joints), rate_(rate), contact_(contact) {
     if (!overwrite && fs::exists(path)) {
         throw std::runtime_error(path + " exists (add 'overwrite' to replace it)");
     }
@@ -157,7 +185,8 @@ GatherWriter::GatherWriter(const std::string& path, int joints, double rate, boo
     out_ = io::LineFile(path);
     writeSidecar(sidecar_json);
     std::string header;
-    for (const std::string& c : gatherColumns(joints)) header += (header.empty() ? "" : ",") + c;
+    for (const std::string& c : gatherColumns(joints, contact))
+        header += (header.empty() ? "" : ",") + c;
     out_.append(header + "\n");
 }
 
@@ -194,6 +223,15 @@ void GatherWriter::write(const GatherRow& g) {
     for (const double v : {g.work, g.fwork, g.ebal, g.qerr, g.uerr, g.null_tau, g.posture_err,
                            g.self_motion, g.null_power})
         appendNumber(line, v);
+    if (contact_) {
+        appendAll(line, g.wrench_sensed);
+        appendAll(line, g.wrench_true);
+        appendAll(line, g.force_d);
+        appendNumber(line, g.depth);
+        appendAll(line, g.contact_point);
+        for (const double v : {g.slip, g.cpower, g.ediss, static_cast<double>(g.phase)})
+            appendNumber(line, v);
+    }
     line.back() = '\n';
     out_.append(line);
     ++rows_;
@@ -213,7 +251,8 @@ GatherFile::GatherFile(const std::string& path) : path_(path) {
     std::vector<std::string> older = gatherColumns(joints_), oldest = older;
     older.resize(older.size() - kPowerColumns);
     oldest.resize(oldest.size() - kNullSpaceColumns);
-    if (header != gatherColumns(joints_) && header != older && header != oldest) {
+    contact_ = header == gatherColumns(joints_, true);
+    if (!contact_ && header != gatherColumns(joints_) && header != older && header != oldest) {
         throw std::runtime_error(path + ":1: not a gather file header (docs/shell.md)");
     }
     for (int line_no = 2; std::getline(in, line); ++line_no) {
@@ -223,7 +262,7 @@ GatherFile::GatherFile(const std::string& path) : path_(path) {
             throw std::runtime_error(where + ": " + std::to_string(cells.size()) +
                                      " cells, the header has " + std::to_string(header.size()));
         }
-        rows_.push_back(parseRow(cells, joints_, where));
+        rows_.push_back(parseRow(cells, joints_, contact_, where));
     }
 }
 

@@ -37,11 +37,26 @@ struct GatherRow {
     /// ‖NᵀΓ₀‖ (N·m), ‖q − q_p‖ (rad) and the self-motion ‖N q̇‖ (rad/s).
     double null_tau = 0, posture_err = 0, self_motion = 0;
     double null_power = 0;  ///< W, (NᵀΓ₀)·q̇: the power of the null-space torque
+
+    /// With a scene (contact/Scene.h) the row also holds the contact, in columns of its own
+    /// after the others; without one a gather file is as it was.
+    bool has_contact = false;
+    /// The wrist sensor's reading and the true contact wrench on the tool, [f; m about the
+    /// operational point] in the base frame (N, N·m).
+    Eigen::Matrix<double, 6, 1> wrench_sensed = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> wrench_true = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Vector3d force_d = Eigen::Vector3d::Zero();        ///< the force task's desired force, N
+    double depth = 0;                                         ///< the deepest contact's depth, m
+    Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  ///< its point p_WC, m
+    double slip = 0;    ///< the tool's tangential speed there, m/s
+    double cpower = 0;  ///< the contact wrench's power on the tool, W
+    double ediss = 0;   ///< energy the contact dissipated since the gather began, J
+    int phase = 0;      ///< the force task's phase: 0 none, 1 approach, 2 contact, 3 release
 };
 
 /// The CSV header for an n-joint arm: t, q1..qn, dq1..dqn, tau1..taun, then the tip, desired
-/// and diagnostic columns in GatherRow's order.
-std::vector<std::string> gatherColumns(int joints);
+/// and diagnostic columns in GatherRow's order; with `contact`, then the contact's columns.
+std::vector<std::string> gatherColumns(int joints, bool contact = false);
 
 /// A row's values in the order of gatherColumns (the mode column, text, as NaN).
 std::vector<double> gatherValues(const GatherRow& row);
@@ -56,7 +71,7 @@ class GatherWriter {
     /// the header and FILE.json with `sidecar_json`. Throws io::FileError when a file cannot be
     /// written, std::runtime_error naming the file for an existing one.
     GatherWriter(const std::string& path, int joints, double rate, bool overwrite,
-                 const std::string& sidecar_json);
+                 const std::string& sidecar_json, bool contact = false);
     /// One row (its vectors of size `joints`). Throws io::FileError (the row not written).
     void write(const GatherRow& row);
     /// Replaces FILE.json with `sidecar_json`, whole: written beside it, then renamed over it.
@@ -72,6 +87,7 @@ class GatherWriter {
     std::string path_;
     int joints_;
     double rate_;
+    bool contact_;
     long rows_ = 0;
     io::LineFile out_;
     std::string line_;  // reused: no allocation per row once grown
@@ -85,6 +101,7 @@ class GatherFile {
     explicit GatherFile(const std::string& path);
     const std::string& path() const { return path_; }
     int joints() const { return joints_; }
+    bool hasContact() const { return contact_; }  ///< the file has the contact's columns
     std::size_t size() const { return rows_.size(); }
     const GatherRow& operator[](std::size_t i) const { return rows_[i]; }
     const std::vector<GatherRow>& rows() const { return rows_; }
@@ -92,6 +109,7 @@ class GatherFile {
   private:
     std::string path_;
     int joints_ = 0;
+    bool contact_ = false;
     std::vector<GatherRow> rows_;
 };
 

@@ -62,7 +62,8 @@ const std::vector<std::string>& sessionModeCommands() {
 Recorder::Recorder(const Session& session, double rate)
     : session_(&session),
       rate_(rate > 0 ? rate : session.simulation().options().servo_rate),
-      columns_(gatherColumns(session.dof())) {}
+      contact_(!session.scene().empty()),
+      columns_(gatherColumns(session.dof(), contact_)) {}
 
 Recorder::Recorder(const Session& session, const std::string& path, double rate, bool overwrite)
     : Recorder(session, rate) {
@@ -70,7 +71,7 @@ Recorder::Recorder(const Session& session, const std::string& path, double rate,
     markStart();  // for the sidecar written as the file opens; again at attach
     try {
         writer_ = std::make_unique<GatherWriter>(path, session.dof(), rate_, overwrite,
-                                                 sidecar("", false));
+                                                 sidecar("", false), contact_);
     } catch (const io::FileError& e) {
         throw SessionFailure(std::string("startgather: ") + e.what());
     } catch (const std::runtime_error& e) {
@@ -103,6 +104,7 @@ void Recorder::start() {
     energy0_[0] = s.kineticEnergy() + s.potentialEnergy();
     energy0_[1] = s.actuatorWork();
     energy0_[2] = s.frictionWork();
+    energy0_[3] = s.contactDissipation();
     next_ = s.time();
     sample();
 }
@@ -148,6 +150,21 @@ GatherRow Recorder::row() const {
     r.fwork = s.frictionWork();
     // Energy balance since the recording started: zero up to integration error.
     r.ebal = (r.ke + r.pe - energy0_[0]) - (r.work - energy0_[1]) - (r.fwork - energy0_[2]);
+    if (contact_) {
+        // The contact's elastic energy is in pe; what it dissipated closes the balance.
+        r.has_contact = true;
+        r.ediss = s.contactDissipation() - energy0_[3];
+        r.ebal += r.ediss;
+        const ContactReading c = s.contact();
+        r.wrench_sensed = s.sensedWrench();
+        r.wrench_true = c.wrench_T;
+        r.force_d = s.desiredForce();
+        r.depth = c.depth;
+        r.contact_point = c.point;
+        r.slip = c.slip;
+        r.cpower = c.power;
+        r.phase = static_cast<int>(s.controllerMemory().phase);
+    }
     const ConstraintErrors ce = s.plant().constraintErrors(st);
     r.qerr = ce.position;
     r.uerr = ce.velocity;

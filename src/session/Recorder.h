@@ -71,12 +71,13 @@ class Recorder {
     Session* attached_ = nullptr;  // the session recording through it now
     std::string path_;
     double rate_;
+    bool contact_ = false;  // the session has a scene: the contact's columns
     std::vector<std::string> columns_;
     std::unique_ptr<GatherWriter> writer_;
     std::vector<double> memory_;  // rows × columns, row-major
     long rows_ = 0;
     double next_ = 0;
-    double energy0_[3] = {0, 0, 0};  // E, W, W_f when the recording started
+    double energy0_[4] = {0, 0, 0, 0};  // E, W, W_f, E_diss when the recording started
     // The sidecar's record: the settings when it started, its first row's time, the index in
     // the command log of the command that started it, and the mode it started under.
     std::string settings_;

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "control/MotionForce.h"
 #include "control/SampledDamping.h"
 #include "model/ModelDigest.h"
 #include "model/ModelFile.h"
@@ -54,8 +55,19 @@ Session::Impl::Impl(RobotModel m) : model(std::move(m)) {
 
 Session::Impl::~Impl() = default;
 
+std::unique_ptr<Simulation> Session::Impl::makeSimulation(const RobotModel& arm,
+                                                          const SimulationOptions& options) const {
+    auto s = std::make_unique<Simulation>(arm, options, scene);
+    if (!scene.empty()) s->setSensor(sensor);
+    s->setForceBound(force_bound);
+    return s;
+}
+
 void Session::Impl::resetSimulation() {
-    sim = std::make_unique<Simulation>(model, SimulationOptions{});  // rkm 1e-6, 1000 Hz sampled
+    sim = makeSimulation(model, SimulationOptions{});  // rkm 1e-6, 1000 Hz sampled
+    force = ForceTask{};
+    force_control = false;
+    sensor = SensorModel{};
     true_arm = TrueArm{};
     sim->setInterruptFlag(interrupt);
     // The actuators saturate by default, as the real arm's amplifiers do (`torqlim off` for
@@ -126,6 +138,13 @@ const ControlParameters& Session::Impl::startTask() {
 }
 
 void Session::Impl::start(std::unique_ptr<Controller> controller, const std::string& command) {
+    if (force_control && isOperational(controller->mode())) {
+        try {
+            controller = makeMotionForce(std::move(controller), force, params);
+        } catch (const std::invalid_argument& e) {
+            throw SessionError(command + ": " + e.what());
+        }
+    }
     sim->setController(std::move(controller));
     warnIfDampingUnstable(command);
 }

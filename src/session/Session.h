@@ -23,6 +23,10 @@
 #include <string>
 #include <vector>
 
+#include "contact/ContactReading.h"
+#include "contact/ForceSensor.h"
+#include "contact/Scene.h"
+#include "control/ForceTask.h"
 #include "control/TaskSpace.h"
 #include "model/ModelPerturbation.h"
 #include "model/RobotModel.h"
@@ -185,6 +189,38 @@ class Session {
     void setJointLimits(bool on);
     /// Back to the initial state and the default parameters (the model kept).
     void reset();
+
+    // ---- contact and force (docs/control.md; osclab's, beyond the lab) ----
+    /// scene FILE: the surfaces the tool can touch (contact/Scene.h), the plant rebuilt with them
+    /// as the true-arm commands rebuild it (the arm at rest where it is, time at 0, under float;
+    /// refused while gathering). Empty: none (free space).
+    void setScene(const std::string& file);
+    const Scene& scene() const;
+    /// fcontrol on|off: the operational modes (hold, goto, track and their non-dynamic forms)
+    /// started from now on take the force task (control/MotionForce.h).
+    void setForceControl(bool on);
+    bool forceControl() const;
+    void setForceLaw(ForceLaw law);                          ///< flaw unified|impedance|...
+    void setForceDirection(const Eigen::Vector3d& d);        ///< fdir: normalized here
+    void setDesiredForce(double newtons);                    ///< fdes, N
+    void setForceGains(double kfp, double kfi, double kvf);  ///< fgains: −, 1/s, N·s/m
+    void setApproach(double speed, double detect);           ///< fapproach: m/s, N
+    void setLift(double height);                             ///< flift, m
+    void setForceLimit(double newtons);  ///< fmax: the force command's saturation
+    void setForceBound(double newtons);  ///< fbound: the sensed force's safety bound
+    void setImpedance(double stiffness, double damping, std::optional<double> mass = {});
+    void setSensor(const SensorModel& model);  ///< fsensor
+    /// release: the force task lifts off (Simulation::releaseContact).
+    void release();
+    const ForceTask& forceTask() const;
+    /// The sensed contact wrench on the tool, [f; m at the operational point], base frame.
+    Eigen::Matrix<double, 6, 1> sensedWrench() const;
+    /// The force task's desired force now (zero outside contact), N, base frame.
+    Eigen::Vector3d desiredForce() const;
+    /// The force task's phase: "none", "approach", "contact", "release".
+    std::string contactPhase() const;
+    /// The true contact now (all zero without a scene).
+    ContactReading contact() const;
 
     // ---- time and integration ----
     /// Advances simulated time by `seconds`, recording through every attached Recorder.

@@ -8,7 +8,10 @@
 #include <type_traits>
 #include <vector>
 
+#include "contact/ForceSensor.h"
+#include "contact/Scene.h"
 #include "control/Controllers.h"
+#include "control/ForceTask.h"
 #include "model/PumaInverseKinematics.h"
 #include "session/Session.h"
 #include "session/ValueRanges.h"
@@ -110,7 +113,20 @@ struct Session::Impl {
     // The shell's text of a goal pose under the session's representation.
     std::string poseText(const Pose& pose) const;
 
+    // A new simulation of `arm` under the session's scene, sensor and force bound.
+    std::unique_ptr<Simulation> makeSimulation(const RobotModel& arm,
+                                               const SimulationOptions& options) const;
+    // Whether the session has anything of contact to record (a scene or the force task on): the
+    // free-space status, sidecar and gather files stay as they were without.
+    bool contactShown() const { return !scene.empty() || force_control; }
+    std::string forceStatus() const;
+
     RobotModel model;  // the controller's model (and the plant's, unless true_arm says more)
+    Scene scene;       // the surfaces the tool can touch (empty: free space)
+    ForceTask force;   // the force task's parameters
+    bool force_control = false;  // fcontrol on: the operational modes take the force task
+    SensorModel sensor;
+    double force_bound = Simulation::kDefaultForceBound;
     TrueArm true_arm;
     std::string digest;
     std::unique_ptr<Simulation> sim;

@@ -34,7 +34,7 @@ void Session::Impl::installTrueArm(const std::string& command, const TrueArm& ne
             throw std::invalid_argument(arm.source_file + " has " + std::to_string(arm.dof()) +
                                         " joints, the model " + std::to_string(model.dof()));
         }
-        s = std::make_unique<Simulation>(arm, old.options());
+        s = makeSimulation(arm, old.options());
         if (!next.same()) s->setControllerModel(&model);
     } catch (const std::exception& e) {
         throw SessionError(command + ": " + e.what());

@@ -382,7 +382,8 @@ std::string Session::status() const {
         << (s.plant().torqueLimitsEnabled(s.state()) ? "on" : "off") << " (" << s.torqueLimitTicks()
         << " ticks clamped), jlimit " << (s.plant().jointLimitsEnabled(s.state()) ? "on" : "off")
         << "\n"
-        << m_->nullSpaceStatus() << "singular " << (sr.singular() ? "yes" : "no")
+        << m_->forceStatus() << m_->nullSpaceStatus() << "singular "
+        << (sr.singular() ? "yes" : "no")
         << (sr.has_named ? " (wrist " + num(sr.wrist) + ", elbow " + num(sr.elbow) + ", head " +
                                num(sr.head) + ")"
                          : " (scaled sigma_min " + num(sr.sigma_scaled) + ")");
@@ -465,6 +466,24 @@ std::string Session::settingsJson() const {
         } else {
             j["elbow"] = "current";
         }
+    }
+    if (m_->contactShown()) {  // free space: the sidecar as it was
+        const ForceTask& f = m_->force;
+        json c;
+        c["scene"] = m_->scene.source_file.empty() ? std::string("none")
+                                                   : absolutePath(m_->scene.source_file);
+        c["fcontrol"] = m_->force_control;
+        c["flaw"] = forceLawName(f.law);
+        c["fdir"] = {f.direction.x(), f.direction.y(), f.direction.z()};
+        c["fdes_N"] = f.force;
+        c["fgains"] = {f.kfp, f.kfi, f.kvf};
+        c["fapproach"] = {f.approach_speed, f.detect};
+        c["flift_m"] = f.lift;
+        c["fmax_N"] = f.fmax;
+        c["fbound_N"] = m_->force_bound;
+        c["impedance"] = {f.stiffness, f.damping, f.mass};
+        c["fsensor"] = m_->sensor.text();
+        j["contact"] = c;
     }
     j["task"] = taskSpaceName(p.task);
     if (p.task == TaskSpace::Hierarchy) j["hierarchy"] = p.hierarchy;

@@ -103,6 +103,7 @@ class Shell {
     // The two halves of settingCommands() (ShellTable.cpp).
     static std::vector<Command> parameterCommands();
     static std::vector<Command> sessionCommands();
+    static std::vector<Command> forceCommands();  // ShellForce.cpp
 
     /// A parsed line: the command's table entry and its arguments.
     struct Args {
@@ -186,6 +187,21 @@ class Shell {
     void cmdLoad(const Args& a);
     void cmdReset(const Args& a);
     void cmdHelp(const Args& a);
+    // contact and force (ShellForce.cpp)
+    void cmdScene(const Args& a);
+    void cmdFcontrol(const Args& a);
+    void cmdFlaw(const Args& a);
+    void cmdFdir(const Args& a);
+    void cmdFdes(const Args& a);
+    void cmdFgains(const Args& a);
+    void cmdFapproach(const Args& a);
+    void cmdFlift(const Args& a);
+    void cmdFmax(const Args& a);
+    void cmdFbound(const Args& a);
+    void cmdImpedance(const Args& a);
+    void cmdFsensor(const Args& a);
+    void cmdRelease(const Args& a);
+    void cmdFread(const Args& a);
 
     // Closes the open gather file, its sidecar final.
     void closeGather();

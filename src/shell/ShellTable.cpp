@@ -66,6 +66,8 @@ std::vector<Shell::Command> Shell::settingCommands() {
     std::vector<Command> all = parameterCommands();
     const std::vector<Command> rest = sessionCommands();
     all.insert(all.end(), rest.begin(), rest.end());
+    const std::vector<Command> force = forceCommands();
+    all.insert(all.end(), force.begin(), force.end());
     return all;
 }
 
@@ -207,6 +209,9 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Shell::comm
         {"time and integration", {"wait", "settle", "integrator", "servo", "simspeed"}},
         {"what the arm is doing", {"jpos", "jvel", "torq", "xpos", "wforce", "curtime", "status"}},
         {"recording", {"startgather", "stopgather", "startplot", "stopplot", "plotrate"}},
+        {"contact and force",
+         {"scene", "fcontrol", "flaw", "fdir", "fdes", "fgains", "fapproach", "flift", "fmax",
+          "fbound", "impedance", "fsensor", "release", "fread"}},
         {"the session", {"load", "help", "quit", "exit"}},
     };
     return themes;

@@ -1,0 +1,176 @@
+// The shell's contact and force commands (docs/control.md): each parses its line and calls one
+// Session method (session/Session.h).
+#include <filesystem>
+#include <ostream>
+
+#include "session/ValueRanges.h"
+#include "shell/CommandTable.h"
+
+namespace osclab {
+
+namespace fs = std::filesystem;
+
+std::vector<Shell::Command> Shell::forceCommands() {
+    return {
+        {"scene", "scene FILE|none",
+         "the surfaces the tool can touch (data/scenes/*.yaml), or none (free space)",
+         &Shell::cmdScene},
+        {"fcontrol", "fcontrol on|off",
+         "the operational modes take the force task: force along fdir, motion in the other "
+         "directions (off, default)",
+         &Shell::cmdFcontrol},
+        {"flaw", "flaw unified|impedance|impedance-shaped",
+         "the force task's law: Khatib's unified motion/force control (default) or Hogan's "
+         "impedance, natural or with the target inertia",
+         &Shell::cmdFlaw},
+        {"fdir", "fdir X Y Z", "the direction the tool presses along, base frame (0 0 -1)",
+         &Shell::cmdFdir},
+        {"fdes", "fdes N", "the desired force along fdir (10 N)", &Shell::cmdFdes},
+        {"fgains", "fgains KFP KFI KVF",
+         "the force law's gains: error, integral (1/s), velocity damping (N s/m); 0.5 10 600",
+         &Shell::cmdFgains},
+        {"fapproach", "fapproach SPEED DETECT",
+         "approach along fdir at SPEED (m/s) until the sensed force passes DETECT (N); 0.05 2",
+         &Shell::cmdFapproach},
+        {"flift", "flift H", "how far release lifts the tool off (m, 0.05)", &Shell::cmdFlift},
+        {"fmax", "fmax N", "saturation of the force command (N, 60)", &Shell::cmdFmax},
+        {"fbound", "fbound N", "safety bound: a sensed force above it stops the run (N, 200)",
+         &Shell::cmdFbound},
+        {"impedance", "impedance K D [M]",
+         "the impedance law's stiffness (N/m), damping (N s/m) and target mass (kg); 2000 120 4",
+         &Shell::cmdImpedance},
+        {"fsensor",
+         "fsensor ideal | [noise NOISE_F NOISE_M] [bias BIAS BIAS BIAS] [lowpass "
+         "LOWPASS] [seed N]",
+         "the wrist sensor: ideal (default) or noise (N, N m), a force bias (N, sensor frame), "
+         "a low-pass (Hz), sampled and held at the servo rate",
+         &Shell::cmdFsensor},
+        {"release", "release", "the force task lifts the tool off by flift and holds there",
+         &Shell::cmdRelease},
+        {"fread", "fread",
+         "the contact now: phase, sensed and true force, desired force, depth, point, slip",
+         &Shell::cmdFread, true},
+    };
+}
+
+void Shell::cmdScene(const Args& a) {
+    expectArgs(a, 1, 1);
+    std::string file;
+    if (a[0] != "none") {
+        fs::path p = a[0];
+        if (p.is_relative() && !script_dirs_.empty() && !fs::exists(p))
+            p = fs::path(script_dirs_.back()) / p;
+        file = p.string();
+    }
+    session_->setScene(file);
+    if (!file.empty()) {
+        std::error_code ec;
+        const fs::path absolute = fs::absolute(file, ec);
+        record_line_ = "scene " + (ec ? fs::path(file) : absolute).string();
+    }
+}
+
+void Shell::cmdFcontrol(const Args& a) { session_->setForceControl(onOff(a)); }
+
+void Shell::cmdFlaw(const Args& a) {
+    expectArgs(a, 1, 1);
+    for (ForceLaw law :
+         {ForceLaw::Unified, ForceLaw::ImpedanceNatural, ForceLaw::ImpedanceShaped}) {
+        if (a[0] == forceLawName(law)) return session_->setForceLaw(law);
+    }
+    throw ShellError("flaw: expected unified, impedance or impedance-shaped, got '" + a[0] + "'");
+}
+
+void Shell::cmdFdir(const Args& a) {
+    expectArgs(a, 3, 3);
+    session_->setForceDirection({number(a, 0), number(a, 1), number(a, 2)});
+}
+
+void Shell::cmdFdes(const Args& a) { session_->setDesiredForce(rangedValue(a, "N")); }
+
+void Shell::cmdFgains(const Args& a) {
+    expectArgs(a, 3, 3);
+    session_->setForceGains(ranged(a, 0, "KFP"), ranged(a, 1, "KFI"), ranged(a, 2, "KVF"));
+}
+
+void Shell::cmdFapproach(const Args& a) {
+    expectArgs(a, 2, 2);
+    session_->setApproach(ranged(a, 0, "SPEED"), ranged(a, 1, "DETECT"));
+}
+
+void Shell::cmdFlift(const Args& a) { session_->setLift(rangedValue(a, "H")); }
+void Shell::cmdFmax(const Args& a) { session_->setForceLimit(rangedValue(a, "N")); }
+void Shell::cmdFbound(const Args& a) { session_->setForceBound(rangedValue(a, "N")); }
+
+void Shell::cmdImpedance(const Args& a) {
+    expectArgs(a, 2, 3);
+    std::optional<double> mass;
+    if (a.size() == 3) mass = ranged(a, 2, "M");
+    session_->setImpedance(ranged(a, 0, "K"), ranged(a, 1, "D"), mass);
+}
+
+void Shell::cmdFsensor(const Args& a) {
+    if (a.size() == 1 && a[0] == "ideal") return session_->setSensor(SensorModel{});
+    SensorModel m;
+    std::size_t i = 0;
+    const auto need = [&](std::size_t k) {
+        if (i + k >= a.size())
+            throw ShellError("fsensor: " + a[i] + " expects " + std::to_string(k) + " values");
+    };
+    if (a.size() == 0) throw ShellError(std::string("fsensor: usage: ") + a.command.usage);
+    while (i < a.size()) {
+        const std::string& word = a[i];
+        if (word == "noise") {
+            need(2);
+            m.noise_force = ranged(a, i + 1, "NOISE_F");
+            m.noise_moment = ranged(a, i + 2, "NOISE_M");
+            i += 3;
+        } else if (word == "bias") {
+            need(3);
+            for (int k = 0; k < 3; ++k) m.bias[k] = ranged(a, i + 1 + k, "BIAS");
+            i += 4;
+        } else if (word == "lowpass") {
+            need(1);
+            m.cutoff = ranged(a, i + 1, "LOWPASS");
+            i += 2;
+        } else if (word == "seed") {
+            need(1);
+            const double s = number(a, i + 1);
+            if (s < 0 || s > 4294967295.0 || s != std::floor(s))
+                throw ShellError("fsensor: seed expects a whole number 0..4294967295, got " +
+                                 a[i + 1]);
+            m.seed = static_cast<unsigned>(s);
+            i += 2;
+        } else {
+            throw ShellError("fsensor: expected ideal, noise, bias, lowpass or seed, got '" + word +
+                             "'");
+        }
+    }
+    session_->setSensor(m);
+}
+
+void Shell::cmdRelease(const Args& a) {
+    expectArgs(a, 0, 0);
+    session_->release();
+}
+
+void Shell::cmdFread(const Args& a) {
+    expectArgs(a, 0, 0);
+    const Eigen::Matrix<double, 6, 1> w = session_->sensedWrench();
+    const Eigen::Vector3d fd = session_->desiredForce();
+    out_ << "phase " << session_->contactPhase() << "\n"
+         << "sensed  f " << w[0] << " " << w[1] << " " << w[2] << " N   m " << w[3] << " " << w[4]
+         << " " << w[5] << " N m (at the tip, base frame)\n"
+         << "desired f " << fd.x() << " " << fd.y() << " " << fd.z() << " N\n";
+    if (session_->scene().empty()) {
+        out_ << "no scene (free space)\n";
+        return;
+    }
+    const ContactReading c = session_->contact();
+    out_ << "true    f " << c.wrench_T[0] << " " << c.wrench_T[1] << " " << c.wrench_T[2]
+         << " N   (" << c.contacts << " contacts)\n"
+         << "depth " << c.depth << " m at " << c.point.x() << " " << c.point.y() << " "
+         << c.point.z() << ", slip " << c.slip << " m/s, power " << c.power << " W\n";
+}
+
+}  // namespace osclab

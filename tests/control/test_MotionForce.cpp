@@ -1,0 +1,204 @@
+// The force task's laws (control/MotionForce.h) against the closed loop they are meant to make:
+// with the plant's q̈ = M⁻¹(Γ + Jᵀ F_ext − b − G) the tip's acceleration ẍ = J q̈ + J̇ q̇ must be
+// what each law states (the unified law Λ ẍ = Λ Ω F*_m + Ω̃ F*_f + F_ext, the shaped impedance
+// ẍ = M_d⁻¹(−K e − D ė + f_ext)), computed here from the formulas, not from the controller. And
+// the memory's phases switch as documented.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "control/MotionForce.h"
+#include "support/Fixtures.h"
+
+namespace osclab::testing {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+struct Instant {
+    Instant() : plant(loadModelFile(kitModelPath())), data(plant) {
+        std::mt19937 rng(11);
+        q = randomRegularQ(rng);
+        std::uniform_real_distribution<double> u(-0.3, 0.3);
+        dq = VectorXd::NullaryExpr(6, [&](Eigen::Index) { return u(rng); });
+        computeOperationalSpace(plant, q, dq, data);
+        sing = computeSingularities(data, kDefaultSbound);
+        wrench << 0.4, -0.3, 12.0, 0.0, 0.0, 0.0;  // the surface pushes the tool up
+        goal = currentPose(params.representation, data);
+        goal.head<3>() += Vector3d(0.01, -0.02, 0.005);
+        memory.phase = ContactPhase::Contact;
+        memory.integral = 0.3;
+        memory.p_contact = data.p_WT + Vector3d(0, 0, 0.002);
+        memory.direction = task.direction;
+    }
+    ControlInput input() const { return ControlInput{0.0, data, q, sing, &wrench, &memory}; }
+    // ẍ = J q̈ + J̇ q̇ under Γ and the external wrench on the tool.
+    Vector6d acceleration(const VectorXd& tau) const {
+        const VectorXd ddq =
+            data.M.llt().solve(tau + data.J.transpose() * wrench - data.b - data.G);
+        return data.J * ddq + data.Jdot_qdot;
+    }
+    std::unique_ptr<Controller> law(bool dynamic) const {
+        return makeMotionForce(makeOperationalHold(goal, dynamic, params, policy), task, params);
+    }
+    Vector6d motionForce(bool dynamic) const {
+        Vector6d F;
+        makeOperationalHold(goal, dynamic, params, policy)->operationalForce(input(), F);
+        return F;
+    }
+    double vn() const { return task.direction.dot((data.J * dq).head<3>()); }
+
+    Plant plant;
+    OpSpaceData data;
+    VectorXd q, dq;
+    SingularityReport sing;
+    Vector6d wrench;
+    ControlParameters params;
+    OperationalVector goal;
+    ForceTask task;
+    ControllerMemory memory;
+    std::shared_ptr<const OpDynamicsPolicy> policy = std::make_shared<LabFallbackPolicy>();
+};
+
+// Ω̃ (6×6) for the direction d.
+Matrix6d forceSelection(const Vector3d& d) {
+    Matrix6d S = Matrix6d::Zero();
+    S.topLeftCorner<3, 3>() = d * d.transpose();
+    return S;
+}
+
+double forceLaw(const Instant& at) {
+    const ForceTask& f = at.task;
+    const double fs = -f.direction.dot(at.wrench.head<3>());
+    return std::clamp(
+        f.force + f.kfp * (f.force - fs) + f.kfi * at.memory.integral - f.kvf * at.vn(), -f.fmax,
+        f.fmax);
+}
+
+TEST(MotionForce, TheUnifiedLawMakesLambdaXddEqualItsForces) {
+    Instant at;
+    const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
+    const Matrix6d St = forceSelection(at.task.direction), S = Matrix6d::Identity() - St;
+    Vector6d expected = at.data.Lambda * S * at.motionForce(true) + at.wrench;
+    expected.head<3>() += at.task.direction * forceLaw(at);
+    EXPECT_LT(relErr(at.data.Lambda * xdd, expected), 1e-9);
+}
+
+TEST(MotionForce, TheNonDynamicLawAppliesItsForcesThroughJTransposeAndG) {
+    Instant at;
+    const VectorXd tau = at.law(false)->command(at.input()).tau;
+    const Matrix6d St = forceSelection(at.task.direction), S = Matrix6d::Identity() - St;
+    Vector6d expected = S * at.motionForce(false);
+    expected.head<3>() += at.task.direction * forceLaw(at);
+    const Vector6d F = at.data.J.transpose().fullPivLu().solve(tau - at.data.G);
+    EXPECT_LT(relErr(F, expected), 1e-9);
+}
+
+TEST(MotionForce, TheForceCommandSaturatesAtFmax) {
+    Instant at;
+    at.task.fmax = 3.0;
+    at.task.force = 50.0;
+    const VectorXd tau = at.law(false)->command(at.input()).tau;
+    const Vector6d F = at.data.J.transpose().fullPivLu().solve(tau - at.data.G);
+    const Vector6d Fm = at.motionForce(false);
+    const Matrix6d St = forceSelection(at.task.direction);
+    EXPECT_NEAR(at.task.direction.dot(F.head<3>() - (Fm - St * Fm).head<3>()), 3.0, 1e-9);
+}
+
+TEST(MotionForce, TheShapedImpedanceGivesTheTargetInertia) {
+    Instant at;
+    at.task.law = ForceLaw::ImpedanceShaped;
+    const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
+    // The reference: the hold's goal, its d component at the contact point pushed F_d/K on.
+    const Vector3d& d = at.task.direction;
+    Vector3d p_r = at.goal.head<3>();
+    p_r += d * (d.dot(at.memory.p_contact) + at.task.force / at.task.stiffness - d.dot(p_r));
+    const Vector3d e = at.data.p_WT - p_r, edot = (at.data.J * at.dq).head<3>();
+    const Vector3d target =
+        (-at.task.stiffness * e - at.task.damping * edot + at.wrench.head<3>()) / at.task.mass;
+    EXPECT_LT(relErr(xdd.head<3>(), target), 1e-9);
+    // The rotation follows the motion law, decoupled.
+    EXPECT_LT(relErr(xdd.tail<3>(), at.motionForce(true).tail<3>()), 1e-9);
+}
+
+TEST(MotionForce, TheNaturalImpedanceIsASpringAtTheArmsOwnInertia) {
+    Instant at;
+    at.task.law = ForceLaw::ImpedanceNatural;
+    const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
+    const Vector3d& d = at.task.direction;
+    Vector3d p_r = at.goal.head<3>();
+    p_r += d * (d.dot(at.memory.p_contact) + at.task.force / at.task.stiffness - d.dot(p_r));
+    Vector6d F = Vector6d::Zero();
+    F.head<3>() =
+        -at.task.stiffness * (at.data.p_WT - p_r) - at.task.damping * (at.data.J * at.dq).head<3>();
+    Vector6d angular = Vector6d::Zero();
+    angular.tail<3>() = at.motionForce(true).tail<3>();
+    EXPECT_LT(relErr(at.data.Lambda * xdd, F + at.data.Lambda * angular + at.wrench), 1e-9);
+}
+
+TEST(MotionForce, ApproachAndReleaseAreVelocityLawsAlongD) {
+    for (const ContactPhase phase : {ContactPhase::Approach, ContactPhase::Release}) {
+        Instant at;
+        at.wrench.setZero();
+        at.memory.phase = phase;
+        const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
+        const Vector3d& d = at.task.direction;
+        const Gains& g = at.params.operational_gains;
+        double v_goal = at.task.approach_speed;
+        if (phase == ContactPhase::Release) {
+            const double s_lift = d.dot(at.memory.p_contact) - at.task.lift;
+            v_goal = std::clamp(-(g.kp / g.kv) * (d.dot(at.data.p_WT) - s_lift),
+                                -at.task.approach_speed, at.task.approach_speed);
+        }
+        const Matrix6d St = forceSelection(d), S = Matrix6d::Identity() - St;
+        Vector6d expected = S * at.motionForce(true);
+        expected.head<3>() += d * (-g.kv * (at.vn() - v_goal));
+        EXPECT_LT(relErr(xdd, expected), 1e-9) << contactPhaseName(phase);
+    }
+}
+
+TEST(MotionForce, TheMemorySwitchesToContactAtTheThresholdAndIntegratesTheError) {
+    Instant at;
+    const auto law = at.law(true);
+    at.wrench.setZero();
+    ControllerMemory m = law->initialMemory(at.input(), ControllerMemory{});
+    EXPECT_EQ(m.phase, ContactPhase::Approach);
+    at.wrench[2] = at.task.detect * 0.999;  // below the threshold: still approaching
+    law->updateMemory(at.input(), 1e-3, m);
+    EXPECT_EQ(m.phase, ContactPhase::Approach);
+    at.wrench[2] = at.task.detect * 1.001;
+    law->updateMemory(at.input(), 1e-3, m);
+    EXPECT_EQ(m.phase, ContactPhase::Contact);
+    EXPECT_EQ(m.p_contact, at.data.p_WT);
+    EXPECT_EQ(m.integral, 0.0);
+    law->updateMemory(at.input(), 1e-3, m);
+    EXPECT_NEAR(m.integral, 1e-3 * (at.task.force - at.wrench[2]), 1e-15);
+    // Anti-windup: k_fi ∫ stops at F_max.
+    for (int i = 0; i < 100000; ++i) law->updateMemory(at.input(), 1e-3, m);
+    EXPECT_NEAR(at.task.kfi * m.integral, at.task.fmax, 1e-9);
+    // A new force task in the same direction carries the contact over; another direction not.
+    EXPECT_EQ(at.law(false)->initialMemory(at.input(), m).phase, ContactPhase::Contact);
+    at.task.direction = Vector3d(0, 0, 1);
+    at.wrench.setZero();
+    EXPECT_EQ(at.law(true)->initialMemory(at.input(), m).phase, ContactPhase::Approach);
+}
+
+TEST(MotionForce, BadUseIsRefusedWithTheReason) {
+    Instant at;
+    ForceTask bad = at.task;
+    bad.direction = Vector3d(0, 0, 2);
+    EXPECT_THROW(
+        makeMotionForce(makeOperationalHold(at.goal, true, at.params, at.policy), bad, at.params),
+        std::invalid_argument);
+    EXPECT_THROW(makeMotionForce(makeJointHold(at.q, true, at.params), at.task, at.params),
+                 std::invalid_argument);
+    ForceTask shaped = at.task;
+    shaped.law = ForceLaw::ImpedanceShaped;
+    EXPECT_THROW(makeMotionForce(makeOperationalHold(at.goal, false, at.params, at.policy), shaped,
+                                 at.params),
+                 std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace osclab::testing
