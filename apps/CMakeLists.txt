@@ -22,7 +22,7 @@ endif()
 # (study_main.cpp) built under each program's name.
 add_library(osclab_study_programs OBJECT StudyPrograms.cpp)
 target_link_libraries(osclab_study_programs PRIVATE osclab_study osclab_warnings)
-foreach(study lab4 integrators singularity redundancy robustness)
+foreach(study lab4 integrators singularity redundancy robustness force)
     add_executable(study_${study} study_main.cpp $<TARGET_OBJECTS:osclab_study_programs>)
     target_compile_definitions(study_${study} PRIVATE OSCLAB_STUDY="study_${study}")
     target_link_libraries(study_${study} PRIVATE osclab_study osclab_warnings)

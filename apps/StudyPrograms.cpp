@@ -12,6 +12,7 @@
 #include "ExitCodes.h"
 #include "StudyCommandLine.h"
 #include "io/Files.h"
+#include "study/ForceStudy.h"
 #include "study/IntegratorStudy.h"
 #include "study/Lab4Study.h"
 #include "study/RedundancyStudy.h"
@@ -62,6 +63,10 @@ study::Result runLab4(const study::Options& c, const StudyExtras& x) {
     StudyOptions o = withCommon<StudyOptions>(c);
     o.scripts_dir = x.scripts_dir;
     return runLab4Study(o, std::cerr);
+}
+
+study::Result runForce(const study::Options& c, const StudyExtras&) {
+    return runForceStudy(withCommon<ForceStudyOptions>(c), std::cerr);
 }
 
 study::Result runSingularity(const study::Options& c, const StudyExtras&) {
@@ -129,6 +134,14 @@ const StudyProgram kPrograms[] = {
          return true;
      },
      runIntegrators},
+    {"study_force",
+     "usage: study_force [--out DIR] [--quick] [--integrator NAME] [--accuracy A]\n"
+     "  Motion and force on a surface: the PUMA presses 10 N, slides 20 cm and lifts off under\n"
+     "  the unified law, its non-dynamic counterpart and impedance; the stability map of\n"
+     "  surface stiffness x force gain; the integrators on stiff contact; the FR3 wiping a\n"
+     "  tilted plane. Figures, tables and a report under DIR (default out/force).\n"
+     "  --integrator and --accuracy apply to the laws' and the map's runs.\n",
+     true, noFlags, runForce},
     {"study_singularity",
      "usage: study_singularity [--out DIR] [--quick] [--integrator NAME] [--accuracy A]\n"
      "  Three motions near the PUMA's singularities under goto and track with three OpDynamics\n"
@@ -197,7 +210,7 @@ int studyMain(const std::string& name, int argc, char** argv) {
     for (const StudyProgram& p : kPrograms)
         if (name == p.name) return runProgram(p.name, [&] { return runStudy(p, argc, argv); });
     std::cerr << name << ": not a study program (study_lab4, study_integrators, "
-              << "study_singularity, study_redundancy, study_robustness)\n";
+              << "study_singularity, study_redundancy, study_robustness, study_force)\n";
     return 2;
 }
 

@@ -7,7 +7,7 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 # One file per area, as Pinocchio's bindings/python (NO_EXTRAS: osclab's own -O2, no LTO).
 pybind11_add_module(osclab_python MODULE NO_EXTRAS
     bindings/module.cpp bindings/errors.cpp bindings/model.cpp bindings/trajectory.cpp
-    bindings/session.cpp bindings/sweep.cpp bindings/view.cpp)
+    bindings/session.cpp bindings/force.cpp bindings/sweep.cpp bindings/view.cpp)
 target_link_libraries(osclab_python PRIVATE osclab_view osclab_sweep osclab_session osclab_model osclab_trajectory
     osclab_warnings)
 # pybind11 2.10's Eigen caster trips GCC 12's -Wmaybe-uninitialized (a false positive in

@@ -57,6 +57,7 @@ target_link_libraries(osclab_trajectory PUBLIC Eigen3::Eigen PRIVATE osclab_warn
 # osclab_control: the control laws (OperationalLaws is pure) and the lab's controllers.
 add_library(osclab_control
     control/Controllers.cpp
+    control/ForceStability.cpp
     control/MotionForce.cpp
     control/NullSpace.cpp
     control/TaskHierarchy.cpp
@@ -133,6 +134,8 @@ add_library(osclab_study
     study/Claims.cpp
     study/Report.cpp
     study/Motion.cpp
+    study/ForceReport.cpp
+    study/ForceStudy.cpp
     study/Study.cpp
     study/GatherPlots.cpp
     study/Lab4Study.cpp

@@ -37,6 +37,7 @@ add_executable(osclab_tests
     simulation/test_Rk4Stepper.cpp
     simulation/test_Simulation.cpp
     session/test_Session.cpp
+    session/test_SessionForce.cpp
     shell/test_Shell.cpp
     shell/test_ShellBadInput.cpp
     shell/test_Rerun.cpp
@@ -66,7 +67,7 @@ target_compile_definitions(osclab_tests PRIVATE
     $<$<NOT:$<BOOL:${OSCLAB_TEST_BROWSER}>>:OSCLAB_NO_BROWSER_TESTS>
     $<$<NOT:$<BOOL:${OSCLAB_TEST_CLUSTER}>>:OSCLAB_NO_CLUSTER_TESTS>)
 add_dependencies(osclab_tests osclab study_lab4 study_integrators study_singularity study_redundancy
-    study_robustness)
+    study_robustness study_force)
 # Case names come from the tables (NO_PRETTY_VALUES keeps them, without gtest's byte dumps).
 gtest_discover_tests(osclab_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
@@ -83,7 +84,8 @@ endif()
 # Each study runs once for all its checks: one program for the five (compiled together, their
 # GoogleTest and Eigen templates once), run once per study, each registered as one ctest test
 # that runs its own tests only (each study is a function-local static, made on first use).
-set(OSCLAB_STUDIES Lab4Study IntegratorStudy SingularityStudy RedundancyStudy RobustnessStudy)
+set(OSCLAB_STUDIES Lab4Study IntegratorStudy SingularityStudy RedundancyStudy RobustnessStudy
+    ForceStudy)
 list(TRANSFORM OSCLAB_STUDIES PREPEND study/test_ OUTPUT_VARIABLE study_test_sources)
 list(TRANSFORM study_test_sources APPEND .cpp)
 add_executable(osclab_study_tests ${study_test_sources})

@@ -9,12 +9,18 @@
 
 #include <string>
 
+namespace osclab {
+class Session;
+}
+
 namespace osclab::python {
 
 void bindErrors(pybind11::module_& m);
 void bindModel(pybind11::module_& m);
 void bindTrajectory(pybind11::module_& m);
 void bindSession(pybind11::module_& m);
+/// The Session's contact and force methods (force.cpp), on the class bindSession made.
+void bindForce(pybind11::class_<Session>& s);
 void bindSweep(pybind11::module_& m);
 void bindView(pybind11::module_& m);
 

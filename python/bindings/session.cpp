@@ -435,6 +435,7 @@ void bindSession(py::module_& m) {
     bindSettings(s);
     bindArmAndTime(s);
     bindReadings(s);
+    bindForce(s);
     bindRecorder(m);
 }
 

@@ -2,7 +2,9 @@
 // themes for `help`, and the nearest names for a typo (shell/Shell.h).
 #include <algorithm>
 #include <cstdio>
+#include <iomanip>
 #include <ostream>
+#include <sstream>
 
 #include "session/ValueRanges.h"
 #include "shell/CommandTable.h"
@@ -275,9 +277,10 @@ void Shell::cmdHelp(const Args& a) {
             const auto it = std::find_if(table.begin(), table.end(),
                                          [&](const Command& c) { return name == c.name; });
             if (it == table.end()) continue;
-            char buf[200];
-            std::snprintf(buf, sizeof buf, "  %-36s %s\n", it->usage, it->help);
-            out_ << buf;
+            // (No fixed buffer: a long usage and help stay whole, with their line break.)
+            std::ostringstream line;
+            line << "  " << std::left << std::setw(36) << it->usage << " " << it->help << "\n";
+            out_ << line.str();
         }
     }
 }

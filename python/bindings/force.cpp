@@ -1,0 +1,105 @@
+// Contact and force (docs/control.md, "Motion and force"): the scene, the force task's
+// parameters, the wrist sensor, the release and the contact readings, as the shell's f*
+// commands (docs/python.md lists each).
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "Bindings.h"
+#include "session/Session.h"
+
+namespace py = pybind11;
+
+namespace osclab::python {
+
+namespace {
+
+ForceLaw parseForceLaw(const std::string& name) {
+    for (ForceLaw law : {ForceLaw::Unified, ForceLaw::ImpedanceNatural, ForceLaw::ImpedanceShaped})
+        if (name == forceLawName(law)) return law;
+    throw SessionError("flaw: expected unified, impedance or impedance-shaped, got '" + name + "'");
+}
+
+py::dict contactDict(const ContactReading& c) {
+    py::dict d;
+    d["contacts"] = c.contacts;
+    d["wrench"] = Eigen::Matrix<double, 6, 1>(c.wrench_T);
+    d["wrench_sensor_frame"] = Eigen::Matrix<double, 6, 1>(c.wrench_S);
+    d["depth"] = c.depth;
+    d["point"] = Eigen::Vector3d(c.point);
+    d["normal"] = Eigen::Vector3d(c.normal);
+    d["slip"] = c.slip;
+    d["power"] = c.power;
+    return d;
+}
+
+}  // namespace
+
+void bindForce(py::class_<Session>& s) {
+    s.def("set_scene", &Session::setScene, py::arg("file"),
+          "scene FILE|none: the surfaces the tool can touch ('' : none); the plant is rebuilt "
+          "with the arm at rest where it is, time at 0 (docs/contact.md).");
+    s.def_property_readonly(
+        "scene", [](const Session& x) { return x.scene().empty() ? "" : x.scene().name; },
+        "The scene's name ('' without one).");
+    s.def("set_force_control", &Session::setForceControl, py::arg("on"),
+          "fcontrol on|off: the operational modes started from now on take the force task.");
+    s.def_property_readonly("force_control", &Session::forceControl,
+                            "Whether the operational modes take the force task.");
+    s.def(
+        "set_force_law",
+        [](Session& x, const std::string& law) { x.setForceLaw(parseForceLaw(law)); },
+        py::arg("law"), "flaw unified|impedance|impedance-shaped.");
+    s.def("set_force_direction", &Session::setForceDirection, py::arg("direction"),
+          "fdir: the direction the tool presses along (base frame; normalized).");
+    s.def("set_desired_force", &Session::setDesiredForce, py::arg("newtons"), "fdes N.");
+    s.def("set_force_gains", &Session::setForceGains, py::arg("kfp"), py::arg("kfi"),
+          py::arg("kvf"), "fgains: error gain, integral gain (1/s), velocity damping (N s/m).");
+    s.def("set_approach", &Session::setApproach, py::arg("speed"), py::arg("detect"),
+          "fapproach: the approach speed (m/s) and the contact threshold (N).");
+    s.def("set_lift", &Session::setLift, py::arg("height"), "flift: the release's lift (m).");
+    s.def("set_force_limit", &Session::setForceLimit, py::arg("newtons"),
+          "fmax: the force command's saturation (N).");
+    s.def("set_force_bound", &Session::setForceBound, py::arg("newtons"),
+          "fbound: a sensed force above it stops the run (osclab.SimulationError).");
+    s.def("set_impedance", &Session::setImpedance, py::arg("stiffness"), py::arg("damping"),
+          py::arg("mass") = std::nullopt,
+          "impedance K D [M]: N/m, N s/m and the shaped law's target mass (kg).");
+    s.def(
+        "set_sensor",
+        [](Session& x, double noise_force, double noise_moment, const Eigen::Vector3d& bias,
+           double lowpass, unsigned seed) {
+            x.setSensor(SensorModel{noise_force, noise_moment, bias, lowpass, seed});
+        },
+        py::arg("noise_force") = 0.0, py::arg("noise_moment") = 0.0,
+        py::arg("bias") = Eigen::Vector3d::Zero(), py::arg("lowpass") = 0.0, py::arg("seed") = 1u,
+        "fsensor: the wrist sensor's noise (N, N m), force bias (N, sensor frame), low-pass "
+        "cut-off (Hz, 0: none) and seed; all defaults: ideal.");
+    s.def("release", &Session::release, "release: the force task lifts off by flift.");
+    s.def_property_readonly(
+        "force_task",
+        [](const Session& x) {
+            const ForceTask& f = x.forceTask();
+            py::dict d;
+            d["law"] = forceLawName(f.law);
+            d["direction"] = f.direction;
+            d["force"] = f.force;
+            d["gains"] = py::make_tuple(f.kfp, f.kfi, f.kvf);
+            d["approach"] = py::make_tuple(f.approach_speed, f.detect);
+            d["lift"] = f.lift;
+            d["fmax"] = f.fmax;
+            d["impedance"] = py::make_tuple(f.stiffness, f.damping, f.mass);
+            return d;
+        },
+        "The force task's parameters (SI).");
+    s.def_property_readonly("sensed_wrench", &Session::sensedWrench,
+                            "The sensor's reading: [f (N); m (N m) at the tip], base frame.");
+    s.def_property_readonly("desired_force", &Session::desiredForce,
+                            "The force task's desired force now (N, zero outside contact).");
+    s.def_property_readonly("contact_phase", &Session::contactPhase,
+                            "none, approach, contact or release.");
+    s.def(
+        "contact", [](const Session& x) { return contactDict(x.contact()); },
+        "The true contact now: contacts, wrench, depth, point, normal, slip, power.");
+}
+
+}  // namespace osclab::python

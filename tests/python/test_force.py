@@ -1,0 +1,87 @@
+"""Contact and force from Python: a press on the table scene gives the shell's gather file byte
+for byte and reruns from its sidecar; at rest the sensed force is the desired one; the safety
+bound and bad values raise Python's errors."""
+import subprocess
+
+import numpy as np
+import pytest
+
+import osclab
+
+SCENE = osclab.default_model_path().replace("models/puma560.yaml", "scenes/table.yaml")
+SCRIPT = """\
+torqlim off
+elbow 2
+setx 0.6 0.1 0.15 0 1 0 0
+scene {scene}
+fcontrol on
+fdes 10
+startgather {path} 500 overwrite
+hold
+wait 1.5
+stopgather
+"""
+
+
+def python_press(session, path):
+    session.set_torque_limits(False)
+    session.set_elbow(2)
+    session.set_x(osclab.Pose([0.6, 0.1, 0.15], [0, 1, 0, 0]))
+    session.set_scene(SCENE)
+    session.set_force_control(True)
+    session.set_desired_force(10)
+    rec = osclab.Recorder(session, path, 500, overwrite=True)
+    session.attach(rec)
+    session.hold()
+    session.run(1.5)
+    session.detach(rec)
+
+
+def test_a_press_from_python_is_the_shells_byte_for_byte(osclab_binary, puma, tmp_path):
+    shell_csv, py_csv = tmp_path / "shell.csv", tmp_path / "py.csv"
+    script = tmp_path / "press.osc"
+    script.write_text(SCRIPT.format(scene=SCENE, path=shell_csv))
+    subprocess.run([osclab_binary, "run", str(script)], check=True, capture_output=True)
+    python_press(osclab.Session(puma), str(py_csv))
+    assert py_csv.read_bytes() == shell_csv.read_bytes()
+    header = py_csv.read_text().splitlines()[0].split(",")
+    assert header[-23:][:3] == ["fsx", "fsy", "fsz"] and header[-1] == "phase"
+    out = subprocess.run([osclab_binary, "rerun", str(py_csv) + ".json", "--out",
+                          str(tmp_path / "rerun")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "rerun" / "py.csv").read_bytes() == py_csv.read_bytes()
+
+
+def test_at_rest_the_sensed_force_is_the_desired_one(puma, tmp_path):
+    s = osclab.Session(puma)
+    python_press(s, str(tmp_path / "p.csv"))
+    s.run(2.0)
+    assert s.contact_phase == "contact"
+    assert s.sensed_wrench[2] == pytest.approx(10.0, abs=1e-3)
+    assert np.allclose(s.desired_force, [0, 0, -10])
+    c = s.contact()
+    assert c["contacts"] == 1 and c["normal"][2] == pytest.approx(1.0)
+    assert c["wrench"][2] == pytest.approx(s.sensed_wrench[2], rel=1e-6)
+    s.release()
+    s.run(2.0)
+    assert s.contact_phase == "release" and s.contact()["contacts"] == 0
+
+
+def test_the_safety_bound_and_bad_values_raise(puma):
+    s = osclab.Session(puma)
+    s.set_torque_limits(False)
+    s.set_elbow(2)
+    s.set_x(osclab.Pose([0.6, 0.1, 0.15], [0, 1, 0, 0]))
+    s.set_scene(SCENE)
+    s.set_force_control(True)
+    s.set_force_bound(5)
+    s.hold()
+    with pytest.raises(osclab.SimulationError, match="passed the safety bound of 5 N"):
+        s.run(3.0)
+    with pytest.raises(osclab.Error, match="fdes: -1 is outside"):
+        s.set_desired_force(-1)
+    with pytest.raises(osclab.Error, match="flaw: expected unified"):
+        s.set_force_law("pid")
+    with pytest.raises(osclab.Error, match="fsensor: NOISE_F 200 is outside"):
+        s.set_sensor(noise_force=200)
+    assert s.force_task["force"] == 10.0

@@ -1,0 +1,182 @@
+// The force task on the kit PUMA pressing on the table scene (data/scenes/table.yaml), through
+// the Session: at rest the sensed force is the desired one and what statics predicts from the
+// joint torques; the energy balance closes through impact, holding and sliding; sliding, the
+// tangential force is the friction law's; the phases switch as documented; the saturation and the
+// safety bound hold; without a scene nothing changes.
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include "contact/ContactLaw.h"
+#include "model/ModelFile.h"
+#include "session/Recorder.h"
+#include "session/Session.h"
+#include "simulation/Simulation.h"
+#include "support/Fixtures.h"
+#include "support/TempDir.h"
+
+namespace osclab::testing {
+namespace {
+
+using Eigen::Vector3d;
+
+const Pose kAbove = Pose::with({0.6, 0.1, 0.15}, Orientation::quaternion(0, 1, 0, 0));
+
+// The arm at rest 4 cm above the table (its top at z = 0.1, the tool a 1 cm sphere).
+std::unique_ptr<Session> aboveTheTable(double accuracy = 1e-6) {
+    auto s = std::make_unique<Session>(loadModelFile(kitModelPath()));
+    s->setTorqueLimits(false);
+    s->setElbow(2);
+    s->setX(kAbove);
+    s->setScene(dataDirectory() + "/scenes/table.yaml");
+    s->setIntegrator("rkm", accuracy);
+    s->setForceControl(true);
+    return s;
+}
+
+TEST(SessionForce, AtRestTheSensedForceIsTheDesiredOneAndTheStaticsOfTheTorques) {
+    for (const Law law : {Law::Dynamic, Law::NonDynamic}) {
+        auto s = aboveTheTable(1e-8);
+        s->hold(law);
+        s->run(3.0);
+        // Until at rest (the non-dynamic law's soft tangential spring settles slowly).
+        for (int i = 0; i < 30 && s->dq().norm() > 1e-8; ++i) s->run(1.0);
+        ASSERT_EQ(s->contactPhase(), "contact");
+        const Eigen::Matrix<double, 6, 1> w = s->sensedWrench();  // the table's push, up
+        EXPECT_NEAR(w[2], 10.0, 1e-5) << (law == Law::Dynamic ? "hold" : "nhold");
+        // Statics: Jᵀ F_arm = Γ − G, the arm's wrench on the surface minus the contact's on it.
+        const Simulation& sim = s->simulation();
+        const OpSpaceData& d = sim.model();
+        EXPECT_LT(d.dq.norm(), 1e-8);
+        const Vector6d F_arm = d.J.transpose().fullPivLu().solve(sim.appliedTorque() - d.G);
+        const ContactReading c = s->contact();
+        EXPECT_LT((F_arm + c.wrench_T).norm(), 1e-4) << F_arm.transpose();
+        // The true force is the sensed one (ideal sensor), the contact's depth Hertz's.
+        EXPECT_LT((c.wrench_T - w).norm(), 1e-6);  // (sampled one tick before)
+        const Scene& scene = s->scene();
+        const contact::PairLaw pair =
+            contact::pairLaw(scene.surfaces[0].material, toolMaterial(scene));
+        EXPECT_NEAR(c.depth, contact::depthAtForce(pair, scene.tool.radius, c.wrench_T[2]), 1e-12);
+    }
+}
+
+TEST(SessionForce, TheEnergyBalanceClosesThroughImpactHoldingAndSliding) {
+    auto s = aboveTheTable(1e-8);
+    Recorder rec(*s, 1000.0);
+    s->attach(rec);
+    s->hold();
+    s->run(1.5);  // approach, impact at ~1.1 s, holding
+    s->track(Pose::with({0.6, -0.1, 0.11}, Orientation::quaternion(0, 1, 0, 0)));
+    s->run(1.5);  // sliding
+    s->release();
+    s->run(1.0);  // lift-off
+    s->detach(rec);
+    const Eigen::MatrixXd rows = rec.rows();
+    const auto col = [&](const std::string& name) {
+        const auto& c = rec.columns();
+        return static_cast<Eigen::Index>(std::find(c.begin(), c.end(), name) - c.begin());
+    };
+    double worst = 0, dissipated = 0;
+    for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+        worst = std::max(worst, std::abs(rows(i, col("ebal"))));
+        dissipated = rows(i, col("ediss"));
+    }
+    EXPECT_LT(worst, 1e-6);
+    EXPECT_GT(dissipated, 0.1);  // the balance is not closing trivially: sliding dissipated it
+}
+
+TEST(SessionForce, SlidingTheTangentialForceIsTheFrictionLaw) {
+    auto s = aboveTheTable();
+    s->hold();
+    s->run(2.0);
+    s->track(Pose::with({0.6, -0.1, 0.11}, Orientation::quaternion(0, 1, 0, 0)));
+    s->run(0.55);  // mid-slide: the spline's speed near its peak
+    const ContactReading c = s->contact();
+    ASSERT_GT(c.slip, 0.05);
+    const Scene& scene = s->scene();
+    const contact::PairLaw pair = contact::pairLaw(scene.surfaces[0].material, toolMaterial(scene));
+    const double fn = c.wrench_T[2];
+    const double ft = c.wrench_T.head<2>().norm();
+    EXPECT_NEAR(ft, contact::frictionForce(pair, scene.transition_velocity, fn, c.slip), 1e-9 * fn);
+    EXPECT_NEAR(ft / fn, 0.3, 1e-6);  // μ_d, well past the transition velocity
+}
+
+TEST(SessionForce, ThePhasesApproachDetectPressAndLiftOff) {
+    auto s = aboveTheTable();
+    s->hold();
+    s->run(0.5);
+    EXPECT_EQ(s->contactPhase(), "approach");
+    const Vector6d v = s->simulation().model().J * s->dq();
+    EXPECT_NEAR(-v[2], s->forceTask().approach_speed, 1e-4);  // down at the approach speed
+    s->run(1.5);
+    EXPECT_EQ(s->contactPhase(), "contact");
+    const Vector3d p_contact = s->simulation().controllerMemory().p_contact;
+    EXPECT_NEAR(p_contact.z(), 0.11, 1e-3);  // the sphere's centre a radius above the table
+    EXPECT_NEAR(s->desiredForce().z(), -10.0, 1e-15);
+    s->release();
+    s->run(2.0);
+    EXPECT_EQ(s->contactPhase(), "release");
+    EXPECT_EQ(s->contact().contacts, 0);
+    EXPECT_NEAR(s->simulation().model().p_WT.z(), p_contact.z() + s->forceTask().lift, 1e-4);
+    EXPECT_EQ(s->desiredForce().norm(), 0.0);
+}
+
+TEST(SessionForce, TheSaturationBoundsThePressAndTheSafetyBoundStopsTheRun) {
+    auto s = aboveTheTable();
+    s->setForceLimit(6.0);
+    s->hold();
+    s->run(3.0);
+    // The force command saturated at 6 N (without it the press reaches 10 N); what is left is
+    // the motion law's share along the normal through Λ's coupling, which the saturated
+    // integral cannot take out.
+    EXPECT_NEAR(s->sensedWrench()[2], 6.0, 0.5);
+    auto t = aboveTheTable();
+    t->setForceBound(8.0);
+    t->hold();
+    try {
+        t->run(3.0);
+        ADD_FAILURE() << "the run went past the safety bound";
+    } catch (const ForceBoundExceeded& e) {
+        EXPECT_NE(std::string(e.what()).find("passed the safety bound of 8 N"), std::string::npos)
+            << e.what();
+    }
+    EXPECT_LT(t->time(), 3.0);
+    EXPECT_GT(t->sensedWrench()[2], 8.0);
+}
+
+TEST(SessionForce, BadSettingsAreOneLineAndChangeNothing) {
+    auto s = aboveTheTable();
+    const auto refused = [&](auto&& f, const std::string& expected) {
+        try {
+            f();
+            ADD_FAILURE() << "accepted: " << expected;
+        } catch (const SessionError& e) {
+            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+        }
+    };
+    refused([&] { s->setForceDirection(Vector3d::Zero()); }, "fdir: expected a direction");
+    refused([&] { s->setDesiredForce(-1); }, "fdes: -1 is outside the allowed range [0, 500] N");
+    refused([&] { s->setForceGains(0.5, 2000, 1); }, "fgains: KFI 2000 is outside");
+    refused([&] { s->release(); }, "release: the mode has no force task");
+    refused([&] { s->setScene("/no/such/scene.yaml"); }, "scene: /no/such/scene.yaml: cannot open");
+    refused([&] { s->setIntegrator("rk4"); }, "integrator rk4 does not model contact");
+    EXPECT_EQ(s->forceTask().force, 10.0);
+    EXPECT_FALSE(s->scene().empty());
+    s->setScene("");
+    EXPECT_TRUE(s->scene().empty());
+}
+
+TEST(SessionForce, WithoutASceneTheGatherFileAndSidecarAreAsBefore) {
+    Session s(loadModelFile(kitModelPath()));
+    Recorder rec(s, 100.0);
+    EXPECT_EQ(rec.columns(), gatherColumns(6));
+    EXPECT_EQ(s.settingsJson().find("\"contact\""), std::string::npos);
+    EXPECT_EQ(s.status().find("fcontrol"), std::string::npos);
+    s.setScene(dataDirectory() + "/scenes/table.yaml");
+    Recorder with(s, 100.0);
+    EXPECT_EQ(with.columns(), gatherColumns(6, true));
+    EXPECT_NE(s.settingsJson().find("\"contact\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace osclab::testing

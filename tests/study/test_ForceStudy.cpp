@@ -1,0 +1,234 @@
+// The force study (study/ForceStudy.h), run reduced: every run completes, every claim of the
+// report is recomputed from the gather files by this file's own code (the contact columns read
+// with the tests' CSV reader, the slide's window from the sidecar's command times, the
+// stability predictions by simulating the sampled loop tick by tick and by Routh–Hurwitz), and
+// the figures are drawn.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "study/ForceStudy.h"
+#include "support/Claims.h"
+#include "support/StudyChecks.h"
+
+// A namespace of its own: the study tests are compiled as one unity batch.
+namespace osclab::force_study_tests {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Csv;
+
+const ForceStudyResult& study() {
+    static const ForceStudyResult r = [] {
+        ForceStudyOptions o;
+        o.out_dir =
+            (fs::path(::testing::TempDir()) / ("force_" + std::to_string(getpid()))).string();
+        o.quick = true;
+        std::ostringstream progress;
+        ForceStudyResult res = runForceStudy(o, progress);
+        EXPECT_NE(progress.str().find("[38/38]"), std::string::npos) << progress.str();
+        return res;
+    }();
+    return r;
+}
+
+fs::path outDir() { return fs::path(study().report_md).parent_path(); }
+
+// The time of the first logged command `word` (or its non-dynamic n-form) in a gather file's
+// sidecar.
+double commandTime(const fs::path& csv, const std::string& word) {
+    const nlohmann::json sidecar = testing::sidecarOf(csv);
+    for (const auto& c : sidecar["commands"]) {
+        const std::string line = c["line"];
+        if (line.rfind(word, 0) == 0 || line.rfind("n" + word, 0) == 0) return c["t"];
+    }
+    ADD_FAILURE() << "no " << word << " in " << csv;
+    return 0;
+}
+
+struct Normal {
+    double x, y, z;
+};
+Normal normalOf(const std::string& arm) {
+    if (arm == "fr3") return {0, std::sin(15 * M_PI / 180), std::cos(15 * M_PI / 180)};
+    return {0, 0, 1};
+}
+
+// A metric of a press-slide-lift run, recomputed from its file.
+double runMetric(const std::string& arm, const std::string& law, const std::string& what) {
+    const fs::path csv = outDir() / "runs" / (arm + "_" + law + ".csv");
+    const Csv g(csv);
+    const Normal n = normalOf(arm);
+    const double t0 = commandTime(csv, "track"), t1 = commandTime(csv, "release");
+    const auto& t = g["t"];
+    const auto dot = [&](const char* a, const char* b, const char* c, std::size_t i) {
+        return n.x * g[a][i] + n.y * g[b][i] + n.z * g[c][i];
+    };
+    std::size_t first = 0;
+    while (first < g.rows() && g["phase"][first] != 2) ++first;
+    const double tc = t[first];
+    double peak = 0, sum = 0, path = 0, settled = tc, ratio = 0, energy = 0;
+    long count = 0, slid = 0;
+    for (std::size_t i = 0; i < g.rows(); ++i) energy = std::max(energy, std::abs(g["ebal"][i]));
+    for (std::size_t i = first; i < g.rows(); ++i) {
+        const double f = dot("fsx", "fsy", "fsz", i), e = std::abs(f - 10.0);
+        if (what == "impact_peak" && t[i] <= tc + 0.3) peak = std::max(peak, f);
+        if (t[i] < t0 && e >= 0.5) settled = t[i];
+        if (t[i] < t0 || t[i] > t1) continue;
+        const double dx = g["x"][i] - g["xd"][i], dy = g["y"][i] - g["yd"][i],
+                     dz = g["z"][i] - g["zd"][i];
+        const double along = n.x * dx + n.y * dy + n.z * dz;
+        path += dx * dx + dy * dy + dz * dz - along * along;
+        if (what == "force_peak") peak = std::max(peak, e);
+        sum += e * e;
+        ++count;
+        if (t[i] > t0 + (t1 - t0) / 3 && t[i] < t0 + 2 * (t1 - t0) / 3 && g["slip"][i] > 0.01) {
+            const double fn = dot("ftx", "fty", "ftz", i);
+            const double fx = g["ftx"][i] - fn * n.x, fy = g["fty"][i] - fn * n.y,
+                         fz = g["ftz"][i] - fn * n.z;
+            ratio += std::sqrt(fx * fx + fy * fy + fz * fz) / fn;
+            ++slid;
+        }
+    }
+    if (what == "force_peak" || what == "impact_peak") return peak;
+    if (what == "force_rms") return std::sqrt(sum / count);
+    if (what == "path_rms_mm") return 1e3 * std::sqrt(path / count);
+    if (what == "settle") return settled - tc;
+    if (what == "friction") return ratio / slid;
+    if (what == "energy") return energy;
+    ADD_FAILURE() << "no metric " << what;
+    return 0;
+}
+
+// The sampled loop (ForceStability.h's model) simulated tick by tick, the motion between ticks
+// integrated with RK4 at 1 µs: whether a deviation dies out.
+bool simulatedStable(double m, double k, double c, double kfp, double kfi, double kvf) {
+    double x = 1e-6, v = 0, I = 0;
+    const double T = 1e-3, h = 1e-6;
+    for (int tick = 0; tick < 3000; ++tick) {
+        const double f = k * x + c * v;
+        I -= T * f;
+        const double u = -kfp * f + kfi * I - kvf * v;
+        for (int s = 0; s < 1000; ++s) {
+            const auto acc = [&](double xx, double vv) { return (u - k * xx - c * vv) / m; };
+            const double k1x = v, k1v = acc(x, v);
+            const double k2x = v + h / 2 * k1v, k2v = acc(x + h / 2 * k1x, v + h / 2 * k1v);
+            const double k3x = v + h / 2 * k2v, k3v = acc(x + h / 2 * k2x, v + h / 2 * k2v);
+            const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+            x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+            v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        }
+        if (std::abs(x) > 1e-2) return false;
+    }
+    return std::abs(x) < 1e-6;
+}
+
+// Routh–Hurwitz for m s³ + a s² + b s + c.
+bool routhStable(double m, double k, double c, double kfp, double kfi, double kvf) {
+    const double a = kvf + c * (1 + kfp), b = k * (1 + kfp) + kfi * c, d = kfi * k;
+    return a > 0 && b > 0 && d > 0 && a * b > m * d;
+}
+
+// The map's cells: measured from their gather files, predicted by the two checks above.
+double mapCount(const std::string& what) {
+    long n = 0;
+    for (const auto& row : testing::tableRows(outDir() / "table_map.csv")) {
+        const bool sampled = row.at("servo") == "1 kHz";
+        if (sampled != (what.rfind("sampled", 0) == 0)) continue;
+        std::ostringstream name;
+        name << "k1e" << std::lround(std::log10(std::stod(row.at("surface k (Pa)")))) << "_kfp"
+             << row.at("kfp") << (sampled ? "_1khz" : "_continuous") << ".csv";
+        const Csv g(outDir() / "runs" / "map" / name.str());
+        const auto swing = [&](double from, double to) {
+            double lo = 1e300, hi = -1e300;
+            for (std::size_t i = 0; i < g.rows(); ++i) {
+                if (g["t"][i] < from || g["t"][i] > to) continue;
+                lo = std::min(lo, g["fsz"][i]);
+                hi = std::max(hi, g["fsz"][i]);
+            }
+            return hi - lo;
+        };
+        const double last = swing(1.2, 1.5);
+        const bool stable =
+            row.at("status") == "ok" && (last < 0.5 || last < 0.5 * swing(0.6, 0.9));
+        // The loop's parameters: the table's mass and contact stiffness, checked against
+        // Hertz's closed form; the contact's damping 1.5 c F with c = 0.5 s/m.
+        const double E_pa = std::stod(row.at("surface k (Pa)"));
+        const double k23 = std::pow(E_pa, 2.0 / 3), t23 = std::pow(2e11, 2.0 / 3);
+        const double E = std::pow(k23 * t23 / (k23 + t23), 1.5);
+        const double depth = std::pow(3 * 10.0 / (4 * E * std::sqrt(0.01)), 2.0 / 3);
+        const double k = 1.5 * 10.0 / depth;
+        EXPECT_NEAR(std::stod(row.at("contact stiffness k_e (N/m)")), k, 1e-3 * k);
+        const double m = std::stod(row.at("mass along d (kg)"));
+        const double kfp = std::stod(row.at("kfp"));
+        const bool predicted = sampled ? simulatedStable(m, k, 7.5, kfp, 10, 600)
+                                       : routhStable(m, k, 7.5, kfp, 10, 600);
+        if (what == "sampled.cells") ++n;
+        if (what == "sampled.unstable") n += !stable;
+        if (what == "sampled.agree" || what == "continuous.agree") n += stable == predicted;
+        if (what == "continuous.stable") n += stable;
+    }
+    return static_cast<double>(n);
+}
+
+double integratorMetric(const std::string& decade, const std::string& name,
+                        const std::string& what) {
+    double best = 1e300;
+    for (const auto& row : testing::tableRows(outDir() / "table_integrators.csv")) {
+        if ("1e" + std::to_string(std::lround(std::log10(std::stod(row.at("surface k (Pa)"))))) !=
+            decade)
+            continue;
+        if (row.at("status") != "ok") continue;
+        std::ostringstream file;
+        file << row.at("integrator") << "_" << std::stod(row.at("accuracy")) << "_k" << decade
+             << ".csv";
+        const Csv g(outDir() / "runs" / "integrators" / file.str());
+        double energy = 0;
+        for (double e : g["ebal"]) energy = std::max(energy, std::abs(e));
+        if (name == "best") {
+            best = std::min(best, energy);
+            continue;
+        }
+        if (row.at("integrator") != name || std::stod(row.at("accuracy")) != 1e-6) continue;
+        // The evaluations are the integrator's own count, recorded in the table only.
+        return what == "energy" ? energy : std::stod(row.at("evaluations"));
+    }
+    return best;
+}
+
+TEST(ForceStudy, EveryRunCompletesAndPresses) {
+    for (const ForceMetrics& m : study().runs) {
+        EXPECT_TRUE(m.ok) << m.arm << " " << m.law << ": " << m.error;
+        EXPECT_GT(m.slide_length, 0.19) << m.arm << " " << m.law;   // the 20 cm slide, in contact
+        EXPECT_NEAR(m.lift, 0.05, 0.003) << m.arm << " " << m.law;  // lifted off by flift
+    }
+    for (const ForceIntegratorRun& x : study().integrators)
+        EXPECT_TRUE(x.ok) << x.integrator << " " << x.accuracy << ": " << x.error;
+}
+
+TEST(ForceStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
+    using M = std::smatch;
+    testing::checkClaims(
+        outDir(),
+        {{"(puma|fr3)\\.(unified|nonunified|impedance)\\.(\\w+)",
+          [](const M& m) { return runMetric(m[1], m[2], m[3]); }, 1e-3},
+         {"map\\.(\\w+\\.\\w+)", [](const M& m) { return mapCount(m[1]); }},
+         {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
+          [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
+        {"PUMA 560", "10 N", "20 cm", "5 cm/s", "1e8 Pa", "1 cm", "kp 400", "kv 40", "1 kHz", "5 %",
+         "15 deg", "1e7 Pa", "1e10 Pa", "1e-6", "E/(1 - nu^2)", "FR3"});
+}
+
+TEST(ForceStudy, PlotsAreValidAndTheReportIsComplete) {
+    testing::expectValidPlots(study().plots);
+    EXPECT_GE(study().plots.size(), 14u);
+    const std::string md = testing::readText(study().report_md);
+    for (const char* section : {"Three laws", "unstable", "Integrators on stiff contact", "FR3"})
+        EXPECT_NE(md.find(section), std::string::npos) << section;
+}
+
+}  // namespace
+}  // namespace osclab::force_study_tests
