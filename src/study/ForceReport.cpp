@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "contact/Scene.h"
+#include "model/ModelFile.h"
 #include "session/Gather.h"
 #include "study/Claims.h"
 #include "study/ForceStudy.h"
@@ -18,8 +20,8 @@ using report::fmt;
 namespace {
 
 const char* lawTitle(const std::string& law) {
-    if (law == "unified") return "unified, dynamic: J^T(Lambda Omega F*_m + Omega~ F*_f + mu + p)";
-    if (law == "nonunified") return "unified, non-dynamic: J^T(Omega F*_m + Omega~ F*_f) + G";
+    if (law == "unified") return "unified, dynamic (through Lambda)";
+    if (law == "nonunified") return "unified, non-dynamic (J^T F + G)";
     return "impedance (Hogan), natural inertia";
 }
 
@@ -85,28 +87,28 @@ void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::strin
                 s << c.stiffness << "," << c.kfp << "," << c.stable << "," << c.predicted_stable
                   << "\n";
         report::writeFile(data, s.str());
-        const std::string src = report::gnuplotFile(data) + " every ::1 using 1:2";
+        const std::string src = report::gnuplotFile(data) + " every ::1 using 1";
         p.plot(std::string("stability_") + (sampled ? "1khz" : "continuous"),
                csv + "set title 'Unified law, " +
                    (sampled ? std::string("1 kHz servo") : std::string("continuous servo")) +
                    ": stable (dot) or not (cross), predicted stable (green) or not (red)'\n"
                    "set logscale xy\nset format x '10^{%L}'\nset xrange [3e4:3e10]\n"
                    "set yrange [0.05:200]\nset xlabel 'surface stiffness k (Pa)'\n"
-                   "set ylabel 'force gain k_{fp}'\nset key outside bottom\n"
+                   "set ylabel 'force gain k_{fp}'\nset key outside right top\n"
                    "plot " +
                    src +
-                   ":($4 > 0 ? 1 : 0) with points pt 5 ps 4 lc rgb '#a0d8a0' "
+                   ":($4 > 0 ? $2 : 1/0) with points pt 5 ps 4 lc rgb '#a0d8a0' "
                    "title 'predicted stable', " +
                    src +
-                   ":($4 > 0 ? 0 : 1) with points pt 5 ps 4 "
+                   ":($4 > 0 ? 1/0 : $2) with points pt 5 ps 4 "
                    "lc rgb '#f0a0a0' title 'predicted unstable', " +
                    src +
-                   ":($3 > 0 ? 1 : 0) with points pt 7 ps 1.5 lc rgb 'black' title 'measured "
+                   ":($3 > 0 ? $2 : 1/0) with points pt 7 ps 1.5 lc rgb 'black' title 'measured "
                    "stable', " +
                    src +
-                   ":($3 > 0 ? 0 : 1) with points pt 2 ps 2 lw 2 lc rgb "
+                   ":($3 > 0 ? 1/0 : $2) with points pt 2 ps 2 lw 2 lc rgb "
                    "'black' title 'measured unstable'",
-               900, 650);
+               1100, 600);
     }
     // Work–precision on the impact-and-slide run, one figure per stiffness.
     for (const double k : {1e7, 1e10}) {
@@ -276,6 +278,20 @@ std::string integratorFindings(const ForceStudyResult& r, report::Claims& c) {
     return s.str();
 }
 
+// A 3-D view of runs on a scene: the surfaces, the arms and the contact force as an arrow.
+view::View sceneView(const std::string& id, const std::string& title, const std::string& model,
+                     const std::string& scene, const fs::path& runs,
+                     const std::vector<std::pair<std::string, std::string>>& files) {
+    const RobotModel arm = loadModelFile(dataDirectory() + "/models/" + model);
+    view::View v;
+    v.id = id;
+    v.title = title;
+    v.surfaces = loadScene(dataDirectory() + "/scenes/" + scene).surfaces;
+    for (const auto& [label, file] : files)
+        v.runs.push_back(view::viewRun(arm, GatherFile((runs / file).string()), label));
+    return v;
+}
+
 }  // namespace
 
 std::vector<std::string> writeForceReport(const ForceStudyResult& r, const ForceStudyOptions& o) {
@@ -299,6 +315,12 @@ std::vector<std::string> writeForceReport(const ForceStudyResult& r, const Force
     rep.heading("Three laws, one task");
     rep.figures(out / "plots", "plots", {"force_time", "path_error"});
     rep.paragraph(lawFindings(r, c));
+    rep.view(sceneView("force-puma",
+                       "in 3-D: the three laws on the table, the contact force as an arrow",
+                       "puma560.yaml", "table.yaml", out / "runs",
+                       {{"unified", "puma_unified.csv"},
+                        {"non-dynamic", "puma_nonunified.csv"},
+                        {"impedance", "puma_impedance.csv"}}));
     rep.table(laws);
     rep.heading("Where the force loop goes unstable");
     rep.figures(out / "plots", "plots", {"stability_1khz", "stability_continuous"});
@@ -318,6 +340,8 @@ std::vector<std::string> writeForceReport(const ForceStudyResult& r, const Force
         c.say("fr3.unified.force_rms", f.force_rms, "%.3g") + " N RMS) and the tip " +
         c.say("fr3.unified.path_rms_mm", 1e3 * f.path_rms, "%.3g") +
         " mm RMS off its path along the plane.");
+    rep.view(sceneView("force-fr3", "in 3-D: the FR3 on the tilted plane", "fr3.yaml",
+                       "tilted.yaml", out / "runs", {{"unified", "fr3_unified.csv"}}));
     rep.write(out);
     report::writeFile(out / "claims.json", c.json());
     return written;

@@ -23,6 +23,8 @@ bool drawAlike(const ViewRun& run, std::size_t k, std::size_t j) {
     const ArmPose &a = run.arm[k], &b = run.arm[j];
     if (run.mode[k] != run.mode[j] || run.fallback[k] != run.fallback[j]) return false;
     if (a.links.size() != b.links.size()) return false;
+    // A contact force that changed by more than 0.1 N is drawn again (a still arm may press).
+    if (!run.force.empty() && (run.force[k] - run.force[j]).norm() > 0.1) return false;
     for (std::size_t i = 0; i < a.links.size(); ++i)
         if ((a.links[i] - b.links[i]).norm() > kStill) return false;
     return (run.p_WD[k] - run.p_WD[j]).norm() <= kStill &&
@@ -39,6 +41,10 @@ void copyFrame(const ViewRun& from, std::size_t k, ViewRun& to) {
     to.R_WT.push_back(from.R_WT[k]);
     to.mode.push_back(from.mode[k]);
     to.fallback.push_back(from.fallback[k]);
+    if (!from.force.empty()) {
+        to.force.push_back(from.force[k]);
+        to.force_at.push_back(from.force_at[k]);
+    }
 }
 
 }  // namespace
@@ -122,6 +128,10 @@ ViewRun viewRun(const RobotModel& model, const std::vector<GatherRow>& gather,
         run.mode.push_back(static_cast<int>(m - run.modes.begin()));
         if (m == run.modes.end()) run.modes.push_back(r.mode);
         run.fallback.push_back(r.fallback);
+        if (r.has_contact) {
+            run.force.push_back(r.wrench_true.head<3>());
+            run.force_at.push_back(r.depth > 0 ? r.contact_point : r.p);
+        }
     }
     // Still frames are left out (the view shows the last frame kept, the same on screen).
     ViewRun kept;

@@ -52,6 +52,9 @@ struct ViewRun {
     std::vector<std::string> modes;
     std::vector<bool> fallback;
     bool has_desired = true;  ///< false when no row has a desired pose (then none is drawn)
+    /// With a scene (the file's contact columns): per frame, the true contact force on the tool
+    /// (N, base frame) and the contact point (m); empty without contact columns.
+    std::vector<Eigen::Vector3d> force, force_at;
     /// The largest distance between the drawn tip (osclab's kinematics of the gathered q) and
     /// the tip the gather file records (Simbody's), over the frames, m.
     double tip_discrepancy = 0;

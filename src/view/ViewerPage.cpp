@@ -64,6 +64,36 @@ nlohmann::json runJson(const ViewRun& r, std::size_t index) {
     j["modes"] = r.modes;
     j["fallback"] = fallback;
     j["desired"] = r.has_desired;
+    if (!r.force.empty()) {
+        nlohmann::json force = nlohmann::json::array(), at = nlohmann::json::array();
+        for (std::size_t k = 0; k < r.frames(); ++k) {
+            append(force, r.force[k], 1e-3);
+            append(at, r.force_at[k]);
+        }
+        j["force"] = force;
+        j["force_at"] = at;
+    }
+    return j;
+}
+
+nlohmann::json surfaceJson(const Surface& s) {
+    nlohmann::json j, a = nlohmann::json::array(), b = nlohmann::json::array();
+    if (s.kind == SurfaceKind::Box) {
+        j["kind"] = "box";
+        append(a, s.center);
+        append(b, s.half);
+        j["center"] = a;
+        j["half"] = b;
+        nlohmann::json q = nlohmann::json::array();
+        append(q, Eigen::Quaterniond(s.rotation));
+        j["quat"] = q;
+    } else {
+        j["kind"] = "plane";
+        append(a, s.halfSpacePoint());
+        append(b, s.halfSpaceNormal(), 1e-6);
+        j["point"] = a;
+        j["normal"] = b;
+    }
     return j;
 }
 
@@ -176,6 +206,10 @@ std::string viewJson(const View& view) {
     j["runs"] = nlohmann::json::array();
     for (std::size_t i = 0; i < view.runs.size(); ++i)
         j["runs"].push_back(runJson(view.runs[i], i));
+    if (!view.surfaces.empty()) {
+        j["surfaces"] = nlohmann::json::array();
+        for (const Surface& s : view.surfaces) j["surfaces"].push_back(surfaceJson(s));
+    }
     return j.dump();
 }
 

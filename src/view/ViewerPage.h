@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "contact/Scene.h"
 #include "view/ArmView.h"
 
 namespace osclab::view {
@@ -29,6 +30,9 @@ struct View {
     std::vector<ViewRun> runs;
     Layout layout = Layout::SideBySide;
     bool tool_axes = true;  ///< also draw the desired frame's axes at the ghost tip
+    /// The scene's surfaces, drawn translucent (half-spaces as squares, boxes as boxes); the runs'
+    /// contact forces, when their files have them, as arrows at the contact point (1 cm per N).
+    std::vector<Surface> surfaces;
 };
 
 /// The colours of runs, by their place in a view (a run's own `color` overrides): the studies'

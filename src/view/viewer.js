@@ -107,6 +107,12 @@
                                    new THREE.MeshBasicMaterial({color: FALLBACK_COLOR}));
         scene.add(this.ring);
         this.addPaths(scene, color);
+        // The contact force on the tool as an arrow at the contact point, 1 cm per N.
+        if (run.force) {
+            this.arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(),
+                                               0.1, '#e6550d', 0.02, 0.012);
+            scene.add(this.arrow);
+        }
         if (!run.desired) return;
         // The goal: the last desired pose, fixed.
         var last = run.t.length - 1;
@@ -164,6 +170,15 @@
         if (this.toolAxes && run.desired) this.ghostAxes.set(vec(run.tip_d, k), quat(run.quat_d, k));
         this.ring.visible = !!run.fallback[k];
         this.ring.position.copy(tip);
+        if (this.arrow) {
+            var f = vec(run.force, k), n = f.length();
+            this.arrow.visible = n > 1e-3;
+            if (n > 1e-3) {
+                this.arrow.position.copy(vec(run.force_at, k));
+                this.arrow.setDirection(f.clone().divideScalar(n));
+                this.arrow.setLength(Math.min(0.5, 0.01 * n), 0.02, 0.012);
+            }
+        }
         return k;
     };
     RunDrawing.prototype.setVisible = function (on) {
@@ -182,6 +197,24 @@
         grid.position.z = data.floor;
         scene.add(grid);
         scene.add(new THREE.AxesHelper(0.25));
+        // A scene's surfaces, translucent: a half-space as a square about its point, a box.
+        (data.surfaces || []).forEach(function (f) {
+            var mat = new THREE.MeshLambertMaterial({color: '#8d99ae', transparent: true,
+                                                     opacity: 0.45, side: THREE.DoubleSide});
+            var mesh;
+            if (f.kind === 'box') {
+                mesh = new THREE.Mesh(new THREE.BoxBufferGeometry(2 * f.half[0], 2 * f.half[1],
+                                                                  2 * f.half[2]), mat);
+                mesh.position.set(f.center[0], f.center[1], f.center[2]);
+                mesh.quaternion.copy(quat(f.quat, 0));
+            } else {
+                mesh = new THREE.Mesh(new THREE.PlaneBufferGeometry(size / 2, size / 2), mat);
+                mesh.position.set(f.point[0], f.point[1], f.point[2]);
+                mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1),
+                    new THREE.Vector3(f.normal[0], f.normal[1], f.normal[2]));
+            }
+            scene.add(mesh);
+        });
         if (data.floor < -1e-6) {  // a pedestal from the floor to the base
             var post = new THREE.Mesh(unitCylinder, new THREE.MeshLambertMaterial({color: '#9aa0a8'}));
             placeBetween(post, new THREE.Vector3(0, 0, data.floor), new THREE.Vector3(0, 0, 0), 0.05);
@@ -439,6 +472,9 @@
         a.setAttribute('data-tip-pixel', JSON.stringify(pixels));
         a.setAttribute('data-tip-rgb', JSON.stringify(colors));
         a.setAttribute('data-arm-pixels', armPixels);
+        a.setAttribute('data-surfaces', (this.data.surfaces || []).length);
+        a.setAttribute('data-arrows', this.shown.filter(function (s) {
+            return s.drawing.arrow && s.drawing.arrow.visible; }).length);
         a.setAttribute('data-canvas', w + 'x' + h);
     };
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "study/ForceStudy.h"
+#include "support/Browser.h"
 #include "support/Claims.h"
 #include "support/StudyChecks.h"
 
@@ -228,6 +229,18 @@ TEST(ForceStudy, PlotsAreValidAndTheReportIsComplete) {
     const std::string md = testing::readText(study().report_md);
     for (const char* section : {"Three laws", "unstable", "Integrators on stiff contact", "FR3"})
         EXPECT_NE(md.find(section), std::string::npos) << section;
+}
+
+// The report's two views draw in a headless browser, each with its scene's surface and, in
+// contact (the view pinned at t = 3 s, mid-slide), its runs' contact forces as arrows.
+TEST(ForceStudy, ReportViewsDrawTheSurfaceAndTheForce) {
+    testing::expectReportViewsDrawn(study().report_md, study().report_html,
+                                    "in 3-D: the three laws on the table", 2);
+    if (!testing::browserUnavailable().empty()) GTEST_SKIP() << testing::browserUnavailable();
+    const std::string dom = testing::loadPage(study().report_html, "#t=3", 20000);
+    EXPECT_EQ(testing::attribute(dom, "id=\"view-force-puma\"", "data-surfaces"), "1");
+    EXPECT_EQ(testing::attribute(dom, "id=\"view-force-puma\"", "data-arrows"), "3");
+    EXPECT_EQ(testing::attribute(dom, "id=\"view-force-fr3\"", "data-arrows"), "1");
 }
 
 }  // namespace
