@@ -377,21 +377,26 @@ void Shell::cmdPerturb(const Args& a) {
     session_->perturb(joint, property, ranged(a, 2, "FACTOR"));
 }
 
-void Shell::cmdPlant(const Args& a) {
+std::string Shell::fileArgument(const Args& a, const char* none_word) const {
     expectArgs(a, 1, 1);
-    std::string file;  // `same`: no file, no payload, no perturbation
-    if (a[0] != "same") {
-        fs::path p = a[0];
-        if (p.is_relative() && !script_dirs_.empty() && !fs::exists(p))
-            p = fs::path(script_dirs_.back()) / p;
-        file = p.string();
-    }
+    if (a[0] == none_word) return {};
+    fs::path p = a[0];
+    if (p.is_relative() && !script_dirs_.empty() && !fs::exists(p))
+        p = fs::path(script_dirs_.back()) / p;
+    return p.string();
+}
+
+void Shell::recordFileLine(const Args& a, const std::string& file) {
+    if (file.empty()) return;
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(file, ec);
+    record_line_ = a.name() + " " + (ec ? fs::path(file) : absolute).string();
+}
+
+void Shell::cmdPlant(const Args& a) {
+    const std::string file = fileArgument(a, "same");  // `same`: no file, payload, perturbation
     session_->setPlant(file);
-    if (!file.empty()) {
-        std::error_code ec;
-        const fs::path absolute = fs::absolute(file, ec);
-        record_line_ = "plant " + (ec ? fs::path(file) : absolute).string();  // rerun from anywhere
-    }
+    recordFileLine(a, file);
 }
 
 void Shell::cmdPlantEffect(const Args& a) {

@@ -126,6 +126,11 @@ class Shell {
     // The one argument of a one-value command, within its range.
     double rangedValue(const Args& a, const char* value) const;
     bool onOff(const Args& a) const;
+    // The one file argument of `plant` or `scene`: as typed, or relative to the running script
+    // when not found here; empty for `none_word` (same, none).
+    std::string fileArgument(const Args& a, const char* none_word) const;
+    // The line the command records for its file: the path made absolute (a rerun from anywhere).
+    void recordFileLine(const Args& a, const std::string& file);
     Eigen::VectorXd jointGoal(const Args& a) const;  // n angles (deg) → rad
     Pose typedPose(const Args& a) const;             // x y z and the orientation typed
     Law law(const Args& a) const;                    // the n* variant is the non-dynamic one

@@ -1,14 +1,11 @@
 // The shell's contact and force commands (docs/control.md): each parses its line and calls one
 // Session method (session/Session.h).
-#include <filesystem>
 #include <ostream>
 
 #include "session/ValueRanges.h"
 #include "shell/CommandTable.h"
 
 namespace osclab {
-
-namespace fs = std::filesystem;
 
 std::vector<Shell::Command> Shell::forceCommands() {
     return {
@@ -54,20 +51,9 @@ std::vector<Shell::Command> Shell::forceCommands() {
 }
 
 void Shell::cmdScene(const Args& a) {
-    expectArgs(a, 1, 1);
-    std::string file;
-    if (a[0] != "none") {
-        fs::path p = a[0];
-        if (p.is_relative() && !script_dirs_.empty() && !fs::exists(p))
-            p = fs::path(script_dirs_.back()) / p;
-        file = p.string();
-    }
+    const std::string file = fileArgument(a, "none");
     session_->setScene(file);
-    if (!file.empty()) {
-        std::error_code ec;
-        const fs::path absolute = fs::absolute(file, ec);
-        record_line_ = "scene " + (ec ? fs::path(file) : absolute).string();
-    }
+    recordFileLine(a, file);
 }
 
 void Shell::cmdFcontrol(const Args& a) { session_->setForceControl(onOff(a)); }

@@ -106,15 +106,20 @@ TEST(MotionForce, TheForceCommandSaturatesAtFmax) {
     EXPECT_NEAR(at.task.direction.dot(F.head<3>() - (Fm - St * Fm).head<3>()), 3.0, 1e-9);
 }
 
+// The impedance's reference: the hold's goal, its d component at the contact point pushed F_d/K
+// further along d.
+Vector3d reference(const Instant& at) {
+    const Vector3d& d = at.task.direction;
+    Vector3d p_r = at.goal.head<3>();
+    p_r += d * (d.dot(at.memory.p_contact) + at.task.force / at.task.stiffness - d.dot(p_r));
+    return p_r;
+}
+
 TEST(MotionForce, TheShapedImpedanceGivesTheTargetInertia) {
     Instant at;
     at.task.law = ForceLaw::ImpedanceShaped;
     const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
-    // The reference: the hold's goal, its d component at the contact point pushed F_d/K on.
-    const Vector3d& d = at.task.direction;
-    Vector3d p_r = at.goal.head<3>();
-    p_r += d * (d.dot(at.memory.p_contact) + at.task.force / at.task.stiffness - d.dot(p_r));
-    const Vector3d e = at.data.p_WT - p_r, edot = (at.data.J * at.dq).head<3>();
+    const Vector3d e = at.data.p_WT - reference(at), edot = (at.data.J * at.dq).head<3>();
     const Vector3d target =
         (-at.task.stiffness * e - at.task.damping * edot + at.wrench.head<3>()) / at.task.mass;
     EXPECT_LT(relErr(xdd.head<3>(), target), 1e-9);
@@ -126,12 +131,9 @@ TEST(MotionForce, TheNaturalImpedanceIsASpringAtTheArmsOwnInertia) {
     Instant at;
     at.task.law = ForceLaw::ImpedanceNatural;
     const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
-    const Vector3d& d = at.task.direction;
-    Vector3d p_r = at.goal.head<3>();
-    p_r += d * (d.dot(at.memory.p_contact) + at.task.force / at.task.stiffness - d.dot(p_r));
     Vector6d F = Vector6d::Zero();
-    F.head<3>() =
-        -at.task.stiffness * (at.data.p_WT - p_r) - at.task.damping * (at.data.J * at.dq).head<3>();
+    F.head<3>() = -at.task.stiffness * (at.data.p_WT - reference(at)) -
+                  at.task.damping * (at.data.J * at.dq).head<3>();
     Vector6d angular = Vector6d::Zero();
     angular.tail<3>() = at.motionForce(true).tail<3>();
     EXPECT_LT(relErr(at.data.Lambda * xdd, F + at.data.Lambda * angular + at.wrench), 1e-9);
@@ -182,6 +184,45 @@ TEST(MotionForce, TheMemorySwitchesToContactAtTheThresholdAndIntegratesTheError)
     at.task.direction = Vector3d(0, 0, 1);
     at.wrench.setZero();
     EXPECT_EQ(at.law(true)->initialMemory(at.input(), m).phase, ContactPhase::Approach);
+}
+
+// On a 7-joint arm the force task changes the command only within the task's range: Γ − Γ_m =
+// Jᵀ ΔF, so the motion law's posture torque in the null space stays as it was.
+TEST(MotionForce, OnARedundantArmTheNullSpaceTorqueIsTheMotionLaws) {
+    const Plant plant(loadModelFile(fr3ModelPath()));
+    OpSpaceData data(plant);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    VectorXd q(7), dq(7);
+    q << 0.3, -0.4, 0.1, -2.0, 0.2, 1.8, 0.7;
+    for (int i = 0; i < 7; ++i) dq[i] = u(rng);
+    computeOperationalSpace(plant, q, dq, data);
+    const SingularityReport sing = computeSingularities(data, kDefaultSbound);
+    Vector6d wrench;
+    wrench << 0.2, 0.1, 9.0, 0, 0, 0;
+    ControllerMemory memory;
+    memory.phase = ContactPhase::Contact;
+    memory.direction = -Vector3d::UnitZ();
+    memory.p_contact = data.p_WT;
+    const ControlInput in{0.0, data, q, sing, &wrench, &memory};
+    ControlParameters params;
+    params.posture.q_posture = q + VectorXd::Constant(7, 0.2);  // a posture to pull towards
+    const auto policy = std::make_shared<LabFallbackPolicy>();
+    OperationalVector goal = currentPose(params.representation, data);
+    goal.head<3>() += Vector3d(0.01, 0.01, 0);
+    for (const bool dynamic : {true, false}) {
+        const VectorXd motion = makeOperationalHold(goal, dynamic, params, policy)->command(in).tau;
+        const VectorXd both =
+            makeMotionForce(makeOperationalHold(goal, dynamic, params, policy), ForceTask{}, params)
+                ->command(in)
+                .tau;
+        const VectorXd diff = both - motion;
+        ASSERT_GT(diff.norm(), 1.0);  // the force task does change the command
+        const Matrix6d JJt = data.J * data.J.transpose();
+        const Vector6d dF = JJt.ldlt().solve(data.J * diff);
+        EXPECT_LT((data.J.transpose() * dF - diff).norm(), 1e-9 * diff.norm())
+            << (dynamic ? "hold" : "nhold");
+    }
 }
 
 TEST(MotionForce, BadUseIsRefusedWithTheReason) {
