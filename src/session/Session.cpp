@@ -64,10 +64,13 @@ std::unique_ptr<Simulation> Session::Impl::makeSimulation(const RobotModel& arm,
 }
 
 void Session::Impl::resetSimulation() {
-    sim = makeSimulation(model, SimulationOptions{});  // rkm 1e-6, 1000 Hz sampled
+    // A fresh session: free space (the scene goes with the true arm), the force task's defaults.
+    scene = Scene{};
     force = ForceTask{};
     force_control = false;
     sensor = SensorModel{};
+    force_bound = Simulation::kDefaultForceBound;
+    sim = makeSimulation(model, SimulationOptions{});  // rkm 1e-6, 1000 Hz sampled
     true_arm = TrueArm{};
     sim->setInterruptFlag(interrupt);
     // The actuators saturate by default, as the real arm's amplifiers do (`torqlim off` for

@@ -164,6 +164,13 @@ TEST(SessionForce, BadSettingsAreOneLineAndChangeNothing) {
     EXPECT_FALSE(s->scene().empty());
     s->setScene("");
     EXPECT_TRUE(s->scene().empty());
+    // reset is a fresh session: free space and the force task's defaults.
+    s->setScene(dataDirectory() + "/scenes/table.yaml");
+    s->setDesiredForce(20);
+    s->reset();
+    EXPECT_TRUE(s->scene().empty());
+    EXPECT_EQ(s->forceTask().force, 10.0);
+    EXPECT_FALSE(s->forceControl());
 }
 
 TEST(SessionForce, WithoutASceneTheGatherFileAndSidecarAreAsBefore) {
