@@ -4,6 +4,10 @@
 // checks, on seeded random states, that the three compute the same set to a relative 1e-8, and
 // refuses to run otherwise.
 //
+// Timing: bench/run runs each benchmark in repetitions shuffled among all of them
+// (--benchmark_enable_random_interleaving) and the summary gives each ratio with its spread over
+// the repetitions (docs/performance.md, "Ratios that mean something").
+//
 // osclab's full set is timed three ways: "FullSet" takes (q, q̇) and its own kinematics (DH rows or
 // joint frames), no Simbody (the like of the peers' calls, which include their own kinematics);
 // "SimbodyRealize" sets a Simbody state and realizes it first (what a Simbody user pays);
@@ -13,6 +17,7 @@
 // peers' calls start from (q, q̇) too.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -273,45 +278,71 @@ bool agree(Arms& a, std::ostream& out) {
     return worst_kdl <= 1e-8 && worst_mj <= 1e-8;
 }
 
-// Collects each benchmark's median (or its single run) for the summary table.
+// Collects every repetition's time (µs per call) for the summary table. With
+// --benchmark_enable_random_interleaving (bench/run) the repetitions of every library and
+// quantity are run in a shuffled order, so a slow phase of a noisy machine falls on all of them
+// alike; the console shows the aggregates only.
 class SummaryReporter : public benchmark::ConsoleReporter {
   public:
     void ReportRuns(const std::vector<Run>& runs) override {
-        ConsoleReporter::ReportRuns(runs);
+        std::vector<Run> shown;
         for (const Run& r : runs) {
-            if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
+            if (r.run_type == Run::RT_Aggregate) {
+                shown.push_back(r);
+                continue;
+            }
             const std::string name = r.benchmark_name();
             const auto slash = name.find('/');
             const std::string fn = name.substr(0, slash);
             const int n = std::stoi(name.substr(slash + 1));
             const auto under = fn.find('_');
-            times[{fn.substr(under + 1), n}][fn.substr(0, under)] = r.GetAdjustedRealTime();
+            times[{fn.substr(under + 1), n}][fn.substr(0, under)].push_back(
+                r.GetAdjustedRealTime());
         }
+        if (!shown.empty()) ConsoleReporter::ReportRuns(shown);
     }
-    // (quantity, joints) -> library -> µs
-    std::map<std::pair<std::string, int>, std::map<std::string, double>> times;
+    // (quantity, joints) -> library -> µs per repetition, in the order run
+    std::map<std::pair<std::string, int>, std::map<std::string, std::vector<double>>> times;
 };
 
+// The q-quantile of `v` (linear between order statistics).
+double quantile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const double at = q * static_cast<double>(v.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(at));
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// Per quantity and size: osclab's median time, and each peer's median time and ratio to
+// osclab's with the ratio's 10–90 % spread. The ratios are those of the k-th repetitions
+// (t_peer,k / t_osclab,k), so the spread says how far one run's ratio can be trusted.
 void printSummary(const SummaryReporter& r, std::ostream& out) {
-    char line[200];
+    char line[240];
     out << "\n"
-        << "quantity                      joints   osclab µs      KDL µs (ratio)   MuJoCo µs "
-           "(ratio)\n";
+        << "quantity                      joints  osclab µs     KDL µs  ratio (10-90 %)        "
+           "MuJoCo µs  ratio (10-90 %)\n";
     for (const auto& [key, libs] : r.times) {
         if (!libs.count("osclab")) continue;
-        const double o = libs.at("osclab");
+        const std::vector<double>& o = libs.at("osclab");
         auto cell = [&](const char* lib) {
-            if (!libs.count(lib)) return std::string("        -         ");
-            char c[64];
-            std::snprintf(c, sizeof c, "%9.3f (%5.2f)  ", libs.at(lib), libs.at(lib) / o);
+            if (!libs.count(lib)) return std::string("         -                         ");
+            const std::vector<double>& p = libs.at(lib);
+            std::vector<double> ratio;
+            for (std::size_t k = 0; k < std::min(o.size(), p.size()); ++k)
+                ratio.push_back(p[k] / o[k]);
+            char c[96];
+            std::snprintf(c, sizeof c, "%9.3f  %5.2f (%5.2f-%5.2f)   ", quantile(p, 0.5),
+                          quantile(ratio, 0.5), quantile(ratio, 0.1), quantile(ratio, 0.9));
             return std::string(c);
         };
-        std::snprintf(line, sizeof line, "%-29s %6d   %9.3f   ", key.first.c_str(), key.second, o);
+        std::snprintf(line, sizeof line, "%-29s %6d  %9.3f  ", key.first.c_str(), key.second,
+                      quantile(o, 0.5));
         out << line << cell("kdl") << cell("mujoco") << "\n";
     }
-    out << "(ratio = peer / osclab: above 1 means osclab is faster; 6 joints: the kit PUMA, 7: "
-           "the\n"
-           " Franka FR3 with MuJoCo's own import of fr3.urdf; 12, 24, 48: generated chains)\n";
+    out << "(ratio = peer / osclab, the median over repetitions paired by index, and its 10-90 %\n"
+           " spread: above 1 means osclab is faster; 6 joints: the kit PUMA, 7: the Franka FR3\n"
+           " with MuJoCo's own import of fr3.urdf; 12, 24, 48: generated chains)\n";
 }
 
 }  // namespace
