@@ -47,8 +47,10 @@ void writeSeries(const fs::path& gather, const Eigen::Vector3d& normal, const fs
     report::writeFile(out, s.str());
 }
 
-void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::string>& written) {
-    report::Plotter p(out / "plots");
+const char* const kCsv = "set datafile separator ','\n";
+
+// The three laws' pressing force and path error against time.
+void plotLaws(report::Plotter& p, const fs::path& out) {
     const fs::path runs = out / "runs";
     std::string force, path;
     const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c"};
@@ -64,17 +66,20 @@ void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::strin
         path += (path.empty() ? "" : ", ") + src + "4" + style;
         ++i;
     }
-    const std::string csv = "set datafile separator ','\n";
-    p.plot("force_time", csv +
+    p.plot("force_time", std::string(kCsv) +
                              "set title 'PUMA 560: approach, press 10 N, slide 20 cm, lift off'\n"
                              "set xlabel 'time (s)'\nset ylabel 'pressing force f_s (N)'\n"
                              "set yrange [-2:40]\nset key top right\nplot " +
                              force + ", 10 with lines dt 3 lc rgb 'black' title 'desired 10 N'");
-    p.plot("path_error", csv +
+    p.plot("path_error", std::string(kCsv) +
                              "set title 'PUMA 560: the tip off its path along the table'\n"
                              "set xlabel 'time (s)'\nset ylabel 'path error along the surface "
                              "(mm)'\nset logscale y\nset yrange [1e-4:100]\nplot " +
                              path);
+}
+
+// The stability maps, at 1 kHz and continuous.
+void plotMaps(report::Plotter& p, const ForceStudyResult& r, const fs::path& out) {
     // The stability map: measured (filled: stable, cross: not), predicted (the open square's
     // colour: green stable, red unstable).
     for (const bool sampled : {true, false}) {
@@ -89,7 +94,7 @@ void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::strin
         report::writeFile(data, s.str());
         const std::string src = report::gnuplotFile(data) + " every ::1 using 1";
         p.plot(std::string("stability_") + (sampled ? "1khz" : "continuous"),
-               csv + "set title 'Unified law, " +
+               std::string(kCsv) + "set title 'Unified law, " +
                    (sampled ? std::string("1 kHz servo") : std::string("continuous servo")) +
                    ": stable (dot) or not (cross), predicted stable (green) or not (red)'\n"
                    "set logscale xy\nset format x '10^{%L}'\nset xrange [3e4:3e10]\n"
@@ -110,6 +115,11 @@ void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::strin
                    "'black' title 'measured unstable'",
                1100, 600);
     }
+}
+
+// Work–precision on the impact-and-slide run, and the FR3's pressing force.
+void plotIntegratorsAndFr3(report::Plotter& p, const ForceStudyResult& r, const fs::path& out) {
+    const fs::path runs = out / "runs";
     // Work–precision on the impact-and-slide run, one figure per stiffness.
     for (const double k : {1e7, 1e10}) {
         std::string curves;
@@ -135,7 +145,7 @@ void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::strin
         }
         if (curves.empty()) continue;
         p.plot("work_precision_" + decadeName(k),
-               csv + "set title 'Impact and slide on a " + decadeName(k) +
+               std::string(kCsv) + "set title 'Impact and slide on a " + decadeName(k) +
                    " Pa table: work-precision'\nset logscale xy\nset format x '10^{%L}'\n"
                    "set format y '10^{%L}'\nset xlabel 'derivative evaluations'\n"
                    "set ylabel 'peak energy-balance residual (J)'\nplot " +
@@ -144,13 +154,20 @@ void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::strin
     const fs::path fr3 = out / "plots" / "fr3_unified.derived.csv";
     writeSeries(runs / "fr3_unified.csv",
                 Eigen::Vector3d(0, std::sin(15 * M_PI / 180), std::cos(15 * M_PI / 180)), fr3);
-    p.plot("fr3_force", csv +
+    p.plot("fr3_force", std::string(kCsv) +
                             "set title 'FR3 wiping the 15 deg plane (posture task on)'\n"
                             "set xlabel 'time (s)'\nset ylabel 'pressing force (N)'\n"
                             "set yrange [-2:40]\nplot " +
                             report::gnuplotFile(fr3) +
                             " every ::1 using 1:2 with lines lw 2 title 'f_s', 10 with lines "
                             "dt 3 lc rgb 'black' title 'desired 10 N'");
+}
+
+void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::string>& written) {
+    report::Plotter p(out / "plots");
+    plotLaws(p, out);
+    plotMaps(p, r, out);
+    plotIntegratorsAndFr3(p, r, out);
     written = p.written();
 }
 

@@ -120,7 +120,7 @@ ForceMetrics analyzeForceRun(const GatherFile& g, double force, double t0, doubl
     m.t_contact = g[first].t;
     double settled_at = m.t_contact;
     double sf = 0, sp = 0, posture = 0, ratio = 0;
-    long nf = 0, nr = 0;
+    double nf = 0, nr = 0;  // counts, as doubles for the means
     Vector3d c0 = Vector3d::Zero(), c1 = Vector3d::Zero();
     bool started = false;
     for (std::size_t i = first; i < g.size(); ++i) {
@@ -267,8 +267,7 @@ StabilityCell mapCell(double k, double kfp, bool sampled, const study::Dirs& dir
     // is stable; one whose swing holds or grows (a limit cycle, contact lost and regained) is not.
     const GatherFile g(file.string());
     const auto swing = [&](double from, double to, double* mean) {
-        double lo = 1e300, hi = -1e300, sum = 0;
-        long n = 0;
+        double lo = 1e300, hi = -1e300, sum = 0, n = 0;
         for (std::size_t i = 0; i < g.size(); ++i) {
             if (g[i].t < from || g[i].t > to) continue;
             const double f = g[i].wrench_sensed[2];  // the pressing force: d = −z

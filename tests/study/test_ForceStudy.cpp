@@ -72,7 +72,7 @@ double runMetric(const std::string& arm, const std::string& law, const std::stri
     while (first < g.rows() && g["phase"][first] != 2) ++first;
     const double tc = t[first];
     double peak = 0, sum = 0, path = 0, settled = tc, ratio = 0, energy = 0;
-    long count = 0, slid = 0;
+    double count = 0, slid = 0;
     for (std::size_t i = 0; i < g.rows(); ++i) energy = std::max(energy, std::abs(g["ebal"][i]));
     for (std::size_t i = first; i < g.rows(); ++i) {
         const double f = dot("fsx", "fsy", "fsz", i), e = std::abs(f - 10.0);
