@@ -242,9 +242,9 @@ class Controller {
     }
     /// The memory at a servo tick of `period` s: `memory` advanced by one tick to `in`.
     virtual void updateMemory(const ControlInput&, double /*period*/, ControllerMemory&) const {}
-    /// The force task's desired force on the surface at this instant (base frame, N): zero for
+    /// The force task's desired force on the surface with `memory` (base frame, N): zero for
     /// every controller without one and outside the contact phase.
-    virtual Eigen::Vector3d desiredForce(const ControlInput&) const {
+    virtual Eigen::Vector3d desiredForce(const ControllerMemory&) const {
         return Eigen::Vector3d::Zero();
     }
 };

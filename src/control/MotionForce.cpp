@@ -67,8 +67,8 @@ class MotionForceController : public Controller {
         }
     }
 
-    Eigen::Vector3d desiredForce(const ControlInput& in) const override {
-        if (!in.memory || in.memory->phase != ContactPhase::Contact) return Eigen::Vector3d::Zero();
+    Eigen::Vector3d desiredForce(const ControllerMemory& memory) const override {
+        if (memory.phase != ContactPhase::Contact) return Eigen::Vector3d::Zero();
         return task_.force * task_.direction;
     }
 

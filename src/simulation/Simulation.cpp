@@ -498,13 +498,9 @@ void Simulation::setForceBound(double newtons) {
 double Simulation::forceBound() const { return servo_->force_bound_; }
 const ControllerMemory& Simulation::controllerMemory() const { return servo_->memory(); }
 Eigen::Vector3d Simulation::desiredForce() const {
-    const OpSpaceData& d = controllerModel();
-    const Eigen::VectorXd q = plant_->q(state());
-    const ControlInput in{
-        time(),           d, q, SingularityReport{}, plant_->scene() ? &servo_->sensed() : nullptr,
-        &servo_->memory()};
-    return controller().desiredForce(in);
+    return controller().desiredForce(servo_->memory());
 }
+
 void Simulation::releaseContact() {
     servo_->release(time());
     restartFrom(state());

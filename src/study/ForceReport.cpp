@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "contact/Scene.h"
@@ -141,7 +142,8 @@ void plotIntegratorsAndFr3(report::Plotter& p, const ForceStudyResult& r, const 
             report::writeFile(data, s.str());
             if (points == 0) continue;
             curves += (curves.empty() ? "" : ", ") + report::gnuplotFile(data) +
-                      " every ::1 using 1:2 with linespoints lw 2 pt 7 title '" + n + "'";
+                      " every ::1 using 1:2 with linespoints lw 2 pt 7 title " +
+                      report::gnuplotString(n);
         }
         if (curves.empty()) continue;
         p.plot("work_precision_" + decadeName(k),
@@ -212,12 +214,32 @@ report::Table integratorTable(const ForceStudyResult& r) {
     return t;
 }
 
-std::string lawFindings(const ForceStudyResult& r, report::Claims& c) {
+// The report's parameters as its sentences state them, read from the unified run's sidecar and
+// its scene (claims: the test reads them back from the same files its own way).
+struct Stated {
+    std::string force, approach, stiffness, kp, kv;
+};
+Stated stated(const fs::path& runs, report::Claims& c) {
+    const nlohmann::json j =
+        nlohmann::json::parse(report::readFile(runs / "puma_unified.csv.json"));
+    const nlohmann::json& k = j.at("contact");
+    const Scene scene = loadScene(k.at("scene").get<std::string>());
+    Stated s;
+    s.force = c.say("param.fdes", k.at("fdes_N").get<double>(), "%g");
+    s.approach = c.say("param.approach_cm_s", 100 * k.at("fapproach")[0].get<double>(), "%g");
+    s.stiffness = c.say("param.stiffness", scene.surfaces.at(0).material.stiffness, "%g");
+    s.kp = c.say("param.op_kp", j.at("op_kp").get<double>(), "%g");
+    s.kv = c.say("param.op_kv", j.at("op_kv").get<double>(), "%g");
+    return s;
+}
+
+std::string lawFindings(const ForceStudyResult& r, const Stated& p, report::Claims& c) {
     const ForceMetrics &u = run(r, "puma", "unified"), &n = run(r, "puma", "nonunified"),
                        &z = run(r, "puma", "impedance");
     std::ostringstream s;
-    s << "While the tool slides 20 cm on the table, the unified law holds the pressing force "
-      << "within " << c.say("puma.unified.force_peak", u.force_peak, "%.3g") << " N of 10 N ("
+    s << "While the tool slides " << c.say("puma.unified.slide_cm", 100 * u.slide_length, "%.0f")
+      << " cm on the table, the unified law holds the pressing force within "
+      << c.say("puma.unified.force_peak", u.force_peak, "%.3g") << " N of " << p.force << " N ("
       << c.say("puma.unified.force_rms", u.force_rms, "%.3g") << " N RMS); its non-dynamic "
       << "counterpart within " << c.say("puma.nonunified.force_peak", n.force_peak, "%.3g")
       << " N and impedance within " << c.say("puma.impedance.force_peak", z.force_peak, "%.3g")
@@ -322,16 +344,22 @@ std::vector<std::string> writeForceReport(const ForceStudyResult& r, const Force
 
     report::Report rep("Motion and force: pressing, sliding and lifting off a surface");
     report::Claims c;
+    const Stated p = stated(out / "runs", c);
     rep.paragraph(
-        "The kit PUMA 560 approaches a table at 5 cm/s, presses with 10 N, slides 20 cm along a "
-        "line holding the force and lifts off (data/scenes/table.yaml: a hard rubber, "
-        "E/(1 - nu^2) = 1e8 Pa, under a 1 cm steel sphere at the tool, Simbody's Hertz contact "
-        "with Hunt-Crossley dissipation and friction). The motion law is the lab's (kp 400, "
-        "kv 40, its limits); the force law, along the table's normal, is osclab's addition: "
-        "Khatib's unified motion/force control and Hogan's impedance (docs/control.md).");
+        "The kit PUMA 560 approaches a table at " + p.approach + " cm/s, presses with " + p.force +
+        " N, slides along a line holding the force and lifts off (data/scenes/table.yaml: a hard "
+        "rubber, E/(1 - nu^2) = " +
+        p.stiffness +
+        " Pa, under a 1 cm steel sphere at the tool, "
+        "Simbody's Hertz contact with Hunt-Crossley dissipation and friction). The motion law is "
+        "the lab's (kp " +
+        p.kp + ", kv " + p.kv +
+        ", its limits); the force law, along the "
+        "table's normal, is osclab's addition: Khatib's unified motion/force control and Hogan's "
+        "impedance (docs/control.md).");
     rep.heading("Three laws, one task");
     rep.figures(out / "plots", "plots", {"force_time", "path_error"});
-    rep.paragraph(lawFindings(r, c));
+    rep.paragraph(lawFindings(r, p, c));
     rep.view(sceneView("force-puma",
                        "in 3-D: the three laws on the table, the contact force as an arrow",
                        "puma560.yaml", "table.yaml", out / "runs",
@@ -351,9 +379,10 @@ std::vector<std::string> writeForceReport(const ForceStudyResult& r, const Force
     rep.figures(out / "plots", "plots", {"fr3_force"});
     const ForceMetrics& f = run(r, "fr3", "unified");
     rep.paragraph(
-        "The FR3 presses 10 N on a plane tilted 15 deg and slides 20 cm along it, its "
-        "posture task in the null space of the pose. The force stays within " +
-        c.say("fr3.unified.force_peak", f.force_peak, "%.3g") + " N of 10 N (" +
+        "The FR3 presses " + p.force + " N on a plane tilted 15 deg and slides " +
+        c.say("fr3.unified.slide_cm", 100 * f.slide_length, "%.0f") +
+        " cm along it, its posture task in the null space of the pose. The force stays within " +
+        c.say("fr3.unified.force_peak", f.force_peak, "%.3g") + " N of " + p.force + " N (" +
         c.say("fr3.unified.force_rms", f.force_rms, "%.3g") + " N RMS) and the tip " +
         c.say("fr3.unified.path_rms_mm", 1e3 * f.path_rms, "%.3g") +
         " mm RMS off its path along the plane.");

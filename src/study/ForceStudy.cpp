@@ -47,8 +47,8 @@ std::string sceneText(double stiffness) {
     return s.str();
 }
 
-// The kit PUMA at rest `above` m over the table at `pose`, the lab's settings (ideal actuators,
-// its gains and limits), the force task on.
+// The kit PUMA at rest at `pose` with `scene` loaded, the lab's settings (ideal actuators, its
+// gains and limits), the force task on.
 std::unique_ptr<Session> puma(const std::string& scene, const Pose& pose, const study::Options& o,
                               double accuracy) {
     auto s = std::make_unique<Session>(loadModelFile(dataDirectory() + "/models/puma560.yaml"));
@@ -64,7 +64,7 @@ std::unique_ptr<Session> puma(const std::string& scene, const Pose& pose, const 
 }
 
 // Runs `body` with the session gathered to `path` at `rate`; "" or the error that stopped it
-// (the file whole up to there).
+// (the file whole up to there). A file the disk does not take (SessionFailure) is thrown on.
 std::string gathered(Session& s, const fs::path& path, double rate,
                      const std::function<void()>& body) {
     Recorder rec(s, path.string(), rate, true);
@@ -72,6 +72,9 @@ std::string gathered(Session& s, const fs::path& path, double rate,
     std::string error;
     try {
         body();
+    } catch (const SessionFailure&) {
+        s.detach(rec);
+        throw;  // the disk took no more: the study stops, its files whole
     } catch (const SimulationError& e) {
         error = e.what();
     } catch (const SessionError& e) {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <regex>
 #include <sstream>
 
 #include "study/ForceStudy.h"
@@ -68,6 +69,16 @@ double runMetric(const std::string& arm, const std::string& law, const std::stri
     const auto dot = [&](const char* a, const char* b, const char* c, std::size_t i) {
         return n.x * g[a][i] + n.y * g[b][i] + n.z * g[c][i];
     };
+    if (what == "slide_cm") {  // the contact point's travel over the slide
+        std::size_t a = 0, b = 0;
+        for (std::size_t i = 0; i < g.rows(); ++i) {
+            if (t[i] < t0) a = i + 1;
+            if (t[i] <= t1) b = i;
+        }
+        const double dx = g["cx"][b] - g["cx"][a], dy = g["cy"][b] - g["cy"][a],
+                     dz = g["cz"][b] - g["cz"][a];
+        return 100 * std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
     std::size_t first = 0;
     while (first < g.rows() && g["phase"][first] != 2) ++first;
     const double tc = t[first];
@@ -210,17 +221,30 @@ TEST(ForceStudy, EveryRunCompletesAndPresses) {
         EXPECT_TRUE(x.ok) << x.integrator << " " << x.accuracy << ": " << x.error;
 }
 
+// A parameter the report states, read from the unified run's sidecar or its scene's file.
+double parameter(const std::string& what) {
+    const nlohmann::json j = testing::sidecarOf(outDir() / "runs" / "puma_unified.csv");
+    if (what == "fdes") return j["contact"]["fdes_N"];
+    if (what == "approach_cm_s") return 100 * j["contact"]["fapproach"][0].get<double>();
+    if (what == "op_kp" || what == "op_kv") return j[what];
+    // The table's stiffness, read off the scene's text.
+    const std::string text = testing::readText(j["contact"]["scene"].get<std::string>());
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(text, m, std::regex("type: table[^}]*stiffness: ([0-9.e+]+)")));
+    return std::stod(m[1]);
+}
+
 TEST(ForceStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
     using M = std::smatch;
-    testing::checkClaims(
-        outDir(),
-        {{"(puma|fr3)\\.(unified|nonunified|impedance)\\.(\\w+)",
-          [](const M& m) { return runMetric(m[1], m[2], m[3]); }, 1e-3},
-         {"map\\.(\\w+\\.\\w+)", [](const M& m) { return mapCount(m[1]); }},
-         {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
-          [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
-        {"PUMA 560", "10 N", "20 cm", "5 cm/s", "1e8 Pa", "1 cm", "kp 400", "kv 40", "1 kHz", "5 %",
-         "15 deg", "1e7 Pa", "1e10 Pa", "1e-6", "E/(1 - nu^2)", "FR3"});
+    testing::checkClaims(outDir(),
+                         {{"param\\.(\\w+)", [](const M& m) { return parameter(m[1]); }},
+                          {"(puma|fr3)\\.(unified|nonunified|impedance)\\.(\\w+)",
+                           [](const M& m) { return runMetric(m[1], m[2], m[3]); }, 1e-3},
+                          {"map\\.(\\w+\\.\\w+)", [](const M& m) { return mapCount(m[1]); }},
+                          {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
+                           [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
+                         {"PUMA 560", "1 cm", "1 kHz", "5 %", "15 deg", "1e7 Pa", "1e10 Pa", "1e-6",
+                          "E/(1 - nu^2)", "FR3"});
 }
 
 TEST(ForceStudy, PlotsAreValidAndTheReportIsComplete) {
