@@ -11,10 +11,11 @@
 // osclab's full set is timed three ways: "FullSet" takes (q, q̇) and its own kinematics (DH rows or
 // joint frames), no Simbody (the like of the peers' calls, which include their own kinematics);
 // "SimbodyRealize" sets a Simbody state and realizes it first (what a Simbody user pays);
-// "InTheLoop" starts from a state Simbody has realized, as the controller sees it at a servo tick.
-// MuJoCo "InTheLoop" likewise starts after the position stage (kinematics, M factored), as after
-// mj_forward. {pose, J}, M and the OpDynamics law for osclab use the (q, q̇) path, as the
-// peers' calls start from (q, q̇) too.
+// "InTheLoop" starts after the dynamics stage of osclab's own simulator (dopri5) at the tick's
+// state (links placed, J and M), as the controller sees it at a servo tick, and "InSimbodyLoop"
+// from a state Simbody has realized (Simbody's integrators). MuJoCo "InTheLoop" likewise starts
+// after the position stage (kinematics, M factored), as after mj_forward. {pose, J}, M and the
+// OpDynamics law for osclab use the (q, q̇) path, as the peers' calls start from (q, q̇) too.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -136,7 +137,26 @@ void osclab_FullSet(benchmark::State& st) {
     }
 }
 
+// In the loop of osclab's own simulator (dopri5, whose last stage is the tick's state): the
+// dynamics stage has placed the links and computed J and M. Timed here is what is left of the
+// set, velocity stage included: the velocity products, b, G, J̇q̇, Λ, μ and p. MuJoCo's row
+// likewise starts after its position stage (kinematics, M factored) and computes the rest.
 void osclab_FullSet_InTheLoop(benchmark::State& st) {
+    Arms& a = arm(static_cast<int>(st.range(0)));
+    OpSpaceData& d = a.os.data();
+    const Eigen::Vector3d gravity = a.os.plant().model().gravity;
+    computeJointSpaceDynamics(a.os.plant(), a.qs[0], a.dqs[0], d);  // the simulator's stage
+    for (auto _ : st) {
+        d.chain.computeVelocityProducts(d.dq);
+        d.chain.computeBias(d.b);
+        d.chain.computeGravity(gravity, d.G);
+        completeOperationalSpace(d);
+        benchmark::DoNotOptimize(d.Lambda.data());
+    }
+}
+
+// In the loop of Simbody's integrators: from a state Simbody has realized (no peer row).
+void osclab_FullSet_InSimbodyLoop(benchmark::State& st) {
     Arms& a = arm(static_cast<int>(st.range(0)));
     a.os.setState(a.qs[0], a.dqs[0]);
     for (auto _ : st) {
@@ -372,6 +392,7 @@ int main(int argc, char** argv) {
     OSCLAB_REGISTER(osclab_FullSet);
     OSCLAB_REGISTER(osclab_FullSet_SimbodyRealize);
     OSCLAB_REGISTER(osclab_FullSet_InTheLoop);
+    OSCLAB_REGISTER(osclab_FullSet_InSimbodyLoop);
     OSCLAB_REGISTER(kdl_FullSet);
     OSCLAB_REGISTER(mujoco_FullSet);
     OSCLAB_REGISTER(mujoco_FullSet_InTheLoop);

@@ -146,7 +146,11 @@ Row runMujoco(const RobotModel& model, int integrator, const char* name, double 
                 axes.origin[j] = Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * j);
                 axes.direction[j] = Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * j);
             }
-            const SingularityReport sr = classifySingularities(axes, od.J, params.sbound);
+            // What the law reads, as osclab's servo computes it (the flags alone for the lab's
+            // fallback policy).
+            const SingularityReport sr = controller.readsSigmaMin()
+                                             ? classifySingularities(axes, od.J, params.sbound)
+                                             : classifySingularityFlags(axes, od.J, params.sbound);
             const ControlInput in{t0 + d->time, od, q, sr};
             controller.command(in, workspace, cmd);
             for (int i = 0; i < 6; ++i) d->qfrc_applied[i] = cmd.tau[i];

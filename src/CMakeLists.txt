@@ -87,6 +87,8 @@ add_library(osclab_simulation
     simulation/SimbodyStepper.cpp
     simulation/Stepper.cpp
     simulation/Rk4Stepper.cpp
+    simulation/Dopri5Stepper.cpp
+    simulation/JointAcceleration.cpp
 )
 target_link_libraries(osclab_simulation PUBLIC osclab_control osclab_model osclab_cvode
     PRIVATE osclab_warnings)

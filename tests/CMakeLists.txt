@@ -35,6 +35,7 @@ add_executable(osclab_tests
     simulation/test_CvodeStepper.cpp
     simulation/test_Divergence.cpp
     simulation/test_Rk4Stepper.cpp
+    simulation/test_Dopri5Stepper.cpp
     simulation/test_Simulation.cpp
     session/test_Session.cpp
     session/test_SessionForce.cpp

@@ -368,6 +368,12 @@ class OperationalController : public Controller {
         F = force(in);
         return true;
     }
+    // Only the pose task's OpDynamics policy reads the report (the position task and the
+    // hierarchy compute their own terms).
+    bool readsSingularity() const override {
+        return isDynamic(mode_) && params_.task == TaskSpace::Pose;
+    }
+    bool readsSigmaMin() const override { return readsSingularity() && policy_->readsSigmaMin(); }
 
   private:
     NullSpaceTerms apply(const ControlInput& in, ControllerWorkspace& ws, Command& out) const {

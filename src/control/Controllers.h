@@ -130,6 +130,9 @@ class OpDynamicsPolicy {
   public:
     virtual ~OpDynamicsPolicy() = default;
     virtual std::string name() const = 0;
+    /// Whether torque() reads the report's σ_min (not only its flags): the servo computes the
+    /// SVD of J only then (computeSingularityFlags otherwise).
+    virtual bool readsSigmaMin() const { return false; }
     /// Γ for the operational force F into `tau` (no allocation when tau has the right size);
     /// `fallback` reports whether the non-dynamic law (or the damping) was used.
     virtual void torque(const ControlInput& in, const Vector6d& F, bool& fallback,
@@ -174,6 +177,7 @@ class DampedLambdaPolicy : public OpDynamicsPolicy {
     explicit DampedLambdaPolicy(double sigma0 = 0.05, double epsilon2_max = 0.01)
         : sigma0_(sigma0), epsilon2_max_(epsilon2_max) {}
     std::string name() const override { return "damped-lambda"; }
+    bool readsSigmaMin() const override { return true; }
     double sigma0() const { return sigma0_; }
     double epsilon2Max() const { return epsilon2_max_; }
     using OpDynamicsPolicy::torque;
@@ -231,6 +235,10 @@ class Controller {
     /// The operational force F the mode's law commands at this instant, into F ([linear;
     /// angular]); false, leaving F, for the joint-space modes and float.
     virtual bool operationalForce(const ControlInput&, Vector6d&) const { return false; }
+    /// Whether command() reads ControlInput::singularity, and then whether its σ_min too: the
+    /// driver computes only what is read (the flags alone skip the SVD of J).
+    virtual bool readsSingularity() const { return false; }
+    virtual bool readsSigmaMin() const { return false; }
 
     /// Whether the controller keeps a memory (ControllerMemory) between servo ticks; the driver
     /// then calls updateMemory at every tick, before the command.

@@ -40,6 +40,8 @@ class MotionForceController : public Controller {
     bool operationalForce(const ControlInput& in, Vector6d& F) const override {
         return motion_->operationalForce(in, F);
     }
+    bool readsSingularity() const override { return motion_->readsSingularity(); }
+    bool readsSigmaMin() const override { return motion_->readsSigmaMin(); }
     bool hasMemory() const override { return true; }
 
     ControllerMemory initialMemory(const ControlInput& in,

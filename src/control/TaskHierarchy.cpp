@@ -66,6 +66,11 @@ TaskHierarchy::TaskHierarchy(std::vector<std::shared_ptr<const TaskLevel>> level
     if (levels_.empty()) throw std::invalid_argument("a hierarchy needs at least one level");
     for (const auto& l : levels_)
         if (!l) throw std::invalid_argument("a hierarchy's level is null");
+    if (levels_.size() > static_cast<std::size_t>(HierarchyTerms::kMaxLevels)) {
+        throw std::invalid_argument("a hierarchy has at most " +
+                                    std::to_string(HierarchyTerms::kMaxLevels) + " levels, got " +
+                                    std::to_string(levels_.size()));
+    }
 }
 
 TaskHierarchy::TaskHierarchy(const std::vector<std::string>& names, const PostureTask& posture)
@@ -96,7 +101,7 @@ void TaskHierarchy::size(HierarchyScratch& s, int n) const {
         l.command.resize(m);
         l.r.resize(m);
         l.F.resize(m);
-        l.eig = Eigen::SelfAdjointEigenSolver<MatrixXd>(m);
+        // l.eig keeps fixed storage (HierarchyScratch): nothing to size.
     }
     s.M_llt = Eigen::LLT<MatrixXd>(n);
     s.N.resize(n, n);
@@ -139,8 +144,9 @@ HierarchyTerms TaskHierarchy::torque(NullSpacePolicy policy, bool dynamic, const
     const int n = static_cast<int>(in.q.size());
     size(s, n);
     HierarchyTerms terms;
-    terms.level_rank.assign(levels_.size(), -1);
-    terms.level_error.assign(levels_.size(), 0.0);
+    terms.levels = static_cast<int>(levels_.size());
+    terms.level_rank.fill(-1);
+    terms.level_error.fill(0.0);
     s.M_llt.compute(in.M);
     s.N.setIdentity();
     s.tau.setZero();

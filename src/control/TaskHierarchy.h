@@ -21,11 +21,13 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "control/NullSpace.h"
+#include "model/Bounds.h"
 
 namespace osclab {
 
@@ -106,10 +108,15 @@ void checkHierarchy(const std::vector<std::string>& names);
 
 /// What the hierarchy did at one instant, level by level.
 struct HierarchyTerms {
+    /// At most one level of each kind (pose, position, orientation, posture): fixed storage, so
+    /// that a servo tick allocates nothing.
+    static constexpr int kMaxLevels = 4;
     NullSpaceTerms null_space;  ///< below the first level (the gather file's columns)
-    std::vector<int>
-        level_rank;  ///< rank of J_k|prec (the dimensions level k still has); −1: not applied
-    std::vector<double> level_error;  ///< ‖J_k q̈ + J̇_k q̇ − a*_k‖ under Γ (dynamic modes), per level
+    int levels = 0;             ///< the entries used below, one per level
+    /// Rank of J_k|prec (the dimensions level k still has); −1: not applied.
+    std::array<int, kMaxLevels> level_rank{};
+    /// ‖J_k q̈ + J̇_k q̇ − a*_k‖ under Γ (dynamic modes), per level.
+    std::array<double, kMaxLevels> level_error{};
 };
 
 /// Work space, sized at the first call for the levels and n (no allocation after it).
@@ -117,7 +124,11 @@ struct HierarchyScratch {
     struct Level {
         Eigen::MatrixXd J, Jhat, X, A, Lambda, Jsharp, X_Lambda, own, JJt, P;
         Eigen::VectorXd Jdot_qdot, command, r, F;
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+        /// Of a level's m × m (at most n × n) matrices, with fixed storage: the dynamic-size
+        /// solver allocates a Householder workspace at every compute.
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
+                                                    bounds::kMaxJoints, bounds::kMaxJoints>>
+            eig;
     };
     std::vector<Level> levels;
     Eigen::LLT<Eigen::MatrixXd> M_llt;
@@ -128,7 +139,8 @@ struct HierarchyScratch {
 /// A task hierarchy: levels in priority order (the first highest).
 class TaskHierarchy {
   public:
-    /// Throws std::invalid_argument for no levels or a null one.
+    /// Throws std::invalid_argument for no levels, a null one, or more than
+    /// HierarchyTerms::kMaxLevels.
     explicit TaskHierarchy(std::vector<std::shared_ptr<const TaskLevel>> levels);
     /// The levels named (checkHierarchy), the posture level with `posture`.
     TaskHierarchy(const std::vector<std::string>& names, const PostureTask& posture);

@@ -322,6 +322,10 @@ void computeJointSpaceDynamics(const ChainStructure& arm, const Eigen::VectorXd&
 void computeOperationalSpace(const ChainStructure& arm, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& dq, OpSpaceData& d) {
     jointSpaceFromJointState(arm, q, dq, d, "computeOperationalSpace");
+    completeOperationalSpace(d);
+}
+
+void completeOperationalSpace(OpSpaceData& d) {
     d.Jdot_qdot = d.chain.tipBiasAcceleration(d.p_WT);  // reads the velocity products only
     computeOperationalSpaceTerms(d);
 }

@@ -102,6 +102,10 @@ void computeJointSpaceDynamics(const ChainStructure& arm, const Eigen::VectorXd&
 /// The same four on a plant's structure (plant.structure()).
 void computeOperationalSpace(const Plant& plant, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& dq, OpSpaceData& data);
+/// The rest of the set after computeJointSpaceDynamics from (q, q̇) filled `data`: J̇q̇ (from its
+/// velocity products), then Λ⁻¹, Λ, J̄, μ and p. computeOperationalSpace from (q, q̇) is the two
+/// in a row; a simulator whose dynamics stage computed the first (dopri5) calls this alone.
+void completeOperationalSpace(OpSpaceData& data);
 void computeKinematics(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
 void computeMassMatrix(const Plant& plant, const Eigen::VectorXd& q, OpSpaceData& data);
 void computeJointSpaceDynamics(const Plant& plant, const Eigen::VectorXd& q,

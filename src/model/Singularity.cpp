@@ -54,15 +54,18 @@ bool sphericalWrist(const std::vector<Vector3d>& o, const std::vector<Vector3d>&
 
 // The measures from axis points o and directions a (n of them) and J; the named ones when
 // `named` (6 joints with a spherical wrist: constant for an arm, decided by the caller).
+// `sigma`: whether σ_min, σ_max and the condition are computed (they decide no flag).
 SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vector3d>& a,
-                           const Matrix6Xd& J, double sbound, bool named) {
+                           const Matrix6Xd& J, double sbound, bool named, bool sigma = true) {
     if (!std::isfinite(sbound) || sbound < 0) {
         throw std::invalid_argument("classifySingularities: sbound must be finite and >= 0, got " +
                                     std::to_string(sbound));
     }
     SingularityReport r;
     r.sbound = sbound;
-    if (J.cols() == 6) {  // fixed size: no allocation at every servo tick
+    if (!sigma) {
+        // Left 0: no flag depends on them.
+    } else if (J.cols() == 6) {  // fixed size: no allocation at every servo tick
         const Eigen::Matrix<double, 6, 6> J6 = J;
         const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(J6);
         r.sigma_max = svd.singularValues()(0);
@@ -74,8 +77,10 @@ SingularityReport classify(const std::vector<Vector3d>& o, const std::vector<Vec
         // Fewer than 6 joints: the smallest of the arm's own (J has rank n at most).
         r.sigma_min = s.size() > 0 ? s(std::min<Eigen::Index>(6, J.cols()) - 1) : 0.0;
     }
-    r.condition =
-        r.sigma_min > 0 ? r.sigma_max / r.sigma_min : std::numeric_limits<double>::infinity();
+    if (sigma) {
+        r.condition =
+            r.sigma_min > 0 ? r.sigma_max / r.sigma_min : std::numeric_limits<double>::infinity();
+    }
 
     if (!named) {
         // Any other arm: σ_min of J with its linear rows over the chain's length L = Σ|o_{i+1} −
@@ -123,6 +128,11 @@ SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& 
     return classify(axes.origin, axes.direction, J, sbound, hasNamedSingularities(axes));
 }
 
+SingularityReport classifySingularityFlags(const AxisLines& axes, const Matrix6Xd& J,
+                                           double sbound) {
+    return classify(axes.origin, axes.direction, J, sbound, hasNamedSingularities(axes), false);
+}
+
 namespace {
 
 // A 3-row task's measures: the singular values of its rows (the linear ones over the chain's
@@ -159,6 +169,11 @@ SingularityReport computeSingularities(const OpSpaceData& data, double sbound, T
     if (task != TaskJacobian::Pose)
         return classifyRows(data.chain.origin, data.J, sbound, task == TaskJacobian::Position);
     return classify(data.chain.origin, data.chain.axis, data.J, sbound, data.named_singularities);
+}
+
+SingularityReport computeSingularityFlags(const OpSpaceData& data, double sbound) {
+    return classify(data.chain.origin, data.chain.axis, data.J, sbound, data.named_singularities,
+                    false);
 }
 
 }  // namespace osclab

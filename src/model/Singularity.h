@@ -61,6 +61,9 @@ bool hasNamedSingularities(const AxisLines& axes);
 /// The measures from axis lines and the Jacobian. Pure. Throws std::invalid_argument when
 /// sbound is negative or not finite.
 SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& J, double sbound);
+/// The flags alone from axis lines and J, as computeSingularityFlags below.
+SingularityReport classifySingularityFlags(const AxisLines& axes, const Matrix6Xd& J,
+                                           double sbound);
 
 /// The measures at the configuration `data` was computed for (its J and the joint axis lines in
 /// data.chain, from either path of OperationalSpace.h), over the rows of `task`: nothing is read
@@ -69,5 +72,11 @@ SingularityReport classifySingularities(const AxisLines& axes, const Matrix6Xd& 
 /// of its own. Throws std::invalid_argument when sbound is negative or not finite.
 SingularityReport computeSingularities(const OpSpaceData& data, double sbound = kDefaultSbound,
                                        TaskJacobian task = TaskJacobian::Pose);
+
+/// The flags alone, for a servo whose law reads nothing else (the lab's fallback policy): the
+/// measures behind them (the named ones on an arm that has them, else σ_scaled) and the flags,
+/// exactly as computeSingularities gives them, with σ_min, σ_max and the condition left 0. On
+/// the PUMA this skips the 6×6 SVD of J, a third of an rk4 tick (docs/performance.md).
+SingularityReport computeSingularityFlags(const OpSpaceData& data, double sbound = kDefaultSbound);
 
 }  // namespace osclab

@@ -173,7 +173,8 @@ std::vector<Shell::Command> Shell::sessionCommands() {
          &Shell::cmdPlotRate, true},
         {"integrator", "integrator NAME [ACCURACY]",
          "rkm, rk3, rk2, euler, semi-euler2, verlet, cpodes-bdf, cpodes-adams, cvode-bdf, "
-         "cvode-adams, rk4 (one step per servo tick; no friction or stops)",
+         "cvode-adams, rk4 (one step per servo tick), dopri5 (error-controlled; rk4 and dopri5 on "
+         "osclab's own dynamics: sampled servo, no friction, stops or contact)",
          &Shell::cmdIntegrator},
         {"servo", "servo HZ|continuous",
          "sample the controller at HZ (zero-order hold), or evaluate it continuously",

@@ -9,12 +9,10 @@ namespace osclab {
 Rk4Stepper::Rk4Stepper(const Plant& plant, const SampledModel* sampled)
     : plant_(plant),
       sampled_(sampled),
-      data_(plant),
-      llt_(plant.dof()),
+      acceleration_(plant),
       q_(plant.dof()),
       dq_(plant.dof()),
       tau_(plant.dof()),
-      rhs_(plant.dof()),
       qs_(plant.dof()),
       vs_(plant.dof()) {
     for (int k = 0; k < 4; ++k) {
@@ -58,21 +56,6 @@ IntegratorStatistics Rk4Stepper::statistics() const {
     return st;
 }
 
-void Rk4Stepper::acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
-                              Eigen::VectorXd& a) {
-    computeJointSpaceDynamics(plant_, q, dq, data_);
-    solve(data_, a);
-}
-
-void Rk4Stepper::solve(const OpSpaceData& m, Eigen::VectorXd& a) {
-    rhs_ = tau_ - m.b - m.G;
-    llt_.compute(m.M);
-    if (llt_.info() != Eigen::Success) {
-        throw std::runtime_error("rk4: the joint-space inertia is not positive definite");
-    }
-    a = llt_.solve(rhs_);
-}
-
 void Rk4Stepper::step(SimTK::State& state, double h, const OpSpaceData* at_start) {
     plant_.q(state, q_);
     const SimTK::Vector& u = state.getU();
@@ -85,16 +68,16 @@ void Rk4Stepper::step(SimTK::State& state, double h, const OpSpaceData* at_start
 
     kq_[0] = dq_;
     if (at_start) {
-        solve(*at_start, kv_[0]);
+        acceleration_.solve(*at_start, tau_, kv_[0], "rk4");
     } else {
-        acceleration(q_, dq_, kv_[0]);
+        acceleration_(q_, dq_, tau_, kv_[0], "rk4");
     }
     for (int k = 1; k < 4; ++k) {
         const double c = k == 3 ? h : 0.5 * h;
         qs_ = q_ + c * kq_[k - 1];
         vs_ = dq_ + c * kv_[k - 1];
         kq_[k] = vs_;
-        acceleration(qs_, vs_, kv_[k]);
+        acceleration_(qs_, vs_, tau_, kv_[k], "rk4");
     }
     // Ẇ = Γ·q̇ at each stage, with the stage's velocity kq_[k].
     double dW = 0;

@@ -14,9 +14,7 @@
 // refused by Simulation with this integrator: the stops are not smooth and the smoothed Coulomb
 // friction is too stiff for a 1 ms step) and error control (the step is the servo period).
 
-#include <Eigen/Cholesky>
-
-#include "model/OperationalSpace.h"
+#include "simulation/JointAcceleration.h"
 #include "simulation/Stepper.h"
 
 namespace osclab {
@@ -49,17 +47,11 @@ class Rk4Stepper : public Stepper {
     long evaluations() const { return 4 * steps_; }
 
   private:
-    // q̈ at (q, q̇) under the held torque tau_, into a.
-    void acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, Eigen::VectorXd& a);
-    // q̈ from M, b and G already computed, into a.
-    void solve(const OpSpaceData& m, Eigen::VectorXd& a);
-
     const Plant& plant_;
     const SampledModel* sampled_;
     SimTK::State state_;
-    OpSpaceData data_;
-    Eigen::LLT<Eigen::MatrixXd> llt_;
-    Eigen::VectorXd q_, dq_, tau_, rhs_, qs_, vs_;
+    JointAcceleration acceleration_;
+    Eigen::VectorXd q_, dq_, tau_, qs_, vs_;
     Eigen::VectorXd kq_[4], kv_[4];
     long steps_ = 0;
 };

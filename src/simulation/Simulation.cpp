@@ -8,6 +8,18 @@ namespace osclab {
 
 using namespace SimTK;
 
+namespace {
+
+// The singularity report as far as the controller reads it: nothing, the flags (the lab's
+// fallback: no SVD of J), or all of it (σ_min for the damped policy).
+SingularityReport singularityFor(const Controller& c, const OpSpaceData& model, double sbound) {
+    if (!c.readsSingularity()) return {};
+    return c.readsSigmaMin() ? computeSingularities(model, sbound)
+                             : computeSingularityFlags(model, sbound);
+}
+
+}  // namespace
+
 // Evaluates the active controller at a state: the model quantities (fast path), the singularity
 // report, then the law. Serves the servo ticks, the continuous mode (as the actuator's command
 // source) and rk4's first stage (the model of the last sample).
@@ -28,22 +40,27 @@ class Simulation::Servo : public CommandSource, public SampledModel {
             const SimTK::Vector& u = state.getU();
             for (int i = 0; i < plant_.dof(); ++i) dq_[i] = u[i];
         }
-        // The plant's own model: what rk4's first stage reuses (modelAt), and the controller's
-        // when it has no model of its own.
+        // The plant's own model: what the first stage of rk4 and dopri5 reuses (modelAt), and
+        // the controller's when it has no model of its own. dopri5's last stage is this state:
+        // its M, b and G are completed, not computed again (the same numbers, bit for bit).
+        plant_model_ = &data_;
         if (from_joint_state) {
-            computeOperationalSpace(plant_, q_, dq_, data_);
+            OpSpaceData* staged = stepper ? stepper->modelAt(q_, dq_) : nullptr;
+            if (staged) plant_model_ = staged;
+            if (model_plant_) {  // the first stage reads only M, b and G
+                if (!staged) computeJointSpaceDynamics(plant_, q_, dq_, data_);
+            } else if (staged) {
+                completeOperationalSpace(*staged);
+            } else {
+                computeOperationalSpace(plant_, q_, dq_, data_);
+            }
         } else if (!model_plant_) {
             computeOperationalSpace(plant_, state, data_);
         }
         // The controller's model of the arm, when it is not the plant (ModelPerturbation.h).
         if (model_plant_) computeOperationalSpace(*model_plant_, q_, dq_, *model_data_);
-        const OpSpaceData& model = model_plant_ ? *model_data_ : data_;
-        // Only OpDynamics (dynamic operational modes) reads the singularity report; the SVD of J
-        // is not spent on the others at every tick.
-        const ControlMode mode = controller_->mode();
-        const SingularityReport sing = isOperational(mode) && isDynamic(mode)
-                                           ? computeSingularities(model, sbound_)
-                                           : SingularityReport{};
+        const OpSpaceData& model = model_plant_ ? *model_data_ : *plant_model_;
+        const SingularityReport sing = singularityFor(*controller_, model, sbound_);
         // An ideal sensor under continuous control reads the contact at every evaluation.
         if (plant_.scene() && continuous_ && sensor_.model().ideal())
             sensed_ = toOperationalPoint(state, plant_.contact(state).wrench_S);
@@ -113,7 +130,7 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     }
 
     const OpSpaceData* modelAt(const State& state) const override {
-        return from_joint_state && state.getTime() == sampled_time_ ? &data_ : nullptr;
+        return from_joint_state && state.getTime() == sampled_time_ ? plant_model_ : nullptr;
     }
 
     void setController(std::unique_ptr<Controller> c, double sbound) {
@@ -148,14 +165,17 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     }
     /// The model from (q, q̇) without realizing the State (a stepper that does not realize it).
     bool from_joint_state = false;
+    /// The simulation's stepper, whose last stage may hold the plant's model (Stepper::modelAt).
+    Stepper* stepper = nullptr;
 
   private:
     const Plant& plant_;
     const Plant* model_plant_ = nullptr;
     mutable std::unique_ptr<OpSpaceData> model_data_;
     mutable OpSpaceData data_;
-    mutable Eigen::VectorXd q_, dq_;  // scratch: no allocation per tick
-    Command held_;                    // scratch for the sampled command
+    mutable const OpSpaceData* plant_model_ = &data_;  // data_ or the stepper's last stage
+    mutable Eigen::VectorXd q_, dq_;                   // scratch: no allocation per tick
+    Command held_;                                     // scratch for the sampled command
     double sampled_time_ = -1e300;
     std::unique_ptr<Controller> controller_;
     mutable ControllerWorkspace workspace_;  // the controller's scratch: this servo's own
@@ -182,6 +202,7 @@ Simulation::Simulation(RobotModel model, SimulationOptions options, Scene scene)
         makeStepper(*plant_, options_.integrator, options_.accuracy, state.getNY(), servo_.get());
     requireSupport(*stepper_, conditions(state));
     servo_->from_joint_state = !stepper_->realizesState();
+    servo_->stepper = stepper_.get();
     servo_->period_ = period();
     servo_->continuous_ = !options_.sampled;
     installWatch();
@@ -301,10 +322,7 @@ Command Simulation::commandAt(double t, const Eigen::VectorXd& q, const Eigen::V
     const Plant& model = controller_plant_ ? *controller_plant_ : *plant_;
     OpSpaceData data(model);
     computeOperationalSpace(model, q, dq, data);
-    const ControlMode mode = controller().mode();
-    const SingularityReport sing = isOperational(mode) && isDynamic(mode)
-                                       ? computeSingularities(data, servo_->sbound())
-                                       : SingularityReport{};
+    const SingularityReport sing = singularityFor(controller(), data, servo_->sbound());
     ControllerWorkspace ws;
     Command out;
     const ControlInput in{
@@ -332,6 +350,7 @@ void Simulation::setIntegrator(const std::string& name, double accuracy) {
     State s = state();
     stepper_ = std::move(next);
     servo_->from_joint_state = !stepper_->realizesState();
+    servo_->stepper = stepper_.get();
     installWatch();
     options_.integrator = name;
     options_.accuracy = accuracy;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "simulation/CvodeStepper.h"
+#include "simulation/Dopri5Stepper.h"
 #include "simulation/Rk4Stepper.h"
 #include "simulation/SimbodyStepper.h"
 
@@ -16,7 +17,7 @@ using namespace SimTK;
 const std::vector<std::string>& integratorNames() {
     static const std::vector<std::string> names = {
         "rkm",        "rk3",          "rk2",       "euler",       "semi-euler2", "verlet",
-        "cpodes-bdf", "cpodes-adams", "cvode-bdf", "cvode-adams", "rk4"};
+        "cpodes-bdf", "cpodes-adams", "cvode-bdf", "cvode-adams", "rk4",         "dopri5"};
     return names;
 }
 
@@ -66,6 +67,7 @@ std::unique_ptr<Stepper> makeStepper(const Plant& plant, const std::string& name
         throw std::invalid_argument(msg.str());
     }
     if (name == "rk4") return std::make_unique<Rk4Stepper>(plant, sampled);
+    if (name == "dopri5") return std::make_unique<Dopri5Stepper>(plant, accuracy, sampled);
     if (name == "cvode-bdf" || name == "cvode-adams") {
         const double tol = cvodeTolerance(accuracy, ny);
         return std::make_unique<CvodeStepper>(plant.system(), name == "cvode-bdf", tol, tol);

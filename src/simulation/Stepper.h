@@ -1,6 +1,7 @@
 #pragma once
 // One interface for every integrator the driver can use (Simulation.h): Simbody's own
-// (SimbodyStepper), SUNDIALS CVODE (CvodeStepper) and the fixed-step RK4 (Rk4Stepper).
+// (SimbodyStepper), SUNDIALS CVODE (CvodeStepper), and on osclab's own joint-space dynamics the
+// fixed-step RK4 (Rk4Stepper) and the error-controlled Dormand-Prince 5(4) (Dopri5Stepper).
 //
 // A stepper integrates the plant's continuous state with its discrete variables (the held servo
 // torque) fixed. The driver's tick loop stops it at every servo tick, changes the discrete state
@@ -101,6 +102,14 @@ class Stepper {
     virtual SimTK::State& updState() = 0;
     /// Continues from updState() after its discrete variables changed.
     virtual void restart() = 0;
+    /// The plant's joint-space model (geometry, J, M, b, G and the velocity products: what
+    /// computeJointSpaceDynamics fills) at exactly (q, q̇) when the stepper's last evaluation
+    /// was there, as a first-same-as-last method's is at the state it reached (dopri5); null
+    /// otherwise. The servo completes it (completeOperationalSpace) instead of computing it
+    /// again; it must not change M, b or G.
+    virtual OpSpaceData* modelAt(const Eigen::VectorXd& /*q*/, const Eigen::VectorXd& /*dq*/) {
+        return nullptr;
+    }
     virtual IntegratorStatistics statistics() const = 0;
 
     /// The watch called between internal steps of one advanceTo (null: none). Steppers whose
@@ -122,7 +131,9 @@ class Stepper {
 /// "rkm", "rk3", "rk2", "euler", "semi-euler2", "verlet", "cpodes-bdf", "cpodes-adams" (Simbody's
 /// integrators), "cvode-bdf", "cvode-adams" (SUNDIALS CVODE, tolerances cvodeTolerance()), "rk4"
 /// (one fixed RK4 step per servo period on osclab's dynamics of the plant: sampled servo only, no
-/// joint-limit stops or friction; the accuracy setting is not used).
+/// joint-limit stops or friction; the accuracy setting is not used), "dopri5" (Dormand-Prince 5(4)
+/// with error control on osclab's dynamics of the plant: sampled servo only, no joint-limit stops,
+/// friction or contact).
 const std::vector<std::string>& integratorNames();
 
 /// Throws std::invalid_argument naming the allowed integrators unless `name` is one of them.

@@ -43,6 +43,9 @@ inline const SweepDef kSweeps[] = {
 struct Grid {
     std::vector<double> kp, eps, payload;
     int samples = 1;
+    /// Every case's integrator and accuracy: Dormand-Prince 5(4) on osclab's own dynamics, the
+    /// fast path (the study's arms run without friction, stops or contact).
+    std::string integrator = "dopri5";
     double accuracy = 1e-6;
     bool keep_gather = false;  // the quick study keeps every case's gather file (to rerun)
 };

@@ -124,7 +124,10 @@ std::string sizeFindings(const Study& s, report::Claims& c) {
          "a cluster job (see the last section), or "
       << c.say("size.full_hours_per_core",
                hours / std::max(1u, std::thread::hardware_concurrency()), "%.1f")
-      << " hours with one job per core here.";
+      << " hours with one job per core here. Every case is integrated by `" << s.g.integrator
+      << "` at the accuracy its spec sets: osclab's option, not the default `rkm` (Dormand and "
+         "Prince's error-controlled pair on osclab's own joint-space dynamics, without a Simbody "
+         "realization per evaluation; docs/control.md and docs/performance.md).";
     return f.str();
 }
 

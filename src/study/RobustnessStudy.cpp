@@ -32,11 +32,12 @@ namespace {
 // ---- the sweeps ---------------------------------------------------------------------------------
 
 Grid grid(bool quick) {
-    if (quick) return {{400, 1600, 6400}, {0, 0.3}, {0, 2.5, 5}, 2, 1e-5, true};
+    if (quick) return {{400, 1600, 6400}, {0, 0.3}, {0, 2.5, 5}, 2, "dopri5", 1e-5, true};
     return {{400, 1600, 6400},
             {0, 0.1, 0.2, 0.3},
             {0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4, 4.5, 5},
             16,
+            "dopri5",
             1e-6,
             false};
 }
@@ -61,7 +62,7 @@ std::string specText(const SweepDef& d, const Grid& g, int links) {
       << "script: "
       << (data / "experiments" / "robustness" / (std::string(d.script) + ".osc")).string() << "\n";
     if (*d.model_file) y << "model: " << (data / "models" / d.model_file).string() << "\n";
-    y << "seed: 17\nsamples: " << g.samples << "\nsettings: [\"integrator rkm "
+    y << "seed: 17\nsamples: " << g.samples << "\nsettings: [\"integrator " << g.integrator << " "
       << sweep::formatValue(g.accuracy) << "\""
       << (*d.setting ? ", \"" + std::string(d.setting) + "\"" : std::string()) << "]\n"
       << (g.keep_gather ? "keep_gather: true\n" : "") << "parameters:\n"

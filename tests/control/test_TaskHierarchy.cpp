@@ -119,10 +119,11 @@ TEST_P(Hierarchy, PositionThenOrientationIsThePoseTask) {
                                               d, q, c.F, c.posture);
         worst = std::max(worst, relErr(split, pose));
         // Every level's dimensions: 3, 3 and the one left to the posture (n − 6).
-        ASSERT_EQ(t.level_rank.size(), 3u);
+        ASSERT_EQ(t.levels, 3);
         EXPECT_EQ(t.level_rank[0], 3);
         EXPECT_EQ(t.level_rank[1], 3);
         EXPECT_EQ(t.level_rank[2], static_cast<int>(q.size()) - 6);
+        EXPECT_EQ(t.level_rank[3], -1);  // no fourth level
         // The tip levels get their accelerations; the posture only its share of it.
         EXPECT_LT(t.level_error[0], 1e-8 * std::max(1.0, c.F.norm()));
         EXPECT_LT(t.level_error[1], 1e-8 * std::max(1.0, c.F.norm()));

@@ -93,6 +93,62 @@ TEST_F(SingularityTest, RegularConfigurationsAreNotFlagged) {
     }
 }
 
+// The servo's flags-only report (no SVD of J where no flag needs it) has the same measures and
+// flags as the full one, at configurations near each singularity and away from them, on the PUMA
+// (named measures) and the FR3 (the scaled σ_min decides its flag).
+void expectFlagsMatch(const Plant& plant, const VectorXd& q, double sbound) {
+    OpSpaceData d(plant);
+    computeOperationalSpace(plant, q, VectorXd::Zero(plant.dof()), d);
+    const SingularityReport all = computeSingularities(d, sbound);
+    const SingularityReport flags = computeSingularityFlags(d, sbound);
+    EXPECT_EQ(flags.has_named, all.has_named);
+    EXPECT_EQ(flags.wrist, all.wrist);
+    EXPECT_EQ(flags.elbow, all.elbow);
+    EXPECT_EQ(flags.head, all.head);
+    EXPECT_EQ(flags.sigma_scaled, all.sigma_scaled);
+    EXPECT_EQ(flags.names(), all.names());
+    EXPECT_EQ(flags.singular(), all.singular());
+    EXPECT_EQ(flags.sigma_min, 0.0);  // not computed
+    EXPECT_GT(all.sigma_min, 0.0);
+    // The same from axis lines (another simulator's model, bench/sim_speed.cpp's MuJoCo loop).
+    const AxisLines axes{d.chain.origin, d.chain.axis};
+    const SingularityReport lines = classifySingularityFlags(axes, d.J, sbound);
+    EXPECT_EQ(lines.names(), all.names());
+    EXPECT_EQ(lines.wrist, all.wrist);
+    EXPECT_EQ(lines.sigma_scaled, all.sigma_scaled);
+}
+
+TEST_F(SingularityTest, FlagsAloneEqualTheFullReport) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> near(-0.04, 0.04);
+    int singular = 0;
+    for (int k = 0; k < 40; ++k) {
+        VectorXd q = randomRegularQ(rng);
+        if (k % 4 == 1) q[4] = near(rng);  // the wrist
+        if (k % 4 == 2) q[2] = near(rng);  // towards the elbow's stretched arm
+        expectFlagsMatch(plant_, q, kDefaultSbound);
+        OpSpaceData d(plant_);
+        computeOperationalSpace(plant_, q, VectorXd::Zero(6), d);
+        singular += computeSingularityFlags(d, kDefaultSbound).singular() ? 1 : 0;
+    }
+    EXPECT_GT(singular, 5);  // the comparison saw set flags
+    EXPECT_LT(singular, 40);
+    const Plant fr3(loadModelFile(fr3ModelPath()));
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    int fr3_singular = 0;
+    for (int k = 0; k < 40; ++k) {
+        VectorXd q(7);
+        for (int i = 0; i < 7; ++i) q[i] = u(rng);
+        if (k % 2) q[5] = 0.02 * u(rng);  // the FR3's wrist joint near stretched
+        const double sbound = 0.1;
+        expectFlagsMatch(fr3, q, sbound);
+        OpSpaceData d(fr3);
+        computeOperationalSpace(fr3, q, VectorXd::Zero(7), d);
+        fr3_singular += computeSingularityFlags(d, sbound).sigma_lock ? 1 : 0;
+    }
+    EXPECT_GT(fr3_singular, 0);
+}
+
 TEST_F(SingularityTest, ThresholdIsChecked) {
     EXPECT_THROW(at(VectorXd::Zero(6), -1.0), std::invalid_argument);
 }

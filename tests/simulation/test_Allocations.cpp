@@ -7,6 +7,8 @@
 #include <memory>
 #include <vector>
 
+#include "control/MotionForce.h"
+#include "model/ModelPerturbation.h"
 #include "simulation/Simulation.h"
 #include "support/Fixtures.h"
 
@@ -122,7 +124,8 @@ TEST(Allocations, ControlLawAllocatesNothingPerTick) {
 }
 
 // A redundant arm: the operational modes add the posture task in the null space under every
-// projector, for pose and position tasks; nothing is allocated per tick after the first.
+// projector, for pose and position tasks and the task hierarchy (position, orientation, posture);
+// nothing is allocated per tick after the first.
 TEST(Allocations, NullSpaceTorqueAllocatesNothingPerTick) {
     const Plant plant(loadModelFile(fr3ModelPath()));
     OpSpaceData d(plant);
@@ -138,7 +141,7 @@ TEST(Allocations, NullSpaceTorqueAllocatesNothingPerTick) {
     for (const NullSpacePolicy ns :
          {NullSpacePolicy::Dynamic, NullSpacePolicy::Kinematic, NullSpacePolicy::None}) {
         params.null_space = ns;
-        for (const TaskSpace task : {TaskSpace::Pose, TaskSpace::Position}) {
+        for (const TaskSpace task : {TaskSpace::Pose, TaskSpace::Position, TaskSpace::Hierarchy}) {
             params.task = task;
             for (const bool dynamic : {false, true})
                 controllers.push_back(makeOperationalHold(goal, dynamic, params, policy));
@@ -155,6 +158,64 @@ TEST(Allocations, NullSpaceTorqueAllocatesNothingPerTick) {
         EXPECT_EQ(g_allocations.load() - before, 0) << modeName(c->mode()) << ", 100 calls";
         EXPECT_TRUE(out.tau.allFinite());
     }
+}
+
+// The force task over each motion law, in each of its phases (approach, contact, release), under
+// the unified law and both impedances, dynamic and not: its memory update and its command
+// allocate nothing per tick.
+TEST(Allocations, ForceTaskAllocatesNothingPerTick) {
+    const Plant plant(loadModelFile(kitModelPath()));
+    OpSpaceData d(plant);
+    Eigen::VectorXd q(6), tau(6);
+    q << 0.2, -0.6, 0.4, 0.3, 0.9, -0.2;
+    computeOperationalSpace(plant, q, Eigen::VectorXd::Constant(6, 0.1), d);
+    ControlParameters params;
+    const OperationalVector x0 = currentPose(params.representation, d);
+    OperationalVector goal = x0;
+    goal.head<3>() += Eigen::Vector3d(0.1, 0.0, 0.0);
+    const OperationalSpline spline(params.representation, x0, goal, params.limits, 0.0);
+    const auto policy = std::make_shared<LabFallbackPolicy>();
+    const SingularityReport sr = computeSingularities(d, params.sbound);
+    Vector6d wrench = Vector6d::Zero();
+    wrench[2] = 8.0;  // the table pushing up on the tool
+    int checked = 0;
+    for (const ForceLaw law :
+         {ForceLaw::Unified, ForceLaw::ImpedanceNatural, ForceLaw::ImpedanceShaped}) {
+        for (const bool dynamic : {false, true}) {
+            if (law == ForceLaw::ImpedanceShaped && !dynamic) continue;  // refused
+            for (const bool track : {false, true}) {
+                ForceTask task;
+                task.law = law;
+                std::unique_ptr<Controller> motion =
+                    track ? makeOperationalTrack(spline, dynamic, params, policy)
+                          : makeOperationalHold(x0, dynamic, params, policy);
+                const auto c = makeMotionForce(std::move(motion), task, params);
+                for (const ContactPhase phase :
+                     {ContactPhase::Approach, ContactPhase::Contact, ContactPhase::Release}) {
+                    ControllerMemory memory;
+                    memory.phase = phase;
+                    memory.direction = task.direction;
+                    memory.p_contact = d.p_WT;
+                    const ControlInput in{0.5, d, q, sr, &wrench, &memory};
+                    ControllerWorkspace ws;
+                    Command out{tau, false};
+                    c->command(in, ws, out);  // warm-up
+                    ControllerMemory next = memory;
+                    const long before = g_allocations.load();
+                    for (int k = 0; k < 100; ++k) {
+                        c->updateMemory(in, 1e-3, next);
+                        c->command(in, ws, out);
+                    }
+                    EXPECT_EQ(g_allocations.load() - before, 0)
+                        << "force law " << static_cast<int>(law) << (dynamic ? " dynamic" : "")
+                        << (track ? " track" : " hold") << " phase " << static_cast<int>(phase);
+                    EXPECT_TRUE(out.tau.allFinite());
+                    ++checked;
+                }
+            }
+        }
+    }
+    EXPECT_EQ(checked, 30);
 }
 
 // Simbody's own calls allocate: every realization to Acceleration (inside its tree forward
@@ -197,6 +258,18 @@ TEST(Allocations, SimulationLoopAllocatesOnlyInsideSimbody) {
     const long rk4_before = g_allocations.load();
     rk4->advance(0.1);
     EXPECT_EQ(g_allocations.load() - rk4_before, 0) << "rk4, 100 ticks";
+
+    // dopri5 neither, with the controller computing from a model of its own (the robustness
+    // study's cases: a perturbed model beside the plant).
+    const auto dopri5 = trackingSimulation("dopri5", true);
+    const RobotModel perturbed =
+        withPerturbedLink(loadModelFile(kitModelPath()), 2, LinkProperty::Mass, 1.1);
+    dopri5->setControllerModel(&perturbed);
+    dopri5->advance(0.05);
+    const long dopri5_before = g_allocations.load();
+    dopri5->advance(0.1);
+    EXPECT_EQ(g_allocations.load() - dopri5_before, 0) << "dopri5, 100 ticks";
+    EXPECT_GE(dopri5->integratorStatistics().steps, 150);
 
     // Simbody's Runge-Kutta-Merson and its TimeStepper allocate at every step besides.
     const auto rkm = trackingSimulation("rkm", true);

@@ -6,34 +6,12 @@
 #include <memory>
 
 #include "simulation/Simulation.h"
-#include "support/Fixtures.h"
+#include "support/SimulationRuns.h"
 
 namespace osclab::testing {
 namespace {
 
 using Eigen::VectorXd;
-
-std::unique_ptr<Simulation> gotoRun(const std::string& integrator, double accuracy,
-                                    double servo_rate = 1000.0) {
-    SimulationOptions opt;
-    opt.integrator = integrator;
-    opt.accuracy = accuracy;
-    opt.servo_rate = servo_rate;
-    auto sim = std::make_unique<Simulation>(loadModelFile(kitModelPath()), opt);
-    VectorXd q(6);
-    q << 0.2, -0.6, 0.4, 0.3, 0.9, -0.2;
-    sim->setConfiguration(q);
-    OperationalVector goal = currentPose(sim->parameters().representation, sim->model());
-    goal.head<3>() += Eigen::Vector3d(0.05, -0.03, 0.04);
-    sim->setController(makeOperationalGoto(goal, true, sim->parameters(), sim->policy()));
-    return sim;
-}
-
-VectorXd stateOf(const Simulation& sim) {
-    VectorXd x(12);
-    x << sim.plant().q(sim.state()), sim.plant().dq(sim.state());
-    return x;
-}
 
 TEST(Rk4Stepper, AgreesWithRungeKuttaMersonOnThePlant) {
     const auto ref = gotoRun("rkm", 1e-12);

@@ -381,7 +381,7 @@ TEST(Simulation, EnergyBalanceHoldsUnderTrackAndCatchesAnUnaccountedPush) {
 // Every integrator by name runs a joint goto for 0.2 s through the one tick loop: time reaches
 // the end exactly, the arm moves, it agrees with a tight reference, and the steps are counted.
 TEST(Simulation, IntegratorsByName) {
-    EXPECT_EQ(integratorNames().size(), 11u);  // Simbody's eight, CVODE's two and rk4
+    EXPECT_EQ(integratorNames().size(), 12u);  // Simbody's eight, CVODE's two, rk4 and dopri5
     auto run = [](const std::string& name, double accuracy) {
         SimulationOptions opt;
         opt.integrator = name;

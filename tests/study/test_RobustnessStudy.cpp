@@ -413,6 +413,10 @@ TEST(RobustnessStudy, TheFullStudysSpecsAreWhatItSays) {
         const sweep::Spec spec = sweep::loadSpec(w.spec_path);
         EXPECT_EQ(sweep::caseCount(spec), 2112) << w.name;
         EXPECT_EQ(readText(w.spec_path).find("keep_gather"), std::string::npos) << w.name;
+        // The report's method sentence: every case under dopri5 (osclab's fast path).
+        EXPECT_NE(readText(w.spec_path).find("settings: [\"integrator dopri5 1e-06\""),
+                  std::string::npos)
+            << w.name;
         total += sweep::caseCount(spec);
         EXPECT_FALSE(fs::exists(fs::path(w.table_path).parent_path())) << "nothing ran";
     }

@@ -1,0 +1,45 @@
+#pragma once
+// The plant's forward dynamics in joint space, outside Simbody, for the steppers that integrate
+// (q, q̇) themselves (rk4, dopri5):
+//   q̈ = M(q)⁻¹ (Γ − b(q, q̇) − G(q)),
+// with M (including M_add), b and G from osclab's SerialChainDynamics (OperationalSpace.h, from
+// (q, q̇) alone; they agree with Simbody's forward dynamics of the plant to 1e-12, tested). Its
+// scratch is sized once: no allocation per evaluation.
+
+#include <Eigen/Cholesky>
+
+#include "model/OperationalSpace.h"
+
+namespace osclab {
+
+class JointAcceleration {
+  public:
+    explicit JointAcceleration(const Plant& plant);
+
+    /// q̈ at (q, q̇) under the torque Γ, into a. Throws std::runtime_error (naming `who`, the
+    /// integrator) when M is not positive definite.
+    void operator()(const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Eigen::VectorXd& tau,
+                    Eigen::VectorXd& a, const char* who);
+    /// q̈ from M, b and G already computed (the servo's model of this state), into a; M's factor
+    /// is reused when `m` is this object's own last model.
+    void solve(const OpSpaceData& m, const Eigen::VectorXd& tau, Eigen::VectorXd& a,
+               const char* who);
+    long evaluations() const { return evaluations_; }
+
+    /// The model of the last evaluation (geometry, J, M, b, G and the velocity products) when it
+    /// was at exactly (q, q̇); null otherwise. A caller may complete it (completeOperationalSpace)
+    /// but not change M, b or G.
+    OpSpaceData* modelAt(const Eigen::VectorXd& q, const Eigen::VectorXd& dq);
+
+  private:
+    const Plant& plant_;
+    OpSpaceData data_;
+    Eigen::VectorXd q_data_;  // the q data_ was computed at (its q̇ is data_.dq)
+    bool has_data_ = false;
+    bool factored_ = false;  // llt_ holds the factor of data_.M
+    Eigen::LLT<Eigen::MatrixXd> llt_;
+    Eigen::VectorXd rhs_;
+    long evaluations_ = 0;  // dynamics computed from (q, q̇), not the reused ones
+};
+
+}  // namespace osclab
