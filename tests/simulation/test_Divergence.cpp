@@ -51,7 +51,7 @@ TEST_P(UnstableServo, EndsWithOneLineAndAFiniteState) {
 
 INSTANTIATE_TEST_SUITE_P(EveryKind, UnstableServo,
                          ::testing::Values("rkm", "euler", "cpodes-bdf", "cvode-bdf", "cvode-adams",
-                                           "rk4"),
+                                           "rk4", "dopri5"),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                              return caseName(p.param);
                          });

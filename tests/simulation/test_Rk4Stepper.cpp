@@ -45,16 +45,9 @@ TEST(Rk4Stepper, FourthOrderInTheServoPeriod) {
 
 TEST(Rk4Stepper, EnergyBalanceHolds) {
     const auto sim = gotoRun("rk4", 1e-6);
-    const double E0 = sim->kineticEnergy() + sim->potentialEnergy();
-    const double W0 = sim->actuatorWork();
-    double worst = 0;
-    for (int k = 0; k < 30; ++k) {
-        sim->advance(0.01);
-        const double r =
-            (sim->kineticEnergy() + sim->potentialEnergy() - E0) - (sim->actuatorWork() - W0);
-        worst = std::max(worst, std::abs(r));
-    }
-    EXPECT_GT(std::abs(sim->actuatorWork() - W0), 1e-2);  // the actuators did work
+    double work = 0;
+    const double worst = worstEnergyResidual(*sim, 30, 0.01, &work);
+    EXPECT_GT(std::abs(work), 1e-2);  // the actuators did work
     EXPECT_LT(worst, 1e-8);
 }
 
