@@ -69,6 +69,7 @@ ChainStructure::ChainStructure(RobotModel model)
         axis_.push_back(axis);
         origin_.push_back(origin);
         bodies_.push_back({i, realized_.link[static_cast<std::size_t>(i)]});
+        dh_.push_back(dhConstants(model_.joints[static_cast<std::size_t>(i)].dh));
     }
     if (model_.tool.has_body) bodies_.push_back({n - 1, model_.tool.body});
 }

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "model/Kinematics.h"
 #include "model/RobotModel.h"
 #include "model/SerialChainDynamics.h"
 
@@ -41,6 +42,8 @@ class ChainStructure {
         return origin_[static_cast<std::size_t>(i)];
     }
     /// The constant joint-space inertia added to the rigid bodies' M (n×n).
+    /// Joint i's DH constants (cos α, sin α: Kinematics.h), for the servo's link transforms.
+    const DhConstants& dhConstantsOf(int i) const { return dh_[static_cast<std::size_t>(i)]; }
     const Eigen::MatrixXd& M_add() const { return realized_.M_add; }
     const RealizedInertias& realized() const { return realized_; }
 
@@ -55,6 +58,7 @@ class ChainStructure {
     std::vector<Body> bodies_;
     std::vector<bool> prismatic_;
     std::vector<Eigen::Vector3d> axis_, origin_;
+    std::vector<DhConstants> dh_;
 };
 
 }  // namespace osclab

@@ -29,6 +29,41 @@ Isometry3d dhTransform(DhConvention convention, const DhRow& row, double q) {
     return T;
 }
 
+DhConstants dhConstants(const DhRow& row) {
+    DhConstants k;
+    k.ca = std::cos(row.alpha);
+    k.sa = std::sin(row.alpha);
+    k.r00 = (1.0 - k.ca) + k.ca;  // Eigen's AngleAxis diagonal: (1 − c)·1·1 + c
+    return k;
+}
+
+Isometry3d dhTransformFast(DhConvention convention, const DhRow& row, const DhConstants& k,
+                           double q) {
+    const double theta = q + row.theta_offset;
+    const double c = std::cos(theta), s = std::sin(theta);
+    const double rz22 = (1.0 - c) + c;  // RotZ(θ)'s (2, 2), as Eigen's AngleAxis has it
+    Eigen::Matrix3d R;
+    Eigen::Vector3d p;
+    if (convention == DhConvention::Modified) {
+        // RotX(α) RotZ(θ), and TransX(a) then TransZ(d) through them.
+        R << k.r00 * c, -(k.r00 * s), 0.0,       //
+            k.ca * s, k.ca * c, -(k.sa * rz22),  //
+            k.sa * s, k.sa * c, k.ca * rz22;
+        p << k.r00 * row.a, R(1, 2) * row.d, R(2, 2) * row.d;
+    } else {
+        // RotZ(θ) RotX(α), with TransZ(d) TransX(a) before RotX.
+        R << c * k.r00, -(s * k.ca), s * k.sa,  //
+            s * k.r00, c * k.ca, -(c * k.sa),   //
+            0.0, rz22 * k.sa, rz22 * k.ca;
+        p << c * row.a, s * row.a, rz22 * row.d;
+    }
+    Isometry3d T;
+    T.linear() = R;
+    T.translation() = p;
+    T.makeAffine();  // the last row (0, 0, 0, 1)
+    return T;
+}
+
 JointFrame jointFrame(const RobotModel& model, int i) {
     const Joint& j = model.joints.at(static_cast<std::size_t>(i));
     if (model.geometry == Geometry::JointFrames) return j.frame;

@@ -13,6 +13,19 @@ namespace osclab {
 /// ᵢ₋₁Tᵢ(q_i) for row `row` of the given convention: the pose of link frame i in frame i−1.
 Eigen::Isometry3d dhTransform(DhConvention convention, const DhRow& row, double q);
 
+/// A DH row's constants for the servo's path: cos α, sin α and the (0, 0) entry of Eigen's
+/// RotX(α), (1 − cos α) + cos α (which can differ from 1 in its last bit).
+struct DhConstants {
+    double ca = 1.0, sa = 0.0, r00 = 1.0;
+};
+DhConstants dhConstants(const DhRow& row);
+
+/// dhTransform written out, with the row's constants computed once: the same doubles as
+/// dhTransform, bit for bit (each entry is the one product Eigen's composition leaves after its
+/// exact zeros; tested), at one sine and cosine per call instead of two, and no 3×3 products.
+Eigen::Isometry3d dhTransformFast(DhConvention convention, const DhRow& row, const DhConstants& k,
+                                  double q);
+
 /// Joint i's place in general form: its `frame` for a JointFrames model; from its DH row for a
 /// Dh one (modified: X_PJ = RotX(α) TransX(a) RotZ(θ₀) TransZ(d), X_ML = 1; standard:
 /// X_PJ = RotZ(θ₀), X_ML = TransZ(d) TransX(a) RotX(α)); axis z, revolute.

@@ -265,7 +265,8 @@ void geometryFromJointState(const ChainStructure& arm, const Eigen::VectorXd& q,
     for (int i = 0; i < n; ++i) {
         const Joint& j = model.joints[static_cast<std::size_t>(i)];
         if (model.geometry == Geometry::Dh) {
-            X = X * dhTransform(model.convention, j.dh, q[i]);  // as it always was, bit for bit
+            // dhTransform's doubles, bit for bit, written out (Kinematics.h; tested).
+            X = X * dhTransformFast(model.convention, j.dh, arm.dhConstantsOf(i), q[i]);
         } else {
             appendJointFrame(j.frame, q[i], X);
         }

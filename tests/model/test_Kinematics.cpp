@@ -2,6 +2,10 @@
 // and the Simbody plant against the pure DH kinematics.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+#include <vector>
+
 #include "model/Kinematics.h"
 #include "support/Fixtures.h"
 
@@ -50,6 +54,48 @@ TEST(Kinematics, PlantMatchesDhKinematicsAtRandomConfigurations) {
             EXPECT_LT((d.R_WT - p.tool.linear()).norm(), 1e-12) << path;
         }
     }
+}
+
+// The servo's written-out DH transform gives the very doubles of Eigen's composition of
+// rotations and translations (== per entry: equal values, a zero's sign aside), for both
+// conventions, the kit's rows and random ones, at random angles.
+TEST(Kinematics, WrittenOutDhTransformIsEigensBitForBit) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> angle(-7.0, 7.0), length(-1.0, 1.0);
+    std::vector<DhRow> rows;
+    for (const Joint& j : loadModelFile(kitModelPath()).joints) rows.push_back(j.dh);
+    for (const double alpha : {0.0, M_PI / 2, -M_PI / 2, M_PI}) {
+        DhRow r;
+        r.alpha = alpha;
+        r.a = length(rng);
+        r.d = length(rng);
+        rows.push_back(r);
+    }
+    for (int k = 0; k < 20; ++k) {
+        DhRow r;
+        r.alpha = angle(rng);
+        r.a = length(rng);
+        r.d = length(rng);
+        r.theta_offset = angle(rng);
+        rows.push_back(r);
+    }
+    long compared = 0;
+    for (const DhConvention c : {DhConvention::Modified, DhConvention::Standard}) {
+        for (const DhRow& row : rows) {
+            const DhConstants k = dhConstants(row);
+            for (int n = 0; n < 50; ++n) {
+                const double q = n == 0 ? 0.0 : angle(rng);
+                const Eigen::Matrix4d a = dhTransform(c, row, q).matrix();
+                const Eigen::Matrix4d b = dhTransformFast(c, row, k, q).matrix();
+                for (int i = 0; i < 16; ++i) {
+                    ASSERT_TRUE(a.data()[i] == b.data()[i])
+                        << "entry " << i << ": " << a.data()[i] << " vs " << b.data()[i];
+                }
+                ++compared;
+            }
+        }
+    }
+    EXPECT_EQ(compared, 2 * 30 * 50);
 }
 
 TEST(Kinematics, RejectsWrongSize) {
