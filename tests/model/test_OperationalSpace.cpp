@@ -307,6 +307,29 @@ TEST_P(OpSpaceTest, FromJointStateEqualsTheRealizedPath) {
     EXPECT_LT((d_.G - part.G).cwiseAbs().maxCoeff(), 1e-11);
 }
 
+// What a dopri5 tick does: the stepper's stage computes the joint-space dynamics at (q, q̇), the
+// servo completes it. The same doubles as the whole set computed at once.
+TEST_P(OpSpaceTest, CompletingTheJointSpaceDynamicsIsTheWholeSet) {
+    std::mt19937 rng(13);
+    OpSpaceData whole(plant_), staged(plant_);
+    for (int k = 0; k < 20; ++k) {
+        const VectorXd q = regularQ(rng);
+        const VectorXd dq = randomVector(rng, n(), -2, 2);
+        computeOperationalSpace(plant_, q, dq, whole);
+        computeJointSpaceDynamics(plant_, q, dq, staged);
+        completeOperationalSpace(staged);
+        EXPECT_EQ(staged.J, whole.J);
+        EXPECT_EQ(staged.Jdot_qdot, whole.Jdot_qdot);
+        EXPECT_EQ(staged.M, whole.M);
+        EXPECT_EQ(staged.b, whole.b);
+        EXPECT_EQ(staged.G, whole.G);
+        EXPECT_EQ(staged.Lambda, whole.Lambda);
+        EXPECT_EQ(staged.mu, whole.mu);
+        EXPECT_EQ(staged.p, whole.p);
+        EXPECT_EQ(staged.Jbar, whole.Jbar);
+    }
+}
+
 TEST_P(OpSpaceTest, RequiresRealizedState) {
     SimTK::State s = plant_.makeState();
     EXPECT_THROW(computeOperationalSpace(plant_, s, d_), std::logic_error);

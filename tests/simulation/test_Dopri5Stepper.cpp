@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "contact/Scene.h"
+#include "simulation/JointAcceleration.h"
 #include "simulation/Simulation.h"
 #include "support/SimulationRuns.h"
 
@@ -44,6 +45,34 @@ TEST(Dopri5Stepper, AgreesWithRungeKuttaMersonOnThePlant) {
     EXPECT_EQ(st.steps, 300);
     EXPECT_EQ(st.evaluations, 7 * 300);
     EXPECT_EQ(dp->time(), 0.3);
+}
+
+// The model of the last evaluation is offered for exactly its (q, q̇) and no other, with the
+// joint-space dynamics of that state.
+TEST(Dopri5Stepper, ItsLastStageIsOfferedOnlyForItsOwnState) {
+    const Plant plant(loadModelFile(kitModelPath()));
+    JointAcceleration acceleration(plant);
+    VectorXd q(6), dq = VectorXd::Constant(6, 0.2), tau = VectorXd::Zero(6), a(6);
+    q << 0.2, -0.6, 0.4, 0.3, 0.9, -0.2;
+    EXPECT_EQ(acceleration.modelAt(q, dq), nullptr);  // nothing evaluated yet
+    acceleration(q, dq, tau, a, "test");
+    OpSpaceData* staged = acceleration.modelAt(q, dq);
+    ASSERT_NE(staged, nullptr);
+    OpSpaceData fresh(plant);
+    computeJointSpaceDynamics(plant, q, dq, fresh);
+    EXPECT_EQ(staged->M, fresh.M);
+    EXPECT_EQ(staged->b, fresh.b);
+    EXPECT_EQ(staged->G, fresh.G);
+    VectorXd q2 = q;
+    q2[3] = std::nextafter(q2[3], 1.0);  // one ulp away
+    EXPECT_EQ(acceleration.modelAt(q2, dq), nullptr);
+    VectorXd dq2 = dq;
+    dq2[0] = -dq2[0];
+    EXPECT_EQ(acceleration.modelAt(q, dq2), nullptr);
+    // q̈ solved again from the staged model (its factor reused) is the same.
+    VectorXd a2(6);
+    acceleration.solve(*staged, tau, a2, "test");
+    EXPECT_EQ(a2, a);
 }
 
 TEST(Dopri5Stepper, ErrorFollowsTheAccuracySetting) {
