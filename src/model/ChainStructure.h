@@ -41,9 +41,9 @@ class ChainStructure {
     const Eigen::Vector3d& originInBody(int i) const {
         return origin_[static_cast<std::size_t>(i)];
     }
-    /// The constant joint-space inertia added to the rigid bodies' M (n×n).
     /// Joint i's DH constants (cos α, sin α: Kinematics.h), for the servo's link transforms.
     const DhConstants& dhConstantsOf(int i) const { return dh_[static_cast<std::size_t>(i)]; }
+    /// The constant joint-space inertia added to the rigid bodies' M (n×n).
     const Eigen::MatrixXd& M_add() const { return realized_.M_add; }
     const RealizedInertias& realized() const { return realized_; }
 

@@ -27,12 +27,20 @@ constexpr double kSafety = 0.9, kShrink = 0.2, kGrow = 10.0;
 constexpr double kMinStep = 1e-12;  // s
 constexpr long kMaxSteps = 100000;  // per advance (one servo period)
 
+// The next step over this one for an error norm err (1: at the tolerance; ∞ or NaN: a trial
+// state that was not finite): 0.9·err^(−1/5), kept within [0.2, 10].
+double stepFactor(double err) {
+    if (!std::isfinite(err)) return kShrink;
+    if (!(err > 0)) return kGrow;
+    return std::clamp(kSafety * std::pow(err, -0.2), kShrink, kGrow);
+}
+
 }  // namespace
 
 Dopri5Stepper::Dopri5Stepper(const Plant& plant, double accuracy, const SampledModel* sampled)
-    : plant_(plant), accuracy_(accuracy), sampled_(sampled), acceleration_(plant) {
+    : plant_(plant), accuracy_(accuracy), sampled_(sampled), acceleration_(plant), y_(plant.dof()) {
     const int n = plant.dof();
-    for (Eigen::VectorXd* v : {&q_, &dq_, &tau_, &q1_, &dq1_, &qs_, &vs_, &eq_, &ev_}) v->resize(n);
+    for (Eigen::VectorXd* v : {&q1_, &dq1_, &qs_, &vs_, &eq_, &ev_}) v->resize(n);
     for (int k = 0; k < 7; ++k) {
         kq_[k].resize(n);
         kv_[k].resize(n);
@@ -40,21 +48,7 @@ Dopri5Stepper::Dopri5Stepper(const Plant& plant, double accuracy, const SampledM
 }
 
 std::string Dopri5Stepper::unsupported(const StepperConditions& c) const {
-    if (!c.sampled) {
-        return "integrator dopri5 holds the servo's torque over its steps: it needs a sampled "
-               "servo (servo HZ), not continuous control";
-    }
-    if (c.joint_limits) {
-        return "integrator dopri5 does not model the joint-limit stops: turn jlimit off or use "
-               "rkm";
-    }
-    if (c.friction)
-        return "integrator dopri5 does not model friction: turn friction off or use rkm";
-    if (c.contact) {
-        return "integrator dopri5 does not model contact (a scene is loaded): use rkm or "
-               "cvode-bdf, or scene none";
-    }
-    return {};
+    return refusedByJointSpaceDynamics("dopri5", c, "holds the servo's torque over its steps", "");
 }
 
 void Dopri5Stepper::initialize(const SimTK::State& state) {
@@ -72,21 +66,21 @@ IntegratorStatistics Dopri5Stepper::statistics() const {
 
 double Dopri5Stepper::attempt(double h) {
     for (int s = 1; s < 7; ++s) {
-        qs_ = q_;
-        vs_ = dq_;
+        qs_ = y_.q;
+        vs_ = y_.dq;
         for (int j = 0; j < s; ++j) {
             if (kA[s][j] == 0) continue;
             qs_ += (h * kA[s][j]) * kq_[j];
             vs_ += (h * kA[s][j]) * kv_[j];
         }
         kq_[s] = vs_;
-        acceleration_(qs_, vs_, tau_, kv_[s], "dopri5");
+        acceleration_(qs_, vs_, y_.tau, kv_[s], "dopri5");
     }
     q1_ = qs_;  // the last stage is at the fifth-order solution
     dq1_ = vs_;
     double dW = 0;
-    for (int j = 0; j < 6; ++j) dW += kA[6][j] * tau_.dot(kq_[j]);
-    W1_ = W_ + h * dW;
+    for (int j = 0; j < 6; ++j) dW += kA[6][j] * y_.tau.dot(kq_[j]);
+    W1_ = y_.W + h * dW;
     eq_.setZero();
     ev_.setZero();
     for (int j = 0; j < 7; ++j) {
@@ -100,19 +94,15 @@ double Dopri5Stepper::attempt(double h) {
 double Dopri5Stepper::errorNorm() const {
     if (!q1_.allFinite() || !dq1_.allFinite()) return std::numeric_limits<double>::infinity();
     double sum = 0;
-    for (Eigen::Index i = 0; i < q_.size(); ++i) {
-        const double sq = accuracy_ * (1 + std::max(std::abs(q_[i]), std::abs(q1_[i])));
-        const double sv = accuracy_ * (1 + std::max(std::abs(dq_[i]), std::abs(dq1_[i])));
+    for (Eigen::Index i = 0; i < y_.q.size(); ++i) {
+        const double sq = accuracy_ * (1 + std::max(std::abs(y_.q[i]), std::abs(q1_[i])));
+        const double sv = accuracy_ * (1 + std::max(std::abs(y_.dq[i]), std::abs(dq1_[i])));
         sum += (eq_[i] / sq) * (eq_[i] / sq) + (ev_[i] / sv) * (ev_[i] / sv);
     }
-    return std::sqrt(sum / static_cast<double>(2 * q_.size()));
+    return std::sqrt(sum / static_cast<double>(2 * y_.q.size()));
 }
 
-void Dopri5Stepper::writeBack(double t) {
-    plant_.setJointState(state_, q_, dq_);
-    plant_.setEnergyFlow(state_, W_, plant_.frictionWork(state_));
-    state_.setTime(t);
-}
+void Dopri5Stepper::writeBack(double t) { storeJointState(plant_, y_.q, y_.dq, y_.W, t, state_); }
 
 void Dopri5Stepper::advanceTo(double t, double) {
     double time = state_.getTime();
@@ -121,20 +111,16 @@ void Dopri5Stepper::advanceTo(double t, double) {
         msg << "Dopri5Stepper::advanceTo: expected t > " << time << ", got " << t;
         throw std::invalid_argument(msg.str());
     }
-    plant_.q(state_, q_);
-    const SimTK::Vector& u = state_.getU();
-    for (int i = 0; i < plant_.dof(); ++i) dq_[i] = u[i];
-    plant_.appliedTorque(state_, tau_);  // the held torque, clamped when the limits are on
-    if (!tau_.allFinite()) throw std::runtime_error("dopri5: the held torque is not finite");
-    W_ = plant_.actuatorWork(state_);
+    y_.load(plant_, state_);
+    if (!y_.tau.allFinite()) throw std::runtime_error("dopri5: the held torque is not finite");
     if (!fsal_) {
-        kq_[0] = dq_;
+        kq_[0] = y_.dq;
         const OpSpaceData* at_start = sampled_ ? sampled_->modelAt(state_) : nullptr;
         if (at_start) {
-            acceleration_.solve(*at_start, tau_, kv_[0], "dopri5");
+            acceleration_.solve(*at_start, y_.tau, kv_[0], "dopri5");
             ++reused_;
         } else {
-            acceleration_(q_, dq_, tau_, kv_[0], "dopri5");
+            acceleration_(y_.q, y_.dq, y_.tau, kv_[0], "dopri5");
         }
     }
     if (!(h_ > 0)) h_ = t - time;
@@ -147,9 +133,7 @@ void Dopri5Stepper::advanceTo(double t, double) {
         if (!(err <= 1)) {  // rejected (a NaN error too: the trial state was not finite)
             ++rejected_;
             rejected = true;
-            const double shrink =
-                std::isfinite(err) ? std::max(kShrink, kSafety * std::pow(err, -0.2)) : kShrink;
-            h_ = h * std::min(shrink, 1.0);
+            h_ = h * std::min(stepFactor(err), 1.0);
             if (h_ < kMinStep) {
                 writeBack(time);
                 std::ostringstream msg;
@@ -160,15 +144,14 @@ void Dopri5Stepper::advanceTo(double t, double) {
             }
             continue;
         }
-        q_.swap(q1_);
-        dq_.swap(dq1_);
-        W_ = W1_;
+        y_.q.swap(q1_);
+        y_.dq.swap(dq1_);
+        y_.W = W1_;
         time = last ? t : time + h;
         kq_[0].swap(kq_[6]);  // first same as last
         kv_[0].swap(kv_[6]);
         ++steps_;
-        const double grow =
-            err > 0 ? std::min(kGrow, std::max(kShrink, kSafety * std::pow(err, -0.2))) : kGrow;
+        const double grow = stepFactor(err);
         const double next = h * (rejected ? std::min(grow, 1.0) : grow);  // no growth after one
         // A step cut short by the tick keeps the longer proposal it did not try.
         h_ = std::min(1.0, last && h < h_ ? std::max(h_, next) : next);

@@ -54,7 +54,7 @@ class Dopri5Stepper : public Stepper {
     double predictedStep() const { return h_; }
 
   private:
-    // One attempted step of h from (q_, dq_, W_) into the trial (q1_, dq1_, W1_), its error
+    // One attempted step of h from y_ (q, q̇, W) into the trial (q1_, dq1_, W1_), its error
     // norm returned; k_[0] holds f at the start.
     double attempt(double h);
     double errorNorm() const;
@@ -65,11 +65,12 @@ class Dopri5Stepper : public Stepper {
     const SampledModel* sampled_;
     SimTK::State state_;
     JointAcceleration acceleration_;
-    Eigen::VectorXd q_, dq_, tau_, q1_, dq1_, qs_, vs_, eq_, ev_;
+    HeldJointState y_;  // the accepted state (q, q̇, W) and the held torque
+    Eigen::VectorXd q1_, dq1_, qs_, vs_, eq_, ev_;
     Eigen::VectorXd kq_[7], kv_[7];
-    double W_ = 0, W1_ = 0;
+    double W1_ = 0;
     double h_ = 0;       // the next step's size (0: not yet known)
-    bool fsal_ = false;  // k_[0] holds f at (q_, dq_) under tau_
+    bool fsal_ = false;  // kq_[0], kv_[0] hold f at y_ under its torque
     long steps_ = 0, rejected_ = 0, reused_ = 0;
 };
 

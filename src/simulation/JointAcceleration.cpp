@@ -5,6 +5,41 @@
 
 namespace osclab {
 
+void HeldJointState::load(const Plant& plant, const SimTK::State& state) {
+    plant.q(state, q);
+    const SimTK::Vector& u = state.getU();
+    for (int i = 0; i < plant.dof(); ++i) dq[i] = u[i];
+    plant.appliedTorque(state, tau);  // the held torque, clamped when the limits are on
+    W = plant.actuatorWork(state);
+}
+
+void storeJointState(const Plant& plant, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                     double W, double t, SimTK::State& state) {
+    plant.setJointState(state, q, dq);
+    plant.setEnergyFlow(state, W, plant.frictionWork(state));
+    state.setTime(t);
+}
+
+std::string refusedByJointSpaceDynamics(const char* name, const StepperConditions& c,
+                                        const std::string& sampled_reason,
+                                        const std::string& friction_reason) {
+    const std::string n = std::string("integrator ") + name;
+    if (!c.sampled) {
+        return n + " " + sampled_reason +
+               ": it needs a sampled servo (servo HZ), not continuous control";
+    }
+    if (c.joint_limits)
+        return n + " does not model the joint-limit stops: turn jlimit off or use rkm";
+    if (c.friction)
+        return n + " does not model friction" + friction_reason + ": turn friction off or use rkm";
+    if (c.contact) {
+        return n +
+               " does not model contact (a scene is loaded): use rkm or cvode-bdf, or scene "
+               "none";
+    }
+    return {};
+}
+
 JointAcceleration::JointAcceleration(const Plant& plant)
     : plant_(plant), data_(plant), q_data_(plant.dof()), llt_(plant.dof()), rhs_(plant.dof()) {}
 

@@ -7,10 +7,33 @@
 // scratch is sized once: no allocation per evaluation.
 
 #include <Eigen/Cholesky>
+#include <string>
 
 #include "model/OperationalSpace.h"
+#include "simulation/Stepper.h"
 
 namespace osclab {
+
+/// What a stepper on these dynamics takes from Simbody's State at the start of an advance: q, q̇,
+/// the held (clamped) torque Γ and the actuator work W.
+struct HeldJointState {
+    Eigen::VectorXd q, dq, tau;
+    double W = 0;
+    explicit HeldJointState(int n) : q(n), dq(n), tau(n) {}
+    /// Reads them from `state` (sized once: no allocation).
+    void load(const Plant& plant, const SimTK::State& state);
+};
+
+/// Writes q, q̇ and W back into `state` at time t (W_f stays as it was).
+void storeJointState(const Plant& plant, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                     double W, double t, SimTK::State& state);
+
+/// Why a stepper on these dynamics (`name`: rk4, dopri5) cannot run under `c`, in one line;
+/// empty when it can. `sampled_reason` and `friction_reason` say why it needs a sampled servo and
+/// why it leaves friction out.
+std::string refusedByJointSpaceDynamics(const char* name, const StepperConditions& c,
+                                        const std::string& sampled_reason,
+                                        const std::string& friction_reason);
 
 class JointAcceleration {
   public:

@@ -10,9 +10,7 @@ Rk4Stepper::Rk4Stepper(const Plant& plant, const SampledModel* sampled)
     : plant_(plant),
       sampled_(sampled),
       acceleration_(plant),
-      q_(plant.dof()),
-      dq_(plant.dof()),
-      tau_(plant.dof()),
+      held_(plant.dof()),
       qs_(plant.dof()),
       vs_(plant.dof()) {
     for (int k = 0; k < 4; ++k) {
@@ -22,22 +20,9 @@ Rk4Stepper::Rk4Stepper(const Plant& plant, const SampledModel* sampled)
 }
 
 std::string Rk4Stepper::unsupported(const StepperConditions& c) const {
-    if (!c.sampled) {
-        return "integrator rk4 steps once per servo period: it needs a sampled servo (servo HZ), "
-               "not continuous control";
-    }
-    if (c.joint_limits) {
-        return "integrator rk4 does not model the joint-limit stops: turn jlimit off or use rkm";
-    }
-    if (c.friction) {
-        return "integrator rk4 does not model friction (its smoothed Coulomb term is too stiff for "
-               "one step per servo period): turn friction off or use rkm";
-    }
-    if (c.contact) {
-        return "integrator rk4 does not model contact (a scene is loaded): use rkm or cvode-bdf, "
-               "or scene none";
-    }
-    return {};
+    return refusedByJointSpaceDynamics(
+        "rk4", c, "steps once per servo period",
+        " (its smoothed Coulomb term is too stiff for one step per servo period)");
 }
 
 void Rk4Stepper::advanceTo(double t, double) {
@@ -57,42 +42,39 @@ IntegratorStatistics Rk4Stepper::statistics() const {
 }
 
 void Rk4Stepper::step(SimTK::State& state, double h, const OpSpaceData* at_start) {
-    plant_.q(state, q_);
-    const SimTK::Vector& u = state.getU();
-    for (int i = 0; i < plant_.dof(); ++i) dq_[i] = u[i];
-    plant_.appliedTorque(state, tau_);  // the held torque, clamped when the limits are on
+    held_.load(plant_, state);
     // Simulation refuses them with this stepper (unsupported()): friction and the stops are not
     // modelled here.
     assert(!plant_.frictionEnabled(state) && !plant_.jointLimitsEnabled(state));
-    const double W = plant_.actuatorWork(state);
+    Eigen::VectorXd& q = held_.q;
+    Eigen::VectorXd& dq = held_.dq;
+    const Eigen::VectorXd& tau = held_.tau;
 
-    kq_[0] = dq_;
+    kq_[0] = dq;
     if (at_start) {
-        acceleration_.solve(*at_start, tau_, kv_[0], "rk4");
+        acceleration_.solve(*at_start, tau, kv_[0], "rk4");
     } else {
-        acceleration_(q_, dq_, tau_, kv_[0], "rk4");
+        acceleration_(q, dq, tau, kv_[0], "rk4");
     }
     for (int k = 1; k < 4; ++k) {
         const double c = k == 3 ? h : 0.5 * h;
-        qs_ = q_ + c * kq_[k - 1];
-        vs_ = dq_ + c * kv_[k - 1];
+        qs_ = q + c * kq_[k - 1];
+        vs_ = dq + c * kv_[k - 1];
         kq_[k] = vs_;
-        acceleration_(qs_, vs_, tau_, kv_[k], "rk4");
+        acceleration_(qs_, vs_, tau, kv_[k], "rk4");
     }
     // Ẇ = Γ·q̇ at each stage, with the stage's velocity kq_[k].
     double dW = 0;
     const double weight[4] = {1, 2, 2, 1};
-    for (int k = 0; k < 4; ++k) dW += weight[k] * tau_.dot(kq_[k]);
-    q_ += h / 6 * (kq_[0] + 2 * kq_[1] + 2 * kq_[2] + kq_[3]);
-    dq_ += h / 6 * (kv_[0] + 2 * kv_[1] + 2 * kv_[2] + kv_[3]);
-    if (!q_.allFinite() || !dq_.allFinite()) {
+    for (int k = 0; k < 4; ++k) dW += weight[k] * tau.dot(kq_[k]);
+    q += h / 6 * (kq_[0] + 2 * kq_[1] + 2 * kq_[2] + kq_[3]);
+    dq += h / 6 * (kv_[0] + 2 * kv_[1] + 2 * kv_[2] + kv_[3]);
+    if (!q.allFinite() || !dq.allFinite()) {
         throw std::runtime_error(
             "rk4: the state became non-finite (the step is too long for "
             "this motion: raise the servo rate or use rkm)");
     }
-    plant_.setJointState(state, q_, dq_);
-    plant_.setEnergyFlow(state, W + h / 6 * dW, plant_.frictionWork(state));
-    state.setTime(state.getTime() + h);
+    storeJointState(plant_, q, dq, held_.W + h / 6 * dW, state.getTime() + h, state);
     ++steps_;
 }
 

@@ -51,7 +51,8 @@ class Rk4Stepper : public Stepper {
     const SampledModel* sampled_;
     SimTK::State state_;
     JointAcceleration acceleration_;
-    Eigen::VectorXd q_, dq_, tau_, qs_, vs_;
+    HeldJointState held_;  // q, q̇, Γ and W at the step's start; q, q̇ advanced in place
+    Eigen::VectorXd qs_, vs_;
     Eigen::VectorXd kq_[4], kv_[4];
     long steps_ = 0;
 };
