@@ -17,10 +17,14 @@ endif()
 # optimized (-O2 in Release and RelWithDebInfo) with NDEBUG undefined (src/model/Simbody.h
 # refuses to compile otherwise). Set on the targets (osclab_build, which every osclab target
 # takes through osclab_warnings), not forced into the cache: a project that adds osclab with
-# add_subdirectory keeps its own flags for its own targets.
+# add_subdirectory keeps its own flags for its own targets. Eigen's own index and size checks,
+# which NDEBUG would have turned off, are turned off by EIGEN_NO_DEBUG in the optimized builds
+# (they cost 5 % of the per-tick model; the Debug and sanitizer builds keep them).
 add_library(osclab_build INTERFACE)
 target_compile_options(osclab_build INTERFACE
     $<$<CONFIG:Release>:-O2> $<$<CONFIG:RelWithDebInfo>:-O2 -g> -UNDEBUG)
+target_compile_definitions(osclab_build INTERFACE
+    $<$<AND:$<CONFIG:Release,RelWithDebInfo>,$<NOT:$<BOOL:${OSCLAB_SANITIZE}>>>:EIGEN_NO_DEBUG>)
 
 find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

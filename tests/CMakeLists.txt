@@ -15,6 +15,7 @@ add_executable(osclab_tests
     model/test_PumaInverseKinematics.cpp
     model/test_RealizedInertia.cpp
     model/test_Singularity.cpp
+    model/test_Triangular.cpp
     model/test_UrdfExport.cpp
     model/test_UrdfModel.cpp
     trajectory/test_Orientation.cpp

@@ -51,7 +51,9 @@ bool isOperational(ControlMode mode);
 /// (its pseudo-inverse at a singular J_p), J̄_p = M⁻¹ J_pᵀ Λ_p, and the torques of the law
 /// Γ = J_pᵀ(Λ_p F_p + μ_p + p_p), μ_p = J̄_pᵀ b − Λ_p J̇_p q̇, p_p = J̄_pᵀ G. Scratch sized for n.
 struct PositionTaskModel {
-    explicit PositionTaskModel(int n = 0) : llt(n), X(n, 3), Jbar(n, 3) {}
+    // llt factors the identity so that every member of it is set (a copy reads them all).
+    explicit PositionTaskModel(int n = 0)
+        : llt(Eigen::MatrixXd::Identity(n, n)), X(n, 3), Jbar(n, 3) {}
     Eigen::LLT<Eigen::MatrixXd> llt;
     Eigen::MatrixXd X;  ///< M⁻¹ J_pᵀ
     Eigen::Matrix3d Lambda = Eigen::Matrix3d::Zero();

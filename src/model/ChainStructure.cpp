@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/Flatten.h"
 #include "model/Kinematics.h"
 #include "model/RealizedInertia.h"
 
@@ -74,8 +75,9 @@ ChainStructure::ChainStructure(RobotModel model)
     if (model_.tool.has_body) bodies_.push_back({n - 1, model_.tool.body});
 }
 
-void ChainStructure::placeBody(std::size_t k, const Eigen::Matrix3d& R_WB,
-                               const Eigen::Vector3d& p_WB, SerialChainDynamics& chain) const {
+OSCLAB_FLATTEN void ChainStructure::placeBody(std::size_t k, const Eigen::Matrix3d& R_WB,
+                                              const Eigen::Vector3d& p_WB,
+                                              SerialChainDynamics& chain) const {
     const Body& b = bodies_[k];
     const MassProperties& mp = b.mass_properties;
     chain.body[k] = osclab::placeBody(b.joint, mp.mass, mp.com, mp.inertia_com, R_WB, p_WB);

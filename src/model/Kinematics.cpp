@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/Flatten.h"
+
 namespace osclab {
 
 using Eigen::AngleAxisd;
@@ -37,8 +39,8 @@ DhConstants dhConstants(const DhRow& row) {
     return k;
 }
 
-Isometry3d dhTransformFast(DhConvention convention, const DhRow& row, const DhConstants& k,
-                           double q) {
+OSCLAB_FLATTEN Isometry3d dhTransformFast(DhConvention convention, const DhRow& row,
+                                          const DhConstants& k, double q) {
     const double theta = q + row.theta_offset;
     const double c = std::cos(theta), s = std::sin(theta);
     const double rz22 = (1.0 - c) + c;  // RotZ(θ)'s (2, 2), as Eigen's AngleAxis has it

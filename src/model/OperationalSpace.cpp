@@ -7,8 +7,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/Flatten.h"
 #include "model/Kinematics.h"
 #include "model/Singularity.h"
+#include "model/Triangular.h"
 
 namespace osclab {
 
@@ -130,38 +132,17 @@ namespace {
 
 // Fixed-size steps for arms of 6 and 7 joints (the PUMA, the Franka, the iiwa), around one
 // Cholesky factor M = L Lᵀ:
-//   X = L⁻¹ Jᵀ,  Λ⁻¹ = Xᵀ X,  J̄ = L⁻ᵀ X Λ,  μ = Λ (Xᵀ L⁻¹ b − J̇q̇),  p = Λ Xᵀ L⁻¹ G.
-// Substitutions are written out: Eigen routes small matrix right-hand sides through its blocked
-// level-3 solver, which costs more than the arithmetic here.
-template <int N, int C>
-void forwardSubstitute(const Eigen::Matrix<double, N, N>& L,
-                       Eigen::Matrix<double, N, C>& B) {  // B ← L⁻¹ B
-    for (int c = 0; c < C; ++c) {
-        for (int r = 0; r < N; ++r) {
-            double x = B(r, c);
-            for (int k = 0; k < r; ++k) x -= L(r, k) * B(k, c);
-            B(r, c) = x / L(r, r);
-        }
-    }
-}
-template <int N, int C>
-void backSubstituteTransposed(const Eigen::Matrix<double, N, N>& L,
-                              Eigen::Matrix<double, N, C>& B) {  // B ← L⁻ᵀ B
-    for (int c = 0; c < C; ++c) {
-        for (int r = N - 1; r >= 0; --r) {
-            double x = B(r, c);
-            for (int k = r + 1; k < N; ++k) x -= L(k, r) * B(k, c);
-            B(r, c) = x / L(r, r);
-        }
-    }
-}
+//   X = L⁻¹ Jᵀ,  Λ⁻¹ = Xᵀ X,  J̄ = L⁻ᵀ X Λ,  μ = Λ (Xᵀ L⁻¹ b − J̇q̇),  p = Λ Xᵀ L⁻¹ G,
+// the substitutions written out (Triangular.h: a column-by-column substitution's doubles).
+using triangular::backSubstituteTransposed;
+using triangular::forwardSubstitute;
+
 // Λ from Λ⁻¹; the pseudo-inverse over its non-vanishing directions when J is singular (Λ⁻¹ only
 // semidefinite).
 void lambdaFromInverse(OpSpaceData& d) {
-    d.Lambda_inv_llt.compute(d.Lambda_inv);
-    if (d.Lambda_inv_llt.info() == Eigen::Success) {
+    Matrix6d L2 = d.Lambda_inv;  // its lower triangle becomes L₂ (Eigen::LLT's doubles)
+    if (triangular::choleskyFactor(L2)) {
         // Λ = L₂⁻ᵀ L₂⁻¹ with Λ⁻¹ = L₂ L₂ᵀ.
-        const Matrix6d L2 = d.Lambda_inv_llt.matrixL();
         Matrix6d Linv = Matrix6d::Identity();
         forwardSubstitute(L2, Linv);
         d.Lambda.noalias() = Linv.transpose() * Linv;
@@ -177,19 +158,21 @@ void lambdaFromInverse(OpSpaceData& d) {
 }
 
 template <int N>
-void operationalSpaceTermsFixed(OpSpaceData& d) {
+OSCLAB_FLATTEN void operationalSpaceTermsFixed(OpSpaceData& d) {
     using MatrixN = Eigen::Matrix<double, N, N>;
     using MatrixN6 = Eigen::Matrix<double, N, 6>;
     using VectorN = Eigen::Matrix<double, N, 1>;
-    const Eigen::LLT<MatrixN> llt(MatrixN(d.M));
-    const MatrixN L = llt.matrixL();
+    MatrixN L = d.M;                // its lower triangle becomes L (the substitutions read no more)
+    triangular::choleskyFactor(L);  // Eigen::LLT's doubles (its partial factor, were M not SPD)
     MatrixN6 X = d.J.transpose();
     forwardSubstitute(L, X);
     d.Lambda_inv.noalias() = X.transpose() * X;
     lambdaFromInverse(d);
-    VectorN Lb = d.b, LG = d.G;
-    forwardSubstitute(L, Lb);
-    forwardSubstitute(L, LG);
+    Eigen::Matrix<double, N, 2> bG;  // L⁻¹ b and L⁻¹ G, side by side
+    bG.col(0) = d.b;
+    bG.col(1) = d.G;
+    forwardSubstitute(L, bG);
+    const VectorN Lb = bG.col(0), LG = bG.col(1);
     d.mu.noalias() = d.Lambda * (X.transpose() * Lb - d.Jdot_qdot);
     d.p.noalias() = d.Lambda * (X.transpose() * LG);
     MatrixN6 Jbar = X * d.Lambda;
@@ -252,15 +235,11 @@ void appendJointFrame(const JointFrame& f, double q, Eigen::Isometry3d& X) {
 }
 
 // The chain geometry, tip pose and J at q from the joint frames (or DH rows; the joint bodies'
-// frames are the link frames), without Simbody.
-void geometryFromJointState(const ChainStructure& arm, const Eigen::VectorXd& q, OpSpaceData& d,
-                            const char* who) {
+// frames are the link frames), without Simbody; q of the chain's size.
+OSCLAB_FLATTEN void placeChain(const ChainStructure& arm, const Eigen::VectorXd& q,
+                               OpSpaceData& d) {
     const RobotModel& model = arm.model();
     const int n = arm.dof();
-    if (q.size() != n) {
-        throw std::invalid_argument(std::string(who) + ": expected q of size " + std::to_string(n) +
-                                    ", got " + std::to_string(q.size()));
-    }
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     for (int i = 0; i < n; ++i) {
         const Joint& j = model.joints[static_cast<std::size_t>(i)];
@@ -280,6 +259,18 @@ void geometryFromJointState(const ChainStructure& arm, const Eigen::VectorXd& q,
     d.p_WT = X_WTool * model.tool.p_tool_op;
     d.R_WT = X_WTool.linear();
     for (int i = 0; i < n; ++i) d.chain.jacobianColumn(i, d.p_WT, d.J.col(i));
+}
+
+// The same, checking q's size first (naming `who`): the check and its message stay out of the
+// inlined arithmetic.
+void geometryFromJointState(const ChainStructure& arm, const Eigen::VectorXd& q, OpSpaceData& d,
+                            const char* who) {
+    const int n = arm.dof();
+    if (q.size() != n) {
+        throw std::invalid_argument(std::string(who) + ": expected q of size " + std::to_string(n) +
+                                    ", got " + std::to_string(q.size()));
+    }
+    placeChain(arm, q, d);
 }
 
 }  // namespace

@@ -54,7 +54,6 @@ struct OpSpaceData {
     /// here rather than at every servo tick.
     bool named_singularities = false;
     Eigen::LLT<Eigen::MatrixXd> M_llt;
-    Eigen::LLT<Matrix6d> Lambda_inv_llt;
     Eigen::MatrixXd nx6;  ///< n×6 work matrix (M⁻¹Jᵀ on the general-n path)
     SimTK::Matrix JF_sim;
     SimTK::Matrix M_sim;

@@ -219,6 +219,21 @@ class Plant::Actuator : public Force::Custom::Implementation {
         const double t = source_ != nullptr ? continuousCommand(state).tau[i] : commanded(state)[i];
         return limitsOn(state) ? clamp(static_cast<std::size_t>(i), t) : t;
     }
+    // Every joint's: the held command and the limits' switch looked up once (applied() per
+    // joint looks both up each time).
+    void applied(const State& state, Eigen::VectorXd& out) const {
+        const bool limit = limitsOn(state);
+        const int n = model_.dof();
+        if (source_ != nullptr) {
+            const Eigen::VectorXd& tau = continuousCommand(state).tau;
+            for (int i = 0; i < n; ++i)
+                out[i] = limit ? clamp(static_cast<std::size_t>(i), tau[i]) : tau[i];
+            return;
+        }
+        const Vector& held = commanded(state);
+        for (int i = 0; i < n; ++i)
+            out[i] = limit ? clamp(static_cast<std::size_t>(i), held[i]) : held[i];
+    }
     bool fallback(const State& state) const {
         return source_ != nullptr
                    ? continuousCommand(state).fallback
@@ -441,16 +456,28 @@ State Plant::makeState() const {
     State state = system_.realizeTopology();
     system_.realizeModel(state);
     system_.realize(state, Stage::Instance);
+    // Joint i's q and u are the State's Q[i] and U[i]: the accessors below (and the servo, the
+    // steppers' and the watch's reads of Q and U) index them directly.
+    const SubsystemIndex matter = matter_.getMySubsystemIndex();
+    bool ordered = state.getQStart(matter) == 0 && state.getUStart(matter) == 0;
+    for (int i = 0; i < dof() && ordered; ++i) {
+        const MobilizedBody& b = joint_bodies_[static_cast<std::size_t>(i)];
+        ordered = b.getNumQ(state) == 1 && b.getNumU(state) == 1 && b.getFirstQIndex(state) == i &&
+                  b.getFirstUIndex(state) == i;
+    }
+    ordered = ordered && state.getQ().hasContiguousData() && state.getU().hasContiguousData();
+    if (!ordered)
+        throw std::logic_error("Plant::makeState: the joints' q and u are not the State's first");
     return state;
 }
 
 void Plant::setJointState(State& state, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
     checkSize("Plant::setJointState q", q.size(), dof());
     checkSize("Plant::setJointState dq", dq.size(), dof());
-    for (int i = 0; i < dof(); ++i) {
-        joint_bodies_[i].setOneQ(state, MobilizerQIndex(0), q[i]);
-        joint_bodies_[i].setOneU(state, MobilizerUIndex(0), dq[i]);
-    }
+    double* Q = state.updQ().updContiguousScalarData();  // joint i's at [i] (makeState)
+    for (int i = 0; i < dof(); ++i) Q[i] = q[i];
+    double* U = state.updU().updContiguousScalarData();
+    for (int i = 0; i < dof(); ++i) U[i] = dq[i];
 }
 
 Eigen::VectorXd Plant::q(const State& state) const {
@@ -461,13 +488,20 @@ Eigen::VectorXd Plant::q(const State& state) const {
 
 void Plant::q(const State& state, Eigen::VectorXd& out) const {
     if (out.size() != dof()) out.resize(dof());
-    for (int i = 0; i < dof(); ++i) out[i] = joint_bodies_[i].getOneQ(state, MobilizerQIndex(0));
+    const double* Q = state.getQ().getContiguousScalarData();  // joint i's at [i] (makeState)
+    for (int i = 0; i < dof(); ++i) out[i] = Q[i];
 }
 
 Eigen::VectorXd Plant::dq(const State& state) const {
     Eigen::VectorXd out(dof());
-    for (int i = 0; i < dof(); ++i) out[i] = joint_bodies_[i].getOneU(state, MobilizerUIndex(0));
+    dq(state, out);
     return out;
+}
+
+void Plant::dq(const State& state, Eigen::VectorXd& out) const {
+    if (out.size() != dof()) out.resize(dof());
+    const double* U = state.getU().getContiguousScalarData();  // joint i's at [i] (makeState)
+    for (int i = 0; i < dof(); ++i) out[i] = U[i];
 }
 
 void Plant::setCommandedTorque(State& state, const Eigen::VectorXd& tau, bool fallback) const {
@@ -483,7 +517,7 @@ Eigen::VectorXd Plant::appliedTorque(const State& state) const {
 
 void Plant::appliedTorque(const State& state, Eigen::VectorXd& out) const {
     if (out.size() != dof()) out.resize(dof());
-    for (int i = 0; i < dof(); ++i) out[i] = actuator_->applied(state, i);
+    actuator_->applied(state, out);
 }
 
 bool Plant::commandUsedFallback(const State& state) const { return actuator_->fallback(state); }

@@ -119,6 +119,8 @@ class Plant {
     /// q into `out` (resized only when its size differs: no allocation per call).
     void q(const SimTK::State& state, Eigen::VectorXd& out) const;
     Eigen::VectorXd dq(const SimTK::State& state) const;
+    /// q̇ into `out` (resized only when its size differs: no allocation per call).
+    void dq(const SimTK::State& state, Eigen::VectorXd& out) const;
 
     /// The held command (a servo sample, zero-order hold): joint torques Γ (N·m, size dof) and
     /// the fallback flag, in discrete variables of the state.

@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include "model/Flatten.h"
+
 namespace osclab {
 
 using Eigen::Matrix3d;
@@ -22,7 +24,7 @@ SerialChainDynamics::SerialChainDynamics(int dof, int bodies)
       aw_(dof),
       av_(dof) {}
 
-void SerialChainDynamics::updateInertias() {
+OSCLAB_FLATTEN void SerialChainDynamics::updateInertias() {
     // I_O = I_c + m(|c|²1 − c cᵀ), h = m c.
     for (std::size_t k = 0; k < body.size(); ++k) {
         const ChainBody& b = body[k];
@@ -53,7 +55,7 @@ void SerialChainDynamics::updateInertias() {
     }
 }
 
-void SerialChainDynamics::computeMassMatrix(Eigen::MatrixXd& M) const {
+OSCLAB_FLATTEN void SerialChainDynamics::computeMassMatrix(Eigen::MatrixXd& M) const {
     const int n = static_cast<int>(axis.size());
     for (int j = 0; j < n; ++j) {
         // Force of composite j moving along S_j: (I_O ω + h × v, m v − h × ω).
@@ -79,7 +81,7 @@ void SerialChainDynamics::computeGravity(const Vector3d& g, Eigen::VectorXd& G) 
     }
 }
 
-void SerialChainDynamics::computeVelocityProducts(const Eigen::VectorXd& dq) {
+OSCLAB_FLATTEN void SerialChainDynamics::computeVelocityProducts(const Eigen::VectorXd& dq) {
     const int n = static_cast<int>(axis.size());
     Vector3d w = Vector3d::Zero(), v = Vector3d::Zero();
     Vector3d aw = Vector3d::Zero(), av = Vector3d::Zero();
@@ -98,7 +100,7 @@ void SerialChainDynamics::computeVelocityProducts(const Eigen::VectorXd& dq) {
     }
 }
 
-void SerialChainDynamics::computeBias(Eigen::VectorXd& b) {
+OSCLAB_FLATTEN void SerialChainDynamics::computeBias(Eigen::VectorXd& b) {
     const int n = static_cast<int>(axis.size());
     std::size_t k = 0;
     for (int i = 0; i < n; ++i) {

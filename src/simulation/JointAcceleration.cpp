@@ -3,12 +3,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/Triangular.h"
+
 namespace osclab {
 
 void HeldJointState::load(const Plant& plant, const SimTK::State& state) {
     plant.q(state, q);
-    const SimTK::Vector& u = state.getU();
-    for (int i = 0; i < plant.dof(); ++i) dq[i] = u[i];
+    plant.dq(state, dq);
     plant.appliedTorque(state, tau);  // the held torque, clamped when the limits are on
     W = plant.actuatorWork(state);
 }
@@ -59,15 +60,38 @@ void JointAcceleration::solve(const OpSpaceData& m, const Eigen::VectorXd& tau, 
                               const char* who) {
     rhs_ = tau - m.b - m.G;
     const bool own = &m == &data_;
-    if (!(own && factored_)) {
-        llt_.compute(m.M);
-        factored_ = own && llt_.info() == Eigen::Success;
+    bool positive = false;
+    if (rhs_.size() == 6) {
+        positive = solveFixed<6>(m.M, own, L6_, a);
+    } else if (rhs_.size() == 7) {
+        positive = solveFixed<7>(m.M, own, L7_, a);
+    } else {
+        if (!(own && factored_)) {
+            llt_.compute(m.M);
+            factored_ = own && llt_.info() == Eigen::Success;
+        }
+        positive = llt_.info() == Eigen::Success;
+        if (positive) a = llt_.solve(rhs_);
     }
-    if (llt_.info() != Eigen::Success) {
+    if (!positive) {
         throw std::runtime_error(std::string(who) +
                                  ": the joint-space inertia is not positive definite");
     }
-    a = llt_.solve(rhs_);
+}
+
+template <int N>
+bool JointAcceleration::solveFixed(const Eigen::MatrixXd& M, bool own,
+                                   Eigen::Matrix<double, N, N>& L, Eigen::VectorXd& a) {
+    if (!(own && factored_)) {
+        L = M;
+        positive_ = triangular::choleskyFactor(L);
+        factored_ = own && positive_;
+    }
+    if (!positive_) return false;
+    Eigen::Matrix<double, N, 1> x = rhs_;
+    triangular::choleskySolve(L, x);
+    a = x;
+    return true;
 }
 
 OpSpaceData* JointAcceleration::modelAt(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {

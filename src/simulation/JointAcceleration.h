@@ -55,12 +55,23 @@ class JointAcceleration {
     OpSpaceData* modelAt(const Eigen::VectorXd& q, const Eigen::VectorXd& dq);
 
   private:
+    // q̈ into a through the fixed-size factor L (6 or 7 joints); false when M is not positive
+    // definite.
+    template <int N>
+    bool solveFixed(const Eigen::MatrixXd& M, bool own, Eigen::Matrix<double, N, N>& L,
+                    Eigen::VectorXd& a);
+
     const Plant& plant_;
     OpSpaceData data_;
     Eigen::VectorXd q_data_;  // the q data_ was computed at (its q̇ is data_.dq)
     bool has_data_ = false;
-    bool factored_ = false;  // llt_ holds the factor of data_.M
+    bool factored_ = false;  // the factor below holds that of data_.M
+    bool positive_ = false;  // the last fixed-size factor is whole (M positive definite)
+    // M = L Lᵀ: for 6 and 7 joints in fixed-size storage, written out (Triangular.h: the doubles
+    // of llt_'s factor and solve; tested), for other sizes by llt_.
     Eigen::LLT<Eigen::MatrixXd> llt_;
+    Eigen::Matrix<double, 6, 6> L6_;
+    Eigen::Matrix<double, 7, 7> L7_;
     Eigen::VectorXd rhs_;
     long evaluations_ = 0;  // dynamics computed from (q, q̇), not the reused ones
 };

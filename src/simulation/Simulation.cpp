@@ -36,10 +36,7 @@ class Simulation::Servo : public CommandSource, public SampledModel {
 
     void command(const State& state, Command& out) const override {
         plant_.q(state, q_);
-        if (from_joint_state || model_plant_) {
-            const SimTK::Vector& u = state.getU();
-            for (int i = 0; i < plant_.dof(); ++i) dq_[i] = u[i];
-        }
+        if (from_joint_state || model_plant_) plant_.dq(state, dq_);
         // The plant's own model: what the first stage of rk4 and dopri5 reuses (modelAt), and
         // the controller's when it has no model of its own. dopri5's last stage is this state:
         // its M, b and G are completed, not computed again (the same numbers, bit for bit).
@@ -234,8 +231,9 @@ std::string Simulation::divergence(const State& s) const {
         (msg << ... << what);
         return msg.str();
     };
-    const Vector& q = s.getQ();
-    const Vector& u = s.getU();
+    // Joint i's q and u are at [i] of the State's Q and U, contiguous (Plant::makeState).
+    const double* q = s.getQ().getContiguousScalarData();
+    const double* u = s.getU().getContiguousScalarData();
     for (int i = 0; i < plant_->dof(); ++i) {
         if (!std::isfinite(q[i]) || !std::isfinite(u[i]))
             return at("joint ", i + 1, "'s state is not finite");

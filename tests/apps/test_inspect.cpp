@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <string>
@@ -166,6 +167,7 @@ TEST(Inspect, BrokenModelFileExitsTwo) {
         ::testing::TempDir() + "broken_model_" + std::to_string(getpid()) + ".yaml";
     std::ofstream(path) << "name: x\nconvention: craig\njoints: []\n";
     const Result r = runOsclab("inspect --q 0 --model " + path);
+    std::remove(path.c_str());
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find(path + ":2: convention: unknown convention 'craig'"), std::string::npos)
         << r.err;

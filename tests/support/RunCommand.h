@@ -56,8 +56,12 @@ inline CommandResult runProgram(const std::string& program, const std::string& a
     while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
     const int status = pclose(p);
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream e(err_file);
-    r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+    {
+        std::ifstream e(err_file);
+        r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+    }
+    std::remove(err_file.c_str());  // the test's scratch, not left in the temporary directory
+    if (!input.empty()) std::remove(in_file.c_str());
     return r;
 }
 
