@@ -2,6 +2,11 @@
 // effect (friction, torque limits, joint stops) does what it says and only when switched on.
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "contact/Scene.h"
 #include "model/Friction.h"
 #include "support/Fixtures.h"
 #include "support/ReferenceDynamics.h"
@@ -110,6 +115,39 @@ TEST(Plant, JointStopsPushBackPastTheLimitOnlyWhenOn) {
     const VectorXd stop_torque = M * (on - off);
     EXPECT_NEAR(stop_torque[4], -plant.model().joint_stops.stiffness * 0.01, 1e-6);
     EXPECT_LT(stop_torque.head<4>().norm(), 1e-9);
+}
+
+// Plant reads and writes the State's Q and U directly (joint i's at [i]); Simbody's own
+// per-mobilizer accessors must see the same values, on arms with and without a tool body and
+// with a contact scene's bodies in the system.
+TEST(Plant, JointStateIsWhatEachMobilizerHolds) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    std::vector<std::unique_ptr<Plant>> plants;
+    for (const std::string& path : {kitModelPath(), fr3ModelPath(), iiwaModelPath()})
+        plants.push_back(std::make_unique<Plant>(loadModelFile(path)));
+    plants.push_back(std::make_unique<Plant>(loadModelFile(kitModelPath()),
+                                             loadScene(dataDirectory() + "/scenes/table.yaml")));
+    for (const auto& plant : plants) {
+        SimTK::State s = plant->makeState();
+        const int n = plant->dof();
+        VectorXd q(n), dq(n);
+        for (int i = 0; i < n; ++i) q[i] = u(rng), dq[i] = u(rng);
+        plant->setJointState(s, q, dq);
+        for (int i = 0; i < n; ++i) {
+            EXPECT_EQ(plant->jointBody(i).getOneQ(s, SimTK::MobilizerQIndex(0)), q[i]) << i;
+            EXPECT_EQ(plant->jointBody(i).getOneU(s, SimTK::MobilizerUIndex(0)), dq[i]) << i;
+        }
+        EXPECT_EQ(plant->q(s), q);
+        EXPECT_EQ(plant->dq(s), dq);
+        // And the other way: written through Simbody's accessors, read by Plant.
+        for (int i = 0; i < n; ++i) {
+            plant->jointBody(i).setOneQ(s, SimTK::MobilizerQIndex(0), -q[i]);
+            plant->jointBody(i).setOneU(s, SimTK::MobilizerUIndex(0), -dq[i]);
+        }
+        EXPECT_EQ(plant->q(s), -q);
+        EXPECT_EQ(plant->dq(s), -dq);
+    }
 }
 
 TEST(Plant, RejectsWrongSizes) {
