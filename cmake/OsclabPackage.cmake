@@ -30,6 +30,7 @@ set(OSCLAB_PUBLIC_HEADERS
     model/ModelDigest.h model/ModelFile.h model/ModelPerturbation.h model/RobotModel.h
     model/UrdfModel.h
     session/Gather.h session/Pose.h session/Recorder.h session/Session.h
+    simulation/SimulationErrors.h
     trajectory/CubicSpline.h trajectory/Orientation.h trajectory/PoseInput.h)
 foreach(h ${OSCLAB_PUBLIC_HEADERS})
     get_filename_component(dir ${h} DIRECTORY)

@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
     } catch (const osclab::SessionError& e) {
         std::fprintf(stderr, "fr3_track: %s\n", e.what());
         return 2;
+    } catch (const osclab::SimulationError& e) {  // a divergence (DivergenceError) among them
+        std::fprintf(stderr, "fr3_track: %s\n", e.what());
+        return 1;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "fr3_track: %s\n", e.what());
         return 1;

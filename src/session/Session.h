@@ -7,7 +7,10 @@
 //
 // Units: SI, angles in rad, except where a Pose says otherwise (a Pose knows its orientation's
 // representation and whether its angles are in degrees). Bad input throws SessionError with the
-// one line the shell prints for it (the shell adds FILE:LINE), and changes nothing.
+// one line the shell prints for it (the shell adds FILE:LINE), and changes nothing. A run that
+// ends early leaves the state where it stopped and throws what stopped it: SessionError for an
+// interrupt, and otherwise the simulation's own error (simulation/SimulationErrors.h):
+// DivergenceError, ForceBoundExceeded, or SimulationError when the integrator failed.
 //
 // This header and the others a library user includes (session/Pose.h, session/Recorder.h,
 // model/RobotModel.h, model/ModelFile.h, trajectory/*) include neither Simbody nor SUNDIALS: a
@@ -31,6 +34,7 @@
 #include "model/ModelPerturbation.h"
 #include "model/RobotModel.h"
 #include "session/Pose.h"
+#include "simulation/SimulationErrors.h"
 #include "trajectory/CubicSpline.h"
 #include "trajectory/Orientation.h"
 
@@ -41,9 +45,10 @@ struct ControlParameters;     // control/Controllers.h
 class PumaInverseKinematics;  // model/PumaInverseKinematics.h
 class Recorder;               // session/Recorder.h
 
-/// A value or a request the session cannot take (nothing changed), or a run that ended early
-/// (a divergence, the integrator's failure, an interrupt: the state is the last one reached).
-/// what() is one line, starting with the shell command's name ("goto: goal out of reach: …").
+/// A value or a request the session cannot take (nothing changed), or a run interrupted (the
+/// state is the last one reached; a divergence, the force bound and the integrator's failure
+/// throw the errors of simulation/SimulationErrors.h instead). what() is one line, starting with
+/// the shell command's name ("goto: goal out of reach: …").
 class SessionError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;

@@ -14,36 +14,9 @@
 #include <vector>
 
 #include "model/OperationalSpace.h"
+#include "simulation/SimulationErrors.h"
 
 namespace osclab {
-
-/// The integrator failed (too much work, error-test failures, a non-finite state); what() says
-/// which and when.
-class SimulationError : public std::runtime_error {
-  public:
-    using std::runtime_error::runtime_error;
-};
-
-/// The motion left every physical bound (Simulation.h: a non-finite state, a joint speed or
-/// torque beyond its bound, or the integrator's steps collapsing); what() says which and when.
-class DivergenceError : public SimulationError {
-  public:
-    using SimulationError::SimulationError;
-};
-
-/// The sensed contact force passed the safety bound (Simulation::setForceBound): the run stops
-/// at that servo tick; what() says when and how large it was.
-class ForceBoundExceeded : public SimulationError {
-  public:
-    using SimulationError::SimulationError;
-};
-
-/// The run was interrupted (Ctrl-C) between two of the integrator's internal steps; the state is
-/// the last one it accepted, and advancing again continues from there.
-class SimulationInterrupted : public std::runtime_error {
-  public:
-    using std::runtime_error::runtime_error;
-};
 
 /// Called by a stepper between its internal steps (every Stepper::kWatchSteps of them) with the
 /// state reached; throws to stop the stepper there (an interrupt, a divergence).

@@ -374,6 +374,34 @@ TEST(Session, EachSessionHasItsOwnInterruptFlag) {
     EXPECT_NEAR(a.time(), 0.05, 1e-12);
 }
 
+// A run that diverges throws the simulation's DivergenceError (simulation/SimulationErrors.h,
+// public with Session.h), not a SessionError, and leaves the state where it stopped. A 10 Hz
+// servo holding a 5° joint goto: the sampled loop is unstable (kv T = 4 > 2), and with ideal
+// actuators the motion grows until the divergence check stops it.
+TEST(Session, ADivergenceThrowsItsOwnErrorAndKeepsTheState) {
+    Session s(loadModelFile(testing::kitModelPath()));
+    std::ostringstream notes;
+    s.setNotes(notes);
+    s.setServoRate(10);
+    s.setTorqueLimits(false);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+    q[0] = 5 * M_PI / 180;
+    s.jointGoto(q);
+    bool diverged = false;
+    try {
+        s.run(60);
+    } catch (const SessionError& e) {
+        FAIL() << "a divergence came as a SessionError: " << e.what();
+    } catch (const DivergenceError& e) {
+        diverged = true;
+        EXPECT_NE(std::string(e.what()).find("diverged at t = "), std::string::npos) << e.what();
+    }
+    ASSERT_TRUE(diverged) << "the unstable servo ran 60 s";
+    EXPECT_GT(s.time(), 0.0);
+    EXPECT_LT(s.time(), 60.0);
+    EXPECT_TRUE(s.q().allFinite());
+}
+
 TEST(Session, TwoSessionsOnTwoThreadsGiveTheSerialResults) {
     auto once = [] {
         Session s(loadModelFile(testing::kitModelPath()));
