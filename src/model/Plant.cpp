@@ -223,16 +223,15 @@ class Plant::Actuator : public Force::Custom::Implementation {
     // joint looks both up each time).
     void applied(const State& state, Eigen::VectorXd& out) const {
         const bool limit = limitsOn(state);
-        const int n = model_.dof();
-        if (source_ != nullptr) {
-            const Eigen::VectorXd& tau = continuousCommand(state).tau;
-            for (int i = 0; i < n; ++i)
+        const auto clampAll = [&](const auto& tau) {
+            for (int i = 0; i < model_.dof(); ++i)
                 out[i] = limit ? clamp(static_cast<std::size_t>(i), tau[i]) : tau[i];
-            return;
+        };
+        if (source_ != nullptr) {
+            clampAll(continuousCommand(state).tau);
+        } else {
+            clampAll(commanded(state));
         }
-        const Vector& held = commanded(state);
-        for (int i = 0; i < n; ++i)
-            out[i] = limit ? clamp(static_cast<std::size_t>(i), held[i]) : held[i];
     }
     bool fallback(const State& state) const {
         return source_ != nullptr

@@ -7,7 +7,7 @@
 //   forwardSubstitute, backSubstituteTransposed   a column-by-column substitution
 //   choleskyFactor                                Eigen::LLT's factor (below 32×32)
 //   choleskySolve                                 Eigen::LLT<Eigen::MatrixXd>::solve
-// All three assume what IEEE arithmetic without fused multiply-adds gives (osclab's build: no
+// All four assume what IEEE arithmetic without fused multiply-adds gives (osclab's build: no
 // -march, no -ffast-math); the tests say so if a compiler setting breaks it.
 #include <Eigen/Core>
 #include <cmath>
