@@ -102,11 +102,15 @@ inline ModelChoice modelForGather(const ModelChoice& given, const std::string& f
         if (!given.chain.tip.empty()) m.chain.tip = given.chain.tip;
         return m;
     }
+    if (named.path.empty() && std::filesystem::exists(file, ec)) {
+        throw UsageError(file + ": no sidecar (" + file +
+                         ".json) names its model: name the model with --model FILE");
+    }
     if (!named.path.empty()) {
         std::cerr << "osclab " << who << ": " << file << ": its sidecar names the model "
                   << named.path << ", which is not there; using the kit PUMA (pass --model FILE)\n";
     }
-    return m;
+    return m;  // a missing gather file: its reading says so
 }
 
 /// The usage text's lines for the three flags.

@@ -10,6 +10,7 @@
 
 #include "CommandLine.h"
 #include "io/Files.h"
+#include "io/Text.h"
 #include "model/ModelFile.h"
 #include "model/UrdfExport.h"
 #include "session/Session.h"
@@ -35,7 +36,7 @@ enum InputKinds : unsigned {
 /// the `input` kinds: 2), then anything else (1).
 inline int exitCodeOfCurrentError(const std::string& name, unsigned input, std::ostream& err) {
     const auto say = [&](const std::exception& e, int code) {
-        err << name << ": " << e.what() << "\n";
+        err << name << ": " << io::printable(e.what()) << "\n";
         return code;
     };
     try {

@@ -11,10 +11,12 @@
 namespace {
 
 const char* kUsage =
-    "usage: osclab rerun FILE.csv.json [--out DIR]\n"
+    "usage: osclab rerun FILE.csv.json [--out DIR] [--overwrite]\n"
     "  Runs again what a gather file's sidecar describes (the model, every setting and the\n"
     "  session's commands with their times) and writes the gather file into DIR (default\n"
-    "  rerun/) under its own name, with its sidecar. FILE.csv names its sidecar too.\n"
+    "  rerun/) under its file name, with its sidecar, and nothing else anywhere: a file already\n"
+    "  there is replaced only with --overwrite, the original never. FILE.csv names its\n"
+    "  sidecar too.\n"
     "  Compares it with the original: exit code 0 when they are byte-identical (or the original\n"
     "  is gone), 1 when they differ (the first differing line is named), 2 for bad input (not a\n"
     "  sidecar, one that records no commands, a model that is gone or changed).\n";
@@ -23,6 +25,7 @@ const char* kUsage =
 
 int runRerun(int argc, char** argv) {
     std::string sidecar, out = "rerun";
+    bool overwrite = false;
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
         if (osclab::cli::isHelp(a)) {
@@ -35,6 +38,8 @@ int runRerun(int argc, char** argv) {
                 return 2;
             }
             out = argv[++i];
+        } else if (a == "--overwrite") {
+            overwrite = true;
         } else if (a.rfind("--", 0) == 0 || !sidecar.empty()) {
             std::cerr << "osclab rerun: unknown argument '" << a << "'\n";
             return 2;
@@ -43,14 +48,14 @@ int runRerun(int argc, char** argv) {
         }
     }
     if (sidecar.empty()) {
-        std::cerr << "osclab rerun: usage: osclab rerun FILE.csv.json [--out DIR]\n";
+        std::cerr << "osclab rerun: usage: osclab rerun FILE.csv.json [--out DIR] [--overwrite]\n";
         return 2;
     }
     if (sidecar.size() > 4 && sidecar.compare(sidecar.size() - 4, 4, ".csv") == 0 &&
         std::filesystem::exists(sidecar + ".json"))
         sidecar += ".json";
     return osclab::cli::runProgram("osclab rerun", [&] {
-        const osclab::RerunResult r = osclab::rerunGather(sidecar, out, std::cerr);
+        const osclab::RerunResult r = osclab::rerunGather(sidecar, out, std::cerr, overwrite);
         std::cout << "rerun: " << r.written << " (" << r.commands << " commands)";
         if (!r.compared) {
             std::cout << "; the original " << r.original << " is gone, nothing to compare\n";

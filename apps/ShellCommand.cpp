@@ -161,7 +161,7 @@ int terminalLoop(Shell& shell) {
                             near[k];
                 if (!near.empty()) said += "?";
             }
-            std::cerr << said << "\n";
+            std::cerr << io::printable(said) << "\n";
         }
     }
     return 0;
@@ -191,20 +191,26 @@ int runShell(int argc, char** argv) {
     return cli::runProgram("osclab shell", [&] {
         Shell shell(o.model.load(), std::cout, o.out);
         shell.session().useInterruptFlag(g_interrupted);
+        std::signal(SIGINT, onSigint);  // Ctrl-C from here on: the flag every long step reads
         plantFromOption(shell, o);
+        if (g_interrupted.exchange(false))
+            throw std::runtime_error("interrupted (Ctrl-C) while loading --plant or --scene");
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "shell");
-        std::signal(SIGINT, onSigint);
         if (isatty(STDIN_FILENO) != 0) return terminalLoop(shell);
         int line_no = 0, failed = 0;
         for (std::string line; std::getline(std::cin, line);) {
             ++line_no;
             try {
                 if (!shell.execute(line)) break;
+                if (g_interrupted.exchange(false)) throw ShellError("interrupted (Ctrl-C)");
             } catch (const std::exception& e) {
                 ++failed;
-                std::cerr << "stdin:" << line_no << ": " << e.what() << "\n";
+                std::cerr << "stdin:" << line_no << ": " << io::printable(e.what()) << "\n";
                 if (dynamic_cast<const ShellFailure*>(&e) != nullptr)
                     return 1;  // the disk takes no more: stop, files whole
+                if (osclab::isInterruption(e.what()) ||
+                    std::string(e.what()) == "interrupted (Ctrl-C)")
+                    return 1;  // Ctrl-C: stop, files whole
                 if (!o.keep_going) return 2;
             }
         }
@@ -220,12 +226,15 @@ int runScriptCommand(int argc, char** argv) {
     return cli::runProgram("osclab run", [&] {
         Shell shell(o.model.load(), std::cout, o.out);
         shell.session().useInterruptFlag(g_interrupted);
+        std::signal(SIGINT, onSigint);  // Ctrl-C from here on: the flag every long step reads
         plantFromOption(shell, o);
+        if (g_interrupted.exchange(false))
+            throw std::runtime_error("interrupted (Ctrl-C) while loading --plant or --scene");
         const std::unique_ptr<view::LiveView> live = liveView(o, shell, "run");
-        std::signal(SIGINT, onSigint);
         const Shell::ScriptStatus st =
             shell.runScriptLines(o.script, std::cerr, o.keep_going, false);
-        if (st.failure) return 1;  // a file the disk did not take: every file written is whole
+        // A file the disk did not take, or Ctrl-C: every file written is whole.
+        if (st.failure || st.interrupted) return 1;
         if (st.failed < 0) return 2;
         return st.failed > 0 ? 2 : 0;
     });

@@ -65,6 +65,6 @@ install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/NOTICE
 # tree is moved.
 file(RELATIVE_PATH bin_to_lib ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
 set_target_properties(osclab study_lab4 study_integrators study_singularity study_redundancy
-    study_robustness PROPERTIES INSTALL_RPATH "$ORIGIN/${bin_to_lib}")
+    study_robustness study_force PROPERTIES INSTALL_RPATH "$ORIGIN/${bin_to_lib}")
 install(TARGETS osclab study_lab4 study_integrators study_singularity study_redundancy
-    study_robustness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    study_robustness study_force RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -20,3 +20,15 @@ set_target_properties(osclab_python PROPERTIES OUTPUT_NAME _osclab
 add_custom_command(TARGET osclab_python POST_BUILD
     COMMAND ${CMAKE_COMMAND} -E copy_if_different
             ${CMAKE_CURRENT_SOURCE_DIR}/osclab/__init__.py ${OSCLAB_PYTHON_DIR}/osclab/__init__.py)
+
+# Installed under the prefix's Debian-style site directory (PREFIX/lib/python3/dist-packages:
+# /usr/lib/python3/dist-packages for the prefix /usr, which Debian's python3 reads; for another
+# prefix name it in PYTHONPATH or in a .pth file, docs/python.md "Installed"). The module finds
+# libosclab_data.so and libosclab_cvode.so in the prefix's library folder, wherever it is moved.
+set(OSCLAB_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where cmake --install puts the osclab Python package, relative to the prefix")
+file(RELATIVE_PATH python_to_lib ${CMAKE_INSTALL_PREFIX}/${OSCLAB_PYTHON_INSTALL_DIR}/osclab
+    ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(osclab_python PROPERTIES INSTALL_RPATH "$ORIGIN/${python_to_lib}")
+install(TARGETS osclab_python LIBRARY DESTINATION ${OSCLAB_PYTHON_INSTALL_DIR}/osclab)
+install(FILES osclab/__init__.py DESTINATION ${OSCLAB_PYTHON_INSTALL_DIR}/osclab)

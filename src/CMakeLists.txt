@@ -41,7 +41,7 @@ target_include_directories(osclab_model PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/osclab>)
 target_link_libraries(osclab_model
     PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES} osclab_data
-    PRIVATE yaml-cpp urdfdom::urdfdom_model osclab_warnings)
+    PRIVATE yaml-cpp urdfdom::urdfdom_model osclab_io osclab_warnings)
 
 
 # osclab_trajectory: orientation representations, E and E⁺, splines. Pure Eigen, no Simbody.

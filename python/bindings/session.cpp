@@ -92,12 +92,16 @@ Session::Policy policy(const std::string& name) {
     raiseError("policy: expected 'lab', 'none' or 'damped', got '" + name + "'");
 }
 
+// Without a representation the values are in the session's (`orientation NAME`), as a shell
+// line's are.
 Pose makePose(const Eigen::Vector3d& position, const std::optional<std::vector<double>>& values,
-              const std::string& representation, bool degrees) {
+              const std::optional<std::string>& representation, bool degrees) {
     Pose p = Pose::point(position);
     if (values) {
-        p.orientation = Orientation::of(parseRepresentation(representation), *values,
-                                        degrees ? AngleUnit::Degree : AngleUnit::Radian);
+        const AngleUnit unit = degrees ? AngleUnit::Degree : AngleUnit::Radian;
+        p.orientation = representation
+                            ? Orientation::of(parseRepresentation(*representation), *values, unit)
+                            : Orientation::inSessionRepresentation(*values, unit);
     }
     return p;
 }
@@ -108,10 +112,11 @@ void bindPose(py::module_& m) {
     py::class_<Pose>(m, "Pose",
                      "A goal pose: the tip's position (m, base frame) and optionally an "
                      "orientation as values in a representation (angles in rad, or degrees "
-                     "with degrees=True). Without an orientation it is a point: a position "
-                     "task's goal.")
+                     "with degrees=True); without a representation, the values are in that of "
+                     "the session that takes the pose (its `orientation`, a quaternion by "
+                     "default). Without an orientation it is a point: a position task's goal.")
         .def(py::init(&makePose), py::arg("position"), py::arg("orientation") = py::none(),
-             py::arg("representation") = "quaternion", py::arg("degrees") = false)
+             py::arg("representation") = py::none(), py::arg("degrees") = false)
         .def_property_readonly(
             "position", [](const Pose& p) { return p.position; }, "The tip's position (m).")
         .def_property_readonly(
@@ -124,10 +129,10 @@ void bindPose(py::module_& m) {
         .def_property_readonly(
             "representation",
             [](const Pose& p) -> py::object {
-                if (!p.orientation) return py::none();
+                if (!p.orientation || p.orientation->session_representation) return py::none();
                 return py::cast(representationName(p.orientation->representation));
             },
-            "The orientation's representation (None: a point).")
+            "The orientation's representation (None: a point, or the session's).")
         .def_property_readonly(
             "degrees",
             [](const Pose& p) { return p.orientation && p.orientation->unit == AngleUnit::Degree; },

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/Files.h"
 #include "Bindings.h"
 #include "sweep/SweepRun.h"
 #include "sweep/SweepSpec.h"
@@ -77,11 +78,13 @@ void bindSweep(py::module_& m) {
     m.def(
         "read_table",
         [](const std::string& path) {
-            std::ifstream in(path);
-            if (!in) raiseError("read_table: cannot read '" + path + "'");
-            std::stringstream text;
-            text << in.rdbuf();
-            const SweepTable t = parseTable(text.str());
+            std::string text;
+            try {
+                text = io::readInput(path, "sweep table", io::kMaxGatherBytes);
+            } catch (const std::runtime_error& e) {
+                raiseError(std::string("read_table: ") + e.what());
+            }
+            const SweepTable t = parseTable(text);
             py::dict columns;
             for (std::size_t c = 0; c < t.header.size(); ++c) {
                 std::vector<std::string> values;

@@ -19,9 +19,33 @@ from ._osclab import (DivergenceError, Error, Failure, Model, Pose, Recorder, Se
 __all__ = [name for name in dir() if not name.startswith("_")]
 
 
+_gather_table = None
+
+
+def _gather_table_type():
+    """numpy's structured array whose unknown column names are a KeyError listing the valid
+    ones (numpy's own says only "no field of name p_x")."""
+    global _gather_table
+    if _gather_table is None:
+        import numpy as np
+
+        class GatherTable(np.ndarray):
+            """A gather table: one field per gather column (docs/shell.md)."""
+
+            def __getitem__(self, key):
+                names = self.dtype.names
+                if isinstance(key, str) and names is not None and key not in names:
+                    raise KeyError(f"no column {key!r} (the columns: {' '.join(names)})")
+                return super().__getitem__(key)
+
+        _gather_table = GatherTable
+    return _gather_table
+
+
 def gather_array(recorder):
     """The recorder's memory rows as a numpy structured array: one field per gather column
-    (recorder.columns), float64, 'mode' NaN."""
+    (recorder.columns), float64, 'mode' NaN. An unknown column name raises a KeyError that
+    lists the valid ones."""
     import numpy as np
 
     rows = recorder.rows()
@@ -30,7 +54,7 @@ def gather_array(recorder):
     out = np.empty(rows.shape[0], dtype=dtype)
     for i, name in enumerate(names):
         out[name] = rows[:, i]
-    return out
+    return out.view(_gather_table_type())
 
 
 def gather_frame(recorder):

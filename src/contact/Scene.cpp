@@ -1,3 +1,4 @@
+#include "io/Files.h"
 #include "contact/Scene.h"
 
 #include <fstream>
@@ -174,7 +175,7 @@ Scene parseScene(const std::string& text, const std::string& origin) {
     const Reader r(origin);
     YAML::Node root;
     try {
-        root = YAML::Load(text);
+        root = detail::loadOneDocument(text, origin, "scene file");
     } catch (const YAML::Exception& e) {
         std::ostringstream msg;
         msg << origin << ":" << e.mark.line + 1 << ": not YAML: " << e.msg;
@@ -202,6 +203,12 @@ Scene parseScene(const std::string& text, const std::string& origin) {
     const YAML::Node list = root["surfaces"];
     if (!list.IsDefined() || !list.IsSequence() || list.size() == 0)
         r.fail(root, "surfaces", "expected a list of at least one surface");
+    if (list.size() > Scene::kMaxSurfaces) {
+        r.fail(root, "surfaces",
+               std::to_string(list.size()) + " surfaces, over the limit of " +
+                   std::to_string(Scene::kMaxSurfaces) +
+                   " (the tool is tested against every surface at every step: docs/contact.md)");
+    }
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string path = "surfaces[" + std::to_string(i) + "]";
         Surface s = surface(r, list[i], path);
@@ -215,11 +222,13 @@ Scene parseScene(const std::string& text, const std::string& origin) {
 }
 
 Scene loadScene(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw ModelError(path + ": cannot open the scene file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    Scene scene = parseScene(text.str(), path);
+    std::string text;
+    try {
+        text = io::readInput(path, "scene file");
+    } catch (const std::runtime_error& e) {  // InputError, or a failed read
+        throw ModelError(e.what());
+    }
+    Scene scene = parseScene(text, path);
     scene.source_file = path;
     return scene;
 }

@@ -62,6 +62,9 @@ struct ToolContact {
 };
 
 struct Scene {
+    /// The most surfaces a scene file may hold: contact is tested against each at every
+    /// integrator step (no broad phase), so a scene of thousands would simulate at a crawl.
+    static constexpr std::size_t kMaxSurfaces = 256;
     std::string source_file;  ///< empty: built in code
     std::string name;
     ToolContact tool;

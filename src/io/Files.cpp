@@ -1,6 +1,7 @@
 #include "io/Files.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -36,7 +37,91 @@ bool writeAll(int fd, std::string_view text) {
     return true;
 }
 
+// "64 MiB": a limit as a person reads it.
+std::string sizeText(std::uintmax_t bytes) {
+    if (bytes >= (std::uintmax_t{1} << 30) && bytes % (std::uintmax_t{1} << 30) == 0)
+        return std::to_string(bytes >> 30) + " GiB";
+    if (bytes >= (std::uintmax_t{1} << 20)) return std::to_string(bytes >> 20) + " MiB";
+    return std::to_string(bytes) + " bytes";
+}
+
+// The refusal of a file whose status is `st`, or "" when it may be read.
+std::string refusal(const fs::path& path, const char* what, const struct stat& st,
+                    std::uintmax_t max_bytes) {
+    const std::string name = path.string() + ": ";
+    if (S_ISDIR(st.st_mode)) return name + "is a folder, not a " + what;
+    if (!S_ISREG(st.st_mode)) {
+        const char* kind = S_ISFIFO(st.st_mode)                        ? "a FIFO"
+                           : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                           : S_ISSOCK(st.st_mode)                       ? "a socket"
+                                                                        : "not a regular file";
+        return name + "is " + kind + ", not a " + what + " (osclab reads only regular files)";
+    }
+    if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
+        return name + "is " + sizeText(static_cast<std::uintmax_t>(st.st_size)) + ", over the " +
+               sizeText(max_bytes) + " limit for a " + what;
+    }
+    return "";
+}
+
+[[noreturn]] void refuseMissing(const fs::path& path, const char* what, int error) {
+    throw InputError(path.string() + ": cannot read the " + what + ": " + std::strerror(error));
+}
+
 }  // namespace
+
+// A path with a NUL in it (from Python, a sidecar) would be cut short at the NUL by the OS.
+void requireNoNul(const fs::path& path, const char* what) {
+    if (path.native().find('\0') != std::string::npos) {
+        throw InputError(std::string("the ") + what + "'s path holds a NUL character");
+    }
+}
+
+void requireInputFile(const fs::path& path, const char* what, std::uintmax_t max_bytes) {
+    struct stat st {};
+    if (path.empty()) throw InputError(std::string("no ") + what + " named (an empty path)");
+    requireNoNul(path, what);
+    if (::stat(path.c_str(), &st) != 0) refuseMissing(path, what, errno);
+    const std::string no = refusal(path, what, st, max_bytes);
+    if (!no.empty()) throw InputError(no);
+}
+
+std::string readInput(const fs::path& path, const char* what, std::uintmax_t max_bytes) {
+    if (path.empty()) throw InputError(std::string("no ") + what + " named (an empty path)");
+    requireNoNul(path, what);
+    // O_NONBLOCK: opening a FIFO with no writer returns at once (and is refused below).
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0) refuseMissing(path, what, errno);
+    struct stat st {};
+    std::string no;
+    if (::fstat(fd, &st) != 0) no = path.string() + ": cannot read the " + what;
+    if (no.empty()) no = refusal(path, what, st, max_bytes);
+    if (!no.empty()) {
+        ::close(fd);
+        throw InputError(no);
+    }
+    std::string text;
+    text.reserve(static_cast<std::size_t>(st.st_size));
+    char buf[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const int error = errno;
+            ::close(fd);
+            fail("read", path, error);
+        }
+        if (n == 0) break;
+        text.append(buf, static_cast<std::size_t>(n));
+        if (text.size() > max_bytes) {  // it grew while being read
+            ::close(fd);
+            throw InputError(path.string() + ": grew past the " + sizeText(max_bytes) +
+                             " limit for a " + what + " while being read");
+        }
+    }
+    ::close(fd);
+    return text;
+}
 
 void writeWhole(const fs::path& path, std::string_view text) {
     const fs::path part = path.string() + ".part" + std::to_string(::getpid());

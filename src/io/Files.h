@@ -7,6 +7,7 @@
 
 #include <sys/types.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,32 @@ class FileError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
 };
+
+/// An input file osclab will not read (bad input, exit code 2): not there, a folder, not a
+/// regular file (a FIFO, a device, a socket: reading one could block or never end) or over its
+/// size limit. what() is one line naming the file.
+class InputError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+/// The largest text file osclab reads as input: a script, a scene, a model file (YAML or URDF),
+/// a sidecar, a sweep spec, a force profile (docs/shell.md, "Files osclab reads").
+inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{64} << 20;  // 64 MiB
+/// The largest gather file `osclab plot` and the studies read back.
+inline constexpr std::uintmax_t kMaxGatherBytes = std::uintmax_t{4} << 30;  // 4 GiB
+
+/// Throws InputError unless `path` names a regular file (links followed) of at most `max_bytes`;
+/// `what` names its kind in the message ("scene file"). For readers that open the path
+/// themselves (urdfdom, yaml-cpp).
+void requireInputFile(const std::filesystem::path& path, const char* what,
+                      std::uintmax_t max_bytes = kMaxInputBytes);
+
+/// The whole text of the input file `path`, checked as requireInputFile checks it, on the file
+/// it opened (opened without blocking, so a FIFO is refused, not waited on), and read no further
+/// than `max_bytes`. Throws InputError, or FileError when a read fails.
+std::string readInput(const std::filesystem::path& path, const char* what,
+                      std::uintmax_t max_bytes = kMaxInputBytes);
 
 /// Writes `text` to `path` whole: into PATH.partPID beside it, every write and the close checked,
 /// then renamed over PATH (atomic on one file system). On failure the part is removed, PATH is as

@@ -1,3 +1,4 @@
+#include "io/Files.h"
 #include "model/ModelFile.h"
 
 #include <yaml-cpp/yaml.h>
@@ -393,7 +394,7 @@ RobotModel parseModelText(const std::string& yaml_text, const std::string& origi
     const Reader r(origin);
     YAML::Node root;
     try {
-        root = YAML::Load(yaml_text);
+        root = detail::loadOneDocument(yaml_text, origin, "model file");
     } catch (const YAML::Exception& e) {
         std::ostringstream msg;
         msg << origin << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg;
@@ -415,17 +416,24 @@ RobotModel loadModelFile(const std::string& path, const UrdfChain& chain) {
     if (std::filesystem::is_directory(path, ec)) {
         throw ModelError(path + ": is a folder, not a model file (give a .yaml or .urdf file)");
     }
+    try {
+        io::requireInputFile(path, "model file");
+    } catch (const io::InputError& e) {
+        throw ModelError(e.what());
+    }
     if (std::filesystem::path(path).extension() == ".urdf") {
         // A plain URDF: its chain, without motors; the tool point at the tip link's origin.
         RobotModel model = loadUrdfChain(path, chain);
         realizeUrdfInertias(model, path);
         return model;
     }
-    std::ifstream in(path);
-    if (!in) throw ModelError(path + ": cannot open model file");
-    std::stringstream text;
-    text << in.rdbuf();
-    return parseModelText(text.str(), path, chain);
+    std::string text;
+    try {
+        text = io::readInput(path, "model file");
+    } catch (const std::runtime_error& e) {
+        throw ModelError(e.what());
+    }
+    return parseModelText(text, path, chain);
 }
 
 std::string defaultModelPath() { return dataDirectory() + "/models/puma560.yaml"; }

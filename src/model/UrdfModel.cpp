@@ -1,3 +1,4 @@
+#include "io/Files.h"
 #include "model/UrdfModel.h"
 
 #include <console_bridge/console.h>
@@ -268,11 +269,13 @@ RobotModel loadUrdfChain(const std::string& path, const UrdfChain& chain) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) pr.fail("the file", "cannot be read");
     {
-        std::ifstream in(path, std::ios::binary);
-        std::ostringstream text;
-        text << in.rdbuf();
-        if (!in && !in.eof()) pr.fail("the file", "cannot be read");
-        checkUrdfText(text.str(), path);
+        std::string text;
+        try {
+            text = io::readInput(path, "URDF file");
+        } catch (const std::runtime_error& e) {
+            throw ModelError(e.what());
+        }
+        checkUrdfText(text, path);
     }
     urdf::ModelInterfaceSharedPtr u;
     {

@@ -13,10 +13,28 @@
 #include <utility>
 #include <vector>
 
+#include "io/Text.h"
 #include "model/Bounds.h"
 #include "model/ModelFile.h"
 
 namespace osclab::detail {
+
+// The one YAML document of `text` (a model file, a scene): a second one ("---" and more keys, a
+// file pasted twice) is refused, not silently ignored, and an empty file is named as empty.
+// Throws YAML::Exception for malformed YAML (the caller adds the origin).
+inline YAML::Node loadOneDocument(const std::string& text, const std::string& origin,
+                                  const char* what) {
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.empty() || (docs.size() == 1 && docs[0].IsNull())) {
+        throw ModelError(io::printable(origin) + ": the " + what + " is empty");
+    }
+    if (docs.size() > 1) {
+        throw ModelError(io::printable(origin) + ":" + std::to_string(docs[1].Mark().line + 1) +
+                         ": a second YAML document: a " + what +
+                         " holds one (remove the '---' and what follows, or merge them)");
+    }
+    return docs[0];
+}
 
 // Reads one model file, keeping the origin and the key path for every message.
 class Reader {
@@ -29,12 +47,9 @@ class Reader {
         msg << origin_;
         if (node.IsDefined() && node.Mark().line >= 0) msg << ":" << node.Mark().line + 1;
         msg << ": " << (path.empty() ? std::string("(top level)") : path) << ": " << what;
-        // One line whatever the file holds: a key or value with a line break in it (a quoted
-        // multi-line key) is shown with the break as \n.
-        std::string text = msg.str();
-        for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at))
-            text.replace(at, 1, "\\n");
-        throw ModelError(text);
+        // One line whatever the file holds: a key or value with a line break, a CR or a
+        // terminal escape in it is shown escaped (\n, \r, \x1b).
+        throw ModelError(io::printable(msg.str()));
     }
 
     void requireMap(const YAML::Node& node, const std::string& path) const {

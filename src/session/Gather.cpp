@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/Files.h"
+
 namespace osclab {
 
 namespace fs = std::filesystem;
@@ -176,18 +178,30 @@ std::vector<double> gatherValues(const GatherRow& g) {
 GatherWriter::GatherWriter(const std::string& path, int joints, double rate, bool overwrite,
                            const std::string& sidecar_json, bool contact)
     : path_(path), joints_(joints), rate_(rate), contact_(contact) {
-    if (!overwrite && fs::exists(path)) {
+    if (path.find('\0') != std::string::npos)
+        throw std::runtime_error("the gather file's path holds a NUL character");
+    if (path.empty()) throw std::runtime_error("no gather file named (an empty path)");
+    std::error_code ec;
+    if (fs::is_directory(path, ec))
+        throw std::runtime_error(path + " is a folder (give a file name: FOLDER/run.csv)");
+    if (!overwrite && fs::exists(fs::symlink_status(path, ec))) {
         throw std::runtime_error(path + " exists (add 'overwrite' to replace it)");
     }
     const fs::path parent = fs::path(path).parent_path();
-    std::error_code ec;
     if (!parent.empty()) fs::create_directories(parent, ec);
     out_ = io::LineFile(path);
-    writeSidecar(sidecar_json);
-    std::string header;
-    for (const std::string& c : gatherColumns(joints, contact))
-        header += (header.empty() ? "" : ",") + c;
-    out_.append(header + "\n");
+    try {
+        writeSidecar(sidecar_json);
+        std::string header;
+        for (const std::string& c : gatherColumns(joints, contact))
+            header += (header.empty() ? "" : ",") + c;
+        out_.append(header + "\n");
+    } catch (...) {  // refused before its first row: no empty file left behind
+        out_ = io::LineFile();
+        fs::remove(path, ec);
+        fs::remove(path + ".json", ec);
+        throw;
+    }
 }
 
 void GatherWriter::write(const GatherRow& g) {
@@ -242,8 +256,7 @@ void GatherWriter::writeSidecar(const std::string& sidecar_json) const {
 }
 
 GatherFile::GatherFile(const std::string& path) : path_(path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot read gather file");
+    std::istringstream in(io::readInput(path, "gather file", io::kMaxGatherBytes));
     std::string line;
     if (!std::getline(in, line)) throw std::runtime_error(path + ": empty gather file");
     const std::vector<std::string> header = split(line);
@@ -267,9 +280,10 @@ GatherFile::GatherFile(const std::string& path) : path_(path) {
 }
 
 SidecarModel sidecarModel(const std::string& gather_path) {
-    std::ifstream f(gather_path + ".json");
-    if (!f) return {};
-    const nlohmann::json j = nlohmann::json::parse(f, nullptr, /*allow_exceptions=*/false);
+    std::error_code ec;
+    if (!std::filesystem::exists(gather_path + ".json", ec)) return {};
+    const nlohmann::json j = nlohmann::json::parse(io::readInput(gather_path + ".json", "sidecar"),
+                                                   nullptr, /*allow_exceptions=*/false);
     if (!j.is_object() || !j.contains("model") || !j["model"].is_string()) return {};
     SidecarModel m;
     m.path = j["model"].get<std::string>();

@@ -21,6 +21,9 @@ struct Orientation {
     Representation representation = Representation::Quaternion;
     std::vector<double> values;
     AngleUnit unit = AngleUnit::Radian;
+    /// The representation was not given: the values are in the session's (`orientation NAME`),
+    /// as a typed shell line's are; `representation` is then not read.
+    bool session_representation = false;
 
     static Orientation quaternion(double w, double x, double y, double z) {
         return {Representation::Quaternion, {w, x, y, z}, AngleUnit::Radian};
@@ -28,6 +31,11 @@ struct Orientation {
     static Orientation of(Representation rep, std::vector<double> values,
                           AngleUnit unit = AngleUnit::Radian) {
         return {rep, std::move(values), unit};
+    }
+    /// Values in the representation of the session that takes the pose.
+    static Orientation inSessionRepresentation(std::vector<double> values,
+                                               AngleUnit unit = AngleUnit::Radian) {
+        return {Representation::Quaternion, std::move(values), unit, true};
     }
 };
 

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -59,9 +60,21 @@ const std::vector<std::string>& sessionModeCommands() {
     return names;
 }
 
+// The rate a recorder takes (Hz): 0 for the servo's, else startgather's RATE range; NaN, a
+// negative rate or one past 1e5 rows/s is refused in the shell's line.
+double Recorder::checkedRate(const Session& session, double rate) {
+    if (rate == 0) return session.simulation().options().servo_rate;
+    if (!valueRange("startgather", "RATE").contains(rate)) {
+        char shown[32];
+        std::snprintf(shown, sizeof shown, "%g", rate);
+        throw SessionError(outOfRange("startgather", "RATE", shown) + " (0: the servo rate)");
+    }
+    return rate;
+}
+
 Recorder::Recorder(const Session& session, double rate)
     : session_(&session),
-      rate_(rate > 0 ? rate : session.simulation().options().servo_rate),
+      rate_(checkedRate(session, rate)),
       contact_(!session.scene().empty()),
       columns_(gatherColumns(session.dof(), contact_)) {}
 
@@ -105,7 +118,11 @@ void Recorder::start() {
     energy0_[1] = s.actuatorWork();
     energy0_[2] = s.frictionWork();
     energy0_[3] = s.contactDissipation();
-    next_ = s.time();
+    // Rows on integer counts of the period from the first: row k at t_first + k / rate, so that
+    // a recording started at 8 s ends on the same row count as one started at 0.
+    t_first_ = s.time();
+    sampled_ = 0;
+    next_ = t_first_;
     sample();
 }
 
@@ -209,27 +226,48 @@ void Recorder::sample() {
         memory_.insert(memory_.end(), v.begin(), v.end());
     }
     ++rows_;
-    next_ += 1.0 / rate_;
+    ++sampled_;
+    next_ = t_first_ + static_cast<double>(sampled_) / rate_;
     if (on_row_) on_row_(r);
 }
 
+// Runs `read` while no other thread runs the session this recorder is attached to (its rows
+// grow during a run): refused like any session call made meanwhile (Session::exclusive).
+void Recorder::readWhole(const char* call, const std::function<void()>& read) const {
+    if (attached_) {
+        attached_->exclusive(call, read);
+    } else {
+        read();
+    }
+}
+
 Eigen::MatrixXd Recorder::rows() const {
-    const auto cols = static_cast<Eigen::Index>(columns_.size());
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(memory_.size()) / std::max<Eigen::Index>(cols, 1),
-                      cols);
-    for (Eigen::Index i = 0; i < m.rows(); ++i)
-        for (Eigen::Index j = 0; j < cols; ++j)
-            m(i, j) = memory_[static_cast<std::size_t>(i * cols + j)];
+    Eigen::MatrixXd m;
+    readWhole("Recorder.rows", [&] {
+        const auto cols = static_cast<Eigen::Index>(columns_.size());
+        m.resize(static_cast<Eigen::Index>(memory_.size()) / std::max<Eigen::Index>(cols, 1),
+                 cols);
+        for (Eigen::Index i = 0; i < m.rows(); ++i)
+            for (Eigen::Index j = 0; j < cols; ++j)
+                m(i, j) = memory_[static_cast<std::size_t>(i * cols + j)];
+    });
     return m;
 }
 
 Eigen::VectorXd Recorder::column(const std::string& name) const {
     const auto it = std::find(columns_.begin(), columns_.end(), name);
-    if (it == columns_.end()) throw SessionError("recorder: no column '" + name + "'");
+    if (it == columns_.end()) {
+        std::string names;
+        for (const std::string& c : columns_) names += (names.empty() ? "" : " ") + c;
+        throw SessionError("recorder: no column '" + name + "' (the columns: " + names + ")");
+    }
     const std::size_t j = static_cast<std::size_t>(it - columns_.begin()), cols = columns_.size();
-    Eigen::VectorXd v(static_cast<Eigen::Index>(memory_.size() / cols));
-    for (Eigen::Index i = 0; i < v.size(); ++i)
-        v[i] = memory_[static_cast<std::size_t>(i) * cols + j];
+    Eigen::VectorXd v;
+    readWhole("Recorder.column", [&] {
+        v.resize(static_cast<Eigen::Index>(memory_.size() / cols));
+        for (Eigen::Index i = 0; i < v.size(); ++i)
+            v[i] = memory_[static_cast<std::size_t>(i) * cols + j];
+    });
     return v;
 }
 
@@ -247,6 +285,8 @@ std::string Recorder::sidecar(const std::string& stopped, bool complete) const {
     gather["command"] = command_;  // commands[command] is the command that started it
     j["gather"] = gather;
     j["mode_at_start"] = mode_at_start_;
+    // What the session's runs warned of (a joint past its velocity limit); none: no key.
+    if (!session_->warnings().empty()) j["warnings"] = session_->warnings();
     // The controllers the file ran under: the one at its start and every mode command after.
     json modes = json::array();
     auto word = [&](std::size_t i) { return log[i].line.substr(0, log[i].line.find(' ')); };
@@ -272,11 +312,27 @@ std::string Recorder::sidecar(const std::string& stopped, bool complete) const {
 
 void Recorder::writeSidecar() const {
     if (!writer_ || finished_) return;
+    // At most every kSidecarInterval of wall time: the sidecar holds every command, so writing
+    // it at each of 4000 commands would cost their square. A command within the interval of
+    // the last write leaves it pending, written by the run's next chunk or the next command
+    // after the interval, and by finish() in any case.
+    const auto now = std::chrono::steady_clock::now();
+    if (sidecar_written_ && now - last_sidecar_ < kSidecarInterval) {
+        sidecar_pending_ = true;
+        return;
+    }
     try {
         writer_->writeSidecar(sidecar("", false));
     } catch (const io::FileError& e) {
         throw SessionFailure(e.what());
     }
+    sidecar_written_ = true;
+    sidecar_pending_ = false;
+    last_sidecar_ = now;
+}
+
+void Recorder::flushSidecar() const {
+    if (sidecar_pending_) writeSidecar();
 }
 
 void Recorder::finish() {

@@ -155,6 +155,7 @@ void Session::Impl::start(std::unique_ptr<Controller> controller, const std::str
 // ---- the control modes --------------------------------------------------------------------------
 
 void Session::floatArm() {
+    const CallGuard guard(*this, "floatArm");
     m_->logged([] { return Impl::Lines{"float"}; },
                [&] {
                    m_->plan.clear();
@@ -163,6 +164,7 @@ void Session::floatArm() {
 }
 
 void Session::jointHold(Law law) {
+    const CallGuard guard(*this, "jointHold");
     const std::string command = named("jhold", law);
     m_->logged([&] { return Impl::Lines{command}; },
                [&] {
@@ -174,6 +176,7 @@ void Session::jointHold(Law law) {
 }
 
 void Session::jointGoto(const VectorXd& q, Law law) {
+    const CallGuard guard(*this, "jointGoto");
     const std::string command = named("jgoto", law);
     m_->logged([&] { return Impl::Lines{command + " " + detail::degreeList(q)}; },
                [&] {
@@ -201,6 +204,7 @@ double Session::Impl::jointSpline(const std::string& command, const VectorXd& q_
 }
 
 double Session::jointTrack(const VectorXd& q, Law law) {
+    const CallGuard guard(*this, "jointTrack");
     const std::string command = named("jtrack", law);
     return m_->logged([&] { return Impl::Lines{command + " " + detail::degreeList(q)}; },
                       [&] {
@@ -210,6 +214,7 @@ double Session::jointTrack(const VectorXd& q, Law law) {
 }
 
 double Session::xtrack(const Pose& goal, Law law) {
+    const CallGuard guard(*this, "xtrack");
     const std::string command = named("xtrack", law);
     return m_->logged([&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
                       [&] {
@@ -221,6 +226,7 @@ double Session::xtrack(const Pose& goal, Law law) {
 }
 
 void Session::hold(Law law) {
+    const CallGuard guard(*this, "hold");
     const std::string command = named("hold", law);
     m_->logged(
         [&] { return Impl::Lines{command}; },
@@ -235,6 +241,7 @@ void Session::hold(Law law) {
 }
 
 void Session::gotoPose(const Pose& goal, Law law) {
+    const CallGuard guard(*this, "gotoPose");
     const std::string command = named("goto", law);
     m_->logged([&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
                [&] {
@@ -246,6 +253,7 @@ void Session::gotoPose(const Pose& goal, Law law) {
 }
 
 TrackPlan Session::track(const Pose& goal, Law law) {
+    const CallGuard guard(*this, "track");
     const std::string command = named("track", law);
     return m_->logged(
         [&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
@@ -273,6 +281,7 @@ std::string gainLine(const char* name, double v, GainFamily family) {
 }  // namespace
 
 void Session::setKp(double kp, GainFamily family) {
+    const CallGuard guard(*this, "setKp");
     m_->logged([&] { return Impl::Lines{gainLine("kp", kp, family)}; },
                [&] {
                    setGain(m_->params, true, Impl::ranged("kp", "VALUE", kp), family);
@@ -280,6 +289,7 @@ void Session::setKp(double kp, GainFamily family) {
                });
 }
 void Session::setKv(double kv, GainFamily family) {
+    const CallGuard guard(*this, "setKv");
     m_->logged([&] { return Impl::Lines{gainLine("kv", kv, family)}; },
                [&] {
                    setGain(m_->params, false, Impl::ranged("kv", "VALUE", kv), family);
@@ -287,6 +297,7 @@ void Session::setKv(double kv, GainFamily family) {
                });
 }
 void Session::setGains(double kp, double kv, GainFamily family) {
+    const CallGuard guard(*this, "setGains");
     m_->logged(
         [&] {
             return Impl::Lines{gainLine("kp", kp, family), gainLine("kv", kv, family)};
@@ -314,18 +325,28 @@ void Session::Impl::setParameter(const char* name, const char* value, double& fi
         });
 }
 
-void Session::setVmax(double v) { m_->setParameter("vmax", "M/S", m_->params.limits.vmax, v); }
-void Session::setAmax(double a) { m_->setParameter("amax", "M/S^2", m_->params.limits.amax, a); }
+void Session::setVmax(double v) {
+    const CallGuard guard(*this, "setVmax");
+    m_->setParameter("vmax", "M/S", m_->params.limits.vmax, v);
+}
+void Session::setAmax(double a) {
+    const CallGuard guard(*this, "setAmax");
+    m_->setParameter("amax", "M/S^2", m_->params.limits.amax, a);
+}
 void Session::setWmax(double w) {
+    const CallGuard guard(*this, "setWmax");
     m_->setParameter("wmax", "DEG/S", m_->params.limits.wmax, w, 1 / kDeg);
 }
 void Session::setDqmax(double dq) {
+    const CallGuard guard(*this, "setDqmax");
     m_->setParameter("dqmax", "DEG/S", m_->params.dqmax, dq, 1 / kDeg);
 }
 void Session::setDdqmax(double ddq) {
+    const CallGuard guard(*this, "setDdqmax");
     m_->setParameter("ddqmax", "DEG/S^2", m_->params.ddqmax, ddq, 1 / kDeg);
 }
 void Session::setLimits(double vmax, double amax, double wmax) {
+    const CallGuard guard(*this, "setLimits");
     // Checked first, so that a refused value changes none of the three.
     Impl::ranged("vmax", "M/S", vmax);
     Impl::ranged("amax", "M/S^2", amax);
@@ -335,6 +356,7 @@ void Session::setLimits(double vmax, double amax, double wmax) {
     setWmax(wmax);
 }
 void Session::setSbound(double sbound) {
+    const CallGuard guard(*this, "setSbound");
     m_->setParameter("sbound", "VALUE", m_->params.sbound, sbound);
 }
 
@@ -343,28 +365,33 @@ void Session::setSbound(double sbound) {
 using detail::onOff;
 
 void Session::setDurationRule(DurationRule rule) {
+    const CallGuard guard(*this, "setDurationRule");
     m_->setting("spline " + durationRuleName(rule), [&] {
         m_->params.limits.rule = rule;
         m_->changed();
     });
 }
 void Session::setFeedforward(bool on) {
+    const CallGuard guard(*this, "setFeedforward");
     m_->setting(std::string("feedforward ") + onOff(on), [&] {
         m_->params.feedforward = on;
         m_->changed();
     });
 }
 void Session::setMatchedStiffness(bool on) {
+    const CallGuard guard(*this, "setMatchedStiffness");
     m_->setting(std::string("nstiffness ") + (on ? "lambda" : "unit"),
                 [&] { m_->matched_stiffness = on; });
 }
 void Session::setTieRule(TieRule rule) {
+    const CallGuard guard(*this, "setTieRule");
     m_->setting("tie " + tieRuleName(rule), [&] {
         m_->params.limits.tie = rule;
         m_->changed();
     });
 }
 void Session::setAliasRule(AliasRule rule) {
+    const CallGuard guard(*this, "setAliasRule");
     m_->setting("alias " + aliasRuleName(rule), [&] {
         m_->params.limits.alias = rule;
         m_->changed();
@@ -374,6 +401,7 @@ void Session::setAliasRule(AliasRule rule) {
 // The kit's bit field: bit 0 the shoulder behind, bit 1 the elbow down, bit 2 the wrist flipped
 // (sin q5 < 0); none keeps the arm's own branch (osclab's default).
 void Session::setElbow(ElbowBits bits) {
+    const CallGuard guard(*this, "setElbow");
     m_->setting(bits ? "elbow " + std::to_string(*bits) : "elbow current",
                 [&] { m_->setElbowBits(bits); });
 }
@@ -391,6 +419,7 @@ void Session::Impl::setElbowBits(ElbowBits bits) {
 }
 
 void Session::setPolicy(Policy policy, double sigma0, double eps2max) {
+    const CallGuard guard(*this, "setPolicy");
     const std::string line = policy == Policy::Lab    ? "policy lab"
                              : policy == Policy::None ? "policy none"
                                                       : "policy damped " + detail::exact(sigma0) +
@@ -409,6 +438,7 @@ void Session::setPolicy(Policy policy, double sigma0, double eps2max) {
 }
 
 void Session::setOrientation(Representation rep) {
+    const CallGuard guard(*this, "setOrientation");
     m_->setting("orientation " + representationName(rep), [&] {
         m_->typed_rep = rep;
         m_->params.representation = planningRepresentation(rep);
@@ -419,6 +449,7 @@ void Session::setOrientation(Representation rep) {
 // ---- the task and the null space ----------------------------------------------------------------
 
 void Session::setTask(TaskSpace task, std::vector<std::string> levels) {
+    const CallGuard guard(*this, "setTask");
     std::string line = "task " + taskSpaceName(task);
     for (const std::string& l : levels) line += " " + l;
     m_->setting(line, [&] { m_->setTaskLevels(task, std::move(levels)); });
@@ -444,6 +475,7 @@ void Session::Impl::setTaskLevels(TaskSpace task, std::vector<std::string> level
 }
 
 void Session::setPosture(bool on) {
+    const CallGuard guard(*this, "setPosture");
     m_->setting(std::string("posture ") + onOff(on), [&] {
         m_->params.posture.posture = on;
         m_->params.posture.q_posture.resize(0);  // on: the configuration when each task starts
@@ -452,6 +484,7 @@ void Session::setPosture(bool on) {
 }
 
 void Session::setPosture(const VectorXd& q) {
+    const CallGuard guard(*this, "setPosture");
     m_->setting("posture " + detail::degreeList(q), [&] {
         m_->params.posture.q_posture = m_->jointGoal("posture", q);
         m_->params.posture.posture = true;
@@ -460,6 +493,7 @@ void Session::setPosture(const VectorXd& q) {
 }
 
 void Session::setNullSpace(NullSpacePolicy policy) {
+    const CallGuard guard(*this, "setNullSpace");
     m_->setting("null " + nullSpacePolicyName(policy), [&] {
         m_->params.null_space = policy;
         m_->changed();
@@ -467,6 +501,7 @@ void Session::setNullSpace(NullSpacePolicy policy) {
 }
 
 void Session::setLimitAvoidance(bool on, std::optional<double> margin) {
+    const CallGuard guard(*this, "setLimitAvoidance");
     std::string line = std::string("limitavoid ") + onOff(on);
     if (on && margin) line += " " + detail::degrees(*margin);
     m_->setting(line, [&] {
@@ -480,6 +515,7 @@ void Session::setLimitAvoidance(bool on, std::optional<double> margin) {
 // ---- the arm's state ----------------------------------------------------------------------------
 
 void Session::setQ(const VectorXd& q) {
+    const CallGuard guard(*this, "setQ");
     m_->logged([&] { return Impl::Lines{"setq " + detail::degreeList(q)}; },
                [&] {
                    m_->plan.clear();
@@ -489,6 +525,7 @@ void Session::setQ(const VectorXd& q) {
 }
 
 void Session::setX(const Pose& pose) {
+    const CallGuard guard(*this, "setX");
     m_->logged([&] { return Impl::Lines{"setx " + m_->poseText(pose)}; },
                [&] {
                    m_->plan.clear();

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <optional>
@@ -235,6 +236,15 @@ class Session {
     void settle(double tol = 1e-3, double timeout = 20.0);
     void setIntegrator(const std::string& name, std::optional<double> accuracy = std::nullopt);
     void setServoRate(double hz);  ///< sampled at hz (zero-order hold)
+    /// `divergence SPEED|auto`: a run whose joint passes `rad_per_s` stops as diverged
+    /// (DivergenceError); 0 (auto, the default): each joint's own bound, ten times its velocity
+    /// limit (1000 rad/s for a joint without one: the kit PUMA's). SPEED in [0.1, 1e5] rad/s.
+    void setDivergence(double rad_per_s);
+    double divergence() const;  ///< rad/s; 0: auto
+    /// One line a run warned of (a joint past its velocity limit, at most once a joint and
+    /// run), since the session started or reset; on the notes as it happens, and in every
+    /// gather file's sidecar ("warnings").
+    const std::vector<std::string>& warnings() const;
     void setContinuous();          ///< the controller evaluated at every force evaluation
     /// At most `rate` × real time (0: as fast as it can); changes nothing in the run.
     void setPace(double rate);
@@ -344,11 +354,22 @@ class Session {
     const TrueArm& trueArm() const;
     /// The digest of the controller's model (shell/Rerun.h, modelDigest).
     const std::string& modelDigest() const;
+    /// Runs `f` holding the session as a call of its own named `call` (refused, "CALL: session
+    /// busy: …", while another thread is in a call): for a reader of what a run changes.
+    void exclusive(const char* call, const std::function<void()>& f) const;
+    /// The largest |q_i| (rad) commandAt takes.
+    static constexpr double kMaxJointAngle = 1e4;
+    /// The smallest payload mass (kg) other than 0: a smaller one is refused.
+    static constexpr double kMinPayloadMass = 1e-6;
     /// A run longer than this (s of simulated time) reports its progress.
     static constexpr double kLongRun = 60.0;
 
   private:
     struct Impl;
+    /// One call at a time: every method holds the session for its whole call (re-entrant on
+    /// its own thread); a call from another thread meanwhile throws SessionError "METHOD:
+    /// session busy: another thread is in OTHER" and changes nothing (SessionImpl.h).
+    class CallGuard;
     std::unique_ptr<Impl> m_;
 };
 

@@ -14,6 +14,7 @@ using detail::exact;
 using detail::num;
 
 void Session::setScene(const std::string& file) {
+    const CallGuard guard(*this, "setScene");
     std::error_code ec;
     const std::string shown =
         file.empty() ? "none" : (std::filesystem::absolute(file, ec).string());
@@ -37,33 +38,47 @@ void Session::setScene(const std::string& file) {
     });
 }
 
-const Scene& Session::scene() const { return m_->scene; }
+const Scene& Session::scene() const {
+    const CallGuard guard(*this, "scene");
+    return m_->scene;
+}
 
 void Session::setForceControl(bool on) {
+    const CallGuard guard(*this, "setForceControl");
     m_->setting(std::string("fcontrol ") + detail::onOff(on), [&] { m_->force_control = on; });
 }
-bool Session::forceControl() const { return m_->force_control; }
+bool Session::forceControl() const {
+    const CallGuard guard(*this, "forceControl");
+    return m_->force_control;
+}
 
 void Session::setForceLaw(ForceLaw law) {
+    const CallGuard guard(*this, "setForceLaw");
     m_->setting("flaw " + forceLawName(law), [&] { m_->force.law = law; });
 }
 
 void Session::setForceDirection(const Eigen::Vector3d& d) {
+    const CallGuard guard(*this, "setForceDirection");
     m_->setting("fdir " + exact(d.x()) + " " + exact(d.y()) + " " + exact(d.z()), [&] {
-        if (!d.allFinite() || !(d.norm() > 1e-9)) {
-            throw SessionError("fdir: expected a direction (three numbers, not all 0), got " +
+        // Scaled by its largest component first, so that neither 1e200 (whose norm overflows)
+        // nor 1e-9 (whose norm is tiny but exact) loses its direction; only all zeros has none.
+        const double scale = d.cwiseAbs().maxCoeff();
+        if (!d.allFinite() || !(scale > 0)) {
+            throw SessionError("fdir: expected a direction (three finite numbers, not all 0), got " +
                                num(d.x()) + " " + num(d.y()) + " " + num(d.z()));
         }
-        m_->force.direction = d.normalized();
+        m_->force.direction = (d / scale).normalized();
     });
 }
 
 void Session::setDesiredForce(double newtons) {
+    const CallGuard guard(*this, "setDesiredForce");
     m_->setting("fdes " + exact(newtons),
                 [&] { m_->force.force = Impl::ranged("fdes", "N", newtons); });
 }
 
 void Session::setForceGains(double kfp, double kfi, double kvf) {
+    const CallGuard guard(*this, "setForceGains");
     m_->setting("fgains " + exact(kfp) + " " + exact(kfi) + " " + exact(kvf), [&] {
         const double p = Impl::ranged("fgains", "KFP", kfp);
         const double i = Impl::ranged("fgains", "KFI", kfi);
@@ -75,6 +90,7 @@ void Session::setForceGains(double kfp, double kfi, double kvf) {
 }
 
 void Session::setApproach(double speed, double detect) {
+    const CallGuard guard(*this, "setApproach");
     m_->setting("fapproach " + exact(speed) + " " + exact(detect), [&] {
         const double v = Impl::ranged("fapproach", "SPEED", speed);
         const double f = Impl::ranged("fapproach", "DETECT", detect);
@@ -84,16 +100,19 @@ void Session::setApproach(double speed, double detect) {
 }
 
 void Session::setLift(double height) {
+    const CallGuard guard(*this, "setLift");
     m_->setting("flift " + exact(height),
                 [&] { m_->force.lift = Impl::ranged("flift", "H", height); });
 }
 
 void Session::setForceLimit(double newtons) {
+    const CallGuard guard(*this, "setForceLimit");
     m_->setting("fmax " + exact(newtons),
                 [&] { m_->force.fmax = Impl::ranged("fmax", "N", newtons); });
 }
 
 void Session::setForceBound(double newtons) {
+    const CallGuard guard(*this, "setForceBound");
     m_->setting("fbound " + exact(newtons), [&] {
         m_->force_bound = Impl::ranged("fbound", "N", newtons);
         m_->sim->setForceBound(m_->force_bound);
@@ -101,6 +120,7 @@ void Session::setForceBound(double newtons) {
 }
 
 void Session::setImpedance(double stiffness, double damping, std::optional<double> mass) {
+    const CallGuard guard(*this, "setImpedance");
     m_->setting(
         "impedance " + exact(stiffness) + " " + exact(damping) + (mass ? " " + exact(*mass) : ""),
         [&] {
@@ -114,6 +134,7 @@ void Session::setImpedance(double stiffness, double damping, std::optional<doubl
 }
 
 void Session::setSensor(const SensorModel& model) {
+    const CallGuard guard(*this, "setSensor");
     m_->setting("fsensor " + model.text(), [&] {
         Impl::ranged("fsensor", "NOISE_F", model.noise_force);
         Impl::ranged("fsensor", "NOISE_M", model.noise_moment);
@@ -125,6 +146,7 @@ void Session::setSensor(const SensorModel& model) {
 }
 
 void Session::release() {
+    const CallGuard guard(*this, "release");
     m_->setting("release", [&] {
         try {
             m_->sim->releaseContact();
@@ -134,15 +156,28 @@ void Session::release() {
     });
 }
 
-const ForceTask& Session::forceTask() const { return m_->force; }
+const ForceTask& Session::forceTask() const {
+    const CallGuard guard(*this, "forceTask");
+    return m_->force;
+}
 
-Eigen::Matrix<double, 6, 1> Session::sensedWrench() const { return m_->sim->sensedWrench(); }
+Eigen::Matrix<double, 6, 1> Session::sensedWrench() const {
+    const CallGuard guard(*this, "sensedWrench");
+    return m_->sim->sensedWrench();
+}
 
-Eigen::Vector3d Session::desiredForce() const { return m_->sim->desiredForce(); }
+Eigen::Vector3d Session::desiredForce() const {
+    const CallGuard guard(*this, "desiredForce");
+    return m_->sim->desiredForce();
+}
 
-ContactReading Session::contact() const { return m_->sim->contact(); }
+ContactReading Session::contact() const {
+    const CallGuard guard(*this, "contact");
+    return m_->sim->contact();
+}
 
 std::string Session::contactPhase() const {
+    const CallGuard guard(*this, "contactPhase");
     return contactPhaseName(m_->sim->controllerMemory().phase);
 }
 

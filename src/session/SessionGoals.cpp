@@ -50,7 +50,9 @@ VectorXd Session::Impl::jointGoal(const std::string& command, const VectorXd& q,
 // (the goal's orientation is the arm's as it is).
 TypedPose Session::Impl::typedPose(const std::string& command, const Pose& pose) {
     std::vector<double> v(pose.position.data(), pose.position.data() + 3);
-    const Representation rep = pose.orientation ? pose.orientation->representation : typed_rep;
+    const Representation rep = pose.orientation && !pose.orientation->session_representation
+                                   ? pose.orientation->representation
+                                   : typed_rep;
     const bool degrees = pose.orientation && pose.orientation->unit == AngleUnit::Degree;
     if (pose.orientation)
         v.insert(v.end(), pose.orientation->values.begin(), pose.orientation->values.end());
@@ -150,6 +152,7 @@ void Session::Impl::requireTaskFits(const std::string& command) const {
 
 void Session::requireJointGoal(const std::string& command, const VectorXd& q,
                                const std::vector<std::string>& typed) const {
+    const CallGuard guard(*this, "requireJointGoal");
     m_->jointGoal(command, q, typed);
 }
 

@@ -3,7 +3,9 @@
 // installed.
 
 #include <iostream>
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -33,6 +35,12 @@ inline const char* onOff(bool on) { return on ? "on" : "off"; }
 struct Session::Impl {
     explicit Impl(RobotModel model);
     ~Impl();
+
+    // The call under way (CallGuard): its thread holds call_mutex, guard_depth counts its
+    // nested calls (a recorder reading the session during a run), busy_call names the outermost.
+    std::recursive_mutex call_mutex;
+    int guard_depth = 0;
+    std::atomic<const char*> busy_call{nullptr};
 
     // A new simulation: the defaults of parameters, integrator and servo (SimulationOptions).
     void resetSimulation();
@@ -127,6 +135,11 @@ struct Session::Impl {
     bool force_control = false;  // fcontrol on: the operational modes take the force task
     SensorModel sensor;
     double force_bound = Simulation::kDefaultForceBound;
+    // What the runs warned of (Session::warnings), and the joints warned of in this run.
+    std::vector<std::string> warnings;
+    // After a chunk of a run: a joint that passed its velocity limit, once a joint and run.
+    void warnOfVelocityLimits();
+    std::vector<bool> warned;
     TrueArm true_arm;
     std::string digest;
     std::unique_ptr<Simulation> sim;
@@ -147,6 +160,33 @@ struct Session::Impl {
     std::string plan;       // the last spline command's, JSON
     bool log_calls = true;  // each command method logs its shell line (off: the shell logs)
     int call_depth = 0;     // > 0 inside a command method: the calls it makes are not logged
+};
+
+// Holds the session for one public call (Session.h, CallGuard). A second thread's call does not
+// wait (a Python caller waiting here would hold the GIL that a running session's callbacks
+// need): it is refused in one line, the session unchanged.
+class Session::CallGuard {
+  public:
+    CallGuard(const Session& session, const char* call)
+        : impl_(*session.m_), lock_(impl_.call_mutex, std::try_to_lock) {
+        if (!lock_.owns_lock()) {
+            const char* other = impl_.busy_call.load();
+            throw SessionError(std::string(call) + ": session busy: another thread is in " +
+                               (other ? other : "a call") +
+                               " (a Session takes one call at a time: wait for it to return, or "
+                               "give each thread its own Session)");
+        }
+        if (impl_.guard_depth++ == 0) impl_.busy_call = call;
+    }
+    ~CallGuard() {
+        if (--impl_.guard_depth == 0) impl_.busy_call = nullptr;
+    }
+    CallGuard(const CallGuard&) = delete;
+    CallGuard& operator=(const CallGuard&) = delete;
+
+  private:
+    Impl& impl_;
+    std::unique_lock<std::recursive_mutex> lock_;
 };
 
 }  // namespace osclab

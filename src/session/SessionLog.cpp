@@ -57,7 +57,8 @@ std::string Session::Impl::poseText(const Pose& pose) const {
     std::string s = detail::exact(pose.position.x()) + " " + detail::exact(pose.position.y()) +
                     " " + detail::exact(pose.position.z());
     if (!pose.orientation) return s;
-    const Orientation& o = *pose.orientation;
+    Orientation o = *pose.orientation;
+    if (o.session_representation) o.representation = typed_rep;
     const int k = parameterCount(o.representation);
     if (o.representation == typed_rep && static_cast<int>(o.values.size()) == k) {
         for (int i = 0; i < k; ++i) {
@@ -91,7 +92,13 @@ void Session::Impl::append(LoggedCommand command) {
     for (const Recorder* r : recorders) r->writeSidecar();  // each file's sidecar up to date
 }
 
-void Session::setCallLog(bool on) { m_->log_calls = on; }
-bool Session::callLog() const { return m_->log_calls; }
+void Session::setCallLog(bool on) {
+    const CallGuard guard(*this, "setCallLog");
+    m_->log_calls = on;
+}
+bool Session::callLog() const {
+    const CallGuard guard(*this, "callLog");
+    return m_->log_calls;
+}
 
 }  // namespace osclab

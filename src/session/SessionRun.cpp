@@ -121,6 +121,7 @@ TrackPlan Session::Impl::operationalSpline(const std::string& command, const Typ
 // ---- time ---------------------------------------------------------------------------------------
 
 void Session::run(double seconds) {
+    const CallGuard guard(*this, "run");
     m_->logged([&] { return Impl::Lines{"wait " + detail::exact(seconds)}; },
                [&] {
                    Impl::ranged("wait", "T", seconds);
@@ -135,6 +136,7 @@ void Session::run(double seconds) {
 }
 
 void Session::settle(double tol, double timeout) {
+    const CallGuard guard(*this, "settle");
     m_->logged(
         [&] { return Impl::Lines{"settle " + detail::exact(tol) + " " + detail::exact(timeout)}; },
         [&] { m_->settle(tol, timeout); });
@@ -168,6 +170,8 @@ void Session::Impl::advance(double duration, const char* progress) {
     Clock::time_point last_report = t_wall0;
     const double t_start = sim->time();
     const double t_end = sim->time() + duration;
+    sim->clearVelocityLimitPasses();  // each run warns of each joint once
+    warned.assign(static_cast<std::size_t>(sim->plant().dof()), false);
     while (sim->time() < t_end - 1e-12) {
         if (progress != nullptr && Clock::now() - last_report > std::chrono::seconds(5)) {
             last_report = Clock::now();
@@ -186,8 +190,13 @@ void Session::Impl::advance(double duration, const char* progress) {
                 sim->advance(next - sim->time());
             } catch (const SimulationInterrupted& e) {
                 *interrupt = false;
+                warnOfVelocityLimits();
                 throw SessionError(e.what());
+            } catch (const DivergenceError&) {
+                warnOfVelocityLimits();
+                throw;
             }
+            warnOfVelocityLimits();
         }
         for (std::size_t i = 0; i < recorders.size(); ++i) {
             Recorder* r = recorders[i];
@@ -200,6 +209,7 @@ void Session::Impl::advance(double duration, const char* progress) {
                 throw;
             }
         }
+        for (const Recorder* r : recorders) r->flushSidecar();
         watch();
         // A pace: no faster than `pace` × real time (it changes nothing in the run). Slept in
         // slices of at most 50 ms, so that an interrupt stops a slow-motion run at once.
@@ -216,19 +226,61 @@ void Session::Impl::advance(double duration, const char* progress) {
     if (wall > 0 && sim->time() > t_start) measured_speed = (sim->time() - t_start) / wall;
 }
 
-double Session::pace() const { return m_->pace; }
-double Session::measuredSpeed() const { return m_->measured_speed; }
+void Session::Impl::warnOfVelocityLimits() {
+    const std::vector<double>& passed = sim->velocityLimitPasses();
+    warned.resize(passed.size(), false);
+    for (std::size_t i = 0; i < passed.size(); ++i) {
+        if (std::isnan(passed[i]) || warned[i]) continue;
+        warned[i] = true;
+        const std::string line = "warning: joint " + std::to_string(i + 1) +
+                                 " passed its velocity limit of " +
+                                 num(sim->plant().model().joints[i].velocity_limit) +
+                                 " rad/s at t = " + num(passed[i]) +
+                                 " s (the run stops as diverged past " +
+                                 num(sim->speedBound(static_cast<int>(i))) + " rad/s)";
+        warnings.push_back(line);
+        *notes << line << "\n";
+    }
+}
+
+double Session::pace() const {
+    const CallGuard guard(*this, "pace");
+    return m_->pace;
+}
+double Session::measuredSpeed() const {
+    const CallGuard guard(*this, "measuredSpeed");
+    return m_->measured_speed;
+}
 
 // ---- queries ------------------------------------------------------------------------------------
 
-double Session::time() const { return m_->sim->time(); }
-int Session::dof() const { return m_->sim->plant().dof(); }
-VectorXd Session::q() const { return m_->sim->plant().q(m_->sim->state()); }
-VectorXd Session::dq() const { return m_->sim->plant().dq(m_->sim->state()); }
-VectorXd Session::torque() const { return m_->sim->appliedTorque(); }
-std::string Session::modeName() const { return osclab::modeName(m_->sim->controller().mode()); }
+double Session::time() const {
+    const CallGuard guard(*this, "time");
+    return m_->sim->time();
+}
+int Session::dof() const {
+    const CallGuard guard(*this, "dof");
+    return m_->sim->plant().dof();
+}
+VectorXd Session::q() const {
+    const CallGuard guard(*this, "q");
+    return m_->sim->plant().q(m_->sim->state());
+}
+VectorXd Session::dq() const {
+    const CallGuard guard(*this, "dq");
+    return m_->sim->plant().dq(m_->sim->state());
+}
+VectorXd Session::torque() const {
+    const CallGuard guard(*this, "torque");
+    return m_->sim->appliedTorque();
+}
+std::string Session::modeName() const {
+    const CallGuard guard(*this, "modeName");
+    return osclab::modeName(m_->sim->controller().mode());
+}
 
 VectorXd Session::pose(Representation rep) const {
+    const CallGuard guard(*this, "pose");
     const OpSpaceData& d = m_->sim->model();
     const OrientationParams th = toParameters(rep, d.R_WT);
     VectorXd x(3 + th.size());
@@ -237,6 +289,7 @@ VectorXd Session::pose(Representation rep) const {
 }
 
 VectorXd Session::poseShown() const {
+    const CallGuard guard(*this, "poseShown");
     const Representation rep = m_->typed_rep;
     VectorXd x = pose(rep);
     for (Eigen::Index i = 3; i < x.size(); ++i) {
@@ -250,6 +303,7 @@ VectorXd Session::poseShown() const {
 // beyond gravity's compensation, f = J̄ᵀ(Γ − G) with the controller's J̄ and G (= ΛF + μ under
 // OpDynamics, F under JᵀF + G; J⁻ᵀ(Γ − G) for the PUMA's square J).
 bool Session::operationalForce(Vector6d& F) const {
+    const CallGuard guard(*this, "operationalForce");
     const Simulation& s = *m_->sim;
     const OpSpaceData& cm = s.controllerModel();
     const SingularityReport sr = computeSingularities(cm, m_->params.sbound);
@@ -258,6 +312,7 @@ bool Session::operationalForce(Vector6d& F) const {
 }
 
 VectorXd Session::commandAt(double t, const VectorXd& q, const VectorXd& dq, bool* fallback) const {
+    const CallGuard guard(*this, "commandAt");
     const int n = dof();
     for (const auto& [name, v] : {std::pair<const char*, const VectorXd*>{"q", &q}, {"dq", &dq}}) {
         if (v->size() != n) {
@@ -267,18 +322,34 @@ VectorXd Session::commandAt(double t, const VectorXd& q, const VectorXd& dq, boo
         if (!v->allFinite()) throw SessionError(std::string("command: ") + name + " is not finite");
     }
     if (!std::isfinite(t)) throw SessionError("command: t is not finite");
+    // A state no run reaches (dq = 1e308 rad/s) is refused, not answered with NaN torques.
+    for (int i = 0; i < n; ++i) {
+        if (std::abs(dq[i]) > m_->sim->speedBound(i)) {
+            throw SessionError("command: dq" + std::to_string(i + 1) + " = " + num(dq[i]) +
+                               " rad/s is beyond the divergence bound of " +
+                               num(m_->sim->speedBound(i)) + " rad/s");
+        }
+        if (std::abs(q[i]) > kMaxJointAngle) {
+            throw SessionError("command: q" + std::to_string(i + 1) + " = " + num(q[i]) +
+                               " rad is beyond " + num(kMaxJointAngle) + " rad");
+        }
+    }
     const Command c = m_->sim->commandAt(t, q, dq);
+    if (!c.tau.allFinite())
+        throw SessionError("command: the law's torques are not finite at this state");
     if (fallback != nullptr) *fallback = c.fallback;
     return c.tau;
 }
 
 Vector6d Session::tipWrench() const {
+    const CallGuard guard(*this, "tipWrench");
     const Simulation& s = *m_->sim;
     const OpSpaceData& cm = s.controllerModel();
     return cm.Jbar.transpose() * (s.appliedTorque() - cm.G);
 }
 
 bool Session::desiredTip(Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d, Vector6d* twist_d) const {
+    const CallGuard guard(*this, "desiredTip");
     return m_->desiredTip(p_d, R_d, twist_d);
 }
 
@@ -298,14 +369,21 @@ bool Session::Impl::desiredTip(Eigen::Vector3d& p_d, Eigen::Matrix3d& R_d,
     const ChainPoses c = computeChainPoses(s.plant().model(), ds.q);
     p_d = c.p_op;
     R_d = c.tool.linear();
-    for (int i = 0; i < n && twist_d; ++i) {
+    if (!twist_d) return true;
+    // The joint motion's twist at the tip, J(q_d) q̇_d, summed over the joints from zero (a
+    // joint mode at rest has no q̇_d: the twist is zero).
+    twist_d->setZero();
+    for (int i = 0; i < n && ds.dq.size() == n; ++i) {
         twist_d->head<3>() += c.axis[i].cross(c.p_op - c.axis_origin[i]) * ds.dq[i];
         twist_d->tail<3>() += c.axis[i] * ds.dq[i];
     }
     return true;
 }
 
-double Session::goalDistance() const { return m_->goalDistance(); }
+double Session::goalDistance() const {
+    const CallGuard guard(*this, "goalDistance");
+    return m_->goalDistance();
+}
 
 double Session::Impl::goalDistance() const {
     const Simulation& s = *sim;
@@ -363,6 +441,7 @@ std::string Session::Impl::lawStatus() const {
 }
 
 std::string Session::status() const {
+    const CallGuard guard(*this, "status");
     const Simulation& s = *m_->sim;
     const SingularityReport sr = s.singularity();
     const ControlParameters& p = m_->params;
@@ -381,6 +460,9 @@ std::string Session::status() const {
         << (s.plant().frictionEnabled(s.state()) ? "on" : "off") << ", torqlim "
         << (s.plant().torqueLimitsEnabled(s.state()) ? "on" : "off") << " (" << s.torqueLimitTicks()
         << " ticks clamped), jlimit " << (s.plant().jointLimitsEnabled(s.state()) ? "on" : "off")
+        << ", divergence "
+        << (s.options().divergence > 0 ? num(s.options().divergence) + " rad/s"
+                                       : std::string("auto (10 x velocity limit, else 1000 rad/s)"))
         << "\n"
         << m_->forceStatus() << m_->nullSpaceStatus() << "singular "
         << (sr.singular() ? "yes" : "no")
@@ -417,6 +499,7 @@ json plantJson(const Session::TrueArm& arm, const RobotModel& model, const Robot
 
 // Every setting that changes the physics or the control, SI units and radians.
 std::string Session::settingsJson() const {
+    const CallGuard guard(*this, "settingsJson");
     const Simulation& s = *m_->sim;
     const ControlParameters& p = m_->params;
     const RobotModel& model = m_->model;
@@ -456,6 +539,7 @@ std::string Session::settingsJson() const {
     j["integrator"] = s.options().integrator;
     j["accuracy"] = s.options().accuracy;
     j["servo_rate"] = s.options().servo_rate;
+    if (s.options().divergence > 0) j["divergence_rad_s"] = s.options().divergence;
     j["sampled"] = s.options().sampled;
     j["friction"] = s.plant().frictionEnabled(s.state());
     j["torqlim"] = s.plant().torqueLimitsEnabled(s.state());
@@ -509,6 +593,7 @@ std::string Session::settingsJson() const {
 // A file recorder's start and end are the shell's startgather and stopgather in the log (the
 // startgather at the index its sidecar names); a memory recorder has no line.
 void Session::attach(Recorder& recorder) {
+    const CallGuard guard(*this, "attach");
     if (recorder.session_ != this) throw SessionError("recorder: it was made for another session");
     if (recorder.attached_ == this || recorder.finished()) return;
     auto attach = [&] {
@@ -526,6 +611,7 @@ void Session::attach(Recorder& recorder) {
 }
 
 void Session::detach(Recorder& recorder) {
+    const CallGuard guard(*this, "detach");
     const auto it = std::find(m_->recorders.begin(), m_->recorders.end(), &recorder);
     const bool was_attached = it != m_->recorders.end();
     auto detach = [&] {
@@ -550,34 +636,94 @@ void Session::Impl::watch() const {
     watcher->frame(f);
 }
 
-void Session::setWatcher(SessionWatcher* watcher) { m_->watcher = watcher; }
-void Session::watchFrame() const { m_->watch(); }
+void Session::setWatcher(SessionWatcher* watcher) {
+    const CallGuard guard(*this, "setWatcher");
+    m_->watcher = watcher;
+}
+void Session::watchFrame() const {
+    const CallGuard guard(*this, "watchFrame");
+    m_->watch();
+}
 
-void Session::setNotes(std::ostream& notes) { m_->notes = &notes; }
+void Session::setNotes(std::ostream& notes) {
+    const CallGuard guard(*this, "setNotes");
+    m_->notes = &notes;
+}
 std::ostream& Session::notes() const { return *m_->notes; }
-const std::vector<LoggedCommand>& Session::commandLog() const { return m_->log; }
+const std::vector<LoggedCommand>& Session::commandLog() const {
+    const CallGuard guard(*this, "commandLog");
+    return m_->log;
+}
 
-void Session::logCommand(LoggedCommand command) { m_->append(std::move(command)); }
+void Session::logCommand(LoggedCommand command) {
+    const CallGuard guard(*this, "logCommand");
+    m_->append(std::move(command));
+}
 
-const std::string& Session::lastPlan() const { return m_->plan; }
-void Session::clearLastPlan() { m_->plan.clear(); }
+const std::string& Session::lastPlan() const {
+    const CallGuard guard(*this, "lastPlan");
+    return m_->plan;
+}
+void Session::clearLastPlan() {
+    const CallGuard guard(*this, "clearLastPlan");
+    m_->plan.clear();
+}
 std::atomic<bool>& Session::interruptFlag() { return *m_->interrupt; }
 
 void Session::useInterruptFlag(std::atomic<bool>& flag) {
+    const CallGuard guard(*this, "useInterruptFlag");
     m_->interrupt = &flag;
     m_->sim->setInterruptFlag(&flag);
 }
 
-const RobotModel& Session::model() const { return m_->model; }
-const Simulation& Session::simulation() const { return *m_->sim; }
-Simulation& Session::simulation() { return *m_->sim; }
-const ControlParameters& Session::parameters() const { return m_->params; }
-const ControlParameters& Session::taskParameters() const { return m_->task_params; }
-Representation Session::orientation() const { return m_->typed_rep; }
-bool Session::hasClosedFormIk() const { return m_->ik != nullptr; }
-ElbowBits Session::elbow() const { return m_->elbow; }
-bool Session::matchedStiffness() const { return m_->matched_stiffness; }
-const Session::TrueArm& Session::trueArm() const { return m_->true_arm; }
-const std::string& Session::modelDigest() const { return m_->digest; }
+const RobotModel& Session::model() const {
+    const CallGuard guard(*this, "model");
+    return m_->model;
+}
+const Simulation& Session::simulation() const {
+    const CallGuard guard(*this, "simulation");
+    return *m_->sim;
+}
+Simulation& Session::simulation() {
+    const CallGuard guard(*this, "simulation");
+    return *m_->sim;
+}
+const ControlParameters& Session::parameters() const {
+    const CallGuard guard(*this, "parameters");
+    return m_->params;
+}
+const ControlParameters& Session::taskParameters() const {
+    const CallGuard guard(*this, "taskParameters");
+    return m_->task_params;
+}
+Representation Session::orientation() const {
+    const CallGuard guard(*this, "orientation");
+    return m_->typed_rep;
+}
+bool Session::hasClosedFormIk() const {
+    const CallGuard guard(*this, "hasClosedFormIk");
+    return m_->ik != nullptr;
+}
+ElbowBits Session::elbow() const {
+    const CallGuard guard(*this, "elbow");
+    return m_->elbow;
+}
+bool Session::matchedStiffness() const {
+    const CallGuard guard(*this, "matchedStiffness");
+    return m_->matched_stiffness;
+}
+const Session::TrueArm& Session::trueArm() const {
+    const CallGuard guard(*this, "trueArm");
+    return m_->true_arm;
+}
+const std::string& Session::modelDigest() const {
+    const CallGuard guard(*this, "modelDigest");
+    return m_->digest;
+}
+
+void Session::exclusive(const char* call, const std::function<void()>& f) const {
+    const CallGuard guard(*this, call);
+    f();
+}
 
 }  // namespace osclab

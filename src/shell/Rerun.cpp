@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,9 @@
 #include "Version.h"
 #include "model/ModelFile.h"
 #include "model/UrdfExport.h"
+#include "io/Files.h"
+#include "io/Text.h"
+#include "shell/CommandTable.h"
 #include "shell/Shell.h"
 
 namespace osclab {
@@ -62,8 +66,39 @@ std::string redirected(const std::string& line, const std::string& file) {
 }
 
 const json& field(const json& j, const char* key, const std::string& where) {
-    if (!j.contains(key)) throw RerunError(where + ": no \"" + key + "\"");
+    if (!j.is_object() || !j.contains(key)) throw RerunError(where + ": no \"" + key + "\"");
     return j.at(key);
+}
+
+// A sidecar's value of the type its reader needs, or one line naming the key ("gather.file")
+// and what it holds instead: a tampered or broken sidecar never reaches the JSON library's
+// own message.
+const char* typeName(const json& v) { return v.is_null() ? "null" : v.type_name(); }
+
+std::string text(const json& j, const char* key, const std::string& where,
+                 const std::string& path) {
+    const json& v = field(j, key, where);
+    if (!v.is_string())
+        throw RerunError(where + ": \"" + path + "\" must be a string, is " + typeName(v));
+    return v.get<std::string>();
+}
+
+double number(const json& j, const char* key, const std::string& where,
+              const std::string& path) {
+    const json& v = field(j, key, where);
+    if (!v.is_number())
+        throw RerunError(where + ": \"" + path + "\" must be a number, is " + typeName(v));
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) throw RerunError(where + ": \"" + path + "\" is not finite");
+    return x;
+}
+
+bool flag(const json& j, const char* key, const std::string& where, const std::string& path) {
+    if (!j.is_object() || !j.contains(key)) return false;
+    const json& v = j.at(key);
+    if (!v.is_boolean())
+        throw RerunError(where + ": \"" + path + "\" must be true or false, is " + typeName(v));
+    return v.get<bool>();
 }
 
 }  // namespace
@@ -73,9 +108,9 @@ namespace {
 // The model, as the run had it: its file and chain, refused when its digest is not the run's.
 RobotModel sidecarModel(const json& j, const std::string& sidecar_path, std::ostream& notes) {
     UrdfChain chain;
-    if (j.contains("base")) chain.base = j.at("base").get<std::string>();
-    if (j.contains("tip")) chain.tip = j.at("tip").get<std::string>();
-    const std::string model_path = field(j, "model", sidecar_path).get<std::string>();
+    if (j.contains("base")) chain.base = text(j, "base", sidecar_path, "base");
+    if (j.contains("tip")) chain.tip = text(j, "tip", sidecar_path, "tip");
+    const std::string model_path = text(j, "model", sidecar_path, "model");
     RobotModel model;
     try {
         model = loadModelFile(model_path, chain);
@@ -83,36 +118,82 @@ RobotModel sidecarModel(const json& j, const std::string& sidecar_path, std::ost
         throw RerunError(sidecar_path + ": its model cannot be loaded: " + e.what());
     }
     const std::string digest = modelDigest(model);
-    if (j.contains("model_digest") && j.at("model_digest").get<std::string>() != digest) {
+    if (j.contains("model_digest") &&
+        text(j, "model_digest", sidecar_path, "model_digest") != digest) {
         throw RerunError(sidecar_path + ": the model " + model_path +
                          " is not the one the run used (digest " + digest + ", the run's " +
-                         j.at("model_digest").get<std::string>() + ")");
+                         text(j, "model_digest", sidecar_path, "model_digest") + ")");
     }
-    if (j.contains("commit") && j.at("commit").get<std::string>() != commit()) {
+    if (j.contains("commit") && text(j, "commit", sidecar_path, "commit") != commit()) {
         notes << "rerun: " << sidecar_path << " was written by osclab "
-              << j.at("commit").get<std::string>() << ", this is " << commit()
+              << text(j, "commit", sidecar_path, "commit") << ", this is " << commit()
               << ": the file is the same only where the code computing it did not change\n";
     }
     return model;
 }
 
-// Where the file goes (out_dir/its name), never over the original.
-fs::path rerunTarget(const json& gather, const std::string& out_dir, const std::string& original) {
-    const std::string name = gather.at("file").get<std::string>();
+// Where the file goes: out_dir/its file name, whatever folder the sidecar names (a sidecar is
+// untrusted: an absolute path or a "../" must not take the rerun out of --out). Never over the
+// original; over another existing file only with `overwrite`, given on the rerun's own command
+// line.
+fs::path rerunTarget(const json& gather, const std::string& out_dir, const std::string& original,
+                     bool overwrite, const std::string& where) {
+    const std::string recorded = text(gather, "file", where, "gather.file");
+    const fs::path name = fs::path(recorded).filename();
+    if (name.empty() || name == "." || name == ".." || recorded.find('\0') != std::string::npos) {
+        throw RerunError(where + ": \"gather.file\" (" + recorded +
+                         ") has no file name to write under --out");
+    }
     const fs::path target = fs::absolute(fs::path(out_dir) / name).lexically_normal();
     std::error_code ec;
-    if (fs::exists(original) && fs::equivalent(target, original, ec)) {
-        throw RerunError("the rerun would write over " + original + " itself: give another --out");
+    for (const fs::path& f : {target, fs::path(target.string() + ".json")}) {
+        if (fs::exists(original, ec) && fs::equivalent(f, original, ec)) {
+            throw RerunError("the rerun would write over " + original +
+                             " itself: give another --out");
+        }
+        if (fs::exists(fs::symlink_status(f, ec)) && !overwrite) {
+            throw RerunError(f.string() +
+                             " exists: give --overwrite to replace it, or another --out");
+        }
+        if (fs::is_directory(f, ec)) throw RerunError(f.string() + " is a folder");
     }
     fs::create_directories(target.parent_path(), ec);
+    if (ec) throw RerunError("cannot create " + target.parent_path().string() + ": " + ec.message());
     return target;
+}
+
+// A line the sidecar's commands may hold: a command a session records (a mode, a setting,
+// time, a gather file), never a query, `load` (which would run another file) or a live plot.
+// A sidecar that osclab wrote holds no other kind; a tampered one is refused before anything
+// runs.
+void requireRecordable(const std::string& line, std::size_t i, const std::string& where) {
+    for (const char c : line) {
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
+            throw RerunError(where + ": command " + std::to_string(i + 1) +
+                             " holds a control character: not a line osclab recorded");
+        }
+    }
+    std::istringstream in(line.substr(0, line.find('#')));
+    std::string name;
+    in >> name;
+    if (name.empty()) return;
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    for (const Shell::Command& c : Shell::commands()) {
+        if (name != c.name) continue;
+        if (c.query || c.run == nullptr) break;
+        return;
+    }
+    throw RerunError(where + ": command " + std::to_string(i + 1) + " ('" + name +
+                     "') is not one a session records: refused, nothing run");
 }
 
 // Command i of the run as it is run again: its own startgather into `target`, the session's
 // other gather files into `scratch`.
 std::string replayedLine(const json& c, std::size_t i, std::size_t own, const fs::path& target,
-                         const fs::path& scratch) {
-    const std::string line = c.at("line").get<std::string>();
+                         const fs::path& scratch, const std::string& where) {
+    const std::string line =
+        text(c, "line", where, "commands[" + std::to_string(i) + "].line");
     if (line.rfind("startgather", 0) != 0) return line;
     return redirected(
         line, i == own ? target.string() : (scratch / ("g" + std::to_string(i) + ".csv")).string());
@@ -123,6 +204,28 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
             const std::string& sidecar_path, std::ostream& notes) {
     const json& gather = field(j, "gather", sidecar_path);
     const json& commands = field(j, "commands", sidecar_path);
+    if (!commands.is_array()) {
+        throw RerunError(sidecar_path + ": \"commands\" must be an array, is " +
+                         typeName(commands));
+    }
+    const double own_index = number(gather, "command", sidecar_path, "gather.command");
+    if (own_index < 0 || own_index >= static_cast<double>(commands.size()) ||
+        own_index != std::floor(own_index)) {
+        throw RerunError(sidecar_path + ": \"gather.command\" (" + std::to_string(own_index) +
+                         ") is not the index of one of its " + std::to_string(commands.size()) +
+                         " commands");
+    }
+    // Every line checked before the first runs: a refused sidecar runs nothing.
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+        const std::string key = "commands[" + std::to_string(i) + "]";
+        if (!commands[i].is_object())
+            throw RerunError(sidecar_path + ": \"" + key + "\" must be an object");
+        requireRecordable(text(commands[i], "line", sidecar_path, key + ".line"), i, sidecar_path);
+        number(commands[i], "t", sidecar_path, key + ".t");
+        if (flag(commands[i], "interrupted", sidecar_path, key + ".interrupted"))
+            number(commands[i], "t_end", sidecar_path, key + ".t_end");
+        if (commands[i].contains("error")) text(commands[i], "error", sidecar_path, key + ".error");
+    }
     const fs::path scratch =
         fs::temp_directory_path() / ("osclab-rerun-" + std::to_string(getpid()));
     std::error_code ec;
@@ -137,14 +240,14 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
     std::ostringstream out, quiet;
     Shell shell(model, out, scratch.string());
     shell.setNotes(quiet);
-    const std::size_t own = gather.at("command").get<std::size_t>();
+    const auto own = static_cast<std::size_t>(own_index);
     long ran = 0;
     for (std::size_t i = 0; i < commands.size(); ++i) {
         const json& c = commands[i];
         const double t = c.at("t").get<double>(), now = shell.simulation().time();
-        std::string line = replayedLine(c, i, own, target, scratch);
+        std::string line = replayedLine(c, i, own, target, scratch, sidecar_path);
         if (std::abs(now - t) > 1e-9 * std::max(1.0, std::abs(t))) {
-            notes << "rerun: command " << i + 1 << " (" << line << ") starts at t = " << now
+            notes << "rerun: command " << i + 1 << " (" << io::printable(line) << ") starts at t = " << now
                   << " s, the run's at " << t << " s\n";
         }
         if (c.value("interrupted", false)) {  // Ctrl-C stopped it: as far as it went
@@ -156,8 +259,8 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
         try {
             shell.execute(line);
             if (failed) {
-                notes << "rerun: command " << i + 1 << " (" << line << ") failed in the run ("
-                      << c.at("error").get<std::string>() << ") and not in the rerun\n";
+                notes << "rerun: command " << i + 1 << " (" << io::printable(line) << ") failed in the run ("
+                      << io::printable(c.at("error").get<std::string>()) << ") and not in the rerun\n";
             }
         } catch (const std::exception& e) {
             if (!failed) {
@@ -173,10 +276,14 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
 }  // namespace
 
 RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_dir,
-                        std::ostream& notes) {
-    std::ifstream in(sidecar_path);
-    if (!in || fs::is_directory(sidecar_path)) throw RerunError(sidecar_path + ": cannot read");
-    const json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+                        std::ostream& notes, bool overwrite) {
+    std::string sidecar_text;
+    try {
+        sidecar_text = io::readInput(sidecar_path, "sidecar");
+    } catch (const std::runtime_error& e) {
+        throw RerunError(e.what());
+    }
+    const json j = json::parse(sidecar_text, nullptr, /*allow_exceptions=*/false);
     if (!j.is_object()) throw RerunError(sidecar_path + ": not JSON (a gather file's FILE.json)");
     if (!j.contains("commands") || !j.contains("gather")) {
         throw RerunError(sidecar_path +
@@ -193,12 +300,15 @@ RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_
     try {
         const RobotModel model = sidecarModel(j, sidecar_path, notes);
         const json& gather = field(j, "gather", sidecar_path);
-        if (!gather.value("complete", false)) {
+        if (!gather.is_object())
+            throw RerunError(sidecar_path + ": \"gather\" must be an object, is " +
+                             typeName(gather));
+        if (!flag(gather, "complete", sidecar_path, "gather.complete")) {
             notes << "rerun: " << sidecar_path
                   << " describes a file that was not closed (the run was stopped): the rerun "
                      "runs its commands to their end\n";
         }
-        const fs::path target = rerunTarget(gather, out_dir, r.original);
+        const fs::path target = rerunTarget(gather, out_dir, r.original, overwrite, sidecar_path);
         r.written = target.string();
         r.commands = replay(j, model, target, sidecar_path, notes);
         if (fs::exists(r.original)) {

@@ -30,10 +30,14 @@ struct RerunResult {
 };
 
 /// Runs again what `sidecar_path` (FILE.csv.json) describes, writing the gather file into
-/// `out_dir` under its own name (other gather files the session wrote go to a scratch folder,
-/// removed after), and compares it with the original when that exists. Notes (a commit other
-/// than the one that wrote it, an interrupted original) go to `notes`. Throws RerunError.
+/// `out_dir` under its file name (the folders a sidecar names are dropped: a sidecar is
+/// untrusted) with its sidecar, and compares it with the original when that exists. Other
+/// gather files the session wrote go to a scratch folder, removed after; nothing else is
+/// written. An existing file there is replaced only with `overwrite`, the original never.
+/// Every command is checked before the first runs: one a session does not record (a query,
+/// `load`, `startplot`) refuses the sidecar. Notes (a commit other than the one that wrote it,
+/// an interrupted original) go to `notes`. Throws RerunError, naming a malformed key.
 RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_dir,
-                        std::ostream& notes);
+                        std::ostream& notes, bool overwrite = false);
 
 }  // namespace osclab

@@ -452,6 +452,11 @@ void Shell::cmdSimspeed(const Args& a) {
          << (pace > 0 ? "at most " + num(pace) + " x real time" : std::string("no")) << ")\n";
 }
 
+void Shell::cmdDivergence(const Args& a) {
+    expectArgs(a, 1, 1);
+    session_->setDivergence(a[0] == "auto" ? 0.0 : ranged(a, 0, "SPEED"));
+}
+
 void Shell::cmdReset(const Args& a) {
     expectArgs(a, 0, 0);
     closeGather();

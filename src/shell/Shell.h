@@ -53,6 +53,7 @@ class Shell {
         std::string first_where;    ///< "FILE:LINE"
         std::string first_message;  ///< the error's message
         bool failure = false;       ///< a ShellFailure stopped the script (whatever keep_going)
+        bool interrupted = false;   ///< Ctrl-C stopped it between two lines
     };
     /// As runScript, reporting the first failure apart; with `setup_only` it stops before the
     /// first startgather, in the script or in one it loads.
@@ -180,6 +181,7 @@ class Shell {
     void cmdCurtime(const Args& a);
     void cmdWforce(const Args& a);
     void cmdSimspeed(const Args& a);
+    void cmdDivergence(const Args& a);
     void cmdStatus(const Args& a);
     void cmdStartGather(const Args& a);
     void cmdStopGather(const Args& a);

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/Files.h"
+#include "io/Text.h"
+
 #include "shell/CommandTable.h"
 #include "shell/LivePlot.h"
 
@@ -126,15 +129,15 @@ int Shell::runScript(const std::string& path, std::ostream& err, bool keep_going
 Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream& err,
                                           bool keep_going, bool setup_only) {
     ScriptStatus st;
-    std::error_code ec;
-    const bool folder = fs::is_directory(path, ec);
-    std::ifstream in(path);
-    if (!in || folder) {
+    std::istringstream in;
+    try {
+        in.str(io::readInput(path, "script (give a .osc file)"));
+    } catch (const std::runtime_error& e) {  // not a regular file, too large, unreadable
+        const std::string said = e.what(), prefix = path + ": ";
         st.failed = -1;
         st.first_where = path;
-        st.first_message =
-            folder ? "cannot read script: it is a folder (give a .osc file)" : "cannot read script";
-        err << path << ": " << st.first_message << "\n";
+        st.first_message = said.rfind(prefix, 0) == 0 ? said.substr(prefix.size()) : said;
+        err << io::printable(path) << ": " << io::printable(st.first_message) << "\n";
         return st;
     }
     script_dirs_.push_back(fs::path(path).parent_path().string());
@@ -152,9 +155,14 @@ Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream&
         }
         try {
             if (!execute(line)) break;
+            // Ctrl-C during a line that runs no time (a scene's build, a plan, a load) stops
+            // the script after it, as it stops a wait.
+            if (interruptFlag().exchange(false)) throw ShellError("interrupted (Ctrl-C)");
         } catch (const std::exception& e) {
             const std::string where = path + ":" + std::to_string(line_no);
-            err << where << ": " << e.what() << "\n";
+            if (isInterruption(e.what()) || std::string(e.what()) == "interrupted (Ctrl-C)")
+                st.interrupted = true;
+            err << io::printable(where) << ": " << io::printable(e.what()) << "\n";
             if (st.failed++ == 0) {
                 st.first_where = where;
                 st.first_message = e.what();
@@ -165,6 +173,7 @@ Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream&
                 st.failure = true;
                 break;
             }
+            if (st.interrupted) break;  // Ctrl-C ends the script whatever keep_going
             if (!keep_going) break;
         }
     }

@@ -194,6 +194,8 @@ Simulation::Simulation(RobotModel model, SimulationOptions options, Scene scene)
     }
     servo_ = std::make_unique<Servo>(*plant_, params_);
     tau_scratch_.resize(plant_->dof());
+    setDivergenceBound(options_.divergence);
+    clearVelocityLimitPasses();
     State state = plant_->makeState();
     stepper_ =
         makeStepper(*plant_, options_.integrator, options_.accuracy, state.getNY(), servo_.get());
@@ -206,6 +208,26 @@ Simulation::Simulation(RobotModel model, SimulationOptions options, Scene scene)
     if (!options_.sampled) plant_->setContinuousSource(servo_.get());
     if (plant_->scene()) servo_->setSensor(SensorModel{}, state);
     restartFrom(std::move(state));
+}
+
+void Simulation::setDivergenceBound(double rad_per_s) {
+    if (!std::isfinite(rad_per_s) || rad_per_s < 0) {
+        throw std::invalid_argument("divergence bound must be a finite speed >= 0 rad/s, got " +
+                                    std::to_string(rad_per_s));
+    }
+    options_.divergence = rad_per_s;
+    speed_bound_.assign(static_cast<std::size_t>(plant_->dof()), rad_per_s);
+    if (rad_per_s > 0) return;
+    for (int i = 0; i < plant_->dof(); ++i) {
+        const double limit = plant_->model().joints[static_cast<std::size_t>(i)].velocity_limit;
+        speed_bound_[static_cast<std::size_t>(i)] =
+            std::isfinite(limit) && limit > 0 ? kDivergenceFactor * limit : kMaxJointSpeed;
+    }
+}
+
+void Simulation::clearVelocityLimitPasses() {
+    limit_passed_.assign(static_cast<std::size_t>(plant_->dof()),
+                         std::numeric_limits<double>::quiet_NaN());
 }
 
 void Simulation::installWatch() {
@@ -237,10 +259,14 @@ std::string Simulation::divergence(const State& s) const {
     for (int i = 0; i < plant_->dof(); ++i) {
         if (!std::isfinite(q[i]) || !std::isfinite(u[i]))
             return at("joint ", i + 1, "'s state is not finite");
-        if (std::abs(u[i]) > kMaxJointSpeed) {
+        const auto k = static_cast<std::size_t>(i);
+        if (std::abs(u[i]) > speed_bound_[k]) {
             return at("joint ", i + 1, " turns at ", std::abs(u[i]), " rad/s, beyond the bound of ",
-                      kMaxJointSpeed, " rad/s");
+                      speed_bound_[k], " rad/s");
         }
+        if (std::isnan(limit_passed_[k]) &&
+            std::abs(u[i]) > plant_->model().joints[k].velocity_limit)
+            limit_passed_[k] = s.getTime();
     }
     if (!options_.sampled) return {};  // a continuous command shows in the speeds
     plant_->appliedTorque(s, tau_scratch_);

@@ -31,6 +31,9 @@ struct SimulationOptions {
     double accuracy = 1e-6;
     double servo_rate = 1000.0;  ///< Hz
     bool sampled = true;         ///< zero-order hold at the servo rate; false: continuous
+    /// The joint speed (rad/s) past which a run has diverged, for every joint; 0 (the default):
+    /// each joint's own, kDivergenceFactor times its velocity limit (kMaxJointSpeed without one).
+    double divergence = 0;
 };
 
 class Simulation {
@@ -86,7 +89,18 @@ class Simulation {
     /// moves like this: a run beyond them has diverged (an unstable gain, servo rate or model),
     /// and stopping it ends a run that would otherwise never finish.
     void advance(double duration);
-    static constexpr double kMaxJointSpeed = 1000.0;  ///< rad/s
+    static constexpr double kMaxJointSpeed = 1000.0;  ///< rad/s, for a joint without a limit
+    /// The divergence bound as a multiple of a joint's velocity limit (options().divergence 0).
+    static constexpr double kDivergenceFactor = 10.0;
+    /// Joint i's divergence bound now (rad/s): options().divergence, or its own by default.
+    double speedBound(int i) const { return speed_bound_[static_cast<std::size_t>(i)]; }
+    /// Sets options().divergence (rad/s, > 0; 0 for each joint's own). Throws
+    /// std::invalid_argument for a negative or non-finite value.
+    void setDivergenceBound(double rad_per_s);
+    /// When each joint first passed its velocity limit (s; NaN while it has not, or without a
+    /// limit) since the last clearVelocityLimitPasses(): what a session warns of.
+    const std::vector<double>& velocityLimitPasses() const { return limit_passed_; }
+    void clearVelocityLimitPasses();
     static constexpr double kMaxTorqueFactor = 1e4;   ///< × the joint's torque limit
     static constexpr double kMaxTorque = 1e7;         ///< N·m, for a joint without a limit
 
@@ -186,6 +200,8 @@ class Simulation {
     mutable std::unique_ptr<OpSpaceData> controller_scratch_;
     const std::atomic<bool>* interrupt_ = nullptr;
     mutable Eigen::VectorXd tau_scratch_;  // the divergence check's torque, no allocation per tick
+    std::vector<double> speed_bound_;      // rad/s, a joint each
+    mutable std::vector<double> limit_passed_;  // s, NaN: not yet
 };
 
 }  // namespace osclab

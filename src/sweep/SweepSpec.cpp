@@ -1,3 +1,4 @@
+#include "io/Files.h"
 #include "sweep/SweepSpec.h"
 
 #include <muParser.h>
@@ -230,10 +231,15 @@ namespace {
 // The spec's YAML: a map of known entries, each once.
 YAML::Node specRoot(Spec& s, const std::string& path) {
     YAML::Node root;
+    std::string text;
     try {
-        root = YAML::LoadFile(path);
-    } catch (const YAML::BadFile&) {
-        fail(s, "cannot read the spec");
+        text = io::readInput(path, "sweep spec");
+    } catch (const std::runtime_error& e) {
+        const std::string said = e.what(), prefix = path + ": ";
+        fail(s, said.rfind(prefix, 0) == 0 ? said.substr(prefix.size()) : said);
+    }
+    try {
+        root = YAML::Load(text);
     } catch (const YAML::Exception& e) {
         fail(s, "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
     }

@@ -1,6 +1,7 @@
 // `osclab run` and `osclab shell` as programs: what a user sees on stdout and stderr, the exit
 // codes (0 ok, 2 bad input), and the files a run writes.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -176,7 +177,65 @@ TEST(PlotCommand, DrawsTheFiguresOfAUsersGatherFiles) {
     const CommandResult bad = runOsclab("plot " + dir + "/missing.csv --out " + dir + "/p2");
     EXPECT_EQ(bad.code, 2);
     EXPECT_EQ(lineCount(bad.err), 1) << bad.err;
-    EXPECT_NE(bad.err.find("missing.csv: cannot read gather file"), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find("missing.csv: cannot read the gather file"), std::string::npos)
+        << bad.err;
+    // A gather file without its sidecar: its model is named with --model, not guessed.
+    fs::copy_file(dir + "/fr3.csv", dir + "/alone.csv");
+    const CommandResult alone = runOsclab("plot " + dir + "/alone.csv --out " + dir + "/p5");
+    EXPECT_EQ(alone.code, 2);
+    EXPECT_EQ(lineCount(alone.err), 1) << alone.err;
+    EXPECT_NE(alone.err.find("no sidecar"), std::string::npos) << alone.err;
+    EXPECT_NE(alone.err.find("--model"), std::string::npos) << alone.err;
+    EXPECT_EQ(runOsclab("plot " + dir + "/alone.csv --model " + fr3ModelPath() + " --out " + dir +
+                        "/p6")
+                  .code,
+              0);
+}
+
+// Files osclab reads are regular files (issue 40): a FIFO given to `scene`, `load` or `osclab
+// run`, and a device given to `scene`, are refused in one line at once (a FIFO with no writer
+// used to block for ever, /dev/zero to be read for ever), exit 2. Each run is under `timeout`:
+// a hang fails the test with 124 instead of hanging it.
+TEST(RunCommand, AFifoOrADeviceIsRefusedAtOnce) {
+    const std::string dir = tempDir("cmd_fifo");
+    const std::string fifo = dir + "/fifo";
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    const std::string osclab = std::string("timeout 20 ") + OSCLAB_BINARY;
+    const auto check = [&](const CommandResult& r, const std::string& said) {
+        EXPECT_EQ(r.code, 2) << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << r.err;
+        EXPECT_NE(r.err.find(said), std::string::npos) << r.err;
+    };
+    check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " run " + fifo),
+          "is a FIFO, not a script");
+    check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell", "scene " + fifo +
+                                                                                   "\n"),
+          "is a FIFO, not a scene file");
+    check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell", "load " + fifo +
+                                                                                  "\n"),
+          "is a FIFO, not a script");
+    check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell", "scene /dev/zero\n"),
+          "is a device, not a scene file");
+    check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell --model " + fifo),
+          "is a FIFO, not a model file");
+    (void)osclab;
+}
+
+// Ctrl-C ends `osclab run` wherever it is: in a long wait, the file whole, exit 1 (a failure,
+// as an interrupted sweep's), never 0.
+TEST(RunCommand, CtrlCEndsARunWithExitOne) {
+    const std::string dir = tempDir("cmd_sigint");
+    const std::string script = write(dir + "/s.osc",
+                                     "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\nstartgather "
+                                     "g.csv 100\nsimspeed 1\nwait 1000\n");
+    const CommandResult r = runProgram(
+        "timeout", "-s INT -k 20 2 " + std::string(OSCLAB_BINARY) + " run " + script + " --out " +
+                       dir);
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("interrupted at t = "), std::string::npos) << r.err;
+    const std::string csv = readAll(dir + "/g.csv");
+    ASSERT_FALSE(csv.empty());
+    EXPECT_EQ(csv.back(), '\n');
 }
 
 // Every program answers --help with its usage on stdout and exit code 0.

@@ -5,10 +5,13 @@
 // process, whose limit leaves the test runner's alone.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 
@@ -94,6 +97,50 @@ TEST(Files, ReadingWhatIsNotThereNamesIt) {
         EXPECT_EQ(std::string(e.what()),
                   "cannot read /nonexistent/x.csv: No such file or directory");
     }
+}
+
+
+// ---- input files (issue 40): a regular file of bounded size, or one line -----------------------
+
+std::string refusalOf(const std::function<void()>& read) {
+    try {
+        read();
+    } catch (const io::InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// A FIFO is refused at once (opening it does not wait for a writer), as are a device, a folder,
+// a file over its limit, a missing file and a path with a NUL; a regular file reads whole.
+TEST(InputFiles, OnlyARegularFileOfBoundedSizeIsRead) {
+    const std::string dir = tempDir("input_files");
+    const std::string fifo = dir + "/fifo";
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_NE(refusalOf([&] { io::readInput(fifo, "scene file"); }).find("is a FIFO, not a scene"),
+              std::string::npos);
+    EXPECT_NE(refusalOf([&] { io::requireInputFile(fifo, "model file"); }).find("is a FIFO"),
+              std::string::npos);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+    EXPECT_NE(refusalOf([&] { io::readInput("/dev/zero", "script"); }).find("is a device"),
+              std::string::npos);
+    EXPECT_NE(refusalOf([&] { io::readInput(dir, "script"); }).find("is a folder"),
+              std::string::npos);
+    EXPECT_NE(refusalOf([&] { io::readInput(dir + "/none", "script"); })
+                  .find("cannot read the script: No such file"),
+              std::string::npos);
+    std::ofstream(dir + "/big") << std::string(3 << 20, 'x');
+    EXPECT_NE(refusalOf([&] { io::readInput(dir + "/big", "sidecar", 1 << 20); })
+                  .find("is 3 MiB, over the 1 MiB limit for a sidecar"),
+              std::string::npos);
+    EXPECT_EQ(io::readInput(dir + "/big", "sidecar").size(), std::size_t{3} << 20);
+    const std::string nul = dir + "/big" + std::string(1, '\0') + "more";
+    EXPECT_NE(refusalOf([&] { io::readInput(nul, "scene file"); }).find("holds a NUL"),
+              std::string::npos);
+    for (const std::string& r : {refusalOf([&] { io::readInput(fifo, "scene file"); }),
+                                 refusalOf([&] { io::readInput(dir, "scene file"); })})
+        EXPECT_EQ(r.find('\n'), std::string::npos) << r;
 }
 
 }  // namespace

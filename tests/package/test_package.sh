@@ -23,8 +23,31 @@ if grep -rl 'Simbody.h\|SimTKcommon' "$work/prefix/include/osclab" > "$work/simb
     fail "public headers include Simbody: $(cat "$work/simbody.txt")"
 fi
 
+for program in osclab study_lab4 study_integrators study_singularity study_redundancy \
+    study_robustness study_force; do
+    [ -x "$work/prefix/bin/$program" ] || fail "bin/$program not installed"
+done
+python_installed=0
+if [ -f "$build/python/osclab/__init__.py" ]; then
+    python_installed=1
+    [ -f "$work/prefix/lib/python3/dist-packages/osclab/__init__.py" ] ||
+        fail "the Python package is not installed under lib/python3/dist-packages"
+fi
+
 # Relocated: the package, its libraries and its data are found where the tree is now.
 mv "$work/prefix" "$work/moved"
+if [ "$python_installed" -eq 1 ]; then
+    # The installed module, from the moved tree: its libraries and the kit PUMA found there.
+    env -u OSCLAB_DATA PYTHONPATH="$work/moved/lib/python3/dist-packages" /usr/bin/python3 -c '
+import os, sys, osclab
+where = os.path.dirname(osclab.__file__)
+assert where.startswith(sys.argv[1]), where
+s = osclab.Session()
+s.run(0.01)
+print("package: the installed Python module runs from", where)
+' "$work/moved" || fail "the installed Python module does not import and run from the moved tree"
+    "$work/moved/bin/study_force" --help > /dev/null || fail "the installed study_force does not run"
+fi
 # The user's flags, which Simbody's own headers do not take.
 cmake -S "$source/examples/cpp" -B "$work/example" -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_PREFIX_PATH="$work/moved" -DCMAKE_CXX_STANDARD=20 \

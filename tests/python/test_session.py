@@ -245,3 +245,125 @@ def test_a_loop_of_ones_own_with_osclabs_dynamics(puma):
         q = q + dq * 1e-3
     drift = np.linalg.norm(osclab.quantities(puma, q)["position"] - p0)
     assert drift < 1e-4, drift
+
+
+# ---- issue 40: one call at a time, values checked, the twist computed --------------------------
+
+
+def test_one_session_shared_by_two_threads_serializes_its_calls():
+    """The probe's reproducer: one thread in run(0.05), the other calling status, hold, set_q and
+    run, for 5 s. Before, the interpreter died (exit 134 or 139); now a call made while the other
+    thread's runs raises osclab.Error("… session busy …") and changes nothing."""
+    arm = osclab.Session()
+    arm.set_q(np.radians([0, -45, 160, 0, 45, 0]))
+    arm.hold()
+    stop = threading.Event()
+    counts = {"runs": 0, "busy": 0, "other": 0}
+    unexpected = []
+
+    def note(e):
+        if "session busy: another thread is in " in str(e):
+            counts["busy"] += 1
+        else:
+            unexpected.append(repr(e))
+
+    def runner():
+        while not stop.is_set():
+            try:
+                arm.run(0.05)
+                counts["runs"] += 1
+            except osclab.Error as e:
+                note(e)
+
+    def caller():
+        k = 0
+        while not stop.is_set():
+            try:
+                [lambda: arm.status(), lambda: arm.hold(),
+                 lambda: (arm.set_q(np.radians([0, -45, 160, 0, 45, 0])), arm.hold()),
+                 lambda: arm.run(0.01)][k % 4]()
+                counts["other"] += 1
+            except osclab.Error as e:
+                note(e)
+            k += 1
+
+    threads = [threading.Thread(target=runner), threading.Thread(target=caller)]
+    for t in threads:
+        t.start()
+    time.sleep(5)
+    stop.set()
+    for t in threads:
+        t.join()
+    assert not unexpected, unexpected[:3]
+    assert counts["runs"] > 10 and counts["busy"] > 10 and counts["other"] > 10, counts
+    assert np.all(np.isfinite(arm.q()))
+
+
+TWIST_CHILD = """
+import json, numpy as np, osclab
+arm = osclab.Session()
+arm.set_q(np.radians([0, -45, 160, 0, 45, 0]))
+arm.joint_hold()
+held = arm.desired_tip()["twist"]
+arm.joint_track(np.radians([20, -30, 150, 10, 40, 5]))
+arm.run(0.3)
+print(json.dumps([held.tolist(), arm.desired_tip()["twist"].tolist()]))
+"""
+
+
+def test_the_desired_twist_in_joint_modes_is_the_same_in_every_process():
+    """desired_tip()['twist'] in joint modes was uninitialised memory (6.95e-310, another value in
+    every process): now it is zero at rest and J(q_d) q_d' along a spline, the same bytes in two
+    processes."""
+    outs = [subprocess.run([sys.executable, "-c", TWIST_CHILD], capture_output=True, text=True,
+                           check=True).stdout for _ in range(2)]
+    assert outs[0] == outs[1]
+    import json
+    held, moving = json.loads(outs[0])
+    assert held == [0.0] * 6
+    assert 1e-3 < np.linalg.norm(moving) < 10
+
+
+def test_values_the_shell_refuses_python_refuses():
+    arm = osclab.Session()
+    for rate in (float("nan"), -1.0, float("inf"), 1e9):
+        with pytest.raises(osclab.Error, match="startgather: RATE"):
+            osclab.Recorder(arm, rate)
+    with pytest.raises(osclab.Error):
+        osclab.Recorder(arm, "/tmp/osclab_nul.csv\0.x", 100)
+    assert not os.path.exists("/tmp/osclab_nul.csv")
+    with pytest.raises(osclab.Error):
+        arm.set_payload(5e-324)
+    q = np.radians([0, -45, 160, 0, 45, 0])
+    arm.hold()
+    with pytest.raises(osclab.Error, match="divergence bound"):
+        arm.command(q, np.array([0, 0, 1e308, 0, 0, 0]))
+
+
+def test_a_pose_without_a_representation_takes_the_sessions():
+    """Pose(p, [30, 120, -40], degrees=True) under `orientation euler-zyz` is ZYZ Euler angles,
+    as the same values typed in the shell are (it was read as a quaternion and refused)."""
+    arm = osclab.Session()
+    arm.set_orientation("euler-zyz")
+    arm.set_q(np.radians([10.8, -32.2, 23.5, -10.5, 82.3, -1.6]))
+    pose = osclab.Pose([0.5, 0.1, 0.4], [30, 120, -40], degrees=True)
+    assert pose.representation is None
+    arm.goto(pose)
+    typed = osclab.Session()
+    typed.set_orientation("euler-zyz")
+    typed.set_q(np.radians([10.8, -32.2, 23.5, -10.5, 82.3, -1.6]))
+    typed.goto(osclab.Pose([0.5, 0.1, 0.4], [30, 120, -40], "euler-zyz", degrees=True))
+    assert np.array_equal(arm.desired_tip()["R"], typed.desired_tip()["R"])
+
+
+def test_an_unknown_column_lists_the_columns():
+    arm = osclab.Session()
+    rows = osclab.Recorder(arm, 100)
+    arm.attach(rows)
+    arm.run(0.05)
+    table = osclab.gather_array(rows)
+    with pytest.raises(KeyError, match=r"no column 'p_x' \(the columns: t q1"):
+        table["p_x"]
+    assert table["x"].shape == (6,)
+    with pytest.raises(osclab.Error, match=r"no column 'p_x' \(the columns: t q1"):
+        rows.column("p_x")

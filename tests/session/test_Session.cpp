@@ -12,10 +12,13 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <limits>
+#include <mutex>
 #include <thread>
 
 #include "model/ModelFile.h"
 #include "model/OperationalSpace.h"
+#include "simulation/Simulation.h"
 #include "session/Recorder.h"
 #include "session/Session.h"
 #include "session/SessionImpl.h"
@@ -465,6 +468,250 @@ TEST(Session, ARecorderEndsSafelyBeforeOrAfterItsSession) {
 
 TEST(Session, TheModeCommandsAreTheShells) {
     EXPECT_EQ(sessionModeCommands(), Shell::modeCommandNames());
+}
+
+
+// ---- issue 40: one call at a time, values checked where they enter ------------------------------
+
+// Two threads on one session for 5 s (the probe's: one in run(0.05), the other calling status,
+// hold, setQ and run): nothing crashes; a call made while the other thread's is under way is
+// refused with "session busy" and changes nothing; calls that got the session ran.
+TEST(SessionThreads, ASessionSharedByTwoThreadsSerializesItsCalls) {
+    Session s(loadModelFile(testing::kitModelPath()));
+    std::ostringstream quiet;
+    s.setNotes(quiet);
+    s.setQ(degrees({0, -45, 160, 0, 45, 0}));
+    s.hold();
+    std::atomic<bool> stop{false};
+    std::atomic<long> runs{0}, busy{0}, other_calls{0}, unexpected{0};
+    std::string first_unexpected;
+    std::mutex m;
+    const auto note = [&](const std::exception& e) {
+        if (std::string(e.what()).find("session busy: another thread is in ") !=
+            std::string::npos) {
+            ++busy;
+            return;
+        }
+        ++unexpected;
+        const std::lock_guard<std::mutex> lock(m);
+        if (first_unexpected.empty()) first_unexpected = e.what();
+    };
+    std::thread runner([&] {
+        while (!stop) {
+            try {
+                s.run(0.05);
+                ++runs;
+            } catch (const std::exception& e) {
+                note(e);
+            }
+        }
+    });
+    std::thread caller([&] {
+        for (long k = 0; !stop; ++k) {
+            try {
+                switch (k % 4) {
+                    case 0: (void)s.status(); break;
+                    case 1: s.hold(); break;
+                    case 2: s.setQ(degrees({0, -45, 160, 0, 45, 0})); s.hold(); break;
+                    default: s.run(0.01); break;
+                }
+                ++other_calls;
+            } catch (const std::exception& e) {
+                note(e);
+            }
+        }
+    });
+    std::this_thread::sleep_for(std::chrono::seconds(5));
+    stop = true;
+    runner.join();
+    caller.join();
+    EXPECT_EQ(unexpected, 0) << first_unexpected;
+    EXPECT_GT(runs, 10);
+    EXPECT_GT(busy, 10);         // the two did meet
+    EXPECT_GT(other_calls, 10);  // and the second thread's calls ran between the runs
+    EXPECT_TRUE(s.q().allFinite());
+    // A refused call changed nothing: the session is usable and consistent afterwards.
+    const double t = s.time();
+    s.run(0.01);
+    EXPECT_NEAR(s.time(), t + 0.01, 1e-12);
+}
+
+// The desired twist in the joint modes is J(q_d) q̇_d, from zero: at rest under jhold it is zero,
+// and along a joint spline it is the same in two sessions doing the same (the probe saw
+// uninitialised memory: 6.95e-310, another value in every process).
+TEST(SessionReadings, TheDesiredTwistInJointModesIsComputedFromZero) {
+    const auto twistAt = [](double t_after) {
+        Session s(loadModelFile(testing::kitModelPath()));
+        std::ostringstream quiet;
+        s.setNotes(quiet);
+        s.setQ(degrees({0, -45, 160, 0, 45, 0}));
+        s.jointHold();
+        Eigen::Vector3d p;
+        Eigen::Matrix3d R;
+        Eigen::Matrix<double, 6, 1> held;
+        held.setConstant(std::numeric_limits<double>::quiet_NaN());  // what a caller passes in
+        EXPECT_TRUE(s.desiredTip(p, R, &held));
+        EXPECT_EQ(held, (Eigen::Matrix<double, 6, 1>::Zero()));
+        s.jointTrack(degrees({20, -30, 150, 10, 40, 5}));
+        s.run(t_after);
+        Eigen::Matrix<double, 6, 1> twist;
+        twist.setConstant(1e300);
+        EXPECT_TRUE(s.desiredTip(p, R, &twist));
+        return twist;
+    };
+    const Eigen::Matrix<double, 6, 1> a = twistAt(0.3), b = twistAt(0.3);
+    EXPECT_TRUE(a.allFinite());
+    EXPECT_EQ(a, b);
+    EXPECT_GT(a.norm(), 1e-3);   // the spline moves the tip
+    EXPECT_LT(a.norm(), 10.0);   // at a speed an arm has, not 1e300 added to
+}
+
+// Every value that reaches the plant is checked where it enters, with the shell's one line, and
+// a refusal changes nothing.
+TEST(SessionValues, ValuesTheShellRefusesTheApiRefusesToo) {
+    Session s(loadModelFile(testing::kitModelPath()));
+    std::ostringstream quiet;
+    s.setNotes(quiet);
+    const std::string settings = s.settingsJson();
+    for (const double rate : {std::nan(""), -1.0, std::numeric_limits<double>::infinity(), 1e9,
+                              1e-3}) {
+        SCOPED_TRACE(rate);
+        try {
+            Recorder r(s, rate);
+            ADD_FAILURE() << "a recorder at " << rate << " Hz";
+        } catch (const SessionError& e) {
+            EXPECT_NE(std::string(e.what()).find("startgather: RATE"), std::string::npos)
+                << e.what();
+        }
+    }
+    const std::string dir = testing::tempDir("session_values");
+    const std::string nul = dir + "/run.csv" + std::string(1, '\0') + "x";
+    EXPECT_THROW(Recorder(s, nul, 100), SessionError);
+    EXPECT_FALSE(fs::exists(dir + "/run.csv"));
+    EXPECT_FALSE(fs::exists(dir + "/run.csv.json"));
+    EXPECT_THROW(Recorder(s, dir, 100), SessionError);  // a folder: bad input, not a failure
+    try {
+        Recorder(s, dir, 100);
+    } catch (const SessionFailure&) {
+        ADD_FAILURE() << "a folder as a gather file is a failure (exit 1), not bad input";
+    } catch (const SessionError&) {
+    }
+    // fdir: the direction of huge and of tiny vectors, only all zeros refused.
+    s.setForceDirection({1e200, 1e200, 1e200});
+    EXPECT_NEAR((s.forceTask().direction - Eigen::Vector3d::Constant(1 / std::sqrt(3.0))).norm(), 0,
+                1e-15);
+    s.setForceDirection({0, 0, -1e-9});
+    EXPECT_EQ(s.forceTask().direction, Eigen::Vector3d(0, 0, -1));
+    EXPECT_THROW(s.setForceDirection({0, 0, 0}), SessionError);
+    EXPECT_THROW(s.setForceDirection({0, std::nan(""), 1}), SessionError);
+    EXPECT_EQ(s.forceTask().direction, Eigen::Vector3d(0, 0, -1));
+    // command(q, dq): a speed no run reaches is refused, as a NaN one is; never NaN torques.
+    const Eigen::VectorXd q = degrees({0, -45, 160, 0, 45, 0});
+    Eigen::VectorXd dq = Eigen::VectorXd::Zero(6);
+    s.hold();
+    EXPECT_TRUE(s.commandAt(0, q, dq).allFinite());
+    dq[2] = 1e308;
+    EXPECT_THROW(s.commandAt(0, q, dq), SessionError);
+    // A payload too small to be one, and perturbations whose product leaves the range.
+    EXPECT_THROW(s.setPayload(5e-324), SessionError);
+    EXPECT_THROW(s.setPayload(4.9e-324), SessionError);
+    s.setPayload(0);
+    EXPECT_THROW(s.setPayload(1e-7), SessionError);
+    for (int k = 0; k < 154; ++k) {
+        try {
+            s.perturb(5, LinkProperty::Mass, 0.01);
+        } catch (const SessionError& e) {
+            EXPECT_EQ(k, 1) << "refused at the " << k + 1 << "th";
+            EXPECT_NE(std::string(e.what()).find("the factors on one link multiply"),
+                      std::string::npos)
+                << e.what();
+            break;
+        }
+    }
+    EXPECT_EQ(s.trueArm().perturbations.size(), 1u);
+    s.run(0.01);
+    EXPECT_TRUE(s.q().allFinite());
+    (void)settings;
+}
+
+// The divergence guard: by default each joint's bound is ten times its velocity limit (the
+// FR3's joint 7: 52.6 rad/s, where the probe's unstable law ran to 129 rad/s and "succeeded"),
+// 1000 rad/s for a joint without one; `divergence SPEED` sets one for all; a joint past its
+// velocity limit is warned of once a run, in the notes and in the sidecar.
+TEST(SessionValues, TheDivergenceBoundComesFromTheVelocityLimits) {
+    Session fr3(loadModelFile(testing::fr3ModelPath()));
+    std::ostringstream notes;
+    fr3.setNotes(notes);
+    const Simulation& sim = fr3.simulation();
+    EXPECT_DOUBLE_EQ(sim.speedBound(6), 10 * fr3.model().joints[6].velocity_limit);
+    Session puma(loadModelFile(testing::kitModelPath()));
+    EXPECT_DOUBLE_EQ(puma.simulation().speedBound(0), 1000.0);
+    // An unstable joint law: a huge kv under the non-dynamic joint hold at a slow servo.
+    fr3.setTorqueLimits(false);
+    fr3.setServoRate(100);
+    fr3.setGains(1e6, 1e4, GainFamily::Joint);
+    Eigen::VectorXd q0(7);
+    q0 << 0, -0.3, 0, -2.0, 0, 1.8, 0.8;
+    fr3.setQ(q0);
+    const std::string dir = testing::tempDir("session_divergence");
+    Recorder rec(fr3, dir + "/d.csv", 100);
+    fr3.attach(rec);
+    fr3.jointHold(Law::NonDynamic);
+    try {
+        fr3.run(2.0);
+        ADD_FAILURE() << "the unstable law ran its 2 s";
+    } catch (const DivergenceError& e) {
+        EXPECT_NE(std::string(e.what()).find("beyond the bound of"), std::string::npos) << e.what();
+        EXPECT_LT(fr3.dq().cwiseAbs().maxCoeff(), 1000.0);  // stopped long before the old bound
+    }
+    fr3.detach(rec);
+    EXPECT_FALSE(fr3.warnings().empty());
+    EXPECT_NE(notes.str().find("passed its velocity limit"), std::string::npos) << notes.str();
+    const nlohmann::json side = nlohmann::json::parse(testing::readAll(dir + "/d.csv.json"));
+    ASSERT_TRUE(side.contains("warnings"));
+    EXPECT_NE(side["warnings"][0].get<std::string>().find("passed its velocity limit"),
+              std::string::npos);
+    puma.setDivergence(50);
+    EXPECT_DOUBLE_EQ(puma.simulation().speedBound(0), 50.0);
+    EXPECT_THROW(puma.setDivergence(-1), SessionError);
+    EXPECT_THROW(puma.setDivergence(std::nan("")), SessionError);
+    EXPECT_DOUBLE_EQ(puma.divergence(), 50.0);
+    puma.setDivergence(0);
+    EXPECT_DOUBLE_EQ(puma.simulation().speedBound(0), 1000.0);
+}
+
+// Rows on integer counts of the period: a recording started at 8 s for 8 s at 100 Hz has the
+// 801 rows of one started at 0, the last at the sidecar's t_end.
+TEST(SessionRecording, RowsFallOnIntegerCountsOfThePeriod) {
+    for (const double start : {0.0, 3.0, 8.0, 13.0}) {
+        SCOPED_TRACE(start);
+        Session s(loadModelFile(testing::kitModelPath()));
+        s.setQ(degrees({0, -45, 160, 0, 45, 0}));
+        s.jointHold();
+        if (start > 0) s.run(start);
+        Recorder r(s, 100);
+        s.attach(r);
+        s.run(8);
+        s.detach(r);
+        const Eigen::VectorXd t = r.column("t");
+        ASSERT_EQ(t.size(), 801);
+        EXPECT_NEAR(t[800], start + 8, 1e-9);
+        for (Eigen::Index k = 0; k < t.size(); ++k) ASSERT_NEAR(t[k], start + 0.01 * k, 1e-9);
+    }
+}
+
+// An unknown column names the valid ones.
+TEST(SessionRecording, AnUnknownColumnListsTheColumns) {
+    Session s(loadModelFile(testing::kitModelPath()));
+    Recorder r(s, 100);
+    try {
+        (void)r.column("p_x");
+        ADD_FAILURE();
+    } catch (const SessionError& e) {
+        EXPECT_NE(std::string(e.what()).find("no column 'p_x' (the columns: t q1"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 }  // namespace

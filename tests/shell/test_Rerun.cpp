@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -212,6 +214,149 @@ TEST(Rerun, TheCommandSaysWhetherTheFilesAreTheSame) {
         << edited.out;
     EXPECT_EQ(testing::runOsclab("rerun").code, 2);
     EXPECT_EQ(testing::runOsclab("rerun --help").code, 0);
+}
+
+
+// ---- a sidecar is untrusted (issue 40): the rerun writes only under --out ----------------------
+
+// Every file below `root`, relative, with its size: what a rerun may not change outside --out.
+std::map<std::string, std::uintmax_t> filesBelow(const fs::path& root) {
+    std::map<std::string, std::uintmax_t> files;
+    for (const auto& e : fs::recursive_directory_iterator(root))
+        if (e.is_regular_file()) files[fs::relative(e.path(), root).string()] = e.file_size();
+    return files;
+}
+
+// A gather file and its sidecar, run once; returns the sidecar's JSON.
+nlohmann::json recordedSidecar(const std::string& dir) {
+    session(dir, {"setq 0 -45 160 0 45 0", "hold", "startgather g.csv 100", "wait 0.05",
+                  "stopgather"});
+    return nlohmann::json::parse(readAll(dir + "/g.csv.json"));
+}
+
+// The probe's three tampered sidecars: an absolute path, a "../" path and the original's own
+// path in gather.file. Each rerun writes its file under --out by its file name, and nothing
+// else changes anywhere in the tree around it: the victim file and the original keep their
+// bytes.
+TEST(Rerun, ATamperedSidecarWritesOnlyUnderOut) {
+    const std::string dir = testing::tempDir("rerun_tampered");
+    const std::string runs = dir + "/runs";
+    fs::create_directories(runs);
+    nlohmann::json j = recordedSidecar(runs);
+    const std::string original = readAll(runs + "/g.csv");
+    const std::string victim = dir + "/victim.csv";
+    std::ofstream(victim) << "precious\n";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"absolute", victim},
+        {"dotdot", "../../victim.csv"},
+        {"own", runs + "/g.csv"},
+    };
+    for (const auto& [name, file] : cases) {
+        SCOPED_TRACE(name);
+        j["gather"]["file"] = file;
+        const std::string sidecar = runs + "/" + name + ".csv.json";
+        std::ofstream(sidecar) << j.dump(2);
+        const auto before = filesBelow(dir);
+        const std::string out = dir + "/out_" + name;
+        const RerunResult r = rerun(sidecar, out);
+        EXPECT_EQ(fs::path(r.written).parent_path(), fs::absolute(out).lexically_normal());
+        EXPECT_EQ(fs::path(r.written).filename(), fs::path(file).filename());
+        EXPECT_EQ(readAll(victim), "precious\n");
+        EXPECT_EQ(readAll(runs + "/g.csv"), original);
+        // Only out_NAME/FILE and its sidecar are new; nothing else changed.
+        auto after = filesBelow(dir);
+        for (const auto& [f, size] : before) {
+            ASSERT_TRUE(after.count(f)) << f << " is gone";
+            EXPECT_EQ(after[f], size) << f << " changed";
+            after.erase(f);
+        }
+        const std::string stem = "out_" + name + "/" + fs::path(file).filename().string();
+        EXPECT_EQ(after.size(), 2u);
+        EXPECT_TRUE(after.count(stem)) << stem;
+        EXPECT_TRUE(after.count(stem + ".json")) << stem;
+        // The rerun of the same file is the same bytes as the original run.
+        EXPECT_EQ(readAll(r.written), original);
+    }
+}
+
+// A file already under --out is replaced only with overwrite, given on the rerun's own command
+// line (the sidecar's own startgather line says overwrite: that is not the user's consent), and
+// the original never, overwrite or not.
+TEST(Rerun, AnExistingFileIsReplacedOnlyWithOverwriteAndTheOriginalNever) {
+    const std::string dir = testing::tempDir("rerun_overwrite");
+    recordedSidecar(dir);
+    fs::create_directories(dir + "/out");
+    std::ofstream(dir + "/out/g.csv") << "mine\n";
+    try {
+        rerun(dir + "/g.csv.json", dir + "/out");
+        ADD_FAILURE() << "an existing file was replaced without overwrite";
+    } catch (const RerunError& e) {
+        EXPECT_NE(std::string(e.what()).find("exists: give --overwrite"), std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(readAll(dir + "/out/g.csv"), "mine\n");
+    std::ostringstream notes;
+    const RerunResult r = rerunGather(dir + "/g.csv.json", dir + "/out", notes, true);
+    EXPECT_TRUE(r.identical);
+    EXPECT_NE(readAll(dir + "/out/g.csv"), "mine\n");
+    const std::string original = readAll(dir + "/g.csv");
+    EXPECT_THROW(rerunGather(dir + "/g.csv.json", dir, notes, true), RerunError);
+    EXPECT_EQ(readAll(dir + "/g.csv"), original);
+    const testing::CommandResult cli =
+        testing::runOsclab("rerun " + dir + "/g.csv.json --out " + dir + "/out");
+    EXPECT_EQ(cli.code, 2) << cli.err;
+    EXPECT_EQ(testing::runOsclab("rerun " + dir + "/g.csv.json --out " + dir + "/out --overwrite")
+                  .code,
+              0);
+}
+
+// A sidecar whose commands hold a line a session never records (`load` of another script, which
+// could write anywhere; a live plot; a query) or a control character is refused before its first
+// command runs: nothing is written, not even the rerun's own file. A key of the wrong type is
+// named, not left to the JSON library's words.
+TEST(Rerun, ASidecarWithALineNoSessionRecordsRunsNothing) {
+    const std::string dir = testing::tempDir("rerun_lines");
+    const nlohmann::json j = recordedSidecar(dir);
+    std::ofstream(dir + "/evil.osc") << "startgather " << dir << "/evil.csv\nwait 0.01\n";
+    const std::vector<std::string> lines = {"load " + dir + "/evil.osc", "startplot q1", "jpos",
+                                            "help", "wait 0.01\rwait 5"};
+    for (const std::string& line : lines) {
+        SCOPED_TRACE(line);
+        nlohmann::json t = j;
+        t["commands"].insert(t["commands"].begin(), {{"t", 0.0}, {"line", line}});
+        t["gather"]["command"] = t["gather"]["command"].get<int>() + 1;
+        std::ofstream(dir + "/t.csv.json") << t.dump(2);
+        EXPECT_THROW(rerun(dir + "/t.csv.json", dir + "/out"), RerunError);
+        EXPECT_FALSE(fs::exists(dir + "/out/g.csv"));
+        EXPECT_FALSE(fs::exists(dir + "/evil.csv"));
+    }
+    const std::vector<std::pair<std::string, std::function<void(nlohmann::json&)>>> broken = {
+        {"\"gather.file\" must be a string, is null",
+         [](nlohmann::json& t) { t["gather"]["file"] = nullptr; }},
+        {"\"commands[0].line\" must be a string, is number",
+         [](nlohmann::json& t) { t["commands"][0]["line"] = 3; }},
+        {"\"commands[0].t\" must be a number, is string",
+         [](nlohmann::json& t) { t["commands"][0]["t"] = "0"; }},
+        {"\"gather.command\"", [](nlohmann::json& t) { t["gather"]["command"] = 99; }},
+        {"\"model\" must be a string, is array",
+         [](nlohmann::json& t) { t["model"] = nlohmann::json::array(); }},
+        {"has no file name", [](nlohmann::json& t) { t["gather"]["file"] = "/tmp/.."; }},
+    };
+    for (const auto& [said, edit] : broken) {
+        SCOPED_TRACE(said);
+        nlohmann::json t = j;
+        edit(t);
+        std::ofstream(dir + "/b.csv.json") << t.dump(2);
+        try {
+            rerun(dir + "/b.csv.json", dir + "/out");
+            ADD_FAILURE() << "rerun";
+        } catch (const RerunError& e) {
+            EXPECT_NE(std::string(e.what()).find(said), std::string::npos) << e.what();
+            EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos)
+                << e.what();
+        }
+    }
+    EXPECT_FALSE(fs::exists(dir + "/out/g.csv"));
 }
 
 }  // namespace
