@@ -140,9 +140,12 @@ fs::path rerunTarget(const json& gather, const std::string& out_dir, const std::
                      bool overwrite, const std::string& where) {
     const std::string recorded = text(gather, "file", where, "gather.file");
     const fs::path name = fs::path(recorded).filename();
-    if (name.empty() || name == "." || name == ".." || recorded.find('\0') != std::string::npos) {
-        throw RerunError(where + ": \"gather.file\" (" + recorded +
-                         ") has no file name to write under --out");
+    const bool control = std::any_of(recorded.begin(), recorded.end(),
+                                     [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+    if (name.empty() || name == "." || name == ".." || control) {
+        throw RerunError(where + ": \"gather.file\" (" + io::printable(recorded) + ") has " +
+                         (control ? "a control character in it" : "no file name to write") +
+                         " under --out");
     }
     const fs::path target = fs::absolute(fs::path(out_dir) / name).lexically_normal();
     std::error_code ec;
@@ -264,8 +267,9 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
             }
         } catch (const std::exception& e) {
             if (!failed) {
-                throw RerunError(sidecar_path + ": command " + std::to_string(i + 1) + " (" + line +
-                                 ") fails in the rerun: " + e.what());
+                throw RerunError(sidecar_path + ": command " + std::to_string(i + 1) + " (" +
+                                 io::printable(line) + ") fails in the rerun: " +
+                                 io::printable(e.what()));
             }
         }
         ++ran;

@@ -229,7 +229,7 @@ TEST(RunCommand, CtrlCEndsARunWithExitOne) {
                                      "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\nstartgather "
                                      "g.csv 100\nsimspeed 1\nwait 1000\n");
     const CommandResult r = runProgram(
-        "timeout", "-s INT -k 20 2 " + std::string(OSCLAB_BINARY) + " run " + script + " --out " +
+        "timeout", "--preserve-status -s INT -k 20 2 " + std::string(OSCLAB_BINARY) + " run " + script + " --out " +
                        dir);
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_NE(r.err.find("interrupted at t = "), std::string::npos) << r.err;

@@ -327,7 +327,7 @@ def test_the_desired_twist_in_joint_modes_is_the_same_in_every_process():
 def test_values_the_shell_refuses_python_refuses():
     arm = osclab.Session()
     for rate in (float("nan"), -1.0, float("inf"), 1e9):
-        with pytest.raises(osclab.Error, match="startgather: RATE"):
+        with pytest.raises(osclab.Error, match=r"startgather: .* is outside the allowed range"):
             osclab.Recorder(arm, rate)
     with pytest.raises(osclab.Error):
         osclab.Recorder(arm, "/tmp/osclab_nul.csv\0.x", 100)

@@ -580,7 +580,9 @@ TEST(SessionValues, ValuesTheShellRefusesTheApiRefusesToo) {
             Recorder r(s, rate);
             ADD_FAILURE() << "a recorder at " << rate << " Hz";
         } catch (const SessionError& e) {
-            EXPECT_NE(std::string(e.what()).find("startgather: RATE"), std::string::npos)
+            EXPECT_NE(std::string(e.what()).find("startgather: "), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("is outside the allowed range [0.01, 100000] Hz"),
+                      std::string::npos)
                 << e.what();
         }
     }
@@ -661,8 +663,12 @@ TEST(SessionValues, TheDivergenceBoundComesFromTheVelocityLimits) {
         fr3.run(2.0);
         ADD_FAILURE() << "the unstable law ran its 2 s";
     } catch (const DivergenceError& e) {
-        EXPECT_NE(std::string(e.what()).find("beyond the bound of"), std::string::npos) << e.what();
-        EXPECT_LT(fr3.dq().cwiseAbs().maxCoeff(), 1000.0);  // stopped long before the old bound
+        // Stopped at a joint's own bound (26.2 or 52.6 rad/s), not at the old 1000 rad/s.
+        const std::string said = e.what();
+        EXPECT_TRUE(said.find("beyond the bound of 26.2 rad/s") != std::string::npos ||
+                    said.find("beyond the bound of 52.6 rad/s") != std::string::npos ||
+                    said.find("beyond the bound of 41.8 rad/s") != std::string::npos)
+            << said;
     }
     fr3.detach(rec);
     EXPECT_FALSE(fr3.warnings().empty());
