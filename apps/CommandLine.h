@@ -1,8 +1,10 @@
 #pragma once
 // Command-line parsing shared by the osclab subcommands: numbers after a flag, strictly parsed.
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -89,6 +91,23 @@ struct ModelChoice {
 /// sidecar (FILE.json) names when that file exists (its chain, unless --base or --tip says
 /// otherwise), else the kit PUMA (with one line on stderr, from `who`, when the sidecar names a
 /// model that is gone).
+// The joint count a gather file's header names (its q columns before dq1), 0 when it names none.
+inline int gatherHeaderJoints(const std::string& file) {
+    std::ifstream in(file);
+    std::string header;
+    std::getline(in, header);
+    int joints = 0;
+    std::size_t at = 0;
+    while ((at = header.find(",q", at)) != std::string::npos) {
+        ++at;
+        if (at + 1 < header.size() && std::isdigit(static_cast<unsigned char>(header[at + 1])))
+            ++joints;
+    }
+    return header.rfind("t,q1,", 0) == 0 ? joints : 0;
+}
+
+/// The model of a gather file: --model when given, else its sidecar's; a file without a sidecar
+/// is the kit PUMA's only when its header has six joints (else "no sidecar: --model").
 inline ModelChoice modelForGather(const ModelChoice& given, const std::string& file,
                                   const char* who) {
     if (given.path_given) return given;
@@ -102,7 +121,8 @@ inline ModelChoice modelForGather(const ModelChoice& given, const std::string& f
         if (!given.chain.tip.empty()) m.chain.tip = given.chain.tip;
         return m;
     }
-    if (named.path.empty() && std::filesystem::exists(file, ec)) {
+    if (named.path.empty() && std::filesystem::is_regular_file(file, ec) &&
+        gatherHeaderJoints(file) > 0 && gatherHeaderJoints(file) != 6) {
         throw UsageError(file + ": no sidecar (" + file +
                          ".json) names its model: name the model with --model FILE");
     }

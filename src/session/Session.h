@@ -236,11 +236,11 @@ class Session {
     void settle(double tol = 1e-3, double timeout = 20.0);
     void setIntegrator(const std::string& name, std::optional<double> accuracy = std::nullopt);
     void setServoRate(double hz);  ///< sampled at hz (zero-order hold)
-    /// `divergence SPEED|auto`: a run whose joint passes `rad_per_s` stops as diverged
-    /// (DivergenceError); 0 (auto, the default): each joint's own bound, ten times its velocity
-    /// limit (1000 rad/s for a joint without one: the kit PUMA's). SPEED in [0.1, 1e5] rad/s.
+    /// `divergence SPEED|limits`: a run whose joint passes `rad_per_s` stops as diverged
+    /// (DivergenceError); default 1000 rad/s; 0 (`limits`): each joint's own bound, ten times its
+    /// velocity limit (1000 rad/s for a joint without one). SPEED in [0.1, 1e5] rad/s.
     void setDivergence(double rad_per_s);
-    double divergence() const;  ///< rad/s; 0: auto
+    double divergence() const;  ///< rad/s; 0: limits
     /// One line a run warned of (a joint past its velocity limit, at most once a joint and
     /// run), since the session started or reset; on the notes as it happens, and in every
     /// gather file's sidecar ("warnings").

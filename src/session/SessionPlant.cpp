@@ -172,7 +172,7 @@ void Session::setServoRate(double hz) {
 
 void Session::setDivergence(double rad_per_s) {
     const CallGuard guard(*this, "setDivergence");
-    m_->setting(rad_per_s == 0 ? std::string("divergence auto")
+    m_->setting(rad_per_s == 0 ? std::string("divergence limits")
                                : "divergence " + detail::exact(rad_per_s),
                 [&] {
                     if (rad_per_s != 0) Impl::ranged("divergence", "SPEED", rad_per_s);

@@ -462,7 +462,7 @@ std::string Session::status() const {
         << " ticks clamped), jlimit " << (s.plant().jointLimitsEnabled(s.state()) ? "on" : "off")
         << ", divergence "
         << (s.options().divergence > 0 ? num(s.options().divergence) + " rad/s"
-                                       : std::string("auto (10 x velocity limit, else 1000 rad/s)"))
+                                       : std::string("limits (10 x velocity limit, else 1000 rad/s)"))
         << "\n"
         << m_->forceStatus() << m_->nullSpaceStatus() << "singular "
         << (sr.singular() ? "yes" : "no")
@@ -539,7 +539,8 @@ std::string Session::settingsJson() const {
     j["integrator"] = s.options().integrator;
     j["accuracy"] = s.options().accuracy;
     j["servo_rate"] = s.options().servo_rate;
-    if (s.options().divergence > 0) j["divergence_rad_s"] = s.options().divergence;
+    if (s.options().divergence != Simulation::kMaxJointSpeed)
+        j["divergence_rad_s"] = s.options().divergence;  // 0: the velocity limits' (limits)
     j["sampled"] = s.options().sampled;
     j["friction"] = s.plant().frictionEnabled(s.state());
     j["torqlim"] = s.plant().torqueLimitsEnabled(s.state());

@@ -62,7 +62,7 @@ const std::vector<ValueRange>& valueRanges() {
         {"fmax", "N", 0, 1e4, true, false, "N", "10 kN"},
         {"fbound", "N", 0, 1e5, true, false, "N", "100 kN"},
         {"divergence", "SPEED", 0.1, 1e5, false, false, "rad/s",
-         "a tenth of a radian a second to beyond any motor (auto: 10 x each velocity limit)"},
+         "a tenth of a radian a second to beyond any motor (limits: 10 x each velocity limit)"},
         {"impedance", "K", 0, 1e6, true, false, "N/m", "a millimetre per kN"},
         {"impedance", "D", 0, 1e5, false, false, "N s/m", "100 kN per m/s"},
         {"impedance", "M", 0.01, 1000, false, false, "kg", "10 g to a tonne of target inertia"},

@@ -454,7 +454,7 @@ void Shell::cmdSimspeed(const Args& a) {
 
 void Shell::cmdDivergence(const Args& a) {
     expectArgs(a, 1, 1);
-    session_->setDivergence(a[0] == "auto" ? 0.0 : ranged(a, 0, "SPEED"));
+    session_->setDivergence(a[0] == "limits" ? 0.0 : ranged(a, 0, "SPEED"));
 }
 
 void Shell::cmdReset(const Args& a) {

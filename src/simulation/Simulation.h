@@ -31,9 +31,10 @@ struct SimulationOptions {
     double accuracy = 1e-6;
     double servo_rate = 1000.0;  ///< Hz
     bool sampled = true;         ///< zero-order hold at the servo rate; false: continuous
-    /// The joint speed (rad/s) past which a run has diverged, for every joint; 0 (the default):
-    /// each joint's own, kDivergenceFactor times its velocity limit (kMaxJointSpeed without one).
-    double divergence = 0;
+    /// The joint speed (rad/s) past which a run has diverged, for every joint (default
+    /// kMaxJointSpeed); 0: each joint's own, kDivergenceFactor times its velocity limit
+    /// (kMaxJointSpeed without one).
+    double divergence = 1000.0;
 };
 
 class Simulation {

@@ -156,7 +156,7 @@ INSTANTIATE_TEST_SUITE_P(
                       InspectCase{"inspect --dq 0 0 0 0 0 0", "--q is required"},
                       InspectCase{"inspect --q 0 0 0 0 0 0 --frobnicate", "unknown argument"},
                       InspectCase{"inspect --q 0 0 0 0 0 0 --model /nonexistent.yaml",
-                                  "/nonexistent.yaml: cannot open model file"},
+                                  "/nonexistent.yaml: cannot read the model file"},
                       InspectCase{"frobnicate", "unknown command 'frobnicate'"}),
     [](const ::testing::TestParamInfo<InspectCase>& param_info) {
         return osclab::testing::caseName(param_info.param.args);

@@ -636,14 +636,17 @@ TEST(SessionValues, ValuesTheShellRefusesTheApiRefusesToo) {
     (void)settings;
 }
 
-// The divergence guard: by default each joint's bound is ten times its velocity limit (the
-// FR3's joint 7: 52.6 rad/s, where the probe's unstable law ran to 129 rad/s and "succeeded"),
-// 1000 rad/s for a joint without one; `divergence SPEED` sets one for all; a joint past its
-// velocity limit is warned of once a run, in the notes and in the sidecar.
+// The divergence guard: 1000 rad/s by default; under `divergence limits` each joint's bound is
+// ten times its velocity limit (the FR3's joint 7: 52.6 rad/s, where the probe's unstable law
+// ran to 129 rad/s and "succeeded"), 1000 rad/s for a joint without one; `divergence SPEED`
+// sets one for all; a joint past its velocity limit is warned of once a run, in the notes and
+// in the sidecar, whatever the bound.
 TEST(SessionValues, TheDivergenceBoundComesFromTheVelocityLimits) {
     Session fr3(loadModelFile(testing::fr3ModelPath()));
     std::ostringstream notes;
     fr3.setNotes(notes);
+    EXPECT_DOUBLE_EQ(fr3.simulation().speedBound(6), 1000.0);  // the default
+    fr3.setDivergence(0);                                         // `divergence limits`
     const Simulation& sim = fr3.simulation();
     EXPECT_DOUBLE_EQ(sim.speedBound(6), 10 * fr3.model().joints[6].velocity_limit);
     Session puma(loadModelFile(testing::kitModelPath()));
@@ -683,7 +686,7 @@ TEST(SessionValues, TheDivergenceBoundComesFromTheVelocityLimits) {
     EXPECT_THROW(puma.setDivergence(std::nan("")), SessionError);
     EXPECT_DOUBLE_EQ(puma.divergence(), 50.0);
     puma.setDivergence(0);
-    EXPECT_DOUBLE_EQ(puma.simulation().speedBound(0), 1000.0);
+    EXPECT_DOUBLE_EQ(puma.simulation().speedBound(0), 1000.0);  // no velocity limit
 }
 
 // Rows on integer counts of the period: a recording started at 8 s for 8 s at 100 Hz has the

@@ -158,7 +158,8 @@ TEST(SessionForce, BadSettingsAreOneLineAndChangeNothing) {
     refused([&] { s->setDesiredForce(-1); }, "fdes: -1 is outside the allowed range [0, 500] N");
     refused([&] { s->setForceGains(0.5, 2000, 1); }, "fgains: KFI 2000 is outside");
     refused([&] { s->release(); }, "release: the mode has no force task");
-    refused([&] { s->setScene("/no/such/scene.yaml"); }, "scene: /no/such/scene.yaml: cannot open");
+    refused([&] { s->setScene("/no/such/scene.yaml"); },
+            "scene: /no/such/scene.yaml: cannot read the scene file");
     refused([&] { s->setIntegrator("rk4"); }, "integrator rk4 does not model contact");
     EXPECT_EQ(s->forceTask().force, 10.0);
     EXPECT_FALSE(s->scene().empty());

@@ -293,7 +293,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "integrator: 1e-300 is outside the allowed range [1e-16, 1)"},
         BadLine{"orientation eulr", "unknown orientation representation 'eulr'"},
         BadLine{"hold now", "hold: usage: hold"},
-        BadLine{"load /nonexistent.osc", "cannot read script"},
+        BadLine{"load /nonexistent.osc", "cannot read the script"},
         BadLine{"help frob", "help: unknown command 'frob'"},
         // Issue 13: absurd values, each refused with its range.
         BadLine{"kp 1e300", "kp: 1e300 is outside the allowed range (0, 1e+06]"},
@@ -333,7 +333,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"ntrack 5 5 5 1 0 0 0", "ntrack: goal out of reach"},
         BadLine{"goto .4 .15 .6 0 1 0 0", "goto: goal outside the joint limits on every branch"},
         // A folder is not a script.
-        BadLine{"load /tmp", "load: /tmp: cannot read script: it is a folder"},
+        BadLine{"load /tmp", "load: /tmp: is a folder, not a script"},
         // The law's options and the kit's other commands.
         BadLine{"feedforward maybe", "feedforward: expected on or off"},
         BadLine{"spline chord", "spline: unknown duration rule 'chord' (expected exact or lab)"},

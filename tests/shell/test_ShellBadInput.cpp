@@ -135,7 +135,7 @@ TEST(ShellBadInput, FoldersAreNamedAsSuch) {
     const std::string dir = tempDir("folders");
     const CommandResult run = runOsclab("run " + dir);
     EXPECT_EQ(run.code, 2);
-    EXPECT_EQ(run.err, dir + ": cannot read script: it is a folder (give a .osc file)\n");
+    EXPECT_EQ(run.err, dir + ": is a folder, not a script (give a .osc file)\n");
     std::ofstream(dir + "/s.osc") << "jpos\n";
     const CommandResult model = runOsclab("run " + dir + "/s.osc --model " + dir);
     EXPECT_EQ(model.code, 2);
