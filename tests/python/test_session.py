@@ -296,7 +296,7 @@ def test_one_session_shared_by_two_threads_serializes_its_calls():
         t.join()
     assert not unexpected, unexpected[:3]
     assert counts["runs"] > 10 and counts["busy"] > 10 and counts["other"] > 10, counts
-    assert np.all(np.isfinite(arm.q()))
+    assert np.all(np.isfinite(arm.q))
 
 
 TWIST_CHILD = """
