@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/Files.h"
 #include "Bindings.h"
+#include "io/Files.h"
 #include "sweep/SweepRun.h"
 #include "sweep/SweepSpec.h"
 

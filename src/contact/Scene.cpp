@@ -1,10 +1,10 @@
-#include "io/Files.h"
 #include "contact/Scene.h"
 
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "io/Files.h"
 #include "model/YamlReader.h"
 
 namespace osclab {

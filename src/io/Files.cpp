@@ -51,7 +51,7 @@ std::string refusal(const fs::path& path, const char* what, const struct stat& s
     const std::string name = path.string() + ": ";
     if (S_ISDIR(st.st_mode)) return name + "is a folder, not a " + what;
     if (!S_ISREG(st.st_mode)) {
-        const char* kind = S_ISFIFO(st.st_mode)                        ? "a FIFO"
+        const char* kind = S_ISFIFO(st.st_mode)                         ? "a FIFO"
                            : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
                            : S_ISSOCK(st.st_mode)                       ? "a socket"
                                                                         : "not a regular file";

@@ -1,4 +1,3 @@
-#include "io/Files.h"
 #include "model/ModelFile.h"
 
 #include <yaml-cpp/yaml.h>
@@ -10,6 +9,7 @@
 #include <initializer_list>
 #include <sstream>
 
+#include "io/Files.h"
 #include "model/Bounds.h"
 #include "model/Kinematics.h"
 #include "model/RealizedInertia.h"

@@ -1,4 +1,3 @@
-#include "io/Files.h"
 #include "model/UrdfModel.h"
 
 #include <console_bridge/console.h>
@@ -13,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/Files.h"
 #include "model/Bounds.h"
 #include "model/Kinematics.h"
 #include "model/ModelFile.h"

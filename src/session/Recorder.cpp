@@ -245,8 +245,7 @@ Eigen::MatrixXd Recorder::rows() const {
     Eigen::MatrixXd m;
     readWhole("Recorder.rows", [&] {
         const auto cols = static_cast<Eigen::Index>(columns_.size());
-        m.resize(static_cast<Eigen::Index>(memory_.size()) / std::max<Eigen::Index>(cols, 1),
-                 cols);
+        m.resize(static_cast<Eigen::Index>(memory_.size()) / std::max<Eigen::Index>(cols, 1), cols);
         for (Eigen::Index i = 0; i < m.rows(); ++i)
             for (Eigen::Index j = 0; j < cols; ++j)
                 m(i, j) = memory_[static_cast<std::size_t>(i * cols + j)];

@@ -245,7 +245,7 @@ class Session {
     /// run), since the session started or reset; on the notes as it happens, and in every
     /// gather file's sidecar ("warnings").
     const std::vector<std::string>& warnings() const;
-    void setContinuous();          ///< the controller evaluated at every force evaluation
+    void setContinuous();  ///< the controller evaluated at every force evaluation
     /// At most `rate` × real time (0: as fast as it can); changes nothing in the run.
     void setPace(double rate);
     double pace() const;

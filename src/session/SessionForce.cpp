@@ -64,8 +64,9 @@ void Session::setForceDirection(const Eigen::Vector3d& d) {
         // nor 1e-9 (whose norm is tiny but exact) loses its direction; only all zeros has none.
         const double scale = d.cwiseAbs().maxCoeff();
         if (!d.allFinite() || !(scale > 0)) {
-            throw SessionError("fdir: expected a direction (three finite numbers, not all 0), got " +
-                               num(d.x()) + " " + num(d.y()) + " " + num(d.z()));
+            throw SessionError(
+                "fdir: expected a direction (three finite numbers, not all 0), got " + num(d.x()) +
+                " " + num(d.y()) + " " + num(d.z()));
         }
         m_->force.direction = (d / scale).normalized();
     });

@@ -2,8 +2,8 @@
 // The Session's parts (session/Session.h): internal to the library, with Simbody behind it. Not
 // installed.
 
-#include <iostream>
 #include <atomic>
+#include <iostream>
 #include <memory>
 #include <mutex>
 #include <string>

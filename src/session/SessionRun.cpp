@@ -232,12 +232,11 @@ void Session::Impl::warnOfVelocityLimits() {
     for (std::size_t i = 0; i < passed.size(); ++i) {
         if (std::isnan(passed[i]) || warned[i]) continue;
         warned[i] = true;
-        const std::string line = "warning: joint " + std::to_string(i + 1) +
-                                 " passed its velocity limit of " +
-                                 num(sim->plant().model().joints[i].velocity_limit) +
-                                 " rad/s at t = " + num(passed[i]) +
-                                 " s (the run stops as diverged past " +
-                                 num(sim->speedBound(static_cast<int>(i))) + " rad/s)";
+        const std::string line =
+            "warning: joint " + std::to_string(i + 1) + " passed its velocity limit of " +
+            num(sim->plant().model().joints[i].velocity_limit) + " rad/s at t = " + num(passed[i]) +
+            " s (the run stops as diverged past " + num(sim->speedBound(static_cast<int>(i))) +
+            " rad/s)";
         warnings.push_back(line);
         *notes << line << "\n";
     }
@@ -461,8 +460,9 @@ std::string Session::status() const {
         << (s.plant().torqueLimitsEnabled(s.state()) ? "on" : "off") << " (" << s.torqueLimitTicks()
         << " ticks clamped), jlimit " << (s.plant().jointLimitsEnabled(s.state()) ? "on" : "off")
         << ", divergence "
-        << (s.options().divergence > 0 ? num(s.options().divergence) + " rad/s"
-                                       : std::string("limits (10 x velocity limit, else 1000 rad/s)"))
+        << (s.options().divergence > 0
+                ? num(s.options().divergence) + " rad/s"
+                : std::string("limits (10 x velocity limit, else 1000 rad/s)"))
         << "\n"
         << m_->forceStatus() << m_->nullSpaceStatus() << "singular "
         << (sr.singular() ? "yes" : "no")

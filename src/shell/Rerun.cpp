@@ -12,10 +12,10 @@
 #include <sstream>
 
 #include "Version.h"
-#include "model/ModelFile.h"
-#include "model/UrdfExport.h"
 #include "io/Files.h"
 #include "io/Text.h"
+#include "model/ModelFile.h"
+#include "model/UrdfExport.h"
 #include "shell/CommandTable.h"
 #include "shell/Shell.h"
 
@@ -83,8 +83,7 @@ std::string text(const json& j, const char* key, const std::string& where,
     return v.get<std::string>();
 }
 
-double number(const json& j, const char* key, const std::string& where,
-              const std::string& path) {
+double number(const json& j, const char* key, const std::string& where, const std::string& path) {
     const json& v = field(j, key, where);
     if (!v.is_number())
         throw RerunError(where + ": \"" + path + "\" must be a number, is " + typeName(v));
@@ -161,7 +160,8 @@ fs::path rerunTarget(const json& gather, const std::string& out_dir, const std::
         if (fs::is_directory(f, ec)) throw RerunError(f.string() + " is a folder");
     }
     fs::create_directories(target.parent_path(), ec);
-    if (ec) throw RerunError("cannot create " + target.parent_path().string() + ": " + ec.message());
+    if (ec)
+        throw RerunError("cannot create " + target.parent_path().string() + ": " + ec.message());
     return target;
 }
 
@@ -195,8 +195,7 @@ void requireRecordable(const std::string& line, std::size_t i, const std::string
 // other gather files into `scratch`.
 std::string replayedLine(const json& c, std::size_t i, std::size_t own, const fs::path& target,
                          const fs::path& scratch, const std::string& where) {
-    const std::string line =
-        text(c, "line", where, "commands[" + std::to_string(i) + "].line");
+    const std::string line = text(c, "line", where, "commands[" + std::to_string(i) + "].line");
     if (line.rfind("startgather", 0) != 0) return line;
     return redirected(
         line, i == own ? target.string() : (scratch / ("g" + std::to_string(i) + ".csv")).string());
@@ -250,8 +249,8 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
         const double t = c.at("t").get<double>(), now = shell.simulation().time();
         std::string line = replayedLine(c, i, own, target, scratch, sidecar_path);
         if (std::abs(now - t) > 1e-9 * std::max(1.0, std::abs(t))) {
-            notes << "rerun: command " << i + 1 << " (" << io::printable(line) << ") starts at t = " << now
-                  << " s, the run's at " << t << " s\n";
+            notes << "rerun: command " << i + 1 << " (" << io::printable(line)
+                  << ") starts at t = " << now << " s, the run's at " << t << " s\n";
         }
         if (c.value("interrupted", false)) {  // Ctrl-C stopped it: as far as it went
             char wait[64];
@@ -262,14 +261,15 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
         try {
             shell.execute(line);
             if (failed) {
-                notes << "rerun: command " << i + 1 << " (" << io::printable(line) << ") failed in the run ("
-                      << io::printable(c.at("error").get<std::string>()) << ") and not in the rerun\n";
+                notes << "rerun: command " << i + 1 << " (" << io::printable(line)
+                      << ") failed in the run (" << io::printable(c.at("error").get<std::string>())
+                      << ") and not in the rerun\n";
             }
         } catch (const std::exception& e) {
             if (!failed) {
                 throw RerunError(sidecar_path + ": command " + std::to_string(i + 1) + " (" +
-                                 io::printable(line) + ") fails in the rerun: " +
-                                 io::printable(e.what()));
+                                 io::printable(line) +
+                                 ") fails in the rerun: " + io::printable(e.what()));
             }
         }
         ++ran;

@@ -7,7 +7,6 @@
 
 #include "io/Files.h"
 #include "io/Text.h"
-
 #include "shell/CommandTable.h"
 #include "shell/LivePlot.h"
 

@@ -102,8 +102,8 @@ class Simulation {
     /// limit) since the last clearVelocityLimitPasses(): what a session warns of.
     const std::vector<double>& velocityLimitPasses() const { return limit_passed_; }
     void clearVelocityLimitPasses();
-    static constexpr double kMaxTorqueFactor = 1e4;   ///< × the joint's torque limit
-    static constexpr double kMaxTorque = 1e7;         ///< N·m, for a joint without a limit
+    static constexpr double kMaxTorqueFactor = 1e4;  ///< × the joint's torque limit
+    static constexpr double kMaxTorque = 1e7;        ///< N·m, for a joint without a limit
 
     /// A flag advance() reads between internal steps (Ctrl-C's handler raises it); it is not
     /// lowered here. Null: none.

@@ -1,4 +1,3 @@
-#include "io/Files.h"
 #include "sweep/SweepSpec.h"
 
 #include <muParser.h>
@@ -12,6 +11,8 @@
 #include <random>
 #include <set>
 #include <sstream>
+
+#include "io/Files.h"
 
 namespace osclab::sweep {
 

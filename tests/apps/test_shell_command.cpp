@@ -186,10 +186,10 @@ TEST(PlotCommand, DrawsTheFiguresOfAUsersGatherFiles) {
     EXPECT_EQ(lineCount(alone.err), 1) << alone.err;
     EXPECT_NE(alone.err.find("no sidecar"), std::string::npos) << alone.err;
     EXPECT_NE(alone.err.find("--model"), std::string::npos) << alone.err;
-    EXPECT_EQ(runOsclab("plot " + dir + "/alone.csv --model " + fr3ModelPath() + " --out " + dir +
-                        "/p6")
-                  .code,
-              0);
+    EXPECT_EQ(
+        runOsclab("plot " + dir + "/alone.csv --model " + fr3ModelPath() + " --out " + dir + "/p6")
+            .code,
+        0);
 }
 
 // Files osclab reads are regular files (issue 40): a FIFO given to `scene`, `load` or `osclab
@@ -208,12 +208,12 @@ TEST(RunCommand, AFifoOrADeviceIsRefusedAtOnce) {
     };
     check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " run " + fifo),
           "is a FIFO, not a script");
-    check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell", "scene " + fifo +
-                                                                                   "\n"),
+    check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell",
+                     "scene " + fifo + "\n"),
           "is a FIFO, not a scene file");
-    check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell", "load " + fifo +
-                                                                                  "\n"),
-          "is a FIFO, not a script");
+    check(
+        runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell", "load " + fifo + "\n"),
+        "is a FIFO, not a script");
     check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell", "scene /dev/zero\n"),
           "is a device, not a scene file");
     check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell --model " + fifo),
@@ -228,9 +228,9 @@ TEST(RunCommand, CtrlCEndsARunWithExitOne) {
     const std::string script = write(dir + "/s.osc",
                                      "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\nstartgather "
                                      "g.csv 100\nsimspeed 1\nwait 1000\n");
-    const CommandResult r = runProgram(
-        "timeout", "--preserve-status -s INT -k 20 2 " + std::string(OSCLAB_BINARY) + " run " + script + " --out " +
-                       dir);
+    const CommandResult r =
+        runProgram("timeout", "--preserve-status -s INT -k 20 2 " + std::string(OSCLAB_BINARY) +
+                                  " run " + script + " --out " + dir);
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_NE(r.err.find("interrupted at t = "), std::string::npos) << r.err;
     const std::string csv = readAll(dir + "/g.csv");

@@ -99,7 +99,6 @@ TEST(Files, ReadingWhatIsNotThereNamesIt) {
     }
 }
 
-
 // ---- input files (issue 40): a regular file of bounded size, or one line -----------------------
 
 std::string refusalOf(const std::function<void()>& read) {
@@ -127,12 +126,14 @@ TEST(InputFiles, OnlyARegularFileOfBoundedSizeIsRead) {
               std::string::npos);
     EXPECT_NE(refusalOf([&] { io::readInput(dir, "script"); }).find("is a folder"),
               std::string::npos);
-    EXPECT_NE(refusalOf([&] { io::readInput(dir + "/none", "script"); })
-                  .find("cannot read the script: No such file"),
+    EXPECT_NE(refusalOf([&] {
+                  io::readInput(dir + "/none", "script");
+              }).find("cannot read the script: No such file"),
               std::string::npos);
     std::ofstream(dir + "/big") << std::string(3 << 20, 'x');
-    EXPECT_NE(refusalOf([&] { io::readInput(dir + "/big", "sidecar", 1 << 20); })
-                  .find("is 3 MiB, over the 1 MiB limit for a sidecar"),
+    EXPECT_NE(refusalOf([&] {
+                  io::readInput(dir + "/big", "sidecar", 1 << 20);
+              }).find("is 3 MiB, over the 1 MiB limit for a sidecar"),
               std::string::npos);
     EXPECT_EQ(io::readInput(dir + "/big", "sidecar").size(), std::size_t{3} << 20);
     const std::string nul = dir + "/big" + std::string(1, '\0') + "more";

@@ -9,21 +9,21 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-#include <limits>
-#include <mutex>
 #include <thread>
 
 #include "model/ModelFile.h"
 #include "model/OperationalSpace.h"
-#include "simulation/Simulation.h"
 #include "session/Recorder.h"
 #include "session/Session.h"
 #include "session/SessionImpl.h"
 #include "shell/Rerun.h"
 #include "shell/Shell.h"
+#include "simulation/Simulation.h"
 #include "support/Fixtures.h"
 #include "support/TempDir.h"
 
@@ -470,7 +470,6 @@ TEST(Session, TheModeCommandsAreTheShells) {
     EXPECT_EQ(sessionModeCommands(), Shell::modeCommandNames());
 }
 
-
 // ---- issue 40: one call at a time, values checked where they enter ------------------------------
 
 // Two threads on one session for 5 s (the probe's: one in run(0.05), the other calling status,
@@ -510,10 +509,19 @@ TEST(SessionThreads, ASessionSharedByTwoThreadsSerializesItsCalls) {
         for (long k = 0; !stop; ++k) {
             try {
                 switch (k % 4) {
-                    case 0: (void)s.status(); break;
-                    case 1: s.hold(); break;
-                    case 2: s.setQ(degrees({0, -45, 160, 0, 45, 0})); s.hold(); break;
-                    default: s.run(0.01); break;
+                    case 0:
+                        (void)s.status();
+                        break;
+                    case 1:
+                        s.hold();
+                        break;
+                    case 2:
+                        s.setQ(degrees({0, -45, 160, 0, 45, 0}));
+                        s.hold();
+                        break;
+                    default:
+                        s.run(0.01);
+                        break;
                 }
                 ++other_calls;
             } catch (const std::exception& e) {
@@ -562,8 +570,8 @@ TEST(SessionReadings, TheDesiredTwistInJointModesIsComputedFromZero) {
     const Eigen::Matrix<double, 6, 1> a = twistAt(0.3), b = twistAt(0.3);
     EXPECT_TRUE(a.allFinite());
     EXPECT_EQ(a, b);
-    EXPECT_GT(a.norm(), 1e-3);   // the spline moves the tip
-    EXPECT_LT(a.norm(), 10.0);   // at a speed an arm has, not 1e300 added to
+    EXPECT_GT(a.norm(), 1e-3);  // the spline moves the tip
+    EXPECT_LT(a.norm(), 10.0);  // at a speed an arm has, not 1e300 added to
 }
 
 // Every value that reaches the plant is checked where it enters, with the shell's one line, and
@@ -573,8 +581,8 @@ TEST(SessionValues, ValuesTheShellRefusesTheApiRefusesToo) {
     std::ostringstream quiet;
     s.setNotes(quiet);
     const std::string settings = s.settingsJson();
-    for (const double rate : {std::nan(""), -1.0, std::numeric_limits<double>::infinity(), 1e9,
-                              1e-3}) {
+    for (const double rate :
+         {std::nan(""), -1.0, std::numeric_limits<double>::infinity(), 1e9, 1e-3}) {
         SCOPED_TRACE(rate);
         try {
             Recorder r(s, rate);
@@ -646,7 +654,7 @@ TEST(SessionValues, TheDivergenceBoundComesFromTheVelocityLimits) {
     std::ostringstream notes;
     fr3.setNotes(notes);
     EXPECT_DOUBLE_EQ(fr3.simulation().speedBound(6), 1000.0);  // the default
-    fr3.setDivergence(0);                                         // `divergence limits`
+    fr3.setDivergence(0);                                      // `divergence limits`
     const Simulation& sim = fr3.simulation();
     EXPECT_DOUBLE_EQ(sim.speedBound(6), 10 * fr3.model().joints[6].velocity_limit);
     Session puma(loadModelFile(testing::kitModelPath()));

@@ -7,13 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
-#include <random>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
 #include "model/ModelFile.h"
@@ -219,7 +219,6 @@ TEST(Rerun, TheCommandSaysWhetherTheFilesAreTheSame) {
     EXPECT_EQ(testing::runOsclab("rerun --help").code, 0);
 }
 
-
 // ---- a sidecar is untrusted (issue 40): the rerun writes only under --out ----------------------
 
 // Every file below `root`, relative, with its size: what a rerun may not change outside --out.
@@ -232,8 +231,8 @@ std::map<std::string, std::uintmax_t> filesBelow(const fs::path& root) {
 
 // A gather file and its sidecar, run once; returns the sidecar's JSON.
 nlohmann::json recordedSidecar(const std::string& dir) {
-    session(dir, {"setq 0 -45 160 0 45 0", "hold", "startgather g.csv 100", "wait 0.05",
-                  "stopgather"});
+    session(dir,
+            {"setq 0 -45 160 0 45 0", "hold", "startgather g.csv 100", "wait 0.05", "stopgather"});
     return nlohmann::json::parse(readAll(dir + "/g.csv.json"));
 }
 
@@ -308,9 +307,9 @@ TEST(Rerun, AnExistingFileIsReplacedOnlyWithOverwriteAndTheOriginalNever) {
     const testing::CommandResult cli =
         testing::runOsclab("rerun " + dir + "/g.csv.json --out " + dir + "/out");
     EXPECT_EQ(cli.code, 2) << cli.err;
-    EXPECT_EQ(testing::runOsclab("rerun " + dir + "/g.csv.json --out " + dir + "/out --overwrite")
-                  .code,
-              0);
+    EXPECT_EQ(
+        testing::runOsclab("rerun " + dir + "/g.csv.json --out " + dir + "/out --overwrite").code,
+        0);
 }
 
 // A sidecar whose commands hold a line a session never records (`load` of another script, which
@@ -327,7 +326,7 @@ TEST(Rerun, ASidecarWithALineNoSessionRecordsRunsNothing) {
         SCOPED_TRACE(line);
         nlohmann::json t = j;
         t["commands"].insert(t["commands"].begin(),
-                            nlohmann::json::object({{"t", 0.0}, {"line", line}}));
+                             nlohmann::json::object({{"t", 0.0}, {"line", line}}));
         t["gather"]["command"] = t["gather"]["command"].get<int>() + 1;
         std::ofstream(dir + "/t.csv.json") << t.dump(2);
         try {
@@ -364,13 +363,11 @@ TEST(Rerun, ASidecarWithALineNoSessionRecordsRunsNothing) {
             ADD_FAILURE() << "rerun";
         } catch (const RerunError& e) {
             EXPECT_NE(std::string(e.what()).find(said), std::string::npos) << e.what();
-            EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos)
-                << e.what();
+            EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
         }
     }
     EXPECT_FALSE(fs::exists(dir + "/out/g.csv"));
 }
-
 
 // The sidecar door of the fuzz campaign (issue 40): 200 seeded mutations of a real sidecar (its
 // gather.file an absolute path, a "../" path, empty, a folder, with a NUL or a line break; lines
@@ -390,13 +387,22 @@ TEST(Rerun, TamperedSidecarsNeverWriteOutsideOut) {
         for (const Shell::Command& c : Shell::commands()) v.push_back(c.name);
         return v;
     }();
-    const std::vector<std::string> files = {
-        dir + "/victim.csv", "../../victim.csv", "../victim.csv", "", ".", "..", "/",
-        runs + "/g.csv", "a/b/../../c.csv", "x\ny.csv", std::string("n\0ul.csv", 7), "/etc/passwd",
-        "sub/", "ok.csv"};
-    const std::vector<nlohmann::json> values = {nullptr, 3, -1, 1e300, "text", true,
-                                                nlohmann::json::array(),
-                                                nlohmann::json::object()};
+    const std::vector<std::string> files = {dir + "/victim.csv",
+                                            "../../victim.csv",
+                                            "../victim.csv",
+                                            "",
+                                            ".",
+                                            "..",
+                                            "/",
+                                            runs + "/g.csv",
+                                            "a/b/../../c.csv",
+                                            "x\ny.csv",
+                                            std::string("n\0ul.csv", 7),
+                                            "/etc/passwd",
+                                            "sub/",
+                                            "ok.csv"};
+    const std::vector<nlohmann::json> values = {
+        nullptr, 3, -1, 1e300, "text", true, nlohmann::json::array(), nlohmann::json::object()};
     int succeeded = 0, refused = 0;
     for (int k = 0; k < 200; ++k) {
         SCOPED_TRACE(k);
@@ -412,8 +418,8 @@ TEST(Rerun, TamperedSidecarsNeverWriteOutsideOut) {
                     if (pick(4) == 0) line += std::string(1, static_cast<char>(pick(32)));
                     auto& c = j["commands"];
                     if (c.is_array())
-                        c.insert(c.begin() + static_cast<long>(pick(c.size() + 1)), nlohmann::json::object(
-                                 {{"t", 0.0}, {"line", line}}));
+                        c.insert(c.begin() + static_cast<long>(pick(c.size() + 1)),
+                                 nlohmann::json::object({{"t", 0.0}, {"line", line}}));
                     break;
                 }
                 case 2: {
@@ -432,8 +438,8 @@ TEST(Rerun, TamperedSidecarsNeverWriteOutsideOut) {
                 }
             }
         }
-        std::ofstream(runs + "/t.csv.json") << j.dump(2, ' ', false,
-                                                       nlohmann::json::error_handler_t::replace);
+        std::ofstream(runs + "/t.csv.json")
+            << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
         auto before = filesBelow(dir);
         const std::string out = dir + "/out";
         try {
@@ -455,8 +461,8 @@ TEST(Rerun, TamperedSidecarsNeverWriteOutsideOut) {
     EXPECT_EQ(readAll(dir + "/victim.csv"), "precious\n");
     EXPECT_GT(succeeded, 10);
     EXPECT_GT(refused, 50);
-    std::cout << "sidecar door: " << succeeded + refused << " cases, " << succeeded
-              << " reran, " << refused << " refused, none wrote outside --out\n";
+    std::cout << "sidecar door: " << succeeded + refused << " cases, " << succeeded << " reran, "
+              << refused << " refused, none wrote outside --out\n";
 }
 
 }  // namespace
