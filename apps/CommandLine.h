@@ -121,8 +121,10 @@ inline ModelChoice modelForGather(const ModelChoice& given, const std::string& f
         if (!given.chain.tip.empty()) m.chain.tip = given.chain.tip;
         return m;
     }
-    if (named.path.empty() && std::filesystem::is_regular_file(file, ec) &&
-        gatherHeaderJoints(file) > 0 && gatherHeaderJoints(file) != 6) {
+    const int joints = named.path.empty() && std::filesystem::is_regular_file(file, ec)
+                           ? gatherHeaderJoints(file)
+                           : 0;
+    if (joints > 0 && joints != 6) {
         throw UsageError(file + ": no sidecar (" + file +
                          ".json) names its model: name the model with --model FILE");
     }

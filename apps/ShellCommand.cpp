@@ -202,15 +202,14 @@ int runShell(int argc, char** argv) {
             ++line_no;
             try {
                 if (!shell.execute(line)) break;
-                if (g_interrupted.exchange(false)) throw ShellError("interrupted (Ctrl-C)");
+                if (g_interrupted.exchange(false))
+                    throw ShellError(interruptedNow(shell.session().time()));
             } catch (const std::exception& e) {
                 ++failed;
                 std::cerr << "stdin:" << line_no << ": " << io::printable(e.what()) << "\n";
                 if (dynamic_cast<const ShellFailure*>(&e) != nullptr)
                     return 1;  // the disk takes no more: stop, files whole
-                if (osclab::isInterruption(e.what()) ||
-                    std::string(e.what()) == "interrupted (Ctrl-C)")
-                    return 1;  // Ctrl-C: stop, files whole
+                if (isInterruption(e.what())) return 1;  // Ctrl-C: stop, files whole
                 if (!o.keep_going) return 2;
             }
         }

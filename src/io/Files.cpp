@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <limits>
 
 namespace osclab::io {
 
@@ -35,6 +36,28 @@ bool writeAll(int fd, std::string_view text) {
         left -= static_cast<std::size_t>(n);
     }
     return true;
+}
+
+// Everything `fd` holds, through signals, then closed; stops once past `max_bytes` (the caller
+// sees the text longer than that). Throws FileError, the file closed, when a read fails.
+std::string readAndClose(int fd, const fs::path& path, std::uintmax_t max_bytes,
+                         std::size_t expected) {
+    std::string text;
+    text.reserve(expected);
+    char buf[65536];
+    while (text.size() <= max_bytes) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const int error = errno;
+            ::close(fd);
+            fail("read", path, error);
+        }
+        if (n == 0) break;
+        text.append(buf, static_cast<std::size_t>(n));
+    }
+    ::close(fd);
+    return text;
 }
 
 // "64 MiB": a limit as a person reads it.
@@ -70,7 +93,6 @@ std::string refusal(const fs::path& path, const char* what, const struct stat& s
 
 }  // namespace
 
-// A path with a NUL in it (from Python, a sidecar) would be cut short at the NUL by the OS.
 void requireNoNul(const fs::path& path, const char* what) {
     if (path.native().find('\0') != std::string::npos) {
         throw InputError(std::string("the ") + what + "'s path holds a NUL character");
@@ -100,26 +122,11 @@ std::string readInput(const fs::path& path, const char* what, std::uintmax_t max
         ::close(fd);
         throw InputError(no);
     }
-    std::string text;
-    text.reserve(static_cast<std::size_t>(st.st_size));
-    char buf[65536];
-    for (;;) {
-        const ssize_t n = ::read(fd, buf, sizeof buf);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) {
-            const int error = errno;
-            ::close(fd);
-            fail("read", path, error);
-        }
-        if (n == 0) break;
-        text.append(buf, static_cast<std::size_t>(n));
-        if (text.size() > max_bytes) {  // it grew while being read
-            ::close(fd);
-            throw InputError(path.string() + ": grew past the " + sizeText(max_bytes) +
-                             " limit for a " + what + " while being read");
-        }
+    std::string text = readAndClose(fd, path, max_bytes, static_cast<std::size_t>(st.st_size));
+    if (text.size() > max_bytes) {  // it grew while being read
+        throw InputError(path.string() + ": grew past the " + sizeText(max_bytes) +
+                         " limit for a " + what + " while being read");
     }
-    ::close(fd);
     return text;
 }
 
@@ -140,21 +147,7 @@ void writeWhole(const fs::path& path, std::string_view text) {
 std::string readWhole(const fs::path& path) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) fail("read", path, errno);
-    std::string text;
-    char buf[65536];
-    for (;;) {
-        const ssize_t n = ::read(fd, buf, sizeof buf);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) {
-            const int error = errno;
-            ::close(fd);
-            fail("read", path, error);
-        }
-        if (n == 0) break;
-        text.append(buf, static_cast<std::size_t>(n));
-    }
-    ::close(fd);
-    return text;
+    return readAndClose(fd, path, std::numeric_limits<std::uintmax_t>::max(), 0);
 }
 
 LineFile::LineFile(const fs::path& path) : path_(path) {

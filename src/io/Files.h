@@ -35,6 +35,10 @@ inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{64} << 20;  // 6
 /// The largest gather file `osclab plot` and the studies read back.
 inline constexpr std::uintmax_t kMaxGatherBytes = std::uintmax_t{4} << 30;  // 4 GiB
 
+/// Throws InputError when `path` holds a NUL character (from Python, a sidecar): the OS would cut
+/// it short there and read or write another file.
+void requireNoNul(const std::filesystem::path& path, const char* what);
+
 /// Throws InputError unless `path` names a regular file (links followed) of at most `max_bytes`;
 /// `what` names its kind in the message ("scene file"). For readers that open the path
 /// themselves (urdfdom, yaml-cpp).

@@ -10,6 +10,16 @@
 
 namespace osclab::io {
 
+/// Whether `text` holds a C0 control character (a line break, a NUL, ESC; a tab unless
+/// `tab_allowed`) or DEL: what no file name or shell line osclab writes holds.
+inline bool hasControlCharacter(std::string_view text, bool tab_allowed = false) {
+    for (const char ch : text) {
+        const auto c = static_cast<unsigned char>(ch);
+        if ((c < 0x20 && !(tab_allowed && c == '\t')) || c == 0x7f) return true;
+    }
+    return false;
+}
+
 /// `text` with every control character escaped: \n, \r, \t as written, the other C0 controls,
 /// DEL and the C1 controls (U+0080..U+009F, which some terminals take as ESC-sequences) as
 /// \xHH (\u00HH for C1). Other bytes, UTF-8 included, pass unchanged.

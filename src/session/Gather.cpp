@@ -178,8 +178,7 @@ std::vector<double> gatherValues(const GatherRow& g) {
 GatherWriter::GatherWriter(const std::string& path, int joints, double rate, bool overwrite,
                            const std::string& sidecar_json, bool contact)
     : path_(path), joints_(joints), rate_(rate), contact_(contact) {
-    if (path.find('\0') != std::string::npos)
-        throw std::runtime_error("the gather file's path holds a NUL character");
+    io::requireNoNul(path, "gather file");
     if (path.empty()) throw std::runtime_error("no gather file named (an empty path)");
     std::error_code ec;
     if (fs::is_directory(path, ec))

@@ -233,7 +233,7 @@ void Recorder::sample() {
 
 // Runs `read` while no other thread runs the session this recorder is attached to (its rows
 // grow during a run): refused like any session call made meanwhile (Session::exclusive).
-void Recorder::readWhole(const char* call, const std::function<void()>& read) const {
+void Recorder::readExclusively(const char* call, const std::function<void()>& read) const {
     if (attached_) {
         attached_->exclusive(call, read);
     } else {
@@ -243,7 +243,7 @@ void Recorder::readWhole(const char* call, const std::function<void()>& read) co
 
 Eigen::MatrixXd Recorder::rows() const {
     Eigen::MatrixXd m;
-    readWhole("Recorder.rows", [&] {
+    readExclusively("Recorder.rows", [&] {
         const auto cols = static_cast<Eigen::Index>(columns_.size());
         m.resize(static_cast<Eigen::Index>(memory_.size()) / std::max<Eigen::Index>(cols, 1), cols);
         for (Eigen::Index i = 0; i < m.rows(); ++i)
@@ -262,7 +262,7 @@ Eigen::VectorXd Recorder::column(const std::string& name) const {
     }
     const std::size_t j = static_cast<std::size_t>(it - columns_.begin()), cols = columns_.size();
     Eigen::VectorXd v;
-    readWhole("Recorder.column", [&] {
+    readExclusively("Recorder.column", [&] {
         v.resize(static_cast<Eigen::Index>(memory_.size() / cols));
         for (Eigen::Index i = 0; i < v.size(); ++i)
             v[i] = memory_[static_cast<std::size_t>(i) * cols + j];

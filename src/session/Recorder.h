@@ -71,7 +71,7 @@ class Recorder {
 
   private:
     static double checkedRate(const Session& session, double rate);
-    void readWhole(const char* call, const std::function<void()>& read) const;
+    void readExclusively(const char* call, const std::function<void()>& read) const;
     GatherRow row() const;
     void markStart();
     std::string sidecar(const std::string& stopped, bool complete) const;

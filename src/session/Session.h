@@ -105,6 +105,12 @@ struct LoggedCommand {
     std::string planned;
 };
 
+/// The error of a Ctrl-C noticed between two commands (a script's lines), at time t (s): what
+/// isInterruption recognises.
+inline std::string interruptedNow(double t) {
+    return "interrupted at t = " + std::to_string(t) + " s (Ctrl-C, between two lines)";
+}
+
 /// Whether a command's error says that its run was interrupted (Ctrl-C, a raised interrupt
 /// flag): "interrupted at t = …", alone or after the command's name.
 inline bool isInterruption(const std::string& error) {

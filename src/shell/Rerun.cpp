@@ -139,8 +139,7 @@ fs::path rerunTarget(const json& gather, const std::string& out_dir, const std::
                      bool overwrite, const std::string& where) {
     const std::string recorded = text(gather, "file", where, "gather.file");
     const fs::path name = fs::path(recorded).filename();
-    const bool control = std::any_of(recorded.begin(), recorded.end(),
-                                     [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+    const bool control = io::hasControlCharacter(recorded);
     if (name.empty() || name == "." || name == ".." || control) {
         throw RerunError(where + ": \"gather.file\" (" + io::printable(recorded) + ") has " +
                          (control ? "a control character in it" : "no file name to write") +
@@ -170,23 +169,13 @@ fs::path rerunTarget(const json& gather, const std::string& out_dir, const std::
 // A sidecar that osclab wrote holds no other kind; a tampered one is refused before anything
 // runs.
 void requireRecordable(const std::string& line, std::size_t i, const std::string& where) {
-    for (const char c : line) {
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
-            throw RerunError(where + ": command " + std::to_string(i + 1) +
-                             " holds a control character: not a line osclab recorded");
-        }
+    if (io::hasControlCharacter(line, /*tab_allowed=*/true)) {
+        throw RerunError(where + ": command " + std::to_string(i + 1) +
+                         " holds a control character: not a line osclab recorded");
     }
-    std::istringstream in(line.substr(0, line.find('#')));
     std::string name;
-    in >> name;
-    if (name.empty()) return;
-    std::transform(name.begin(), name.end(), name.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    for (const Shell::Command& c : Shell::commands()) {
-        if (name != c.name) continue;
-        if (c.query || c.run == nullptr) break;
-        return;
-    }
+    const Shell::Command* c = Shell::findCommand(line, &name);
+    if (name.empty() || (c != nullptr && !c->query && c->run != nullptr)) return;
     throw RerunError(where + ": command " + std::to_string(i + 1) + " ('" + name +
                      "') is not one a session records: refused, nothing run");
 }

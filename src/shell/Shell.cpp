@@ -54,18 +54,26 @@ Shell::~Shell() {
     }
 }
 
+const Shell::Command* Shell::findCommand(const std::string& line, std::string* word) {
+    std::istringstream in(line.substr(0, line.find('#')));
+    std::string name;
+    in >> name;
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (word != nullptr) *word = name;
+    for (const Command& c : commands())
+        if (name == c.name) return &c;
+    return nullptr;
+}
+
 bool Shell::execute(const std::string& line) {
     // A UTF-8 byte-order mark (an editor's, at the start of a file) is not part of a command.
     const std::string raw = line.rfind("\xEF\xBB\xBF", 0) == 0 ? line.substr(3) : line;
     std::istringstream in(raw.substr(0, raw.find('#')));
     std::string name;
     if (!(in >> name)) return true;
-    std::transform(name.begin(), name.end(), name.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    const auto& table = commands();
-    const auto it =
-        std::find_if(table.begin(), table.end(), [&](const Command& c) { return name == c.name; });
-    if (it == table.end()) {
+    const Command* it = findCommand(name, &name);
+    if (it == nullptr) {
         throw ShellError("unknown command '" + name + "' (type help for the list)");
     }
     if (it->run == nullptr) return false;  // quit, exit

@@ -89,6 +89,9 @@ class Shell {
     /// One command of the table: its name, usage, one line of help and its handler.
     struct Command;
     static const std::vector<Command>& commands();
+    /// The table's entry for the first word of `line` (case-insensitive, before any `#`); null
+    /// for an unknown word, `word` (when given) set to it lowercased; empty for a blank line.
+    static const Command* findCommand(const std::string& line, std::string* word = nullptr);
     static std::vector<Command> modeCommands();     // the table's first part: the control modes
     static std::vector<Command> settingCommands();  // and the rest
     /// The commands' names, in the table's order; the control modes' alone.

@@ -156,11 +156,10 @@ Shell::ScriptStatus Shell::runScriptLines(const std::string& path, std::ostream&
             if (!execute(line)) break;
             // Ctrl-C during a line that runs no time (a scene's build, a plan, a load) stops
             // the script after it, as it stops a wait.
-            if (interruptFlag().exchange(false)) throw ShellError("interrupted (Ctrl-C)");
+            if (interruptFlag().exchange(false)) throw ShellError(interruptedNow(session_->time()));
         } catch (const std::exception& e) {
             const std::string where = path + ":" + std::to_string(line_no);
-            if (isInterruption(e.what()) || std::string(e.what()) == "interrupted (Ctrl-C)")
-                st.interrupted = true;
+            if (isInterruption(e.what())) st.interrupted = true;
             err << io::printable(where) << ": " << io::printable(e.what()) << "\n";
             if (st.failed++ == 0) {
                 st.first_where = where;

@@ -200,7 +200,6 @@ TEST(RunCommand, AFifoOrADeviceIsRefusedAtOnce) {
     const std::string dir = tempDir("cmd_fifo");
     const std::string fifo = dir + "/fifo";
     ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-    const std::string osclab = std::string("timeout 20 ") + OSCLAB_BINARY;
     const auto check = [&](const CommandResult& r, const std::string& said) {
         EXPECT_EQ(r.code, 2) << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << r.err;
@@ -218,7 +217,6 @@ TEST(RunCommand, AFifoOrADeviceIsRefusedAtOnce) {
           "is a device, not a scene file");
     check(runProgram("timeout", "20 " + std::string(OSCLAB_BINARY) + " shell --model " + fifo),
           "is a FIFO, not a model file");
-    (void)osclab;
 }
 
 // Ctrl-C ends `osclab run` wherever it is: in a long wait, the file whole, exit 1 (a failure,

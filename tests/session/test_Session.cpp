@@ -580,7 +580,6 @@ TEST(SessionValues, ValuesTheShellRefusesTheApiRefusesToo) {
     Session s(loadModelFile(testing::kitModelPath()));
     std::ostringstream quiet;
     s.setNotes(quiet);
-    const std::string settings = s.settingsJson();
     for (const double rate :
          {std::nan(""), -1.0, std::numeric_limits<double>::infinity(), 1e9, 1e-3}) {
         SCOPED_TRACE(rate);
@@ -599,12 +598,13 @@ TEST(SessionValues, ValuesTheShellRefusesTheApiRefusesToo) {
     EXPECT_THROW(Recorder(s, nul, 100), SessionError);
     EXPECT_FALSE(fs::exists(dir + "/run.csv"));
     EXPECT_FALSE(fs::exists(dir + "/run.csv.json"));
-    EXPECT_THROW(Recorder(s, dir, 100), SessionError);  // a folder: bad input, not a failure
-    try {
+    try {  // a folder: bad input (exit 2), not a failure (SessionFailure, exit 1)
         Recorder(s, dir, 100);
+        ADD_FAILURE() << "a folder was taken as a gather file";
     } catch (const SessionFailure&) {
         ADD_FAILURE() << "a folder as a gather file is a failure (exit 1), not bad input";
-    } catch (const SessionError&) {
+    } catch (const SessionError& e) {
+        EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
     }
     // fdir: the direction of huge and of tiny vectors, only all zeros refused.
     s.setForceDirection({1e200, 1e200, 1e200});
@@ -641,7 +641,6 @@ TEST(SessionValues, ValuesTheShellRefusesTheApiRefusesToo) {
     EXPECT_EQ(s.trueArm().perturbations.size(), 1u);
     s.run(0.01);
     EXPECT_TRUE(s.q().allFinite());
-    (void)settings;
 }
 
 // The divergence guard: 1000 rad/s by default; under `divergence limits` each joint's bound is
@@ -713,7 +712,8 @@ TEST(SessionRecording, RowsFallOnIntegerCountsOfThePeriod) {
         const Eigen::VectorXd t = r.column("t");
         ASSERT_EQ(t.size(), 801);
         EXPECT_NEAR(t[800], start + 8, 1e-9);
-        for (Eigen::Index k = 0; k < t.size(); ++k) ASSERT_NEAR(t[k], start + 0.01 * k, 1e-9);
+        for (Eigen::Index k = 0; k < t.size(); ++k)
+            ASSERT_NEAR(t[k], start + 0.01 * static_cast<double>(k), 1e-9);
     }
 }
 
