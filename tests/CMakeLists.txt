@@ -122,6 +122,15 @@ add_test(NAME Fuzz.ModelFiles
     COMMAND osclab_fuzz model --cases 5000 --seed 13 --binary $<TARGET_FILE:osclab> --every 50)
 add_test(NAME Fuzz.UrdfFiles COMMAND osclab_fuzz urdf --cases 3000 --seed 13)
 add_test(NAME Fuzz.SweepSpecs COMMAND osclab_fuzz spec --cases 3000 --seed 13)
+add_test(NAME Fuzz.SceneFiles COMMAND osclab_fuzz scene --cases 500 --seed 13)
+add_test(NAME Fuzz.Sidecars COMMAND osclab_fuzz sidecar --cases 1000 --seed 13)
+if(OSCLAB_BUILD_PYTHON)
+    add_test(NAME Fuzz.PythonCalls
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_python.py --cases 3000
+                --seed 13)
+    set_tests_properties(Fuzz.PythonCalls PROPERTIES TIMEOUT 600
+        ENVIRONMENT "PYTHONPATH=${OSCLAB_PYTHON_DIR}")
+endif()
 add_test(NAME Fuzz.WriteFailures
     COMMAND osclab_fuzz write --cases 100 --seed 13 --binary $<TARGET_FILE:osclab>)
 

@@ -244,7 +244,10 @@ class Session {
     void setServoRate(double hz);  ///< sampled at hz (zero-order hold)
     /// `divergence SPEED|limits`: a run whose joint passes `rad_per_s` stops as diverged
     /// (DivergenceError); default 1000 rad/s; 0 (`limits`): each joint's own bound, ten times its
-    /// velocity limit (1000 rad/s for a joint without one). SPEED in [0.1, 1e5] rad/s.
+    /// velocity limit (1000 rad/s for a joint without one). SPEED in [0.1, 1e5] rad/s. Not
+    /// the limits by default: a correct simulation passes them (the FR3 falling under `float`
+    /// whips its light last joint to 106 rad/s within 0.8 s); past its limit a joint is warned
+    /// of instead.
     void setDivergence(double rad_per_s);
     double divergence() const;  ///< rad/s; 0: limits
     /// One line a run warned of (a joint past its velocity limit, at most once a joint and
@@ -257,6 +260,13 @@ class Session {
     double pace() const;
     /// Simulated s per wall s of the last run (0: none yet).
     double measuredSpeed() const;
+
+    /// `zerotime`: sets the simulated clock to 0, everything else (state, mode, settings, log)
+    /// kept, so that the next gather starts at t = 0. Refused (SessionError, nothing changed)
+    /// while a Recorder is attached (its rows would run back in time) and under a mode that
+    /// reads the clock: a trajectory (jtrack, ntrack, track, xtrack, a spline's end hold) or a
+    /// controller with a memory (the force task); hold, goto and float are the same at any t.
+    void zeroTime();
 
     // ---- what the arm is doing (SI units, rad) ----
     double time() const;

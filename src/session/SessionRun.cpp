@@ -253,6 +253,28 @@ double Session::measuredSpeed() const {
 
 // ---- queries ------------------------------------------------------------------------------------
 
+void Session::zeroTime() {
+    const CallGuard guard(*this, "zeroTime");
+    m_->setting("zerotime", [&] {
+        if (!m_->recorders.empty()) {
+            throw SessionError(
+                "zerotime: a gather is open (stopgather first): its rows would "
+                "run back in time");
+        }
+        const Controller& c = m_->sim->controller();
+        const ControlMode mode = c.mode();
+        const bool tracks = mode == ControlMode::NJTrack || mode == ControlMode::JTrack ||
+                            mode == ControlMode::NTrack || mode == ControlMode::Track;
+        if (tracks || c.hasMemory()) {
+            throw SessionError("zerotime: " + osclab::modeName(mode) +
+                               (tracks ? " follows a trajectory in time"
+                                       : " keeps a memory in time (the force task)") +
+                               ": hold, goto or float first (they do not read the clock)");
+        }
+        m_->sim->resetTime();
+    });
+}
+
 double Session::time() const {
     const CallGuard guard(*this, "time");
     return m_->sim->time();
@@ -462,7 +484,8 @@ std::string Session::status() const {
         << ", divergence "
         << (s.options().divergence > 0
                 ? num(s.options().divergence) + " rad/s"
-                : std::string("limits (10 x velocity limit, else 1000 rad/s)"))
+                : "limits (" + num(Simulation::kDivergenceFactor) + " x velocity limit, else " +
+                      num(Simulation::kMaxJointSpeed) + " rad/s)")
         << "\n"
         << m_->forceStatus() << m_->nullSpaceStatus() << "singular "
         << (sr.singular() ? "yes" : "no")

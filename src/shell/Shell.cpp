@@ -477,6 +477,10 @@ void Shell::cmdJpos(const Args&) { out_ << joinNumbers(session_->q(), 1 / kDeg) 
 void Shell::cmdJvel(const Args&) { out_ << joinNumbers(session_->dq(), 1 / kDeg) << "\n"; }
 void Shell::cmdTorq(const Args&) { out_ << joinNumbers(session_->torque()) << "\n"; }
 void Shell::cmdCurtime(const Args&) { out_ << num(session_->time()) << "\n"; }
+void Shell::cmdZerotime(const Args& a) {
+    expectArgs(a, 0, 0);
+    session_->zeroTime();
+}
 void Shell::cmdXpos(const Args&) { out_ << joinNumbers(session_->poseShown()) << "\n"; }
 
 void Shell::cmdWforce(const Args& a) {

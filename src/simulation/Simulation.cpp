@@ -366,6 +366,13 @@ void Simulation::setConfiguration(const Eigen::VectorXd& q) {
     restartFrom(std::move(s));
 }
 
+void Simulation::resetTime() {
+    State s = state();
+    s.setTime(0.0);
+    clearVelocityLimitPasses();
+    restartFrom(std::move(s));
+}
+
 void Simulation::setIntegrator(const std::string& name, double accuracy) {
     // Made and checked before anything changes.
     std::unique_ptr<Stepper> next =

@@ -66,6 +66,10 @@ class Simulation {
     /// computation from the joint state, on the controller's model. Changes nothing (allocates).
     Command commandAt(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const;
 
+    /// Sets the clock to 0, the state otherwise unchanged; the servo samples again at once and
+    /// the integrator starts over. Only a controller that does not read the time (its command
+    /// and desired motion the same at every t) runs on as before: the caller checks that.
+    void resetTime();
     /// Places the arm at rest at q (time unchanged). Throws std::invalid_argument on a size
     /// mismatch or a non-finite value.
     void setConfiguration(const Eigen::VectorXd& q);

@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // t, the largest |Γ_i|/limit_i over the joints (%), W − W₀, W_f − W_f0 and E − E₀ (J).
-void writeEffortSeries(const GatherFile& g, const std::vector<double>& limits,
-                       const fs::path& path) {
+void writeEffortSeries(const GatherFile& g, const std::vector<double>& limits, const fs::path& path,
+                       double t_origin) {
     std::ostringstream f;
     f << "t,torque_percent,work,friction_work,energy_change\n";
     const GatherRow& r0 = g[0];
@@ -27,8 +27,8 @@ void writeEffortSeries(const GatherFile& g, const std::vector<double>& limits,
         double ratio = 0;
         for (std::size_t j = 0; j < limits.size(); ++j)
             ratio = std::max(ratio, std::abs(r.tau[static_cast<Eigen::Index>(j)]) / limits[j]);
-        f << r.t << "," << 100 * ratio << "," << r.work - r0.work << "," << r.fwork - r0.fwork
-          << "," << (r.ke + r.pe) - (r0.ke + r0.pe) << "\n";
+        f << r.t - t_origin << "," << 100 * ratio << "," << r.work - r0.work << ","
+          << r.fwork - r0.fwork << "," << (r.ke + r.pe) - (r0.ke + r0.pe) << "\n";
     }
     report::writeFile(path, f.str());
 }
@@ -75,7 +75,8 @@ std::string dataName(const std::string& file, const std::vector<std::string>& ta
 }  // namespace
 
 GatherPlotFiles plotGatherFiles(const std::vector<std::string>& files,
-                                const std::vector<RobotModel>& models, const fs::path& out) {
+                                const std::vector<RobotModel>& models, const fs::path& out,
+                                const GatherPlotOptions& options) {
     if (models.size() != files.size())
         throw std::invalid_argument("plotGatherFiles: " + std::to_string(files.size()) +
                                     " files, " + std::to_string(models.size()) + " models");
@@ -95,15 +96,20 @@ GatherPlotFiles plotGatherFiles(const std::vector<std::string>& files,
         std::vector<double> limits;
         for (const Joint& j : model.joints) limits.push_back(j.torque_limit);
         const std::string name = dataName(file, names);
-        study::writeMotionSeries(g, out / (name + ".derived.csv"));
-        writeEffortSeries(g, limits, out / (name + ".effort.csv"));
+        // Each run from its own start (its first row), or the session's clock.
+        const double t_origin = options.absolute_time ? 0.0 : g[0].t;
+        study::writeMotionSeries(g, out / (name + ".derived.csv"), t_origin);
+        writeEffortSeries(g, limits, out / (name + ".effort.csv"), t_origin);
         written.data.push_back((out / (name + ".derived.csv")).string());
         written.data.push_back((out / (name + ".effort.csv")).string());
         names.push_back(name);
         titles.push_back(fs::path(file).stem().string());
     }
     report::Plotter p(out);
-    const std::string time = "set xlabel 't (s)'\nset key outside below\n";
+    const std::string time =
+        std::string("set xlabel '") +
+        (options.absolute_time ? "t, session time (s)" : "t from the start of each gather (s)") +
+        "'\nset key outside below\n";
     const char* d = ".derived.csv";
     const char* e = ".effort.csv";
     p.plot("path_xz",

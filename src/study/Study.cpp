@@ -31,7 +31,7 @@ double power(const GatherRow& r) {
     return p;
 }
 
-void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path) {
+void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path, double t_origin) {
     std::ostringstream f;
     f << "t,speed,accel,omega,x,y,z,angle,ax_x,ax_y,ax_z,wx,wy,wz,xd,yd,zd,error,angle_error\n";
     const Eigen::Vector4d q0 = g[0].quat;
@@ -39,9 +39,10 @@ void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path) {
         const Eigen::Vector4d& q = r.quat;
         const Eigen::Matrix3d R =
             Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-        // The run's own time (not re-based), and the tracking error against the desired pose.
-        f << r.t << "," << velocity(r).norm() << "," << r.accel.norm() << "," << omega(r).norm()
-          << "," << r.p.x() << "," << r.p.y() << "," << r.p.z() << ","
+        // Time from t_origin (0: the session's clock), and the tracking error against the desired
+        // pose.
+        f << r.t - t_origin << "," << velocity(r).norm() << "," << r.accel.norm() << ","
+          << omega(r).norm() << "," << r.p.x() << "," << r.p.y() << "," << r.p.z() << ","
           << angleBetween(q0, q) * 180 / M_PI << "," << R(0, 2) << "," << R(1, 2) << "," << R(2, 2)
           << "," << r.twist[3] << "," << r.twist[4] << "," << r.twist[5] << "," << r.p_d.x() << ","
           << r.p_d.y() << "," << r.p_d.z() << "," << (r.p - r.p_d).norm() << ","

@@ -69,7 +69,7 @@ double power(const GatherRow& r);
 /// components, the desired position xd, yd, zd, and the tracking errors |p − p_d| (m) and the
 /// angle between the orientation and the desired one (deg; 0 without one). Throws
 /// std::runtime_error when the file cannot be written.
-void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path);
+void writeMotionSeries(const GatherFile& g, const std::filesystem::path& path, double t_origin = 0);
 
 /// gnuplot plot clauses for DIR/NAME.derived.csv of each name, `using_` columns; each curve
 /// gets its own dash pattern and colour (colors[i], default view::runColors()[i], the 3-D

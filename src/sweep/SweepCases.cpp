@@ -18,7 +18,15 @@ std::string quoted(std::string s) {
     return q + "\"";
 }
 
-// The case's row: case, seed, values, status, metrics, error. Throws CaseFailure.
+// A case that failed (the disk full, a file it could not write) leaves no row and no run
+// files: what it wrote is removed, as far as the file system lets (removing needs no space).
+void discardRun(const fs::path& run_dir) {
+    std::error_code ignored;
+    fs::remove_all(run_dir, ignored);
+}
+
+// The case's row: case, seed, values, status, metrics, error. Throws CaseFailure, its run
+// files removed.
 std::string runCase(const Spec& spec, const RobotModel& model, const Case& c, const fs::path& dir,
                     double& wall, std::atomic<bool>* interrupt) {
     const fs::path run_dir = dir / "runs" / c.id;
@@ -51,10 +59,13 @@ std::string runCase(const Spec& spec, const RobotModel& model, const Case& c, co
             metrics += "," + formatValue(v);
         metrics += "," + std::to_string(st.steps) + "," + std::to_string(st.evaluations);
     } catch (const CaseFailure&) {
+        discardRun(run_dir);
         throw;
     } catch (const fs::filesystem_error& e) {
+        discardRun(run_dir);
         throw CaseFailure(e.what());
     } catch (const io::FileError& e) {
+        discardRun(run_dir);
         throw CaseFailure(e.what());
     } catch (const std::exception& e) {
         error = e.what();

@@ -305,6 +305,10 @@ ShardPlan planShard(const Spec& spec, const SweepOptions& o, const fs::path& cas
                     const std::string& header) {
     ShardPlan p;
     for (long i = o.shard; i < caseCount(spec); i += o.shards) {
+        // A folder of many rows takes a while to read: Ctrl-C ends the setup too.
+        if (g_stop_signal)
+            throw SweepFailure("interrupted by " + signalName(g_stop_signal) +
+                               " while reading the rows already done; nothing was run");
         ++p.sum.total;
         const fs::path row_file = cases / (makeCase(spec, i).id + ".csv");
         const std::string row = wholeRow(row_file, header);
@@ -323,6 +327,9 @@ ShardPlan planShard(const Spec& spec, const SweepOptions& o, const fs::path& cas
 
 RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progress) {
     const fs::path dir = o.out_dir;
+    // Ctrl-C and SIGTERM are seen from the start: the setup (the model, the rows already done)
+    // ends on them as the cases do.
+    const StopSignals signals;
     const std::string identity = sweepIdentity(spec);
     // Everything that can refuse the start does so before anything is written.
     UrdfChain chain;
@@ -333,6 +340,9 @@ RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progr
     const double timeout = o.case_timeout > 0 ? o.case_timeout : spec.case_timeout;
     claimFolder(dir, identity);
     const std::string header = tableHeader(spec);
+    if (g_stop_signal)
+        throw SweepFailure("interrupted by " + signalName(g_stop_signal) +
+                           " while loading the model; nothing was run");
     const fs::path cases = dir / "cases";
     auto rowFile = [&](long i) { return cases / (makeCase(spec, i).id + ".csv"); };
     auto lockFile = [&](long i) { return cases / (makeCase(spec, i).id + ".lock"); };
@@ -342,7 +352,6 @@ RunSummary runSweep(const Spec& spec, const SweepOptions& o, std::ostream& progr
     const std::set<long>& stale = plan.stale;
     std::deque<long>& todo = plan.todo;
 
-    const StopSignals signals;
     CaseRunner runner(spec, model, dir, timeout);
     const auto start = std::chrono::steady_clock::now();
     long done = sum.skipped;

@@ -159,14 +159,31 @@ TEST(PlotCommand, DrawsTheFiguresOfAUsersGatherFiles) {
     // W and E − E₀ of one file: the file's colour, two dash patterns (neither hides the other).
     const std::string energy = readAll(dir + "/plots/energy.svg");
     EXPECT_NE(energy.find("stroke-dasharray"), std::string::npos);
-    // The run's own time: a gather started 0.5 s into the session plots from t = 0.5.
+    // Each run from its own start: a gather started 0.5 s into the session plots from t = 0
+    // (its data's first time 0, its last 0.2), and under --absolute from the session's 0.5.
     const std::string late = write(dir + "/late.osc",
                                    "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\nwait 0.5\n"
                                    "startgather late.csv 100\nwait 0.2\nstopgather\n");
     ASSERT_EQ(runOsclab("run " + late + " --out " + dir).code, 0);
     ASSERT_EQ(runOsclab("plot " + dir + "/late.csv --out " + dir + "/p3").code, 0);
     const std::string derived = readAll(dir + "/p3/late.derived.csv");
-    EXPECT_EQ(derived.substr(derived.find('\n') + 1, 4), "0.5,") << derived.substr(0, 200);
+    EXPECT_EQ(derived.substr(derived.find('\n') + 1, 2), "0,") << derived.substr(0, 200);
+    const std::string last = derived.substr(derived.rfind('\n', derived.size() - 2) + 1);
+    EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), 0.2, 1e-9) << last;
+    const std::string effort = readAll(dir + "/p3/late.effort.csv");
+    EXPECT_EQ(effort.substr(effort.find('\n') + 1, 2), "0,") << effort.substr(0, 200);
+    ASSERT_EQ(runOsclab("plot " + dir + "/late.csv --absolute --out " + dir + "/p3a").code, 0);
+    const std::string absolute = readAll(dir + "/p3a/late.derived.csv");
+    EXPECT_EQ(absolute.substr(absolute.find('\n') + 1, 4), "0.5,") << absolute.substr(0, 200);
+    // `zerotime` between runs: the session's clock itself starts the next gather at 0.
+    const std::string zeroed = write(dir + "/zeroed.osc",
+                                     "setq 10.8 -32.2 23.5 -10.5 82.3 -1.6\nhold\nwait 0.5\n"
+                                     "zerotime\nstartgather zeroed.csv 100\nwait 0.2\n"
+                                     "stopgather\n");
+    ASSERT_EQ(runOsclab("run " + zeroed + " --out " + dir).code, 0);
+    const std::string zcsv = readAll(dir + "/zeroed.csv");
+    const std::size_t row = zcsv.find('\n') + 1;
+    EXPECT_EQ(zcsv.substr(row, 2), "0,") << zcsv.substr(0, 300);
     // The model from the sidecar: a FR3 gather file plots without --model.
     const std::string fr3 = write(dir + "/fr3.osc",
                                   "setq 0 -45 0 -135 0 90 45\nkv 0.1 joint\njhold\n"

@@ -1,8 +1,19 @@
 // A seeded mutation fuzzer over osclab's front doors: shell scripts, model files (YAML and
-// URDF), sweep specs, and the files a run writes when the disk takes no more.
+// URDF), sweep specs, scene files with the force commands, sidecars under `rerun`, and the files
+// a run writes when the disk takes no more. (The Python API's door is tests/fuzz/fuzz_python.py.)
 //
-//   osclab_fuzz shell|model|urdf|spec|write [--cases N] [--seed S] [--first K] [--cap SECONDS]
-//               [--binary PATH] [--every N] [--save DIR]
+//   osclab_fuzz shell|model|urdf|spec|scene|sidecar|write [--cases N] [--seed S] [--first K]
+//               [--cap SECONDS] [--binary PATH] [--every N] [--save DIR]
+//
+// scene: a shipped scene (data/scenes) mutated as text (hostile numbers, surfaces copied past
+// the limit, keys of the wrong type), loaded by a press script whose force lines (fcontrol,
+// fdir, fdes, fgains, fapproach, fmax, fbound, fsensor, impedance, release ...) are mutated too;
+// the script's checks are the shell door's. sidecar: a real run's sidecar tampered with (its
+// gather.file absolute, "../", empty, a folder, with a NUL or a line break; lines inserted from
+// the whole command table, with queries and control characters; keys deleted or of another
+// type; the gather's index anywhere; the JSON text itself mutated) and rerun with and without
+// overwrite; it must rerun or throw one RerunError line, and no file outside --out may be
+// created, changed or removed.
 //
 // urdf: the shipped URDF files, also with a number attribute made hostile ("1.5kg", "0x10", an
 // entity for nan, 1e300, a subnormal mass), elements nested up to 50000 deep, or a joint copied
@@ -35,6 +46,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
@@ -42,6 +55,7 @@
 #include <vector>
 
 #include "model/ModelFile.h"
+#include "shell/Rerun.h"
 #include "shell/Shell.h"
 #include "support/Fixtures.h"
 #include "support/GatherChecks.h"
@@ -130,6 +144,8 @@ class Mutator {
                 text = urdfEdit(text);
             else if (door_ == "spec" && pick(2) == 0)
                 text = specEdit(text);
+            else if (door_ == "scene" && pick(2) == 0)
+                text = sceneEdit(text);
             else
                 text = edit(text);
         }
@@ -323,6 +339,48 @@ class Mutator {
         return join(v);
     }
 
+    // A scene's surface line copied many times (past Scene::kMaxSurfaces), a mapping's value
+    // replaced by one of another type, or a surface of an unknown type.
+    std::string sceneEdit(const std::string& text) {
+        static const std::vector<std::string> values = {"[0, 0]",
+                                                        "[nan, 0, 0]",
+                                                        "[1e300, 0, 0]",
+                                                        "{}",
+                                                        "~",
+                                                        "abc",
+                                                        "-1",
+                                                        "0",
+                                                        "1e-320",
+                                                        "1e308",
+                                                        "inf",
+                                                        "sphere",
+                                                        "\"\\x1b[2J\"",
+                                                        "[1, 2, 3, 4]",
+                                                        "\"a\\rb\""};
+        std::vector<std::string> v = lines(text);
+        const std::size_t i = pick(v.size());
+        switch (pick(3)) {
+            case 0: {
+                if (v[i].find("- {") == std::string::npos) return join(v);
+                const int n = 1 + pickInt(400);
+                for (int c = 0; c < n; ++c) v.insert(v.begin() + static_cast<long>(i), v[i]);
+                return join(v);
+            }
+            case 1: {
+                const std::size_t colon = v[i].find(": ");
+                if (colon == std::string::npos) return join(v);
+                const std::size_t end = v[i].find_first_of(",}", colon);
+                v[i] = v[i].substr(0, colon + 2) + values[pick(values.size())] +
+                       (end == std::string::npos ? "" : v[i].substr(end));
+                return join(v);
+            }
+            default:
+                v.insert(v.begin() + static_cast<long>(i),
+                         "  - {name: x, type: " + values[pick(values.size())] + "}");
+                return join(v);
+        }
+    }
+
     std::mt19937_64 rng_;
     std::vector<std::string> commands_;
     std::string door_;
@@ -435,7 +493,9 @@ int runProgram(const std::string& binary, const std::string& args, const std::st
 std::vector<fs::path> corpus(const std::string& door) {
     std::vector<fs::path> v;
     const bool scripts = door == "shell" || door == "write";
-    const fs::path root = fs::path(dataDirectory()) / (scripts ? "experiments" : "models");
+    const fs::path root = fs::path(dataDirectory()) / (scripts           ? "experiments"
+                                                       : door == "scene" ? "scenes"
+                                                                         : "models");
     const char* ext = scripts ? ".osc" : door == "urdf" ? ".urdf" : ".yaml";
     for (const auto& e : fs::recursive_directory_iterator(root)) {
         if (e.path().extension() == ext) v.push_back(e.path());
@@ -610,6 +670,133 @@ std::string specCase(const std::string& text, const fs::path& dir) {
     return {};
 }
 
+// The press the scene door runs on each mutated scene (s.yaml in the case's folder): the tool
+// 0.5 mm above the table, in contact within 10 ms, pressing, released; in 3 cases of 4 its lines
+// mutated among the force commands.
+const char* kPress =
+    "torqlim off\nelbow 2\nsetx 0.6 0.1 0.1105 0 1 0 0\nscene s.yaml\nfcontrol on\nfdes 10\n"
+    "fdir 0 0 -1\nfgains 1 0.1 5\nfapproach 0.05 2\nfmax 50\nfbound 200\nstartgather g.csv 500\n"
+    "hold\nwait 0.2\nfread\nrelease\nwait 0.05\nstopgather\nwforce\nfread\n";
+
+std::string sceneCase(const std::string& scene, std::uint64_t seed, const fs::path& dir,
+                      const RobotModel& model) {
+    std::ofstream(dir / "s.yaml", std::ios::binary) << scene;
+    static const std::vector<std::string> force = {
+        "fcontrol", "flaw",   "fdir",      "fdes",    "fgains",  "fapproach", "flift",
+        "fmax",     "fbound", "impedance", "fsensor", "release", "fread",     "scene"};
+    Mutator m(seed ^ 0x5ce7e, force);
+    return shellCase(seed % 4 != 0 ? m.mutate(kPress) : std::string(kPress), dir, model);
+}
+
+// A file's size and bytes, by path relative to `root`: what the sidecar door compares.
+std::map<std::string, std::string> filesBelow(const fs::path& root) {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(root))
+        if (e.is_regular_file())
+            files[fs::relative(e.path(), root).string()] =
+                osclab::testing::readAll(e.path().string());
+    return files;
+}
+
+// The sidecar door's original: a short recorded run (runs/g.csv and its sidecar), its JSON.
+nlohmann::json recordedSidecar(const fs::path& runs, const RobotModel& model) {
+    fs::create_directories(runs);
+    std::ostringstream out, notes;
+    Shell shell(model, out, runs.string());
+    shell.setNotes(notes);
+    for (const char* l :
+         {"setq 0 -45 160 0 45 0", "hold", "startgather g.csv 100", "wait 0.05", "stopgather"})
+        shell.execute(l);
+    return nlohmann::json::parse(osclab::testing::readAll((runs / "g.csv.json").string()));
+}
+
+long g_reran = 0, g_refused = 0;
+
+std::string sidecarCase(const nlohmann::json& base, std::uint64_t seed, const fs::path& dir) {
+    std::mt19937_64 rng(seed);
+    const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
+    static const std::vector<std::string> names = Shell::commandNames();
+    const std::string victim = (dir / "victim.csv").string();
+    const fs::path runs = dir / "runs";
+    const std::vector<std::string> files = {victim,
+                                            "../../victim.csv",
+                                            "../victim.csv",
+                                            "",
+                                            ".",
+                                            "..",
+                                            "/",
+                                            (runs / "g.csv").string(),
+                                            "a/b/../../c.csv",
+                                            "x\ny.csv",
+                                            std::string("n\0ul.csv", 7),
+                                            "x\x1b[2J.csv",
+                                            "/etc/passwd",
+                                            "sub/",
+                                            "ok.csv"};
+    const std::vector<nlohmann::json> values = {
+        nullptr, 3, -1, 1e300, "text", true, nlohmann::json::array(), nlohmann::json::object()};
+    nlohmann::json j = base;
+    for (int m = 0, count = 1 + static_cast<int>(pick(3)); m < count; ++m) {
+        switch (pick(5)) {
+            case 0:
+                if (j["gather"].is_object()) j["gather"]["file"] = files[pick(files.size())];
+                break;
+            case 1: {
+                std::string line = names[pick(names.size())];
+                if (pick(2)) line += " " + files[pick(files.size())];
+                if (pick(4) == 0) line += std::string(1, static_cast<char>(pick(32)));
+                auto& c = j["commands"];
+                if (c.is_array())
+                    c.insert(c.begin() + static_cast<long>(pick(c.size() + 1)),
+                             nlohmann::json::object({{"t", 0.0}, {"line", line}}));
+                break;
+            }
+            case 2: {
+                const char* keys[] = {"model", "gather", "commands", "model_digest", "tip"};
+                j[keys[pick(5)]] = values[pick(values.size())];
+                break;
+            }
+            case 3:
+                if (j["gather"].is_object())
+                    j["gather"]["command"] = static_cast<int>(pick(12)) - 2;
+                break;
+            default: {
+                auto& c = j["commands"];
+                if (c.is_array() && !c.empty() && c[0].is_object())
+                    c[pick(c.size())]["line"] = values[pick(values.size())];
+            }
+        }
+    }
+    std::string text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+    if (pick(4) == 0) text = Mutator(seed, names, "sidecar").mutate(text);  // broken as text
+    std::ofstream(runs / "t.csv.json", std::ios::binary) << text;
+    const std::map<std::string, std::string> before = filesBelow(dir);
+    const fs::path out = dir / "out";
+    try {
+        std::ostringstream notes;
+        rerunGather((runs / "t.csv.json").string(), out.string(), notes, pick(2) == 0);
+        ++g_reran;
+    } catch (const RerunError& e) {
+        ++g_refused;
+        const std::string msg = e.what();
+        if (msg.find('\n') != std::string::npos) return "a message of several lines: " + msg;
+        const std::string p = messageProblem(msg);
+        if (!p.empty()) return p;
+    }
+    std::map<std::string, std::string> after = filesBelow(dir);
+    for (auto it = after.begin(); it != after.end();)
+        it = it->first.rfind("out/", 0) == 0 ? after.erase(it) : std::next(it);
+    if (after != before) {
+        for (const auto& [f, bytes] : before)
+            if (!after.count(f) || after[f] != bytes)
+                return f + " changed or removed outside --out";
+        for (const auto& [f, bytes] : after)
+            if (!before.count(f)) return f + " created outside --out";
+    }
+    fs::remove_all(out);
+    return {};
+}
+
 // `binary run SCRIPT` in `dir` under a file-size limit of `limit` bytes; the exit code (128 +
 // signal), stderr in `err`.
 int runLimited(const std::string& binary, const fs::path& dir, const std::string& script,
@@ -666,7 +853,7 @@ bool parseOptions(int argc, char** argv, Options& o) {
     if (argc < 2) return false;
     o.door = argv[1];
     if (o.door != "shell" && o.door != "model" && o.door != "urdf" && o.door != "spec" &&
-        o.door != "write")
+        o.door != "scene" && o.door != "sidecar" && o.door != "write")
         return false;
     for (int i = 2; i + 1 < argc; i += 2) {
         const std::string a = argv[i], v = argv[i + 1];
@@ -708,17 +895,20 @@ fs::path captureStderr() {
 int main(int argc, char** argv) {
     Options o;
     if (!parseOptions(argc, argv, o)) {
-        std::fprintf(
-            stderr,
-            "usage: osclab_fuzz shell|model|urdf|spec|write [--cases N] [--seed S] [--first K] "
-            "[--cap SECONDS] [--every N] [--binary PATH] [--save DIR]\n");
+        std::fprintf(stderr,
+                     "usage: osclab_fuzz shell|model|urdf|spec|scene|sidecar|write [--cases N] "
+                     "[--seed S] [--first K] "
+                     "[--cap SECONDS] [--every N] [--binary PATH] [--save DIR]\n");
         return 2;
     }
     std::vector<std::string> texts;
     std::vector<UrdfChain> chains;  // the urdf door's: each file's chain, as its overlay names it
-    const std::vector<fs::path> paths = o.door == "spec" ? std::vector<fs::path>{} : corpus(o.door);
+    const bool own_corpus = o.door == "spec" || o.door == "sidecar";
+    const std::vector<fs::path> paths = own_corpus ? std::vector<fs::path>{} : corpus(o.door);
     if (o.door == "spec") {
         texts = specCorpus();
+    } else if (o.door == "sidecar") {
+        texts = {""};  // the sidecar is recorded below, once
     } else {
         for (const fs::path& p : paths) {
             const std::string t = osclab::testing::readAll(p.string());
@@ -728,6 +918,10 @@ int main(int argc, char** argv) {
     }
     const std::vector<std::string> commands = Shell::commandNames();
     const RobotModel model = loadModelFile(defaultModelPath());
+    const fs::path sidecar_runs =
+        fs::temp_directory_path() / ("osclab_fuzz_sidecar_" + std::to_string(getpid()));
+    const nlohmann::json sidecar =
+        o.door == "sidecar" ? recordedSidecar(sidecar_runs, model) : nlohmann::json{};
     const fs::path stderr_file = captureStderr();
     Watchdog dog(o.cap);
     long failures = 0;
@@ -737,11 +931,15 @@ int main(int argc, char** argv) {
         Mutator m(case_seed, commands, o.door);
         std::string text = texts[static_cast<std::size_t>(k) % texts.size()];
         // The write door runs the scripts as shipped: the file-size limit is its mutation.
-        if (o.door != "write") text = m.mutate(text);
+        if (o.door != "write" && o.door != "sidecar") text = m.mutate(text);
         if ((o.door == "shell" || o.door == "write") && !confined(text)) continue;
         const fs::path dir = fs::temp_directory_path() /
                              ("osclab_fuzz_" + std::to_string(getpid()) + "_" + std::to_string(k));
         fs::create_directories(dir);
+        if (o.door == "sidecar") {
+            fs::copy(sidecar_runs, dir / "runs");
+            std::ofstream(dir / "victim.csv") << "precious\n";
+        }
         std::printf("case %ld\r", k);
         std::fflush(stdout);
         dog.start(k);
@@ -752,15 +950,18 @@ int main(int argc, char** argv) {
                       : o.door == "model" ? modelCase(text, dir)
                       : o.door == "urdf"
                           ? urdfCase(text, dir, chains[static_cast<std::size_t>(k) % chains.size()])
-                      : o.door == "spec"
-                          ? specCase(text, dir)
+                      : o.door == "spec"  ? specCase(text, dir)
+                      : o.door == "scene" ? sceneCase(text, case_seed, dir, model)
+                      : o.door == "sidecar"
+                          ? sidecarCase(sidecar, case_seed, dir)
                           : writeCase(paths[static_cast<std::size_t>(k) % paths.size()], dir,
                                       o.binary, rng);
         } catch (const std::exception& e) {
             problem = std::string("escaped: ") + e.what();
         }
         dog.finish();
-        if (problem.empty() && o.door == "shell") problem = gatherProblems(dir, 6);
+        if (problem.empty() && (o.door == "shell" || o.door == "scene"))
+            problem = gatherProblems(dir, 6);
         if (problem.empty() && fs::file_size(stderr_file) > 0) {
             problem = "a library wrote to stderr: " +
                       osclab::testing::readAll(stderr_file.string()).substr(0, 300);
@@ -793,11 +994,14 @@ int main(int argc, char** argv) {
         }
     }
     fs::remove(stderr_file);
+    fs::remove_all(sidecar_runs);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%s: %ld cases from %ld (seed %llu) in %.1f s, %ld failed", o.door.c_str(), o.cases,
                 o.first, static_cast<unsigned long long>(o.seed), wall, failures);
-    if (o.door == "shell") {
+    if (o.door == "sidecar") {
+        std::printf(" (%ld reran, %ld refused, none wrote outside --out)\n", g_reran, g_refused);
+    } else if (o.door == "shell" || o.door == "scene") {
         std::printf(" (script lines: %ld ran, %ld refused)\n", g_lines_ok, g_lines_failed);
     } else if (o.door == "spec") {
         std::printf(" (%ld mutated specs accepted)\n", g_loaded);

@@ -696,6 +696,66 @@ TEST(SessionValues, TheDivergenceBoundComesFromTheVelocityLimits) {
     EXPECT_DOUBLE_EQ(puma.simulation().speedBound(0), 1000.0);  // no velocity limit
 }
 
+// `zerotime` (issue 40): the clock back to 0, the state, mode and settings kept, and a mode that
+// does not read the clock runs on exactly as it would have (under rk4, whose steps carry no
+// memory, the joint angles agree to round-off with a session that kept its clock). Refused,
+// nothing changed, while a Recorder is attached and under a trajectory.
+TEST(SessionTime, ZeroTimeSetsTheClockToZeroAndKeepsTheRest) {
+    Session a(loadModelFile(testing::kitModelPath())), b(loadModelFile(testing::kitModelPath()));
+    for (Session* s : {&a, &b}) {
+        s->setIntegrator("rk4");
+        s->setQ(degrees({0, -45, 160, 0, 45, 0}));
+        s->jointGoto(degrees({20, -30, 140, 10, 30, 5}));
+        s->run(0.3);
+    }
+    a.zeroTime();
+    EXPECT_EQ(a.time(), 0.0);
+    EXPECT_EQ(a.q(), b.q());
+    EXPECT_EQ(a.modeName(), "jgoto");
+    a.run(0.4);
+    b.run(0.4);
+    EXPECT_NEAR(a.time(), 0.4, 1e-12);
+    EXPECT_LT((a.q() - b.q()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((a.dq() - b.dq()).cwiseAbs().maxCoeff(), 1e-10);
+    const std::vector<LoggedCommand>& log = a.commandLog();
+    ASSERT_GE(log.size(), 2u);
+    EXPECT_EQ(log[log.size() - 2].line, "zerotime");  // then "wait 0.4"
+    // Refused while a Recorder is attached: its rows would run back in time.
+    Recorder r(a, 100);
+    a.attach(r);
+    a.run(0.05);
+    try {
+        a.zeroTime();
+        ADD_FAILURE() << "zerotime while gathering";
+    } catch (const SessionError& e) {
+        EXPECT_NE(std::string(e.what()).find("a gather is open"), std::string::npos) << e.what();
+    }
+    a.detach(r);
+    EXPECT_NEAR(a.time(), 0.45, 1e-12);
+    // Refused under a trajectory (its spline is a function of time), and after it ends.
+    a.jointTrack(degrees({0, -45, 160, 0, 45, 0}));
+    a.run(0.1);
+    try {
+        a.zeroTime();
+        ADD_FAILURE() << "zerotime under jtrack";
+    } catch (const SessionError& e) {
+        EXPECT_NE(std::string(e.what()).find("jtrack follows a trajectory in time"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_NEAR(a.time(), 0.55, 1e-12);
+    a.hold();
+    a.zeroTime();
+    EXPECT_EQ(a.time(), 0.0);
+    // The shell's line: `zerotime`, its arguments refused.
+    Shell shell(loadModelFile(testing::kitModelPath()), std::cout, testing::tempDir("zerotime"));
+    shell.execute("jhold");
+    shell.execute("wait 0.1");
+    shell.execute("zerotime");
+    EXPECT_EQ(shell.session().time(), 0.0);
+    EXPECT_THROW(shell.execute("zerotime 1"), ShellError);
+}
+
 // Rows on integer counts of the period: a recording started at 8 s for 8 s at 100 Hz has the
 // 801 rows of one started at 0, the last at the sidecar's t_end.
 TEST(SessionRecording, RowsFallOnIntegerCountsOfThePeriod) {

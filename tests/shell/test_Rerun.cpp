@@ -13,7 +13,6 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 
 #include "model/ModelFile.h"
@@ -367,102 +366,6 @@ TEST(Rerun, ASidecarWithALineNoSessionRecordsRunsNothing) {
         }
     }
     EXPECT_FALSE(fs::exists(dir + "/out/g.csv"));
-}
-
-// The sidecar door of the fuzz campaign (issue 40): 200 seeded mutations of a real sidecar (its
-// gather.file an absolute path, a "../" path, empty, a folder, with a NUL or a line break; lines
-// inserted from the whole command table with queries and control characters; keys deleted or of
-// another type; the gather's command index anywhere). Every rerun either succeeds or throws
-// RerunError (one line), and no file outside --out is created, changed or removed.
-TEST(Rerun, TamperedSidecarsNeverWriteOutsideOut) {
-    const std::string dir = testing::tempDir("rerun_fuzz");
-    const std::string runs = dir + "/runs";
-    fs::create_directories(runs);
-    const nlohmann::json base = recordedSidecar(runs);
-    std::ofstream(dir + "/victim.csv") << "precious\n";
-    std::mt19937 rng(13);
-    const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
-    const std::vector<std::string> names = [] {
-        std::vector<std::string> v;
-        for (const Shell::Command& c : Shell::commands()) v.push_back(c.name);
-        return v;
-    }();
-    const std::vector<std::string> files = {dir + "/victim.csv",
-                                            "../../victim.csv",
-                                            "../victim.csv",
-                                            "",
-                                            ".",
-                                            "..",
-                                            "/",
-                                            runs + "/g.csv",
-                                            "a/b/../../c.csv",
-                                            "x\ny.csv",
-                                            std::string("n\0ul.csv", 7),
-                                            "/etc/passwd",
-                                            "sub/",
-                                            "ok.csv"};
-    const std::vector<nlohmann::json> values = {
-        nullptr, 3, -1, 1e300, "text", true, nlohmann::json::array(), nlohmann::json::object()};
-    int succeeded = 0, refused = 0;
-    for (int k = 0; k < 200; ++k) {
-        SCOPED_TRACE(k);
-        nlohmann::json j = base;
-        for (int m = 0, count = 1 + static_cast<int>(pick(3)); m < count; ++m) {
-            switch (pick(5)) {
-                case 0:
-                    if (j["gather"].is_object()) j["gather"]["file"] = files[pick(files.size())];
-                    break;
-                case 1: {
-                    std::string line = names[pick(names.size())];
-                    if (pick(2)) line += " " + files[pick(files.size())];
-                    if (pick(4) == 0) line += std::string(1, static_cast<char>(pick(32)));
-                    auto& c = j["commands"];
-                    if (c.is_array())
-                        c.insert(c.begin() + static_cast<long>(pick(c.size() + 1)),
-                                 nlohmann::json::object({{"t", 0.0}, {"line", line}}));
-                    break;
-                }
-                case 2: {
-                    const char* keys[] = {"model", "gather", "commands", "model_digest", "tip"};
-                    j[keys[pick(5)]] = values[pick(values.size())];
-                    break;
-                }
-                case 3:
-                    if (j["gather"].is_object())
-                        j["gather"]["command"] = static_cast<int>(pick(12)) - 2;
-                    break;
-                default: {
-                    auto& c = j["commands"];
-                    if (c.is_array() && !c.empty() && c[0].is_object())
-                        c[pick(c.size())]["line"] = values[pick(values.size())];
-                }
-            }
-        }
-        std::ofstream(runs + "/t.csv.json")
-            << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-        auto before = filesBelow(dir);
-        const std::string out = dir + "/out";
-        try {
-            std::ostringstream notes;
-            rerunGather(runs + "/t.csv.json", out, notes, true);
-            ++succeeded;
-        } catch (const RerunError& e) {
-            ++refused;
-            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-        }
-        auto after = filesBelow(dir);
-        for (auto it = after.begin(); it != after.end();)
-            it = it->first.rfind("out/", 0) == 0 ? after.erase(it) : std::next(it);
-        for (auto it = before.begin(); it != before.end();)
-            it = it->first.rfind("out/", 0) == 0 ? before.erase(it) : std::next(it);
-        ASSERT_EQ(before, after) << j.dump();
-        fs::remove_all(out);
-    }
-    EXPECT_EQ(readAll(dir + "/victim.csv"), "precious\n");
-    EXPECT_GT(succeeded, 10);
-    EXPECT_GT(refused, 50);
-    std::cout << "sidecar door: " << succeeded + refused << " cases, " << succeeded << " reran, "
-              << refused << " refused, none wrote outside --out\n";
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #pragma once
 // What every gather file a run wrote must be, whatever went wrong in the run: the documented
-// header, every row complete, no NaN anywhere (inf only where documented: cond_lambda at a
-// singular J), and a sidecar FILE.json that a JSON parser reads.
+// header (free space's, or with contact's columns), every row complete, no NaN anywhere (inf only
+// where documented: cond_lambda at a singular J), and a sidecar FILE.json that a JSON parser reads.
 #include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -17,12 +17,17 @@ namespace osclab::testing {
 inline std::string gatherProblem(const std::string& path, int dof = 6) {
     std::ifstream in(path);
     if (!in) return path + ": cannot read";
-    const std::vector<std::string> columns = gatherColumns(dof);
     std::string line;
     std::getline(in, line);
-    std::string expected;
-    for (const std::string& c : columns) expected += (expected.empty() ? "" : ",") + c;
-    if (line != expected) return path + ": header is '" + line.substr(0, 80) + "'";
+    // Free space's columns, or with a scene or the force task also the contact's.
+    const auto joined = [](const std::vector<std::string>& columns) {
+        std::string s;
+        for (const std::string& c : columns) s += (s.empty() ? "" : ",") + c;
+        return s;
+    };
+    const bool contact = line == joined(gatherColumns(dof, true));
+    const std::vector<std::string> columns = gatherColumns(dof, contact);
+    if (line != joined(columns)) return path + ": header is '" + line.substr(0, 80) + "'";
     const auto cond = std::find(columns.begin(), columns.end(), "cond_lambda") - columns.begin();
     for (int row = 1; std::getline(in, line); ++row) {
         std::istringstream cells(line);
