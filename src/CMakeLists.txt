@@ -63,6 +63,7 @@ add_library(osclab_control
     control/TaskHierarchy.cpp
     control/SampledDamping.cpp
     control/OperationalLaws.cpp
+    control/UserControllers.cpp
 )
 target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVATE osclab_warnings)
 
@@ -113,6 +114,7 @@ add_library(osclab_session
     session/SessionForce.cpp
     session/SessionPlant.cpp
     session/SessionRun.cpp
+    session/SessionControllers.cpp
     session/ValueRanges.cpp
     ${OSCLAB_VERSION_CPP}
 )

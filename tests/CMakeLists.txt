@@ -24,6 +24,7 @@ add_executable(osclab_tests
     control/test_Controllers.cpp
     control/test_MotionForce.cpp
     control/test_NullSpace.cpp
+    control/test_UserController.cpp
     control/test_TaskHierarchy.cpp
     control/test_SampledDamping.cpp
     sweep/test_Sweep.cpp

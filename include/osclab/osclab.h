@@ -8,6 +8,7 @@
 // docs/api.md: the first ten minutes, and where each shell command lives in the API.
 
 #include "Version.h"
+#include "control/UserController.h"
 #include "model/ModelFile.h"
 #include "model/RobotModel.h"
 #include "session/Pose.h"

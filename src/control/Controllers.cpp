@@ -51,6 +51,8 @@ std::string modeName(ControlMode mode) {
             return "ntrack";
         case ControlMode::Track:
             return "track";
+        case ControlMode::User:
+            return "user";
     }
     return "?";
 }

@@ -22,6 +22,7 @@
 #include "control/OperationalLaws.h"
 #include "control/TaskHierarchy.h"
 #include "control/TaskSpace.h"
+#include "control/UserController.h"
 #include "model/OperationalSpace.h"
 #include "model/Singularity.h"
 #include "trajectory/CubicSpline.h"
@@ -42,6 +43,7 @@ enum class ControlMode {
     Goto,
     NTrack,
     Track,
+    User,  ///< a controller of one's own (control/UserController.h); Controller::name() names it
 };
 std::string modeName(ControlMode mode);  ///< the shell's command name: "float", "njhold", ...
 bool isDynamic(ControlMode mode);
@@ -211,12 +213,17 @@ struct ControllerWorkspace {
     NullSpaceScratch null_space;          ///< the posture task below an operational task
     PositionTaskModel position;           ///< the position task's model
     HierarchyScratch hierarchy;           ///< a task hierarchy's levels
+    ControllerOutput user;                ///< a user controller's output
 };
 
 class Controller {
   public:
     virtual ~Controller() = default;
     virtual ControlMode mode() const = 0;
+    /// The command's name: the mode's (modeName), or a user controller's own.
+    virtual std::string name() const { return modeName(mode()); }
+    /// Whose law it is: "built-in", or a user controller's origin (its declaration's).
+    virtual std::string origin() const { return "built-in"; }
     /// The command at this instant into `out`: Γ (size n) and whether the singularity fallback
     /// or damping made it (dynamic operational modes; false otherwise), with its intermediates
     /// in `ws`. Allocates nothing when out.tau has size n and `ws` has served this arm before.

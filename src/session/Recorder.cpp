@@ -156,7 +156,7 @@ GatherRow Recorder::row() const {
     r.p_d = d.p_WT;
     session_->desiredTip(r.p_d, R_d, &r.twist_d);
     r.quat_d = quaternionOf(R_d);
-    r.mode = osclab::modeName(s.controller().mode());
+    r.mode = s.controller().name();
     r.singular = shown.singular();
     r.ke = s.kineticEnergy();
     r.pe = s.potentialEnergy();
@@ -185,7 +185,7 @@ GatherRow Recorder::row() const {
     const ConstraintErrors ce = s.plant().constraintErrors(st);
     r.qerr = ce.position;
     r.uerr = ce.velocity;
-    if (isOperational(s.controller().mode())) {
+    if (isOperational(s.controller().mode()) || s.controller().mode() == ControlMode::User) {
         // What the command does below the task, evaluated by the controller at this row's state.
         // (With a controller model that is not the plant, the controller's own quantities.)
         const OpSpaceData& cm = s.controllerModel();

@@ -32,6 +32,7 @@
 #include "contact/Scene.h"
 #include "control/ForceTask.h"
 #include "control/TaskSpace.h"
+#include "control/UserController.h"
 #include "model/ModelPerturbation.h"
 #include "model/RobotModel.h"
 #include "session/Pose.h"
@@ -137,6 +138,31 @@ class Session {
     ~Session();
     Session(const Session&) = delete;
     Session& operator=(const Session&) = delete;
+
+    // ---- controllers of one's own (control/UserController.h; docs/controllers.md) ----
+    /// Registers `declaration`: its name becomes a command of its own (the shell's `NAME ARGS..`,
+    /// startController). Throws SessionError, nothing registered, for a name that is not
+    /// lowercase letters, digits and '_' starting with a letter, a built-in mode's name, one
+    /// already registered, no factory, or number arguments without a valid range.
+    void addController(ControllerDeclaration declaration);
+    bool hasController(const std::string& name) const;
+    /// The registered declaration `name`; throws SessionError naming the registered ones.
+    const ControllerDeclaration& controllerDeclaration(const std::string& name) const;
+    std::vector<std::string> controllerNames() const;  ///< sorted
+    /// What a controller's command is given, as its declaration's arguments say: a goal pose
+    /// (Pose), joint angles (Joints, rad) or numbers (Numbers, in their declared units).
+    struct ControllerCall {
+        std::optional<Pose> pose;
+        Eigen::VectorXd q;
+        std::vector<double> numbers;
+    };
+    /// Starts the registered controller `name` now, as its shell line does (logged as that line):
+    /// the arguments checked (a pose reachable, joints within their limits, numbers within their
+    /// ranges), then the declaration's factory called with the state and parameters now. Throws
+    /// SessionError naming the controller, nothing changed, when any of that refuses.
+    void startController(const std::string& name, const ControllerCall& call = {});
+    /// The active controller's origin ("built-in", or a user controller's declaration's).
+    std::string controllerOrigin() const;
 
     // ---- the control modes (each starts now; run() moves time on) ----
     void floatArm();                                                   ///< float: no torque

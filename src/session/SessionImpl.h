@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -157,6 +158,11 @@ struct Session::Impl {
     SessionWatcher* watcher = nullptr;
     std::vector<Recorder*> recorders;
     std::vector<LoggedCommand> log;
+    // The controllers of one's own, by name (Session::addController).
+    std::map<std::string, std::shared_ptr<const ControllerDeclaration>> user_controllers;
+    // The shell's text of a user controller's arguments.
+    std::string controllerArguments(const ControllerDeclaration& d,
+                                    const Session::ControllerCall& call) const;
     std::string plan;       // the last spline command's, JSON
     bool log_calls = true;  // each command method logs its shell line (off: the shell logs)
     int call_depth = 0;     // > 0 inside a command method: the calls it makes are not logged

@@ -297,7 +297,7 @@ VectorXd Session::torque() const {
 }
 std::string Session::modeName() const {
     const CallGuard guard(*this, "modeName");
-    return osclab::modeName(m_->sim->controller().mode());
+    return m_->sim->controller().name();
 }
 
 VectorXd Session::pose(Representation rep) const {
@@ -467,8 +467,13 @@ std::string Session::status() const {
     const SingularityReport sr = s.singularity();
     const ControlParameters& p = m_->params;
     std::ostringstream out;
-    out << "mode " << modeName() << ", t = " << num(s.time()) << " s, orientation "
-        << representationName(m_->typed_rep) << "\n"
+    const Controller& active = s.controller();
+    out << "mode " << active.name()
+        << (active.mode() == ControlMode::User
+                ? " (a controller of one's own: " + active.origin() + ")"
+                : std::string())
+        << ", t = " << num(s.time()) << " s, orientation " << representationName(m_->typed_rep)
+        << "\n"
         << "kp " << num(p.joint_gains.kp) << " / " << num(p.operational_gains.kp)
         << " (joint / op), kv " << num(p.joint_gains.kv) << " / " << num(p.operational_gains.kv)
         << ", vmax " << num(p.limits.vmax) << " m/s, amax " << num(p.limits.amax) << " m/s^2, wmax "
@@ -655,7 +660,7 @@ void Session::Impl::watch() const {
     f.model = &s.plant().model();
     f.q = s.plant().q(s.state());
     f.has_desired = desiredTip(f.p_WD, f.R_WD, nullptr);
-    f.mode = osclab::modeName(s.controller().mode());
+    f.mode = s.controller().name();
     f.fallback = s.usedFallback();
     watcher->frame(f);
 }

@@ -73,6 +73,10 @@ bool Shell::execute(const std::string& line) {
     std::string name;
     if (!(in >> name)) return true;
     const Command* it = findCommand(name, &name);
+    // A controller of one's own (Session::addController): a command of its own, after the
+    // built-ins.
+    const Command user{"", "", "", &Shell::cmdUserController};
+    if (it == nullptr && session_->hasController(name)) it = &user;
     if (it == nullptr) {
         throw ShellError("unknown command '" + name + "' (type help for the list)");
     }
@@ -247,6 +251,27 @@ void Shell::cmdXtrack(const Args& a) { session_->xtrack(typedPose(a), law(a)); }
 void Shell::cmdHold(const Args& a) {
     expectArgs(a, 0, 0);
     session_->hold(law(a));
+}
+
+// NAME ARGS..: the registered controller, its arguments as its declaration says.
+void Shell::cmdUserController(const Args& a) {
+    const ControllerDeclaration& d = session_->controllerDeclaration(a.name());
+    Session::ControllerCall call;
+    switch (d.arguments) {
+        case ControllerArguments::Pose:
+            call.pose = typedPose(a);
+            break;
+        case ControllerArguments::Joints:
+            call.q = jointGoal(a);
+            break;
+        case ControllerArguments::Numbers:
+            for (std::size_t i = 0; i < a.size(); ++i) call.numbers.push_back(number(a, i));
+            break;
+        case ControllerArguments::None:
+            if (a.size() > 0) throw ShellError(a.name() + ": takes no arguments");
+            break;
+    }
+    session_->startController(a.name(), call);
 }
 
 void Shell::cmdGoto(const Args& a) { session_->gotoPose(typedPose(a), law(a)); }

@@ -182,6 +182,7 @@ class Shell {
     void cmdTorq(const Args& a);
     void cmdXpos(const Args& a);
     void cmdCurtime(const Args& a);
+    void cmdUserController(const Args& a);
     void cmdZerotime(const Args& a);
     void cmdWforce(const Args& a);
     void cmdSimspeed(const Args& a);

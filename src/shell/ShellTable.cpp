@@ -263,12 +263,46 @@ std::vector<std::string> Shell::modeCommandNames() {
     return names;
 }
 
+namespace {
+// A controller of one's own's usage line, from its declared arguments.
+std::string userUsage(const ControllerDeclaration& d) {
+    switch (d.arguments) {
+        case ControllerArguments::Pose:
+            return d.name + " X Y Z ORIENTATION..";
+        case ControllerArguments::Joints:
+            return d.name + " Q1..Qn";
+        case ControllerArguments::Numbers: {
+            std::string s = d.name;
+            for (const NumberArgument& n : d.numbers) {
+                std::string upper = n.name;
+                for (char& c : upper)
+                    c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+                s += " " + upper;
+            }
+            return s;
+        }
+        case ControllerArguments::None:
+            break;
+    }
+    return d.name;
+}
+}  // namespace
+
 void Shell::cmdHelp(const Args& a) {
     expectArgs(a, 0, 1);
     const auto& table = commands();
     if (a.size() == 1) {
         const auto it = std::find_if(table.begin(), table.end(),
                                      [&](const Command& c) { return a[0] == c.name; });
+        if (it == table.end() && session_->hasController(a[0])) {
+            const ControllerDeclaration& d = session_->controllerDeclaration(a[0]);
+            out_ << userUsage(d) << "\n  " << d.help << " (a controller of one's own: " << d.origin
+                 << ")\n";
+            for (const NumberArgument& n : d.numbers)
+                out_ << "  " << n.name << " in [" << n.low << ", " << n.high << "] " << n.unit
+                     << "\n";
+            return;
+        }
         if (it == table.end()) throw ShellError("help: unknown command '" + a[0] + "'");
         out_ << it->usage << "\n  " << it->help << "\n";
         for (const ValueRange& r : valueRanges()) {
@@ -290,6 +324,17 @@ void Shell::cmdHelp(const Args& a) {
             line << "  " << std::left << std::setw(36) << it->usage << " " << it->help << "\n";
             out_ << line.str();
         }
+    }
+    // The controllers of one's own (Session::addController), after the built-ins.
+    const std::vector<std::string> own = session_->controllerNames();
+    if (own.empty()) return;
+    out_ << "\ncontrollers of one's own:\n";
+    for (const std::string& name : own) {
+        const ControllerDeclaration& d = session_->controllerDeclaration(name);
+        std::ostringstream line;
+        line << "  " << std::left << std::setw(36) << userUsage(d) << " " << d.help << " ("
+             << d.origin << ")\n";
+        out_ << line.str();
     }
 }
 

@@ -83,7 +83,7 @@ void SimbodyStepper::advanceTo(double t, double horizon) {
                                           " before reaching " + std::to_string(t));
             }
         }
-    } catch (const SimulationError&) {
+    } catch (const SimulationError&) {  // ControllerError among them
         throw;
     } catch (const SimulationInterrupted&) {
         throw;

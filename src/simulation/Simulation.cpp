@@ -467,6 +467,8 @@ void Simulation::advance(double duration) {
         throw;
     } catch (const SimulationInterrupted&) {
         throw;
+    } catch (const ControllerError&) {  // a user controller's own words, as they are
+        throw;
     } catch (const std::exception& e) {
         std::ostringstream msg;
         msg << "integrator " << options_.integrator << " failed at t = " << time()

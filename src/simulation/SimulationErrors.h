@@ -28,6 +28,13 @@ class ForceBoundExceeded : public SimulationError {
     using SimulationError::SimulationError;
 };
 
+/// A controller of one's own (control/UserController.h) threw, or returned a torque of the wrong
+/// size or not finite: the run stops at that tick; what() names the controller and the tick.
+class ControllerError : public SimulationError {
+  public:
+    using SimulationError::SimulationError;
+};
+
 /// The run was interrupted (Ctrl-C) between two of the integrator's internal steps; the state is
 /// the last one it accepted, and advancing again continues from there.
 class SimulationInterrupted : public std::runtime_error {

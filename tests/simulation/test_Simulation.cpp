@@ -122,6 +122,7 @@ TEST_P(ModesReachGoals, FromSeededStarts) {
                 sim.setController(makeOperationalTrack(s, dynamic, p, sim.policy()));
                 break;
             }
+            case ControlMode::User:  // not in this test's list of modes
             case ControlMode::Float:
                 break;
         }

@@ -117,9 +117,11 @@ TEST(SweepFailures, AFullDiskIsAFailureAndLosesNoRow) {
     EXPECT_FALSE(fs::exists(dir + "/full/cases/case-00000.csv"));
     EXPECT_EQ(leftovers(dir + "/full"), "");
     // Nor the failed cases' run files (issue 40: they were left behind).
-    if (fs::exists(dir + "/full/runs"))
-        for (const auto& e : fs::recursive_directory_iterator(dir + "/full/runs"))
+    if (fs::exists(dir + "/full/runs")) {
+        for (const auto& e : fs::recursive_directory_iterator(dir + "/full/runs")) {
             EXPECT_FALSE(e.is_regular_file()) << e.path() << " left behind";
+        }
+    }
     const CommandResult resumed = runOsclab("sweep " + spec + " --out " + dir + "/full --resume");
     EXPECT_EQ(resumed.code, 0) << resumed.err;
     EXPECT_NE(resumed.out.find("0 already done"), std::string::npos) << resumed.out;

@@ -1,0 +1,168 @@
+#pragma once
+// A controller of one's own on osclab's plant (docs/controllers.md): the public interface, with
+// no Simbody in it. A UserController computes the joint torques Γ at every servo tick from a
+// ControllerInput, which gives t, q, q̇ and the controller's model quantities at that state in
+// Khatib's names (J, J̇q̇, M, b, G, Λ, μ, p, J̄, the dynamically consistent N, σ_min and the
+// singularity flags), with the parameters in force (kp, kv, vmax = the kit's g_dxmax, wmax =
+// g_wmax, ...). A ControllerDeclaration names it, declares its arguments (parsed and range-checked
+// as the built-ins' are) and makes one at each start: Session::addController, then the shell's
+// `NAME ARGS..` or Session::startController.
+//
+// The lab's laws are the helpers a controller composes: pdForce and velocitySaturation
+// (control/OperationalLaws.h), E and E⁺ (trajectory/Orientation.h), the operational spline
+// (ControllerStart::spline, planned by the session's rules) and OpDynamics with the session's
+// policy (ControllerInput::opDynamics).
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/OperationalLaws.h"
+#include "trajectory/CubicSpline.h"
+#include "trajectory/Orientation.h"
+
+namespace osclab {
+
+/// The parameters in force when a controller starts (the shell's kp, kv, vmax, ...), SI units.
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct ControllerParameters {
+    Gains operational;    ///< kp (1/s²), kv (1/s) of the operational modes (`kp V op`)
+    Gains joint;          ///< of the joint modes (`kp V joint`)
+    MotionLimits limits;  ///< vmax (m/s, g_dxmax), amax (m/s²), wmax (rad/s, g_wmax), rules
+    double dqmax = 1.0;   ///< rad/s
+    double ddqmax = 2.0;  ///< rad/s²
+    double sbound = 0.0;  ///< the singularity threshold (`sbound`)
+    Representation representation = Representation::Quaternion;  ///< the session's
+};
+
+/// The singularity flags of the kit's g_singularities: the PUMA's named measures (wrist, elbow,
+/// head) against sbound, and for any arm σ_min(J) below it.
+struct SingularityFlags {
+    bool any = false;  ///< g_singularities != 0: the lab's OpDynamics falls back
+    bool wrist = false, elbow = false, head = false;
+    bool named = false;  ///< the arm has the PUMA's named measures
+};
+
+/// One servo tick as the controller sees it. Every reference is valid during the call only. The
+/// joint-space and operational quantities are those of the controller's model (the plant's,
+/// unless the session's true arm differs), base frame, [linear; angular] rows first linear;
+/// those marked "on demand" are computed at their first call in a tick and reused.
+class ControllerInput {
+  public:
+    virtual ~ControllerInput() = default;
+    virtual double t() const = 0;                   ///< s
+    virtual int dof() const = 0;                    ///< n
+    virtual const Eigen::VectorXd& q() const = 0;   ///< rad
+    virtual const Eigen::VectorXd& dq() const = 0;  ///< rad/s
+    virtual const ControllerParameters& parameters() const = 0;
+
+    virtual const Eigen::Vector3d& position() const = 0;  ///< the tip's position p_WT, m
+    virtual const Eigen::Matrix3d& rotation() const = 0;  ///< R_WT
+    /// The tip pose x = [p; θ] in the session's representation, θ aliased to `reference` (its
+    /// k orientation parameters) when given, else principal values. On demand.
+    virtual OperationalVector pose(const OrientationParams* reference = nullptr) const = 0;
+    /// [v; ω] = J q̇, m/s and rad/s. On demand.
+    virtual const Vector6d& twist() const = 0;
+    virtual const Eigen::Matrix<double, 6, Eigen::Dynamic>& J() const = 0;  ///< 6×n
+    virtual const Vector6d& JdotQdot() const = 0;                           ///< J̇q̇
+    virtual const Eigen::MatrixXd& M() const = 0;                           ///< n×n, kg·m²
+    virtual const Eigen::VectorXd& b() const = 0;     ///< Coriolis and centrifugal, N·m
+    virtual const Eigen::VectorXd& G() const = 0;     ///< gravity, N·m
+    virtual const Matrix6d& Lambda() const = 0;       ///< Λ = (J M⁻¹ Jᵀ)⁻¹
+    virtual const Vector6d& mu() const = 0;           ///< μ = J̄ᵀ b − Λ J̇q̇
+    virtual const Vector6d& p() const = 0;            ///< p = J̄ᵀ G
+    virtual const Eigen::MatrixXd& Jbar() const = 0;  ///< n×6, J̄ = M⁻¹ Jᵀ Λ
+    /// The dynamically consistent null-space projector N = I − J̄ J (n×n; its transpose filters
+    /// torques). On demand.
+    virtual const Eigen::MatrixXd& N() const = 0;
+    virtual double sigmaMin() const = 0;                   ///< σ_min(J). On demand.
+    virtual const SingularityFlags& singular() const = 0;  ///< g_singularities. On demand.
+    /// OpDynamics(F) under the session's policy (the lab's: Γ = Jᵀ(ΛF + μ + p), Γ = JᵀF + G
+    /// when g_singularities is set) into `tau`; returns whether the fallback made it.
+    virtual bool opDynamics(const Vector6d& F, Eigen::VectorXd& tau) const = 0;
+    /// The wrist sensor's wrench on the tool [f; m] (N, N·m, base frame); zero in free space.
+    virtual const Vector6d& sensedWrench() const = 0;
+};
+
+/// The desired motion a controller reports for the gather file (columns xd..wdz) and for
+/// `settle` (it is finished after end_time).
+struct DesiredMotion {
+    bool operational = true;  ///< x and twist hold it; else q, dq
+    OperationalVector x;      ///< x_d in the session's representation
+    Vector6d twist = Vector6d::Zero();
+    Eigen::VectorXd q, dq;     ///< joint goals (joint controllers)
+    double end_time = -1e300;  ///< s; a fixed goal: always finished
+};
+
+/// What a controller computes at a tick. tau comes sized n (zero); fallback says that the
+/// singularity fallback (or a damping) made the command (the gather's fallback column).
+struct ControllerOutput {
+    Eigen::VectorXd tau;
+    bool fallback = false;
+};
+
+class UserController {
+  public:
+    virtual ~UserController() = default;
+    /// Γ (N·m, size n) at this tick into out.tau. Const: a controller is a value made at its
+    /// start; what changes from tick to tick is the input. Throw std::exception to stop the run
+    /// (its message names the controller and the tick).
+    virtual void torques(const ControllerInput& in, ControllerOutput& out) const = 0;
+    /// The desired motion at time t (none: the gather's desired columns hold zero).
+    virtual bool desired(double /*t*/, DesiredMotion& /*d*/) const { return false; }
+    /// The part of Γ below the task, for the gather's null-space columns (its norm, its power
+    /// and the self-motion N q̇); empty: none.
+    virtual Eigen::VectorXd nullSpaceTorque(const ControllerInput&) const { return {}; }
+};
+
+/// A controller's arguments, as its declaration says to parse them.
+enum class ControllerArguments {
+    None,    ///< `NAME`
+    Joints,  ///< `NAME Q1..Qn` in degrees, as jgoto (checked against the joint limits)
+    Pose,    ///< `NAME X Y Z ORIENTATION..` as goto (the session's representation, reachable)
+    Numbers  ///< `NAME V1..Vk`, each within its declared range
+};
+
+/// A number argument: its name, unit (as typed), allowed range [low, high] (checked as the
+/// built-ins' values are) and the factor from the typed unit to SI.
+struct NumberArgument {
+    std::string name, unit;
+    double low = -1e300, high = 1e300;
+    double to_si = 1.0;
+};
+
+/// What a controller is given when its command starts it.
+struct ControllerStart {
+    const ControllerInput& now;       ///< the state when it starts (q, q̇, the model quantities)
+    ControllerParameters parameters;  ///< the parameters in force (also now.parameters())
+    OperationalVector goal;           ///< ControllerArguments::Pose: x_f in the representation
+    Eigen::VectorXd q_goal;           ///< ControllerArguments::Joints: rad
+    std::vector<double> numbers;      ///< ControllerArguments::Numbers: SI
+    /// The pose the operational spline starts from (the tip now, principal values).
+    OperationalVector x_start;
+    /// The lab's operational spline from x_start to goal under the session's limits and rules,
+    /// starting now (what `track` follows).
+    OperationalSpline spline() const {
+        return OperationalSpline(parameters.representation, x_start, goal, parameters.limits,
+                                 now.t());
+    }
+};
+
+/// A controller of one's own, as the session registers it.
+struct ControllerDeclaration {
+    std::string name;  ///< the command's word: lowercase letters, digits, '_' (not a built-in's)
+    std::string help;  ///< one line for `help`
+    ControllerArguments arguments = ControllerArguments::None;
+    std::vector<NumberArgument> numbers;  ///< ControllerArguments::Numbers
+    /// Where it comes from, for `status`, the sidecar and reports ("C++ (the program)", a
+    /// plugin's path, a Python class).
+    std::string origin = "C++";
+    /// Makes the controller at its start; throw std::invalid_argument to refuse the start (the
+    /// message goes to the user as the command's one line).
+    std::function<std::unique_ptr<UserController>(const ControllerStart&)> make;
+};
+
+}  // namespace osclab

@@ -1,0 +1,204 @@
+// A UserController among the servo's controllers (control/UserControllers.h).
+#include "control/UserControllers.h"
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "model/Singularity.h"
+#include "simulation/SimulationErrors.h"
+
+namespace osclab {
+
+ControllerParameters publicParameters(const ControlParameters& p) {
+    ControllerParameters c;
+    c.operational = p.operational_gains;
+    c.joint = p.joint_gains;
+    c.limits = p.limits;
+    c.dqmax = p.dqmax;
+    c.ddqmax = p.ddqmax;
+    c.sbound = p.sbound;
+    c.representation = p.representation;
+    return c;
+}
+
+// ---- the input's view ---------------------------------------------------------------------------
+
+struct ControllerInputView::Cache {
+    std::optional<Vector6d> twist;
+    std::optional<Eigen::MatrixXd> N;
+    std::optional<SingularityReport> flags, full;  // the flags alone; with σ_min (the SVD)
+    SingularityFlags singular;
+    bool singular_done = false;
+};
+
+ControllerInputView::ControllerInputView(const ControlInput& in,
+                                         const ControllerParameters& parameters,
+                                         const OpDynamicsPolicy* policy)
+    : in_(in), parameters_(parameters), policy_(policy), cache_(std::make_unique<Cache>()) {}
+ControllerInputView::~ControllerInputView() = default;
+
+OperationalVector ControllerInputView::pose(const OrientationParams* reference) const {
+    return currentPose(parameters_.representation, in_.model, reference);
+}
+
+const Vector6d& ControllerInputView::twist() const {
+    if (!cache_->twist) cache_->twist = in_.model.J * in_.model.dq;
+    return *cache_->twist;
+}
+
+const Eigen::MatrixXd& ControllerInputView::N() const {
+    if (!cache_->N) {
+        const int n = dof();
+        cache_->N = Eigen::MatrixXd::Identity(n, n) - in_.model.Jbar * in_.model.J;
+    }
+    return *cache_->N;
+}
+
+const SingularityReport& ControllerInputView::report(bool sigma) const {
+    if (sigma) {
+        if (!cache_->full) cache_->full = computeSingularities(in_.model, parameters_.sbound);
+        return *cache_->full;
+    }
+    if (cache_->full) return *cache_->full;
+    if (!cache_->flags) cache_->flags = computeSingularityFlags(in_.model, parameters_.sbound);
+    return *cache_->flags;
+}
+
+double ControllerInputView::sigmaMin() const { return report(true).sigma_min; }
+
+const SingularityFlags& ControllerInputView::singular() const {
+    if (!cache_->singular_done) {
+        const SingularityReport& r = report(false);
+        SingularityFlags& f = cache_->singular;
+        f.any = r.singular();
+        f.wrist = r.wrist_lock;
+        f.elbow = r.elbow_lock;
+        f.head = r.head_lock;
+        f.named = r.has_named;
+        cache_->singular_done = true;
+    }
+    return cache_->singular;
+}
+
+bool ControllerInputView::opDynamics(const Vector6d& F, Eigen::VectorXd& tau) const {
+    if (policy_ == nullptr) throw std::logic_error("opDynamics: the session has no policy");
+    // The policy reads the report the servo would have computed for it: the flags, or with
+    // σ_min when it reads σ_min.
+    const ControlInput in{in_.t,      in_.model, in_.q, report(policy_->readsSigmaMin()),
+                          in_.wrench, in_.memory};
+    bool fallback = false;
+    policy_->torque(in, F, fallback, tau);
+    return fallback;
+}
+
+const Vector6d& ControllerInputView::sensedWrench() const {
+    static const Vector6d zero = Vector6d::Zero();
+    return in_.wrench != nullptr ? *in_.wrench : zero;
+}
+
+// ---- the controller -----------------------------------------------------------------------------
+
+namespace {
+
+std::string at(double t) {
+    std::ostringstream s;
+    s.precision(9);
+    s << t;
+    return s.str();
+}
+
+class UserControllerAdapter : public Controller {
+  public:
+    UserControllerAdapter(std::string name, std::string origin,
+                          std::unique_ptr<UserController> controller,
+                          const ControllerParameters& parameters,
+                          std::shared_ptr<const OpDynamicsPolicy> policy)
+        : name_(std::move(name)),
+          origin_(std::move(origin)),
+          controller_(std::move(controller)),
+          parameters_(parameters),
+          policy_(std::move(policy)) {}
+
+    ControlMode mode() const override { return ControlMode::User; }
+    std::string name() const override { return name_; }
+    std::string origin() const override { return origin_; }
+
+    void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
+        const int n = static_cast<int>(in.q.size());
+        ControllerOutput& o = ws.user;  // sized once: no allocation per tick
+        if (o.tau.size() != n) o.tau.resize(n);
+        o.tau.setZero();
+        o.fallback = false;
+        const ControllerInputView view(in, parameters_, policy_.get());
+        try {
+            controller_->torques(view, o);
+        } catch (const ControllerError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw ControllerError(name_ + " (" + origin_ + "): at t = " + at(in.t) +
+                                  " s: " + e.what());
+        }
+        if (o.tau.size() != n) {
+            throw ControllerError(name_ + " (" + origin_ + "): at t = " + at(in.t) +
+                                  " s: torques of size " + std::to_string(o.tau.size()) +
+                                  ", the arm has " + std::to_string(n) + " joints");
+        }
+        for (int i = 0; i < n; ++i) {
+            if (!std::isfinite(o.tau[i])) {
+                throw ControllerError(name_ + " (" + origin_ + "): at t = " + at(in.t) +
+                                      " s: torque " + std::to_string(i + 1) + " is " +
+                                      (std::isnan(o.tau[i]) ? "NaN" : "infinite"));
+            }
+        }
+        out.tau = o.tau;
+        out.fallback = o.fallback;
+    }
+
+    DesiredState desired(double t) const override {
+        DesiredState d;
+        DesiredMotion m;
+        if (!controller_->desired(t, m)) return d;
+        d.operational = m.operational;
+        d.x = m.x;
+        d.twist = m.twist;
+        d.q = m.q;
+        d.dq = m.dq;
+        d.end_time = m.end_time;
+        return d;
+    }
+
+    NullSpaceTerms nullSpaceTerms(const ControlInput& in) const override {
+        const ControllerInputView view(in, parameters_, policy_.get());
+        const Eigen::VectorXd tau0 = controller_->nullSpaceTorque(view);
+        NullSpaceTerms t;
+        if (tau0.size() != in.q.size()) return t;
+        t.torque_norm = tau0.norm();
+        t.power = tau0.dot(in.model.dq);
+        t.self_motion = (view.N() * in.model.dq).norm();
+        return t;
+    }
+
+  private:
+    std::string name_, origin_;
+    std::unique_ptr<UserController> controller_;
+    ControllerParameters parameters_;
+    std::shared_ptr<const OpDynamicsPolicy> policy_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> makeUserController(std::string name, std::string origin,
+                                               std::unique_ptr<UserController> controller,
+                                               const ControllerParameters& parameters,
+                                               std::shared_ptr<const OpDynamicsPolicy> policy) {
+    if (!controller) throw std::invalid_argument(name + ": the declaration made no controller");
+    return std::make_unique<UserControllerAdapter>(
+        std::move(name), std::move(origin), std::move(controller), parameters, std::move(policy));
+}
+
+std::string userControllerOrigin(const Controller& c) {
+    return c.mode() == ControlMode::User ? c.origin() : std::string();
+}
+
+}  // namespace osclab
