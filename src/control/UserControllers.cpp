@@ -24,61 +24,52 @@ ControllerParameters publicParameters(const ControlParameters& p) {
 
 // ---- the input's view ---------------------------------------------------------------------------
 
-struct ControllerInputView::Cache {
-    std::optional<Vector6d> twist;
-    std::optional<Eigen::MatrixXd> N;
-    std::optional<SingularityReport> flags, full;  // the flags alone; with σ_min (the SVD)
-    SingularityFlags singular;
-    bool singular_done = false;
-};
-
 ControllerInputView::ControllerInputView(const ControlInput& in,
                                          const ControllerParameters& parameters,
                                          const OpDynamicsPolicy* policy)
-    : in_(in), parameters_(parameters), policy_(policy), cache_(std::make_unique<Cache>()) {}
-ControllerInputView::~ControllerInputView() = default;
+    : in_(in), parameters_(parameters), policy_(policy) {}
 
 OperationalVector ControllerInputView::pose(const OrientationParams* reference) const {
     return currentPose(parameters_.representation, in_.model, reference);
 }
 
 const Vector6d& ControllerInputView::twist() const {
-    if (!cache_->twist) cache_->twist = in_.model.J * in_.model.dq;
-    return *cache_->twist;
+    if (!cache_.twist) cache_.twist = in_.model.J * in_.model.dq;
+    return *cache_.twist;
 }
 
 const Eigen::MatrixXd& ControllerInputView::N() const {
-    if (!cache_->N) {
+    if (!cache_.N) {
         const int n = dof();
-        cache_->N = Eigen::MatrixXd::Identity(n, n) - in_.model.Jbar * in_.model.J;
+        cache_.N = Eigen::MatrixXd::Identity(n, n) - in_.model.Jbar * in_.model.J;
     }
-    return *cache_->N;
+    return *cache_.N;
 }
 
 const SingularityReport& ControllerInputView::report(bool sigma) const {
     if (sigma) {
-        if (!cache_->full) cache_->full = computeSingularities(in_.model, parameters_.sbound);
-        return *cache_->full;
+        if (!cache_.full) cache_.full = computeSingularities(in_.model, parameters_.sbound);
+        return *cache_.full;
     }
-    if (cache_->full) return *cache_->full;
-    if (!cache_->flags) cache_->flags = computeSingularityFlags(in_.model, parameters_.sbound);
-    return *cache_->flags;
+    if (cache_.full) return *cache_.full;
+    if (!cache_.flags) cache_.flags = computeSingularityFlags(in_.model, parameters_.sbound);
+    return *cache_.flags;
 }
 
 double ControllerInputView::sigmaMin() const { return report(true).sigma_min; }
 
 const SingularityFlags& ControllerInputView::singular() const {
-    if (!cache_->singular_done) {
+    if (!cache_.singular) {
         const SingularityReport& r = report(false);
-        SingularityFlags& f = cache_->singular;
+        SingularityFlags f;
         f.any = r.singular();
         f.wrist = r.wrist_lock;
         f.elbow = r.elbow_lock;
         f.head = r.head_lock;
         f.named = r.has_named;
-        cache_->singular_done = true;
+        cache_.singular = f;
     }
-    return cache_->singular;
+    return *cache_.singular;
 }
 
 bool ControllerInputView::opDynamics(const Vector6d& F, Eigen::VectorXd& tau) const {
@@ -121,6 +112,10 @@ class UserControllerAdapter : public Controller {
           policy_(std::move(policy)) {}
 
     ControlMode mode() const override { return ControlMode::User; }
+    // The one line a bad tick stops the run with: the controller, its origin and the time.
+    ControllerError failure(double t, const std::string& what) const {
+        return ControllerError(name_ + " (" + origin_ + "): at t = " + at(t) + " s: " + what);
+    }
     std::string name() const override { return name_; }
     std::string origin() const override { return origin_; }
 
@@ -136,19 +131,16 @@ class UserControllerAdapter : public Controller {
         } catch (const ControllerError&) {
             throw;
         } catch (const std::exception& e) {
-            throw ControllerError(name_ + " (" + origin_ + "): at t = " + at(in.t) +
-                                  " s: " + e.what());
+            throw failure(in.t, e.what());
         }
         if (o.tau.size() != n) {
-            throw ControllerError(name_ + " (" + origin_ + "): at t = " + at(in.t) +
-                                  " s: torques of size " + std::to_string(o.tau.size()) +
-                                  ", the arm has " + std::to_string(n) + " joints");
+            throw failure(in.t, "torques of size " + std::to_string(o.tau.size()) +
+                                    ", the arm has " + std::to_string(n) + " joints");
         }
         for (int i = 0; i < n; ++i) {
             if (!std::isfinite(o.tau[i])) {
-                throw ControllerError(name_ + " (" + origin_ + "): at t = " + at(in.t) +
-                                      " s: torque " + std::to_string(i + 1) + " is " +
-                                      (std::isnan(o.tau[i]) ? "NaN" : "infinite"));
+                throw failure(in.t, "torque " + std::to_string(i + 1) + " is " +
+                                        (std::isnan(o.tau[i]) ? "NaN" : "infinite"));
             }
         }
         out.tau = o.tau;

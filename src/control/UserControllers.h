@@ -4,10 +4,12 @@
 // Internal to the library.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "control/Controllers.h"
 #include "control/UserController.h"
+#include "model/Singularity.h"
 
 namespace osclab {
 
@@ -20,7 +22,6 @@ class ControllerInputView : public ControllerInput {
   public:
     ControllerInputView(const ControlInput& in, const ControllerParameters& parameters,
                         const OpDynamicsPolicy* policy);
-    ~ControllerInputView() override;
     double t() const override { return in_.t; }
     int dof() const override { return static_cast<int>(in_.q.size()); }
     const Eigen::VectorXd& q() const override { return in_.q; }
@@ -52,8 +53,14 @@ class ControllerInputView : public ControllerInput {
     const ControlInput& in_;
     const ControllerParameters& parameters_;
     const OpDynamicsPolicy* policy_;
-    struct Cache;
-    std::unique_ptr<Cache> cache_;
+    // What is computed on demand, in the view itself: no allocation per tick.
+    struct Cache {
+        std::optional<Vector6d> twist;
+        std::optional<Eigen::MatrixXd> N;
+        std::optional<SingularityReport> flags, full;  // the flags alone; with σ_min (the SVD)
+        std::optional<SingularityFlags> singular;
+    };
+    mutable Cache cache_;
 };
 
 /// `controller` (made by the declaration `name`, from `origin`) as a servo controller.
