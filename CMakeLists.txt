@@ -62,13 +62,11 @@ target_link_libraries(osclab_warnings INTERFACE osclab_build)
 enable_testing()
 include(GNUInstallDirs)
 
-# The Python module (python/, docs/python.md) links the static libraries into a shared module:
-# they are compiled as position-independent code when it is built.
+# The Python module (python/, docs/python.md) and controller plugins (control/ControllerPlugin.h)
+# link the static libraries into shared objects: they are compiled as position-independent code.
 option(OSCLAB_BUILD_PYTHON "Build the Python module (pybind11, for /usr/bin/python3)"
     ${PROJECT_IS_TOP_LEVEL})
-if(OSCLAB_BUILD_PYTHON)
-    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(src)
 add_subdirectory(apps)

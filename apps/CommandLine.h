@@ -12,6 +12,7 @@
 
 #include "model/ModelFile.h"
 #include "session/Gather.h"
+#include "session/Session.h"
 #include "trajectory/Orientation.h"
 
 namespace osclab::cli {
@@ -134,6 +135,38 @@ inline ModelChoice modelForGather(const ModelChoice& given, const std::string& f
     }
     return m;  // a missing gather file: its reading says so
 }
+
+/// --controllers LIB.so (repeatable) and --replace: controller plugins (control/
+/// ControllerPlugin.h) loaded into a session, a built-in law replaced only with --replace.
+struct ControllerPlugins {
+    std::vector<std::string> libraries;
+    bool replace = false;
+
+    /// Takes argv[i] (and its value) when it is one of the two flags, advancing i.
+    bool take(int argc, char** argv, int& i) {
+        const std::string flag = argv[i];
+        if (flag == "--replace") {
+            replace = true;
+            return true;
+        }
+        if (flag != "--controllers") return false;
+        if (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0)
+            throw UsageError("--controllers: a plugin library (LIB.so) is missing");
+        libraries.push_back(argv[++i]);
+        return true;
+    }
+    /// Loads them into `s` (SessionError in one line: bad input).
+    void load(Session& s) const {
+        if (replace && libraries.empty())
+            throw UsageError("--replace: no --controllers LIB.so to take the laws from");
+        for (const std::string& lib : libraries) s.loadControllers(lib, replace);
+    }
+};
+
+inline constexpr const char* kControllerFlags =
+    "  --controllers LIB.so: controllers of one's own from a plugin library (docs/\n"
+    "  controllers.md), each a command of its own; --replace: its controllers named as the\n"
+    "  lab's laws (ngoto, track, ...) replace the built-ins (status and the sidecar say so).\n";
 
 /// The usage text's lines for the three flags.
 inline constexpr const char* kModelFlags =

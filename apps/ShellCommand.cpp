@@ -35,19 +35,22 @@ struct ShellOptions {
     std::string script;
     bool keep_going = false;
     bool viz = false;
-    std::string plant;  ///< --plant FILE: the true arm (the shell's `plant FILE`)
-    std::string scene;  ///< --scene FILE: the surfaces (the shell's `scene FILE`)
+    std::string plant;               ///< --plant FILE: the true arm (the shell's `plant FILE`)
+    std::string scene;               ///< --scene FILE: the surfaces (the shell's `scene FILE`)
+    cli::ControllerPlugins plugins;  ///< --controllers LIB.so, --replace
 };
 
 const char* kShellUsage =
     "usage: osclab shell [--model FILE] [--base LINK] [--tip LINK] [--plant FILE] [--out DIR]\n"
-    "                    [--scene FILE] [--keep-going] [--viz]\n"
+    "                    [--scene FILE] [--controllers LIB.so [--replace]] [--keep-going]\n"
+    "                    [--viz]\n"
     "  The lab's command shell: one command per line from the terminal or stdin (type help).\n"
     "  Gather files land in DIR (default .). On stdin, a bad line stops with exit code 2 unless\n"
     "  --keep-going. --viz shows the arm live in Simbody's Visualizer, paced to real time.\n";
 const char* kRunUsage =
     "usage: osclab run SCRIPT [--out DIR] [--model FILE] [--base LINK] [--tip LINK]\n"
-    "                         [--plant FILE] [--scene FILE] [--keep-going] [--viz]\n"
+    "                         [--plant FILE] [--scene FILE] [--controllers LIB.so [--replace]]\n"
+    "                         [--keep-going] [--viz]\n"
     "  Runs a script of shell commands; a bad line is reported as SCRIPT:LINE and stops the\n"
     "  script (exit code 2) unless --keep-going. --viz shows the arm live in Simbody's\n"
     "  Visualizer, paced to real time (the gather files are the same as without it).\n"
@@ -62,12 +65,13 @@ bool parse(int argc, char** argv, bool want_script, ShellOptions& o, const char*
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
         if (osclab::cli::isHelp(a)) {
-            std::cout << (want_script ? kRunUsage : kShellUsage) << cli::kModelFlags;
+            std::cout << (want_script ? kRunUsage : kShellUsage) << cli::kModelFlags
+                      << cli::kControllerFlags;
             help = true;
             return true;
         }
         try {
-            if (o.model.take(argc, argv, i)) continue;
+            if (o.model.take(argc, argv, i) || o.plugins.take(argc, argv, i)) continue;
         } catch (const cli::UsageError& e) {
             std::cerr << "osclab " << who << ": " << e.what() << "\n";
             return false;
@@ -192,6 +196,7 @@ int runShell(int argc, char** argv) {
         Shell shell(o.model.load(), std::cout, o.out);
         shell.session().useInterruptFlag(g_interrupted);
         std::signal(SIGINT, onSigint);  // Ctrl-C from here on: the flag every long step reads
+        o.plugins.load(shell.session());
         plantFromOption(shell, o);
         if (g_interrupted.exchange(false))
             throw std::runtime_error("interrupted (Ctrl-C) while loading --plant or --scene");
@@ -226,6 +231,7 @@ int runScriptCommand(int argc, char** argv) {
         Shell shell(o.model.load(), std::cout, o.out);
         shell.session().useInterruptFlag(g_interrupted);
         std::signal(SIGINT, onSigint);  // Ctrl-C from here on: the flag every long step reads
+        o.plugins.load(shell.session());
         plantFromOption(shell, o);
         if (g_interrupted.exchange(false))
             throw std::runtime_error("interrupted (Ctrl-C) while loading --plant or --scene");

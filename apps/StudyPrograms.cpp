@@ -4,6 +4,7 @@
 #include "StudyPrograms.h"
 
 #include <charconv>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -12,6 +13,7 @@
 #include "ExitCodes.h"
 #include "StudyCommandLine.h"
 #include "io/Files.h"
+#include "session/Session.h"
 #include "study/ForceStudy.h"
 #include "study/IntegratorStudy.h"
 #include "study/Lab4Study.h"
@@ -30,6 +32,7 @@ struct StudyExtras {
     double cap_seconds = 0;                // study_integrators --cap SECONDS
     int jobs = 0;                          // study_robustness --jobs J
     bool specs_only = false;               // study_robustness --specs-only
+    std::string controllers, controller;   // --controllers LIB.so --controller NAME
 };
 
 struct StudyProgram {
@@ -48,6 +51,21 @@ std::string valueOf(int argc, char** argv, int& i) {
 }
 
 bool noFlags(int, char**, int&, StudyExtras&) { return false; }
+
+// --controllers LIB.so and --controller NAME: a controller of one's own beside the built-ins.
+bool ownController(int argc, char** argv, int& i, StudyExtras& x) {
+    const std::string a = argv[i];
+    if (a == "--controllers") {
+        x.controllers =
+            std::filesystem::absolute(valueOf(argc, argv, i)).lexically_normal().string();
+        return true;
+    }
+    if (a == "--controller") {
+        x.controller = valueOf(argc, argv, i);
+        return true;
+    }
+    return false;
+}
 
 template <class Options>
 Options withCommon(const study::Options& common) {
@@ -69,8 +87,17 @@ study::Result runForce(const study::Options& c, const StudyExtras&) {
     return runForceStudy(withCommon<ForceStudyOptions>(c), std::cerr);
 }
 
-study::Result runSingularity(const study::Options& c, const StudyExtras&) {
-    return runSingularityStudy(withCommon<SingularityStudyOptions>(c), std::cerr);
+study::Result runSingularity(const study::Options& c, const StudyExtras& x) {
+    SingularityStudyOptions o = withCommon<SingularityStudyOptions>(c);
+    o.controllers = x.controllers;
+    o.controller = x.controller;
+    try {
+        return runSingularityStudy(o, std::cerr);
+    } catch (const std::invalid_argument& e) {  // --controller, --controllers
+        throw UsageError(e.what());
+    } catch (const SessionError& e) {  // a plugin that does not load
+        throw UsageError(e.what());
+    }
 }
 
 study::Result runRedundancy(const study::Options& c, const StudyExtras&) {
@@ -92,7 +119,16 @@ study::Result runRobustness(const study::Options& c, const StudyExtras& x) {
     RobustnessStudyOptions o = withCommon<RobustnessStudyOptions>(c);
     o.jobs = x.jobs;
     o.specs_only = x.specs_only;
-    const RobustnessStudyResult r = runRobustnessStudy(o, std::cerr);
+    o.controllers = x.controllers;
+    o.controller = x.controller;
+    RobustnessStudyResult r;
+    try {
+        r = runRobustnessStudy(o, std::cerr);
+    } catch (const std::invalid_argument& e) {  // --controller, --controllers
+        throw UsageError(e.what());
+    } catch (const SessionError& e) {  // a plugin that does not load
+        throw UsageError(e.what());
+    }
     if (o.specs_only)
         for (const auto& w : r.sweeps) std::cout << w.spec_path << ": " << w.cases << " cases\n";
     return r;
@@ -144,9 +180,12 @@ const StudyProgram kPrograms[] = {
      true, noFlags, runForce},
     {"study_singularity",
      "usage: study_singularity [--out DIR] [--quick] [--integrator NAME] [--accuracy A]\n"
+     "                         [--controllers LIB.so --controller NAME]\n"
      "  Three motions near the PUMA's singularities under goto and track with three OpDynamics\n"
-     "  policies; figures, tables and a report under DIR (default out/singularity).\n",
-     true, noFlags, runSingularity},
+     "  policies; figures, tables and a report under DIR (default out/singularity).\n"
+     "  --controller NAME from the plugin --controllers LIB.so (a command taking a pose,\n"
+     "  docs/controllers.md): run beside goto and track on every motion and policy.\n",
+     true, ownController, runSingularity},
     {"study_redundancy",
      "usage: study_redundancy [--out DIR] [--quick] [--integrator NAME] [--accuracy A]\n"
      "  Lab 4's experiment-1 motion on the Franka FR3 and the KUKA iiwa 14, with the null space\n"
@@ -155,6 +194,7 @@ const StudyProgram kPrograms[] = {
      true, noFlags, runRedundancy},
     {"study_robustness",
      "usage: study_robustness [--out DIR] [--quick] [--jobs J] [--specs-only]\n"
+     "                        [--controllers LIB.so --controller NAME]\n"
      "  Lab 4's experiment 1 under track and ntrack on the kit PUMA and track on the Franka FR3,\n"
      "  with an unmodelled payload (0-5 kg) and link mass and centre-of-mass errors (up to +-30 "
      "%,\n"
@@ -162,8 +202,11 @@ const StudyProgram kPrograms[] = {
      "  (DIR/specs/, rows in DIR/sweeps/), figures, tables and a report under DIR (default\n"
      "  out/robustness). Rows already in DIR are kept, so a study whose sweeps ran on a cluster\n"
      "  only analyses. --quick: 108 cases instead of 6336. --jobs J: cases at a time (default:\n"
-     "  one per core). --specs-only: write the specs and stop. Exit code 0: every case ran; 1: a\n"
-     "  case or the output failed; 2: bad input.\n",
+     "  one per core). --specs-only: write the specs and stop. --controller NAME from the plugin\n"
+     "  --controllers LIB.so (a command taking a pose, docs/controllers.md): its own sweep\n"
+     "  puma_NAME, the PUMA's track with NAME in place of track, beside the built-ins in every\n"
+     "  table and figure. Exit code 0: every case ran; 1: a case or the output failed; 2: bad\n"
+     "  input.\n",
      false,
      [](int argc, char** argv, int& i, StudyExtras& x) {
          const std::string a = argv[i];
@@ -171,6 +214,7 @@ const StudyProgram kPrograms[] = {
              x.specs_only = true;
              return true;
          }
+         if (ownController(argc, argv, i, x)) return true;
          if (a != "--jobs") return false;
          const std::string v = valueOf(argc, argv, i);
          const auto r = std::from_chars(v.data(), v.data() + v.size(), x.jobs);

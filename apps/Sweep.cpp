@@ -10,6 +10,7 @@
 #include "CommandLine.h"
 #include "ExitCodes.h"
 #include "model/ModelFile.h"
+#include "session/Session.h"
 #include "study/Report.h"
 #include "sweep/SweepRun.h"
 
@@ -19,17 +20,21 @@ namespace {
 
 const char* kRunUsage =
     "usage: osclab sweep SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume [--retry-errors]] "
-    "[--case-timeout S] [--base LINK] [--tip LINK] (osclab sweep --help)";
+    "[--case-timeout S] [--base LINK] [--tip LINK] [--controllers LIB.so [--replace]] (osclab "
+    "sweep --help)";
 
 const char* kUsage =
     "usage: osclab sweep SPEC.yaml --out DIR [--shard I/N] [--jobs J] [--resume [--retry-errors]]\n"
     "                    [--case-timeout S] [--base LINK] [--tip LINK]\n"
+    "                    [--controllers LIB.so [--replace]]\n"
     "       osclab sweep merge DIR... --out FILE\n"
     "  Runs every case of SPEC (docs/sweeps.md), or those with index % N == I, J processes at a\n"
     "  time, one row per case in DIR/cases/; DIR/table.csv when every case is done there.\n"
     "  --resume skips cases whose whole row exists; --retry-errors runs their error rows again.\n"
     "  --case-timeout S (0 < S <= 1e6, default the spec's case_timeout, 3600) ends a case that\n"
     "  runs longer as an error row. --base/--tip choose a URDF model's chain (over the spec's).\n"
+    "  --controllers LIB.so: a controller plugin every case loads (after the spec's\n"
+    "  controllers:), --replace: its laws named as the built-ins' replace them.\n"
     "  Sweeps of one spec may share DIR at once: each case runs in the one that claims it first.\n"
     "  merge combines shards' rows into FILE (CSV), and their wall times into FILE's name with\n"
     "  .walls.csv (machine-dependent, so apart).\n"
@@ -73,7 +78,8 @@ int merge(int argc, char** argv) {
 
 int run(int argc, char** argv) {
     std::string spec_path, base, tip;
-    bool retry = false;
+    std::vector<std::string> plugins;  // --controllers, after the spec's controllers:
+    bool retry = false, replace = false;
     sweep::SweepOptions o;
     for (int i = 0; i < argc; ++i) {
         const std::string a = argv[i];
@@ -104,6 +110,10 @@ int run(int argc, char** argv) {
                 throw cli::UsageError("--case-timeout: '" + v +
                                       "' is not a number of seconds in (0, 1e6]");
             o.case_timeout = t;
+        } else if (a == "--controllers") {
+            plugins.push_back(value());
+        } else if (a == "--replace") {
+            replace = true;
         } else if (a == "--base") {
             base = value();
         } else if (a == "--tip") {
@@ -120,6 +130,20 @@ int run(int argc, char** argv) {
     sweep::Spec spec = sweep::loadSpec(spec_path);
     if (!base.empty()) spec.base = base;
     if (!tip.empty()) spec.tip = tip;
+    for (const std::string& lib : plugins) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(lib, ec))
+            throw cli::UsageError("--controllers: cannot find the plugin " + lib);
+        spec.controllers.push_back(std::filesystem::absolute(lib).lexically_normal().string());
+    }
+    if (replace && spec.controllers.empty())
+        throw cli::UsageError("--replace: no --controllers LIB.so to take the laws from");
+    spec.replace = spec.replace || replace;
+    if (!spec.controllers.empty()) {  // a plugin that does not load is one line, not a row each
+        Session probe(loadModelFile(spec.model.empty() ? defaultModelPath() : spec.model,
+                                    UrdfChain{spec.base, spec.tip}));
+        for (const std::string& lib : spec.controllers) probe.loadControllers(lib, spec.replace);
+    }
     const sweep::RunSummary s = sweep::runSweep(spec, o, std::cerr);
     std::cout << o.out_dir << ": " << s.total << " cases in this shard, " << s.skipped
               << " already done, " << s.failed << " failed\n";

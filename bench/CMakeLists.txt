@@ -28,3 +28,14 @@ else()
     message(STATUS "OSCLAB_BUILD_PEERS is off, or Orocos KDL or MuJoCo not found: the peer "
         "benchmarks are not built")
 endif()
+
+# A controller of one's own against the built-in law (bench_controllers.cpp): the lab's track as
+# the test plugin (tests/control/plugin), built here as a library of its own.
+add_library(bench_track_plugin MODULE ${PROJECT_SOURCE_DIR}/tests/control/plugin/lab_plugin.cpp)
+target_include_directories(bench_track_plugin PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_track_plugin PRIVATE osclab_control osclab_warnings)
+add_executable(bench_controllers bench_controllers.cpp)
+target_link_libraries(bench_controllers PRIVATE osclab_session osclab_warnings benchmark::benchmark)
+target_compile_definitions(bench_controllers PRIVATE
+    OSCLAB_TEST_PLUGIN="$<TARGET_FILE:bench_track_plugin>")
+add_dependencies(bench_controllers bench_track_plugin)

@@ -24,6 +24,7 @@ packages=(
     libjs-three                       # three.js, inlined into the 3-D view's pages
     libmuparser-dev                   # muparser: the sweep's formula parameters
     libedit-dev                       # line editing in the shell on a terminal (BSD)
+    libssl-dev                        # OpenSSL's SHA-256: a controller plugin's hash
     pybind11-dev python3-dev python3-numpy  # the Python module, for Debian's /usr/bin/python3
 )
 # The tests and benchmarks only.

@@ -3,7 +3,9 @@ add_library(osclab_io io/Files.cpp)
 target_include_directories(osclab_io PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/osclab>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(osclab_io PRIVATE osclab_warnings)
+# OpenSSL's libcrypto: the SHA-256 of a controller plugin (io::sha256File).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(osclab_io PRIVATE OpenSSL::Crypto osclab_warnings)
 
 # osclab_model: robot description, model files, Simbody plant, operational-space model.
 add_library(osclab_model
@@ -115,11 +117,12 @@ add_library(osclab_session
     session/SessionPlant.cpp
     session/SessionRun.cpp
     session/SessionControllers.cpp
+    session/SessionPlugins.cpp
     session/ValueRanges.cpp
     ${OSCLAB_VERSION_CPP}
 )
 add_dependencies(osclab_session osclab_version_file)
-target_link_libraries(osclab_session PUBLIC osclab_simulation osclab_io PRIVATE osclab_warnings)
+target_link_libraries(osclab_session PUBLIC osclab_simulation osclab_io PRIVATE ${CMAKE_DL_LIBS} osclab_warnings)
 
 # osclab_shell: the lab's command shell over a Session, and reruns from the sidecars.
 add_library(osclab_shell

@@ -25,6 +25,7 @@ add_executable(osclab_tests
     control/test_MotionForce.cpp
     control/test_NullSpace.cpp
     control/test_UserController.cpp
+    control/test_ControllerPlugins.cpp
     control/test_TaskHierarchy.cpp
     control/test_SampledDamping.cpp
     sweep/test_Sweep.cpp
@@ -55,6 +56,27 @@ add_executable(osclab_tests
     study/test_Report.cpp
 )
 target_include_directories(osclab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The test plugins (tests/control/plugin/): the lab's track on the public interface as a plugin
+# library, under names of its own and, for --replace, under the built-ins'.
+foreach(variant plugin replace)
+    add_library(osclab_test_${variant} MODULE control/plugin/lab_plugin.cpp)
+    target_include_directories(osclab_test_${variant} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(osclab_test_${variant} PRIVATE osclab_control osclab_warnings)
+    set_target_properties(osclab_test_${variant} PROPERTIES PREFIX "lib"
+        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+endforeach()
+target_compile_definitions(osclab_test_replace PRIVATE OSCLAB_TEST_REPLACE)
+# examples/cpp/impedance built in the tree too (the package test builds it against the install).
+add_library(osclab_example_impedance MODULE ${PROJECT_SOURCE_DIR}/examples/cpp/impedance/impedance.cpp)
+target_link_libraries(osclab_example_impedance PRIVATE osclab_control)
+set_target_properties(osclab_example_impedance PROPERTIES PREFIX "lib" OUTPUT_NAME impedance
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+add_dependencies(osclab_tests osclab_test_plugin osclab_test_replace osclab_example_impedance)
+target_compile_definitions(osclab_tests PRIVATE
+    OSCLAB_TEST_PLUGIN="${CMAKE_CURRENT_BINARY_DIR}/plugins/libosclab_test_plugin.so"
+    OSCLAB_TEST_REPLACE_PLUGIN="${CMAKE_CURRENT_BINARY_DIR}/plugins/libosclab_test_replace.so"
+    OSCLAB_DATA_LIBRARY="$<TARGET_FILE:osclab_data>")
 if(OSCLAB_PCH)
     target_precompile_headers(osclab_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/model/Simbody.h"
         <Eigen/Dense>)
@@ -94,10 +116,15 @@ list(TRANSFORM study_test_sources APPEND .cpp)
 add_executable(osclab_study_tests ${study_test_sources})
 target_include_directories(osclab_study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_study_tests PRIVATE osclab_study osclab_warnings GTest::gtest_main)
-target_compile_definitions(osclab_study_tests PRIVATE OSCLAB_BINARY="$<TARGET_FILE:osclab>")
+target_compile_definitions(osclab_study_tests PRIVATE OSCLAB_BINARY="$<TARGET_FILE:osclab>"
+    OSCLAB_TEST_PLUGIN="${CMAKE_CURRENT_BINARY_DIR}/plugins/libosclab_test_plugin.so")
+add_dependencies(osclab_study_tests osclab_test_plugin)
 foreach(study ${OSCLAB_STUDIES})
     add_test(NAME ${study}.ReducedStudy COMMAND osclab_study_tests --gtest_filter=${study}.*)
 endforeach()
+# study_singularity with a controller of one's own: a run of the study of its own.
+add_test(NAME SingularityStudy.OwnController
+    COMMAND osclab_study_tests --gtest_filter=SingularityStudyOwnController.*)
 
 # Cross-checks against Orocos KDL and MuJoCo, when the bench found them (bench/CMakeLists.txt).
 if(TARGET osclab_peers)
@@ -152,7 +179,7 @@ if(OSCLAB_BUILD_PYTHON)
         add_test(NAME python.${area}
             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider -s ${file})
         set_tests_properties(python.${area} PROPERTIES TIMEOUT 600
-            ENVIRONMENT "PYTHONPATH=${OSCLAB_PYTHON_DIR};OSCLAB_BINARY=$<TARGET_FILE:osclab>")
+            ENVIRONMENT "PYTHONPATH=${OSCLAB_PYTHON_DIR};OSCLAB_BINARY=$<TARGET_FILE:osclab>;OSCLAB_PLUGINS=${CMAKE_CURRENT_BINARY_DIR}/plugins")
     endforeach()
     add_dependencies(osclab_tests osclab_python)
 endif()

@@ -9,3 +9,7 @@ find_package(osclab 0.1 REQUIRED CONFIG)
 
 add_executable(fr3_track fr3_track.cpp)
 target_link_libraries(fr3_track PRIVATE osclab::osclab)
+
+# Khatib's quantities from a model file, without a session (<osclab/model/OpSpaceData.h>).
+add_executable(quantities quantities.cpp)
+target_link_libraries(quantities PRIVATE osclab::osclab osclab::model)

@@ -21,6 +21,15 @@ void bindTrajectory(pybind11::module_& m);
 void bindSession(pybind11::module_& m);
 /// The Session's contact and force methods (force.cpp), on the class bindSession made.
 void bindForce(pybind11::class_<Session>& s);
+/// Controllers of one's own in Python (controller.cpp): osclab.ControllerInput, ...
+/// ControllerStart and the Session's add_controller, start_controller, load_controllers, step.
+void bindController(pybind11::module_& m, pybind11::class_<Session>& s);
+/// Raises again the exception a Python controller raised, when `what` (a ControllerError's
+/// message) is the run's end it caused; false when there is none.
+bool restorePendingControllerError(const std::string& what);
+/// In a signal handler: when a Python controller's code is running, asks Python to raise
+/// KeyboardInterrupt in it and returns true.
+bool interruptsController();
 void bindSweep(pybind11::module_& m);
 void bindView(pybind11::module_& m);
 

@@ -6,6 +6,8 @@
 #include "model/ModelFile.h"
 #include "model/UrdfExport.h"
 #include "session/Session.h"
+#include "shell/Rerun.h"
+#include "simulation/SimulationErrors.h"
 #include "simulation/Stepper.h"
 #include "sweep/SweepRun.h"
 #include "sweep/SweepSpec.h"
@@ -73,10 +75,14 @@ void bindErrors(py::module_& m) {
             PyErr_SetString(isInterruption(what) ? PyExc_KeyboardInterrupt : g_error, what.c_str());
         } catch (const DivergenceError& e) {
             raiseDivergence(e.what());
+        } catch (const ControllerError& e) {  // a Python controller's own exception, if it was
+            if (!restorePendingControllerError(e.what())) PyErr_SetString(g_simulation, e.what());
         } catch (const SimulationError& e) {
             PyErr_SetString(g_simulation, e.what());
         } catch (const SimulationInterrupted& e) {
             PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+        } catch (const RerunError& e) {
+            PyErr_SetString(g_error, e.what());
         } catch (const sweep::SweepFailure& e) {
             PyErr_SetString(g_failure, e.what());
         } catch (const sweep::SpecError& e) {

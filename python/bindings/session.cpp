@@ -29,7 +29,11 @@ std::mutex g_signal_mutex;
 int g_running = 0;
 struct sigaction g_python_handler;
 
-extern "C" void onSigint(int) { g_interrupt.store(true); }
+// In a Python controller's code, Ctrl-C is Python's KeyboardInterrupt there (it may never
+// return to osclab); elsewhere the flag the run reads between steps.
+extern "C" void onSigint(int) {
+    if (!interruptsController()) g_interrupt.store(true);
+}
 
 // Installs the handler for the length of a run (from any thread; the first installs, the last
 // restores Python's). A Ctrl-C that came after the run had ended is given back to Python.
@@ -441,6 +445,7 @@ void bindSession(py::module_& m) {
     bindArmAndTime(s);
     bindReadings(s);
     bindForce(s);
+    bindController(m, s);
     bindRecorder(m);
 }
 

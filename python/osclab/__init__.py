@@ -14,7 +14,8 @@ shell prints. docs/python.md is the guide.
 from ._osclab import *  # noqa: F401,F403
 from ._osclab import (DivergenceError, Error, Failure, Model, Pose, Recorder, Session,  # noqa: F401
                       SimulationError, Spline, SweepSpec, View, load_model, load_spec, quantities,
-                      read_table, run_sweep)
+                      read_table, rerun, run_sweep)
+from ._controllers import Controller  # noqa: F401
 
 __all__ = [name for name in dir() if not name.startswith("_")]
 

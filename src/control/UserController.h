@@ -151,6 +151,17 @@ struct ControllerStart {
     }
 };
 
+/// Where a controller's code is, for the sidecar and `osclab rerun`: set by osclab's loaders
+/// (a plugin library's file and SHA-256; a Python class's module file, the source's SHA-256 and
+/// its constructor's arguments as JSON). A controller compiled into the program keeps "c++".
+struct ControllerSource {
+    std::string kind = "c++";  ///< "c++", "plugin" or "python"
+    std::string file;          ///< the plugin library or the Python module (absolute)
+    std::string sha256;        ///< of that file
+    std::string class_name;    ///< python: module.Class
+    std::string arguments;     ///< python: the constructor's arguments, JSON
+};
+
 /// A controller of one's own, as the session registers it.
 struct ControllerDeclaration {
     std::string name;  ///< the command's word: lowercase letters, digits, '_' (not a built-in's)
@@ -163,6 +174,7 @@ struct ControllerDeclaration {
     /// Makes the controller at its start; throw std::invalid_argument to refuse the start (the
     /// message goes to the user as the command's one line).
     std::function<std::unique_ptr<UserController>(const ControllerStart&)> make;
+    ControllerSource source;  ///< set by the loaders
 };
 
 }  // namespace osclab

@@ -150,7 +150,13 @@ class UserControllerAdapter : public Controller {
     DesiredState desired(double t) const override {
         DesiredState d;
         DesiredMotion m;
-        if (!controller_->desired(t, m)) return d;
+        try {
+            if (!controller_->desired(t, m)) return d;
+        } catch (const ControllerError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw failure(t, std::string("its desired motion: ") + e.what());
+        }
         d.operational = m.operational;
         d.x = m.x;
         d.twist = m.twist;
@@ -162,7 +168,14 @@ class UserControllerAdapter : public Controller {
 
     NullSpaceTerms nullSpaceTerms(const ControlInput& in) const override {
         const ControllerInputView view(in, parameters_, policy_.get());
-        const Eigen::VectorXd tau0 = controller_->nullSpaceTorque(view);
+        Eigen::VectorXd tau0;
+        try {
+            tau0 = controller_->nullSpaceTorque(view);
+        } catch (const ControllerError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw failure(in.t, std::string("its null-space torque: ") + e.what());
+        }
         NullSpaceTerms t;
         if (tau0.size() != in.q.size()) return t;
         t.torque_norm = tau0.norm();

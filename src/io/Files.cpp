@@ -1,6 +1,7 @@
 #include "io/Files.h"
 
 #include <fcntl.h>
+#include <openssl/evp.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -148,6 +149,21 @@ std::string readWhole(const fs::path& path) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) fail("read", path, errno);
     return readAndClose(fd, path, std::numeric_limits<std::uintmax_t>::max(), 0);
+}
+
+std::string sha256File(const fs::path& path) {
+    const std::string bytes = readWhole(path);
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int size = 0;
+    if (EVP_Digest(bytes.data(), bytes.size(), digest, &size, EVP_sha256(), nullptr) != 1)
+        throw FileError("cannot compute the SHA-256 of " + path.string());
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    for (unsigned int i = 0; i < size; ++i) {
+        out += hex[digest[i] >> 4];
+        out += hex[digest[i] & 15];
+    }
+    return out;
 }
 
 LineFile::LineFile(const fs::path& path) : path_(path) {

@@ -59,6 +59,10 @@ void writeWhole(const std::filesystem::path& path, std::string_view text);
 /// The whole text of `path`. Throws FileError when it cannot be opened or read.
 std::string readWhole(const std::filesystem::path& path);
 
+/// The SHA-256 of the file `path`'s bytes, 64 lowercase hex digits (OpenSSL's). Throws FileError
+/// when it cannot be read.
+std::string sha256File(const std::filesystem::path& path);
+
 /// A file written a line (or several) at a time, each append() reaching the OS at once, so that
 /// a run cut short by an error or a signal leaves every line it wrote.
 class LineFile {

@@ -68,10 +68,7 @@ OpSpaceData::OpSpaceData(const ChainStructure& arm)
       p(Vector6d::Zero()),
       chain(arm.dof(), static_cast<int>(arm.bodies().size())),
       M_llt(arm.dof()),
-      nx6(Eigen::MatrixXd::Zero(arm.dof(), 6)),
-      JF_sim(6, arm.dof()),
-      M_sim(arm.dof(), arm.dof()),
-      vec_sim(arm.dof()) {
+      nx6(Eigen::MatrixXd::Zero(arm.dof(), 6)) {
     for (int i = 0; i < arm.dof(); ++i) chain.prismatic[i] = arm.isPrismatic(i);
     const ChainPoses at_zero = computeChainPoses(arm.model(), Eigen::VectorXd::Zero(arm.dof()));
     named_singularities = hasNamedSingularities({at_zero.axis_origin, at_zero.axis});
@@ -348,12 +345,13 @@ void computeKinematicsWithOperators(const Plant& plant, const State& state, OpSp
     d.p_WT = toEigen(X_WT.p());
     d.R_WT = toEigen(X_WT.R());
     // Simbody's frame Jacobian: rows [ω; v] of frame T with origin at the station.
+    Matrix JF_sim(6, plant.dof());  // the reference path: its own scratch
     plant.matter().calcFrameJacobian(state, body.getMobilizedBodyIndex(),
-                                     plant.operationalFrame().p(), d.JF_sim);
+                                     plant.operationalFrame().p(), JF_sim);
     for (int c = 0; c < plant.dof(); ++c) {
         for (int r = 0; r < 3; ++r) {
-            d.J(r, c) = d.JF_sim(3 + r, c);
-            d.J(3 + r, c) = d.JF_sim(r, c);
+            d.J(r, c) = JF_sim(3 + r, c);
+            d.J(3 + r, c) = JF_sim(r, c);
         }
     }
 }
@@ -376,28 +374,31 @@ void computeJointSpaceDynamicsWithOperators(const Plant& plant, const State& sta
     const SimbodyMatterSubsystem& matter = plant.matter();
     const int n = plant.dof();
 
-    matter.calcM(state, d.M_sim);
+    Matrix M_sim(n, n);  // the reference path: its own scratch
+    Vector vec_sim(n);
+    Vector_<SpatialVec> gravity_forces;
+    matter.calcM(state, M_sim);
     for (int c = 0; c < n; ++c)
-        for (int r = 0; r < n; ++r) d.M(r, c) = d.M_sim(r, c) + plant.M_add()(r, c);
+        for (int r = 0; r < n; ++r) d.M(r, c) = M_sim(r, c) + plant.M_add()(r, c);
 
     // b: inverse dynamics at q̈ = 0 with no applied force.
     matter.calcResidualForceIgnoringConstraints(state, Vector(), Vector_<SpatialVec>(), Vector(),
-                                                d.vec_sim);
-    for (int i = 0; i < n; ++i) d.b[i] = d.vec_sim[i];
+                                                vec_sim);
+    for (int i = 0; i < n; ++i) d.b[i] = vec_sim[i];
 
     // G = −Jᵀ F_g: m·g at each centre of mass as spatial forces at the body origins, mapped to
     // generalized forces by the system Jacobian transpose.
     const int nb = matter.getNumBodies();
-    d.gravity_forces.resize(nb);
+    gravity_forces.resize(nb);
     const Vec3 g(plant.model().gravity.x(), plant.model().gravity.y(), plant.model().gravity.z());
     for (MobilizedBodyIndex ix(0); ix < nb; ++ix) {
         const MobilizedBody& mb = matter.getMobilizedBody(ix);
         const Real m = mb.getBodyMass(state);
         const Vec3 com_W = mb.getBodyRotation(state) * mb.getBodyMassCenterStation(state);
-        d.gravity_forces[ix] = SpatialVec(com_W % (m * g), m * g);
+        gravity_forces[ix] = SpatialVec(com_W % (m * g), m * g);
     }
-    matter.multiplyBySystemJacobianTranspose(state, d.gravity_forces, d.vec_sim);
-    for (int i = 0; i < n; ++i) d.G[i] = -d.vec_sim[i];
+    matter.multiplyBySystemJacobianTranspose(state, gravity_forces, vec_sim);
+    for (int i = 0; i < n; ++i) d.G[i] = -vec_sim[i];
 }
 
 void computeOperationalSpaceWithOperators(const Plant& plant, const State& state, OpSpaceData& d) {

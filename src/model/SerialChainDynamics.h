@@ -1,7 +1,7 @@
 #pragma once
 // Joint-space terms of a serial chain of revolute and prismatic joints from its world-frame
 // geometry: pure Eigen,
-// no Simbody. The plant's fast path (OperationalSpace.h) feeds it the body poses Simbody has
+// no Simbody. The plant's fast path (OperationalSpace.h) feeds it the body poses the plant has
 // already realized; the result matches Simbody's own operators (tested).
 //
 // Inputs, all in the base frame W, for joints i = 0..n−1 and rigid bodies k:

@@ -283,6 +283,10 @@ std::string Recorder::sidecar(const std::string& stopped, bool complete) const {
     if (!stopped.empty()) gather["stopped"] = stopped;
     gather["command"] = command_;  // commands[command] is the command that started it
     j["gather"] = gather;
+    // The controllers of one's own registered by now (one registered after the file started
+    // may run in it): the settings' list as it stands.
+    const json now = json::parse(session_->settingsJson());
+    if (now.contains("controllers")) j["controllers"] = now["controllers"];
     j["mode_at_start"] = mode_at_start_;
     // What the session's runs warned of (a joint past its velocity limit); none: no key.
     if (!session_->warnings().empty()) j["warnings"] = session_->warnings();
@@ -292,14 +296,17 @@ std::string Recorder::sidecar(const std::string& stopped, bool complete) const {
     std::size_t first = command_;  // the mode command the file started under, if any
     for (std::size_t i = std::min(command_, log.size()); i-- > 0;) {
         const std::string w = word(i);
-        if (isModeCommand(w) || w == "setq" || w == "setx" || w == "plant" || w == "payload" ||
+        if (isModeCommand(w) || session_->hasController(w) || w == "step" || w == "setq" ||
+            w == "setx" || w == "plant" || w == "payload" ||
             w == "perturb") {  // the last that set the controller (setq, setx: float)
             first = i;
             break;
         }
     }
     for (std::size_t i = first; i < log.size(); ++i) {
-        if (isModeCommand(word(i)) || (i == first && i < command_))
+        const std::string w = word(i);
+        if (isModeCommand(w) || session_->hasController(w) || w == "step" ||
+            (i == first && i < command_))
             modes.push_back({{"t", log[i].t}, {"command", log[i].line}});
     }
     j["modes"] = modes;

@@ -95,7 +95,8 @@ double Session::Impl::ranged(const char* command, const char* value, double v, d
 void Session::Impl::warnIfDampingUnstable(const std::string& command) const {
     const Simulation& s = *sim;
     const ControlMode mode = s.controller().mode();
-    if (!s.options().sampled || mode == ControlMode::Float) return;
+    // A controller of one's own has its own damping, which this check cannot know.
+    if (!s.options().sampled || mode == ControlMode::Float || mode == ControlMode::User) return;
     const OpSpaceData& d = s.model();
     const int n = s.plant().dof();
     const bool operational = isOperational(mode);
@@ -154,6 +155,20 @@ void Session::Impl::start(std::unique_ptr<Controller> controller, const std::str
 
 // ---- the control modes --------------------------------------------------------------------------
 
+namespace {
+// A built-in command's arguments as a replacing controller's call (Session::addController).
+Session::ControllerCall joints(const VectorXd& q) {
+    Session::ControllerCall c;
+    c.q = q;
+    return c;
+}
+Session::ControllerCall posed(const Pose& goal) {
+    Session::ControllerCall c;
+    c.pose = goal;
+    return c;
+}
+}  // namespace
+
 void Session::floatArm() {
     const CallGuard guard(*this, "floatArm");
     m_->logged([] { return Impl::Lines{"float"}; },
@@ -168,6 +183,8 @@ void Session::jointHold(Law law) {
     const std::string command = named("jhold", law);
     m_->logged([&] { return Impl::Lines{command}; },
                [&] {
+                   if (m_->isReplaced(command))
+                       return static_cast<void>(m_->startUser(command, {}));
                    m_->plan.clear();
                    Simulation& s = *m_->sim;
                    m_->start(makeJointHold(s.plant().q(s.state()), law == Law::Dynamic, m_->params),
@@ -180,6 +197,8 @@ void Session::jointGoto(const VectorXd& q, Law law) {
     const std::string command = named("jgoto", law);
     m_->logged([&] { return Impl::Lines{command + " " + detail::degreeList(q)}; },
                [&] {
+                   if (m_->isReplaced(command))
+                       return static_cast<void>(m_->startUser(command, joints(q)));
                    m_->plan.clear();
                    m_->start(
                        makeJointGoto(m_->jointGoal(command, q), law == Law::Dynamic, m_->params),
@@ -208,6 +227,7 @@ double Session::jointTrack(const VectorXd& q, Law law) {
     const std::string command = named("jtrack", law);
     return m_->logged([&] { return Impl::Lines{command + " " + detail::degreeList(q)}; },
                       [&] {
+                          if (m_->isReplaced(command)) return m_->startUser(command, joints(q));
                           m_->plan.clear();
                           return m_->jointSpline(command, m_->jointGoal(command, q), law);
                       });
@@ -218,6 +238,7 @@ double Session::xtrack(const Pose& goal, Law law) {
     const std::string command = named("xtrack", law);
     return m_->logged([&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
                       [&] {
+                          if (m_->isReplaced(command)) return m_->startUser(command, posed(goal));
                           m_->plan.clear();
                           return m_->jointSpline(
                               command, m_->inverseKinematics(command, m_->typedPose(command, goal)),
@@ -231,6 +252,7 @@ void Session::hold(Law law) {
     m_->logged(
         [&] { return Impl::Lines{command}; },
         [&] {
+            if (m_->isReplaced(command)) return static_cast<void>(m_->startUser(command, {}));
             m_->plan.clear();
             m_->requireTaskFits(command);
             Simulation& s = *m_->sim;
@@ -245,6 +267,8 @@ void Session::gotoPose(const Pose& goal, Law law) {
     const std::string command = named("goto", law);
     m_->logged([&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
                [&] {
+                   if (m_->isReplaced(command))
+                       return static_cast<void>(m_->startUser(command, posed(goal)));
                    const TypedPose p = m_->operationalGoal(command, goal);
                    m_->start(makeOperationalGoto(p.x, law == Law::Dynamic, m_->startTask(),
                                                  m_->sim->policy()),
@@ -257,7 +281,11 @@ TrackPlan Session::track(const Pose& goal, Law law) {
     const std::string command = named("track", law);
     return m_->logged(
         [&] { return Impl::Lines{command + " " + m_->poseText(goal)}; },
-        [&] { return m_->operationalSpline(command, m_->operationalGoal(command, goal), law); });
+        [&] {
+            if (m_->isReplaced(command))
+                return TrackPlan{m_->startUser(command, posed(goal)), "its own law (replaced)"};
+            return m_->operationalSpline(command, m_->operationalGoal(command, goal), law);
+        });
 }
 
 // ---- gains and limits ---------------------------------------------------------------------------

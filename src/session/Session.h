@@ -144,7 +144,23 @@ class Session {
     /// startController). Throws SessionError, nothing registered, for a name that is not
     /// lowercase letters, digits and '_' starting with a letter, a built-in mode's name, one
     /// already registered, no factory, or number arguments without a valid range.
-    void addController(ControllerDeclaration declaration);
+    /// With `replace`, the name may be one of the lab's built-in laws (njhold .. xtrack; the
+    /// shell's --replace): that command and its Session method (hold, gotoPose, track, ...) then
+    /// start this controller, which must declare the built-in's arguments; status, help and the
+    /// sidecar say whose law runs.
+    void addController(ControllerDeclaration declaration, bool replace = false);
+    /// Loads the plugin library `library` (control/ControllerPlugin.h) and registers its
+    /// controllers, each with the library's absolute path and SHA-256 as its origin and source;
+    /// returns their names. Throws SessionError in one line, nothing registered, when the file is
+    /// not a plugin, was built for another plugin ABI, changed since this process loaded it, or
+    /// a controller refuses registration (`replace` as addController's). A library stays loaded
+    /// for the process's life (its code may run in any session).
+    std::vector<std::string> loadControllers(const std::string& library, bool replace = false);
+    /// The shell's command words, which addController refuses (but the lab's laws under
+    /// `replace`).
+    static const std::vector<std::string>& shellCommandWords();
+    /// Whether `name` is a built-in command whose law a controller of one's own replaces.
+    bool replacesBuiltIn(const std::string& name) const;
     bool hasController(const std::string& name) const;
     /// The registered declaration `name`; throws SessionError naming the registered ones.
     const ControllerDeclaration& controllerDeclaration(const std::string& name) const;
@@ -293,6 +309,17 @@ class Session {
     /// reads the clock: a trajectory (jtrack, ntrack, track, xtrack, a spline's end hold) or a
     /// controller with a memory (the force task); hold, goto and float are the same at any t.
     void zeroTime();
+    /// The plant directly, for a loop of one's own (another controller's, a learner's): holds
+    /// the joint torques `tau` (N·m, n finite values, |tau_i| <= 1e6) for one servo period
+    /// (the shell's `step T1..Tn`, logged as that line), under the plant's torque limits, with
+    /// the same recording, energy columns and divergence guard as a run; the mode is then
+    /// `step`. Returns the state reached.
+    struct JointState {
+        double t = 0;        ///< s
+        Eigen::VectorXd q;   ///< rad
+        Eigen::VectorXd dq;  ///< rad/s
+    };
+    JointState step(const Eigen::VectorXd& tau);
 
     // ---- what the arm is doing (SI units, rad) ----
     double time() const;

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -160,6 +161,13 @@ struct Session::Impl {
     std::vector<LoggedCommand> log;
     // The controllers of one's own, by name (Session::addController).
     std::map<std::string, std::shared_ptr<const ControllerDeclaration>> user_controllers;
+    // The built-in commands a controller of one's own replaces (addController's replace).
+    std::set<std::string> replaced;
+    bool isReplaced(const std::string& command) const { return replaced.count(command) > 0; }
+    // Starts the registered controller `name` (Session::startController's work, unlogged);
+    // returns the duration of its desired motion from now (0: a fixed goal).
+    double startUser(const std::string& name, const Session::ControllerCall& call);
+    Eigen::VectorXd start_q;  // q at a user controller's start (its input's)
     // The shell's text of a user controller's arguments.
     std::string controllerArguments(const ControllerDeclaration& d,
                                     const Session::ControllerCall& call) const;

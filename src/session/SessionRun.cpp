@@ -470,7 +470,8 @@ std::string Session::status() const {
     const Controller& active = s.controller();
     out << "mode " << active.name()
         << (active.mode() == ControlMode::User
-                ? " (a controller of one's own: " + active.origin() + ")"
+                ? " (a controller of one's own: " + active.origin() +
+                      (m_->isReplaced(active.name()) ? ", in place of the built-in law" : "") + ")"
                 : std::string())
         << ", t = " << num(s.time()) << " s, orientation " << representationName(m_->typed_rep)
         << "\n"
@@ -579,6 +580,22 @@ std::string Session::settingsJson() const {
         } else {
             j["elbow"] = "current";
         }
+    }
+    if (!m_->user_controllers.empty()) {  // none: the sidecar as it was
+        json list = json::array();
+        for (const auto& [name, d] : m_->user_controllers) {
+            json c;
+            c["name"] = name;
+            c["origin"] = d->origin;
+            c["kind"] = d->source.kind;
+            if (!d->source.file.empty()) c["file"] = d->source.file;
+            if (!d->source.sha256.empty()) c["sha256"] = d->source.sha256;
+            if (!d->source.class_name.empty()) c["class"] = d->source.class_name;
+            if (!d->source.arguments.empty()) c["arguments"] = d->source.arguments;
+            c["replaces_built_in"] = m_->isReplaced(name);
+            list.push_back(c);
+        }
+        j["controllers"] = list;
     }
     if (m_->contactShown()) {  // free space: the sidecar as it was
         const ForceTask& f = m_->force;

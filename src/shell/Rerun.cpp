@@ -8,7 +8,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "Version.h"
@@ -164,11 +166,21 @@ fs::path rerunTarget(const json& gather, const std::string& out_dir, const std::
     return target;
 }
 
+// The controller plugins a rerun loads (runPlugins): each library with whether it replaces a
+// built-in law, and the controllers' names, which the sidecar's lines may use.
+struct RunPlugins {
+    std::vector<std::pair<std::string, bool>> libraries;
+    std::set<std::string> names;
+    std::vector<RecordedController> others;  // registered by the caller's hook
+    RegisterRecorded register_others;
+};
+
 // A line the sidecar's commands may hold: a command a session records (a mode, a setting,
 // time, a gather file), never a query, `load` (which would run another file) or a live plot.
 // A sidecar that osclab wrote holds no other kind; a tampered one is refused before anything
 // runs.
-void requireRecordable(const std::string& line, std::size_t i, const std::string& where) {
+void requireRecordable(const std::string& line, std::size_t i, const std::string& where,
+                       const std::set<std::string>& controllers) {
     if (io::hasControlCharacter(line, /*tab_allowed=*/true)) {
         throw RerunError(where + ": command " + std::to_string(i + 1) +
                          " holds a control character: not a line osclab recorded");
@@ -176,6 +188,7 @@ void requireRecordable(const std::string& line, std::size_t i, const std::string
     std::string name;
     const Shell::Command* c = Shell::findCommand(line, &name);
     if (name.empty() || (c != nullptr && !c->query && c->run != nullptr)) return;
+    if (c == nullptr && controllers.count(name)) return;  // a controller the rerun was given
     throw RerunError(where + ": command " + std::to_string(i + 1) + " ('" + name +
                      "') is not one a session records: refused, nothing run");
 }
@@ -190,9 +203,116 @@ std::string replayedLine(const json& c, std::size_t i, std::size_t own, const fs
         line, i == own ? target.string() : (scratch / ("g" + std::to_string(i) + ".csv")).string());
 }
 
+// The plugins a rerun loads: the libraries the sidecar's "controllers" name, each one the user
+// passed (--controllers) with the run's SHA-256, and the controllers' names. A sidecar never
+// loads code by itself: a controller it names that the user did not pass refuses the rerun.
+RunPlugins runPlugins(const json& j, const std::vector<std::string>& given,
+                      const std::string& where, const RegisterRecorded& others) {
+    RunPlugins r;
+    r.register_others = others;
+    std::map<std::string, std::string> by_hash;  // the given libraries, by SHA-256
+    for (const std::string& lib : given) {
+        std::string hash;
+        try {
+            io::requireInputFile(lib, "controller plugin");
+            hash = io::sha256File(lib);
+        } catch (const std::exception& e) {
+            throw RerunError("--controllers: " + std::string(e.what()));
+        }
+        by_hash[hash] = fs::absolute(lib).lexically_normal().string();
+    }
+    if (!j.contains("controllers")) {
+        if (!given.empty()) {
+            throw RerunError("--controllers: " + where +
+                             " records no controller of one's own: the run loaded no plugin");
+        }
+        return r;
+    }
+    // A built-in command whose law the run replaced is not the built-in's in the rerun either.
+    const json& list = j.at("controllers");
+    if (!list.is_array())
+        throw RerunError(where + ": \"controllers\" must be an array, is " + typeName(list));
+    std::set<std::string> words;  // the first word of every command line
+    if (j.contains("commands") && j.at("commands").is_array()) {
+        for (const json& c : j.at("commands")) {
+            if (!c.is_object() || !c.contains("line") || !c.at("line").is_string()) continue;
+            std::istringstream line(c.at("line").get<std::string>());
+            std::string w;
+            if (line >> w) words.insert(w);
+        }
+    }
+    std::map<std::string, bool> libraries;  // by path: whether a controller of it replaced
+    std::set<std::string> used;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const std::string key = "controllers[" + std::to_string(k) + "]";
+        const json& c = list[k];
+        if (!c.is_object()) throw RerunError(where + ": \"" + key + "\" must be an object");
+        const std::string name = text(c, "name", where, key + ".name");
+        const std::string kind = text(c, "kind", where, key + ".kind");
+        const std::string origin = text(c, "origin", where, key + ".origin");
+        const bool replaces = flag(c, "replaces_built_in", where, key + ".replaces_built_in");
+        if (io::hasControlCharacter(name) || io::hasControlCharacter(origin))
+            throw RerunError(where + ": \"" + key + "\" holds a control character");
+        const bool ran = words.count(name) > 0;  // a command of the run started it
+        if (kind != "plugin" && !ran) continue;
+        if (kind != "plugin" && others) {
+            const std::string key_prefix = key + ".";
+            RecordedController rc;
+            rc.name = name;
+            rc.kind = kind;
+            rc.origin = origin;
+            rc.replaces = replaces;
+            for (auto [field, entry] :
+                 {std::pair{&rc.file, "file"}, std::pair{&rc.sha256, "sha256"},
+                  std::pair{&rc.class_name, "class"}, std::pair{&rc.arguments, "arguments"}}) {
+                if (c.contains(entry)) *field = text(c, entry, where, key_prefix + entry);
+            }
+            r.others.push_back(rc);
+            r.names.insert(name);
+            continue;
+        }
+        if (kind != "plugin") {
+            throw RerunError(where + ": the run used the controller " + name + " (" +
+                             io::printable(origin) + "), which `osclab rerun` cannot load" +
+                             (kind == "python"
+                                  ? ": rerun it from Python, osclab.rerun(sidecar, out, "
+                                    "controllers=[...])"
+                                  : ": only a plugin (--controllers LIB.so) reruns"));
+        }
+        const std::string file = text(c, "file", where, key + ".file");
+        const std::string sha256 = text(c, "sha256", where, key + ".sha256");
+        const auto it = by_hash.find(sha256);
+        if (it == by_hash.end() && !ran) continue;  // registered, never started: not needed
+        if (it == by_hash.end()) {
+            std::string why = "pass it with --controllers (a sidecar loads no code by itself)";
+            for (const auto& [hash, path] : by_hash) {
+                if (fs::path(path).filename() == fs::path(file).filename()) {
+                    why = "the plugin " + path + " given is not the one the run used (sha256 " +
+                          hash.substr(0, 12) + ", the run's " + sha256.substr(0, 12) +
+                          "): refused, nothing run";
+                }
+            }
+            throw RerunError(where + ": the run used the controller " + name + " from the plugin " +
+                             io::printable(file) + " (sha256 " +
+                             io::printable(sha256.substr(0, 12)) + "): " + why);
+        }
+        libraries[it->second] = libraries[it->second] || replaces;
+        used.insert(it->second);
+        r.names.insert(name);
+    }
+    for (const auto& [hash, path] : by_hash) {
+        if (!used.count(path)) {
+            throw RerunError("--controllers: " + path + " (sha256 " + hash.substr(0, 12) +
+                             ") is not a plugin the run used (" + where + ")");
+        }
+    }
+    r.libraries.assign(libraries.begin(), libraries.end());
+    return r;
+}
+
 // Runs the session's commands again in a new shell on `model`; returns how many ran.
 long replay(const json& j, const RobotModel& model, const fs::path& target,
-            const std::string& sidecar_path, std::ostream& notes) {
+            const std::string& sidecar_path, std::ostream& notes, const RunPlugins& plugins) {
     const json& gather = field(j, "gather", sidecar_path);
     const json& commands = field(j, "commands", sidecar_path);
     if (!commands.is_array()) {
@@ -211,7 +331,8 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
         const std::string key = "commands[" + std::to_string(i) + "]";
         if (!commands[i].is_object())
             throw RerunError(sidecar_path + ": \"" + key + "\" must be an object");
-        requireRecordable(text(commands[i], "line", sidecar_path, key + ".line"), i, sidecar_path);
+        requireRecordable(text(commands[i], "line", sidecar_path, key + ".line"), i, sidecar_path,
+                          plugins.names);
         number(commands[i], "t", sidecar_path, key + ".t");
         if (flag(commands[i], "interrupted", sidecar_path, key + ".interrupted"))
             number(commands[i], "t_end", sidecar_path, key + ".t_end");
@@ -231,6 +352,15 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
     std::ostringstream out, quiet;
     Shell shell(model, out, scratch.string());
     shell.setNotes(quiet);
+    for (const auto& [library, replace] : plugins.libraries) {
+        try {
+            shell.session().loadControllers(library, replace);
+        } catch (const std::exception& e) {
+            throw RerunError(sidecar_path + ": " + e.what());
+        }
+    }
+    for (const RecordedController& rc : plugins.others)
+        plugins.register_others(shell.session(), rc);
     const auto own = static_cast<std::size_t>(own_index);
     long ran = 0;
     for (std::size_t i = 0; i < commands.size(); ++i) {
@@ -269,7 +399,9 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
 }  // namespace
 
 RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_dir,
-                        std::ostream& notes, bool overwrite) {
+                        std::ostream& notes, bool overwrite,
+                        const std::vector<std::string>& controllers,
+                        const RegisterRecorded& others) {
     std::string sidecar_text;
     try {
         sidecar_text = io::readInput(sidecar_path, "sidecar");
@@ -301,9 +433,10 @@ RerunResult rerunGather(const std::string& sidecar_path, const std::string& out_
                   << " describes a file that was not closed (the run was stopped): the rerun "
                      "runs its commands to their end\n";
         }
+        const RunPlugins plugins = runPlugins(j, controllers, sidecar_path, others);
         const fs::path target = rerunTarget(gather, out_dir, r.original, overwrite, sidecar_path);
         r.written = target.string();
-        r.commands = replay(j, model, target, sidecar_path, notes);
+        r.commands = replay(j, model, target, sidecar_path, notes, plugins);
         if (fs::exists(r.original)) {
             r.compared = true;
             const long line = firstDifference(readAll(r.original), readAll(r.written));

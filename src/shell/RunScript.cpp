@@ -12,6 +12,8 @@ RunOutcome runScript(const RobotModel& model, const std::string& script,
     try {
         r.shell = std::make_unique<Shell>(model, *r.output, options.out_dir);
         if (options.interrupt) r.shell->session().useInterruptFlag(*options.interrupt);
+        for (const std::string& lib : options.controllers)
+            r.shell->session().loadControllers(lib, options.replace);
         for (const std::string& line : options.settings) r.shell->execute(line);
         std::ostringstream err;
         const Shell::ScriptStatus st =

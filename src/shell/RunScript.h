@@ -20,6 +20,10 @@ struct RunOptions {
     /// A flag that stops the run between integrator steps when raised (not owned; null: the
     /// session's own).
     std::atomic<bool>* interrupt = nullptr;
+    /// Controller plugins loaded into the session first (Session::loadControllers), with
+    /// `replace` for the built-in laws they name.
+    std::vector<std::string> controllers;
+    bool replace = false;
 };
 
 /// What came of a run. The shell stays alive for the caller (its simulation at the end state).

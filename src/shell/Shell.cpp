@@ -506,6 +506,13 @@ void Shell::cmdZerotime(const Args& a) {
     expectArgs(a, 0, 0);
     session_->zeroTime();
 }
+void Shell::cmdStep(const Args& a) {
+    const int n = session_->dof();
+    expectArgs(a, n, n);
+    Eigen::VectorXd tau(n);
+    for (int i = 0; i < n; ++i) tau[i] = number(a, i);
+    session_->step(tau);
+}
 void Shell::cmdXpos(const Args&) { out_ << joinNumbers(session_->poseShown()) << "\n"; }
 
 void Shell::cmdWforce(const Args& a) {

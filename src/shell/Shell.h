@@ -184,6 +184,7 @@ class Shell {
     void cmdCurtime(const Args& a);
     void cmdUserController(const Args& a);
     void cmdZerotime(const Args& a);
+    void cmdStep(const Args& a);
     void cmdWforce(const Args& a);
     void cmdSimspeed(const Args& a);
     void cmdDivergence(const Args& a);

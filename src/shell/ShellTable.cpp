@@ -156,6 +156,9 @@ std::vector<Shell::Command> Shell::sessionCommands() {
         {"wforce", "wforce", "the operational force F commanded and the wrench at the tool",
          &Shell::cmdWforce, true},
         {"curtime", "curtime", "simulated time (s)", &Shell::cmdCurtime, true},
+        {"step", "step T1..Tn",
+         "hold the joint torques T (N m) for one servo period: the plant driven directly",
+         &Shell::cmdStep},
         {"zerotime", "zerotime",
          "set the simulated clock to 0, all else kept (not while gathering or tracking)",
          &Shell::cmdZerotime},
@@ -216,7 +219,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Shell::comm
         {"the arm and the plant",
          {"setq", "setx", "payload", "perturb", "plant", "friction", "robottype", "reset"}},
         {"time and integration",
-         {"wait", "settle", "zerotime", "integrator", "servo", "simspeed", "divergence"}},
+         {"wait", "settle", "step", "zerotime", "integrator", "servo", "simspeed", "divergence"}},
         {"what the arm is doing", {"jpos", "jvel", "torq", "xpos", "wforce", "curtime", "status"}},
         {"recording", {"startgather", "stopgather", "startplot", "stopplot", "plotrate"}},
         {"contact and force",
@@ -294,9 +297,10 @@ void Shell::cmdHelp(const Args& a) {
     if (a.size() == 1) {
         const auto it = std::find_if(table.begin(), table.end(),
                                      [&](const Command& c) { return a[0] == c.name; });
-        if (it == table.end() && session_->hasController(a[0])) {
+        if (session_->hasController(a[0])) {  // a replaced built-in's help is its replacement's
             const ControllerDeclaration& d = session_->controllerDeclaration(a[0]);
             out_ << userUsage(d) << "\n  " << d.help << " (a controller of one's own: " << d.origin
+                 << (session_->replacesBuiltIn(a[0]) ? ", in place of the built-in law" : "")
                  << ")\n";
             for (const NumberArgument& n : d.numbers)
                 out_ << "  " << n.name << " in [" << n.low << ", " << n.high << "] " << n.unit
@@ -321,7 +325,11 @@ void Shell::cmdHelp(const Args& a) {
             if (it == table.end()) continue;
             // (No fixed buffer: a long usage and help stay whole, with their line break.)
             std::ostringstream line;
-            line << "  " << std::left << std::setw(36) << it->usage << " " << it->help << "\n";
+            line << "  " << std::left << std::setw(36) << it->usage << " "
+                 << (session_->replacesBuiltIn(name)
+                         ? "REPLACED by " + session_->controllerDeclaration(name).origin
+                         : it->help)
+                 << "\n";
             out_ << line.str();
         }
     }

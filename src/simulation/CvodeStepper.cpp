@@ -45,7 +45,8 @@ int CvodeStepper::evaluate(double t, const double* y, double* ydot) const {
     try {
         system_.realize(s, SimTK::Stage::Acceleration);
     } catch (const std::exception&) {
-        return -1;  // unrecoverable: CVODE reports CV_RHSFUNC_FAIL
+        evaluation_error_ = std::current_exception();
+        return -1;  // unrecoverable: CVODE reports CV_RHSFUNC_FAIL, advanceTo throws it again
     }
     const SimTK::Vector& Yd = s.getYDot();
     for (int i = 0; i < n; ++i) {
@@ -161,6 +162,7 @@ void CvodeStepper::takeOutput(double t) {
 
 void CvodeStepper::advanceTo(double t_end, double) {
     if (t_end <= state_.getTime()) return;
+    evaluation_error_ = nullptr;
     check(CVodeSetStopTime(cvode_, t_end), "stop time");
     realtype t = state_.getTime();
     const int flag = CVode(cvode_, t_end, static_cast<N_Vector>(y_), &t, CV_NORMAL);
@@ -168,6 +170,11 @@ void CvodeStepper::advanceTo(double t_end, double) {
     // Success or failure, CVODE's output is its last accepted step (at t_end on success): the
     // evaluations wrote their trial points into state_, so it is reset from that output.
     takeOutput(t);
+    if (flag < 0 && evaluation_error_) {
+        const std::exception_ptr e = evaluation_error_;
+        evaluation_error_ = nullptr;
+        std::rethrow_exception(e);
+    }
     if (flag < 0) {
         std::ostringstream msg;
         msg << CVodeGetReturnFlagName(flag);

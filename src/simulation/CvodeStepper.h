@@ -10,6 +10,7 @@
 //                        Jacobian), for stiff problems;
 //   Adams (cvode-adams): fixed-point (functional) iteration, for non-stiff ones.
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -81,6 +82,9 @@ class CvodeStepper : public Stepper {
     Statistics stats_, base_;
     long max_steps_ = 100000;
     std::string last_error_;
+    // What an evaluation threw (a controller's error, an interrupt): CVODE sees only -1, and
+    // advanceTo throws it again, as it was, once CVODE has returned.
+    mutable std::exception_ptr evaluation_error_;
 };
 
 }  // namespace osclab

@@ -21,7 +21,11 @@ std::string runMotion(Session& s, const Motion& m, const std::filesystem::path& 
     s.setQ(m.start);
     const Law law = m.controller[0] == 'n' ? Law::NonDynamic : Law::Dynamic;
     const std::string name = law == Law::NonDynamic ? m.controller.substr(1) : m.controller;
-    if (name == "goto") {
+    if (s.hasController(m.controller) && !s.replacesBuiltIn(m.controller)) {
+        Session::ControllerCall call;  // a controller of one's own, taking the goal pose
+        call.pose = m.goal;
+        s.startController(m.controller, call);
+    } else if (name == "goto") {
         s.gotoPose(m.goal, law);
     } else if (name == "track") {
         s.track(m.goal, law);

@@ -21,7 +21,7 @@ inline constexpr double kDeg = M_PI / 180.0;
 struct Motion {
     Eigen::VectorXd start;   ///< rad: the arm at rest there (setq)
     Pose goal;               ///< a quaternion pose, base frame
-    std::string controller;  ///< goto | ngoto | track | ntrack
+    std::string controller;  ///< goto | ngoto | track | ntrack, or a registered controller's name
     double rate = 0;         ///< Hz of the gather file (0: every servo tick)
     double duration = 4;     ///< s recorded after the controller starts
 };

@@ -56,7 +56,15 @@ struct Study {
     Grid g;
     RobustnessStudyResult r;
     std::map<std::string, std::string> tables;  // sweep name -> table text
+    // The sweeps: kSweeps, then a controller of one's own (--controller NAME from a plugin,
+    // --controllers LIB) on the PUMA's track, its texts kept here (a SweepDef points into them).
+    std::vector<SweepDef> sweeps;
+    std::string user_name, user_title, user_script, user_label;
 };
+
+/// The study's sweeps: kSweeps, and the user's controller's when o.controller is set (its
+/// script written under the output folder). Throws std::invalid_argument for a bad name.
+void defineSweeps(Study& s);
 
 // The units of a sweep's gains. track's kp is an acceleration gain (1/s^2: Λ turns its F into a
 // force); the assignment's ntrack applies F as a force, so the same number is a stiffness (N/m

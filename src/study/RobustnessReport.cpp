@@ -45,7 +45,7 @@ report::Table gainTable(const Study& s) {
         {"arm, controller", "gains", "worst median RMS (mm)", "worst 90 % (mm)",
          "reached within 1 mm (all cases)", "reached at the largest errors", "peak |torque|/limit"},
         {}};
-    for (const SweepDef& d : kSweeps) {
+    for (const SweepDef& d : s.sweeps) {
         for (double kp : s.g.kp) {
             double worst = 0, worst90 = 0, reached = 0, torque = 0;
             int n = 0;
@@ -271,7 +271,7 @@ std::string gainFindings(const Study& s, report::Claims& c) {
       << c.say("def.survive_mm", 1.0, "%.0f") << " mm, with links " << say.eps(e) << ": ";
     double best = -1;
     std::string best_name;
-    for (const SweepDef& d : kSweeps) {
+    for (const SweepDef& d : s.sweeps) {
         f << d.name << ": ";
         for (double kp : s.g.kp) {
             double up_to = -1;

@@ -15,6 +15,7 @@
 #include "model/OperationalSpace.h"
 #include "model/Plant.h"
 #include "model/PumaInverseKinematics.h"
+#include "session/Session.h"
 #include "study/Claims.h"
 #include "study/Report.h"
 #include "study/RobustnessParts.h"
@@ -53,14 +54,18 @@ std::string list(const std::vector<double>& v) {
 
 // The spec of one sweep: the grid, a uniform draw in [−1, 1) per link mass and centre of mass,
 // and formulas for kv and the factors 1 + eps·u.
-std::string specText(const SweepDef& d, const Grid& g, int links) {
+std::string specText(const SweepDef& d, const Grid& g, int links, const std::string& controllers) {
     const fs::path data = dataDirectory();
     std::ostringstream y;
     y << "# study_robustness: the " << d.title << " under " << d.controller
       << " (src/study/RobustnessStudy.h).\n# Run it alone: osclab sweep THIS.yaml --out DIR "
          "[--jobs J], or on Slurm: scripts/slurm/submit.sh THIS.yaml DIR N\n"
       << "script: "
-      << (data / "experiments" / "robustness" / (std::string(d.script) + ".osc")).string() << "\n";
+      << (fs::path(d.script).is_absolute()
+              ? std::string(d.script)
+              : (data / "experiments" / "robustness" / (std::string(d.script) + ".osc")).string())
+      << "\n";
+    if (!controllers.empty()) y << "controllers: [\"" << controllers << "\"]\n";
     if (*d.model_file) y << "model: " << (data / "models" / d.model_file).string() << "\n";
     y << "seed: 17\nsamples: " << g.samples << "\nsettings: [\"integrator " << g.integrator << " "
       << sweep::formatValue(g.accuracy) << "\""
@@ -233,10 +238,56 @@ namespace robustness {
 
 // ---- run ----------------------------------------------------------------------------------------
 
+void defineSweeps(Study& s) {
+    s.sweeps.assign(std::begin(kSweeps), std::end(kSweeps));
+    if (s.o.controller.empty() && s.o.controllers.empty()) return;
+    const std::string& name = s.o.controller;
+    if (name.empty() || s.o.controllers.empty())
+        throw std::invalid_argument("--controller NAME and --controllers LIB.so go together");
+    if (!std::all_of(name.begin(), name.end(), [](char c) {
+            return std::islower(static_cast<unsigned char>(c)) ||
+                   std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+        }))
+        throw std::invalid_argument("--controller: '" + name + "' is not a command's name");
+    // The plugin must load and declare NAME, taking a pose: one line now, not an error per case.
+    {
+        Session probe(loadModelFile(defaultModelPath()));
+        probe.loadControllers(s.o.controllers);
+        if (!probe.hasController(name))
+            throw std::invalid_argument("--controller: " + s.o.controllers + " declares no " +
+                                        name);
+        if (probe.controllerDeclaration(name).arguments != ControllerArguments::Pose)
+            throw std::invalid_argument("--controller: " + name +
+                                        " must take a pose, as track does");
+    }
+    // The PUMA's track script with NAME in place of track.
+    const fs::path data = fs::path(dataDirectory()) / "experiments" / "robustness";
+    std::string script = report::readFile(data / "puma_track.osc");
+    const auto replace = [&](const std::string& from, const std::string& to) {
+        const auto at = script.find(from);
+        if (at == std::string::npos)
+            throw std::runtime_error("puma_track.osc has no '" + from + "' line to replace");
+        script.replace(at, from.size(), to);
+    };
+    replace("\ntrack ", "\n" + name + " ");
+    replace("\nload settings.osc", "\nload " + (data / "settings.osc").string());
+    replace("startgather puma_track.csv", "startgather puma_" + name + ".csv");
+    s.user_name = "puma_" + name;
+    s.user_title = "kit PUMA 560";
+    s.user_label = "PUMA " + name;
+    s.user_script = (s.dirs.out / "specs" / (s.user_name + ".osc")).string();
+    fs::create_directories(s.dirs.out / "specs");
+    report::writeFile(s.user_script, "# study_robustness --controller " + name + " (from " +
+                                         s.o.controllers + "): puma_track.osc with " + name +
+                                         " in place of track\n" + script);
+    s.sweeps.push_back({s.user_name.c_str(), "puma", s.user_title.c_str(), name.c_str(), "",
+                        s.user_script.c_str(), "", s.user_label.c_str()});
+}
+
 void writeSpecs(Study& s) {
     const fs::path specs = s.dirs.out / "specs";
     fs::create_directories(specs);
-    for (const SweepDef& d : kSweeps) {
+    for (const SweepDef& d : s.sweeps) {
         const RobotModel model = loadModelFile(
             *d.model_file ? dataDirectory() + "/models/" + d.model_file : defaultModelPath());
         RobustnessSweep w;
@@ -246,11 +297,13 @@ void writeSpecs(Study& s) {
         w.controller = d.controller;
         w.spec_path = (specs / (w.name + ".yaml")).string();
         w.table_path = (s.dirs.out / "sweeps" / w.name / "table.csv").string();
-        report::writeFile(w.spec_path, specText(d, s.g, static_cast<int>(model.joints.size())));
+        const bool own = !s.user_name.empty() && d.name == s.user_name;
+        report::writeFile(w.spec_path, specText(d, s.g, static_cast<int>(model.joints.size()),
+                                                own ? s.o.controllers : std::string()));
         w.cases = sweep::caseCount(sweep::loadSpec(w.spec_path));
         s.r.sweeps.push_back(w);
     }
-    s.r.full_cases = static_cast<long>(std::size(kSweeps)) * gridCases(grid(false));
+    s.r.full_cases = static_cast<long>(s.sweeps.size()) * gridCases(grid(false));
 }
 
 void runSweeps(Study& s, std::ostream& progress) {
@@ -365,7 +418,7 @@ void plotPayload(Study& s, report::Plotter& p) {
         body += "set title 'kp " + fmt(kp, "%.0f") + ", kv " + fmt(2 * std::sqrt(kp), "%.0f") +
                 " (track: 1/s^2, 1/s; ntrack: N/m, N s/m)'\nplot ";
         int color = 1;
-        for (const SweepDef& d : kSweeps) {
+        for (const SweepDef& d : s.sweeps) {
             const std::string label = d.label;
             const std::string f1 = report::gnuplotFile(payloadFile(s, d.name, kp, e_max)),
                               f0 = report::gnuplotFile(payloadFile(s, d.name, kp, 0));
@@ -382,7 +435,7 @@ void plotPayload(Study& s, report::Plotter& p) {
 }
 
 void plotHeatMap(Study& s, report::Plotter& p) {
-    std::string body = "set multiplot layout 1," + std::to_string(std::size(kSweeps)) +
+    std::string body = "set multiplot layout 1," + std::to_string(s.sweeps.size()) +
                        " title 'Median RMS tracking error (mm) over the "
                        "gains and the link errors, no payload'\n"
                        "set xlabel 'gains'\nset ylabel 'link mass and centre-of-mass error, up to "
@@ -403,7 +456,7 @@ void plotHeatMap(Study& s, report::Plotter& p) {
     if (!std::isnan(lo))
         body += "set cbrange [" + fmt(1e3 * lo * 0.9, "%.3g") + ":" + fmt(1e3 * hi * 1.1, "%.3g") +
                 "]\n";
-    for (const SweepDef& d : kSweeps) {
+    for (const SweepDef& d : s.sweeps) {
         const fs::path f = s.dirs.plots / ("heat_" + std::string(d.name) + ".dat");
         std::ostringstream t;
         t << "# gain index, error index, median RMS error (mm) at payload 0\n";
@@ -452,7 +505,8 @@ void plotCrossover(Study& s, report::Plotter& p) {
 }  // namespace robustness
 
 RobustnessStudyResult runRobustnessStudy(const RobustnessStudyOptions& o, std::ostream& progress) {
-    Study s{o, study::Dirs(o.out_dir, false), grid(o.quick), {}, {}};
+    Study s{o, study::Dirs(o.out_dir, false), grid(o.quick), {}, {}, {}, {}, {}, {}, {}};
+    defineSweeps(s);
     writeSpecs(s);
     if (o.specs_only) return s.r;
     runSweeps(s, progress);

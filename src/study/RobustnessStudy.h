@@ -87,6 +87,10 @@ struct RobustnessStudyOptions : study::Options {
     RobustnessStudyOptions() { out_dir = "out/robustness"; }
     int jobs = 0;             ///< cases at a time (threads); 0: one per core
     bool specs_only = false;  ///< write the specs (and say how to submit them), run nothing
+    /// A controller of one's own beside the built-ins: the plugin library (`--controllers`) and
+    /// its command (`--controller NAME`, taking a pose as track does), run on the PUMA's track
+    /// sweep as `puma_NAME`; empty: none.
+    std::string controllers, controller;
 };
 
 /// complete: no case failed.

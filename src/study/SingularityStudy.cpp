@@ -29,7 +29,7 @@ namespace {
 
 constexpr double kNearSigma = 0.05;  // "near the singularity": σ_min(J) below this
 
-const char* kControllers[] = {"goto", "track"};
+const char* const kBuiltIn[] = {"goto", "track"};
 
 const char* policyTitle(const std::string& p) {
     if (p == "none") return "no fallback";
@@ -123,7 +123,9 @@ struct SingularitySetup {
     RobotModel model;
     std::vector<double> limits;  // the joints' torque limits, N·m
     std::string integrator;
-    std::string accuracy;  // as typed to the shell
+    std::string accuracy;                  // as typed to the shell
+    std::vector<std::string> controllers;  // goto, track, and the user's (--controller)
+    std::string plugin;                    // --controllers LIB.so, loaded into every run
 };
 
 SingularitySetup setUp(const SingularityStudyOptions& o) {
@@ -131,8 +133,25 @@ SingularitySetup setUp(const SingularityStudyOptions& o) {
                        loadModelFile(defaultModelPath()),
                        {},
                        o.integrator.empty() ? "rkm" : o.integrator,
+                       "",
+                       {},
                        ""};
     for (const auto& j : s.model.joints) s.limits.push_back(j.torque_limit);
+    s.controllers.assign(std::begin(kBuiltIn), std::end(kBuiltIn));
+    if (!o.controller.empty() || !o.controllers.empty()) {
+        if (o.controller.empty() || o.controllers.empty())
+            throw std::invalid_argument("--controller NAME and --controllers LIB.so go together");
+        Session probe(s.model);  // one line now, not a failed run each
+        probe.loadControllers(o.controllers);
+        if (!probe.hasController(o.controller))
+            throw std::invalid_argument("--controller: " + o.controllers + " declares no " +
+                                        o.controller);
+        if (probe.controllerDeclaration(o.controller).arguments != ControllerArguments::Pose)
+            throw std::invalid_argument("--controller: " + o.controller +
+                                        " must take a pose, as goto and track do");
+        s.controllers.push_back(o.controller);
+        s.plugin = o.controllers;
+    }
     char acc[32];
     std::snprintf(acc, sizeof acc, "%.0e", o.accuracy > 0 ? o.accuracy : o.quick ? 1e-5 : 1e-6);
     s.accuracy = acc;
@@ -196,6 +215,7 @@ SingularityMetrics runOne(const SingularitySetup& s, const std::string& motion_n
     SingularityMetrics m;
     try {
         Session session(s.model);
+        if (!s.plugin.empty()) session.loadControllers(s.plugin);
         settings(session, s, policy);
         // A run that diverged is a finding (what the law does there), its gather file complete
         // up to the divergence; any other failure is the run's.
@@ -219,9 +239,10 @@ SingularityMetrics runOne(const SingularitySetup& s, const std::string& motion_n
 
 std::vector<SingularityMetrics> runAll(const SingularitySetup& s, std::ostream& progress) {
     std::vector<SingularityMetrics> runs;
-    const std::size_t total = singularityMotions().size() * 2 * singularityPolicies().size();
+    const std::size_t total =
+        singularityMotions().size() * s.controllers.size() * singularityPolicies().size();
     for (const std::string& motion : singularityMotions()) {
-        for (const char* controller : kControllers) {
+        for (const std::string& controller : s.controllers) {
             const std::string name = motion + "_" + controller;
             for (const std::string& policy : singularityPolicies()) {
                 SingularityMetrics m;
@@ -261,10 +282,10 @@ std::string panel(const fs::path& plots, const std::string& name,
     return s + "\n";
 }
 
-void plotRuns(const fs::path& plots, SingularityStudyResult& result) {
+void plotRuns(const SingularitySetup& s, const fs::path& plots, SingularityStudyResult& result) {
     report::Plotter p(plots);
     for (const std::string& motion : singularityMotions()) {
-        for (const char* controller : kControllers) {
+        for (const std::string& controller : s.controllers) {
             const std::string name = motion + "_" + controller;
             std::vector<std::string> ok;
             for (const SingularityMetrics& m : result.runs)
@@ -363,7 +384,7 @@ const SingularityMetrics* find(const SingularityStudyResult& result, const std::
 
 // The paragraph for one motion and controller under the three policies; every number a claim
 // "sing.MOTION.CONTROLLER.POLICY.METRIC".
-std::string pairFindings(const std::string& motion, const char* controller,
+std::string pairFindings(const std::string& motion, const std::string& controller,
                          const SingularityMetrics* none, const SingularityMetrics* lab,
                          const SingularityMetrics* damped, report::Claims& c) {
     std::ostringstream f;
@@ -482,7 +503,7 @@ std::string policyFindings(const SingularityStudyResult& result, int compared,
 std::vector<fs::path> runFiles(const SingularitySetup& s) {
     std::vector<fs::path> files;
     for (const std::string& motion : singularityMotions())
-        for (const char* controller : kControllers)
+        for (const std::string& controller : s.controllers)
             for (const std::string& policy : singularityPolicies())
                 files.push_back(s.dirs.runs / policy / (motion + "_" + controller + ".csv"));
     return files;
@@ -517,7 +538,7 @@ void narrate(const SingularitySetup& s,
     int damped_lower_peak = 0, damped_smaller_jump = 0, compared = 0;
     for (const std::string& motion : singularityMotions()) {
         rep.heading(std::string("Motion ") + motionTitle(motion) + " (`" + motion + "`)");
-        for (const char* controller : kControllers) {
+        for (const std::string& controller : s.controllers) {
             const SingularityMetrics *none = find(result, motion, controller, "none"),
                                      *lab = find(result, motion, controller, "lab"),
                                      *dmp = find(result, motion, controller, "damped");
@@ -560,7 +581,7 @@ SingularityStudyResult runSingularityStudy(const SingularityStudyOptions& option
     const SingularitySetup s = setUp(options);
     SingularityStudyResult result;
     result.runs = runAll(s, progress);
-    plotRuns(s.dirs.plots, result);
+    plotRuns(s, s.dirs.plots, result);
     const std::vector<std::pair<std::string, report::Table>> themed = tables(result);
     for (const auto& [theme, table] : themed) {
         report::writeFile(s.dirs.out / ("table_" + theme + ".csv"), table.csv());

@@ -47,6 +47,10 @@ SingularityMetrics analyzeSingularityRun(const GatherFile& g,
 /// quick: integrator accuracy 1e-5 instead of 1e-6; integrator empty: rkm; accuracy 0: by quick.
 struct SingularityStudyOptions : study::Options {
     SingularityStudyOptions() { out_dir = "out/singularity"; }
+    /// A controller of one's own beside goto and track: the plugin library (`--controllers`)
+    /// and its command (`--controller NAME`, taking a pose), run on every motion under every
+    /// policy; empty: none.
+    std::string controllers, controller;
 };
 
 /// complete: every run ok.

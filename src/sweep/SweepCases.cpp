@@ -42,6 +42,8 @@ std::string runCase(const Spec& spec, const RobotModel& model, const Case& c, co
         opt.settings = spec.settings;
         opt.settings.insert(opt.settings.end(), c.lines.begin(), c.lines.end());
         opt.interrupt = interrupt;
+        opt.controllers = spec.controllers;
+        opt.replace = spec.replace;
         const RunOutcome r = runScript(model, spec.script, opt);
         if (r.failure) throw CaseFailure(r.describe());
         if (!r.ok()) throw std::runtime_error(r.describe());

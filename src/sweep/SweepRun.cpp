@@ -164,6 +164,12 @@ std::string sweepIdentity(const Spec& spec) {
     // the texts too: a spec or script edited since is another sweep, whose rows do not mix
     j["spec_text"] = readText(spec.path);
     j["script_text"] = readText(spec.script);
+    if (!spec.controllers.empty()) {  // another plugin is another sweep (its hash, not its path)
+        nlohmann::ordered_json c = nlohmann::ordered_json::array();
+        for (const std::string& lib : spec.controllers) c.push_back(io::sha256File(lib));
+        j["controllers_sha256"] = c;
+        j["replace"] = spec.replace;
+    }
     return j.dump(2) + "\n";
 }
 

@@ -250,7 +250,8 @@ YAML::Node specRoot(Spec& s, const std::string& path) {
         const std::string key = kv.first.Scalar();
         if (key != "script" && key != "model" && key != "base" && key != "tip" && key != "seed" &&
             key != "samples" && key != "settings" && key != "parameters" && key != "lines" &&
-            key != "keep_gather" && key != "case_timeout" && key != "allow_session_commands")
+            key != "keep_gather" && key != "case_timeout" && key != "allow_session_commands" &&
+            key != "controllers" && key != "replace")
             fail(s, "unknown entry '" + key + "'");
     }
     return root;
@@ -282,6 +283,27 @@ void readEntries(Spec& s, const YAML::Node& root) {
     if (root["allow_session_commands"])
         s.allow_session_commands =
             boolean(s, root["allow_session_commands"], "allow_session_commands");
+    if (root["controllers"]) {  // plugin libraries, a list or one name
+        const YAML::Node& c = root["controllers"];
+        const auto library = [&](const YAML::Node& n, const std::string& where) {
+            const fs::path p = text(s, n, where.c_str());
+            if (p.empty()) fail(s, where + ": expected a plugin library's file name");
+            const fs::path resolved = (p.is_relative() ? dir / p : p).lexically_normal();
+            std::error_code e;
+            if (!fs::is_regular_file(resolved, e))
+                fail(s, where + ": cannot find the plugin " + shown(resolved.string()));
+            s.controllers.push_back(resolved.string());
+        };
+        if (c.IsSequence()) {
+            for (std::size_t k = 0; k < c.size(); ++k)
+                library(c[k], "controllers[" + std::to_string(k) + "]");
+        } else {
+            library(c, "controllers");
+        }
+    }
+    if (root["replace"]) s.replace = boolean(s, root["replace"], "replace");
+    if (s.replace && s.controllers.empty())
+        fail(s, "replace: true needs controllers: (the plugin whose laws replace the built-ins)");
     if (root["case_timeout"]) {
         s.case_timeout = number(s, root["case_timeout"], "case_timeout");
         if (!(s.case_timeout > 0) || s.case_timeout > 1e6)

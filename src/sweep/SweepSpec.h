@@ -46,6 +46,10 @@ struct Spec {
     /// settings and lines may use the commands that change the session's files (load, quit,
     /// exit, startgather outside the case's folder); refused unless the spec says so
     bool allow_session_commands = false;
+    /// Controller plugins every case loads (`controllers:`, resolved against the spec's folder,
+    /// or --controllers), and whether their laws replace the built-ins' (`replace:`).
+    std::vector<std::string> controllers;
+    bool replace = false;
 };
 
 /// Reads and checks a spec (yaml). Throws SpecError.

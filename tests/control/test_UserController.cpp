@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "control/LabTrack.h"
 #include "control/UserController.h"
 #include "model/ModelFile.h"
 #include "session/Recorder.h"
@@ -21,51 +22,9 @@
 namespace osclab {
 namespace {
 
+using testing::labTrack;
+
 namespace fs = std::filesystem;
-
-// The lab's track (and ntrack) as a student writes it: F = −kp E⁺(x − x_d) − kv(v − E⁺ẋ_d) along
-// the operational spline, Γ = OpDynamics(F) (dynamic) or Γ = JᵀF + G.
-class LabTrack : public UserController {
-  public:
-    LabTrack(OperationalSpline spline, bool dynamic, const ControllerParameters& p)
-        : spline_(std::move(spline)), dynamic_(dynamic), p_(p) {}
-    void torques(const ControllerInput& in, ControllerOutput& out) const override {
-        const OperationalSample s = spline_.evaluate(in.t());
-        const OrientationParams reference = s.x.tail(parameterCount(p_.representation));
-        const Vector6d F = pdForce(p_.representation, in.pose(&reference), in.twist(), s.x, s.twist,
-                                   Vector6d::Zero(), p_.operational);
-        if (dynamic_) {
-            out.fallback = in.opDynamics(F, out.tau);
-        } else {
-            out.tau.noalias() = in.J().transpose() * F;
-            out.tau += in.G();
-        }
-    }
-    bool desired(double t, DesiredMotion& d) const override {
-        const OperationalSample s = spline_.evaluate(t);
-        d.x = s.x;
-        d.twist = s.twist;
-        d.end_time = spline_.endTime();
-        return true;
-    }
-
-  private:
-    OperationalSpline spline_;
-    bool dynamic_;
-    ControllerParameters p_;
-};
-
-ControllerDeclaration labTrack(const std::string& name, bool dynamic) {
-    ControllerDeclaration d;
-    d.name = name;
-    d.help = "the lab's track, written on the public interface";
-    d.arguments = ControllerArguments::Pose;
-    d.origin = "the test's C++";
-    d.make = [dynamic](const ControllerStart& s) {
-        return std::make_unique<LabTrack>(s.spline(), dynamic, s.parameters);
-    };
-    return d;
-}
 
 // The gather file without its mode column (the one thing that names the law).
 std::string withoutMode(const std::string& path) {
@@ -187,6 +146,28 @@ TEST(UserController, TheRegistryAndTheShellLineRefuseBadInputInOneLine) {
 
 // A controller that throws, returns NaN or the wrong size: one line naming it and the tick, the
 // recording whole up to there.
+// No controller of one's own takes a shell command's word (the shell would run its own command
+// under it, and a rerun too): the session's list is the shell's table, every word refused.
+TEST(UserController, AShellCommandsWordIsRefused) {
+    const std::vector<std::string>& reserved = Session::shellCommandWords();
+    for (const std::string& word : Shell::commandNames()) {
+        EXPECT_NE(std::find(reserved.begin(), reserved.end(), word), reserved.end())
+            << word << " is a shell command the session does not know of";
+    }
+    Session s(loadModelFile(testing::kitModelPath()));
+    for (const std::string& word : {"impedance", "status", "wait", "fdes"}) {
+        ControllerDeclaration d = labTrack(word, true);
+        try {
+            s.addController(d);
+            ADD_FAILURE() << word << " registered";
+        } catch (const SessionError& e) {
+            EXPECT_NE(std::string(e.what()).find("shell command's name"), std::string::npos)
+                << e.what();
+        }
+    }
+    EXPECT_TRUE(s.controllerNames().empty());
+}
+
 TEST(UserController, ABadControllerStopsTheRunInOneLine) {
     struct Faulty : UserController {
         int how;
@@ -200,9 +181,17 @@ TEST(UserController, ABadControllerStopsTheRunInOneLine) {
         }
     };
     const char* said[] = {"my law broke", "torque 3 is NaN", "torques of size 3"};
-    for (int how = 0; how < 3; ++how) {
-        SCOPED_TRACE(how);
+    // Under the sampled servo (rkm), and under CVODE with the controller at every evaluation
+    // (its error passes through CVODE's callback as it was).
+    for (int k = 0; k < 6; ++k) {
+        const int how = k % 3;
+        const bool cvode = k >= 3;
+        SCOPED_TRACE(std::to_string(how) + (cvode ? " cvode-bdf continuous" : " rkm sampled"));
         Session s(loadModelFile(testing::kitModelPath()));
+        if (cvode) {
+            s.setIntegrator("cvode-bdf");
+            s.setContinuous();
+        }
         ControllerDeclaration d;
         d.name = "bad";
         d.make = [how](const ControllerStart&) { return std::make_unique<Faulty>(how); };
@@ -216,12 +205,19 @@ TEST(UserController, ABadControllerStopsTheRunInOneLine) {
             ADD_FAILURE() << "ran";
         } catch (const ControllerError& e) {
             const std::string m = e.what();
-            EXPECT_NE(m.find("bad (C++): at t = 0.05"), std::string::npos) << m;
+            EXPECT_NE(m.find(cvode ? "bad (C++): at t = 0.0" : "bad (C++): at t = 0.05"),
+                      std::string::npos)
+                << m;
             EXPECT_NE(m.find(said[how]), std::string::npos) << m;
             EXPECT_EQ(m.find('\n'), std::string::npos) << m;
         }
         s.detach(r);
-        EXPECT_NEAR(s.time(), 0.05, 1e-9);
+        if (cvode) {  // the last step CVODE accepted before the evaluation that threw
+            EXPECT_LE(s.time(), 0.05 + 1e-9);
+            EXPECT_GT(s.time(), 0.03);
+        } else {
+            EXPECT_NEAR(s.time(), 0.05, 1e-9);
+        }
         EXPECT_EQ(testing::gatherProblem(dir + "/b.csv", 6), "");
     }
 }

@@ -19,7 +19,7 @@ done
 config=$(find "$work/prefix" -name osclabConfig.cmake)
 [ -n "$config" ] || fail "osclabConfig.cmake not installed"
 [ -f "$(dirname "$config")/osclabConfigVersion.cmake" ] || fail "no version file"
-if grep -rl 'Simbody.h\|SimTKcommon' "$work/prefix/include/osclab" > "$work/simbody.txt"; then
+if grep -rl 'Simbody\.h\|SimTKcommon' "$work/prefix/include/osclab" > "$work/simbody.txt"; then
     fail "public headers include Simbody: $(cat "$work/simbody.txt")"
 fi
 
@@ -74,3 +74,50 @@ rows=$(($(wc -l < "$work/api/fr3_track.csv") - 1))
 cmp "$work/api/fr3_track.csv" "$work/shell/fr3_track.csv" ||
     fail "the API's gather file differs from the shell's"
 echo "package: installed, example built with -DNDEBUG -O3 C++20, relocated; $rows rows, identical to the shell's"
+
+# Khatib's quantities from a model file without a session (<osclab/model/OpSpaceData.h>, built
+# with the user's flags): the same numbers as `osclab inspect --json` at the same state.
+fr3_model=$work/moved/share/osclab/models/fr3.urdf
+q="0.1 -0.5 0.3 -1.9 0.2 1.4 0.7"
+dq="0.3 -0.2 0.1 0.4 -0.5 0.2 0.6"
+"$work/example/quantities" "$fr3_model" $q --dq $dq > "$work/quantities.json" ||
+    fail "the quantities example failed"
+env -u OSCLAB_DATA "$osclab" inspect --model "$fr3_model" --q $q --dq $dq --json \
+    > "$work/inspect.json" || fail "osclab inspect --json"
+/usr/bin/python3 - "$work/quantities.json" "$work/inspect.json" <<'PY' || fail "the quantities differ from osclab inspect's"
+import json, sys
+import numpy as np
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+worst = 0.0
+for k in ["position", "J", "Jdot_qdot", "M", "b", "G", "Lambda", "mu", "p"]:
+    x, y = np.array(a[k], dtype=float), np.array(b[k], dtype=float)
+    assert x.shape == y.shape, (k, x.shape, y.shape)
+    worst = max(worst, float(np.abs(x - y).max() / max(1.0, np.abs(y).max())))
+assert worst < 1e-9, worst
+print(f"package: quantities from the installed header equal osclab inspect's to {worst:.1e}")
+PY
+
+# A controller plugin of one's own against the installed package (examples/cpp/impedance), run by
+# the installed osclab on the FR3, and rerun byte for byte when given the plugin again.
+cmake -S "$source/examples/cpp/impedance" -B "$work/impedance" -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_PREFIX_PATH="$work/moved" -DCMAKE_CXX_STANDARD=20 \
+    -DCMAKE_CXX_FLAGS="-DNDEBUG -O3" > "$work/impedance.log" 2>&1 ||
+    { cat "$work/impedance.log" >&2; fail "configuring the impedance plugin"; }
+cmake --build "$work/impedance" >> "$work/impedance.log" 2>&1 ||
+    { cat "$work/impedance.log" >&2; fail "building the impedance plugin"; }
+plugin=$work/impedance/libimpedance.so
+mkdir -p "$work/plugin"
+env -u OSCLAB_DATA "$osclab" run "$source/examples/cpp/impedance/impedance.osc" --out "$work/plugin" \
+    --model "$work/moved/share/osclab/models/fr3.urdf" --controllers "$plugin" \
+    > "$work/plugin.out" 2>&1 || { cat "$work/plugin.out" >&2; fail "osclab run --controllers"; }
+grep -q '"kind": "plugin"' "$work/plugin/cimpedance.csv.json" || fail "the sidecar records no plugin"
+env -u OSCLAB_DATA "$osclab" rerun "$work/plugin/cimpedance.csv.json" --out "$work/plugin/rerun" \
+    --controllers "$plugin" > "$work/rerun.out" 2>&1 ||
+    { cat "$work/rerun.out" >&2; fail "osclab rerun --controllers"; }
+grep -q "byte-identical" "$work/rerun.out" || fail "the plugin's rerun is not byte-identical"
+if env -u OSCLAB_DATA "$osclab" rerun "$work/plugin/cimpedance.csv.json" --out "$work/plugin/r2" \
+    > "$work/refused.out" 2>&1; then
+    fail "a rerun without the plugin ran"
+fi
+grep -q "pass it with --controllers" "$work/refused.out" || fail "the refusal does not say why"
+echo "package: the impedance plugin built against the install, ran and reran byte for byte"

@@ -38,7 +38,7 @@ def printed(nb):
 
 def test_every_notebook_is_tested():
     assert sorted(os.path.basename(p) for p in glob.glob(os.path.join(NOTEBOOKS, "*.ipynb"))) == \
-        ["fr3_redundancy.ipynb", "lab4_experiment1.ipynb"]
+        ["fr3_impedance.ipynb", "fr3_redundancy.ipynb", "lab4_experiment1.ipynb"]
 
 
 @pytest.fixture(scope="module")
@@ -136,3 +136,35 @@ def test_fr3_notebook_equals_the_study_and_its_view_draws(redundancy_study, tmp_
     tips = json.loads(html_unescape(re.search(r'data-tip-pixel="([^"]*)"', view.group(0)).group(1)))
     width, height = map(int, re.search(r'data-canvas="(\d+)x(\d+)"', view.group(0)).groups())
     assert len(tips) == 2 and all(0 <= x < width and 0 <= y < height for x, y in tips), tips
+
+
+def test_impedance_notebook_prints_what_its_gather_files_hold(tmp_path):
+    """The impedance notebook (a controller of one's own against track, issue 41): its table
+    recomputed from its gather files with csv and math alone, the Python and C++ impedance laws
+    agreeing (two implementations of one law), each run's mode column naming its law."""
+    import math
+    runs = tmp_path / "runs"
+    plugins = os.environ.get("OSCLAB_PLUGINS", "")
+    assert os.path.exists(os.path.join(plugins, "libimpedance.so")), "ctest sets OSCLAB_PLUGINS"
+    nb = execute("fr3_impedance.ipynb",
+                 {"OSCLAB_NOTEBOOK_OUT": str(runs), "OSCLAB_PLUGINS": plugins,
+                  "OSCLAB_EXAMPLES": os.path.join(HERE, "..", "..", "examples", "python")},
+                 tmp_path)
+    out = printed(nb)
+    for name in ["track", "pyimpedance", "cimpedance"]:
+        with open(runs / f"{name}.csv") as f:
+            rows = list(csv.DictReader(f))
+        assert rows[10]["mode"] == name
+        e = [math.dist((float(r["x"]), float(r["y"]), float(r["z"])),
+                       (float(r["xd"]), float(r["yd"]), float(r["zd"]))) for r in rows]
+        tau = max(abs(float(r[k])) for r in rows for k in r if re.fullmatch(r"tau\d+", k))
+        rms = 1000 * math.sqrt(sum(x * x for x in e) / len(e))
+        line = re.search(rf"^{name}\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)$", out, re.M)
+        assert line, out
+        printed_values = [float(v) for v in line.groups()]
+        assert printed_values == pytest.approx(
+            [round(rms, 3), round(1000 * max(e), 3), round(1000 * e[-1], 3), round(tau, 2)],
+            abs=1.5e-3), name
+    diff = float(re.search(r"largest joint difference (\S+) rad", out).group(1))
+    assert diff < 1e-8, diff
+    assert (runs / "impedance_vs_track.png").stat().st_size > 10000

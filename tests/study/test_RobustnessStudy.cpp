@@ -437,5 +437,40 @@ TEST(RobustnessStudy, TheProgramSaysWhatIsWrongInOneLine) {
     EXPECT_NE(help.out.find("usage: study_robustness"), std::string::npos);
 }
 
+// A controller of one's own beside the built-ins (--controllers LIB --controller NAME): the test
+// plugin's plugtrack, the lab's track on the public interface, run as its own sweep puma_plugtrack
+// (the built-ins' rows kept, resumed): its table is puma_track's byte for byte, and it is in
+// every table and figure. Last in the file: it rewrites the study's report with the new sweep.
+TEST(RobustnessStudy, AControllerOfOnesOwnRunsBesideTheBuiltIns) {
+    study();
+    RobustnessStudyOptions o;
+    o.out_dir = outDir().string();
+    o.quick = true;
+    o.controllers = OSCLAB_TEST_PLUGIN;
+    o.controller = "plugtrack";
+    std::ostringstream progress;
+    const RobustnessStudyResult r = runRobustnessStudy(o, progress);
+    ASSERT_EQ(r.sweeps.size(), 6u);
+    const RobustnessSweep& mine = r.sweeps.back();
+    EXPECT_EQ(mine.name, "puma_plugtrack");
+    EXPECT_EQ(mine.failed, 0);
+    EXPECT_EQ(readText(mine.table_path), readText(r.sweeps.front().table_path))
+        << "the plugin's track differs from the built-in track";
+    EXPECT_EQ(r.cells.size(), 6u * 3 * 2 * 3);
+    const std::string md = readText(r.report_md);
+    EXPECT_NE(md.find("kit PUMA 560, plugtrack"), std::string::npos);
+    const std::string spec = readText(mine.spec_path);
+    EXPECT_NE(spec.find("controllers: [\"" + std::string(OSCLAB_TEST_PLUGIN) + "\"]"),
+              std::string::npos)
+        << spec;
+    bool in_heat_map = false;
+    for (const std::string& f : r.plots) in_heat_map = in_heat_map || f.find("heat") != f.npos;
+    EXPECT_TRUE(in_heat_map);
+    EXPECT_TRUE(fs::exists(outDir() / "plots" / "heat_puma_plugtrack.dat"));
+    // A name the plugin does not declare: one line, nothing run.
+    o.controller = "nosuch";
+    EXPECT_THROW(runRobustnessStudy(o, progress), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace osclab::robustness_study_tests

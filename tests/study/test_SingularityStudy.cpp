@@ -323,5 +323,41 @@ TEST(SingularityStudy, ReportViewsDrawInABrowser) {
                                     "in 3-D: the three policies", 6);
 }
 
+// A controller of one's own beside goto and track (--controllers LIB --controller NAME): the test
+// plugin's plugtrack, the lab's track on the public interface, on every motion under every
+// policy. Each of its gather files is track's byte for byte but for the mode column's name (the
+// policies reach it through ControllerInput::opDynamics), and it is in the tables and the report.
+TEST(SingularityStudyOwnController, RunsBesideGotoAndTrackAsTrackDoes) {
+    SingularityStudyOptions o;
+    o.out_dir =
+        (fs::path(::testing::TempDir()) / ("singularity_own_" + std::to_string(getpid()))).string();
+    o.quick = true;
+    o.controllers = OSCLAB_TEST_PLUGIN;
+    o.controller = "plugtrack";
+    std::ostringstream progress;
+    const SingularityStudyResult r = runSingularityStudy(o, progress);
+    ASSERT_EQ(r.runs.size(), 27u);
+    int compared = 0;
+    for (const std::string& motion : singularityMotions()) {
+        for (const std::string& policy : singularityPolicies()) {
+            const fs::path runs = fs::path(o.out_dir) / "runs" / policy;
+            std::string mine = readText(runs / (motion + "_plugtrack.csv"));
+            const std::string track = readText(runs / (motion + "_track.csv"));
+            ASSERT_GT(track.size(), 10000u) << motion << " " << policy;
+            for (std::size_t at; (at = mine.find(",plugtrack,")) != std::string::npos;)
+                mine.replace(at, 11, ",track,");
+            EXPECT_TRUE(mine == track) << motion << " under " << policy << ": plugtrack differs";
+            ++compared;
+        }
+    }
+    EXPECT_EQ(compared, 9);
+    const std::string md = readText(r.report_md);
+    EXPECT_NE(md.find("**plugtrack.**"), std::string::npos);
+    EXPECT_NE(readText(fs::path(o.out_dir) / "table_torque.csv").find("plugtrack"),
+              std::string::npos);
+    o.controller = "nosuch";
+    EXPECT_THROW(runSingularityStudy(o, progress), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace osclab::singularity_study_tests

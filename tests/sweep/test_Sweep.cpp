@@ -337,6 +337,41 @@ TEST(Sweep, TheMergedTableIsTheSameHoweverTheSweepRuns) {
     if (!gnu || !slurm) GTEST_SKIP() << skipped;
 }
 
+// A sweep of a controller of one's own from a plugin (`controllers:` in the spec): the same
+// table whole, in shards and with --jobs 2, each case's mode the plugin's; a plugin that does
+// not load is one line before any case runs.
+TEST(Sweep, APluginControllersSweepIsTheSameTableHoweverItRuns) {
+    const std::string dir = tempDir("sweep_plugin");
+    std::ofstream(dir + "/track.osc") << "startgather t.csv 100\nwait 1.2\nstopgather\n";
+    const std::string spec =
+        writeSpec(dir, "s.yaml",
+                  "script: track.osc\ncontrollers: [\"" + std::string(OSCLAB_TEST_PLUGIN) +
+                      "\"]\nkeep_gather: true\nparameters:\n  - {name: x, values: [0.8, 0.9]}\n"
+                      "  - {name: kp, values: [100, 400]}\n"
+                      "lines: [\"torqlim off\", \"setx 0.4 0.2 0.7 0.8 0 0.6 0\", \"kp {kp} op\",\n"
+                      "        \"plugtrack {x} -0.2 -0.1 0.5 0.5 0.5 0.5\"]\n");
+    auto sweep = [&](const std::string& args) { return runOsclab("sweep " + spec + " " + args); };
+    const CommandResult whole = sweep("--out " + dir + "/whole");
+    ASSERT_EQ(whole.code, 0) << whole.err;
+    const std::string table = readAll(dir + "/whole/table.csv");
+    EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5) << table;
+    EXPECT_EQ(table.find(",error,"), std::string::npos) << table;
+    const std::string gather = readAll(dir + "/whole/runs/case-00003/t.csv");
+    EXPECT_NE(gather.find(",plugtrack,"), std::string::npos);
+    for (int k = 0; k < 2; ++k)
+        EXPECT_EQ(sweep("--out " + dir + "/shards --shard " + std::to_string(k) + "/2").code, 0);
+    EXPECT_EQ(runOsclab("sweep merge " + dir + "/shards --out " + dir + "/shards.csv").code, 0);
+    EXPECT_EQ(readAll(dir + "/shards.csv"), table);
+    EXPECT_EQ(sweep("--out " + dir + "/jobs --jobs 2").code, 0);
+    EXPECT_EQ(readAll(dir + "/jobs/table.csv"), table);
+    // A library that is not a plugin: one line, exit 2, no case run.
+    const CommandResult bad = runOsclab("sweep " + spec + " --out " + dir + "/bad --controllers " +
+                                        std::string(OSCLAB_DATA_LIBRARY));
+    EXPECT_EQ(bad.code, 2) << bad.err;
+    EXPECT_NE(bad.err.find("not an osclab controller plugin"), std::string::npos) << bad.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/bad/cases"));
+}
+
 // A spec or script edited since a directory's rows were written is another sweep: its rows are
 // not mixed in (runSweep and merge refuse the directory).
 TEST(Sweep, AnEditedSpecIsAnotherSweep) {
