@@ -66,6 +66,7 @@ add_library(osclab_control
     control/SampledDamping.cpp
     control/OperationalLaws.cpp
     control/UserControllers.cpp
+    control/JointLaws.cpp
 )
 target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVATE osclab_warnings)
 

@@ -5,6 +5,9 @@
 #include <Eigen/LU>
 #include <stdexcept>
 
+#include "control/JointLaws.h"
+#include "control/UserControllers.h"
+
 namespace osclab {
 
 using Eigen::VectorXd;
@@ -219,130 +222,6 @@ class FloatController : public Controller {
     int n_;
 };
 
-// Joint space: the law shared by hold, goto and track; they differ in q_d, q̇_d, q̈_d. Every
-// intermediate lives in the workspace, sized at the first tick: no allocation after it.
-class JointController : public Controller {
-  public:
-    JointController(ControlMode mode, Gains gains, bool feedforward, int n)
-        : mode_(mode), gains_(gains), feedforward_(feedforward), n_(n) {}
-    ControlMode mode() const override { return mode_; }
-
-    void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
-        if (ws.q_d.size() != n_) {
-            ws.q_d.resize(n_);
-            ws.dq_d.resize(n_);
-            ws.ddq_d.resize(n_);
-            ws.g.resize(n_);
-        }
-        desiredJoint(in.t, ws.q_d, ws.dq_d, ws.ddq_d, ws.sample);
-        ws.g = -gains_.kp * (in.q - ws.q_d) - gains_.kv * (in.model.dq - ws.dq_d);
-        if (feedforward_) ws.g += ws.ddq_d;
-        out.fallback = false;
-        if (!isDynamic(mode_)) {
-            out.tau = ws.g + in.model.G;
-            return;
-        }
-        out.tau.noalias() = in.model.M * ws.g;
-        out.tau += in.model.b + in.model.G;
-    }
-    DesiredState desired(double t) const override {
-        DesiredState d;
-        d.q.resize(n_);
-        d.dq.resize(n_);
-        VectorXd ddq(n_);
-        JointSpline::Sample sample;
-        desiredJoint(t, d.q, d.dq, ddq, sample);
-        d.end_time = endTime();
-        return d;
-    }
-
-  protected:
-    /// q_d, q̇_d, q̈_d at t into the (sized) vectors, with `sample` as a spline's scratch.
-    virtual void desiredJoint(double t, VectorXd& q, VectorXd& dq, VectorXd& ddq,
-                              JointSpline::Sample& sample) const = 0;
-    virtual double endTime() const { return -1e300; }
-    ControlMode mode_;
-    Gains gains_;
-    bool feedforward_;  // q̈_d added to Γ′ (a hold's is zero)
-    int n_;
-};
-
-class JointHold : public JointController {
-  public:
-    JointHold(const VectorXd& q, bool dynamic, Gains g)
-        : JointController(dynamic ? ControlMode::JHold : ControlMode::NJHold, g, false,
-                          static_cast<int>(q.size())),
-          q_(q) {}
-
-  private:
-    void desiredJoint(double, VectorXd& q, VectorXd& dq, VectorXd& ddq,
-                      JointSpline::Sample&) const override {
-        q = q_;
-        dq.setZero();
-        ddq.setZero();
-    }
-    VectorXd q_;
-};
-
-// Joint goto: the desired velocity depends on q, so the law is written out here.
-class JointGoto : public Controller {
-  public:
-    JointGoto(const VectorXd& q, bool dynamic, Gains g, double dqmax)
-        : mode_(dynamic ? ControlMode::JGoto : ControlMode::NJGoto),
-          q_(q),
-          gains_(g),
-          dqmax_(dqmax) {}
-    ControlMode mode() const override { return mode_; }
-    void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
-        // q̇_d = −(kp/kv)(q − q_d), scaled uniformly so that max |q̇_d,i| ≤ dqmax (a straight line
-        // in joint space).
-        VectorXd& dq_d = ws.dq_d;
-        VectorXd& g = ws.g;
-        dq_d = -(gains_.kp / gains_.kv) * (in.q - q_);
-        const double peak = dq_d.cwiseAbs().maxCoeff();
-        if (peak > dqmax_) dq_d *= dqmax_ / peak;
-        g = -gains_.kv * (in.model.dq - dq_d);
-        out.fallback = false;
-        if (!isDynamic(mode_)) {
-            out.tau = g + in.model.G;
-            return;
-        }
-        out.tau.noalias() = in.model.M * g;
-        out.tau += in.model.b + in.model.G;
-    }
-    DesiredState desired(double) const override {
-        DesiredState d;
-        d.q = q_;
-        d.dq = VectorXd::Zero(q_.size());
-        return d;
-    }
-
-  private:
-    ControlMode mode_;
-    VectorXd q_;
-    Gains gains_;
-    double dqmax_;
-};
-
-class JointTrack : public JointController {
-  public:
-    JointTrack(const JointSpline& s, bool dynamic, Gains g, bool feedforward)
-        : JointController(dynamic ? ControlMode::JTrack : ControlMode::NJTrack, g, feedforward,
-                          static_cast<int>(s.goal().size())),
-          spline_(s) {}
-
-  private:
-    void desiredJoint(double t, VectorXd& q, VectorXd& dq, VectorXd& ddq,
-                      JointSpline::Sample& sample) const override {
-        spline_.evaluate(t, sample);
-        q = sample.q;
-        dq = sample.dq;
-        ddq = sample.ddq;
-    }
-    double endTime() const override { return spline_.endTime(); }
-    JointSpline spline_;
-};
-
 // Operational space: F from the mode's law, then Γ = Jᵀ F + G or OpDynamics(F).
 class OperationalController : public Controller {
   public:
@@ -527,19 +406,27 @@ class OperationalTrack : public OperationalController {
 
 std::unique_ptr<Controller> makeFloat(int dof) { return std::make_unique<FloatController>(dof); }
 
+// The joint laws: written on the public interface (control/JointLaws.h), run as built-ins.
 std::unique_ptr<Controller> makeJointHold(const VectorXd& q, bool dynamic,
                                           const ControlParameters& p) {
-    return std::make_unique<JointHold>(q, dynamic, p.joint_gains);
+    return makeBuiltInController(dynamic ? ControlMode::JHold : ControlMode::NJHold,
+                                 std::make_unique<JointHoldLaw>(q, dynamic, p.joint_gains),
+                                 publicParameters(p), nullptr);
 }
 
 std::unique_ptr<Controller> makeJointGoto(const VectorXd& q, bool dynamic,
                                           const ControlParameters& p) {
-    return std::make_unique<JointGoto>(q, dynamic, p.joint_gains, p.dqmax);
+    return makeBuiltInController(dynamic ? ControlMode::JGoto : ControlMode::NJGoto,
+                                 std::make_unique<JointGotoLaw>(q, dynamic, p.joint_gains, p.dqmax),
+                                 publicParameters(p), nullptr);
 }
 
 std::unique_ptr<Controller> makeJointTrack(const JointSpline& s, bool dynamic,
                                            const ControlParameters& p) {
-    return std::make_unique<JointTrack>(s, dynamic, p.joint_gains, p.feedforward);
+    return makeBuiltInController(
+        dynamic ? ControlMode::JTrack : ControlMode::NJTrack,
+        std::make_unique<JointTrackLaw>(s, dynamic, p.joint_gains, p.feedforward),
+        publicParameters(p), nullptr);
 }
 
 std::unique_ptr<Controller> makeOperationalHold(const OperationalVector& x, bool dynamic,

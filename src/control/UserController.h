@@ -97,11 +97,22 @@ struct DesiredMotion {
     double end_time = -1e300;  ///< s; a fixed goal: always finished
 };
 
+/// A controller's scratch, handed to it at every tick: sized at its first use and kept from tick
+/// to tick, so that a law allocates nothing per tick (as the built-ins do). It belongs to the
+/// driver running the controller (the servo), never to the controller, which stays immutable.
+/// Its contents at a tick's start are unspecified (the last tick's, or another controller's):
+/// a law writes each entry before it reads it.
+struct ControllerScratch {
+    Eigen::VectorXd v0, v1, v2, v3;  ///< n-vectors, or any size
+    JointSpline::Sample joint;       ///< a joint spline's sample (JointSpline::evaluate)
+};
+
 /// What a controller computes at a tick. tau comes sized n (zero); fallback says that the
 /// singularity fallback (or a damping) made the command (the gather's fallback column).
 struct ControllerOutput {
     Eigen::VectorXd tau;
     bool fallback = false;
+    ControllerScratch scratch;  ///< the run's scratch (not zeroed between ticks)
 };
 
 class UserController {

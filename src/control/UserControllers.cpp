@@ -111,7 +111,12 @@ class UserControllerAdapter : public Controller {
           parameters_(parameters),
           policy_(std::move(policy)) {}
 
-    ControlMode mode() const override { return ControlMode::User; }
+    // A built-in law on the interface (makeBuiltInController): its mode, its torques unchecked.
+    void asBuiltIn(ControlMode mode) {
+        mode_ = mode;
+        checked_ = false;
+    }
+    ControlMode mode() const override { return mode_; }
     // The one line a bad tick stops the run with: the controller, its origin and the time.
     ControllerError failure(double t, const std::string& what) const {
         return ControllerError(name_ + " (" + origin_ + "): at t = " + at(t) + " s: " + what);
@@ -137,7 +142,7 @@ class UserControllerAdapter : public Controller {
             throw failure(in.t, "torques of size " + std::to_string(o.tau.size()) +
                                     ", the arm has " + std::to_string(n) + " joints");
         }
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; checked_ && i < n; ++i) {
             if (!std::isfinite(o.tau[i])) {
                 throw failure(in.t, "torque " + std::to_string(i + 1) + " is " +
                                         (std::isnan(o.tau[i]) ? "NaN" : "infinite"));
@@ -185,6 +190,8 @@ class UserControllerAdapter : public Controller {
     }
 
   private:
+    ControlMode mode_ = ControlMode::User;
+    bool checked_ = true;  // a NaN or inf torque is a ControllerError (a user's law)
     std::string name_, origin_;
     std::unique_ptr<UserController> controller_;
     ControllerParameters parameters_;
@@ -200,6 +207,16 @@ std::unique_ptr<Controller> makeUserController(std::string name, std::string ori
     if (!controller) throw std::invalid_argument(name + ": the declaration made no controller");
     return std::make_unique<UserControllerAdapter>(
         std::move(name), std::move(origin), std::move(controller), parameters, std::move(policy));
+}
+
+std::unique_ptr<Controller> makeBuiltInController(ControlMode mode,
+                                                  std::unique_ptr<UserController> law,
+                                                  const ControllerParameters& parameters,
+                                                  std::shared_ptr<const OpDynamicsPolicy> policy) {
+    auto c = std::make_unique<UserControllerAdapter>(modeName(mode), "built-in", std::move(law),
+                                                     parameters, std::move(policy));
+    c->asBuiltIn(mode);
+    return c;
 }
 
 std::string userControllerOrigin(const Controller& c) {

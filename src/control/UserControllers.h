@@ -70,6 +70,14 @@ std::unique_ptr<Controller> makeUserController(std::string name, std::string ori
                                                const ControllerParameters& parameters,
                                                std::shared_ptr<const OpDynamicsPolicy> policy);
 
+/// A built-in law written on the public interface (control/JointLaws.h) as the servo's
+/// controller of `mode`: named as the mode, its origin "built-in", its torques passed on as they
+/// are (as the other built-ins': a NaN meets the plant's divergence guard, not a ControllerError).
+std::unique_ptr<Controller> makeBuiltInController(ControlMode mode,
+                                                  std::unique_ptr<UserController> law,
+                                                  const ControllerParameters& parameters,
+                                                  std::shared_ptr<const OpDynamicsPolicy> policy);
+
 /// The name and origin of a user controller (empty for the built-ins).
 std::string userControllerOrigin(const Controller& c);
 
