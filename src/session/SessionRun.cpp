@@ -446,7 +446,14 @@ std::string Session::Impl::lawStatus() const {
     const ControlParameters& p = params;
     const char* handout = " (the assignment's)";
     const char* option = " (osclab's option)";
-    std::string s = "law: tracking F = -kp E+(x - x_d) - kv(v - E+ dx_d)";
+    // Under a controller of one's own, the law is its own: the rules below are what the session
+    // hands it (its spline, the goal's tie and alias), not a law that runs.
+    const Controller& active = sim->controller();
+    std::string s = active.mode() == ControlMode::User
+                        ? "law: " + active.name() + "'s own (" + active.origin() +
+                              "); the session's rules it is given: built-in tracking"
+                        : std::string("law: tracking");
+    s += " F = -kp E+(x - x_d) - kv(v - E+ dx_d)";
     s += p.feedforward ? " + a_d, feedforward on" + std::string(option)
                        : ", feedforward off" + std::string(handout);
     s += "; spline " + durationRuleName(p.limits.rule) +

@@ -242,24 +242,9 @@ void defineSweeps(Study& s) {
     s.sweeps.assign(std::begin(kSweeps), std::end(kSweeps));
     if (s.o.controller.empty() && s.o.controllers.empty()) return;
     const std::string& name = s.o.controller;
-    if (name.empty() || s.o.controllers.empty())
-        throw std::invalid_argument("--controller NAME and --controllers LIB.so go together");
-    if (!std::all_of(name.begin(), name.end(), [](char c) {
-            return std::islower(static_cast<unsigned char>(c)) ||
-                   std::isdigit(static_cast<unsigned char>(c)) || c == '_';
-        }))
-        throw std::invalid_argument("--controller: '" + name + "' is not a command's name");
-    // The plugin must load and declare NAME, taking a pose: one line now, not an error per case.
-    {
-        Session probe(loadModelFile(defaultModelPath()));
-        probe.loadControllers(s.o.controllers);
-        if (!probe.hasController(name))
-            throw std::invalid_argument("--controller: " + s.o.controllers + " declares no " +
-                                        name);
-        if (probe.controllerDeclaration(name).arguments != ControllerArguments::Pose)
-            throw std::invalid_argument("--controller: " + name +
-                                        " must take a pose, as track does");
-    }
+    // One line now, not an error row per case.
+    study::requirePoseController(loadModelFile(defaultModelPath()), s.o.controllers, name,
+                                 "as track does");
     // The PUMA's track script with NAME in place of track.
     const fs::path data = fs::path(dataDirectory()) / "experiments" / "robustness";
     std::string script = report::readFile(data / "puma_track.osc");

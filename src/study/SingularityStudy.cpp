@@ -139,16 +139,7 @@ SingularitySetup setUp(const SingularityStudyOptions& o) {
     for (const auto& j : s.model.joints) s.limits.push_back(j.torque_limit);
     s.controllers.assign(std::begin(kBuiltIn), std::end(kBuiltIn));
     if (!o.controller.empty() || !o.controllers.empty()) {
-        if (o.controller.empty() || o.controllers.empty())
-            throw std::invalid_argument("--controller NAME and --controllers LIB.so go together");
-        Session probe(s.model);  // one line now, not a failed run each
-        probe.loadControllers(o.controllers);
-        if (!probe.hasController(o.controller))
-            throw std::invalid_argument("--controller: " + o.controllers + " declares no " +
-                                        o.controller);
-        if (probe.controllerDeclaration(o.controller).arguments != ControllerArguments::Pose)
-            throw std::invalid_argument("--controller: " + o.controller +
-                                        " must take a pose, as goto and track do");
+        study::requirePoseController(s.model, o.controllers, o.controller, "as goto and track do");
         s.controllers.push_back(o.controller);
         s.plugin = o.controllers;
     }

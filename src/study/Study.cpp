@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "session/Session.h"
 #include "study/Report.h"
 
 namespace osclab::study {
@@ -241,6 +242,22 @@ report::Table parametersTable(const std::vector<fs::path>& files,
     }
     for (const std::vector<std::string>& e : extra) t.rows.push_back(e);
     return t;
+}
+
+}  // namespace osclab::study
+
+namespace osclab::study {
+
+void requirePoseController(const RobotModel& model, const std::string& library,
+                           const std::string& name, const char* like) {
+    if (name.empty() || library.empty())
+        throw std::invalid_argument("--controller NAME and --controllers LIB.so go together");
+    Session probe(model);
+    probe.loadControllers(library);
+    if (!probe.hasController(name))
+        throw std::invalid_argument("--controller: " + library + " declares no " + name);
+    if (probe.controllerDeclaration(name).arguments != ControllerArguments::Pose)
+        throw std::invalid_argument("--controller: " + name + " must take a pose, " + like);
 }
 
 }  // namespace osclab::study

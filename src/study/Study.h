@@ -113,6 +113,12 @@ PlannedSpline plannedSpline(const std::filesystem::path& gather_csv);
 /// when it is missing.
 std::string sidecarText(const std::filesystem::path& gather_csv);
 
+/// A study's --controllers LIB.so --controller NAME, checked once before any run: the plugin
+/// loads on `model` and declares NAME taking a pose (`like`: "as track does"). Throws
+/// std::invalid_argument (or SessionError from the loader) in one line.
+void requirePoseController(const RobotModel& model, const std::string& library,
+                           const std::string& name, const char* like);
+
 /// A report's parameters table from the runs' sidecars: model, gains, limits, servo,
 /// integrator, the plant's switches, the laws and rules, each with its value (and, where the
 /// runs differ, every value with the runs it holds for) and its source (the assignment's, the

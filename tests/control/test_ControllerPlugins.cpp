@@ -87,6 +87,7 @@ TEST(ControllerPlugins, ThePluginsTrackIsTheBuiltInByteForByteAndReplacesItOnlyW
     EXPECT_NE(status.find("mode track (a controller of one's own: plugin "), std::string::npos)
         << status;
     EXPECT_NE(status.find("in place of the built-in law"), std::string::npos) << status;
+    EXPECT_NE(status.find("law: track's own (plugin "), std::string::npos) << status;
     const nlohmann::json j = nlohmann::json::parse(s.settingsJson());
     ASSERT_TRUE(j.contains("controllers"));
     bool track_recorded = false;

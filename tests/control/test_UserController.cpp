@@ -155,7 +155,7 @@ TEST(UserController, AShellCommandsWordIsRefused) {
             << word << " is a shell command the session does not know of";
     }
     Session s(loadModelFile(testing::kitModelPath()));
-    for (const std::string& word : {"impedance", "status", "wait", "fdes"}) {
+    for (const char* word : {"impedance", "status", "wait", "fdes"}) {
         ControllerDeclaration d = labTrack(word, true);
         try {
             s.addController(d);
