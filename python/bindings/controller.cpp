@@ -451,8 +451,10 @@ static void bindLaws(py::module_& m) {
         "'angular_saturated'}.");
 }
 
-void bindController(py::module_& m, py::class_<Session>& s) {
-    bindLaws(m);
+namespace {
+
+// osclab.ControllerParameters: the parameters a controller started with.
+void bindParameters(py::module_& m) {
     py::class_<ControllerParameters>(
         m, "ControllerParameters",
         "The parameters in force when a controller started (the shell's kp, kv, vmax, ...), SI.")
@@ -483,12 +485,47 @@ void bindController(py::module_& m, py::class_<Session>& s) {
             "representation",
             [](const ControllerParameters& p) { return representationName(p.representation); },
             "The session's orientation representation ('quaternion', 'euler-zyz', ...).");
+}
 
-    py::class_<PyInput>(
+// osclab.ControllerInput: one tick, its arrays read-only views on osclab's own.
+// The input's methods: pose(reference) and op_dynamics(F).
+void bindInputMethods(py::class_<PyInput>& input) {
+    input
+        .def(
+            "pose",
+            [](const PyInput& i, const std::optional<VectorXd>& reference) {
+                const ControllerInput& in = i.get();
+                if (!reference) return VectorXd(in.pose());
+                const int k = parameterCount(in.parameters().representation);
+                if (reference->size() != k)
+                    raiseError("pose: reference: expected " + std::to_string(k) +
+                               " orientation parameters, got " + std::to_string(reference->size()));
+                const OrientationParams ref = *reference;
+                return VectorXd(in.pose(&ref));
+            },
+            py::arg("reference") = py::none(),
+            "x = [p; theta] in the session's representation, theta aliased to `reference` (its "
+            "orientation parameters) when given.")
+        .def(
+            "op_dynamics",
+            [](const PyInput& i, const Vector6d& F) {
+                VectorXd tau;
+                const bool fallback = i.get().opDynamics(F, tau);
+                return py::make_tuple(tau, fallback);
+            },
+            py::arg("F"),
+            "OpDynamics(F) under the session's policy (the lab's: Gamma = J^T(Lambda F + mu + "
+            "p), J^T F + G when g_singularities is set): (tau, fallback).");
+}
+
+void bindInput(py::module_& m) {
+    py::class_<PyInput> input(
         m, "ControllerInput",
         "One servo tick as a controller sees it: t, q, dq and the controller model's quantities "
         "in Khatib's names, base frame, rows [linear; angular]. The arrays are read-only views on "
-        "osclab's own (no copy), valid during the call only: copy what you keep.")
+        "osclab's own (no copy), valid during the call only: copy what you keep.");
+    bindInputMethods(input);
+    input
         .def_property_readonly(
             "t", [](const PyInput& i) { return i.get().t(); }, "s.")
         .def_property_readonly(
@@ -505,21 +542,6 @@ void bindController(py::module_& m, py::class_<Session>& s) {
             "rotation",
             [](const PyInput& i) -> const Eigen::Matrix3d& { return i.get().rotation(); }, kView,
             "The tip's rotation R.")
-        .def(
-            "pose",
-            [](const PyInput& i, const std::optional<VectorXd>& reference) {
-                const ControllerInput& in = i.get();
-                if (!reference) return VectorXd(in.pose());
-                const int k = parameterCount(in.parameters().representation);
-                if (reference->size() != k)
-                    raiseError("pose: reference: expected " + std::to_string(k) +
-                               " orientation parameters, got " + std::to_string(reference->size()));
-                const OrientationParams ref = *reference;
-                return VectorXd(in.pose(&ref));
-            },
-            py::arg("reference") = py::none(),
-            "x = [p; theta] in the session's representation, theta aliased to `reference` (its "
-            "orientation parameters) when given.")
         .def_property_readonly(
             "twist", [](const PyInput& i) { return Vector6d(i.get().twist()); },
             "[v; w] = J dq (m/s, rad/s).")
@@ -572,18 +594,11 @@ void bindController(py::module_& m, py::class_<Session>& s) {
             "The parameters in force (ControllerParameters).")
         .def_property_readonly(
             "sensed_wrench", [](const PyInput& i) { return Vector6d(i.get().sensedWrench()); },
-            "The wrist sensor's wrench on the tool [f; m] (N, N m); zero in free space.")
-        .def(
-            "op_dynamics",
-            [](const PyInput& i, const Vector6d& F) {
-                VectorXd tau;
-                const bool fallback = i.get().opDynamics(F, tau);
-                return py::make_tuple(tau, fallback);
-            },
-            py::arg("F"),
-            "OpDynamics(F) under the session's policy (the lab's: Gamma = J^T(Lambda F + mu + "
-            "p), J^T F + G when g_singularities is set): (tau, fallback).");
+            "The wrist sensor's wrench on the tool [f; m] (N, N m); zero in free space.");
+}
 
+// osclab.ControllerStart: what start(start) is given.
+void bindStart(py::module_& m) {
     py::class_<PyStart>(m, "ControllerStart",
                         "What a controller's start(start) is given: valid during that call.")
         .def_property_readonly(
@@ -624,7 +639,10 @@ void bindController(py::module_& m, py::class_<Session>& s) {
             "spline", [](const PyStart& st) { return st.get().spline(); },
             "The lab's operational spline from x_start to goal under the session's limits and "
             "rules, starting now (osclab.Spline; what track follows).");
+}
 
+// The Session's add_controller, start_controller, load_controllers and step.
+void bindSessionControllers(py::class_<Session>& s) {
     s.def(
         "add_controller",
         [](Session& x, const std::string& name, const py::object& controller,
@@ -677,6 +695,23 @@ void bindController(py::module_& m, py::class_<Session>& s) {
                             "The controllers of one's own registered.");
     s.def_property_readonly("controller_origin", &Session::controllerOrigin,
                             "Whose law runs now ('built-in', a plugin's path, a Python class).");
+    s.def(
+        "step",
+        [](Session& x, const VectorXd& tau) {
+            const Session::JointState st = x.step(tau);
+            py::dict d;
+            d["t"] = st.t;
+            d["q"] = st.q;
+            d["dq"] = st.dq;
+            return d;
+        },
+        py::arg("tau"),
+        "Holds the torques tau (N m) for one servo period (the shell's `step`): the plant "
+        "directly, with the recording and the divergence guard. Returns {'t', 'q', 'dq'}.");
+}
+
+// osclab.rerun: a sidecar run again, with the plugins and Python controllers it names.
+void bindRerun(py::module_& m) {
     m.def(
         "rerun",
         [](const std::string& sidecar, const std::string& out, bool overwrite,
@@ -708,19 +743,17 @@ void bindController(py::module_& m, py::class_<Session>& s) {
         "'difference', 'notes'}. controllers: the plugin libraries (paths) and Python "
         "controllers (instances, or a dict name -> instance) the run used, each checked "
         "against the SHA-256 its sidecar records (a sidecar never loads code by itself).");
-    s.def(
-        "step",
-        [](Session& x, const VectorXd& tau) {
-            const Session::JointState st = x.step(tau);
-            py::dict d;
-            d["t"] = st.t;
-            d["q"] = st.q;
-            d["dq"] = st.dq;
-            return d;
-        },
-        py::arg("tau"),
-        "Holds the torques tau (N m) for one servo period (the shell's `step`): the plant "
-        "directly, with the recording and the divergence guard. Returns {'t', 'q', 'dq'}.");
+}
+
+}  // namespace
+
+void bindController(py::module_& m, py::class_<Session>& s) {
+    bindLaws(m);
+    bindParameters(m);
+    bindInput(m);
+    bindStart(m);
+    bindSessionControllers(s);
+    bindRerun(m);
 }
 
 }  // namespace osclab::python

@@ -285,8 +285,8 @@ std::string Recorder::sidecar(const std::string& stopped, bool complete) const {
     j["gather"] = gather;
     // The controllers of one's own registered by now (one registered after the file started
     // may run in it): the settings' list as it stands.
-    const json now = json::parse(session_->settingsJson());
-    if (now.contains("controllers")) j["controllers"] = now["controllers"];
+    const std::string controllers = session_->controllersJson();
+    if (!controllers.empty()) j["controllers"] = json::parse(controllers);
     j["mode_at_start"] = mode_at_start_;
     // What the session's runs warned of (a joint past its velocity limit); none: no key.
     if (!session_->warnings().empty()) j["warnings"] = session_->warnings();

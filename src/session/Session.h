@@ -159,6 +159,9 @@ class Session {
     /// The shell's command words, which addController refuses (but the lab's laws under
     /// `replace`).
     static const std::vector<std::string>& shellCommandWords();
+    /// The controllers of one's own registered, as a JSON array (name, origin, kind, file,
+    /// sha256, class, arguments, replaces_built_in: the sidecar's "controllers"); "" for none.
+    std::string controllersJson() const;
     /// Whether `name` is a built-in command whose law a controller of one's own replaces.
     bool replacesBuiltIn(const std::string& name) const;
     bool hasController(const std::string& name) const;

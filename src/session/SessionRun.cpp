@@ -533,6 +533,26 @@ json plantJson(const Session::TrueArm& arm, const RobotModel& model, const Robot
 
 }  // namespace
 
+// The controllers of one's own registered, as the sidecar records them (Session.h).
+std::string Session::controllersJson() const {
+    const CallGuard guard(*this, "controllersJson");
+    if (m_->user_controllers.empty()) return {};
+    json list = json::array();
+    for (const auto& [name, d] : m_->user_controllers) {
+        json c;
+        c["name"] = name;
+        c["origin"] = d->origin;
+        c["kind"] = d->source.kind;
+        if (!d->source.file.empty()) c["file"] = d->source.file;
+        if (!d->source.sha256.empty()) c["sha256"] = d->source.sha256;
+        if (!d->source.class_name.empty()) c["class"] = d->source.class_name;
+        if (!d->source.arguments.empty()) c["arguments"] = d->source.arguments;
+        c["replaces_built_in"] = m_->isReplaced(name);
+        list.push_back(c);
+    }
+    return list.dump();
+}
+
 // Every setting that changes the physics or the control, SI units and radians.
 std::string Session::settingsJson() const {
     const CallGuard guard(*this, "settingsJson");
@@ -588,22 +608,8 @@ std::string Session::settingsJson() const {
             j["elbow"] = "current";
         }
     }
-    if (!m_->user_controllers.empty()) {  // none: the sidecar as it was
-        json list = json::array();
-        for (const auto& [name, d] : m_->user_controllers) {
-            json c;
-            c["name"] = name;
-            c["origin"] = d->origin;
-            c["kind"] = d->source.kind;
-            if (!d->source.file.empty()) c["file"] = d->source.file;
-            if (!d->source.sha256.empty()) c["sha256"] = d->source.sha256;
-            if (!d->source.class_name.empty()) c["class"] = d->source.class_name;
-            if (!d->source.arguments.empty()) c["arguments"] = d->source.arguments;
-            c["replaces_built_in"] = m_->isReplaced(name);
-            list.push_back(c);
-        }
-        j["controllers"] = list;
-    }
+    const std::string controllers = controllersJson();
+    if (!controllers.empty()) j["controllers"] = json::parse(controllers);  // none: as it was
     if (m_->contactShown()) {  // free space: the sidecar as it was
         const ForceTask& f = m_->force;
         json c;

@@ -203,6 +203,41 @@ std::string replayedLine(const json& c, std::size_t i, std::size_t own, const fs
         line, i == own ? target.string() : (scratch / ("g" + std::to_string(i) + ".csv")).string());
 }
 
+// The first word of every command line a sidecar records (a tampered entry: skipped here, refused
+// by the check of every line).
+std::set<std::string> commandWords(const json& j) {
+    std::set<std::string> words;
+    if (!j.contains("commands") || !j.at("commands").is_array()) return words;
+    for (const json& c : j.at("commands")) {
+        if (!c.is_object() || !c.contains("line") || !c.at("line").is_string()) continue;
+        std::istringstream line(c.at("line").get<std::string>());
+        std::string w;
+        if (line >> w) words.insert(w);
+    }
+    return words;
+}
+
+// Entry `key` of a sidecar's "controllers": every value of the type it needs, a plugin's file
+// and SHA-256 required, names and origins without control characters.
+RecordedController recordedEntry(const json& c, const std::string& key, const std::string& where) {
+    if (!c.is_object()) throw RerunError(where + ": \"" + key + "\" must be an object");
+    RecordedController rc;
+    rc.name = text(c, "name", where, key + ".name");
+    rc.kind = text(c, "kind", where, key + ".kind");
+    rc.origin = text(c, "origin", where, key + ".origin");
+    rc.replaces = flag(c, "replaces_built_in", where, key + ".replaces_built_in");
+    if (io::hasControlCharacter(rc.name) || io::hasControlCharacter(rc.origin))
+        throw RerunError(where + ": \"" + key + "\" holds a control character");
+    const bool plugin = rc.kind == "plugin";
+    for (auto [field, entry] :
+         {std::pair{&rc.file, "file"}, std::pair{&rc.sha256, "sha256"},
+          std::pair{&rc.class_name, "class"}, std::pair{&rc.arguments, "arguments"}}) {
+        const bool required = plugin && (field == &rc.file || field == &rc.sha256);
+        if (required || c.contains(entry)) *field = text(c, entry, where, key + "." + entry);
+    }
+    return rc;
+}
+
 // The plugins a rerun loads: the libraries the sidecar's "controllers" name, each one the user
 // passed (--controllers) with the run's SHA-256, and the controllers' names. A sidecar never
 // loads code by itself: a controller it names that the user did not pass refuses the rerun.
@@ -232,41 +267,16 @@ RunPlugins runPlugins(const json& j, const std::vector<std::string>& given,
     const json& list = j.at("controllers");
     if (!list.is_array())
         throw RerunError(where + ": \"controllers\" must be an array, is " + typeName(list));
-    std::set<std::string> words;  // the first word of every command line
-    if (j.contains("commands") && j.at("commands").is_array()) {
-        for (const json& c : j.at("commands")) {
-            if (!c.is_object() || !c.contains("line") || !c.at("line").is_string()) continue;
-            std::istringstream line(c.at("line").get<std::string>());
-            std::string w;
-            if (line >> w) words.insert(w);
-        }
-    }
+    const std::set<std::string> words = commandWords(j);
     std::map<std::string, bool> libraries;  // by path: whether a controller of it replaced
     std::set<std::string> used;
     for (std::size_t k = 0; k < list.size(); ++k) {
-        const std::string key = "controllers[" + std::to_string(k) + "]";
-        const json& c = list[k];
-        if (!c.is_object()) throw RerunError(where + ": \"" + key + "\" must be an object");
-        const std::string name = text(c, "name", where, key + ".name");
-        const std::string kind = text(c, "kind", where, key + ".kind");
-        const std::string origin = text(c, "origin", where, key + ".origin");
-        const bool replaces = flag(c, "replaces_built_in", where, key + ".replaces_built_in");
-        if (io::hasControlCharacter(name) || io::hasControlCharacter(origin))
-            throw RerunError(where + ": \"" + key + "\" holds a control character");
+        const RecordedController rc =
+            recordedEntry(list[k], "controllers[" + std::to_string(k) + "]", where);
+        const std::string &name = rc.name, &kind = rc.kind, &origin = rc.origin;
         const bool ran = words.count(name) > 0;  // a command of the run started it
         if (kind != "plugin" && !ran) continue;
         if (kind != "plugin" && others) {
-            const std::string key_prefix = key + ".";
-            RecordedController rc;
-            rc.name = name;
-            rc.kind = kind;
-            rc.origin = origin;
-            rc.replaces = replaces;
-            for (auto [field, entry] :
-                 {std::pair{&rc.file, "file"}, std::pair{&rc.sha256, "sha256"},
-                  std::pair{&rc.class_name, "class"}, std::pair{&rc.arguments, "arguments"}}) {
-                if (c.contains(entry)) *field = text(c, entry, where, key_prefix + entry);
-            }
             r.others.push_back(rc);
             r.names.insert(name);
             continue;
@@ -279,8 +289,7 @@ RunPlugins runPlugins(const json& j, const std::vector<std::string>& given,
                                     "controllers=[...])"
                                   : ": only a plugin (--controllers LIB.so) reruns"));
         }
-        const std::string file = text(c, "file", where, key + ".file");
-        const std::string sha256 = text(c, "sha256", where, key + ".sha256");
+        const std::string &file = rc.file, &sha256 = rc.sha256;
         const auto it = by_hash.find(sha256);
         if (it == by_hash.end() && !ran) continue;  // registered, never started: not needed
         if (it == by_hash.end()) {
@@ -296,7 +305,7 @@ RunPlugins runPlugins(const json& j, const std::vector<std::string>& given,
                              io::printable(file) + " (sha256 " +
                              io::printable(sha256.substr(0, 12)) + "): " + why);
         }
-        libraries[it->second] = libraries[it->second] || replaces;
+        libraries[it->second] = libraries[it->second] || rc.replaces;
         used.insert(it->second);
         r.names.insert(name);
     }
