@@ -26,7 +26,7 @@ endforeach()
 # The public headers: the API's, and the pure headers they include.
 set(OSCLAB_PUBLIC_HEADERS
     Version.h io/Files.h control/ForceTask.h control/OperationalLaws.h control/TaskSpace.h
-    control/UserController.h control/ControllerPlugin.h control/JointLaws.h
+    control/UserController.h control/ControllerPlugin.h control/JointLaws.h control/PoseLaws.h control/ForceLaws.h
     contact/ContactReading.h contact/ForceSensor.h contact/Scene.h
     model/ModelDigest.h model/ModelFile.h model/ModelPerturbation.h model/RobotModel.h
     model/OpSpaceData.h model/ChainStructure.h model/Kinematics.h model/SerialChainDynamics.h

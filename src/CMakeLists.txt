@@ -67,6 +67,8 @@ add_library(osclab_control
     control/OperationalLaws.cpp
     control/UserControllers.cpp
     control/JointLaws.cpp
+    control/PoseLaws.cpp
+    control/ForceLaws.cpp
 )
 target_link_libraries(osclab_control PUBLIC osclab_trajectory osclab_model PRIVATE osclab_warnings)
 

@@ -25,6 +25,7 @@ add_executable(osclab_tests
     control/test_MotionForce.cpp
     control/test_NullSpace.cpp
     control/test_UserController.cpp
+    control/test_PoseLaws.cpp
     control/test_ControllerPlugins.cpp
     control/test_TaskHierarchy.cpp
     control/test_SampledDamping.cpp

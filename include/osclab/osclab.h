@@ -8,6 +8,9 @@
 // docs/api.md: the first ten minutes, and where each shell command lives in the API.
 
 #include "Version.h"
+#include "control/ForceLaws.h"
+#include "control/JointLaws.h"
+#include "control/PoseLaws.h"
 #include "control/UserController.h"
 #include "model/ModelFile.h"
 #include "model/RobotModel.h"

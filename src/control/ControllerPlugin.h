@@ -20,7 +20,7 @@
 #include "control/UserController.h"
 
 /// The plugin interface's version: a library built against another is refused in one line.
-#define OSCLAB_CONTROLLER_PLUGIN_ABI 1
+#define OSCLAB_CONTROLLER_PLUGIN_ABI 2
 
 /// Defines the plugin's entry points; the body fills `out` (a std::vector<ControllerDeclaration>&)
 /// and may throw std::exception to refuse the load (its message is the user's one line).

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "control/JointLaws.h"
+#include "control/PoseLaws.h"
 #include "control/UserControllers.h"
 
 namespace osclab {
@@ -200,14 +201,6 @@ OperationalVector currentPose(Representation rep, const OpSpaceData& model,
 
 namespace {
 
-void checkPoseSize(const char* who, const OperationalVector& x, Representation rep) {
-    if (x.size() != 3 + parameterCount(rep)) {
-        throw std::invalid_argument(std::string(who) + ": a " + representationName(rep) +
-                                    " pose has " + std::to_string(3 + parameterCount(rep)) +
-                                    " entries, got " + std::to_string(x.size()));
-    }
-}
-
 class FloatController : public Controller {
   public:
     explicit FloatController(int n) : n_(n) {}
@@ -222,12 +215,21 @@ class FloatController : public Controller {
     int n_;
 };
 
-// Operational space: F from the mode's law, then Γ = Jᵀ F + G or OpDynamics(F).
+// Operational space: a law written on the public interface (PoseLaws.h) run as the built-in
+// mode. Under the lab's task (the pose task, the assignment's non-dynamic law, no null space) the
+// law computes Γ itself; under osclab's task options the torques are composed here from the law's
+// F: the position task, the hierarchy, matched stiffness, the posture task below the pose task.
 class OperationalController : public Controller {
   public:
-    OperationalController(ControlMode mode, const ControlParameters& p,
+    OperationalController(ControlMode mode, std::unique_ptr<const OperationalLaw> law,
+                          const ControlParameters& p,
                           std::shared_ptr<const OpDynamicsPolicy> policy)
-        : mode_(mode), params_(p), policy_(std::move(policy)) {
+        : mode_(mode),
+          law_(std::move(law)),
+          params_(p),
+          public_(publicParameters(p)),
+          policy_(std::move(policy)),
+          labs_task_(p.task == TaskSpace::Pose && p.stiffness_scale == Matrix6d::Identity()) {
         if (isDynamic(mode) && !policy_) {
             throw std::invalid_argument("the dynamic mode " + modeName(mode) +
                                         " expects an OpDynamics policy, got null");
@@ -238,16 +240,37 @@ class OperationalController : public Controller {
     ControlMode mode() const override { return mode_; }
 
     void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
-        apply(in, ws, out);
+        const ControllerInputView view = viewOf(in);
+        const int n = static_cast<int>(in.q.size());
+        if (labs_task_ && n <= 6) {  // the lab's law as it is written on the interface
+            ControllerOutput& o = ws.user;
+            if (o.tau.size() != n) o.tau.resize(n);
+            law_->torques(view, o);
+            out.tau = o.tau;
+            out.fallback = o.fallback;
+            return;
+        }
+        compose(in, law_->force(view), ws, out);
     }
     NullSpaceTerms nullSpaceTerms(const ControlInput& in) const override {
+        if (labs_task_ && in.q.size() <= 6) return {};
         ControllerWorkspace ws;
         Command out;
-        return apply(in, ws, out);
+        return compose(in, law_->force(viewOf(in)), ws, out);
     }
     bool operationalForce(const ControlInput& in, Vector6d& F) const override {
-        F = force(in);
+        F = law_->force(viewOf(in));
         return true;
+    }
+    DesiredState desired(double t) const override {
+        DesiredMotion m;
+        law_->desired(t, m);
+        DesiredState d;
+        d.operational = true;
+        d.x = m.x;
+        d.twist = m.twist;
+        d.end_time = m.end_time;
+        return d;
     }
     // Only the pose task's OpDynamics policy reads the report (the position task and the
     // hierarchy compute their own terms).
@@ -257,8 +280,16 @@ class OperationalController : public Controller {
     bool readsSigmaMin() const override { return readsSingularity() && policy_->readsSigmaMin(); }
 
   private:
-    NullSpaceTerms apply(const ControlInput& in, ControllerWorkspace& ws, Command& out) const {
-        const Vector6d F = force(in);
+    // The input through the public interface, reading the report the servo computed for it.
+    ControllerInputView viewOf(const ControlInput& in) const {
+        using Given = ControllerInputView::Given;
+        const Given given =
+            !readsSingularity() ? Given::None : (readsSigmaMin() ? Given::Full : Given::Flags);
+        return ControllerInputView(in, public_, policy_.get(), given);
+    }
+
+    NullSpaceTerms compose(const ControlInput& in, const Vector6d& F, ControllerWorkspace& ws,
+                           Command& out) const {
         out.fallback = false;
         const int n = static_cast<int>(in.q.size());
         if (params_.task == TaskSpace::Position) return positionCommand(in, F.head<3>(), ws, out);
@@ -305,101 +336,13 @@ class OperationalController : public Controller {
                                   Jp, position.Jbar, d, in.q, ws.null_space, out.tau);
     }
 
-  protected:
-    virtual Vector6d force(const ControlInput& in) const = 0;
-    // The tip pose in the representation, aliased to the goal, and its twist [v; ω] = J q̇.
-    OperationalVector pose(const ControlInput& in, const OperationalVector& goal) const {
-        const int k = parameterCount(params_.representation);
-        const OrientationParams ref = goal.tail(k);
-        return currentPose(params_.representation, in.model, &ref);
-    }
-    static Vector6d twist(const ControlInput& in) { return in.model.J * in.model.dq; }
-
     ControlMode mode_;
+    std::unique_ptr<const OperationalLaw> law_;
     ControlParameters params_;
+    ControllerParameters public_;                     // the law's view's parameters
     std::shared_ptr<const OpDynamicsPolicy> policy_;  // shared with the driver, which may swap it
     std::shared_ptr<const TaskHierarchy> hierarchy_;  // TaskSpace::Hierarchy only
-};
-
-// Hold and goto: a fixed goal pose; they differ in the law for F.
-class OperationalFixedGoal : public OperationalController {
-  public:
-    OperationalFixedGoal(ControlMode mode, const OperationalVector& x, const ControlParameters& p,
-                         std::shared_ptr<const OpDynamicsPolicy> policy)
-        : OperationalController(mode, p, std::move(policy)), x_(x) {}
-    DesiredState desired(double) const override {
-        DesiredState d;
-        d.operational = true;
-        d.x = x_;
-        return d;
-    }
-
-  protected:
-    OperationalVector x_;
-};
-
-class OperationalHold : public OperationalFixedGoal {
-  public:
-    OperationalHold(const OperationalVector& x, bool dynamic, const ControlParameters& p,
-                    std::shared_ptr<const OpDynamicsPolicy> policy)
-        : OperationalFixedGoal(dynamic ? ControlMode::Hold : ControlMode::NHold, x, p,
-                               std::move(policy)) {}
-
-  private:
-    Vector6d force(const ControlInput& in) const override {
-        return pdForce(params_.representation, pose(in, x_), twist(in), x_, Vector6d::Zero(),
-                       Vector6d::Zero(), params_.operational_gains);
-    }
-};
-
-class OperationalGoto : public OperationalFixedGoal {
-  public:
-    OperationalGoto(const OperationalVector& x, bool dynamic, const ControlParameters& p,
-                    std::shared_ptr<const OpDynamicsPolicy> policy)
-        : OperationalFixedGoal(dynamic ? ControlMode::Goto : ControlMode::NGoto, x, p,
-                               std::move(policy)) {}
-
-  private:
-    Vector6d force(const ControlInput& in) const override {
-        return velocitySaturation(params_.representation, pose(in, x_), twist(in), x_,
-                                  params_.operational_gains, params_.limits.vmax,
-                                  params_.limits.wmax)
-            .force;
-    }
-};
-
-class OperationalTrack : public OperationalController {
-  public:
-    OperationalTrack(const OperationalSpline& s, bool dynamic, const ControlParameters& p,
-                     std::shared_ptr<const OpDynamicsPolicy> policy)
-        : OperationalController(dynamic ? ControlMode::Track : ControlMode::NTrack, p,
-                                std::move(policy)),
-          spline_(s) {
-        if (s.representation() != p.representation) {
-            throw std::invalid_argument(
-                "track: the spline's representation (" + representationName(s.representation()) +
-                ") is not the controller's (" + representationName(p.representation) + ")");
-        }
-    }
-    DesiredState desired(double t) const override {
-        const OperationalSample s = spline_.evaluate(t);
-        DesiredState d;
-        d.operational = true;
-        d.x = s.x;
-        d.twist = s.twist;
-        d.end_time = spline_.endTime();
-        return d;
-    }
-
-  private:
-    Vector6d force(const ControlInput& in) const override {
-        const OperationalSample s = spline_.evaluate(in.t);
-        Vector6d ff = Vector6d::Zero();
-        if (params_.feedforward) ff << s.accel, s.alpha;
-        return pdForce(params_.representation, pose(in, s.x), twist(in), s.x, s.twist, ff,
-                       params_.operational_gains);
-    }
-    OperationalSpline spline_;
+    bool labs_task_;  // the pose task with the assignment's non-dynamic law
 };
 
 }  // namespace
@@ -429,24 +372,38 @@ std::unique_ptr<Controller> makeJointTrack(const JointSpline& s, bool dynamic,
         publicParameters(p), nullptr);
 }
 
+// The operational laws: written on the public interface (control/PoseLaws.h), run as built-ins.
 std::unique_ptr<Controller> makeOperationalHold(const OperationalVector& x, bool dynamic,
                                                 const ControlParameters& p,
                                                 std::shared_ptr<const OpDynamicsPolicy> policy) {
-    checkPoseSize("hold", x, p.representation);
-    return std::make_unique<OperationalHold>(x, dynamic, p, std::move(policy));
+    return std::make_unique<OperationalController>(
+        dynamic ? ControlMode::Hold : ControlMode::NHold,
+        std::make_unique<OperationalHoldLaw>(x, dynamic, p.representation, p.operational_gains), p,
+        std::move(policy));
 }
 
 std::unique_ptr<Controller> makeOperationalGoto(const OperationalVector& x, bool dynamic,
                                                 const ControlParameters& p,
                                                 std::shared_ptr<const OpDynamicsPolicy> policy) {
-    checkPoseSize("goto", x, p.representation);
-    return std::make_unique<OperationalGoto>(x, dynamic, p, std::move(policy));
+    return std::make_unique<OperationalController>(
+        dynamic ? ControlMode::Goto : ControlMode::NGoto,
+        std::make_unique<OperationalGotoLaw>(x, dynamic, p.representation, p.operational_gains,
+                                             p.limits.vmax, p.limits.wmax),
+        p, std::move(policy));
 }
 
 std::unique_ptr<Controller> makeOperationalTrack(const OperationalSpline& s, bool dynamic,
                                                  const ControlParameters& p,
                                                  std::shared_ptr<const OpDynamicsPolicy> policy) {
-    return std::make_unique<OperationalTrack>(s, dynamic, p, std::move(policy));
+    if (s.representation() != p.representation) {
+        throw std::invalid_argument(
+            "track: the spline's representation (" + representationName(s.representation()) +
+            ") is not the controller's (" + representationName(p.representation) + ")");
+    }
+    return std::make_unique<OperationalController>(
+        dynamic ? ControlMode::Track : ControlMode::NTrack,
+        std::make_unique<OperationalTrackLaw>(s, dynamic, p.operational_gains, p.feedforward), p,
+        std::move(policy));
 }
 
 }  // namespace osclab

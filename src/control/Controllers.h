@@ -95,25 +95,8 @@ int taskRows(const ControlParameters& p, int n);
 /// posture level first: the pose's).
 TaskJacobian taskJacobian(const ControlParameters& p);
 
-/// The phase of a force task (control/MotionForce.h): moving towards the surface, in contact
-/// under force control, or lifting off from it. None for every other controller.
-enum class ContactPhase { None, Approach, Contact, Release };
-/// "none", "approach", "contact", "release".
+/// "none", "approach", "contact", "release" (ContactPhase: control/UserController.h).
 std::string contactPhaseName(ContactPhase phase);
-
-/// What a controller remembers from one servo tick to the next: the discrete state of a force
-/// task (its phase and the force error's integral). It lives with the driver that evaluates the
-/// controller (the Simulation), as the discrete variables of a Drake Context do; a controller
-/// only computes its next value (Controller::updateMemory) at a servo tick.
-struct ControllerMemory {
-    ContactPhase phase = ContactPhase::None;
-    double t_phase = 0;   ///< s, when the phase began
-    double integral = 0;  ///< ∫ (F_d − f_s) dt over the contact phase, N·s
-    /// The tip where contact was detected (the release lifts off from it, the impedance law
-    /// presses below it), base frame, m.
-    Eigen::Vector3d p_contact = Eigen::Vector3d::Zero();
-    Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< the force task's direction then
-};
 
 /// One instant, as the servo sees it: time, joint state, the model at that state (fast path, all
 /// of it) and the singularity report; with a scene, the wrist sensor's reading and the

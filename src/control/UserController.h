@@ -46,6 +46,26 @@ struct SingularityFlags {
     bool named = false;  ///< the arm has the PUMA's named measures
 };
 
+/// The phase of a force task (control/ForceLaws.h): moving towards the surface, in contact
+/// under force control, or lifting off from it. None for every other controller.
+enum class ContactPhase { None, Approach, Contact, Release };
+
+/// What a controller remembers from one servo tick to the next (UserController::hasMemory): the
+/// discrete state of a force task (its phase and the force error's integral). It lives with the
+/// driver that evaluates the controller (the servo), as the discrete variables of a Drake
+/// Context do; the controller reads it in its input (ControllerInput::memory) and computes its
+/// next value (UserController::updateMemory) once per servo tick, never inside an integrator's
+/// evaluation, so that a continuous servo integrates nothing twice.
+struct ControllerMemory {
+    ContactPhase phase = ContactPhase::None;
+    double t_phase = 0;   ///< s, when the phase began
+    double integral = 0;  ///< ∫ (F_d − f_s) dt over the contact phase, N·s
+    /// The tip where contact was detected (the release lifts off from it, the impedance law
+    /// presses below it), base frame, m.
+    Eigen::Vector3d p_contact = Eigen::Vector3d::Zero();
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< the force task's direction then
+};
+
 /// One servo tick as the controller sees it. Every reference is valid during the call only. The
 /// joint-space and operational quantities are those of the controller's model (the plant's,
 /// unless the session's true arm differs), base frame, [linear; angular] rows first linear;
@@ -85,6 +105,8 @@ class ControllerInput {
     virtual bool opDynamics(const Vector6d& F, Eigen::VectorXd& tau) const = 0;
     /// The wrist sensor's wrench on the tool [f; m] (N, N·m, base frame); zero in free space.
     virtual const Vector6d& sensedWrench() const = 0;
+    /// The controller's memory at this tick (ControllerMemory{} for one without memory).
+    virtual const ControllerMemory& memory() const = 0;
 };
 
 /// The desired motion a controller reports for the gather file (columns xd..wdz) and for
@@ -127,6 +149,27 @@ class UserController {
     /// The part of Γ below the task, for the gather's null-space columns (its norm, its power
     /// and the self-motion N q̇); empty: none.
     virtual Eigen::VectorXd nullSpaceTorque(const ControllerInput&) const { return {}; }
+    /// The operational force F the law commands at this tick ([linear; angular], the shell's
+    /// `wforce`): false, leaving F, for a law that has none (the default).
+    virtual bool operationalForce(const ControllerInput&, Vector6d& /*F*/) const { return false; }
+
+    /// Whether it keeps a memory between servo ticks; the driver then calls initialMemory at its
+    /// start and updateMemory at every servo tick, before torques.
+    virtual bool hasMemory() const { return false; }
+    /// The memory when it starts, from the input and the previous controller's memory (a force
+    /// task carries its contact over).
+    virtual ControllerMemory initialMemory(const ControllerInput& /*now*/,
+                                           const ControllerMemory& /*previous*/) const {
+        return {};
+    }
+    /// `memory` advanced by one servo tick of `period` s to the input `in`.
+    virtual void updateMemory(const ControllerInput& /*in*/, double /*period*/,
+                              ControllerMemory& /*memory*/) const {}
+    /// The force it presses with on a surface at `memory` (base frame, N; the gather's desired
+    /// force): zero outside a force task's contact.
+    virtual Eigen::Vector3d desiredForce(const ControllerMemory& /*memory*/) const {
+        return Eigen::Vector3d::Zero();
+    }
 };
 
 /// A controller's arguments, as its declaration says to parse them.

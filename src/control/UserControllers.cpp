@@ -26,8 +26,8 @@ ControllerParameters publicParameters(const ControlParameters& p) {
 
 ControllerInputView::ControllerInputView(const ControlInput& in,
                                          const ControllerParameters& parameters,
-                                         const OpDynamicsPolicy* policy)
-    : in_(in), parameters_(parameters), policy_(policy) {}
+                                         const OpDynamicsPolicy* policy, Given given)
+    : in_(in), parameters_(parameters), policy_(policy), given_(given) {}
 
 OperationalVector ControllerInputView::pose(const OrientationParams* reference) const {
     return currentPose(parameters_.representation, in_.model, reference);
@@ -47,6 +47,7 @@ const Eigen::MatrixXd& ControllerInputView::N() const {
 }
 
 const SingularityReport& ControllerInputView::report(bool sigma) const {
+    if (given_ == Given::Full || (given_ == Given::Flags && !sigma)) return in_.singularity;
     if (sigma) {
         if (!cache_.full) cache_.full = computeSingularities(in_.model, parameters_.sbound);
         return *cache_.full;
@@ -86,6 +87,11 @@ bool ControllerInputView::opDynamics(const Vector6d& F, Eigen::VectorXd& tau) co
 const Vector6d& ControllerInputView::sensedWrench() const {
     static const Vector6d zero = Vector6d::Zero();
     return in_.wrench != nullptr ? *in_.wrench : zero;
+}
+
+const ControllerMemory& ControllerInputView::memory() const {
+    static const ControllerMemory none;
+    return in_.memory != nullptr ? *in_.memory : none;
 }
 
 // ---- the controller -----------------------------------------------------------------------------
@@ -187,6 +193,41 @@ class UserControllerAdapter : public Controller {
         t.power = tau0.dot(in.model.dq);
         t.self_motion = (view.N() * in.model.dq).norm();
         return t;
+    }
+
+    // f() with a failure's message naming the controller, `what` and the time.
+    template <class F>
+    auto guarded(double t, const char* what, F f) const {
+        try {
+            return f();
+        } catch (const ControllerError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw failure(t, std::string(what) + ": " + e.what());
+        }
+    }
+
+    bool operationalForce(const ControlInput& in, Vector6d& F) const override {
+        const ControllerInputView view(in, parameters_, policy_.get());
+        return guarded(in.t, "its operational force",
+                       [&] { return controller_->operationalForce(view, F); });
+    }
+    bool hasMemory() const override { return controller_->hasMemory(); }
+    ControllerMemory initialMemory(const ControlInput& in,
+                                   const ControllerMemory& previous) const override {
+        const ControllerInputView view(in, parameters_, policy_.get());
+        return guarded(in.t, "its initial memory",
+                       [&] { return controller_->initialMemory(view, previous); });
+    }
+    void updateMemory(const ControlInput& in, double period, ControllerMemory& m) const override {
+        const ControllerInputView view(in, parameters_, policy_.get());
+        guarded(in.t, "its memory", [&] {
+            controller_->updateMemory(view, period, m);
+            return 0;
+        });
+    }
+    Eigen::Vector3d desiredForce(const ControllerMemory& m) const override {
+        return controller_->desiredForce(m);
     }
 
   private:

@@ -20,8 +20,11 @@ ControllerParameters publicParameters(const ControlParameters& p);
 /// once per view (one view per tick).
 class ControllerInputView : public ControllerInput {
   public:
+    /// What of the singularity report the driver computed into in.singularity (the controller's
+    /// readsSingularity and readsSigmaMin): the view reads that, and computes the rest itself.
+    enum class Given { None, Flags, Full };
     ControllerInputView(const ControlInput& in, const ControllerParameters& parameters,
-                        const OpDynamicsPolicy* policy);
+                        const OpDynamicsPolicy* policy, Given given = Given::None);
     double t() const override { return in_.t; }
     int dof() const override { return static_cast<int>(in_.q.size()); }
     const Eigen::VectorXd& q() const override { return in_.q; }
@@ -45,6 +48,7 @@ class ControllerInputView : public ControllerInput {
     const SingularityFlags& singular() const override;
     bool opDynamics(const Vector6d& F, Eigen::VectorXd& tau) const override;
     const Vector6d& sensedWrench() const override;
+    const ControllerMemory& memory() const override;
 
     const ControlInput& input() const { return in_; }
 
@@ -53,6 +57,7 @@ class ControllerInputView : public ControllerInput {
     const ControlInput& in_;
     const ControllerParameters& parameters_;
     const OpDynamicsPolicy* policy_;
+    Given given_;
     // What is computed on demand, in the view itself: no allocation per tick.
     struct Cache {
         std::optional<Vector6d> twist;

@@ -521,8 +521,12 @@ void Shell::cmdWforce(const Args& a) {
     Vector6d F;
     if (session_->operationalForce(F)) {
         const bool dynamic = mode[0] != 'n';
-        out_ << "F " << joinNumbers(F) << "   (" << mode
-             << "'s law: " << (dynamic ? "m/s^2, rad/s^2" : "N, N m") << ")\n";
+        out_ << "F " << joinNumbers(F) << "   (" << mode << "'s law: ";
+        if (session_->controllerOrigin() != "built-in") {
+            out_ << "as the controller of one's own reports it)\n";
+        } else {
+            out_ << (dynamic ? "m/s^2, rad/s^2" : "N, N m") << ")\n";
+        }
     } else {
         out_ << "F none   (" << mode << " is not an operational mode)\n";
     }

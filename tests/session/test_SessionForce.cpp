@@ -8,6 +8,8 @@
 #include <Eigen/LU>
 
 #include "contact/ContactLaw.h"
+#include "control/ForceLaws.h"
+#include "control/PoseLaws.h"
 #include "model/ModelFile.h"
 #include "session/Recorder.h"
 #include "session/Session.h"
@@ -23,15 +25,65 @@ using Eigen::Vector3d;
 const Pose kAbove = Pose::with({0.6, 0.1, 0.15}, Orientation::quaternion(0, 1, 0, 0));
 
 // The arm at rest 4 cm above the table (its top at z = 0.1, the tool a 1 cm sphere).
-std::unique_ptr<Session> aboveTheTable(double accuracy = 1e-6) {
+std::unique_ptr<Session> aboveTheTable(double accuracy = 1e-6, bool force_control = true) {
     auto s = std::make_unique<Session>(loadModelFile(kitModelPath()));
     s->setTorqueLimits(false);
     s->setElbow(2);
     s->setX(kAbove);
     s->setScene(dataDirectory() + "/scenes/table.yaml");
     s->setIntegrator("rkm", accuracy);
-    s->setForceControl(true);
+    s->setForceControl(force_control);
     return s;
+}
+
+// The force task's laws on the public interface (control/ForceLaws.h), registered as a
+// controller of one's own over the lab's hold (MotionForceLaw over OperationalHoldLaw, with the
+// session's force task), give the built-in `fcontrol on` hold's recording bit for bit through
+// the approach, the impact, the contact and the release, every column but the mode's name: the
+// built-in runs the same law, and the memory (phase, integral) passes through the interface.
+TEST(SessionForce, TheForceLawsOnThePublicInterfaceAreTheBuiltInsBitForBit) {
+    for (const ForceLaw law : {ForceLaw::Unified, ForceLaw::ImpedanceNatural}) {
+        for (const bool dynamic : {true, false}) {
+            Eigen::MatrixXd rows[2];
+            std::vector<std::string> columns;
+            for (int own = 0; own < 2; ++own) {
+                auto s = aboveTheTable(1e-6, own == 0);
+                s->setForceLaw(law);
+                Recorder rec(*s, 1000.0);
+                s->attach(rec);
+                if (own) {
+                    ControllerDeclaration d;
+                    d.name = "forcehold";
+                    const ForceTask task = s->forceTask();
+                    d.make = [task, dynamic](const ControllerStart& start) {
+                        const ControllerParameters& p = start.parameters;
+                        auto hold = std::make_shared<OperationalHoldLaw>(
+                            start.now.pose(), dynamic, p.representation, p.operational);
+                        return std::make_unique<MotionForceLaw>(hold, task);
+                    };
+                    s->addController(d);
+                    s->startController("forcehold", {});
+                } else {
+                    s->hold(dynamic ? Law::Dynamic : Law::NonDynamic);
+                }
+                s->run(1.6);  // approach, impact at ~1.1 s, contact
+                EXPECT_EQ(s->contactPhase(), "contact");
+                s->release();
+                s->run(0.4);
+                s->detach(rec);
+                rows[own] = rec.rows();
+                columns = rec.columns();
+            }
+            const auto mode = std::find(columns.begin(), columns.end(), "mode") - columns.begin();
+            ASSERT_LT(mode, rows[0].cols());
+            ASSERT_EQ(rows[0].rows(), rows[1].rows());
+            rows[0].col(mode).setZero();
+            rows[1].col(mode).setZero();
+            const std::string what = forceLawName(law) + (dynamic ? " hold" : " nhold");
+            EXPECT_TRUE(rows[0] == rows[1]) << what;
+            EXPECT_GT(rows[0].rows(), 1500) << what;
+        }
+    }
 }
 
 TEST(SessionForce, AtRestTheSensedForceIsTheDesiredOneAndTheStaticsOfTheTorques) {

@@ -1,0 +1,114 @@
+#pragma once
+// The force task's laws (the shell's `fcontrol on`; docs/control.md), written on the public
+// controller interface (control/UserController.h) alone: Khatib's unified motion/force control
+// (1987) and Hogan's impedance control in operational space over one of the lab's motion laws
+// (control/PoseLaws.h), with the contact phases in the controller's memory. The built-in force
+// modes run ForceTaskLaw (control/MotionForce.h). No Simbody.
+//
+// A force task presses the tool along a direction d (unit, base frame: into the surface) with the
+// force F_d, while the motion law (hold, goto or track) moves it in the other directions. With
+// the selection of the force direction Ω̃ = [d dᵀ 0; 0 0] (6×6) and of the motion directions
+// Ω = 1 − Ω̃, and f_s = −d·f_sensed the force the tool presses with (f_sensed: the wrist sensor's
+// contact force on the tool):
+//
+//   unified, dynamic        Γ = Jᵀ(Λ Ω F*_m + Ω̃ F*_f + μ + p)
+//   unified, non-dynamic    Γ = Jᵀ(Ω S F*_m + Ω̃ F*_f) + G
+//   force law               F*_f = d sat(F_d + k_fp (F_d − f_s) + k_fi ∫(F_d − f_s) dt − k_vf d·v)
+//   impedance, natural      Γ = Jᵀ([−K e − D ė; 0] + Λ [0; F*_m,ω] + μ + p)
+//   impedance, shaped       Γ = Jᵀ(Λ [M_d⁻¹(−K e − D ė + f_sensed); F*_m,ω] − [f_sensed; 0] + μ
+//                           + p)
+// with F*_m the motion law's F (S its stiffness scale: the identity, or osclab's matched
+// stiffness), sat() the force command's saturation at ±F_max, e = p − p_r the tip's position error
+// from the reference p_r: the motion law's desired position with, in contact, its d component at
+// the contact point pushed F_d/K further along d (so that the spring presses with F_d when the
+// surface does not yield). Each is the motion law's torques plus Jᵀ ΔF (ForceTaskLaw::correction).
+//
+// The phases (ControllerMemory), switched at servo ticks:
+//   approach   along d at the approach speed: F*_f replaced by the velocity law −k_v (d·v − v_a)
+//              through Λ (the motion law along d otherwise);
+//   contact    from the first tick whose f_s exceeds the detection threshold: the force law;
+//   release    (the session's `release`) back along −d to the lift height above the contact point
+//              at the approach speed, then held there: velocity saturation along d.
+// The dynamic laws revert to their non-dynamic form at a tick the OpDynamics policy falls back.
+
+#include <memory>
+
+#include "control/ForceTask.h"
+#include "control/PoseLaws.h"
+
+namespace osclab {
+
+/// The pressing force f_s = −d·f of the sensed wrench (zero in free space), N.
+double pressingForce(const ControllerInput& in, const Eigen::Vector3d& d);
+
+/// The force task's part of a motion/force law: its memory (the phases, the force integral) and
+/// what it changes in the motion law's operational force.
+class ForceTaskLaw {
+  public:
+    /// `motion_gains`: the motion law's kp, kv (the approach's and the release's velocity laws).
+    ForceTaskLaw(const ForceTask& task, const Gains& motion_gains);
+    const ForceTask& task() const { return task_; }
+
+    /// The memory at the task's start: the previous task's contact carried over when it pressed
+    /// along the same direction; else the approach (or contact, when f_s already exceeds the
+    /// detection threshold).
+    ControllerMemory initialMemory(const ControllerInput& now,
+                                   const ControllerMemory& previous) const;
+    /// One servo tick: the contact detected; in contact the integral of F_d − f_s, held where
+    /// k_fi·∫ alone would reach the saturation (anti-windup).
+    void updateMemory(const ControllerInput& in, double period, ControllerMemory& memory) const;
+    /// F_d d in contact, else zero.
+    Eigen::Vector3d desiredForce(const ControllerMemory& memory) const;
+
+    /// Whether correction() reads the motion law's desired motion at this memory (the impedance
+    /// laws in contact).
+    bool needsDesired(const ControllerMemory& memory) const;
+    /// ΔF (Γ += Jᵀ ΔF on the motion law's torques) at the input's memory: F_m the motion law's
+    /// F, `dynamic` whether the motion law applied it through Λ at this tick (its dynamic law, the
+    /// policy not falling back), S its stiffness scale (the identity: the lab's non-dynamic law),
+    /// `desired` the motion law's desired motion when needsDesired (else null).
+    Vector6d correction(const ControllerInput& in, const Vector6d& F_m, bool dynamic,
+                        const Matrix6d& S, const DesiredMotion* desired) const;
+
+  private:
+    void enterContact(const ControllerInput& in, ControllerMemory& m) const;
+    Vector6d impedance(const ControllerInput& in, bool dynamic, const Vector6d& F_m,
+                       const Vector6d& SF_m, const DesiredMotion& desired) const;
+    ForceTask task_;
+    Gains gains_;
+};
+
+/// A motion law with a force task: the controller `fcontrol on` runs over hold, goto or track.
+/// Throws std::invalid_argument for a non-unit direction or a shaped impedance over a
+/// non-dynamic law.
+class MotionForceLaw : public UserController {
+  public:
+    MotionForceLaw(std::shared_ptr<const OperationalLaw> motion, const ForceTask& task);
+    void torques(const ControllerInput& in, ControllerOutput& out) const override;
+    bool desired(double t, DesiredMotion& d) const override { return motion_->desired(t, d); }
+    bool operationalForce(const ControllerInput& in, Vector6d& F) const override {
+        return motion_->operationalForce(in, F);
+    }
+    bool hasMemory() const override { return true; }
+    ControllerMemory initialMemory(const ControllerInput& now,
+                                   const ControllerMemory& previous) const override {
+        return force_.initialMemory(now, previous);
+    }
+    void updateMemory(const ControllerInput& in, double period,
+                      ControllerMemory& memory) const override {
+        force_.updateMemory(in, period, memory);
+    }
+    Eigen::Vector3d desiredForce(const ControllerMemory& memory) const override {
+        return force_.desiredForce(memory);
+    }
+
+  private:
+    std::shared_ptr<const OperationalLaw> motion_;
+    ForceTaskLaw force_;
+};
+
+/// The task's parameters checked as a force law takes them: a unit direction (1e-9), and the
+/// shaped impedance only over a dynamic law. Throws std::invalid_argument.
+void checkForceTask(const ForceTask& task, bool dynamic, const std::string& motion_name);
+
+}  // namespace osclab
