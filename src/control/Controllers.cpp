@@ -242,15 +242,17 @@ class OperationalController : public Controller {
     void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
         const ControllerInputView view = viewOf(in);
         const int n = static_cast<int>(in.q.size());
+        ws.force = law_->force(view);
+        ws.has_force = true;
         if (labs_task_ && n <= 6) {  // the lab's law as it is written on the interface
             ControllerOutput& o = ws.user;
             if (o.tau.size() != n) o.tau.resize(n);
-            law_->torques(view, o);
+            law_->applyForce(view, ws.force, o);
             out.tau = o.tau;
             out.fallback = o.fallback;
             return;
         }
-        compose(in, law_->force(view), ws, out);
+        compose(in, ws.force, ws, out);
     }
     NullSpaceTerms nullSpaceTerms(const ControlInput& in) const override {
         if (labs_task_ && in.q.size() <= 6) return {};
@@ -265,12 +267,7 @@ class OperationalController : public Controller {
     DesiredState desired(double t) const override {
         DesiredMotion m;
         law_->desired(t, m);
-        DesiredState d;
-        d.operational = true;
-        d.x = m.x;
-        d.twist = m.twist;
-        d.end_time = m.end_time;
-        return d;
+        return desiredState(m);
     }
     // Only the pose task's OpDynamics policy reads the report (the position task and the
     // hierarchy compute their own terms).

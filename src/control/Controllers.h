@@ -197,6 +197,10 @@ struct ControllerWorkspace {
     PositionTaskModel position;           ///< the position task's model
     HierarchyScratch hierarchy;           ///< a task hierarchy's levels
     ControllerOutput user;                ///< a user controller's output
+    /// The operational force F the last command() of an operational mode computed (read by the
+    /// force task that wraps it, MotionForce.h, instead of computing F again).
+    Vector6d force = Vector6d::Zero();
+    bool has_force = false;
 };
 
 class Controller {

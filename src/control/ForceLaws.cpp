@@ -138,10 +138,12 @@ void checkForceTask(const ForceTask& task, bool dynamic, const std::string& moti
 MotionForceLaw::MotionForceLaw(std::shared_ptr<const OperationalLaw> motion, const ForceTask& task)
     : motion_(std::move(motion)), force_(task, motion_ ? motion_->gains() : Gains{}) {
     if (!motion_) throw std::invalid_argument("a force task needs a motion law, got none");
-    checkForceTask(task, motion_->dynamic(), motion_->dynamic() ? "a dynamic law" : "its n-form");
+    checkForceTask(task, motion_->dynamic(), "a non-dynamic law");
 }
 
 void MotionForceLaw::torques(const ControllerInput& in, ControllerOutput& out) const {
+    // The motion law's own torques (a law derived from OperationalLaw may change them), then its
+    // F once more for ΔF.
     motion_->torques(in, out);
     const Vector6d Fm = motion_->force(in);
     DesiredMotion want;

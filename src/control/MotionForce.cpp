@@ -19,10 +19,6 @@ std::string forceLawName(ForceLaw law) {
     return "?";
 }
 
-double pressingForce(const ControlInput& in, const Eigen::Vector3d& d) {
-    return in.wrench ? -d.dot(in.wrench->head<3>()) : 0.0;
-}
-
 namespace {
 
 // The force task over a built-in motion controller: the motion controller's command (the lab's
@@ -34,7 +30,7 @@ class MotionForceController : public Controller {
                           const ControlParameters& params)
         : motion_(std::move(motion)),
           force_(task, params.operational_gains),
-          params_(params),
+          stiffness_scale_(params.stiffness_scale),
           public_(publicParameters(params)) {}
 
     ControlMode mode() const override { return motion_->mode(); }
@@ -61,9 +57,10 @@ class MotionForceController : public Controller {
     }
 
     void command(const ControlInput& in, ControllerWorkspace& ws, Command& out) const override {
+        ws.has_force = false;
         motion_->command(in, ws, out);
-        Vector6d Fm;
-        motion_->operationalForce(in, Fm);
+        Vector6d Fm = ws.force;  // the motion law's F, as its command computed it
+        if (!ws.has_force) motion_->operationalForce(in, Fm);
         const ControllerInputView v = view(in);
         DesiredMotion want;
         const bool needs = force_.needsDesired(v.memory());
@@ -74,7 +71,7 @@ class MotionForceController : public Controller {
         }
         const bool dynamic = isDynamic(mode()) && !out.fallback;
         const Vector6d dF =
-            force_.correction(v, Fm, dynamic, params_.stiffness_scale, needs ? &want : nullptr);
+            force_.correction(v, Fm, dynamic, stiffness_scale_, needs ? &want : nullptr);
         out.tau.noalias() += in.model.J.transpose() * dF;
     }
 
@@ -85,7 +82,7 @@ class MotionForceController : public Controller {
 
     std::unique_ptr<Controller> motion_;
     ForceTaskLaw force_;
-    ControlParameters params_;
+    Matrix6d stiffness_scale_;  // S of the non-dynamic motion law (the session's, at the start)
     ControllerParameters public_;
 };
 

@@ -19,7 +19,4 @@ namespace osclab {
 std::unique_ptr<Controller> makeMotionForce(std::unique_ptr<Controller> motion,
                                             const ForceTask& task, const ControlParameters& params);
 
-/// The pressing force f_s = −d·f of a sensed wrench (zero without one), N.
-double pressingForce(const ControlInput& in, const Eigen::Vector3d& d);
-
 }  // namespace osclab

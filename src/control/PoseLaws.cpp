@@ -22,7 +22,11 @@ OperationalLaw::OperationalLaw(bool dynamic, Representation representation, cons
     : dynamic_(dynamic), representation_(representation), gains_(gains) {}
 
 void OperationalLaw::torques(const ControllerInput& in, ControllerOutput& out) const {
-    const Vector6d F = force(in);
+    applyForce(in, force(in), out);
+}
+
+void OperationalLaw::applyForce(const ControllerInput& in, const Vector6d& F,
+                                ControllerOutput& out) const {
     if (dynamic_) {
         out.fallback = in.opDynamics(F, out.tau);
         return;

@@ -27,8 +27,10 @@ class OperationalLaw : public UserController {
     OperationalLaw(bool dynamic, Representation representation, const Gains& gains);
     /// F at this tick (the tip pose read in the law's representation).
     virtual Vector6d force(const ControllerInput& in) const = 0;
-    /// Γ = OpDynamics(F) (dynamic; out.fallback from the policy) or Γ = Jᵀ F + G.
+    /// Γ = OpDynamics(F) (dynamic; out.fallback from the policy) or Γ = Jᵀ F + G, F = force(in).
     void torques(const ControllerInput& in, ControllerOutput& out) const override;
+    /// The same Γ from an F already computed (a controller that also reads F: no second force()).
+    void applyForce(const ControllerInput& in, const Vector6d& F, ControllerOutput& out) const;
     bool operationalForce(const ControllerInput& in, Vector6d& F) const override;
     bool dynamic() const { return dynamic_; }
     Representation representation() const { return representation_; }

@@ -117,6 +117,18 @@ class UserControllerAdapter : public Controller {
           parameters_(parameters),
           policy_(std::move(policy)) {}
 
+    // f() with a failure's message naming the controller, `what` (may be empty) and the time.
+    template <class F>
+    auto guarded(double t, const char* what, F f) const {
+        try {
+            return f();
+        } catch (const ControllerError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw failure(t, *what ? std::string(what) + ": " + e.what() : e.what());
+        }
+    }
+
     // A built-in law on the interface (makeBuiltInController): its mode, its torques unchecked.
     void asBuiltIn(ControlMode mode) {
         mode_ = mode;
@@ -137,13 +149,10 @@ class UserControllerAdapter : public Controller {
         o.tau.setZero();
         o.fallback = false;
         const ControllerInputView view(in, parameters_, policy_.get());
-        try {
+        guarded(in.t, "", [&] {
             controller_->torques(view, o);
-        } catch (const ControllerError&) {
-            throw;
-        } catch (const std::exception& e) {
-            throw failure(in.t, e.what());
-        }
+            return 0;
+        });
         if (o.tau.size() != n) {
             throw failure(in.t, "torques of size " + std::to_string(o.tau.size()) +
                                     ", the arm has " + std::to_string(n) + " joints");
@@ -159,52 +168,22 @@ class UserControllerAdapter : public Controller {
     }
 
     DesiredState desired(double t) const override {
-        DesiredState d;
         DesiredMotion m;
-        try {
-            if (!controller_->desired(t, m)) return d;
-        } catch (const ControllerError&) {
-            throw;
-        } catch (const std::exception& e) {
-            throw failure(t, std::string("its desired motion: ") + e.what());
-        }
-        d.operational = m.operational;
-        d.x = m.x;
-        d.twist = m.twist;
-        d.q = m.q;
-        d.dq = m.dq;
-        d.end_time = m.end_time;
-        return d;
+        const bool has =
+            guarded(t, "its desired motion", [&] { return controller_->desired(t, m); });
+        return has ? desiredState(m) : DesiredState{};
     }
 
     NullSpaceTerms nullSpaceTerms(const ControlInput& in) const override {
         const ControllerInputView view(in, parameters_, policy_.get());
-        Eigen::VectorXd tau0;
-        try {
-            tau0 = controller_->nullSpaceTorque(view);
-        } catch (const ControllerError&) {
-            throw;
-        } catch (const std::exception& e) {
-            throw failure(in.t, std::string("its null-space torque: ") + e.what());
-        }
+        const Eigen::VectorXd tau0 = guarded(in.t, "its null-space torque",
+                                             [&] { return controller_->nullSpaceTorque(view); });
         NullSpaceTerms t;
         if (tau0.size() != in.q.size()) return t;
         t.torque_norm = tau0.norm();
         t.power = tau0.dot(in.model.dq);
         t.self_motion = (view.N() * in.model.dq).norm();
         return t;
-    }
-
-    // f() with a failure's message naming the controller, `what` and the time.
-    template <class F>
-    auto guarded(double t, const char* what, F f) const {
-        try {
-            return f();
-        } catch (const ControllerError&) {
-            throw;
-        } catch (const std::exception& e) {
-            throw failure(t, std::string(what) + ": " + e.what());
-        }
     }
 
     bool operationalForce(const ControlInput& in, Vector6d& F) const override {
@@ -258,6 +237,17 @@ std::unique_ptr<Controller> makeBuiltInController(ControlMode mode,
                                                      parameters, std::move(policy));
     c->asBuiltIn(mode);
     return c;
+}
+
+DesiredState desiredState(const DesiredMotion& m) {
+    DesiredState d;
+    d.operational = m.operational;
+    d.x = m.x;
+    d.twist = m.twist;
+    d.q = m.q;
+    d.dq = m.dq;
+    d.end_time = m.end_time;
+    return d;
 }
 
 std::string userControllerOrigin(const Controller& c) {

@@ -83,6 +83,9 @@ std::unique_ptr<Controller> makeBuiltInController(ControlMode mode,
                                                   const ControllerParameters& parameters,
                                                   std::shared_ptr<const OpDynamicsPolicy> policy);
 
+/// The servo's form of a controller's desired motion.
+DesiredState desiredState(const DesiredMotion& m);
+
 /// The name and origin of a user controller (empty for the built-ins).
 std::string userControllerOrigin(const Controller& c);
 

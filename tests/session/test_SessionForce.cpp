@@ -42,8 +42,10 @@ std::unique_ptr<Session> aboveTheTable(double accuracy = 1e-6, bool force_contro
 // the approach, the impact, the contact and the release, every column but the mode's name: the
 // built-in runs the same law, and the memory (phase, integral) passes through the interface.
 TEST(SessionForce, TheForceLawsOnThePublicInterfaceAreTheBuiltInsBitForBit) {
-    for (const ForceLaw law : {ForceLaw::Unified, ForceLaw::ImpedanceNatural}) {
+    for (const ForceLaw law :
+         {ForceLaw::Unified, ForceLaw::ImpedanceNatural, ForceLaw::ImpedanceShaped}) {
         for (const bool dynamic : {true, false}) {
+            if (law == ForceLaw::ImpedanceShaped && !dynamic) continue;  // needs Λ (below)
             Eigen::MatrixXd rows[2];
             std::vector<std::string> columns;
             for (int own = 0; own < 2; ++own) {
@@ -83,6 +85,21 @@ TEST(SessionForce, TheForceLawsOnThePublicInterfaceAreTheBuiltInsBitForBit) {
             EXPECT_TRUE(rows[0] == rows[1]) << what;
             EXPECT_GT(rows[0].rows(), 1500) << what;
         }
+    }
+    // The shaped impedance over a non-dynamic law is refused in one line, as `fcontrol` refuses it.
+    ForceTask shaped;
+    shaped.law = ForceLaw::ImpedanceShaped;
+    OperationalVector x(7);
+    x << 0.6, 0.1, 0.15, 0, 1, 0, 0;
+    try {
+        MotionForceLaw(
+            std::make_shared<OperationalHoldLaw>(x, false, Representation::Quaternion, Gains{}),
+            shaped);
+        FAIL() << "accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "the shaped impedance needs a dynamic law (hold, goto, track), got a "
+                  "non-dynamic law");
     }
 }
 
