@@ -67,6 +67,11 @@ include(GNUInstallDirs)
 option(OSCLAB_BUILD_PYTHON "Build the Python module (pybind11, for /usr/bin/python3)"
     ${PROJECT_IS_TOP_LEVEL})
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Where cmake --install puts the osclab Python package, relative to the prefix: the prefix's
+# Debian-style site directory (/usr/lib/python3/dist-packages for the prefix /usr, which Debian's
+# python3 reads). The library finds it there (model/DataDirectory.cpp).
+set(OSCLAB_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where cmake --install puts the osclab Python package, relative to the prefix")
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -18,8 +18,9 @@ const char* kUsage =
     "  rerun/) under its file name, with its sidecar, and nothing else anywhere: a file already\n"
     "  there is replaced only with --overwrite, the original never. FILE.csv names its\n"
     "  sidecar too.\n"
-    "  --controllers LIB.so: the plugin a run's controllers of one's own came from, checked\n"
-    "  against the SHA-256 the sidecar records (a sidecar never loads code by itself).\n"
+    "  --controllers LIB.so: the plugin a run's controllers of one's own came from (or MODULE.py,\n"
+    "  the Python module), checked against the SHA-256 the sidecar records (a sidecar never\n"
+    "  loads code by itself).\n"
     "  Compares it with the original: exit code 0 when they are byte-identical (or the original\n"
     "  is gone), 1 when they differ (the first differing line is named), 2 for bad input (not a\n"
     "  sidecar, one that records no commands, a model that is gone or changed).\n";

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ExitCodes.h"
+#include "PythonHandOff.h"
 #include "StudyCommandLine.h"
 #include "io/Files.h"
 #include "session/Session.h"
@@ -52,7 +53,8 @@ std::string valueOf(int argc, char** argv, int& i) {
 
 bool noFlags(int, char**, int&, StudyExtras&) { return false; }
 
-// --controllers LIB.so and --controller NAME: a controller of one's own beside the built-ins.
+// --controllers LIB.so (or MODULE.py) and --controller NAME: a controller of one's own beside the
+// built-ins.
 bool ownController(int argc, char** argv, int& i, StudyExtras& x) {
     const std::string a = argv[i];
     if (a == "--controllers") {
@@ -183,8 +185,9 @@ const StudyProgram kPrograms[] = {
      "                         [--controllers LIB.so --controller NAME]\n"
      "  Three motions near the PUMA's singularities under goto and track with three OpDynamics\n"
      "  policies; figures, tables and a report under DIR (default out/singularity).\n"
-     "  --controller NAME from the plugin --controllers LIB.so (a command taking a pose,\n"
-     "  docs/controllers.md): run beside goto and track on every motion and policy.\n",
+     "  --controller NAME from the plugin --controllers LIB.so or the Python module MODULE.py\n"
+     "  (a command taking a pose, docs/controllers.md): run beside goto and track on every\n"
+     "  motion and policy.\n",
      true, ownController, runSingularity},
     {"study_redundancy",
      "usage: study_redundancy [--out DIR] [--quick] [--integrator NAME] [--accuracy A]\n"
@@ -203,10 +206,10 @@ const StudyProgram kPrograms[] = {
      "  out/robustness). Rows already in DIR are kept, so a study whose sweeps ran on a cluster\n"
      "  only analyses. --quick: 108 cases instead of 6336. --jobs J: cases at a time (default:\n"
      "  one per core). --specs-only: write the specs and stop. --controller NAME from the plugin\n"
-     "  --controllers LIB.so (a command taking a pose, docs/controllers.md): its own sweep\n"
-     "  puma_NAME, the PUMA's track with NAME in place of track, beside the built-ins in every\n"
-     "  table and figure. Exit code 0: every case ran; 1: a case or the output failed; 2: bad\n"
-     "  input.\n",
+     "  --controllers LIB.so or the Python module MODULE.py (a command taking a pose,\n"
+     "  docs/controllers.md): its own sweep puma_NAME, the PUMA's track with NAME in place of\n"
+     "  track, beside the built-ins in every table and figure. Exit code 0: every case ran; 1:\n"
+     "  a case or the output failed; 2: bad input.\n",
      false,
      [](int argc, char** argv, int& i, StudyExtras& x) {
          const std::string a = argv[i];
@@ -226,6 +229,8 @@ const StudyProgram kPrograms[] = {
 };
 
 int runStudy(const StudyProgram& p, int argc, char** argv) {
+    keepCommandLine(p.name, argc, argv);
+    handOffToPythonIfNeeded(controllersGiven(argc, argv));  // a Python controller module
     StudyFlags f;
     StudyExtras x;
     const std::string usage = p.usage, short_usage = usage.substr(0, usage.find('\n'));

@@ -9,6 +9,7 @@
 
 #include "CommandLine.h"
 #include "ExitCodes.h"
+#include "PythonHandOff.h"
 #include "model/ModelFile.h"
 #include "session/Session.h"
 #include "study/Report.h"
@@ -139,6 +140,7 @@ int run(int argc, char** argv) {
     if (replace && spec.controllers.empty())
         throw cli::UsageError("--replace: no --controllers LIB.so to take the laws from");
     spec.replace = spec.replace || replace;
+    cli::handOffToPythonIfNeeded(spec.controllers);  // the spec's controllers: a Python module
     if (!spec.controllers.empty()) {  // a plugin that does not load is one line, not a row each
         Session probe(loadModelFile(spec.model.empty() ? defaultModelPath() : spec.model,
                                     UrdfChain{spec.base, spec.tip}));

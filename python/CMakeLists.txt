@@ -7,9 +7,12 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 # One file per area, as Pinocchio's bindings/python (NO_EXTRAS: osclab's own -O2, no LTO).
 pybind11_add_module(osclab_python MODULE NO_EXTRAS
     bindings/module.cpp bindings/errors.cpp bindings/model.cpp bindings/trajectory.cpp
-    bindings/session.cpp bindings/force.cpp bindings/controller.cpp bindings/sweep.cpp bindings/view.cpp)
-target_link_libraries(osclab_python PRIVATE osclab_view osclab_sweep osclab_shell osclab_session osclab_model osclab_trajectory
-    osclab_warnings)
+    bindings/session.cpp bindings/force.cpp bindings/controller.cpp bindings/sweep.cpp bindings/view.cpp
+    bindings/cli.cpp)
+# osclab_cli: the programs' command lines, which run here when a program hands one with a Python
+# controller module to Python (apps/PythonHandOff.h).
+target_link_libraries(osclab_python PRIVATE osclab_cli osclab_view osclab_sweep osclab_shell
+    osclab_session osclab_model osclab_trajectory osclab_warnings)
 # pybind11 2.10's Eigen caster trips GCC 12's -Wmaybe-uninitialized (a false positive in
 # pybind11/eigen/matrix.h, loading a fixed-size matrix).
 target_compile_options(osclab_python PRIVATE -Wno-maybe-uninitialized)
@@ -22,16 +25,16 @@ add_custom_command(TARGET osclab_python POST_BUILD
             ${CMAKE_CURRENT_SOURCE_DIR}/osclab/__init__.py ${OSCLAB_PYTHON_DIR}/osclab/__init__.py
     COMMAND ${CMAKE_COMMAND} -E copy_if_different
             ${CMAKE_CURRENT_SOURCE_DIR}/osclab/_controllers.py
-            ${OSCLAB_PYTHON_DIR}/osclab/_controllers.py)
+            ${OSCLAB_PYTHON_DIR}/osclab/_controllers.py
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different
+            ${CMAKE_CURRENT_SOURCE_DIR}/osclab/__main__.py ${OSCLAB_PYTHON_DIR}/osclab/__main__.py)
 
-# Installed under the prefix's Debian-style site directory (PREFIX/lib/python3/dist-packages:
-# /usr/lib/python3/dist-packages for the prefix /usr, which Debian's python3 reads; for another
-# prefix name it in PYTHONPATH or in a .pth file, docs/python.md "Installed"). The module finds
+# Installed under OSCLAB_PYTHON_INSTALL_DIR (the top CMakeLists.txt: the prefix's Debian-style
+# site directory; for another prefix name it in PYTHONPATH or in a .pth file, docs/python.md
+# "Installed"). The module finds
 # libosclab_data.so and libosclab_cvode.so in the prefix's library folder, wherever it is moved.
-set(OSCLAB_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-    "Where cmake --install puts the osclab Python package, relative to the prefix")
 file(RELATIVE_PATH python_to_lib ${CMAKE_INSTALL_PREFIX}/${OSCLAB_PYTHON_INSTALL_DIR}/osclab
     ${CMAKE_INSTALL_FULL_LIBDIR})
 set_target_properties(osclab_python PROPERTIES INSTALL_RPATH "$ORIGIN/${python_to_lib}")
 install(TARGETS osclab_python LIBRARY DESTINATION ${OSCLAB_PYTHON_INSTALL_DIR}/osclab)
-install(FILES osclab/__init__.py osclab/_controllers.py DESTINATION ${OSCLAB_PYTHON_INSTALL_DIR}/osclab)
+install(FILES osclab/__init__.py osclab/__main__.py osclab/_controllers.py DESTINATION ${OSCLAB_PYTHON_INSTALL_DIR}/osclab)

@@ -34,8 +34,13 @@ add_library(osclab_model
 file(RELATIVE_PATH OSCLAB_LIB_TO_DATA ${CMAKE_INSTALL_FULL_LIBDIR}
     ${CMAKE_INSTALL_FULL_DATADIR}/osclab)
 add_library(osclab_data SHARED model/DataDirectory.cpp)
+# ... and where the Python package is (the programs hand a Python controller module to it).
+file(RELATIVE_PATH OSCLAB_LIB_TO_PYTHON ${CMAKE_INSTALL_FULL_LIBDIR}
+    ${CMAKE_INSTALL_PREFIX}/${OSCLAB_PYTHON_INSTALL_DIR})
 target_compile_definitions(osclab_data PRIVATE
-    OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" OSCLAB_LIB_TO_DATA="${OSCLAB_LIB_TO_DATA}")
+    OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" OSCLAB_LIB_TO_DATA="${OSCLAB_LIB_TO_DATA}"
+    OSCLAB_LIB_TO_PYTHON="${OSCLAB_LIB_TO_PYTHON}"
+    OSCLAB_BUILD_PYTHON_DIR="${PROJECT_BINARY_DIR}/python")
 target_include_directories(osclab_data PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_data PRIVATE Eigen3::Eigen ${CMAKE_DL_LIBS} osclab_warnings)
 

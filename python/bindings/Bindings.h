@@ -7,7 +7,9 @@
 
 #include <pybind11/pybind11.h>
 
+#include <atomic>
 #include <string>
+#include <thread>
 
 namespace osclab {
 class Session;
@@ -30,6 +32,28 @@ bool restorePendingControllerError(const std::string& what);
 /// In a signal handler: when a Python controller's code is running, asks Python to raise
 /// KeyboardInterrupt in it and returns true.
 bool interruptsController();
+/// Session::setControllerModuleLoader's loader (controller.cpp): `--controllers mine.py` imports
+/// the file once per process and registers the controllers its osclab_controllers() returns.
+void installControllerModuleLoader();
+/// While it lives (made and destroyed with the GIL released: osclab's command line under Python,
+/// run_sweep), a Python controller's call that does not return while its session's interrupt
+/// flag is raised (Ctrl-C, a sweep case past its timeout) gets KeyboardInterrupt raised in its
+/// thread, which ends the run as the controller's exception.
+class ControllerWatch {
+  public:
+    ControllerWatch();
+    ~ControllerWatch();
+    ControllerWatch(const ControllerWatch&) = delete;
+    ControllerWatch& operator=(const ControllerWatch&) = delete;
+
+  private:
+    void watch();
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
+};
+/// osclab's command line (`osclab ...`, `study_...`) in this process (cli.cpp), for the programs'
+/// hand-off of a command line with a Python controller module and `python3 -m osclab`.
+void bindCommandLine(pybind11::module_& m);
 void bindSweep(pybind11::module_& m);
 void bindView(pybind11::module_& m);
 

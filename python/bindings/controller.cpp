@@ -9,8 +9,14 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <cctype>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 
 #include "Bindings.h"
@@ -18,9 +24,11 @@
 #include "control/UserController.h"
 #include "session/Session.h"
 #include "shell/Rerun.h"
+#include "simulation/SimulationErrors.h"
 #include "trajectory/Orientation.h"
 
 namespace py = pybind11;
+namespace fs = std::filesystem;
 using Eigen::VectorXd;
 
 namespace osclab::python {
@@ -105,10 +113,37 @@ struct InputObject {
 
 std::atomic<bool> g_in_controller{false};
 
+// The calls into Python under way whose session is known, by Python thread: a ControllerWatch
+// raises KeyboardInterrupt in one whose session's interrupt flag is raised (Ctrl-C, a sweep case
+// past its timeout), which then ends as the controller's exception. Entered and left with the
+// GIL held, so a watch that holds the GIL sees a call either wholly in Python or not at all.
+struct Call {
+    std::atomic<bool>* flag;
+    std::uint64_t serial;
+    bool told;
+};
+std::mutex g_calls_mutex;
+std::map<unsigned long, Call> g_calls;
+std::uint64_t g_serial = 0;
+
 // The call into Python: Ctrl-C during it raises KeyboardInterrupt in the controller.
 struct InController {
-    InController() { g_in_controller.store(true); }
-    ~InController() { g_in_controller.store(false); }
+    unsigned long ident = 0;
+    explicit InController(Session* session = nullptr) {
+        g_in_controller.store(true);
+        if (session == nullptr) return;
+        ident = PyThread_get_thread_ident();
+        const std::lock_guard<std::mutex> lock(g_calls_mutex);
+        g_calls[ident] = Call{&session->interruptFlag(), ++g_serial, false};
+    }
+    ~InController() {
+        g_in_controller.store(false);
+        if (ident == 0) return;
+        const std::lock_guard<std::mutex> lock(g_calls_mutex);
+        g_calls.erase(ident);
+    }
+    InController(const InController&) = delete;
+    InController& operator=(const InController&) = delete;
 };
 
 VectorXd vectorOf(const py::handle& value, const char* what, Eigen::Index size = -1) {
@@ -149,9 +184,10 @@ struct Held {
 
 class PyController : public UserController {
   public:
-    PyController(std::shared_ptr<Held> held, int n)
+    PyController(std::shared_ptr<Held> held, int n, Session* session)
         : held_(std::move(held)),
           n_(n),
+          session_(session),
           torques_(std::make_shared<Held>()),
           desired_(std::make_shared<Held>()),
           null_(std::make_shared<Held>()) {
@@ -166,11 +202,10 @@ class PyController : public UserController {
         const InputObject view(in);
         py::object result;
         try {
-            const InController calling;
+            const InController calling(session_);
             result = torques_->object(view.object);
         } catch (py::error_already_set& e) {
-            e.restore();
-            throw std::runtime_error("torques(input) " + keepPending());
+            raised(e, in.t(), "torques(input)");
         }
         py::handle tau = result;
         if (py::isinstance<py::tuple>(result) && py::len(result) == 2) {
@@ -189,11 +224,10 @@ class PyController : public UserController {
         py::gil_scoped_acquire gil;
         py::object r;
         try {
-            const InController calling;
+            const InController calling(session_);
             r = desired_->object(t);
         } catch (py::error_already_set& e) {
-            e.restore();
-            throw std::runtime_error("desired(t) " + keepPending());
+            raised(e, t, "desired(t)");
         }
         if (r.is_none()) return false;
         if (!py::isinstance<py::dict>(r))
@@ -225,19 +259,33 @@ class PyController : public UserController {
         const InputObject view(in);
         py::object r;
         try {
-            const InController calling;
+            const InController calling(session_);
             r = null_->object(view.object);
         } catch (py::error_already_set& e) {
-            e.restore();
-            throw std::runtime_error("null_space_torque(input) " + keepPending());
+            raised(e, in.t(), "null_space_torque(input)");
         }
         if (r.is_none()) return {};
         return vectorOf(r, "null_space_torque(input)'s result", n_);
     }
 
   private:
+    // What the Python error ends: the run as interrupted, when it is the KeyboardInterrupt that
+    // a ControllerWatch raised for its session's raised interrupt flag (as a built-in run's
+    // Ctrl-C, "interrupted at t = ..."); else the run, with the controller's own error.
+    [[noreturn]] void raised(py::error_already_set& e, double t, const char* call) const {
+        if (e.matches(PyExc_KeyboardInterrupt) && session_ != nullptr &&
+            session_->interruptFlag().load()) {
+            std::ostringstream msg;
+            msg << "interrupted at t = " << t << " s, in the controller's " << call;
+            throw SimulationInterrupted(msg.str());
+        }
+        e.restore();
+        throw std::runtime_error(std::string(call) + " " + keepPending());
+    }
+
     std::shared_ptr<Held> held_;
     int n_;
+    Session* session_;  // whose interrupt flag ends a call that never returns (its owner)
     std::shared_ptr<Held> torques_, desired_, null_;
 };
 
@@ -280,10 +328,13 @@ ControllerSource sourceOf(const py::object& controller) {
     return s;
 }
 
-void addController(Session& session, const std::string& name, const py::object& controller,
-                   const std::optional<std::string>& arguments,
-                   const std::optional<std::string>& help, const std::optional<py::list>& numbers,
-                   bool replace) {
+// The declaration of `controller` as the command `name` in `session` (its factory calls the
+// object's start and wraps it; the session owns what it makes).
+ControllerDeclaration declarationOf(Session& session, const std::string& name,
+                                    const py::object& controller,
+                                    const std::optional<std::string>& arguments,
+                                    const std::optional<std::string>& help,
+                                    const std::optional<py::list>& numbers) {
     if (!py::hasattr(controller, "torques") || !PyCallable_Check(controller.attr("torques").ptr()))
         raiseError("add_controller: " + name + ": the controller has no torques(input) method");
     ControllerDeclaration d;
@@ -306,7 +357,8 @@ void addController(Session& session, const std::string& name, const py::object& 
     auto held = std::make_shared<Held>();
     held->object = controller;
     const int n = session.dof();
-    d.make = [held, n](const ControllerStart& start) -> std::unique_ptr<UserController> {
+    Session* owner = &session;
+    d.make = [held, n, owner](const ControllerStart& start) -> std::unique_ptr<UserController> {
         py::gil_scoped_acquire gil;
         const py::object& o = held->object;
         if (py::hasattr(o, "start")) {
@@ -317,7 +369,7 @@ void addController(Session& session, const std::string& name, const py::object& 
                 ~End() { s->start = nullptr; }
             } end{so.cast<PyStart*>()};
             try {
-                const InController calling;
+                const InController calling(owner);
                 o.attr("start")(so);
             } catch (py::error_already_set& e) {
                 e.restore();
@@ -326,9 +378,125 @@ void addController(Session& session, const std::string& name, const py::object& 
                 throw std::invalid_argument("start(start) " + said);
             }
         }
-        return std::make_unique<PyController>(held, n);
+        return std::make_unique<PyController>(held, n, owner);
     };
-    session.addController(std::move(d), replace);
+    return d;
+}
+
+void addController(Session& session, const std::string& name, const py::object& controller,
+                   const std::optional<std::string>& arguments,
+                   const std::optional<std::string>& help, const std::optional<py::list>& numbers,
+                   bool replace) {
+    session.addController(declarationOf(session, name, controller, arguments, help, numbers),
+                          replace);
+}
+
+// ---- controller modules: `--controllers mine.py` (Session::setControllerModuleLoader) ----
+
+// The modules this process imported, by canonical path (under the GIL): imported once, as a
+// plugin library is loaded once; a file changed since is refused.
+struct ImportedModule {
+    std::string sha256;
+    py::object module;
+};
+std::map<std::string, ImportedModule>& importedModules() {
+    static auto* modules = new std::map<std::string, ImportedModule>;  // never destroyed
+    return *modules;
+}
+
+// The Python error now set as one line (its type and message), cleared.
+std::string errorLine() {
+    std::string said = keepPending();
+    clearPending();
+    return said;
+}
+
+py::object importModule(const std::string& path, const std::string& sha256) {
+    auto& modules = importedModules();
+    const auto it = modules.find(path);
+    if (it != modules.end()) {
+        if (it->second.sha256 != sha256) {
+            throw SessionError("--controllers " + path +
+                               ": the file changed since this process imported it (sha256 " +
+                               sha256.substr(0, 12) + ", imported " +
+                               it->second.sha256.substr(0, 12) +
+                               "): start a new process to import the new one");
+        }
+        return it->second.module;
+    }
+    // Under its file's name (mine.py: module mine, classes mine.Class in status and sidecars)
+    // unless a module of that name is imported already.
+    const py::module_ sys = py::module_::import("sys");
+    const py::dict loaded = sys.attr("modules");
+    std::string name = fs::path(path).stem().string();
+    bool valid = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
+    for (const char c : name)
+        valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    if (!valid || loaded.contains(name)) name = "osclab_controllers_" + sha256.substr(0, 12);
+    try {
+        const py::module_ util = py::module_::import("importlib.util");
+        const py::object spec = util.attr("spec_from_file_location")(name, path);
+        const py::object module = util.attr("module_from_spec")(spec);
+        loaded[py::str(name)] = module;
+        try {
+            spec.attr("loader").attr("exec_module")(module);
+        } catch (py::error_already_set&) {
+            if (loaded.contains(name)) PyDict_DelItemString(loaded.ptr(), name.c_str());
+            throw;
+        }
+        modules[path] = ImportedModule{sha256, module};
+        return module;
+    } catch (py::error_already_set& e) {
+        e.restore();
+        throw SessionError("--controllers " + path + ": importing it " + errorLine());
+    }
+}
+
+// The module's controllers, fresh for this session: osclab_controllers() returns
+// {name: controller}; each registered as add_controller registers it.
+std::vector<ControllerDeclaration> moduleDeclarations(const std::string& path,
+                                                      const std::string& sha256, Session& session) {
+    const py::gil_scoped_acquire gil;
+    const py::object module = importModule(path, sha256);
+    const py::object make = py::getattr(module, "osclab_controllers", py::none());
+    if (make.is_none() || !PyCallable_Check(make.ptr())) {
+        throw SessionError("--controllers " + path +
+                           ": defines no osclab_controllers() (a function returning {name: "
+                           "controller}, docs/controllers.md)");
+    }
+    py::object made;
+    try {
+        made = make();
+    } catch (py::error_already_set& e) {
+        e.restore();
+        throw SessionError("--controllers " + path + ": osclab_controllers() " + errorLine());
+    }
+    if (!py::isinstance<py::dict>(made)) {
+        throw SessionError("--controllers " + path + ": osclab_controllers() returned a " +
+                           py::str(made.get_type().attr("__name__")).cast<std::string>() +
+                           ", expected a dict {name: controller}");
+    }
+    std::vector<ControllerDeclaration> declared;
+    for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(made)) {
+        if (!py::isinstance<py::str>(key)) {
+            throw SessionError("--controllers " + path +
+                               ": osclab_controllers()'s keys are the commands' names (text)");
+        }
+        const std::string name = key.cast<std::string>();
+        try {
+            declared.push_back(declarationOf(session, name,
+                                             py::reinterpret_borrow<py::object>(value),
+                                             std::nullopt, std::nullopt, std::nullopt));
+        } catch (const SessionError& e) {
+            std::string why = e.what();
+            if (why.rfind("add_controller: ", 0) == 0) why = why.substr(16);
+            throw SessionError("--controllers " + path + ": " + why);
+        } catch (py::error_already_set& e) {
+            e.restore();
+            throw SessionError("--controllers " + path + ": " + name + ": " + errorLine());
+        }
+    }
+    return declared;
 }
 
 constexpr auto kView = py::return_value_policy::reference_internal;
@@ -387,6 +555,35 @@ bool restorePendingControllerError(const std::string& what) {
     }
     PyErr_Restore(p.type, p.value, p.trace);
     return true;
+}
+
+void installControllerModuleLoader() { Session::setControllerModuleLoader(moduleDeclarations); }
+
+ControllerWatch::ControllerWatch() : thread_([this] { watch(); }) {}
+
+ControllerWatch::~ControllerWatch() {
+    stop_.store(true);
+    thread_.join();
+}
+
+void ControllerWatch::watch() {
+    while (!stop_.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        bool any = false;
+        {
+            const std::lock_guard<std::mutex> lock(g_calls_mutex);
+            for (const auto& [ident, call] : g_calls)
+                any = any || (!call.told && call.flag->load());
+        }
+        if (!any || !Py_IsInitialized()) continue;
+        const py::gil_scoped_acquire gil;  // the calls registered now are in their Python code
+        const std::lock_guard<std::mutex> lock(g_calls_mutex);
+        for (auto& [ident, call] : g_calls) {
+            if (call.told || !call.flag->load()) continue;
+            call.told = true;
+            PyThreadState_SetAsyncExc(ident, PyExc_KeyboardInterrupt);
+        }
+    }
 }
 
 bool interruptsController() {
@@ -690,7 +887,9 @@ void bindSessionControllers(py::class_<Session>& s) {
             return x.loadControllers(library, replace);
         },
         py::arg("library"), py::arg("replace") = false,
-        "Loads a C++ controller plugin (the shell's --controllers LIB.so); returns their names.");
+        "Loads a C++ controller plugin (the shell's --controllers LIB.so) or a Python controller "
+        "module (MODULE.py: its osclab_controllers() returns {name: controller}, fresh ones at "
+        "each call); returns their names.");
     s.def_property_readonly("controller_names", &Session::controllerNames,
                             "The controllers of one's own registered.");
     s.def_property_readonly("controller_origin", &Session::controllerOrigin,
@@ -748,6 +947,7 @@ void bindRerun(py::module_& m) {
 }  // namespace
 
 void bindController(py::module_& m, py::class_<Session>& s) {
+    installControllerModuleLoader();
     bindLaws(m);
     bindParameters(m);
     bindInput(m);

@@ -10,4 +10,5 @@ PYBIND11_MODULE(_osclab, m) {
     osclab::python::bindSession(m);
     osclab::python::bindSweep(m);
     osclab::python::bindView(m);
+    osclab::python::bindCommandLine(m);
 }

@@ -60,6 +60,7 @@ void bindSweep(py::module_& m) {
             RunSummary r;
             {
                 py::gil_scoped_release release;
+                const ControllerWatch watch;  // a Python controller past a case's timeout
                 r = runSweep(spec, o, quiet ? static_cast<std::ostream&>(silent) : std::cerr);
             }
             py::dict d;

@@ -124,6 +124,8 @@ class UserControllerAdapter : public Controller {
             return f();
         } catch (const ControllerError&) {
             throw;
+        } catch (const SimulationInterrupted&) {  // the run's interrupt, in the controller's call
+            throw;
         } catch (const std::exception& e) {
             throw failure(t, *what ? std::string(what) + ": " + e.what() : e.what());
         }

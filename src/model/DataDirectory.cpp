@@ -12,6 +12,9 @@
 #ifndef OSCLAB_SOURCE_DATA_DIR
 #error "OSCLAB_SOURCE_DATA_DIR must be defined by the build"
 #endif
+#if !defined(OSCLAB_LIB_TO_PYTHON) || !defined(OSCLAB_BUILD_PYTHON_DIR)
+#error "OSCLAB_LIB_TO_PYTHON and OSCLAB_BUILD_PYTHON_DIR must be defined by the build"
+#endif
 #ifndef OSCLAB_LIB_TO_DATA
 #error \
     "OSCLAB_LIB_TO_DATA (the data folder relative to the lib folder) must be defined by the build"
@@ -19,19 +22,39 @@
 
 namespace osclab {
 
-std::string dataDirectory() {
-    if (const char* env = std::getenv("OSCLAB_DATA"); env != nullptr && *env != '\0') return env;
-    namespace fs = std::filesystem;
+namespace {
+
+namespace fs = std::filesystem;
+
+// `relative` from the lib folder holding this library, when `marker` is there; else "".
+std::string besideThisLibrary(const char* relative, const char* marker) {
     Dl_info info{};
     if (::dladdr(reinterpret_cast<void*>(&dataDirectory), &info) != 0 && info.dli_fname) {
         std::error_code ec;
         const fs::path lib = fs::canonical(info.dli_fname, ec);
         if (!ec) {
-            const fs::path installed = (lib.parent_path() / OSCLAB_LIB_TO_DATA).lexically_normal();
-            if (fs::is_regular_file(installed / "models" / "puma560.yaml", ec)) return installed;
+            const fs::path installed = (lib.parent_path() / relative).lexically_normal();
+            if (fs::is_regular_file(installed / marker, ec)) return installed.string();
         }
     }
-    return OSCLAB_SOURCE_DATA_DIR;
+    return "";
+}
+
+}  // namespace
+
+std::string dataDirectory() {
+    if (const char* env = std::getenv("OSCLAB_DATA"); env != nullptr && *env != '\0') return env;
+    const std::string installed = besideThisLibrary(OSCLAB_LIB_TO_DATA, "models/puma560.yaml");
+    return installed.empty() ? OSCLAB_SOURCE_DATA_DIR : installed;
+}
+
+std::string pythonDirectory() {
+    const std::string installed = besideThisLibrary(OSCLAB_LIB_TO_PYTHON, "osclab/__init__.py");
+    if (!installed.empty()) return installed;
+    std::error_code ec;
+    if (fs::is_regular_file(fs::path(OSCLAB_BUILD_PYTHON_DIR) / "osclab" / "__init__.py", ec))
+        return OSCLAB_BUILD_PYTHON_DIR;
+    return "";
 }
 
 }  // namespace osclab

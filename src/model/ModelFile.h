@@ -31,6 +31,11 @@ RobotModel parseModelText(const std::string& yaml_text, const std::string& origi
 /// the source tree's data/ (a build tree). model/DataDirectory.cpp.
 std::string dataDirectory();
 
+/// The folder holding osclab's Python package (osclab/__init__.py): the installed one (the
+/// prefix's lib/python3/dist-packages, beside the lib folder) when it is there; else the build
+/// tree's python/ when it was built; else "" (the interpreter's own path then decides).
+std::string pythonDirectory();
+
 /// data/models/puma560.yaml, the course kit model.
 std::string defaultModelPath();
 

@@ -155,7 +155,23 @@ class Session {
     /// not a plugin, was built for another plugin ABI, changed since this process loaded it, or
     /// a controller refuses registration (`replace` as addController's). A library stays loaded
     /// for the process's life (its code may run in any session).
+    /// A controller module (a Python file, `isControllerModule`) is read by the process's
+    /// module loader instead (setControllerModuleLoader), with the same checks; without one
+    /// (a C++ program: the programs hand such a command line to Python first, docs/
+    /// controllers.md "From the command line") it is refused in one line.
     std::vector<std::string> loadControllers(const std::string& library, bool replace = false);
+    /// Reads a controller module of another language: given the module's canonical path, its
+    /// SHA-256 and the session loading it, returns its controllers' declarations, each with its
+    /// origin and source set (a fresh instance of each controller per call: sessions share
+    /// none). Throws SessionError (one line) to refuse the module.
+    using ControllerModuleLoader = std::function<std::vector<ControllerDeclaration>(
+        const std::string& path, const std::string& sha256, Session& session)>;
+    /// Installs the process's loader of controller modules: the Python module osclab installs
+    /// its own when it is imported. Not thread-safe against loads under way: install it first.
+    static void setControllerModuleLoader(ControllerModuleLoader loader);
+    static bool canLoadControllerModules();
+    /// Whether `path` names a controller module (ends in .py) rather than a plugin library.
+    static bool isControllerModule(const std::string& path);
     /// The shell's command words, which addController refuses (but the lab's laws under
     /// `replace`).
     static const std::vector<std::string>& shellCommandWords();

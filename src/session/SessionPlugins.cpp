@@ -1,5 +1,6 @@
 // Controller plugins (control/ControllerPlugin.h): a shared library of controllers of one's own,
-// loaded once per process and registered in a session with its path and SHA-256.
+// loaded once per process and registered in a session with its path and SHA-256; and controller
+// modules (a Python file), which the process's module loader reads (the Python module's).
 #include <dlfcn.h>
 
 #include <filesystem>
@@ -70,18 +71,14 @@ LoadedLibrary& load(const std::string& path, const std::string& sha256) {
     return g_loaded[path] = LoadedLibrary{sha256, declare};
 }
 
-}  // namespace
+Session::ControllerModuleLoader& moduleLoader() {
+    static Session::ControllerModuleLoader loader;
+    return loader;
+}
 
-std::vector<std::string> Session::loadControllers(const std::string& library, bool replace) {
-    std::string path;
-    std::string sha256;
-    try {
-        io::requireInputFile(library, "controller plugin");
-        path = fs::canonical(library).string();
-        sha256 = io::sha256File(path);
-    } catch (const std::exception& e) {
-        throw SessionError("--controllers: " + std::string(e.what()));
-    }
+// A plugin's declarations, each with the library's path and SHA-256 as its origin and source.
+std::vector<ControllerDeclaration> pluginDeclarations(const std::string& path,
+                                                      const std::string& sha256) {
     const LoadedLibrary& lib = load(path, sha256);
     std::vector<ControllerDeclaration> declared;
     try {
@@ -92,6 +89,49 @@ std::vector<std::string> Session::loadControllers(const std::string& library, bo
     }
     if (declared.empty())
         throw SessionError("--controllers " + path + ": the plugin declares no controller");
+    for (ControllerDeclaration& d : declared) {
+        d.origin = "plugin " + path + " (sha256 " + sha256.substr(0, 12) + ")";
+        d.source = ControllerSource{"plugin", path, sha256, "", ""};
+    }
+    return declared;
+}
+
+}  // namespace
+
+void Session::setControllerModuleLoader(ControllerModuleLoader loader) {
+    moduleLoader() = std::move(loader);
+}
+
+bool Session::canLoadControllerModules() { return static_cast<bool>(moduleLoader()); }
+
+bool Session::isControllerModule(const std::string& path) {
+    return fs::path(path).extension() == ".py";
+}
+
+std::vector<std::string> Session::loadControllers(const std::string& library, bool replace) {
+    const bool module = isControllerModule(library);
+    std::string path;
+    std::string sha256;
+    try {
+        io::requireInputFile(library, module ? "controller module" : "controller plugin");
+        path = fs::canonical(library).string();
+        sha256 = io::sha256File(path);
+    } catch (const std::exception& e) {
+        throw SessionError("--controllers: " + std::string(e.what()));
+    }
+    std::vector<ControllerDeclaration> declared;
+    if (!module) {
+        declared = pluginDeclarations(path, sha256);
+    } else if (!canLoadControllerModules()) {
+        throw SessionError("--controllers " + path +
+                           ": a Python controller module runs only under Python: this program "
+                           "cannot load it (`/usr/bin/python3 -m osclab ...` can, "
+                           "docs/controllers.md)");
+    } else {
+        declared = moduleLoader()(path, sha256, *this);
+        if (declared.empty())
+            throw SessionError("--controllers " + path + ": the module declares no controller");
+    }
     // Every declaration checked before any is registered: all or none.
     std::set<std::string> names;
     for (const ControllerDeclaration& d : declared) {
@@ -107,8 +147,6 @@ std::vector<std::string> Session::loadControllers(const std::string& library, bo
     std::vector<std::string> added;
     try {
         for (ControllerDeclaration& d : declared) {
-            d.origin = "plugin " + path + " (sha256 " + sha256.substr(0, 12) + ")";
-            d.source = ControllerSource{"plugin", path, sha256, "", ""};
             const std::string name = d.name;
             addController(std::move(d), replace);
             added.push_back(name);

@@ -173,6 +173,8 @@ struct RunPlugins {
     std::set<std::string> names;
     std::vector<RecordedController> others;  // registered by the caller's hook
     RegisterRecorded register_others;
+    // Python controllers from a module given (--controllers MODULE.py): checked once loaded.
+    std::vector<RecordedController> from_modules;
 };
 
 // A line the sidecar's commands may hold: a command a session records (a mode, a setting,
@@ -276,16 +278,21 @@ RunPlugins runPlugins(const json& j, const std::vector<std::string>& given,
         const std::string &name = rc.name, &kind = rc.kind, &origin = rc.origin;
         const bool ran = words.count(name) > 0;  // a command of the run started it
         if (kind != "plugin" && !ran) continue;
-        if (kind != "plugin" && others) {
+        // A Python controller whose module the user gave (its SHA-256 the run's) loads as a
+        // plugin does, through the session's module loader.
+        const bool module_given = kind == "python" && by_hash.count(rc.sha256) > 0 &&
+                                  Session::isControllerModule(by_hash.at(rc.sha256));
+        if (kind != "plugin" && !module_given && others) {
             r.others.push_back(rc);
             r.names.insert(name);
             continue;
         }
-        if (kind != "plugin") {
+        if (kind != "plugin" && !module_given) {
             throw RerunError(where + ": the run used the controller " + name + " (" +
                              io::printable(origin) + "), which `osclab rerun` cannot load" +
                              (kind == "python"
-                                  ? ": rerun it from Python, osclab.rerun(sidecar, out, "
+                                  ? ": pass its module with --controllers MODULE.py, or rerun "
+                                    "it from Python, osclab.rerun(sidecar, out, "
                                     "controllers=[...])"
                                   : ": only a plugin (--controllers LIB.so) reruns"));
         }
@@ -308,6 +315,7 @@ RunPlugins runPlugins(const json& j, const std::vector<std::string>& given,
         libraries[it->second] = libraries[it->second] || rc.replaces;
         used.insert(it->second);
         r.names.insert(name);
+        if (module_given) r.from_modules.push_back(rc);
     }
     for (const auto& [hash, path] : by_hash) {
         if (!used.count(path)) {
@@ -366,6 +374,21 @@ long replay(const json& j, const RobotModel& model, const fs::path& target,
             shell.session().loadControllers(library, replace);
         } catch (const std::exception& e) {
             throw RerunError(sidecar_path + ": " + e.what());
+        }
+    }
+    for (const RecordedController& rc : plugins.from_modules) {
+        // The module's osclab_controllers() made it again: the run's class and arguments?
+        if (!shell.session().hasController(rc.name)) {
+            throw RerunError(sidecar_path + ": the module " + rc.file +
+                             " given no longer declares the run's controller " + rc.name);
+        }
+        const ControllerSource& now = shell.session().controllerDeclaration(rc.name).source;
+        if (now.class_name != rc.class_name ||
+            (!rc.arguments.empty() && rc.arguments != "null" && now.arguments != rc.arguments)) {
+            throw RerunError(sidecar_path + ": the module " + rc.file + " makes " + rc.name +
+                             " as " + now.class_name + " with " + now.arguments +
+                             ", the run's was " + rc.class_name + " with " + rc.arguments +
+                             ": refused, nothing run");
         }
     }
     for (const RecordedController& rc : plugins.others)

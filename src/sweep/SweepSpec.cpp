@@ -283,11 +283,12 @@ void readEntries(Spec& s, const YAML::Node& root) {
     if (root["allow_session_commands"])
         s.allow_session_commands =
             boolean(s, root["allow_session_commands"], "allow_session_commands");
-    if (root["controllers"]) {  // plugin libraries, a list or one name
+    if (root["controllers"]) {  // plugin libraries or Python modules, a list or one name
         const YAML::Node& c = root["controllers"];
         const auto library = [&](const YAML::Node& n, const std::string& where) {
             const fs::path p = text(s, n, where.c_str());
-            if (p.empty()) fail(s, where + ": expected a plugin library's file name");
+            if (p.empty())
+                fail(s, where + ": expected a plugin library's or a Python module's file name");
             const fs::path resolved = (p.is_relative() ? dir / p : p).lexically_normal();
             std::error_code e;
             if (!fs::is_regular_file(resolved, e))

@@ -46,8 +46,9 @@ struct Spec {
     /// settings and lines may use the commands that change the session's files (load, quit,
     /// exit, startgather outside the case's folder); refused unless the spec says so
     bool allow_session_commands = false;
-    /// Controller plugins every case loads (`controllers:`, resolved against the spec's folder,
-    /// or --controllers), and whether their laws replace the built-ins' (`replace:`).
+    /// Controller plugins (or Python modules, MODULE.py) every case loads (`controllers:`,
+    /// resolved against the spec's folder, or --controllers), and whether their laws replace the
+    /// built-ins' (`replace:`).
     std::vector<std::string> controllers;
     bool replace = false;
 };

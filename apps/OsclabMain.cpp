@@ -1,8 +1,13 @@
-// osclab: operational-space control of robot arms on Simbody. Subcommand dispatch only.
+// osclab: operational-space control of robot arms on Simbody. Subcommand dispatch only (the main
+// of the program, apps/osclab_main.cpp, and of its hand-off to Python, python/bindings/cli.cpp).
+#include "OsclabMain.h"
+
 #include <cstring>
 #include <iostream>
 #include <string>
 
+#include "CommandLine.h"
+#include "PythonHandOff.h"
 #include "Version.h"
 #include "io/Files.h"
 
@@ -47,8 +52,15 @@ void usage(std::ostream& out) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int osclab::cli::osclabMain(int argc, char** argv) {
     osclab::io::reportFileSizeLimitAsError();  // a write past ulimit -f fails, reported
+    keepCommandLine("osclab", argc, argv);
+    try {  // a Python controller module: the same command line under Python
+        handOffToPythonIfNeeded(controllersGiven(argc, argv));
+    } catch (const UsageError& e) {
+        std::cerr << "osclab: " << e.what() << "\n";
+        return 2;
+    }
     if (argc < 2) {
         usage(std::cerr);
         return 2;
