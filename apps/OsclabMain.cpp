@@ -20,6 +20,8 @@ int runView(int argc, char** argv);          // View.cpp
 int runExportUrdf(int argc, char** argv);    // ExportUrdf.cpp
 int runSweepCommand(int argc, char** argv);  // Sweep.cpp
 int runRerun(int argc, char** argv);         // Rerun.cpp
+int runLab4Command(int argc, char** argv);   // Lab4Command.cpp
+int runCheckCommand(int argc, char** argv);  // Lab4Command.cpp
 
 namespace {
 
@@ -46,6 +48,10 @@ void usage(std::ostream& out) {
            "          DIR... --out FILE: a parameter sweep's cases, in shards and jobs\n"
            "  rerun   FILE.csv.json [--out DIR]: a gather file run again from its sidecar, and\n"
            "          compared with the original\n"
+           "  lab4 init DIR [--python]: a student's Lab 4 project, the handout's functions as "
+           "stubs\n"
+           "  check lab4 DIR [--out OUT]: grades a student's Lab 4 controllers against the "
+           "handout\n"
            "  --version  osclab's version and commit\n"
            "  help    this text (each command also answers --help)\n";
 }
@@ -75,6 +81,8 @@ int osclab::cli::osclabMain(int argc, char** argv) {
     if (cmd == "export-urdf") return runExportUrdf(argc - 2, argv + 2);
     if (cmd == "sweep") return runSweepCommand(argc - 2, argv + 2);
     if (cmd == "rerun") return runRerun(argc - 2, argv + 2);
+    if (cmd == "lab4") return runLab4Command(argc - 2, argv + 2);
+    if (cmd == "check") return runCheckCommand(argc - 2, argv + 2);
     if (cmd == "--version" || cmd == "version") {
         std::cout << "osclab " << osclab::version() << " (" << osclab::commit() << ")\n";
         return 0;

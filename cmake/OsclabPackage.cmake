@@ -33,7 +33,8 @@ set(OSCLAB_PUBLIC_HEADERS
     model/UrdfModel.h
     session/Gather.h session/Pose.h session/Recorder.h session/Session.h
     simulation/SimulationErrors.h
-    trajectory/CubicSpline.h trajectory/Orientation.h trajectory/PoseInput.h)
+    trajectory/CubicSpline.h trajectory/Orientation.h trajectory/PoseInput.h
+    lab4/Kit.h)
 foreach(h ${OSCLAB_PUBLIC_HEADERS})
     get_filename_component(dir ${h} DIRECTORY)
     install(FILES ${PROJECT_SOURCE_DIR}/src/${h}
@@ -58,8 +59,21 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/osclabConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/osclabConfig.cmake ${PROJECT_BINARY_DIR}/osclabConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/osclab)
 
+# The same package in the build tree (build/package, packageDirectory()): a student's kit builds
+# against a build of osclab with -Dosclab_DIR=build/package (osclab check lab4 does). Its
+# <osclab/...> headers are the sources' (a link include/osclab -> src).
+export(EXPORT osclabTargets NAMESPACE osclab:: FILE ${PROJECT_BINARY_DIR}/package/osclabTargets.cmake)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/osclabConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/package/osclabConfig.cmake
+    INSTALL_DESTINATION ${PROJECT_BINARY_DIR}/package)
+file(COPY ${PROJECT_BINARY_DIR}/osclabConfigVersion.cmake DESTINATION ${PROJECT_BINARY_DIR}/package)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/package/include)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/package/include/osclab SYMBOLIC)
+target_include_directories(osclab_control PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/package/include>)
+
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/models ${PROJECT_SOURCE_DIR}/data/experiments
-    ${PROJECT_SOURCE_DIR}/data/scenes
+    ${PROJECT_SOURCE_DIR}/data/scenes ${PROJECT_SOURCE_DIR}/data/lab4
     DESTINATION ${CMAKE_INSTALL_DATADIR}/osclab)
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/NOTICE
     DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/osclab)

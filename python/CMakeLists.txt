@@ -27,7 +27,9 @@ add_custom_command(TARGET osclab_python POST_BUILD
             ${CMAKE_CURRENT_SOURCE_DIR}/osclab/_controllers.py
             ${OSCLAB_PYTHON_DIR}/osclab/_controllers.py
     COMMAND ${CMAKE_COMMAND} -E copy_if_different
-            ${CMAKE_CURRENT_SOURCE_DIR}/osclab/__main__.py ${OSCLAB_PYTHON_DIR}/osclab/__main__.py)
+            ${CMAKE_CURRENT_SOURCE_DIR}/osclab/__main__.py ${OSCLAB_PYTHON_DIR}/osclab/__main__.py
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different
+            ${CMAKE_CURRENT_SOURCE_DIR}/osclab/lab4.py ${OSCLAB_PYTHON_DIR}/osclab/lab4.py)
 
 # Installed under OSCLAB_PYTHON_INSTALL_DIR (the top CMakeLists.txt: the prefix's Debian-style
 # site directory; for another prefix name it in PYTHONPATH or in a .pth file, docs/python.md
@@ -37,4 +39,5 @@ file(RELATIVE_PATH python_to_lib ${CMAKE_INSTALL_PREFIX}/${OSCLAB_PYTHON_INSTALL
     ${CMAKE_INSTALL_FULL_LIBDIR})
 set_target_properties(osclab_python PROPERTIES INSTALL_RPATH "$ORIGIN/${python_to_lib}")
 install(TARGETS osclab_python LIBRARY DESTINATION ${OSCLAB_PYTHON_INSTALL_DIR}/osclab)
-install(FILES osclab/__init__.py osclab/__main__.py osclab/_controllers.py DESTINATION ${OSCLAB_PYTHON_INSTALL_DIR}/osclab)
+install(FILES osclab/__init__.py osclab/__main__.py osclab/_controllers.py osclab/lab4.py
+    DESTINATION ${OSCLAB_PYTHON_INSTALL_DIR}/osclab)

@@ -26,6 +26,7 @@ packages=(
     libedit-dev                       # line editing in the shell on a terminal (BSD)
     libssl-dev                        # OpenSSL's SHA-256: a controller plugin's hash
     pybind11-dev python3-dev python3-numpy  # the Python module, for Debian's /usr/bin/python3
+    bubblewrap                        # osclab check lab4: a student's code in a namespace
 )
 # The tests and benchmarks only.
 test_packages=(

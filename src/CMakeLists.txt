@@ -40,7 +40,8 @@ file(RELATIVE_PATH OSCLAB_LIB_TO_PYTHON ${CMAKE_INSTALL_FULL_LIBDIR}
 target_compile_definitions(osclab_data PRIVATE
     OSCLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" OSCLAB_LIB_TO_DATA="${OSCLAB_LIB_TO_DATA}"
     OSCLAB_LIB_TO_PYTHON="${OSCLAB_LIB_TO_PYTHON}"
-    OSCLAB_BUILD_PYTHON_DIR="${PROJECT_BINARY_DIR}/python")
+    OSCLAB_BUILD_PYTHON_DIR="${PROJECT_BINARY_DIR}/python"
+    OSCLAB_BUILD_PACKAGE_DIR="${PROJECT_BINARY_DIR}/package")
 target_include_directories(osclab_data PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osclab_data PRIVATE Eigen3::Eigen ${CMAKE_DL_LIBS} osclab_warnings)
 
@@ -207,6 +208,16 @@ add_library(osclab_sweep
 target_link_libraries(osclab_sweep PUBLIC osclab_shell PRIVATE yaml-cpp muparser::muparser
     osclab_warnings)
 
+# osclab_lab4: the lab as students do it (docs/teaching.md): the starter kit's names (Kit.h,
+# installed), `osclab lab4 init`'s kit, and `osclab check lab4`'s items, run in sandboxed children.
+add_library(osclab_lab4
+    lab4/Check.cpp
+    lab4/CheckItems.cpp
+    lab4/Sandbox.cpp
+    lab4/StarterKit.cpp
+)
+target_link_libraries(osclab_lab4 PUBLIC osclab_shell PRIVATE osclab_warnings)
+
 # Precompiled headers (README, "Build times"): Simbody.h alone takes about 4 s to parse in every
 # translation unit that includes it, and most do. One PCH (Simbody, Eigen), made for osclab_model
 # and reused by the libraries and programs that include Simbody (gcc takes a PCH only under the
@@ -223,6 +234,7 @@ function(osclab_use_pch target)
         target_precompile_headers(${target} REUSE_FROM osclab_model)
     endif()
 endfunction()
-foreach(t osclab_control osclab_simulation osclab_session osclab_shell osclab_study osclab_view osclab_sweep)
+foreach(t osclab_control osclab_simulation osclab_session osclab_shell osclab_study osclab_view osclab_sweep
+        osclab_lab4)
     osclab_use_pch(${t})
 endforeach()

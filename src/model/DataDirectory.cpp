@@ -12,8 +12,10 @@
 #ifndef OSCLAB_SOURCE_DATA_DIR
 #error "OSCLAB_SOURCE_DATA_DIR must be defined by the build"
 #endif
-#if !defined(OSCLAB_LIB_TO_PYTHON) || !defined(OSCLAB_BUILD_PYTHON_DIR)
-#error "OSCLAB_LIB_TO_PYTHON and OSCLAB_BUILD_PYTHON_DIR must be defined by the build"
+#if !defined(OSCLAB_LIB_TO_PYTHON) || !defined(OSCLAB_BUILD_PYTHON_DIR) || \
+    !defined(OSCLAB_BUILD_PACKAGE_DIR)
+#error \
+    "OSCLAB_LIB_TO_PYTHON, OSCLAB_BUILD_PYTHON_DIR, OSCLAB_BUILD_PACKAGE_DIR: defined by the build"
 #endif
 #ifndef OSCLAB_LIB_TO_DATA
 #error \
@@ -55,6 +57,11 @@ std::string pythonDirectory() {
     if (fs::is_regular_file(fs::path(OSCLAB_BUILD_PYTHON_DIR) / "osclab" / "__init__.py", ec))
         return OSCLAB_BUILD_PYTHON_DIR;
     return "";
+}
+
+std::string packageDirectory() {
+    const std::string installed = besideThisLibrary("cmake/osclab", "osclabConfig.cmake");
+    return installed.empty() ? OSCLAB_BUILD_PACKAGE_DIR : installed;
 }
 
 }  // namespace osclab

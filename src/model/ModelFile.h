@@ -36,6 +36,10 @@ std::string dataDirectory();
 /// tree's python/ when it was built; else "" (the interpreter's own path then decides).
 std::string pythonDirectory();
 
+/// The folder holding osclabConfig.cmake, for `-Dosclab_DIR=`: the installed package's
+/// (lib/cmake/osclab) when it is there; else the build tree's (build/package).
+std::string packageDirectory();
+
 /// data/models/puma560.yaml, the course kit model.
 std::string defaultModelPath();
 

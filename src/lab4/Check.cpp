@@ -1,0 +1,290 @@
+// `osclab check lab4` (lab4/Check.h): the parent that builds the kit and runs the items in
+// sandboxed children, and the child's side of one item.
+#include "lab4/Check.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "io/Files.h"
+#include "io/Text.h"
+#include "model/ModelFile.h"
+#include "session/Session.h"
+
+namespace osclab::lab4 {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The last `count` lines of a file.
+std::string tail(const fs::path& path, int count) {
+    std::ifstream in(path);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(io::printable(line));
+    std::string out;
+    const std::size_t from = lines.size() > static_cast<std::size_t>(count)
+                                 ? lines.size() - static_cast<std::size_t>(count)
+                                 : 0;
+    for (std::size_t i = from; i < lines.size(); ++i) out += "  " + lines[i] + "\n";
+    return out;
+}
+
+std::string lastLine(const fs::path& path) {
+    std::ifstream in(path);
+    std::string last;
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) last = line;
+    return io::printable(last);
+}
+
+// What the children may read besides the system's folders: osclab's own trees.
+std::vector<std::string> osclabTrees(const CheckOptions& o) {
+    std::vector<std::string> r;
+    std::error_code ec;
+    const fs::path exe = fs::canonical(o.program.front(), ec);
+    if (!ec) r.push_back(exe.parent_path().parent_path().string());  // build/ or the prefix
+    const fs::path data = dataDirectory();
+    r.push_back(data.string());
+    const std::string python = pythonDirectory();
+    if (!python.empty()) r.push_back(python);
+    const std::string package = packageDirectory();
+    if (!package.empty()) r.push_back(package);
+    // a build tree's package names the sources' headers (src/, include/)
+    if (fs::exists(data.parent_path() / "src" / "lab4" / "Kit.h", ec)) {
+        r.push_back((data.parent_path() / "src").string());
+        r.push_back((data.parent_path() / "include").string());
+    }
+    return r;
+}
+
+// The hidden poses file: each line 14 numbers (from, to), '#' comments.
+void checkHidden(const std::string& path) {
+    if (path.empty()) return;
+    io::requireInputFile(path, "hidden poses file");
+    std::ifstream in(path);
+    int n = 0, pairs = 0;
+    for (std::string line; std::getline(in, line);) {
+        ++n;
+        std::istringstream words(line.substr(0, line.find('#')));
+        std::vector<double> v;
+        std::string w;
+        while (words >> w) {
+            char* end = nullptr;
+            const double x = std::strtod(w.c_str(), &end);
+            if (*end != '\0' || !std::isfinite(x))
+                throw std::invalid_argument("--hidden " + path + ":" + std::to_string(n) + ": '" +
+                                            io::printable(w) + "' is not a number");
+            v.push_back(x);
+        }
+        if (v.empty()) continue;
+        if (v.size() != 14)
+            throw std::invalid_argument("--hidden " + path + ":" + std::to_string(n) +
+                                        ": expected 14 numbers (the pose "
+                                        "from, x y z qw qx qy qz, and the pose to), got " +
+                                        std::to_string(v.size()));
+        ++pairs;
+    }
+    if (pairs == 0) throw std::invalid_argument("--hidden " + path + ": no pose pair in it");
+}
+
+std::vector<std::string> childArgs(const CheckOptions& o, const std::string& item,
+                                   const std::string& kit, const std::string& dir) {
+    std::vector<std::string> a = o.program;
+    a.insert(a.end(), {"check", "lab4", "--item", item, "--controllers", kit, "--out", dir,
+                       "--seed", std::to_string(o.seed), "--pairs", std::to_string(o.pairs)});
+    if (!o.hidden.empty()) a.insert(a.end(), {"--hidden", o.hidden});
+    return a;
+}
+
+// Runs one item in its child; a child that ended without its result is a failed item.
+ItemResult runChild(const CheckOptions& o, const std::string& item, const std::string& kit,
+                    const std::vector<std::string>& readable) {
+    const fs::path dir = fs::path(o.out_dir) / "items" / item;
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    fs::create_directories(dir);
+    const fs::path log = dir / "log.txt";
+    const SandboxResult s = runSandboxed(childArgs(o, item, kit, dir.string()), dir.string(),
+                                         readable, log.string(), o.limits);
+    const fs::path result = dir / "result.json";
+    if (s.exit_code == 0 && fs::exists(result, ec)) {
+        try {
+            return itemFromJson(io::readWhole(result));
+        } catch (const std::exception&) {  // the student's code wrote there: not a result
+        }
+    }
+    ItemResult r;
+    r.item = item;
+    for (const ItemInfo& i : checkItems())
+        if (item == i.name) r.requirement = i.requirement;
+    r.measured = INFINITY;
+    const std::string said = lastLine(log);
+    r.detail = "the child " + s.ending() + (said.empty() ? "" : ": " + said);
+    return r;
+}
+
+std::string measuredText(const ItemResult& r) {
+    if (!std::isfinite(r.measured)) return "-";
+    std::ostringstream s;
+    s << std::setprecision(3) << r.measured << (r.unit.empty() ? "" : " " + r.unit);
+    return s.str();
+}
+
+void printTable(const CheckResult& c, std::ostream& out) {
+    out << std::left << std::setw(20) << "item" << std::setw(20) << "measured" << std::setw(20)
+        << "tolerance"
+        << "result\n";
+    for (const ItemResult& r : c.items) {
+        std::ostringstream tol;
+        tol << std::setprecision(3) << r.tolerance << (r.unit.empty() ? "" : " " + r.unit);
+        out << std::left << std::setw(20) << r.item << std::setw(20) << measuredText(r)
+            << std::setw(20) << tol.str() << (r.passed ? "pass" : "FAIL") << "  " << r.detail
+            << "\n";
+        for (const std::string& line : r.lines) out << "    " << line << "\n";
+    }
+    long passed =
+        std::count_if(c.items.begin(), c.items.end(), [](const ItemResult& r) { return r.passed; });
+    out << passed << " of " << c.items.size() << " items pass\n";
+}
+
+std::string gradeJson(const CheckOptions& o, const CheckResult& c) {
+    nlohmann::ordered_json j;
+    j["kit"] = c.kit;
+    j["seed"] = o.seed;
+    j["pairs"] = o.pairs;
+    j["hidden"] = o.hidden;
+    j["confinement"] = c.confinement;
+    nlohmann::ordered_json items = nlohmann::ordered_json::array();
+    long passed = 0;
+    for (const ItemResult& r : c.items) {
+        items.push_back(nlohmann::ordered_json::parse(itemJson(r)));
+        passed += r.passed;
+    }
+    j["passed"] = passed;
+    j["failed"] = static_cast<long>(c.items.size()) - passed;
+    j["items"] = items;
+    return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+bool CheckResult::allPassed() const {
+    return std::all_of(items.begin(), items.end(), [](const ItemResult& r) { return r.passed; });
+}
+
+CheckResult checkLab4(const CheckOptions& options, std::ostream& out, std::ostream& progress) {
+    CheckOptions o = options;
+    std::error_code ec;
+    if (!fs::is_directory(o.kit_dir, ec))
+        throw std::invalid_argument(o.kit_dir + ": not a folder (osclab lab4 init DIR makes one)");
+    if (o.pairs < 0 || o.pairs > 20)
+        throw std::invalid_argument("--pairs: " + std::to_string(o.pairs) + " is not in [0, 20]");
+    checkHidden(o.hidden);
+    if (!o.hidden.empty()) o.hidden = fs::canonical(o.hidden).string();
+    for (const std::string& item : o.items) {
+        const auto& all = checkItems();
+        if (std::none_of(all.begin(), all.end(),
+                         [&](const ItemInfo& i) { return item == i.name; })) {
+            std::string names;
+            for (const ItemInfo& i : all)
+                names += (names.empty() ? "" : ", ") + std::string(i.name);
+            throw std::invalid_argument("--items: no item '" + io::printable(item) + "' (" + names +
+                                        ")");
+        }
+    }
+    const fs::path kit_dir = fs::canonical(o.kit_dir);
+    o.out_dir = fs::absolute(o.out_dir).lexically_normal().string();
+    fs::create_directories(o.out_dir);
+    std::vector<std::string> readable = osclabTrees(o);
+    readable.push_back(kit_dir.string());
+    if (!o.hidden.empty()) readable.push_back(o.hidden);
+
+    CheckResult c;
+    c.confinement = confinement();
+    if (fs::exists(kit_dir / "lab4.py", ec)) {
+        c.kit = (kit_dir / "lab4.py").string();
+    } else if (fs::exists(kit_dir / "CMakeLists.txt", ec)) {
+        const fs::path build = fs::path(o.out_dir) / "build";
+        const std::string package = packageDirectory();
+        progress << "building " << kit_dir.string() << " (" << (build / "build.log").string()
+                 << ")\n"
+                 << std::flush;
+        const fs::path log = fs::path(o.out_dir) / "build.log";
+        SandboxLimits l = o.limits;
+        l.cpu_seconds = std::max(l.cpu_seconds, 600.0);
+        const SandboxResult configure =
+            runSandboxed({"/usr/bin/cmake", "-S", kit_dir.string(), "-B", build.string(),
+                          "-DCMAKE_BUILD_TYPE=Release", "-Dosclab_DIR=" + package},
+                         build.string(), readable, log.string(), l);
+        const fs::path log2 = fs::path(o.out_dir) / "build2.log";
+        const SandboxResult made = configure.exit_code == 0
+                                       ? runSandboxed({"/usr/bin/cmake", "--build", build.string()},
+                                                      build.string(), readable, log2.string(), l)
+                                       : configure;
+        if (configure.exit_code != 0 || made.exit_code != 0) {
+            const fs::path shown = configure.exit_code != 0 ? log : log2;
+            throw KitError(kit_dir.string() + " does not build (" + shown.string() + "):\n" +
+                           tail(shown, 25));
+        }
+        c.kit = (build / "liblab4.so").string();
+        if (!fs::exists(c.kit, ec))
+            throw KitError(kit_dir.string() + ": its build made no liblab4.so (" + log2.string() +
+                           ")");
+    } else {
+        throw std::invalid_argument(kit_dir.string() +
+                                    ": holds neither lab4.py nor CMakeLists.txt (osclab lab4 "
+                                    "init DIR makes one)");
+    }
+    const ItemResult loaded = runChild(o, "load", c.kit, readable);
+    if (!loaded.passed) throw KitError(c.kit + " does not load: " + loaded.detail);
+
+    std::vector<std::string> items = o.items;
+    if (items.empty())
+        for (const ItemInfo& i : checkItems()) items.push_back(i.name);
+    for (std::size_t k = 0; k < items.size(); ++k) {
+        progress << "[" << k + 1 << "/" << items.size() << "] " << items[k] << "\n" << std::flush;
+        c.items.push_back(runChild(o, items[k], c.kit, readable));
+    }
+    out << "osclab check lab4: " << c.kit << " (seed " << o.seed << ", " << o.pairs
+        << " random pose pairs" << (o.hidden.empty() ? "" : ", the hidden pairs of " + o.hidden)
+        << "; children: " << c.confinement << ")\n";
+    printTable(c, out);
+    io::writeWhole(fs::path(o.out_dir) / "grade.json", gradeJson(o, c));
+    out << "grade: " << (fs::path(o.out_dir) / "grade.json").string() << "\n";
+    return c;
+}
+
+int runItemChild(const std::string& item, const ItemContext& context) {
+    ItemResult r;
+    if (item == "load") {
+        r.item = "load";
+        r.requirement = "the kit loads: its controllers registered under the lab's names";
+        try {
+            Session s(loadModelFile(defaultModelPath()));
+            s.loadControllers(context.kit, true);
+            std::string missing;
+            for (const char* name :
+                 {"nhold", "ngoto", "ntrack", "hold", "goto", "track", "opdynamics"})
+                if (!s.hasController(name)) missing += std::string(" ") + name;
+            r.passed = missing.empty();
+            r.detail = missing.empty() ? "loaded" : "it declares no" + missing;
+        } catch (const std::exception& e) {
+            r.detail = io::printable(e.what());
+        }
+    } else {
+        r = runItem(item, context);
+    }
+    io::writeWhole(fs::path(context.out) / "result.json", itemJson(r));
+    return 0;
+}
+
+}  // namespace osclab::lab4
