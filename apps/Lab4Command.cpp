@@ -28,7 +28,9 @@ const char* kInitUsage =
 
 const char* kCheckUsage =
     "usage: osclab check lab4 DIR [--out OUT] [--seed S] [--pairs N] [--hidden FILE]\n"
-    "                        [--items A,B,..] [--cpu SECONDS] [--memory MB]\n"
+    "                        [--items A,B,..] [--cpu SECONDS] [--memory MB] [--no-experiments]\n"
+    "       osclab check lab4 --class SUBMISSIONS --out OUT [--jobs J] [--shard I/N] [--merge]\n"
+    "                        [the same flags]\n"
     "  Builds the student's kit in DIR (CMakeLists.txt) or takes its lab4.py, and checks each\n"
     "  requirement of the handout on the plant, each item in a child process of its own under\n"
     "  limits: one line an item with its measured value, its tolerance and pass or fail, and\n"
@@ -40,6 +42,13 @@ const char* kCheckUsage =
     "  --items A,B     only these items\n"
     "  --cpu SECONDS   each child's CPU time (default 300), --memory MB its memory (default\n"
     "                  4096)\n"
+    "  --no-experiments  skip experiments 1 and 2 through the Lab 4 study (run on your laws and\n"
+    "                  the reference's, reported in OUT/report.html, not graded; skipped with\n"
+    "                  --items too)\n"
+    "  --class SUBMISSIONS: every folder in it checked into OUT/NAME, J at a time (--jobs), this\n"
+    "                  shard's (--shard I/N: index % N == I, for GNU parallel or a Slurm\n"
+    "                  array); then OUT/class.csv, a row per submission (--merge: the table\n"
+    "                  alone, from every shard's grades)\n"
     "  Exit code 0: every item passes; 1: some fail; 2: bad input, or the code does not build\n"
     "  or load (its compiler's or interpreter's lines shown).\n";
 
@@ -103,29 +112,57 @@ int check(int argc, char** argv) {
         throw UsageError("expected `check lab4 DIR` (the one assignment it grades)");
     }
     osclab::lab4::CheckOptions o;
+    osclab::lab4::ClassOptions cls;
     std::string item;
     osclab::lab4::ItemContext child;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (osclab::cli::isHelp(a)) throw osclab::cli::HelpRequested{kCheckUsage};
-        if (a == "--out") {
+        // the flags each check of a class is given
+        const auto forward = [&] {
+            for (int k = a == "--no-experiments" ? i : i - 1; k <= i; ++k)
+                cls.check_args.push_back(argv[k]);
+        };
+        if (a == "--class") {
+            cls.submissions = value(argc, argv, i);
+        } else if (a == "--jobs") {
+            cls.jobs = number<int>(a, value(argc, argv, i), 1, 256);
+        } else if (a == "--shard") {
+            const std::string v = value(argc, argv, i);
+            const auto slash = v.find('/');
+            if (slash == std::string::npos)
+                throw UsageError("--shard: expected I/N, got '" + v + "'");
+            cls.shards = number<int>(a, v.substr(slash + 1), 1, 100000);
+            cls.shard = number<int>(a, v.substr(0, slash), 0, cls.shards - 1);
+        } else if (a == "--merge") {
+            cls.merge_only = true;
+        } else if (a == "--no-experiments") {
+            o.experiments = false;
+            forward();
+        } else if (a == "--out") {
             o.out_dir = value(argc, argv, i);
         } else if (a == "--seed") {
             o.seed = number<std::uint64_t>(a, value(argc, argv, i), 0, UINT64_MAX);
+            forward();
         } else if (a == "--pairs") {
             o.pairs = number<int>(a, value(argc, argv, i), 0, 20);
+            forward();
         } else if (a == "--hidden") {
             o.hidden = value(argc, argv, i);
+            forward();
         } else if (a == "--items") {
             std::stringstream list(value(argc, argv, i));
             for (std::string n; std::getline(list, n, ',');) o.items.push_back(n);
+            forward();
         } else if (a == "--cpu") {
             o.limits.cpu_seconds = number<int>(a, value(argc, argv, i), 1, 86400);
             o.limits.wall_seconds = 2 * o.limits.cpu_seconds + 60;
+            forward();
         } else if (a == "--memory") {
             o.limits.memory_bytes =
                 static_cast<unsigned long long>(number<int>(a, value(argc, argv, i), 64, 1 << 20))
                 << 20;
+            forward();
         } else if (a == "--item") {  // the child's side (Check.cpp runs it)
             item = value(argc, argv, i);
         } else if (a == "--controllers") {
@@ -143,6 +180,23 @@ int check(int argc, char** argv) {
         child.hidden = o.hidden;
         return osclab::lab4::runItemChild(item, child);
     }
+    if (!cls.submissions.empty()) {
+        if (!o.kit_dir.empty())
+            throw UsageError("--class SUBMISSIONS: a folder of submissions, not also " + o.kit_dir);
+        if (o.out_dir.empty()) throw UsageError("--class: --out OUT is missing");
+        for (std::size_t k = 0; k + 1 < cls.check_args.size(); ++k)  // each check reads it
+            if (cls.check_args[k] == "--hidden")
+                cls.check_args[k + 1] = std::filesystem::absolute(o.hidden).string();
+        cls.out_dir = o.out_dir;
+        cls.program = thisProgram();
+        try {
+            return osclab::lab4::checkClass(cls, std::cout, std::cerr) == 0 ? 0 : 1;
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(e.what());
+        }
+    }
+    if (cls.jobs != 1 || cls.shards != 1 || cls.merge_only)
+        throw UsageError("--jobs, --shard and --merge go with --class SUBMISSIONS");
     if (o.kit_dir.empty()) throw UsageError("no folder given (usage: osclab check lab4 DIR)");
     if (o.out_dir.empty()) o.out_dir = (std::filesystem::path(o.kit_dir) / "check").string();
     o.program = thisProgram();

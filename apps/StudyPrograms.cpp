@@ -28,12 +28,14 @@ namespace {
 
 // What the programs take beyond the common flags.
 struct StudyExtras {
-    std::string scripts_dir;               // study_lab4 --scripts DIR
-    std::vector<std::string> integrators;  // study_integrators --integrators A,B,..
-    double cap_seconds = 0;                // study_integrators --cap SECONDS
-    int jobs = 0;                          // study_robustness --jobs J
-    bool specs_only = false;               // study_robustness --specs-only
-    std::string controllers, controller;   // --controllers LIB.so --controller NAME
+    std::string scripts_dir;                    // study_lab4 --scripts DIR
+    std::vector<std::string> integrators;       // study_integrators --integrators A,B,..
+    double cap_seconds = 0;                     // study_integrators --cap SECONDS
+    int jobs = 0;                               // study_robustness --jobs J
+    bool specs_only = false;                    // study_robustness --specs-only
+    std::string controllers, controller;        // --controllers LIB.so --controller NAME
+    std::vector<std::string> lab4_controllers;  // study_lab4 --controllers X [--replace]
+    bool replace = false;
 };
 
 struct StudyProgram {
@@ -82,6 +84,18 @@ Options withCommon(const study::Options& common) {
 study::Result runLab4(const study::Options& c, const StudyExtras& x) {
     StudyOptions o = withCommon<StudyOptions>(c);
     o.scripts_dir = x.scripts_dir;
+    o.controllers = x.lab4_controllers;
+    o.replace = x.replace;
+    if (o.replace && o.controllers.empty())
+        throw UsageError("--replace: no --controllers LIB.so to take the laws from");
+    for (const std::string& lib : o.controllers) {  // one that does not load: one line, nothing run
+        Session probe(loadModelFile(defaultModelPath()));
+        try {
+            probe.loadControllers(lib, o.replace);
+        } catch (const SessionError& e) {
+            throw UsageError(e.what());
+        }
+    }
     return runLab4Study(o, std::cerr);
 }
 
@@ -139,15 +153,29 @@ study::Result runRobustness(const study::Options& c, const StudyExtras& x) {
 const StudyProgram kPrograms[] = {
     {"study_lab4",
      "usage: study_lab4 [--out DIR] [--quick] [--integrator NAME] [--accuracy A] [--scripts DIR]\n"
+     "                  [--controllers LIB.so [--replace]]\n"
      "  Runs the Lab 4 experiments (exp1_*.osc, exp2_*.osc) and writes gather files, figures,\n"
      "  tables and report.md / report.html under DIR (default out/lab4).\n"
      "  --quick         integrator accuracy 1e-5 instead of 1e-6\n"
      "  --integrator    any of the shell's integrators (default rkm)\n"
      "  --accuracy A    the integrator's accuracy, 0 < A < 1\n"
-     "  --scripts DIR   run edited copies of the experiment scripts from DIR (same file names)\n",
+     "  --scripts DIR   run edited copies of the experiment scripts from DIR (same file names)\n"
+     "  --controllers LIB.so (or MODULE.py) [--replace]: every run loads the controllers; with\n"
+     "                  --replace their laws run in place of the built-ins they name (a\n"
+     "                  student's Lab 4 kit, docs/teaching.md); the report says whose laws ran\n",
      true,
      [](int argc, char** argv, int& i, StudyExtras& x) {
-         if (std::string(argv[i]) != "--scripts") return false;
+         const std::string a = argv[i];
+         if (a == "--replace") {
+             x.replace = true;
+             return true;
+         }
+         if (a == "--controllers") {
+             x.lab4_controllers.push_back(
+                 std::filesystem::absolute(valueOf(argc, argv, i)).lexically_normal().string());
+             return true;
+         }
+         if (a != "--scripts") return false;
          x.scripts_dir = valueOf(argc, argv, i);
          return true;
      },

@@ -213,10 +213,11 @@ target_link_libraries(osclab_sweep PUBLIC osclab_shell PRIVATE yaml-cpp muparser
 add_library(osclab_lab4
     lab4/Check.cpp
     lab4/CheckItems.cpp
+    lab4/CheckReport.cpp
     lab4/Sandbox.cpp
     lab4/StarterKit.cpp
 )
-target_link_libraries(osclab_lab4 PUBLIC osclab_shell PRIVATE osclab_warnings)
+target_link_libraries(osclab_lab4 PUBLIC osclab_shell osclab_sweep PRIVATE osclab_warnings)
 
 # Precompiled headers (README, "Build times"): Simbody.h alone takes about 4 s to parse in every
 # translation unit that includes it, and most do. One PCH (Simbody, Eigen), made for osclab_model

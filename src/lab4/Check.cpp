@@ -2,6 +2,9 @@
 // sandboxed children, and the child's side of one item.
 #include "lab4/Check.h"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,14 +13,17 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "io/Files.h"
 #include "io/Text.h"
 #include "model/ModelFile.h"
 #include "session/Session.h"
+#include "sweep/SweepRun.h"
 
 namespace osclab::lab4 {
 
@@ -172,7 +178,54 @@ std::string gradeJson(const CheckOptions& o, const CheckResult& c) {
     j["passed"] = passed;
     j["failed"] = static_cast<long>(c.items.size()) - passed;
     j["items"] = items;
+    if (c.experiments.ran) {
+        j["experiments"] = {{"student", c.experiments.student_dir + "/report.html"},
+                            {"reference", c.experiments.reference_dir + "/report.html"},
+                            {"error", c.experiments.error}};
+    }
     return j.dump(2) + "\n";
+}
+
+// The program that runs a study: study_lab4 beside this one, or under Python `-m osclab`.
+std::vector<std::string> studyProgram(const CheckOptions& o) {
+    if (o.program.size() > 1) {  // python3 -m osclab
+        std::vector<std::string> p = o.program;
+        p.push_back("study_lab4");
+        return p;
+    }
+    return {(fs::path(o.program.front()).parent_path() / "study_lab4").string()};
+}
+
+// Experiments 1 and 2 through the Lab 4 study: on the student's laws (in a child like the
+// items') and on the reference's.
+ExperimentRuns runExperiments(const CheckOptions& o, const std::string& kit,
+                              const std::vector<std::string>& readable, std::ostream& progress) {
+    ExperimentRuns e;
+    const fs::path base = fs::path(o.out_dir) / "experiments";
+    e.student_dir = (base / "student").string();
+    e.reference_dir = (base / "reference").string();
+    SandboxLimits l = o.limits;
+    l.cpu_seconds = std::max(l.cpu_seconds, 900.0);
+    l.wall_seconds = std::max(l.wall_seconds, 2 * l.cpu_seconds + 60);
+    for (const auto& [dir, laws] :
+         {std::pair<std::string, std::string>{e.student_dir, kit}, {e.reference_dir, ""}}) {
+        progress << "experiments 1 and 2 (the Lab 4 study) on "
+                 << (laws.empty() ? "the reference's" : "your") << " laws: " << dir << "\n"
+                 << std::flush;
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        std::vector<std::string> argv = studyProgram(o);
+        argv.insert(argv.end(), {"--quick", "--out", dir});
+        if (!laws.empty()) argv.insert(argv.end(), {"--controllers", laws, "--replace"});
+        const SandboxResult r = runSandboxed(argv, dir, readable, dir + ".log", l);
+        if (r.exit_code != 0 && !laws.empty()) {
+            e.error = "the study on your laws " + r.ending() + ": " + lastLine(dir + ".log");
+        } else if (r.exit_code != 0) {
+            e.error = "the reference's study " + r.ending() + ": " + lastLine(dir + ".log");
+        }
+    }
+    e.ran = true;
+    return e;
 }
 
 }  // namespace
@@ -254,12 +307,21 @@ CheckResult checkLab4(const CheckOptions& options, std::ostream& out, std::ostre
         progress << "[" << k + 1 << "/" << items.size() << "] " << items[k] << "\n" << std::flush;
         c.items.push_back(runChild(o, items[k], c.kit, readable));
     }
+    if (o.experiments && o.items.empty())
+        c.experiments = runExperiments(o, c.kit, readable, progress);
     out << "osclab check lab4: " << c.kit << " (seed " << o.seed << ", " << o.pairs
         << " random pose pairs" << (o.hidden.empty() ? "" : ", the hidden pairs of " + o.hidden)
         << "; children: " << c.confinement << ")\n";
     printTable(c, out);
+    if (c.experiments.ran)
+        out << "experiments 1 and 2 (reported, not graded): " << c.experiments.student_dir
+            << "/report.html beside " << c.experiments.reference_dir << "/report.html"
+            << (c.experiments.error.empty() ? "" : " (" + c.experiments.error + ")") << "\n";
+    c.report = (fs::path(o.out_dir) / "report.html").string();
+    writeCheckReport(o, c, c.report);
     io::writeWhole(fs::path(o.out_dir) / "grade.json", gradeJson(o, c));
-    out << "grade: " << (fs::path(o.out_dir) / "grade.json").string() << "\n";
+    out << "grade: " << (fs::path(o.out_dir) / "grade.json").string() << ", report: " << c.report
+        << "\n";
     return c;
 }
 
@@ -285,6 +347,133 @@ int runItemChild(const std::string& item, const ItemContext& context) {
     }
     io::writeWhole(fs::path(context.out) / "result.json", itemJson(r));
     return 0;
+}
+
+namespace {
+
+// Runs argv (the checker itself: trusted) with its output into `log`; its exit code (-1: it
+// did not start or did not exit).
+int runLogged(const std::vector<std::string>& argv, const std::string& log) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    std::vector<char*> v;
+    for (const std::string& a : argv) v.push_back(const_cast<char*>(a.c_str()));
+    v.push_back(nullptr);
+    pid_t pid = 0;
+    const int started = posix_spawn(&pid, v[0], &actions, nullptr, v.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (started != 0) return -1;
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<std::string> submissionsIn(const std::string& dir) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        throw std::invalid_argument("--class " + dir + ": not a folder of submissions");
+    std::vector<std::string> names;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir))
+        if (e.is_directory() && e.path().filename().string()[0] != '.')
+            names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    if (names.empty()) throw std::invalid_argument("--class " + dir + ": holds no folder");
+    return names;
+}
+
+std::string csvField(const std::string& v) {
+    if (v.find_first_of(",\"\n") == std::string::npos) return v;
+    std::string q = "\"";
+    for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+    return q + "\"";
+}
+
+// class.csv from what OUT holds: each submission's grade.json, else its status line.
+std::string classTable(const std::string& out_dir, const std::vector<std::string>& names) {
+    std::string t = "student,status,passed,failed";
+    for (const ItemInfo& i : checkItems()) t += std::string(",") + i.name;
+    t += "\n";
+    for (const std::string& name : names) {
+        const fs::path grade = fs::path(out_dir) / name / "grade.json";
+        const fs::path status = fs::path(out_dir) / (name + ".status");
+        std::error_code ec;
+        std::string row = csvField(name);
+        std::vector<std::string> cells(checkItems().size());
+        if (fs::exists(grade, ec)) {
+            const nlohmann::json g = nlohmann::json::parse(io::readWhole(grade));
+            row += ",graded," + std::to_string(g.at("passed").get<long>()) + "," +
+                   std::to_string(g.at("failed").get<long>());
+            for (const auto& item : g.at("items")) {
+                for (std::size_t k = 0; k < checkItems().size(); ++k)
+                    if (item.at("item").get<std::string>() == checkItems()[k].name)
+                        cells[k] = item.at("passed").get<bool>() ? "pass" : "FAIL";
+            }
+        } else {
+            const std::string said = fs::exists(status, ec) ? lastLine(status) : "not checked";
+            row += "," + csvField(said) + ",,";
+        }
+        for (const std::string& c : cells) row += "," + c;
+        t += row + "\n";
+    }
+    return t;
+}
+
+}  // namespace
+
+int checkClass(const ClassOptions& o, std::ostream& out, std::ostream& progress) {
+    const std::vector<std::string> names = submissionsIn(o.submissions);
+    if (o.jobs < 1 || o.jobs > 256)
+        throw std::invalid_argument("--jobs: " + std::to_string(o.jobs) + " is not in [1, 256]");
+    const std::string out_dir = fs::absolute(o.out_dir).lexically_normal().string();
+    fs::create_directories(out_dir);
+    int failures = 0;
+    if (!o.merge_only) {
+        std::vector<std::string> mine;
+        for (std::size_t k = 0; k < names.size(); ++k)
+            if (static_cast<int>(k % static_cast<std::size_t>(o.shards)) == o.shard)
+                mine.push_back(names[k]);
+        std::mutex m;
+        std::size_t next = 0, done = 0;
+        const auto worker = [&] {
+            while (true) {
+                std::string name;
+                {
+                    const std::lock_guard<std::mutex> lock(m);
+                    if (next == mine.size()) return;
+                    name = mine[next++];
+                }
+                const fs::path dir = fs::path(out_dir) / name;
+                std::error_code ec;
+                fs::remove(dir / "grade.json", ec);
+                std::vector<std::string> argv = o.program;
+                argv.insert(argv.end(), {"check", "lab4", (fs::path(o.submissions) / name).string(),
+                                         "--out", dir.string()});
+                argv.insert(argv.end(), o.check_args.begin(), o.check_args.end());
+                const std::string log = (fs::path(out_dir) / (name + ".log")).string();
+                const int code = runLogged(argv, log);
+                std::string status = code == 0 || code == 1 ? "graded"
+                                     : code == 2 ? "does not build or load: " + lastLine(log)
+                                                 : "the check failed: " + lastLine(log);
+                io::writeWhole(fs::path(out_dir) / (name + ".status"), status + "\n");
+                const std::lock_guard<std::mutex> lock(m);
+                if (code != 0 && code != 1 && code != 2) ++failures;
+                progress << "[" << ++done << "/" << mine.size() << "] " << name << ": " << status
+                         << "\n"
+                         << std::flush;
+            }
+        };
+        std::vector<std::thread> pool;
+        for (int j = 0; j < std::min<int>(o.jobs, static_cast<int>(mine.size())); ++j)
+            pool.emplace_back(worker);
+        for (std::thread& t : pool) t.join();
+    }
+    const fs::path table = fs::path(out_dir) / "class.csv";
+    io::writeWhole(table, classTable(out_dir, names));
+    out << table.string() << ": " << names.size() << " submissions\n";
+    return failures;
 }
 
 }  // namespace osclab::lab4

@@ -23,6 +23,9 @@ struct CheckOptions {
     std::string hidden;              ///< an instructor's pose pairs file, or ""
     std::vector<std::string> items;  ///< only these (empty: all)
     SandboxLimits limits;
+    /// Experiments 1 and 2 through the Lab 4 study, the student's laws and the reference's (off
+    /// with --no-experiments, and when only some items run).
+    bool experiments = true;
     /// The program the children run (this one): its path and the words before `check`.
     std::vector<std::string> program;
 };
@@ -34,12 +37,42 @@ class KitError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// The Lab 4 study run twice: on the student's laws and on the reference's (reported, never
+/// graded: the items grade).
+struct ExperimentRuns {
+    bool ran = false;
+    std::string student_dir, reference_dir;  ///< each study's output folder
+    std::string error;                       ///< why the student's study did not complete
+};
+
 struct CheckResult {
     std::string kit;          ///< the plugin or module graded
     std::string confinement;  ///< how the children ran (Sandbox.h)
     std::vector<ItemResult> items;
+    ExperimentRuns experiments;
+    std::string report;  ///< OUT/report.html
     bool allPassed() const;
 };
+
+/// OUT/report.html: the items with their runs, and the experiments' tables and figures, the
+/// student's beside the reference's (CheckReport.cpp).
+void writeCheckReport(const CheckOptions& options, const CheckResult& result,
+                      const std::string& path);
+
+/// `osclab check lab4 --class SUBMISSIONS`: every folder in SUBMISSIONS checked (this shard's:
+/// index % shards == shard), `jobs` at a time, each into OUT/NAME; then OUT/class.csv, one row
+/// per submission (its status, the items passed, pass or FAIL by item) from every grade.json
+/// there, so that shards run apart (GNU parallel, a Slurm array) merge by a last `--merge`.
+struct ClassOptions {
+    std::string submissions, out_dir;
+    int jobs = 1, shard = 0, shards = 1;
+    bool merge_only = false;
+    std::vector<std::string> check_args;  ///< passed to each check (--seed, --pairs, ...)
+    std::vector<std::string> program;     ///< as CheckOptions::program
+};
+/// Returns the number of submissions whose check could not run (the checker's failure, not the
+/// student's: a submission that does not build is a row saying so).
+int checkClass(const ClassOptions& options, std::ostream& out, std::ostream& progress);
 
 /// Grades the kit: progress on `progress`, the table on `out`. Throws KitError, or
 /// std::invalid_argument for bad options (one line each).

@@ -76,8 +76,10 @@ struct Lab4Setup {
     RobotModel model;
     MotionLimits limits;  // the scripts' (lab4/settings.osc: the shell's defaults)
     std::string integrator, accuracy;
-    std::filesystem::path scripts;      // where the experiment scripts are
-    std::vector<double> torque_limits;  // N m, per joint
+    std::filesystem::path scripts;         // where the experiment scripts are
+    std::vector<double> torque_limits;     // N m, per joint
+    std::vector<std::string> controllers;  // loaded into every run (StudyOptions)
+    bool replace = false;
 };
 
 /// Experiment 1's run labelled `label`, when it ran (null otherwise).

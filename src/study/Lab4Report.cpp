@@ -117,9 +117,11 @@ Table table2(const StudyResult& result) {
             t.rows.back().resize(t.header.size(), "");
             continue;
         }
-        t.rows.push_back({m.notation, fmt(m.duration), m.binding, fmt(m.planned_peak_w),
-                          fmt(m.peak_w), fmt(m.angle_desired * 180 / M_PI),
-                          fmt(m.angle_travelled * 180 / M_PI), fmt(m.geodesic * 180 / M_PI),
+        // a law of one's own records no plan: its planned values are not known ("-")
+        const auto planned = [](double v) { return std::isnan(v) ? std::string("-") : fmt(v); };
+        t.rows.push_back({m.notation, planned(m.duration), m.binding, planned(m.planned_peak_w),
+                          fmt(m.peak_w), planned(m.angle_desired * 180 / M_PI),
+                          fmt(m.angle_travelled * 180 / M_PI), planned(m.geodesic * 180 / M_PI),
                           fmt(result.exp2_max_distance * 180 / M_PI)});
     }
     return t;
@@ -189,13 +191,22 @@ std::string limitFindings(const StudyResult& result, const MotionLimits& limits,
     return f.str();
 }
 
-std::string trackingFindings(const StudyResult& result, Claims& c) {
+std::string trackingFindings(const StudyResult& result, Claims& c, bool own_laws) {
     const Exp1Metrics *nt = findExp1(result, "ntrack"), *tr = findExp1(result, "track"),
                       *ntf = findExp1(result, "ntrack + feed-forward"),
                       *trf = findExp1(result, "track + feed-forward");
     if (!(nt && tr && ntf && trf))
         return "Not every spline run of experiment 1 completed; see the tables.";
     const double decoupling = nt->rms_error / tr->rms_error;
+    if (own_laws) {  // laws of one's own: no feed-forward, no plan to predict from
+        std::ostringstream f;
+        f << "**Tracking.** Over the spline, track's RMS error is "
+          << c.say("exp1.track.rms_mm", tr->rms_error * 1000, "%.3g") << " mm and ntrack's "
+          << c.say("exp1.ntrack.rms_mm", nt->rms_error * 1000, "%.3g") << " mm, "
+          << c.say("exp1.ratio.decoupling", decoupling, "%.3g")
+          << " times larger: what Λ, μ and p (the inertia decoupling) buy at equal gains.";
+        return f.str();
+    }
     const double feedforward = tr->rms_error / trf->rms_error;
     const double both = nt->rms_error / trf->rms_error;
     std::ostringstream f;
@@ -321,6 +332,15 @@ std::string findings2(const StudyResult& result, const MotionLimits& limits, Cla
     const HalfTurn& h = result.half_turn;
     const double deg = 180 / M_PI;
     std::ostringstream f;
+    if (!h.planned) {  // a law of one's own: the plan is its own, not in the sidecar
+        f << "**Experiment 2.** The quaternion run's tip turns through "
+          << c.say("exp2.quaternion.angle_deg", q.angle_travelled * deg)
+          << " deg and the Euler run's through "
+          << c.say("exp2.euler.angle_deg", e.angle_travelled * deg)
+          << " deg. Their laws are their own: the sidecars record no planned spline, so the "
+             "planned durations and what decided the half-turn are not known here.";
+        return f.str();
+    }
     f << "**What decides the half-turn.** Both runs go from the same start to the same goal, "
       << c.say("exp2.geodesic_deg", q.geodesic * deg)
       << " deg apart: a half-turn. For the values typed (`setx .58 .1501 .43 .71 0 .71 0`, "
@@ -390,6 +410,19 @@ void narrate(const Lab4Setup& s, StudyResult& result, const std::vector<Table>& 
         runs.push_back(gatherOf(s, exp1Runs()[k], "torqlim"));
     for (const RunSpec* r : {&kQuaternion, &kEuler, &kOtherSign, &kTieTyped})
         runs.push_back(gatherOf(s, *r));
+    if (!s.controllers.empty()) {
+        std::string names;
+        for (const std::string& c : s.controllers) names += (names.empty() ? "`" : ", `") + c + "`";
+        report.paragraph(
+            "**Whose laws.** Every run loaded the controllers of " + names +
+            (s.replace
+                 ? ", whose laws ran in place of the built-in laws they name (`--replace`): "
+                   "the rows named ngoto, goto, ntrack and track are theirs (each run's "
+                   "sidecar and `status` say so). osclab's options do not reach a law of "
+                   "one's own: the \"+ feed-forward\" rows run the same laws as the rows "
+                   "without it."
+                 : ", beside the built-in laws (no `--replace`): the rows are the built-ins'."));
+    }
     report.paragraph(
         "The assignment's two experiments on the kit model with its motor inertia, run through "
         "the scripts in `data/experiments/` (every setting they rely on is in "
@@ -408,7 +441,7 @@ void narrate(const Lab4Setup& s, StudyResult& result, const std::vector<Table>& 
         "Experiment 1: A = (.4, .2, .7, .8, 0, .6, 0) to B = (.9, -.2, -.1, .5, .5, "
         ".5, .5)");
     report.paragraph(limitFindings(result, s.limits, claims));
-    report.paragraph(trackingFindings(result, claims));
+    report.paragraph(trackingFindings(result, claims, s.replace && !s.controllers.empty()));
     report.paragraph(timeAndEnergyFindings(result, claims));
     std::vector<fs::path> exp1_files;
     std::vector<std::string> exp1_labels;

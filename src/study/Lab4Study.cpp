@@ -207,7 +207,9 @@ Lab4Setup setUp(const StudyOptions& o) {
                            : 1e-6,
             "%.3g"),
         o.scripts_dir.empty() ? fs::path(dataDirectory()) / "experiments" : fs::path(o.scripts_dir),
-        {}};
+        {},
+        o.controllers,
+        o.replace};
     for (const Joint& j : s.model.joints) s.torque_limits.push_back(j.torque_limit);
     return s;
 }
@@ -222,6 +224,8 @@ std::string runOne(const Lab4Setup& s, const RunSpec& spec, const std::string& v
     fs::create_directories(where);
     opt.out_dir = where.string();
     opt.settings = {"integrator " + s.integrator + " " + s.accuracy};
+    opt.controllers = s.controllers;
+    opt.replace = s.replace;
     const fs::path script =
         variant.empty() ? s.scripts / spec.script : s.scripts / variant / spec.script;
     const RunOutcome r = runScript(s.model, script.string(), opt);
@@ -302,11 +306,11 @@ void runAll(const Lab4Setup& s, StudyResult& result, std::ostream& progress) {
             study::writeMotionSeries(g, s.dirs.plots / (spec->label + ".derived.csv"));
             m = analyzeExperiment2(g);
             const study::PlannedSpline p = study::plannedSpline(gatherOf(s, *spec));
-            m.duration = p.duration;
-            m.binding = p.binding;
-            m.planned_peak_w = p.peak_w;
-            m.angle_desired = p.path_angle;
-            m.geodesic = p.geodesic;
+            m.duration = p.found ? p.duration : kNotReached;  // no plan: a law of one's own
+            m.binding = p.found ? p.binding : "its own law";
+            m.planned_peak_w = p.found ? p.peak_w : kNotReached;
+            m.angle_desired = p.found ? p.path_angle : kNotReached;
+            m.geodesic = p.found ? p.geodesic : kNotReached;
         } catch (const std::exception& e) {
             m.ok = false;
             m.error = e.what();
@@ -320,6 +324,8 @@ void runAll(const Lab4Setup& s, StudyResult& result, std::ostream& progress) {
 double predictTrack(const Lab4Setup& s) {
     const fs::path file = gatherOf(s, exp1Runs()[3]);
     const study::PlannedSpline p = study::plannedSpline(file);
+    // a law of one's own (--replace) records no plan: nothing to predict from
+    if (!p.found || p.start.size() != 7 || p.goal.size() != 7) return kNotReached;
     const nlohmann::json side = nlohmann::json::parse(study::sidecarText(file));
     OperationalVector x0(7), xf(7);
     for (int i = 0; i < 7; ++i) {
@@ -348,6 +354,7 @@ void analyseHalfTurn(const Lab4Setup& s, StudyResult& result) {
     result.half_turn = analyzeHalfTurn(q, e, (s.dirs.plots / "half_turn.derived.csv").string());
     HalfTurn& h = result.half_turn;
     const study::PlannedSpline p = study::plannedSpline(gatherOf(s, kQuaternion));
+    h.planned = p.found && p.start.size() == 7 && p.goal.size() == 7;
     h.q_dot = p.q_dot;
     h.negated = p.goal_changed;
     h.axis = p.slerp_axis;
@@ -361,6 +368,7 @@ void analyseHalfTurn(const Lab4Setup& s, StudyResult& result) {
     } catch (const std::exception&) {  // those runs failed: reported as not run
     }
     // osclab's exact rule on the same slerp: 1.5 φ / wmax.
+    if (!h.planned) return;
     OperationalVector x0(7), xf(7);
     for (int i = 0; i < 7; ++i) {
         x0[i] = p.start.at(static_cast<std::size_t>(i));

@@ -97,6 +97,9 @@ struct HalfTurn {
     /// rad: the same between the handout's run and the same goal under `tie typed`
     double tie_typed = kNotReached;
     double exact_duration = 0;  ///< s: osclab's exact rule for the same slerp
+    /// The quaternion run's sidecar records the planned spline (false for a law of one's own,
+    /// which plans its own: the values above from the plan are then not known).
+    bool planned = true;
 };
 
 /// From the quaternion run (its desired slerp path, whose mirror about the opposite axis is the
@@ -109,6 +112,11 @@ HalfTurn analyzeHalfTurn(const GatherFile& quaternion, const GatherFile& euler,
 struct StudyOptions : study::Options {
     StudyOptions() { out_dir = "out/lab4"; }
     std::string scripts_dir;  ///< the experiment scripts (empty: data/experiments)
+    /// Controller plugins or modules every run loads, and whether their laws replace the
+    /// built-ins they name (`--controllers LIB.so --replace`: a student's laws, osclab check
+    /// lab4's experiments); the report says whose laws ran.
+    std::vector<std::string> controllers;
+    bool replace = false;
 };
 
 /// Seconds during which some joint's applied torque is at its limit (|Γ_i| ≥ limit_i − 1e-9 N m),

@@ -52,7 +52,9 @@ def test_init_writes_each_kit_and_never_overwrites_a_students_work(osclab_binary
 @pytest.mark.parametrize("python", [True, False], ids=["python", "cpp"])
 def test_the_reference_solution_passes_every_item(osclab_binary, tmp_path, python):
     folder = kit(osclab_binary, tmp_path / "k", python, "lab4.py" if python else "lab4.cpp")
-    r = osclab(osclab_binary, "check", "lab4", str(folder), "--pairs", "1", "--seed", "7")
+    # the experiments (two Lab 4 studies) once, on the C++ kit
+    more = ["--no-experiments"] if python else []
+    r = osclab(osclab_binary, "check", "lab4", str(folder), "--pairs", "1", "--seed", "7", *more)
     print(r.stdout)
     assert r.returncode == 0, r.stdout + r.stderr
     g = grade(folder)
@@ -61,12 +63,38 @@ def test_the_reference_solution_passes_every_item(osclab_binary, tmp_path, pytho
     assert "seed 7, 1 random pose pairs" in r.stdout
     goto = next(i for i in g["items"] if i["item"] == "goto")
     assert [l.split(":")[0] for l in goto["lines"]] == ["handout", "random 1"]
+    report = (folder / "check" / "report.html").read_text()
+    assert "12 of 12 items pass" in report
+    if python:
+        assert "experiments" not in g
+        return
+    # Experiments 1 and 2 through the Lab 4 study, from the student's laws: the same tables as
+    # the reference's for the laws the kit writes (the study's own analysis of each run).
+    assert g["experiments"]["error"] == "", g["experiments"]
+    check = folder / "check" / "experiments"
+    mine = (check / "student" / "exp1_motion.csv").read_text().splitlines()
+    ref = (check / "reference" / "exp1_motion.csv").read_text().splitlines()
+    for law in ["ngoto", "goto", "ntrack", "track"]:
+        row = [l for l in mine if l.startswith(law + ",")]
+        assert row and row == [l for l in ref if l.startswith(law + ",")], law
+    assert "Whose laws" in (check / "student" / "report.md").read_text()
+    assert "Whose laws" not in (check / "reference" / "report.md").read_text()
+    # experiment 2: the tip's own measures the same; the plan's, the student's own ("-")
+    mine2 = (check / "student" / "exp2_table.csv").read_text().splitlines()
+    ref2 = (check / "reference" / "exp2_table.csv").read_text().splitlines()
+    assert len(mine2) == len(ref2) == 3
+    for a, b in zip(mine2[1:], ref2[1:]):
+        a, b = a.split(","), b.split(",")
+        assert a[0] == b[0] and a[4] == b[4] and a[6] == b[6], (a, b)  # peak w, angle turned
+        assert a[1] == "-" and a[2] == "its own law", a
+    assert "Experiments 1 and 2, from your controllers" in report
+    assert "experiments/student/plots/exp1_path_xz.png" in report
 
 
 @pytest.mark.parametrize("python", [True, False], ids=["python", "cpp"])
 def test_the_stub_kit_fails_every_item_and_crashes_nothing(osclab_binary, tmp_path, python):
     folder = kit(osclab_binary, tmp_path / "k", python)
-    r = osclab(osclab_binary, "check", "lab4", str(folder), "--pairs", "0")
+    r = osclab(osclab_binary, "check", "lab4", str(folder), "--pairs", "0", "--no-experiments")
     assert r.returncode == 1, r.stdout + r.stderr
     g = grade(folder)
     assert g["passed"] == 0 and g["failed"] == len(ITEMS)
@@ -100,7 +128,8 @@ def test_a_students_crash_loop_write_and_nan_fail_only_their_items(osclab_binary
     (folder / "lab4.py").write_text(source)
     if os.path.exists("/var/tmp/osclab-stolen"):
         os.remove("/var/tmp/osclab-stolen")
-    r = osclab(osclab_binary, "check", "lab4", str(folder), "--pairs", "0", "--cpu", "20")
+    r = osclab(osclab_binary, "check", "lab4", str(folder), "--pairs", "0", "--cpu", "20",
+               "--no-experiments")
     print(r.stdout)
     assert r.returncode == 1, r.stdout + r.stderr
     g = grade(folder)

@@ -17,7 +17,8 @@ SOLUTION = open(os.path.join(LAB4, "solution", "lab4.py")).read()
 def test_each_mutant_fails_exactly_its_items(osclab_binary, tmp_path, mutant):
     assert SOLUTION.count(mutant["find"]) == 1, "the mutant's line is not in the solution once"
     (tmp_path / "lab4.py").write_text(SOLUTION.replace(mutant["find"], mutant["replace"]))
-    r = subprocess.run([osclab_binary, "check", "lab4", str(tmp_path), "--pairs", "0"],
+    r = subprocess.run([osclab_binary, "check", "lab4", str(tmp_path), "--pairs", "0",
+                        "--no-experiments"],
                        capture_output=True, text=True, timeout=900)
     assert r.returncode == 1, r.stdout + r.stderr
     grade = json.load(open(tmp_path / "check" / "grade.json"))
