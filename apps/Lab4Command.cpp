@@ -12,6 +12,7 @@
 #include "CommandLine.h"
 #include "ExitCodes.h"
 #include "lab4/Check.h"
+#include "lab4/RemoteKit.h"
 #include "lab4/StarterKit.h"
 #include "session/Session.h"
 
@@ -114,6 +115,7 @@ int check(int argc, char** argv) {
     osclab::lab4::CheckOptions o;
     osclab::lab4::ClassOptions cls;
     std::string item;
+    bool serve = false;
     osclab::lab4::ItemContext child;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -165,19 +167,26 @@ int check(int argc, char** argv) {
             forward();
         } else if (a == "--item") {  // the child's side (Check.cpp runs it)
             item = value(argc, argv, i);
-        } else if (a == "--controllers") {
+        } else if (a == "--controllers" || a == "--kit") {  // the server's, the item's
             child.kit = value(argc, argv, i);
+        } else if (a == "--serve") {  // the confined child serving the kit (RemoteKit.h)
+            serve = true;
         } else if (a.rfind("--", 0) == 0 || !o.kit_dir.empty()) {
             throw UsageError("unknown argument '" + a + "' (usage: osclab check lab4 DIR)");
         } else {
             o.kit_dir = a;
         }
     }
+    if (serve) return osclab::lab4::serveKit(child.kit);
     if (!item.empty()) {
         child.out = o.out_dir;
         child.seed = o.seed;
         child.pairs = o.pairs;
         child.hidden = o.hidden;
+        child.limits = o.limits;
+        child.program = thisProgram();
+        child.readable = osclab::lab4::childReadable(
+            child.program, std::filesystem::path(child.kit).parent_path().string(), o.hidden);
         return osclab::lab4::runItemChild(item, child);
     }
     if (!cls.submissions.empty()) {

@@ -214,6 +214,7 @@ add_library(osclab_lab4
     lab4/Check.cpp
     lab4/CheckItems.cpp
     lab4/CheckReport.cpp
+    lab4/RemoteKit.cpp
     lab4/Sandbox.cpp
     lab4/StarterKit.cpp
 )

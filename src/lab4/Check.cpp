@@ -21,6 +21,7 @@
 
 #include "io/Files.h"
 #include "io/Text.h"
+#include "lab4/RemoteKit.h"
 #include "model/ModelFile.h"
 #include "session/Session.h"
 #include "sweep/SweepRun.h"
@@ -53,10 +54,10 @@ std::string lastLine(const fs::path& path) {
 }
 
 // What the children may read besides the system's folders: osclab's own trees.
-std::vector<std::string> osclabTrees(const CheckOptions& o) {
+std::vector<std::string> osclabTrees(const std::vector<std::string>& program) {
     std::vector<std::string> r;
     std::error_code ec;
-    const fs::path exe = fs::canonical(o.program.front(), ec);
+    const fs::path exe = fs::canonical(program.front(), ec);
     if (!ec) r.push_back(exe.parent_path().parent_path().string());  // build/ or the prefix
     const fs::path data = dataDirectory();
     r.push_back(data.string());
@@ -105,8 +106,10 @@ void checkHidden(const std::string& path) {
 std::vector<std::string> childArgs(const CheckOptions& o, const std::string& item,
                                    const std::string& kit, const std::string& dir) {
     std::vector<std::string> a = o.program;
-    a.insert(a.end(), {"check", "lab4", "--item", item, "--controllers", kit, "--out", dir,
-                       "--seed", std::to_string(o.seed), "--pairs", std::to_string(o.pairs)});
+    a.insert(a.end(), {"check", "lab4", "--item", item, "--kit", kit, "--out", dir, "--seed",
+                       std::to_string(o.seed), "--pairs", std::to_string(o.pairs), "--cpu",
+                       std::to_string(static_cast<long>(o.limits.cpu_seconds)), "--memory",
+                       std::to_string(o.limits.memory_bytes >> 20)});
     if (!o.hidden.empty()) a.insert(a.end(), {"--hidden", o.hidden});
     return a;
 }
@@ -119,8 +122,12 @@ ItemResult runChild(const CheckOptions& o, const std::string& item, const std::s
     fs::remove_all(dir, ec);
     fs::create_directories(dir);
     const fs::path log = dir / "log.txt";
+    // The item's process runs osclab's code only (the plant, the measurement, the result): under
+    // the limits, not confined, since it starts the confined child that runs the student's code.
+    SandboxLimits l = o.limits;
+    l.wall_seconds = std::max(l.wall_seconds, 2 * l.cpu_seconds + 120);
     const SandboxResult s = runSandboxed(childArgs(o, item, kit, dir.string()), dir.string(),
-                                         readable, log.string(), o.limits);
+                                         readable, log.string(), l, false);
     const fs::path result = dir / "result.json";
     if (s.exit_code == 0 && fs::exists(result, ec)) {
         try {
@@ -230,6 +237,14 @@ ExperimentRuns runExperiments(const CheckOptions& o, const std::string& kit,
 
 }  // namespace
 
+std::vector<std::string> childReadable(const std::vector<std::string>& program,
+                                       const std::string& kit_dir, const std::string& hidden) {
+    std::vector<std::string> r = osclabTrees(program);
+    r.push_back(kit_dir);
+    if (!hidden.empty()) r.push_back(hidden);
+    return r;
+}
+
 bool CheckResult::allPassed() const {
     return std::all_of(items.begin(), items.end(), [](const ItemResult& r) { return r.passed; });
 }
@@ -257,9 +272,7 @@ CheckResult checkLab4(const CheckOptions& options, std::ostream& out, std::ostre
     const fs::path kit_dir = fs::canonical(o.kit_dir);
     o.out_dir = fs::absolute(o.out_dir).lexically_normal().string();
     fs::create_directories(o.out_dir);
-    std::vector<std::string> readable = osclabTrees(o);
-    readable.push_back(kit_dir.string());
-    if (!o.hidden.empty()) readable.push_back(o.hidden);
+    std::vector<std::string> readable = childReadable(o.program, kit_dir.string(), o.hidden);
 
     CheckResult c;
     c.confinement = confinement();
@@ -331,8 +344,11 @@ int runItemChild(const std::string& item, const ItemContext& context) {
         r.item = "load";
         r.requirement = "the kit loads: its controllers registered under the lab's names";
         try {
+            KitServer server(context.program, context.kit, (fs::path(context.out) / "kit").string(),
+                             context.readable, context.limits);
             Session s(loadModelFile(defaultModelPath()));
-            s.loadControllers(context.kit, true);
+            for (ControllerDeclaration& d : server.declarations())
+                s.addController(std::move(d), true);
             std::string missing;
             for (const char* name :
                  {"nhold", "ngoto", "ntrack", "hold", "goto", "track", "opdynamics"})

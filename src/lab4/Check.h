@@ -78,7 +78,13 @@ int checkClass(const ClassOptions& options, std::ostream& out, std::ostream& pro
 /// std::invalid_argument for bad options (one line each).
 CheckResult checkLab4(const CheckOptions& options, std::ostream& out, std::ostream& progress);
 
-/// The child's side of one item: `osclab check lab4 --item NAME --controllers KIT --out DIR`.
+/// What the confined children may read besides the system's folders: osclab's trees (the
+/// program's, its data and Python package, a build tree's package and sources), the kit's
+/// folder and the hidden poses file.
+std::vector<std::string> childReadable(const std::vector<std::string>& program,
+                                       const std::string& kit_dir, const std::string& hidden);
+
+/// The child's side of one item: `osclab check lab4 --item NAME --kit KIT --out DIR`.
 /// Writes DIR/result.json whole; returns 0 (the item ran, passed or not).
 int runItemChild(const std::string& item, const ItemContext& context);
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include "control/PoseLaws.h"
 #include "control/UserControllers.h"
 #include "io/Text.h"
+#include "lab4/RemoteKit.h"
 #include "model/ChainStructure.h"
 #include "model/ModelFile.h"
 #include "model/OpSpaceData.h"
@@ -28,6 +30,8 @@
 namespace osclab::lab4 {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 using Eigen::Matrix3d;
 using Eigen::MatrixXd;
@@ -115,15 +119,21 @@ struct RunSpec {
     Eigen::Matrix<double, 6, 1> push = Eigen::Matrix<double, 6, 1>::Zero();  // N s, N m s
 };
 
+// The student's controllers in `s`, in place of the lab's laws of their names: served by the
+// item's confined child.
+void registerKit(Session& s, KitServer& kit) {
+    for (ControllerDeclaration& d : kit.declarations()) s.addController(std::move(d), true);
+}
+
 // Runs `spec` on a fresh shell: the student's laws in place of the lab's (kit given), else the
 // reference laws.
-Motion runMotion(const RobotModel& model, const std::string& kit, const RunSpec& spec,
+Motion runMotion(const RobotModel& model, KitServer* kit, const RunSpec& spec,
                  const std::string& dir) {
     Motion m;
     std::ostringstream out, notes;
     Shell shell(model, out, dir);
     shell.setNotes(notes);
-    if (!kit.empty()) shell.session().loadControllers(kit, true);
+    if (kit != nullptr) registerKit(shell.session(), *kit);
     shell.execute(settingsLine());
     for (const std::string& line : spec.setup) shell.execute(line);
     Recorder rec(shell.session(), kRate);
@@ -315,7 +325,7 @@ ItemResult opDynamicsItem(const std::string& which, const ItemContext& c) {
     r.tolerance = 1e-9;
     const RobotModel model = loadModelFile(defaultModelPath());
     Session s(model);
-    s.loadControllers(c.kit, true);
+    registerKit(s, *c.server);
     const ControllerParameters par = publicParameters(s.parameters());
     const LabFallbackPolicy policy;
     State st(model);
@@ -387,8 +397,8 @@ ItemResult holdItem(bool dynamic, const ItemContext& c) {
     spec.seconds = 2.2;
     spec.push_at = 0.2;
     spec.push << 0.2, -0.15, 0.15, 0.01, 0.01, -0.01;
-    const Motion mine = runMotion(model, c.kit, spec, c.out);
-    const Motion ref = runMotion(model, "", spec, c.out);
+    const Motion mine = runMotion(model, c.server, spec, c.out);
+    const Motion ref = runMotion(model, nullptr, spec, c.out);
     r.unit = "mm";
     r.tolerance = 1.0;
     if (!mine.error.empty()) {
@@ -410,7 +420,7 @@ ItemResult holdItem(bool dynamic, const ItemContext& c) {
         return publicParameters(sh.session().parameters());
     }();
     Session s(model);
-    s.loadControllers(c.kit, true);
+    registerKit(s, *c.server);
     const LabFallbackPolicy policy;
     State st(model);
     st.at(mine.q.row(0).transpose(), mine.dq.row(0).transpose(), par.sbound);
@@ -509,8 +519,8 @@ ItemResult motionItem(const std::string& law, const ItemContext& c) {
         spec.seconds = std::max({1.5 * dist / vmax, std::sqrt(6 * dist / amax), 1.5 * turn / wmax,
                                  dist / vmax + turn / wmax}) +
                        (law[0] == 'n' ? 4.0 : 2.5);
-        const Motion mine = runMotion(model, c.kit, spec, c.out);
-        const Motion ref = runMotion(model, "", spec, c.out);
+        const Motion mine = runMotion(model, c.server, spec, c.out);
+        const Motion ref = runMotion(model, nullptr, spec, c.out);
         if (!mine.error.empty()) {
             all = false;
             worst_final = INFINITY;
@@ -611,7 +621,7 @@ ItemResult quaternionItem(const ItemContext& c) {
     spec.setup = startAt({"", kSetq1, kPoseA, to});
     spec.command = "track " + poseText(to);
     spec.seconds = 7.5;
-    const Motion mine = runMotion(model, c.kit, spec, c.out);
+    const Motion mine = runMotion(model, c.server, spec, c.out);
     r.unit = "rad";
     const double geodesic = angleBetween(Vector4d(kPoseA[3], kPoseA[4], kPoseA[5], kPoseA[6]),
                                          Vector4d(to[3], to[4], to[5], to[6]));
@@ -646,7 +656,7 @@ ItemResult eulerItem(const ItemContext& c) {
     spec.setup = {"orientation euler-zyz", "setq 0 0 0 0 90 0", "setx .58 .1501 .43 0 90 0"};
     spec.command = "track .41 -.02 .43 -90 90 -180";
     spec.seconds = 7;
-    const Motion mine = runMotion(model, c.kit, spec, c.out);
+    const Motion mine = runMotion(model, c.server, spec, c.out);
     r.unit = "rad";
     r.tolerance = 0.02;
     if (!mine.error.empty()) {
@@ -686,16 +696,20 @@ ItemResult runItem(const std::string& item, const ItemContext& context) {
     if (it == kItems.end()) throw std::invalid_argument("no check item '" + item + "'");
     ItemResult r;
     try {
+        ItemContext c = context;
+        const fs::path dir = fs::path(c.out) / "kit";
+        KitServer server(c.program, c.kit, dir.string(), c.readable, c.limits);
+        c.server = &server;
         if (item.rfind("opdynamics.", 0) == 0)
-            r = opDynamicsItem(item.substr(11), context);
+            r = opDynamicsItem(item.substr(11), c);
         else if (item == "hold" || item == "nhold")
-            r = holdItem(item == "hold", context);
+            r = holdItem(item == "hold", c);
         else if (item == "track.quaternion")
-            r = quaternionItem(context);
+            r = quaternionItem(c);
         else if (item == "track.euler")
-            r = eulerItem(context);
+            r = eulerItem(c);
         else
-            r = motionItem(item, context);
+            r = motionItem(item, c);
     } catch (const std::exception& e) {
         r = ItemResult{};
         r.measured = INFINITY;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "lab4/Sandbox.h"
+
 namespace osclab::lab4 {
 
 /// One item's outcome: its measured value against its tolerance, and the runs behind it.
@@ -31,13 +33,20 @@ struct ItemInfo {
 /// The items, in the order the checker runs and prints them.
 const std::vector<ItemInfo>& checkItems();
 
+class KitServer;
+
 /// What an item runs on.
 struct ItemContext {
     std::string kit;  ///< the student's plugin (.so) or module (.py)
-    std::string out;  ///< the item's own folder (its only writable place)
+    std::string out;  ///< the item's own folder
     std::uint64_t seed = 1;
     int pairs = 2;       ///< seeded random pose pairs beside the handout's
     std::string hidden;  ///< an instructor's pose pairs (one per line: 14 numbers), or ""
+    /// The student's controllers run in a confined child (lab4/RemoteKit.h) that runItem starts
+    /// from `program` (this program) with `readable` and `limits`.
+    std::vector<std::string> program, readable;
+    SandboxLimits limits;
+    KitServer* server = nullptr;  ///< set by runItem
 };
 
 /// Runs `item` (one of checkItems()); an error of the student's code (an exception, a NaN, a

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 namespace osclab::lab4 {
@@ -161,13 +162,45 @@ const std::string& confinement() {
 
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& writable,
                            const std::vector<std::string>& readable, const std::string& log,
-                           const SandboxLimits& limits) {
+                           const SandboxLimits& limits, bool confine) {
+    std::error_code ec;
+    fs::create_directories(writable, ec);
+    std::vector<std::string> full;
+    if (confine && confinement() == "bubblewrap") full = bwrapPrefix(writable, readable);
+    full.insert(full.end(), argv.begin(), argv.end());
+    return spawn(full, writable, log, limits);
+}
+
+Connected spawnConnected(const std::vector<std::string>& argv, const std::string& writable,
+                         const std::vector<std::string>& readable, const std::string& log,
+                         const SandboxLimits& limits) {
     std::error_code ec;
     fs::create_directories(writable, ec);
     std::vector<std::string> full;
     if (confinement() == "bubblewrap") full = bwrapPrefix(writable, readable);
     full.insert(full.end(), argv.begin(), argv.end());
-    return spawn(full, writable, log, limits);
+    int down[2], up[2];
+    if (::pipe(down) != 0 || ::pipe(up) != 0) throw std::runtime_error("cannot make a pipe");
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("cannot start a child");
+    if (pid == 0) {
+        // out of the way of 3 and 4 first, then there
+        const int in = ::fcntl(down[0], F_DUPFD, 10), out = ::fcntl(up[1], F_DUPFD, 10);
+        ::dup2(in, 3);
+        ::dup2(out, 4);
+        for (int fd : {down[0], down[1], up[0], up[1], in, out})
+            if (fd != 3 && fd != 4) ::close(fd);
+        childExec(full, writable, log, limits);
+    }
+    ::setpgid(pid, pid);
+    ::close(down[0]);
+    ::close(up[1]);
+    ::signal(SIGPIPE, SIG_IGN);  // a child that has gone is a write error, not our end
+    Connected c;
+    c.pid = pid;
+    c.to_child = down[1];
+    c.from_child = up[0];
+    return c;
 }
 
 }  // namespace osclab::lab4

@@ -33,8 +33,20 @@ const std::string& confinement();
 /// Runs argv[0] (an absolute path) with `argv` in `writable` (its working directory, and the
 /// only folder it may write; created), its stdout and stderr into `log`, `readable` visible
 /// read-only besides the system's folders. Waits for it.
+/// With `confine` false, under the limits only (a child of osclab's own code that itself
+/// starts confined children: namespaces do not nest here).
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& writable,
                            const std::vector<std::string>& readable, const std::string& log,
-                           const SandboxLimits& limits);
+                           const SandboxLimits& limits, bool confine = true);
+
+/// A confined child connected by two pipes: it reads file descriptor 3 and writes 4; the parent
+/// writes `to_child` and reads `from_child`. Its process group is `pid`'s.
+struct Connected {
+    int pid = -1;
+    int to_child = -1, from_child = -1;
+};
+Connected spawnConnected(const std::vector<std::string>& argv, const std::string& writable,
+                         const std::vector<std::string>& readable, const std::string& log,
+                         const SandboxLimits& limits);
 
 }  // namespace osclab::lab4

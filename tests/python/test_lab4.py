@@ -134,8 +134,9 @@ def test_a_students_crash_loop_write_and_nan_fail_only_their_items(osclab_binary
     assert r.returncode == 1, r.stdout + r.stderr
     g = grade(folder)
     result = {i["item"]: i for i in g["items"]}
-    assert "crashed: signal 11" in result["ntrack"]["detail"], result["ntrack"]
-    assert "CPU time" in result["hold"]["detail"], result["hold"]
+    said = {k: v["detail"] + " " + " ".join(v["lines"]) for k, v in result.items()}
+    assert "crashed: signal 11" in said["ntrack"], result["ntrack"]
+    assert "CPU time" in said["hold"], result["hold"]
     assert not result["nhold"]["passed"] and not result["ngoto"]["passed"]
     assert "NaN" in result["ngoto"]["detail"] + " ".join(result["ngoto"]["lines"])
     # every other item ran and passed: the checker went on
