@@ -3,6 +3,7 @@
 #include "lab4/RemoteKit.h"
 
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -72,8 +73,8 @@ class Wire {
                 const auto until =
                     std::chrono::steady_clock::now() + std::chrono::microseconds(200);
                 pollfd f{in_, POLLIN, 0};
-                while (::poll(&f, 1, 0) == 0 && std::chrono::steady_clock::now() < until) {
-                }
+                while (::poll(&f, 1, 0) == 0 && std::chrono::steady_clock::now() < until)
+                    ::sched_yield();  // the other side, when it waits for this core, runs
                 in_buffer_.resize(1 << 16);
                 ssize_t got = 0;
                 do {

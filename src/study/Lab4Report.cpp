@@ -420,7 +420,9 @@ void narrate(const Lab4Setup& s, StudyResult& result, const std::vector<Table>& 
                    "the rows named ngoto, goto, ntrack and track are theirs (each run's "
                    "sidecar and `status` say so). osclab's options do not reach a law of "
                    "one's own: the \"+ feed-forward\" rows run the same laws as the rows "
-                   "without it."
+                   "without it. A law of one's own records no planned spline: the tracking "
+                   "table's window for track and ntrack is the time each run's own desired "
+                   "path moves."
                  : ", beside the built-in laws (no `--replace`): the rows are the built-ins'."));
     }
     report.paragraph(

@@ -248,8 +248,20 @@ Exp1Metrics exp1Metrics(const Lab4Setup& s, const RunSpec& spec, const fs::path&
         if (!error.empty()) throw std::runtime_error(error);
         const GatherFile g(file.string());
         const study::PlannedSpline p = study::plannedSpline(file);
-        m = p.found ? analyzeExperiment1(g, s.limits, kPointB, kQuatB, p.t0, p.duration)
-                    : analyzeExperiment1(g, s.limits, kPointB, kQuatB);
+        if (p.found) {
+            m = analyzeExperiment1(g, s.limits, kPointB, kQuatB, p.t0, p.duration);
+        } else if (!s.controllers.empty() &&
+                   (spec.command == "track" || spec.command == "ntrack") && g.size() > 1) {
+            // A spline law of one's own records no plan: its window is the time its own desired
+            // path moves, from the first row (the command's start) to the last change of p_d.
+            const double t0 = g[0].t;
+            double t_end = t0;
+            for (std::size_t i = 1; i < g.size(); ++i)
+                if ((g[i].p_d - g[i - 1].p_d).norm() > 1e-12) t_end = g[i].t;
+            m = analyzeExperiment1(g, s.limits, kPointB, kQuatB, t0, t_end - t0);
+        } else {
+            m = analyzeExperiment1(g, s.limits, kPointB, kQuatB);
+        }
     } catch (const std::exception& e) {
         m.error = e.what();
     }
