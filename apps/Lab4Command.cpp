@@ -106,6 +106,23 @@ int init(int argc, char** argv) {
     return 0;
 }
 
+// check lab4 --class SUBMISSIONS: every submission checked with the flags `o` took.
+int checkClassOf(osclab::lab4::ClassOptions cls, const osclab::lab4::CheckOptions& o) {
+    if (!o.kit_dir.empty())
+        throw UsageError("--class SUBMISSIONS: a folder of submissions, not also " + o.kit_dir);
+    if (o.out_dir.empty()) throw UsageError("--class: --out OUT is missing");
+    for (std::size_t k = 0; k + 1 < cls.check_args.size(); ++k)  // each check reads it
+        if (cls.check_args[k] == "--hidden")
+            cls.check_args[k + 1] = std::filesystem::absolute(o.hidden).string();
+    cls.out_dir = o.out_dir;
+    cls.program = thisProgram();
+    try {
+        return osclab::lab4::checkClass(cls, std::cout, std::cerr) == 0 ? 0 : 1;
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+    }
+}
+
 int check(int argc, char** argv) {
     if (argc < 1 || std::string(argv[0]) != "lab4") {
         for (int i = 0; i < argc; ++i)
@@ -189,21 +206,7 @@ int check(int argc, char** argv) {
             child.program, std::filesystem::path(child.kit).parent_path().string(), o.hidden);
         return osclab::lab4::runItemChild(item, child);
     }
-    if (!cls.submissions.empty()) {
-        if (!o.kit_dir.empty())
-            throw UsageError("--class SUBMISSIONS: a folder of submissions, not also " + o.kit_dir);
-        if (o.out_dir.empty()) throw UsageError("--class: --out OUT is missing");
-        for (std::size_t k = 0; k + 1 < cls.check_args.size(); ++k)  // each check reads it
-            if (cls.check_args[k] == "--hidden")
-                cls.check_args[k + 1] = std::filesystem::absolute(o.hidden).string();
-        cls.out_dir = o.out_dir;
-        cls.program = thisProgram();
-        try {
-            return osclab::lab4::checkClass(cls, std::cout, std::cerr) == 0 ? 0 : 1;
-        } catch (const std::invalid_argument& e) {
-            throw UsageError(e.what());
-        }
-    }
+    if (!cls.submissions.empty()) return checkClassOf(cls, o);
     if (cls.jobs != 1 || cls.shards != 1 || cls.merge_only)
         throw UsageError("--jobs, --shard and --merge go with --class SUBMISSIONS");
     if (o.kit_dir.empty()) throw UsageError("no folder given (usage: osclab check lab4 DIR)");

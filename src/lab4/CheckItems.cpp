@@ -483,6 +483,37 @@ struct Peaks {
 };
 Peaks peaksOf(const Motion& m) { return {peakNorm(m.v), peakNorm(m.a), peakNorm(m.w)}; }
 
+// A spline run's duration (when the tip comes near the goal for good, against the reference's,
+// whose spline has the handout's duration) and its RMS distance from the handout's spline (the
+// reference run's desired path), appended to `line`; whether both are within their tolerances.
+bool trackTimeAndPath(const Motion& mine, const Motion& ref, const Vector3d& b, double ref_p,
+                      std::string& line) {
+    bool ok = true;
+    // the duration, as the plant shows it: when the tip comes near the goal for good (1
+    // mm, or 1.5 x the reference's final distance), against the reference's, whose
+    // spline has the handout's duration
+    const double near = std::max(1.0, 1.5 * ref_p) / 1000;  // m
+    const double tm = timeToGoal(mine, b, near), tr = timeToGoal(ref, b, near);
+    const bool timed = tm >= 0 && tr >= 0 && std::abs(tm - tr) <= 0.05 + 0.02 * tr;
+    ok = ok && timed;
+    // the RMS distance from the handout's spline (the reference run's desired path)
+    double sm = 0, sr = 0;
+    const Eigen::Index rows = std::min(mine.t.size(), ref.t.size());
+    for (Eigen::Index k = 0; k < rows; ++k) {
+        sm += (mine.p.row(k) - ref.p_d.row(k)).squaredNorm();
+        sr += (ref.p.row(k) - ref.p_d.row(k)).squaredNorm();
+    }
+    const double count = static_cast<double>(rows);
+    const double rm = std::sqrt(sm / count) * 1000, rr = std::sqrt(sr / count) * 1000;
+    const bool tracked = rm <= 1.25 * rr + 0.5;
+    ok = ok && tracked;
+    line += "; within " + shown(near * 1000, 3) + " mm of the goal for good after " + shown(tm) +
+            " s (the reference " + shown(tr) + " s, tolerance 0.05 s + 2 %)";
+    line += "; RMS from the handout's spline " + shown(rm, 3) + " mm (the reference " +
+            shown(rr, 3) + " mm; tolerance 1.25 x + 0.5 mm)";
+    return ok;
+}
+
 // goto, ngoto, track, ntrack on every pair.
 ItemResult motionItem(const std::string& law, const ItemContext& c) {
     ItemResult r;
@@ -573,30 +604,7 @@ ItemResult motionItem(const std::string& law, const ItemContext& c) {
             line += "; off the straight line by up to " + shown(deviation, 3) +
                     " mm (reported: the handout expects ngoto to stray)";
         }
-        if (track) {
-            // the duration, as the plant shows it: when the tip comes near the goal for good (1
-            // mm, or 1.5 x the reference's final distance), against the reference's, whose
-            // spline has the handout's duration
-            const double near = std::max(1.0, 1.5 * ref_p) / 1000;  // m
-            const double tm = timeToGoal(mine, b, near), tr = timeToGoal(ref, b, near);
-            const bool timed = tm >= 0 && tr >= 0 && std::abs(tm - tr) <= 0.05 + 0.02 * tr;
-            ok = ok && timed;
-            // the RMS distance from the handout's spline (the reference run's desired path)
-            double sm = 0, sr = 0;
-            const Eigen::Index rows = std::min(mine.t.size(), ref.t.size());
-            for (Eigen::Index k = 0; k < rows; ++k) {
-                sm += (mine.p.row(k) - ref.p_d.row(k)).squaredNorm();
-                sr += (ref.p.row(k) - ref.p_d.row(k)).squaredNorm();
-            }
-            const double count = static_cast<double>(rows);
-            const double rm = std::sqrt(sm / count) * 1000, rr = std::sqrt(sr / count) * 1000;
-            const bool tracked = rm <= 1.25 * rr + 0.5;
-            ok = ok && tracked;
-            line += "; within " + shown(near * 1000, 3) + " mm of the goal for good after " +
-                    shown(tm) + " s (the reference " + shown(tr) + " s, tolerance 0.05 s + 2 %)";
-            line += "; RMS from the handout's spline " + shown(rm, 3) + " mm (the reference " +
-                    shown(rr, 3) + " mm; tolerance 1.25 x + 0.5 mm)";
-        }
+        if (track) ok = trackTimeAndPath(mine, ref, b, ref_p, line) && ok;
         line += ok ? ": pass" : ": FAIL";
         all = all && ok;
         r.lines.push_back(line);

@@ -299,6 +299,34 @@ std::string signalOf(int status) {
     return r.ending();
 }
 
+// The kit's declarations on the wire (or why it did not load).
+void listKit(Wire& w, const Session& session, const std::string& load_error) {
+    if (!load_error.empty()) {
+        w.u8(kRaised);
+        w.text(load_error);
+        w.flush();
+        return;
+    }
+    w.u8(kOk);
+    const std::vector<std::string> names = session.controllerNames();
+    w.u32(static_cast<std::uint32_t>(names.size()));
+    for (const std::string& name : names) {
+        const ControllerDeclaration& d = session.controllerDeclaration(name);
+        w.text(d.name);
+        w.text(d.help);
+        w.u32(static_cast<std::uint32_t>(d.arguments));
+        w.u32(static_cast<std::uint32_t>(d.numbers.size()));
+        for (const NumberArgument& a : d.numbers) {
+            w.text(a.name);
+            w.text(a.unit);
+            w.f64(a.low);
+            w.f64(a.high);
+            w.f64(a.to_si);
+        }
+    }
+    w.flush();
+}
+
 }  // namespace
 
 // ---- the parent ----
@@ -528,28 +556,7 @@ int serveKit(const std::string& kit) {
                 return 0;  // the parent is done
             }
             if (kind == kList) {
-                if (!load_error.empty()) {
-                    raised(load_error);
-                    continue;
-                }
-                w.u8(kOk);
-                const std::vector<std::string> names = session.controllerNames();
-                w.u32(static_cast<std::uint32_t>(names.size()));
-                for (const std::string& name : names) {
-                    const ControllerDeclaration& d = session.controllerDeclaration(name);
-                    w.text(d.name);
-                    w.text(d.help);
-                    w.u32(static_cast<std::uint32_t>(d.arguments));
-                    w.u32(static_cast<std::uint32_t>(d.numbers.size()));
-                    for (const NumberArgument& a : d.numbers) {
-                        w.text(a.name);
-                        w.text(a.unit);
-                        w.f64(a.low);
-                        w.f64(a.high);
-                        w.f64(a.to_si);
-                    }
-                }
-                w.flush();
+                listKit(w, session, load_error);
             } else if (kind == kStart) {
                 const std::uint32_t id = w.getU32();
                 const std::string name = w.getText();
