@@ -203,7 +203,7 @@ int check(int argc, char** argv) {
         child.limits = o.limits;
         child.program = thisProgram();
         child.readable = osclab::lab4::childReadable(
-            child.program, std::filesystem::path(child.kit).parent_path().string(), o.hidden);
+            child.program, std::filesystem::path(child.kit).parent_path().string());
         return osclab::lab4::runItemChild(item, child);
     }
     if (!cls.submissions.empty()) return checkClassOf(cls, o);

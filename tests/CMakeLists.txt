@@ -180,7 +180,7 @@ if(OSCLAB_BUILD_PYTHON)
         add_test(NAME python.${area}
             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider -s ${file})
         set_tests_properties(python.${area} PROPERTIES TIMEOUT 600
-            ENVIRONMENT "PYTHONPATH=${OSCLAB_PYTHON_DIR};OSCLAB_BINARY=$<TARGET_FILE:osclab>;OSCLAB_PLUGINS=${CMAKE_CURRENT_BINARY_DIR}/plugins")
+            ENVIRONMENT "PYTHONPATH=${OSCLAB_PYTHON_DIR};OSCLAB_BINARY=$<TARGET_FILE:osclab>;OSCLAB_PLUGINS=${CMAKE_CURRENT_BINARY_DIR}/plugins;OSCLAB_TEST_CLUSTER=$<BOOL:${OSCLAB_TEST_CLUSTER}>")
     endforeach()
     add_dependencies(osclab_tests osclab_python)
 endif()

@@ -238,10 +238,9 @@ ExperimentRuns runExperiments(const CheckOptions& o, const std::string& kit,
 }  // namespace
 
 std::vector<std::string> childReadable(const std::vector<std::string>& program,
-                                       const std::string& kit_dir, const std::string& hidden) {
+                                       const std::string& kit_dir) {
     std::vector<std::string> r = osclabTrees(program);
     r.push_back(kit_dir);
-    if (!hidden.empty()) r.push_back(hidden);
     return r;
 }
 
@@ -272,7 +271,7 @@ CheckResult checkLab4(const CheckOptions& options, std::ostream& out, std::ostre
     const fs::path kit_dir = fs::canonical(o.kit_dir);
     o.out_dir = fs::absolute(o.out_dir).lexically_normal().string();
     fs::create_directories(o.out_dir);
-    std::vector<std::string> readable = childReadable(o.program, kit_dir.string(), o.hidden);
+    std::vector<std::string> readable = childReadable(o.program, kit_dir.string());
 
     CheckResult c;
     c.confinement = confinement();

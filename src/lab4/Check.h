@@ -80,9 +80,10 @@ CheckResult checkLab4(const CheckOptions& options, std::ostream& out, std::ostre
 
 /// What the confined children may read besides the system's folders: osclab's trees (the
 /// program's, its data and Python package, a build tree's package and sources), the kit's
-/// folder and the hidden poses file.
+/// folder. Never the hidden poses file: the item's own process (osclab's code, unconfined) reads
+/// it, and the student's code runs only in the confined children.
 std::vector<std::string> childReadable(const std::vector<std::string>& program,
-                                       const std::string& kit_dir, const std::string& hidden);
+                                       const std::string& kit_dir);
 
 /// The child's side of one item: `osclab check lab4 --item NAME --kit KIT --out DIR`.
 /// Writes DIR/result.json whole; returns 0 (the item ran, passed or not).

@@ -181,12 +181,29 @@ def test_bad_input_and_code_that_does_not_build_or_load_are_exit_2(osclab_binary
 
 def test_an_instructors_hidden_poses_are_run_beside_the_handouts(osclab_binary, tmp_path):
     folder = kit(osclab_binary, tmp_path / "k", True, "lab4.py")
-    (tmp_path / "hidden.txt").write_text(
+    hidden = tmp_path / "hidden.txt"
+    hidden.write_text(
         "# from (x y z qw qx qy qz), to\n"
         "0.4 0.2 0.7 0.8 0 0.6 0   0.55 0.1 0.5 0.8 0 0.6 0\n")
+    # the student's code tries to read the file: where the children are confined it cannot
+    source = (folder / "lab4.py").read_text()
+    peek = "def initGotoControl():\n"
+    assert source.count(peek) == 1
+    (folder / "lab4.py").write_text(source.replace(peek, peek + f"""    try:
+        open({str(hidden)!r}).read()
+    except OSError:
+        pass
+    else:
+        raise RuntimeError("the student read the hidden poses")
+"""))
     r = osclab(osclab_binary, "check", "lab4", str(folder), "--pairs", "0", "--items",
-               "goto,track", "--hidden", str(tmp_path / "hidden.txt"))
-    assert r.returncode == 0, r.stdout + r.stderr
+               "goto,track", "--hidden", str(hidden))
     g = grade(folder)
+    confined = g["confinement"] == "bubblewrap"
+    if confined:
+        assert r.returncode == 0, r.stdout + r.stderr
+    else:
+        print("children not in a namespace here:", g["confinement"])
     for item in g["items"]:
-        assert any(l.startswith("hidden 1:") for l in item["lines"]), item["lines"]
+        if confined or item["item"] == "track":
+            assert any(l.startswith("hidden 1:") for l in item["lines"]), item["lines"]
