@@ -13,10 +13,12 @@ namespace osclab::python {
 
 namespace {
 
-ForceLaw parseForceLaw(const std::string& name) {
-    for (ForceLaw law : {ForceLaw::Unified, ForceLaw::ImpedanceNatural, ForceLaw::ImpedanceShaped})
-        if (name == forceLawName(law)) return law;
-    throw SessionError("flaw: expected unified, impedance or impedance-shaped, got '" + name + "'");
+ForceLaw lawNamed(const std::string& name) {
+    try {
+        return parseForceLaw(name);
+    } catch (const std::invalid_argument& e) {
+        throw SessionError(e.what());
+    }
 }
 
 py::dict contactDict(const ContactReading& c) {
@@ -46,14 +48,22 @@ void bindForce(py::class_<Session>& s) {
     s.def_property_readonly("force_control", &Session::forceControl,
                             "Whether the operational modes take the force task.");
     s.def(
-        "set_force_law",
-        [](Session& x, const std::string& law) { x.setForceLaw(parseForceLaw(law)); },
-        py::arg("law"), "flaw unified|impedance|impedance-shaped.");
+        "set_force_law", [](Session& x, const std::string& law) { x.setForceLaw(lawNamed(law)); },
+        py::arg("law"),
+        "flaw unified|direct|direct-projected|impedance|impedance-shaped (unified: Khatib's, "
+        "the default); live during a task.");
     s.def("set_force_direction", &Session::setForceDirection, py::arg("direction"),
           "fdir: the direction the tool presses along (base frame; normalized).");
-    s.def("set_desired_force", &Session::setDesiredForce, py::arg("newtons"), "fdes N.");
+    s.def("set_desired_force", &Session::setDesiredForce, py::arg("newtons"),
+          "fdes N (live during a task; a profile ends).");
+    s.def("set_force_ramp", &Session::setForceRamp, py::arg("newtons"), py::arg("seconds"),
+          "fdes ramp N T: from F_d now to N in T s, linearly, then held.");
+    s.def("set_force_profile", &Session::setForceProfile, py::arg("points"),
+          "fprofile: F_d through [(t, F), ...], t in s from now (non-decreasing, from 0).");
     s.def("set_force_gains", &Session::setForceGains, py::arg("kfp"), py::arg("kfi"),
-          py::arg("kvf"), "fgains: error gain, integral gain (1/s), velocity damping (N s/m).");
+          py::arg("kvf"),
+          "fgains: the force loop's gains of the law now: unified (Khatib's) 1/kg, 1/(kg s), "
+          "1/s; direct: -, 1/s, N s/m.");
     s.def("set_approach", &Session::setApproach, py::arg("speed"), py::arg("detect"),
           "fapproach: the approach speed (m/s) and the contact threshold (N).");
     s.def("set_lift", &Session::setLift, py::arg("height"), "flift: the release's lift (m).");
@@ -83,7 +93,10 @@ void bindForce(py::class_<Session>& s) {
             d["law"] = forceLawName(f.law);
             d["direction"] = f.direction;
             d["force"] = f.force;
-            d["gains"] = py::make_tuple(f.kfp, f.kfi, f.kvf);
+            d["profile"] = f.profile;
+            d["gains"] = py::make_tuple(f.gains().kfp, f.gains().kfi, f.gains().kvf);
+            d["gains_unified"] = py::make_tuple(f.unified.kfp, f.unified.kfi, f.unified.kvf);
+            d["gains_direct"] = py::make_tuple(f.direct.kfp, f.direct.kfi, f.direct.kvf);
             d["approach"] = py::make_tuple(f.approach_speed, f.detect);
             d["lift"] = f.lift;
             d["fmax"] = f.fmax;

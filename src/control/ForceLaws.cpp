@@ -15,15 +15,26 @@ double pressingForce(const ControllerInput& in, const Eigen::Vector3d& d) {
 ForceTaskLaw::ForceTaskLaw(const ForceTask& task, const Gains& motion_gains)
     : task_(task), gains_(motion_gains) {}
 
+void ForceTaskLaw::retune(const ForceTask& task) {
+    const Eigen::Vector3d d = task_.direction;
+    task_ = task;
+    task_.direction = d;
+}
+
 ControllerMemory ForceTaskLaw::initialMemory(const ControllerInput& in,
                                              const ControllerMemory& previous) const {
     const bool carried =
         (previous.phase == ContactPhase::Contact || previous.phase == ContactPhase::Release) &&
         previous.direction.isApprox(task_.direction, 1e-12);
-    if (carried) return previous;
+    if (carried) {
+        ControllerMemory m = previous;
+        m.force_desired = task_.forceAt(in.t());
+        return m;
+    }
     ControllerMemory m;
     m.direction = task_.direction;
     m.t_phase = in.t();
+    m.force_desired = task_.forceAt(in.t());
     m.phase = ContactPhase::Approach;
     if (pressingForce(in, task_.direction) > task_.detect) enterContact(in, m);
     return m;
@@ -32,18 +43,24 @@ ControllerMemory ForceTaskLaw::initialMemory(const ControllerInput& in,
 void ForceTaskLaw::updateMemory(const ControllerInput& in, double period,
                                 ControllerMemory& m) const {
     const double f_s = pressingForce(in, task_.direction);
+    m.force_desired = task_.forceAt(in.t());
     if (m.phase == ContactPhase::Approach && f_s > task_.detect) {
         enterContact(in, m);
-    } else if (m.phase == ContactPhase::Contact && task_.law == ForceLaw::Unified) {
-        // The integral, held where k_fi·∫ alone would reach the saturation (anti-windup).
-        const double bound = task_.kfi > 0 ? task_.fmax / task_.kfi : 0.0;
-        m.integral = std::clamp(m.integral + period * (task_.force - f_s), -bound, bound);
+    } else if (m.phase == ContactPhase::Contact && hasForceLoop(task_.law)) {
+        // The integral, held where k_fi·∫ alone would command F_max along d (anti-windup):
+        // through λ = dᵀΛd under Khatib's law, directly under the direct laws.
+        const Eigen::Vector3d& n = task_.direction;
+        const double kfi = task_.gains().kfi;
+        const double lambda =
+            task_.law == ForceLaw::Unified ? n.dot(in.Lambda().topLeftCorner<3, 3>() * n) : 1.0;
+        const double bound = kfi > 0 ? task_.fmax / (kfi * lambda) : 0.0;
+        m.integral = std::clamp(m.integral + period * (m.force_desired - f_s), -bound, bound);
     }
 }
 
 Eigen::Vector3d ForceTaskLaw::desiredForce(const ControllerMemory& memory) const {
     if (memory.phase != ContactPhase::Contact) return Eigen::Vector3d::Zero();
-    return task_.force * task_.direction;
+    return memory.force_desired * task_.direction;
 }
 
 void ForceTaskLaw::enterContact(const ControllerInput& in, ControllerMemory& m) const {
@@ -55,7 +72,7 @@ void ForceTaskLaw::enterContact(const ControllerInput& in, ControllerMemory& m) 
 }
 
 bool ForceTaskLaw::needsDesired(const ControllerMemory& memory) const {
-    return memory.phase == ContactPhase::Contact && task_.law != ForceLaw::Unified;
+    return memory.phase == ContactPhase::Contact && !hasForceLoop(task_.law);
 }
 
 Vector6d ForceTaskLaw::correction(const ControllerInput& in, const Vector6d& Fm, bool dynamic,
@@ -63,64 +80,83 @@ Vector6d ForceTaskLaw::correction(const ControllerInput& in, const Vector6d& Fm,
     const ControllerMemory& memory = in.memory();
     const ContactPhase phase = memory.phase;
     const Eigen::Vector3d& n = task_.direction;
-    const Vector6d& v = in.twist();
-    const double v_n = n.dot(v.head<3>());
-    // The motion law's part along d, as the law applied it (through Λ, or scaled by S).
-    Vector6d motion_n = Vector6d::Zero();
-    const Vector6d SFm = dynamic ? Fm : Vector6d(S * Fm);
-    motion_n.head<3>() = n * n.dot(SFm.head<3>());
-    Vector6d dF = Vector6d::Zero();
+    // The motion law applied A F*_m: A = Λ (its dynamic law), else S (the non-dynamic law's
+    // stiffness scale); the force laws put A where Khatib's law has Λ.
+    const Matrix6d& A = dynamic ? in.Lambda() : S;
+    const double v_n = n.dot(in.twist().head<3>());
+    Vector6d Fm_n = Vector6d::Zero();  // Ω̃ F*_m
+    Fm_n.head<3>() = n * n.dot(Fm.head<3>());
     if (needsDesired(memory)) {
         if (desired == nullptr)
             throw std::invalid_argument("the impedance law needs the motion law's desired motion");
-        dF = impedance(in, dynamic, Fm, SFm, *desired);
-    } else if (phase == ContactPhase::Contact) {
-        const double f_s = pressingForce(in, n);
-        const double f = std::clamp(task_.force + task_.kfp * (task_.force - f_s) +
-                                        task_.kfi * memory.integral - task_.kvf * v_n,
-                                    -task_.fmax, task_.fmax);
-        dF.head<3>() = n * f;
-        dF -= dynamic ? Vector6d(in.Lambda() * motion_n) : motion_n;
+        return impedance(in, dynamic, A, Fm, *desired);
+    }
+    Vector6d dF = Vector6d::Zero();
+    if (phase == ContactPhase::Contact) {
+        const double F_d = task_.forceAt(in.t());
+        const double e = F_d - pressingForce(in, n);
+        const ForceGains& g = task_.gains();
+        if (task_.law == ForceLaw::Unified) {
+            // F = A Ω F*_m + Ω̃ F_d + A Ω̃ F*_f, F*_f = d (k_fp e + k_fi ∫e − k_vf d·v): an
+            // acceleration, saturated where the force along d, F_d + λ F*_f, reaches ±F_max.
+            const double lambda = n.dot(A.topLeftCorner<3, 3>() * n);
+            const double a = std::clamp(g.kfp * e + g.kfi * memory.integral - g.kvf * v_n,
+                                        (-task_.fmax - F_d) / lambda, (task_.fmax - F_d) / lambda);
+            Vector6d u = -Fm_n;
+            u.head<3>() += n * a;
+            dF = A * u;
+            dF.head<3>() += n * F_d;
+        } else {
+            // F = A Ω F*_m + Ω̃ F*_f (direct), or Ω A Ω F*_m + Ω̃ F*_f (projected), F*_f = d f.
+            const double f = std::clamp(F_d + g.kfp * e + g.kfi * memory.integral - g.kvf * v_n,
+                                        -task_.fmax, task_.fmax);
+            dF = -(A * Fm_n);
+            if (task_.law == ForceLaw::DirectProjected) {
+                const Vector6d AOFm = A * (Fm - Fm_n);
+                dF.head<3>() -= n * n.dot(AOFm.head<3>());
+            }
+            dF.head<3>() += n * f;
+        }
     } else {
-        // Approach or release: a velocity law along d, in the motion law's units.
+        // Approach or release: a velocity law along d, through A as the motion law's.
         double v_goal = task_.approach_speed;
         if (phase == ContactPhase::Release) {
             const double s_lift = n.dot(memory.p_contact) - task_.lift;
             v_goal = std::clamp(-(gains_.kp / gains_.kv) * (n.dot(in.position()) - s_lift),
                                 -task_.approach_speed, task_.approach_speed);
         }
-        Vector6d a = Vector6d::Zero();
-        a.head<3>() = n * (-gains_.kv * (v_n - v_goal));
-        a -= motion_n;
-        dF = dynamic ? Vector6d(in.Lambda() * a) : a;
+        Vector6d u = -Fm_n;
+        u.head<3>() += n * (-gains_.kv * (v_n - v_goal));
+        dF = A * u;
     }
     return dF;
 }
 
-// ΔF of the impedance laws in contact.
-Vector6d ForceTaskLaw::impedance(const ControllerInput& in, bool dynamic, const Vector6d& Fm,
-                                 const Vector6d& SFm, const DesiredMotion& want) const {
+// ΔF of the impedance laws in contact (A: Λ, or the non-dynamic law's S).
+Vector6d ForceTaskLaw::impedance(const ControllerInput& in, bool dynamic, const Matrix6d& A,
+                                 const Vector6d& Fm, const DesiredMotion& want) const {
     const Eigen::Vector3d& n = task_.direction;
     Eigen::Vector3d p_r = want.x.head<3>();
-    const double s_r = n.dot(in.memory().p_contact) + task_.force / task_.stiffness;
+    const double s_r = n.dot(in.memory().p_contact) + task_.forceAt(in.t()) / task_.stiffness;
     p_r += n * (s_r - n.dot(p_r));
     const Vector6d& v = in.twist();
     const Eigen::Vector3d e = in.position() - p_r, edot = v.head<3>() - want.twist.head<3>();
     const Eigen::Vector3d spring = -task_.stiffness * e - task_.damping * edot;
     Vector6d dF = Vector6d::Zero();
-    if (task_.law == ForceLaw::ImpedanceShaped && dynamic) {
+    if (task_.law == ForceLaw::ImpedanceShaped && dynamic) {  // at a fallback tick: natural
         const Eigen::Vector3d f_ext = in.sensedWrench().head<3>();
         Vector6d a = Vector6d::Zero();
         a.head<3>() = (spring + f_ext) / task_.mass - Fm.head<3>();
-        dF = in.Lambda() * a;
+        dF = A * a;
         dF.head<3>() -= f_ext;
         return dF;
     }
-    // Natural inertia: the spring replaces the motion law's translation.
+    // Natural inertia: the spring replaces the motion law's translation, F = A [0; F*_m,ω] +
+    // [spring; 0].
     Vector6d lin = Vector6d::Zero();
-    lin.head<3>() = dynamic ? Fm.head<3>() : SFm.head<3>();
-    dF.head<3>() = spring;
-    dF -= dynamic ? Vector6d(in.Lambda() * lin) : lin;
+    lin.head<3>() = Fm.head<3>();
+    dF = -(A * lin);
+    dF.head<3>() += spring;
     return dF;
 }
 

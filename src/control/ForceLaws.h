@@ -8,24 +8,31 @@
 // A force task presses the tool along a direction d (unit, base frame: into the surface) with the
 // force F_d, while the motion law (hold, goto or track) moves it in the other directions. With
 // the selection of the force direction Ω̃ = [d dᵀ 0; 0 0] (6×6) and of the motion directions
-// Ω = 1 − Ω̃, and f_s = −d·f_sensed the force the tool presses with (f_sensed: the wrist sensor's
-// contact force on the tool):
+// Ω = 1 − Ω̃, f_s = −d·f_sensed the force the tool presses with (f_sensed: the wrist sensor's
+// contact force on the tool) and e_f = F_d − f_s:
 //
-//   unified, dynamic        Γ = Jᵀ(Λ Ω F*_m + Ω̃ F*_f + μ + p)
-//   unified, non-dynamic    Γ = Jᵀ(Ω S F*_m + Ω̃ F*_f) + G
-//   force law               F*_f = d sat(F_d + k_fp (F_d − f_s) + k_fi ∫(F_d − f_s) dt − k_vf d·v)
+//   unified (Khatib 1987)   Γ = Jᵀ(Λ Ω F*_m + Ω̃ F_d + Λ Ω̃ F*_f + μ + p)
+//                           F*_f = d sat(k_fp e_f + k_fi ∫e_f dt − k_vf d·v)   (an acceleration)
+//   direct (an option)      Γ = Jᵀ(Λ Ω F*_m + Ω̃ F*_f + μ + p)
+//   direct-projected        Γ = Jᵀ(Ω Λ Ω F*_m + Ω̃ F*_f + μ + p)
+//                           F*_f = d sat(F_d + k_fp e_f + k_fi ∫e_f dt − k_vf d·v)   (a force)
 //   impedance, natural      Γ = Jᵀ([−K e − D ė; 0] + Λ [0; F*_m,ω] + μ + p)
 //   impedance, shaped       Γ = Jᵀ(Λ [M_d⁻¹(−K e − D ė + f_sensed); F*_m,ω] − [f_sensed; 0] + μ
 //                           + p)
-// with F*_m the motion law's F (S its stiffness scale: the identity, or osclab's matched
-// stiffness), sat() the force command's saturation at ±F_max, e = p − p_r the tip's position error
-// from the reference p_r: the motion law's desired position with, in contact, its d component at
-// the contact point pushed F_d/K further along d (so that the spring presses with F_d when the
+// with F*_m the motion law's F. Under Khatib's law the loop along d is decoupled by Λ: in contact
+// ẍ = Ω F*_m + Ω̃ F*_f + Λ⁻¹(Ω̃ F_d + F_ext), so its gains are acceleration gains (k_fp 1/kg, k_fi
+// 1/(kg·s), k_vf 1/s); the direct laws' are a force's (−, 1/s, N·s/m), and their force command
+// drives Λ⁻¹ d, off d too. The saturation sat() holds the force along d within ±F_max (Khatib's:
+// F_d + dᵀΛd F*_f). The non-dynamic forms (the n… modes) are the same laws with Λ → S, the motion
+// law's stiffness scale (the identity as the lab's non-dynamic laws, or Λ at the start under
+// nstiffness lambda), plus G in place of μ + p. e = p − p_r is the tip's position error from the
+// reference p_r: the motion law's desired position with, in contact, its d component at the
+// contact point pushed F_d/K further along d (so that the spring presses with F_d when the
 // surface does not yield). Each is the motion law's torques plus Jᵀ ΔF (ForceTaskLaw::correction).
 //
 // The phases (ControllerMemory), switched at servo ticks:
 //   approach   along d at the approach speed: F*_f replaced by the velocity law −k_v (d·v − v_a)
-//              through Λ (the motion law along d otherwise);
+//              through Λ (S: non-dynamic), every law;
 //   contact    from the first tick whose f_s exceeds the detection threshold: the force law;
 //   release    (the session's `release`) back along −d to the lift height above the contact point
 //              at the approach speed, then held there: velocity saturation along d.
@@ -48,6 +55,9 @@ class ForceTaskLaw {
     /// `motion_gains`: the motion law's kp, kv (the approach's and the release's velocity laws).
     ForceTaskLaw(const ForceTask& task, const Gains& motion_gains);
     const ForceTask& task() const { return task_; }
+    /// The task's settings from the next tick on (the law too: the caller checks it with
+    /// checkForceTask); its direction stays (Ω̃, the memory).
+    void retune(const ForceTask& task);
 
     /// The memory at the task's start: the previous task's contact carried over when it pressed
     /// along the same direction; else the approach (or contact, when f_s already exceeds the
@@ -72,8 +82,8 @@ class ForceTaskLaw {
 
   private:
     void enterContact(const ControllerInput& in, ControllerMemory& m) const;
-    Vector6d impedance(const ControllerInput& in, bool dynamic, const Vector6d& F_m,
-                       const Vector6d& SF_m, const DesiredMotion& desired) const;
+    Vector6d impedance(const ControllerInput& in, bool dynamic, const Matrix6d& A,
+                       const Vector6d& F_m, const DesiredMotion& desired) const;
     ForceTask task_;
     Gains gains_;
 };

@@ -1,5 +1,6 @@
 #include "control/MotionForce.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "control/ForceLaws.h"
@@ -11,12 +12,48 @@ std::string forceLawName(ForceLaw law) {
     switch (law) {
         case ForceLaw::Unified:
             return "unified";
+        case ForceLaw::Direct:
+            return "direct";
+        case ForceLaw::DirectProjected:
+            return "direct-projected";
         case ForceLaw::ImpedanceNatural:
             return "impedance";
         case ForceLaw::ImpedanceShaped:
             return "impedance-shaped";
     }
     return "?";
+}
+
+const std::vector<ForceLaw>& allForceLaws() {
+    static const std::vector<ForceLaw> v = {ForceLaw::Unified, ForceLaw::Direct,
+                                            ForceLaw::DirectProjected, ForceLaw::ImpedanceNatural,
+                                            ForceLaw::ImpedanceShaped};
+    return v;
+}
+
+ForceLaw parseForceLaw(const std::string& name) {
+    std::string names;
+    for (ForceLaw law : allForceLaws()) {
+        if (name == forceLawName(law)) return law;
+        names += (names.empty() ? "" : ", ") + forceLawName(law);
+    }
+    throw std::invalid_argument("flaw: expected " + names + ", got '" + name + "'");
+}
+
+bool hasForceLoop(ForceLaw law) {
+    return law == ForceLaw::Unified || law == ForceLaw::Direct || law == ForceLaw::DirectProjected;
+}
+
+double ForceTask::forceAt(double t) const {
+    if (profile.empty()) return force;
+    if (t <= profile.front().first) return profile.front().second;
+    if (t >= profile.back().first) return profile.back().second;
+    const auto next =
+        std::upper_bound(profile.begin(), profile.end(), t,
+                         [](double x, const std::pair<double, double>& p) { return x < p.first; });
+    const auto prev = next - 1;
+    const double s = (t - prev->first) / (next->first - prev->first);
+    return prev->second + s * (next->second - prev->second);
 }
 
 namespace {
@@ -44,6 +81,8 @@ class MotionForceController : public Controller {
     bool readsSingularity() const override { return motion_->readsSingularity(); }
     bool readsSigmaMin() const override { return motion_->readsSigmaMin(); }
     bool hasMemory() const override { return true; }
+    void retune(const ForceTask& task) { force_.retune(task); }
+    const ForceTask& task() const { return force_.task(); }
 
     ControllerMemory initialMemory(const ControlInput& in,
                                    const ControllerMemory& previous) const override {
@@ -82,7 +121,7 @@ class MotionForceController : public Controller {
 
     std::unique_ptr<Controller> motion_;
     ForceTaskLaw force_;
-    Matrix6d stiffness_scale_;  // S of the non-dynamic motion law (the session's, at the start)
+    Matrix6d stiffness_scale_;  // S of the non-dynamic motion law (the task's, at its start)
     ControllerParameters public_;
 };
 
@@ -102,6 +141,18 @@ std::unique_ptr<Controller> makeMotionForce(std::unique_ptr<Controller> motion,
     }
     checkForceTask(task, isDynamic(motion->mode()), modeName(motion->mode()));
     return std::make_unique<MotionForceController>(std::move(motion), task, params);
+}
+
+bool retuneForceTask(Controller& controller, const ForceTask& task) {
+    auto* c = dynamic_cast<MotionForceController*>(&controller);
+    if (c == nullptr) return false;
+    c->retune(task);
+    return true;
+}
+
+const ForceTask* runningForceTask(const Controller& controller) {
+    const auto* c = dynamic_cast<const MotionForceController*>(&controller);
+    return c ? &c->task() : nullptr;
 }
 
 }  // namespace osclab

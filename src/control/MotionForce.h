@@ -16,7 +16,16 @@ namespace osclab {
 /// non-dynamic law decides the unified law's form). Throws std::invalid_argument for a
 /// joint-space `motion`, a task that is not the pose (TaskSpace::Pose), a non-unit direction,
 /// or a shaped impedance under a non-dynamic law.
+/// `params`: the task's (ControlParameters::stiffness_scale is the non-dynamic law's S).
 std::unique_ptr<Controller> makeMotionForce(std::unique_ptr<Controller> motion,
                                             const ForceTask& task, const ControlParameters& params);
+
+/// The force task of a controller makeMotionForce made, changed from its next tick on (fdes,
+/// fgains, flaw, fmax, ... during a task: the session's live settings; a law checked by
+/// checkForceTask first). Its direction stays as the task began (its Ω̃ and its memory). False,
+/// and nothing changed, for any other controller.
+bool retuneForceTask(Controller& controller, const ForceTask& task);
+/// The force task `controller` runs (one makeMotionForce made), or null.
+const ForceTask* runningForceTask(const Controller& controller);
 
 }  // namespace osclab

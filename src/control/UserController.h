@@ -58,8 +58,9 @@ enum class ContactPhase { None, Approach, Contact, Release };
 /// evaluation, so that a continuous servo integrates nothing twice.
 struct ControllerMemory {
     ContactPhase phase = ContactPhase::None;
-    double t_phase = 0;   ///< s, when the phase began
-    double integral = 0;  ///< ∫ (F_d − f_s) dt over the contact phase, N·s
+    double t_phase = 0;        ///< s, when the phase began
+    double integral = 0;       ///< ∫ (F_d − f_s) dt over the contact phase, N·s
+    double force_desired = 0;  ///< F_d at the last tick (a profile's value then), N
     /// The tip where contact was detected (the release lifts off from it, the impedance law
     /// presses below it), base frame, m.
     Eigen::Vector3d p_contact = Eigen::Vector3d::Zero();

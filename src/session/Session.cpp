@@ -144,7 +144,7 @@ const ControlParameters& Session::Impl::startTask() {
 void Session::Impl::start(std::unique_ptr<Controller> controller, const std::string& command) {
     if (force_control && isOperational(controller->mode())) {
         try {
-            controller = makeMotionForce(std::move(controller), force, params);
+            controller = makeMotionForce(std::move(controller), force, task_params);
         } catch (const std::invalid_argument& e) {
             throw SessionError(command + ": " + e.what());
         }

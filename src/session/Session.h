@@ -273,14 +273,24 @@ class Session {
     /// started from now on take the force task (control/MotionForce.h).
     void setForceControl(bool on);
     bool forceControl() const;
-    void setForceLaw(ForceLaw law);                          ///< flaw unified|impedance|...
-    void setForceDirection(const Eigen::Vector3d& d);        ///< fdir: normalized here
-    void setDesiredForce(double newtons);                    ///< fdes, N
-    void setForceGains(double kfp, double kfi, double kvf);  ///< fgains: −, 1/s, N·s/m
-    void setApproach(double speed, double detect);           ///< fapproach: m/s, N
-    void setLift(double height);                             ///< flift, m
-    void setForceLimit(double newtons);  ///< fmax: the force command's saturation
-    void setForceBound(double newtons);  ///< fbound: the sensed force's safety bound
+    /// The force task's settings apply to the task running now from its next servo tick on
+    /// (flaw, fdes and its profiles, fgains, fapproach, flift, fmax, impedance), and to the
+    /// tasks started after; fdir is refused while a force task runs (its Ω̃ and its contact).
+    void setForceLaw(ForceLaw law);                    ///< flaw unified|direct|...
+    void setForceDirection(const Eigen::Vector3d& d);  ///< fdir: normalized here
+    void setDesiredForce(double newtons);              ///< fdes, N (a profile ends)
+    /// fdes ramp F T: F_d from its value now to `newtons` in `seconds`, linearly, then held.
+    void setForceRamp(double newtons, double seconds);
+    /// fprofile: F_d through the (t, F) points, t from now (s, non-decreasing, from 0), linear
+    /// between them, the last held; 2 to 100000 points.
+    void setForceProfile(const std::vector<std::pair<double, double>>& points);
+    /// fgains: the force loop's gains, of the law now (ForceGains: unified 1/kg, 1/(kg·s), 1/s;
+    /// direct −, 1/s, N·s/m); refused under the impedance laws.
+    void setForceGains(double kfp, double kfi, double kvf);
+    void setApproach(double speed, double detect);  ///< fapproach: m/s, N
+    void setLift(double height);                    ///< flift, m
+    void setForceLimit(double newtons);             ///< fmax: the force command's saturation
+    void setForceBound(double newtons);             ///< fbound: the sensed force's safety bound
     void setImpedance(double stiffness, double damping, std::optional<double> mass = {});
     void setSensor(const SensorModel& model);  ///< fsensor
     /// release: the force task lifts off (Simulation::releaseContact).

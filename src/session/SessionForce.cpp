@@ -1,8 +1,11 @@
 // The Session's contact and force commands (session/Session.h): the scene, the force task's
 // parameters, the wrist sensor, the release (docs/control.md).
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
+#include "control/ForceLaws.h"
 #include "control/MotionForce.h"
 #include "model/ModelFile.h"
 #include "session/SessionImpl.h"
@@ -52,9 +55,28 @@ bool Session::forceControl() const {
     return m_->force_control;
 }
 
+// A change of the force task: checked against the task running now (if any), then the
+// session's, and the running task's from its next tick on.
+void Session::Impl::changeForce(const std::function<void(ForceTask&)>& change) {
+    ForceTask next = force;
+    change(next);
+    Controller& running = sim->controller();
+    const ForceTask* now = runningForceTask(running);
+    if (now != nullptr) {
+        try {
+            checkForceTask(next, isDynamic(running.mode()), osclab::modeName(running.mode()));
+        } catch (const std::invalid_argument& e) {
+            throw SessionError(std::string("a force task is running: ") + e.what());
+        }
+    }
+    force = std::move(next);
+    if (now != nullptr) retuneForceTask(running, force);
+}
+
 void Session::setForceLaw(ForceLaw law) {
     const CallGuard guard(*this, "setForceLaw");
-    m_->setting("flaw " + forceLawName(law), [&] { m_->force.law = law; });
+    m_->setting("flaw " + forceLawName(law),
+                [&] { m_->changeForce([&](ForceTask& f) { f.law = law; }); });
 }
 
 void Session::setForceDirection(const Eigen::Vector3d& d) {
@@ -68,25 +90,90 @@ void Session::setForceDirection(const Eigen::Vector3d& d) {
                 "fdir: expected a direction (three finite numbers, not all 0), got " + num(d.x()) +
                 " " + num(d.y()) + " " + num(d.z()));
         }
-        m_->force.direction = (d / scale).normalized();
+        const Eigen::Vector3d n = (d / scale).normalized();
+        const ForceTask* running = runningForceTask(m_->sim->controller());
+        if (running != nullptr && !running->direction.isApprox(n, 1e-12)) {
+            const Eigen::Vector3d& r = running->direction;
+            throw SessionError("fdir: a force task is running along " + num(r.x()) + " " +
+                               num(r.y()) + " " + num(r.z()) +
+                               "; a new direction takes effect at the next mode command "
+                               "(release and lift off first)");
+        }
+        m_->force.direction = n;
     });
 }
 
 void Session::setDesiredForce(double newtons) {
     const CallGuard guard(*this, "setDesiredForce");
-    m_->setting("fdes " + exact(newtons),
-                [&] { m_->force.force = Impl::ranged("fdes", "N", newtons); });
+    m_->setting("fdes " + exact(newtons), [&] {
+        const double v = Impl::ranged("fdes", "N", newtons);
+        m_->changeForce([&](ForceTask& f) {
+            f.force = v;
+            f.profile.clear();
+        });
+    });
+}
+
+void Session::setForceRamp(double newtons, double seconds) {
+    const CallGuard guard(*this, "setForceRamp");
+    m_->setting("fdes ramp " + exact(newtons) + " " + exact(seconds), [&] {
+        const double v = Impl::ranged("fdes", "N", newtons);
+        const double T = Impl::ranged("fdes", "T", seconds);
+        const double now = m_->sim->time();
+        m_->changeForce([&](ForceTask& f) {
+            const double from = f.forceAt(now);
+            f.profile = {{now, from}, {now + T, v}};
+            f.force = v;
+        });
+    });
+}
+
+void Session::setForceProfile(const std::vector<std::pair<double, double>>& points) {
+    const CallGuard guard(*this, "setForceProfile");
+    std::string line = "fprofile";
+    for (const auto& [t, F] : points) line += " " + exact(t) + " " + exact(F);
+    m_->setting(line, [&] {
+        if (points.size() < 2 || points.size() > 100000) {
+            throw SessionError("fprofile: expected 2 to 100000 (t, F) points, got " +
+                               std::to_string(points.size()));
+        }
+        const double now = m_->sim->time();
+        std::vector<std::pair<double, double>> profile;
+        double last = 0;
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const auto& [t, F] = points[i];
+            const std::string where = "fprofile: point " + std::to_string(i + 1) + ": ";
+            if (!std::isfinite(t) || t < last || t > 1e6) {
+                throw SessionError(where + "t " + num(t) + " s must be in [" + num(last) +
+                                   ", 1e6] (from 0, non-decreasing)");
+            }
+            if (!std::isfinite(F) || !valueRange("fdes", "N").contains(F)) {
+                throw SessionError(where + "F " + num(F) + " N is outside fdes's " +
+                                   valueRange("fdes", "N").text());
+            }
+            last = t;
+            profile.emplace_back(now + t, F);
+        }
+        m_->changeForce([&](ForceTask& f) {
+            f.profile = profile;
+            f.force = profile.back().second;
+        });
+    });
 }
 
 void Session::setForceGains(double kfp, double kfi, double kvf) {
     const CallGuard guard(*this, "setForceGains");
     m_->setting("fgains " + exact(kfp) + " " + exact(kfi) + " " + exact(kvf), [&] {
-        const double p = Impl::ranged("fgains", "KFP", kfp);
-        const double i = Impl::ranged("fgains", "KFI", kfi);
-        const double v = Impl::ranged("fgains", "KVF", kvf);
-        m_->force.kfp = p;
-        m_->force.kfi = i;
-        m_->force.kvf = v;
+        const ForceLaw law = m_->force.law;
+        if (!hasForceLoop(law)) {
+            throw SessionError("fgains: flaw " + forceLawName(law) +
+                               " has no force loop (`impedance K D [M]` sets its gains)");
+        }
+        const bool khatib = law == ForceLaw::Unified;
+        const double p = Impl::ranged("fgains", khatib ? "KFP" : "KFP (direct)", kfp);
+        const double i = Impl::ranged("fgains", khatib ? "KFI" : "KFI (direct)", kfi);
+        const double v = Impl::ranged("fgains", khatib ? "KVF" : "KVF (direct)", kvf);
+        m_->changeForce([&](ForceTask& f) { f.gains() = ForceGains{p, i, v}; });
     });
 }
 
@@ -95,21 +182,27 @@ void Session::setApproach(double speed, double detect) {
     m_->setting("fapproach " + exact(speed) + " " + exact(detect), [&] {
         const double v = Impl::ranged("fapproach", "SPEED", speed);
         const double f = Impl::ranged("fapproach", "DETECT", detect);
-        m_->force.approach_speed = v;
-        m_->force.detect = f;
+        m_->changeForce([&](ForceTask& t) {
+            t.approach_speed = v;
+            t.detect = f;
+        });
     });
 }
 
 void Session::setLift(double height) {
     const CallGuard guard(*this, "setLift");
-    m_->setting("flift " + exact(height),
-                [&] { m_->force.lift = Impl::ranged("flift", "H", height); });
+    m_->setting("flift " + exact(height), [&] {
+        const double h = Impl::ranged("flift", "H", height);
+        m_->changeForce([&](ForceTask& t) { t.lift = h; });
+    });
 }
 
 void Session::setForceLimit(double newtons) {
     const CallGuard guard(*this, "setForceLimit");
-    m_->setting("fmax " + exact(newtons),
-                [&] { m_->force.fmax = Impl::ranged("fmax", "N", newtons); });
+    m_->setting("fmax " + exact(newtons), [&] {
+        const double v = Impl::ranged("fmax", "N", newtons);
+        m_->changeForce([&](ForceTask& t) { t.fmax = v; });
+    });
 }
 
 void Session::setForceBound(double newtons) {
@@ -128,9 +221,11 @@ void Session::setImpedance(double stiffness, double damping, std::optional<doubl
             const double k = Impl::ranged("impedance", "K", stiffness);
             const double d = Impl::ranged("impedance", "D", damping);
             const double m = mass ? Impl::ranged("impedance", "M", *mass) : m_->force.mass;
-            m_->force.stiffness = k;
-            m_->force.damping = d;
-            m_->force.mass = m;
+            m_->changeForce([&](ForceTask& t) {
+                t.stiffness = k;
+                t.damping = d;
+                t.mass = m;
+            });
         });
 }
 
@@ -185,18 +280,28 @@ std::string Session::contactPhase() const {
 std::string Session::Impl::forceStatus() const {
     if (!contactShown()) return {};
     const ForceTask& f = force;
+    const char* origin = f.law == ForceLaw::Unified ? " (Khatib's, the default)"
+                         : hasForceLoop(f.law)      ? " (osclab's option)"
+                                                    : "";
+    const double now = sim->time();
     std::ostringstream out;
     out << "scene " << (scene.empty() ? std::string("none") : scene.name) << " ("
         << scene.surfaces.size() << " surfaces), fcontrol " << detail::onOff(force_control)
-        << ", flaw " << forceLawName(f.law) << ", phase "
+        << ", flaw " << forceLawName(f.law) << origin << ", phase "
         << contactPhaseName(sim->controllerMemory().phase) << "\n"
         << "fdir " << num(f.direction.x()) << " " << num(f.direction.y()) << " "
-        << num(f.direction.z()) << ", fdes " << num(f.force) << " N, fgains " << num(f.kfp) << " "
-        << num(f.kfi) << " 1/s " << num(f.kvf) << " N s/m, fapproach " << num(f.approach_speed)
-        << " m/s " << num(f.detect) << " N, flift " << num(f.lift) << " m, fmax " << num(f.fmax)
-        << " N, fbound " << num(force_bound) << " N\n"
-        << "impedance " << num(f.stiffness) << " N/m " << num(f.damping) << " N s/m " << num(f.mass)
-        << " kg, fsensor " << sensor.text() << "\n";
+        << num(f.direction.z()) << ", fdes " << num(f.forceAt(now)) << " N";
+    if (!f.profile.empty()) {
+        out << " (a profile of " << f.profile.size() << " points, " << num(f.profile.front().first)
+            << " to " << num(f.profile.back().first) << " s, then " << num(f.force) << " N)";
+    }
+    out << ", fgains " << num(f.unified.kfp) << " 1/kg " << num(f.unified.kfi) << " 1/(kg s) "
+        << num(f.unified.kvf) << " 1/s (unified), " << num(f.direct.kfp) << " " << num(f.direct.kfi)
+        << " 1/s " << num(f.direct.kvf) << " N s/m (direct)\n"
+        << "fapproach " << num(f.approach_speed) << " m/s " << num(f.detect) << " N, flift "
+        << num(f.lift) << " m, fmax " << num(f.fmax) << " N, fbound " << num(force_bound)
+        << " N, impedance " << num(f.stiffness) << " N/m " << num(f.damping) << " N s/m "
+        << num(f.mass) << " kg, fsensor " << sensor.text() << "\n";
     return out.str();
 }
 

@@ -130,6 +130,9 @@ struct Session::Impl {
     // free-space status, sidecar and gather files stay as they were without.
     bool contactShown() const { return !scene.empty() || force_control; }
     std::string forceStatus() const;
+    // A change of the force task (ForceTask), in the session and in the task running now from
+    // its next tick on; refused (SessionError) where the running task cannot take it.
+    void changeForce(const std::function<void(ForceTask&)>& change);
 
     RobotModel model;  // the controller's model (and the plant's, unless true_arm says more)
     Scene scene;       // the surfaces the tool can touch (empty: free space)

@@ -619,7 +619,9 @@ std::string Session::settingsJson() const {
         c["flaw"] = forceLawName(f.law);
         c["fdir"] = {f.direction.x(), f.direction.y(), f.direction.z()};
         c["fdes_N"] = f.force;
-        c["fgains"] = {f.kfp, f.kfi, f.kvf};
+        c["fgains_unified"] = {f.unified.kfp, f.unified.kfi, f.unified.kvf};  // 1/kg, 1/(kg s), 1/s
+        c["fgains_direct"] = {f.direct.kfp, f.direct.kfi, f.direct.kvf};      // -, 1/s, N s/m
+        if (!f.profile.empty()) c["fdes_profile"] = f.profile;
         c["fapproach"] = {f.approach_speed, f.detect};
         c["flift_m"] = f.lift;
         c["fmax_N"] = f.fmax;

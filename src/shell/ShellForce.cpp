@@ -1,7 +1,13 @@
 // The shell's contact and force commands (docs/control.md): each parses its line and calls one
 // Session method (session/Session.h).
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <ostream>
+#include <sstream>
 
+#include "io/Files.h"
+#include "io/Text.h"
 #include "session/ValueRanges.h"
 #include "shell/CommandTable.h"
 
@@ -16,15 +22,25 @@ std::vector<Shell::Command> Shell::forceCommands() {
          "the operational modes take the force task: force along fdir, motion in the other "
          "directions (off, default)",
          &Shell::cmdFcontrol},
-        {"flaw", "flaw unified|impedance|impedance-shaped",
-         "the force task's law: Khatib's unified motion/force control (default) or Hogan's "
-         "impedance, natural or with the target inertia",
+        {"flaw", "flaw unified|direct|direct-projected|impedance|impedance-shaped",
+         "the force task's law: Khatib's unified motion/force control, the force loop through "
+         "Lambda (default); osclab's options: the force command added directly (direct), that "
+         "with the motion part's d-component projected out (direct-projected), Hogan's "
+         "impedance, natural or with the target inertia; live during a task",
          &Shell::cmdFlaw},
         {"fdir", "fdir X Y Z", "the direction the tool presses along, base frame (0 0 -1)",
          &Shell::cmdFdir},
-        {"fdes", "fdes N", "the desired force along fdir (10 N)", &Shell::cmdFdes},
+        {"fdes", "fdes N | fdes ramp N T",
+         "the desired force along fdir (10 N), or a ramp from its value now to N in T s; live "
+         "during a task (from the next servo tick)",
+         &Shell::cmdFdes},
+        {"fprofile", "fprofile FILE | fprofile T1 F1 T2 F2 ...",
+         "the desired force in time: (t, F) points, t in s from now (non-decreasing, from 0), F "
+         "in N, linear between them, the last held; FILE: one 't F' pair a line, '#' comments",
+         &Shell::cmdFprofile},
         {"fgains", "fgains KFP KFI KVF",
-         "the force law's gains: error, integral (1/s), velocity damping (N s/m); 0.5 10 600",
+         "the force loop's gains, of the flaw now: unified (Khatib's, through Lambda) 1/kg, "
+         "1/(kg s), 1/s, 0.07 1.4 85; direct: -, 1/s, N s/m, 0.5 10 600; live during a task",
          &Shell::cmdFgains},
         {"fapproach", "fapproach SPEED DETECT",
          "approach along fdir at SPEED (m/s) until the sensed force passes DETECT (N); 0.05 2",
@@ -60,11 +76,13 @@ void Shell::cmdFcontrol(const Args& a) { session_->setForceControl(onOff(a)); }
 
 void Shell::cmdFlaw(const Args& a) {
     expectArgs(a, 1, 1);
-    for (ForceLaw law :
-         {ForceLaw::Unified, ForceLaw::ImpedanceNatural, ForceLaw::ImpedanceShaped}) {
-        if (a[0] == forceLawName(law)) return session_->setForceLaw(law);
+    ForceLaw law;
+    try {
+        law = parseForceLaw(a[0]);
+    } catch (const std::invalid_argument& e) {
+        throw ShellError(e.what());
     }
-    throw ShellError("flaw: expected unified, impedance or impedance-shaped, got '" + a[0] + "'");
+    session_->setForceLaw(law);
 }
 
 void Shell::cmdFdir(const Args& a) {
@@ -72,11 +90,68 @@ void Shell::cmdFdir(const Args& a) {
     session_->setForceDirection({number(a, 0), number(a, 1), number(a, 2)});
 }
 
-void Shell::cmdFdes(const Args& a) { session_->setDesiredForce(rangedValue(a, "N")); }
+void Shell::cmdFdes(const Args& a) {
+    if (a.size() >= 1 && a[0] == "ramp") {
+        expectArgs(a, 3, 3);
+        return session_->setForceRamp(ranged(a, 1, "N"), ranged(a, 2, "T"));
+    }
+    session_->setDesiredForce(rangedValue(a, "N"));
+}
+
+void Shell::cmdFprofile(const Args& a) {
+    if (a.size() == 0) throw ShellError("fprofile: expected FILE, or T1 F1 T2 F2 ...");
+    std::vector<std::pair<double, double>> points;
+    if (a.size() == 1) {  // a file of 't F' lines
+        const std::string file = fileArgument(a, "");
+        std::string text;
+        try {
+            text = io::readInput(file, "force profile");
+        } catch (const std::exception& e) {
+            throw ShellError(std::string("fprofile: ") + e.what());
+        }
+        std::istringstream lines(text);
+        int n = 0;
+        for (std::string line; std::getline(lines, line);) {
+            ++n;
+            std::istringstream words(line.substr(0, line.find('#')));
+            std::vector<double> v;
+            for (std::string w; words >> w;) {
+                char* end = nullptr;
+                const double x = std::strtod(w.c_str(), &end);
+                if (end != w.c_str() + w.size() || !std::isfinite(x)) {
+                    throw ShellError("fprofile: " + file + ":" + std::to_string(n) + ": '" +
+                                     io::printable(w) + "' is not a finite number");
+                }
+                v.push_back(x);
+            }
+            if (v.empty()) continue;
+            if (v.size() != 2) {
+                throw ShellError("fprofile: " + file + ":" + std::to_string(n) +
+                                 ": expected 't F' (two numbers), got " + std::to_string(v.size()));
+            }
+            points.emplace_back(v[0], v[1]);
+        }
+    } else {
+        if (a.size() % 2 != 0)
+            throw ShellError("fprofile: expected pairs T F, got " + std::to_string(a.size()) +
+                             " numbers");
+        for (std::size_t i = 0; i < a.size(); i += 2)
+            points.emplace_back(number(a, i), number(a, i + 1));
+    }
+    session_->setForceProfile(points);
+    if (a.size() == 1) {  // recorded as its points: a rerun reads no file of the run's
+        const auto text = [](double v) {  // the shortest text that reads back as v
+            char b[32];
+            return std::string(b, std::to_chars(b, b + sizeof b, v).ptr);
+        };
+        record_line_ = "fprofile";
+        for (const auto& [t, F] : points) record_line_ += " " + text(t) + " " + text(F);
+    }
+}
 
 void Shell::cmdFgains(const Args& a) {
-    expectArgs(a, 3, 3);
-    session_->setForceGains(ranged(a, 0, "KFP"), ranged(a, 1, "KFI"), ranged(a, 2, "KVF"));
+    expectArgs(a, 3, 3);  // ranged by the session: the units are the law's
+    session_->setForceGains(number(a, 0), number(a, 1), number(a, 2));
 }
 
 void Shell::cmdFapproach(const Args& a) {

@@ -153,6 +153,7 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     double force_bound_ = Simulation::kDefaultForceBound;
     bool continuous_ = false;
     const Controller& controller() const { return *controller_; }
+    Controller& controller() { return *controller_; }
     double sbound() const { return sbound_; }
     long limitTicks() const { return limit_ticks_; }
     /// The controller's model of the arm (null: the plant's own).
@@ -339,6 +340,7 @@ void Simulation::setController(std::unique_ptr<Controller> controller) {
 }
 
 const Controller& Simulation::controller() const { return servo_->controller(); }
+Controller& Simulation::controller() { return servo_->controller(); }
 
 // The servo's computation at a given (t, q, q̇): the controller's model from the joint state, the
 // singularity report where OpDynamics reads it, then the law.

@@ -62,6 +62,8 @@ class Simulation {
     /// Makes `controller` active now (between steps).
     void setController(std::unique_ptr<Controller> controller);
     const Controller& controller() const;
+    /// The active controller, to change between ticks (the session's live force settings).
+    Controller& controller();
     /// What the active controller commands at (t, q, q̇) (s, rad, rad/s; sizes n): the servo's
     /// computation from the joint state, on the controller's model. Changes nothing (allocates).
     Command commandAt(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const;

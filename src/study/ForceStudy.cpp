@@ -104,9 +104,10 @@ std::vector<double> mapStiffnesses(bool quick) {
     return {1e5, 1e6, 1e7, 1e8, 1e9, 1e10};
 }
 
+// Khatib's k_fp, 1/kg (times the PUMA's 7.07 kg along d: 0.07 to 71 as a force gain).
 std::vector<double> mapGains(bool quick) {
-    if (quick) return {0.1, 3, 30};
-    return {0.1, 1, 3, 10, 30, 100};
+    if (quick) return {0.01, 0.5, 5};
+    return {0.01, 0.1, 0.5, 1, 5, 10};
 }
 
 ForceMetrics analyzeForceRun(const GatherFile& g, double force, double t0, double t1,
@@ -237,7 +238,7 @@ StabilityCell mapCell(double k, double kfp, bool sampled, const study::Dirs& dir
              Pose::with({0.6, 0.1, 0.1 + kRadius - depth}, Orientation::quaternion(0, 1, 0, 0)), o,
              1e-6);
     s->setForceBound(1e4);
-    const ForceTask defaults;
+    const ForceGains defaults = ForceTask{}.unified;
     s->setForceGains(kfp, defaults.kfi, defaults.kvf);
     if (!sampled) s->setContinuous();
     StabilityCell c;
@@ -253,7 +254,9 @@ StabilityCell mapCell(double k, double kfp, bool sampled, const study::Dirs& dir
     const Matrix6d& Li = s->simulation().model().Lambda_inv;
     c.m = 1.0 / Li(2, 2);  // d = −z: dᵀ Λ⁻¹ d
     c.k_e = contact::linearStiffness(pair, sc.tool.radius, kForce);
-    ForceLoop loop{c.m, c.k_e, 1.5 * pair.c * kForce, kfp, defaults.kfi, defaults.kvf};
+    // Khatib's law along d: m ẍ = m F*_f + (F_d − f_s), the loop of force gains m·k.
+    ForceLoop loop{
+        c.m, c.k_e, 1.5 * pair.c * kForce, c.m * kfp, c.m * defaults.kfi, c.m * defaults.kvf};
     if (sampled) {
         c.predicted = sampledSpectralRadius(loop, 1e-3);
         c.predicted_stable = c.predicted < 1.0;

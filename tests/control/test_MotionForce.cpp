@@ -1,8 +1,8 @@
 // The force task's laws (control/MotionForce.h) against the closed loop they are meant to make:
 // with the plant's q̈ = M⁻¹(Γ + Jᵀ F_ext − b − G) the tip's acceleration ẍ = J q̈ + J̇ q̇ must be
-// what each law states (the unified law Λ ẍ = Λ Ω F*_m + Ω̃ F*_f + F_ext, the shaped impedance
-// ẍ = M_d⁻¹(−K e − D ė + f_ext)), computed here from the formulas, not from the controller. And
-// the memory's phases switch as documented.
+// what each law states (Khatib's Λ ẍ = Λ Ω F*_m + Ω̃ F_d + Λ Ω̃ F*_f + F_ext, the direct law's
+// Λ ẍ = Λ Ω F*_m + Ω̃ F*_f + F_ext, the shaped impedance ẍ = M_d⁻¹(−K e − D ė + f_ext)), computed
+// here from the formulas, not from the controller. And the memory's phases switch as documented.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -68,42 +68,107 @@ Matrix6d forceSelection(const Vector3d& d) {
     return S;
 }
 
-double forceLaw(const Instant& at) {
+// The direct laws' force command f (N): sat(F_d + k_fp e + k_fi ∫e − k_vf d·v).
+double directForce(const Instant& at) {
     const ForceTask& f = at.task;
     const double fs = -f.direction.dot(at.wrench.head<3>());
-    return std::clamp(
-        f.force + f.kfp * (f.force - fs) + f.kfi * at.memory.integral - f.kvf * at.vn(), -f.fmax,
-        f.fmax);
+    return std::clamp(f.force + f.direct.kfp * (f.force - fs) + f.direct.kfi * at.memory.integral -
+                          f.direct.kvf * at.vn(),
+                      -f.fmax, f.fmax);
 }
 
-TEST(MotionForce, TheUnifiedLawMakesLambdaXddEqualItsForces) {
+// Khatib's F*_f along d (m/s^2): sat(k_fp e + k_fi ∫e − k_vf d·v), the saturation holding
+// F_d + λ F*_f within ±F_max with λ = dᵀ A d (A: Λ, or S).
+double khatibAcceleration(const Instant& at, const Matrix6d& A) {
+    const ForceTask& f = at.task;
+    const Vector3d& d = f.direction;
+    const double fs = -d.dot(at.wrench.head<3>()), lambda = d.dot(A.topLeftCorner<3, 3>() * d);
+    return std::clamp(f.unified.kfp * (f.force - fs) + f.unified.kfi * at.memory.integral -
+                          f.unified.kvf * at.vn(),
+                      (-f.fmax - f.force) / lambda, (f.fmax - f.force) / lambda);
+}
+
+// Khatib's closed loop: Λ ẍ = Λ Ω F*_m + Ω̃ F_d + Λ Ω̃ F*_f + F_ext, so that along d
+// ẍ = F*_f + Λ⁻¹(F_d d + F_ext): computed here from the plant's q̈.
+TEST(MotionForce, KhatibsUnifiedLawMakesLambdaXddItsForces) {
     Instant at;
+    ASSERT_EQ(at.task.law, ForceLaw::Unified);  // the default
     const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
-    const Matrix6d St = forceSelection(at.task.direction), S = Matrix6d::Identity() - St;
-    Vector6d expected = at.data.Lambda * S * at.motionForce(true) + at.wrench;
-    expected.head<3>() += at.task.direction * forceLaw(at);
-    EXPECT_LT(relErr(at.data.Lambda * xdd, expected), 1e-9);
+    const Vector3d& d = at.task.direction;
+    const Matrix6d St = forceSelection(d), S = Matrix6d::Identity() - St;
+    const Matrix6d& L = at.data.Lambda;
+    Vector6d u = Vector6d::Zero();
+    u.head<3>() = d * khatibAcceleration(at, L);
+    Vector6d expected = L * S * at.motionForce(true) + L * u + at.wrench;
+    expected.head<3>() += d * at.task.force;
+    EXPECT_LT(relErr(L * xdd, expected), 1e-9);
+    // decoupled: along d the acceleration is F*_f plus Λ⁻¹ of the force error only
+    Vector6d error = at.wrench;
+    error.head<3>() += d * at.task.force;
+    EXPECT_NEAR(d.dot(xdd.head<3>()),
+                khatibAcceleration(at, L) + d.dot((L.inverse() * error).head<3>()), 1e-9);
 }
 
-TEST(MotionForce, TheNonDynamicLawAppliesItsForcesThroughJTransposeAndG) {
-    Instant at;
-    const VectorXd tau = at.law(false)->command(at.input()).tau;
-    const Matrix6d St = forceSelection(at.task.direction), S = Matrix6d::Identity() - St;
-    Vector6d expected = S * at.motionForce(false);
-    expected.head<3>() += at.task.direction * forceLaw(at);
-    const Vector6d F = at.data.J.transpose().fullPivLu().solve(tau - at.data.G);
-    EXPECT_LT(relErr(F, expected), 1e-9);
+// The direct law: Λ ẍ = Λ Ω F*_m + Ω̃ F*_f + F_ext, and the projected one Λ ẍ = Ω Λ Ω F*_m +
+// Ω̃ F*_f + F_ext.
+TEST(MotionForce, TheDirectLawsAddTheForceCommandAsAForce) {
+    for (const ForceLaw law : {ForceLaw::Direct, ForceLaw::DirectProjected}) {
+        Instant at;
+        at.task.law = law;
+        const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
+        const Matrix6d St = forceSelection(at.task.direction), S = Matrix6d::Identity() - St;
+        const Matrix6d& L = at.data.Lambda;
+        Vector6d expected = (law == ForceLaw::Direct ? Matrix6d(L * S) : Matrix6d(S * L * S)) *
+                                at.motionForce(true) +
+                            at.wrench;
+        expected.head<3>() += at.task.direction * directForce(at);
+        EXPECT_LT(relErr(L * xdd, expected), 1e-9) << forceLawName(law);
+    }
+}
+
+// The non-dynamic forms: Λ → S in each (the identity, or a matched stiffness), plus G.
+TEST(MotionForce, TheNonDynamicLawsAreTheSameLawsWithLambdaReplacedByS) {
+    for (const bool matched : {false, true}) {
+        for (const ForceLaw law :
+             {ForceLaw::Unified, ForceLaw::Direct, ForceLaw::DirectProjected}) {
+            Instant at;
+            at.task.law = law;
+            if (matched) at.params.stiffness_scale = at.data.Lambda;
+            const Matrix6d& A = at.params.stiffness_scale;
+            const VectorXd tau = at.law(false)->command(at.input()).tau;
+            const Vector3d& d = at.task.direction;
+            const Matrix6d St = forceSelection(d), S = Matrix6d::Identity() - St;
+            const Vector6d Fm = at.motionForce(false);
+            Vector6d expected;
+            if (law == ForceLaw::Unified) {
+                Vector6d u = Vector6d::Zero();
+                u.head<3>() = d * khatibAcceleration(at, A);
+                expected = A * S * Fm + A * u;
+                expected.head<3>() += d * at.task.force;
+            } else {
+                expected = (law == ForceLaw::Direct ? Matrix6d(A * S) : Matrix6d(S * A * S)) * Fm;
+                expected.head<3>() += d * directForce(at);
+            }
+            const Vector6d F = at.data.J.transpose().fullPivLu().solve(tau - at.data.G);
+            EXPECT_LT(relErr(F, expected), 1e-9)
+                << forceLawName(law) << (matched ? ", S = Λ" : ", S = 1");
+        }
+    }
 }
 
 TEST(MotionForce, TheForceCommandSaturatesAtFmax) {
-    Instant at;
-    at.task.fmax = 3.0;
-    at.task.force = 50.0;
-    const VectorXd tau = at.law(false)->command(at.input()).tau;
-    const Vector6d F = at.data.J.transpose().fullPivLu().solve(tau - at.data.G);
-    const Vector6d Fm = at.motionForce(false);
-    const Matrix6d St = forceSelection(at.task.direction);
-    EXPECT_NEAR(at.task.direction.dot(F.head<3>() - (Fm - St * Fm).head<3>()), 3.0, 1e-9);
+    for (const ForceLaw law : {ForceLaw::Unified, ForceLaw::Direct}) {
+        Instant at;
+        at.task.law = law;
+        at.task.fmax = 3.0;
+        at.task.force = 50.0;
+        const VectorXd tau = at.law(false)->command(at.input()).tau;
+        const Vector6d F = at.data.J.transpose().fullPivLu().solve(tau - at.data.G);
+        const Vector6d Fm = at.motionForce(false);
+        const Matrix6d St = forceSelection(at.task.direction);
+        EXPECT_NEAR(at.task.direction.dot(F.head<3>() - (Fm - St * Fm).head<3>()), 3.0, 1e-9)
+            << forceLawName(law);
+    }
 }
 
 // The impedance's reference: the hold's goal, its d component at the contact point pushed F_d/K
@@ -176,9 +241,11 @@ TEST(MotionForce, TheMemorySwitchesToContactAtTheThresholdAndIntegratesTheError)
     EXPECT_EQ(m.integral, 0.0);
     law->updateMemory(at.input(), 1e-3, m);
     EXPECT_NEAR(m.integral, 1e-3 * (at.task.force - at.wrench[2]), 1e-15);
-    // Anti-windup: k_fi ∫ stops at F_max.
+    // Anti-windup: Khatib's k_fi ∫ stops where it alone commands F_max through λ = dᵀΛd.
     for (int i = 0; i < 100000; ++i) law->updateMemory(at.input(), 1e-3, m);
-    EXPECT_NEAR(at.task.kfi * m.integral, at.task.fmax, 1e-9);
+    const Vector3d& d = at.task.direction;
+    const double lambda = d.dot(at.data.Lambda.topLeftCorner<3, 3>() * d);
+    EXPECT_NEAR(lambda * at.task.unified.kfi * m.integral, at.task.fmax, 1e-9);
     // A new force task in the same direction carries the contact over; another direction not.
     EXPECT_EQ(at.law(false)->initialMemory(at.input(), m).phase, ContactPhase::Contact);
     at.task.direction = Vector3d(0, 0, 1);

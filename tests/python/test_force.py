@@ -78,7 +78,7 @@ def test_the_safety_bound_and_bad_values_raise(puma):
     s.hold()
     with pytest.raises(osclab.SimulationError, match="passed the safety bound of 5 N"):
         s.run(3.0)
-    with pytest.raises(osclab.Error, match="fdes: -1 is outside"):
+    with pytest.raises(osclab.Error, match="fdes: N -1 is outside"):
         s.set_desired_force(-1)
     with pytest.raises(osclab.Error, match="flaw: expected unified"):
         s.set_force_law("pid")

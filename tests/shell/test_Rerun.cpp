@@ -19,6 +19,7 @@
 #include "shell/CommandTable.h"
 #include "shell/Rerun.h"
 #include "shell/Shell.h"
+#include "support/Claims.h"
 #include "support/Fixtures.h"
 #include "support/RunCommand.h"
 #include "support/TempDir.h"
@@ -366,6 +367,75 @@ TEST(Rerun, ASidecarWithALineNoSessionRecordsRunsNothing) {
         }
     }
     EXPECT_FALSE(fs::exists(dir + "/out/g.csv"));
+}
+
+}  // namespace
+}  // namespace osclab
+
+namespace osclab {
+namespace {
+
+// A force profile read from a file (issue 43) is recorded as its points, so that the rerun reads
+// no file of the run's: the file removed, the rerun is the same gather file; with live force
+// settings during the task (fdes ramp, fgains, flaw) on the way. A bad profile file is one line
+// naming the file and the line.
+TEST(Rerun, AForceProfileFromAFileIsRecordedAsItsPoints) {
+    const std::string dir = testing::tempDir("rerun_fprofile");
+    std::ofstream(dir + "/p.txt") << "# t (s)  F (N)\n0 10\n0.2 16\n\n0.4 12  # held after\n";
+    session(dir, {"torqlim off", "scene " + dataDirectory() + "/scenes/table.yaml", "fcontrol on",
+                  "elbow 2", "setx 0.6 0.1 0.12 0 1 0 0", "hold", "wait 1", "startgather g.csv 500",
+                  "fprofile " + dir + "/p.txt", "wait 0.5", "fdes ramp 8 0.2", "fgains 0.1 1 80",
+                  "wait 0.3", "flaw direct", "wait 0.2", "stopgather"});
+    fs::remove(dir + "/p.txt");
+    const nlohmann::json side = nlohmann::json::parse(readAll(dir + "/g.csv.json"));
+    bool recorded = false;
+    for (const auto& c : side["commands"])
+        recorded = recorded || c["line"] == "fprofile 0 10 0.2 16 0.4 12";
+    EXPECT_TRUE(recorded) << side["commands"].dump();
+    const RerunResult r = rerun(dir + "/g.csv.json", dir + "/again");
+    EXPECT_TRUE(r.identical) << r.difference;
+    // the profile is in the recorded desired force (fdz = -F_d): 13 N at 0.1 s into it, 14 N
+    // at 0.3 s (within a tick's change)
+    const testing::Csv g(dir + "/g.csv");
+    ASSERT_GT(g.rows(), 200u);
+    const double t0 = g["t"][0];
+    int seen = 0;
+    for (std::size_t i = 0; i < g.rows(); ++i) {
+        if (std::abs(g["t"][i] - t0 - 0.1) < 1e-6) {
+            EXPECT_NEAR(g["fdz"][i], -13.0, 0.031);
+            ++seen;
+        }
+        if (std::abs(g["t"][i] - t0 - 0.3) < 1e-6) {
+            EXPECT_NEAR(g["fdz"][i], -14.0, 0.021);
+            ++seen;
+        }
+    }
+    EXPECT_EQ(seen, 2);
+
+    std::ofstream(dir + "/bad.txt") << "0 10\n0.5 12 7\n";
+    std::ostringstream out;
+    Shell shell(loadModelFile(testing::kitModelPath()), out, dir);
+    try {
+        shell.execute("fprofile " + dir + "/bad.txt");
+        ADD_FAILURE() << "accepted";
+    } catch (const ShellError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "fprofile: " + dir + "/bad.txt:2: expected 't F' (two numbers), got 3");
+    }
+    for (const auto& [line, said] : std::vector<std::pair<std::string, std::string>>{
+             {"fprofile 0 10 1", "fprofile: expected pairs T F, got 3 numbers"},
+             {"fprofile " + dir + "/none.txt", "fprofile: "},
+             {"fdes ramp 10", "fdes"},
+             {"fdes ramp 10 0", "fdes: T 0 is outside"}}) {
+        try {
+            shell.execute(line);
+            ADD_FAILURE() << "accepted: " << line;
+        } catch (const ShellError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(said, 0), 0u) << e.what();
+        } catch (const SessionError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(said, 0), 0u) << e.what();
+        }
+    }
 }
 
 }  // namespace

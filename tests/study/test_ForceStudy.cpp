@@ -176,8 +176,10 @@ double mapCount(const std::string& what) {
         EXPECT_NEAR(std::stod(row.at("contact stiffness k_e (N/m)")), k, 1e-3 * k);
         const double m = std::stod(row.at("mass along d (kg)"));
         const double kfp = std::stod(row.at("kfp"));
-        const bool predicted = sampled ? simulatedStable(m, k, 7.5, kfp, 10, 600)
-                                       : routhStable(m, k, 7.5, kfp, 10, 600);
+        // Khatib's law along d: m ẍ = m F*_f + (F_d − f_s), force gains m·k (ForceTask's
+        // defaults k_fi 1.4 1/(kg s), k_vf 85 1/s)
+        const bool predicted = sampled ? simulatedStable(m, k, 7.5, m * kfp, m * 1.4, m * 85)
+                                       : routhStable(m, k, 7.5, m * kfp, m * 1.4, m * 85);
         if (what == "sampled.cells") ++n;
         if (what == "sampled.unstable") n += !stable;
         if (what == "sampled.agree" || what == "continuous.agree") n += stable == predicted;
