@@ -1,11 +1,12 @@
 #include "control/ForceStability.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace osclab {
 
-double sampledSpectralRadius(const ForceLoop& l, double T) {
+double sampledSpectralRadius(const ForceLoop& l, double T, int delay) {
     // Φ and Γ from one exponential of the augmented [A B; 0 0] T.
     Eigen::Matrix3d aug = Eigen::Matrix3d::Zero();
     aug(0, 1) = 1.0;
@@ -15,13 +16,25 @@ double sampledSpectralRadius(const ForceLoop& l, double T) {
     const Eigen::Matrix3d E = (aug * T).exp();
     const Eigen::Matrix2d Phi = E.topLeftCorner<2, 2>();
     const Eigen::Vector2d Gam = E.topRightCorner<2, 1>();
-    // z = [x, v, I_{k−1}]: I_k = I_{k−1} − T f_k, f_k = k_e x + c_e v.
-    const Eigen::RowVector3d f(l.k_e, l.c_e, 0.0);
-    const Eigen::RowVector3d I = Eigen::RowVector3d(0, 0, 1) - T * f;
-    const Eigen::RowVector3d u = -l.kfp * f + l.kfi * I - Eigen::RowVector3d(0, l.kvf, 0);
-    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    // z = [x, v, I_{k−1}, u_{k−1} … u_{k−N}]: I_k = I_{k−1} − T f_k, f_k = k_e x + c_e v, the
+    // command u_k from them, the one applied u_{k−N}.
+    const int N = std::max(delay, 0), n = 3 + N;
+    Eigen::RowVectorXd f = Eigen::RowVectorXd::Zero(n), I = Eigen::RowVectorXd::Zero(n);
+    f(0) = l.k_e;
+    f(1) = l.c_e;
+    I(2) = 1.0;
+    I -= T * f;
+    Eigen::RowVectorXd u = -l.kfp * f + l.kfi * I;
+    u(1) -= l.kvf;
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
     M.topLeftCorner<2, 2>() = Phi;
-    M.topRows<2>() += Gam * u;
+    if (N == 0) {
+        M.topRows<2>() += Gam * u;
+    } else {
+        M.block(0, n - 1, 2, 1) = Gam;  // u_{k−N}
+        M.row(3) = u;                   // u_k, the next tick's u_{k−1}
+        for (int j = 1; j < N; ++j) M(3 + j, 2 + j) = 1.0;
+    }
     M.row(2) = I;
     return M.eigenvalues().cwiseAbs().maxCoeff();
 }

@@ -313,6 +313,9 @@ class Session {
     void settle(double tol = 1e-3, double timeout = 20.0);
     void setIntegrator(const std::string& name, std::optional<double> accuracy = std::nullopt);
     void setServoRate(double hz);  ///< sampled at hz (zero-order hold)
+    /// servo delay N: each tick's command applied N ticks later (the computation delay of a
+    /// real servo; 0 default, the lab's); the sampled servo only.
+    void setServoDelay(int ticks);
     /// `divergence SPEED|limits`: a run whose joint passes `rad_per_s` stops as diverged
     /// (DivergenceError); default 1000 rad/s; 0 (`limits`): each joint's own bound, ten times its
     /// velocity limit (1000 rad/s for a joint without one). SPEED in [0.1, 1e5] rad/s. Not

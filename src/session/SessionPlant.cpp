@@ -191,6 +191,14 @@ const std::vector<std::string>& Session::warnings() const {
     return m_->warnings;
 }
 
+void Session::setServoDelay(int ticks) {
+    const CallGuard guard(*this, "setServoDelay");
+    m_->setting("servo delay " + std::to_string(ticks), [&] {
+        Impl::ranged("servo", "N", ticks);
+        simulationSetting("servo delay", [&] { m_->sim->setServoDelay(ticks); });
+    });
+}
+
 void Session::setContinuous() {
     const CallGuard guard(*this, "setContinuous");
     m_->setting("servo continuous",

@@ -490,8 +490,11 @@ std::string Session::status() const {
         << s.policy()->name() << ", spline " << durationRuleName(p.limits.rule) << "\n"
         << m_->lawStatus() << "integrator " << s.options().integrator << " "
         << num(s.options().accuracy) << ", servo " << num(s.options().servo_rate) << " Hz"
-        << (s.options().sampled ? " (sampled)" : " (continuous)") << ", friction "
-        << (s.plant().frictionEnabled(s.state()) ? "on" : "off") << ", torqlim "
+        << (s.options().sampled ? " (sampled)" : " (continuous)")
+        << (s.options().servo_delay > 0
+                ? ", delay " + std::to_string(s.options().servo_delay) + " ticks (osclab's option)"
+                : std::string())
+        << ", friction " << (s.plant().frictionEnabled(s.state()) ? "on" : "off") << ", torqlim "
         << (s.plant().torqueLimitsEnabled(s.state()) ? "on" : "off") << " (" << s.torqueLimitTicks()
         << " ticks clamped), jlimit " << (s.plant().jointLimitsEnabled(s.state()) ? "on" : "off")
         << ", divergence "
@@ -595,6 +598,7 @@ std::string Session::settingsJson() const {
     j["integrator"] = s.options().integrator;
     j["accuracy"] = s.options().accuracy;
     j["servo_rate"] = s.options().servo_rate;
+    if (s.options().servo_delay > 0) j["servo_delay_ticks"] = s.options().servo_delay;  // else 0
     if (s.options().divergence != Simulation::kMaxJointSpeed)
         j["divergence_rad_s"] = s.options().divergence;  // 0: the velocity limits' (limits)
     j["sampled"] = s.options().sampled;

@@ -41,6 +41,8 @@ const std::vector<ValueRange>& valueRanges() {
          "from a hundredth to a hundred times the model's value"},
         {"servo", "HZ", 1, 1e5, false, false, "Hz",
          "below 1 Hz nothing is controlled; 1e5 Hz is 100 times a real servo"},
+        {"servo", "N", 0, 1000, false, false, "ticks",
+         "the computation delay, up to a second at 1 kHz"},
         {"startgather", "RATE", 0.01, 1e5, false, false, "Hz", "one row per 100 s to 1e5 rows/s"},
         {"simspeed", "RATE", 1e-3, 1e3, false, false, "x real time",
          "from a thousandth of real time (a slow motion) to a thousand times it"},

@@ -465,6 +465,13 @@ void Shell::cmdIntegrator(const Args& a) {
 }
 
 void Shell::cmdServo(const Args& a) {
+    if (a.size() >= 1 && a[0] == "delay") {
+        expectArgs(a, 2, 2);
+        const double n = ranged(a, 1, "N");
+        if (n != std::floor(n))
+            throw ShellError("servo delay: N must be a whole number of ticks, got " + a[1]);
+        return session_->setServoDelay(static_cast<int>(n));
+    }
     expectArgs(a, 1, 1);
     if (a[0] == "continuous") {
         session_->setContinuous();

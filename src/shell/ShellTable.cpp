@@ -182,8 +182,9 @@ std::vector<Shell::Command> Shell::sessionCommands() {
          "cvode-adams, rk4 (one step per servo tick), dopri5 (error-controlled; rk4 and dopri5 on "
          "osclab's own dynamics: sampled servo, no friction, stops or contact)",
          &Shell::cmdIntegrator},
-        {"servo", "servo HZ|continuous",
-         "sample the controller at HZ (zero-order hold), or evaluate it continuously",
+        {"servo", "servo HZ|continuous | servo delay N",
+         "sample the controller at HZ (zero-order hold), or evaluate it continuously; delay: "
+         "each tick's command applied N ticks later (0, the lab's)",
          &Shell::cmdServo},
         {"friction", "friction on|off", "joint friction in the plant", &Shell::cmdPlantEffect},
         {"divergence", "divergence SPEED|limits",

@@ -1,6 +1,7 @@
 #include "simulation/Simulation.h"
 
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <sstream>
 
@@ -115,15 +116,35 @@ class Simulation::Servo : public CommandSource, public SampledModel {
         tick_memory_ = tick;
         command(state, held_);
         sampled_time_ = state.getTime();
+        // A computation delay of N ticks: the command of tick k is applied from tick k + N on
+        // (before the first N, the first command, as of a loop that ran at this state); a
+        // sample between ticks (a mode's start) changes nothing applied.
+        const Command* applied = &held_;
+        if (delay_ > 0 && !continuous_) {
+            if (in_flight_.empty()) {
+                in_flight_.assign(static_cast<std::size_t>(delay_), held_);
+                delayed_ = held_;
+            }
+            if (tick) {
+                in_flight_.push_back(held_);
+                delayed_ = in_flight_.front();
+                in_flight_.pop_front();
+            }
+            applied = &delayed_;
+        }
         if (tick && plant_.torqueLimitsEnabled(state)) {
             for (int i = 0; i < plant_.dof(); ++i) {
-                if (std::abs(held_.tau[i]) > plant_.model().joints[i].torque_limit) {
+                if (std::abs(applied->tau[i]) > plant_.model().joints[i].torque_limit) {
                     ++limit_ticks_;
                     break;
                 }
             }
         }
-        plant_.setCommandedTorque(state, held_.tau, held_.fallback);
+        plant_.setCommandedTorque(state, applied->tau, applied->fallback);
+    }
+    void setDelay(int ticks) {
+        delay_ = ticks;
+        in_flight_.clear();
     }
 
     const OpSpaceData* modelAt(const State& state) const override {
@@ -174,6 +195,9 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     mutable const OpSpaceData* plant_model_ = &data_;  // data_ or the stepper's last stage
     mutable Eigen::VectorXd q_, dq_;                   // scratch: no allocation per tick
     Command held_;                                     // scratch for the sampled command
+    int delay_ = 0;                                    // servo ticks (SimulationOptions)
+    std::deque<Command> in_flight_;                    // the delayed commands, oldest first
+    Command delayed_;                                  // the one applied now
     double sampled_time_ = -1e300;
     std::unique_ptr<Controller> controller_;
     mutable ControllerWorkspace workspace_;  // the controller's scratch: this servo's own
@@ -205,6 +229,7 @@ Simulation::Simulation(RobotModel model, SimulationOptions options, Scene scene)
     servo_->stepper = stepper_.get();
     servo_->period_ = period();
     servo_->continuous_ = !options_.sampled;
+    servo_->setDelay(options_.sampled ? options_.servo_delay : 0);
     installWatch();
     if (!options_.sampled) plant_->setContinuousSource(servo_.get());
     if (plant_->scene()) servo_->setSensor(SensorModel{}, state);
@@ -400,7 +425,22 @@ void Simulation::setServoRate(double hz) {
     restartFrom(state());
 }
 
+void Simulation::setServoDelay(int ticks) {
+    if (ticks < 0 || ticks > kMaxServoDelay) {
+        throw std::invalid_argument("the servo delay must be 0 to " +
+                                    std::to_string(kMaxServoDelay) + " ticks, got " +
+                                    std::to_string(ticks));
+    }
+    if (ticks > 0 && !options_.sampled)
+        throw std::invalid_argument("a delay needs the sampled servo (servo HZ), not continuous");
+    options_.servo_delay = ticks;
+    servo_->setDelay(ticks);
+    restartFrom(state());
+}
+
 void Simulation::setSampled(bool sampled) {
+    if (!sampled && options_.servo_delay > 0)
+        throw std::invalid_argument("the continuous servo has no delay: servo delay 0 first");
     StepperConditions c = conditions(state());
     c.sampled = sampled;
     requireSupport(*stepper_, c);

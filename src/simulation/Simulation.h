@@ -31,6 +31,7 @@ struct SimulationOptions {
     double accuracy = 1e-6;
     double servo_rate = 1000.0;  ///< Hz
     bool sampled = true;         ///< zero-order hold at the servo rate; false: continuous
+    int servo_delay = 0;  ///< ticks between a sample and its command (sampled only; 0 to 1000)
     /// The joint speed (rad/s) past which a run has diverged, for every joint (default
     /// kMaxJointSpeed); 0: each joint's own, kDivergenceFactor times its velocity limit
     /// (kMaxJointSpeed without one).
@@ -79,6 +80,10 @@ class Simulation {
     /// run under the new setting (rk4: continuous control, friction, stops).
     void setIntegrator(const std::string& name, double accuracy);
     void setServoRate(double hz);
+    /// The servo's computation delay: the command of each tick applied `ticks` ticks later
+    /// (0 to kMaxServoDelay; the sampled servo only). Throws std::invalid_argument.
+    void setServoDelay(int ticks);
+    static constexpr int kMaxServoDelay = 1000;
     void setSampled(bool sampled);
     void setFriction(bool on);
     void setTorqueLimits(bool on);

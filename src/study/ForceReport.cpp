@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -21,9 +22,12 @@ using report::fmt;
 namespace {
 
 const char* lawTitle(const std::string& law) {
-    if (law == "unified") return "unified, dynamic (through Lambda)";
-    if (law == "nonunified") return "unified, non-dynamic (J^T F + G)";
-    return "impedance (Hogan), natural inertia";
+    if (law == "unified") return "Khatib's unified law";
+    if (law == "direct") return "the direct force command";
+    if (law == "nonunified") return "the non-dynamic form (Lambda -> 1 kg)";
+    if (law == "nonunified-matched") return "the non-dynamic form at matched stiffness";
+    if (law == "impedance") return "impedance at its own gains";
+    return "impedance matched to the unified law";
 }
 
 const ForceMetrics& run(const ForceStudyResult& r, const std::string& arm, const std::string& law) {
@@ -54,7 +58,7 @@ const char* const kCsv = "set datafile separator ','\n";
 void plotLaws(report::Plotter& p, const fs::path& out) {
     const fs::path runs = out / "runs";
     std::string force, path;
-    const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c"};
+    const char* colors[] = {"#1f77b4", "#ff7f0e", "#d62728", "#9467bd", "#2ca02c", "#8c564b"};
     int i = 0;
     for (const std::string& law : forceLaws()) {
         const fs::path data = out / "plots" / ("puma_" + law + ".derived.csv");
@@ -79,28 +83,45 @@ void plotLaws(report::Plotter& p, const fs::path& out) {
                              path);
 }
 
-// The stability maps, at 1 kHz and continuous.
+// A map's cells: one configuration, servo and delay.
+struct MapGroup {
+    std::string id, title, configuration;
+    bool sampled;
+    int delay;
+};
+const std::vector<MapGroup>& mapGroups() {
+    static const std::vector<MapGroup> v = {
+        {"stability_1khz", "the press, 1 kHz servo", "press", true, 0},
+        {"stability_continuous", "the press, continuous servo", "press", false, 0},
+        {"stability_delay1", "the press, 1 kHz servo, one tick of delay", "press", true, 1},
+        {"stability_reach", "the reach (20 N), 1 kHz servo", "reach", true, 0}};
+    return v;
+}
+bool inGroup(const StabilityCell& c, const MapGroup& g) {
+    return c.configuration == g.configuration && c.sampled == g.sampled && c.delay == g.delay;
+}
+
+// The stability maps: measured (filled: stable, cross: not), predicted (the open square's
+// colour: green stable, red unstable).
 void plotMaps(report::Plotter& p, const ForceStudyResult& r, const fs::path& out) {
-    // The stability map: measured (filled: stable, cross: not), predicted (the open square's
-    // colour: green stable, red unstable).
-    for (const bool sampled : {true, false}) {
-        const fs::path data =
-            out / "plots" / (std::string("map_") + (sampled ? "1khz" : "continuous") + ".csv");
+    for (const MapGroup& group : mapGroups()) {
+        const fs::path data = out / "plots" / ("map_" + group.id + ".csv");
         std::ostringstream s;
         s << "stiffness_Pa,kfp,stable,predicted_stable\n";
         for (const StabilityCell& c : r.map)
-            if (c.sampled == sampled)
+            if (inGroup(c, group))
                 s << c.stiffness << "," << c.kfp << "," << c.stable << "," << c.predicted_stable
                   << "\n";
         report::writeFile(data, s.str());
         const std::string src = report::gnuplotFile(data) + " every ::1 using 1";
-        p.plot(std::string("stability_") + (sampled ? "1khz" : "continuous"),
-               std::string(kCsv) + "set title 'Unified law, " +
-                   (sampled ? std::string("1 kHz servo") : std::string("continuous servo")) +
-                   ": stable (dot) or not (cross), predicted stable (green) or not (red)'\n"
-                   "set logscale xy\nset format x '10^{%L}'\nset xrange [3e4:3e10]\n"
-                   "set yrange [0.05:200]\nset xlabel 'surface stiffness k (Pa)'\n"
-                   "set ylabel 'force gain k_{fp}'\nset key outside right top\n"
+        p.plot(group.id,
+               std::string(kCsv) + "set title " +
+                   report::gnuplotString("Khatib's law, " + group.title +
+                                         ": stable (dot) or not (cross), predicted stable "
+                                         "(green) or not (red)") +
+                   "\nset logscale xy\nset format x '10^{%L}'\nset xrange [3e4:3e10]\n"
+                   "set yrange [0.005:20]\nset xlabel 'surface stiffness k (Pa)'\n"
+                   "set ylabel 'force gain k_{fp} (1/kg)'\nset key outside right top\n"
                    "plot " +
                    src +
                    ":($4 > 0 ? $2 : 1/0) with points pt 5 ps 4 lc rgb '#a0d8a0' "
@@ -174,31 +195,66 @@ void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::strin
 }
 
 report::Table lawsTable(const ForceStudyResult& r) {
-    report::Table t{
-        {"arm", "law", "impact peak (N)", "settling after contact (s)",
-         "force error RMS, slide (N)", "force error peak, slide (N)", "path error RMS (mm)",
-         "path error peak (mm)", "friction |f_t|/f_n", "lift-off height (mm)",
-         "peak energy residual (J)", "posture RMS (rad)", "status"},
-        {}};
+    report::Table t{{"arm",
+                     "law",
+                     "how compared",
+                     "gains (SI)",
+                     "impact peak (N)",
+                     "settling after contact (s)",
+                     "sliding (s)",
+                     "force error RMS, sliding (N)",
+                     "force error peak, sliding (N)",
+                     "path error RMS, sliding (mm)",
+                     "path error peak, sliding (mm)",
+                     "holding after the stop (s)",
+                     "force error RMS, holding (N)",
+                     "force error peak, holding (N)",
+                     "friction |f_t|/f_n",
+                     "lift-off height (mm)",
+                     "peak energy residual (J)",
+                     "posture RMS, sliding (rad)",
+                     "posture peak, sliding (rad)",
+                     "status"},
+                    {}};
     for (const ForceMetrics& m : r.runs)
-        t.rows.push_back({m.arm, m.law, fmt(m.impact_peak), fmt(m.settle_time), fmt(m.force_rms),
-                          fmt(m.force_peak), fmt(1e3 * m.path_rms), fmt(1e3 * m.path_peak),
-                          fmt(m.friction_ratio), fmt(1e3 * m.lift),
-                          fmt(m.peak_energy_residual, "%.2g"), fmt(m.posture_rms),
+        t.rows.push_back({m.arm,
+                          m.law,
+                          m.footing,
+                          m.gains,
+                          fmt(m.impact_peak),
+                          fmt(m.settle_time),
+                          fmt(m.sliding.duration),
+                          fmt(m.sliding.force_rms),
+                          fmt(m.sliding.force_peak),
+                          fmt(1e3 * m.sliding.path_rms),
+                          fmt(1e3 * m.sliding.path_peak),
+                          fmt(m.holding.duration),
+                          fmt(m.holding.force_rms),
+                          fmt(m.holding.force_peak),
+                          fmt(m.friction_ratio),
+                          fmt(1e3 * m.lift),
+                          fmt(m.peak_energy_residual, "%.2g"),
+                          fmt(m.sliding.posture_rms),
+                          fmt(m.sliding.posture_peak),
                           m.ok ? "ok" : m.error});
     return t;
 }
 
 report::Table mapTable(const ForceStudyResult& r) {
-    report::Table t{{"surface k (Pa)", "contact stiffness k_e (N/m)", "mass along d (kg)", "kfp",
-                     "servo", "force swing, 1.2-1.5 s (N)", "mean force (N)", "measured",
-                     "predicted (spectral radius | pole abscissa 1/s)", "prediction", "status"},
+    report::Table t{{"configuration", "F_d (N)", "surface k (Pa)", "contact stiffness k_e (N/m)",
+                     "mass along d (kg)", "k_fp (1/kg)", "servo", "delay (ticks)",
+                     "force swing, 0.5-1 s (N)", "force swing, 1-1.5 s (N)", "mean force (N)",
+                     "measured", "predicted (spectral radius | pole abscissa 1/s)", "prediction",
+                     "sqrt(k_e k_fp) T", "sqrt(k_e (1 + m k_fp) / m) T", "status"},
                     {}};
     for (const StabilityCell& c : r.map)
-        t.rows.push_back({fmt(c.stiffness), fmt(c.k_e), fmt(c.m), fmt(c.kfp),
-                          c.sampled ? "1 kHz" : "continuous", fmt(c.force_swing), fmt(c.force_mean),
+        t.rows.push_back({c.configuration, fmt(c.force), fmt(c.stiffness), fmt(c.k_e), fmt(c.m),
+                          fmt(c.kfp), c.sampled ? "1 kHz" : "continuous", std::to_string(c.delay),
+                          fmt(c.swing_first), fmt(c.force_swing), fmt(c.force_mean),
                           c.stable ? "stable" : "unstable", fmt(c.predicted),
-                          c.predicted_stable ? "stable" : "unstable", c.ok ? "ok" : c.error});
+                          c.predicted_stable ? "stable" : "unstable",
+                          c.sampled ? fmt(c.criterion_gain) : "-",
+                          c.sampled ? fmt(c.criterion_frequency) : "-", c.ok ? "ok" : c.error});
     return t;
 }
 
@@ -233,60 +289,168 @@ Stated stated(const fs::path& runs, report::Claims& c) {
     return s;
 }
 
+// "A, B and C" of the laws' titles in the order of `key` (smallest first).
+std::string ordered(const ForceStudyResult& r, const std::vector<std::string>& laws,
+                    const std::function<double(const ForceMetrics&)>& key) {
+    std::vector<std::string> v = laws;
+    std::stable_sort(v.begin(), v.end(), [&](const std::string& a, const std::string& b) {
+        return key(run(r, "puma", a)) < key(run(r, "puma", b));
+    });
+    std::string out;
+    for (std::size_t i = 0; i < v.size(); ++i)
+        out += (i == 0 ? "" : i + 1 == v.size() ? " and " : ", ") + std::string(lawTitle(v[i]));
+    return out;
+}
+
+// The six laws' value of `metric`, each a claim "puma.LAW.ID": "a N under X, b N under Y, ...".
+std::string perLaw(const ForceStudyResult& r, report::Claims& c, const std::string& id,
+                   const std::function<double(const ForceMetrics&)>& metric, const char* unit) {
+    std::string out;
+    const auto& laws = forceLaws();
+    for (std::size_t i = 0; i < laws.size(); ++i) {
+        out += (i == 0                 ? ""
+                : i + 1 == laws.size() ? " and "
+                                       : ", ") +
+               c.say("puma." + laws[i] + "." + id, metric(run(r, "puma", laws[i])), "%.3g") + " " +
+               unit + " under " + lawTitle(laws[i]);
+    }
+    return out;
+}
+
 std::string lawFindings(const ForceStudyResult& r, const Stated& p, report::Claims& c) {
-    const ForceMetrics &u = run(r, "puma", "unified"), &n = run(r, "puma", "nonunified"),
-                       &z = run(r, "puma", "impedance");
+    const ForceMetrics &u = run(r, "puma", "unified"), &z = run(r, "puma", "impedance"),
+                       &zm = run(r, "puma", "impedance-matched"), &n = run(r, "puma", "nonunified"),
+                       &nm = run(r, "puma", "nonunified-matched");
     std::ostringstream s;
-    s << "While the tool slides " << c.say("puma.unified.slide_cm", 100 * u.slide_length, "%.0f")
-      << " cm on the table, the unified law holds the pressing force within "
-      << c.say("puma.unified.force_peak", u.force_peak, "%.3g") << " N of " << p.force << " N ("
-      << c.say("puma.unified.force_rms", u.force_rms, "%.3g") << " N RMS); its non-dynamic "
-      << "counterpart within " << c.say("puma.nonunified.force_peak", n.force_peak, "%.3g")
-      << " N and impedance within " << c.say("puma.impedance.force_peak", z.force_peak, "%.3g")
-      << " N. Along the surface the dynamic law keeps the tip "
-      << c.say("puma.unified.path_rms_mm", 1e3 * u.path_rms, "%.3g")
-      << " mm RMS off its path, the non-dynamic one "
-      << c.say("puma.nonunified.path_rms_mm", 1e3 * n.path_rms, "%.3g")
-      << " mm: without Λ the lab's gains are a soft spring against friction. The impact at "
-      << "the approach speed peaks at " << c.say("puma.unified.impact_peak", u.impact_peak, "%.3g")
-      << " N under the unified law and "
-      << c.say("puma.impedance.impact_peak", z.impact_peak, "%.3g")
-      << " N under impedance, which has no force loop: the surface and the spring ring until the "
-      << "damping stops them. The unified law settles within 5 % of the desired force "
-      << c.say("puma.unified.settle", u.settle_time, "%.3g") << " s after contact. Sliding, "
-      << "the tangential force is " << c.say("puma.unified.friction", u.friction_ratio, "%.3g")
+    s << "The slide's window runs from the `track` to the `release` command. Sliding is its rows "
+         "whose slip exceeds "
+      << c.say("param.sliding_cm_s", 100 * kSlidingSlip, "%g")
+      << " cm/s: " << c.say("puma.unified.sliding_s", u.sliding.duration, "%.3g")
+      << " s of it under Khatib's law, as the tool slides "
+      << c.say("puma.unified.slide_cm", 100 * u.slide_length, "%.0f")
+      << " cm; the stop and the hold after the last of them are a window of their own ("
+      << c.say("puma.unified.holding_s", u.holding.duration, "%.3g")
+      << " s). Every law runs the same task from the same start; the table says how each is set "
+         "against Khatib's law, its gains in SI units.\n\n";
+    const auto rms = [](const ForceMetrics& m) { return m.sliding.force_rms; };
+    s << "While the tool slides, the pressing force's error from " << p.force << " N is "
+      << perLaw(r, c, "sliding_force_rms", rms, "N RMS") << ". Its peaks while sliding are "
+      << perLaw(
+             r, c, "sliding_force_peak", [](const ForceMetrics& m) { return m.sliding.force_peak; },
+             "N")
+      << ". By the RMS while sliding the order, best first, is " << ordered(r, forceLaws(), rms)
+      << ".\n\n";
+    s << "Holding after the stop, the errors are "
+      << perLaw(
+             r, c, "holding_force_rms", [](const ForceMetrics& m) { return m.holding.force_rms; },
+             "N RMS")
+      << "; the peaks there "
+      << perLaw(
+             r, c, "holding_force_peak", [](const ForceMetrics& m) { return m.holding.force_peak; },
+             "N")
+      << ".\n\n";
+    s << "Along the surface, while sliding, Khatib's law keeps the tip "
+      << c.say("puma.unified.sliding_path_rms_mm", 1e3 * u.sliding.path_rms, "%.3g")
+      << " mm RMS off its path, its non-dynamic form "
+      << c.say("puma.nonunified.sliding_path_rms_mm", 1e3 * n.sliding.path_rms, "%.3g")
+      << " mm with Λ → 1 kg (the lab's gains then a spring of " << p.kp
+      << " N/m against friction) and "
+      << c.say("puma.nonunified-matched.sliding_path_rms_mm", 1e3 * nm.sliding.path_rms, "%.3g")
+      << " mm at matched stiffness (Λ → Λ at the start). The impact at the approach speed peaks "
+         "at "
+      << c.say("puma.unified.impact_peak", u.impact_peak, "%.3g")
+      << " N under Khatib's law; under impedance it peaks at "
+      << c.say("puma.impedance.impact_peak", z.impact_peak, "%.3g") << " N at its own damping ("
+      << c.say("param.impedance_D", z.impedance_damping, "%.4g") << " N s/m) and "
+      << c.say("puma.impedance-matched.impact_peak", zm.impact_peak, "%.3g")
+      << " N at the unified law's damping along d ("
+      << c.say("param.matched_D", zm.impedance_damping, "%.4g") << " N s/m, with the stiffness "
+      << c.say("param.matched_K", zm.impedance_stiffness, "%.4g")
+      << " N/m). Khatib's law settles within 5 % of the desired force "
+      << c.say("puma.unified.settle", u.settle_time, "%.3g")
+      << " s after contact, impedance at its own gains "
+      << c.say("puma.impedance.settle", z.settle_time, "%.3g") << " s and matched "
+      << c.say("puma.impedance-matched.settle", zm.settle_time, "%.3g")
+      << " s. Sliding, the tangential force is "
+      << c.say("puma.unified.friction", u.friction_ratio, "%.3g")
       << " of the normal force, the scene's dynamic friction coefficient. The energy balance "
       << "closes to " << c.say("puma.unified.energy", u.peak_energy_residual, "%.2g")
       << " J through impact, holding, sliding and lift-off.";
     return s.str();
 }
 
-std::string mapFindings(const ForceStudyResult& r, report::Claims& c) {
-    long sampled = 0, agree = 0, unstable = 0, cont = 0, cont_stable = 0, cont_agree = 0;
-    for (const StabilityCell& x : r.map) {
-        if (x.sampled) {
-            ++sampled;
-            agree += x.stable == x.predicted_stable;
-            unstable += !x.stable;
+// The largest stable and the smallest unstable value of a criterion over `cells`, and whether
+// it separates them.
+struct Separation {
+    double max_stable = 0, min_unstable = 1e300;
+    long stable = 0, unstable = 0;
+    bool separates() const { return stable > 0 && unstable > 0 && max_stable < min_unstable; }
+};
+Separation separation(const std::vector<const StabilityCell*>& cells,
+                      double StabilityCell::*criterion) {
+    Separation s;
+    for (const StabilityCell* x : cells) {
+        if (x->stable) {
+            s.max_stable = std::max(s.max_stable, x->*criterion);
+            ++s.stable;
         } else {
-            ++cont;
-            cont_stable += x.stable;
-            cont_agree += x.stable == x.predicted_stable;
+            s.min_unstable = std::min(s.min_unstable, x->*criterion);
+            ++s.unstable;
         }
     }
+    return s;
+}
+
+std::string separationText(const Separation& s, const std::string& id, const std::string& name,
+                           report::Claims& c) {
+    if (s.stable == 0 || s.unstable == 0)
+        return name + " cannot be judged here (every cell " +
+               (s.unstable == 0 ? "settled" : "oscillated") + ")";
+    return name + (s.separates() ? " separates them" : " does not separate them") +
+           " (largest stable " + c.say(id + ".max_stable", s.max_stable, "%.3g") +
+           ", smallest unstable " + c.say(id + ".min_unstable", s.min_unstable, "%.3g") + ")";
+}
+
+std::string mapFindings(const ForceStudyResult& r, report::Claims& c) {
     std::ostringstream s;
-    s << "At the 1 kHz servo " << c.count("map.sampled.unstable", unstable) << " of "
-      << c.count("map.sampled.cells", sampled)
-      << " cells do not settle (their force's swing holds or grows), where the contact is stiff "
-         "and the force gain high: the loop "
-      << "along the pressed direction is a mass on the contact's spring whose force is sampled "
-      << "and held, and its discrete poles leave the unit circle once the contact's natural "
-      << "frequency times the period grows past what the gain allows. The closed-loop model "
-      << "(control/ForceStability.h) predicts " << c.count("map.sampled.agree", agree)
-      << " of these outcomes. With the continuous servo "
-      << c.count("map.continuous.stable", cont_stable) << " of the same cells settle and "
-      << "the model, whose continuous poles have negative real parts for every positive gain "
-      << "here, predicts " << c.count("map.continuous.agree", cont_agree) << ".";
+    s << "Each cell presses the tool at rest 20 % past its desired force and holds for "
+      << c.say("param.map_s", MapWindows{}.last_to, "%g")
+      << " s. A cell is stable when the pressing force's peak-to-peak over the last 0.5 s is "
+         "below "
+      << c.say("param.settled_mN", 1e3 * kSettledSwing, "%g") << " mN, or at most "
+      << c.say("param.decay_pct", 100 * kDecayRatio, "%g")
+      << " % of that over the 0.5 s before it (from 0.5 s, past the press's first transient) "
+         "with the contact held (the force above zero throughout): it settled, or it still "
+         "decays. Any other swing, however small, is a sustained oscillation, and one that "
+         "loses the contact a limit cycle. ";
+    std::vector<const StabilityCell*> sampled_no_delay;
+    for (const MapGroup& g : mapGroups()) {
+        long cells = 0, unstable = 0, agree = 0;
+        double mass = 0;
+        for (const StabilityCell& x : r.map) {
+            if (!inGroup(x, g)) continue;
+            ++cells;
+            unstable += !x.stable;
+            agree += x.stable == x.predicted_stable;
+            mass += x.m;
+            if (g.sampled && g.delay == 0) sampled_no_delay.push_back(&x);
+        }
+        const std::string k = "map." + g.id.substr(10);  // "map.1khz", "map.delay1", ...
+        mass /= std::max(cells, 1L);  // the cells' mean (the press sits deeper on softer tables)
+        s << "For " << g.title << " (" << c.say(k + ".mass", mass, "%.3g") << " kg along d) "
+          << c.count(k + ".unstable", unstable) << " of " << c.count(k + ".cells", cells)
+          << " cells do not settle and the closed-loop model (control/ForceStability.h"
+          << (g.sampled ? ", the sampled loop" : ", the continuous poles") << ") predicts "
+          << c.count(k + ".agree", agree) << " of the outcomes. ";
+    }
+    s << "Over the 1 kHz cells without delay of both configurations, "
+      << separationText(separation(sampled_no_delay, &StabilityCell::criterion_gain),
+                        "map.criterion.gain", "sqrt(k_e k_fp) T", c)
+      << "; "
+      << separationText(separation(sampled_no_delay, &StabilityCell::criterion_frequency),
+                        "map.criterion.frequency", "sqrt(k_e (1 + m k_fp) / m) T", c)
+      << ". Under Khatib's law the force loop along d is m x'' = m F*_f + F_d - f_s, so its gain "
+         "through the contact is k_e k_fp whatever the mass m.";
     return s.str();
 }
 
@@ -354,21 +518,31 @@ std::vector<std::string> writeForceReport(const ForceStudyResult& r, const Force
         "Simbody's Hertz contact with Hunt-Crossley dissipation and friction). The motion law is "
         "the lab's (kp " +
         p.kp + ", kv " + p.kv +
-        ", its limits); the force law, along the "
-        "table's normal, is osclab's addition: Khatib's unified motion/force control and Hogan's "
-        "impedance (docs/control.md).");
-    rep.heading("Three laws, one task");
+        ", its limits); the force law, along the table's normal, is osclab's addition "
+        "(docs/control.md): Khatib's unified motion/force control (1987, the default), "
+        "F = Lambda Omega F*_m + Omega~ F_d + Lambda Omega~ F*_f + mu + p, its force loop "
+        "through Lambda; beside it the direct force command (an option), the non-dynamic form "
+        "(Lambda -> 1, and Lambda at the start: matched stiffness) and Hogan's impedance at its "
+        "own gains and matched to the unified law along d.");
+    rep.heading("Six laws, one task");
     rep.figures(out / "plots", "plots", {"force_time", "path_error"});
-    rep.paragraph(lawFindings(r, p, c));
+    {
+        const std::string text = lawFindings(r, p, c);  // paragraphs apart by blank lines
+        std::size_t from = 0;
+        for (std::size_t at; (at = text.find("\n\n", from)) != std::string::npos; from = at + 2)
+            rep.paragraph(text.substr(from, at - from));
+        rep.paragraph(text.substr(from));
+    }
     rep.view(sceneView("force-puma",
-                       "in 3-D: the three laws on the table, the contact force as an arrow",
+                       "in 3-D: three of the laws on the table, the contact force as an arrow",
                        "puma560.yaml", "table.yaml", out / "runs",
                        {{"unified", "puma_unified.csv"},
                         {"non-dynamic", "puma_nonunified.csv"},
                         {"impedance", "puma_impedance.csv"}}));
     rep.table(laws);
     rep.heading("Where the force loop goes unstable");
-    rep.figures(out / "plots", "plots", {"stability_1khz", "stability_continuous"});
+    rep.figures(out / "plots", "plots",
+                {"stability_1khz", "stability_continuous", "stability_delay1", "stability_reach"});
     rep.paragraph(mapFindings(r, c));
     rep.table(map);
     rep.heading("Integrators on stiff contact");
@@ -381,11 +555,19 @@ std::vector<std::string> writeForceReport(const ForceStudyResult& r, const Force
     rep.paragraph(
         "The FR3 presses " + p.force + " N on a plane tilted 15 deg and slides " +
         c.say("fr3.unified.slide_cm", 100 * f.slide_length, "%.0f") +
-        " cm along it, its posture task in the null space of the pose. The force stays within " +
-        c.say("fr3.unified.force_peak", f.force_peak, "%.3g") + " N of " + p.force + " N (" +
-        c.say("fr3.unified.force_rms", f.force_rms, "%.3g") + " N RMS) and the tip " +
-        c.say("fr3.unified.path_rms_mm", 1e3 * f.path_rms, "%.3g") +
-        " mm RMS off its path along the plane.");
+        " cm along it, its posture task in the null space of the pose. While it slides the "
+        "force's error is " +
+        c.say("fr3.unified.sliding_force_rms", f.sliding.force_rms, "%.3g") + " N RMS (peak " +
+        c.say("fr3.unified.sliding_force_peak", f.sliding.force_peak, "%.3g") + " N) and the tip " +
+        c.say("fr3.unified.sliding_path_rms_mm", 1e3 * f.sliding.path_rms, "%.3g") +
+        " mm RMS off its path along the plane. Its posture strays from the posture task's "
+        "goal by up to " +
+        c.say("fr3.unified.sliding_posture_peak", f.sliding.posture_peak, "%.3g") + " rad (" +
+        c.say("fr3.unified.sliding_posture_rms", f.sliding.posture_rms, "%.3g") +
+        " rad RMS) while sliding: the pose task takes six of the arm's seven directions and "
+        "the posture task acts only in the one left, through the null-space projector, so the "
+        "elbow drifts as the slide carries the hand away; the posture is not held, only "
+        "pulled on.");
     rep.view(sceneView("force-fr3", "in 3-D: the FR3 on the tilted plane", "fr3.yaml",
                        "tilted.yaml", out / "runs", {{"unified", "fr3_unified.csv"}}));
     rep.write(out);

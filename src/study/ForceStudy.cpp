@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <ostream>
 #include <sstream>
 
@@ -95,7 +96,46 @@ std::string decadeName(double v) {
 }
 
 const std::vector<std::string>& forceLaws() {
-    static const std::vector<std::string> v = {"unified", "nonunified", "impedance"};
+    static const std::vector<std::string> v = {
+        "unified", "direct", "nonunified", "nonunified-matched", "impedance", "impedance-matched"};
+    return v;
+}
+
+double massAlongNormal(const Session& s) {
+    return 1.0 / s.simulation().model().Lambda_inv(2, 2);  // d = −z: 1 / dᵀ Λ⁻¹ d
+}
+
+CpodesFailures cpodesFailures(const std::string& printed, std::string& rest) {
+    const std::string tag = "[CPODES ERROR]";
+    CpodesFailures f;
+    rest.clear();
+    std::istringstream lines(printed);
+    bool inside = false;
+    for (std::string line; std::getline(lines, line);) {
+        const auto b = line.find_first_not_of(" \t");
+        if (line.rfind(tag, 0) == 0) {  // a block: the tag, its lines, a blank line
+            inside = true;
+            ++f.count;
+            continue;
+        }
+        if (inside) {
+            if (b == std::string::npos) {
+                inside = false;
+            } else if (f.count == 1 && f.first.size() < 200) {
+                f.first += (f.first.empty() ? "" : " ") + line.substr(b);
+            }
+            continue;
+        }
+        if (b != std::string::npos || !rest.empty()) rest += line + "\n";
+    }
+    return f;
+}
+
+const std::vector<MapConfiguration>& mapConfigurations() {
+    // The study's press (7.07 kg along d), and the arm reaching nearer its base, its
+    // mass along d other, pressing 20 N (a stiffer contact: Hertz's k_e grows with F^(1/3)).
+    static const std::vector<MapConfiguration> v = {{"press", {0.6, 0.1, 0}, 10.0},
+                                                    {"reach", {0.35, 0.3, 0}, 20.0}};
     return v;
 }
 
@@ -123,41 +163,59 @@ ForceMetrics analyzeForceRun(const GatherFile& g, double force, double t0, doubl
     if (first == g.size()) throw std::runtime_error(g.path() + ": no contact");
     m.t_contact = g[first].t;
     double settled_at = m.t_contact;
-    double sf = 0, sp = 0, posture = 0, ratio = 0;
-    double nf = 0, nr = 0;  // counts, as doubles for the means
+    std::size_t last_sliding = 0;  // the last sliding row of the window (0: none)
+    for (std::size_t i = first; i < g.size(); ++i) {
+        const GatherRow& r = g[i];
+        const double e = std::abs(pressing(r) - force);
+        if (r.t <= m.t_contact + 0.3) m.impact_peak = std::max(m.impact_peak, pressing(r));
+        if (r.t < t0 && e >= 0.05 * force) settled_at = r.t;
+        if (r.t >= t0 && r.t <= t1 && r.slip > kSlidingSlip) last_sliding = i;
+    }
+    const double period = (g[g.size() - 1].t - g[0].t) / static_cast<double>(g.size() - 1);
+    struct Sums {
+        double f = 0, p = 0, q = 0, n = 0;
+    } sums[2];
+    double ratio = 0, nr = 0;
     Vector3d c0 = Vector3d::Zero(), c1 = Vector3d::Zero();
     bool started = false;
     for (std::size_t i = first; i < g.size(); ++i) {
         const GatherRow& r = g[i];
-        const double f = pressing(r), e = std::abs(f - force);
-        if (r.t <= m.t_contact + 0.3) m.impact_peak = std::max(m.impact_peak, f);
-        if (r.t < t0 && e >= 0.05 * force) settled_at = r.t;
-        m.peak_energy_residual = std::max(m.peak_energy_residual, std::abs(r.ebal));
         if (r.t < t0 || r.t > t1) continue;
-        sf += e * e;
-        m.force_peak = std::max(m.force_peak, e);
-        Vector3d dp = r.p - r.p_d;
-        dp -= normal * normal.dot(dp);  // along the surface
-        sp += dp.squaredNorm();
-        m.path_peak = std::max(m.path_peak, dp.norm());
-        posture += r.posture_err * r.posture_err;
-        ++nf;
         if (!started) c0 = r.contact_point;
         started = true;
         c1 = r.contact_point;
-        if (r.t > t0 + (t1 - t0) / 3 && r.t < t0 + 2 * (t1 - t0) / 3 && r.slip > 0.01) {
+        const bool sliding = r.slip > kSlidingSlip;
+        if (!sliding && i < last_sliding) continue;  // a row at rest amid the slide: neither
+        WindowMetrics& w = sliding ? m.sliding : m.holding;
+        Sums& s = sums[sliding ? 0 : 1];
+        const double e = std::abs(pressing(r) - force);
+        Vector3d dp = r.p - r.p_d;
+        dp -= normal * normal.dot(dp);  // along the surface
+        s.f += e * e;
+        s.p += dp.squaredNorm();
+        s.q += r.posture_err * r.posture_err;
+        ++s.n;
+        w.force_peak = std::max(w.force_peak, e);
+        w.path_peak = std::max(w.path_peak, dp.norm());
+        w.posture_peak = std::max(w.posture_peak, r.posture_err);
+        if (sliding && r.t > t0 + (t1 - t0) / 3 && r.t < t0 + 2 * (t1 - t0) / 3) {
             const Vector3d f_true = r.wrench_true.head<3>();
             const double fn = normal.dot(f_true);
             ratio += (f_true - normal * fn).norm() / fn;
             ++nr;
         }
     }
+    for (int k = 0; k < 2; ++k) {
+        WindowMetrics& w = k == 0 ? m.sliding : m.holding;
+        const Sums& s = sums[k];
+        w.duration = s.n * period;
+        w.force_rms = s.n ? std::sqrt(s.f / s.n) : 0;
+        w.path_rms = s.n ? std::sqrt(s.p / s.n) : 0;
+        w.posture_rms = s.n ? std::sqrt(s.q / s.n) : 0;
+    }
     for (std::size_t i = 0; i < g.size(); ++i)
         m.peak_energy_residual = std::max(m.peak_energy_residual, std::abs(g[i].ebal));
     m.settle_time = settled_at - m.t_contact;
-    m.force_rms = nf ? std::sqrt(sf / nf) : 0;
-    m.path_rms = nf ? std::sqrt(sp / nf) : 0;
-    m.posture_rms = nf ? std::sqrt(posture / nf) : 0;
     m.slide_length = (c1 - c0).norm();
     m.friction_ratio = nr ? ratio / nr : 0;
     m.lift = normal.dot(g[g.size() - 1].p - g[first].p);
@@ -166,11 +224,56 @@ ForceMetrics analyzeForceRun(const GatherFile& g, double force, double t0, doubl
 
 namespace {
 
-// One press-slide-lift run of the PUMA under `law`.
+// The run's gains in SI units and how it is compared, as the table states them.
+void describeGains(const Session& s, const std::string& law, ForceMetrics& m) {
+    using report::fmt;
+    const ForceTask& f = s.forceTask();
+    const Gains& g = s.parameters().operational_gains;
+    const double mass = m.mass_along_d;
+    const std::string motion = "motion kp " + fmt(g.kp) + " 1/s^2, kv " + fmt(g.kv) + " 1/s";
+    const std::string khatib = "force k_fp " + fmt(f.unified.kfp) + " 1/kg, k_fi " +
+                               fmt(f.unified.kfi) + " 1/(kg s), k_vf " + fmt(f.unified.kvf) +
+                               " 1/s";
+    if (law == "unified") {
+        m.footing = "Khatib's law, the reference";
+        m.gains = khatib + " (x " + fmt(mass) + " kg along d: " + fmt(mass * f.unified.kfp) + ", " +
+                  fmt(mass * f.unified.kfi) + " 1/s, " + fmt(mass * f.unified.kvf) + " N s/m); " +
+                  motion + ", through Lambda";
+    } else if (law == "direct") {
+        m.footing = "the force command added directly (osclab's option)";
+        m.gains = "force k_fp " + fmt(f.direct.kfp) + ", k_fi " + fmt(f.direct.kfi) +
+                  " 1/s, k_vf " + fmt(f.direct.kvf) + " N s/m; " + motion + ", through Lambda";
+    } else if (law == "nonunified") {
+        m.footing = "the lab's non-dynamic form: Lambda -> 1 kg";
+        m.gains = khatib + " x 1 kg; motion kp " + fmt(g.kp) + " N/m, kv " + fmt(g.kv) + " N s/m";
+    } else if (law == "nonunified-matched") {
+        m.footing = "matched stiffness: Lambda -> Lambda at the start (nstiffness lambda)";
+        m.gains = khatib + ", " + motion + ", through Lambda(q0) (" + fmt(mass) + " kg along d)";
+    } else if (law == "impedance") {
+        m.footing = "impedance at its own defaults";
+        m.gains = "K " + fmt(f.stiffness) + " N/m, D " + fmt(f.damping) + " N s/m";
+    } else {
+        m.footing = "impedance matched to the unified law along d: K = m kp, D = m k_vf";
+        m.gains = "K " + fmt(f.stiffness) + " N/m, D " + fmt(f.damping) + " N s/m (m " + fmt(mass) +
+                  " kg)";
+    }
+}
+
+// One press-slide-lift run of the PUMA under `law` (forceLaws()): Khatib's unified law, the
+// direct option, the non-dynamic form (S = 1, and S = Λ at the start: matched stiffness), and
+// impedance at its own defaults and matched to the unified law along d (K = m kp, D = m k_vf
+// with m the mass along d at the start).
 ForceMetrics pumaRun(const std::string& law, const study::Dirs& dirs, const study::Options& o) {
     auto s = puma(dataDirectory() + "/scenes/table.yaml", kAbove, o, 1e-6);
-    const Law l = law == "nonunified" ? Law::NonDynamic : Law::Dynamic;
-    if (law == "impedance") s->setForceLaw(ForceLaw::ImpedanceNatural);
+    const Law l = law.rfind("nonunified", 0) == 0 ? Law::NonDynamic : Law::Dynamic;
+    if (law == "direct") s->setForceLaw(ForceLaw::Direct);
+    if (law == "nonunified-matched") s->setMatchedStiffness(true);
+    if (law.rfind("impedance", 0) == 0) s->setForceLaw(ForceLaw::ImpedanceNatural);
+    const double mass = massAlongNormal(*s);
+    if (law == "impedance-matched") {
+        const double m = mass;
+        s->setImpedance(m * s->parameters().operational_gains.kp, m * s->forceTask().unified.kvf);
+    }
     const fs::path file = dirs.runs / ("puma_" + law + ".csv");
     double t0 = 0, t1 = 0;
     const std::string error = gathered(*s, file, 1000.0, [&] {
@@ -188,6 +291,10 @@ ForceMetrics pumaRun(const std::string& law, const study::Dirs& dirs, const stud
     m.law = law;
     m.ok = error.empty();
     m.error = error;
+    m.mass_along_d = mass;
+    m.impedance_stiffness = s->forceTask().stiffness;
+    m.impedance_damping = s->forceTask().damping;
+    describeGains(*s, law, m);
     return m;
 }
 
@@ -203,6 +310,8 @@ ForceMetrics fr3Run(const study::Dirs& dirs, const study::Options& o) {
     s.setForceControl(true);
     s.setForceDirection(-kTiltNormal);
     s.setDesiredForce(kForce);
+    const Eigen::Matrix3d Li = s.simulation().model().Lambda_inv.topLeftCorner<3, 3>();
+    const double mass = 1.0 / kTiltNormal.dot(Li * kTiltNormal);
     const fs::path file = dirs.runs / "fr3_unified.csv";
     double t0 = 0, t1 = 0;
     const std::string error = gathered(s, file, 1000.0, [&] {
@@ -220,58 +329,74 @@ ForceMetrics fr3Run(const study::Dirs& dirs, const study::Options& o) {
     m.law = "unified";
     m.ok = error.empty();
     m.error = error;
+    m.mass_along_d = mass;
+    describeGains(s, "unified", m);
     return m;
 }
 
-// One cell of the map: the tool pressed into the table of stiffness k at rest, 20 % deeper in
-// force than the desired 10 N (so that the loop starts in contact, off its equilibrium), force
-// gain kfp; the safety bound raised so that an unstable loop shows as such.
-StabilityCell mapCell(double k, double kfp, bool sampled, const study::Dirs& dirs,
-                      const study::Options& o) {
+// One cell of the map: the tool pressed into the table of stiffness k at rest at the
+// configuration's point, 20 % deeper in force than its desired force (so that the loop starts in
+// contact, off its equilibrium), Khatib's force gain kfp, `delay` ticks between the sample and
+// its command; the safety bound raised so that an unstable loop shows as such.
+StabilityCell mapCell(const MapConfiguration& at, double k, double kfp, bool sampled, int delay,
+                      const study::Dirs& dirs, const study::Options& o) {
     const fs::path scene = dirs.runs / "map" / ("table_" + decadeName(k) + ".yaml");
     if (!fs::exists(scene)) report::writeFile(scene, sceneText(k));
     const Scene table = loadScene(scene.string());
     const double depth = contact::depthAtForce(
-        contact::pairLaw(table.surfaces[0].material, toolMaterial(table)), kRadius, 1.2 * kForce);
-    auto s =
-        puma(scene.string(),
-             Pose::with({0.6, 0.1, 0.1 + kRadius - depth}, Orientation::quaternion(0, 1, 0, 0)), o,
-             1e-6);
+        contact::pairLaw(table.surfaces[0].material, toolMaterial(table)), kRadius, 1.2 * at.force);
+    auto s = puma(scene.string(),
+                  Pose::with({at.at.x(), at.at.y(), 0.1 + kRadius - depth},
+                             Orientation::quaternion(0, 1, 0, 0)),
+                  o, 1e-6);
+    s->setDesiredForce(at.force);
     s->setForceBound(1e4);
     const ForceGains defaults = ForceTask{}.unified;
     s->setForceGains(kfp, defaults.kfi, defaults.kvf);
     if (!sampled) s->setContinuous();
+    if (delay > 0) s->setServoDelay(delay);
     StabilityCell c;
+    c.configuration = at.name;
+    c.force = at.force;
     c.stiffness = k;
     c.kfp = kfp;
     c.sampled = sampled;
+    c.delay = delay;
     std::ostringstream name;
-    name << "k" << decadeName(k) << "_kfp" << kfp << (sampled ? "_1khz" : "_continuous") << ".csv";
+    name << (at.name == "press" ? "" : at.name + "_") << "k" << decadeName(k) << "_kfp" << kfp
+         << (sampled ? "_1khz" : "_continuous") << (delay ? "_delay" + std::to_string(delay) : "")
+         << ".csv";
     const fs::path file = dirs.runs / "map" / name.str();
     // The loop's parameters at the press (ForceStability.h).
     const Scene& sc = s->scene();
     const contact::PairLaw pair = contact::pairLaw(sc.surfaces[0].material, toolMaterial(sc));
     const Matrix6d& Li = s->simulation().model().Lambda_inv;
-    c.m = 1.0 / Li(2, 2);  // d = −z: dᵀ Λ⁻¹ d
-    c.k_e = contact::linearStiffness(pair, sc.tool.radius, kForce);
+    c.m = 1.0 / Li(2, 2);  // d = −z: 1 / dᵀ Λ⁻¹ d
+    c.k_e = contact::linearStiffness(pair, sc.tool.radius, at.force);
     // Khatib's law along d: m ẍ = m F*_f + (F_d − f_s), the loop of force gains m·k.
-    ForceLoop loop{
-        c.m, c.k_e, 1.5 * pair.c * kForce, c.m * kfp, c.m * defaults.kfi, c.m * defaults.kvf};
+    const ForceLoop loop{
+        c.m, c.k_e, 1.5 * pair.c * at.force, c.m * kfp, c.m * defaults.kfi, c.m * defaults.kvf};
+    const double T = 1e-3;
+    c.criterion_gain = std::sqrt(c.k_e * kfp) * T;
+    c.criterion_frequency = std::sqrt(c.k_e * (1 + c.m * kfp) / c.m) * T;
     if (sampled) {
-        c.predicted = sampledSpectralRadius(loop, 1e-3);
+        c.predicted = sampledSpectralRadius(loop, T, delay);
         c.predicted_stable = c.predicted < 1.0;
     } else {
         c.predicted = continuousAbscissa(loop);
         c.predicted_stable = c.predicted < 0.0;
     }
+    const MapWindows w;
     c.error = gathered(*s, file, 1000.0, [&] {
         s->hold();
-        s->run(1.5);
+        s->run(w.last_to);
     });
     c.ok = c.error.empty();
-    // The force's swing (max − min) over two windows: a loop that settles, or still decays,
-    // is stable; one whose swing holds or grows (a limit cycle, contact lost and regained) is not.
+    // The force's swing (max − min) over the two windows: a loop that settles, or still
+    // decays, is stable; one whose swing holds or grows (a limit cycle, contact lost and
+    // regained), however small, is not.
     const GatherFile g(file.string());
+    double lowest = 0;
     const auto swing = [&](double from, double to, double* mean) {
         double lo = 1e300, hi = -1e300, sum = 0, n = 0;
         for (std::size_t i = 0; i < g.size(); ++i) {
@@ -283,11 +408,14 @@ StabilityCell mapCell(double k, double kfp, bool sampled, const study::Dirs& dir
             ++n;
         }
         if (mean) *mean = n ? sum / n : 0;
+        lowest = lo;
         return n ? hi - lo : 1e300;
     };
-    const double middle = swing(0.6, 0.9, nullptr);
-    c.force_swing = swing(1.2, 1.5, &c.force_mean);
-    c.stable = c.ok && (c.force_swing < 0.05 * kForce || c.force_swing < 0.5 * middle);
+    c.swing_first = swing(w.first_from, w.first_to, nullptr);
+    c.force_swing = swing(w.last_from, w.last_to, &c.force_mean);
+    c.contact_held = lowest > 0;
+    c.stable = c.ok && (c.force_swing < kSettledSwing ||
+                        (c.force_swing <= kDecayRatio * c.swing_first && c.contact_held));
     return c;
 }
 
@@ -323,13 +451,29 @@ ForceIntegratorRun integratorRun(const std::string& name, double accuracy, doubl
             s->run(0.05);
         }
     };
-    r.error = gathered(*s, file, 250.0, [&] {
-        s->hold();
-        run(0.4);
-        s->track(Pose::with({0.6, 0.05, 0.11}, Orientation::quaternion(0, 1, 0, 0)));
-        run(0.8);
-    });
+    // CPODES prints its failures (mxstep, a step it could not take) to stderr and goes on: what
+    // it printed is this run's, read back here and never shown raw (the study runs one run at a
+    // time); a run it printed failures for is failed, named by its first message.
+    const bool cpodes = name.rfind("cpodes", 0) == 0;
+    std::string printed;
+    {
+        study::CapturedStderr capture(cpodes);
+        r.error = gathered(*s, file, 250.0, [&] {
+            s->hold();
+            run(0.4);
+            s->track(Pose::with({0.6, 0.05, 0.11}, Orientation::quaternion(0, 1, 0, 0)));
+            run(0.8);
+        });
+        printed = capture.text();
+    }
     r.wall = wall();
+    std::string rest;
+    const CpodesFailures failures = cpodesFailures(printed, rest);
+    std::cerr << rest;  // what else was printed (the session's notes), as it was
+    if (failures.count > 0 && r.error.empty()) {
+        r.error = "CPODES reported " + std::to_string(failures.count) + " failure" +
+                  (failures.count == 1 ? "" : "s") + " (first: " + failures.first + ")";
+    }
     r.ok = r.error.empty();
     const IntegratorStatistics st = s->simulation().integratorStatistics();
     r.steps = st.steps;
@@ -355,7 +499,7 @@ ForceStudyResult runForceStudy(const ForceStudyOptions& o, std::ostream& progres
     const std::vector<double> accuracies =
         o.quick ? std::vector<double>{1e-4, 1e-6} : std::vector<double>{1e-4, 1e-6, 1e-8};
     const std::vector<double> stiff = {1e7, 1e10};
-    const std::size_t total = forceLaws().size() + 1 + 2 * ks.size() * gains.size() +
+    const std::size_t total = forceLaws().size() + 1 + 4 * ks.size() * gains.size() +
                               integrators.size() * accuracies.size() * stiff.size();
     std::size_t k = 0;
     const auto told = [&](const std::string& what, bool ok, double seconds) {
@@ -373,14 +517,25 @@ ForceStudyResult runForceStudy(const ForceStudyOptions& o, std::ostream& progres
         told("fr3 unified on the tilted plane", m.ok, t);
         r.runs.push_back(m);
     }
-    for (const bool sampled : {true, false})
+    // The maps: the press at 1 kHz, continuous and with one tick of delay; the reach at 1 kHz.
+    struct MapRun {
+        const MapConfiguration* at;
+        bool sampled;
+        int delay;
+    };
+    const std::vector<MapRun> maps = {{&mapConfigurations()[0], true, 0},
+                                      {&mapConfigurations()[0], false, 0},
+                                      {&mapConfigurations()[0], true, 1},
+                                      {&mapConfigurations()[1], true, 0}};
+    for (const MapRun& m : maps)
         for (const double stiffness : ks)
             for (const double kfp : gains) {
                 StabilityCell c;
-                const double t =
-                    study::runTimed([&] { c = mapCell(stiffness, kfp, sampled, dirs, o); });
-                told("map k " + decadeName(stiffness) + " kfp " + report::fmt(kfp) +
-                         (sampled ? " 1 kHz" : " continuous"),
+                const double t = study::runTimed(
+                    [&] { c = mapCell(*m.at, stiffness, kfp, m.sampled, m.delay, dirs, o); });
+                told("map " + m.at->name + " k " + decadeName(stiffness) + " kfp " +
+                         report::fmt(kfp) + (m.sampled ? " 1 kHz" : " continuous") +
+                         (m.delay ? " delay " + std::to_string(m.delay) : ""),
                      c.ok, t);
                 r.map.push_back(c);
             }

@@ -16,44 +16,86 @@
 
 namespace osclab {
 
+/// The slip (m/s) above which a row of the slide counts as sliding: below it the tool is at rest
+/// on the surface (the track's stop and the hold after it).
+constexpr double kSlidingSlip = 0.01;
+
+/// |f_s − F_d| (N) and the tip's error along the surface (m) over one window of a run.
+struct WindowMetrics {
+    double duration = 0;                       ///< s, the window's rows × the row period
+    double force_rms = 0, force_peak = 0;      ///< N
+    double path_rms = 0, path_peak = 0;        ///< m
+    double posture_rms = 0, posture_peak = 0;  ///< rad, ‖q − q_p‖ (a redundant arm)
+};
+
 /// One press-slide-lift run, from its gather file (every servo tick).
 struct ForceMetrics {
-    std::string arm, law;  ///< "puma" | "fr3"; "unified", "nonunified", "impedance"
+    std::string arm, law;  ///< "puma" | "fr3"; forceLaws()
     bool ok = false;
     std::string error;
     double t_contact = 0;    ///< s, the first row in the contact phase
     double impact_peak = 0;  ///< N, the largest pressing force within 0.3 s of contact
     double settle_time = 0;  ///< s after contact until |f_s − F_d| stays below 5 % of F_d
-    double force_rms = 0, force_peak = 0;  ///< N, |f_s − F_d| over the slide
-    double path_rms = 0, path_peak = 0;    ///< m, the tip's error along the surface, the slide
-    double slide_length = 0;               ///< m, how far the contact point moved, the slide
-    double friction_ratio = 0;             ///< mean |f_t| / f_n over the slide's middle third
-    double lift = 0;                  ///< m, the tip's height above the contact point at the end
-    double peak_energy_residual = 0;  ///< J, largest |ebal|
-    double posture_rms = 0;           ///< rad, ‖q − q_p‖ over the slide (a redundant arm)
+    /// The slide's window (track to release) in two: the rows whose slip exceeds kSlidingSlip
+    /// (sliding), and the rows after the last of them (the stop and the hold).
+    WindowMetrics sliding, holding;
+    double slide_length = 0;    ///< m, how far the contact point moved, track to release
+    double friction_ratio = 0;  ///< mean |f_t| / f_n over the sliding rows of the middle third
+    double lift = 0;            ///< m, the tip's height above the contact point at the end
+    double peak_energy_residual = 0;                        ///< J, largest |ebal|
+    double mass_along_d = 0;                                ///< kg, 1 / dᵀ Λ⁻¹ d at the start
+    double impedance_stiffness = 0, impedance_damping = 0;  ///< N/m, N·s/m: the task's
+    std::string gains;    ///< the law's gains, SI units (the table's text)
+    std::string footing;  ///< how the run is compared with the others
 };
 
-/// The metrics of a run's gather file: `force` the desired force (N), the slide between t0 and
-/// t1 (s), `normal` the surface's outward normal. Throws std::runtime_error for a file too
-/// short or without the contact columns.
+/// The metrics of a run's gather file: `force` the desired force (N), the slide's window
+/// between t0 (track) and t1 (release) (s), `normal` the surface's outward normal. Throws
+/// std::runtime_error for a file too short or without the contact columns.
 ForceMetrics analyzeForceRun(const GatherFile& g, double force, double t0, double t1,
                              const Eigen::Vector3d& normal);
 
+/// The map's judgement of a run: stable when the pressing force's peak-to-peak over the last
+/// 0.5 s is below kSettledSwing, or at most kDecayRatio of that over the 0.5 s before (it still
+/// decays, by at least 5 % in 0.5 s: a rate of 0.1/s) with the contact held there (the force
+/// above zero throughout); a swing that holds or grows is a sustained oscillation, however
+/// small, and one that loses the contact a limit cycle, however it decays. Both windows start 0.5 s
+/// after the press, past its first transient (the press starts 20 % off its force).
+constexpr double kSettledSwing = 1e-3;  // N
+constexpr double kDecayRatio = 0.95;
+struct MapWindows {
+    double first_from = 0.5, first_to = 1.0, last_from = 1.0, last_to = 1.5;  // s
+};
+
+/// Where a map is pressed: the pose (the tool on the table), the desired force.
+struct MapConfiguration {
+    std::string name;                              ///< "press" (the study's), "reach"
+    Eigen::Vector3d at = Eigen::Vector3d::Zero();  ///< the tool's x, y (z: on the table)
+    double force = 10;                             ///< N
+};
+const std::vector<MapConfiguration>& mapConfigurations();
+
 /// One cell of the stability map.
 struct StabilityCell {
+    std::string configuration = "press";
+    double force = 10;     ///< F_d, N
     double stiffness = 0;  ///< the surface's k (Pa)
-    double kfp = 0;
-    bool sampled = true;  ///< the 1 kHz servo (false: continuous)
-    bool ok = false;      ///< the run finished (no divergence, no bound)
+    double kfp = 0;        ///< Khatib's k_fp, 1/kg
+    bool sampled = true;   ///< the 1 kHz servo (false: continuous)
+    int delay = 0;         ///< servo ticks between the sample and its command
+    bool ok = false;       ///< the run finished (no divergence, no bound)
     std::string error;
-    double force_swing = 0;  ///< N, max − min of f_s over the last 0.3 s (1.2–1.5 s)
-    double force_mean = 0;   ///< N, its mean there
-    /// measured: the run finished and the swing is below 5 % of F_d or below half the swing
-    /// over 0.6–0.9 s (still decaying)
-    bool stable = false;
-    double k_e = 0, m = 0;  ///< the loop's contact stiffness (N/m) and mass (kg)
-    double predicted = 0;   ///< spectral radius (sampled) or pole abscissa (continuous, 1/s)
+    double swing_first = 0;     ///< N, max − min of f_s over MapWindows' first window
+    double force_swing = 0;     ///< N, max − min of f_s over the last window
+    double force_mean = 0;      ///< N, its mean there
+    bool contact_held = false;  ///< the pressing force above zero throughout the last window
+    bool stable = false;        ///< measured (kSettledSwing)
+    double k_e = 0, m = 0;      ///< the loop's contact stiffness (N/m) and mass along d (kg)
+    double predicted = 0;       ///< spectral radius (sampled) or pole abscissa (continuous, 1/s)
     bool predicted_stable = false;
+    /// Two candidate criteria, each a number against one threshold: √(k_e k_fp) T (Khatib's law:
+    /// the mass cancels) and √(k_e (1 + m k_fp) / m) T (the contact's frequency in the loop).
+    double criterion_gain = 0, criterion_frequency = 0;
 };
 
 /// One integrator run on the impact-and-slide motion.
@@ -81,6 +123,15 @@ struct ForceStudyResult : study::Result {
 const std::vector<std::string>& forceLaws();
 std::vector<double> mapStiffnesses(bool quick);
 std::vector<double> mapGains(bool quick);
+
+/// What CPODES printed of its failures in `printed` (a run's stderr): each "[CPODES ERROR]"
+/// block, to its blank line, is one; `first` the first one's text on a line. `rest`: the other
+/// lines, as they were.
+struct CpodesFailures {
+    long count = 0;
+    std::string first;
+};
+CpodesFailures cpodesFailures(const std::string& printed, std::string& rest);
 
 /// A power of ten as its run names write it: "1e7".
 std::string decadeName(double v);

@@ -1,5 +1,7 @@
 #include "study/Study.h"
 
+#include <unistd.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -12,6 +14,41 @@
 #include "study/Report.h"
 
 namespace osclab::study {
+
+CapturedStderr::CapturedStderr(bool on) {
+    if (!on) return;
+    std::fflush(stderr);
+    file_ = std::tmpfile();
+    if (file_ == nullptr) return;  // nothing captured: stderr as it is
+    saved_ = ::dup(2);
+    if (saved_ < 0 || ::dup2(::fileno(file_), 2) < 0) {
+        if (saved_ >= 0) ::close(saved_);
+        saved_ = -1;
+        std::fclose(file_);
+        file_ = nullptr;
+    }
+}
+
+CapturedStderr::~CapturedStderr() {
+    if (saved_ >= 0) {
+        std::fflush(stderr);
+        ::dup2(saved_, 2);
+        ::close(saved_);
+    }
+    if (file_ != nullptr) std::fclose(file_);
+}
+
+std::string CapturedStderr::text() {
+    if (file_ == nullptr) return {};
+    std::fflush(stderr);
+    std::string out;
+    std::rewind(file_);
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, file_)) > 0 && out.size() < (1u << 20);)
+        out.append(buf, n);
+    std::fseek(file_, 0, SEEK_END);
+    return out;
+}
 
 Dirs::Dirs(const std::filesystem::path& o, bool with_runs)
     : out(o), runs(o / "runs"), plots(o / "plots") {

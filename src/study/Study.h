@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -44,6 +45,24 @@ double runTimed(Run&& run) {
     run();
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+
+/// What the process writes to stderr (fd 2) while it lives, held in a temporary file and read
+/// back by text() rather than shown: for a library that prints its own failures (CPODES), in a
+/// study, which runs one run at a time. Off (`on` false): nothing captured, text() "". Stderr is
+/// the process's as it was after the destructor.
+class CapturedStderr {
+  public:
+    explicit CapturedStderr(bool on);
+    ~CapturedStderr();
+    CapturedStderr(const CapturedStderr&) = delete;
+    CapturedStderr& operator=(const CapturedStderr&) = delete;
+    /// What was written so far (at most 1 MB of it).
+    std::string text();
+
+  private:
+    int saved_ = -1;
+    std::FILE* file_ = nullptr;
+};
 
 /// The folders a study writes: DIR, DIR/plots and (with `runs`) DIR/runs, created here. Throws
 /// std::filesystem::filesystem_error when they cannot be made.

@@ -4,13 +4,18 @@
 // stability predictions by simulating the sampled loop tick by tick and by Routh–Hurwitz), and
 // the figures are drawn.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <sstream>
 
+#include "model/ModelFile.h"
+#include "session/Session.h"
 #include "study/ForceStudy.h"
 #include "support/Browser.h"
 #include "support/Claims.h"
@@ -31,7 +36,7 @@ const ForceStudyResult& study() {
         o.quick = true;
         std::ostringstream progress;
         ForceStudyResult res = runForceStudy(o, progress);
-        EXPECT_NE(progress.str().find("[38/38]"), std::string::npos) << progress.str();
+        EXPECT_NE(progress.str().find("[59/59]"), std::string::npos) << progress.str();
         return res;
     }();
     return r;
@@ -59,7 +64,9 @@ Normal normalOf(const std::string& arm) {
     return {0, 0, 1};
 }
 
-// A metric of a press-slide-lift run, recomputed from its file.
+// A metric of a press-slide-lift run, recomputed from its file. The slide's window runs from
+// the track to the release command; its sliding rows are those whose slip exceeds 1 cm/s, its
+// holding rows those after the last sliding row.
 double runMetric(const std::string& arm, const std::string& law, const std::string& what) {
     const fs::path csv = outDir() / "runs" / (arm + "_" + law + ".csv");
     const Csv g(csv);
@@ -82,48 +89,70 @@ double runMetric(const std::string& arm, const std::string& law, const std::stri
     std::size_t first = 0;
     while (first < g.rows() && g["phase"][first] != 2) ++first;
     const double tc = t[first];
-    double peak = 0, sum = 0, path = 0, settled = tc, ratio = 0, energy = 0;
-    double count = 0, slid = 0;
+    const double period = (t[g.rows() - 1] - t[0]) / static_cast<double>(g.rows() - 1);
+    std::size_t last_sliding = 0;
+    for (std::size_t i = first; i < g.rows(); ++i)
+        if (t[i] >= t0 && t[i] <= t1 && g["slip"][i] > 0.01) last_sliding = i;
+    // the window asked for: "sliding_..." or "holding_..."
+    const bool holding = what.rfind("holding_", 0) == 0, sliding = what.rfind("sliding_", 0) == 0;
+    const std::string metric = holding ? what.substr(8) : sliding ? what.substr(8) : what;
+    double impact = 0, peak = 0, sum = 0, path = 0, posture = 0, posture_peak = 0, settled = tc;
+    double ratio = 0, energy = 0, count = 0, slid = 0;
     for (std::size_t i = 0; i < g.rows(); ++i) energy = std::max(energy, std::abs(g["ebal"][i]));
     for (std::size_t i = first; i < g.rows(); ++i) {
         const double f = dot("fsx", "fsy", "fsz", i), e = std::abs(f - 10.0);
-        if (what == "impact_peak" && t[i] <= tc + 0.3) peak = std::max(peak, f);
+        if (t[i] <= tc + 0.3) impact = std::max(impact, f);
         if (t[i] < t0 && e >= 0.5) settled = t[i];
         if (t[i] < t0 || t[i] > t1) continue;
-        const double dx = g["x"][i] - g["xd"][i], dy = g["y"][i] - g["yd"][i],
-                     dz = g["z"][i] - g["zd"][i];
-        const double along = n.x * dx + n.y * dy + n.z * dz;
-        path += dx * dx + dy * dy + dz * dz - along * along;
-        if (what == "force_peak") peak = std::max(peak, e);
-        sum += e * e;
-        ++count;
-        if (t[i] > t0 + (t1 - t0) / 3 && t[i] < t0 + 2 * (t1 - t0) / 3 && g["slip"][i] > 0.01) {
+        const bool moving = g["slip"][i] > 0.01;
+        if (moving && t[i] > t0 + (t1 - t0) / 3 && t[i] < t0 + 2 * (t1 - t0) / 3) {
             const double fn = dot("ftx", "fty", "ftz", i);
             const double fx = g["ftx"][i] - fn * n.x, fy = g["fty"][i] - fn * n.y,
                          fz = g["ftz"][i] - fn * n.z;
             ratio += std::sqrt(fx * fx + fy * fy + fz * fz) / fn;
             ++slid;
         }
+        if (sliding ? !moving : holding ? (moving || i < last_sliding) : true) continue;
+        const double dx = g["x"][i] - g["xd"][i], dy = g["y"][i] - g["yd"][i],
+                     dz = g["z"][i] - g["zd"][i];
+        const double along = n.x * dx + n.y * dy + n.z * dz;
+        path += dx * dx + dy * dy + dz * dz - along * along;
+        peak = std::max(peak, e);
+        sum += e * e;
+        posture += g["posture_err"][i] * g["posture_err"][i];
+        posture_peak = std::max(posture_peak, g["posture_err"][i]);
+        ++count;
     }
-    if (what == "force_peak" || what == "impact_peak") return peak;
-    if (what == "force_rms") return std::sqrt(sum / count);
-    if (what == "path_rms_mm") return 1e3 * std::sqrt(path / count);
-    if (what == "settle") return settled - tc;
-    if (what == "friction") return ratio / slid;
-    if (what == "energy") return energy;
+    if (metric == "s") return count * period;
+    if (metric == "force_peak") return peak;
+    if (metric == "force_rms") return std::sqrt(sum / count);
+    if (metric == "path_rms_mm") return 1e3 * std::sqrt(path / count);
+    if (metric == "posture_peak") return posture_peak;
+    if (metric == "posture_rms") return std::sqrt(posture / count);
+    if (metric == "impact_peak") return impact;
+    if (metric == "settle") return settled - tc;
+    if (metric == "friction") return ratio / slid;
+    if (metric == "energy") return energy;
     ADD_FAILURE() << "no metric " << what;
     return 0;
 }
 
 // The sampled loop (ForceStability.h's model) simulated tick by tick, the motion between ticks
-// integrated with RK4 at 1 µs: whether a deviation dies out.
-bool simulatedStable(double m, double k, double c, double kfp, double kfi, double kvf) {
+// integrated with RK4 at 1 µs, each tick's command applied `delay` ticks later: whether a
+// deviation dies out.
+bool simulatedStable(double m, double k, double c, double kfp, double kfi, double kvf, int delay) {
     double x = 1e-6, v = 0, I = 0;
     const double T = 1e-3, h = 1e-6;
+    std::vector<double> in_flight(static_cast<std::size_t>(delay), 0.0);
     for (int tick = 0; tick < 3000; ++tick) {
         const double f = k * x + c * v;
         I -= T * f;
-        const double u = -kfp * f + kfi * I - kvf * v;
+        double u = -kfp * f + kfi * I - kvf * v;
+        if (delay > 0) {
+            in_flight.push_back(u);
+            u = in_flight.front();
+            in_flight.erase(in_flight.begin());
+        }
         for (int s = 0; s < 1000; ++s) {
             const auto acc = [&](double xx, double vv) { return (u - k * xx - c * vv) / m; };
             const double k1x = v, k1v = acc(x, v);
@@ -144,16 +173,33 @@ bool routhStable(double m, double k, double c, double kfp, double kfi, double kv
     return a > 0 && b > 0 && d > 0 && a * b > m * d;
 }
 
-// The map's cells: measured from their gather files, predicted by the two checks above.
-double mapCount(const std::string& what) {
-    long n = 0;
+// One cell of the maps as this file sees it: measured from its gather file, predicted by the
+// checks above, its criteria from the table's k_e, m and k_fp.
+struct Cell {
+    std::string group;  // "1khz", "continuous", "delay1", "reach"
+    bool stable = false, predicted = false, sampled = true;
+    int delay = 0;
+    double m = 0, gain = 0, frequency = 0;
+};
+
+std::vector<Cell> mapCells() {
+    std::vector<Cell> cells;
     for (const auto& row : testing::tableRows(outDir() / "table_map.csv")) {
-        const bool sampled = row.at("servo") == "1 kHz";
-        if (sampled != (what.rfind("sampled", 0) == 0)) continue;
+        Cell x;
+        x.sampled = row.at("servo") == "1 kHz";
+        x.delay = std::stoi(row.at("delay (ticks)"));
+        const std::string config = row.at("configuration");
+        x.group = config == "reach" ? "reach"
+                  : !x.sampled      ? "continuous"
+                  : x.delay > 0     ? "delay" + std::to_string(x.delay)
+                                    : "1khz";
         std::ostringstream name;
-        name << "k1e" << std::lround(std::log10(std::stod(row.at("surface k (Pa)")))) << "_kfp"
-             << row.at("kfp") << (sampled ? "_1khz" : "_continuous") << ".csv";
+        name << (config == "press" ? "" : config + "_") << "k1e"
+             << std::lround(std::log10(std::stod(row.at("surface k (Pa)")))) << "_kfp"
+             << row.at("k_fp (1/kg)") << (x.sampled ? "_1khz" : "_continuous")
+             << (x.delay ? "_delay" + std::to_string(x.delay) : "") << ".csv";
         const Csv g(outDir() / "runs" / "map" / name.str());
+        double lowest = 0;
         const auto swing = [&](double from, double to) {
             double lo = 1e300, hi = -1e300;
             for (std::size_t i = 0; i < g.rows(); ++i) {
@@ -161,31 +207,62 @@ double mapCount(const std::string& what) {
                 lo = std::min(lo, g["fsz"][i]);
                 hi = std::max(hi, g["fsz"][i]);
             }
+            lowest = lo;
             return hi - lo;
         };
-        const double last = swing(1.2, 1.5);
-        const bool stable =
-            row.at("status") == "ok" && (last < 0.5 || last < 0.5 * swing(0.6, 0.9));
+        const double before = swing(0.5, 1.0), last = swing(1.0, 1.5);
+        x.stable =
+            row.at("status") == "ok" && (last < 1e-3 || (last <= 0.95 * before && lowest > 0));
         // The loop's parameters: the table's mass and contact stiffness, checked against
-        // Hertz's closed form; the contact's damping 1.5 c F with c = 0.5 s/m.
+        // Hertz's closed form at the cell's force; the contact's damping 1.5 c F with c = 0.5
+        // s/m.
+        const double F = std::stod(row.at("F_d (N)"));
         const double E_pa = std::stod(row.at("surface k (Pa)"));
         const double k23 = std::pow(E_pa, 2.0 / 3), t23 = std::pow(2e11, 2.0 / 3);
         const double E = std::pow(k23 * t23 / (k23 + t23), 1.5);
-        const double depth = std::pow(3 * 10.0 / (4 * E * std::sqrt(0.01)), 2.0 / 3);
-        const double k = 1.5 * 10.0 / depth;
+        const double depth = std::pow(3 * F / (4 * E * std::sqrt(0.01)), 2.0 / 3);
+        const double k = 1.5 * F / depth;
         EXPECT_NEAR(std::stod(row.at("contact stiffness k_e (N/m)")), k, 1e-3 * k);
-        const double m = std::stod(row.at("mass along d (kg)"));
-        const double kfp = std::stod(row.at("kfp"));
+        x.m = std::stod(row.at("mass along d (kg)"));
+        const double kfp = std::stod(row.at("k_fp (1/kg)")), m = x.m;
         // Khatib's law along d: m ẍ = m F*_f + (F_d − f_s), force gains m·k (ForceTask's
         // defaults k_fi 1.4 1/(kg s), k_vf 85 1/s)
-        const bool predicted = sampled ? simulatedStable(m, k, 7.5, m * kfp, m * 1.4, m * 85)
-                                       : routhStable(m, k, 7.5, m * kfp, m * 1.4, m * 85);
-        if (what == "sampled.cells") ++n;
-        if (what == "sampled.unstable") n += !stable;
-        if (what == "sampled.agree" || what == "continuous.agree") n += stable == predicted;
-        if (what == "continuous.stable") n += stable;
+        x.predicted = x.sampled ? simulatedStable(m, k, 0.75 * F, m * kfp, m * 1.4, m * 85, x.delay)
+                                : routhStable(m, k, 0.75 * F, m * kfp, m * 1.4, m * 85);
+        x.gain = std::sqrt(k * kfp) * 1e-3;
+        x.frequency = std::sqrt(k * (1 + m * kfp) / m) * 1e-3;
+        cells.push_back(x);
     }
-    return static_cast<double>(n);
+    return cells;
+}
+
+// The map's claims: "GROUP.cells|unstable|agree|mass", "criterion.gain|frequency.max_stable|
+// min_unstable" (over the 1 kHz cells without delay).
+double mapCount(const std::string& what) {
+    static const std::vector<Cell> cells = mapCells();
+    const auto dot = what.find('.');
+    const std::string group = what.substr(0, dot), stat = what.substr(dot + 1);
+    if (group == "criterion") {
+        const bool gain = stat.rfind("gain.", 0) == 0;
+        const bool max_stable = stat.find("max_stable") != std::string::npos;
+        double v = max_stable ? 0 : 1e300;
+        for (const Cell& x : cells) {
+            if (!x.sampled || x.delay != 0 || x.stable != max_stable) continue;
+            const double c = gain ? x.gain : x.frequency;
+            v = max_stable ? std::max(v, c) : std::min(v, c);
+        }
+        return v;
+    }
+    double n = 0, mass = 0, in_group = 0;
+    for (const Cell& x : cells) {
+        if (x.group != group) continue;
+        mass += x.m;  // the mean over the group's cells
+        ++in_group;
+        if (stat == "cells") ++n;
+        if (stat == "unstable") n += !x.stable;
+        if (stat == "agree") n += x.stable == x.predicted;
+    }
+    return stat == "mass" ? mass / in_group : n;
 }
 
 double integratorMetric(const std::string& decade, const std::string& name,
@@ -223,12 +300,27 @@ TEST(ForceStudy, EveryRunCompletesAndPresses) {
         EXPECT_TRUE(x.ok) << x.integrator << " " << x.accuracy << ": " << x.error;
 }
 
-// A parameter the report states, read from the unified run's sidecar or its scene's file.
+// A parameter the report states, read from the runs' sidecars or the scene's file, or the
+// analysis's constants as this file applies them.
 double parameter(const std::string& what) {
     const nlohmann::json j = testing::sidecarOf(outDir() / "runs" / "puma_unified.csv");
     if (what == "fdes") return j["contact"]["fdes_N"];
     if (what == "approach_cm_s") return 100 * j["contact"]["fapproach"][0].get<double>();
     if (what == "op_kp" || what == "op_kv") return j[what];
+    if (what == "impedance_D")
+        return testing::sidecarOf(outDir() / "runs" /
+                                  "puma_impedance.csv")["contact"]["impedance"][1];
+    if (what == "matched_K" || what == "matched_D")
+        return testing::sidecarOf(
+            outDir() / "runs" /
+            "puma_impedance-matched.csv")["contact"]["impedance"][what == "matched_K" ? 0 : 1];
+    if (what == "sliding_cm_s") return 1.0;  // runMetric's threshold
+    if (what == "settled_mN") return 1.0;    // mapCells' classifier
+    if (what == "decay_pct") return 95.0;
+    if (what == "map_s") {  // a map run's length
+        const Csv g(outDir() / "runs" / "map" / "k1e6_kfp0.01_1khz.csv");
+        return g["t"][g.rows() - 1];
+    }
     // The table's stiffness, read off the scene's text.
     const std::string text = testing::readText(j["contact"]["scene"].get<std::string>());
     std::smatch m;
@@ -238,22 +330,23 @@ double parameter(const std::string& what) {
 
 TEST(ForceStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
     using M = std::smatch;
-    testing::checkClaims(outDir(),
-                         {{"param\\.(\\w+)", [](const M& m) { return parameter(m[1]); }},
-                          {"(puma|fr3)\\.(unified|nonunified|impedance)\\.(\\w+)",
-                           [](const M& m) { return runMetric(m[1], m[2], m[3]); }, 1e-3},
-                          {"map\\.(\\w+\\.\\w+)", [](const M& m) { return mapCount(m[1]); }},
-                          {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
-                           [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
-                         {"PUMA 560", "1 cm", "1 kHz", "5 %", "15 deg", "1e7 Pa", "1e10 Pa", "1e-6",
-                          "E/(1 - nu^2)", "FR3"});
+    testing::checkClaims(
+        outDir(),
+        {{"param\\.(\\w+)", [](const M& m) { return parameter(m[1]); }},
+         {"(puma|fr3)\\.([a-z-]+)\\.(\\w+)", [](const M& m) { return runMetric(m[1], m[2], m[3]); },
+          1e-3},
+         {"map\\.([\\w.]+)", [](const M& m) { return mapCount(m[1]); }, 1e-3},
+         {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
+          [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
+        {"PUMA 560", "1 cm", "1 kHz", "5 %", "15 deg", "1e7 Pa", "1e10 Pa", "1e-6", "E/(1 - nu^2)",
+         "FR3", "20 %", "0.5 s", "1987", "1 kg", "20 N", "(1 + m k_fp)"});
 }
 
 TEST(ForceStudy, PlotsAreValidAndTheReportIsComplete) {
     testing::expectValidPlots(study().plots);
     EXPECT_GE(study().plots.size(), 14u);
     const std::string md = testing::readText(study().report_md);
-    for (const char* section : {"Three laws", "unstable", "Integrators on stiff contact", "FR3"})
+    for (const char* section : {"Six laws", "unstable", "Integrators on stiff contact", "FR3"})
         EXPECT_NE(md.find(section), std::string::npos) << section;
 }
 
@@ -261,12 +354,59 @@ TEST(ForceStudy, PlotsAreValidAndTheReportIsComplete) {
 // contact (the view pinned at t = 3 s, mid-slide), its runs' contact forces as arrows.
 TEST(ForceStudy, ReportViewsDrawTheSurfaceAndTheForce) {
     testing::expectReportViewsDrawn(study().report_md, study().report_html,
-                                    "in 3-D: the three laws on the table", 2);
+                                    "in 3-D: three of the laws on the table", 2);
     if (!testing::browserUnavailable().empty()) GTEST_SKIP() << testing::browserUnavailable();
     const std::string dom = testing::loadPage(study().report_html, "#t=3", 20000);
     EXPECT_EQ(testing::attribute(dom, "id=\"view-force-puma\"", "data-surfaces"), "1");
     EXPECT_EQ(testing::attribute(dom, "id=\"view-force-puma\"", "data-arrows"), "3");
     EXPECT_EQ(testing::attribute(dom, "id=\"view-force-fr3\"", "data-arrows"), "1");
+}
+
+}  // namespace
+}  // namespace osclab::force_study_tests
+
+namespace osclab::force_study_tests {
+namespace {
+
+// CPODES prints its failures to stderr and goes on (issue 43: 54 raw "[CPODES ERROR] mxstep"
+// lines on the stiffest table while the runs were tagged ok). The study reads them back from
+// what it captured: a real run of cpodes-bdf pressing into a 1e10 Pa table, captured, gives its
+// failures counted and named, nothing of them left to show, and stderr the process's again.
+TEST(ForceStudy, CpodesFailuresAreReadFromWhatItPrintsAndNeverShownRaw) {
+    const fs::path dir = fs::path(::testing::TempDir()) / ("cpodes_" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / "table.yaml")
+        << "name: table\ntool: {radius: 0.01, stiffness: 2e11}\nsurfaces:\n  - {name: table, "
+           "type: table, height: 0.1, stiffness: 1e10, dissipation: 0.5, mu_static: 0.4, "
+           "mu_dynamic: 0.3, mu_viscous: 0.0}\n";
+    struct stat before {};
+    ASSERT_EQ(fstat(2, &before), 0);
+    std::string printed;
+    {
+        study::CapturedStderr capture(true);
+        Session s(loadModelFile(dataDirectory() + "/models/puma560.yaml"));
+        s.setTorqueLimits(false);
+        s.setElbow(2);
+        s.setX(Pose::with({0.6, 0.1, 0.112}, Orientation::quaternion(0, 1, 0, 0)));
+        s.setScene((dir / "table.yaml").string());
+        s.setIntegrator("cpodes-bdf", 1e-6);
+        s.setForceControl(true);
+        s.setForceBound(1e4);
+        s.hold();
+        s.run(0.4);
+        std::fprintf(stderr, "a line of its own\n");
+        printed = capture.text();
+    }
+    struct stat after {};
+    ASSERT_EQ(fstat(2, &after), 0);
+    EXPECT_EQ(before.st_ino, after.st_ino);  // stderr restored
+    EXPECT_EQ(before.st_dev, after.st_dev);
+    std::string rest;
+    const CpodesFailures f = cpodesFailures(printed, rest);
+    EXPECT_GE(f.count, 1) << printed;
+    EXPECT_NE(f.first.find("mxstep"), std::string::npos) << f.first;
+    EXPECT_EQ(rest.find("CPODES"), std::string::npos) << rest;
+    EXPECT_NE(rest.find("a line of its own"), std::string::npos) << rest;
 }
 
 }  // namespace
