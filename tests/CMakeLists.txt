@@ -22,6 +22,7 @@ add_executable(osclab_tests
     trajectory/test_CubicSpline.cpp
     trajectory/test_PoseInput.cpp
     control/test_Controllers.cpp
+    control/test_ForceStability.cpp
     control/test_MotionForce.cpp
     control/test_NullSpace.cpp
     control/test_UserController.cpp

@@ -309,6 +309,8 @@ void bindArmAndTime(py::class_<Session>& s) {
           "integrator NAME [ACCURACY] (e.g. 'rkm', 'cvode-bdf').");
     s.def("set_servo_rate", &Session::setServoRate, py::arg("hz"),
           "The controller sampled at hz (zero-order hold).");
+    s.def("set_servo_delay", &Session::setServoDelay, py::arg("ticks"),
+          "servo delay N: each tick's command applied N ticks later (0 to 1000; sampled only).");
     s.def("set_continuous", &Session::setContinuous,
           "The controller evaluated at every force evaluation.");
     s.def("set_pace", &Session::setPace, py::arg("rate"),

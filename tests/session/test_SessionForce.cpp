@@ -300,6 +300,54 @@ TEST(SessionForce, ForceSettingsDuringATaskTakeEffectAtTheNextTick) {
     }
 }
 
+// servo delay N: the command each tick computes is applied N ticks later. A controller whose
+// torque is a function of the tick's time alone shows it exactly: after each tick the applied
+// torque is the command of N ticks before; with 0 it is the tick's own. Bad use: one line.
+TEST(SessionForce, AServoDelayAppliesEachTicksCommandNTicksLater) {
+    struct Clock : UserController {
+        void torques(const ControllerInput& in, ControllerOutput& out) const override {
+            out.tau = Eigen::VectorXd::Constant(in.dof(), std::sin(100 * in.t()));
+        }
+    };
+    for (const int delay : {0, 3}) {
+        Session s(loadModelFile(kitModelPath()));
+        s.setTorqueLimits(false);
+        ControllerDeclaration d;
+        d.name = "clock";
+        d.make = [](const ControllerStart&) { return std::make_unique<Clock>(); };
+        s.addController(d);
+        if (delay) s.setServoDelay(delay);
+        s.startController("clock", {});
+        s.run(0.01);  // past the first N ticks
+        int checked = 0;
+        for (int k = 0; k < 20; ++k) {
+            s.run(1e-3);
+            // the last tick was at t − 1 ms; its command is that of N ticks before
+            const double t_command = s.time() - 1e-3 * (1 + delay);
+            EXPECT_NEAR(s.simulation().appliedTorque()[0], std::sin(100 * t_command), 1e-12)
+                << "delay " << delay << " at t = " << s.time();
+            ++checked;
+        }
+        EXPECT_EQ(checked, 20);
+    }
+    Session s(loadModelFile(kitModelPath()));
+    for (const auto& [bad, said] : std::vector<std::pair<std::function<void()>, std::string>>{
+             {[&] { s.setServoDelay(-1); }, "servo: N -1 is outside the allowed range [0, 1000]"},
+             {[&] { s.setServoDelay(5000); }, "servo: N 5000 is outside"},
+             {[&] {
+                  s.setContinuous();
+                  s.setServoDelay(1);
+              },
+              "servo delay: a delay needs the sampled servo"}}) {
+        try {
+            bad();
+            ADD_FAILURE() << "accepted: " << said;
+        } catch (const SessionError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(said, 0), 0u) << e.what();
+        }
+    }
+}
+
 TEST(SessionForce, BadSettingsAreOneLineAndChangeNothing) {
     auto s = aboveTheTable();
     const auto refused = [&](auto&& f, const std::string& expected) {

@@ -430,9 +430,7 @@ TEST(Rerun, AForceProfileFromAFileIsRecordedAsItsPoints) {
         try {
             shell.execute(line);
             ADD_FAILURE() << "accepted: " << line;
-        } catch (const ShellError& e) {
-            EXPECT_EQ(std::string(e.what()).rfind(said, 0), 0u) << e.what();
-        } catch (const SessionError& e) {
+        } catch (const ShellError& e) {  // a SessionError too
             EXPECT_EQ(std::string(e.what()).rfind(said, 0), 0u) << e.what();
         }
     }

@@ -411,3 +411,52 @@ TEST(ForceStudy, CpodesFailuresAreReadFromWhatItPrintsAndNeverShownRaw) {
 
 }  // namespace
 }  // namespace osclab::force_study_tests
+
+namespace osclab::force_study_tests {
+namespace {
+
+// The slide's windows on a run made up here (issue 43: "while sliding" was mostly holding
+// still): the track at 1 s, the release at 2.5 s; the tool slides (slip 5 cm/s) from 1.1 to
+// 1.8 s but sticks from 1.4 to 1.45 s, then stops and holds. Sliding is the rows above 1 cm/s
+// (0.65 s, the force 0.2 N off, the tip 2 mm off its path), holding the rows after the last of
+// them (0.7 s, one row 0.5 N off); the stick amid the slide is in neither.
+TEST(ForceStudy, TheSlidingWindowIsTheRowsThatSlideAndTheHoldIsItsOwn) {
+    const fs::path dir = fs::path(::testing::TempDir()) / ("windows_" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    const std::string path = (dir / "made.csv").string();
+    {
+        GatherWriter w(path, 6, 1000, true, "{}", true);
+        for (int i = 0; i <= 3000; ++i) {
+            GatherRow r;
+            r.t = i * 1e-3;
+            r.q = r.dq = r.tau = Eigen::VectorXd::Zero(6);
+            r.has_contact = true;
+            r.phase = r.t >= 0.5 ? 2 : 1;
+            const bool slides =
+                r.t >= 1.1 - 1e-9 && r.t < 1.8 - 1e-9 && !(r.t >= 1.4 - 1e-9 && r.t < 1.45 - 1e-9);
+            r.slip = slides ? 0.05 : 0.0;
+            double f = r.phase == 2 ? 10.0 : 0.0;
+            if (slides) f += 0.2;
+            if (std::abs(r.t - 2.0) < 1e-9) f -= 0.5;
+            r.wrench_sensed[2] = r.wrench_true[2] = f;
+            r.p = Eigen::Vector3d(0.6, 0.1 - (slides ? 0.002 : 0.0), 0.11);
+            r.p_d = Eigen::Vector3d(0.6, 0.1, 0.109);  // 1 mm along the normal: not path
+            w.write(r);
+        }
+        w.close();
+    }
+    const ForceMetrics m =
+        analyzeForceRun(GatherFile(path), 10.0, 1.0, 2.5, Eigen::Vector3d::UnitZ());
+    EXPECT_NEAR(m.sliding.duration, 0.65, 1.5e-3);
+    EXPECT_NEAR(m.sliding.force_rms, 0.2, 1e-9);
+    EXPECT_NEAR(m.sliding.force_peak, 0.2, 1e-9);
+    EXPECT_NEAR(m.sliding.path_rms, 0.002, 1e-9);
+    EXPECT_NEAR(m.holding.duration, 0.70, 1.5e-3);  // 1.8 to 2.5 s: the stick not in it
+    EXPECT_NEAR(m.holding.force_peak, 0.5, 1e-9);
+    EXPECT_NEAR(m.holding.force_rms, 0.5 / std::sqrt(701.0), 1e-3 * 0.5 / std::sqrt(701.0));
+    EXPECT_NEAR(m.holding.path_peak, 0.0, 1e-12);
+    EXPECT_NEAR(m.t_contact, 0.5, 1e-9);
+}
+
+}  // namespace
+}  // namespace osclab::force_study_tests
