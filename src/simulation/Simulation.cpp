@@ -1,7 +1,6 @@
 #include "simulation/Simulation.h"
 
 #include <cmath>
-#include <deque>
 #include <functional>
 #include <sstream>
 
@@ -121,14 +120,15 @@ class Simulation::Servo : public CommandSource, public SampledModel {
         // sample between ticks (a mode's start) changes nothing applied.
         const Command* applied = &held_;
         if (delay_ > 0 && !continuous_) {
-            if (in_flight_.empty()) {
+            if (in_flight_.empty()) {  // filled once: the ticks copy into it, allocating nothing
                 in_flight_.assign(static_cast<std::size_t>(delay_), held_);
                 delayed_ = held_;
+                oldest_ = 0;
             }
             if (tick) {
-                in_flight_.push_back(held_);
-                delayed_ = in_flight_.front();
-                in_flight_.pop_front();
+                delayed_ = in_flight_[oldest_];
+                in_flight_[oldest_] = held_;
+                oldest_ = (oldest_ + 1) % in_flight_.size();
             }
             applied = &delayed_;
         }
@@ -196,7 +196,8 @@ class Simulation::Servo : public CommandSource, public SampledModel {
     mutable Eigen::VectorXd q_, dq_;                   // scratch: no allocation per tick
     Command held_;                                     // scratch for the sampled command
     int delay_ = 0;                                    // servo ticks (SimulationOptions)
-    std::deque<Command> in_flight_;                    // the delayed commands, oldest first
+    std::vector<Command> in_flight_;                   // the delayed commands, a ring
+    std::size_t oldest_ = 0;                           // the ring's oldest
     Command delayed_;                                  // the one applied now
     double sampled_time_ = -1e300;
     std::unique_ptr<Controller> controller_;

@@ -179,8 +179,7 @@ TEST(Allocations, ForceTaskAllocatesNothingPerTick) {
     Vector6d wrench = Vector6d::Zero();
     wrench[2] = 8.0;  // the table pushing up on the tool
     int checked = 0;
-    for (const ForceLaw law :
-         {ForceLaw::Unified, ForceLaw::ImpedanceNatural, ForceLaw::ImpedanceShaped}) {
+    for (const ForceLaw law : allForceLaws()) {
         for (const bool dynamic : {false, true}) {
             if (law == ForceLaw::ImpedanceShaped && !dynamic) continue;  // refused
             for (const bool track : {false, true}) {
@@ -215,7 +214,7 @@ TEST(Allocations, ForceTaskAllocatesNothingPerTick) {
             }
         }
     }
-    EXPECT_EQ(checked, 30);
+    EXPECT_EQ(checked, 54);
 }
 
 // Simbody's own calls allocate: every realization to Acceleration (inside its tree forward
@@ -258,6 +257,12 @@ TEST(Allocations, SimulationLoopAllocatesOnlyInsideSimbody) {
     const long rk4_before = g_allocations.load();
     rk4->advance(0.1);
     EXPECT_EQ(g_allocations.load() - rk4_before, 0) << "rk4, 100 ticks";
+    // nor with a computation delay: the commands in flight are copied into a ring
+    rk4->setServoDelay(3);
+    rk4->advance(0.05);
+    const long delayed_before = g_allocations.load();
+    rk4->advance(0.1);
+    EXPECT_EQ(g_allocations.load() - delayed_before, 0) << "rk4, servo delay 3, 100 ticks";
 
     // dopri5 neither, with the controller computing from a model of its own (the robustness
     // study's cases: a perturbed model beside the plant).
