@@ -63,6 +63,13 @@ class SessionFailure : public SessionError {
     using SessionError::SessionError;
 };
 
+/// settle's timeout passed before the arm settled: the run went on to it, the state is the last
+/// one reached (not bad input: nothing was refused). what() says how far it was.
+class NotSettled : public SimulationError {
+  public:
+    using SimulationError::SimulationError;
+};
+
 /// The two families of laws: the non-dynamic (the shell's n* commands: Γ = JᵀF + G, G′ + G) and
 /// the dynamic (Γ = Jᵀ(ΛF + μ + p), M G′ + b + G).
 enum class Law { NonDynamic, Dynamic };
@@ -309,7 +316,8 @@ class Session {
     /// Advances simulated time by `seconds`, recording through every attached Recorder.
     void run(double seconds);
     /// Runs until the tip is within `tol` (m) of its goal, slower than `tol` m/s and the desired
-    /// motion finished; throws SessionError after `timeout` s.
+    /// motion finished; throws NotSettled (a SimulationError: the state is the last reached)
+    /// after `timeout` s, SessionError for a bad tol or timeout.
     void settle(double tol = 1e-3, double timeout = 20.0);
     void setIntegrator(const std::string& name, std::optional<double> accuracy = std::nullopt);
     void setServoRate(double hz);  ///< sampled at hz (zero-order hold)

@@ -155,8 +155,8 @@ void Session::Impl::settle(double tol, double timeout) {
         const bool finished = s.time() >= s.controller().desired(s.time()).end_time;
         if (err < tol && speed < tol && finished) break;
         if (s.time() >= t_end) {
-            throw SessionError("settle: not settled within " + num(timeout) + " s (error " +
-                               num(err) + " m, speed " + num(speed) + " m/s)");
+            throw NotSettled("not settled within " + num(timeout) + " s (error " + num(err) +
+                             " m, speed " + num(speed) + " m/s)");
         }
         advance(0.01, nullptr);
     }

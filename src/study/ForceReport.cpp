@@ -241,20 +241,23 @@ report::Table lawsTable(const ForceStudyResult& r) {
 }
 
 report::Table mapTable(const ForceStudyResult& r) {
-    report::Table t{{"configuration", "F_d (N)", "surface k (Pa)", "contact stiffness k_e (N/m)",
-                     "mass along d (kg)", "k_fp (1/kg)", "servo", "delay (ticks)",
-                     "force swing, 0.5-1 s (N)", "force swing, 1-1.5 s (N)", "mean force (N)",
-                     "measured", "predicted (spectral radius | pole abscissa 1/s)", "prediction",
-                     "sqrt(k_e k_fp) T", "sqrt(k_e (1 + m k_fp) / m) T", "status"},
-                    {}};
+    report::Table t{
+        {"configuration", "F_d (N)", "surface k (Pa)", "contact stiffness k_e (N/m)",
+         "mass along d (kg)", "k_fp (1/kg)", "other gains (SI)", "servo", "delay (ticks)",
+         "force swing, 0.5-1 s (N)", "force swing, 1-1.5 s (N)", "mean force (N)", "measured",
+         "predicted (spectral radius | pole abscissa 1/s)", "prediction", "sqrt(k_e k_fp) T",
+         "sqrt(k_e (1 + m k_fp) / m) T", "status"},
+        {}};
     for (const StabilityCell& c : r.map)
-        t.rows.push_back({c.configuration, fmt(c.force), fmt(c.stiffness), fmt(c.k_e), fmt(c.m),
-                          fmt(c.kfp), c.sampled ? "1 kHz" : "continuous", std::to_string(c.delay),
-                          fmt(c.swing_first), fmt(c.force_swing), fmt(c.force_mean),
-                          c.stable ? "stable" : "unstable", fmt(c.predicted),
-                          c.predicted_stable ? "stable" : "unstable",
-                          c.sampled ? fmt(c.criterion_gain) : "-",
-                          c.sampled ? fmt(c.criterion_frequency) : "-", c.ok ? "ok" : c.error});
+        t.rows.push_back(
+            {c.configuration, fmt(c.force), fmt(c.stiffness), fmt(c.k_e), fmt(c.m), fmt(c.kfp),
+             "k_fi " + fmt(c.kfi) + " 1/(kg s), k_vf " + fmt(c.kvf) +
+                 " 1/s (Khatib's); motion kp " + fmt(c.kp) + " 1/s^2, kv " + fmt(c.kv) + " 1/s",
+             c.sampled ? "1 kHz" : "continuous", std::to_string(c.delay), fmt(c.swing_first),
+             fmt(c.force_swing), fmt(c.force_mean), c.stable ? "stable" : "unstable",
+             fmt(c.predicted), c.predicted_stable ? "stable" : "unstable",
+             c.sampled ? fmt(c.criterion_gain) : "-", c.sampled ? fmt(c.criterion_frequency) : "-",
+             c.ok ? "ok" : c.error});
     return t;
 }
 
@@ -436,7 +439,8 @@ std::string mapFindings(const ForceStudyResult& r, report::Claims& c) {
             if (g.sampled && g.delay == 0) sampled_no_delay.push_back(&x);
         }
         const std::string k = "map." + g.id.substr(10);  // "map.1khz", "map.delay1", ...
-        mass /= std::max(cells, 1L);  // the cells' mean (the press sits deeper on softer tables)
+        mass /= static_cast<double>(
+            std::max(cells, 1L));  // the cells' mean (the press sits deeper on softer tables)
         s << "For " << g.title << " (" << c.say(k + ".mass", mass, "%.3g") << " kg along d) "
           << c.count(k + ".unstable", unstable) << " of " << c.count(k + ".cells", cells)
           << " cells do not settle and the closed-loop model (control/ForceStability.h"

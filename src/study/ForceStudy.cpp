@@ -360,6 +360,10 @@ StabilityCell mapCell(const MapConfiguration& at, double k, double kfp, bool sam
     c.force = at.force;
     c.stiffness = k;
     c.kfp = kfp;
+    c.kfi = s->forceTask().unified.kfi;
+    c.kvf = s->forceTask().unified.kvf;
+    c.kp = s->parameters().operational_gains.kp;
+    c.kv = s->parameters().operational_gains.kv;
     c.sampled = sampled;
     c.delay = delay;
     std::ostringstream name;

@@ -78,12 +78,14 @@ const std::vector<MapConfiguration>& mapConfigurations();
 /// One cell of the stability map.
 struct StabilityCell {
     std::string configuration = "press";
-    double force = 10;     ///< F_d, N
-    double stiffness = 0;  ///< the surface's k (Pa)
-    double kfp = 0;        ///< Khatib's k_fp, 1/kg
-    bool sampled = true;   ///< the 1 kHz servo (false: continuous)
-    int delay = 0;         ///< servo ticks between the sample and its command
-    bool ok = false;       ///< the run finished (no divergence, no bound)
+    double force = 10;        ///< F_d, N
+    double stiffness = 0;     ///< the surface's k (Pa)
+    double kfp = 0;           ///< Khatib's k_fp, 1/kg
+    double kfi = 0, kvf = 0;  ///< Khatib's k_fi (1/(kg·s)) and k_vf (1/s), the defaults
+    double kp = 0, kv = 0;    ///< the motion law's gains (1/s², 1/s)
+    bool sampled = true;      ///< the 1 kHz servo (false: continuous)
+    int delay = 0;            ///< servo ticks between the sample and its command
+    bool ok = false;          ///< the run finished (no divergence, no bound)
     std::string error;
     double swing_first = 0;     ///< N, max − min of f_s over MapWindows' first window
     double force_swing = 0;     ///< N, max − min of f_s over the last window
