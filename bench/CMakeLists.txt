@@ -39,3 +39,7 @@ target_link_libraries(bench_controllers PRIVATE osclab_session osclab_warnings b
 target_compile_definitions(bench_controllers PRIVATE
     OSCLAB_TEST_PLUGIN="$<TARGET_FILE:bench_track_plugin>")
 add_dependencies(bench_controllers bench_track_plugin)
+
+# The force task's laws per tick (bench_force.cpp).
+add_executable(bench_force bench_force.cpp)
+target_link_libraries(bench_force PRIVATE osclab_session osclab_warnings benchmark::benchmark)
