@@ -514,14 +514,88 @@ bool trackTimeAndPath(const Motion& mine, const Motion& ref, const Vector3d& b, 
     return ok;
 }
 
+// The limits of lab4/settings.osc.
+constexpr double kVmax = 0.3, kAmax = 1.0, kWmax = M_PI / 3;
+
+// A pair's run: the motion's own time, then time to settle (the non-dynamic laws, without Λ,
+// converge slowly, as the reference's do).
+double motionSeconds(const std::string& law, const PosePair& pair) {
+    const Vector3d a(pair.from[0], pair.from[1], pair.from[2]);
+    const Vector3d b(pair.to[0], pair.to[1], pair.to[2]);
+    const double turn =
+        angleBetween(Vector4d(pair.from[3], pair.from[4], pair.from[5], pair.from[6]),
+                     Vector4d(pair.to[3], pair.to[4], pair.to[5], pair.to[6]));
+    const double dist = (b - a).norm();
+    return std::max({1.5 * dist / kVmax, std::sqrt(6 * dist / kAmax), 1.5 * turn / kWmax,
+                     dist / kVmax + turn / kWmax}) +
+           (law[0] == 'n' ? 4.0 : 2.5);
+}
+
+// One pair judged: the student's run against the handout's rules and the reference's run.
+struct PairVerdict {
+    bool ok = false;
+    std::string line;
+    double final_p = 0, reach_p = 0;  // mm: the distance from the goal at the end, its bound
+};
+
+PairVerdict judgePair(const std::string& law, const PosePair& pair, const Motion& mine,
+                      const Motion& ref) {
+    const bool track = law == "track" || law == "ntrack";
+    const Vector3d a(pair.from[0], pair.from[1], pair.from[2]);
+    const Vector3d b(pair.to[0], pair.to[1], pair.to[2]);
+    const Vector4d goal_q(pair.to[3], pair.to[4], pair.to[5], pair.to[6]);
+    const Peaks pm = peaksOf(mine), pr = peaksOf(ref);
+    // A limit holds when the peak is under it, or under the reference's own peak on the same
+    // plant (the handout's rules overshoot a little where the tracking lags): 1 %.
+    const auto within = [](double peak, double limit, double ref_peak) {
+        return peak <= std::max(limit, ref_peak) * (1 + kLimitSlack);
+    };
+    PairVerdict v;
+    const Eigen::Index last = mine.t.size() - 1;
+    v.final_p = (mine.p.row(last).transpose() - b).norm() * 1000;
+    const double final_r = angleBetween(mine.quat.row(last), goal_q);
+    // The goal reached: within 1 mm and 0.01 rad, or as near as the reference comes on the same
+    // plant in the same time (the non-dynamic laws converge slowly) and 10 % more.
+    const Eigen::Index rl = ref.t.size() - 1;
+    const double ref_p = ref.error.empty() ? (ref.p.row(rl).transpose() - b).norm() * 1000 : 0;
+    const double ref_r = ref.error.empty() ? angleBetween(ref.quat.row(rl), goal_q) : 0;
+    v.reach_p = std::max(1.0, 1.1 * ref_p + 0.1);
+    const double reach_r = std::max(0.01, 1.1 * ref_r + 0.001);
+    v.ok = within(pm.v, kVmax, pr.v) && within(pm.w, kWmax, pr.w) && v.final_p <= v.reach_p &&
+           final_r <= reach_r;
+    v.line = pair.name + ": peak v " + shown(pm.v) + " m/s (vmax " + shown(kVmax) +
+             ", the reference " + shown(pr.v) + "), peak w " + shown(pm.w) + " rad/s (wmax " +
+             shown(kWmax) + ", the reference " + shown(pr.w) + ")";
+    if (track) {
+        v.ok = v.ok && within(pm.a, kAmax, pr.a);
+        v.line += ", peak a " + shown(pm.a) + " m/s^2 (amax " + shown(kAmax) + ", the reference " +
+                  shown(pr.a) + ")";
+    }
+    v.line += "; at the end " + shown(v.final_p, 3) + " mm, " + shown(final_r, 3) +
+              " rad from the goal (within " + shown(v.reach_p, 3) + " mm and " + shown(reach_r, 3) +
+              " rad: 1 mm and 0.01 rad, or the reference's " + shown(ref_p, 3) + " mm + 10 %)";
+    double deviation = 0;
+    for (Eigen::Index k = 0; k <= last; ++k)
+        deviation = std::max(deviation, segmentDistance(mine.p.row(k).transpose(), a, b));
+    deviation *= 1000;
+    if (law == "goto") {
+        v.ok = v.ok && deviation <= 1.0;
+        v.line += "; off the straight line by up to " + shown(deviation, 3) + " mm (1 mm)";
+    } else if (law == "ngoto") {
+        v.line += "; off the straight line by up to " + shown(deviation, 3) +
+                  " mm (reported: the handout expects ngoto to stray)";
+    }
+    if (track) v.ok = trackTimeAndPath(mine, ref, b, ref_p, v.line) && v.ok;
+    v.line += v.ok ? ": pass" : ": FAIL";
+    return v;
+}
+
 // goto, ngoto, track, ntrack on every pair.
 ItemResult motionItem(const std::string& law, const ItemContext& c) {
     ItemResult r;
-    const bool track = law == "track" || law == "ntrack";
-    const bool straight = law == "goto";
     const RobotModel model = loadModelFile(defaultModelPath());
     std::vector<PosePair> pairs = motionPairs(model, c);
-    if (track) {  // a short move, where amax sets the spline's duration
+    if (law == "track" || law == "ntrack") {  // a short move, where amax sets the duration
         PosePair p = pairs.front();
         p.name = "short (amax binds)";
         p.to = kPoseA;
@@ -530,26 +604,14 @@ ItemResult motionItem(const std::string& law, const ItemContext& c) {
         p.to[2] += 0.02;
         pairs.insert(pairs.begin() + 1, p);
     }
-    const double vmax = 0.3, amax = 1.0, wmax = M_PI / 3;  // lab4/settings.osc
     r.unit = "mm";
-    r.tolerance = 1.0;
     bool all = true;
     double worst_final = 0, worst_reach = 1;  // the pair nearest its bound on the goal
     for (const PosePair& pair : pairs) {
         RunSpec spec;
         spec.setup = startAt(pair);
         spec.command = law + " " + poseText(pair.to);
-        const Vector3d a(pair.from[0], pair.from[1], pair.from[2]);
-        const Vector3d b(pair.to[0], pair.to[1], pair.to[2]);
-        const double turn =
-            angleBetween(Vector4d(pair.from[3], pair.from[4], pair.from[5], pair.from[6]),
-                         Vector4d(pair.to[3], pair.to[4], pair.to[5], pair.to[6]));
-        const double dist = (b - a).norm();
-        // the motion's own time, then time to settle: the non-dynamic laws (no Λ) converge
-        // slowly, as the reference's do
-        spec.seconds = std::max({1.5 * dist / vmax, std::sqrt(6 * dist / amax), 1.5 * turn / wmax,
-                                 dist / vmax + turn / wmax}) +
-                       (law[0] == 'n' ? 4.0 : 2.5);
+        spec.seconds = motionSeconds(law, pair);
         const Motion mine = runMotion(model, c.server, spec, c.out);
         const Motion ref = runMotion(model, nullptr, spec, c.out);
         if (!mine.error.empty()) {
@@ -558,56 +620,13 @@ ItemResult motionItem(const std::string& law, const ItemContext& c) {
             r.lines.push_back(pair.name + ": the run ended: " + mine.error);
             continue;
         }
-        const Peaks pm = peaksOf(mine), pr = peaksOf(ref);
-        // A limit holds when the peak is under it, or under the reference's own peak on the
-        // same plant (the handout's rules overshoot a little where the tracking lags): 1 %.
-        const auto within = [](double peak, double limit, double ref_peak) {
-            return peak <= std::max(limit, ref_peak) * (1 + kLimitSlack);
-        };
-        const Eigen::Index last = mine.t.size() - 1;
-        const double final_p = (mine.p.row(last).transpose() - b).norm() * 1000;
-        const double final_r = angleBetween(
-            mine.quat.row(last), Vector4d(pair.to[3], pair.to[4], pair.to[5], pair.to[6]));
-        // The goal reached: within 1 mm and 0.01 rad, or as near as the reference comes on the
-        // same plant in the same time (the non-dynamic laws converge slowly) and 10 % more.
-        const Eigen::Index rl = ref.t.size() - 1;
-        const Vector4d goal_q(pair.to[3], pair.to[4], pair.to[5], pair.to[6]);
-        const double ref_p = ref.error.empty() ? (ref.p.row(rl).transpose() - b).norm() * 1000 : 0;
-        const double ref_r = ref.error.empty() ? angleBetween(ref.quat.row(rl), goal_q) : 0;
-        const double reach_p = std::max(1.0, 1.1 * ref_p + 0.1);
-        const double reach_r = std::max(0.01, 1.1 * ref_r + 0.001);
-        if (final_p / reach_p >= worst_final / worst_reach) {
-            worst_final = final_p;
-            worst_reach = reach_p;
+        const PairVerdict v = judgePair(law, pair, mine, ref);
+        if (v.final_p / v.reach_p >= worst_final / worst_reach) {
+            worst_final = v.final_p;
+            worst_reach = v.reach_p;
         }
-        bool ok = within(pm.v, vmax, pr.v) && within(pm.w, wmax, pr.w) && final_p <= reach_p &&
-                  final_r <= reach_r;
-        std::string line = pair.name + ": peak v " + shown(pm.v) + " m/s (vmax " + shown(vmax) +
-                           ", the reference " + shown(pr.v) + "), peak w " + shown(pm.w) +
-                           " rad/s (wmax " + shown(wmax) + ", the reference " + shown(pr.w) + ")";
-        if (track) {
-            ok = ok && within(pm.a, amax, pr.a);
-            line += ", peak a " + shown(pm.a) + " m/s^2 (amax " + shown(amax) + ", the reference " +
-                    shown(pr.a) + ")";
-        }
-        line += "; at the end " + shown(final_p, 3) + " mm, " + shown(final_r, 3) +
-                " rad from the goal (within " + shown(reach_p, 3) + " mm and " + shown(reach_r, 3) +
-                " rad: 1 mm and 0.01 rad, or the reference's " + shown(ref_p, 3) + " mm + 10 %)";
-        double deviation = 0;
-        for (Eigen::Index k = 0; k <= last; ++k)
-            deviation = std::max(deviation, segmentDistance(mine.p.row(k).transpose(), a, b));
-        deviation *= 1000;
-        if (straight) {
-            ok = ok && deviation <= 1.0;
-            line += "; off the straight line by up to " + shown(deviation, 3) + " mm (1 mm)";
-        } else if (law == "ngoto") {
-            line += "; off the straight line by up to " + shown(deviation, 3) +
-                    " mm (reported: the handout expects ngoto to stray)";
-        }
-        if (track) ok = trackTimeAndPath(mine, ref, b, ref_p, line) && ok;
-        line += ok ? ": pass" : ": FAIL";
-        all = all && ok;
-        r.lines.push_back(line);
+        all = all && v.ok;
+        r.lines.push_back(v.line);
     }
     r.measured = worst_final;
     r.tolerance = worst_reach;
