@@ -251,6 +251,10 @@ class Controller {
     virtual Eigen::Vector3d desiredForce(const ControllerMemory&) const {
         return Eigen::Vector3d::Zero();
     }
+    /// The force task it runs (null: none), and that task changed from the next tick on (the
+    /// session's live force settings: flaw, fdes, fgains ...); false: it takes none.
+    virtual const ForceTask* forceTask() const { return nullptr; }
+    virtual bool retuneForceTask(const ForceTask& /*task*/) { return false; }
 };
 
 /// The form of the null-space torque under `mode` (NullSpace.h): Plain for the non-dynamic modes;

@@ -111,6 +111,11 @@ class MotionForceLaw : public UserController {
     Eigen::Vector3d desiredForce(const ControllerMemory& memory) const override {
         return force_.desiredForce(memory);
     }
+    const ForceTask* forceTask() const override { return &force_.task(); }
+    bool retuneForceTask(const ForceTask& task) override {
+        force_.retune(task);
+        return true;
+    }
 
   private:
     std::shared_ptr<const OperationalLaw> motion_;

@@ -81,8 +81,11 @@ class MotionForceController : public Controller {
     bool readsSingularity() const override { return motion_->readsSingularity(); }
     bool readsSigmaMin() const override { return motion_->readsSigmaMin(); }
     bool hasMemory() const override { return true; }
-    void retune(const ForceTask& task) { force_.retune(task); }
-    const ForceTask& task() const { return force_.task(); }
+    const ForceTask* forceTask() const override { return &force_.task(); }
+    bool retuneForceTask(const ForceTask& task) override {
+        force_.retune(task);
+        return true;
+    }
 
     ControllerMemory initialMemory(const ControlInput& in,
                                    const ControllerMemory& previous) const override {
@@ -144,15 +147,9 @@ std::unique_ptr<Controller> makeMotionForce(std::unique_ptr<Controller> motion,
 }
 
 bool retuneForceTask(Controller& controller, const ForceTask& task) {
-    auto* c = dynamic_cast<MotionForceController*>(&controller);
-    if (c == nullptr) return false;
-    c->retune(task);
-    return true;
+    return controller.retuneForceTask(task);
 }
 
-const ForceTask* runningForceTask(const Controller& controller) {
-    const auto* c = dynamic_cast<const MotionForceController*>(&controller);
-    return c ? &c->task() : nullptr;
-}
+const ForceTask* runningForceTask(const Controller& controller) { return controller.forceTask(); }
 
 }  // namespace osclab

@@ -20,12 +20,13 @@ namespace osclab {
 std::unique_ptr<Controller> makeMotionForce(std::unique_ptr<Controller> motion,
                                             const ForceTask& task, const ControlParameters& params);
 
-/// The force task of a controller makeMotionForce made, changed from its next tick on (fdes,
+/// The force task of the running controller (one makeMotionForce made, or a controller of one's
+/// own that takes one: UserController::retuneForceTask), changed from its next tick on (fdes,
 /// fgains, flaw, fmax, ... during a task: the session's live settings; a law checked by
 /// checkForceTask first). Its direction stays as the task began (its Ω̃ and its memory). False,
 /// and nothing changed, for any other controller.
 bool retuneForceTask(Controller& controller, const ForceTask& task);
-/// The force task `controller` runs (one makeMotionForce made), or null.
+/// The force task `controller` runs (Controller::forceTask), or null.
 const ForceTask* runningForceTask(const Controller& controller);
 
 }  // namespace osclab

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "control/ForceTask.h"
 #include "control/OperationalLaws.h"
 #include "trajectory/CubicSpline.h"
 #include "trajectory/Orientation.h"
@@ -171,6 +172,10 @@ class UserController {
     virtual Eigen::Vector3d desiredForce(const ControllerMemory& /*memory*/) const {
         return Eigen::Vector3d::Zero();
     }
+    /// The force task it runs (null: none), and that task changed from the next tick on (the
+    /// session's live force settings: flaw, fdes, fgains ...); false: it takes none.
+    virtual const ForceTask* forceTask() const { return nullptr; }
+    virtual bool retuneForceTask(const ForceTask& /*task*/) { return false; }
 };
 
 /// A controller's arguments, as its declaration says to parse them.

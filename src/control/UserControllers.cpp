@@ -210,6 +210,10 @@ class UserControllerAdapter : public Controller {
     Eigen::Vector3d desiredForce(const ControllerMemory& m) const override {
         return controller_->desiredForce(m);
     }
+    const ForceTask* forceTask() const override { return controller_->forceTask(); }
+    bool retuneForceTask(const ForceTask& task) override {
+        return controller_->retuneForceTask(task);
+    }
 
   private:
     ControlMode mode_ = ControlMode::User;

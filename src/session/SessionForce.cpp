@@ -64,7 +64,9 @@ void Session::Impl::changeForce(const std::function<void(ForceTask&)>& change) {
     const ForceTask* now = runningForceTask(running);
     if (now != nullptr) {
         try {
-            checkForceTask(next, isDynamic(running.mode()), osclab::modeName(running.mode()));
+            // a controller of one's own checked its law at its start
+            const bool dynamic = isDynamic(running.mode()) || running.mode() == ControlMode::User;
+            checkForceTask(next, dynamic, osclab::modeName(running.mode()));
         } catch (const std::invalid_argument& e) {
             throw SessionError(std::string("a force task is running: ") + e.what());
         }

@@ -70,6 +70,10 @@ TEST(SessionForce, TheForceLawsOnThePublicInterfaceAreTheBuiltInsBitForBit) {
                 }
                 s->run(1.6);  // approach, impact at ~1.1 s, contact
                 EXPECT_EQ(s->contactPhase(), "contact");
+                s->setDesiredForce(13);  // live: the controller of one's own takes it too
+                if (law == ForceLaw::Unified) s->setForceGains(0.1, 2, 80);
+                if (law == ForceLaw::Direct) s->setForceGains(0.6, 12, 500);
+                s->run(0.3);
                 s->release();
                 s->run(0.4);
                 s->detach(rec);
