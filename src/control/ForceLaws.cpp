@@ -12,6 +12,59 @@ double pressingForce(const ControllerInput& in, const Eigen::Vector3d& d) {
     return -d.dot(in.sensedWrench().head<3>());
 }
 
+Eigen::Matrix3d forceFrameRotation(const ForceTask& task, const Eigen::Matrix3d& R_WT) {
+    switch (task.axes.frame) {
+        case ForceFrame::Base:
+            return Eigen::Matrix3d::Identity();
+        case ForceFrame::Tool:
+            return R_WT;
+        case ForceFrame::Surface: {
+            const Eigen::Vector3d z = task.direction;
+            Eigen::Vector3d x = Eigen::Vector3d::UnitX() - z * z.x();
+            if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - z * z.y();
+            x.normalize();
+            Eigen::Matrix3d R;
+            R.col(0) = x;
+            R.col(1) = z.cross(x);
+            R.col(2) = z;
+            return R;
+        }
+    }
+    return Eigen::Matrix3d::Identity();
+}
+
+Matrix6d forceSelection(const ForceTask& task, const Eigen::Matrix3d& R_WT) {
+    Matrix6d S = Matrix6d::Zero();
+    if (!task.axes.on) {
+        S.topLeftCorner<3, 3>() = task.direction * task.direction.transpose();
+        return S;
+    }
+    const Eigen::Matrix3d R = forceFrameRotation(task, R_WT);
+    Eigen::Matrix3d f = Eigen::Matrix3d::Zero(), m = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+        if (task.axes.force[static_cast<std::size_t>(i)]) f += R.col(i) * R.col(i).transpose();
+        if (task.axes.moment[static_cast<std::size_t>(i)]) m += R.col(i) * R.col(i).transpose();
+    }
+    S.topLeftCorner<3, 3>() = f;
+    S.bottomRightCorner<3, 3>() = m;
+    return S;
+}
+
+Vector6d desiredWrench(const ForceTask& task, double F_d, const Eigen::Matrix3d& R_WT) {
+    Vector6d W = Vector6d::Zero();
+    W.head<3>() = F_d * task.direction;
+    if (task.axes.on) {
+        const Eigen::Matrix3d R = forceFrameRotation(task, R_WT);
+        for (int i = 0; i < 3; ++i) {
+            const Eigen::Vector3d axis = R.col(i);
+            if (task.axes.force[static_cast<std::size_t>(i)] &&
+                std::abs(axis.dot(task.direction)) < 1e-9)
+                W.head<3>() += task.axes.force_other[i] * axis;
+        }
+    }
+    return W;
+}
+
 ForceTaskLaw::ForceTaskLaw(const ForceTask& task, const Gains& motion_gains)
     : task_(task), gains_(motion_gains) {}
 
@@ -46,6 +99,20 @@ void ForceTaskLaw::updateMemory(const ControllerInput& in, double period,
     m.force_desired = task_.forceAt(in.t());
     if (m.phase == ContactPhase::Approach && f_s > task_.detect) {
         enterContact(in, m);
+    } else if (m.phase == ContactPhase::Contact && task_.axes.on) {
+        // Several axes: ∫ Ω̃ (W_d − W_s), each component held where its gain alone would
+        // command F_max through λ (the force axes; the moment axes at F_max · 1 m).
+        const Matrix6d S = forceSelection(task_, in.rotation());
+        const Vector6d W_s = -in.sensedWrench();
+        m.wrench_integral +=
+            period * (S * (desiredWrench(task_, m.force_desired, in.rotation()) - W_s));
+        const double lambda = in.Lambda().topLeftCorner<3, 3>().trace() / 3;
+        const double lambda_m = in.Lambda().bottomRightCorner<3, 3>().trace() / 3;
+        for (int i = 0; i < 6; ++i) {
+            const double k = i < 3 ? task_.unified.kfi : task_.moment.kfi;
+            const double bound = k > 0 ? task_.fmax / (k * (i < 3 ? lambda : lambda_m)) : 0.0;
+            m.wrench_integral[i] = std::clamp(m.wrench_integral[i], -bound, bound);
+        }
     } else if (m.phase == ContactPhase::Contact && hasForceLoop(task_.law)) {
         // The integral, held where k_fi·∫ alone would command F_max along d (anti-windup):
         // through λ = dᵀΛd under Khatib's law, directly under the direct laws.
@@ -67,6 +134,7 @@ void ForceTaskLaw::enterContact(const ControllerInput& in, ControllerMemory& m) 
     m.phase = ContactPhase::Contact;
     m.t_phase = in.t();
     m.integral = 0.0;
+    m.wrench_integral.setZero();
     m.p_contact = in.position();
     m.direction = task_.direction;
 }
@@ -92,6 +160,35 @@ Vector6d ForceTaskLaw::correction(const ControllerInput& in, const Vector6d& Fm,
         return impedance(in, dynamic, A, Fm, *desired);
     }
     Vector6d dF = Vector6d::Zero();
+    if (phase == ContactPhase::Contact && task_.axes.on) {
+        // Khatib's law over several axes: F = A Ω F*_m + Ω̃ W_d + A Ω̃ F*_f, F*_f = Ω̃ (K_p e +
+        // K_i ∫e − K_v ẋ) with e = Ω̃ (W_d − W_s), the force block's gains k_f·, the moment
+        // block's k_m·; the force part's norm held within F_max.
+        const Matrix6d S = forceSelection(task_, in.rotation());
+        const Vector6d W_d = desiredWrench(task_, task_.forceAt(in.t()), in.rotation());
+        const Vector6d e = S * (W_d + in.sensedWrench());
+        const Vector6d& I = memory.wrench_integral;
+        const Vector6d& v = in.twist();
+        const ForceGains &f = task_.unified, &mo = task_.moment;
+        Vector6d u;
+        u.head<3>() = f.kfp * e.head<3>() + f.kfi * I.head<3>() - f.kvf * v.head<3>();
+        u.tail<3>() = mo.kfp * e.tail<3>() + mo.kfi * I.tail<3>() - mo.kvf * v.tail<3>();
+        u = S * u;
+        // The force the task's axes command, S W_d + A u, held within F_max by scaling F*_f:
+        // the largest s in [0, 1] with ‖(S W_d + s A u)_f‖ ≤ F_max.
+        const Eigen::Vector3d base = (S * W_d).head<3>(), grow = (A * u).head<3>();
+        if ((base + grow).norm() > task_.fmax) {
+            const double a = grow.squaredNorm(), b = 2 * base.dot(grow),
+                         c = base.squaredNorm() - task_.fmax * task_.fmax;
+            const double scale =
+                c <= 0 && a > 0
+                    ? std::clamp((-b + std::sqrt(b * b - 4 * a * c)) / (2 * a), 0.0, 1.0)
+                    : 0.0;
+            u *= scale;
+        }
+        dF = A * (u - S * Fm) + S * W_d;
+        return dF;
+    }
     if (phase == ContactPhase::Contact) {
         const double F_d = task_.forceAt(in.t());
         const double e = F_d - pressingForce(in, n);
@@ -161,6 +258,18 @@ Vector6d ForceTaskLaw::impedance(const ControllerInput& in, bool dynamic, const 
 }
 
 void checkForceTask(const ForceTask& task, bool dynamic, const std::string& motion_name) {
+    if (task.axes.on) {
+        if (task.law != ForceLaw::Unified) {
+            throw std::invalid_argument("several force axes (faxes) need flaw unified, got flaw " +
+                                        forceLawName(task.law));
+        }
+        const Matrix6d S = forceSelection(task, Eigen::Matrix3d::Identity());
+        if (task.axes.frame != ForceFrame::Tool &&
+            (S.topLeftCorner<3, 3>() * task.direction - task.direction).norm() > 1e-9) {
+            throw std::invalid_argument(
+                "the pressing direction d must be one of the force axes (faxes)");
+        }
+    }
     if (std::abs(task.direction.norm() - 1.0) > 1e-9) {
         throw std::invalid_argument("the force direction must be a unit vector, got norm " +
                                     std::to_string(task.direction.norm()));

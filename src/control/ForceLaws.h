@@ -48,6 +48,16 @@ namespace osclab {
 /// The pressing force f_s = −d·f of the sensed wrench (zero in free space), N.
 double pressingForce(const ControllerInput& in, const Eigen::Vector3d& d);
 
+/// The rotation of the task's force frame (ForceAxes) at the tool's rotation R_WT: its columns
+/// the frame's axes in the base frame.
+Eigen::Matrix3d forceFrameRotation(const ForceTask& task, const Eigen::Matrix3d& R_WT);
+/// Ω̃ (6×6): d dᵀ for the one pressing direction, or, with several axes, blockdiag(R S_f Rᵀ,
+/// R S_m Rᵀ) of the frame's selected force and moment axes.
+Matrix6d forceSelection(const ForceTask& task, const Eigen::Matrix3d& R_WT);
+/// The desired wrench W_d in contact (N, N·m, base frame): F_d along d, the other selected force
+/// axes' force_other, zero moments.
+Vector6d desiredWrench(const ForceTask& task, double F_d, const Eigen::Matrix3d& R_WT);
+
 /// The force task's part of a motion/force law: its memory (the phases, the force integral) and
 /// what it changes in the motion law's operational force.
 class ForceTaskLaw {
@@ -122,8 +132,9 @@ class MotionForceLaw : public UserController {
     ForceTaskLaw force_;
 };
 
-/// The task's parameters checked as a force law takes them: a unit direction (1e-9), and the
-/// shaped impedance only over a dynamic law. Throws std::invalid_argument.
+/// The task's parameters checked as a force law takes them: a unit direction (1e-9), the shaped
+/// impedance only over a dynamic law, several axes only under Khatib's law with d among their
+/// force axes. Throws std::invalid_argument.
 void checkForceTask(const ForceTask& task, bool dynamic, const std::string& motion_name);
 
 }  // namespace osclab

@@ -3,6 +3,7 @@
 // no Simbody, so that the Session's API (session/Session.h) can take them.
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +26,24 @@ ForceLaw parseForceLaw(const std::string& name);
 /// Whether `law` has a force loop (unified, direct, direct-projected), whose gains fgains sets.
 bool hasForceLoop(ForceLaw law);
 
+/// The frame whose axes a force task with several axes selects: the base's, the tool's (R_WT,
+/// turning with it), or the surface's (z along d, x the base's x made normal to d).
+enum class ForceFrame { Base, Tool, Surface };
+/// "base", "tool", "surface".
+std::string forceFrameName(ForceFrame frame);
+
+/// Several axes and moments (osclab's generalisation of the one pressing direction, under
+/// Khatib's law): the frame's axes under force control and those under moment control, the
+/// desired force on the force axes other than d (N, frame coordinates) and zero moment on the
+/// moment axes (the tool free to turn: orientation compliance). Off: Ω̃ = d dᵀ.
+struct ForceAxes {
+    bool on = false;
+    ForceFrame frame = ForceFrame::Surface;
+    std::array<bool, 3> force{false, false, true};
+    std::array<bool, 3> moment{false, false, false};
+    Eigen::Vector3d force_other = Eigen::Vector3d::Zero();
+};
+
 /// A force loop's gains. Their units are the law's:
 ///   unified (Khatib's, through Λ):  k_fp 1/kg, k_fi 1/(kg·s), k_vf 1/s (acceleration gains);
 ///   direct (a force command):       k_fp −,    k_fi 1/s,      k_vf N·s/m.
@@ -46,13 +65,16 @@ struct ForceTask {
     /// (7.07 kg) they are about the direct law's defaults (0.49, 9.9, 601): the same loop along d.
     ForceGains unified{0.07, 1.4, 85.0};
     ForceGains direct{0.5, 10.0, 600.0};  ///< the direct laws' gains
-    double approach_speed = 0.05;         ///< v_a, m/s
-    double detect = 2.0;                  ///< contact threshold on f_s, N
-    double lift = 0.05;                   ///< how far the release lifts off, m
-    double fmax = 60.0;                   ///< saturation of the force command along d, N
-    double stiffness = 2000.0;            ///< impedance K, N/m
-    double damping = 120.0;               ///< impedance D, N·s/m
-    double mass = 4.0;                    ///< impedance M_d (shaped), kg
+    ForceAxes axes;                       ///< several axes and moments (off: d alone)
+    /// Khatib's moment gains through Λ (1/(kg·m²), 1/(kg·m²·s), 1/s), for the moment axes.
+    ForceGains moment{5.0, 0.0, 40.0};
+    double approach_speed = 0.05;  ///< v_a, m/s
+    double detect = 2.0;           ///< contact threshold on f_s, N
+    double lift = 0.05;            ///< how far the release lifts off, m
+    double fmax = 60.0;            ///< saturation of the force command along d, N
+    double stiffness = 2000.0;     ///< impedance K, N/m
+    double damping = 120.0;        ///< impedance D, N·s/m
+    double mass = 4.0;             ///< impedance M_d (shaped), kg
 
     /// The gains of the law's force loop: `unified` or `direct` (the impedance laws: `unified`).
     const ForceGains& gains() const {

@@ -24,6 +24,18 @@ std::string forceLawName(ForceLaw law) {
     return "?";
 }
 
+std::string forceFrameName(ForceFrame frame) {
+    switch (frame) {
+        case ForceFrame::Base:
+            return "base";
+        case ForceFrame::Tool:
+            return "tool";
+        case ForceFrame::Surface:
+            return "surface";
+    }
+    return "?";
+}
+
 const std::vector<ForceLaw>& allForceLaws() {
     static const std::vector<ForceLaw> v = {ForceLaw::Unified, ForceLaw::Direct,
                                             ForceLaw::DirectProjected, ForceLaw::ImpedanceNatural,

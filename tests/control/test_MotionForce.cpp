@@ -7,6 +7,7 @@
 
 #include <random>
 
+#include "control/ForceLaws.h"
 #include "control/MotionForce.h"
 #include "support/Fixtures.h"
 
@@ -154,6 +155,61 @@ TEST(MotionForce, TheNonDynamicLawsAreTheSameLawsWithLambdaReplacedByS) {
                 << forceLawName(law) << (matched ? ", S = Λ" : ", S = 1");
         }
     }
+}
+
+// Several axes (ForceAxes): pressing along d with the tool free to turn about the surface's x
+// and y (zero moment) and a force along x: Λ ẍ = Λ Ω F*_m + Ω̃ W_d + Λ Ω̃ F*_f + F_ext with
+// Ω̃ = blockdiag(R S_f Rᵀ, R S_m Rᵀ), computed here from the formulas.
+TEST(MotionForce, SeveralAxesAndMomentsAreKhatibsLawOnTheirSelection) {
+    Instant at;
+    at.wrench << 0.4, -0.3, 12.0, 0.05, -0.02, 0.01;
+    at.task.axes.on = true;
+    at.task.axes.frame = ForceFrame::Surface;
+    at.task.axes.force = {true, false, true};
+    at.task.axes.moment = {true, true, false};
+    at.task.axes.force_other = Vector3d(2.0, 0, 0);
+    at.memory.wrench_integral << 0.01, 0, 0.3, 0.002, -0.001, 0;
+    at.task.fmax = 1e4;  // unsaturated here (the state's speeds are the fixture's random ones)
+    const Vector6d xdd = at.acceleration(at.law(true)->command(at.input()).tau);
+    // the surface frame: z = d, x the base's x made normal to d
+    const Vector3d z = at.task.direction, x = (Vector3d::UnitX() - z * z.x()).normalized(),
+                   y = z.cross(x);
+    Matrix6d St = Matrix6d::Zero();
+    St.topLeftCorner<3, 3>() = x * x.transpose() + z * z.transpose();
+    St.bottomRightCorner<3, 3>() = x * x.transpose() + y * y.transpose();
+    const Matrix6d S = Matrix6d::Identity() - St;
+    const Matrix6d& L = at.data.Lambda;
+    Vector6d W_d = Vector6d::Zero();
+    W_d.head<3>() = at.task.force * z + 2.0 * x;
+    const Vector6d e = St * (W_d + at.wrench);  // W_s = −sensed
+    const Vector6d v = at.data.J * at.dq;
+    const ForceGains &f = at.task.unified, &m = at.task.moment;
+    Vector6d u;
+    u.head<3>() =
+        f.kfp * e.head<3>() + f.kfi * at.memory.wrench_integral.head<3>() - f.kvf * v.head<3>();
+    u.tail<3>() =
+        m.kfp * e.tail<3>() + m.kfi * at.memory.wrench_integral.tail<3>() - m.kvf * v.tail<3>();
+    u = St * u;
+    ASSERT_LT((St * W_d + L * u).head<3>().norm(), at.task.fmax);  // not saturated here
+    const Vector6d expected = L * S * at.motionForce(true) + St * W_d + L * u + at.wrench;
+    EXPECT_LT(relErr(L * xdd, expected), 1e-9);
+    // saturated: the force part along the task's axes held at F_max
+    at.task.fmax = 20.0;
+    const Vector6d sat = at.acceleration(at.law(true)->command(at.input()).tau);
+    EXPECT_NEAR((L * sat - at.wrench - L * S * at.motionForce(true)).head<3>().norm(), 20.0, 1e-9);
+    // the law's own functions say the same selection
+    EXPECT_LT((::osclab::forceSelection(at.task, at.data.R_WT) - St).norm(), 1e-12);
+    // refused: another law, or d not among the force axes
+    ForceTask bad = at.task;
+    bad.law = ForceLaw::Direct;
+    EXPECT_THROW(
+        makeMotionForce(makeOperationalHold(at.goal, true, at.params, at.policy), bad, at.params),
+        std::invalid_argument);
+    bad = at.task;
+    bad.axes.force = {true, true, false};
+    EXPECT_THROW(
+        makeMotionForce(makeOperationalHold(at.goal, true, at.params, at.policy), bad, at.params),
+        std::invalid_argument);
 }
 
 TEST(MotionForce, TheForceCommandSaturatesAtFmax) {
