@@ -296,8 +296,11 @@ class Session {
     void setForceGains(double kfp, double kfi, double kvf);
     void setApproach(double speed, double detect);  ///< fapproach: m/s, N
     void setLift(double height);                    ///< flift, m
-    void setForceLimit(double newtons);             ///< fmax: the force command's saturation
-    void setForceBound(double newtons);             ///< fbound: the sensed force's safety bound
+    /// faxes FRAME FX FY FZ MX MY MZ (each 0 or 1) | faxes off: several force and moment axes
+    /// of the base, tool or surface frame under Khatib's law (ForceAxes); off: d alone.
+    void setForceAxes(const ForceAxes& axes);
+    void setForceLimit(double newtons);  ///< fmax: the force command's saturation
+    void setForceBound(double newtons);  ///< fbound: the sensed force's safety bound
     void setImpedance(double stiffness, double damping, std::optional<double> mass = {});
     void setSensor(const SensorModel& model);  ///< fsensor
     /// release: the force task lifts off (Simulation::releaseContact).

@@ -29,20 +29,21 @@ bool validName(const std::string& name) {
 // under that word. A test checks the list against the shell's table.
 const std::vector<std::string>& Session::shellCommandWords() {
     static const std::vector<std::string> words = {
-        "alias",       "amax",        "curtime",   "ddqmax",     "divergence", "dqmax",
-        "elbow",       "exit",        "fapproach", "fbound",     "fcontrol",   "fdes",
-        "fdir",        "feedforward", "fgains",    "flaw",       "flift",      "float",
-        "fmax",        "fprofile",    "fread",     "friction",   "fsensor",    "goto",
-        "help",        "hold",        "impedance", "integrator", "jgoto",      "jhold",
-        "jlimit",      "jpos",        "jtrack",    "jvel",       "kp",         "kv",
-        "limitavoid",  "load",        "ngoto",     "nhold",      "njgoto",     "njhold",
-        "njtrack",     "nstiffness",  "ntrack",    "null",       "nxtrack",    "orientation",
-        "payload",     "perturb",     "plant",     "plotrate",   "policy",     "posture",
-        "quit",        "release",     "reset",     "robottype",  "sbound",     "scene",
-        "servo",       "setq",        "settle",    "setx",       "simspeed",   "spline",
-        "startgather", "startplot",   "status",    "step",       "stopgather", "stopplot",
-        "task",        "tie",         "torq",      "torqlim",    "track",      "vmax",
-        "wait",        "wforce",      "wmax",      "xpos",       "xtrack",     "zerotime"};
+        "alias",       "amax",        "curtime",     "ddqmax",    "divergence", "dqmax",
+        "elbow",       "exit",        "fapproach",   "faxes",     "fbound",     "fcontrol",
+        "fdes",        "fdir",        "feedforward", "fgains",    "flaw",       "flift",
+        "float",       "fmax",        "fprofile",    "fread",     "friction",   "fsensor",
+        "goto",        "help",        "hold",        "impedance", "integrator", "jgoto",
+        "jhold",       "jlimit",      "jpos",        "jtrack",    "jvel",       "kp",
+        "kv",          "limitavoid",  "load",        "ngoto",     "nhold",      "njgoto",
+        "njhold",      "njtrack",     "nstiffness",  "ntrack",    "null",       "nxtrack",
+        "orientation", "payload",     "perturb",     "plant",     "plotrate",   "policy",
+        "posture",     "quit",        "release",     "reset",     "robottype",  "sbound",
+        "scene",       "servo",       "setq",        "settle",    "setx",       "simspeed",
+        "spline",      "startgather", "startplot",   "status",    "step",       "stopgather",
+        "stopplot",    "task",        "tie",         "torq",      "torqlim",    "track",
+        "vmax",        "wait",        "wforce",      "wmax",      "xpos",       "xtrack",
+        "zerotime"};
     return words;
 }
 

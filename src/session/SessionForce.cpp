@@ -179,6 +179,30 @@ void Session::setForceGains(double kfp, double kfi, double kvf) {
     });
 }
 
+void Session::setForceAxes(const ForceAxes& axes) {
+    const CallGuard guard(*this, "setForceAxes");
+    std::string line = "faxes off";
+    if (axes.on) {
+        line = "faxes " + forceFrameName(axes.frame);
+        for (bool b : axes.force) line += b ? " 1" : " 0";
+        for (bool b : axes.moment) line += b ? " 1" : " 0";
+    }
+    m_->setting(line, [&] {
+        if (runningForceTask(m_->sim->controller()) != nullptr)
+            throw SessionError(
+                "faxes: a force task is running; its axes take effect at the next "
+                "mode command (release and lift off first)");
+        ForceTask next = m_->force;
+        next.axes = axes;
+        try {
+            checkForceTask(next, true, "hold");
+        } catch (const std::invalid_argument& e) {
+            throw SessionError(std::string("faxes: ") + e.what());
+        }
+        m_->force = next;
+    });
+}
+
 void Session::setApproach(double speed, double detect) {
     const CallGuard guard(*this, "setApproach");
     m_->setting("fapproach " + exact(speed) + " " + exact(detect), [&] {
@@ -304,6 +328,13 @@ std::string Session::Impl::forceStatus() const {
         << num(f.lift) << " m, fmax " << num(f.fmax) << " N, fbound " << num(force_bound)
         << " N, impedance " << num(f.stiffness) << " N/m " << num(f.damping) << " N s/m "
         << num(f.mass) << " kg, fsensor " << sensor.text() << "\n";
+    if (f.axes.on) {
+        out << "faxes " << forceFrameName(f.axes.frame);
+        for (bool b : f.axes.force) out << (b ? " 1" : " 0");
+        for (bool b : f.axes.moment) out << (b ? " 1" : " 0");
+        out << " (osclab's option), moment gains " << num(f.moment.kfp) << " 1/(kg m^2) "
+            << num(f.moment.kfi) << " 1/(kg m^2 s) " << num(f.moment.kvf) << " 1/s\n";
+    }
     return out.str();
 }
 

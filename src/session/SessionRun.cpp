@@ -626,6 +626,11 @@ std::string Session::settingsJson() const {
         c["fgains_unified"] = {f.unified.kfp, f.unified.kfi, f.unified.kvf};  // 1/kg, 1/(kg s), 1/s
         c["fgains_direct"] = {f.direct.kfp, f.direct.kfi, f.direct.kvf};      // -, 1/s, N s/m
         if (!f.profile.empty()) c["fdes_profile"] = f.profile;
+        if (f.axes.on) {
+            c["faxes"] = {{"frame", forceFrameName(f.axes.frame)},
+                          {"force", f.axes.force},
+                          {"moment", f.axes.moment}};
+        }
         c["fapproach"] = {f.approach_speed, f.detect};
         c["flift_m"] = f.lift;
         c["fmax_N"] = f.fmax;

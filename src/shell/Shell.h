@@ -207,6 +207,7 @@ class Shell {
     void cmdFdir(const Args& a);
     void cmdFdes(const Args& a);
     void cmdFprofile(const Args& a);
+    void cmdFaxes(const Args& a);
     void cmdFgains(const Args& a);
     void cmdFapproach(const Args& a);
     void cmdFlift(const Args& a);

@@ -42,6 +42,11 @@ std::vector<Shell::Command> Shell::forceCommands() {
          "the force loop's gains, of the flaw now: unified (Khatib's, through Lambda) 1/kg, "
          "1/(kg s), 1/s, 0.07 1.4 85; direct: -, 1/s, N s/m, 0.5 10 600; live during a task",
          &Shell::cmdFgains},
+        {"faxes", "faxes base|tool|surface FX FY FZ MX MY MZ | faxes off",
+         "several force (F*) and moment (M*) axes of a frame under Khatib's law, each 0 or 1 "
+         "(zero moment: the tool free to turn); fdir must be one of the force axes; off: fdir "
+         "alone (default)",
+         &Shell::cmdFaxes},
         {"fapproach", "fapproach SPEED DETECT",
          "approach along fdir at SPEED (m/s) until the sensed force passes DETECT (N); 0.05 2",
          &Shell::cmdFapproach},
@@ -147,6 +152,28 @@ void Shell::cmdFprofile(const Args& a) {
         record_line_ = "fprofile";
         for (const auto& [t, F] : points) record_line_ += " " + text(t) + " " + text(F);
     }
+}
+
+void Shell::cmdFaxes(const Args& a) {
+    ForceAxes axes;
+    if (a.size() == 1 && a[0] == "off") return session_->setForceAxes(axes);
+    expectArgs(a, 7, 7);
+    if (a[0] == "base") {
+        axes.frame = ForceFrame::Base;
+    } else if (a[0] == "tool") {
+        axes.frame = ForceFrame::Tool;
+    } else if (a[0] == "surface") {
+        axes.frame = ForceFrame::Surface;
+    } else {
+        throw ShellError("faxes: expected base, tool, surface or off, got '" + a[0] + "'");
+    }
+    for (std::size_t i = 1; i < 7; ++i) {
+        if (a[i] != "0" && a[i] != "1")
+            throw ShellError("faxes: each axis is 0 or 1, got '" + a[i] + "'");
+        (i < 4 ? axes.force[i - 1] : axes.moment[i - 4]) = a[i] == "1";
+    }
+    axes.on = true;
+    session_->setForceAxes(axes);
 }
 
 void Shell::cmdFgains(const Args& a) {

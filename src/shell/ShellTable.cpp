@@ -224,8 +224,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Shell::comm
         {"what the arm is doing", {"jpos", "jvel", "torq", "xpos", "wforce", "curtime", "status"}},
         {"recording", {"startgather", "stopgather", "startplot", "stopplot", "plotrate"}},
         {"contact and force",
-         {"scene", "fcontrol", "flaw", "fdir", "fdes", "fprofile", "fgains", "fapproach", "flift",
-          "fmax", "fbound", "impedance", "fsensor", "release", "fread"}},
+         {"scene", "fcontrol", "flaw", "fdir", "fdes", "fprofile", "faxes", "fgains", "fapproach",
+          "flift", "fmax", "fbound", "impedance", "fsensor", "release", "fread"}},
         {"the session", {"load", "help", "quit", "exit"}},
     };
     return themes;
