@@ -4,6 +4,10 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <array>
+#include <optional>
+#include <string>
+
 #include "Bindings.h"
 #include "session/Session.h"
 
@@ -64,6 +68,39 @@ void bindForce(py::class_<Session>& s) {
           py::arg("kvf"),
           "fgains: the force loop's gains of the law now: unified (Khatib's) 1/kg, 1/(kg s), "
           "1/s; direct: -, 1/s, N s/m.");
+    s.def("set_moment_gains", &Session::setMomentGains, py::arg("kmp"), py::arg("kmi"),
+          py::arg("kmv"),
+          "fgains moment: Khatib's moment gains of faxes's moment axes, through Lambda: "
+          "1/(kg m^2), 1/(kg m^2 s), 1/s.");
+    s.def(
+        "set_force_axes",
+        [](Session& x, const std::optional<std::string>& frame, const std::array<bool, 3>& force,
+           const std::array<bool, 3>& moment, const Eigen::Vector3d& forces) {
+            ForceAxes axes;
+            if (frame) {
+                if (*frame == "base") {
+                    axes.frame = ForceFrame::Base;
+                } else if (*frame == "tool") {
+                    axes.frame = ForceFrame::Tool;
+                } else if (*frame == "surface") {
+                    axes.frame = ForceFrame::Surface;
+                } else {
+                    throw SessionError("faxes: expected base, tool, surface or None, got '" +
+                                       *frame + "'");
+                }
+                axes.on = true;
+                axes.force = force;
+                axes.moment = moment;
+                axes.force_other = forces;
+            }
+            x.setForceAxes(axes);
+        },
+        py::arg("frame"), py::arg("force") = std::array<bool, 3>{false, false, true},
+        py::arg("moment") = std::array<bool, 3>{false, false, false},
+        py::arg("forces") = Eigen::Vector3d::Zero(),
+        "faxes: several force and moment axes of the 'base', 'tool' or 'surface' frame under "
+        "Khatib's law (force and moment: three bools each; forces: N on the force axes other "
+        "than d's); None: fdir alone.");
     s.def("set_approach", &Session::setApproach, py::arg("speed"), py::arg("detect"),
           "fapproach: the approach speed (m/s) and the contact threshold (N).");
     s.def("set_lift", &Session::setLift, py::arg("height"), "flift: the release's lift (m).");
@@ -101,6 +138,17 @@ void bindForce(py::class_<Session>& s) {
             d["lift"] = f.lift;
             d["fmax"] = f.fmax;
             d["impedance"] = py::make_tuple(f.stiffness, f.damping, f.mass);
+            d["moment_gains"] = py::make_tuple(f.moment.kfp, f.moment.kfi, f.moment.kvf);
+            if (f.axes.on) {
+                py::dict a;
+                a["frame"] = forceFrameName(f.axes.frame);
+                a["force"] = f.axes.force;
+                a["moment"] = f.axes.moment;
+                a["forces"] = Eigen::Vector3d(f.axes.force_other);
+                d["axes"] = a;
+            } else {
+                d["axes"] = py::none();
+            }
             return d;
         },
         "The force task's parameters (SI).");

@@ -54,12 +54,14 @@ Vector6d desiredWrench(const ForceTask& task, double F_d, const Eigen::Matrix3d&
     Vector6d W = Vector6d::Zero();
     W.head<3>() = F_d * task.direction;
     if (task.axes.on) {
+        // d's axis (the one most nearly along d: d itself in the base and surface frames) takes
+        // F_d; each other selected force axis its own desired force.
         const Eigen::Matrix3d R = forceFrameRotation(task, R_WT);
+        Eigen::Index along_d = 0;
+        (R.transpose() * task.direction).cwiseAbs().maxCoeff(&along_d);
         for (int i = 0; i < 3; ++i) {
-            const Eigen::Vector3d axis = R.col(i);
-            if (task.axes.force[static_cast<std::size_t>(i)] &&
-                std::abs(axis.dot(task.direction)) < 1e-9)
-                W.head<3>() += task.axes.force_other[i] * axis;
+            if (task.axes.force[static_cast<std::size_t>(i)] && i != along_d)
+                W.head<3>() += task.axes.force_other[i] * R.col(i);
         }
     }
     return W;
@@ -82,6 +84,7 @@ ControllerMemory ForceTaskLaw::initialMemory(const ControllerInput& in,
     if (carried) {
         ControllerMemory m = previous;
         m.force_desired = task_.forceAt(in.t());
+        m.wrench_desired = desiredWrench(task_, m.force_desired, in.rotation());
         return m;
     }
     ControllerMemory m;
@@ -104,8 +107,8 @@ void ForceTaskLaw::updateMemory(const ControllerInput& in, double period,
         // command F_max through λ (the force axes; the moment axes at F_max · 1 m).
         const Matrix6d S = forceSelection(task_, in.rotation());
         const Vector6d W_s = -in.sensedWrench();
-        m.wrench_integral +=
-            period * (S * (desiredWrench(task_, m.force_desired, in.rotation()) - W_s));
+        m.wrench_desired = desiredWrench(task_, m.force_desired, in.rotation());
+        m.wrench_integral += period * (S * (m.wrench_desired - W_s));
         const double lambda = in.Lambda().topLeftCorner<3, 3>().trace() / 3;
         const double lambda_m = in.Lambda().bottomRightCorner<3, 3>().trace() / 3;
         for (int i = 0; i < 6; ++i) {
@@ -127,6 +130,7 @@ void ForceTaskLaw::updateMemory(const ControllerInput& in, double period,
 
 Eigen::Vector3d ForceTaskLaw::desiredForce(const ControllerMemory& memory) const {
     if (memory.phase != ContactPhase::Contact) return Eigen::Vector3d::Zero();
+    if (task_.axes.on) return memory.wrench_desired.head<3>();
     return memory.force_desired * task_.direction;
 }
 
@@ -135,6 +139,7 @@ void ForceTaskLaw::enterContact(const ControllerInput& in, ControllerMemory& m) 
     m.t_phase = in.t();
     m.integral = 0.0;
     m.wrench_integral.setZero();
+    m.wrench_desired = desiredWrench(task_, m.force_desired, in.rotation());
     m.p_contact = in.position();
     m.direction = task_.direction;
 }

@@ -34,8 +34,9 @@ std::string forceFrameName(ForceFrame frame);
 
 /// Several axes and moments (osclab's generalisation of the one pressing direction, under
 /// Khatib's law): the frame's axes under force control and those under moment control, the
-/// desired force on the force axes other than d (N, frame coordinates) and zero moment on the
-/// moment axes (the tool free to turn: orientation compliance). Off: Ω̃ = d dᵀ.
+/// desired force on the force axes other than d's (N, frame coordinates; d's axis, the one most
+/// nearly along d, takes F_d) and zero moment on the moment axes (the tool free to turn:
+/// orientation compliance). Off: Ω̃ = d dᵀ.
 struct ForceAxes {
     bool on = false;
     ForceFrame frame = ForceFrame::Surface;

@@ -64,6 +64,8 @@ struct ControllerMemory {
     double force_desired = 0;  ///< F_d at the last tick (a profile's value then), N
     /// ∫ Ω̃ (W_d − W_s) dt over the contact phase (several axes, ForceAxes), [N·s; N·m·s]
     Eigen::Matrix<double, 6, 1> wrench_integral = Eigen::Matrix<double, 6, 1>::Zero();
+    /// W_d at the last tick (several axes, ForceAxes): [N; N·m], base frame
+    Eigen::Matrix<double, 6, 1> wrench_desired = Eigen::Matrix<double, 6, 1>::Zero();
     /// The tip where contact was detected (the release lifts off from it, the impedance law
     /// presses below it), base frame, m.
     Eigen::Vector3d p_contact = Eigen::Vector3d::Zero();

@@ -296,9 +296,13 @@ class Session {
     void setForceGains(double kfp, double kfi, double kvf);
     void setApproach(double speed, double detect);  ///< fapproach: m/s, N
     void setLift(double height);                    ///< flift, m
-    /// faxes FRAME FX FY FZ MX MY MZ (each 0 or 1) | faxes off: several force and moment axes
-    /// of the base, tool or surface frame under Khatib's law (ForceAxes); off: d alone.
+    /// faxes FRAME FX FY FZ MX MY MZ [F1 F2 F3] | faxes off: several force and moment axes (each
+    /// flag 0 or 1) of the base, tool or surface frame under Khatib's law (ForceAxes), with the
+    /// desired force on the force axes other than d's (N, frame axes; default 0); off: d alone.
+    /// Refused during a force task, under another flaw, or with d not among the force axes.
     void setForceAxes(const ForceAxes& axes);
+    /// fgains moment KMP KMI KMV: Khatib's moment gains through Λ, 1/(kg m²), 1/(kg m² s), 1/s.
+    void setMomentGains(double kmp, double kmi, double kmv);
     void setForceLimit(double newtons);  ///< fmax: the force command's saturation
     void setForceBound(double newtons);  ///< fbound: the sensed force's safety bound
     void setImpedance(double stiffness, double damping, std::optional<double> mass = {});

@@ -75,10 +75,30 @@ void Session::Impl::changeForce(const std::function<void(ForceTask&)>& change) {
     if (now != nullptr) retuneForceTask(running, force);
 }
 
+namespace {
+
+// faxes's arguments: "off", or the frame, the six flags and, when any, the three forces.
+std::string forceAxesText(const ForceAxes& axes) {
+    if (!axes.on) return "off";
+    std::string line = forceFrameName(axes.frame);
+    for (bool b : axes.force) line += b ? " 1" : " 0";
+    for (bool b : axes.moment) line += b ? " 1" : " 0";
+    if (!axes.force_other.isZero())
+        for (int i = 0; i < 3; ++i) line += " " + exact(axes.force_other[i]);
+    return line;
+}
+
+}  // namespace
+
 void Session::setForceLaw(ForceLaw law) {
     const CallGuard guard(*this, "setForceLaw");
-    m_->setting("flaw " + forceLawName(law),
-                [&] { m_->changeForce([&](ForceTask& f) { f.law = law; }); });
+    m_->setting("flaw " + forceLawName(law), [&] {
+        if (m_->force.axes.on && law != ForceLaw::Unified) {
+            throw SessionError("flaw: several force axes (faxes " + forceAxesText(m_->force.axes) +
+                               ") need flaw unified; `faxes off` first");
+        }
+        m_->changeForce([&](ForceTask& f) { f.law = law; });
+    });
 }
 
 void Session::setForceDirection(const Eigen::Vector3d& d) {
@@ -179,21 +199,44 @@ void Session::setForceGains(double kfp, double kfi, double kvf) {
     });
 }
 
+void Session::setMomentGains(double kmp, double kmi, double kmv) {
+    const CallGuard guard(*this, "setMomentGains");
+    m_->setting("fgains moment " + exact(kmp) + " " + exact(kmi) + " " + exact(kmv), [&] {
+        const double p = Impl::ranged("fgains", "KMP (moment)", kmp);
+        const double i = Impl::ranged("fgains", "KMI (moment)", kmi);
+        const double v = Impl::ranged("fgains", "KMV (moment)", kmv);
+        m_->changeForce([&](ForceTask& f) { f.moment = ForceGains{p, i, v}; });
+    });
+}
+
 void Session::setForceAxes(const ForceAxes& axes) {
     const CallGuard guard(*this, "setForceAxes");
-    std::string line = "faxes off";
-    if (axes.on) {
-        line = "faxes " + forceFrameName(axes.frame);
-        for (bool b : axes.force) line += b ? " 1" : " 0";
-        for (bool b : axes.moment) line += b ? " 1" : " 0";
-    }
-    m_->setting(line, [&] {
+    m_->setting("faxes " + forceAxesText(axes), [&] {
         if (runningForceTask(m_->sim->controller()) != nullptr)
             throw SessionError(
                 "faxes: a force task is running; its axes take effect at the next "
                 "mode command (release and lift off first)");
         ForceTask next = m_->force;
         next.axes = axes;
+        if (axes.on) {
+            static const char* names[] = {"x", "y", "z"};
+            const Eigen::Vector3d in_frame =
+                forceFrameRotation(next, Eigen::Matrix3d::Identity()).transpose() * next.direction;
+            Eigen::Index along_d = 0;
+            in_frame.cwiseAbs().maxCoeff(&along_d);
+            for (int i = 0; i < 3; ++i) {
+                const double F = axes.force_other[i];
+                const std::string what = std::string("faxes: the force on ") +
+                                         forceFrameName(axes.frame) + " " + names[i] + ", " +
+                                         num(F) + " N, ";
+                if (!std::isfinite(F) || !valueRange("faxes", "F").contains(F))
+                    throw SessionError(what + "is outside " + valueRange("faxes", "F").text());
+                if (F != 0 && !axes.force[static_cast<std::size_t>(i)])
+                    throw SessionError(what + "is on an axis not under force control");
+                if (F != 0 && i == along_d && axes.frame != ForceFrame::Tool)
+                    throw SessionError(what + "is on d's own axis, whose force fdes sets");
+            }
+        }
         try {
             checkForceTask(next, true, "hold");
         } catch (const std::invalid_argument& e) {
@@ -328,13 +371,13 @@ std::string Session::Impl::forceStatus() const {
         << num(f.lift) << " m, fmax " << num(f.fmax) << " N, fbound " << num(force_bound)
         << " N, impedance " << num(f.stiffness) << " N/m " << num(f.damping) << " N s/m "
         << num(f.mass) << " kg, fsensor " << sensor.text() << "\n";
-    if (f.axes.on) {
-        out << "faxes " << forceFrameName(f.axes.frame);
-        for (bool b : f.axes.force) out << (b ? " 1" : " 0");
-        for (bool b : f.axes.moment) out << (b ? " 1" : " 0");
-        out << " (osclab's option), moment gains " << num(f.moment.kfp) << " 1/(kg m^2) "
-            << num(f.moment.kfi) << " 1/(kg m^2 s) " << num(f.moment.kvf) << " 1/s\n";
-    }
+    const ForceGains moment_defaults = ForceTask{}.moment;
+    if (f.axes.on || f.moment.kfp != moment_defaults.kfp || f.moment.kfi != moment_defaults.kfi ||
+        f.moment.kvf != moment_defaults.kvf)
+        out << "faxes " << forceAxesText(f.axes)
+            << (f.axes.on ? " (osclab's option: several axes under Khatib's law)" : " (fdir alone)")
+            << ", moment gains " << num(f.moment.kfp) << " 1/(kg m^2) " << num(f.moment.kfi)
+            << " 1/(kg m^2 s) " << num(f.moment.kvf) << " 1/s\n";
     return out.str();
 }
 

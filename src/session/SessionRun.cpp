@@ -627,9 +627,13 @@ std::string Session::settingsJson() const {
         c["fgains_direct"] = {f.direct.kfp, f.direct.kfi, f.direct.kvf};      // -, 1/s, N s/m
         if (!f.profile.empty()) c["fdes_profile"] = f.profile;
         if (f.axes.on) {
-            c["faxes"] = {{"frame", forceFrameName(f.axes.frame)},
-                          {"force", f.axes.force},
-                          {"moment", f.axes.moment}};
+            c["faxes"] = {
+                {"frame", forceFrameName(f.axes.frame)},
+                {"force", f.axes.force},
+                {"moment", f.axes.moment},
+                {"forces_N",
+                 {f.axes.force_other.x(), f.axes.force_other.y(), f.axes.force_other.z()}}};
+            c["fgains_moment"] = {f.moment.kfp, f.moment.kfi, f.moment.kvf};  // 1/(kg m^2) ...
         }
         c["fapproach"] = {f.approach_speed, f.detect};
         c["flift_m"] = f.lift;

@@ -38,14 +38,15 @@ std::vector<Shell::Command> Shell::forceCommands() {
          "the desired force in time: (t, F) points, t in s from now (non-decreasing, from 0), F "
          "in N, linear between them, the last held; FILE: one 't F' pair a line, '#' comments",
          &Shell::cmdFprofile},
-        {"fgains", "fgains KFP KFI KVF",
+        {"fgains", "fgains KFP KFI KVF | fgains moment KMP KMI KMV",
          "the force loop's gains, of the flaw now: unified (Khatib's, through Lambda) 1/kg, "
-         "1/(kg s), 1/s, 0.07 1.4 85; direct: -, 1/s, N s/m, 0.5 10 600; live during a task",
+         "1/(kg s), 1/s, 0.07 1.4 85; direct: -, 1/s, N s/m, 0.5 10 600; moment: faxes's moment "
+         "axes, 1/(kg m^2), 1/(kg m^2 s), 1/s, 5 0 40; live during a task",
          &Shell::cmdFgains},
-        {"faxes", "faxes base|tool|surface FX FY FZ MX MY MZ | faxes off",
+        {"faxes", "faxes base|tool|surface FX FY FZ MX MY MZ [F1 F2 F3] | faxes off",
          "several force (F*) and moment (M*) axes of a frame under Khatib's law, each 0 or 1 "
-         "(zero moment: the tool free to turn); fdir must be one of the force axes; off: fdir "
-         "alone (default)",
+         "(zero moment: the tool free to turn); fdir must be one of the force axes; F1..F3 the "
+         "force (N) on the other force axes, default 0; off: fdir alone (default)",
          &Shell::cmdFaxes},
         {"fapproach", "fapproach SPEED DETECT",
          "approach along fdir at SPEED (m/s) until the sensed force passes DETECT (N); 0.05 2",
@@ -157,7 +158,7 @@ void Shell::cmdFprofile(const Args& a) {
 void Shell::cmdFaxes(const Args& a) {
     ForceAxes axes;
     if (a.size() == 1 && a[0] == "off") return session_->setForceAxes(axes);
-    expectArgs(a, 7, 7);
+    if (a.size() != 7 && a.size() != 10) throw ShellError(a.name() + ": usage: " + a.command.usage);
     if (a[0] == "base") {
         axes.frame = ForceFrame::Base;
     } else if (a[0] == "tool") {
@@ -172,11 +173,17 @@ void Shell::cmdFaxes(const Args& a) {
             throw ShellError("faxes: each axis is 0 or 1, got '" + a[i] + "'");
         (i < 4 ? axes.force[i - 1] : axes.moment[i - 4]) = a[i] == "1";
     }
+    if (a.size() == 10)
+        axes.force_other = Eigen::Vector3d(number(a, 7), number(a, 8), number(a, 9));
     axes.on = true;
     session_->setForceAxes(axes);
 }
 
 void Shell::cmdFgains(const Args& a) {
+    if (a.size() > 0 && a[0] == "moment") {
+        expectArgs(a, 4, 4);
+        return session_->setMomentGains(number(a, 1), number(a, 2), number(a, 3));
+    }
     expectArgs(a, 3, 3);  // ranged by the session: the units are the law's
     session_->setForceGains(number(a, 0), number(a, 1), number(a, 2));
 }

@@ -186,11 +186,36 @@ void plotIntegratorsAndFr3(report::Plotter& p, const ForceStudyResult& r, const 
                             "dt 3 lc rgb 'black' title 'desired 10 N'");
 }
 
+// The corner's two forces (the table's f_s·z, the face's −f_s·x) and their desired values.
+void plotCorner(report::Plotter& p, const fs::path& out) {
+    const GatherFile g((out / "runs" / "fr3_corner.csv").string());
+    std::ostringstream s;
+    s << "t_s,table_N,table_desired_N,face_N,face_desired_N\n";
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        const GatherRow& r = g[i];
+        s << r.t << "," << r.wrench_sensed[2] << "," << -r.force_d.z() << "," << -r.wrench_sensed[0]
+          << "," << r.force_d.x() << "\n";
+    }
+    const fs::path data = out / "plots" / "fr3_corner.derived.csv";
+    report::writeFile(data, s.str());
+    const std::string f = report::gnuplotFile(data);
+    p.plot("fr3_corner",
+           std::string(kCsv) +
+               "set title 'FR3 pressing into the corner along two axes (faxes surface 1 0 1 0 0 0 "
+               "5 0 0)'\nset xlabel 'time (s)'\nset ylabel 'force (N)'\nset yrange [-2:25]\n"
+               "plot " +
+               f + " every ::1 using 1:2 with lines lw 2 title 'down on the table', " + f +
+               " every ::1 using 1:3 with lines dt 3 lc rgb 'black' title 'desired (table)', " + f +
+               " every ::1 using 1:4 with lines lw 2 title 'forward on the face', " + f +
+               " every ::1 using 1:5 with lines dt 2 lc rgb 'gray40' title 'desired (face)'");
+}
+
 void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::string>& written) {
     report::Plotter p(out / "plots");
     plotLaws(p, out);
     plotMaps(p, r, out);
     plotIntegratorsAndFr3(p, r, out);
+    plotCorner(p, out);
     written = p.written();
 }
 
@@ -486,6 +511,46 @@ std::string integratorFindings(const ForceStudyResult& r, report::Claims& c) {
 }
 
 // A 3-D view of runs on a scene: the surfaces, the arms and the contact force as an arrow.
+// Several axes under Khatib's law: the corner's two forces, the path along the edge, friction.
+std::string cornerFindings(const ForceStudyResult& r, report::Claims& c) {
+    const CornerMetrics& k = r.corner;
+    if (!k.ok) return "The corner run stopped: " + k.error + ".";
+    return "Several force axes under Khatib's law (osclab's option, `faxes surface 1 0 1 0 0 0 F "
+           "0 0`): the FR3 presses " +
+           c.say("corner.fdes_N", k.table_force, "%g") +
+           " N down on the table and F = " + c.say("corner.face_N", k.face_force, "%g") +
+           " N forward on the block's face at once, in the edge where they meet, and slides " +
+           c.say("corner.slide_cm", 100 * k.slide_length, "%.0f") +
+           " cm along it. The selection takes the surface frame's x and z (each force loop "
+           "through Lambda, F = Lambda Omega F*_m + Omega~ F_d + Lambda Omega~ F*_f + mu + p); "
+           "the motion law keeps y, the track, and the orientation. While it slides (" +
+           c.say("corner.sliding_s", k.sliding_s, "%.2f") +
+           " s of rows above 1 cm/s) the table's force is off by " +
+           c.say("corner.table_rms", k.table_rms, "%.3g") + " N RMS (peak " +
+           c.say("corner.table_peak", k.table_peak, "%.3g") + " N) and the face's by " +
+           c.say("corner.face_rms", k.face_rms, "%.3g") + " N RMS (peak " +
+           c.say("corner.face_peak", k.face_peak, "%.3g") +
+           " N); neither contact is lost, the smallest forces being " +
+           c.say("corner.table_min", k.table_min, "%.3g") + " N and " +
+           c.say("corner.face_min", k.face_min, "%.3g") + " N. The tip is " +
+           c.say("corner.path_rms_mm", 1e3 * k.path_rms, "%.3g") + " mm RMS (peak " +
+           c.say("corner.path_peak_mm", 1e3 * k.path_peak, "%.3g") +
+           " mm) off its path along the edge, against a friction along it of " +
+           c.say("corner.friction", k.friction_ratio, "%.3f") +
+           " times the two normal forces together (both surfaces' dynamic coefficient is " +
+           c.say("param.mu_dynamic", 0.3, "%g") + ")." +
+           (r.corner_fdir.ok
+                ? " The same slide with fdir alone (`faxes off`), the face under the motion law "
+                  "aimed at the tool just touching it, reads between " +
+                      c.say("corner_fdir.face_min", r.corner_fdir.face_min, "%.3g") + " and " +
+                      c.say("corner_fdir.face_max", r.corner_fdir.face_max, "%.3g") +
+                      " N on the face while sliding, never pressing it (a reading below zero is "
+                      "the table's friction along x, since the face can only push): a motion law "
+                      "holds the position it is given, and pressing the face takes the face's "
+                      "own force axis."
+                : " The slide with fdir alone stopped: " + r.corner_fdir.error + ".");
+}
+
 view::View sceneView(const std::string& id, const std::string& title, const std::string& model,
                      const std::string& scene, const fs::path& runs,
                      const std::vector<std::pair<std::string, std::string>>& files) {
@@ -574,6 +639,9 @@ std::vector<std::string> writeForceReport(const ForceStudyResult& r, const Force
         "pulled on.");
     rep.view(sceneView("force-fr3", "in 3-D: the FR3 on the tilted plane", "fr3.yaml",
                        "tilted.yaml", out / "runs", {{"unified", "fr3_unified.csv"}}));
+    rep.heading("The FR3 pressing into a corner along two axes");
+    rep.figures(out / "plots", "plots", {"fr3_corner"});
+    rep.paragraph(cornerFindings(r, c));
     rep.write(out);
     report::writeFile(out / "claims.json", c.json());
     return written;

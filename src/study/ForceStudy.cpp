@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -37,6 +38,12 @@ const Orientation kTiltTool =
     Orientation::quaternion(std::cos(82.5 * M_PI / 180), std::sin(82.5 * M_PI / 180), 0, 0);
 const Vector3d kTiltStart = Vector3d(0.42, 0.0, 0.3) + (kRadius + 0.02) * kTiltNormal;
 const Vector3d kTiltEnd = Vector3d(0.62, 0.0, 0.3) + kRadius * kTiltNormal;
+
+// The FR3 in the corner of data/scenes/corner.yaml: the tool pointing down touching the block's
+// face x = 0.55, 2 cm above the table, then the slide 20 cm along the edge (−y).
+const Orientation kDown = Orientation::quaternion(0, 1, 0, 0);
+const Vector3d kCornerStart(0.55 - kRadius, 0.1, 0.1 + kRadius + 0.02);
+const Vector3d kCornerEnd(0.55 - kRadius, -0.1, 0.1 + kRadius);
 
 std::string sceneText(double stiffness) {
     std::ostringstream s;
@@ -334,6 +341,99 @@ ForceMetrics fr3Run(const study::Dirs& dirs, const study::Options& o) {
     return m;
 }
 
+}  // namespace
+
+CornerMetrics analyzeCornerRun(const GatherFile& g, double table, double face, double t0,
+                               double t1) {
+    if (g.size() < 10) throw std::runtime_error(g.path() + ": too few rows");
+    if (!g.hasContact()) throw std::runtime_error(g.path() + ": no contact columns");
+    CornerMetrics m;
+    m.ok = true;
+    m.table_force = table;
+    m.face_force = face;
+    std::size_t first = g.size();
+    for (std::size_t i = 0; i < g.size() && first == g.size(); ++i)
+        if (g[i].phase == 2) first = i;
+    if (first == g.size()) throw std::runtime_error(g.path() + ": no contact");
+    m.t_contact = g[first].t;
+    const double period = (g[g.size() - 1].t - g[0].t) / static_cast<double>(g.size() - 1);
+    double st = 0, sf = 0, sp = 0, ratio = 0, n = 0;
+    m.table_min = m.face_min = std::numeric_limits<double>::infinity();
+    m.face_max = -std::numeric_limits<double>::infinity();
+    bool started = false;
+    Vector3d c0 = Vector3d::Zero(), c1 = Vector3d::Zero();
+    for (std::size_t i = first; i < g.size(); ++i) {
+        const GatherRow& r = g[i];
+        if (r.t < t0 || r.t > t1) continue;
+        if (!started) c0 = r.contact_point;
+        started = true;
+        c1 = r.contact_point;
+        if (r.slip <= kSlidingSlip) continue;
+        const double f_table = r.wrench_sensed[2], f_face = -r.wrench_sensed[0];
+        const double et = std::abs(f_table - table), ef = std::abs(f_face - face);
+        const double ep = std::abs(r.p.y() - r.p_d.y());
+        st += et * et;
+        sf += ef * ef;
+        sp += ep * ep;
+        ++n;
+        m.table_peak = std::max(m.table_peak, et);
+        m.face_peak = std::max(m.face_peak, ef);
+        m.path_peak = std::max(m.path_peak, ep);
+        m.table_min = std::min(m.table_min, f_table);
+        m.face_min = std::min(m.face_min, f_face);
+        m.face_max = std::max(m.face_max, f_face);
+        const Vector3d f = r.wrench_true.head<3>();
+        ratio += std::abs(f.y()) / (f.z() - f.x());
+    }
+    if (n == 0) throw std::runtime_error(g.path() + ": no sliding rows");
+    m.sliding_s = n * period;
+    m.table_rms = std::sqrt(st / n);
+    m.face_rms = std::sqrt(sf / n);
+    m.path_rms = std::sqrt(sp / n);
+    m.friction_ratio = ratio / n;
+    m.slide_length = (c1 - c0).norm();
+    return m;
+}
+
+namespace {
+
+// The FR3 pressing into the corner along two axes under Khatib's law (`axes_on`; else along d
+// alone, the face under the motion law), its posture task on.
+CornerMetrics cornerRun(bool axes_on, const study::Dirs& dirs, const study::Options& o) {
+    Session s(loadModelFile(dataDirectory() + "/models/fr3.yaml"));
+    s.setTorqueLimits(false);
+    s.setX(Pose::with(kCornerStart, kDown));
+    s.setScene(dataDirectory() + "/scenes/corner.yaml");
+    s.setIntegrator(o.integrator.empty() ? "rkm" : o.integrator,
+                    o.accuracy > 0 ? o.accuracy : 1e-6);
+    s.setPosture(true);
+    s.setForceControl(true);
+    s.setForceDirection(-Vector3d::UnitZ());
+    s.setDesiredForce(kForce);
+    ForceAxes axes;
+    axes.on = true;
+    axes.frame = ForceFrame::Surface;  // z = d (down), x the base's x (into the face)
+    axes.force = {true, false, true};
+    axes.force_other = Vector3d(kCornerFaceForce, 0, 0);
+    if (axes_on) s.setForceAxes(axes);
+    const fs::path file = dirs.runs / (axes_on ? "fr3_corner.csv" : "fr3_corner_fdir.csv");
+    double t0 = 0, t1 = 0;
+    const std::string error = gathered(s, file, 1000.0, [&] {
+        s.hold();
+        s.run(2.0);
+        t0 = s.time();
+        s.track(Pose::with(kCornerEnd, kDown));
+        s.run(2.5);
+        t1 = s.time();
+        s.release();
+        s.run(1.5);
+    });
+    CornerMetrics m = analyzeCornerRun(GatherFile(file.string()), kForce, kCornerFaceForce, t0, t1);
+    m.ok = error.empty();
+    m.error = error;
+    return m;
+}
+
 // One cell of the map: the tool pressed into the table of stiffness k at rest at the
 // configuration's point, 20 % deeper in force than its desired force (so that the loop starts in
 // contact, off its equilibrium), Khatib's force gain kfp, `delay` ticks between the sample and
@@ -503,7 +603,7 @@ ForceStudyResult runForceStudy(const ForceStudyOptions& o, std::ostream& progres
     const std::vector<double> accuracies =
         o.quick ? std::vector<double>{1e-4, 1e-6} : std::vector<double>{1e-4, 1e-6, 1e-8};
     const std::vector<double> stiff = {1e7, 1e10};
-    const std::size_t total = forceLaws().size() + 1 + 4 * ks.size() * gains.size() +
+    const std::size_t total = forceLaws().size() + 3 + 4 * ks.size() * gains.size() +
                               integrators.size() * accuracies.size() * stiff.size();
     std::size_t k = 0;
     const auto told = [&](const std::string& what, bool ok, double seconds) {
@@ -520,6 +620,12 @@ ForceStudyResult runForceStudy(const ForceStudyOptions& o, std::ostream& progres
         const double t = study::runTimed([&] { m = fr3Run(dirs, o); });
         told("fr3 unified on the tilted plane", m.ok, t);
         r.runs.push_back(m);
+    }
+    for (const bool axes : {true, false}) {
+        CornerMetrics& m = axes ? r.corner : r.corner_fdir;
+        const double t = study::runTimed([&] { m = cornerRun(axes, dirs, o); });
+        told(axes ? "fr3 into the corner along two axes" : "fr3 along the corner, fdir alone", m.ok,
+             t);
     }
     // The maps: the press at 1 kHz, continuous and with one tick of delay; the reach at 1 kHz.
     struct MapRun {
@@ -552,6 +658,7 @@ ForceStudyResult runForceStudy(const ForceStudyOptions& o, std::ostream& progres
                 r.integrators.push_back(x);
             }
     for (const ForceMetrics& m : r.runs) r.complete = r.complete && m.ok;
+    r.complete = r.complete && r.corner.ok && r.corner_fdir.ok;
     r.plots = writeForceReport(r, o);
     r.report_md = (dirs.out / "report.md").string();
     r.report_html = (dirs.out / "report.html").string();

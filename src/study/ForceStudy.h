@@ -5,7 +5,8 @@
 // impedance; the stability map of environment stiffness × force gain at the 1 kHz servo and
 // continuous, against the closed-loop model's prediction (control/ForceStability.h); the
 // integrators on the stiff impact-and-slide run, their energy residual as the accuracy; and the
-// FR3 wiping a tilted plane with its null-space posture task. Analysed from the gather files.
+// FR3 wiping a tilted plane with its null-space posture task, and pressing into a corner along
+// two axes (several force axes under Khatib's law). Analysed from the gather files.
 
 #include <iosfwd>
 #include <string>
@@ -54,6 +55,32 @@ struct ForceMetrics {
 /// std::runtime_error for a file too short or without the contact columns.
 ForceMetrics analyzeForceRun(const GatherFile& g, double force, double t0, double t1,
                              const Eigen::Vector3d& normal);
+
+/// The FR3 pressing into the corner of data/scenes/corner.yaml (the table and the block's face
+/// x = 0.55 meeting along y) along two axes, `faxes surface 1 0 1 0 0 0 F 0 0`: F_d down on the
+/// table and F forward on the face under Khatib's law, while it slides along the edge.
+constexpr double kCornerFaceForce = 5.0;  // N, F on the face
+struct CornerMetrics {
+    bool ok = false;
+    std::string error;
+    double table_force = 0, face_force = 0;  ///< N, F_d and F, the desired forces
+    double t_contact = 0;                    ///< s, the first row in the contact phase
+    /// Over the rows of the slide (track to release) whose slip exceeds kSlidingSlip:
+    double sliding_s = 0;                  ///< s, their duration
+    double table_rms = 0, table_peak = 0;  ///< N, |f_table − F_d|, f_table = f_s·z
+    double face_rms = 0, face_peak = 0;    ///< N, |f_face − F|, f_face = −f_s·x
+    double table_min = 0, face_min = 0;    ///< N, the smallest of each force
+    double face_max = 0;                   ///< N, the largest face force
+    double path_rms = 0, path_peak = 0;    ///< m, the tip's error along the edge (y)
+    /// The mean over the sliding rows of |f_y| / (f_z − f_x), the true wrench: the friction
+    /// along the edge against the two contacts' normal forces together.
+    double friction_ratio = 0;
+    double slide_length = 0;  ///< m, the contact point's travel, track to release
+};
+/// The corner run's metrics from its gather file: F_d on the table, `face` on the face (N), the
+/// slide between t0 (track) and t1 (release) (s). Throws std::runtime_error as analyzeForceRun.
+CornerMetrics analyzeCornerRun(const GatherFile& g, double table, double face, double t0,
+                               double t1);
 
 /// The map's judgement of a run: stable when the pressing force's peak-to-peak over the last
 /// 0.5 s is below kSettledSwing, or at most kDecayRatio of that over the 0.5 s before (it still
@@ -119,6 +146,9 @@ struct ForceStudyResult : study::Result {
     std::vector<ForceMetrics> runs;
     std::vector<StabilityCell> map;
     std::vector<ForceIntegratorRun> integrators;
+    CornerMetrics corner;
+    /// The same slide with fdir alone (faxes off): the face under the motion law.
+    CornerMetrics corner_fdir;
 };
 
 /// The laws compared, in order; the map's stiffnesses and gains (quick: a subset).

@@ -36,7 +36,7 @@ const ForceStudyResult& study() {
         o.quick = true;
         std::ostringstream progress;
         ForceStudyResult res = runForceStudy(o, progress);
-        EXPECT_NE(progress.str().find("[59/59]"), std::string::npos) << progress.str();
+        EXPECT_NE(progress.str().find("[61/61]"), std::string::npos) << progress.str();
         return res;
     }();
     return r;
@@ -134,6 +134,63 @@ double runMetric(const std::string& arm, const std::string& law, const std::stri
     if (metric == "friction") return ratio / slid;
     if (metric == "energy") return energy;
     ADD_FAILURE() << "no metric " << what;
+    return 0;
+}
+
+// A metric of the corner run (two force axes), recomputed from its file: the rows of the slide
+// (track to release) whose slip exceeds 1 cm/s; the table's force f_s·z against F_d, the face's
+// −f_s·x against the sidecar's faxes force, the path error along the edge (y).
+double cornerMetric(const std::string& run, const std::string& what) {
+    const fs::path csv = outDir() / "runs" / ("fr3_" + run + ".csv");
+    const Csv g(csv);
+    const nlohmann::json contact = testing::sidecarOf(csv)["contact"];
+    const double F_d = contact["fdes_N"];
+    const double F_face =
+        contact.contains("faxes") ? contact["faxes"]["forces_N"][0].get<double>() : 0.0;
+    if (what == "face_N") return F_face;
+    if (what == "fdes_N") return F_d;
+    const double t0 = commandTime(csv, "track"), t1 = commandTime(csv, "release");
+    const auto& t = g["t"];
+    double n = 0, table = 0, face = 0, path = 0, friction = 0;
+    double table_peak = 0, face_peak = 0, path_peak = 0, table_min = 1e300, face_min = 1e300,
+           face_max = -1e300;
+    std::size_t a = 0, b = 0;
+    for (std::size_t i = 0; i < g.rows(); ++i) {
+        if (t[i] < t0) a = i + 1;
+        if (t[i] <= t1) b = i;
+        if (t[i] < t0 || t[i] > t1 || !(g["slip"][i] > 0.01)) continue;
+        const double et = g["fsz"][i] - F_d, ef = -g["fsx"][i] - F_face,
+                     ep = g["y"][i] - g["yd"][i];
+        table += et * et;
+        face += ef * ef;
+        path += ep * ep;
+        table_peak = std::max(table_peak, std::abs(et));
+        face_peak = std::max(face_peak, std::abs(ef));
+        path_peak = std::max(path_peak, std::abs(ep));
+        table_min = std::min(table_min, g["fsz"][i]);
+        face_min = std::min(face_min, -g["fsx"][i]);
+        face_max = std::max(face_max, -g["fsx"][i]);
+        friction += std::abs(g["fty"][i]) / (g["ftz"][i] - g["ftx"][i]);
+        ++n;
+    }
+    const double period = (t[g.rows() - 1] - t[0]) / static_cast<double>(g.rows() - 1);
+    if (what == "slide_cm") {
+        const double dx = g["cx"][b] - g["cx"][a], dy = g["cy"][b] - g["cy"][a],
+                     dz = g["cz"][b] - g["cz"][a];
+        return 100 * std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+    if (what == "sliding_s") return n * period;
+    if (what == "table_rms") return std::sqrt(table / n);
+    if (what == "table_peak") return table_peak;
+    if (what == "face_rms") return std::sqrt(face / n);
+    if (what == "face_peak") return face_peak;
+    if (what == "table_min") return table_min;
+    if (what == "face_min") return face_min;
+    if (what == "face_max") return face_max;
+    if (what == "path_rms_mm") return 1e3 * std::sqrt(path / n);
+    if (what == "path_peak_mm") return 1e3 * path_peak;
+    if (what == "friction") return friction / n;
+    ADD_FAILURE() << "no corner metric " << what;
     return 0;
 }
 
@@ -314,6 +371,21 @@ double parameter(const std::string& what) {
         return testing::sidecarOf(
             outDir() / "runs" /
             "puma_impedance-matched.csv")["contact"]["impedance"][what == "matched_K" ? 0 : 1];
+    if (what == "mu_dynamic") {  // both surfaces' of the corner's scene
+        const nlohmann::json c =
+            testing::sidecarOf(outDir() / "runs" / "fr3_corner.csv")["contact"];
+        const std::string text = testing::readText(c["scene"].get<std::string>());
+        std::smatch m;
+        std::string rest = text;
+        std::vector<double> mu;
+        while (std::regex_search(rest, m, std::regex("mu_dynamic: ([0-9.]+)"))) {
+            mu.push_back(std::stod(m[1]));
+            rest = m.suffix();
+        }
+        EXPECT_EQ(mu.size(), 2u);
+        EXPECT_TRUE(!mu.empty() && mu.front() == mu.back());
+        return mu.empty() ? 0 : mu.front();
+    }
     if (what == "sliding_cm_s") return 1.0;  // runMetric's threshold
     if (what == "settled_mN") return 1.0;    // mapCells' classifier
     if (what == "decay_pct") return 95.0;
@@ -330,23 +402,26 @@ double parameter(const std::string& what) {
 
 TEST(ForceStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
     using M = std::smatch;
-    testing::checkClaims(
-        outDir(),
-        {{"param\\.(\\w+)", [](const M& m) { return parameter(m[1]); }},
-         {"(puma|fr3)\\.([a-z-]+)\\.(\\w+)", [](const M& m) { return runMetric(m[1], m[2], m[3]); },
-          1e-3},
-         {"map\\.([\\w.]+)", [](const M& m) { return mapCount(m[1]); }, 1e-3},
-         {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
-          [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
-        {"PUMA 560", "1 cm", "1 kHz", "5 %", "15 deg", "1e7 Pa", "1e10 Pa", "1e-6", "E/(1 - nu^2)",
-         "FR3", "20 %", "0.5 s", "1987", "1 kg", "20 N", "(1 + m k_fp)"});
+    testing::checkClaims(outDir(),
+                         {{"param\\.(\\w+)", [](const M& m) { return parameter(m[1]); }},
+                          {"(puma|fr3)\\.([a-z-]+)\\.(\\w+)",
+                           [](const M& m) { return runMetric(m[1], m[2], m[3]); }, 1e-3},
+                          {"(corner|corner_fdir)\\.(\\w+)",
+                           [](const M& m) { return cornerMetric(m[1], m[2]); }, 1e-3},
+                          {"map\\.([\\w.]+)", [](const M& m) { return mapCount(m[1]); }, 1e-3},
+                          {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
+                           [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
+                         {"PUMA 560", "1 cm", "1 kHz", "5 %", "15 deg", "1e7 Pa", "1e10 Pa", "1e-6",
+                          "E/(1 - nu^2)", "FR3", "20 %", "0.5 s", "1987", "1 kg", "20 N",
+                          "(1 + m k_fp)", "faxes surface 1 0 1 0 0 0 F 0 0"});
 }
 
 TEST(ForceStudy, PlotsAreValidAndTheReportIsComplete) {
     testing::expectValidPlots(study().plots);
     EXPECT_GE(study().plots.size(), 14u);
     const std::string md = testing::readText(study().report_md);
-    for (const char* section : {"Six laws", "unstable", "Integrators on stiff contact", "FR3"})
+    for (const char* section :
+         {"Six laws", "unstable", "Integrators on stiff contact", "FR3", "corner along two axes"})
         EXPECT_NE(md.find(section), std::string::npos) << section;
 }
 
