@@ -7,8 +7,8 @@
 //
 // scene: a shipped scene (data/scenes) mutated as text (hostile numbers, surfaces copied past
 // the limit, keys of the wrong type), loaded by a press script whose force lines (fcontrol,
-// fdir, fdes, fgains, fapproach, fmax, fbound, fsensor, impedance, release ...) are mutated too;
-// the script's checks are the shell door's. sidecar: a real run's sidecar tampered with (its
+// fdir, fdes, fgains, faxes, fapproach, fmax, fbound, fsensor, impedance, release ...) are mutated
+// too; the script's checks are the shell door's. sidecar: a real run's sidecar tampered with (its
 // gather.file absolute, "../", empty, a folder, with a NUL or a line break; lines inserted from
 // the whole command table, with queries and control characters; keys deleted or of another
 // type; the gather's index anywhere; the JSON text itself mutated) and rerun with and without
@@ -682,8 +682,8 @@ std::string sceneCase(const std::string& scene, std::uint64_t seed, const fs::pa
                       const RobotModel& model) {
     std::ofstream(dir / "s.yaml", std::ios::binary) << scene;
     static const std::vector<std::string> force = {
-        "fcontrol", "flaw",   "fdir",      "fdes",    "fgains",  "fapproach", "flift",
-        "fmax",     "fbound", "impedance", "fsensor", "release", "fread",     "scene"};
+        "fcontrol", "flaw",      "fdir",    "fdes",    "fgains", "fapproach", "flift", "fmax",
+        "fbound",   "impedance", "fsensor", "release", "fread",  "scene",     "faxes"};
     Mutator m(seed ^ 0x5ce7e, force);
     return shellCase(seed % 4 != 0 ? m.mutate(kPress) : std::string(kPress), dir, model);
 }

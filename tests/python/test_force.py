@@ -85,3 +85,56 @@ def test_the_safety_bound_and_bad_values_raise(puma):
     with pytest.raises(osclab.Error, match="fsensor: NOISE_F 200 is outside"):
         s.set_sensor(noise_force=200)
     assert s.force_task["force"] == 10.0
+
+
+CORNER = SCENE.replace("table.yaml", "corner.yaml")
+CORNER_SCRIPT = """\
+torqlim off
+elbow 2
+setx 0.54 0.1 0.13 0 1 0 0
+scene {scene}
+fcontrol on
+faxes surface 1 0 1 0 0 0 5 0 0
+fgains moment 4 0 30
+startgather {path} 500 overwrite
+hold
+wait 1.0
+stopgather
+"""
+
+
+def test_two_force_axes_from_python_are_the_shells_byte_for_byte(osclab_binary, puma, tmp_path):
+    """faxes and fgains moment from Python: the corner press's gather file is the shell's, and
+    the table and the block's face are pressed with 10 N and 5 N."""
+    shell_csv, py_csv = tmp_path / "shell.csv", tmp_path / "py.csv"
+    script = tmp_path / "corner.osc"
+    script.write_text(CORNER_SCRIPT.format(scene=CORNER, path=shell_csv))
+    subprocess.run([osclab_binary, "run", str(script)], check=True, capture_output=True)
+    s = osclab.Session(puma)
+    s.set_torque_limits(False)
+    s.set_elbow(2)
+    s.set_x(osclab.Pose([0.54, 0.1, 0.13], [0, 1, 0, 0]))
+    s.set_scene(CORNER)
+    s.set_force_control(True)
+    s.set_force_axes("surface", force=(True, False, True), forces=(5, 0, 0))
+    s.set_moment_gains(4, 0, 30)
+    assert s.force_task["axes"] == {"frame": "surface", "force": [True, False, True],
+                                    "moment": [False, False, False], "forces": pytest.approx([5, 0, 0])}
+    assert s.force_task["moment_gains"] == (4.0, 0.0, 30.0)
+    rec = osclab.Recorder(s, str(py_csv), 500, overwrite=True)
+    s.attach(rec)
+    s.hold()
+    s.run(1.0)
+    s.detach(rec)
+    assert py_csv.read_bytes() == shell_csv.read_bytes()
+    assert s.sensed_wrench[2] == pytest.approx(10.0, abs=0.05)
+    assert -s.sensed_wrench[0] == pytest.approx(5.0, abs=0.05)
+    assert np.allclose(s.desired_force, [5, 0, -10])
+    with pytest.raises(osclab.Error, match="faxes: a force task is running"):
+        s.set_force_axes(None)
+    fresh = osclab.Session(puma)
+    with pytest.raises(osclab.Error, match="faxes: expected base, tool, surface or None"):
+        fresh.set_force_axes("wall")
+    with pytest.raises(osclab.Error, match="is on an axis not under force control"):
+        fresh.set_force_axes("surface", forces=(5, 0, 0))
+    assert fresh.force_task["axes"] is None

@@ -387,6 +387,77 @@ TEST(SessionForce, BadSettingsAreOneLineAndChangeNothing) {
     EXPECT_FALSE(s->forceControl());
 }
 
+// faxes (several force and moment axes, issue 43): each bad selection is one line naming what,
+// changes nothing, and a good one shows in status and the sidecar; a force task running refuses
+// a change of axes, and flaw refuses a law other than Khatib's while they are on.
+TEST(SessionForce, SeveralAxesAreCheckedAndShown) {
+    auto s = aboveTheTable();
+    const auto refused = [&](auto&& f, const std::string& expected) {
+        try {
+            f();
+            ADD_FAILURE() << "accepted: " << expected;
+        } catch (const SessionError& e) {
+            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        }
+        EXPECT_FALSE(s->forceTask().axes.on) << expected;
+    };
+    ForceAxes a;
+    a.on = true;
+    a.frame = ForceFrame::Surface;  // d = −z: z down, x the base's x
+    a.force = {true, false, true};
+    a.force_other = Vector3d(5, 0, 0);
+    ForceAxes bad = a;
+    bad.force = {true, true, false};  // d's axis (z) left out
+    bad.force_other = Vector3d::Zero();
+    refused([&] { s->setForceAxes(bad); }, "faxes: the pressing direction d must be one of");
+    bad = a;
+    bad.force_other = Vector3d(0, 2, 0);
+    refused([&] { s->setForceAxes(bad); }, "the force on surface y, 2 N, is on an axis not under");
+    bad.force_other = Vector3d(0, 0, 3);
+    refused([&] { s->setForceAxes(bad); }, "the force on surface z, 3 N, is on d's own axis");
+    bad.force_other = Vector3d(600, 0, 0);
+    refused([&] { s->setForceAxes(bad); },
+            "the force on surface x, 600 N, is outside [-500, 500] N");
+    bad.force_other = Vector3d(std::nan(""), 0, 0);
+    refused([&] { s->setForceAxes(bad); }, "the force on surface x, nan N, is outside");
+    s->setForceLaw(ForceLaw::Direct);
+    refused([&] { s->setForceAxes(a); }, "faxes: several force axes (faxes) need flaw unified");
+    s->setForceLaw(ForceLaw::Unified);
+    refused([&] { s->setMomentGains(-1, 0, 40); }, "fgains: KMP (moment) -1 is outside");
+
+    s->setForceAxes(a);
+    s->setMomentGains(4, 0.5, 30);
+    EXPECT_NE(s->status().find("faxes surface 1 0 1 0 0 0 5 0 0 (osclab's option"),
+              std::string::npos)
+        << s->status();
+    EXPECT_NE(s->status().find("moment gains 4 1/(kg m^2) 0.5 1/(kg m^2 s) 30 1/s"),
+              std::string::npos);
+    const nlohmann::json c = nlohmann::json::parse(s->settingsJson())["contact"];
+    EXPECT_EQ(c["faxes"]["frame"], "surface");
+    EXPECT_EQ(c["faxes"]["forces_N"][0], 5.0);
+    EXPECT_EQ(c["fgains_moment"][2], 30.0);
+    try {
+        s->setForceLaw(ForceLaw::ImpedanceNatural);
+        ADD_FAILURE() << "flaw impedance accepted under faxes";
+    } catch (const SessionError& e) {
+        EXPECT_NE(std::string(e.what()).find("flaw: several force axes (faxes surface 1 0 1 0 0 0 "
+                                             "5 0 0) need flaw unified"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(s->forceTask().law, ForceLaw::Unified);
+    s->hold();
+    s->run(0.01);
+    try {
+        s->setForceAxes(ForceAxes{});
+        ADD_FAILURE() << "faxes off accepted during a force task";
+    } catch (const SessionError& e) {
+        EXPECT_NE(std::string(e.what()).find("faxes: a force task is running"), std::string::npos);
+    }
+    EXPECT_TRUE(s->forceTask().axes.on);
+}
+
 TEST(SessionForce, WithoutASceneTheGatherFileAndSidecarAreAsBefore) {
     Session s(loadModelFile(kitModelPath()));
     Recorder rec(s, 100.0);

@@ -375,6 +375,46 @@ TEST(Rerun, ASidecarWithALineNoSessionRecordsRunsNothing) {
 namespace osclab {
 namespace {
 
+// Two force axes (faxes, issue 43): the PUMA in the corner of data/scenes/corner.yaml presses
+// 10 N down on the table and 5 N forward on the block's face at once, each within 0.05 N at
+// rest, with the desired wrench recorded; the sidecar's faxes and moment gains rerun it bit for
+// bit. In the shell a bad frame, a bad flag and a wrong count are one line each.
+TEST(Rerun, TwoForceAxesInACornerRerunBitForBit) {
+    const std::string dir = testing::tempDir("rerun_faxes");
+    session(dir,
+            {"torqlim off", "scene " + dataDirectory() + "/scenes/corner.yaml", "fcontrol on",
+             "elbow 2", "setx 0.54 0.1 0.13 0 1 0 0", "faxes surface 1 0 1 0 0 0 5 0 0",
+             "fgains moment 4 0 30", "startgather g.csv 500", "hold", "wait 1.5", "stopgather"});
+    const RerunResult r = rerun(dir + "/g.csv.json", dir + "/again");
+    EXPECT_TRUE(r.identical) << r.difference;
+    const testing::Csv g(dir + "/g.csv");
+    const std::size_t last = g.rows() - 1;
+    EXPECT_EQ(g["phase"][last], 2);
+    EXPECT_NEAR(g["fsz"][last], 10.0, 0.05);  // the table pushes up
+    EXPECT_NEAR(-g["fsx"][last], 5.0, 0.05);  // the face pushes back towards −x
+    EXPECT_EQ(g["fdx"][last], 5.0);
+    EXPECT_EQ(g["fdz"][last], -10.0);
+
+    std::ostringstream out;
+    Shell shell(loadModelFile(testing::kitModelPath()), out, dir);
+    for (const auto& [line, said] : std::vector<std::pair<std::string, std::string>>{
+             {"faxes wall 1 0 1 0 0 0", "faxes: expected base, tool, surface or off, got 'wall'"},
+             {"faxes surface 1 0 2 0 0 0", "faxes: each axis is 0 or 1, got '2'"},
+             {"faxes surface 1 0 1 0 0", "faxes: usage: faxes base|tool|surface"},
+             {"faxes surface 1 0 1 0 0 0 5 0", "faxes: usage: faxes base|tool|surface"},
+             {"faxes surface 1 0 1 0 0 0 five 0 0", "faxes: 'five' is not a number"},
+             {"fgains moment 1 2", "fgains: usage: fgains KFP KFI KVF | fgains moment"}}) {
+        try {
+            shell.execute(line);
+            ADD_FAILURE() << "accepted: " << line;
+        } catch (const ShellError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(said, 0), 0u) << e.what();
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_FALSE(shell.session().forceTask().axes.on);
+}
+
 // A force profile read from a file (issue 43) is recorded as its points, so that the rerun reads
 // no file of the run's: the file removed, the rerun is the same gather file; with live force
 // settings during the task (fdes ramp, fgains, flaw) on the way. A bad profile file is one line
