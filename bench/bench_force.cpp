@@ -57,13 +57,19 @@ Press& press() {
     return p;
 }
 
-void command(benchmark::State& st, bool force, ForceLaw law) {
+void command(benchmark::State& st, bool force, ForceLaw law, bool axes = false) {
     Press& p = press();
     const ControlParameters& params = p.session.parameters();
     const auto policy = std::make_shared<LabFallbackPolicy>();
     std::unique_ptr<Controller> c = makeOperationalHold(p.goal, true, params, policy);
     ForceTask task;
     task.law = law;
+    if (axes) {  // faxes surface 1 0 1 1 1 0 5 0 0: two force and two moment axes
+        task.axes.on = true;
+        task.axes.force = {true, false, true};
+        task.axes.moment = {true, true, false};
+        task.axes.force_other = Eigen::Vector3d(5, 0, 0);
+    }
     if (force) c = makeMotionForce(std::move(c), task, params);
     ControllerWorkspace ws;
     Command out;
@@ -77,6 +83,7 @@ void command(benchmark::State& st, bool force, ForceLaw law) {
 
 void Hold_alone(benchmark::State& st) { command(st, false, ForceLaw::Unified); }
 void Hold_unified(benchmark::State& st) { command(st, true, ForceLaw::Unified); }
+void Hold_unified_axes(benchmark::State& st) { command(st, true, ForceLaw::Unified, true); }
 void Hold_direct(benchmark::State& st) { command(st, true, ForceLaw::Direct); }
 void Hold_direct_projected(benchmark::State& st) { command(st, true, ForceLaw::DirectProjected); }
 void Hold_impedance(benchmark::State& st) { command(st, true, ForceLaw::ImpedanceNatural); }
@@ -88,6 +95,7 @@ double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(
 
 BENCHMARK(Hold_alone)->ComputeStatistics("min", fastest);
 BENCHMARK(Hold_unified)->ComputeStatistics("min", fastest);
+BENCHMARK(Hold_unified_axes)->ComputeStatistics("min", fastest);
 BENCHMARK(Hold_direct)->ComputeStatistics("min", fastest);
 BENCHMARK(Hold_direct_projected)->ComputeStatistics("min", fastest);
 BENCHMARK(Hold_impedance)->ComputeStatistics("min", fastest);

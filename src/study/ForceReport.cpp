@@ -522,7 +522,7 @@ std::string cornerFindings(const ForceStudyResult& r, report::Claims& c) {
            " N forward on the block's face at once, in the edge where they meet, and slides " +
            c.say("corner.slide_cm", 100 * k.slide_length, "%.0f") +
            " cm along it. The selection takes the surface frame's x and z (each force loop "
-           "through Lambda, F = Lambda Omega F*_m + Omega~ F_d + Lambda Omega~ F*_f + mu + p); "
+           "through Lambda, F = Lambda Omega F*_m + Omega~ W_d + Lambda Omega~ F*_f + mu + p); "
            "the motion law keeps y, the track, and the orientation. While it slides (" +
            c.say("corner.sliding_s", k.sliding_s, "%.2f") +
            " s of rows above 1 cm/s) the table's force is off by " +

@@ -179,12 +179,20 @@ TEST(Allocations, ForceTaskAllocatesNothingPerTick) {
     Vector6d wrench = Vector6d::Zero();
     wrench[2] = 8.0;  // the table pushing up on the tool
     int checked = 0;
-    for (const ForceLaw law : allForceLaws()) {
+    // each law, and Khatib's over several force and moment axes (faxes)
+    std::vector<std::pair<ForceLaw, bool>> laws;
+    for (const ForceLaw law : allForceLaws()) laws.emplace_back(law, false);
+    laws.emplace_back(ForceLaw::Unified, true);
+    for (const auto& [law, axes] : laws) {
         for (const bool dynamic : {false, true}) {
             if (law == ForceLaw::ImpedanceShaped && !dynamic) continue;  // refused
             for (const bool track : {false, true}) {
                 ForceTask task;
                 task.law = law;
+                task.axes.on = axes;
+                task.axes.force = {true, false, true};
+                task.axes.moment = {true, true, false};
+                task.axes.force_other = Eigen::Vector3d(5, 0, 0);
                 std::unique_ptr<Controller> motion =
                     track ? makeOperationalTrack(spline, dynamic, params, policy)
                           : makeOperationalHold(x0, dynamic, params, policy);
@@ -206,15 +214,16 @@ TEST(Allocations, ForceTaskAllocatesNothingPerTick) {
                         c->command(in, ws, out);
                     }
                     EXPECT_EQ(g_allocations.load() - before, 0)
-                        << "force law " << static_cast<int>(law) << (dynamic ? " dynamic" : "")
-                        << (track ? " track" : " hold") << " phase " << static_cast<int>(phase);
+                        << "force law " << static_cast<int>(law) << (axes ? " faxes" : "")
+                        << (dynamic ? " dynamic" : "") << (track ? " track" : " hold") << " phase "
+                        << static_cast<int>(phase);
                     EXPECT_TRUE(out.tau.allFinite());
                     ++checked;
                 }
             }
         }
     }
-    EXPECT_EQ(checked, 54);
+    EXPECT_EQ(checked, 66);
 }
 
 // Simbody's own calls allocate: every realization to Acceleration (inside its tree forward
