@@ -107,9 +107,18 @@ PlantContact::PlantContact(MultibodySystem& system, SimbodyMatterSubsystem& matt
                                 ContactSurface(ContactGeometry::HalfSpace(), m).joinClique(ground));
         }
     }
-    tool_body_.updBody().addContactSurface(
-        X_BT_,
-        ContactSurface(ContactGeometry::Sphere(scene_.tool.radius), simbody(toolMaterial(scene_))));
+    // The tool's spheres: one at `offset` on its z axis, or a ring of them (one clique: a
+    // tool's spheres never touch each other).
+    const ToolContact& tool = scene_.tool;
+    const ContactCliqueId spheres = ContactSurface::createNewContactClique();
+    const int n = tool.ring > 0 ? tool.count : 1;
+    for (int k = 0; k < n; ++k) {
+        const double a = 2 * Pi * k / n;
+        tool_body_.updBody().addContactSurface(
+            X_BT_ * Transform(Vec3(tool.ring * std::cos(a), tool.ring * std::sin(a), tool.offset)),
+            ContactSurface(ContactGeometry::Sphere(tool.radius), simbody(toolMaterial(scene_)))
+                .joinClique(spheres));
+    }
 }
 
 PlantContact::~PlantContact() = default;
@@ -144,8 +153,8 @@ ContactReading PlantContact::read(const State& state) const {
         }
     }
     if (out.contacts > 0) {
-        // The normal of the surface nearest the tool's centre, from the scene's geometry.
-        const Eigen::Vector3d p_T = eigen(X_GT.p());
+        // The normal of the surface nearest the tool sphere's centre, from the scene's geometry.
+        const Eigen::Vector3d p_T = eigen(X_GT * Vec3(0, 0, scene_.tool.offset));
         const Surface* nearest = &scene_.surfaces.front();
         for (const Surface& s : scene_.surfaces) {
             if (s.signedDistance(p_T) < nearest->signedDistance(p_T)) nearest = &s;

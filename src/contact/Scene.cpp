@@ -1,5 +1,6 @@
 #include "contact/Scene.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -187,10 +188,16 @@ Scene parseScene(const std::string& text, const std::string& origin) {
     scene.transition_velocity =
         ranged(r, root, "", "transition_velocity", 1e-3, 1e-6, 1.0, true, "m/s");
     if (const YAML::Node tool = root["tool"]; tool.IsDefined()) {
-        r.checkKeys(
-            tool, "tool",
-            {"radius", "stiffness", "dissipation", "mu_static", "mu_dynamic", "mu_viscous"});
+        r.checkKeys(tool, "tool",
+                    {"radius", "offset", "ring", "count", "stiffness", "dissipation", "mu_static",
+                     "mu_dynamic", "mu_viscous"});
         scene.tool.radius = ranged(r, tool, "tool", "radius", 0.01, 1e-4, 0.5, true, "m");
+        scene.tool.offset = ranged(r, tool, "tool", "offset", 0.0, -0.5, 0.5, false, "m");
+        scene.tool.ring = ranged(r, tool, "tool", "ring", 0.0, 0.0, 0.5, false, "m");
+        const double count = ranged(r, tool, "tool", "count", 3.0, 3.0, 12.0, false, "spheres");
+        if (count != std::floor(count))
+            r.fail(tool["count"], "tool.count", "expected a whole number of spheres");
+        scene.tool.count = static_cast<int>(count);
         ContactMaterial steel;
         steel.stiffness = 2e11;
         scene.tool.material = material(r, tool, "tool", steel);

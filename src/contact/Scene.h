@@ -53,9 +53,17 @@ struct Surface {
     Eigen::Vector3d outwardNormal(const Eigen::Vector3d& p_W) const;
 };
 
-/// The tool's contact geometry: a sphere centred at the operational point.
+/// The tool's contact geometry: a sphere centred at the operational point, or `offset` beyond
+/// it along the tool's z axis (a tool whose contact is not at the operational point: its normal
+/// force then has a moment about the tip unless the tool's axis is along the surface's normal),
+/// or a ring of spheres (a flat tool, whose face a surface's pressure turns flat against it).
 struct ToolContact {
-    double radius = 0.01;      ///< m: (1e-4, 0.5]
+    double radius = 0.01;  ///< m: (1e-4, 0.5]
+    double offset = 0.0;   ///< m along the tool's z: [-0.5, 0.5]
+    /// A flat tool: `count` spheres on a circle of radius `ring` about the tool's z axis, at
+    /// `offset` (0: one sphere on the axis). ring [0, 0.5] m; count 3 to 12 (default 3).
+    double ring = 0.0;
+    int count = 3;
     ContactMaterial material;  ///< stiffness defaults to steel's; friction and dissipation to the
                                ///< first surface's (so that the pair's are the surface's)
     bool material_given = false;

@@ -68,7 +68,9 @@ struct ForceTask {
     ForceGains direct{0.5, 10.0, 600.0};  ///< the direct laws' gains
     ForceAxes axes;                       ///< several axes and moments (off: d alone)
     /// Khatib's moment gains through Λ (1/(kg·m²), 1/(kg·m²·s), 1/s), for the moment axes.
-    ForceGains moment{5.0, 0.0, 40.0};
+    /// Defaults 100 0 20: on a flat tool (data/scenes/disc.yaml) the face turns flat in about
+    /// 0.5 s, overdamped.
+    ForceGains moment{100.0, 0.0, 20.0};
     double approach_speed = 0.05;  ///< v_a, m/s
     double detect = 2.0;           ///< contact threshold on f_s, N
     double lift = 0.05;            ///< how far the release lifts off, m

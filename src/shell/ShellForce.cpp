@@ -41,7 +41,7 @@ std::vector<Shell::Command> Shell::forceCommands() {
         {"fgains", "fgains KFP KFI KVF | fgains moment KMP KMI KMV",
          "the force loop's gains, of the flaw now: unified (Khatib's, through Lambda) 1/kg, "
          "1/(kg s), 1/s, 0.07 1.4 85; direct: -, 1/s, N s/m, 0.5 10 600; moment: faxes's moment "
-         "axes, 1/(kg m^2), 1/(kg m^2 s), 1/s, 5 0 40; live during a task",
+         "axes, 1/(kg m^2), 1/(kg m^2 s), 1/s, 100 0 20; live during a task",
          &Shell::cmdFgains},
         {"faxes", "faxes base|tool|surface FX FY FZ MX MY MZ [F1 F2 F3] | faxes off",
          "several force (F*) and moment (M*) axes of a frame under Khatib's law, each 0 or 1 "

@@ -1,5 +1,6 @@
 // The force study's figures, tables and report (study/ForceStudy.h): every number a sentence
 // states is a claim (claims.json), recomputed from the runs by tests/study/test_ForceStudy.cpp.
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -186,6 +187,38 @@ void plotIntegratorsAndFr3(report::Plotter& p, const ForceStudyResult& r, const 
                             "dt 3 lc rgb 'black' title 'desired 10 N'");
 }
 
+// The flat tool's tilt against the plane's normal, free to turn and held.
+void plotDisc(report::Plotter& p, const fs::path& out) {
+    const Eigen::Vector3d n(0, std::sin(15 * M_PI / 180), std::cos(15 * M_PI / 180));
+    std::string curves;
+    for (const char* run : {"free", "held"}) {
+        const GatherFile g((out / "runs" / ("fr3_disc_" + std::string(run) + ".csv")).string());
+        std::ostringstream s;
+        s << "t_s,tilt_deg,moment_Nm\n";
+        for (std::size_t i = 0; i < g.size(); ++i) {
+            const GatherRow& r = g[i];
+            const Eigen::Quaterniond q(r.quat[0], r.quat[1], r.quat[2], r.quat[3]);
+            const double c = -n.dot(q.normalized().toRotationMatrix().col(2));
+            Eigen::Vector3d m = r.wrench_sensed.tail<3>();
+            m -= n * n.dot(m);
+            s << r.t << "," << std::acos(std::clamp(c, -1.0, 1.0)) * 180 / M_PI << "," << m.norm()
+              << "\n";
+        }
+        const fs::path data = out / "plots" / ("fr3_disc_" + std::string(run) + ".derived.csv");
+        report::writeFile(data, s.str());
+        curves += (curves.empty() ? "" : ", ") + report::gnuplotFile(data) +
+                  " every ::1 using 1:2 with lines lw 2 title " +
+                  report::gnuplotString(std::string(run) == "free"
+                                            ? "free to turn (faxes surface 0 0 1 1 1 0)"
+                                            : "orientation held (fdir alone)");
+    }
+    p.plot("fr3_disc", std::string(kCsv) +
+                           "set title 'A flat tool pressed on the 15 deg plane: its face against "
+                           "the plane'\nset xlabel 'time (s)'\nset ylabel 'tilt of the face "
+                           "(deg)'\nset yrange [-1:20]\nplot " +
+                           curves);
+}
+
 // The corner's two forces (the table's f_s·z, the face's −f_s·x) and their desired values.
 void plotCorner(report::Plotter& p, const fs::path& out) {
     const GatherFile g((out / "runs" / "fr3_corner.csv").string());
@@ -216,6 +249,7 @@ void plot(const ForceStudyResult& r, const fs::path& out, std::vector<std::strin
     plotMaps(p, r, out);
     plotIntegratorsAndFr3(p, r, out);
     plotCorner(p, out);
+    plotDisc(p, out);
     written = p.written();
 }
 
@@ -551,6 +585,37 @@ std::string cornerFindings(const ForceStudyResult& r, report::Claims& c) {
                 : " The slide with fdir alone stopped: " + r.corner_fdir.error + ".");
 }
 
+// Orientation compliance: the flat tool's tilt and moment, free to turn and held.
+std::string discFindings(const ForceStudyResult& r, report::Claims& c) {
+    const DiscMetrics &f = r.disc_free, &h = r.disc_held;
+    if (!f.ok || !h.ok) return "A flat-tool run stopped: " + (f.ok ? h.error : f.error) + ".";
+    return "Orientation compliance (osclab's option, `faxes surface 0 0 1 1 1 0`: force along d, "
+           "zero moment about the surface frame's x and y, `fgains moment` " +
+           c.say("param.kmp", r.disc_moment_gains[0], "%g") + " " +
+           c.say("param.kmi", r.disc_moment_gains[1], "%g") + " " +
+           c.say("param.kmv", r.disc_moment_gains[2], "%g") +
+           "): the FR3 presses a flat tool, three spheres on a 3 cm ring about its axis "
+           "(data/scenes/disc.yaml), on the tilted plane with its face " +
+           c.say("disc_free.tilt_start", f.tilt_start, "%.1f") +
+           " deg off the plane, then slides it 20 cm along the plane. Free to turn, the face "
+           "lies flat by the end of the press (" +
+           c.say("disc_free.tilt_contact", f.tilt_contact, "%.2g") + " deg off) and stays within " +
+           c.say("disc_free.tilt_peak", f.tilt_peak, "%.2g") + " deg of it while it slides (" +
+           c.say("disc_free.sliding_s", f.sliding_s, "%.2f") +
+           " s above 1 cm/s), the moment about the tip across the normal " +
+           c.say("disc_free.moment_rms", f.moment_rms, "%.3g") + " N m RMS (peak " +
+           c.say("disc_free.moment_peak", f.moment_peak, "%.3g") +
+           " N m) and the pressing force off by " +
+           c.say("disc_free.force_rms", f.force_rms, "%.3g") +
+           " N RMS. With fdir alone the motion law holds the orientation it was given: the face "
+           "stays " +
+           c.say("disc_held.tilt_contact", h.tilt_contact, "%.3g") +
+           " deg off the plane, on the edge of its ring, and while it slides the moment is " +
+           c.say("disc_held.moment_rms", h.moment_rms, "%.3g") + " N m RMS (peak " +
+           c.say("disc_held.moment_peak", h.moment_peak, "%.3g") + " N m), the force off by " +
+           c.say("disc_held.force_rms", h.force_rms, "%.3g") + " N RMS.";
+}
+
 view::View sceneView(const std::string& id, const std::string& title, const std::string& model,
                      const std::string& scene, const fs::path& runs,
                      const std::vector<std::pair<std::string, std::string>>& files) {
@@ -639,6 +704,9 @@ std::vector<std::string> writeForceReport(const ForceStudyResult& r, const Force
         "pulled on.");
     rep.view(sceneView("force-fr3", "in 3-D: the FR3 on the tilted plane", "fr3.yaml",
                        "tilted.yaml", out / "runs", {{"unified", "fr3_unified.csv"}}));
+    rep.heading("A flat tool free to turn: orientation compliance");
+    rep.figures(out / "plots", "plots", {"fr3_disc"});
+    rep.paragraph(discFindings(r, c));
     rep.heading("The FR3 pressing into a corner along two axes");
     rep.figures(out / "plots", "plots", {"fr3_corner"});
     rep.paragraph(cornerFindings(r, c));

@@ -1,5 +1,6 @@
 #include "study/ForceStudy.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -434,6 +435,92 @@ CornerMetrics cornerRun(bool axes_on, const study::Dirs& dirs, const study::Opti
     return m;
 }
 
+}  // namespace
+
+DiscMetrics analyzeDiscRun(const GatherFile& g, const Vector3d& normal, double force, double t0,
+                           double t1) {
+    if (g.size() < 10) throw std::runtime_error(g.path() + ": too few rows");
+    if (!g.hasContact()) throw std::runtime_error(g.path() + ": no contact columns");
+    const auto tilt = [&](const GatherRow& r) {  // deg between the tool's z and −n
+        const Eigen::Quaterniond q(r.quat[0], r.quat[1], r.quat[2], r.quat[3]);
+        const double c = -normal.dot(q.normalized().toRotationMatrix().col(2));
+        return std::acos(std::clamp(c, -1.0, 1.0)) * 180 / M_PI;
+    };
+    DiscMetrics m;
+    m.ok = true;
+    m.tilt_start = tilt(g[0]);
+    double st = 0, sm = 0, sf = 0, n = 0;
+    bool at_track = false;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        const GatherRow& r = g[i];
+        if (!at_track && r.t >= t0) {
+            m.tilt_contact = tilt(r);
+            at_track = true;
+        }
+        if (r.t < t0 || r.t > t1 || r.slip <= kSlidingSlip) continue;
+        const double a = tilt(r);
+        Vector3d mo = r.wrench_sensed.tail<3>();
+        mo -= normal * normal.dot(mo);
+        const double ef = normal.dot(r.wrench_sensed.head<3>()) - force;
+        st += a * a;
+        sm += mo.squaredNorm();
+        sf += ef * ef;
+        ++n;
+        m.tilt_peak = std::max(m.tilt_peak, a);
+        m.moment_peak = std::max(m.moment_peak, mo.norm());
+    }
+    if (n == 0) throw std::runtime_error(g.path() + ": no sliding rows");
+    const double period = (g[g.size() - 1].t - g[0].t) / static_cast<double>(g.size() - 1);
+    m.sliding_s = n * period;
+    m.tilt_rms = std::sqrt(st / n);
+    m.moment_rms = std::sqrt(sm / n);
+    m.force_rms = std::sqrt(sf / n);
+    return m;
+}
+
+namespace {
+
+// The flat tool on the tilted plane, its face pointing straight down (15° off the plane's
+// normal): pressed along −n, then slid 20 cm along x in the plane; its x and y moments under
+// zero-moment control (`free`) or its orientation under the motion law.
+DiscMetrics discRun(bool free, const study::Dirs& dirs, const study::Options& o) {
+    Session s(loadModelFile(dataDirectory() + "/models/fr3.yaml"));
+    s.setTorqueLimits(false);
+    const Vector3d start = Vector3d(0.5, 0.0, 0.3) + 0.03 * kTiltNormal;
+    s.setX(Pose::with(start, kDown));
+    s.setScene(dataDirectory() + "/scenes/disc.yaml");
+    s.setIntegrator(o.integrator.empty() ? "rkm" : o.integrator,
+                    o.accuracy > 0 ? o.accuracy : 1e-6);
+    s.setPosture(true);
+    s.setForceControl(true);
+    s.setForceDirection(-kTiltNormal);
+    s.setDesiredForce(kForce);
+    if (free) {
+        ForceAxes axes;
+        axes.on = true;
+        axes.frame = ForceFrame::Surface;  // z = d = −n, x the base's x (along the plane)
+        axes.force = {false, false, true};
+        axes.moment = {true, true, false};
+        s.setForceAxes(axes);
+    }
+    const fs::path file = dirs.runs / (free ? "fr3_disc_free.csv" : "fr3_disc_held.csv");
+    double t0 = 0, t1 = 0;
+    const std::string error = gathered(s, file, 1000.0, [&] {
+        s.hold();
+        s.run(2.0);
+        t0 = s.time();
+        s.track(Pose::with(start + Vector3d(0.2, 0, 0) - 0.02 * kTiltNormal, kDown));
+        s.run(2.5);
+        t1 = s.time();
+        s.release();
+        s.run(1.0);
+    });
+    DiscMetrics m = analyzeDiscRun(GatherFile(file.string()), kTiltNormal, kForce, t0, t1);
+    m.ok = error.empty();
+    m.error = error;
+    return m;
+}
+
 // One cell of the map: the tool pressed into the table of stiffness k at rest at the
 // configuration's point, 20 % deeper in force than its desired force (so that the loop starts in
 // contact, off its equilibrium), Khatib's force gain kfp, `delay` ticks between the sample and
@@ -603,7 +690,7 @@ ForceStudyResult runForceStudy(const ForceStudyOptions& o, std::ostream& progres
     const std::vector<double> accuracies =
         o.quick ? std::vector<double>{1e-4, 1e-6} : std::vector<double>{1e-4, 1e-6, 1e-8};
     const std::vector<double> stiff = {1e7, 1e10};
-    const std::size_t total = forceLaws().size() + 3 + 4 * ks.size() * gains.size() +
+    const std::size_t total = forceLaws().size() + 5 + 4 * ks.size() * gains.size() +
                               integrators.size() * accuracies.size() * stiff.size();
     std::size_t k = 0;
     const auto told = [&](const std::string& what, bool ok, double seconds) {
@@ -626,6 +713,15 @@ ForceStudyResult runForceStudy(const ForceStudyOptions& o, std::ostream& progres
         const double t = study::runTimed([&] { m = cornerRun(axes, dirs, o); });
         told(axes ? "fr3 into the corner along two axes" : "fr3 along the corner, fdir alone", m.ok,
              t);
+    }
+    for (const bool free : {true, false}) {
+        DiscMetrics& m = free ? r.disc_free : r.disc_held;
+        const double t = study::runTimed([&] { m = discRun(free, dirs, o); });
+        const ForceGains g = ForceTask{}.moment;
+        r.disc_moment_gains = Vector3d(g.kfp, g.kfi, g.kvf);
+        told(free ? "fr3 flat tool on the tilted plane, free to turn"
+                  : "fr3 flat tool on the tilted plane, orientation held",
+             m.ok, t);
     }
     // The maps: the press at 1 kHz, continuous and with one tick of delay; the reach at 1 kHz.
     struct MapRun {
@@ -658,7 +754,7 @@ ForceStudyResult runForceStudy(const ForceStudyOptions& o, std::ostream& progres
                 r.integrators.push_back(x);
             }
     for (const ForceMetrics& m : r.runs) r.complete = r.complete && m.ok;
-    r.complete = r.complete && r.corner.ok && r.corner_fdir.ok;
+    r.complete = r.complete && r.corner.ok && r.corner_fdir.ok && r.disc_free.ok && r.disc_held.ok;
     r.plots = writeForceReport(r, o);
     r.report_md = (dirs.out / "report.md").string();
     r.report_html = (dirs.out / "report.html").string();

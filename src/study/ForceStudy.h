@@ -82,6 +82,25 @@ struct CornerMetrics {
 CornerMetrics analyzeCornerRun(const GatherFile& g, double table, double face, double t0,
                                double t1);
 
+/// The FR3 pressing a flat tool (data/scenes/disc.yaml: three spheres on a 3 cm ring) on the
+/// tilted plane, its face 15° off the plane at the start, and sliding along it: with the surface
+/// frame's x and y moments under zero-moment control (`faxes surface 0 0 1 1 1 0`, orientation
+/// compliance) or with fdir alone (the orientation under the motion law).
+struct DiscMetrics {
+    bool ok = false;
+    std::string error;
+    double tilt_start = 0;    ///< deg, the tool's z against −n at the first row
+    double tilt_contact = 0;  ///< deg, at the track (after the press)
+    /// Over the rows of the slide whose slip exceeds kSlidingSlip:
+    double sliding_s = 0;
+    double tilt_rms = 0, tilt_peak = 0;      ///< deg
+    double moment_rms = 0, moment_peak = 0;  ///< N·m, the sensed moment's part normal to n
+    double force_rms = 0;                    ///< N, |n·f_s − F_d|
+};
+/// The disc run's metrics: `normal` the plane's, F_d (N), the slide from t0 to t1 (s).
+DiscMetrics analyzeDiscRun(const GatherFile& g, const Eigen::Vector3d& normal, double force,
+                           double t0, double t1);
+
 /// The map's judgement of a run: stable when the pressing force's peak-to-peak over the last
 /// 0.5 s is below kSettledSwing, or at most kDecayRatio of that over the 0.5 s before (it still
 /// decays, by at least 5 % in 0.5 s: a rate of 0.1/s) with the contact held there (the force
@@ -149,6 +168,9 @@ struct ForceStudyResult : study::Result {
     CornerMetrics corner;
     /// The same slide with fdir alone (faxes off): the face under the motion law.
     CornerMetrics corner_fdir;
+    /// The flat tool on the tilted plane: free to turn (zero moment), and held by the motion law.
+    DiscMetrics disc_free, disc_held;
+    Eigen::Vector3d disc_moment_gains = Eigen::Vector3d::Zero();  ///< the free run's k_m·
 };
 
 /// The laws compared, in order; the map's stiffnesses and gains (quick: a subset).

@@ -160,6 +160,54 @@ TEST(PlantContact, ABoxsFacePressesAsAHalfSpaceAndItsOutsideDoesNot) {
               0);
 }
 
+// A flat tool (a ring of spheres, Scene.h's ToolContact): pressed flat on the table each sphere
+// presses by Hertz's law and their moments about the tip cancel; over a box's edge only the sphere
+// above the box touches, and its force has the moment (p_C − p_T) × f about the tip. A sphere
+// offset along the tool's z presses at its own centre.
+TEST(PlantContact, ARingOfSpheresPressesEachAndHasTheirMoment) {
+    const double depth = 1e-4;
+    Scene scene = tableScene(1e8);
+    scene.tool.radius = 0.005;
+    scene.tool.ring = 0.03;
+    scene.tool.count = 3;
+    const contact::PairLaw law = contact::pairLaw(scene.surfaces[0].material, toolMaterial(scene));
+    const double f1 = contact::hertzForce(law, scene.tool.radius, depth);
+    {
+        const Plant plant(loadModelFile(gantryPath()), scene);
+        const ContactReading r =
+            plant.contact(at(plant, {0.1, 0.2, scene.tool.radius - depth}, {0, 0, 0}));
+        ASSERT_EQ(r.contacts, 3);
+        EXPECT_NEAR(r.wrench_T[2], 3 * f1, 1e-9 * f1);
+        EXPECT_NEAR(r.wrench_T.tail<3>().norm(), 0.0, 1e-9 * f1);
+    }
+    // A box whose top (z = 0) spans x in [0.11, 0.19]: under the sphere at +x (x = 0.13) only.
+    scene.surfaces[0].kind = SurfaceKind::Box;
+    scene.surfaces[0].center = {0.15, 0.2, -0.05};
+    scene.surfaces[0].half = {0.04, 0.1, 0.05};
+    {
+        const Plant plant(loadModelFile(gantryPath()), scene);
+        const ContactReading r =
+            plant.contact(at(plant, {0.1, 0.2, scene.tool.radius - depth}, {0, 0, 0}));
+        ASSERT_EQ(r.contacts, 1);
+        EXPECT_NEAR(r.wrench_T[2], f1, 1e-9 * f1);
+        EXPECT_NEAR(r.point.x(), 0.13, 1e-12);
+        const Eigen::Vector3d arm(0.03, 0.0, -(scene.tool.radius - depth));  // p_C − p_T
+        const Eigen::Vector3d m = arm.cross(r.wrench_T.head<3>());
+        EXPECT_NEAR((r.wrench_T.tail<3>() - m).norm(), 0.0, 1e-9 * f1);
+        EXPECT_NEAR(r.wrench_T[4], -0.03 * f1, 1e-6 * f1);
+    }
+    Scene offset = tableScene(1e8);
+    offset.tool.offset = -0.05;  // the sphere 5 cm below the tip (the gantry's tool z is up)
+    const Plant plant(loadModelFile(gantryPath()), offset);
+    const ContactReading r =
+        plant.contact(at(plant, {0.1, 0.2, 0.05 + offset.tool.radius - depth}, {0, 0, 0}));
+    ASSERT_EQ(r.contacts, 1);
+    EXPECT_NEAR(r.depth, depth, 1e-15);
+    const double f = contact::hertzForce(
+        contact::pairLaw(offset.surfaces[0].material, toolMaterial(offset)), 0.02, depth);
+    EXPECT_NEAR(r.wrench_T[2], f, 1e-9 * f);
+}
+
 TEST(PlantContact, WithoutASceneThePlantHasNoContactSubsystem) {
     const Plant free(loadModelFile(gantryPath()));
     const Plant touching(loadModelFile(gantryPath()), tableScene(1e8));

@@ -18,12 +18,18 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(Scene, TheShippedScenesLoad) {
-    for (const char* name : {"table", "tilted", "box"}) {
+    for (const char* name : {"table", "tilted", "box", "corner"}) {
         const Scene s = loadScene(dataDirectory() + "/scenes/" + name + ".yaml");
         EXPECT_EQ(s.name, name);
         EXPECT_FALSE(s.empty());
         EXPECT_EQ(s.tool.radius, 0.01);
+        EXPECT_EQ(s.tool.ring, 0.0);
+        EXPECT_EQ(s.tool.offset, 0.0);
     }
+    const Scene disc = loadScene(dataDirectory() + "/scenes/disc.yaml");
+    EXPECT_EQ(disc.tool.radius, 0.005);
+    EXPECT_EQ(disc.tool.ring, 0.03);
+    EXPECT_EQ(disc.tool.count, 3);
     const Scene tilted = loadScene(dataDirectory() + "/scenes/tilted.yaml");
     EXPECT_NEAR(tilted.surfaces[0].normal.norm(), 1.0, 1e-15);
     EXPECT_NEAR(std::acos(tilted.surfaces[0].normal.z()), 15 * M_PI / 180, 1e-6);
@@ -50,6 +56,14 @@ TEST(Scene, EachBadValueIsOneLineNamingItsKey) {
          "duplicate surface name 't'"},
         {"tool: {radius: 0}\nsurfaces:\n  - {name: t, type: table}\n",
          "tool.radius: must be in (0.0001, 0.5] m, got 0"},
+        {"tool: {ring: 0.6}\nsurfaces:\n  - {name: t, type: table}\n",
+         "tool.ring: must be in [0, 0.5] m, got 0.6"},
+        {"tool: {ring: 0.03, count: 2}\nsurfaces:\n  - {name: t, type: table}\n",
+         "tool.count: must be in [3, 12] spheres, got 2"},
+        {"tool: {ring: 0.03, count: 3.5}\nsurfaces:\n  - {name: t, type: table}\n",
+         "tool.count: expected a whole number of spheres"},
+        {"tool: {offset: -0.7}\nsurfaces:\n  - {name: t, type: table}\n",
+         "tool.offset: must be in [-0.5, 0.5] m, got -0.7"},
         {"surfaces: []\n", "expected a list of at least one surface"},
         {"surface:\n  - {name: t, type: table}\n", "surface: unknown key"},
         {"surfaces:\n  - {name: t, type: table, height: nan}\n", "must be finite"},

@@ -36,7 +36,7 @@ const ForceStudyResult& study() {
         o.quick = true;
         std::ostringstream progress;
         ForceStudyResult res = runForceStudy(o, progress);
-        EXPECT_NE(progress.str().find("[61/61]"), std::string::npos) << progress.str();
+        EXPECT_NE(progress.str().find("[63/63]"), std::string::npos) << progress.str();
         return res;
     }();
     return r;
@@ -191,6 +191,56 @@ double cornerMetric(const std::string& run, const std::string& what) {
     if (what == "path_peak_mm") return 1e3 * path_peak;
     if (what == "friction") return friction / n;
     ADD_FAILURE() << "no corner metric " << what;
+    return 0;
+}
+
+// A metric of a flat-tool run (orientation compliance), recomputed from its file: the tilt is
+// the angle between the tool's z axis (the third column of the rotation of the gather's
+// quaternion, written out here) and −n; the moment is the sensed moment's part across n.
+double discMetric(const std::string& run, const std::string& what) {
+    const fs::path csv = outDir() / "runs" / ("fr3_" + run + ".csv");
+    const Csv g(csv);
+    const Normal n = normalOf("fr3");
+    const double F_d = testing::sidecarOf(csv)["contact"]["fdes_N"];
+    const double t0 = commandTime(csv, "track"), t1 = commandTime(csv, "release");
+    const auto tilt = [&](std::size_t i) {
+        const double w = g["qw"][i], x = g["qx"][i], y = g["qy"][i], z = g["qz"][i];
+        const double norm2 = w * w + x * x + y * y + z * z;
+        const double ax = 2 * (x * z + w * y) / norm2, ay = 2 * (y * z - w * x) / norm2,
+                     az = 1 - 2 * (x * x + y * y) / norm2;
+        return std::acos(std::max(-1.0, std::min(1.0, -(n.x * ax + n.y * ay + n.z * az)))) * 180 /
+               M_PI;
+    };
+    const auto& t = g["t"];
+    if (what == "tilt_start") return tilt(0);
+    if (what == "tilt_contact") {
+        std::size_t i = 0;
+        while (t[i] < t0) ++i;
+        return tilt(i);
+    }
+    double count = 0, tilt2 = 0, tilt_peak = 0, m2 = 0, m_peak = 0, f2 = 0;
+    for (std::size_t i = 0; i < g.rows(); ++i) {
+        if (t[i] < t0 || t[i] > t1 || !(g["slip"][i] > 0.01)) continue;
+        const double a = tilt(i);
+        const double mx = g["msx"][i], my = g["msy"][i], mz = g["msz"][i];
+        const double along = n.x * mx + n.y * my + n.z * mz;
+        const double m = std::sqrt(mx * mx + my * my + mz * mz - along * along);
+        const double f = n.x * g["fsx"][i] + n.y * g["fsy"][i] + n.z * g["fsz"][i] - F_d;
+        tilt2 += a * a;
+        tilt_peak = std::max(tilt_peak, a);
+        m2 += m * m;
+        m_peak = std::max(m_peak, m);
+        f2 += f * f;
+        ++count;
+    }
+    const double period = (t[g.rows() - 1] - t[0]) / static_cast<double>(g.rows() - 1);
+    if (what == "sliding_s") return count * period;
+    if (what == "tilt_peak") return tilt_peak;
+    if (what == "tilt_rms") return std::sqrt(tilt2 / count);
+    if (what == "moment_rms") return std::sqrt(m2 / count);
+    if (what == "moment_peak") return m_peak;
+    if (what == "force_rms") return std::sqrt(f2 / count);
+    ADD_FAILURE() << "no disc metric " << what;
     return 0;
 }
 
@@ -386,6 +436,11 @@ double parameter(const std::string& what) {
         EXPECT_TRUE(!mu.empty() && mu.front() == mu.back());
         return mu.empty() ? 0 : mu.front();
     }
+    if (what == "kmp" || what == "kmi" || what == "kmv") {  // the free disc run's moment gains
+        const nlohmann::json c =
+            testing::sidecarOf(outDir() / "runs" / "fr3_disc_free.csv")["contact"];
+        return c["fgains_moment"][what == "kmp" ? 0 : what == "kmi" ? 1 : 2];
+    }
     if (what == "sliding_cm_s") return 1.0;  // runMetric's threshold
     if (what == "settled_mN") return 1.0;    // mapCells' classifier
     if (what == "decay_pct") return 95.0;
@@ -402,26 +457,48 @@ double parameter(const std::string& what) {
 
 TEST(ForceStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
     using M = std::smatch;
-    testing::checkClaims(outDir(),
-                         {{"param\\.(\\w+)", [](const M& m) { return parameter(m[1]); }},
-                          {"(puma|fr3)\\.([a-z-]+)\\.(\\w+)",
-                           [](const M& m) { return runMetric(m[1], m[2], m[3]); }, 1e-3},
-                          {"(corner|corner_fdir)\\.(\\w+)",
-                           [](const M& m) { return cornerMetric(m[1], m[2]); }, 1e-3},
-                          {"map\\.([\\w.]+)", [](const M& m) { return mapCount(m[1]); }, 1e-3},
-                          {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
-                           [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
-                         {"PUMA 560", "1 cm", "1 kHz", "5 %", "15 deg", "1e7 Pa", "1e10 Pa", "1e-6",
-                          "E/(1 - nu^2)", "FR3", "20 %", "0.5 s", "1987", "1 kg", "20 N",
-                          "(1 + m k_fp)", "faxes surface 1 0 1 0 0 0 F 0 0"});
+    testing::checkClaims(
+        outDir(),
+        {{"param\\.(\\w+)", [](const M& m) { return parameter(m[1]); }},
+         {"(puma|fr3)\\.([a-z-]+)\\.(\\w+)", [](const M& m) { return runMetric(m[1], m[2], m[3]); },
+          1e-3},
+         {"(disc_free|disc_held)\\.(\\w+)",
+          [](const M& m) { return discMetric(std::string("disc_") + m[1].str().substr(5), m[2]); },
+          1e-3},
+         {"(corner|corner_fdir)\\.(\\w+)", [](const M& m) { return cornerMetric(m[1], m[2]); },
+          1e-3},
+         {"map\\.([\\w.]+)", [](const M& m) { return mapCount(m[1]); }, 1e-3},
+         {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
+          [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
+        {"PUMA 560",
+         "1 cm",
+         "1 kHz",
+         "5 %",
+         "15 deg",
+         "1e7 Pa",
+         "1e10 Pa",
+         "1e-6",
+         "E/(1 - nu^2)",
+         "FR3",
+         "20 %",
+         "0.5 s",
+         "1987",
+         "1 kg",
+         "20 N",
+         "(1 + m k_fp)",
+         "faxes surface 1 0 1 0 0 0 F 0 0",
+         "faxes surface 0 0 1 1 1 0",
+         "3 cm",
+         "20 cm",
+         "15 deg"});
 }
 
 TEST(ForceStudy, PlotsAreValidAndTheReportIsComplete) {
     testing::expectValidPlots(study().plots);
     EXPECT_GE(study().plots.size(), 14u);
     const std::string md = testing::readText(study().report_md);
-    for (const char* section :
-         {"Six laws", "unstable", "Integrators on stiff contact", "FR3", "corner along two axes"})
+    for (const char* section : {"Six laws", "unstable", "Integrators on stiff contact", "FR3",
+                                "corner along two axes", "orientation compliance"})
         EXPECT_NE(md.find(section), std::string::npos) << section;
 }
 
