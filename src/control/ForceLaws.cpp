@@ -148,6 +148,35 @@ bool ForceTaskLaw::needsDesired(const ControllerMemory& memory) const {
     return memory.phase == ContactPhase::Contact && !hasForceLoop(task_.law);
 }
 
+Vector6d ForceTaskLaw::severalAxes(const ControllerInput& in, const Matrix6d& A,
+                                   const Vector6d& Fm) const {
+    // Khatib's law over several axes: F = A Ω F*_m + Ω̃ W_d + A Ω̃ F*_f, F*_f = Ω̃ (K_p e +
+    // K_i ∫e − K_v ẋ) with e = Ω̃ (W_d − W_s), the force block's gains k_f·, the moment
+    // block's k_m·; the force part's norm held within F_max.
+    const Matrix6d Sf = forceSelection(task_, in.rotation());  // Ω̃
+    const Vector6d W_d = desiredWrench(task_, task_.forceAt(in.t()), in.rotation());
+    const Vector6d e = Sf * (W_d + in.sensedWrench());
+    const Vector6d& I = in.memory().wrench_integral;
+    const Vector6d& v = in.twist();
+    const ForceGains &f = task_.unified, &mo = task_.moment;
+    Vector6d u;
+    u.head<3>() = f.kfp * e.head<3>() + f.kfi * I.head<3>() - f.kvf * v.head<3>();
+    u.tail<3>() = mo.kfp * e.tail<3>() + mo.kfi * I.tail<3>() - mo.kvf * v.tail<3>();
+    u = Sf * u;
+    // The force the task's axes command, Ω̃ W_d + A u, held within F_max by scaling F*_f:
+    // the largest s in [0, 1] with ‖(Ω̃ W_d + s A u)_f‖ ≤ F_max.
+    const Eigen::Vector3d base = (Sf * W_d).head<3>(), grow = (A * u).head<3>();
+    if ((base + grow).norm() > task_.fmax) {
+        const double a = grow.squaredNorm(), b = 2 * base.dot(grow),
+                     c = base.squaredNorm() - task_.fmax * task_.fmax;
+        const double scale =
+            c <= 0 && a > 0 ? std::clamp((-b + std::sqrt(b * b - 4 * a * c)) / (2 * a), 0.0, 1.0)
+                            : 0.0;
+        u *= scale;
+    }
+    return A * (u - Sf * Fm) + Sf * W_d;
+}
+
 Vector6d ForceTaskLaw::correction(const ControllerInput& in, const Vector6d& Fm, bool dynamic,
                                   const Matrix6d& S, const DesiredMotion* desired) const {
     const ControllerMemory& memory = in.memory();
@@ -165,35 +194,7 @@ Vector6d ForceTaskLaw::correction(const ControllerInput& in, const Vector6d& Fm,
         return impedance(in, dynamic, A, Fm, *desired);
     }
     Vector6d dF = Vector6d::Zero();
-    if (phase == ContactPhase::Contact && task_.axes.on) {
-        // Khatib's law over several axes: F = A Ω F*_m + Ω̃ W_d + A Ω̃ F*_f, F*_f = Ω̃ (K_p e +
-        // K_i ∫e − K_v ẋ) with e = Ω̃ (W_d − W_s), the force block's gains k_f·, the moment
-        // block's k_m·; the force part's norm held within F_max.
-        const Matrix6d S = forceSelection(task_, in.rotation());
-        const Vector6d W_d = desiredWrench(task_, task_.forceAt(in.t()), in.rotation());
-        const Vector6d e = S * (W_d + in.sensedWrench());
-        const Vector6d& I = memory.wrench_integral;
-        const Vector6d& v = in.twist();
-        const ForceGains &f = task_.unified, &mo = task_.moment;
-        Vector6d u;
-        u.head<3>() = f.kfp * e.head<3>() + f.kfi * I.head<3>() - f.kvf * v.head<3>();
-        u.tail<3>() = mo.kfp * e.tail<3>() + mo.kfi * I.tail<3>() - mo.kvf * v.tail<3>();
-        u = S * u;
-        // The force the task's axes command, S W_d + A u, held within F_max by scaling F*_f:
-        // the largest s in [0, 1] with ‖(S W_d + s A u)_f‖ ≤ F_max.
-        const Eigen::Vector3d base = (S * W_d).head<3>(), grow = (A * u).head<3>();
-        if ((base + grow).norm() > task_.fmax) {
-            const double a = grow.squaredNorm(), b = 2 * base.dot(grow),
-                         c = base.squaredNorm() - task_.fmax * task_.fmax;
-            const double scale =
-                c <= 0 && a > 0
-                    ? std::clamp((-b + std::sqrt(b * b - 4 * a * c)) / (2 * a), 0.0, 1.0)
-                    : 0.0;
-            u *= scale;
-        }
-        dF = A * (u - S * Fm) + S * W_d;
-        return dF;
-    }
+    if (phase == ContactPhase::Contact && task_.axes.on) return severalAxes(in, A, Fm);
     if (phase == ContactPhase::Contact) {
         const double F_d = task_.forceAt(in.t());
         const double e = F_d - pressingForce(in, n);

@@ -92,6 +92,8 @@ class ForceTaskLaw {
 
   private:
     void enterContact(const ControllerInput& in, ControllerMemory& m) const;
+    /// Khatib's law over several axes (ForceAxes): ΔF = A (F*_f − Ω̃ F*_m) + Ω̃ W_d.
+    Vector6d severalAxes(const ControllerInput& in, const Matrix6d& A, const Vector6d& Fm) const;
     Vector6d impedance(const ControllerInput& in, bool dynamic, const Matrix6d& A,
                        const Vector6d& F_m, const DesiredMotion& desired) const;
     ForceTask task_;
