@@ -38,6 +38,70 @@ py::dict contactDict(const ContactReading& c) {
     return d;
 }
 
+// The rest of the force task's settings, its parameters and the contact's readings.
+void bindForceTask(py::class_<Session>& s) {
+    s.def("set_approach", &Session::setApproach, py::arg("speed"), py::arg("detect"),
+          "fapproach: the approach speed (m/s) and the contact threshold (N).");
+    s.def("set_lift", &Session::setLift, py::arg("height"), "flift: the release's lift (m).");
+    s.def("set_force_limit", &Session::setForceLimit, py::arg("newtons"),
+          "fmax: the force command's saturation (N).");
+    s.def("set_force_bound", &Session::setForceBound, py::arg("newtons"),
+          "fbound: a sensed force above it stops the run (osclab.SimulationError).");
+    s.def("set_impedance", &Session::setImpedance, py::arg("stiffness"), py::arg("damping"),
+          py::arg("mass") = std::nullopt,
+          "impedance K D [M]: N/m, N s/m and the shaped law's target mass (kg).");
+    s.def(
+        "set_sensor",
+        [](Session& x, double noise_force, double noise_moment, const Eigen::Vector3d& bias,
+           double lowpass, unsigned seed) {
+            x.setSensor(SensorModel{noise_force, noise_moment, bias, lowpass, seed});
+        },
+        py::arg("noise_force") = 0.0, py::arg("noise_moment") = 0.0,
+        py::arg("bias") = Eigen::Vector3d::Zero(), py::arg("lowpass") = 0.0, py::arg("seed") = 1u,
+        "fsensor: the wrist sensor's noise (N, N m), force bias (N, sensor frame), low-pass "
+        "cut-off (Hz, 0: none) and seed; all defaults: ideal.");
+    s.def("release", &Session::release, "release: the force task lifts off by flift.");
+    s.def_property_readonly(
+        "force_task",
+        [](const Session& x) {
+            const ForceTask& f = x.forceTask();
+            py::dict d;
+            d["law"] = forceLawName(f.law);
+            d["direction"] = f.direction;
+            d["force"] = f.force;
+            d["profile"] = f.profile;
+            d["gains"] = py::make_tuple(f.gains().kfp, f.gains().kfi, f.gains().kvf);
+            d["gains_unified"] = py::make_tuple(f.unified.kfp, f.unified.kfi, f.unified.kvf);
+            d["gains_direct"] = py::make_tuple(f.direct.kfp, f.direct.kfi, f.direct.kvf);
+            d["approach"] = py::make_tuple(f.approach_speed, f.detect);
+            d["lift"] = f.lift;
+            d["fmax"] = f.fmax;
+            d["impedance"] = py::make_tuple(f.stiffness, f.damping, f.mass);
+            d["moment_gains"] = py::make_tuple(f.moment.kfp, f.moment.kfi, f.moment.kvf);
+            if (f.axes.on) {
+                py::dict a;
+                a["frame"] = forceFrameName(f.axes.frame);
+                a["force"] = f.axes.force;
+                a["moment"] = f.axes.moment;
+                a["forces"] = Eigen::Vector3d(f.axes.force_other);
+                d["axes"] = a;
+            } else {
+                d["axes"] = py::none();
+            }
+            return d;
+        },
+        "The force task's parameters (SI).");
+    s.def_property_readonly("sensed_wrench", &Session::sensedWrench,
+                            "The sensor's reading: [f (N); m (N m) at the tip], base frame.");
+    s.def_property_readonly("desired_force", &Session::desiredForce,
+                            "The force task's desired force now (N, zero outside contact).");
+    s.def_property_readonly("contact_phase", &Session::contactPhase,
+                            "none, approach, contact or release.");
+    s.def(
+        "contact", [](const Session& x) { return contactDict(x.contact()); },
+        "The true contact now: contacts, wrench, depth, point, normal, slip, power.");
+}
+
 }  // namespace
 
 void bindForce(py::class_<Session>& s) {
@@ -101,66 +165,7 @@ void bindForce(py::class_<Session>& s) {
         "faxes: several force and moment axes of the 'base', 'tool' or 'surface' frame under "
         "Khatib's law (force and moment: three bools each; forces: N on the force axes other "
         "than d's); None: fdir alone.");
-    s.def("set_approach", &Session::setApproach, py::arg("speed"), py::arg("detect"),
-          "fapproach: the approach speed (m/s) and the contact threshold (N).");
-    s.def("set_lift", &Session::setLift, py::arg("height"), "flift: the release's lift (m).");
-    s.def("set_force_limit", &Session::setForceLimit, py::arg("newtons"),
-          "fmax: the force command's saturation (N).");
-    s.def("set_force_bound", &Session::setForceBound, py::arg("newtons"),
-          "fbound: a sensed force above it stops the run (osclab.SimulationError).");
-    s.def("set_impedance", &Session::setImpedance, py::arg("stiffness"), py::arg("damping"),
-          py::arg("mass") = std::nullopt,
-          "impedance K D [M]: N/m, N s/m and the shaped law's target mass (kg).");
-    s.def(
-        "set_sensor",
-        [](Session& x, double noise_force, double noise_moment, const Eigen::Vector3d& bias,
-           double lowpass, unsigned seed) {
-            x.setSensor(SensorModel{noise_force, noise_moment, bias, lowpass, seed});
-        },
-        py::arg("noise_force") = 0.0, py::arg("noise_moment") = 0.0,
-        py::arg("bias") = Eigen::Vector3d::Zero(), py::arg("lowpass") = 0.0, py::arg("seed") = 1u,
-        "fsensor: the wrist sensor's noise (N, N m), force bias (N, sensor frame), low-pass "
-        "cut-off (Hz, 0: none) and seed; all defaults: ideal.");
-    s.def("release", &Session::release, "release: the force task lifts off by flift.");
-    s.def_property_readonly(
-        "force_task",
-        [](const Session& x) {
-            const ForceTask& f = x.forceTask();
-            py::dict d;
-            d["law"] = forceLawName(f.law);
-            d["direction"] = f.direction;
-            d["force"] = f.force;
-            d["profile"] = f.profile;
-            d["gains"] = py::make_tuple(f.gains().kfp, f.gains().kfi, f.gains().kvf);
-            d["gains_unified"] = py::make_tuple(f.unified.kfp, f.unified.kfi, f.unified.kvf);
-            d["gains_direct"] = py::make_tuple(f.direct.kfp, f.direct.kfi, f.direct.kvf);
-            d["approach"] = py::make_tuple(f.approach_speed, f.detect);
-            d["lift"] = f.lift;
-            d["fmax"] = f.fmax;
-            d["impedance"] = py::make_tuple(f.stiffness, f.damping, f.mass);
-            d["moment_gains"] = py::make_tuple(f.moment.kfp, f.moment.kfi, f.moment.kvf);
-            if (f.axes.on) {
-                py::dict a;
-                a["frame"] = forceFrameName(f.axes.frame);
-                a["force"] = f.axes.force;
-                a["moment"] = f.axes.moment;
-                a["forces"] = Eigen::Vector3d(f.axes.force_other);
-                d["axes"] = a;
-            } else {
-                d["axes"] = py::none();
-            }
-            return d;
-        },
-        "The force task's parameters (SI).");
-    s.def_property_readonly("sensed_wrench", &Session::sensedWrench,
-                            "The sensor's reading: [f (N); m (N m) at the tip], base frame.");
-    s.def_property_readonly("desired_force", &Session::desiredForce,
-                            "The force task's desired force now (N, zero outside contact).");
-    s.def_property_readonly("contact_phase", &Session::contactPhase,
-                            "none, approach, contact or release.");
-    s.def(
-        "contact", [](const Session& x) { return contactDict(x.contact()); },
-        "The true contact now: contacts, wrench, depth, point, normal, slip, power.");
+    bindForceTask(s);
 }
 
 }  // namespace osclab::python

@@ -534,6 +534,35 @@ json plantJson(const Session::TrueArm& arm, const RobotModel& model, const Robot
     return j;
 }
 
+// The sidecar's "contact": the scene and the force task's settings, SI units.
+json contactJson(const ForceTask& f, const Scene& scene, bool fcontrol, double force_bound,
+                 const SensorModel& sensor) {
+    json c;
+    c["scene"] = scene.source_file.empty() ? std::string("none") : absolutePath(scene.source_file);
+    c["fcontrol"] = fcontrol;
+    c["flaw"] = forceLawName(f.law);
+    c["fdir"] = {f.direction.x(), f.direction.y(), f.direction.z()};
+    c["fdes_N"] = f.force;
+    c["fgains_unified"] = {f.unified.kfp, f.unified.kfi, f.unified.kvf};  // 1/kg, 1/(kg s), 1/s
+    c["fgains_direct"] = {f.direct.kfp, f.direct.kfi, f.direct.kvf};      // -, 1/s, N s/m
+    if (!f.profile.empty()) c["fdes_profile"] = f.profile;
+    if (f.axes.on) {
+        c["faxes"] = {
+            {"frame", forceFrameName(f.axes.frame)},
+            {"force", f.axes.force},
+            {"moment", f.axes.moment},
+            {"forces_N", {f.axes.force_other.x(), f.axes.force_other.y(), f.axes.force_other.z()}}};
+        c["fgains_moment"] = {f.moment.kfp, f.moment.kfi, f.moment.kvf};  // 1/(kg m^2) ...
+    }
+    c["fapproach"] = {f.approach_speed, f.detect};
+    c["flift_m"] = f.lift;
+    c["fmax_N"] = f.fmax;
+    c["fbound_N"] = force_bound;
+    c["impedance"] = {f.stiffness, f.damping, f.mass};
+    c["fsensor"] = sensor.text();
+    return c;
+}
+
 }  // namespace
 
 // The controllers of one's own registered, as the sidecar records them (Session.h).
@@ -614,35 +643,9 @@ std::string Session::settingsJson() const {
     }
     const std::string controllers = controllersJson();
     if (!controllers.empty()) j["controllers"] = json::parse(controllers);  // none: as it was
-    if (m_->contactShown()) {  // free space: the sidecar as it was
-        const ForceTask& f = m_->force;
-        json c;
-        c["scene"] = m_->scene.source_file.empty() ? std::string("none")
-                                                   : absolutePath(m_->scene.source_file);
-        c["fcontrol"] = m_->force_control;
-        c["flaw"] = forceLawName(f.law);
-        c["fdir"] = {f.direction.x(), f.direction.y(), f.direction.z()};
-        c["fdes_N"] = f.force;
-        c["fgains_unified"] = {f.unified.kfp, f.unified.kfi, f.unified.kvf};  // 1/kg, 1/(kg s), 1/s
-        c["fgains_direct"] = {f.direct.kfp, f.direct.kfi, f.direct.kvf};      // -, 1/s, N s/m
-        if (!f.profile.empty()) c["fdes_profile"] = f.profile;
-        if (f.axes.on) {
-            c["faxes"] = {
-                {"frame", forceFrameName(f.axes.frame)},
-                {"force", f.axes.force},
-                {"moment", f.axes.moment},
-                {"forces_N",
-                 {f.axes.force_other.x(), f.axes.force_other.y(), f.axes.force_other.z()}}};
-            c["fgains_moment"] = {f.moment.kfp, f.moment.kfi, f.moment.kvf};  // 1/(kg m^2) ...
-        }
-        c["fapproach"] = {f.approach_speed, f.detect};
-        c["flift_m"] = f.lift;
-        c["fmax_N"] = f.fmax;
-        c["fbound_N"] = m_->force_bound;
-        c["impedance"] = {f.stiffness, f.damping, f.mass};
-        c["fsensor"] = m_->sensor.text();
-        j["contact"] = c;
-    }
+    if (m_->contactShown())  // free space: the sidecar as it was
+        j["contact"] =
+            contactJson(m_->force, m_->scene, m_->force_control, m_->force_bound, m_->sensor);
     j["task"] = taskSpaceName(p.task);
     if (p.task == TaskSpace::Hierarchy) j["hierarchy"] = p.hierarchy;
     j["null_space"] = nullSpacePolicyName(p.null_space);

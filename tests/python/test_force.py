@@ -23,12 +23,19 @@ stopgather
 """
 
 
-def python_press(session, path):
+def at_rest(session, x, scene):
+    """The kit PUMA at rest at x (m) pointing down, torque limits off, scene loaded, the force
+    task on: the shell scripts' first lines."""
     session.set_torque_limits(False)
     session.set_elbow(2)
-    session.set_x(osclab.Pose([0.6, 0.1, 0.15], [0, 1, 0, 0]))
-    session.set_scene(SCENE)
+    session.set_x(osclab.Pose(x, [0, 1, 0, 0]))
+    session.set_scene(scene)
     session.set_force_control(True)
+    return session
+
+
+def python_press(session, path):
+    at_rest(session, [0.6, 0.1, 0.15], SCENE)
     session.set_desired_force(10)
     rec = osclab.Recorder(session, path, 500, overwrite=True)
     session.attach(rec)
@@ -68,12 +75,7 @@ def test_at_rest_the_sensed_force_is_the_desired_one(puma, tmp_path):
 
 
 def test_the_safety_bound_and_bad_values_raise(puma):
-    s = osclab.Session(puma)
-    s.set_torque_limits(False)
-    s.set_elbow(2)
-    s.set_x(osclab.Pose([0.6, 0.1, 0.15], [0, 1, 0, 0]))
-    s.set_scene(SCENE)
-    s.set_force_control(True)
+    s = at_rest(osclab.Session(puma), [0.6, 0.1, 0.15], SCENE)
     s.set_force_bound(5)
     s.hold()
     with pytest.raises(osclab.SimulationError, match="passed the safety bound of 5 N"):
@@ -110,12 +112,7 @@ def test_two_force_axes_from_python_are_the_shells_byte_for_byte(osclab_binary, 
     script = tmp_path / "corner.osc"
     script.write_text(CORNER_SCRIPT.format(scene=CORNER, path=shell_csv))
     subprocess.run([osclab_binary, "run", str(script)], check=True, capture_output=True)
-    s = osclab.Session(puma)
-    s.set_torque_limits(False)
-    s.set_elbow(2)
-    s.set_x(osclab.Pose([0.54, 0.1, 0.13], [0, 1, 0, 0]))
-    s.set_scene(CORNER)
-    s.set_force_control(True)
+    s = at_rest(osclab.Session(puma), [0.54, 0.1, 0.13], CORNER)
     s.set_force_axes("surface", force=(True, False, True), forces=(5, 0, 0))
     s.set_moment_gains(4, 0, 30)
     assert s.force_task["axes"] == {"frame": "surface", "force": [True, False, True],

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <functional>
 
 #include "contact/ContactLaw.h"
 #include "control/ForceLaws.h"
@@ -352,16 +353,19 @@ TEST(SessionForce, AServoDelayAppliesEachTicksCommandNTicksLater) {
     }
 }
 
+// `f` throws a SessionError of one line that contains `expected`.
+void refused(const std::function<void()>& f, const std::string& expected) {
+    try {
+        f();
+        ADD_FAILURE() << "accepted: " << expected;
+    } catch (const SessionError& e) {
+        EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+}
+
 TEST(SessionForce, BadSettingsAreOneLineAndChangeNothing) {
     auto s = aboveTheTable();
-    const auto refused = [&](auto&& f, const std::string& expected) {
-        try {
-            f();
-            ADD_FAILURE() << "accepted: " << expected;
-        } catch (const SessionError& e) {
-            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-        }
-    };
     refused([&] { s->setForceDirection(Vector3d::Zero()); }, "fdir: expected a direction");
     refused([&] { s->setDesiredForce(-1); }, "fdes: N -1 is outside the allowed range [0, 500] N");
     refused([&] { s->setForceGains(0.5, 2000, 1); }, "fgains: KFI 2000 is outside");
@@ -392,14 +396,8 @@ TEST(SessionForce, BadSettingsAreOneLineAndChangeNothing) {
 // a change of axes, and flaw refuses a law other than Khatib's while they are on.
 TEST(SessionForce, SeveralAxesAreCheckedAndShown) {
     auto s = aboveTheTable();
-    const auto refused = [&](auto&& f, const std::string& expected) {
-        try {
-            f();
-            ADD_FAILURE() << "accepted: " << expected;
-        } catch (const SessionError& e) {
-            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-        }
+    const auto refused = [&](const std::function<void()>& f, const std::string& expected) {
+        osclab::testing::refused(f, expected);
         EXPECT_FALSE(s->forceTask().axes.on) << expected;
     };
     ForceAxes a;
