@@ -1,6 +1,5 @@
 // The force study's figures, tables and report (study/ForceStudy.h): every number a sentence
 // states is a claim (claims.json), recomputed from the runs by tests/study/test_ForceStudy.cpp.
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -197,12 +196,9 @@ void plotDisc(report::Plotter& p, const fs::path& out) {
         s << "t_s,tilt_deg,moment_Nm\n";
         for (std::size_t i = 0; i < g.size(); ++i) {
             const GatherRow& r = g[i];
-            const Eigen::Quaterniond q(r.quat[0], r.quat[1], r.quat[2], r.quat[3]);
-            const double c = -n.dot(q.normalized().toRotationMatrix().col(2));
             Eigen::Vector3d m = r.wrench_sensed.tail<3>();
             m -= n * n.dot(m);
-            s << r.t << "," << std::acos(std::clamp(c, -1.0, 1.0)) * 180 / M_PI << "," << m.norm()
-              << "\n";
+            s << r.t << "," << tiltDegrees(r, n) << "," << m.norm() << "\n";
         }
         const fs::path data = out / "plots" / ("fr3_disc_" + std::string(run) + ".derived.csv");
         report::writeFile(data, s.str());
@@ -594,10 +590,14 @@ std::string discFindings(const ForceStudyResult& r, report::Claims& c) {
            c.say("param.kmp", r.disc_moment_gains[0], "%g") + " " +
            c.say("param.kmi", r.disc_moment_gains[1], "%g") + " " +
            c.say("param.kmv", r.disc_moment_gains[2], "%g") +
-           "): the FR3 presses a flat tool, three spheres on a 3 cm ring about its axis "
-           "(data/scenes/disc.yaml), on the tilted plane with its face " +
+           "): the FR3 presses a flat tool, three spheres on a " +
+           c.say("param.disc_ring_cm",
+                 100 * loadScene(dataDirectory() + "/scenes/disc.yaml").tool.ring, "%g") +
+           " cm ring about its axis (data/scenes/disc.yaml), on the tilted plane with its face " +
            c.say("disc_free.tilt_start", f.tilt_start, "%.1f") +
-           " deg off the plane, then slides it 20 cm along the plane. Free to turn, the face "
+           " deg off the plane, then slides it " +
+           c.say("disc_free.slide_cm", 100 * f.slide_length, "%.0f") +
+           " cm along the plane. Free to turn, the face "
            "lies flat by the end of the press (" +
            c.say("disc_free.tilt_contact", f.tilt_contact, "%.2g") + " deg off) and stays within " +
            c.say("disc_free.tilt_peak", f.tilt_peak, "%.2g") + " deg of it while it slides (" +

@@ -306,32 +306,52 @@ ForceMetrics pumaRun(const std::string& law, const study::Dirs& dirs, const stud
     return m;
 }
 
+// The FR3 at rest at `pose` with `scene` loaded, torque limits off, its posture task on, the
+// force task on along d pressing kForce (the study's integrator, rkm 1e-6 by default).
+std::unique_ptr<Session> fr3Session(const std::string& scene, const Pose& pose, const Vector3d& d,
+                                    const study::Options& o) {
+    auto s = std::make_unique<Session>(loadModelFile(dataDirectory() + "/models/fr3.yaml"));
+    s->setTorqueLimits(false);
+    s->setX(pose);
+    s->setScene(scene);
+    s->setIntegrator(o.integrator.empty() ? "rkm" : o.integrator,
+                     o.accuracy > 0 ? o.accuracy : 1e-6);
+    s->setPosture(true);
+    s->setForceControl(true);
+    s->setForceDirection(d);
+    s->setDesiredForce(kForce);
+    return s;
+}
+
+// The FR3's runs, gathered to `file` at 1 kHz: hold (approach and press) 2 s, track to `end` for
+// 2.5 s, release and `after` s more; t0 and t1 the track's and the release's times; "" or the
+// error that stopped the run.
+std::string pressSlideRelease(Session& s, const fs::path& file, const Pose& end, double after,
+                              double& t0, double& t1) {
+    return gathered(s, file, 1000.0, [&] {
+        s.hold();
+        s.run(2.0);
+        t0 = s.time();
+        s.track(end);
+        s.run(2.5);
+        t1 = s.time();
+        s.release();
+        s.run(after);
+    });
+}
+
 // The FR3 wiping the tilted plane under the unified law, its posture task on.
 ForceMetrics fr3Run(const study::Dirs& dirs, const study::Options& o) {
-    Session s(loadModelFile(dataDirectory() + "/models/fr3.yaml"));
-    s.setTorqueLimits(false);
-    s.setX(Pose::with(kTiltStart, kTiltTool));
-    s.setScene(dataDirectory() + "/scenes/tilted.yaml");
-    s.setIntegrator(o.integrator.empty() ? "rkm" : o.integrator,
-                    o.accuracy > 0 ? o.accuracy : 1e-6);
-    s.setPosture(true);
-    s.setForceControl(true);
-    s.setForceDirection(-kTiltNormal);
-    s.setDesiredForce(kForce);
+    const std::unique_ptr<Session> fr3 =
+        fr3Session(dataDirectory() + "/scenes/tilted.yaml", Pose::with(kTiltStart, kTiltTool),
+                   -kTiltNormal, o);
+    Session& s = *fr3;
     const Eigen::Matrix3d Li = s.simulation().model().Lambda_inv.topLeftCorner<3, 3>();
     const double mass = 1.0 / kTiltNormal.dot(Li * kTiltNormal);
     const fs::path file = dirs.runs / "fr3_unified.csv";
     double t0 = 0, t1 = 0;
-    const std::string error = gathered(s, file, 1000.0, [&] {
-        s.hold();
-        s.run(2.0);
-        t0 = s.time();
-        s.track(Pose::with(kTiltEnd, kTiltTool));
-        s.run(2.5);
-        t1 = s.time();
-        s.release();
-        s.run(1.5);
-    });
+    const std::string error =
+        pressSlideRelease(s, file, Pose::with(kTiltEnd, kTiltTool), 1.5, t0, t1);
     ForceMetrics m = analyzeForceRun(GatherFile(file.string()), kForce, t0, t1, kTiltNormal);
     m.arm = "fr3";
     m.law = "unified";
@@ -401,16 +421,10 @@ namespace {
 // The FR3 pressing into the corner along two axes under Khatib's law (`axes_on`; else along d
 // alone, the face under the motion law), its posture task on.
 CornerMetrics cornerRun(bool axes_on, const study::Dirs& dirs, const study::Options& o) {
-    Session s(loadModelFile(dataDirectory() + "/models/fr3.yaml"));
-    s.setTorqueLimits(false);
-    s.setX(Pose::with(kCornerStart, kDown));
-    s.setScene(dataDirectory() + "/scenes/corner.yaml");
-    s.setIntegrator(o.integrator.empty() ? "rkm" : o.integrator,
-                    o.accuracy > 0 ? o.accuracy : 1e-6);
-    s.setPosture(true);
-    s.setForceControl(true);
-    s.setForceDirection(-Vector3d::UnitZ());
-    s.setDesiredForce(kForce);
+    const std::unique_ptr<Session> fr3 =
+        fr3Session(dataDirectory() + "/scenes/corner.yaml", Pose::with(kCornerStart, kDown),
+                   -Vector3d::UnitZ(), o);
+    Session& s = *fr3;
     ForceAxes axes;
     axes.on = true;
     axes.frame = ForceFrame::Surface;  // z = d (down), x the base's x (into the face)
@@ -419,16 +433,8 @@ CornerMetrics cornerRun(bool axes_on, const study::Dirs& dirs, const study::Opti
     if (axes_on) s.setForceAxes(axes);
     const fs::path file = dirs.runs / (axes_on ? "fr3_corner.csv" : "fr3_corner_fdir.csv");
     double t0 = 0, t1 = 0;
-    const std::string error = gathered(s, file, 1000.0, [&] {
-        s.hold();
-        s.run(2.0);
-        t0 = s.time();
-        s.track(Pose::with(kCornerEnd, kDown));
-        s.run(2.5);
-        t1 = s.time();
-        s.release();
-        s.run(1.5);
-    });
+    const std::string error =
+        pressSlideRelease(s, file, Pose::with(kCornerEnd, kDown), 1.5, t0, t1);
     CornerMetrics m = analyzeCornerRun(GatherFile(file.string()), kForce, kCornerFaceForce, t0, t1);
     m.ok = error.empty();
     m.error = error;
@@ -437,26 +443,31 @@ CornerMetrics cornerRun(bool axes_on, const study::Dirs& dirs, const study::Opti
 
 }  // namespace
 
+double tiltDegrees(const GatherRow& r, const Vector3d& normal) {
+    const Eigen::Quaterniond q(r.quat[0], r.quat[1], r.quat[2], r.quat[3]);
+    const double c = -normal.dot(q.normalized().toRotationMatrix().col(2));
+    return std::acos(std::clamp(c, -1.0, 1.0)) * 180 / M_PI;
+}
+
 DiscMetrics analyzeDiscRun(const GatherFile& g, const Vector3d& normal, double force, double t0,
                            double t1) {
     if (g.size() < 10) throw std::runtime_error(g.path() + ": too few rows");
     if (!g.hasContact()) throw std::runtime_error(g.path() + ": no contact columns");
-    const auto tilt = [&](const GatherRow& r) {  // deg between the tool's z and −n
-        const Eigen::Quaterniond q(r.quat[0], r.quat[1], r.quat[2], r.quat[3]);
-        const double c = -normal.dot(q.normalized().toRotationMatrix().col(2));
-        return std::acos(std::clamp(c, -1.0, 1.0)) * 180 / M_PI;
-    };
+    const auto tilt = [&](const GatherRow& r) { return tiltDegrees(r, normal); };
     DiscMetrics m;
     m.ok = true;
     m.tilt_start = tilt(g[0]);
     double st = 0, sm = 0, sf = 0, n = 0;
     bool at_track = false;
+    Vector3d p0 = Vector3d::Zero(), p1 = Vector3d::Zero();
     for (std::size_t i = 0; i < g.size(); ++i) {
         const GatherRow& r = g[i];
         if (!at_track && r.t >= t0) {
             m.tilt_contact = tilt(r);
+            p0 = r.p;
             at_track = true;
         }
+        if (r.t <= t1) p1 = r.p;
         if (r.t < t0 || r.t > t1 || r.slip <= kSlidingSlip) continue;
         const double a = tilt(r);
         Vector3d mo = r.wrench_sensed.tail<3>();
@@ -475,6 +486,7 @@ DiscMetrics analyzeDiscRun(const GatherFile& g, const Vector3d& normal, double f
     m.tilt_rms = std::sqrt(st / n);
     m.moment_rms = std::sqrt(sm / n);
     m.force_rms = std::sqrt(sf / n);
+    m.slide_length = (p1 - p0).norm();
     return m;
 }
 
@@ -484,17 +496,10 @@ namespace {
 // normal): pressed along −n, then slid 20 cm along x in the plane; its x and y moments under
 // zero-moment control (`free`) or its orientation under the motion law.
 DiscMetrics discRun(bool free, const study::Dirs& dirs, const study::Options& o) {
-    Session s(loadModelFile(dataDirectory() + "/models/fr3.yaml"));
-    s.setTorqueLimits(false);
     const Vector3d start = Vector3d(0.5, 0.0, 0.3) + 0.03 * kTiltNormal;
-    s.setX(Pose::with(start, kDown));
-    s.setScene(dataDirectory() + "/scenes/disc.yaml");
-    s.setIntegrator(o.integrator.empty() ? "rkm" : o.integrator,
-                    o.accuracy > 0 ? o.accuracy : 1e-6);
-    s.setPosture(true);
-    s.setForceControl(true);
-    s.setForceDirection(-kTiltNormal);
-    s.setDesiredForce(kForce);
+    const std::unique_ptr<Session> fr3 = fr3Session(dataDirectory() + "/scenes/disc.yaml",
+                                                    Pose::with(start, kDown), -kTiltNormal, o);
+    Session& s = *fr3;
     if (free) {
         ForceAxes axes;
         axes.on = true;
@@ -505,16 +510,8 @@ DiscMetrics discRun(bool free, const study::Dirs& dirs, const study::Options& o)
     }
     const fs::path file = dirs.runs / (free ? "fr3_disc_free.csv" : "fr3_disc_held.csv");
     double t0 = 0, t1 = 0;
-    const std::string error = gathered(s, file, 1000.0, [&] {
-        s.hold();
-        s.run(2.0);
-        t0 = s.time();
-        s.track(Pose::with(start + Vector3d(0.2, 0, 0) - 0.02 * kTiltNormal, kDown));
-        s.run(2.5);
-        t1 = s.time();
-        s.release();
-        s.run(1.0);
-    });
+    const std::string error = pressSlideRelease(
+        s, file, Pose::with(start + Vector3d(0.2, 0, 0) - 0.02 * kTiltNormal, kDown), 1.0, t0, t1);
     DiscMetrics m = analyzeDiscRun(GatherFile(file.string()), kTiltNormal, kForce, t0, t1);
     m.ok = error.empty();
     m.error = error;

@@ -96,7 +96,10 @@ struct DiscMetrics {
     double tilt_rms = 0, tilt_peak = 0;      ///< deg
     double moment_rms = 0, moment_peak = 0;  ///< N·m, the sensed moment's part normal to n
     double force_rms = 0;                    ///< N, |n·f_s − F_d|
+    double slide_length = 0;                 ///< m, the tip's travel from the track to the release
 };
+/// The angle (deg) between a row's tool z axis and −normal: a flat tool's tilt off the surface.
+double tiltDegrees(const GatherRow& r, const Eigen::Vector3d& normal);
 /// The disc run's metrics: `normal` the plane's, F_d (N), the slide from t0 to t1 (s).
 DiscMetrics analyzeDiscRun(const GatherFile& g, const Eigen::Vector3d& normal, double force,
                            double t0, double t1);

@@ -213,6 +213,14 @@ double discMetric(const std::string& run, const std::string& what) {
     };
     const auto& t = g["t"];
     if (what == "tilt_start") return tilt(0);
+    if (what == "slide_cm") {  // the tip's travel, track to release
+        std::size_t a = 0, b = 0;
+        while (t[a] < t0) ++a;
+        while (b + 1 < g.rows() && t[b + 1] <= t1) ++b;
+        const double dx = g["x"][b] - g["x"][a], dy = g["y"][b] - g["y"][a],
+                     dz = g["z"][b] - g["z"][a];
+        return 100 * std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
     if (what == "tilt_contact") {
         std::size_t i = 0;
         while (t[i] < t0) ++i;
@@ -436,6 +444,14 @@ double parameter(const std::string& what) {
         EXPECT_TRUE(!mu.empty() && mu.front() == mu.back());
         return mu.empty() ? 0 : mu.front();
     }
+    if (what == "disc_ring_cm") {  // the flat tool's ring, read off its scene's text
+        const nlohmann::json c =
+            testing::sidecarOf(outDir() / "runs" / "fr3_disc_free.csv")["contact"];
+        const std::string text = testing::readText(c["scene"].get<std::string>());
+        std::smatch m;
+        EXPECT_TRUE(std::regex_search(text, m, std::regex("ring: ([0-9.]+)")));
+        return 100 * std::stod(m[1]);
+    }
     if (what == "kmp" || what == "kmi" || what == "kmv") {  // the free disc run's moment gains
         const nlohmann::json c =
             testing::sidecarOf(outDir() / "runs" / "fr3_disc_free.csv")["contact"];
@@ -470,27 +486,9 @@ TEST(ForceStudy, EveryClaimOfTheReportIsRecomputedFromTheRuns) {
          {"map\\.([\\w.]+)", [](const M& m) { return mapCount(m[1]); }, 1e-3},
          {"int\\.(1e\\d+)\\.([\\w-]+)\\.(\\w+)",
           [](const M& m) { return integratorMetric(m[1], m[2], m[3]); }, 1e-3}},
-        {"PUMA 560",
-         "1 cm",
-         "1 kHz",
-         "5 %",
-         "15 deg",
-         "1e7 Pa",
-         "1e10 Pa",
-         "1e-6",
-         "E/(1 - nu^2)",
-         "FR3",
-         "20 %",
-         "0.5 s",
-         "1987",
-         "1 kg",
-         "20 N",
-         "(1 + m k_fp)",
-         "faxes surface 1 0 1 0 0 0 F 0 0",
-         "faxes surface 0 0 1 1 1 0",
-         "3 cm",
-         "20 cm",
-         "15 deg"});
+        {"PUMA 560", "1 cm", "1 kHz", "5 %", "15 deg", "1e7 Pa", "1e10 Pa", "1e-6", "E/(1 - nu^2)",
+         "FR3", "20 %", "0.5 s", "1987", "1 kg", "20 N", "(1 + m k_fp)",
+         "faxes surface 1 0 1 0 0 0 F 0 0", "faxes surface 0 0 1 1 1 0", "15 deg"});
 }
 
 TEST(ForceStudy, PlotsAreValidAndTheReportIsComplete) {
